@@ -1,0 +1,123 @@
+# deploysim: build, test and install.
+#   make            build ./deploysim
+#   make run        install missing packages, build, open the default design
+#   make check      install missing packages, build, run every test
+#   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
+#   make bench      build and run the benchmarks (needs libgsl-dev)
+#   make install PREFIX=/usr/local DESTDIR=
+VERSION   = 0.1.0
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+BINDIR    = $(PREFIX)/bin
+SHAREDIR  = $(PREFIX)/share/deploysim
+MANDIR    = $(PREFIX)/share/man/man1
+
+CC       ?= cc
+PKG      ?= pkg-config
+WARN      = -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Werror
+OPT      ?= -O2 -g
+SAN      ?=
+ifeq ($(SAN),1)
+BUILD    ?= build-san
+OPT       = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+else
+BUILD    ?= build
+endif
+DEPS_CFLAGS := $(shell $(PKG) --cflags libconfig ncursesw 2>/dev/null)
+DEPS_LIBS   := $(shell $(PKG) --libs libconfig ncursesw 2>/dev/null)
+CMOCKA_CFLAGS := $(shell $(PKG) --cflags cmocka 2>/dev/null)
+CMOCKA_LIBS   := $(shell $(PKG) --libs cmocka 2>/dev/null)
+CPPFLAGS += -Iinclude -D_POSIX_C_SOURCE=200809L -DDEPLOYSIM_VERSION='"$(VERSION)"' \
+            -DDEPLOYSIM_SHAREDIR='"$(SHAREDIR)"'
+CFLAGS   += $(WARN) $(OPT) $(DEPS_CFLAGS)
+LDLIBS   += $(DEPS_LIBS) -lm
+
+# The core knows nothing about curses: only src/ui*.c include it.
+MAIN_SRC = src/main.c
+UI_SRC   = $(wildcard src/ui*.c)
+CORE_SRC = $(filter-out $(MAIN_SRC) $(UI_SRC),$(wildcard src/*.c))
+CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
+UI_OBJ   = $(UI_SRC:src/%.c=$(BUILD)/%.o)
+MAIN_OBJ = $(MAIN_SRC:src/%.c=$(BUILD)/%.o)
+
+TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
+TEST_BIN = $(TESTS:%=$(BUILD)/tests/%)
+
+ifeq ($(SAN),1)
+PROG = deploysim-san
+else
+PROG = deploysim
+endif
+
+# Debian packages each target needs (checked with dpkg, installed when root).
+PKGS_BUILD = gcc make pkg-config libconfig-dev libncurses-dev
+PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux
+PKGS_BENCH = $(PKGS_BUILD) libgsl-dev
+
+.PHONY: all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man
+
+all: $(if $(wildcard $(MAIN_SRC)),$(PROG),$(CORE_OBJ))
+
+$(PROG): $(MAIN_OBJ) $(CORE_OBJ) $(UI_OBJ)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/%.o: src/%.c $(wildcard include/*.h) | $(BUILD)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
+
+$(BUILD) $(BUILD)/tests:
+	mkdir -p $@
+
+$(BUILD)/tests/%: tests/%.c tests/testutil.h $(CORE_OBJ) $(UI_OBJ) | $(BUILD)/tests
+	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $(CMOCKA_CFLAGS) -o $@ $< $(CORE_OBJ) $(UI_OBJ) $(LDLIBS) $(CMOCKA_LIBS)
+
+# Install what a target needs: apt-get as root, else print the command.
+define need_pkgs
+	@missing=""; for p in $(1); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing:$$missing"; \
+	    (apt-get update -qq || true) && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else \
+	    echo "missing Debian packages; run: sudo apt-get install$$missing"; exit 1; \
+	  fi; \
+	fi
+endef
+
+deps-build:
+	$(call need_pkgs,$(PKGS_BUILD))
+deps-check:
+	$(call need_pkgs,$(PKGS_CHECK))
+deps-bench:
+	$(call need_pkgs,$(PKGS_BENCH))
+
+run: deps-build
+	@$(MAKE) --no-print-directory all
+	./$(PROG) configs/default.cfg
+
+check: deps-check
+	@$(MAKE) --no-print-directory test-bin
+	@sh tests/run.sh $(BUILD) $(PROG) $(TESTS)
+
+test-bin: $(if $(wildcard $(MAIN_SRC)),$(PROG)) $(TEST_BIN)
+
+bench: deps-bench
+	@$(MAKE) --no-print-directory -C bench
+	@$(MAKE) --no-print-directory -C bench run
+
+man: $(PROG)
+	sh man/gen.sh ./$(PROG) > man/deploysim.1.tmp && mv man/deploysim.1.tmp man/deploysim.1
+
+install: $(if $(wildcard $(MAIN_SRC)),$(PROG),$(CORE_OBJ))
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)
+	install -m 755 $(PROG) $(DESTDIR)$(BINDIR)/deploysim
+	install -m 644 man/deploysim.1 $(DESTDIR)$(MANDIR)/deploysim.1
+	cp -R configs/. $(DESTDIR)$(SHAREDIR)/
+	find $(DESTDIR)$(SHAREDIR) -type f -exec chmod 644 {} +
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/deploysim $(DESTDIR)$(MANDIR)/deploysim.1
+	rm -rf $(DESTDIR)$(SHAREDIR)
+
+clean:
+	rm -rf build build-san deploysim deploysim-san
+	-@$(MAKE) --no-print-directory -C bench clean 2>/dev/null || true
