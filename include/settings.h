@@ -1,0 +1,136 @@
+/* settings: the one typed table of every design value (key, dimension,
+ * default, valid range, help).  It is the single source for the loader, the
+ * --set option, export, the sheet's rows and the man page's FILES section.
+ */
+#ifndef DEPLOYSIM_SETTINGS_H
+#define DEPLOYSIM_SETTINGS_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "units.h"
+
+typedef enum settings_type {
+    SET_REAL,    /* a double in SI, parsed with its dimension            */
+    SET_TEXT,    /* free text (a part's name)                            */
+    SET_CHOICE,  /* one word of a fixed list (simulation.model)          */
+    SET_COUNT    /* a positive whole number (simulation.max_steps)       */
+} settings_type;
+
+/* Flags of a setting. */
+enum {
+    SETF_REQUIRED = 1u << 0, /* no default: a design must give it           */
+    SETF_MIN_OPEN = 1u << 1, /* the range is (min, max], not [min, max]     */
+    SETF_DEFAULT_FROM = 1u << 2 /* default is another setting's value       */
+};
+
+#define SETTINGS_NONE (-1)
+
+/* X(id, group, name, type, dim, default_si, min_si, max_si, flags, display_unit, help)
+ * default_from: see settings_default_from().  Ranges are inclusive unless
+ * SETF_MIN_OPEN.  "display_unit" is the unit the sheet shows and export
+ * comments; values are always stored in SI. */
+#define SETTINGS_TABLE(X) \
+    X(MOTOR_NAME,        "motor", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "the motor's name as the vendor prints it") \
+    X(MOTOR_R,           "motor", "terminal_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "ohm", \
+      "terminal resistance R of the winding") \
+    X(MOTOR_L,           "motor", "inductance", SET_REAL, DIM_INDUCTANCE, 0, 0, 10, 0, "uH", \
+      "rotor (terminal) inductance L; 0 allows only the reduced model") \
+    X(MOTOR_KE,          "motor", "back_emf_constant", SET_REAL, DIM_BACK_EMF, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN, "mV/rpm", \
+      "back-EMF constant k_e (datasheets print mV/rpm; a speed constant in rpm/V is inverted)") \
+    X(MOTOR_KT,          "motor", "torque_constant", SET_REAL, DIM_TORQUE_CONST, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN, "mNm/A", \
+      "torque constant k_t; equals k_e in SI") \
+    X(MOTOR_J,           "motor", "rotor_inertia", SET_REAL, DIM_INERTIA, 0, 0, 1, 0, "gcm^2", \
+      "rotor inertia J_rotor, motor side") \
+    X(MOTOR_F,           "motor", "viscous_friction", SET_REAL, DIM_VISCOUS, 0, 0, 1, 0, "N m s/rad", \
+      "viscous friction F_rotor, motor side") \
+    X(MOTOR_TF,          "motor", "friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 10, 0, "mNm", \
+      "constant (Coulomb) friction torque M_R, motor side") \
+    X(GEAR_NAME,         "gearbox", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "the gearhead's name as the vendor prints it") \
+    X(GEAR_N,            "gearbox", "ratio", SET_REAL, DIM_NONE, 0, 0, 1e5, SETF_REQUIRED | SETF_MIN_OPEN, "", \
+      "reduction ratio n (motor turns per output turn)") \
+    X(GEAR_ETA,          "gearbox", "efficiency", SET_REAL, DIM_NONE, 1, 0, 1, SETF_MIN_OPEN, "", \
+      "forward efficiency eta_f (motor driving the output)") \
+    X(GEAR_ETA_B,        "gearbox", "backdrive_efficiency", SET_REAL, DIM_NONE, 1, 0, 1, SETF_MIN_OPEN | SETF_DEFAULT_FROM, "", \
+      "back-driving efficiency eta_b (output driving the motor); default: efficiency") \
+    X(GEAR_J,            "gearbox", "inertia", SET_REAL, DIM_INERTIA, 0, 0, 1e3, 0, "kg m^2", \
+      "gearhead inertia J_gear, output side") \
+    X(GEAR_F,            "gearbox", "viscous_friction", SET_REAL, DIM_VISCOUS, 0, 0, 1e3, 0, "N m s/rad", \
+      "gearhead viscous friction F_gear, output side") \
+    X(GEAR_TF,           "gearbox", "friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
+      "gearhead constant friction torque, output side") \
+    X(PANEL_NAME,        "panel", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "the panel's name") \
+    X(PANEL_MASS,        "panel", "mass", SET_REAL, DIM_MASS, 0, 0, 1e4, 0, "kg", \
+      "panel mass (informative; the dynamics use the inertia)") \
+    X(PANEL_J,           "panel", "inertia", SET_REAL, DIM_INERTIA, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "kg m^2", \
+      "panel inertia J_panel about the hinge axis") \
+    X(PANEL_F,           "panel", "hinge_friction", SET_REAL, DIM_VISCOUS, 0, 0, 1e3, 0, "N m s/rad", \
+      "viscous hinge friction F_hinge") \
+    X(PANEL_TF,          "panel", "hinge_friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
+      "constant hinge friction torque") \
+    X(SPRING_K,          "spring", "stiffness", SET_REAL, DIM_STIFFNESS, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "N m/rad", \
+      "torsional stiffness k_s of all springs together") \
+    X(SPRING_PRE,        "spring", "preload_angle", SET_REAL, DIM_ANGLE, 0, -62.83185307179586, 62.83185307179586, SETF_REQUIRED, "deg", \
+      "angle theta_pre at which the spring torque is zero") \
+    X(DEPLOY_START,      "deployment", "start_angle", SET_REAL, DIM_ANGLE, 0, -6.283185307179586, 6.283185307179586, 0, "deg", \
+      "stowed angle the panel starts from, at rest") \
+    X(DEPLOY_LATCH,      "deployment", "latch_angle", SET_REAL, DIM_ANGLE, 1.5707963267948966, -6.283185307179586, 6.283185307179586, 0, "deg", \
+      "angle at which the panel latches") \
+    X(CIRCUIT_REXT,      "circuit", "external_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e9, 0, "ohm", \
+      "external resistor R_ext across the motor terminals") \
+    X(SIM_MODEL,         "simulation", "model", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
+      "auto, full (with L) or reduced (L -> 0)") \
+    X(SIM_RTOL,          "simulation", "rtol", SET_REAL, DIM_NONE, 1e-8, 1e-14, 1e-2, 0, "", \
+      "relative tolerance of the solver") \
+    X(SIM_ATOL,          "simulation", "atol", SET_REAL, DIM_NONE, 1e-10, 1e-16, 1, SETF_MIN_OPEN, "", \
+      "absolute tolerance of the solver (rad, rad/s, A)") \
+    X(SIM_MAX_TIME,      "simulation", "max_time", SET_REAL, DIM_TIME, 600, 0, 1e6, SETF_MIN_OPEN, "s", \
+      "simulated time after which a panel that has not latched is reported") \
+    X(SIM_MAX_STEPS,     "simulation", "max_steps", SET_COUNT, DIM_NONE, 5e6, 1, 1e8, 0, "", \
+      "hard limit on solver steps per run; reaching it is an error")
+
+typedef enum settings_id {
+#define SETTINGS_ENUM(id, g, n, t, d, def, lo, hi, f, u, h) S_##id,
+    SETTINGS_TABLE(SETTINGS_ENUM)
+#undef SETTINGS_ENUM
+    S_COUNT
+} settings_id;
+
+typedef struct settings_info {
+    const char *group;        /* libconfig group: "motor"                     */
+    const char *name;         /* key inside the group: "terminal_resistance"  */
+    settings_type type;
+    units_dim dim;
+    double def;               /* default in SI (unused if SETF_REQUIRED)      */
+    double min, max;          /* valid range in SI                            */
+    unsigned flags;
+    const char *display_unit; /* unit shown on screen and in export comments  */
+    const char *help;         /* one line                                     */
+} settings_info;
+
+/* The table, indexed by settings_id. */
+extern const settings_info settings_table[S_COUNT];
+
+/* The group names, in file order, NULL-terminated. */
+extern const char *const settings_groups[];
+
+/* Choices of simulation.model, NULL-terminated: "auto", "full", "reduced". */
+extern const char *const settings_model_choices[];
+
+/* Look up "group.name"; SETTINGS_NONE if unknown. */
+int settings_find(const char *group, const char *name);
+int settings_find_dotted(const char *dotted);
+
+/* For SETF_DEFAULT_FROM: the setting whose value is the default. */
+settings_id settings_default_from(settings_id id);
+
+/* The known key closest to GROUP.NAME (edit distance), for "did you mean",
+ * as "group.name" in a static buffer; NULL when nothing is close.  With
+ * GROUP NULL, NAME is matched against every dotted key and group name. */
+const char *settings_suggest(const char *group, const char *name);
+
+/* Write the man page's FILES table (roff) for every setting to OUT. */
+void settings_write_man(FILE *out);
+#endif

@@ -1,0 +1,65 @@
+/* units: parse a value as datasheets print it ("4.09 ohm", "1.68 mV/rpm",
+ * "3.8 gcm^2", "827 rpm/V") into SI for a given physical dimension.
+ *
+ * A unit expression is a product/quotient of atoms (prefix + base unit, or a
+ * datasheet compound such as "mNm", "gcm", "oz-in"), each with an optional
+ * integer exponent ("^2", "²", "^-1", "-1" after "min").  Its dimension is a
+ * vector of exponents over kg, m, s, A and rad; it must match the key's
+ * dimension.  The radian is kept as a dimension so that a bare angle or an
+ * angle in the wrong place is caught, but a per-radian unit may also be given
+ * without "/rad" (SI treats rad as 1): "V s" is accepted for V s/rad.
+ */
+#ifndef DEPLOYSIM_UNITS_H
+#define DEPLOYSIM_UNITS_H
+
+#include <stddef.h>
+
+/* The physical dimension a setting is measured in; SI unit in the comment. */
+typedef enum units_dim {
+    DIM_NONE = 0,       /* dimensionless number; "%" allowed (60 % = 0.6)   */
+    DIM_RESISTANCE,     /* ohm                                             */
+    DIM_INDUCTANCE,     /* H                                               */
+    DIM_BACK_EMF,       /* V s/rad; a speed constant (rpm/V) is inverted   */
+    DIM_TORQUE_CONST,   /* N m/A; a current constant (A/mNm) is inverted   */
+    DIM_INERTIA,        /* kg m^2                                          */
+    DIM_VISCOUS,        /* N m s/rad                                       */
+    DIM_TORQUE,         /* N m                                             */
+    DIM_STIFFNESS,      /* N m/rad                                         */
+    DIM_ANGLE,          /* rad; a unit is mandatory                        */
+    DIM_TIME,           /* s                                               */
+    DIM_MASS,           /* kg                                              */
+    DIM_SPEED,          /* rad/s (rpm, deg/s)                              */
+    DIM_CURRENT,        /* A                                               */
+    DIM_VOLTAGE,        /* V                                               */
+    DIM_COUNT
+} units_dim;
+
+/* Parse TEXT ("<number> [unit]") as a value of dimension DIM and store it in
+ * SI in *SI.  The number may use a decimal comma ("1,68") as FAULHABER sheets
+ * print, and thin/thousands spaces inside digits ("10 600") are accepted.
+ * A bare number is taken as SI, except for DIM_ANGLE, which needs a unit.
+ * Returns 0 on success; on failure returns -1 and writes a one-line reason
+ * (no file or key: the caller adds those) into ERR. */
+int units_parse(const char *text, units_dim dim, double *si, char *err, size_t errlen);
+
+/* Same, for a bare number already read by the config parser: only checks
+ * that DIM accepts a bare number (angles do not).  Returns 0 or -1 + ERR. */
+int units_accept_bare(double value, units_dim dim, double *si, char *err, size_t errlen);
+
+/* The SI unit printed for DIM ("ohm", "V s/rad", ...; "" for DIM_NONE). */
+const char *units_si_name(units_dim dim);
+
+/* A short human name of the dimension ("resistance", "back-EMF constant"). */
+const char *units_dim_name(units_dim dim);
+
+/* Format V as "%.15g" when that reads back (strtod) to the identical double,
+ * else "%.17g"; always with '.' as the decimal point, whatever the locale.
+ * For writing values that must load back bit for bit. */
+void units_format_roundtrip(double v, char *buf, size_t len);
+
+/* Conversions used by the display and export paths. */
+#define UNITS_PI 3.14159265358979323846
+#define UNITS_DEG (UNITS_PI / 180.0)          /* rad per degree        */
+#define UNITS_RPM (2.0 * UNITS_PI / 60.0)     /* rad/s per rev/min     */
+
+#endif

@@ -1,0 +1,1038 @@
+/* design: one mechanism design as the settings table describes it (see
+ * include/design.h).  Owns the design file format (libconfig groups, with
+ * "@include" handled here), --set assignments, validation, the physics
+ * warnings, and writing a design back out so that it loads bit for bit.
+ */
+#ifndef _XOPEN_SOURCE
+#define _XOPEN_SOURCE 700 /* realpath(); the ncursesw flags may already set it */
+#endif
+
+#include "design.h"
+
+#include <errno.h>
+#include <libconfig.h>
+#include <locale.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "units.h"
+
+#define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
+#define DESIGN_FILE_MAX (16L << 20)   /* bytes; a design is a few hundred  */
+#define WHY_MAX 512
+#define PATH_TEXT_MAX 1024            /* = sizeof ((design *)0)->path      */
+
+/* ---- small helpers ------------------------------------------------------- */
+
+static const settings_info *info(settings_id id)
+{
+    return &settings_table[id];
+}
+
+static int valid_id(settings_id id)
+{
+    return (int)id >= 0 && id < S_COUNT;
+}
+
+/* "group.name" of ID. */
+static const char *key_of(settings_id id, char buf[96])
+{
+    snprintf(buf, 96, "%s.%s", info(id)->group, info(id)->name);
+    return buf;
+}
+
+/* Where ID's value came from, for messages: "design.cfg:12", "--set" or
+ * "default". */
+static const char *where(const design *d, settings_id id)
+{
+    return d->given[id] && d->origin[id][0] ? d->origin[id] : "default";
+}
+
+/* printf("%.*g") with '.' as the decimal point whatever LC_NUMERIC says. */
+static void format_c(double v, int prec, char *buf, size_t len)
+{
+    snprintf(buf, len, "%.*g", prec, v);
+    const char *dp = localeconv()->decimal_point;
+    if (dp[0] == '.' && dp[1] == '\0')
+        return;
+    char *at = strstr(buf, dp);
+    if (at) {
+        size_t dl = strlen(dp);
+        *at = '.';
+        memmove(at + 1, at + dl, strlen(at + dl) + 1);
+    }
+}
+
+/* Check V (SI) against ID's range (and wholeness for a count).  Returns 0,
+ * or -1 with WHY: "1.2 is out of range (0, 1]", "20 H is out of range
+ * [0, 10] H"; angles are shown in degrees. */
+static int check_value(settings_id id, double v, char *why, size_t len)
+{
+    const settings_info *s = info(id);
+    int angle = s->dim == DIM_ANGLE;
+    double scale = angle ? UNITS_DEG : 1.0;
+    const char *unit = angle ? "deg" : s->type == SET_COUNT ? "" : units_si_name(s->dim);
+    const char *sp = unit[0] ? " " : "";
+    char num[64], lo[64], hi[64];
+
+    if (!isfinite(v)) {
+        snprintf(why, len, "the value is not a finite number");
+        return -1;
+    }
+    if (s->type == SET_COUNT && floor(v) != v) {
+        snprintf(why, len, "%.15g is not a whole number", v);
+        return -1;
+    }
+    int low_ok = (s->flags & SETF_MIN_OPEN) ? v > s->min : v >= s->min;
+    if (low_ok && v <= s->max)
+        return 0;
+    snprintf(lo, sizeof lo, "%.6g", s->min / scale);
+    snprintf(hi, sizeof hi, "%.6g", s->max / scale);
+    snprintf(num, sizeof num, "%.6g", v / scale);
+    /* Never say "1 is out of range (0, 1]": show enough digits to differ. */
+    if (strcmp(num, lo) == 0 || strcmp(num, hi) == 0)
+        snprintf(num, sizeof num, "%.17g", v / scale);
+    snprintf(why, len, "%s%s%s is out of range %c%s, %s]%s%s", num, sp, unit,
+             (s->flags & SETF_MIN_OPEN) ? '(' : '[', lo, hi, sp, unit);
+    return -1;
+}
+
+/* The value ID takes from TEXT (a file's string or what a user typed).
+ * Numbers go to *NUM, text to TXT.  Returns 0, or -1 with WHY. */
+static int value_from_text(settings_id id, const char *text, double *num, char txt[DESIGN_TEXT_MAX],
+                           char *why, size_t len)
+{
+    const settings_info *s = info(id);
+    switch (s->type) {
+    case SET_TEXT:
+        if (strlen(text) >= DESIGN_TEXT_MAX) {
+            snprintf(why, len, "text longer than %d characters", DESIGN_TEXT_MAX - 1);
+            return -1;
+        }
+        snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
+        return 0;
+    case SET_CHOICE:
+        for (int i = 0; settings_model_choices[i]; i++)
+            if (strcmp(text, settings_model_choices[i]) == 0) {
+                snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
+                return 0;
+            }
+        snprintf(why, len, "\"%.40s\" is not one of", text);
+        for (int i = 0; settings_model_choices[i]; i++) {
+            size_t n = strlen(why);
+            snprintf(why + n, len - n, "%s %s", i ? "," : "", settings_model_choices[i]);
+        }
+        return -1;
+    case SET_COUNT:
+    case SET_REAL: {
+        double v;
+        char err[256];
+        if (units_parse(text, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
+            snprintf(why, len, "%s", err);
+            return -1;
+        }
+        if (check_value(id, v, why, len) != 0)
+            return -1;
+        *num = v;
+        return 0;
+    }
+    }
+    snprintf(why, len, "internal error: unknown setting type");
+    return -1;
+}
+
+/* The value ID takes from a bare libconfig number V. */
+static int value_from_number(settings_id id, double v, double *num, char *why, size_t len)
+{
+    const settings_info *s = info(id);
+    char err[256];
+    if (s->type == SET_TEXT) {
+        snprintf(why, len, "expected a quoted text (\"...\"), not a number");
+        return -1;
+    }
+    if (s->type == SET_CHOICE) {
+        snprintf(why, len, "expected one of \"auto\", \"full\", \"reduced\", not a number");
+        return -1;
+    }
+    if (units_accept_bare(v, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
+        snprintf(why, len, "%s", err);
+        return -1;
+    }
+    if (check_value(id, v, why, len) != 0)
+        return -1;
+    *num = v;
+    return 0;
+}
+
+static void assign(design *d, settings_id id, double num, const char *txt, const char *origin)
+{
+    if (info(id)->type == SET_TEXT || info(id)->type == SET_CHOICE)
+        snprintf(d->text[id], DESIGN_TEXT_MAX, "%s", txt);
+    else
+        d->num[id] = num;
+    d->given[id] = 1;
+    snprintf(d->origin[id], DESIGN_ORIGIN_MAX, "%s", origin);
+}
+
+/* ---- init, get ----------------------------------------------------------- */
+
+void design_init(design *d)
+{
+    memset(d, 0, sizeof *d);
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = info((settings_id)i);
+        switch (s->type) {
+        case SET_REAL:
+        case SET_COUNT:
+            /* NaN: a required value not yet given, or a default that follows
+             * another key (read it with design_get). */
+            d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM)) ? NAN : s->def;
+            break;
+        case SET_CHOICE:
+            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_model_choices[0]);
+            break;
+        case SET_TEXT:
+            break;
+        }
+    }
+}
+
+double design_get(const design *d, settings_id id)
+{
+    if (!valid_id(id))
+        return NAN;
+    if ((info(id)->flags & SETF_DEFAULT_FROM) && !d->given[id]) {
+        settings_id from = settings_default_from(id);
+        if (from != id)
+            return design_get(d, from);
+        return info(id)->def;
+    }
+    return d->num[id];
+}
+
+/* ---- loading ------------------------------------------------------------- */
+
+/* The chain of files being loaded, outermost first, to catch include loops:
+ * REAL is the realpath(), SHOWN the name messages use. */
+typedef struct inc_frame {
+    char *real;
+    char shown[PATH_TEXT_MAX];
+} inc_frame;
+
+typedef struct load_ctx {
+    inc_frame st[INCLUDE_DEPTH_MAX + 1];
+    int n;
+} load_ctx;
+
+/* One "@include" line of a file. */
+typedef struct include_line {
+    int line;
+    char path[PATH_TEXT_MAX];
+} include_line;
+
+static ds_status load_file(design *d, const char *path, const char *from, int from_line,
+                           const char *written, load_ctx *c, diag *e);
+
+/* Read PATH whole into *TEXT (NUL-terminated).  Returns 0 or an errno. */
+static int read_all(const char *path, char **text)
+{
+    FILE *f = fopen(path, "rb");
+    char *buf = NULL;
+    size_t n = 0, cap = 0;
+    int err = 0;
+    *text = NULL;
+    if (!f)
+        return errno;
+    for (;;) {
+        if (cap - n < 4096) {
+            if (cap > (size_t)DESIGN_FILE_MAX) {
+                err = EFBIG;
+                goto cleanup;
+            }
+            size_t ncap = cap ? 2 * cap : 8192;
+            char *nb = realloc(buf, ncap);
+            if (!nb) {
+                err = ENOMEM;
+                goto cleanup;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        n += got;
+        if (got == 0) {
+            if (ferror(f))
+                err = errno ? errno : EIO;
+            break;
+        }
+    }
+    buf[n] = '\0';
+    if (memchr(buf, '\0', n))
+        err = EILSEQ; /* a NUL byte: not a text file */
+cleanup:
+    fclose(f);
+    if (err)
+        free(buf);
+    else
+        *text = buf;
+    return err;
+}
+
+/* Find the lines whose first non-blank text is @include "path", blank them
+ * (keeping the newline so that libconfig's line numbers stay right) and
+ * return them in *INCS (*N of them).  Block comments are not tracked: an
+ * @include line inside one is still taken. */
+static ds_status scan_includes(char *text, const char *name, include_line **incs, size_t *n, diag *e)
+{
+    size_t cap = 0;
+    int line = 1;
+    *incs = NULL;
+    *n = 0;
+    for (char *ls = text; *ls; line++) {
+        char *le = strchr(ls, '\n');
+        if (!le)
+            le = ls + strlen(ls);
+        char *p = ls;
+        while (p < le && (*p == ' ' || *p == '\t'))
+            p++;
+        if ((size_t)(le - p) >= 8 && strncmp(p, "@include", 8) == 0) {
+            char *q = p + 8, *open, *close;
+            while (q < le && (*q == ' ' || *q == '\t'))
+                q++;
+            open = q;
+            close = (open < le && *open == '"') ? memchr(open + 1, '"', (size_t)(le - open - 1)) : NULL;
+            if (close) {
+                q = close + 1;
+                while (q < le && (*q == ' ' || *q == '\t' || *q == '\r' || *q == ';'))
+                    q++;
+            }
+            if (!close || close == open + 1 ||
+                (q < le && *q != '#' && !(q + 1 < le && q[0] == '/' && q[1] == '/'))) {
+                free(*incs);
+                *incs = NULL;
+                return diag_fail(e, DS_ERR_INPUT, "%s:%d: malformed @include (expected @include \"file.cfg\")",
+                                 name, line);
+            }
+            size_t plen = (size_t)(close - open - 1);
+            if (plen >= sizeof (*incs)[0].path) {
+                free(*incs);
+                *incs = NULL;
+                return diag_fail(e, DS_ERR_INPUT, "%s:%d: @include path too long", name, line);
+            }
+            if (*n == cap) {
+                size_t ncap = cap ? 2 * cap : 4;
+                include_line *ni = realloc(*incs, ncap * sizeof *ni);
+                if (!ni) {
+                    free(*incs);
+                    *incs = NULL;
+                    return diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", name);
+                }
+                *incs = ni;
+                cap = ncap;
+            }
+            (*incs)[*n].line = line;
+            memcpy((*incs)[*n].path, open + 1, plen);
+            (*incs)[*n].path[plen] = '\0';
+            (*n)++;
+            memset(ls, ' ', (size_t)(le - ls));
+        }
+        ls = *le ? le + 1 : le;
+    }
+    return DS_OK;
+}
+
+/* PATH as written in an @include of FROM: relative to FROM's folder.
+ * Returns 0, or -1 if it does not fit in LEN. */
+static int resolve_include(const char *from, const char *path, char *out, size_t len)
+{
+    const char *slash = strrchr(from, '/');
+    int n;
+    if (path[0] == '/' || !slash)
+        n = snprintf(out, len, "%s", path);
+    else
+        n = snprintf(out, len, "%.*s/%s", (int)(slash - from), from, path);
+    return n >= 0 && (size_t)n < len ? 0 : -1;
+}
+
+/* Apply one setting S of group member ID, found in file NAME. */
+static ds_status apply_setting(design *d, settings_id id, const config_setting_t *s, const char *name,
+                               diag *e)
+{
+    char why[WHY_MAX], key[96], origin[DESIGN_ORIGIN_MAX], txt[DESIGN_TEXT_MAX] = "";
+    double num = 0.0;
+    int rc;
+    unsigned line = config_setting_source_line(s);
+
+    key_of(id, key);
+    switch (config_setting_type(s)) {
+    case CONFIG_TYPE_INT:
+        rc = value_from_number(id, (double)config_setting_get_int(s), &num, why, sizeof why);
+        break;
+    case CONFIG_TYPE_INT64:
+        rc = value_from_number(id, (double)config_setting_get_int64(s), &num, why, sizeof why);
+        break;
+    case CONFIG_TYPE_FLOAT:
+        rc = value_from_number(id, config_setting_get_float(s), &num, why, sizeof why);
+        break;
+    case CONFIG_TYPE_STRING:
+        rc = value_from_text(id, config_setting_get_string(s), &num, txt, why, sizeof why);
+        break;
+    case CONFIG_TYPE_BOOL:
+        snprintf(why, sizeof why, "expected %s, not true/false",
+                 info(id)->type == SET_TEXT ? "a quoted text" : "a number or a quoted value with its unit");
+        rc = -1;
+        break;
+    default:
+        snprintf(why, sizeof why, "expected a single value, not a group or list");
+        rc = -1;
+        break;
+    }
+    if (rc != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: %s", name, line, key, why);
+    snprintf(origin, sizeof origin, "%s:%u", name, line);
+    assign(d, id, num, txt, origin);
+    return DS_OK;
+}
+
+/* The key of that name in another group, if there is exactly one. */
+static const char *key_elsewhere(const char *group, const char *name, char buf[96])
+{
+    for (int i = 0; i < S_COUNT; i++)
+        if (strcmp(settings_table[i].name, name) == 0 && strcmp(settings_table[i].group, group) != 0)
+            return key_of((settings_id)i, buf);
+    return NULL;
+}
+
+static int known_group(const char *g)
+{
+    for (int i = 0; settings_groups[i]; i++)
+        if (strcmp(settings_groups[i], g) == 0)
+            return 1;
+    return 0;
+}
+
+/* Apply every group of a parsed file NAME. */
+static ds_status apply_root(design *d, const config_setting_t *root, const char *name, diag *e)
+{
+    char buf[96];
+    for (int i = 0; i < config_setting_length(root); i++) {
+        const config_setting_t *g = config_setting_get_elem(root, (unsigned)i);
+        const char *gname = config_setting_name(g);
+        unsigned line = config_setting_source_line(g);
+        if (!config_setting_is_group(g)) {
+            const char *home = key_elsewhere("", gname, buf);
+            if (home)
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: a key outside its group (did you mean %s?)", name,
+                                 line, gname, home);
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: not a group; the top level holds only groups "
+                             "such as motor = { ... };", name, line, gname);
+        }
+        if (!known_group(gname)) {
+            const char *sug = settings_suggest(NULL, gname);
+            if (sug)
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (did you mean %s?)", name, line,
+                                 gname, sug);
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (the groups are motor, gearbox, panel, "
+                             "spring, deployment, circuit, simulation)", name, line, gname);
+        }
+        for (int j = 0; j < config_setting_length(g); j++) {
+            const config_setting_t *s = config_setting_get_elem(g, (unsigned)j);
+            const char *kname = config_setting_name(s);
+            int id = settings_find(gname, kname);
+            if (id == SETTINGS_NONE) {
+                const char *sug = key_elsewhere(gname, kname, buf);
+                if (!sug)
+                    sug = settings_suggest(gname, kname);
+                unsigned kl = config_setting_source_line(s);
+                if (sug)
+                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s.%s: unknown key (did you mean %s?)", name, kl,
+                                     gname, kname, sug);
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s.%s: unknown key", name, kl, gname, kname);
+            }
+            ds_status st = apply_setting(d, (settings_id)id, s, name, e);
+            if (st != DS_OK)
+                return st;
+        }
+    }
+    return DS_OK;
+}
+
+/* Load TEXT (modified: @include lines are blanked) of file NAME onto D:
+ * its includes first, in order, then its own keys. */
+static ds_status load_text(design *d, char *text, const char *name, load_ctx *c, diag *e)
+{
+    include_line *incs = NULL;
+    size_t n = 0;
+    config_t cfg;
+    ds_status st;
+
+    config_init(&cfg);
+    st = scan_includes(text, name, &incs, &n, e);
+    if (st != DS_OK)
+        goto cleanup;
+    for (size_t i = 0; i < n; i++) {
+        char resolved[PATH_TEXT_MAX];
+        if (resolve_include(name, incs[i].path, resolved, sizeof resolved) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%d: @include path too long", name, incs[i].line);
+            goto cleanup;
+        }
+        st = load_file(d, resolved, name, incs[i].line, incs[i].path, c, e);
+        if (st != DS_OK)
+            goto cleanup;
+    }
+    if (!config_read_string(&cfg, text)) {
+        /* libconfig 1.5 mostly says just "syntax error" */
+        const char *t = config_error_text(&cfg) ? config_error_text(&cfg) : "";
+        if (strcmp(t, "syntax error") == 0 || !t[0])
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%d: syntax error", name, config_error_line(&cfg));
+        else
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%d: syntax error: %s", name, config_error_line(&cfg), t);
+        goto cleanup;
+    }
+    st = apply_root(d, config_root_setting(&cfg), name, e);
+cleanup:
+    config_destroy(&cfg);
+    free(incs);
+    return st;
+}
+
+/* Load file PATH onto D.  FROM/FROM_LINE/WRITTEN: the @include that names
+ * it (FROM NULL for the top-level file). */
+static ds_status load_file(design *d, const char *path, const char *from, int from_line,
+                           const char *written, load_ctx *c, diag *e)
+{
+    char *real = NULL, *text = NULL;
+    ds_status st = DS_OK;
+    int err;
+
+    real = realpath(path, NULL);
+    if (!real) {
+        err = errno;
+        goto open_failed;
+    }
+    for (int k = 0; k < c->n; k++) {
+        if (strcmp(c->st[k].real, real) != 0)
+            continue;
+        char chain[sizeof e->msg];
+        size_t len = 0;
+        for (int j = k; j < c->n && len < sizeof chain; j++)
+            len += (size_t)snprintf(chain + len, sizeof chain - len, "%s -> ", c->st[j].shown);
+        if (len < sizeof chain)
+            snprintf(chain + len, sizeof chain - len, "%s", path);
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: include loop: %s", from, from_line, chain);
+        goto cleanup;
+    }
+    if (c->n > INCLUDE_DEPTH_MAX) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: includes nested deeper than %d levels", from, from_line,
+                       INCLUDE_DEPTH_MAX);
+        goto cleanup;
+    }
+    err = read_all(path, &text);
+    if (err)
+        goto open_failed;
+
+    c->st[c->n].real = real;
+    snprintf(c->st[c->n].shown, sizeof c->st[c->n].shown, "%s", path);
+    c->n++;
+    st = load_text(d, text, path, c, e);
+    c->n--;
+    goto cleanup;
+
+open_failed:
+    if (!from)
+        st = diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(err));
+    else if (strcmp(written, path) != 0)
+        st = diag_fail(e, DS_ERR_IO, "%s:%d: cannot open included file \"%s\" (%s): %s", from, from_line,
+                       written, path, strerror(err));
+    else
+        st = diag_fail(e, DS_ERR_IO, "%s:%d: cannot open included file \"%s\": %s", from, from_line, written,
+                       strerror(err));
+cleanup:
+    free(real);
+    free(text);
+    return st;
+}
+
+ds_status design_load(design *d, const char *path, diag *e)
+{
+    design *tmp = malloc(sizeof *tmp);
+    load_ctx *c = calloc(1, sizeof *c);
+    ds_status st;
+    if (!tmp || !c) {
+        st = diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", path);
+        goto cleanup;
+    }
+    *tmp = *d;
+    st = load_file(tmp, path, NULL, 0, NULL, c, e);
+    if (st == DS_OK) {
+        snprintf(tmp->path, sizeof tmp->path, "%s", path);
+        *d = *tmp;
+    }
+cleanup:
+    free(tmp);
+    free(c);
+    return st;
+}
+
+ds_status design_load_string(design *d, const char *text, const char *name, diag *e)
+{
+    design *tmp = malloc(sizeof *tmp);
+    load_ctx *c = calloc(1, sizeof *c);
+    size_t len = strlen(text);
+    char *copy = malloc(len + 1);
+    ds_status st;
+    if (!tmp || !c || !copy) {
+        st = diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", name);
+        goto cleanup;
+    }
+    memcpy(copy, text, len + 1);
+    *tmp = *d;
+    /* NAME need not exist; if it does, a file including it is a loop. */
+    c->st[0].real = realpath(name, NULL);
+    if (!c->st[0].real)
+        c->st[0].real = strdup(name);
+    if (!c->st[0].real) {
+        st = diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", name);
+        goto cleanup;
+    }
+    snprintf(c->st[0].shown, sizeof c->st[0].shown, "%s", name);
+    c->n = 1;
+    st = load_text(tmp, copy, name, c, e);
+    if (st == DS_OK) {
+        snprintf(tmp->path, sizeof tmp->path, "%s", name);
+        *d = *tmp;
+    }
+cleanup:
+    if (c)
+        free(c->st[0].real);
+    free(tmp);
+    free(c);
+    free(copy);
+    return st;
+}
+
+/* ---- --set and the sheet ------------------------------------------------- */
+
+ds_status design_set_text(design *d, settings_id id, const char *value, const char *origin, diag *e)
+{
+    char why[WHY_MAX], key[96], txt[DESIGN_TEXT_MAX] = "";
+    double num = 0.0;
+    if (!origin)
+        origin = "--set";
+    if (!valid_id(id))
+        return diag_fail(e, DS_ERR_INPUT, "%s: no such setting", origin);
+    if (value_from_text(id, value ? value : "", &num, txt, why, sizeof why) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s: %s: %s", origin, key_of(id, key), why);
+    assign(d, id, num, txt, origin);
+    return DS_OK;
+}
+
+/* Trim blanks at both ends of S in place. */
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    size_t n = strlen(s);
+    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\n' || s[n - 1] == '\r'))
+        s[--n] = '\0';
+    return s;
+}
+
+ds_status design_set_assignment(design *d, const char *assignment, diag *e)
+{
+    char buf[1024], why[WHY_MAX], txt[DESIGN_TEXT_MAX] = "";
+    double num = 0.0;
+    if (strlen(assignment) >= sizeof buf)
+        return diag_fail(e, DS_ERR_INPUT, "--set %.60s...: too long", assignment);
+    snprintf(buf, sizeof buf, "%s", assignment);
+    char *eq = strchr(buf, '=');
+    if (!eq)
+        return diag_fail(e, DS_ERR_INPUT, "--set %s: expected group.key=value", assignment);
+    *eq = '\0';
+    char *key = trim(buf), *value = trim(eq + 1);
+    size_t vl = strlen(value);
+    if (vl >= 2 && value[0] == '"' && value[vl - 1] == '"') {
+        /* a quoted value: drop the quotes, undo \" and \\ */
+        char *o = value;
+        value[vl - 1] = '\0';
+        for (const char *p = value + 1; *p; p++) {
+            if (*p == '\\' && (p[1] == '"' || p[1] == '\\'))
+                p++;
+            *o++ = *p;
+        }
+        *o = '\0';
+    }
+    int id = settings_find_dotted(key);
+    if (id == SETTINGS_NONE) {
+        const char *dot = strchr(key, '.'), *sug = NULL;
+        char group[32], other[96];
+        if (dot && (size_t)(dot - key) < sizeof group) {
+            memcpy(group, key, (size_t)(dot - key));
+            group[dot - key] = '\0';
+            if (known_group(group)) {
+                sug = key_elsewhere(group, dot + 1, other);
+                if (!sug)
+                    sug = settings_suggest(group, dot + 1);
+            }
+        }
+        if (!sug)
+            sug = settings_suggest(NULL, key);
+        if (sug && strchr(sug, '.'))
+            return diag_fail(e, DS_ERR_INPUT, "--set %s: unknown key (did you mean %s?)", assignment, sug);
+        return diag_fail(e, DS_ERR_INPUT, "--set %s: unknown key (keys are group.key, e.g. motor.inductance)",
+                         assignment);
+    }
+    if (value_from_text((settings_id)id, value, &num, txt, why, sizeof why) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
+    assign(d, (settings_id)id, num, txt, "--set");
+    return DS_OK;
+}
+
+/* ---- validation and warnings --------------------------------------------- */
+
+ds_status design_validate(const design *d, diag *e)
+{
+    char key[96], why[WHY_MAX];
+    int first = -1, more = 0;
+    char also[512] = "";
+
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = info((settings_id)i);
+        if (!(s->flags & SETF_REQUIRED) || isfinite(d->num[i]))
+            continue;
+        if (first < 0) {
+            first = i;
+        } else {
+            size_t n = strlen(also);
+            snprintf(also + n, sizeof also - n, "%s%s", more ? ", " : "", key_of((settings_id)i, key));
+            more++;
+        }
+    }
+    if (first >= 0) {
+        char in[1100];
+        if (d->path[0])
+            snprintf(in, sizeof in, "in %s", d->path);
+        else
+            snprintf(in, sizeof in, "no design file loaded");
+        return diag_fail(e, DS_ERR_INPUT, "%s: required value missing (%s)%s%s", key_of((settings_id)first, key),
+                         in, more ? "; also missing: " : "", also);
+    }
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = info((settings_id)i);
+        double v = design_get(d, (settings_id)i);
+        if ((s->type == SET_REAL || s->type == SET_COUNT) && check_value((settings_id)i, v, why, sizeof why) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "%s: %s (%s)", key_of((settings_id)i, key), why,
+                             where(d, (settings_id)i));
+        if (s->type == SET_CHOICE) {
+            double dummy;
+            char txt[DESIGN_TEXT_MAX];
+            if (value_from_text((settings_id)i, d->text[i], &dummy, txt, why, sizeof why) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "%s: %s (%s)", key_of((settings_id)i, key), why,
+                                 where(d, (settings_id)i));
+        }
+    }
+
+    double start = d->num[S_DEPLOY_START], latch = d->num[S_DEPLOY_LATCH];
+    if (!(latch > start))
+        return diag_fail(e, DS_ERR_INPUT,
+                         "deployment.latch_angle (%.6g deg, %s) must be beyond deployment.start_angle "
+                         "(%.6g deg, %s)", latch / UNITS_DEG, where(d, S_DEPLOY_LATCH), start / UNITS_DEG,
+                         where(d, S_DEPLOY_START));
+    if (strcmp(d->text[S_SIM_MODEL], "full") == 0 && !(d->num[S_MOTOR_L] > 0.0))
+        return diag_fail(e, DS_ERR_INPUT,
+                         "simulation.model: \"full\" (%s) needs motor.inductance > 0 (it is %.6g H, %s)",
+                         where(d, S_SIM_MODEL), d->num[S_MOTOR_L], where(d, S_MOTOR_L));
+    if (!(d->num[S_MOTOR_R] + d->num[S_CIRCUIT_REXT] > 0.0))
+        return diag_fail(e, DS_ERR_INPUT, "circuit.external_resistance: R + R_ext must be above 0 ohm (%s)",
+                         where(d, S_CIRCUIT_REXT));
+    return DS_OK;
+}
+
+/* Within 5 % of X. */
+static int near(double f, double x)
+{
+    return fabs(f / x - 1.0) <= 0.05;
+}
+
+void design_physics_warnings(const design *d, diag_warnings *w)
+{
+    double ke = d->num[S_MOTOR_KE], kt = d->num[S_MOTOR_KT];
+    if (isfinite(ke) && isfinite(kt) && ke > 0.0 && kt > 0.0 && !near(ke / kt, 1.0)) {
+        double r = ke / kt, f = r > 1.0 ? r : 1.0 / r;
+        const char *hint;
+        if (near(f, 2.0 * UNITS_PI))
+            hint = "a factor of 2*pi points to a value per rev/s, not per rad/s";
+        else if (near(f, 60.0 / (2.0 * UNITS_PI)))
+            hint = "a factor of 60/(2*pi) = 9.55 points to a value per rpm taken as per rad/s";
+        else if (near(f, 60.0))
+            hint = "a factor of 60 points to a value per minute taken as per second";
+        else if (near(f, 1000.0))
+            hint = "a factor of 1000 points to a slipped milli prefix (mV, mNm)";
+        else
+            hint = "check both against the datasheet";
+        char rel[48];
+        if (r > 1.0)
+            snprintf(rel, sizeof rel, f < 100.0 ? "%.3g x" : "%.0f x", r);
+        else
+            snprintf(rel, sizeof rel, f < 100.0 ? "1/%.3g of" : "1/%.0f of", f);
+        diag_warn(w, "motor.back_emf_constant (%.4g V s/rad) is %s motor.torque_constant (%.4g N m/A); "
+                  "in SI they are equal: %s", ke, rel, kt, hint);
+    }
+
+    double ks = d->num[S_SPRING_K], pre = d->num[S_SPRING_PRE], latch = d->num[S_DEPLOY_LATCH];
+    double n = d->num[S_GEAR_N], eta_b = design_get(d, S_GEAR_ETA_B);
+    double friction = d->num[S_PANEL_TF] + d->num[S_GEAR_TF] + n * d->num[S_MOTOR_TF] / eta_b;
+    double spring = ks * (pre - latch);
+    if (isfinite(spring) && isfinite(friction) && spring <= friction)
+        diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "
+                  "the panel may stall before latching", spring, friction);
+    if (isfinite(pre) && isfinite(latch) && pre <= latch)
+        diag_warn(w, "spring.preload_angle (%.6g deg) is not beyond deployment.latch_angle (%.6g deg): "
+                  "the spring pushes back before the latch", pre / UNITS_DEG, latch / UNITS_DEG);
+}
+
+/* ---- writing ------------------------------------------------------------- */
+
+/* S as a libconfig string literal. */
+static void write_string(FILE *out, const char *s)
+{
+    fputc('"', out);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        switch (*p) {
+        case '"': fputs("\\\"", out); break;
+        case '\\': fputs("\\\\", out); break;
+        case '\n': fputs("\\n", out); break;
+        case '\t': fputs("\\t", out); break;
+        case '\r': fputs("\\r", out); break;
+        case '\f': fputs("\\f", out); break;
+        default:
+            if (*p < 0x20 || *p == 0x7f)
+                fprintf(out, "\\x%02X", *p);
+            else
+                fputc(*p, out);
+        }
+    }
+    fputc('"', out);
+}
+
+/* V of ID as the text of a libconfig value that loads back to V exactly. */
+static void exact_value(settings_id id, double v, char *buf, size_t len)
+{
+    const settings_info *s = info(id);
+    char num[64], err[256];
+    double back;
+    if (s->type == SET_COUNT) {
+        snprintf(buf, len, "%.0f", v);
+        return;
+    }
+    if (s->dim == DIM_ANGLE) {
+        /* "90 deg" when it reads back exactly, else radians */
+        format_c(v / UNITS_DEG, 15, num, sizeof num);
+        snprintf(buf, len, "\"%s deg\"", num);
+        char text[80];
+        snprintf(text, sizeof text, "%s deg", num);
+        if (units_parse(text, DIM_ANGLE, &back, err, sizeof err) == 0 && memcmp(&back, &v, sizeof v) == 0)
+            return;
+        units_format_roundtrip(v, num, sizeof num);
+        snprintf(text, sizeof text, "%s rad", num);
+        if (!(units_parse(text, DIM_ANGLE, &back, err, sizeof err) == 0 && memcmp(&back, &v, sizeof v) == 0))
+            format_c(v, 17, num, sizeof num);
+        snprintf(buf, len, "\"%s rad\"", num);
+        return;
+    }
+    /* A bare number; always a float literal for libconfig ("3.0", not "3",
+     * so that -0.0 and large values keep their type and sign). */
+    units_format_roundtrip(v, num, sizeof num);
+    if (!strpbrk(num, ".eEn"))
+        snprintf(buf, len, "%s.0", num);
+    else
+        snprintf(buf, len, "%s", num);
+}
+
+static void write_setting(const design *d, settings_id id, FILE *out)
+{
+    const settings_info *s = info(id);
+    char val[128], shown[64];
+    double v = design_get(d, id);
+
+    switch (s->type) {
+    case SET_TEXT:
+    case SET_CHOICE:
+        fprintf(out, "    %s = ", s->name);
+        write_string(out, d->text[id]);
+        fprintf(out, ";  # %s\n", s->help);
+        return;
+    case SET_COUNT:
+    case SET_REAL:
+        break;
+    }
+    /* the unit comment: SI unit, and the value in the display unit */
+    char unit[128] = "";
+    if (s->dim != DIM_NONE && s->dim != DIM_ANGLE && s->type == SET_REAL) {
+        if (s->display_unit[0] && strcmp(s->display_unit, units_si_name(s->dim)) != 0 && isfinite(v)) {
+            design_format_value(d, id, shown, sizeof shown);
+            snprintf(unit, sizeof unit, "%s (%s %s), ", units_si_name(s->dim), shown, s->display_unit);
+        } else {
+            snprintf(unit, sizeof unit, "%s, ", units_si_name(s->dim));
+        }
+    }
+    if (!isfinite(v)) {
+        fprintf(out, "    # %s = ...;  # required, not set: %s%s\n", s->name, unit, s->help);
+        return;
+    }
+    exact_value(id, v, val, sizeof val);
+    if ((s->flags & SETF_DEFAULT_FROM) && !d->given[id]) {
+        /* left out, so that it keeps following its default */
+        fprintf(out, "    # %s = %s;  # %s%s\n", s->name, val, unit, s->help);
+        return;
+    }
+    fprintf(out, "    %s = %s;  # %s%s\n", s->name, val, unit, s->help);
+}
+
+ds_status design_write(const design *d, FILE *out, diag *e)
+{
+    fputs("# deploysim design, written by deploysim\n"
+          "# Bare numbers are in SI units (the comment names the unit); a quoted\n"
+          "# value carries its own unit (\"4.09 ohm\", \"1.68 mV/rpm\", \"90 deg\").\n", out);
+    for (int g = 0; settings_groups[g]; g++) {
+        fprintf(out, "\n%s = {\n", settings_groups[g]);
+        for (int i = 0; i < S_COUNT; i++)
+            if (strcmp(settings_table[i].group, settings_groups[g]) == 0)
+                write_setting(d, (settings_id)i, out);
+        fputs("};\n", out);
+    }
+    if (ferror(out))
+        return diag_fail(e, DS_ERR_IO, "cannot write the design: %s", strerror(errno ? errno : EIO));
+    return DS_OK;
+}
+
+ds_status design_export(const design *d, const char *path, int force, diag *e)
+{
+    struct stat sb;
+    char *tmp = NULL;
+    FILE *f = NULL;
+    int fd = -1, made = 0, err = 0;
+    ds_status st = design_validate(d, e);
+    if (st != DS_OK)
+        return st;
+
+    int exists = stat(path, &sb) == 0;
+    if (exists && !force)
+        return diag_fail(e, DS_ERR_IO, "%s: exists; use --force to overwrite", path);
+
+    size_t len = strlen(path) + sizeof ".XXXXXX";
+    tmp = malloc(len);
+    if (!tmp)
+        return diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", path);
+    snprintf(tmp, len, "%s.XXXXXX", path);
+    fd = mkstemp(tmp);
+    if (fd < 0) {
+        err = errno;
+        goto fail;
+    }
+    made = 1;
+    /* mkstemp makes the file 0600; give it the mode a plain fopen would
+     * (or the mode of the file it replaces).  umask can only be read by
+     * setting it; 077 meanwhile is the safe side. */
+    mode_t mode;
+    if (exists) {
+        mode = sb.st_mode & 07777;
+    } else {
+        mode_t mask = umask(077);
+        umask(mask);
+        mode = 0666 & ~mask;
+    }
+    if (fchmod(fd, mode) != 0) {
+        err = errno;
+        goto fail;
+    }
+    f = fdopen(fd, "w");
+    if (!f) {
+        err = errno;
+        goto fail;
+    }
+    fd = -1;
+    errno = 0;
+    if (design_write(d, f, e) != DS_OK || fflush(f) != 0) {
+        err = errno ? errno : EIO;
+        goto fail;
+    }
+    if (fsync(fileno(f)) != 0) {
+        err = errno;
+        goto fail;
+    }
+    int rc = fclose(f);
+    f = NULL;
+    if (rc != 0) {
+        err = errno;
+        goto fail;
+    }
+    if (rename(tmp, path) != 0) {
+        err = errno;
+        goto fail;
+    }
+    made = 0;
+    /* make the rename itself durable (best effort) */
+    {
+        const char *slash = strrchr(path, '/');
+        char dir[1024];
+        if (slash)
+            snprintf(dir, sizeof dir, "%.*s", (int)(slash == path ? 1 : slash - path), path);
+        else
+            snprintf(dir, sizeof dir, ".");
+        int dfd = open(dir, O_RDONLY);
+        if (dfd >= 0) {
+            (void)fsync(dfd);
+            close(dfd);
+        }
+    }
+    free(tmp);
+    return DS_OK;
+fail:
+    if (f)
+        fclose(f);
+    if (fd >= 0)
+        close(fd);
+    if (made)
+        unlink(tmp);
+    free(tmp);
+    return diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(err));
+}
+
+void design_format_value(const design *d, settings_id id, char *buf, size_t len)
+{
+    if (!len)
+        return;
+    buf[0] = '\0';
+    if (!valid_id(id))
+        return;
+    const settings_info *s = info(id);
+    double v = design_get(d, id);
+    switch (s->type) {
+    case SET_TEXT:
+    case SET_CHOICE:
+        snprintf(buf, len, "%s", d->text[id]);
+        return;
+    case SET_COUNT:
+        if (isfinite(v))
+            snprintf(buf, len, "%.0f", v);
+        return;
+    case SET_REAL:
+        break;
+    }
+    if (!isfinite(v))
+        return;
+    double factor = 1.0;
+    if (s->display_unit[0]) {
+        char one[64], err[256];
+        snprintf(one, sizeof one, "1 %s", s->display_unit);
+        if (units_parse(one, s->dim, &factor, err, sizeof err) != 0)
+            factor = 1.0;
+    }
+    snprintf(buf, len, "%.6g", v / factor);
+}

@@ -1,0 +1,170 @@
+/* settings: the typed table of design values (see include/settings.h). */
+#include "settings.h"
+
+#include <string.h>
+
+const settings_info settings_table[S_COUNT] = {
+#define SETTINGS_ROW(id, g, n, t, d, def, lo, hi, f, u, h) \
+    [S_##id] = { g, n, t, d, def, lo, hi, f, u, h },
+    SETTINGS_TABLE(SETTINGS_ROW)
+#undef SETTINGS_ROW
+};
+
+const char *const settings_groups[] = {
+    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "simulation", NULL
+};
+
+const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
+
+int settings_find(const char *group, const char *name)
+{
+    for (int i = 0; i < S_COUNT; i++)
+        if (strcmp(settings_table[i].group, group) == 0 && strcmp(settings_table[i].name, name) == 0)
+            return i;
+    return SETTINGS_NONE;
+}
+
+int settings_find_dotted(const char *dotted)
+{
+    const char *dot = strchr(dotted, '.');
+    if (!dot || (size_t)(dot - dotted) >= 32)
+        return SETTINGS_NONE;
+    char group[32];
+    memcpy(group, dotted, (size_t)(dot - dotted));
+    group[dot - dotted] = '\0';
+    return settings_find(group, dot + 1);
+}
+
+settings_id settings_default_from(settings_id id)
+{
+    switch (id) {
+    case S_GEAR_ETA_B: return S_GEAR_ETA;
+    default: return id;
+    }
+}
+
+/* Levenshtein distance, capped at 64 characters of each string. */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 64) la = 64;
+    if (lb > 64) lb = 64;
+    size_t row[65];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            size_t cost = (a[i - 1] == b[j - 1]) ? 0 : 1;
+            size_t best = diag + cost;
+            if (row[j] + 1 < best) best = row[j] + 1;
+            if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+const char *settings_suggest(const char *group, const char *name)
+{
+    static char buf[96];
+    size_t best = (size_t)-1;
+    const char *bg = NULL, *bn = NULL;
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = &settings_table[i];
+        size_t d;
+        if (group) {
+            if (strcmp(s->group, group) != 0)
+                continue;
+            d = edit_distance(name, s->name);
+        } else {
+            char dotted[96];
+            snprintf(dotted, sizeof dotted, "%s.%s", s->group, s->name);
+            d = edit_distance(name, dotted);
+        }
+        if (d < best) {
+            best = d;
+            bg = s->group;
+            bn = s->name;
+        }
+    }
+    if (!group) {
+        for (int g = 0; settings_groups[g]; g++) {
+            size_t d = edit_distance(name, settings_groups[g]);
+            if (d < best) {
+                best = d;
+                bg = settings_groups[g];
+                bn = NULL;
+            }
+        }
+    }
+    /* Close enough: at most a third of the name's length, and at most 4. */
+    size_t len = strlen(name);
+    if (!bg || best > 4 || best * 3 > len + 2)
+        return NULL;
+    if (bn)
+        snprintf(buf, sizeof buf, "%s.%s", bg, bn);
+    else
+        snprintf(buf, sizeof buf, "%s", bg);
+    return buf;
+}
+
+static void man_escape(FILE *out, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '\\')
+            fputs("\\e", out);
+        else if (*s == '-')
+            fputs("\\-", out);
+        else
+            fputc(*s, out);
+    }
+}
+
+void settings_write_man(FILE *out)
+{
+    const char *group = "";
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = &settings_table[i];
+        if (strcmp(group, s->group) != 0) {
+            group = s->group;
+            fprintf(out, ".SS %s\n", group);
+        }
+        fprintf(out, ".TP\n.B %s.%s\n", s->group, s->name);
+        man_escape(out, s->help);
+        fputs(".\n", out);
+        switch (s->type) {
+        case SET_TEXT:
+            fputs("Text.\n", out);
+            break;
+        case SET_CHOICE:
+            fputs("One of: auto (default), full, reduced.\n", out);
+            break;
+        case SET_COUNT:
+            fprintf(out, "Whole number from %.0f to %.0f; default %.0f.\n", s->min, s->max, s->def);
+            break;
+        case SET_REAL: {
+            const char *unit = units_si_name(s->dim);
+            fprintf(out, "%s%s%s", s->dim == DIM_NONE ? "Dimensionless" : "In ",
+                    s->dim == DIM_NONE ? "" : unit, s->dim == DIM_ANGLE ? " (a unit is required)" : "");
+            fprintf(out, "; range %s%.6g, %.6g]", (s->flags & SETF_MIN_OPEN) ? "(" : "[", s->min, s->max);
+            if (s->flags & SETF_REQUIRED)
+                fputs("; required", out);
+            else if (s->flags & SETF_DEFAULT_FROM)
+                fprintf(out, "; default: %s.%s", settings_table[settings_default_from((settings_id)i)].group,
+                        settings_table[settings_default_from((settings_id)i)].name);
+            else
+                fprintf(out, "; default %.6g", s->def);
+            if (s->display_unit[0] && strcmp(s->display_unit, unit) != 0) {
+                fputs("; shown in ", out);
+                man_escape(out, s->display_unit);
+            }
+            fputs(".\n", out);
+            break;
+        }
+        }
+    }
+}
