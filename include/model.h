@@ -1,0 +1,129 @@
+/* model: the panel-spring-gearhead-motor-resistor system of the paper
+ * (sections III-V) with gearhead losses as Modelica's LossyGear and Coulomb
+ * friction; builds the ODE system from a design, runs one deployment and
+ * reports the results.  It knows nothing about curses or output formats.
+ *
+ *   L di/dt + (R + R_ext) i + k_e n w = 0                       (full model)
+ *   i = -k_e n w / (R + R_ext)                                  (reduced, L -> 0)
+ *   (J_out + f n^2 J_r) dw/dt = k_s (th_pre - th) - F_out w - T_out
+ *                               - f n (F_r n w + T_r - k_t i)
+ *
+ * with J_out = J_panel + J_gear, F_out = F_hinge + F_gear, T_out the output
+ * side Coulomb torques and T_r the motor's, all opposing w > 0.  f = 1/eta_b
+ * while the panel back-drives the motor (the motor-side load torque
+ * tau_m = J_r n dw/dt + F_r n w + T_r - k_t i is positive) and f = eta_f when
+ * the power flow reverses; the switch is located as an event.
+ */
+#ifndef DEPLOYSIM_MODEL_H
+#define DEPLOYSIM_MODEL_H
+
+#include <stddef.h>
+#include "design.h"
+#include "diag.h"
+
+typedef enum model_kind { MODEL_AUTO = 0, MODEL_FULL, MODEL_REDUCED } model_kind;
+
+const char *model_kind_name(model_kind k);
+int model_kind_parse(const char *s, model_kind *k);
+
+typedef enum model_outcome {
+    OUTCOME_LATCHED = 0,  /* reached the latch angle                         */
+    OUTCOME_STALLED,      /* omega fell to 0 before the latch                 */
+    OUTCOME_NOT_STARTED,  /* spring torque at the start does not beat friction*/
+    OUTCOME_TIMEOUT       /* simulation.max_time reached before the latch     */
+} model_outcome;
+
+const char *model_outcome_name(model_outcome o);
+
+/* Every quantity the equations use, in SI, output side unless named _r. */
+typedef struct model_params {
+    double n, eta_f, eta_b;       /* ratio, forward / back-drive efficiency  */
+    double R, R_ext, R_tot, L;    /* ohm, ohm, ohm, H                         */
+    double k_e, k_t;              /* V s/rad, N m/A                           */
+    double J_out, J_r;            /* J_panel + J_gear; rotor inertia         */
+    double F_out, F_r;            /* F_hinge + F_gear; rotor viscous         */
+    double T_out, T_r;            /* output-side and motor Coulomb torques   */
+    double k_s, th_pre, th0, th_latch;
+    double rtol, atol, max_time;
+    size_t max_steps;
+    model_kind requested;         /* from simulation.model                   */
+    model_kind used;              /* FULL or REDUCED after "auto"            */
+} model_params;
+
+/* Derived quantities, the sheet's formula rows (back-driving, f = 1/eta_b). */
+typedef struct model_derived {
+    double R_tot;                 /* R + R_ext                                */
+    double J_tot;                 /* J_out + n^2 J_r / eta_b                  */
+    double F_tot;                 /* F_out + n^2 F_r / eta_b                  */
+    double c_motor;               /* n^2 k_t k_e / (eta_b R_tot), N m s/rad   */
+    double c_tot;                 /* F_tot + c_motor                          */
+    double tau_e;                 /* L / R_tot                                */
+    double tau_mech_fast;         /* 1/max|lambda| of J s^2 + c s + k_s       */
+    double tau_mech_slow;         /* 1/min|lambda|                            */
+    double zeta;                  /* c_tot / (2 sqrt(k_s J_tot))              */
+} model_derived;
+
+/* Fill P from design D with external resistance R_EXT (use
+ * design_get(d, S_CIRCUIT_REXT) for the design's own) and KIND (MODEL_AUTO
+ * to follow simulation.model; the "auto" rule picks REDUCED when
+ * L/R_tot < 1e-3 tau_mech_fast).  D must be valid. */
+ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
+                                   model_params *p, diag *e);
+
+void model_derive(const model_params *p, model_derived *out);
+
+typedef struct model_result {
+    double r_ext;
+    model_kind used;
+    model_outcome outcome;
+    int deployed;                 /* outcome == OUTCOME_LATCHED               */
+    double deploy_time;           /* s; NaN unless deployed                   */
+    double latch_speed;           /* rad/s at the latch; NaN unless deployed  */
+    double peak_speed;            /* rad/s                                    */
+    double peak_current;          /* A, magnitude                             */
+    double final_time, final_angle, final_speed, final_current;
+    double latch_ke;              /* J: panel + gear + rotor kinetic energy at
+                                     the latch (0 unless deployed)            */
+    /* Energy ledger over the run, J.  spring = released spring energy; the
+       balance  spring = kinetic + magnetic + winding + external + viscous +
+       coulomb + gear  holds when k_e = k_t in SI.                           */
+    double e_spring, e_kinetic, e_magnetic, e_winding, e_external,
+           e_viscous, e_coulomb, e_gear;
+    double energy_imbalance;      /* (spring - sum of the rest) / spring      */
+    size_t steps, rejected, rhs_evals, mode_switches;
+} model_result;
+
+/* Called with samples (t, theta, omega, current) on a uniform grid of step
+ * DT from t = 0 (DT <= 0: at every accepted step), and at the final time. */
+typedef int (*model_sample_fn)(double t, double theta, double omega, double current,
+                               void *user);
+
+/* Run one deployment.  Returns DS_OK (a panel that does not deploy is still
+ * DS_OK: see r->outcome) or DS_ERR_SOLVER with a message. */
+ds_status model_run(const model_params *p, model_result *r, double dt,
+                    model_sample_fn sample, void *user, diag *e);
+
+/* A sampled trajectory, SI units, n samples. */
+typedef struct model_trace {
+    double *t, *theta, *omega, *current;
+    size_t n, cap;
+} model_trace;
+
+void model_trace_free(model_trace *tr);
+
+/* One run of a family: the design at one R_ext. */
+typedef struct model_case {
+    double r_ext;                 /* in: ohm                                  */
+    ds_status status;             /* out: DS_OK or DS_ERR_SOLVER              */
+    char error[256];              /* out: the solver's message when failed    */
+    model_result result;          /* out                                      */
+    model_trace trace;            /* out: samples every dt (reused buffers)   */
+} model_case;
+
+/* Run design D once per case (the interactive screen's rerun: the current
+ * design and its family in one call).  A solver failure is recorded in the
+ * case, not returned; the return is DS_ERR_INPUT/NOMEM for a design that
+ * cannot run at all. */
+ds_status model_run_cases(const design *d, model_case *cases, size_t n, double dt, diag *e);
+
+#endif

@@ -1,0 +1,467 @@
+/* test_model: deployments against independent truth: the closed-form
+ * solution of the linear model (a matrix exponential written here, in long
+ * double, sharing nothing with the solver), the energy balance, limits. */
+#include "testutil.h"
+
+#include <string.h>
+
+#include "model.h"
+
+#define PI 3.14159265358979323846
+#define DEG (PI / 180.0)
+
+/* The paper's hardware (Table I, sec. VI-B) with k_e consistent with k_t:
+ * 1.68 mV/rpm = 1.68e-3 / (2 pi / 60) V s/rad. */
+static model_params paper(double r_ext, model_kind kind)
+{
+    model_params p;
+    memset(&p, 0, sizeof p);
+    p.n = 159;
+    p.eta_f = p.eta_b = 1.0;
+    p.R = 4.09;
+    p.R_ext = r_ext;
+    p.R_tot = p.R + r_ext;
+    p.L = 180e-6;
+    p.k_e = 1.68e-3 * 60.0 / (2 * PI);
+    p.k_t = 16e-3;
+    p.J_out = 0.18;
+    p.J_r = 3.8e-7;
+    p.F_out = 0.001;
+    p.F_r = 3.77e-7;
+    p.k_s = 0.15;
+    p.th_pre = 180 * DEG;
+    p.th0 = 0;
+    p.th_latch = 90 * DEG;
+    p.rtol = 1e-10;
+    p.atol = 1e-12;
+    p.max_time = 600;
+    p.max_steps = 5000000;
+    p.requested = p.used = kind;
+    return p;
+}
+
+/* ---- closed form: x' = A x + b, x(0) = x0, by exp of the augmented
+ * matrix [[A, b], [0, 0]] (scaling and squaring, Taylor, long double) ---- */
+typedef long double ld;
+#define MX 4
+
+static void mat_mul(int n, ld a[MX][MX], ld b[MX][MX], ld out[MX][MX])
+{
+    ld t[MX][MX];
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            ld s = 0;
+            for (int k = 0; k < n; k++)
+                s += a[i][k] * b[k][j];
+            t[i][j] = s;
+        }
+    memcpy(out, t, sizeof t);
+}
+
+static void expm(int n, ld a[MX][MX], ld t, ld out[MX][MX])
+{
+    ld m[MX][MX], term[MX][MX], sum[MX][MX];
+    ld norm = 0;
+    for (int i = 0; i < n; i++) {
+        ld row = 0;
+        for (int j = 0; j < n; j++)
+            row += fabsl(a[i][j] * t);
+        if (row > norm) norm = row;
+    }
+    int s = 0;
+    while (norm > 0.25L) {
+        norm /= 2;
+        s++;
+    }
+    ld scale = ldexpl(t, -s);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            m[i][j] = a[i][j] * scale;
+            term[i][j] = sum[i][j] = (i == j);
+        }
+    for (int k = 1; k <= 24; k++) {
+        mat_mul(n, term, m, term);
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) {
+                term[i][j] /= k;
+                sum[i][j] += term[i][j];
+            }
+    }
+    for (int q = 0; q < s; q++)
+        mat_mul(n, sum, sum, sum);
+    memcpy(out, sum, sizeof sum);
+}
+
+typedef struct linear {
+    int n;              /* states: theta, omega[, i], plus the constant 1 */
+    ld a[MX][MX];
+    ld x0[MX];
+} linear;
+
+/* The linear system of P while back-driving with constant Coulomb torques. */
+static linear linear_of(const model_params *p)
+{
+    linear L;
+    memset(&L, 0, sizeof L);
+    ld n = p->n, f = 1.0L / p->eta_b;
+    ld J = p->J_out + f * n * n * p->J_r;
+    ld F = p->F_out + f * n * n * p->F_r;
+    ld T = p->T_out + f * n * p->T_r;
+    int full = p->used == MODEL_FULL;
+    L.n = full ? 4 : 3;
+    int one = L.n - 1;
+    L.a[0][1] = 1;
+    L.a[1][0] = -p->k_s / J;
+    L.a[1][one] = (p->k_s * (ld)p->th_pre - T) / J;
+    if (full) {
+        L.a[1][1] = -F / J;
+        L.a[1][2] = f * n * p->k_t / J;
+        L.a[2][1] = -p->k_e * n / p->L;
+        L.a[2][2] = -p->R_tot / p->L;
+    } else {
+        L.a[1][1] = -(F + f * n * n * p->k_t * p->k_e / p->R_tot) / J;
+    }
+    L.x0[0] = p->th0;
+    L.x0[one] = 1;
+    return L;
+}
+
+static void linear_at(const linear *L, ld t, ld x[MX])
+{
+    ld e[MX][MX];
+    expm(L->n, (ld(*)[MX])L->a, t, e);
+    for (int i = 0; i < L->n; i++) {
+        x[i] = 0;
+        for (int j = 0; j < L->n; j++)
+            x[i] += e[i][j] * L->x0[j];
+    }
+}
+
+/* First t where component IDX of the exact solution crosses LEVEL going in
+ * DIR (+1 up, -1 down): scan, then bisect to 1e-14 s. */
+static ld linear_first_crossing(const linear *L, int idx, ld level, int dir, ld t_max)
+{
+    ld x[MX], dt = 1e-3L, a = 0, b = 0;
+    ld ga = 0;
+    int found = 0;
+    for (ld t = dt; t <= t_max; t += dt) {
+        linear_at(L, t, x);
+        ld g = dir * (x[idx] - level);
+        if (g >= 0 && t > dt) {
+            b = t;
+            found = 1;
+            break;
+        }
+        a = t;
+        ga = g;
+    }
+    (void)ga;
+    if (!found) return -1;
+    for (int it = 0; it < 200 && b - a > 1e-14L; it++) {
+        ld m = 0.5L * (a + b);
+        linear_at(L, m, x);
+        if (dir * (x[idx] - level) >= 0) b = m;
+        else a = m;
+    }
+    return 0.5L * (a + b);
+}
+
+static void check_against_closed_form(model_params p)
+{
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    assert_int_equal(r.mode_switches, 0);
+    linear L = linear_of(&p);
+    ld t_exact = linear_first_crossing(&L, 0, p.th_latch, +1, 200);
+    ld x[MX];
+    linear_at(&L, t_exact, x);
+    assert_rel(r.deploy_time, (double)t_exact, 1e-7);
+    assert_rel(r.latch_speed, (double)x[1], 1e-7);
+}
+
+static void reduced_model_matches_closed_form_at_50_ohm(void **state)
+{
+    (void)state;
+    check_against_closed_form(paper(50, MODEL_REDUCED));
+}
+
+static void reduced_model_matches_closed_form_with_r_ext_zero(void **state)
+{
+    (void)state;
+    check_against_closed_form(paper(0, MODEL_REDUCED));
+}
+
+static void lossy_backdrive_and_start_angle_match_closed_form(void **state)
+{
+    (void)state;
+    model_params p = paper(20, MODEL_REDUCED);
+    p.eta_b = p.eta_f = 0.7;
+    p.th0 = 10 * DEG;
+    check_against_closed_form(p);
+}
+
+static void stiff_full_model_matches_closed_form(void **state)
+{
+    (void)state;
+    check_against_closed_form(paper(10, MODEL_FULL));
+}
+
+static void slow_inductance_full_model_matches_closed_form(void **state)
+{
+    (void)state;
+    /* L/R of a tenth of a second: the current visibly lags the speed */
+    model_params p = paper(30, MODEL_FULL);
+    p.L = 3.0;
+    p.eta_b = p.eta_f = 0.8;
+    check_against_closed_form(p);
+}
+
+static void coulomb_friction_shifts_the_closed_form(void **state)
+{
+    (void)state;
+    model_params p = paper(50, MODEL_REDUCED);
+    p.T_out = 0.02;
+    p.T_r = 0.08e-3;
+    check_against_closed_form(p);
+}
+
+static void stall_angle_matches_closed_form(void **state)
+{
+    (void)state;
+    /* Friction larger than the spring torque at the latch: the panel
+     * starts, slows and sticks where omega first returns to zero. */
+    model_params p = paper(50, MODEL_REDUCED);
+    p.T_out = 0.3; /* between k_s (pi - pi/2) = 0.236 and k_s pi = 0.471 */
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_STALLED);
+    assert_false(r.deployed);
+    assert_true(isnan(r.deploy_time));
+    linear L = linear_of(&p);
+    /* omega rises from 0, so look for its first downward crossing after
+     * it has become positive */
+    ld t_stop = linear_first_crossing(&L, 1, 0, -1, 200);
+    ld x[MX];
+    linear_at(&L, t_stop, x);
+    assert_rel(r.final_time, (double)t_stop, 1e-7);
+    assert_rel(r.final_angle, (double)x[0], 1e-7);
+    assert_true(r.final_angle < p.th_latch);
+}
+
+static void panel_that_cannot_beat_friction_does_not_start(void **state)
+{
+    (void)state;
+    model_params p = paper(50, MODEL_REDUCED);
+    p.T_out = 0.15 * PI + 1e-9; /* more than k_s (pi - 0) */
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_NOT_STARTED);
+    assert_abs(r.final_angle, 0, 0);
+}
+
+static void timeout_is_a_result_not_an_error(void **state)
+{
+    (void)state;
+    model_params p = paper(0, MODEL_REDUCED);
+    p.max_time = 1.0;
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_TIMEOUT);
+    assert_abs(r.final_time, 1.0, 1e-12);
+}
+
+static void step_limit_is_a_solver_error_with_a_message(void **state)
+{
+    (void)state;
+    model_params p = paper(0, MODEL_FULL);
+    p.max_steps = 100;
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
+    assert_non_null(strstr(e.msg, "step limit"));
+    assert_non_null(strstr(e.msg, "max_steps"));
+}
+
+static void check_balance(model_params p, double tol)
+{
+    model_result r;
+    p.k_e = p.k_t; /* the balance holds only when they are equal in SI */
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_true(r.e_spring > 0);
+    if (!(fabs(r.energy_imbalance) <= tol))
+        fail_msg("energy imbalance %.3g (spring %.9g J)", r.energy_imbalance, r.e_spring);
+}
+
+static void energy_balances_for_the_reduced_model(void **state)
+{
+    (void)state;
+    model_params p = paper(20, MODEL_REDUCED);
+    p.eta_b = 0.6;
+    p.eta_f = 0.6;
+    p.T_out = 0.01;
+    p.T_r = 0.05e-3;
+    check_balance(p, 1e-6);
+}
+
+static void energy_balances_for_the_full_model(void **state)
+{
+    (void)state;
+    model_params p = paper(5, MODEL_FULL);
+    p.L = 0.5;
+    p.eta_b = 0.75;
+    p.eta_f = 0.9;
+    p.T_out = 0.01;
+    check_balance(p, 1e-6);
+}
+
+static void energy_balances_through_gear_mode_switches(void **state)
+{
+    (void)state;
+    /* Preload short of the latch and a heavy rotor: past the preload the
+     * panel decelerates and the rotor's inertia drives the output (the
+     * forward efficiency applies), then the spring stops it. */
+    model_params p = paper(200, MODEL_REDUCED);
+    p.th_pre = 40 * DEG;
+    p.J_r = 2e-5;
+    p.k_e = p.k_t;
+    p.eta_b = 0.7;
+    p.eta_f = 0.5;
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_true(r.mode_switches >= 1);
+    assert_int_equal(r.outcome, OUTCOME_STALLED);
+    if (!(fabs(r.energy_imbalance) <= 1e-6))
+        fail_msg("energy imbalance %.3g with %zu switches", r.energy_imbalance, r.mode_switches);
+    assert_true(r.e_gear > 0);
+}
+
+static void paper_printed_back_emf_constant_breaks_the_energy_balance(void **state)
+{
+    (void)state;
+    /* k_e = 100.8e-3 "V s" (per rev/s) is 2 pi too large: the circuit
+     * dissipates more than the motor's torque absorbs */
+    model_params p = paper(50, MODEL_REDUCED);
+    p.k_e = 100.8e-3;
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_true(r.energy_imbalance < -0.1);
+}
+
+static void full_and_reduced_agree_on_the_paper_case(void **state)
+{
+    (void)state;
+    const double rexts[] = { 0, 10, 20, 30, 50 };
+    for (size_t k = 0; k < 5; k++) {
+        model_params pf = paper(rexts[k], MODEL_FULL), pr = paper(rexts[k], MODEL_REDUCED);
+        pf.rtol = pr.rtol = 1e-8;
+        model_result rf, rr;
+        diag e = { "" };
+        assert_int_equal(model_run(&pf, &rf, 0, NULL, NULL, &e), DS_OK);
+        assert_int_equal(model_run(&pr, &rr, 0, NULL, NULL, &e), DS_OK);
+        assert_rel(rr.deploy_time, rf.deploy_time, 1e-4);
+        assert_rel(rr.latch_speed, rf.latch_speed, 1e-4);
+        assert_rel(rr.peak_current, rf.peak_current, 1e-3);
+        assert_true(rf.steps > 10 * rr.steps); /* the full model is stiff */
+    }
+}
+
+static void auto_picks_reduced_for_microsecond_electrical_time_constant(void **state)
+{
+    (void)state;
+    model_params p = paper(50, MODEL_AUTO);
+    model_derived d;
+    model_derive(&p, &d);
+    assert_true(d.tau_e < 1e-3 * d.tau_mech_fast);
+    /* the rule as documented: L/R_tot against 1e-3 of the fastest
+     * mechanical time constant 1/max|lambda| of J s^2 + c s + k */
+    double J = p.J_out + p.n * p.n * p.J_r, c = p.F_out + p.n * p.n * p.F_r
+                                                + p.n * p.n * p.k_t * p.k_e / p.R_tot;
+    double disc = c * c - 4 * J * p.k_s;
+    double lmax = disc >= 0 ? (c + sqrt(disc)) / (2 * J) : sqrt(p.k_s / J);
+    assert_rel(d.tau_mech_fast, 1.0 / lmax, 1e-12);
+    assert_rel(d.c_motor, p.n * p.n * p.k_t * p.k_e / p.R_tot, 1e-14);
+}
+
+static void peak_speed_is_the_interior_maximum(void **state)
+{
+    (void)state;
+    /* at R_ext = 0 the panel creeps: speed peaks early, then decays */
+    model_params p = paper(0, MODEL_REDUCED);
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    linear L = linear_of(&p);
+    /* omega' = 0: bisection on the exact omega' = a[1] . x */
+    ld lo = 1e-6, hi = r.deploy_time, x[MX];
+    for (int it = 0; it < 200; it++) {
+        ld m = 0.5L * (lo + hi), d = 0;
+        linear_at(&L, m, x);
+        for (int j = 0; j < L.n; j++) d += L.a[1][j] * x[j];
+        if (d > 0) lo = m;
+        else hi = m;
+    }
+    linear_at(&L, lo, x);
+    assert_true(r.peak_speed > r.latch_speed);
+    assert_rel(r.peak_speed, (double)x[1], 1e-8);
+    assert_rel(r.peak_current, p.k_e * p.n * (double)x[1] / p.R_tot, 1e-8);
+}
+
+typedef struct { size_t n; double t_last; int bad; } samples;
+
+static int count_sample(double t, double th, double w, double i, void *user)
+{
+    samples *s = user;
+    (void)th;
+    (void)w;
+    (void)i;
+    if (s->n > 0 && !(t > s->t_last)) s->bad++;
+    s->t_last = t;
+    s->n++;
+    return 0;
+}
+
+static void samples_cover_the_run_on_a_uniform_grid(void **state)
+{
+    (void)state;
+    model_params p = paper(50, MODEL_REDUCED);
+    model_result r;
+    diag e = { "" };
+    samples s = { 0, 0, 0 };
+    assert_int_equal(model_run(&p, &r, 0.01, count_sample, &s, &e), DS_OK);
+    assert_int_equal(s.bad, 0);
+    assert_abs(s.t_last, r.deploy_time, 0);
+    assert_int_equal(s.n, (size_t)floor(r.deploy_time / 0.01) + 2);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(reduced_model_matches_closed_form_at_50_ohm),
+        cmocka_unit_test(reduced_model_matches_closed_form_with_r_ext_zero),
+        cmocka_unit_test(lossy_backdrive_and_start_angle_match_closed_form),
+        cmocka_unit_test(stiff_full_model_matches_closed_form),
+        cmocka_unit_test(slow_inductance_full_model_matches_closed_form),
+        cmocka_unit_test(coulomb_friction_shifts_the_closed_form),
+        cmocka_unit_test(stall_angle_matches_closed_form),
+        cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
+        cmocka_unit_test(timeout_is_a_result_not_an_error),
+        cmocka_unit_test(step_limit_is_a_solver_error_with_a_message),
+        cmocka_unit_test(energy_balances_for_the_reduced_model),
+        cmocka_unit_test(energy_balances_for_the_full_model),
+        cmocka_unit_test(energy_balances_through_gear_mode_switches),
+        cmocka_unit_test(paper_printed_back_emf_constant_breaks_the_energy_balance),
+        cmocka_unit_test(full_and_reduced_agree_on_the_paper_case),
+        cmocka_unit_test(auto_picks_reduced_for_microsecond_electrical_time_constant),
+        cmocka_unit_test(peak_speed_is_the_interior_maximum),
+        cmocka_unit_test(samples_cover_the_run_on_a_uniform_grid),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
