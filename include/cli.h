@@ -1,0 +1,49 @@
+/* cli: the command line (shared by batch mode and the interactive screen):
+ * parsing, the default design's location, and loading the design the
+ * options name (file, then --set, then --model). */
+#ifndef DEPLOYSIM_CLI_H
+#define DEPLOYSIM_CLI_H
+
+#include <stdio.h>
+#include "design.h"
+#include "diag.h"
+#include "model.h"
+#include "report.h"
+
+#define CLI_MAX_REXT 64
+#define CLI_MAX_SETS 64
+
+typedef struct cli_options {
+    int batch;                     /* --batch                                */
+    const char *design_path;       /* DESIGN.cfg, or NULL for the default    */
+    double rext[CLI_MAX_REXT];     /* --rext LIST, ohm                       */
+    size_t n_rext;
+    const char *sets[CLI_MAX_SETS];/* --set KEY=VALUE, in order              */
+    size_t n_sets;
+    const char *model;             /* --model auto|full|reduced, or NULL     */
+    report_format format;          /* --format                               */
+    const char *trajectory;        /* --trajectory FILE                      */
+    double trajectory_dt;          /* --trajectory-dt SECONDS (0.01)         */
+    const char *export_path;       /* --export FILE                          */
+    int force;                     /* --force                                */
+    int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */
+    int help, version;
+} cli_options;
+
+/* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message. */
+ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e);
+
+void cli_usage(FILE *out);
+
+/* The default design: configs/default.cfg next to the binary, else the
+ * installed share directory's default.cfg. */
+ds_status cli_default_design(char *buf, size_t len, diag *e);
+
+/* Load the design the options name, apply --set and --model, validate. */
+ds_status cli_load_design(const cli_options *o, design *d, diag *e);
+
+/* Batch mode; returns the process exit status.  Results go to OUT,
+ * messages to ERR. */
+int batch_main(const cli_options *o, FILE *out, FILE *err);
+
+#endif

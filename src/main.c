@@ -1,0 +1,27 @@
+/* main: dispatch between --help/--version, batch mode and the screen. */
+#include <stdio.h>
+
+#include "cli.h"
+
+int main(int argc, char **argv)
+{
+    cli_options o;
+    diag e = { "" };
+    ds_status s = cli_parse(argc, argv, &o, &e);
+    if (s != DS_OK) {
+        fprintf(stderr, "deploysim: %s\n", e.msg);
+        return diag_exit_code(s);
+    }
+    if (o.help) {
+        cli_usage(stdout);
+        return 0;
+    }
+    if (o.version) {
+        printf("deploysim %s\n", DEPLOYSIM_VERSION);
+        return 0;
+    }
+    if (o.batch)
+        return batch_main(&o, stdout, stderr);
+    fputs("deploysim: the interactive screen is not built yet; use --batch\n", stderr);
+    return 2;
+}

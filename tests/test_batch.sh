@@ -1,0 +1,146 @@
+#!/bin/sh
+# test_batch: the batch interface: formats, exit codes, errors that name
+# file:line and key, export round trip and atomicity.  Prints "ok N - name"
+# or "not ok N - name" per check (counted by tests/run.sh).
+D=${DEPLOYSIM:-./deploysim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+n=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+py() { python3 -c "$@"; }
+
+# -- usage ------------------------------------------------------------------
+"$D" --help >"$T/out" 2>&1; check "help_exits_zero_and_shows_usage" [ $? -eq 0 ] && grep -q -- '--batch' "$T/out"
+"$D" --version >"$T/out" 2>&1; check "version_exits_zero" [ $? -eq 0 ]
+"$D" --batch --frobnicate >"$T/out" 2>"$T/err"; rc=$?
+check "unknown_option_is_a_usage_error" [ $rc -eq 2 ]
+check "unknown_option_message_names_it" grep -q -- '--frobnicate' "$T/err"
+
+# -- default design, formats -------------------------------------------------
+"$D" --batch >"$T/out" 2>"$T/err"; rc=$?
+check "default_design_runs_and_latches" sh -c "[ $rc -eq 0 ] && grep -q latched '$T/out'"
+
+"$D" --batch --rext 0,10,20,30,50 --format json >"$T/json" 2>"$T/err"; rc=$?
+check "json_run_exits_zero" [ $rc -eq 0 ]
+check "json_gives_one_line_per_rext" [ "$(wc -l <"$T/json")" -eq 5 ]
+if py '
+import json, sys
+keys = ["r_ext_ohm","model","deployed","deploy_time_s","latch_speed_deg_s","peak_speed_deg_s",
+        "peak_current_a","final_angle_deg","latch_kinetic_energy_j","energy_external_resistor_j",
+        "energy_winding_j","steps","rhs_evals","warnings"]
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert [r["r_ext_ohm"] for r in rows] == [0,10,20,30,50], "order"
+for r in rows:
+    for k in keys: assert k in r, k
+    assert r["deployed"] is True and isinstance(r["warnings"], list)
+    assert abs(r["final_angle_deg"] - 90) < 1e-6
+t = [r["deploy_time_s"] for r in rows]
+# lower R_ext: more current, more damping, slower deployment
+assert all(a > b for a, b in zip(t, t[1:])), t
+' "$T/json" 2>"$T/pyerr"; then ok "json_rows_have_the_fields_in_order_and_slow_down_with_less_resistance"
+else no "json_rows_have_the_fields_in_order_and_slow_down_with_less_resistance" "$(cat "$T/pyerr")"; fi
+
+"$D" --batch --rext 0,50 --format csv >"$T/csv" 2>&1
+check "csv_has_a_header_and_one_row_per_run" sh -c "[ \$(wc -l <'$T/csv') -eq 3 ] && head -1 '$T/csv' | grep -q '^r_ext_ohm,model,'"
+"$D" --batch --rext 0,50 --format text >"$T/txt" 2>&1
+check "text_table_lists_both_runs" sh -c "grep -q '^ *0 ' '$T/txt' && grep -q '^ *50 ' '$T/txt'"
+
+# -- full vs reduced --------------------------------------------------------
+"$D" --batch --rext 20 --format json --model full >"$T/full" 2>&1
+"$D" --batch --rext 20 --format json --model reduced >"$T/red" 2>&1
+if py '
+import json, sys
+f = json.loads(open(sys.argv[1]).read()); r = json.loads(open(sys.argv[2]).read())
+assert f["model"] == "full" and r["model"] == "reduced"
+assert abs(f["deploy_time_s"] - r["deploy_time_s"]) <= 1e-4 * r["deploy_time_s"]
+assert f["steps"] > 10 * r["steps"]
+' "$T/full" "$T/red" 2>"$T/pyerr"; then ok "full_and_reduced_agree_and_full_is_stiff"
+else no "full_and_reduced_agree_and_full_is_stiff" "$(cat "$T/pyerr")"; fi
+"$D" --batch --format json >"$T/auto" 2>&1
+check "auto_picks_the_reduced_model_for_the_default_design" grep -q '"model":"reduced"' "$T/auto"
+
+# -- --set ------------------------------------------------------------------
+"$D" --batch --format json --set spring.stiffness="0.075 N m/rad" >"$T/soft" 2>&1
+if py '
+import json, sys
+a = json.loads(open(sys.argv[1]).read()); b = json.loads(open(sys.argv[2]).read())
+assert b["deploy_time_s"] > a["deploy_time_s"]
+' "$T/auto" "$T/soft" 2>"$T/pyerr"; then ok "a_softer_spring_deploys_slower"
+else no "a_softer_spring_deploys_slower" "$(cat "$T/pyerr")"; fi
+"$D" --batch --set motor.inductanse=1 >"$T/out" 2>"$T/err"; rc=$?
+check "set_unknown_key_is_exit_2_with_suggestion" sh -c "[ $rc -eq 2 ] && grep -q 'motor.inductance' '$T/err'"
+
+# -- trajectory -------------------------------------------------------------
+"$D" --batch --rext 0,50 --trajectory "$T/traj.csv" >/dev/null 2>&1
+if py '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert list(rows[0].keys()) == ["r_ext_ohm","t_s","theta_deg","omega_deg_s","current_a"]
+for r_ext in ("0", "50"):
+    run = [r for r in rows if r["r_ext_ohm"] == r_ext]
+    assert float(run[0]["t_s"]) == 0 and abs(float(run[-1]["theta_deg"]) - 90) < 1e-6
+    th = [float(r["theta_deg"]) for r in run]
+    assert all(a <= b for a, b in zip(th, th[1:]))
+    assert all(float(r["current_a"]) <= 0 for r in run)  # braking
+' "$T/traj.csv" 2>"$T/pyerr"; then ok "trajectory_runs_from_rest_to_the_latch"
+else no "trajectory_runs_from_rest_to_the_latch" "$(cat "$T/pyerr")"; fi
+
+# -- export -----------------------------------------------------------------
+"$D" --batch --rext 23.7 --set panel.inertia="0.2 kg m^2" --export "$T/exp.cfg" --format json >"$T/a" 2>&1; rc=$?
+"$D" --batch "$T/exp.cfg" --format json >"$T/b" 2>&1
+check "export_loads_back_to_the_identical_result" sh -c "[ $rc -eq 0 ] && cmp -s '$T/a' '$T/b'"
+cp "$T/exp.cfg" "$T/exp.orig"
+"$D" --batch --export "$T/exp.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "export_refuses_to_overwrite_without_force" sh -c "[ $rc -eq 2 ] && cmp -s '$T/exp.cfg' '$T/exp.orig' && grep -q -- '--force' '$T/err'"
+"$D" --batch --export "$T/exp.cfg" --force >/dev/null 2>&1
+check "export_overwrites_with_force" sh -c "! cmp -s '$T/exp.cfg' '$T/exp.orig'"
+"$D" --batch --set motor.inductance="3 ohm" --export "$T/bad.cfg" >/dev/null 2>&1; rc=$?
+check "export_writes_nothing_for_an_invalid_design" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/bad.cfg' ]"
+check "export_leaves_no_temporary_file" sh -c "[ -z \"\$(ls '$T' | grep 'exp.cfg.')\" ]"
+"$D" --batch --rext 0,10 --export "$T/two.cfg" >/dev/null 2>&1; rc=$?
+check "export_with_a_list_of_rext_is_a_usage_error" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/two.cfg' ]"
+
+# -- bad input names file, line and key ----------------------------------------
+cat >"$T/bad1.cfg" <<'CFG'
+motor = {
+  terminal_resistance = "4.09 ohm";
+  inductance = "3 ohm";
+};
+CFG
+"$D" --batch "$T/bad1.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "wrong_dimension_is_exit_2" [ $rc -eq 2 ]
+check "wrong_dimension_names_file_line_and_key" grep -q "bad1.cfg:3: motor.inductance" "$T/err"
+cat >"$T/bad2.cfg" <<'CFG'
+@include "PAPER"
+spring = { preload_angle = 180; };
+CFG
+sed -i "s|PAPER|$(pwd)/configs/paper-table1.cfg|" "$T/bad2.cfg"
+"$D" --batch "$T/bad2.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "bare_angle_is_an_error_with_line_and_key" sh -c "[ $rc -eq 2 ] && grep -q 'bad2.cfg:2: spring.preload_angle' '$T/err'"
+printf 'motor = { terminal_resistance = "4.09 ohm" \n' >"$T/bad3.cfg"
+"$D" --batch "$T/bad3.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "syntax_error_is_exit_2_with_file" sh -c "[ $rc -eq 2 ] && grep -q 'bad3.cfg' '$T/err'"
+"$D" --batch "$T/missing.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "missing_file_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'missing.cfg' '$T/err'"
+"$D" --batch --rext 5,-3 >/dev/null 2>"$T/err"; rc=$?
+check "negative_rext_is_exit_2" [ $rc -eq 2 ]
+
+# -- results that are not errors, and errors that are the solver's ------------
+"$D" --batch --format json --set panel.hinge_friction_torque="0.5 N m" >"$T/out" 2>&1; rc=$?
+check "a_panel_that_does_not_deploy_is_a_result" sh -c "[ $rc -eq 0 ] && grep -q '\"deployed\":false' '$T/out' && grep -q '\"deploy_time_s\":null' '$T/out'"
+"$D" --batch --set simulation.max_steps=5 >/dev/null 2>"$T/err"; rc=$?
+check "step_limit_is_exit_1_with_a_message" sh -c "[ $rc -eq 1 ] && grep -q 'step limit' '$T/err'"
+
+# -- the paper's printed k_e ---------------------------------------------------
+"$D" --batch configs/paper-table1.cfg --format json >"$T/paper" 2>&1
+if py '
+import json, sys
+r = json.loads(open(sys.argv[1]).read())
+w = " ".join(r["warnings"])
+assert "2*pi" in w and "back_emf_constant" in w, w
+assert "energy balance" in w, w
+' "$T/paper" 2>"$T/pyerr"; then ok "paper_values_warn_about_the_2pi_in_k_e_and_the_energy_balance"
+else no "paper_values_warn_about_the_2pi_in_k_e_and_the_energy_balance" "$(cat "$T/pyerr")"; fi
+exit 0
