@@ -2,6 +2,7 @@
 #include <stdio.h>
 
 #include "cli.h"
+#include "ui.h"
 
 int main(int argc, char **argv)
 {
@@ -22,6 +23,5 @@ int main(int argc, char **argv)
     }
     if (o.batch)
         return batch_main(&o, stdout, stderr);
-    fputs("deploysim: the interactive screen is not built yet; use --batch\n", stderr);
-    return 2;
+    return ui_main(&o);
 }

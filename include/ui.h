@@ -1,0 +1,80 @@
+/* ui: the interactive what-if screen (ncurses).  The state lives in a sheet
+ * (include/sheet.h); this layer owns the terminal, the key table, prompts
+ * and drawing.  Only src/ui*.c include curses. */
+#ifndef DEPLOYSIM_UI_H
+#define DEPLOYSIM_UI_H
+
+#include "cli.h"
+#include "sheet.h"
+
+/* What a key handler asks of the main loop (only the loop draws). */
+enum ui_flags {
+    UI_NONE = 0,
+    UI_REDRAW = 1u << 0,
+    UI_RERUN = 1u << 1 | 1u << 0, /* a rerun always redraws */
+    UI_QUIT = 1u << 2
+};
+
+typedef enum ui_mode {
+    MODE_NORMAL,
+    MODE_EDIT,      /* editing the value under the cursor in place      */
+    MODE_PROMPT,    /* a line of input on the status line               */
+    MODE_CONFIRM,   /* a y/n question on the status line                */
+    MODE_HELP       /* the key table                                    */
+} ui_mode;
+
+typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY } ui_prompt_kind;
+typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN } ui_confirm_kind;
+
+/* The line editor of MODE_EDIT and MODE_PROMPT. */
+typedef struct ui_line {
+    char buf[1024];
+    size_t len, pos;    /* bytes; the editor keeps to ASCII input         */
+} ui_line;
+
+typedef struct ui_app {
+    sheet sh;
+    ui_mode mode;
+    ui_line line;
+    ui_prompt_kind prompt;
+    ui_confirm_kind confirm;
+    char pending_path[1024]; /* the file a confirmation is about        */
+    char message[512];       /* the status line's last message          */
+    int message_is_error;
+    int utf8;                /* braille and UTF-8 glyphs                */
+    int color;               /* colour scheme in use (else monochrome)  */
+    int show_current;        /* third plot: i(t)                        */
+    size_t top;              /* first sheet row shown                   */
+    char default_path[1024]; /* the shipped default design's path       */
+} ui_app;
+
+/* Key handlers: one table drives dispatch and the help screen. */
+typedef unsigned (*ui_key_fn)(ui_app *app, int key);
+
+typedef struct ui_key {
+    int key;              /* curses key code or character                 */
+    const char *name;     /* as shown in help: "Up/k"                      */
+    const char *help;     /* one line; NULL: an alias listed with the first */
+    ui_key_fn fn;
+} ui_key;
+
+extern const ui_key ui_keys[];
+extern const size_t ui_nkeys;
+
+/* Dispatch KEY in MODE_NORMAL through the table. */
+unsigned ui_dispatch(ui_app *app, int key);
+
+/* Keys in the other modes. */
+unsigned ui_line_key(ui_app *app, int key);
+unsigned ui_confirm_key(ui_app *app, int key);
+
+void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Run the screen; returns the process exit status. */
+int ui_main(const cli_options *o);
+
+#endif

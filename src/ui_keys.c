@@ -1,0 +1,408 @@
+/* ui_keys: the key table (dispatch and help come from it), the handlers,
+ * the line editor and confirmations.  Handlers change state and return
+ * flags; they never draw. */
+#include "ui.h"
+
+#include <ctype.h>
+#include <curses.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "units.h"
+
+#define CTRL(c) ((c) & 0x1f)
+#define KEY_ESC 27
+
+void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(app->message, sizeof app->message, fmt, ap);
+    va_end(ap);
+    app->message_is_error = is_error;
+}
+
+static void line_start(ui_app *app, const char *text)
+{
+    snprintf(app->line.buf, sizeof app->line.buf, "%s", text);
+    app->line.len = app->line.pos = strlen(app->line.buf);
+}
+
+static unsigned key_up(ui_app *app, int key)
+{
+    (void)key;
+    sheet_move(&app->sh, -1);
+    return UI_REDRAW;
+}
+
+static unsigned key_down(ui_app *app, int key)
+{
+    (void)key;
+    sheet_move(&app->sh, +1);
+    return UI_REDRAW;
+}
+
+static unsigned key_page_top(ui_app *app, int key)
+{
+    (void)key;
+    sheet_move(&app->sh, key == KEY_HOME ? -1000 : 1000);
+    return UI_REDRAW;
+}
+
+static unsigned nudge(ui_app *app, settings_id id, int steps)
+{
+    diag e = { "" };
+    if (sheet_nudge(&app->sh, id, steps, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    app->message[0] = '\0';
+    return UI_RERUN;
+}
+
+static unsigned key_left(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, sheet_current(&app->sh), -1);
+}
+
+static unsigned key_right(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, sheet_current(&app->sh), +1);
+}
+
+static unsigned key_rext_up(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, S_CIRCUIT_REXT, +1);
+}
+
+static unsigned key_rext_down(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, S_CIRCUIT_REXT, -1);
+}
+
+static unsigned key_rext_coarse_up(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, S_CIRCUIT_REXT, +10);
+}
+
+static unsigned key_rext_coarse_down(ui_app *app, int key)
+{
+    (void)key;
+    return nudge(app, S_CIRCUIT_REXT, -10);
+}
+
+static unsigned key_edit(ui_app *app, int key)
+{
+    (void)key;
+    char value[128];
+    settings_id id = sheet_current(&app->sh);
+    design_format_value(&app->sh.d, id, value, sizeof value);
+    const settings_info *in = &settings_table[id];
+    /* edit "value unit" so that what is shown is what is parsed back */
+    if (in->type == SET_REAL && in->display_unit[0]) {
+        char with[200];
+        snprintf(with, sizeof with, "%s %s", value, in->display_unit);
+        line_start(app, with);
+    } else {
+        line_start(app, value);
+    }
+    app->mode = MODE_EDIT;
+    return UI_REDRAW;
+}
+
+static unsigned key_undo(ui_app *app, int key)
+{
+    (void)key;
+    if (!sheet_undo(&app->sh)) {
+        ui_set_message(app, 0, "nothing to undo");
+        return UI_REDRAW;
+    }
+    ui_set_message(app, 0, "undone");
+    return UI_RERUN;
+}
+
+static unsigned key_redo(ui_app *app, int key)
+{
+    (void)key;
+    if (!sheet_redo(&app->sh)) {
+        ui_set_message(app, 0, "nothing to redo");
+        return UI_REDRAW;
+    }
+    ui_set_message(app, 0, "redone");
+    return UI_RERUN;
+}
+
+/* The name offered by `w`: the design's own file, unless it is the shipped
+ * default, which is offered as ./design.cfg instead. */
+static void default_write_name(const ui_app *app, char *buf, size_t len)
+{
+    if (app->sh.path[0] && strcmp(app->sh.path, app->default_path) != 0)
+        snprintf(buf, len, "%s", app->sh.path);
+    else
+        snprintf(buf, len, "design.cfg");
+}
+
+static unsigned key_write(ui_app *app, int key)
+{
+    (void)key;
+    char name[1024];
+    default_write_name(app, name, sizeof name);
+    line_start(app, name);
+    app->prompt = PROMPT_WRITE;
+    app->mode = MODE_PROMPT;
+    return UI_REDRAW;
+}
+
+static unsigned key_open(ui_app *app, int key)
+{
+    (void)key;
+    line_start(app, "");
+    app->prompt = PROMPT_OPEN;
+    app->mode = MODE_PROMPT;
+    return UI_REDRAW;
+}
+
+static unsigned key_family(ui_app *app, int key)
+{
+    (void)key;
+    char buf[256];
+    sheet_format_family(&app->sh, buf, sizeof buf);
+    line_start(app, buf);
+    app->prompt = PROMPT_FAMILY;
+    app->mode = MODE_PROMPT;
+    return UI_REDRAW;
+}
+
+static unsigned key_current_plot(ui_app *app, int key)
+{
+    (void)key;
+    app->show_current = !app->show_current;
+    return UI_REDRAW;
+}
+
+static unsigned key_help(ui_app *app, int key)
+{
+    (void)key;
+    app->mode = MODE_HELP;
+    return UI_REDRAW;
+}
+
+static unsigned key_quit(ui_app *app, int key)
+{
+    (void)key;
+    if (app->sh.modified) {
+        app->confirm = CONFIRM_QUIT;
+        app->mode = MODE_CONFIRM;
+        return UI_REDRAW;
+    }
+    return UI_QUIT;
+}
+
+static unsigned key_refresh(ui_app *app, int key)
+{
+    (void)app;
+    (void)key;
+    clearok(curscr, TRUE);
+    return UI_REDRAW;
+}
+
+const ui_key ui_keys[] = {
+    { KEY_UP, "Up/k", "move to the previous value", key_up },
+    { 'k', NULL, NULL, key_up },
+    { KEY_DOWN, "Down/j", "move to the next value", key_down },
+    { 'j', NULL, NULL, key_down },
+    { KEY_HOME, "Home/End", "first / last value", key_page_top },
+    { KEY_END, NULL, NULL, key_page_top },
+    { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm)", key_left },
+    { 'h', NULL, NULL, key_left },
+    { KEY_RIGHT, "Right/l", "nudge the value up", key_right },
+    { 'l', NULL, NULL, key_right },
+    { '+', "+ / -", "R_ext up / down by 1 ohm, from anywhere", key_rext_up },
+    { '=', NULL, NULL, key_rext_up },
+    { '-', NULL, NULL, key_rext_down },
+    { KEY_PPAGE, "PgUp/PgDn", "R_ext up / down by 10 ohm (also > and <)", key_rext_coarse_up },
+    { '>', NULL, NULL, key_rext_coarse_up },
+    { KEY_NPAGE, NULL, NULL, key_rext_coarse_down },
+    { '<', NULL, NULL, key_rext_coarse_down },
+    { '\n', "Enter/e", "edit the value (with or without a unit); Esc cancels", key_edit },
+    { KEY_ENTER, NULL, NULL, key_edit },
+    { '\r', NULL, NULL, key_edit },
+    { 'e', NULL, NULL, key_edit },
+    { 'u', "u", "undo the last change", key_undo },
+    { CTRL('r'), "Ctrl-R", "redo", key_redo },
+    { 'f', "f", "edit the R_ext family overlaid on the plots", key_family },
+    { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
+    { 'w', "w", "write the design to a file", key_write },
+    { 'o', "o", "open another design file", key_open },
+    { CTRL('l'), "Ctrl-L", "redraw the screen", key_refresh },
+    { '?', "?", "this help", key_help },
+    { 'q', "q", "quit (asks first if there are unsaved changes)", key_quit },
+};
+const size_t ui_nkeys = sizeof ui_keys / sizeof ui_keys[0];
+
+unsigned ui_dispatch(ui_app *app, int key)
+{
+    for (size_t k = 0; k < ui_nkeys; k++)
+        if (ui_keys[k].key == key)
+            return ui_keys[k].fn(app, key);
+    if (key != ERR && key != KEY_ESC)
+        ui_set_message(app, 0, "key not bound; press ? for help");
+    return UI_REDRAW;
+}
+
+/* ---- prompts ------------------------------------------------------------ */
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static unsigned do_write(ui_app *app, const char *path)
+{
+    diag e = { "" };
+    if (design_export(&app->sh.d, path, 1, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    sheet_mark_saved(&app->sh, path);
+    ui_set_message(app, 0, "wrote %s", path);
+    return UI_REDRAW;
+}
+
+static unsigned do_open(ui_app *app, const char *path)
+{
+    design d;
+    diag e = { "" };
+    design_init(&d);
+    if (design_load(&d, path, &e) != DS_OK || sheet_open(&app->sh, &d, path, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    ui_set_message(app, 0, "opened %s", path);
+    return UI_RERUN;
+}
+
+static unsigned finish_line(ui_app *app)
+{
+    diag e = { "" };
+    const char *text = app->line.buf;
+    if (app->mode == MODE_EDIT) {
+        app->mode = MODE_NORMAL;
+        if (sheet_edit(&app->sh, sheet_current(&app->sh), text, &e) != DS_OK) {
+            ui_set_message(app, 1, "%s (kept the old value)", e.msg);
+            return UI_REDRAW;
+        }
+        app->message[0] = '\0';
+        return UI_RERUN;
+    }
+    app->mode = MODE_NORMAL;
+    switch (app->prompt) {
+    case PROMPT_WRITE:
+        if (!text[0]) return UI_REDRAW;
+        if (file_exists(text)) {
+            snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
+            app->confirm = CONFIRM_OVERWRITE;
+            app->mode = MODE_CONFIRM;
+            return UI_REDRAW;
+        }
+        return do_write(app, text);
+    case PROMPT_OPEN:
+        if (!text[0]) return UI_REDRAW;
+        if (app->sh.modified) {
+            snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
+            app->confirm = CONFIRM_OPEN;
+            app->mode = MODE_CONFIRM;
+            return UI_REDRAW;
+        }
+        return do_open(app, text);
+    case PROMPT_FAMILY:
+        if (sheet_set_family(&app->sh, text, &e) != DS_OK) {
+            ui_set_message(app, 1, "%s", e.msg);
+            return UI_REDRAW;
+        }
+        return UI_RERUN;
+    }
+    return UI_REDRAW;
+}
+
+unsigned ui_line_key(ui_app *app, int key)
+{
+    ui_line *l = &app->line;
+    switch (key) {
+    case KEY_ESC:
+        app->mode = MODE_NORMAL;
+        ui_set_message(app, 0, "cancelled");
+        return UI_REDRAW;
+    case '\n':
+    case '\r':
+    case KEY_ENTER:
+        return finish_line(app);
+    case KEY_LEFT:
+        if (l->pos > 0) l->pos--;
+        return UI_REDRAW;
+    case KEY_RIGHT:
+        if (l->pos < l->len) l->pos++;
+        return UI_REDRAW;
+    case KEY_HOME:
+    case CTRL('a'):
+        l->pos = 0;
+        return UI_REDRAW;
+    case KEY_END:
+    case CTRL('e'):
+        l->pos = l->len;
+        return UI_REDRAW;
+    case KEY_BACKSPACE:
+    case 127:
+    case CTRL('h'):
+        if (l->pos > 0) {
+            memmove(l->buf + l->pos - 1, l->buf + l->pos, l->len - l->pos + 1);
+            l->pos--;
+            l->len--;
+        }
+        return UI_REDRAW;
+    case KEY_DC:
+        if (l->pos < l->len) {
+            memmove(l->buf + l->pos, l->buf + l->pos + 1, l->len - l->pos);
+            l->len--;
+        }
+        return UI_REDRAW;
+    case CTRL('u'):
+        l->len = l->pos = 0;
+        l->buf[0] = '\0';
+        return UI_REDRAW;
+    default:
+        if (key >= 0x20 && key < 0x7f && l->len + 1 < sizeof l->buf) {
+            memmove(l->buf + l->pos + 1, l->buf + l->pos, l->len - l->pos + 1);
+            l->buf[l->pos++] = (char)key;
+            l->len++;
+        }
+        return UI_REDRAW;
+    }
+}
+
+unsigned ui_confirm_key(ui_app *app, int key)
+{
+    int yes = (key == 'y' || key == 'Y');
+    app->mode = MODE_NORMAL;
+    if (!yes) {
+        ui_set_message(app, 0, "cancelled");
+        return UI_REDRAW;
+    }
+    switch (app->confirm) {
+    case CONFIRM_OVERWRITE:
+        return do_write(app, app->pending_path);
+    case CONFIRM_QUIT:
+        return UI_QUIT;
+    case CONFIRM_OPEN:
+        return do_open(app, app->pending_path);
+    }
+    return UI_REDRAW;
+}

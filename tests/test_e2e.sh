@@ -1,0 +1,78 @@
+#!/bin/sh
+# test_e2e: the interactive screen in a real terminal (tmux): start on the
+# default design at 100x30, press +, compare the screen with batch mode,
+# write with w and load the file back, resize, quit with q.
+D=${DEPLOYSIM:-./deploysim}
+n=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
+T=$(mktemp -d)
+S="deploysim-e2e-$$"
+export TMUX_TMPDIR="$T"   # a private tmux server
+cleanup() { tmux kill-server >/dev/null 2>&1; rm -rf "$T"; }
+trap cleanup EXIT
+screen() { tmux capture-pane -p -t "$S"; }
+# wait until the screen matches a pattern (up to ~5 s)
+wait_for() {
+    i=0
+    while [ $i -lt 100 ]; do
+        screen >"$T/screen" 2>/dev/null
+        grep -Eq "$1" "$T/screen" && return 0
+        sleep 0.05; i=$((i + 1))
+    done
+    return 1
+}
+summary() { grep -E 'R_ext [0-9.]+ (ohm|Ω)' "$T/screen" | tail -n 1; }
+rext_of() { summary | sed -E 's/.*R_ext ([0-9.]+) .*/\1/'; }
+deploy_of() { summary | sed -E 's/.*deploy ([0-9.e+-]+) s.*/\1/'; }
+
+cd "$T" || exit 1
+tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
+    "LANG=C.UTF-8 '$D' '$OLDPWD/configs/default.cfg'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+if wait_for 'deploy [0-9]'; then ok "screen_opens_on_the_default_design"
+else no "screen_opens_on_the_default_design" "$(cat "$T/screen")"; fi
+r0=$(rext_of); d0=$(deploy_of)
+
+tmux send-keys -t "$S" +
+wait_for "R_ext $(awk "BEGIN{print $r0 + 1}") " >/dev/null
+r1=$(rext_of); d1=$(deploy_of)
+if [ -n "$r0" ] && [ "$r1" != "$r0" ] && [ "$d1" != "$d0" ]; then ok "plus_changes_r_ext_and_the_deploy_time"
+else no "plus_changes_r_ext_and_the_deploy_time" "before: $r0 $d0, after: $r1 $d1"; fi
+
+"$D" --batch "$OLDPWD/configs/default.cfg" --rext "$r1" --format json >"$T/batch.json" 2>&1
+want=$(python3 -c 'import json,sys; print("%.5g" % json.loads(open(sys.argv[1]).read())["deploy_time_s"])' "$T/batch.json")
+if [ -n "$want" ] && [ "$d1" = "$want" ]; then ok "screen_deploy_time_equals_batch_mode"
+else no "screen_deploy_time_equals_batch_mode" "screen $d1, batch $want"; fi
+
+# write: w, clear the offered name, type ours, Enter
+tmux send-keys -t "$S" w
+wait_for 'write to:' >/dev/null
+tmux send-keys -t "$S" C-u "$T/written.cfg" Enter
+wait_for 'wrote ' >/dev/null
+if [ -f "$T/written.cfg" ]; then ok "w_writes_the_design"; else no "w_writes_the_design" "$(cat "$T/screen")"; fi
+"$D" --batch "$T/written.cfg" --format json >"$T/back.json" 2>&1
+if cmp -s "$T/batch.json" "$T/back.json"; then ok "written_design_loads_back_to_the_same_result"
+else no "written_design_loads_back_to_the_same_result" "$(cat "$T/batch.json" "$T/back.json")"; fi
+
+# resize at any moment
+alive=1
+for size in "60 20" "40 12" "100 30"; do
+    set -- $size
+    tmux resize-window -t "$S" -x "$1" -y "$2" 2>/dev/null
+    sleep 0.3
+    screen >"$T/screen"
+    [ -e "$T/exit" ] && alive=0
+done
+tmux resize-window -t "$S" -x 40 -y 12; sleep 0.3
+screen >"$T/small"
+tmux resize-window -t "$S" -x 100 -y 30
+if [ $alive -eq 1 ] && [ ! -e "$T/exit" ]; then ok "resizing_does_not_crash"; else no "resizing_does_not_crash"; fi
+if grep -q 'too small' "$T/small"; then ok "a_too_small_terminal_says_so"; else no "a_too_small_terminal_says_so" "$(cat "$T/small")"; fi
+if wait_for 'deploy [0-9]'; then ok "screen_redraws_after_growing_back"; else no "screen_redraws_after_growing_back" "$(cat "$T/screen")"; fi
+
+tmux send-keys -t "$S" q
+i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+if grep -q 'EXIT=0' "$T/exit" 2>/dev/null; then ok "q_gives_the_shell_back_with_status_0"
+else no "q_gives_the_shell_back_with_status_0" "$(cat "$T/exit" 2>/dev/null) $(screen)"; fi
+exit 0

@@ -1,0 +1,232 @@
+/* test_sheet: the screen's state without a screen: editing with units, bad
+ * entries, nudging, undo/redo, derived rows, the family rerun. */
+#include "testutil.h"
+
+#include <string.h>
+
+#include "sheet.h"
+#include "units.h"
+
+static const char *DESIGN =
+    "motor = { terminal_resistance = \"4.09 ohm\"; inductance = \"180 uH\";\n"
+    "  back_emf_constant = \"16 mNm/A\"; torque_constant = \"16 mNm/A\";\n"
+    "  rotor_inertia = \"3.8 gcm^2\"; viscous_friction = 3.77e-7; };\n"
+    "gearbox = { ratio = 159; efficiency = \"80 %\"; };\n"
+    "panel = { inertia = \"0.18 kg m^2\"; hinge_friction = 0.001; };\n"
+    "spring = { stiffness = \"0.15 N m/rad\"; preload_angle = \"180 deg\"; };\n"
+    "circuit = { external_resistance = \"50 ohm\"; };\n";
+
+static sheet *make(void)
+{
+    static sheet s;
+    design d;
+    diag e = { "" };
+    design_init(&d);
+    if (design_load_string(&d, DESIGN, "test.cfg", &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    assert_int_equal(sheet_init(&s, &d, "test.cfg", &e), DS_OK);
+    return &s;
+}
+
+static void edit_with_a_unit_converts_to_si(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "0.5 mH", &e), DS_OK);
+    assert_rel(design_get(&s->d, S_MOTOR_L), 0.5e-3, 1e-15);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "250", &e), DS_ERR_INPUT); /* 250 H: out of range */
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "2e-4", &e), DS_OK);        /* bare: SI */
+    assert_rel(design_get(&s->d, S_MOTOR_L), 2e-4, 1e-15);
+    assert_true(s->modified);
+    sheet_free(s);
+}
+
+static void a_bad_entry_keeps_the_old_value_and_says_why(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    double before = design_get(&s->d, S_MOTOR_L);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "3 ohm", &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "inductance"));
+    assert_int_equal(sheet_edit(s, S_SPRING_PRE, "90", &e), DS_ERR_INPUT); /* bare angle */
+    assert_int_equal(sheet_edit(s, S_GEAR_ETA, "1.5", &e), DS_ERR_INPUT);
+    assert_true(design_get(&s->d, S_MOTOR_L) == before);
+    assert_false(s->modified);
+    assert_int_equal(s->undo_len, 0);
+    sheet_free(s);
+}
+
+static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_nudge(s, S_CIRCUIT_REXT, +1, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_CIRCUIT_REXT), 51.0, 1e-12);
+    assert_int_equal(sheet_nudge(s, S_CIRCUIT_REXT, -10, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_CIRCUIT_REXT), 41.0, 1e-12);
+    assert_int_equal(sheet_nudge(s, S_SPRING_K, +1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_SPRING_K), 0.15 * 1.01, 1e-14);
+    assert_int_equal(sheet_nudge(s, S_SPRING_PRE, -1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_SPRING_PRE), 179 * UNITS_PI / 180, 1e-14);
+    /* clamped: R_ext never below 0, efficiency never above 1 */
+    assert_int_equal(sheet_nudge(s, S_CIRCUIT_REXT, -1000, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_CIRCUIT_REXT), 0.0, 0);
+    assert_int_equal(sheet_nudge(s, S_GEAR_ETA, +100, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_GEAR_ETA), 1.0, 0);
+    /* from zero: a tenth of the display unit (mNm) */
+    assert_int_equal(sheet_nudge(s, S_MOTOR_TF, +1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_MOTOR_TF), 0.1e-3, 1e-12);
+    /* the model choice cycles */
+    assert_int_equal(sheet_nudge(s, S_SIM_MODEL, +1, &e), DS_OK);
+    assert_string_equal(s->d.text[S_SIM_MODEL], "full");
+    sheet_free(s);
+}
+
+static void undo_and_redo_walk_the_history(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    sheet_edit(s, S_CIRCUIT_REXT, "10", &e);
+    sheet_edit(s, S_CIRCUIT_REXT, "20", &e);
+    sheet_edit(s, S_SPRING_K, "0.3", &e);
+    assert_true(sheet_undo(s));
+    assert_rel(design_get(&s->d, S_SPRING_K), 0.15, 1e-15);
+    assert_true(sheet_undo(s));
+    assert_rel(design_get(&s->d, S_CIRCUIT_REXT), 10, 1e-15);
+    assert_true(sheet_redo(s));
+    assert_rel(design_get(&s->d, S_CIRCUIT_REXT), 20, 1e-15);
+    assert_true(sheet_undo(s));
+    assert_true(sheet_undo(s));
+    assert_false(sheet_undo(s));
+    assert_rel(design_get(&s->d, S_CIRCUIT_REXT), 50, 1e-15);
+    assert_false(s->modified); /* back where the file was */
+    /* a new edit drops the redo history */
+    sheet_edit(s, S_CIRCUIT_REXT, "5", &e);
+    assert_false(sheet_redo(s));
+    sheet_free(s);
+}
+
+static void undo_history_is_bounded(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char v[32];
+    for (int k = 1; k <= SHEET_UNDO + 20; k++) {
+        snprintf(v, sizeof v, "%d", k);
+        assert_int_equal(sheet_edit(s, S_CIRCUIT_REXT, v, &e), DS_OK);
+    }
+    int undone = 0;
+    while (sheet_undo(s))
+        undone++;
+    assert_int_equal(undone, SHEET_UNDO);
+    assert_rel(design_get(&s->d, S_CIRCUIT_REXT), 20, 1e-15);
+    sheet_free(s);
+}
+
+static void cursor_moves_over_settings_only(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    assert_int_equal(sheet_current(s), S_MOTOR_NAME);
+    sheet_move(s, -5);
+    assert_int_equal(sheet_current(s), S_MOTOR_NAME);
+    sheet_move(s, 8); /* past the motor's rows and the gearbox heading */
+    assert_int_equal(sheet_current(s), S_GEAR_NAME);
+    sheet_move(s, 1000);
+    assert_int_equal(sheet_current(s), S_COUNT - 1);
+    sheet_free(s);
+}
+
+static void derived_rows_follow_the_formulas(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    double n = 159, eta = 0.8, R = 4.09 + 50, k = 16e-3;
+    assert_rel(s->derived.R_tot, R, 1e-15);
+    assert_rel(s->derived.J_tot, 0.18 + n * n * 3.8e-7 / eta, 1e-14);
+    assert_rel(s->derived.F_tot, 0.001 + n * n * 3.77e-7 / eta, 1e-14);
+    assert_rel(s->derived.c_motor, n * n * k * k / (eta * R), 1e-14);
+    assert_rel(s->derived.tau_e, 180e-6 / R, 1e-14);
+    char label[64], value[64], unit[32];
+    for (size_t r = 0; r < s->nrows; r++) {
+        if (s->rows[r].kind == ROW_DERIVED && s->rows[r].id == DER_RTOT) {
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, unit, sizeof unit);
+            assert_string_equal(value, "54.09");
+            assert_string_equal(unit, "ohm");
+        }
+    }
+    /* an edit changes them on the next rerun, like a spreadsheet */
+    sheet_edit(s, S_CIRCUIT_REXT, "0", &e);
+    sheet_rerun(s, &e);
+    assert_rel(s->derived.R_tot, 4.09, 1e-15);
+    sheet_free(s);
+}
+
+static void rerun_runs_the_design_and_its_family_without_duplicates(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    /* 50 ohm is the design itself: the family adds 0, 10, 20, 30 */
+    assert_int_equal(s->ncases, 5);
+    assert_abs(s->cases[0].r_ext, 50, 0);
+    for (size_t k = 0; k < s->ncases; k++) {
+        assert_int_equal(s->cases[k].status, DS_OK);
+        assert_true(s->cases[k].result.deployed);
+        assert_true(s->cases[k].trace.n > 10);
+        /* the trace ends at the latch */
+        assert_rel(s->cases[k].trace.theta[s->cases[k].trace.n - 1], UNITS_PI / 2, 1e-9);
+    }
+    /* lower resistance, slower deployment */
+    for (size_t k = 2; k < s->ncases; k++)
+        assert_true(s->cases[k].result.deploy_time < s->cases[k - 1].result.deploy_time);
+    assert_int_equal(sheet_set_family(s, "0, 5 ohm,1e3", &e), DS_OK);
+    assert_int_equal(s->nfamily, 3);
+    assert_int_equal(sheet_set_family(s, "0,-4", &e), DS_ERR_INPUT);
+    assert_int_equal(sheet_set_family(s, "0,3 H", &e), DS_ERR_INPUT);
+    assert_int_equal(s->nfamily, 3);
+    sheet_free(s);
+}
+
+static void results_rows_say_deployed_or_where_it_stalled(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char label[64], value[64];
+    sheet_rerun(s, &e);
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_RESULT && s->rows[r].id == RES_OUTCOME) {
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
+            assert_string_equal(value, "deployed");
+            assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
+            sheet_rerun(s, &e);
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
+            assert_non_null(strstr(value, "stalled at"));
+        }
+    sheet_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(edit_with_a_unit_converts_to_si),
+        cmocka_unit_test(a_bad_entry_keeps_the_old_value_and_says_why),
+        cmocka_unit_test(nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent),
+        cmocka_unit_test(undo_and_redo_walk_the_history),
+        cmocka_unit_test(undo_history_is_bounded),
+        cmocka_unit_test(cursor_moves_over_settings_only),
+        cmocka_unit_test(derived_rows_follow_the_formulas),
+        cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
+        cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
