@@ -20,6 +20,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include "outfile.h"
 #include "units.h"
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
@@ -913,95 +914,17 @@ ds_status design_write(const design *d, FILE *out, diag *e)
 
 ds_status design_export(const design *d, const char *path, int force, diag *e)
 {
-    struct stat sb;
-    char *tmp = NULL;
-    FILE *f = NULL;
-    int fd = -1, made = 0, err = 0;
+    outfile o;
     ds_status st = design_validate(d, e);
     if (st != DS_OK)
         return st;
-
-    int exists = stat(path, &sb) == 0;
-    if (exists && !force)
-        return diag_fail(e, DS_ERR_IO, "%s: exists; use --force to overwrite", path);
-
-    size_t len = strlen(path) + sizeof ".XXXXXX";
-    tmp = malloc(len);
-    if (!tmp)
-        return diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", path);
-    snprintf(tmp, len, "%s.XXXXXX", path);
-    fd = mkstemp(tmp);
-    if (fd < 0) {
-        err = errno;
-        goto fail;
+    if ((st = outfile_open(&o, path, force, e)) != DS_OK)
+        return st;
+    if ((st = design_write(d, o.fp, e)) != DS_OK) {
+        outfile_abort(&o);
+        return st;
     }
-    made = 1;
-    /* mkstemp makes the file 0600; give it the mode a plain fopen would
-     * (or the mode of the file it replaces).  umask can only be read by
-     * setting it; 077 meanwhile is the safe side. */
-    mode_t mode;
-    if (exists) {
-        mode = sb.st_mode & 07777;
-    } else {
-        mode_t mask = umask(077);
-        umask(mask);
-        mode = 0666 & ~mask;
-    }
-    if (fchmod(fd, mode) != 0) {
-        err = errno;
-        goto fail;
-    }
-    f = fdopen(fd, "w");
-    if (!f) {
-        err = errno;
-        goto fail;
-    }
-    fd = -1;
-    errno = 0;
-    if (design_write(d, f, e) != DS_OK || fflush(f) != 0) {
-        err = errno ? errno : EIO;
-        goto fail;
-    }
-    if (fsync(fileno(f)) != 0) {
-        err = errno;
-        goto fail;
-    }
-    int rc = fclose(f);
-    f = NULL;
-    if (rc != 0) {
-        err = errno;
-        goto fail;
-    }
-    if (rename(tmp, path) != 0) {
-        err = errno;
-        goto fail;
-    }
-    made = 0;
-    /* make the rename itself durable (best effort) */
-    {
-        const char *slash = strrchr(path, '/');
-        char dir[1024];
-        if (slash)
-            snprintf(dir, sizeof dir, "%.*s", (int)(slash == path ? 1 : slash - path), path);
-        else
-            snprintf(dir, sizeof dir, ".");
-        int dfd = open(dir, O_RDONLY);
-        if (dfd >= 0) {
-            (void)fsync(dfd);
-            close(dfd);
-        }
-    }
-    free(tmp);
-    return DS_OK;
-fail:
-    if (f)
-        fclose(f);
-    if (fd >= 0)
-        close(fd);
-    if (made)
-        unlink(tmp);
-    free(tmp);
-    return diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(err));
+    return outfile_commit(&o, e);
 }
 
 void design_format_value(const design *d, settings_id id, char *buf, size_t len)
