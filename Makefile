@@ -51,7 +51,7 @@ endif
 
 # Debian packages each target needs (checked with dpkg, installed when root).
 PKGS_BUILD = gcc make pkg-config libconfig-dev libncurses-dev
-PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux
+PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux python3
 PKGS_BENCH = $(PKGS_BUILD) libgsl-dev
 
 .PHONY: all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man
@@ -104,8 +104,11 @@ bench: deps-bench
 	@$(MAKE) --no-print-directory -C bench
 	@$(MAKE) --no-print-directory -C bench run
 
+# man/deploysim.1 is generated from the key and settings tables (and kept
+# in the repository; tests/test_man.sh checks it is up to date).
 man: $(PROG)
-	sh man/gen.sh ./$(PROG) > man/deploysim.1.tmp && mv man/deploysim.1.tmp man/deploysim.1
+	sh man/gen.sh ./$(PROG) $(VERSION) /usr/local/share/deploysim > man/deploysim.1.tmp
+	mv man/deploysim.1.tmp man/deploysim.1
 
 install: $(if $(wildcard $(MAIN_SRC)),$(PROG),$(CORE_OBJ))
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)

@@ -28,6 +28,7 @@ typedef struct cli_options {
     int force;                     /* --force                                */
     int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */
     int help, version;
+    int man_files, man_keys;       /* --print-man-files/-keys (the build) */
 } cli_options;
 
 /* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message. */

@@ -4,6 +4,8 @@
 #ifndef DEPLOYSIM_UI_H
 #define DEPLOYSIM_UI_H
 
+#include <stdio.h>
+
 #include "cli.h"
 #include "sheet.h"
 
@@ -60,6 +62,9 @@ typedef struct ui_key {
 
 extern const ui_key ui_keys[];
 extern const size_t ui_nkeys;
+
+/* Write the key table as the man page's KEYS section (roff). */
+void ui_keys_write_man(FILE *out);
 
 /* Dispatch KEY in MODE_NORMAL through the table. */
 unsigned ui_dispatch(ui_app *app, int key);

@@ -99,6 +99,10 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             o->help = 1;
         } else if (strcmp(a, "--version") == 0) {
             o->version = 1;
+        } else if (strcmp(a, "--print-man-files") == 0) {
+            o->man_files = 1;
+        } else if (strcmp(a, "--print-man-keys") == 0) {
+            o->man_keys = 1;
         } else if (strcmp(a, "--force") == 0) {
             o->force = 1;
         } else if (strcmp(a, "--ascii") == 0) {

@@ -2,6 +2,7 @@
 #include <stdio.h>
 
 #include "cli.h"
+#include "settings.h"
 #include "ui.h"
 
 int main(int argc, char **argv)
@@ -19,6 +20,15 @@ int main(int argc, char **argv)
     }
     if (o.version) {
         printf("deploysim %s\n", DEPLOYSIM_VERSION);
+        return 0;
+    }
+    /* the man page's FILES and KEYS sections come from the tables */
+    if (o.man_files) {
+        settings_write_man(stdout);
+        return 0;
+    }
+    if (o.man_keys) {
+        ui_keys_write_man(stdout);
         return 0;
     }
     if (o.batch)

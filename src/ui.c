@@ -220,7 +220,7 @@ static void draw_title(ui_app *app, int w)
 static void draw_sheet(ui_app *app, int y0, int h, int w)
 {
     sheet *s = &app->sh;
-    int unit_w = 9, value_w = 11;
+    int unit_w = 9, value_w = 9;
     int label_w = w - unit_w - value_w - 3;
     if (label_w < 8) label_w = 8;
     /* keep the cursor visible, with a heading above it when possible */
@@ -480,9 +480,9 @@ static void draw(ui_app *app)
         refresh();
         return;
     }
-    int sw = w / 2;
+    int sw = w * 52 / 100; /* the sheet; the plots get the rest */
     if (sw < 30) sw = 30;
-    if (sw > 48) sw = 48;
+    if (sw > 50) sw = 50;
     draw_title(app, w);
     draw_plots(app, 1, sw + 1, h - 3, w - sw - 1);
     draw_summary(app, h - 2, w);

@@ -247,6 +247,20 @@ const ui_key ui_keys[] = {
 };
 const size_t ui_nkeys = sizeof ui_keys / sizeof ui_keys[0];
 
+void ui_keys_write_man(FILE *out)
+{
+    for (size_t k = 0; k < ui_nkeys; k++) {
+        if (!ui_keys[k].help)
+            continue;
+        fprintf(out, ".TP\n.B %s\n", ui_keys[k].name);
+        for (const char *c = ui_keys[k].help; *c; c++) {
+            if (*c == '-') fputs("\\-", out);
+            else fputc(*c, out);
+        }
+        fputs("\n", out);
+    }
+}
+
 unsigned ui_dispatch(ui_app *app, int key)
 {
     for (size_t k = 0; k < ui_nkeys; k++)
