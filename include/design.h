@@ -19,6 +19,8 @@ typedef struct design {
     unsigned char given[S_COUNT];           /* 1: set by a file or --set       */
     char origin[S_COUNT][DESIGN_ORIGIN_MAX];/* "file:line", "--set", "" default*/
     char path[1024];                        /* the file last loaded, or ""     */
+    char preset[3][64];                     /* preset each of motor, gearbox,
+                                               panel came from (preset_kind) */
 } design;
 
 /* Every setting at its default; required ones unset (NaN). */
@@ -42,8 +44,25 @@ ds_status design_set_text(design *d, settings_id id, const char *value,
 /* Parse "group.key=value" (as --set takes it) and apply it. */
 ds_status design_set_assignment(design *d, const char *assignment, diag *e);
 
-/* The effective SI value (a SETF_DEFAULT_FROM default resolved). */
+/* The effective SI value: a SETF_DEFAULT_FROM default resolved, and a
+ * SETF_DERIVABLE value that was not given derived from the datasheet
+ * figures (see design_derivation). */
 double design_get(const design *d, settings_id id);
+
+/* Whether ID's effective value is derived rather than given; HOW (may be
+ * NULL) receives how, e.g. "from the torque constant (k_e = k_t in SI)". */
+int design_derivation(const design *d, settings_id id, char *how, size_t len);
+
+/* Lines for a summary: which preset each part came from, and which values
+ * were derived and how.  Appends to N. */
+void design_notes(const design *d, diag_warnings *n);
+
+/* Replace GROUP ("motor", "gearbox" or "panel") by preset NAME, found on
+ * the preset search path next to NEAR_FILE (the design file, may be "").
+ * The group's other keys return to their defaults first.  ORIGIN names who
+ * asked ("design.cfg:3", "--set").  D is unchanged on failure. */
+ds_status design_use_preset(design *d, const char *group, const char *name,
+                            const char *near_file, const char *origin, diag *e);
 
 /* Check completeness and cross-key rules (required keys present, latch angle
  * beyond start angle, ...).  Errors name the key and where it was set. */

@@ -68,8 +68,9 @@ void ode_dense_eval(const ode_dense *d, double t, double *y);
 /* dy/dt of the interpolant at t; equals f(t0, y0) and f(t0+h, y1) at the ends. */
 void ode_dense_deriv(const ode_dense *d, double t, double *dy);
 
-/* One component of y(t) (cheaper than a whole state). */
+/* One component of y(t), and of dy/dt (cheaper than a whole state). */
 double ode_dense_eval1(const ode_dense *d, size_t i, double t);
+double ode_dense_deriv1(const ode_dense *d, size_t i, double t);
 
 /* ---- control ------------------------------------------------------------- */
 
@@ -80,6 +81,7 @@ typedef struct ode_control {
     double fac_max;     /* 10: largest growth per step                     */
     double beta;        /* PI memory exponent, 0.04 (Hairer's DOPRI5)      */
     double err_old;     /* previous accepted error norm (PI memory)        */
+    double log_err_old; /* its logarithm                                   */
 } ode_control;
 
 void ode_control_init(ode_control *c, double rtol, double atol);

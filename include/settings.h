@@ -20,7 +20,9 @@ typedef enum settings_type {
 enum {
     SETF_REQUIRED = 1u << 0, /* no default: a design must give it           */
     SETF_MIN_OPEN = 1u << 1, /* the range is (min, max], not [min, max]     */
-    SETF_DEFAULT_FROM = 1u << 2 /* default is another setting's value       */
+    SETF_DEFAULT_FROM = 1u << 2, /* default is another setting's value      */
+    SETF_OPTIONAL = 1u << 3, /* a datasheet figure: no default, NaN = not given */
+    SETF_DERIVABLE = 1u << 4 /* derived from datasheet figures when not given */
 };
 
 #define SETTINGS_NONE (-1)
@@ -32,22 +34,38 @@ enum {
 #define SETTINGS_TABLE(X) \
     X(MOTOR_NAME,        "motor", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
       "the motor's name as the vendor prints it") \
-    X(MOTOR_R,           "motor", "terminal_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "ohm", \
+    X(MOTOR_SOURCE,      "motor", "source", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "the datasheet the values come from (series, edition or date)") \
+    X(MOTOR_R,           "motor", "terminal_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN | SETF_DERIVABLE, "ohm", \
       "terminal resistance R of the winding") \
     X(MOTOR_L,           "motor", "inductance", SET_REAL, DIM_INDUCTANCE, 0, 0, 10, 0, "uH", \
       "rotor (terminal) inductance L; 0 allows only the reduced model") \
-    X(MOTOR_KE,          "motor", "back_emf_constant", SET_REAL, DIM_BACK_EMF, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN, "mV/rpm", \
+    X(MOTOR_KE,          "motor", "back_emf_constant", SET_REAL, DIM_BACK_EMF, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN | SETF_DERIVABLE, "mV/rpm", \
       "back-EMF constant k_e (datasheets print mV/rpm; a speed constant in rpm/V is inverted)") \
-    X(MOTOR_KT,          "motor", "torque_constant", SET_REAL, DIM_TORQUE_CONST, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN, "mNm/A", \
+    X(MOTOR_KT,          "motor", "torque_constant", SET_REAL, DIM_TORQUE_CONST, 0, 0, 100, SETF_REQUIRED | SETF_MIN_OPEN | SETF_DERIVABLE, "mNm/A", \
       "torque constant k_t; equals k_e in SI") \
     X(MOTOR_J,           "motor", "rotor_inertia", SET_REAL, DIM_INERTIA, 0, 0, 1, 0, "gcm^2", \
       "rotor inertia J_rotor, motor side") \
-    X(MOTOR_F,           "motor", "viscous_friction", SET_REAL, DIM_VISCOUS, 0, 0, 1, 0, "N m s/rad", \
+    X(MOTOR_F,           "motor", "viscous_friction", SET_REAL, DIM_VISCOUS, 0, 0, 1, SETF_DERIVABLE, "N m s/rad", \
       "viscous friction F_rotor, motor side") \
     X(MOTOR_TF,          "motor", "friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 10, 0, "mNm", \
       "constant (Coulomb) friction torque M_R, motor side") \
+    X(MOTOR_VN,          "motor", "nominal_voltage", SET_REAL, DIM_VOLTAGE, 0, 0, 1e4, SETF_OPTIONAL | SETF_MIN_OPEN, "V", \
+      "datasheet: nominal voltage U_N") \
+    X(MOTOR_N0,          "motor", "no_load_speed", SET_REAL, DIM_SPEED, 0, 0, 1e5, SETF_OPTIONAL | SETF_MIN_OPEN, "rpm", \
+      "datasheet: no-load speed n_0 at the nominal voltage") \
+    X(MOTOR_I0,          "motor", "no_load_current", SET_REAL, DIM_CURRENT, 0, 0, 1e3, SETF_OPTIONAL, "mA", \
+      "datasheet: no-load current I_0") \
+    X(MOTOR_TS,          "motor", "stall_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e4, SETF_OPTIONAL | SETF_MIN_OPEN, "mNm", \
+      "datasheet: stall torque M_H at the nominal voltage") \
+    X(MOTOR_IS,          "motor", "stall_current", SET_REAL, DIM_CURRENT, 0, 0, 1e5, SETF_OPTIONAL | SETF_MIN_OPEN, "A", \
+      "datasheet: stall current at the nominal voltage") \
+    X(MOTOR_TAU_M,       "motor", "mechanical_time_constant", SET_REAL, DIM_TIME, 0, 0, 1e3, SETF_OPTIONAL | SETF_MIN_OPEN, "ms", \
+      "datasheet: mechanical time constant tau_m (checked against R J / (k_e k_t))") \
     X(GEAR_NAME,         "gearbox", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
       "the gearhead's name as the vendor prints it") \
+    X(GEAR_SOURCE,       "gearbox", "source", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "the datasheet the values come from") \
     X(GEAR_N,            "gearbox", "ratio", SET_REAL, DIM_NONE, 0, 0, 1e5, SETF_REQUIRED | SETF_MIN_OPEN, "", \
       "reduction ratio n (motor turns per output turn)") \
     X(GEAR_ETA,          "gearbox", "efficiency", SET_REAL, DIM_NONE, 1, 0, 1, SETF_MIN_OPEN, "", \
@@ -62,6 +80,8 @@ enum {
       "gearhead constant friction torque, output side") \
     X(PANEL_NAME,        "panel", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
       "the panel's name") \
+    X(PANEL_SOURCE,      "panel", "source", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
+      "where the panel's values come from") \
     X(PANEL_MASS,        "panel", "mass", SET_REAL, DIM_MASS, 0, 0, 1e4, 0, "kg", \
       "panel mass (informative; the dynamics use the inertia)") \
     X(PANEL_J,           "panel", "inertia", SET_REAL, DIM_INERTIA, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "kg m^2", \

@@ -192,7 +192,7 @@ void design_init(design *d)
         case SET_COUNT:
             /* NaN: a required value not yet given, or a default that follows
              * another key (read it with design_get). */
-            d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM)) ? NAN : s->def;
+            d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM | SETF_OPTIONAL)) ? NAN : s->def;
             break;
         case SET_CHOICE:
             snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_model_choices[0]);
@@ -203,8 +203,121 @@ void design_init(design *d)
     }
 }
 
+/* ---- derivation from datasheet figures ----------------------------------
+ * As Simscape's DC Motor block does when the circuit values are not given:
+ *   at no load   U_N = R I_0 + k w_0          (k = k_e = k_t in SI)
+ *   at stall     I_s = U_N / R,  M_H = k I_s  (friction neglected at stall)
+ * so from U_N, w_0, I_0 and I_s:  R = U_N / I_s, k = (U_N - R I_0) / w_0;
+ * from U_N, w_0, I_0 and M_H:     k = U_N / (U_N I_0 / M_H + w_0), R = k U_N / M_H;
+ * and the no-load losses k I_0 = M_R + F w_0 give the viscous friction
+ * F = (k I_0 - M_R) / w_0 when it is not printed. */
+
+static int has(const design *d, settings_id id)
+{
+    return d->given[id] && isfinite(d->num[id]);
+}
+
+/* k and R from the datasheet figures; HOW names the parameterisation. */
+static int datasheet_k_r(const design *d, double *k, double *R, const char **how)
+{
+    double U = d->num[S_MOTOR_VN], w0 = d->num[S_MOTOR_N0];
+    double I0 = has(d, S_MOTOR_I0) ? d->num[S_MOTOR_I0] : 0.0;
+    if (!has(d, S_MOTOR_VN) || !has(d, S_MOTOR_N0))
+        return 0;
+    if (has(d, S_MOTOR_IS)) {
+        *R = has(d, S_MOTOR_R) ? d->num[S_MOTOR_R] : U / d->num[S_MOTOR_IS];
+        *k = (U - *R * I0) / w0;
+        *how = "nominal voltage, no-load speed and current, stall current";
+    } else if (has(d, S_MOTOR_TS)) {
+        double Ts = d->num[S_MOTOR_TS];
+        if (has(d, S_MOTOR_R)) {
+            *R = d->num[S_MOTOR_R];
+            *k = Ts * *R / U;
+        } else {
+            *k = U / (U * I0 / Ts + w0);
+            *R = *k * U / Ts;
+        }
+        *how = "nominal voltage, no-load speed and current, stall torque";
+    } else {
+        return 0;
+    }
+    return *k > 0 && *R > 0 && isfinite(*k) && isfinite(*R);
+}
+
+/* The motor constant in SI: given k_e or k_t, else from the datasheet. */
+static int motor_k(const design *d, double *k)
+{
+    double R;
+    const char *how;
+    if (has(d, S_MOTOR_KT)) { *k = d->num[S_MOTOR_KT]; return 1; }
+    if (has(d, S_MOTOR_KE)) { *k = d->num[S_MOTOR_KE]; return 1; }
+    return datasheet_k_r(d, k, &R, &how);
+}
+
+static int derive(const design *d, settings_id id, double *v, char *how, size_t len)
+{
+    double k, R;
+    const char *sheet;
+    char dummy[8];
+    if (!how) { how = dummy; len = sizeof dummy; }
+    if (d->given[id] || !(info(id)->flags & SETF_DERIVABLE))
+        return 0;
+    switch (id) {
+    case S_MOTOR_KE:
+    case S_MOTOR_KT: {
+        settings_id other = id == S_MOTOR_KE ? S_MOTOR_KT : S_MOTOR_KE;
+        if (has(d, other)) {
+            *v = d->num[other];
+            snprintf(how, len, "from the %s (k_e = k_t in SI)",
+                     id == S_MOTOR_KE ? "torque constant" : "back-EMF constant");
+            return 1;
+        }
+        if (datasheet_k_r(d, &k, &R, &sheet)) {
+            *v = k;
+            snprintf(how, len, "from the %s", sheet);
+            return 1;
+        }
+        return 0;
+    }
+    case S_MOTOR_R:
+        if (has(d, S_MOTOR_VN) && has(d, S_MOTOR_IS)) {
+            *v = d->num[S_MOTOR_VN] / d->num[S_MOTOR_IS];
+            snprintf(how, len, "nominal voltage / stall current");
+            return 1;
+        }
+        if (has(d, S_MOTOR_VN) && has(d, S_MOTOR_TS) && motor_k(d, &k)) {
+            *v = k * d->num[S_MOTOR_VN] / d->num[S_MOTOR_TS];
+            snprintf(how, len, "k x nominal voltage / stall torque");
+            return 1;
+        }
+        if (datasheet_k_r(d, &k, &R, &sheet)) {
+            *v = R;
+            snprintf(how, len, "from the %s", sheet);
+            return 1;
+        }
+        return 0;
+    case S_MOTOR_F:
+        if (has(d, S_MOTOR_I0) && has(d, S_MOTOR_N0) && motor_k(d, &k)) {
+            double mr = has(d, S_MOTOR_TF) ? d->num[S_MOTOR_TF] : 0.0;
+            *v = fmax(0.0, (k * d->num[S_MOTOR_I0] - mr) / d->num[S_MOTOR_N0]);
+            snprintf(how, len, "from the no-load current: (k I_0 - M_R) / n_0");
+            return 1;
+        }
+        return 0;
+    default:
+        return 0;
+    }
+}
+
+int design_derivation(const design *d, settings_id id, char *how, size_t len)
+{
+    double v;
+    return valid_id(id) && derive(d, id, &v, how, len);
+}
+
 double design_get(const design *d, settings_id id)
 {
+    double v;
     if (!valid_id(id))
         return NAN;
     if ((info(id)->flags & SETF_DEFAULT_FROM) && !d->given[id]) {
@@ -213,6 +326,8 @@ double design_get(const design *d, settings_id id)
             return design_get(d, from);
         return info(id)->def;
     }
+    if (!d->given[id] && derive(d, id, &v, NULL, 0))
+        return v;
     return d->num[id];
 }
 
@@ -704,7 +819,7 @@ ds_status design_validate(const design *d, diag *e)
 
     for (int i = 0; i < S_COUNT; i++) {
         const settings_info *s = info((settings_id)i);
-        if (!(s->flags & SETF_REQUIRED) || isfinite(d->num[i]))
+        if (!(s->flags & SETF_REQUIRED) || isfinite(design_get(d, (settings_id)i)))
             continue;
         if (first < 0) {
             first = i;
@@ -726,6 +841,8 @@ ds_status design_validate(const design *d, diag *e)
     for (int i = 0; i < S_COUNT; i++) {
         const settings_info *s = info((settings_id)i);
         double v = design_get(d, (settings_id)i);
+        if ((s->flags & SETF_OPTIONAL) && !isfinite(v))
+            continue; /* a datasheet figure not given */
         if ((s->type == SET_REAL || s->type == SET_COUNT) && check_value((settings_id)i, v, why, sizeof why) != 0)
             return diag_fail(e, DS_ERR_INPUT, "%s: %s (%s)", key_of((settings_id)i, key), why,
                              where(d, (settings_id)i));
@@ -748,7 +865,7 @@ ds_status design_validate(const design *d, diag *e)
         return diag_fail(e, DS_ERR_INPUT,
                          "simulation.model: \"full\" (%s) needs motor.inductance > 0 (it is %.6g H, %s)",
                          where(d, S_SIM_MODEL), d->num[S_MOTOR_L], where(d, S_MOTOR_L));
-    if (!(d->num[S_MOTOR_R] + d->num[S_CIRCUIT_REXT] > 0.0))
+    if (!(design_get(d, S_MOTOR_R) + d->num[S_CIRCUIT_REXT] > 0.0))
         return diag_fail(e, DS_ERR_INPUT, "circuit.external_resistance: R + R_ext must be above 0 ohm (%s)",
                          where(d, S_CIRCUIT_REXT));
     return DS_OK;
@@ -762,7 +879,7 @@ static int near(double f, double x)
 
 void design_physics_warnings(const design *d, diag_warnings *w)
 {
-    double ke = d->num[S_MOTOR_KE], kt = d->num[S_MOTOR_KT];
+    double ke = design_get(d, S_MOTOR_KE), kt = design_get(d, S_MOTOR_KT);
     if (isfinite(ke) && isfinite(kt) && ke > 0.0 && kt > 0.0 && !near(ke / kt, 1.0)) {
         double r = ke / kt, f = r > 1.0 ? r : 1.0 / r;
         const char *hint;
@@ -785,9 +902,24 @@ void design_physics_warnings(const design *d, diag_warnings *w)
                   "in SI they are equal: %s", ke, rel, kt, hint);
     }
 
+    /* the datasheet's own figures against each other */
+    double R = design_get(d, S_MOTOR_R), J = design_get(d, S_MOTOR_J);
+    if (has(d, S_MOTOR_R) && has(d, S_MOTOR_VN) && has(d, S_MOTOR_IS)) {
+        double r2 = d->num[S_MOTOR_VN] / d->num[S_MOTOR_IS];
+        if (!near(R / r2, 1.0))
+            diag_warn(w, "motor.terminal_resistance (%.4g ohm) differs from nominal_voltage / stall_current "
+                      "(%.4g ohm) by %.0f %%: check the datasheet", R, r2, 100.0 * fabs(R / r2 - 1.0));
+    }
+    if (has(d, S_MOTOR_TAU_M) && isfinite(R) && J > 0 && isfinite(ke) && isfinite(kt)) {
+        double tau = R * J / (ke * kt), tm = d->num[S_MOTOR_TAU_M];
+        if (fabs(tau / tm - 1.0) > 0.1)
+            diag_warn(w, "motor.mechanical_time_constant (%.4g ms) differs from R J / (k_e k_t) = %.4g ms "
+                      "by %.0f %%: check R, J, k_e and k_t", tm * 1e3, tau * 1e3, 100.0 * fabs(tau / tm - 1.0));
+    }
+
     double ks = d->num[S_SPRING_K], pre = d->num[S_SPRING_PRE], latch = d->num[S_DEPLOY_LATCH];
     double n = d->num[S_GEAR_N], eta_b = design_get(d, S_GEAR_ETA_B);
-    double friction = d->num[S_PANEL_TF] + d->num[S_GEAR_TF] + n * d->num[S_MOTOR_TF] / eta_b;
+    double friction = d->num[S_PANEL_TF] + d->num[S_GEAR_TF] + n * design_get(d, S_MOTOR_TF) / eta_b;
     double spring = ks * (pre - latch);
     if (isfinite(spring) && isfinite(friction) && spring <= friction)
         diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "
@@ -883,10 +1015,17 @@ static void write_setting(const design *d, settings_id id, FILE *out)
         }
     }
     if (!isfinite(v)) {
-        fprintf(out, "    # %s = ...;  # required, not set: %s%s\n", s->name, unit, s->help);
+        fprintf(out, "    # %s = ...;  # %s: %s%s\n", s->name,
+                (s->flags & SETF_OPTIONAL) ? "not given" : "required, not set", unit, s->help);
         return;
     }
     exact_value(id, v, val, sizeof val);
+    char how[200];
+    if (design_derivation(d, id, how, sizeof how)) {
+        /* left out, so that it is derived again from the figures written */
+        fprintf(out, "    # %s = %s;  # derived %s; %s%s\n", s->name, val, how, unit, s->help);
+        return;
+    }
     if ((s->flags & SETF_DEFAULT_FROM) && !d->given[id]) {
         /* left out, so that it keeps following its default */
         fprintf(out, "    # %s = %s;  # %s%s\n", s->name, val, unit, s->help);

@@ -228,17 +228,12 @@ static int on_event(int index, double t, double *y, void *user)
  * sign from + to - inside: bisection on the interpolant's derivative. */
 static double interior_max(const ode_dense *d, size_t idx, double sign)
 {
-    double a = d->t0, b = d->t1, dy[ODE_MAX_DIM];
-    ode_dense_deriv(d, a, dy);
-    double da = sign * dy[idx];
-    ode_dense_deriv(d, b, dy);
-    double db = sign * dy[idx];
-    if (!(da > 0 && db < 0))
+    double a = d->t0, b = d->t1;
+    if (!(sign * ode_dense_deriv1(d, idx, a) > 0 && sign * ode_dense_deriv1(d, idx, b) < 0))
         return -HUGE_VAL;
     for (int it = 0; it < 60 && b - a > 1e-13 * fmax(1.0, fabs(b)); it++) {
         double m = 0.5 * (a + b);
-        ode_dense_deriv(d, m, dy);
-        if (sign * dy[idx] > 0) a = m;
+        if (sign * ode_dense_deriv1(d, idx, m) > 0) a = m;
         else b = m;
     }
     return sign * ode_dense_eval1(d, idx, 0.5 * (a + b));

@@ -111,16 +111,20 @@ void ode_dense_eval(const ode_dense *d, double t, double *y)
         y[i] = ode_dense_eval1(d, i, t);
 }
 
-void ode_dense_deriv(const ode_dense *d, double t, double *dy)
+double ode_dense_deriv1(const ode_dense *d, size_t i, double t)
 {
     double s = (t - d->t0) / d->h, s1 = 1.0 - s;
-    for (size_t i = 0; i < d->dim; i++) {
-        /* y = r1 + s C, C = r2 + (1-s) B, B = r3 + s A, A = r4 + (1-s) r5 */
-        double A = d->r[3][i] + s1 * d->r[4][i], dA = -d->r[4][i];
-        double B = d->r[2][i] + s * A, dB = A + s * dA;
-        double C = d->r[1][i] + s1 * B, dC = -B + s1 * dB;
-        dy[i] = (C + s * dC) / d->h;
-    }
+    /* y = r1 + s C, C = r2 + (1-s) B, B = r3 + s A, A = r4 + (1-s) r5 */
+    double A = d->r[3][i] + s1 * d->r[4][i], dA = -d->r[4][i];
+    double B = d->r[2][i] + s * A, dB = A + s * dA;
+    double C = d->r[1][i] + s1 * B, dC = -B + s1 * dB;
+    return (C + s * dC) / d->h;
+}
+
+void ode_dense_deriv(const ode_dense *d, double t, double *dy)
+{
+    for (size_t i = 0; i < d->dim; i++)
+        dy[i] = ode_dense_deriv1(d, i, t);
 }
 
 /* ---- control ------------------------------------------------------------ */
@@ -134,6 +138,7 @@ void ode_control_init(ode_control *c, double rtol, double atol)
     c->fac_max = 10.0;
     c->beta = 0.04;
     c->err_old = 1e-4;
+    c->log_err_old = log(1e-4);
 }
 
 double ode_error_norm(const ode_control *c, size_t n, const double *y,
@@ -154,19 +159,22 @@ double ode_control_factor(ode_control *c, double err, int accepted)
      * err^-alpha with alpha = 1/5 - 0.75 beta, the proportional memory
      * err_old^beta damps oscillation of the step size. */
     const double alpha = 0.2 - 0.75 * c->beta;
-    double fac;
+    double fac, log_err = err > 0.0 ? log(err) : 0.0;
     if (err <= 0.0) {
         fac = c->fac_max;
     } else if (accepted) {
-        fac = c->safety * pow(err, -alpha) * pow(c->err_old, c->beta);
+        /* err^-alpha * err_old^beta, with one exp and the stored log */
+        fac = c->safety * exp(-alpha * log_err + c->beta * c->log_err_old);
     } else {
-        fac = c->safety * pow(err, -alpha);
+        fac = c->safety * exp(-alpha * log_err);
         if (fac > 1.0) fac = 1.0;
     }
     if (fac < c->fac_min) fac = c->fac_min;
     if (fac > c->fac_max) fac = c->fac_max;
-    if (accepted)
+    if (accepted) {
         c->err_old = fmax(err, 1e-4);
+        c->log_err_old = err > 1e-4 ? log_err : log(1e-4);
+    }
     return fac;
 }
 
@@ -415,6 +423,7 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             for (size_t j = 0; j < nevents; j++)
                 g_prev[j] = ((int)j == fired) ? 0.0 : events[j].g(t, y, s.params);
             ctl.err_old = 1e-4;
+            ctl.log_err_old = log(1e-4);
             if (t >= t_end) {
                 status = ODE_OK;
                 break;

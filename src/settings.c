@@ -151,8 +151,14 @@ void settings_write_man(FILE *out)
             fprintf(out, "%s%s%s", s->dim == DIM_NONE ? "Dimensionless" : "In ",
                     s->dim == DIM_NONE ? "" : unit, s->dim == DIM_ANGLE ? " (a unit is required)" : "");
             fprintf(out, "; range %s%.6g, %.6g]", (s->flags & SETF_MIN_OPEN) ? "(" : "[", s->min, s->max);
-            if (s->flags & SETF_REQUIRED)
+            if ((s->flags & SETF_REQUIRED) && (s->flags & SETF_DERIVABLE))
+                fputs("; required, unless derived from the datasheet figures", out);
+            else if (s->flags & SETF_REQUIRED)
                 fputs("; required", out);
+            else if (s->flags & SETF_OPTIONAL)
+                fputs("; optional", out);
+            else if (s->flags & SETF_DERIVABLE)
+                fprintf(out, "; default %.6g, or derived from the no-load current", s->def);
             else if (s->flags & SETF_DEFAULT_FROM)
                 fprintf(out, "; default: %s.%s", settings_table[settings_default_from((settings_id)i)].group,
                         settings_table[settings_default_from((settings_id)i)].name);

@@ -555,6 +555,111 @@ static void design_set_text_takes_bare_si_but_needs_a_unit_for_angles(void **sta
     assert_rel(d.num[S_MOTOR_KE], 1.0 / (827.0 * RAD_PER_S_PER_RPM), TOL);
 }
 
+
+/* ---- datasheet parameterisation ------------------------------------------ */
+
+static const char *mech =
+    "gearbox = { ratio = 100; };\npanel = { inertia = 0.2; };\n"
+    "spring = { stiffness = 0.15; preload_angle = \"180 deg\"; };\n";
+
+static void load_motor(design *d, const char *name, const char *motor)
+{
+    char text[2048];
+    snprintf(text, sizeof text, "motor = { %s };\n%s", motor, mech);
+    design_init(d);
+    load_ok(d, put(name, text));
+}
+
+static void design_derives_k_e_from_k_t_alone(void **state)
+{
+    (void)state;
+    design d;
+    diag e = { "" };
+    char how[200];
+    load_motor(&d, "kt.cfg", "terminal_resistance = \"8.77 ohm\"; torque_constant = 0.0146;");
+    assert_int_equal(design_validate(&d, &e), DS_OK);
+    assert_rel(design_get(&d, S_MOTOR_KE), 0.0146, TOL);
+    assert_true(design_derivation(&d, S_MOTOR_KE, how, sizeof how));
+    assert_non_null(strstr(how, "torque constant"));
+    assert_false(design_derivation(&d, S_MOTOR_KT, how, sizeof how));
+}
+
+static void design_derives_r_and_k_from_no_load_and_stall_torque(void **state)
+{
+    (void)state;
+    design d;
+    diag e = { "" };
+    /* FAULHABER 1524 T 012 SR figures, R, k_e and k_t left out */
+    load_motor(&d, "sim.cfg", "nominal_voltage = \"12 V\"; no_load_speed = \"9800 rpm\";"
+                              "no_load_current = \"0.007 A\"; stall_torque = \"6.92 mNm\";");
+    assert_int_equal(design_validate(&d, &e), DS_OK);
+    double R = design_get(&d, S_MOTOR_R), k = design_get(&d, S_MOTOR_KT);
+    double U = 12, w0 = 9800 * RAD_PER_S_PER_RPM, I0 = 0.007, Ts = 6.92e-3;
+    /* the two operating points the parameterisation must reproduce */
+    assert_rel(R * I0 + k * w0, U, 1e-12);  /* no load */
+    assert_rel(k * U / R, Ts, 1e-12);       /* stall */
+    assert_rel(design_get(&d, S_MOTOR_KE), k, TOL);
+    /* and the printed values it was not given: R 19.8 ohm, k 11.5 mNm/A */
+    assert_rel(R, 19.8, 0.02);
+    assert_rel(k, 11.5e-3, 0.02);
+    /* viscous friction from the no-load current: k I0 = F w0 */
+    assert_rel(design_get(&d, S_MOTOR_F) * w0, k * I0, 1e-12);
+}
+
+static void design_derives_from_stall_current_and_keeps_given_values(void **state)
+{
+    (void)state;
+    design d;
+    diag e = { "" };
+    /* maxon A-max 22 110121 figures, with the friction torque given */
+    load_motor(&d, "amax.cfg", "nominal_voltage = \"12 V\"; no_load_speed = \"10400 rpm\";"
+                               "no_load_current = \"16.8 mA\"; stall_current = \"2.23 A\";"
+                               "friction_torque = \"0.1 mNm\";");
+    assert_int_equal(design_validate(&d, &e), DS_OK);
+    double R = design_get(&d, S_MOTOR_R), k = design_get(&d, S_MOTOR_KE);
+    double U = 12, w0 = 10400 * RAD_PER_S_PER_RPM, I0 = 16.8e-3;
+    assert_rel(R, U / 2.23, 1e-14);
+    assert_rel(R * I0 + k * w0, U, 1e-12);
+    assert_rel(design_get(&d, S_MOTOR_F) * w0 + 0.1e-3, k * I0, 1e-12);
+    /* a printed value wins over the derivation */
+    load_motor(&d, "amax2.cfg", "nominal_voltage = \"12 V\"; no_load_speed = \"10400 rpm\";"
+                                "stall_current = \"2.23 A\"; terminal_resistance = \"5.39 ohm\";"
+                                "torque_constant = \"10.9 mNm/A\";");
+    assert_rel(design_get(&d, S_MOTOR_R), 5.39, TOL);
+    assert_rel(design_get(&d, S_MOTOR_KE), 10.9e-3, TOL);
+}
+
+static int has_warning(const diag_warnings *w, const char *needle)
+{
+    for (size_t k = 0; k < w->n; k++)
+        if (strstr(w->msg[k], needle))
+            return 1;
+    return 0;
+}
+
+static void design_checks_datasheet_figures_against_each_other(void **state)
+{
+    (void)state;
+    design d;
+    diag_warnings w = { 0 };
+    /* maxon RE 25 118752 as printed: consistent */
+    load_motor(&d, "re25.cfg", "terminal_resistance = \"2.32 ohm\"; torque_constant = \"23.4 mNm/A\";"
+                               "back_emf_constant = \"408 rpm/V\"; rotor_inertia = \"10.8 gcm^2\";"
+                               "nominal_voltage = \"24 V\"; stall_current = \"10.4 A\";"
+                               "mechanical_time_constant = \"4.55 ms\";");
+    design_physics_warnings(&d, &w);
+    assert_int_equal(w.n, 0);
+    /* a slipped figure: the inertia ten times too large */
+    load_motor(&d, "re25b.cfg", "terminal_resistance = \"2.32 ohm\"; torque_constant = \"23.4 mNm/A\";"
+                                "back_emf_constant = \"408 rpm/V\"; rotor_inertia = \"108 gcm^2\";"
+                                "nominal_voltage = \"24 V\"; stall_current = \"1.04 A\";"
+                                "mechanical_time_constant = \"4.55 ms\";");
+    w.n = 0;
+    design_physics_warnings(&d, &w);
+    assert_true(has_warning(&w, "mechanical_time_constant"));
+    assert_true(has_warning(&w, "stall_current"));
+}
+
 /* ---- validation ---------------------------------------------------------- */
 
 static void design_validate_names_a_missing_required_value_and_the_file(void **state)
@@ -564,12 +669,14 @@ static void design_validate_names_a_missing_required_value_and_the_file(void **s
     diag e = { "" };
     char want[800];
     design_init(&d);
-    const char *path = put("partial.cfg", "motor = { terminal_resistance = 4.09; torque_constant = 0.016; };\n"
+    /* k_e and k_t both missing (one alone would be derived from the other) */
+    const char *path = put("partial.cfg", "motor = { terminal_resistance = 4.09; };\n"
                                           "gearbox = { ratio = 66; };\npanel = { inertia = 0.5; };\n"
                                           "spring = { stiffness = 0.15; preload_angle = \"3 rad\"; };\n");
     load_ok(&d, path);
     assert_int_equal(design_validate(&d, &e), DS_ERR_INPUT);
-    snprintf(want, sizeof want, "motor.back_emf_constant: required value missing (in %s)", path);
+    snprintf(want, sizeof want, "motor.back_emf_constant: required value missing (in %s); also missing: "
+             "motor.torque_constant", path);
     assert_string_equal(e.msg, want);
 
     design_init(&d);
@@ -809,7 +916,8 @@ static void design_write_makes_every_default_explicit(void **state)
     const char *text = slurp(write_to(&d, "defaults.cfg"));
     for (int i = 0; i < S_COUNT; i++) {
         char want[128];
-        snprintf(want, sizeof want, "\n    %s%s = ", i == S_GEAR_ETA_B ? "# " : "", settings_table[i].name);
+        int commented = i == S_GEAR_ETA_B || (settings_table[i].flags & SETF_OPTIONAL);
+        snprintf(want, sizeof want, "\n    %s%s = ", commented ? "# " : "", settings_table[i].name);
         if (!strstr(text, want))
             fail_msg("no line \"%s\" in the written design", want + 1);
     }
@@ -979,6 +1087,10 @@ int main(void)
         cmocka_unit_test(design_warns_when_the_preload_is_short_of_the_latch),
         cmocka_unit_test(design_write_loads_back_bit_for_bit),
         cmocka_unit_test(design_write_makes_every_default_explicit),
+        cmocka_unit_test(design_derives_k_e_from_k_t_alone),
+        cmocka_unit_test(design_derives_r_and_k_from_no_load_and_stall_torque),
+        cmocka_unit_test(design_derives_from_stall_current_and_keeps_given_values),
+        cmocka_unit_test(design_checks_datasheet_figures_against_each_other),
         cmocka_unit_test(design_export_refuses_to_overwrite_without_force),
         cmocka_unit_test(design_export_writes_a_new_file_atomically),
         cmocka_unit_test(design_export_writes_nothing_for_an_invalid_design),

@@ -135,7 +135,7 @@ static void cursor_moves_over_settings_only(void **state)
     assert_int_equal(sheet_current(s), S_MOTOR_NAME);
     sheet_move(s, -5);
     assert_int_equal(sheet_current(s), S_MOTOR_NAME);
-    sheet_move(s, 8); /* past the motor's rows and the gearbox heading */
+    sheet_move(s, S_GEAR_NAME - S_MOTOR_NAME); /* past the motor's rows and the gearbox heading */
     assert_int_equal(sheet_current(s), S_GEAR_NAME);
     sheet_move(s, 1000);
     assert_int_equal(sheet_current(s), S_COUNT - 1);
