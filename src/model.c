@@ -114,13 +114,19 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
 
 /* ---- the ODE system ------------------------------------------------------ */
 
-/* Quadrature states after the mechanical (and electrical) ones. */
-enum { Q_WIND, Q_EXT, Q_VISC, Q_COUL, Q_GEAR, Q_COUNT };
+/* Quadrature states after the mechanical (and electrical) ones: only the
+ * integrals the ledger cannot get otherwise.  Viscous losses are F w^2, so
+ * one integral of w^2 serves them all; the resistors dissipate R i^2, so one
+ * of i^2 (in the reduced model i is proportional to w: none); Coulomb
+ * friction does T (theta - theta0) of work: none; the gearhead loses
+ * (f - 1) n tau_m w, an integral only when it has losses. */
 
 typedef struct sys_ctx {
     const model_params *p;
     int full;          /* 1: state i is integrated                         */
-    size_t q0;         /* index of the first quadrature state             */
+    size_t q_w2;       /* index of the integral of w^2                    */
+    int q_i2;          /* index of the integral of i^2 (full model), or -1*/
+    int q_gear;        /* index of the gear losses (lossy gearhead), or -1 */
     double f;          /* reflection factor: 1/eta_b back-driving, eta_f
                           when the motor side drives the output           */
     int backdrive;     /* 1 while the panel back-drives the motor          */
@@ -157,12 +163,11 @@ static int rhs(double t, const double *y, double *dy, void *params)
     dy[1] = wdot;
     if (c->full)
         dy[2] = -(p->R_tot * i + p->k_e * n * w) / p->L;
-    double *dq = dy + c->q0;
-    dq[Q_WIND] = p->R * i * i;
-    dq[Q_EXT] = p->R_ext * i * i;
-    dq[Q_VISC] = (p->F_out + p->F_r * n * n) * w * w;
-    dq[Q_COUL] = (p->T_out + n * p->T_r) * w;
-    dq[Q_GEAR] = (f - 1.0) * n * tau_m * w;
+    dy[c->q_w2] = w * w;
+    if (c->q_i2 >= 0)
+        dy[c->q_i2] = i * i;
+    if (c->q_gear >= 0)
+        dy[c->q_gear] = (f - 1.0) * n * tau_m * w;
     return 0;
 }
 
@@ -293,6 +298,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
         [EV_GEAR] = { ev_gear, 0 },
     };
     size_t nevents = (p->eta_b != 1.0 || p->eta_f != 1.0) ? EV_COUNT : EV_GEAR;
+    /* (the gear's mode matters only when it has losses) */
 
     memset(r, 0, sizeof *r);
     memset(&rc, 0, sizeof rc);
@@ -301,7 +307,11 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     r->deploy_time = r->latch_speed = NAN;
     rc.sys.p = p;
     rc.sys.full = (p->used == MODEL_FULL);
-    rc.sys.q0 = rc.sys.full ? 3 : 2;
+    int lossy = (p->eta_b != 1.0 || p->eta_f != 1.0);
+    size_t dim = rc.sys.full ? 3 : 2;
+    rc.sys.q_w2 = dim++;
+    rc.sys.q_i2 = rc.sys.full ? (int)dim++ : -1;
+    rc.sys.q_gear = lossy ? (int)dim++ : -1;
     rc.sys.backdrive = 1;
     rc.sys.f = 1.0 / p->eta_b;
     rc.r = r;
@@ -328,7 +338,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     rc.sys.backdrive = ev_gear(0.0, y, &rc.sys) >= 0.0;
     rc.sys.f = rc.sys.backdrive ? 1.0 / p->eta_b : p->eta_f;
 
-    ode_system sys = { rhs, rc.sys.q0 + Q_COUNT, rc.sys.q0, &rc.sys };
+    ode_system sys = { rhs, dim, rc.sys.full ? 3 : 2, &rc.sys };
     ode_options opt;
     ode_options_default(&opt);
     opt.rtol = p->rtol;
@@ -373,16 +383,18 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
         return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
 
     double J_kin = p->J_out + n * n * p->J_r;
-    const double *q = y + rc.sys.q0;
+    double w2 = y[rc.sys.q_w2];
+    double i2 = rc.sys.full ? y[rc.sys.q_i2]
+                            : w2 * (p->k_e * n / p->R_tot) * (p->k_e * n / p->R_tot);
     double a0 = p->th_pre - p->th0, a1 = p->th_pre - y[0];
     r->e_spring = 0.5 * p->k_s * (a0 * a0 - a1 * a1);
     r->e_kinetic = 0.5 * J_kin * y[1] * y[1];
     r->e_magnetic = rc.sys.full ? 0.5 * p->L * y[2] * y[2] : 0.0;
-    r->e_winding = q[Q_WIND];
-    r->e_external = q[Q_EXT];
-    r->e_viscous = q[Q_VISC];
-    r->e_coulomb = q[Q_COUL];
-    r->e_gear = q[Q_GEAR];
+    r->e_winding = p->R * i2;
+    r->e_external = p->R_ext * i2;
+    r->e_viscous = (p->F_out + p->F_r * n * n) * w2;
+    r->e_coulomb = (p->T_out + n * p->T_r) * (y[0] - p->th0);
+    r->e_gear = rc.sys.q_gear >= 0 ? y[rc.sys.q_gear] : 0.0;
     r->latch_ke = r->deployed ? r->e_kinetic : 0.0;
     double sum = r->e_kinetic + r->e_magnetic + r->e_winding + r->e_external + r->e_viscous
                  + r->e_coulomb + r->e_gear;
