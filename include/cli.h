@@ -29,6 +29,8 @@ typedef struct cli_options {
     int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */
     int help, version;
     int man_files, man_keys;       /* --print-man-files/-keys (the build) */
+    int list_presets;              /* --list-presets [KIND]                */
+    int list_kind;                 /* a preset_kind, or -1 for all         */
 } cli_options;
 
 /* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message. */
@@ -42,6 +44,10 @@ ds_status cli_default_design(char *buf, size_t len, diag *e);
 
 /* Load the design the options name, apply --set and --model, validate. */
 ds_status cli_load_design(const cli_options *o, design *d, diag *e);
+
+/* --list-presets: name, kind, source and key figures; returns the exit
+ * status (2 when a preset file does not load). */
+int cli_list_presets(const cli_options *o, FILE *out, FILE *err);
 
 /* Batch mode; returns the process exit status.  Results go to OUT,
  * messages to ERR. */

@@ -64,6 +64,11 @@ void design_notes(const design *d, diag_warnings *n);
 ds_status design_use_preset(design *d, const char *group, const char *name,
                             const char *near_file, const char *origin, diag *e);
 
+/* The same with the preset file PATH already found.  A preset file holds
+ * only its group (motor = { ... }; for a motor preset). */
+ds_status design_load_preset_file(design *d, const char *group, const char *path,
+                                  const char *name, const char *origin, diag *e);
+
 /* Check completeness and cross-key rules (required keys present, latch angle
  * beyond start angle, ...).  Errors name the key and where it was set. */
 ds_status design_validate(const design *d, diag *e);

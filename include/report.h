@@ -18,12 +18,14 @@ void report_run_warnings(const model_result *r, diag_warnings *w);
 void report_begin(FILE *out, report_format f, const char *design_name);
 
 /* One run.  DESIGN_W are the design's physics warnings, carried in every
- * JSON/CSV row; the text table prints them once in report_end. */
+ * JSON/CSV row; NOTES say which presets the parts came from and which values
+ * were derived (JSON rows carry them; the text table prints both once in
+ * report_end). */
 void report_run(FILE *out, report_format f, const model_result *r,
-                const diag_warnings *design_w);
+                const diag_warnings *design_w, const diag_warnings *notes);
 
 void report_end(FILE *out, report_format f, const diag_warnings *design_w,
-                const diag_warnings *runs_w);
+                const diag_warnings *runs_w, const diag_warnings *notes);
 
 /* Write S as a JSON string literal (with quotes). */
 void report_json_string(FILE *out, const char *s);

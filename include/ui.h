@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "cli.h"
+#include "preset.h"
 #include "sheet.h"
 
 /* What a key handler asks of the main loop (only the loop draws). */
@@ -22,7 +23,8 @@ typedef enum ui_mode {
     MODE_EDIT,      /* editing the value under the cursor in place      */
     MODE_PROMPT,    /* a line of input on the status line               */
     MODE_CONFIRM,   /* a y/n question on the status line                */
-    MODE_HELP       /* the key table                                    */
+    MODE_HELP,      /* the key table                                    */
+    MODE_PICKER     /* a preset list with type-to-filter                */
 } ui_mode;
 
 typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY } ui_prompt_kind;
@@ -33,6 +35,21 @@ typedef struct ui_line {
     char buf[1024];
     size_t len, pos;    /* bytes; the editor keeps to ASCII input         */
 } ui_line;
+
+/* The preset picker: the same list as --list-presets, filtered as typed. */
+typedef struct ui_picker {
+    preset_kind kind;
+    preset_info *list;       /* from preset_list()                       */
+    size_t n;
+    size_t *shown;           /* indices into list that match the filter  */
+    size_t nshown;
+    size_t sel;              /* index into shown                         */
+    char filter[64];
+} ui_picker;
+
+/* Recompute pk->shown from pk->filter (case-insensitive substring of the
+ * name or title). */
+void ui_picker_filter(ui_picker *pk);
 
 typedef struct ui_app {
     sheet sh;
@@ -48,6 +65,7 @@ typedef struct ui_app {
     int show_current;        /* third plot: i(t)                        */
     size_t top;              /* first sheet row shown                   */
     char default_path[1024]; /* the shipped default design's path       */
+    ui_picker picker;
 } ui_app;
 
 /* Key handlers: one table drives dispatch and the help screen. */
@@ -72,6 +90,8 @@ unsigned ui_dispatch(ui_app *app, int key);
 /* Keys in the other modes. */
 unsigned ui_line_key(ui_app *app, int key);
 unsigned ui_confirm_key(ui_app *app, int key);
+unsigned ui_picker_key(ui_app *app, int key);
+void ui_picker_close(ui_app *app);
 
 void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
 #if defined(__GNUC__)

@@ -25,7 +25,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
 {
     design d;
     diag e = { "" };
-    diag_warnings dw = { 0 }, rw = { 0 };
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     outfile traj = { 0 };
     int have_traj = 0, solver_failed = 0;
     ds_status s;
@@ -43,6 +43,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a\n", traj.fp);
     }
     design_physics_warnings(&d, &dw);
+    design_notes(&d, &notes);
     if (o->n_rext > 0) {
         nr = o->n_rext;
         memcpy(rexts, o->rext, nr * sizeof *rexts);
@@ -65,10 +66,10 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         }
         if (s != DS_OK)
             goto fail;
-        report_run(out, o->format, &r, &dw);
+        report_run(out, o->format, &r, &dw, &notes);
         report_run_warnings(&r, &rw);
     }
-    report_end(out, o->format, &dw, &rw);
+    report_end(out, o->format, &dw, &rw, &notes);
     if (have_traj) {
         have_traj = 0;
         if ((s = outfile_commit(&traj, &e)) != DS_OK)

@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "preset.h"
 #include "units.h"
 
 void cli_usage(FILE *out)
@@ -15,6 +16,7 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] [--rext LIST] [--set KEY=VALUE]...\n"
           "                 [--model full|reduced|auto] [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
+          "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
           "       deploysim --help | --version\n"
           "\n"
           "Size a passive speed damper (a geared DC motor shorted through R_ext) for a\n"
@@ -31,6 +33,8 @@ void cli_usage(FILE *out)
           "  --export FILE      write the effective design as a design file (atomic)\n"
           "  --force            let --export and --trajectory overwrite an existing file\n"
           "  --ascii            draw the screen with ASCII only\n"
+          "  --list-presets [K] list the vendor presets (motor, gearhead, panel) on the\n"
+          "                     search path; a design names one as motor = \"NAME\";\n"
           "\n"
           "Exit status: 0 success (a panel that does not deploy is a result), 1 solver\n"
           "failure, 2 bad usage or bad input.  See deploysim(1).\n", out);
@@ -90,6 +94,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
 {
     memset(o, 0, sizeof *o);
     o->trajectory_dt = 0.01;
+    o->list_kind = -1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         int bad = 0;
@@ -99,6 +104,13 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             o->help = 1;
         } else if (strcmp(a, "--version") == 0) {
             o->version = 1;
+        } else if (strcmp(a, "--list-presets") == 0) {
+            preset_kind k;
+            o->list_presets = 1;
+            if (i + 1 < argc && preset_kind_parse(argv[i + 1], &k) == 0) {
+                o->list_kind = (int)k;
+                i++;
+            }
         } else if (strcmp(a, "--print-man-files") == 0) {
             o->man_files = 1;
         } else if (strcmp(a, "--print-man-keys") == 0) {
@@ -202,4 +214,62 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
             return s;
     }
     return design_validate(d, e);
+}
+
+int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
+{
+    preset_info *list = NULL;
+    size_t n = 0;
+    diag e = { "" };
+    int status = 0;
+    ds_status s = preset_list(o->list_kind, o->design_path ? o->design_path : "", &list, &n, &e);
+    if (s != DS_OK) {
+        fprintf(err, "deploysim: %s\n", e.msg);
+        return diag_exit_code(s);
+    }
+    if (o->format == REPORT_TEXT)
+        fprintf(out, "%-26s %-9s %-32s %s\n", "name", "kind", "title", "key figures");
+    for (size_t k = 0; k < n; k++) {
+        const preset_info *p = &list[k];
+        if (p->error[0]) {
+            fprintf(err, "deploysim: %s\n", p->error);
+            status = 2;
+            continue;
+        }
+        if (o->format == REPORT_JSON) {
+            fputs("{\"name\":", out);
+            report_json_string(out, p->name);
+            fprintf(out, ",\"kind\":\"%s\",\"path\":", preset_kind_name(p->kind));
+            report_json_string(out, p->path);
+            fputs(",\"title\":", out);
+            report_json_string(out, p->title);
+            fputs(",\"source\":", out);
+            report_json_string(out, p->source);
+            if (p->kind == PRESET_MOTOR)
+                fprintf(out, ",\"terminal_resistance_ohm\":%.10g,\"torque_constant_n_m_a\":%.10g,"
+                        "\"inductance_h\":%.10g,\"rotor_inertia_kg_m2\":%.10g}\n",
+                        p->fig[0], p->fig[1], p->fig[2], p->fig[3]);
+            else if (p->kind == PRESET_GEARHEAD)
+                fprintf(out, ",\"ratio\":%.10g,\"efficiency\":%.10g,\"backdrive_efficiency\":%.10g}\n",
+                        p->fig[0], p->fig[1], p->fig[2]);
+            else
+                fprintf(out, ",\"inertia_kg_m2\":%.10g,\"mass_kg\":%.10g,\"hinge_friction_n_m_s_rad\":%.10g}\n",
+                        p->fig[0], p->fig[1], p->fig[2]);
+            continue;
+        }
+        char figs[160];
+        if (p->kind == PRESET_MOTOR)
+            snprintf(figs, sizeof figs, "R %.4g ohm, k_t %.4g mNm/A, L %.4g uH, J %.4g gcm^2",
+                     p->fig[0], p->fig[1] * 1e3, p->fig[2] * 1e6, p->fig[3] * 1e7);
+        else if (p->kind == PRESET_GEARHEAD)
+            snprintf(figs, sizeof figs, "ratio %.6g, efficiency %.3g, back-drive %.3g", p->fig[0],
+                     p->fig[1], p->fig[2]);
+        else
+            snprintf(figs, sizeof figs, "J %.4g kg m^2, mass %.4g kg", p->fig[0], p->fig[1]);
+        fprintf(out, "%-26s %-9s %-32.32s %s\n", p->name, preset_kind_name(p->kind), p->title, figs);
+        if (p->source[0])
+            fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);
+    }
+    free(list);
+    return status;
 }

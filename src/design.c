@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "outfile.h"
+#include "preset.h"
 #include "units.h"
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
@@ -540,6 +541,16 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
         const config_setting_t *g = config_setting_get_elem(root, (unsigned)i);
         const char *gname = config_setting_name(g);
         unsigned line = config_setting_source_line(g);
+        int pk = preset_kind_of_group(gname);
+        if (pk >= 0 && config_setting_type(g) == CONFIG_TYPE_STRING) {
+            /* motor = "faulhaber-2232u012sr"; */
+            char origin[DESIGN_ORIGIN_MAX];
+            snprintf(origin, sizeof origin, "%s:%u", name, line);
+            ds_status st = design_use_preset(d, gname, config_setting_get_string(g), name, origin, e);
+            if (st != DS_OK)
+                return st;
+            continue;
+        }
         if (!config_setting_is_group(g)) {
             const char *home = key_elsewhere("", gname, buf);
             if (home)
@@ -556,9 +567,25 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
             return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (the groups are motor, gearbox, panel, "
                              "spring, deployment, circuit, simulation)", name, line, gname);
         }
+        const config_setting_t *ps = pk >= 0 ? config_setting_get_member(g, "preset") : NULL;
+        if (ps) {
+            /* motor = { preset = "..."; terminal_resistance = "4.3 ohm"; }: the
+             * preset first, the group's own keys override it */
+            unsigned pl = config_setting_source_line(ps);
+            char origin[DESIGN_ORIGIN_MAX];
+            if (config_setting_type(ps) != CONFIG_TYPE_STRING)
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s.preset: expected a preset name in quotes", name,
+                                 pl, gname);
+            snprintf(origin, sizeof origin, "%s:%u", name, pl);
+            ds_status st = design_use_preset(d, gname, config_setting_get_string(ps), name, origin, e);
+            if (st != DS_OK)
+                return st;
+        }
         for (int j = 0; j < config_setting_length(g); j++) {
             const config_setting_t *s = config_setting_get_elem(g, (unsigned)j);
             const char *kname = config_setting_name(s);
+            if (ps && strcmp(kname, "preset") == 0)
+                continue;
             int id = settings_find(gname, kname);
             if (id == SETTINGS_NONE) {
                 const char *sug = key_elsewhere(gname, kname, buf);
@@ -783,6 +810,20 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
         }
         *o = '\0';
     }
+    /* --set motor=NAME or --set motor.preset=NAME selects a preset */
+    char grp[32];
+    size_t kl = strlen(key);
+    if (kl > 7 && strcmp(key + kl - 7, ".preset") == 0 && kl - 7 < sizeof grp) {
+        snprintf(grp, sizeof grp, "%.*s", (int)(kl - 7), key);
+        if (preset_kind_of_group(grp) >= 0)
+            key = grp;
+    }
+    if (preset_kind_of_group(key) >= 0) {
+        ds_status st = design_use_preset(d, key, value, d->path, "--set", e);
+        if (st != DS_OK)
+            return diag_fail(e, st, "--set %s: %s", assignment, e->msg);
+        return DS_OK;
+    }
     int id = settings_find_dotted(key);
     if (id == SETTINGS_NONE) {
         const char *dot = strchr(key, '.'), *sug = NULL;
@@ -807,6 +848,93 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
     assign(d, (settings_id)id, num, txt, "--set");
     return DS_OK;
+}
+
+/* ---- presets -------------------------------------------------------------- */
+
+ds_status design_load_preset_file(design *d, const char *group, const char *path,
+                                  const char *name, const char *origin, diag *e)
+{
+    static int depth; /* a preset naming a preset: stop loops */
+    int kind = preset_kind_of_group(group);
+    design *p = NULL, *next = NULL;
+    ds_status st = DS_OK;
+    char key[96];
+    if (kind < 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s: %s: no presets for this group", origin, group);
+    if (depth >= 4)
+        return diag_fail(e, DS_ERR_INPUT, "%s: presets name each other too deeply (at %s)", origin, path);
+    p = malloc(sizeof *p);
+    next = malloc(sizeof *next);
+    if (!p || !next) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+    design_init(p);
+    depth++;
+    st = design_load(p, path, e);
+    depth--;
+    if (st != DS_OK)
+        goto cleanup;
+    for (int i = 0; i < S_COUNT; i++)
+        if (p->given[i] && strcmp(info((settings_id)i)->group, group) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s: %s: a %s preset holds only %s = { ... }", p->origin[i],
+                           key_of((settings_id)i, key), preset_kind_name((preset_kind)kind), group);
+            goto cleanup;
+        }
+    /* the group starts over from its defaults, then takes the preset's keys
+     * (p was loaded onto defaults, so its not-given keys are the defaults) */
+    *next = *d;
+    for (int i = 0; i < S_COUNT; i++) {
+        if (strcmp(info((settings_id)i)->group, group) != 0)
+            continue;
+        next->num[i] = p->num[i];
+        memcpy(next->text[i], p->text[i], DESIGN_TEXT_MAX);
+        next->given[i] = p->given[i];
+        if (p->given[i])
+            snprintf(next->origin[i], DESIGN_ORIGIN_MAX, "preset %s (%.280s)", name, p->origin[i]);
+        else
+            next->origin[i][0] = '\0';
+    }
+    snprintf(next->preset[kind], sizeof next->preset[kind], "%s", name);
+    *d = *next;
+cleanup:
+    free(p);
+    free(next);
+    return st;
+}
+
+ds_status design_use_preset(design *d, const char *group, const char *name,
+                            const char *near_file, const char *origin, diag *e)
+{
+    char path[PRESET_PATH_MAX];
+    int kind = preset_kind_of_group(group);
+    if (kind < 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s: %s: no presets for this group", origin, group);
+    diag fe = { "" };
+    if (preset_find((preset_kind)kind, name, near_file, path, sizeof path, &fe) != DS_OK)
+        return diag_fail(e, DS_ERR_INPUT, "%s: %s: %s", origin, group, fe.msg);
+    return design_load_preset_file(d, group, path, name, origin, e);
+}
+
+void design_notes(const design *d, diag_warnings *n)
+{
+    static const settings_id sources[PRESET_KINDS] = { S_MOTOR_SOURCE, S_GEAR_SOURCE, S_PANEL_SOURCE };
+    for (int k = 0; k < PRESET_KINDS; k++) {
+        if (!d->preset[k][0])
+            continue;
+        const char *src = d->text[sources[k]];
+        diag_warn(n, "%s: preset %s%s%s", preset_kind_group((preset_kind)k), d->preset[k],
+                  src[0] ? "; source: " : "", src);
+    }
+    for (int i = 0; i < S_COUNT; i++) {
+        char how[200], val[64], key[96];
+        if (!design_derivation(d, (settings_id)i, how, sizeof how))
+            continue;
+        design_format_value(d, (settings_id)i, val, sizeof val);
+        diag_warn(n, "%s = %s %s, derived %s", key_of((settings_id)i, key), val,
+                  info((settings_id)i)->display_unit, how);
+    }
 }
 
 /* ---- validation and warnings --------------------------------------------- */
@@ -1041,6 +1169,10 @@ ds_status design_write(const design *d, FILE *out, diag *e)
           "# value carries its own unit (\"4.09 ohm\", \"1.68 mV/rpm\", \"90 deg\").\n", out);
     for (int g = 0; settings_groups[g]; g++) {
         fprintf(out, "\n%s = {\n", settings_groups[g]);
+        int pk = preset_kind_of_group(settings_groups[g]);
+        if (pk >= 0 && d->preset[pk][0])
+            fprintf(out, "    # from preset \"%s\" (written out in full, so this file stands alone)\n",
+                    d->preset[pk]);
         for (int i = 0; i < S_COUNT; i++)
             if (strcmp(settings_table[i].group, settings_groups[g]) == 0)
                 write_setting(d, (settings_id)i, out);

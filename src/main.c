@@ -31,6 +31,8 @@ int main(int argc, char **argv)
         ui_keys_write_man(stdout);
         return 0;
     }
+    if (o.list_presets)
+        return cli_list_presets(&o, stdout, stderr);
     if (o.batch)
         return batch_main(&o, stdout, stderr);
     return ui_main(&o);

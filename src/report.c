@@ -101,7 +101,7 @@ static const char *outcome_word(model_outcome o)
 }
 
 void report_run(FILE *out, report_format f, const model_result *r,
-                const diag_warnings *design_w)
+                const diag_warnings *design_w, const diag_warnings *notes)
 {
     diag_warnings rw = { 0 };
     report_run_warnings(r, &rw);
@@ -145,6 +145,11 @@ void report_run(FILE *out, report_format f, const model_result *r,
             if (k) fputc(',', out);
             report_json_string(out, k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n]);
         }
+        fputs("],\"notes\":[", out);
+        for (size_t k = 0; k < notes->n; k++) {
+            if (k) fputc(',', out);
+            report_json_string(out, notes->msg[k]);
+        }
         fputs("]}\n", out);
         break;
     case REPORT_CSV:
@@ -179,10 +184,12 @@ void report_run(FILE *out, report_format f, const model_result *r,
 }
 
 void report_end(FILE *out, report_format f, const diag_warnings *design_w,
-                const diag_warnings *runs_w)
+                const diag_warnings *runs_w, const diag_warnings *notes)
 {
     if (f != REPORT_TEXT)
         return;
+    for (size_t k = 0; k < notes->n; k++)
+        fprintf(out, "note: %s\n", notes->msg[k]);
     for (size_t k = 0; k < design_w->n; k++)
         fprintf(out, "warning: %s\n", design_w->msg[k]);
     for (size_t k = 0; k < runs_w->n; k++)

@@ -460,6 +460,53 @@ static void draw_help(ui_app *app, int h, int w)
         put_clipped(h - 1, 2, w - 3, "While editing: Enter accepts, Esc cancels, Ctrl-U clears.");
 }
 
+static void draw_picker(ui_app *app, int h, int w)
+{
+    const ui_picker *pk = &app->picker;
+    int bw = w - 4 < 96 ? w - 4 : 96, bh = h - 4;
+    int x0 = (w - bw) / 2, y0 = 2;
+    char buf[400];
+    attrset(role_attr(CR_TITLE));
+    for (int y = y0; y < y0 + bh; y++)
+        mvhline(y, x0, ' ', bw);
+    snprintf(buf, sizeof buf, " %s presets  filter: %s_   (Enter takes, Esc cancels)",
+             preset_kind_name(pk->kind), pk->filter);
+    put_clipped(y0, x0, bw, buf);
+    attrset(A_NORMAL);
+    int rows = bh - 2;
+    size_t top = pk->sel >= (size_t)rows ? pk->sel - (size_t)rows + 1 : 0;
+    for (int r = 0; r < rows; r++) {
+        int y = y0 + 1 + r;
+        attrset(role_attr(CR_NORMAL));
+        mvhline(y, x0, ' ', bw);
+        size_t k = top + (size_t)r;
+        if (k >= pk->nshown)
+            continue;
+        const preset_info *p = &pk->list[pk->shown[k]];
+        char figs[160];
+        if (p->kind == PRESET_MOTOR)
+            snprintf(figs, sizeof figs, "R %.4g ohm  k_t %.4g mNm/A  L %.4g uH  J %.4g gcm^2", p->fig[0],
+                     p->fig[1] * 1e3, p->fig[2] * 1e6, p->fig[3] * 1e7);
+        else if (p->kind == PRESET_GEARHEAD)
+            snprintf(figs, sizeof figs, "ratio %.6g  efficiency %.3g", p->fig[0], p->fig[1]);
+        else
+            snprintf(figs, sizeof figs, "J %.4g kg m^2  mass %.4g kg", p->fig[0], p->fig[1]);
+        snprintf(buf, sizeof buf, " %-24s %-30.30s %s", p->name, p->title, figs);
+        attrset(role_attr(k == pk->sel ? CR_CURSOR : CR_NORMAL));
+        put_clipped(y, x0, bw, buf);
+    }
+    attrset(role_attr(CR_TITLE));
+    mvhline(y0 + bh - 1, x0, ' ', bw);
+    if (pk->nshown > 0) {
+        const preset_info *p = &pk->list[pk->shown[pk->sel]];
+        snprintf(buf, sizeof buf, " source: %s", p->source[0] ? p->source : "(none given)");
+        put_clipped(y0 + bh - 1, x0, bw, buf);
+    } else {
+        put_clipped(y0 + bh - 1, x0, bw, " nothing matches");
+    }
+    attrset(A_NORMAL);
+}
+
 static void draw(ui_app *app)
 {
     int h, w;
@@ -490,6 +537,8 @@ static void draw(ui_app *app)
     draw_sheet(app, 1, h - 3, sw); /* last: it may place the edit cursor */
     if (app->mode == MODE_PROMPT)
         draw_status(app, h - 1, w);
+    if (app->mode == MODE_PICKER)
+        draw_picker(app, h, w);
     refresh();
 }
 
@@ -586,12 +635,15 @@ int ui_main(const cli_options *o)
         case MODE_PROMPT: flags = ui_line_key(&app, ch); break;
         case MODE_CONFIRM: flags = ui_confirm_key(&app, ch); break;
         case MODE_HELP: app.mode = MODE_NORMAL; flags = UI_REDRAW; break;
+        case MODE_PICKER: flags = ui_picker_key(&app, ch); break;
         }
         if (flags & UI_QUIT)
             break;
     }
     endwin();
     delscreen(scr);
+    if (app.mode == MODE_PICKER)
+        ui_picker_close(&app);
     sheet_free(&app.sh);
     if (saved_recovery && caught != SIGHUP)
         fprintf(stderr, "deploysim: unsaved changes were written to %s\n", recov);

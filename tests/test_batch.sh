@@ -90,7 +90,11 @@ else no "trajectory_runs_from_rest_to_the_latch" "$(cat "$T/pyerr")"; fi
 # -- export -----------------------------------------------------------------
 "$D" --batch --rext 23.7 --set panel.inertia="0.2 kg m^2" --export "$T/exp.cfg" --format json >"$T/a" 2>&1; rc=$?
 "$D" --batch "$T/exp.cfg" --format json >"$T/b" 2>&1
+# identical results; the notes (which presets the values came from) are
+# comments in the exported file, which stands alone
+sed -i 's/,"notes":\[.*\]}$/}/' "$T/a" "$T/b"
 check "export_loads_back_to_the_identical_result" sh -c "[ $rc -eq 0 ] && cmp -s '$T/a' '$T/b'"
+check "export_says_which_preset_each_group_came_from" grep -q '# from preset "faulhaber-2232u012sr"' "$T/exp.cfg"
 cp "$T/exp.cfg" "$T/exp.orig"
 "$D" --batch --export "$T/exp.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "export_refuses_to_overwrite_without_force" sh -c "[ $rc -eq 2 ] && cmp -s '$T/exp.cfg' '$T/exp.orig' && grep -q -- '--force' '$T/err'"
@@ -143,4 +147,22 @@ assert "2*pi" in w and "back_emf_constant" in w, w
 assert "energy balance" in w, w
 ' "$T/paper" 2>"$T/pyerr"; then ok "paper_values_warn_about_the_2pi_in_k_e_and_the_energy_balance"
 else no "paper_values_warn_about_the_2pi_in_k_e_and_the_energy_balance" "$(cat "$T/pyerr")"; fi
+# -- presets ----------------------------------------------------------------
+"$D" --list-presets --format json >"$T/presets" 2>"$T/err"; rc=$?
+if [ $rc -eq 0 ] && py '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+kinds = {r["kind"] for r in rows}
+assert kinds == {"motor", "gearhead", "panel"}, kinds
+m = [r for r in rows if r["name"] == "faulhaber-2232u012sr"][0]
+assert abs(m["terminal_resistance_ohm"] - 4.09) < 1e-12 and abs(m["torque_constant_n_m_a"] - 0.016) < 1e-15
+assert all(r["source"] for r in rows)
+' "$T/presets" 2>"$T/pyerr"; then ok "list_presets_gives_name_kind_source_and_figures"
+else no "list_presets_gives_name_kind_source_and_figures" "$(cat "$T/err" "$T/pyerr")"; fi
+"$D" --list-presets gearhead >"$T/out" 2>&1
+check "list_presets_filters_by_kind" sh -c "grep -q faulhaber-22-7-159 '$T/out' && ! grep -q maxon '$T/out'"
+"$D" --batch --format json --set motor=maxon-re25-118752 >"$T/out" 2>&1; rc=$?
+check "set_selects_a_motor_preset" sh -c "[ $rc -eq 0 ] && grep -q 'preset maxon-re25-118752' '$T/out'"
+"$D" --batch --set motor=no-such-motor >/dev/null 2>"$T/err"; rc=$?
+check "unknown_preset_is_exit_2_naming_the_search_path" sh -c "[ $rc -eq 2 ] && grep -q 'looked in' '$T/err'"
 exit 0

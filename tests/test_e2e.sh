@@ -45,6 +45,22 @@ want=$(python3 -c 'import json,sys; print("%.5g" % json.loads(open(sys.argv[1]).
 if [ -n "$want" ] && [ "$d1" = "$want" ]; then ok "screen_deploy_time_equals_batch_mode"
 else no "screen_deploy_time_equals_batch_mode" "screen $d1, batch $want"; fi
 
+# the motor picker lists exactly what --list-presets lists
+tmux send-keys -t "$S" m
+wait_for 'motor presets' >/dev/null
+"$D" --list-presets motor --format json >"$T/presets.json" 2>/dev/null
+missing=$(python3 -c '
+import json, sys
+names = [json.loads(l)["name"] for l in open(sys.argv[1])]
+screen = open(sys.argv[2]).read()
+rows = [l for l in screen.splitlines() if any(n in l for n in names)]
+print(" ".join(n for n in names if n not in screen) or ("" if len(rows) == len(names) else "extra rows"))
+' "$T/presets.json" "$T/screen")
+if [ -s "$T/presets.json" ] && [ -z "$missing" ]; then ok "motor_picker_lists_what_list_presets_lists"
+else no "motor_picker_lists_what_list_presets_lists" "missing: $missing"; fi
+tmux send-keys -t "$S" Escape
+wait_for 'cancelled' >/dev/null
+
 # write: w, clear the offered name, type ours, Enter
 tmux send-keys -t "$S" w
 wait_for 'write to:' >/dev/null
@@ -52,7 +68,10 @@ tmux send-keys -t "$S" C-u "$T/written.cfg" Enter
 wait_for 'wrote ' >/dev/null
 if [ -f "$T/written.cfg" ]; then ok "w_writes_the_design"; else no "w_writes_the_design" "$(cat "$T/screen")"; fi
 "$D" --batch "$T/written.cfg" --format json >"$T/back.json" 2>&1
-if cmp -s "$T/batch.json" "$T/back.json"; then ok "written_design_loads_back_to_the_same_result"
+# the same results; only the notes differ (the written file stands alone: it
+# names its presets in comments, with every value written out)
+strip_notes() { sed 's/,"notes":\[.*\]}$/}/' "$1"; }
+if [ "$(strip_notes "$T/batch.json")" = "$(strip_notes "$T/back.json")" ]; then ok "written_design_loads_back_to_the_same_result"
 else no "written_design_loads_back_to_the_same_result" "$(cat "$T/batch.json" "$T/back.json")"; fi
 
 # resize at any moment
