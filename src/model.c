@@ -130,12 +130,36 @@ typedef struct sys_ctx {
     double f;          /* reflection factor: 1/eta_b back-driving, eta_f
                           when the motor side drives the output           */
     int backdrive;     /* 1 while the panel back-drives the motor          */
+    /* constants of the right-hand side, set by set_mode() */
+    double s0;         /* k_s th_pre - T_out                               */
+    double c_i;        /* reduced model: i = c_i w, c_i = -k_e n / R_tot    */
+    double q0, q_w;    /* q = q0 + q_w w - k_t i: T_r and F_r n            */
+    double fn;         /* f n                                              */
+    double inv_j;      /* 1 / (J_out + f n^2 J_r)                          */
+    double e_w, e_i;   /* full model: di/dt = e_w w + e_i i                */
 } sys_ctx;
+
+/* Fix the gear's mode (back-driven or driving) and the constants. */
+static void set_mode(sys_ctx *c, int backdrive)
+{
+    const model_params *p = c->p;
+    c->backdrive = backdrive;
+    c->f = backdrive ? 1.0 / p->eta_b : p->eta_f;
+    c->s0 = p->k_s * p->th_pre - p->T_out;
+    c->c_i = -p->k_e * p->n / p->R_tot;
+    c->q0 = p->T_r;
+    c->q_w = p->F_r * p->n;
+    c->fn = c->f * p->n;
+    c->inv_j = 1.0 / (p->J_out + c->f * p->n * p->n * p->J_r);
+    if (c->full) {
+        c->e_w = -p->k_e * p->n / p->L;
+        c->e_i = -p->R_tot / p->L;
+    }
+}
 
 static double current_of(const sys_ctx *c, const double *y)
 {
-    const model_params *p = c->p;
-    return c->full ? y[2] : -p->k_e * p->n * y[1] / p->R_tot;
+    return c->full ? y[2] : c->c_i * y[1];
 }
 
 /* The output-side torque balance: S = spring - output friction, q = the
@@ -145,29 +169,28 @@ static void torques(const sys_ctx *c, const double *y, double i, double *S, doub
 {
     const model_params *p = c->p;
     double w = y[1];
-    *S = p->k_s * (p->th_pre - y[0]) - p->F_out * w - p->T_out;
-    *q = p->F_r * p->n * w + p->T_r - p->k_t * i;
+    *S = c->s0 - p->k_s * y[0] - p->F_out * w;
+    *q = c->q0 + c->q_w * w - p->k_t * i;
 }
 
 static int rhs(double t, const double *y, double *dy, void *params)
 {
     (void)t;
     const sys_ctx *c = params;
-    const model_params *p = c->p;
     double w = y[1], i = current_of(c, y), S, q;
     torques(c, y, i, &S, &q);
-    double n = p->n, f = c->f;
-    double wdot = (S - f * n * q) / (p->J_out + f * n * n * p->J_r);
-    double tau_m = p->J_r * n * wdot + q;
+    double wdot = (S - c->fn * q) * c->inv_j;
     dy[0] = w;
     dy[1] = wdot;
     if (c->full)
-        dy[2] = -(p->R_tot * i + p->k_e * n * w) / p->L;
+        dy[2] = c->e_w * w + c->e_i * i;
     dy[c->q_w2] = w * w;
     if (c->q_i2 >= 0)
         dy[c->q_i2] = i * i;
-    if (c->q_gear >= 0)
-        dy[c->q_gear] = (f - 1.0) * n * tau_m * w;
+    if (c->q_gear >= 0) {
+        double tau_m = c->p->J_r * c->p->n * wdot + q;
+        dy[c->q_gear] = (c->f - 1.0) * c->p->n * tau_m * w;
+    }
     return 0;
 }
 
@@ -220,8 +243,7 @@ static int on_event(int index, double t, double *y, void *user)
     case EV_STALL:
         return ODE_EVENT_STOP;
     case EV_GEAR:
-        rc->sys.backdrive = !rc->sys.backdrive;
-        rc->sys.f = rc->sys.backdrive ? 1.0 / rc->sys.p->eta_b : rc->sys.p->eta_f;
+        set_mode(&rc->sys, !rc->sys.backdrive);
         rc->r->mode_switches++;
         return ODE_EVENT_RESTART;
     default:
@@ -234,12 +256,28 @@ static int on_event(int index, double t, double *y, void *user)
 static double interior_max(const ode_dense *d, size_t idx, double sign)
 {
     double a = d->t0, b = d->t1;
-    if (!(sign * ode_dense_deriv1(d, idx, a) > 0 && sign * ode_dense_deriv1(d, idx, b) < 0))
+    double da = sign * ode_dense_deriv1(d, idx, a), db;
+    if (!(da > 0) || !((db = sign * ode_dense_deriv1(d, idx, b)) < 0))
         return -HUGE_VAL;
-    for (int it = 0; it < 60 && b - a > 1e-13 * fmax(1.0, fabs(b)); it++) {
-        double m = 0.5 * (a + b);
-        if (sign * ode_dense_deriv1(d, idx, m) > 0) a = m;
-        else b = m;
+    /* the root of the derivative by the Illinois variant of regula falsi */
+    int side = 0;
+    for (int it = 0; it < 100 && b - a > 1e-14 * fmax(1.0, fabs(b)); it++) {
+        double m = b - db * (b - a) / (db - da);
+        if (!(m > a && m < b))
+            m = 0.5 * (a + b);
+        double dm = sign * ode_dense_deriv1(d, idx, m);
+        if (dm > 0) {
+            a = m;
+            da = dm;
+            if (side == 1) db *= 0.5;
+            side = 1;
+        } else {
+            b = m;
+            db = dm;
+            if (side == -1) da *= 0.5;
+            side = -1;
+            if (dm == 0) break;
+        }
     }
     return sign * ode_dense_eval1(d, idx, 0.5 * (a + b));
 }
@@ -312,8 +350,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     rc.sys.q_w2 = dim++;
     rc.sys.q_i2 = rc.sys.full ? (int)dim++ : -1;
     rc.sys.q_gear = lossy ? (int)dim++ : -1;
-    rc.sys.backdrive = 1;
-    rc.sys.f = 1.0 / p->eta_b;
+    set_mode(&rc.sys, 1);
     rc.r = r;
     rc.dt = dt;
     rc.sample = sample;
@@ -335,8 +372,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     }
     /* The motor side is back-driven at the start unless the rotor's own
      * friction would have to be overcome from the output (ev_gear > 0). */
-    rc.sys.backdrive = ev_gear(0.0, y, &rc.sys) >= 0.0;
-    rc.sys.f = rc.sys.backdrive ? 1.0 / p->eta_b : p->eta_f;
+    set_mode(&rc.sys, ev_gear(0.0, y, &rc.sys) >= 0.0);
 
     ode_system sys = { rhs, dim, rc.sys.full ? 3 : 2, &rc.sys };
     ode_options opt;
