@@ -44,25 +44,34 @@ TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 TEST_BIN = $(TESTS:%=$(BUILD)/tests/%)
 
 ifeq ($(SAN),1)
-PROG = deploysim-san
+PROG ?= deploysim-san
 else
-PROG = deploysim
+PROG ?= deploysim
 endif
 
 # Debian packages each target needs (checked with dpkg, installed when root).
 PKGS_BUILD = gcc make pkg-config libconfig-dev libncurses-dev
-PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux python3
+PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux python3 procps
 PKGS_BENCH = $(PKGS_BUILD) libgsl-dev
 
-.PHONY: all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man
+SHELL = /bin/sh
+.PHONY: FORCE all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man
 
-all: $(if $(wildcard $(MAIN_SRC)),$(PROG),$(CORE_OBJ))
+all: $(PROG)
 
 $(PROG): $(MAIN_OBJ) $(CORE_OBJ) $(UI_OBJ)
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(BUILD)/%.o: src/%.c $(wildcard include/*.h) | $(BUILD)
+$(BUILD)/%.o: src/%.c $(wildcard include/*.h) $(BUILD)/config.stamp | $(BUILD)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c -o $@ $<
+
+# Rebuild when the configuration compiled in (the share directory, the
+# flags) changes, e.g. make install PREFIX=/usr after a plain make.
+$(BUILD)/config.stamp: FORCE | $(BUILD)
+	@echo '$(SHAREDIR) $(CC) $(CFLAGS) $(CPPFLAGS)' > $@.new
+	@if cmp -s $@.new $@; then rm -f $@.new; else mv $@.new $@; fi
+
+FORCE:
 
 $(BUILD) $(BUILD)/tests:
 	mkdir -p $@
@@ -98,7 +107,7 @@ check: deps-check
 	@$(MAKE) --no-print-directory test-bin
 	@sh tests/run.sh $(BUILD) $(PROG) $(TESTS)
 
-test-bin: $(if $(wildcard $(MAIN_SRC)),$(PROG)) $(TEST_BIN)
+test-bin: $(PROG) $(TEST_BIN)
 
 bench: deps-bench
 	@$(MAKE) --no-print-directory -C bench
@@ -110,11 +119,13 @@ man: $(PROG)
 	sh man/gen.sh ./$(PROG) $(VERSION) /usr/local/share/deploysim > man/deploysim.1.tmp
 	mv man/deploysim.1.tmp man/deploysim.1
 
-install: $(if $(wildcard $(MAIN_SRC)),$(PROG),$(CORE_OBJ))
+install: $(PROG)
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(SHAREDIR) $(DESTDIR)$(MANDIR)
 	install -m 755 $(PROG) $(DESTDIR)$(BINDIR)/deploysim
-	install -m 644 man/deploysim.1 $(DESTDIR)$(MANDIR)/deploysim.1
+	sed 's|/usr/local/share/deploysim|$(SHAREDIR)|g' man/deploysim.1 > $(DESTDIR)$(MANDIR)/deploysim.1
+	chmod 644 $(DESTDIR)$(MANDIR)/deploysim.1
 	cp -R configs/. $(DESTDIR)$(SHAREDIR)/
+	find $(DESTDIR)$(SHAREDIR) -type d -exec chmod 755 {} +
 	find $(DESTDIR)$(SHAREDIR) -type f -exec chmod 644 {} +
 
 uninstall:

@@ -29,7 +29,7 @@ deploy_of() { summary | sed -E 's/.*deploy ([0-9.e+-]+) s.*/\1/'; }
 
 cd "$T" || exit 1
 tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
-    "LANG=C.UTF-8 '$D' '$OLDPWD/configs/default.cfg'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+    "stty -g >'$T/stty.before'; LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; echo \"EXIT=\$?\" >'$T/exit'; stty -g >'$T/stty.after'; sleep 30"
 if wait_for 'deploy [0-9]'; then ok "screen_opens_on_the_default_design"
 else no "screen_opens_on_the_default_design" "$(cat "$T/screen")"; fi
 r0=$(rext_of); d0=$(deploy_of)
@@ -94,4 +94,47 @@ tmux send-keys -t "$S" q
 i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
 if grep -q 'EXIT=0' "$T/exit" 2>/dev/null; then ok "q_gives_the_shell_back_with_status_0"
 else no "q_gives_the_shell_back_with_status_0" "$(cat "$T/exit" 2>/dev/null) $(screen)"; fi
+sleep 0.2
+if [ -s "$T/stty.before" ] && cmp -s "$T/stty.before" "$T/stty.after"; then ok "terminal_modes_are_restored_after_q"
+else no "terminal_modes_are_restored_after_q"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
+# every terminal type users log in with, with and without colour
+for term in xterm screen tmux-256color vt100 linux; do
+    rm -f "$T/exit"
+    tmux -f /dev/null new-session -d -s "t-$term" -x 80 -y 24 \
+        "TERM=$term NO_COLOR=$([ $term = vt100 ] && echo 1) '$D' '$OLDPWD/configs/default.cfg'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+    S="t-$term"
+    if wait_for 'deploy [0-9]'; then
+        tmux send-keys -t "$S" q
+        i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+    fi
+    if grep -q 'EXIT=0' "$T/exit" 2>/dev/null; then ok "runs_and_quits_on_TERM_$term"
+    else no "runs_and_quits_on_TERM_$term" "$(cat "$T/screen")"; fi
+    tmux kill-session -t "$S" 2>/dev/null
+done
+
+# a dropped connection (SIGHUP) with unsaved changes leaves a recovery file,
+# and the next start says where it is
+rm -f "$T/exit"
+S="hup"
+tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
+    "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+wait_for 'deploy [0-9]' >/dev/null
+tmux send-keys -t "$S" + +
+wait_for 'R_ext 52 ' >/dev/null
+pane=$(tmux display-message -p -t "$S" '#{pane_pid}')
+pid=$(pgrep -P "$pane" 2>/dev/null | head -n 1)
+[ -n "$pid" ] && kill -HUP "$pid"
+i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+rec="$T/state/deploysim/recovery.cfg"
+if [ -f "$rec" ] && "$D" --batch "$rec" --format json 2>/dev/null | grep -q '"r_ext_ohm":52,'; then
+    ok "sighup_writes_the_unsaved_design_to_the_recovery_file"
+else no "sighup_writes_the_unsaved_design_to_the_recovery_file" "pid=$pid $(ls -R "$T/state" 2>&1)"; fi
+tmux kill-session -t "$S" 2>/dev/null
+S="again"
+tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
+    "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
+if wait_for 'recovery.cfg'; then ok "the_next_start_says_where_the_recovery_file_is"
+else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
 exit 0
