@@ -18,6 +18,10 @@ int preset_kind_parse(const char *s, preset_kind *k); /* name, group or folder  
 #define PRESET_MAX_ROOTS 4
 #define PRESET_PATH_MAX 1024
 
+/* The configs/ folder next to the running program (BUF, LEN); -1 when the
+ * program's own path cannot be read. */
+int preset_program_configs(char *buf, size_t len);
+
 /* The search path, first match wins: the design file's folder (when
  * NEAR_FILE is not ""), $XDG_CONFIG_HOME/deploysim (~/.config/deploysim),
  * the installed share/deploysim, and configs/ next to the program.  Returns

@@ -46,6 +46,10 @@ int units_parse(const char *text, units_dim dim, double *si, char *err, size_t e
  * that DIM accepts a bare number (angles do not).  Returns 0 or -1 + ERR. */
 int units_accept_bare(double value, units_dim dim, double *si, char *err, size_t errlen);
 
+/* printf("%.*g", PREC, V) with '.' as the decimal point whatever the
+ * locale says (design files are read back with '.'). */
+void units_format_c(double v, int prec, char *buf, size_t len);
+
 /* The SI unit printed for DIM ("ohm", "V s/rad", ...; "" for DIM_NONE). */
 const char *units_si_name(units_dim dim);
 

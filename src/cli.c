@@ -170,17 +170,11 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
 
 ds_status cli_default_design(char *buf, size_t len, diag *e)
 {
-    char exe[PATH_MAX];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n > 0) {
-        exe[n] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = '\0';
-            snprintf(buf, len, "%s/configs/default.cfg", exe);
-            if (access(buf, R_OK) == 0)
-                return DS_OK;
-        }
+    char dir[PATH_MAX];
+    if (preset_program_configs(dir, sizeof dir) == 0) {
+        snprintf(buf, len, "%s/default.cfg", dir);
+        if (access(buf, R_OK) == 0)
+            return DS_OK;
     }
     snprintf(buf, len, "%s/default.cfg", DEPLOYSIM_SHAREDIR);
     if (access(buf, R_OK) == 0)

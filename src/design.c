@@ -55,20 +55,6 @@ static const char *where(const design *d, settings_id id)
     return d->given[id] && d->origin[id][0] ? d->origin[id] : "default";
 }
 
-/* printf("%.*g") with '.' as the decimal point whatever LC_NUMERIC says. */
-static void format_c(double v, int prec, char *buf, size_t len)
-{
-    snprintf(buf, len, "%.*g", prec, v);
-    const char *dp = localeconv()->decimal_point;
-    if (dp[0] == '.' && dp[1] == '\0')
-        return;
-    char *at = strstr(buf, dp);
-    if (at) {
-        size_t dl = strlen(dp);
-        *at = '.';
-        memmove(at + 1, at + dl, strlen(at + dl) + 1);
-    }
-}
 
 /* Check V (SI) against ID's range (and wholeness for a count).  Returns 0,
  * or -1 with WHY: "1.2 is out of range (0, 1]", "20 H is out of range
@@ -1093,7 +1079,7 @@ static void exact_value(settings_id id, double v, char *buf, size_t len)
     }
     if (s->dim == DIM_ANGLE) {
         /* "90 deg" when it reads back exactly, else radians */
-        format_c(v / UNITS_DEG, 15, num, sizeof num);
+        units_format_c(v / UNITS_DEG, 15, num, sizeof num);
         snprintf(buf, len, "\"%s deg\"", num);
         char text[80];
         snprintf(text, sizeof text, "%s deg", num);
@@ -1102,7 +1088,7 @@ static void exact_value(settings_id id, double v, char *buf, size_t len)
         units_format_roundtrip(v, num, sizeof num);
         snprintf(text, sizeof text, "%s rad", num);
         if (!(units_parse(text, DIM_ANGLE, &back, err, sizeof err) == 0 && memcmp(&back, &v, sizeof v) == 0))
-            format_c(v, 17, num, sizeof num);
+            units_format_c(v, 17, num, sizeof num);
         snprintf(buf, len, "\"%s rad\"", num);
         return;
     }

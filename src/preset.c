@@ -57,6 +57,21 @@ static void add_root(char roots[][PRESET_PATH_MAX], size_t *n, size_t max, const
     snprintf(roots[(*n)++], PRESET_PATH_MAX, "%s", dir);
 }
 
+int preset_program_configs(char *buf, size_t len)
+{
+    char exe[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return -1;
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (!slash)
+        return -1;
+    *slash = '\0';
+    int w = snprintf(buf, len, "%s/configs", exe);
+    return w > 0 && (size_t)w < len ? 0 : -1;
+}
+
 size_t preset_roots(const char *near_file, char roots[][PRESET_PATH_MAX], size_t max)
 {
     size_t n = 0;
@@ -78,17 +93,8 @@ size_t preset_roots(const char *near_file, char roots[][PRESET_PATH_MAX], size_t
         add_root(roots, &n, max, buf);
     }
     add_root(roots, &n, max, DEPLOYSIM_SHAREDIR);
-    char exe[PATH_MAX];
-    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (len > 0) {
-        exe[len] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash) {
-            *slash = '\0';
-            snprintf(buf, sizeof buf, "%.1000s/configs", exe);
-            add_root(roots, &n, max, buf);
-        }
-    }
+    if (preset_program_configs(buf, sizeof buf) == 0)
+        add_root(roots, &n, max, buf);
     return n;
 }
 

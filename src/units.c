@@ -553,8 +553,7 @@ static double strtod_c(const char *s)
     return strtod(buf, NULL);
 }
 
-/* printf("%.*g") with '.' as the decimal point whatever the locale. */
-static void format_c(double v, int prec, char *buf, size_t len)
+void units_format_c(double v, int prec, char *buf, size_t len)
 {
     snprintf(buf, len, "%.*g", prec, v);
     const char *dp = localeconv()->decimal_point;
@@ -571,10 +570,10 @@ static void format_c(double v, int prec, char *buf, size_t len)
 void units_format_roundtrip(double v, char *buf, size_t len)
 {
     char tmp[64];
-    format_c(v, 15, tmp, sizeof tmp);
+    units_format_c(v, 15, tmp, sizeof tmp);
     double back = strtod_c(tmp);
     if (isfinite(v) && memcmp(&back, &v, sizeof v) != 0)
-        format_c(v, 17, tmp, sizeof tmp);
+        units_format_c(v, 17, tmp, sizeof tmp);
     snprintf(buf, len, "%s", tmp);
 }
 

@@ -1,0 +1,36 @@
+# bench: deploysim's solver against GSL odeiv2 on the paper family.
+#   make -C bench        build bench_solvers (needs libgsl-dev, libconfig-dev) and bench_keys
+#   make -C bench run    build and run it (about a minute; see README.md)
+#   make -C bench clean
+# From the top: `make bench` installs libgsl-dev if missing, builds and runs.
+CC       ?= cc
+PKG      ?= pkg-config
+WARN      = -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Werror
+OPT       = -O2
+BENCH_CPPFLAGS = -I../include -D_POSIX_C_SOURCE=200809L -DDEPLOYSIM_VERSION='"bench"' \
+                 -DDEPLOYSIM_SHAREDIR='"/usr/local/share/deploysim"'
+DEPS_CFLAGS := $(shell $(PKG) --cflags gsl libconfig)
+DEPS_LIBS   := $(shell $(PKG) --libs gsl libconfig)
+
+# The core, as the program links it (no main.c, no UI files).
+CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../src/*.c))
+
+.PHONY: all run clean
+
+all: bench_solvers bench_keys
+
+bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
+	    $(DEPS_LIBS) -lm
+
+bench_keys: bench_keys.c
+	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
+
+run: bench_solvers bench_keys
+	./bench_solvers
+	$(MAKE) -C .. all
+	./bench_keys ../deploysim ../configs/default.cfg 200
+	./bench_keys ../deploysim ../configs/default.cfg 20 -- --set simulation.model=full
+
+clean:
+	rm -f bench_solvers bench_keys
