@@ -303,8 +303,11 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
     case ROW_SETTING: {
         const settings_info *in = &settings_table[row->id];
         put(label, llen, in->name);
-        if (value)
+        if (value) {
             design_format_value(&s->d, (settings_id)row->id, value, vlen);
+            if (in->type == SET_REAL && !isfinite(design_get(&s->d, (settings_id)row->id)))
+                put(value, vlen, "-"); /* a datasheet figure not given */
+        }
         if (in->type == SET_REAL)
             put(unit, ulen, in->display_unit);
         return;

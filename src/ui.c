@@ -240,8 +240,10 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
             attrset(A_NORMAL);
             continue;
         }
-        enum color_role cr = row->kind == ROW_DERIVED ? CR_DERIVED
-                           : row->kind == ROW_RESULT ? CR_RESULT : CR_NORMAL;
+        /* formulas, and values derived from datasheet figures, look alike */
+        int derived = row->kind == ROW_DERIVED ||
+                      (row->kind == ROW_SETTING && design_derivation(&s->d, (settings_id)row->id, NULL, 0));
+        enum color_role cr = derived ? CR_DERIVED : row->kind == ROW_RESULT ? CR_RESULT : CR_NORMAL;
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
