@@ -94,16 +94,21 @@ typedef struct model_result {
 } model_result;
 
 /* Called with samples (t, theta, omega, current) on a uniform grid of step
- * DT from t = 0 (DT <= 0: at every accepted step), and at the final time. */
+ * DT from t = 0 (DT <= 0: at every accepted step), and at the final time.
+ * Returns 0, MODEL_SAMPLE_COARSER to have the grid's step doubled from here
+ * on (a bounded trace thins itself), or anything else to abort. */
 typedef int (*model_sample_fn)(double t, double theta, double omega, double current,
                                void *user);
+#define MODEL_SAMPLE_COARSER 2
 
 /* Run one deployment.  Returns DS_OK (a panel that does not deploy is still
  * DS_OK: see r->outcome) or DS_ERR_SOLVER with a message. */
 ds_status model_run(const model_params *p, model_result *r, double dt,
                     model_sample_fn sample, void *user, diag *e);
 
-/* A sampled trajectory, SI units, n samples. */
+/* A sampled trajectory, SI units, n samples; model_run_cases keeps at most
+ * MODEL_TRACE_MAX of them, thinning the grid as a run grows longer. */
+#define MODEL_TRACE_MAX 4096
 typedef struct model_trace {
     double *t, *theta, *omega, *current;
     size_t n, cap;

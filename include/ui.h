@@ -55,6 +55,7 @@ typedef struct ui_app {
     sheet sh;
     ui_mode mode;
     ui_line line;
+    char edit_orig[1024];    /* the text MODE_EDIT started with         */
     ui_prompt_kind prompt;
     ui_confirm_kind confirm;
     char pending_path[1024]; /* the file a confirmation is about        */

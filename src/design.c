@@ -348,9 +348,15 @@ static int read_all(const char *path, char **text)
     char *buf = NULL;
     size_t n = 0, cap = 0;
     int err = 0;
+    struct stat sb;
     *text = NULL;
     if (!f)
         return errno;
+    /* a FIFO, a terminal or a device would block or never end */
+    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        fclose(f);
+        return S_ISDIR(sb.st_mode) ? EISDIR : EINVAL;
+    }
     for (;;) {
         if (cap - n < 4096) {
             if (cap > (size_t)DESIGN_FILE_MAX) {
@@ -673,14 +679,18 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
     goto cleanup;
 
 open_failed:
+    ;
+    const char *why = err == EILSEQ ? "not a text file (it holds a NUL byte)"
+                    : err == EINVAL ? "not a regular file"
+                    : strerror(err);
     if (!from)
-        st = diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(err));
+        st = diag_fail(e, DS_ERR_IO, "%s: %s", path, why);
     else if (strcmp(written, path) != 0)
         st = diag_fail(e, DS_ERR_IO, "%s:%d: cannot open included file \"%s\" (%s): %s", from, from_line,
-                       written, path, strerror(err));
+                       written, path, why);
     else
         st = diag_fail(e, DS_ERR_IO, "%s:%d: cannot open included file \"%s\": %s", from, from_line, written,
-                       strerror(err));
+                       why);
 cleanup:
     free(real);
     free(text);

@@ -305,17 +305,25 @@ static int on_step(const ode_dense *d, void *user)
         while (rc->dt > 0 && rc->next_sample <= d->t1) {
             double ts = rc->next_sample;
             ode_dense_eval(d, ts, y);
-            if (rc->sample(ts, y[0], y[1], current_of(c, y), rc->user) != 0) {
+            int sr = rc->sample(ts, y[0], y[1], current_of(c, y), rc->user);
+            if (sr != 0 && sr != MODEL_SAMPLE_COARSER) {
                 rc->sample_failed = 1;
                 return 1;
             }
             rc->last_sample_t = ts;
-            rc->sample_k++;
-            rc->next_sample = (double)rc->sample_k * rc->dt;
+            if (sr == MODEL_SAMPLE_COARSER) {
+                rc->dt *= 2.0;
+                rc->sample_k = (size_t)floor(ts / rc->dt);
+            }
+            do { /* the next grid point strictly after this one */
+                rc->sample_k++;
+                rc->next_sample = (double)rc->sample_k * rc->dt;
+            } while (rc->next_sample <= ts);
         }
         if (rc->dt <= 0) {
             ode_dense_eval(d, d->t1, y);
-            if (rc->sample(d->t1, y[0], y[1], current_of(c, y), rc->user) != 0) {
+            int sr = rc->sample(d->t1, y[0], y[1], current_of(c, y), rc->user);
+            if (sr != 0 && sr != MODEL_SAMPLE_COARSER) {
                 rc->sample_failed = 1;
                 return 1;
             }
@@ -414,9 +422,11 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     r->final_current = current_of(&rc.sys, y);
     if (!rc.sys.full)
         r->peak_current = p->k_e * n * r->peak_speed / p->R_tot;
-    if (sample && rc.last_sample_t < st.t &&
-        sample(st.t, y[0], y[1], r->final_current, user) != 0)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
+    if (sample && rc.last_sample_t < st.t) {
+        int sr = sample(st.t, y[0], y[1], r->final_current, user);
+        if (sr != 0 && sr != MODEL_SAMPLE_COARSER)
+            return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
+    }
 
     double J_kin = p->J_out + n * n * p->J_r;
     double w2 = y[rc.sys.q_w2];
@@ -449,11 +459,28 @@ void model_trace_free(model_trace *tr)
     memset(tr, 0, sizeof *tr);
 }
 
+/* Append a sample; at MODEL_TRACE_MAX keep every other one and ask for a
+ * grid twice as coarse, so that memory and time stay bounded however long
+ * the run (the final sample is always appended). */
 static int trace_push(double t, double th, double w, double i, void *user)
 {
     model_trace *tr = user;
+    int coarser = 0;
+    if (tr->n == MODEL_TRACE_MAX) {
+        size_t k = 0;
+        for (size_t j = 0; j < tr->n; j += 2, k++) {
+            tr->t[k] = tr->t[j];
+            tr->theta[k] = tr->theta[j];
+            tr->omega[k] = tr->omega[j];
+            tr->current[k] = tr->current[j];
+        }
+        tr->n = k;
+        coarser = 1;
+    }
     if (tr->n == tr->cap) {
         size_t cap = tr->cap ? 2 * tr->cap : 1024;
+        if (cap > MODEL_TRACE_MAX + 1)
+            cap = MODEL_TRACE_MAX + 1;
         double *a = realloc(tr->t, cap * sizeof *a);
         if (!a) return 1;
         tr->t = a;
@@ -470,7 +497,7 @@ static int trace_push(double t, double th, double w, double i, void *user)
     tr->omega[tr->n] = w;
     tr->current[tr->n] = i;
     tr->n++;
-    return 0;
+    return coarser ? MODEL_SAMPLE_COARSER : 0;
 }
 
 ds_status model_run_cases(const design *d, model_case *cases, size_t n, double dt, diag *e)

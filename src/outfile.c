@@ -1,4 +1,8 @@
 /* outfile: atomic file replacement (see include/outfile.h). */
+#ifndef _XOPEN_SOURCE
+#define _XOPEN_SOURCE 700 /* realpath(); the ncursesw flags may already set it */
+#endif
+
 #include "outfile.h"
 
 #include <errno.h>
@@ -16,9 +20,18 @@ ds_status outfile_open(outfile *o, const char *path, int force, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "%.60s...: path too long", path);
     snprintf(o->path, sizeof o->path, "%s", path);
     int exists = stat(path, &st) == 0;
+    if (exists && !S_ISREG(st.st_mode))
+        return diag_fail(e, DS_ERR_IO, "%s: not a regular file; not replaced", path);
     if (exists && !force)
         return diag_fail(e, DS_ERR_IO, "%s: exists; use --force to overwrite", path);
-    snprintf(o->tmp, sizeof o->tmp, "%s.XXXXXX", path);
+    /* replacing a symbolic link writes its target, so the link stays */
+    char *real = exists ? realpath(path, NULL) : NULL;
+    if (real) {
+        if (strlen(real) < sizeof o->path)
+            snprintf(o->path, sizeof o->path, "%s", real);
+        free(real);
+    }
+    snprintf(o->tmp, sizeof o->tmp, "%s.XXXXXX", o->path);
     int fd = mkstemp(o->tmp);
     if (fd < 0) {
         int err = errno;

@@ -160,9 +160,29 @@ void sheet_move(sheet *s, int delta)
     s->cursor = c;
 }
 
+/* Only digits, signs, a decimal point or comma, an exponent and spaces. */
+static int bare_number(const char *t)
+{
+    int digits = 0;
+    for (; *t; t++) {
+        if (*t >= '0' && *t <= '9')
+            digits = 1;
+        else if (!strchr("+-.,eE ", *t))
+            return 0;
+    }
+    return digits;
+}
+
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e)
 {
     design next = s->d;
+    const settings_info *in = &settings_table[id];
+    char with_unit[320];
+    /* on the sheet a number without a unit is in the unit the row shows */
+    if (in->type == SET_REAL && in->display_unit[0] && bare_number(text)) {
+        snprintf(with_unit, sizeof with_unit, "%.200s %s", text, in->display_unit);
+        text = with_unit;
+    }
     ds_status st = design_set_text(&next, id, text, "the sheet", e);
     if (st != DS_OK)
         return st;
@@ -186,10 +206,19 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
         return sheet_edit(s, id, settings_model_choices[next], e);
     }
     double v = design_get(&s->d, id), nv;
+    if (!isfinite(v))
+        return diag_fail(e, DS_ERR_INPUT, "%s.%s is not given: press Enter to type a value",
+                         in->group, in->name);
     if (id == S_CIRCUIT_REXT) {
         nv = v + steps * 1.0;
     } else if (in->dim == DIM_ANGLE) {
-        nv = v + steps * UNITS_DEG;
+        /* in whole degrees' steps, rounded in degrees so that it cannot drift */
+        double deg = round((v / UNITS_DEG + steps) * 1e9) / 1e9;
+        snprintf(text, sizeof text, "%.12g deg", deg);
+        return sheet_edit(s, id, text, e);
+    } else if (in->type == SET_COUNT) {
+        double step = fmax(1.0, round(fabs(v) * 0.01));
+        nv = v + steps * step;
     } else if (v != 0.0) {
         nv = v * pow(1.01, steps);
     } else {
@@ -207,11 +236,13 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
         nv = in->max;
     if (nv < in->min || ((in->flags & SETF_MIN_OPEN) && nv <= in->min))
         nv = (in->flags & SETF_MIN_OPEN) ? v : in->min;
-    if (in->dim == DIM_ANGLE)
-        snprintf(text, sizeof text, "%.17g rad", nv);
-    else
-        snprintf(text, sizeof text, "%.17g", nv);
-    return sheet_edit(s, id, text, e);
+    /* SI with a unit-free marker: design_set_text, not the sheet's rule */
+    snprintf(text, sizeof text, "%.17g", nv);
+    design next = s->d;
+    ds_status st = design_set_text(&next, id, text, "the sheet", e);
+    if (st != DS_OK)
+        return st;
+    return commit(s, &next, e);
 }
 
 ds_status sheet_set_family(sheet *s, const char *list, diag *e)
@@ -229,7 +260,11 @@ ds_status sheet_set_family(sheet *s, const char *list, diag *e)
             return diag_fail(e, DS_ERR_INPUT, "family: \"%s\": %s", tok, err);
         if (!(v[n] >= 0 && v[n] <= settings_table[S_CIRCUIT_REXT].max))
             return diag_fail(e, DS_ERR_INPUT, "family: %g ohm is out of range", v[n]);
-        n++;
+        int dup = 0;
+        for (size_t k = 0; k < n; k++)
+            dup |= v[k] == v[n];
+        if (!dup)
+            n++;
     }
     memcpy(s->family, v, n * sizeof *v);
     s->nfamily = n;

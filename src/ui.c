@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <term.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "plot.h"
@@ -153,6 +155,7 @@ static void install_signals(void)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
     sigaction(SIGHUP, &sa, NULL);
+    sigaction(SIGQUIT, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
 }
 
@@ -187,18 +190,44 @@ static int recovery_path(char *buf, size_t len, int make_dirs)
 
 /* ---- drawing -------------------------------------------------------------- */
 
+/* Cells taken by the first N bytes of UTF-8 text S (one per character). */
+static int cells(const char *s, size_t n)
+{
+    int c = 0;
+    for (size_t i = 0; i < n && s[i]; i++)
+        if (((unsigned char)s[i] & 0xC0) != 0x80)
+            c++;
+    return c;
+}
+
 static void put_clipped(int y, int x, int w, const char *s)
 {
-    /* count code points so that UTF-8 text is cut at a cell boundary */
-    int cells = 0;
+    /* count characters so that UTF-8 text is cut at a cell boundary, and
+     * never step past the end of a string cut inside a character */
+    int ncells = 0;
     const char *p = s;
-    while (*p && cells < w) {
-        unsigned char c = (unsigned char)*p;
-        int n = c < 0x80 ? 1 : c < 0xe0 ? 2 : c < 0xf0 ? 3 : 4;
-        p += n;
-        cells++;
+    while (*p && ncells < w) {
+        p++;
+        while (((unsigned char)*p & 0xC0) == 0x80)
+            p++;
+        ncells++;
     }
     mvaddnstr(y, x, s, (int)(p - s));
+}
+
+/* Draw the line editor's text in W cells at (Y, X), scrolled so that the
+ * cursor shows; returns the cursor's column. */
+static int put_line(const ui_line *l, int y, int x, int w)
+{
+    size_t start = 0;
+    while (start < l->pos && cells(l->buf + start, l->pos - start) >= w) {
+        start++;
+        while (start < l->pos && ((unsigned char)l->buf[start] & 0xC0) == 0x80)
+            start++;
+    }
+    mvhline(y, x, ' ', w);
+    put_clipped(y, x, w, l->buf + start);
+    return x + cells(l->buf + start, l->pos - start);
 }
 
 static void draw_title(ui_app *app, int w)
@@ -228,6 +257,17 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         app->top = s->cursor > 0 ? s->cursor - 1 : 0;
     if (s->cursor >= app->top + (size_t)h)
         app->top = s->cursor - (size_t)h + 1;
+    /* on the last value, show what lies below it: derived rows, results and
+     * warnings (as far as the cursor stays on screen) */
+    size_t last = s->nrows;
+    while (last > 0 && s->rows[last - 1].kind != ROW_SETTING)
+        last--;
+    if (last > 0 && s->cursor == last - 1) {
+        size_t total = s->nrows + 2 * s->warnings.n;
+        size_t want = total > (size_t)h ? total - (size_t)h : 0;
+        if (want > s->cursor) want = s->cursor;
+        if (want > app->top) app->top = want;
+    }
     int cursor_y = -1, cursor_x = 0;
     int row_y = y0;
     for (size_t r = app->top; r < s->nrows && row_y < y0 + h; r++, row_y++) {
@@ -250,12 +290,8 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         put_clipped(row_y, 1, label_w, label);
         int vx = 1 + label_w + 1;
         if (is_cursor && app->mode == MODE_EDIT) {
-            int ew = w - vx;
-            size_t start = app->line.pos >= (size_t)ew ? app->line.pos - (size_t)ew + 1 : 0;
-            mvhline(row_y, vx, ' ', ew);
-            mvaddnstr(row_y, vx, app->line.buf + start, ew);
             cursor_y = row_y;
-            cursor_x = vx + (int)(app->line.pos - start);
+            cursor_x = put_line(&app->line, row_y, vx, w - vx);
         } else {
             int vl = (int)strlen(value);
             if (row->kind == ROW_SETTING && settings_table[row->id].type == SET_TEXT) {
@@ -408,10 +444,7 @@ static void draw_status(ui_app *app, int y, int w)
         attrset(role_attr(CR_HEADING));
         mvaddstr(y, 0, what);
         attrset(A_NORMAL);
-        int ew = w - pw - 1;
-        size_t start = app->line.pos >= (size_t)ew ? app->line.pos - (size_t)ew + 1 : 0;
-        mvaddnstr(y, pw, app->line.buf + start, ew);
-        move(y, pw + (int)(app->line.pos - start));
+        move(y, put_line(&app->line, y, pw, w - pw - 1));
         curs_set(1);
         return;
     }
@@ -448,18 +481,27 @@ static void draw_help(ui_app *app, int h, int w)
     mvhline(0, 0, ' ', w);
     mvaddstr(0, 1, "deploysim keys (any key returns)");
     attrset(A_NORMAL);
-    int y = 2;
-    for (size_t k = 0; k < ui_nkeys && y < h - 1; k++) {
+    size_t n = 0;
+    for (size_t k = 0; k < ui_nkeys; k++)
+        n += ui_keys[k].help != NULL;
+    int rows = h - 4;
+    int cols = (int)n > rows ? 2 : 1; /* two columns on a short terminal */
+    int cw = w / cols;
+    size_t i = 0;
+    for (size_t k = 0; k < ui_nkeys; k++) {
         if (!ui_keys[k].help)
             continue;
+        int c = (int)i / rows, y = 2 + (int)i % rows;
+        i++;
+        if (c >= cols)
+            break;
+        int x = c * cw;
         attrset(role_attr(CR_HEADING));
-        put_clipped(y, 2, 12, ui_keys[k].name);
+        put_clipped(y, x + 1, 11, ui_keys[k].name);
         attrset(A_NORMAL);
-        put_clipped(y, 16, w - 17, ui_keys[k].help);
-        y++;
+        put_clipped(y, x + 13, cw - 14, ui_keys[k].help);
     }
-    if (y < h - 1)
-        put_clipped(h - 1, 2, w - 3, "While editing: Enter accepts, Esc cancels, Ctrl-U clears.");
+    put_clipped(h - 1, 1, w - 2, "While editing: Enter accepts, Esc cancels, Ctrl-U clears.");
 }
 
 static void draw_picker(ui_app *app, int h, int w)
@@ -546,6 +588,25 @@ static void draw(ui_app *app)
 
 /* ---- the loop ------------------------------------------------------------ */
 
+/* One key, in whatever mode the screen is in; returns the handler's flags. */
+static unsigned handle_key(ui_app *app, int ch)
+{
+    if (ch == KEY_RESIZE)
+        return UI_REDRAW;
+    if (app->mode == MODE_NORMAL)
+        app->message[0] = '\0';
+    switch (app->mode) {
+    case MODE_NORMAL: return ui_dispatch(app, ch);
+    case MODE_EDIT:
+    case MODE_PROMPT: return ui_line_key(app, ch);
+    case MODE_CONFIRM: return ui_confirm_key(app, ch);
+    case MODE_PICKER: return ui_picker_key(app, ch);
+    case MODE_HELP: break;
+    }
+    app->mode = MODE_NORMAL;
+    return UI_REDRAW;
+}
+
 static int locale_is_utf8(void)
 {
     const char *cs = nl_langinfo(CODESET);
@@ -580,9 +641,18 @@ int ui_main(const cli_options *o)
     if (cli_default_design(app.default_path, sizeof app.default_path, &e) != DS_OK)
         app.default_path[0] = '\0';
     app.utf8 = !o->ascii && locale_is_utf8();
-    if (recovery_path(recov, sizeof recov, 0) == 0 && access(recov, R_OK) == 0)
-        ui_set_message(&app, 0, "a dropped session's unsaved design was saved to %s (o opens it)",
-                       recov);
+    if (recovery_path(recov, sizeof recov, 0) == 0 && access(recov, R_OK) == 0) {
+        /* say it once: move it aside under a name with the time */
+        char aside[1100];
+        time_t now = time(NULL);
+        struct tm tmv;
+        char stamp[32] = "old";
+        if (localtime_r(&now, &tmv))
+            strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tmv);
+        snprintf(aside, sizeof aside, "%.*s-%s.cfg", (int)(strlen(recov) - 4), recov, stamp);
+        const char *where = rename(recov, aside) == 0 ? aside : recov;
+        ui_set_message(&app, 0, "a dropped session's unsaved design was saved to %s (o opens it)", where);
+    }
 
     scr = newterm(NULL, stdout, stdin);
     if (!scr) {
@@ -591,12 +661,20 @@ int ui_main(const cli_options *o)
         sheet_free(&app.sh);
         return 2;
     }
+    if (!tigetstr("cup") || tigetstr("cup") == (char *)-1) {
+        endwin();
+        delscreen(scr);
+        sheet_free(&app.sh);
+        fprintf(stderr, "deploysim: the terminal (TERM=%s) cannot position the cursor; use --batch\n",
+                getenv("TERM") ? getenv("TERM") : "");
+        return 2;
+    }
     install_signals();
     cbreak();
     noecho();
     nonl();
     keypad(stdscr, TRUE);
-    set_escdelay(25);
+    set_escdelay(50); /* short, yet an arrow key split over SSH survives */
     timeout(250); /* wake up to notice signals */
     init_colors();
     app.color = g_color;
@@ -625,20 +703,13 @@ int ui_main(const cli_options *o)
         }
         if (ch == ERR)
             continue;
-        if (ch == KEY_RESIZE) {
-            flags = UI_REDRAW;
-            continue;
-        }
-        if (app.mode == MODE_NORMAL)
-            app.message[0] = '\0';
-        switch (app.mode) {
-        case MODE_NORMAL: flags = ui_dispatch(&app, ch); break;
-        case MODE_EDIT:
-        case MODE_PROMPT: flags = ui_line_key(&app, ch); break;
-        case MODE_CONFIRM: flags = ui_confirm_key(&app, ch); break;
-        case MODE_HELP: app.mode = MODE_NORMAL; flags = UI_REDRAW; break;
-        case MODE_PICKER: flags = ui_picker_key(&app, ch); break;
-        }
+        flags = handle_key(&app, ch);
+        /* keys typed ahead (a held key, a paste) are taken together, so
+         * that they cost one rerun and one redraw, not one each */
+        timeout(0);
+        while (!(flags & UI_QUIT) && !g_signal && (ch = getch()) != ERR)
+            flags |= handle_key(&app, ch);
+        timeout(250);
         if (flags & UI_QUIT)
             break;
     }

@@ -31,6 +31,36 @@ static void line_start(ui_app *app, const char *text)
     app->line.len = app->line.pos = strlen(app->line.buf);
 }
 
+/* The editor holds UTF-8: curses hands over a multibyte character one byte
+ * at a time, and the cursor moves and deletes whole characters. */
+static int continuation(char c)
+{
+    return ((unsigned char)c & 0xC0) == 0x80;
+}
+
+static size_t prev_char(const ui_line *l, size_t pos)
+{
+    while (pos > 0 && continuation(l->buf[--pos]))
+        ;
+    return pos;
+}
+
+static size_t next_char(const ui_line *l, size_t pos)
+{
+    if (pos < l->len)
+        pos++;
+    while (pos < l->len && continuation(l->buf[pos]))
+        pos++;
+    return pos;
+}
+
+static void erase_range(ui_line *l, size_t from, size_t to)
+{
+    memmove(l->buf + from, l->buf + to, l->len - to + 1);
+    l->len -= to - from;
+    l->pos = from;
+}
+
 static unsigned key_up(ui_app *app, int key)
 {
     (void)key;
@@ -107,13 +137,14 @@ static unsigned key_edit(ui_app *app, int key)
     design_format_value(&app->sh.d, id, value, sizeof value);
     const settings_info *in = &settings_table[id];
     /* edit "value unit" so that what is shown is what is parsed back */
-    if (in->type == SET_REAL && in->display_unit[0]) {
+    if (in->type == SET_REAL && in->display_unit[0] && strcmp(value, "-") != 0) {
         char with[200];
         snprintf(with, sizeof with, "%s %s", value, in->display_unit);
         line_start(app, with);
     } else {
-        line_start(app, value);
+        line_start(app, strcmp(value, "-") == 0 ? "" : value);
     }
+    snprintf(app->edit_orig, sizeof app->edit_orig, "%s", app->line.buf);
     app->mode = MODE_EDIT;
     return UI_REDRAW;
 }
@@ -142,9 +173,15 @@ static unsigned key_redo(ui_app *app, int key)
 
 /* The name offered by `w`: the design's own file, unless it is the shipped
  * default, which is offered as ./design.cfg instead. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 static void default_write_name(const ui_app *app, char *buf, size_t len)
 {
-    if (app->sh.path[0] && strcmp(app->sh.path, app->default_path) != 0)
+    if (app->sh.path[0] && !same_file(app->sh.path, app->default_path))
         snprintf(buf, len, "%s", app->sh.path);
     else
         snprintf(buf, len, "design.cfg");
@@ -311,7 +348,10 @@ unsigned ui_picker_key(ui_app *app, int key)
     case KEY_BACKSPACE:
     case 127:
     case CTRL('h'):
-        if (len > 0) pk->filter[len - 1] = '\0';
+        while (len > 0 && continuation(pk->filter[len - 1]))
+            len--;
+        if (len > 0) len--;
+        pk->filter[len] = '\0';
         ui_picker_filter(pk);
         return UI_REDRAW;
     case '\n':
@@ -335,7 +375,7 @@ unsigned ui_picker_key(ui_app *app, int key)
         return UI_RERUN;
     }
     default:
-        if (key >= 0x20 && key < 0x7f && len + 1 < sizeof pk->filter) {
+        if (((key >= 0x20 && key < 0x7f) || (key >= 0x80 && key <= 0xff)) && len + 1 < sizeof pk->filter) {
             pk->filter[len] = (char)key;
             pk->filter[len + 1] = '\0';
             pk->sel = 0;
@@ -453,6 +493,9 @@ static unsigned finish_line(ui_app *app)
     const char *text = app->line.buf;
     if (app->mode == MODE_EDIT) {
         app->mode = MODE_NORMAL;
+        /* Enter on the text as offered changes nothing (it is rounded) */
+        if (strcmp(text, app->edit_orig) == 0)
+            return UI_REDRAW;
         if (sheet_edit(&app->sh, sheet_current(&app->sh), text, &e) != DS_OK) {
             ui_set_message(app, 1, "%s (kept the old value)", e.msg);
             return UI_REDRAW;
@@ -503,10 +546,10 @@ unsigned ui_line_key(ui_app *app, int key)
     case KEY_ENTER:
         return finish_line(app);
     case KEY_LEFT:
-        if (l->pos > 0) l->pos--;
+        l->pos = prev_char(l, l->pos);
         return UI_REDRAW;
     case KEY_RIGHT:
-        if (l->pos < l->len) l->pos++;
+        l->pos = next_char(l, l->pos);
         return UI_REDRAW;
     case KEY_HOME:
     case CTRL('a'):
@@ -519,24 +562,20 @@ unsigned ui_line_key(ui_app *app, int key)
     case KEY_BACKSPACE:
     case 127:
     case CTRL('h'):
-        if (l->pos > 0) {
-            memmove(l->buf + l->pos - 1, l->buf + l->pos, l->len - l->pos + 1);
-            l->pos--;
-            l->len--;
-        }
+        if (l->pos > 0)
+            erase_range(l, prev_char(l, l->pos), l->pos);
         return UI_REDRAW;
     case KEY_DC:
-        if (l->pos < l->len) {
-            memmove(l->buf + l->pos, l->buf + l->pos + 1, l->len - l->pos);
-            l->len--;
-        }
+        if (l->pos < l->len)
+            erase_range(l, l->pos, next_char(l, l->pos));
         return UI_REDRAW;
     case CTRL('u'):
         l->len = l->pos = 0;
         l->buf[0] = '\0';
         return UI_REDRAW;
     default:
-        if (key >= 0x20 && key < 0x7f && l->len + 1 < sizeof l->buf) {
+        /* printable ASCII, and the bytes of UTF-8 characters */
+        if (((key >= 0x20 && key < 0x7f) || (key >= 0x80 && key <= 0xff)) && l->len + 1 < sizeof l->buf) {
             memmove(l->buf + l->pos + 1, l->buf + l->pos, l->len - l->pos + 1);
             l->buf[l->pos++] = (char)key;
             l->len++;

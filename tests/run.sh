@@ -6,7 +6,7 @@ build=$1; prog=$2; shift 2
 export DEPLOYSIM="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")"
 passed=0; failed=0; broken=""
 for t in "$@"; do
-    out=$("$build/tests/$t" 2>&1); rc=$?
+    out=$(timeout 300 "$build/tests/$t" 2>&1); rc=$?  # a hang is a failure
     printf '%s\n' "$out" | grep -E '^\[ +(OK|FAILED|PASSED|  ERROR) +\]|^\[ (RUN|ERROR|SKIPPED) ' | grep -v '^\[ RUN' | sed "s/^/$t: /"
     p=$(printf '%s\n' "$out" | sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' | tail -n 1)
     f=$(printf '%s\n' "$out" | sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' | tail -n 1)
@@ -17,7 +17,7 @@ for t in "$@"; do
 done
 for s in tests/test_*.sh; do
     [ -e "$s" ] || continue
-    out=$(sh "$s" 2>&1); rc=$?
+    out=$(timeout 600 sh "$s" 2>&1); rc=$?
     printf '%s\n' "$out" | sed "s|^|$(basename "$s"): |"
     p=$(printf '%s\n' "$out" | grep -c '^ok ')
     f=$(printf '%s\n' "$out" | grep -c '^not ok ')

@@ -1011,9 +1011,9 @@ static void design_export_onto_a_folder_fails_and_leaves_no_temporary_file(void 
     load_ok(&d, put("full.cfg", full_cfg));
     const char *out = in_dir("folder.cfg");
     assert_int_equal(mkdir(out, 0777), 0);
-    /* the temporary file is written, then rename() onto the folder fails */
+    /* refused before anything is written: it is not a regular file */
     assert_int_equal(design_export(&d, out, 1, &e), DS_ERR_IO);
-    snprintf(want, sizeof want, "%s: %s", out, strerror(EISDIR));
+    snprintf(want, sizeof want, "%s: not a regular file; not replaced", out);
     assert_string_equal(e.msg, want);
     assert_int_equal(count_entries("folder.cfg."), 0);
     rmdir(out);

@@ -135,6 +135,6 @@ tmux kill-session -t "$S" 2>/dev/null
 S="again"
 tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
-if wait_for 'recovery.cfg'; then ok "the_next_start_says_where_the_recovery_file_is"
+if wait_for 'saved to .*recovery'; then ok "the_next_start_says_where_the_recovery_file_is"
 else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
 exit 0

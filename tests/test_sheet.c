@@ -35,9 +35,17 @@ static void edit_with_a_unit_converts_to_si(void **state)
     diag e = { "" };
     assert_int_equal(sheet_edit(s, S_MOTOR_L, "0.5 mH", &e), DS_OK);
     assert_rel(design_get(&s->d, S_MOTOR_L), 0.5e-3, 1e-15);
-    assert_int_equal(sheet_edit(s, S_MOTOR_L, "250", &e), DS_ERR_INPUT); /* 250 H: out of range */
-    assert_int_equal(sheet_edit(s, S_MOTOR_L, "2e-4", &e), DS_OK);        /* bare: SI */
-    assert_rel(design_get(&s->d, S_MOTOR_L), 2e-4, 1e-15);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "0.2 H", &e), DS_OK);
+    assert_rel(design_get(&s->d, S_MOTOR_L), 0.2, 1e-15);
+    /* a number without a unit is in the unit the row shows (uH here) */
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "250", &e), DS_OK);
+    assert_rel(design_get(&s->d, S_MOTOR_L), 250e-6, 1e-15);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "1,5e2", &e), DS_OK); /* a decimal comma */
+    assert_rel(design_get(&s->d, S_MOTOR_L), 150e-6, 1e-15);
+    assert_int_equal(sheet_edit(s, S_SPRING_PRE, "170", &e), DS_OK); /* deg, as shown */
+    assert_rel(design_get(&s->d, S_SPRING_PRE), 170 * UNITS_PI / 180, 1e-15);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "5 \xc2\xb5H", &e), DS_OK); /* UTF-8 micro sign */
+    assert_rel(design_get(&s->d, S_MOTOR_L), 5e-6, 1e-15);
     assert_true(s->modified);
     sheet_free(s);
 }
@@ -50,7 +58,8 @@ static void a_bad_entry_keeps_the_old_value_and_says_why(void **state)
     double before = design_get(&s->d, S_MOTOR_L);
     assert_int_equal(sheet_edit(s, S_MOTOR_L, "3 ohm", &e), DS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "inductance"));
-    assert_int_equal(sheet_edit(s, S_SPRING_PRE, "90", &e), DS_ERR_INPUT); /* bare angle */
+    assert_int_equal(sheet_edit(s, S_SPRING_PRE, "90 ohm", &e), DS_ERR_INPUT);
+    assert_int_equal(sheet_edit(s, S_MOTOR_L, "2e7", &e), DS_ERR_INPUT); /* 20 H: out of range */
     assert_int_equal(sheet_edit(s, S_GEAR_ETA, "1.5", &e), DS_ERR_INPUT);
     assert_true(design_get(&s->d, S_MOTOR_L) == before);
     assert_false(s->modified);
@@ -79,6 +88,17 @@ static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
     /* from zero: a tenth of the display unit (mNm) */
     assert_int_equal(sheet_nudge(s, S_MOTOR_TF, +1, &e), DS_OK);
     assert_rel(design_get(&s->d, S_MOTOR_TF), 0.1e-3, 1e-12);
+    /* a count moves by at least 1; a figure not given says so */
+    sheet_edit(s, S_SIM_MAX_STEPS, "10", &e);
+    assert_int_equal(sheet_nudge(s, S_SIM_MAX_STEPS, +1, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_SIM_MAX_STEPS), 11, 0);
+    assert_int_equal(sheet_nudge(s, S_MOTOR_VN, +1, &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not given"));
+    /* angles step in degrees without drift */
+    for (int k = 0; k < 90; k++)
+        sheet_nudge(s, S_DEPLOY_LATCH, -1, &e);
+    assert_int_equal(sheet_nudge(s, S_DEPLOY_START, -1, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_DEPLOY_START) / (UNITS_PI / 180), -1.0, 1e-12);
     /* the model choice cycles */
     assert_int_equal(sheet_nudge(s, S_SIM_MODEL, +1, &e), DS_OK);
     assert_string_equal(s->d.text[S_SIM_MODEL], "full");
@@ -215,6 +235,28 @@ static void results_rows_say_deployed_or_where_it_stalled(void **state)
     sheet_free(s);
 }
 
+static void traces_stay_bounded_for_long_runs(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    /* a panel that creeps for days, sampled on a grid far too fine */
+    assert_int_equal(sheet_edit(s, S_GEAR_N, "1000", &e), DS_OK);
+    assert_int_equal(sheet_edit(s, S_SIM_MAX_TIME, "1e6 s", &e), DS_OK);
+    s->dt = 1e-4;
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    for (size_t k = 0; k < s->ncases; k++) {
+        const model_trace *tr = &s->cases[k].trace;
+        assert_int_equal(s->cases[k].status, DS_OK);
+        assert_true(tr->n >= 2 && tr->n <= MODEL_TRACE_MAX + 1);
+        assert_true(tr->cap <= MODEL_TRACE_MAX + 1);
+        for (size_t j = 1; j < tr->n; j++)
+            assert_true(tr->t[j] > tr->t[j - 1]);
+        assert_abs(tr->t[tr->n - 1], s->cases[k].result.final_time, 0);
+    }
+    sheet_free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -227,6 +269,7 @@ int main(void)
         cmocka_unit_test(derived_rows_follow_the_formulas),
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
         cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
+        cmocka_unit_test(traces_stay_bounded_for_long_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
