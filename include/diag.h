@@ -34,6 +34,7 @@ int diag_exit_code(ds_status status);
 #define DIAG_MAX_WARNINGS 16
 typedef struct diag_warnings {
     size_t n;
+    size_t dropped;                  /* warnings beyond DIAG_MAX_WARNINGS */
     char msg[DIAG_MAX_WARNINGS][320];
 } diag_warnings;
 

@@ -71,10 +71,20 @@ static ds_status parse_rext(const char *list, cli_options *o, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "--rext: list too long");
     snprintf(buf, sizeof buf, "%s", list);
     o->n_rext = 0;
+    /* items are separated by commas, so an empty item is a typo, and an
+     * item like "09" after "4" is a decimal comma that split a value */
+    size_t bl = strlen(buf);
+    if (bl == 0 || buf[0] == ',' || buf[bl - 1] == ',' || strstr(buf, ",,"))
+        return diag_fail(e, DS_ERR_INPUT, "--rext %s: an empty item (give e.g. 0,10,20,30,50)", list);
     char *save = NULL;
     for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
         char err[256];
         double v;
+        const char *t = tok;
+        while (*t == ' ') t++;
+        if (o->n_rext > 0 && t[0] == '0' && t[1] >= '0' && t[1] <= '9')
+            return diag_fail(e, DS_ERR_INPUT, "--rext %s: \"%s\": commas separate the values; for a "
+                             "decimal write a point (4.09)", list, tok);
         if (o->n_rext >= CLI_MAX_REXT)
             return diag_fail(e, DS_ERR_INPUT, "--rext: at most %d values", CLI_MAX_REXT);
         if (units_parse(tok, DIM_RESISTANCE, &v, err, sizeof err) != 0)
@@ -83,7 +93,7 @@ static ds_status parse_rext(const char *list, cli_options *o, diag *e)
         if (!(v >= s->min && v <= s->max))
             return diag_fail(e, DS_ERR_INPUT, "--rext: %g ohm is out of range [%g, %g]", v,
                              s->min, s->max);
-        o->rext[o->n_rext++] = v;
+        o->rext[o->n_rext++] = v + 0.0; /* -0 is 0 */
     }
     if (o->n_rext == 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext: no values (give e.g. 0,10,20,30,50)");

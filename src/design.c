@@ -9,6 +9,7 @@
 
 #include "design.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <libconfig.h>
 #include <locale.h>
@@ -82,11 +83,14 @@ static int check_value(settings_id id, double v, char *why, size_t len)
     snprintf(lo, sizeof lo, "%.6g", s->min / scale);
     snprintf(hi, sizeof hi, "%.6g", s->max / scale);
     snprintf(num, sizeof num, "%.6g", v / scale);
-    /* Never say "1 is out of range (0, 1]": show enough digits to differ. */
-    if (strcmp(num, lo) == 0 || strcmp(num, hi) == 0)
+    /* Never say "1 is out of range (0, 1]": show enough digits to differ,
+     * or, at an open bound itself, say so. */
+    int at_open_bound = (s->flags & SETF_MIN_OPEN) && v == s->min;
+    if (!at_open_bound && (strcmp(num, lo) == 0 || strcmp(num, hi) == 0))
         snprintf(num, sizeof num, "%.17g", v / scale);
-    snprintf(why, len, "%s%s%s is out of range %c%s, %s]%s%s", num, sp, unit,
-             (s->flags & SETF_MIN_OPEN) ? '(' : '[', lo, hi, sp, unit);
+    snprintf(why, len, "%s%s%s is out of range %c%s, %s]%s%s%s", num, sp, unit,
+             (s->flags & SETF_MIN_OPEN) ? '(' : '[', lo, hi, sp, unit,
+             at_open_bound ? ": it must be above the bound" : "");
     return -1;
 }
 
@@ -162,7 +166,7 @@ static void assign(design *d, settings_id id, double num, const char *txt, const
     if (info(id)->type == SET_TEXT || info(id)->type == SET_CHOICE)
         snprintf(d->text[id], DESIGN_TEXT_MAX, "%s", txt);
     else
-        d->num[id] = num;
+        d->num[id] = num + 0.0; /* -0 becomes 0 */
     d->given[id] = 1;
     snprintf(d->origin[id], DESIGN_ORIGIN_MAX, "%s", origin);
 }
@@ -330,7 +334,10 @@ typedef struct inc_frame {
 typedef struct load_ctx {
     inc_frame st[INCLUDE_DEPTH_MAX + 1];
     int n;
+    int loads;   /* files loaded in all, to stop include "diamonds"        */
 } load_ctx;
+
+#define INCLUDE_LOADS_MAX 256
 
 /* One "@include" line of a file. */
 typedef struct include_line {
@@ -344,26 +351,39 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
 /* Read PATH whole into *TEXT (NUL-terminated).  Returns 0 or an errno. */
 static int read_all(const char *path, char **text)
 {
-    FILE *f = fopen(path, "rb");
     char *buf = NULL;
     size_t n = 0, cap = 0;
     int err = 0;
     struct stat sb;
+    FILE *f = NULL;
     *text = NULL;
-    if (!f)
+    /* O_NONBLOCK: opening a FIFO with no writer must not block; a FIFO, a
+     * terminal or a device is refused before anything is read */
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0)
         return errno;
-    /* a FIFO, a terminal or a device would block or never end */
-    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) {
-        fclose(f);
+    if (fstat(fd, &sb) != 0) {
+        err = errno;
+        close(fd);
+        return err;
+    }
+    if (!S_ISREG(sb.st_mode)) {
+        close(fd);
         return S_ISDIR(sb.st_mode) ? EISDIR : EINVAL;
+    }
+    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    if (!(f = fdopen(fd, "rb"))) {
+        err = errno;
+        close(fd);
+        return err;
     }
     for (;;) {
         if (cap - n < 4096) {
-            if (cap > (size_t)DESIGN_FILE_MAX) {
+            size_t ncap = cap ? 2 * cap : 8192;
+            if (ncap > (size_t)DESIGN_FILE_MAX + 8192) {
                 err = EFBIG;
                 goto cleanup;
             }
-            size_t ncap = cap ? 2 * cap : 8192;
             char *nb = realloc(buf, ncap);
             if (!nb) {
                 err = ENOMEM;
@@ -372,17 +392,34 @@ static int read_all(const char *path, char **text)
             buf = nb;
             cap = ncap;
         }
-        size_t got = fread(buf + n, 1, cap - n - 1, f);
+        /* room is kept for a final newline and the NUL */
+        size_t got = fread(buf + n, 1, cap - n - 2, f);
         n += got;
+        if (n > (size_t)DESIGN_FILE_MAX) {
+            err = EFBIG;
+            goto cleanup;
+        }
         if (got == 0) {
             if (ferror(f))
                 err = errno ? errno : EIO;
             break;
         }
     }
-    buf[n] = '\0';
-    if (memchr(buf, '\0', n))
+    if (!buf && !(buf = malloc(2))) {
+        err = ENOMEM;
+        goto cleanup;
+    }
+    if (memchr(buf, '\0', n)) {
         err = EILSEQ; /* a NUL byte: not a text file */
+        goto cleanup;
+    }
+    /* libconfig 1.5 wants a newline after a final comment */
+    if (n == 0 || buf[n - 1] != '\n')
+        buf[n++] = '\n';
+    buf[n] = '\0';
+    /* a UTF-8 byte order mark is not part of the text */
+    if (n >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0)
+        memmove(buf, buf + 3, n - 2);
 cleanup:
     fclose(f);
     if (err)
@@ -390,6 +427,43 @@ cleanup:
     else
         *text = buf;
     return err;
+}
+
+/* libconfig 1.5 silently wraps integer literals beyond 32 bits
+ * (5000000000 becomes 705032704): find one outside strings and comments.
+ * Returns its line, or 0. */
+static int find_wide_integer(const char *t, char *tok, size_t len)
+{
+    int line = 1;
+    for (const char *p = t; *p; p++) {
+        if (*p == '\n') {
+            line++;
+        } else if (*p == '"') {
+            for (p++; *p && *p != '"'; p++) {
+                if (*p == '\\' && p[1]) p++;
+                else if (*p == '\n') line++;
+            }
+            if (!*p) break;
+        } else if (*p == '#' || (*p == '/' && p[1] == '/')) {
+            while (p[1] && p[1] != '\n') p++;
+        } else if (*p == '/' && p[1] == '*') {
+            for (p += 2; *p && !(*p == '*' && p[1] == '/'); p++)
+                if (*p == '\n') line++;
+            if (!*p) break;
+            p++;
+        } else if (*p >= '0' && *p <= '9' && (p == t || !(isalnum((unsigned char)p[-1]) || p[-1] == '.' || p[-1] == '_'))) {
+            const char *q = p;
+            while (*q >= '0' && *q <= '9') q++;
+            int integer = !(*q == '.' || *q == 'e' || *q == 'E' || *q == 'x' || *q == 'X' || *q == 'L');
+            size_t nd = (size_t)(q - p);
+            if (integer && nd >= 10 && strtod(p, NULL) > 2147483647.0) {
+                snprintf(tok, len, "%.*s", (int)(nd < 40 ? nd : 40), p);
+                return line;
+            }
+            p = q - 1;
+        }
+    }
+    return 0;
 }
 
 /* Find the lines whose first non-blank text is @include "path", blank them
@@ -620,6 +694,13 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
         if (st != DS_OK)
             goto cleanup;
     }
+    char wide[48];
+    int wl = find_wide_integer(text, wide, sizeof wide);
+    if (wl) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format; "
+                       "write it as %s.0 or with an exponent (%.3g)", name, wl, wide, wide, strtod(wide, NULL));
+        goto cleanup;
+    }
     if (!config_read_string(&cfg, text)) {
         /* libconfig 1.5 mostly says just "syntax error" */
         const char *t = config_error_text(&cfg) ? config_error_text(&cfg) : "";
@@ -660,6 +741,11 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
         if (len < sizeof chain)
             snprintf(chain + len, sizeof chain - len, "%s", path);
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: include loop: %s", from, from_line, chain);
+        goto cleanup;
+    }
+    if (++c->loads > INCLUDE_LOADS_MAX) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d files included in all", from ? from : path,
+                       from_line, INCLUDE_LOADS_MAX);
         goto cleanup;
     }
     if (c->n > INCLUDE_DEPTH_MAX) {
@@ -815,10 +901,9 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
             key = grp;
     }
     if (preset_kind_of_group(key) >= 0) {
-        ds_status st = design_use_preset(d, key, value, d->path, "--set", e);
-        if (st != DS_OK)
-            return diag_fail(e, st, "--set %s: %s", assignment, e->msg);
-        return DS_OK;
+        char origin[sizeof buf + 8];
+        snprintf(origin, sizeof origin, "--set %s", assignment);
+        return design_use_preset(d, key, value, d->path, origin, e);
     }
     int id = settings_find_dotted(key);
     if (id == SETTINGS_NONE) {

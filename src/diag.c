@@ -26,8 +26,12 @@ int diag_exit_code(ds_status status)
 
 void diag_warn(diag_warnings *w, const char *fmt, ...)
 {
-    if (!w || w->n >= DIAG_MAX_WARNINGS)
+    if (!w)
         return;
+    if (w->n >= DIAG_MAX_WARNINGS) {
+        w->dropped++;
+        return;
+    }
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(w->msg[w->n], sizeof w->msg[w->n], fmt, ap);

@@ -375,7 +375,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
         r->outcome = OUTCOME_NOT_STARTED;
         r->final_angle = p->th0;
         if (sample && sample(0.0, p->th0, 0.0, 0.0, user) != 0)
-            return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
+            return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
         return DS_OK;
     }
     /* The motor side is back-driven at the start unless the rotor's own
@@ -395,16 +395,17 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     r->rejected = st.rejected;
     r->rhs_evals = st.rhs_evals;
     if (rc.sample_failed)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
+        return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
     if (s != ODE_OK && s != ODE_STOPPED)
         return diag_fail(e, DS_ERR_SOLVER,
                          "R_ext %g ohm, %s model: the solver stopped at t = %.6g s: %s "
                          "(%zu steps, %zu rejected)%s",
                          p->R_ext, model_kind_name(p->used), st.t, ode_status_text(s),
                          st.steps, st.rejected,
-                         s == ODE_ERR_MAX_STEPS ? "; raise simulation.max_steps, or use the "
-                                                  "reduced model (--model reduced)"
-                                                : "");
+                         s != ODE_ERR_MAX_STEPS ? ""
+                         : p->used == MODEL_FULL ? "; raise simulation.max_steps, or use the "
+                                                   "reduced model (--model reduced)"
+                                                 : "; raise simulation.max_steps or loosen simulation.rtol");
     if (s == ODE_STOPPED && st.stop_event == EV_LATCH) {
         r->outcome = OUTCOME_LATCHED;
         r->deploy_time = st.t;
@@ -425,7 +426,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     if (sample && rc.last_sample_t < st.t) {
         int sr = sample(st.t, y[0], y[1], r->final_current, user);
         if (sr != 0 && sr != MODEL_SAMPLE_COARSER)
-            return diag_fail(e, DS_ERR_NOMEM, "out of memory for the trajectory");
+            return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
     }
 
     double J_kin = p->J_out + n * n * p->J_r;

@@ -369,6 +369,33 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             }
             if (best < 0)
                 break;
+            /* An event that crossed and crossed back inside the step shows
+             * at neither end: look again at each event's sign at tb (the
+             * panel that passes the latch, turns and stalls in one step),
+             * until none is earlier. */
+            for (size_t pass = 0; pass < nevents; pass++) {
+                double yb[ODE_MAX_DIM];
+                int earlier = -1;
+                double te_min = tb;
+                ode_dense_eval(&dense, tb, yb);
+                for (size_t j = 0; j < nevents; j++) {
+                    if ((int)j == best)
+                        continue;
+                    double gb = events[j].g(tb, yb, s.params);
+                    if (!crosses(events[j].direction, g_prev[j], gb))
+                        continue;
+                    double te = locate(&events[j], &dense, s.params, t, g_prev[j], tb, gb,
+                                       opt->event_tol);
+                    if (te < te_min) {
+                        earlier = (int)j;
+                        te_min = te;
+                    }
+                }
+                if (earlier < 0)
+                    break;
+                best = earlier;
+                tb = te_min;
+            }
             /* Process the earliest one.  Events before it that the handler
              * lets continue are marked done by moving g_prev past them. */
             double ye[ODE_MAX_DIM];

@@ -82,6 +82,18 @@ size_t preset_roots(const char *near_file, char roots[][PRESET_PATH_MAX], size_t
             snprintf(buf, sizeof buf, "%.*s", (int)(slash == near_file ? 1 : slash - near_file), near_file);
         else
             snprintf(buf, sizeof buf, ".");
+        /* a preset naming another: search from the root it was found under,
+         * not from inside its kind's folder */
+        char *base = strrchr(buf, '/');
+        const char *leaf = base ? base + 1 : buf;
+        for (int k = 0; k < PRESET_KINDS; k++)
+            if (strcmp(leaf, kind_dirs[k]) == 0) {
+                if (base && base != buf)
+                    *base = '\0';
+                else
+                    snprintf(buf, sizeof buf, ".");
+                break;
+            }
         add_root(roots, &n, max, buf);
     }
     const char *xdg = getenv("XDG_CONFIG_HOME"), *home = getenv("HOME");

@@ -194,4 +194,6 @@ void report_end(FILE *out, report_format f, const diag_warnings *design_w,
         fprintf(out, "warning: %s\n", design_w->msg[k]);
     for (size_t k = 0; k < runs_w->n; k++)
         fprintf(out, "warning: %s\n", runs_w->msg[k]);
+    if (runs_w->dropped)
+        fprintf(out, "warning: ... and %zu more like these\n", runs_w->dropped);
 }

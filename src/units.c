@@ -83,7 +83,7 @@ static const dim_info dims[DIM_COUNT] = {
                            "s, e.g. \"600 s\"" },
     [DIM_MASS]         = { DV(1, 0, 0, 0, 0), 99, 0, "mass", "kg",
                            "kg, e.g. \"18 g\"" },
-    [DIM_SPEED]        = { DV(0, 0, -1, 0, 1), 0, 0, "speed", "rad/s",
+    [DIM_SPEED]        = { DV(0, 0, -1, 0, 1), 99, 0, "speed", "rad/s", /* 1/s: rad or rev? refused */
                            "rad/s, e.g. \"1000 rpm\"" },
     [DIM_CURRENT]      = { DV(0, 0, 0, 1, 0), 99, 0, "current", "A",
                            "A, e.g. \"100 mA\"" },

@@ -165,4 +165,33 @@ check "list_presets_filters_by_kind" sh -c "grep -q faulhaber-22-7-159 '$T/out' 
 check "set_selects_a_motor_preset" sh -c "[ $rc -eq 0 ] && grep -q 'preset maxon-re25-118752' '$T/out'"
 "$D" --batch --set motor=no-such-motor >/dev/null 2>"$T/err"; rc=$?
 check "unknown_preset_is_exit_2_naming_the_search_path" sh -c "[ $rc -eq 2 ] && grep -q 'looked in' '$T/err'"
+# -- inputs that used to slip through ------------------------------------------
+printf 'circuit = { external_resistance = 5000000000; };\n' >"$T/wide.cfg"
+"$D" --batch "$T/wide.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "integer_beyond_32_bits_is_refused_not_wrapped" sh -c "[ $rc -eq 2 ] && grep -q 'wide.cfg:1: 5000000000: too large' '$T/err'"
+printf '@include "%s/configs/default.cfg"\n# a last comment without a newline' "$(pwd)" >"$T/eof.cfg"
+"$D" --batch "$T/eof.cfg" >/dev/null 2>&1
+check "a_final_comment_without_newline_loads" [ $? -eq 0 ]
+printf '\357\273\277@include "%s/configs/default.cfg"\n' "$(pwd)" >"$T/bom.cfg"
+"$D" --batch "$T/bom.cfg" >/dev/null 2>&1
+check "a_byte_order_mark_is_skipped" [ $? -eq 0 ]
+mkfifo "$T/fifo" 2>/dev/null
+timeout 10 "$D" --batch "$T/fifo" >/dev/null 2>"$T/err"; rc=$?
+check "a_fifo_is_refused_not_waited_on" sh -c "[ $rc -eq 2 ] && grep -q 'not a regular file' '$T/err'"
+: >"$T/base.cfg"
+awk -v b="$T/base.cfg" 'BEGIN { for (i = 0; i < 300; i++) printf "@include \"%s\"\n", b }' >"$T/many.cfg"
+timeout 10 "$D" --batch "$T/many.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "include_count_is_bounded" sh -c "[ $rc -eq 2 ] && grep -q 'more than 256 files' '$T/err'"
+"$D" --batch --rext "4,09 ohm" >/dev/null 2>"$T/err"; rc=$?
+check "a_decimal_comma_in_rext_is_caught" sh -c "[ $rc -eq 2 ] && grep -q 'decimal' '$T/err'"
+"$D" --batch --rext "0,,10" >/dev/null 2>&1
+check "an_empty_rext_item_is_refused" [ $? -eq 2 ]
+"$D" --batch >/dev/full 2>"$T/err"; rc=$?
+check "a_failed_write_of_the_results_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'cannot write the results' '$T/err'"
+"$D" --batch --export "$T/e1.cfg" --trajectory "$T/no/such/dir/t.csv" >/dev/null 2>&1; rc=$?
+check "nothing_is_written_when_an_output_cannot_be_opened" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/e1.cfg' ]"
+"$D" --batch --set "motor.no_load_speed=163 s^-1" >/dev/null 2>"$T/err"; rc=$?
+check "a_frequency_is_not_taken_for_a_speed" sh -c "[ $rc -eq 2 ] && grep -q 'frequency, not a speed' '$T/err'"
+"$D" --batch --format json --set "spring.preload_angle=83.566 deg" >"$T/out" 2>&1
+check "a_panel_that_just_reaches_the_latch_latches" grep -q '"outcome":"latched"' "$T/out"
 exit 0

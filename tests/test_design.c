@@ -859,7 +859,7 @@ static void design_write_loads_back_bit_for_bit(void **state)
     d.num[S_GEAR_F] = -0.0 + 5e-324;            /* the smallest subnormal */
     d.num[S_PANEL_F] = 0.0;
     d.num[S_SPRING_PRE] = 1.0;                  /* 1 rad */
-    d.num[S_DEPLOY_START] = -0.0;
+    d.num[S_DEPLOY_START] = -1e-300;            /* a tiny negative angle (-0 loads as 0) */
     d.num[S_DEPLOY_LATCH] = 0.7;
     d.num[S_SIM_MAX_STEPS] = 1234567.0;
     snprintf(d.text[S_MOTOR_NAME], DESIGN_TEXT_MAX, "quote \" backslash \\ tab \t newline \n end");

@@ -251,6 +251,36 @@ static void stall_angle_matches_closed_form(void **state)
     assert_true(r.final_angle < p.th_latch);
 }
 
+static void a_panel_that_just_passes_the_latch_latches(void **state)
+{
+    (void)state;
+    /* Preload short of the latch, so that the panel's overshoot peaks just
+     * past it (by 1e-6 relative), then would swing back: it must latch, not
+     * be reported stalled past the latch.  Underdamped closed form:
+     * theta_max = th_pre (1 + exp(-zeta pi / sqrt(1 - zeta^2))). */
+    model_params p = paper(50, MODEL_REDUCED);
+    p.rtol = 1e-6;
+    p.atol = 1e-9;
+    double n2 = p.n * p.n;
+    double J = p.J_out + n2 * p.J_r, c = p.F_out + n2 * p.F_r + n2 * p.k_t * p.k_e / p.R_tot;
+    double zeta = c / (2 * sqrt(p.k_s * J));
+    double os = exp(-zeta * PI / sqrt(1 - zeta * zeta));
+    p.th_pre = p.th_latch * (1 + 1e-6) / (1 + os);
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    double t_peak = PI / (sqrt(p.k_s / J) * sqrt(1 - zeta * zeta));
+    assert_true(r.deploy_time < t_peak);
+    assert_rel(r.final_angle, p.th_latch, 1e-12);
+    /* and just short of it, it stalls short of the latch */
+    p.th_pre = p.th_latch * (1 - 1e-4) / (1 + os);
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_STALLED);
+    assert_true(r.final_angle < p.th_latch);
+    assert_rel(r.final_time, t_peak, 1e-6);
+}
+
 static void panel_that_cannot_beat_friction_does_not_start(void **state)
 {
     (void)state;
@@ -451,6 +481,7 @@ int main(void)
         cmocka_unit_test(slow_inductance_full_model_matches_closed_form),
         cmocka_unit_test(coulomb_friction_shifts_the_closed_form),
         cmocka_unit_test(stall_angle_matches_closed_form),
+        cmocka_unit_test(a_panel_that_just_passes_the_latch_latches),
         cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
         cmocka_unit_test(timeout_is_a_result_not_an_error),
         cmocka_unit_test(step_limit_is_a_solver_error_with_a_message),

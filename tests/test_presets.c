@@ -184,6 +184,21 @@ static void a_preset_file_holds_only_its_group(void **state)
     assert_non_null(strstr(e.msg, "bad.cfg:2: gearbox.ratio: a motor preset holds only motor"));
 }
 
+static void a_preset_may_name_another_beside_it(void **state)
+{
+    (void)state;
+    design d;
+    diag e = { "" };
+    put("nest/motors/base.cfg", "motor = { source = \"test\"; terminal_resistance = 6.0; torque_constant = 0.02; };\n");
+    put("nest/motors/variant.cfg", "motor = { preset = \"base\"; terminal_resistance = 7.0; };\n");
+    const char *path = put("nest/d.cfg", "motor = \"variant\";\n");
+    design_init(&d);
+    if (design_load(&d, path, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    assert_rel(design_get(&d, S_MOTOR_R), 7.0, 0);
+    assert_rel(design_get(&d, S_MOTOR_KT), 0.02, 0);
+}
+
 static void the_design_folder_comes_first_then_xdg_config_home(void **state)
 {
     (void)state;
@@ -229,6 +244,7 @@ int main(void)
         cmocka_unit_test(selecting_a_preset_replaces_the_whole_group),
         cmocka_unit_test(an_unknown_preset_names_the_search_path),
         cmocka_unit_test(a_preset_file_holds_only_its_group),
+        cmocka_unit_test(a_preset_may_name_another_beside_it),
         cmocka_unit_test(the_design_folder_comes_first_then_xdg_config_home),
         cmocka_unit_test(derived_values_are_noted_with_how),
     };
