@@ -46,6 +46,9 @@ typedef struct preset_info {
     char error[400];          /* non-empty: the file does not load        */
 } preset_info;
 
+/* The key figures of P in display units, one line ("R 4.09 ohm, k_t ..."). */
+void preset_figures_text(const preset_info *p, char *buf, size_t len);
+
 /* List the presets of KIND (-1: all kinds), sorted by kind then name, each
  * name once (first match on the search path).  *OUT is malloc'd. */
 ds_status preset_list(int kind, const char *near_file, preset_info **out, size_t *n, diag *e);

@@ -262,14 +262,7 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
             continue;
         }
         char figs[160];
-        if (p->kind == PRESET_MOTOR)
-            snprintf(figs, sizeof figs, "R %.4g ohm, k_t %.4g mNm/A, L %.4g uH, J %.4g gcm^2",
-                     p->fig[0], p->fig[1] * 1e3, p->fig[2] * 1e6, p->fig[3] * 1e7);
-        else if (p->kind == PRESET_GEARHEAD)
-            snprintf(figs, sizeof figs, "ratio %.6g, efficiency %.3g, back-drive %.3g", p->fig[0],
-                     p->fig[1], p->fig[2]);
-        else
-            snprintf(figs, sizeof figs, "J %.4g kg m^2, mass %.4g kg", p->fig[0], p->fig[1]);
+        preset_figures_text(p, figs, sizeof figs);
         fprintf(out, "%-26s %-9s %-32.32s %s\n", p->name, preset_kind_name(p->kind), p->title, figs);
         if (p->source[0])
             fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);

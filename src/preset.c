@@ -181,6 +181,17 @@ static void figures(preset_info *info, const design *d)
     }
 }
 
+void preset_figures_text(const preset_info *p, char *buf, size_t len)
+{
+    if (p->kind == PRESET_MOTOR)
+        snprintf(buf, len, "R %.4g ohm, k_t %.4g mNm/A, L %.4g uH, J %.4g gcm^2", p->fig[0],
+                 p->fig[1] * 1e3, p->fig[2] * 1e6, p->fig[3] * 1e7);
+    else if (p->kind == PRESET_GEARHEAD)
+        snprintf(buf, len, "ratio %.6g, efficiency %.3g, back-drive %.3g", p->fig[0], p->fig[1], p->fig[2]);
+    else
+        snprintf(buf, len, "J %.4g kg m^2, mass %.4g kg", p->fig[0], p->fig[1]);
+}
+
 ds_status preset_list(int kind, const char *near_file, preset_info **out, size_t *n, diag *e)
 {
     char roots[PRESET_MAX_ROOTS][PRESET_PATH_MAX];

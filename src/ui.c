@@ -528,13 +528,7 @@ static void draw_picker(ui_app *app, int h, int w)
             continue;
         const preset_info *p = &pk->list[pk->shown[k]];
         char figs[160];
-        if (p->kind == PRESET_MOTOR)
-            snprintf(figs, sizeof figs, "R %.4g ohm  k_t %.4g mNm/A  L %.4g uH  J %.4g gcm^2", p->fig[0],
-                     p->fig[1] * 1e3, p->fig[2] * 1e6, p->fig[3] * 1e7);
-        else if (p->kind == PRESET_GEARHEAD)
-            snprintf(figs, sizeof figs, "ratio %.6g  efficiency %.3g", p->fig[0], p->fig[1]);
-        else
-            snprintf(figs, sizeof figs, "J %.4g kg m^2  mass %.4g kg", p->fig[0], p->fig[1]);
+        preset_figures_text(p, figs, sizeof figs);
         snprintf(buf, sizeof buf, " %-24s %-30.30s %s", p->name, p->title, figs);
         attrset(role_attr(k == pk->sel ? CR_CURSOR : CR_NORMAL));
         put_clipped(y, x0, bw, buf);
