@@ -349,34 +349,37 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
     size_t n = s->ncases;
     int nplots = app->show_current ? 3 : 2;
     plot_grid g = { 0, 0, NULL };
-    plot_series series[1 + SHEET_MAX_FAMILY];
-    double *ybuf[1 + SHEET_MAX_FAMILY] = { 0 };
+    plot_series series[3][1 + SHEET_MAX_FAMILY];
+    double *ybuf[3][1 + SHEET_MAX_FAMILY] = { { 0 } };
     char labels[1 + SHEET_MAX_FAMILY][32];
     if (w < PLOT_MIN_W || h < PLOT_MIN_H * nplots)
         nplots = 2;
     if (plot_grid_init(&g, w, h) != PLOT_OK)
         return;
+    /* each plot's series, in display units, once for both passes */
+    for (size_t k = 0; k < n; k++)
+        snprintf(labels[k], sizeof labels[k], "%g %s", s->cases[k].r_ext, G(app)->ohm);
+    for (int pk = 0; pk < nplots; pk++) {
+        for (size_t k = 0; k < n; k++) {
+            const model_case *c = &s->cases[k];
+            size_t m = c->status == DS_OK ? c->trace.n : 0;
+            const double *src = pk == PLOT_THETA ? c->trace.theta
+                              : pk == PLOT_OMEGA ? c->trace.omega : c->trace.current;
+            double scale = pk == PLOT_CURRENT ? 1.0 : 1.0 / UNITS_DEG;
+            if (m > 0 && (ybuf[pk][k] = malloc(m * sizeof(double))) == NULL)
+                m = 0;
+            for (size_t i = 0; i < m; i++)
+                ybuf[pk][k][i] = src[i] * scale;
+            series[pk][k] = (plot_series){ m ? c->trace.t : NULL, ybuf[pk][k], m, labels[k], k == 0 };
+        }
+    }
+    /* render twice: the second pass aligns the stacked plots' data areas */
     int label_w = 0;
     for (int pass = 0; pass < 2; pass++) {
         for (int pk = 0; pk < nplots; pk++) {
             int py = pk * h / nplots, ph = (pk + 1) * h / nplots - py;
             plot_spec sp = plot_spec_default();
             char yt[48], ref[48];
-            for (size_t k = 0; k < n; k++) {
-                const model_case *c = &s->cases[k];
-                free(ybuf[k]);
-                ybuf[k] = NULL;
-                size_t m = c->status == DS_OK ? c->trace.n : 0;
-                const double *src = pk == PLOT_THETA ? c->trace.theta
-                                  : pk == PLOT_OMEGA ? c->trace.omega : c->trace.current;
-                double scale = pk == PLOT_CURRENT ? 1.0 : 1.0 / UNITS_DEG;
-                if (m > 0 && (ybuf[k] = malloc(m * sizeof(double))) == NULL)
-                    m = 0;
-                for (size_t i = 0; i < m; i++)
-                    ybuf[k][i] = src[i] * scale;
-                snprintf(labels[k], sizeof labels[k], "%g %s", c->r_ext, G(app)->ohm);
-                series[k] = (plot_series){ m ? c->trace.t : NULL, ybuf[k], m, labels[k], k == 0 };
-            }
             if (pk == PLOT_THETA) {
                 snprintf(yt, sizeof yt, "theta [%s]", G(app)->deg);
                 sp.has_ref = 1;
@@ -396,15 +399,16 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
             sp.x_title = (pk == nplots - 1) ? "t [s]" : NULL;
             sp.y_label_width = label_w;
             plot_layout lay;
-            int rc = plot_render(&g, 0, py, w, ph, &sp, series, n,
+            int rc = plot_render(&g, 0, py, w, ph, &sp, series[pk], n,
                                  app->utf8 ? PLOT_GLYPHS_BRAILLE : PLOT_GLYPHS_ASCII, &lay);
             if (rc == PLOT_OK && lay.label_w > label_w)
                 label_w = lay.label_w;
         }
     }
     blit(&g, y0, x0);
-    for (size_t k = 0; k < n; k++)
-        free(ybuf[k]);
+    for (int pk = 0; pk < 3; pk++)
+        for (size_t k = 0; k < n; k++)
+            free(ybuf[pk][k]);
     plot_grid_free(&g);
 }
 
