@@ -9,15 +9,26 @@
 #include "diag.h"
 #include "model.h"
 #include "report.h"
+#include "study.h"
 
-#define CLI_MAX_REXT 64
 #define CLI_MAX_SETS 64
+#define CLI_MAX_SWEEPS 2
 
 typedef struct cli_options {
     int batch;                     /* --batch                                */
     const char *design_path;       /* DESIGN.cfg, or NULL for the default    */
-    double rext[CLI_MAX_REXT];     /* --rext LIST, ohm                       */
-    size_t n_rext;
+    study_range rext;              /* --rext LIST|RANGE, ohm                 */
+    size_t n_rext;                 /* rext.n, 0 without --rext               */
+    study_range sweep[CLI_MAX_SWEEPS]; /* --sweep KEY=RANGE, in order        */
+    settings_id sweep_key[CLI_MAX_SWEEPS];
+    size_t n_sweeps;
+    int solve;                     /* --solve TARGET                         */
+    study_target target;
+    int design_window;             /* --design-window                        */
+    int has_for;                   /* --for KEY (default R_ext)              */
+    settings_id for_key;
+    int has_within;                /* --within FROM:TO, SI                   */
+    double within_from, within_to;
     const char *sets[CLI_MAX_SETS];/* --set KEY=VALUE, in order              */
     size_t n_sets;
     const char *model;             /* --model auto|full|reduced, or NULL     */
@@ -33,8 +44,10 @@ typedef struct cli_options {
     int list_kind;                 /* a preset_kind, or -1 for all         */
 } cli_options;
 
-/* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message. */
+/* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message.
+ * cli_free releases the ranges (also after a failed parse). */
 ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e);
+void cli_free(cli_options *o);
 
 void cli_usage(FILE *out);
 

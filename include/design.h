@@ -41,6 +41,14 @@ ds_status design_load_string(design *d, const char *text, const char *name, diag
 ds_status design_set_text(design *d, settings_id id, const char *value,
                           const char *origin, diag *e);
 
+/* Set numeric key ID to SI value SI (a sweep's or a solve's value), checked
+ * against the key's valid range.  D unchanged on error. */
+ds_status design_set_value(design *d, settings_id id, double si, const char *origin, diag *e);
+
+/* Whether SI is a valid value of ID: 0, or -1 with WHY ("20 H is out of
+ * range [0, 10] H"). */
+int design_check_value(settings_id id, double si, char *why, size_t len);
+
 /* Parse "group.key=value" (as --set takes it) and apply it. */
 ds_status design_set_assignment(design *d, const char *assignment, diag *e);
 

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include "diag.h"
 #include "model.h"
+#include "study.h"
 
 typedef enum report_format { REPORT_TEXT = 0, REPORT_JSON, REPORT_CSV } report_format;
 
@@ -26,6 +27,40 @@ void report_run(FILE *out, report_format f, const model_result *r,
 
 void report_end(FILE *out, report_format f, const diag_warnings *design_w,
                 const diag_warnings *runs_w, const diag_warnings *notes);
+
+/* What a table's rows carry besides a run (fixed for the whole table, so
+ * that the CSV and text headers can name the columns): the requirements the
+ * design sets, the swept keys, whether rows are a solve's answers. */
+typedef struct report_columns {
+    size_t nreq;
+    settings_id req_key[STUDY_REQ_MAX];
+    size_t nsweep;
+    settings_id sweep_key[STUDY_MAX_AXES];
+    int solved;
+    int window;                          /* rows carry the design window   */
+} report_columns;
+
+/* The extras of one row (NULL members: none). */
+typedef struct report_extra {
+    const study_reqs *reqs;              /* requirements judged on the run */
+    double sweep_value[STUDY_MAX_AXES];  /* SI, one per report_columns key */
+    /* solved: "solved": {"key", "value", "target", "residual"}           */
+    settings_id solved_key;
+    double solved_value, solved_target, solved_residual;
+    /* window: the design window (CSV and text; JSON prints its own line) */
+    const study_window *window;
+} report_extra;
+
+/* The columns for design D with the given swept keys. */
+void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep);
+
+void report_begin_cols(FILE *out, report_format f, const char *design_name, const report_columns *c);
+void report_run_ex(FILE *out, report_format f, const model_result *r, const diag_warnings *design_w,
+                   const diag_warnings *notes, const report_columns *c, const report_extra *x);
+
+/* The design window as one JSON object line, or a text line ("design
+ * window: ..."); CSV carries it in the row (report_extra.window). */
+void report_window(FILE *out, report_format f, const study_window *w, const study_search *s);
 
 /* Write S as a JSON string literal (with quotes). */
 void report_json_string(FILE *out, const char *s);

@@ -100,6 +100,18 @@ enum {
       "angle at which the panel latches") \
     X(CIRCUIT_REXT,      "circuit", "external_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e9, 0, "ohm", \
       "external resistor R_ext across the motor terminals") \
+    X(REQ_TIME_MIN,      "requirements", "deploy_time_min", SET_REAL, DIM_TIME, 0, 0, 1e6, SETF_OPTIONAL, "s", \
+      "requirement: deployment takes at least this long (not given: no requirement)") \
+    X(REQ_TIME_MAX,      "requirements", "deploy_time_max", SET_REAL, DIM_TIME, 0, 0, 1e6, SETF_OPTIONAL, "s", \
+      "requirement: the panel latches within this time") \
+    X(REQ_LATCH_SPEED,   "requirements", "latch_speed_max", SET_REAL, DIM_SPEED, 0, 0, 1e6, SETF_OPTIONAL, "deg/s", \
+      "requirement: highest angular speed at the latch") \
+    X(REQ_LATCH_ENERGY,  "requirements", "latch_energy_max", SET_REAL, DIM_ENERGY, 0, 0, 1e6, SETF_OPTIONAL, "mJ", \
+      "requirement: highest kinetic energy at the latch (latch_kinetic_energy_j)") \
+    X(REQ_PEAK_CURRENT,  "requirements", "peak_current_max", SET_REAL, DIM_CURRENT, 0, 0, 1e5, SETF_OPTIONAL, "A", \
+      "requirement: highest motor current magnitude during the deployment") \
+    X(REQ_PEAK_SPEED,    "requirements", "peak_speed_max", SET_REAL, DIM_SPEED, 0, 0, 1e6, SETF_OPTIONAL, "deg/s", \
+      "requirement: highest angular speed during the deployment") \
     X(SIM_MODEL,         "simulation", "model", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
       "auto, full (with L) or reduced (L -> 0)") \
     X(SIM_RTOL,          "simulation", "rtol", SET_REAL, DIM_NONE, 1e-8, 1e-14, 1e-2, 0, "", \

@@ -31,6 +31,7 @@ typedef enum units_dim {
     DIM_SPEED,          /* rad/s (rpm, deg/s)                              */
     DIM_CURRENT,        /* A                                               */
     DIM_VOLTAGE,        /* V                                               */
+    DIM_ENERGY,         /* J (the dimension of a torque, named as energy)  */
     DIM_COUNT
 } units_dim;
 

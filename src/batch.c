@@ -3,6 +3,8 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <float.h>
+#include <stdlib.h>
 #include <math.h>
 #include <signal.h>
 #include <string.h>
@@ -52,26 +54,88 @@ static void guard_temp(const char *tmp)
     }
 }
 
+/* What every output row needs: the table's columns and where rows go. */
+typedef struct row_ctx {
+    FILE *out, *err;
+    report_format format;
+    const diag_warnings *dw, *notes;
+    diag_warnings *rw;
+    report_columns cols;
+    traj_ctx *tc;
+    int solver_failed;
+    /* solve: the target the rows answer; window: the window they show */
+    const study_target *target;
+    settings_id solved_key;
+    const study_window *window;
+    double worst_residual_rel;
+} row_ctx;
+
+static int before_row(const study_point *pt, void *user)
+{
+    row_ctx *c = user;
+    c->tc->r_ext = pt->r_ext;
+    return 0;
+}
+
+static int emit_row(const study_point *pt, void *user)
+{
+    row_ctx *c = user;
+    if (pt->status == DS_ERR_SOLVER) {
+        fprintf(c->err, "deploysim: %s\n", pt->error);
+        c->solver_failed = 1;
+        return 0;
+    }
+    report_extra x;
+    memset(&x, 0, sizeof x);
+    x.reqs = c->cols.nreq ? pt->reqs : NULL;
+    for (size_t k = 0; k < c->cols.nsweep && k < pt->naxes; k++)
+        x.sweep_value[k] = pt->values[k];
+    if (c->target) {
+        x.solved_key = c->solved_key;
+        x.solved_value = pt->values[0];
+        x.solved_target = c->target->value;
+        x.solved_residual = study_quantity_value(pt->result, c->target->q) - c->target->value;
+        double rel = fabs(x.solved_residual) / fmax(fabs(c->target->value), DBL_MIN);
+        if (!(rel <= c->worst_residual_rel))
+            c->worst_residual_rel = rel;
+    }
+    x.window = c->window;
+    report_run_ex(c->out, c->format, pt->result, c->dw, c->notes, &c->cols, &x);
+    report_run_warnings(pt->result, c->rw);
+    return ferror(c->out) ? 1 : 0;
+}
+
 int batch_main(const cli_options *o, FILE *out, FILE *err)
 {
     design d;
     diag e = { "" };
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     outfile traj = { 0 };
-    int have_traj = 0, solver_failed = 0;
+    int have_traj = 0, status = 0;
     size_t rows = 0;
     ds_status s;
-    double rexts[CLI_MAX_REXT];
-    size_t nr;
+    study_axis axes[STUDY_MAX_AXES];
+    settings_id swept[STUDY_MAX_AXES];
+    size_t naxes = 0, nswept = 0;
+    study_range answers = { 0 };
+    study_solution *sol = NULL;
+    study_window *win = NULL;
+    study_search search;
+    row_ctx rc;
+    traj_ctx tc = { NULL, 0.0, &rows };
 
+    memset(&rc, 0, sizeof rc);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
-    if (o->n_rext > 0) {
-        nr = o->n_rext;
-        memcpy(rexts, o->rext, nr * sizeof *rexts);
-    } else {
-        nr = 1;
-        rexts[0] = design_get(&d, S_CIRCUIT_REXT);
+    /* the grid: each --sweep in order, then --rext (the fastest) */
+    for (size_t k = 0; k < o->n_sweeps; k++) {
+        axes[naxes++] = (study_axis){ o->sweep_key[k], &o->sweep[k] };
+        swept[nswept++] = o->sweep_key[k];
+    }
+    if (o->n_rext > 1 || (o->n_rext == 1 && o->n_sweeps > 0)) {
+        axes[naxes++] = (study_axis){ S_CIRCUIT_REXT, &o->rext };
+        if (o->n_sweeps > 0)
+            swept[nswept++] = S_CIRCUIT_REXT;
     }
     if (o->trajectory) {
         if (o->export_path && strcmp(o->export_path, o->trajectory) == 0) {
@@ -83,6 +147,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         if ((s = outfile_open(&traj, o->trajectory, o->force, &e)) != DS_OK)
             goto fail;
         have_traj = 1;
+        tc.fp = traj.fp;
         guard_temp(traj.tmp);
         fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a\n", traj.fp);
     }
@@ -90,31 +155,94 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     design_physics_warnings(&d, &dw);
     design_notes(&d, &notes);
-    report_begin(out, o->format, d.path);
-    for (size_t k = 0; k < nr; k++) {
-        model_params p;
-        model_result r;
-        traj_ctx tc = { have_traj ? traj.fp : NULL, rexts[k], &rows };
-        if ((s = model_params_from_design(&d, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
-            goto fail;
-        s = model_run(&p, &r, o->trajectory_dt, have_traj ? write_sample : NULL, &tc, &e);
-        if (s == DS_ERR_SOLVER) {
-            fprintf(err, "deploysim: %s\n", e.msg);
-            solver_failed = 1;
-            continue;
+
+    /* --solve and --design-window search first; their answers are the rows */
+    if (o->solve || o->design_window) {
+        study_search_default(&d, o->for_key, &search);
+        if (o->has_within) {
+            search.from = o->within_from;
+            search.to = o->within_to;
         }
+        answers.kind = STUDY_RANGE_LIST;
+        answers.list = malloc(STUDY_MAX_ROOTS * sizeof *answers.list);
+        if (!answers.list) {
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+    }
+    if (o->solve) {
+        char why[2048];
+        if (!(sol = malloc(sizeof *sol))) {
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+        if ((s = study_solve(&d, &o->target, &search, sol, &e)) != DS_OK)
+            goto fail;
+        if (sol->nroots == 0) {
+            study_solution_explain(sol, &o->target, &search, why, sizeof why);
+            s = diag_fail(&e, DS_ERR_INPUT, "%s", why);
+            goto fail;
+        }
+        for (size_t k = 0; k < sol->nroots; k++)
+            answers.list[answers.n++] = sol->x[k];
+        axes[naxes++] = (study_axis){ o->for_key, &answers };
+        rc.target = &o->target;
+        rc.solved_key = o->for_key;
+        rc.cols.solved = 1;
+    } else if (o->design_window) {
+        if (!(win = malloc(sizeof *win))) {
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+        if ((s = study_design_window(&d, &search, win, &e)) != DS_OK)
+            goto fail;
+        if (win->nwindows == 0) {
+            char why[2048];
+            study_window_explain(win, &search, why, sizeof why);
+            fprintf(err, "deploysim: %s\n", why);
+        } else {
+            answers.list[answers.n++] = win->recommended;
+        }
+        axes[naxes++] = (study_axis){ o->for_key, &answers };
+        rc.window = win;
+    }
+
+    rc.out = out;
+    rc.err = err;
+    rc.format = o->format;
+    rc.dw = &dw;
+    rc.notes = &notes;
+    rc.rw = &rw;
+    rc.tc = &tc;
+    {
+        int solved = rc.cols.solved, window = rc.window != NULL;
+        report_columns_for(&rc.cols, &d, swept, nswept);
+        rc.cols.solved = solved;
+        rc.cols.window = window;
+    }
+    if (win && o->format == REPORT_JSON)
+        report_window(out, o->format, win, &search);
+    report_begin_cols(out, o->format, d.path, &rc.cols);
+    if (!win || win->nwindows > 0) {
+        study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row };
+        s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
         if (s != DS_OK) {
             if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)
                 s = diag_fail(&e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "
                               "(now %g s)", o->trajectory, TRAJECTORY_ROWS_MAX, o->trajectory_dt);
             else if (have_traj && ferror(traj.fp))
                 s = diag_fail(&e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
+            else if (ferror(out))
+                s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
             goto fail;
         }
-        report_run(out, o->format, &r, &dw, &notes);
-        report_run_warnings(&r, &rw);
     }
+    if (win && o->format == REPORT_TEXT)
+        report_window(out, o->format, win, &search);
     report_end(out, o->format, &dw, &rw, &notes);
+    if (rc.target && rc.worst_residual_rel > 1e-6)
+        fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
+                "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));
     if (have_traj) {
         have_traj = 0;
         s = outfile_commit(&traj, &e);
@@ -126,12 +254,18 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
         goto fail;
     }
-    return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
+    status = rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
+    goto cleanup;
 fail:
     if (have_traj) {
         outfile_abort(&traj);
         guard_temp(NULL);
     }
     fprintf(err, "deploysim: %s\n", e.msg);
-    return diag_exit_code(s);
+    status = diag_exit_code(s);
+cleanup:
+    study_range_free(&answers);
+    free(sol);
+    free(win);
+    return status;
 }

@@ -13,7 +13,9 @@
 void cli_usage(FILE *out)
 {
     fputs("usage: deploysim [DESIGN.cfg] [--ascii] [--set KEY=VALUE]...\n"
-          "       deploysim --batch [DESIGN.cfg] [--rext LIST] [--set KEY=VALUE]...\n"
+          "       deploysim --batch [DESIGN.cfg] [--rext RANGE] [--sweep KEY=RANGE]...\n"
+          "                 [--solve Q=VALUE | --design-window] [--for KEY] [--within FROM:TO]\n"
+          "                 [--set KEY=VALUE]...\n"
           "                 [--model full|reduced|auto] [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
@@ -23,7 +25,16 @@ void cli_usage(FILE *out)
           "spring-deployed panel.  Without --batch, opens the interactive what-if screen.\n"
           "\n"
           "  --batch            run without the screen and print results\n"
-          "  --rext LIST        external resistances in ohm, e.g. 0,10,20,30,50 (one run each)\n"
+          "  --rext RANGE       external resistances in ohm, one run each: a list 0,10,20,30,50,\n"
+          "                     from:to:step 0:100:0.5, or from:to*count 1:1000*40 (log-spaced)\n"
+          "  --sweep KEY=RANGE  run over the values of any numeric key, a RANGE as for --rext with\n"
+          "                     a unit after it: spring.stiffness=0.05:0.3:0.01N*m/rad (repeatable:\n"
+          "                     a grid, with --rext too)\n"
+          "  --solve Q=VALUE    the R_ext (or --for KEY) where a quantity reaches a target:\n"
+          "                     deploy_time=8s, latch_speed=5deg/s, latch_energy=2mJ, peak_current=0.1A\n"
+          "  --design-window    where along R_ext (or --for KEY) every requirement passes\n"
+          "  --for KEY          the key --solve and --design-window vary (default R_ext)\n"
+          "  --within FROM:TO   the range they search (default 0:10000 ohm for R_ext)\n"
           "  --set KEY=VALUE    override a design value, with a unit as in files, e.g.\n"
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
@@ -66,42 +77,97 @@ static int is_opt(const char *a, const char *name)
 
 static ds_status parse_rext(const char *list, cli_options *o, diag *e)
 {
-    char buf[2048];
-    if (strlen(list) >= sizeof buf)
-        return diag_fail(e, DS_ERR_INPUT, "--rext: list too long");
-    snprintf(buf, sizeof buf, "%s", list);
+    char err[1024];
+    study_range_free(&o->rext);
     o->n_rext = 0;
-    /* items are separated by commas, so an empty item is a typo, and an
-     * item like "09" after "4" is a decimal comma that split a value */
-    size_t bl = strlen(buf);
-    if (bl == 0 || buf[0] == ',' || buf[bl - 1] == ',' || strstr(buf, ",,"))
-        return diag_fail(e, DS_ERR_INPUT, "--rext %s: an empty item (give e.g. 0,10,20,30,50)", list);
-    char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char err[256];
-        double v;
-        const char *t = tok;
-        while (*t == ' ') t++;
-        if (o->n_rext > 0 && t[0] == '0' && t[1] >= '0' && t[1] <= '9')
-            return diag_fail(e, DS_ERR_INPUT, "--rext %s: \"%s\": commas separate the values; for a "
-                             "decimal write a point (4.09)", list, tok);
-        if (o->n_rext >= CLI_MAX_REXT)
-            return diag_fail(e, DS_ERR_INPUT, "--rext: at most %d values", CLI_MAX_REXT);
-        if (units_parse(tok, DIM_RESISTANCE, &v, err, sizeof err) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--rext: \"%s\": %s", tok, err);
-        const settings_info *s = &settings_table[S_CIRCUIT_REXT];
-        if (!(v >= s->min && v <= s->max))
-            return diag_fail(e, DS_ERR_INPUT, "--rext: %g ohm is out of range [%g, %g]", v,
-                             s->min, s->max);
-        o->rext[o->n_rext++] = v + 0.0; /* -0 is 0 */
-    }
-    if (o->n_rext == 0)
-        return diag_fail(e, DS_ERR_INPUT, "--rext: no values (give e.g. 0,10,20,30,50)");
+    if (study_range_parse(list, DIM_RESISTANCE, &o->rext, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--rext %s", err);
+    if (study_range_check(&o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--rext %s: %s", list, err);
+    o->n_rext = o->rext.n;
     return DS_OK;
+}
+
+/* A numeric key for --sweep and --for. */
+static ds_status numeric_key(const char *opt, const char *key, settings_id *id, diag *e)
+{
+    int k = settings_find_dotted(key);
+    if (k == SETTINGS_NONE) {
+        const char *sug = settings_suggest(NULL, key);
+        if (sug && strchr(sug, '.'))
+            return diag_fail(e, DS_ERR_INPUT, "%s %s: unknown key (did you mean %s?)", opt, key, sug);
+        return diag_fail(e, DS_ERR_INPUT, "%s %s: unknown key (keys are group.key, e.g. spring.stiffness)",
+                         opt, key);
+    }
+    if (settings_table[k].type != SET_REAL)
+        return diag_fail(e, DS_ERR_INPUT, "%s %s: not a numeric key", opt, key);
+    *id = (settings_id)k;
+    return DS_OK;
+}
+
+static ds_status parse_sweep(const char *arg, cli_options *o, diag *e)
+{
+    char key[128], err[1024];
+    const char *eq = strchr(arg, '=');
+    if (!eq || (size_t)(eq - arg) >= sizeof key)
+        return diag_fail(e, DS_ERR_INPUT, "--sweep %s: expected KEY=RANGE, e.g. "
+                         "--sweep spring.stiffness=0.05:0.3:0.01N*m/rad", arg);
+    if (o->n_sweeps >= CLI_MAX_SWEEPS)
+        return diag_fail(e, DS_ERR_INPUT, "--sweep: at most %d (with --rext, a grid of three keys)",
+                         CLI_MAX_SWEEPS);
+    snprintf(key, sizeof key, "%.*s", (int)(eq - arg), arg);
+    settings_id id;
+    ds_status s = numeric_key("--sweep", key, &id, e);
+    if (s != DS_OK)
+        return s;
+    for (size_t k = 0; k < o->n_sweeps; k++)
+        if (o->sweep_key[k] == id)
+            return diag_fail(e, DS_ERR_INPUT, "--sweep %s: the key is swept twice", key);
+    study_range *r = &o->sweep[o->n_sweeps];
+    if (study_range_parse(eq + 1, settings_table[id].dim, r, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--sweep %s: %s", key, err);
+    o->sweep_key[o->n_sweeps++] = id;
+    if (study_range_check(r, id, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--sweep %s: %s", arg, err);
+    return DS_OK;
+}
+
+/* --within FROM:TO in the unit of KEY (a unit after TO applies to both). */
+static ds_status parse_within(const char *text, settings_id key, cli_options *o, diag *e)
+{
+    char buf[512], err[1024];
+    study_range r;
+    /* as a two-value list: "FROM:TO [unit]" -> "FROM,TO [unit]" */
+    if (strlen(text) >= sizeof buf || !strchr(text, ':') || strchr(text, ','))
+        return diag_fail(e, DS_ERR_INPUT, "--within %s: expected FROM:TO, e.g. --within 0:200", text);
+    snprintf(buf, sizeof buf, "%s", text);
+    *strchr(buf, ':') = ',';
+    if (strchr(buf, ':'))
+        return diag_fail(e, DS_ERR_INPUT, "--within %s: expected FROM:TO, e.g. --within 0:200", text);
+    if (study_range_parse(buf, settings_table[key].dim, &r, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--within %s", err);
+    o->within_from = r.list[0];
+    o->within_to = r.list[1];
+    ds_status s = DS_OK;
+    if (!(o->within_from < o->within_to))
+        s = diag_fail(e, DS_ERR_INPUT, "--within %s: FROM must be below TO", text);
+    else if (study_range_check(&r, key, err, sizeof err) != 0)
+        s = diag_fail(e, DS_ERR_INPUT, "--within %s: %s", text, err);
+    study_range_free(&r);
+    o->has_within = 1;
+    return s;
+}
+
+void cli_free(cli_options *o)
+{
+    study_range_free(&o->rext);
+    for (size_t k = 0; k < CLI_MAX_SWEEPS; k++)
+        study_range_free(&o->sweep[k]);
 }
 
 ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
 {
+    const char *within = NULL;
     memset(o, 0, sizeof *o);
     o->trajectory_dt = 0.01;
     o->list_kind = -1;
@@ -133,6 +199,26 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             if (!(v = opt_value(argc, argv, &i, "--rext", e, &bad))) return DS_ERR_INPUT;
             ds_status s = parse_rext(v, o, e);
             if (s) return s;
+        } else if (is_opt(a, "--sweep")) {
+            if (!(v = opt_value(argc, argv, &i, "--sweep", e, &bad))) return DS_ERR_INPUT;
+            ds_status s = parse_sweep(v, o, e);
+            if (s) return s;
+        } else if (is_opt(a, "--solve")) {
+            if (!(v = opt_value(argc, argv, &i, "--solve", e, &bad))) return DS_ERR_INPUT;
+            char err[512];
+            if (study_target_parse(v, &o->target, err, sizeof err) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "--solve %s", err);
+            o->solve = 1;
+        } else if (strcmp(a, "--design-window") == 0) {
+            o->design_window = 1;
+        } else if (is_opt(a, "--for")) {
+            if (!(v = opt_value(argc, argv, &i, "--for", e, &bad))) return DS_ERR_INPUT;
+            ds_status s = numeric_key("--for", v, &o->for_key, e);
+            if (s) return s;
+            o->has_for = 1;
+        } else if (is_opt(a, "--within")) {
+            if (!(v = opt_value(argc, argv, &i, "--within", e, &bad))) return DS_ERR_INPUT;
+            within = v;
         } else if (is_opt(a, "--set")) {
             if (!(v = opt_value(argc, argv, &i, "--set", e, &bad))) return DS_ERR_INPUT;
             if (o->n_sets >= CLI_MAX_SETS)
@@ -171,6 +257,23 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             o->design_path = a;
         }
     }
+    if (!o->has_for)
+        o->for_key = S_CIRCUIT_REXT;
+    if (within) {
+        ds_status s = parse_within(within, o->for_key, o, e);
+        if (s) return s;
+    }
+    if ((o->has_for || o->has_within) && !o->solve && !o->design_window)
+        return diag_fail(e, DS_ERR_INPUT, "--for and --within go with --solve or --design-window");
+    if (o->solve && o->design_window)
+        return diag_fail(e, DS_ERR_INPUT, "--solve and --design-window: one at a time");
+    if ((o->solve || o->design_window) && (o->n_sweeps > 0 || o->n_rext > 1))
+        return diag_fail(e, DS_ERR_INPUT, "%s searches %s itself: drop --sweep and the --rext list",
+                         o->solve ? "--solve" : "--design-window",
+                         o->has_for ? "its key" : "R_ext");
+    if (o->export_path && (o->n_sweeps > 0 || o->solve || o->design_window))
+        return diag_fail(e, DS_ERR_INPUT, "--export writes one design: not with --sweep, --solve or "
+                         "--design-window");
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",
@@ -213,7 +316,7 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
         return s;
     if (o->n_rext == 1) {
         char v[64];
-        snprintf(v, sizeof v, "%.17g", o->rext[0]);
+        snprintf(v, sizeof v, "%.17g", study_range_value(&o->rext, 0));
         if ((s = design_set_text(d, S_CIRCUIT_REXT, v, "--rext", e)) != DS_OK)
             return s;
     }

@@ -857,6 +857,26 @@ ds_status design_set_text(design *d, settings_id id, const char *value, const ch
     return DS_OK;
 }
 
+ds_status design_set_value(design *d, settings_id id, double si, const char *origin, diag *e)
+{
+    char why[WHY_MAX], key[96];
+    if (!origin)
+        origin = "--set";
+    if (!valid_id(id) || (info(id)->type != SET_REAL && info(id)->type != SET_COUNT))
+        return diag_fail(e, DS_ERR_INPUT, "%s: not a numeric setting", origin);
+    if (check_value(id, si, why, sizeof why) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s: %s: %s", origin, key_of(id, key), why);
+    assign(d, id, si, "", origin);
+    return DS_OK;
+}
+
+int design_check_value(settings_id id, double si, char *why, size_t len)
+{
+    if (!valid_id(id))
+        return -1;
+    return check_value(id, si, why, len);
+}
+
 /* Trim blanks at both ends of S in place. */
 static char *trim(char *s)
 {

@@ -5,6 +5,8 @@
 #include "settings.h"
 #include "ui.h"
 
+static int dispatch(const cli_options *po);
+
 int main(int argc, char **argv)
 {
     cli_options o;
@@ -12,8 +14,17 @@ int main(int argc, char **argv)
     ds_status s = cli_parse(argc, argv, &o, &e);
     if (s != DS_OK) {
         fprintf(stderr, "deploysim: %s\n", e.msg);
+        cli_free(&o);
         return diag_exit_code(s);
     }
+    int rc = dispatch(&o);
+    cli_free(&o);
+    return rc;
+}
+
+static int dispatch(const cli_options *po)
+{
+    const cli_options o = *po;
     if (o.help) {
         cli_usage(stdout);
         return 0;

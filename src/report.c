@@ -70,19 +70,73 @@ static void csv_num(FILE *out, double v)
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
                     "energy_imbalance,steps,rejected_steps,rhs_evals,warnings"
 
+void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep)
+{
+    memset(c, 0, sizeof *c);
+    model_result none;
+    study_reqs q;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(d, &none, &q);
+    c->nreq = q.n;
+    for (size_t k = 0; k < q.n; k++)
+        c->req_key[k] = q.r[k].key;
+    c->nsweep = nsweep < STUDY_MAX_AXES ? nsweep : STUDY_MAX_AXES;
+    for (size_t k = 0; k < c->nsweep; k++)
+        c->sweep_key[k] = sweep[k];
+}
+
+static void key_name(settings_id id, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s.%s", settings_table[id].group, settings_table[id].name);
+}
+
 void report_begin(FILE *out, report_format f, const char *design_name)
 {
+    report_begin_cols(out, f, design_name, NULL);
+}
+
+void report_begin_cols(FILE *out, report_format f, const char *design_name, const report_columns *c)
+{
+    static const report_columns none = { 0 };
+    char name[96];
+    if (!c)
+        c = &none;
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
                 "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps");
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+        for (size_t k = 0; k < c->nsweep; k++) {
+            key_name(c->sweep_key[k], name, sizeof name);
+            fprintf(out, "  %14.14s", name);
+        }
+        for (size_t k = 0; k < c->nreq; k++)
+            fprintf(out, "  %16.16s", settings_table[c->req_key[k]].name);
+        fputc('\n', out);
+        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
                 "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+        for (size_t k = 0; k < c->nsweep; k++)
+            fprintf(out, "  %14s", settings_table[c->sweep_key[k]].display_unit);
+        for (size_t k = 0; k < c->nreq; k++)
+            fprintf(out, "  %16s", settings_table[c->req_key[k]].display_unit);
+        fputc('\n', out);
         break;
     case REPORT_CSV:
-        fputs(CSV_COLUMNS "\n", out);
+        fputs(CSV_COLUMNS, out);
+        for (size_t k = 0; k < c->nsweep; k++) {
+            key_name(c->sweep_key[k], name, sizeof name);
+            fprintf(out, ",%s", name);
+        }
+        for (size_t k = 0; k < c->nreq; k++) {
+            const char *n = settings_table[c->req_key[k]].name;
+            fprintf(out, ",%s_limit,%s_value,%s_margin,%s_margin_rel,%s_pass", n, n, n, n, n);
+        }
+        if (c->solved)
+            fputs(",solved_key,solved_value,solved_target,solved_residual", out);
+        if (c->window)
+            fputs(",design_window,min_margin_rel", out);
+        fputc('\n', out);
         break;
     case REPORT_JSON:
         break;
@@ -103,6 +157,106 @@ static const char *outcome_word(model_outcome o)
 void report_run(FILE *out, report_format f, const model_result *r,
                 const diag_warnings *design_w, const diag_warnings *notes)
 {
+    report_run_ex(out, f, r, design_w, notes, NULL, NULL);
+}
+
+/* A requirement's SI value in its display unit (the settings table's). */
+static double req_shown(settings_id key, double v)
+{
+    double factor;
+    study_key_unit(key, &factor);
+    return v / factor;
+}
+
+static void json_extras(FILE *out, const report_columns *c, const report_extra *x)
+{
+    char name[96];
+    if (x->reqs) {
+        fputs(",\"requirements\":[", out);
+        for (size_t k = 0; k < x->reqs->n; k++) {
+            const study_req *q = &x->reqs->r[k];
+            fprintf(out, "%s{\"name\":\"%s\"", k ? "," : "", q->name);
+            json_num(out, "limit", q->limit);
+            json_num(out, "value", q->value);
+            json_num(out, "margin", q->margin);
+            json_num(out, "margin_rel", q->margin_rel);
+            fprintf(out, ",\"pass\":%s}", q->pass ? "true" : "false");
+        }
+        fputc(']', out);
+    }
+    if (c->nsweep) {
+        fputs(",\"sweep\":{", out);
+        for (size_t k = 0; k < c->nsweep; k++) {
+            key_name(c->sweep_key[k], name, sizeof name);
+            fprintf(out, "%s\"%s\":%.17g", k ? "," : "", name, x->sweep_value[k]);
+        }
+        fputc('}', out);
+    }
+    if (c->solved) {
+        key_name(x->solved_key, name, sizeof name);
+        fprintf(out, ",\"solved\":{\"key\":\"%s\",\"value\":%.17g", name, x->solved_value);
+        json_num(out, "target", x->solved_target);
+        json_num(out, "residual", x->solved_residual);
+        fputc('}', out);
+    }
+}
+
+static void csv_extras(FILE *out, const report_columns *c, const report_extra *x)
+{
+    char name[96];
+    for (size_t k = 0; k < c->nsweep; k++)
+        fprintf(out, ",%.17g", x->sweep_value[k]);
+    for (size_t k = 0; k < c->nreq; k++) {
+        const study_req *q = x->reqs && k < x->reqs->n ? &x->reqs->r[k] : NULL;
+        if (!q) {
+            fputs(",,,,,", out);
+            continue;
+        }
+        csv_num(out, q->limit);
+        csv_num(out, q->value);
+        csv_num(out, q->margin);
+        csv_num(out, q->margin_rel);
+        fputs(q->pass ? ",true" : ",false", out);
+    }
+    if (c->solved) {
+        key_name(x->solved_key, name, sizeof name);
+        fprintf(out, ",%s,%.17g", name, x->solved_value);
+        csv_num(out, x->solved_target);
+        csv_num(out, x->solved_residual);
+    }
+    if (c->window) {
+        fputs(",\"", out);
+        for (size_t j = 0; x->window && j < x->window->nwindows; j++)
+            fprintf(out, "%s%.17g:%.17g", j ? ";" : "", x->window->from[j], x->window->to[j]);
+        fputc('"', out);
+        csv_num(out, x->window ? x->window->min_margin_rel : NAN);
+    }
+}
+
+static void text_extras(FILE *out, const report_columns *c, const report_extra *x)
+{
+    for (size_t k = 0; k < c->nsweep; k++)
+        fprintf(out, "  %14.6g", req_shown(c->sweep_key[k], x->sweep_value[k]));
+    for (size_t k = 0; k < c->nreq; k++) {
+        const study_req *q = x->reqs && k < x->reqs->n ? &x->reqs->r[k] : NULL;
+        char cell[48];
+        if (!q)
+            snprintf(cell, sizeof cell, "-");
+        else if (!isfinite(q->margin))
+            snprintf(cell, sizeof cell, "- FAIL");
+        else
+            snprintf(cell, sizeof cell, "%+.4g %s", req_shown(q->key, q->margin), q->pass ? "ok" : "FAIL");
+        fprintf(out, "  %16s", cell);
+    }
+}
+
+void report_run_ex(FILE *out, report_format f, const model_result *r, const diag_warnings *design_w,
+                   const diag_warnings *notes, const report_columns *c, const report_extra *x)
+{
+    static const report_columns no_cols = { 0 };
+    static const report_extra no_extra = { 0 };
+    if (!c) c = &no_cols;
+    if (!x) x = &no_extra;
     diag_warnings rw = { 0 };
     report_run_warnings(r, &rw);
     const double deg = 1.0 / UNITS_DEG;
@@ -113,10 +267,12 @@ void report_run(FILE *out, report_format f, const model_result *r,
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
+        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
                 r->r_ext, model_kind_name(r->used), outcome_word(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps);
+        text_extras(out, c, x);
+        fputc('\n', out);
         break;
     }
     case REPORT_JSON:
@@ -150,7 +306,9 @@ void report_run(FILE *out, report_format f, const model_result *r,
             if (k) fputc(',', out);
             report_json_string(out, notes->msg[k]);
         }
-        fputs("]}\n", out);
+        fputc(']', out);
+        json_extras(out, c, x);
+        fputs("}\n", out);
         break;
     case REPORT_CSV:
         fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
@@ -178,7 +336,9 @@ void report_run(FILE *out, report_format f, const model_result *r,
                 fputc(*m, out);
             }
         }
-        fputs("\"\n", out);
+        fputc('"', out);
+        csv_extras(out, c, x);
+        fputc('\n', out);
         break;
     }
 }
@@ -196,4 +356,40 @@ void report_end(FILE *out, report_format f, const diag_warnings *design_w,
         fprintf(out, "warning: %s\n", runs_w->msg[k]);
     if (runs_w->dropped)
         fprintf(out, "warning: ... and %zu more like these\n", runs_w->dropped);
+}
+
+void report_window(FILE *out, report_format f, const study_window *w, const study_search *s)
+{
+    char name[96], text[2048];
+    key_name(s->key, name, sizeof name);
+    switch (f) {
+    case REPORT_JSON:
+        fprintf(out, "{\"key\":\"%s\",\"windows\":[", name);
+        for (size_t j = 0; j < w->nwindows; j++)
+            fprintf(out, "%s[%.17g,%.17g]", j ? "," : "", w->from[j], w->to[j]);
+        fputc(']', out);
+        if (isfinite(w->recommended))
+            fprintf(out, ",\"recommended\":%.17g", w->recommended);
+        else
+            fputs(",\"recommended\":null", out);
+        json_num(out, "min_margin_rel", w->min_margin_rel);
+        if (w->nwindows == 0) {
+            fputs(",\"excluded\":[", out);
+            for (size_t i = 0; i < w->nreq; i++) {
+                fprintf(out, "%s{\"name\":\"%s\",\"fails\":[", i ? "," : "", w->excl[i].name);
+                for (size_t m = 0; m < w->excl[i].nfail; m++)
+                    fprintf(out, "%s[%.17g,%.17g]", m ? "," : "", w->excl[i].fail_from[m], w->excl[i].fail_to[m]);
+                fputs("]}", out);
+            }
+            fputc(']', out);
+        }
+        fputs("}\n", out);
+        break;
+    case REPORT_TEXT:
+        study_window_explain(w, s, text, sizeof text);
+        fprintf(out, "design window: %s\n", text);
+        break;
+    case REPORT_CSV:
+        break;
+    }
 }

@@ -89,6 +89,8 @@ static const dim_info dims[DIM_COUNT] = {
                            "A, e.g. \"100 mA\"" },
     [DIM_VOLTAGE]      = { DV(1, 2, -3, -1, 0), 99, 0, "voltage", "V",
                            "V, e.g. \"12 V\"" },
+    [DIM_ENERGY]       = { DV(1, 2, -2, 0, 0), 99, 0, "energy", "J",
+                           "J, e.g. \"5 mJ\"" },
 };
 
 /* Names of dimensions that are no setting's but that a mistyped value may

@@ -1,0 +1,246 @@
+/* study: questions asked of many runs of one design, above the model and
+ * below batch mode and the screen (both call the same functions):
+ *
+ *   - the design's requirements (the settings table's "requirements" group)
+ *     judged on a run: limit, value, signed margin, relative margin, pass;
+ *   - value ranges as users type them: "0:100:0.5", "1:1000*40", "0,10,20",
+ *     each with an optional unit for the whole range;
+ *   - sweeps over one or more keys (a grid, the last axis fastest), streamed
+ *     point by point to a callback: memory does not grow with the count;
+ *   - solving a key for a target ("deploy_time=8s"): bracket by a scan over
+ *     a range, refine by Brent's method; every root, or the reachable range;
+ *   - the design window: where along a key every requirement passes, and the
+ *     value with the largest smallest relative margin.
+ *
+ * Quantities and limits are SI (s, rad/s, J, A).  A panel that does not
+ * latch has no deployment time, latch speed or latch energy: those
+ * quantities are NaN and every time, speed and latch-energy requirement
+ * fails.
+ */
+#ifndef DEPLOYSIM_STUDY_H
+#define DEPLOYSIM_STUDY_H
+
+#include <stddef.h>
+#include "design.h"
+#include "diag.h"
+#include "model.h"
+#include "units.h"
+
+/* ---- quantities of a run ------------------------------------------------- */
+
+typedef enum study_quantity {
+    STUDY_Q_DEPLOY_TIME,   /* s, deploy_time_s                                */
+    STUDY_Q_LATCH_SPEED,   /* rad/s, latch_speed_deg_s                        */
+    STUDY_Q_LATCH_ENERGY,  /* J, latch_kinetic_energy_j                       */
+    STUDY_Q_PEAK_CURRENT,  /* A, peak_current_a                               */
+    STUDY_Q_PEAK_SPEED,    /* rad/s, peak_speed_deg_s                         */
+    STUDY_Q_COUNT
+} study_quantity;
+
+/* "deploy_time", "latch_speed", "latch_energy", "peak_current", "peak_speed". */
+const char *study_quantity_name(study_quantity q);
+int study_quantity_parse(const char *name, study_quantity *q);
+units_dim study_quantity_dim(study_quantity q);
+/* The unit people read it in ("s", "deg/s", "mJ", "A") and its SI factor. */
+const char *study_quantity_unit(study_quantity q, double *si_per_unit);
+
+/* The quantity's SI value in R; NaN where it is undefined (see above). */
+double study_quantity_value(const model_result *r, study_quantity q);
+
+/* ---- requirements --------------------------------------------------------- */
+
+/* One requirement of the design, judged on one run.  margin is signed, in
+ * the limit's (SI) unit: limit - value for a maximum, value - limit for a
+ * minimum; margin_rel = margin / |limit| (margin itself when the limit is
+ * 0).  pass: margin >= 0.  A value that is undefined (no latch) gives NaN
+ * margins and a fail. */
+typedef struct study_req {
+    const char *name;       /* "deploy_time_max" (the settings key's name)  */
+    settings_id key;        /* S_REQ_TIME_MAX                               */
+    study_quantity q;
+    int is_min;             /* 1: a lower bound (deploy_time_min)            */
+    double limit, value, margin, margin_rel;
+    int pass;
+} study_req;
+
+#define STUDY_REQ_MAX 8
+
+typedef struct study_reqs {
+    size_t n;                    /* requirements set in the design          */
+    study_req r[STUDY_REQ_MAX];
+    int all_pass;                /* 1 when n == 0                            */
+    double min_margin;           /* smallest margin_rel, a failure without a
+                                    margin counting as -1; +inf when n == 0  */
+} study_reqs;
+
+/* How many requirements D sets. */
+size_t study_requirements_count(const design *d);
+
+/* Judge run R of design D against D's requirements. */
+void study_requirements_eval(const design *d, const model_result *r, study_reqs *out);
+
+/* ---- ranges ---------------------------------------------------------------- */
+
+typedef enum study_range_kind {
+    STUDY_RANGE_LIST,   /* "0,10,20,30" [unit]                              */
+    STUDY_RANGE_STEP,   /* "from:to:step" [unit]: from, from + step, ... up
+                           to to, inclusive within rounding                   */
+    STUDY_RANGE_LOG     /* "from:to*count" [unit]: count values spaced
+                           evenly in log, both ends included (from, to > 0) */
+} study_range_kind;
+
+#define STUDY_RANGE_MAX 100000000u  /* most values one range may hold       */
+
+typedef struct study_range {
+    study_range_kind kind;
+    size_t n;                /* number of values                            */
+    double from, to, step;   /* SI                                          */
+    double *list;            /* LIST: the n values (owned; study_range_free)*/
+} study_range;
+
+/* Parse TEXT as a range of DIM.  A unit after the last number applies to
+ * every number without its own ("0.05:0.3:0.01 N*m/rad", "0,10,20 ohm");
+ * each number may also carry one ("1 ohm:1 kohm*40"); a bare number is SI
+ * (angles need a unit).  Returns 0, or -1 with a one-line reason in ERR. */
+int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len);
+
+/* Value K (0 <= K < r->n), computed from the ends (no accumulated error). */
+double study_range_value(const study_range *r, size_t k);
+
+/* Check every value against setting ID's valid range: 0, or -1 + ERR. */
+int study_range_check(const study_range *r, settings_id id, char *err, size_t len);
+
+void study_range_free(study_range *r);
+
+/* ---- sweeps --------------------------------------------------------------- */
+
+#define STUDY_MAX_AXES 4
+
+typedef struct study_axis {
+    settings_id key;
+    const study_range *range;
+} study_axis;
+
+/* One point of a sweep, handed to the callback. */
+typedef struct study_point {
+    size_t index;                    /* 0, 1, ... in output order            */
+    size_t naxes;
+    const study_axis *axes;
+    double values[STUDY_MAX_AXES];   /* SI value of each axis' key            */
+    double r_ext;                    /* the run's R_ext, ohm                  */
+    ds_status status;                /* DS_OK, or DS_ERR_SOLVER (see error)   */
+    const char *error;               /* the solver's message when it failed   */
+    const model_result *result;      /* NULL before the run (see before)      */
+    const study_reqs *reqs;          /* NULL before the run                   */
+} study_point;
+
+/* Return 0 to go on, anything else to stop the sweep (returned as
+ * DS_ERR_IO: the callback says why). */
+typedef int (*study_point_fn)(const study_point *pt, void *user);
+
+typedef struct study_sweep_opts {
+    double dt;                  /* trajectory sample interval (with sample) */
+    model_sample_fn sample;     /* NULL: no trajectory                      */
+    void *sample_user;
+    study_point_fn before;      /* NULL, or called before each point's run  */
+} study_sweep_opts;
+
+/* Run D at every point of the grid of AXES (the first axis outermost),
+ * calling FN after each run.  Memory is one design copy whatever the count.
+ * A solver failure is a point with status DS_ERR_SOLVER, not an error; an
+ * invalid design at a point (a swept angle crossing another) is. */
+ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
+                      const study_sweep_opts *opts, study_point_fn fn, void *user, diag *e);
+
+/* ---- searches over one key: solve and design window ------------------- */
+
+typedef struct study_search {
+    settings_id key;            /* circuit.external_resistance by default   */
+    double from, to;            /* SI, from < to                             */
+    size_t scan;                /* points of the bracketing scan             */
+} study_search;
+
+/* The default search of KEY for design D: R_ext from 0 to 10 kohm; another
+ * key over its valid range cut to 1/1000 .. 1000 times its present value
+ * (when that is not 0); 200 scan points. */
+void study_search_default(const design *d, settings_id key, study_search *s);
+
+/* The scan's point K of N: evenly spaced, or, for a range from >= 0 that
+ * spans more than three decades, FROM and then evenly in log from
+ * max(from, to * 1e-5) to TO. */
+double study_search_point(const study_search *s, size_t k);
+
+typedef struct study_target {
+    study_quantity q;
+    double value;               /* SI                                        */
+} study_target;
+
+/* Parse "deploy_time=8s", "latch_speed=5deg/s", "latch_energy=2mJ",
+ * "peak_current=0.1A" (a bare number is SI).  0, or -1 + ERR. */
+int study_target_parse(const char *text, study_target *t, char *err, size_t len);
+
+#define STUDY_MAX_ROOTS 16
+
+typedef struct study_solution {
+    size_t nroots;
+    double x[STUDY_MAX_ROOTS];           /* the key's SI value at each root   */
+    double residual[STUDY_MAX_ROOTS];    /* quantity - target there, SI       */
+    model_result result[STUDY_MAX_ROOTS];
+    /* the quantity over the scan (for "unreachable"): its range, where the
+       ends occur, and the scan points where it is undefined (no latch) */
+    double q_min, q_max, x_at_min, x_at_max;
+    size_t n_defined, n_undefined;
+    double undef_from, undef_to;         /* smallest, largest such x          */
+    size_t runs;                          /* model runs spent                  */
+    int solver_failures;                  /* scan points where the solver failed */
+} study_solution;
+
+/* Find every value of S->key in [from, to] where T's quantity equals its
+ * value: a scan brackets sign changes, Brent's method refines each to
+ * about 1e-12 of the range.  DS_OK also when nothing is found (nroots 0;
+ * study_solution_explain says why). */
+ds_status study_solve(const design *d, const study_target *t, const study_search *s,
+                      study_solution *out, diag *e);
+
+/* "deploy_time = 30 s is not reachable: over circuit.external_resistance
+ * 0 .. 10000 ohm it ranges from 1.23 s (at 10000 ohm) to 12.3 s (at 0 ohm)" */
+void study_solution_explain(const study_solution *sol, const study_target *t,
+                            const study_search *s, char *buf, size_t len);
+
+#define STUDY_MAX_WINDOWS 16
+#define STUDY_MAX_EXCL 8
+
+typedef struct study_window {
+    size_t nwindows;
+    double from[STUDY_MAX_WINDOWS], to[STUDY_MAX_WINDOWS]; /* SI, refined   */
+    double recommended;          /* NaN when there is no window             */
+    double min_margin_rel;       /* smallest relative margin there          */
+    /* per requirement, where it fails along the search (refined edges) */
+    size_t nreq;
+    struct {
+        const char *name;
+        size_t nfail;
+        double fail_from[STUDY_MAX_EXCL], fail_to[STUDY_MAX_EXCL];
+    } excl[STUDY_REQ_MAX];
+    size_t runs;
+} study_window;
+
+/* The intervals of S->key where every requirement of D passes (edges where
+ * the smallest margin crosses 0, to about 1e-12 of the range), and the value
+ * that maximises the smallest relative margin.  DS_ERR_INPUT when D sets no
+ * requirement; an empty window is DS_OK (nwindows 0). */
+ds_status study_design_window(const design *d, const study_search *s, study_window *w, diag *e);
+
+/* "no circuit.external_resistance in 0 .. 10000 ohm meets every
+ * requirement: deploy_time_max fails on 0 .. 3.2 ohm; ..." */
+void study_window_explain(const study_window *w, const study_search *s, char *buf, size_t len);
+
+/* Run D with KEY at SI value X (R_ext or any numeric key): the building
+ * block of the searches, for callers that rerun at a found value. */
+ds_status study_run_at(const design *d, settings_id key, double x, model_result *r,
+                       study_reqs *reqs, diag *e);
+
+/* "ohm" or the key's display unit, and the factor from SI to it. */
+const char *study_key_unit(settings_id key, double *si_per_unit);
+
+#endif
