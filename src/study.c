@@ -217,9 +217,12 @@ int study_range_parse(const char *text, units_dim dim, study_range *r, char *err
     size_t nl = number_len(last);
     char unit[128] = "";
     int log_count = -1;
-    if (has_colon && nl > 0 && last[nl] == '*') {
+    char *star = has_colon ? strchr(last, '*') : NULL;
+    while (star && !(star[1] >= '0' && star[1] <= '9'))
+        star = strchr(star + 1, '*');
+    if (has_colon && nl > 0 && star) {
         /* from:to*count: the count, then the unit */
-        char *c = last + nl + 1;
+        char *c = star + 1;
         size_t cl = 0;
         while (c[cl] >= '0' && c[cl] <= '9')
             cl++;
@@ -231,7 +234,7 @@ int study_range_parse(const char *text, units_dim dim, study_range *r, char *err
         snprintf(cnt, sizeof cnt, "%.*s", (int)cl, c);
         log_count = atoi(cnt);
         snprintf(unit, sizeof unit, "%s", c + cl);
-        last[nl] = '\0';
+        *star = '\0';
     } else if (nl > 0) {
         snprintf(unit, sizeof unit, "%s", last + nl);
         last[nl] = '\0';

@@ -1,0 +1,178 @@
+#!/bin/sh
+# test_study: batch mode's design answers: requirements in every format,
+# --rext ranges streamed with flat memory, --sweep grids, --solve (reruns
+# meet the target), --design-window (edges where a margin crosses zero).
+# Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
+D=${DEPLOYSIM:-./deploysim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+n=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
+
+REQ="--set requirements.deploy_time_max=20s --set requirements.latch_speed_max=5deg/s --set requirements.peak_current_max=0.2A"
+# -- requirements ---------------------------------------------------------------
+"$D" --batch $REQ --rext 0,50 --format json >"$T/req.json" 2>"$T/err"; rc=$?
+check "a_failed_requirement_is_a_result_exit_0" [ $rc -eq 0 ]
+pycheck "requirements_json_has_limit_value_margins_and_pass_in_si" '
+import json, sys, math
+rows = [json.loads(l) for l in open(sys.argv[1])]
+for r in rows:
+    q = {x["name"]: x for x in r["requirements"]}
+    assert [x["name"] for x in r["requirements"]] == ["deploy_time_max", "latch_speed_max", "peak_current_max"]
+    for x in r["requirements"]:
+        assert sorted(x) == ["limit", "margin", "margin_rel", "name", "pass", "value"], sorted(x)
+    t = q["deploy_time_max"]
+    assert t["limit"] == 20 and abs(t["value"] - r["deploy_time_s"]) < 1e-9 * t["value"]
+    assert abs(t["margin"] - (20 - t["value"])) < 1e-8 and abs(t["margin_rel"] - t["margin"] / 20) < 1e-9
+    s = q["latch_speed_max"]
+    assert abs(s["limit"] - 5 * math.pi / 180) < 1e-12           # SI: rad/s
+    assert abs(s["value"] - r["latch_speed_deg_s"] * math.pi / 180) < 1e-9
+    assert s["pass"] == (s["margin"] >= 0)
+a, b = rows
+assert {x["name"]: x["pass"] for x in b["requirements"]}["latch_speed_max"] is False
+' "$T/req.json"
+"$D" --batch $REQ --set panel.hinge_friction_torque="0.5 N m" --format json >"$T/stall.json" 2>&1
+pycheck "a_panel_that_does_not_latch_fails_the_time_and_speed_requirements" '
+import json, sys
+r = json.loads(open(sys.argv[1]).read())
+q = {x["name"]: x for x in r["requirements"]}
+assert r["deployed"] is False
+assert q["deploy_time_max"]["pass"] is False and q["deploy_time_max"]["margin"] is None
+assert q["latch_speed_max"]["pass"] is False
+assert q["peak_current_max"]["pass"] is True
+' "$T/stall.json"
+"$D" --batch $REQ --rext 0,50 --format csv >"$T/req.csv" 2>&1
+pycheck "csv_gets_requirement_columns" '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows[0]["deploy_time_max_limit"] == "20" and rows[1]["latch_speed_max_pass"] == "false"
+assert float(rows[0]["deploy_time_max_margin"]) == 20 - float(rows[0]["deploy_time_s"]) or \
+       abs(float(rows[0]["deploy_time_max_margin"]) - (20 - float(rows[0]["deploy_time_s"]))) < 1e-8
+' "$T/req.csv"
+"$D" --batch $REQ --rext 0,50 >"$T/req.txt" 2>&1
+check "text_gets_requirement_columns_with_pass_and_fail" sh -c "grep -q 'latch_speed_max' '$T/req.txt' && grep -q 'FAIL' '$T/req.txt' && grep -q ' ok' '$T/req.txt'"
+"$D" --batch $REQ --export "$T/req.cfg" >/dev/null 2>&1
+"$D" --batch "$T/req.cfg" --format json >"$T/req2.json" 2>&1
+check "requirements_are_exported_and_load_back" sh -c "grep -q 'deploy_time_max = 20.0' '$T/req.cfg' && grep -q '\"name\":\"peak_current_max\"' '$T/req2.json'"
+"$D" --batch --set requirements.deploy_time_max=20A >/dev/null 2>"$T/err"; rc=$?
+check "a_requirement_in_the_wrong_unit_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'requirements.deploy_time_max' '$T/err'"
+
+# -- ranges and streaming -------------------------------------------------------
+"$D" --batch --rext 0:100:0.5 --format csv >"$T/r.csv" 2>&1
+check "rext_step_range_is_inclusive_of_its_end" sh -c "[ \$(wc -l <'$T/r.csv') -eq 202 ] && tail -1 '$T/r.csv' | grep -q '^100,'"
+"$D" --batch --rext 1:1000*40 --format json >"$T/log.json" 2>&1
+pycheck "rext_log_range_gives_count_values_spaced_in_log" '
+import json, sys
+x = [json.loads(l)["r_ext_ohm"] for l in open(sys.argv[1])]
+assert len(x) == 40 and x[0] == 1 and x[-1] == 1000
+q = [b / a for a, b in zip(x, x[1:])]
+assert max(q) / min(q) < 1 + 1e-8
+' "$T/log.json"
+pycheck "a_long_rext_range_streams_with_flat_memory" '
+import resource, subprocess, sys
+def rss(count):
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    p = subprocess.run([sys.argv[1], "--batch", "--rext", "0:%d:1" % (count - 1), "--format", "csv",
+                        "--set", "simulation.rtol=1e-5", "--set", "simulation.atol=1e-7"],
+                       stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    assert p.returncode == 0, p.returncode
+    lines = p.stdout.count(b"\n")
+    assert lines == count + 1, lines
+    return resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+small = rss(100)      # max RSS so far (KiB): the small run
+big = rss(100000)     # the largest of both: grows only if the big one grew
+assert big - small < 2048, (small, big)
+' "$D"
+
+# -- sweeps ------------------------------------------------------------------------
+"$D" --batch --sweep 'spring.stiffness=0.1,0.15 N m/rad' --rext 0,50 --format json >"$T/grid.json" 2>"$T/err"; rc=$?
+pycheck "sweep_and_rext_make_a_grid_and_rows_name_the_swept_keys" '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert [(r["sweep"]["spring.stiffness"], r["sweep"]["circuit.external_resistance"]) for r in rows] == \
+       [(0.1, 0), (0.1, 50), (0.15, 0), (0.15, 50)]
+assert all(r["r_ext_ohm"] == r["sweep"]["circuit.external_resistance"] for r in rows)
+# a stiffer spring deploys faster
+assert rows[2]["deploy_time_s"] < rows[0]["deploy_time_s"]
+' "$T/grid.json"
+"$D" --batch --sweep spring.stiffness=0.05:0.3:0.05N*m/rad --sweep gearbox.efficiency=50:100:25% --format csv >"$T/g2.csv" 2>&1
+pycheck "two_sweeps_with_units_attached_give_the_grid_in_csv" '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 18, len(rows)
+assert [float(r["gearbox.efficiency"]) for r in rows[:3]] == [0.5, 0.75, 1.0]
+assert abs(float(rows[-1]["spring.stiffness"]) - 0.3) < 1e-15
+' "$T/g2.csv"
+"$D" --batch --sweep spring.stifness=1:2:1 >/dev/null 2>"$T/err"; rc=$?
+check "sweep_of_an_unknown_key_suggests_one" sh -c "[ $rc -eq 2 ] && grep -q 'did you mean spring.stiffness' '$T/err'"
+"$D" --batch --sweep gearbox.efficiency=0.5:1.5:0.5 >/dev/null 2>"$T/err"; rc=$?
+check "sweep_out_of_the_keys_range_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'out of range' '$T/err'"
+"$D" --batch --sweep spring.stiffness=0.1,0.2 --export "$T/x.cfg" >/dev/null 2>&1; rc=$?
+check "export_with_a_sweep_is_a_usage_error" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/x.cfg' ]"
+
+# -- solve ------------------------------------------------------------------------
+"$D" --batch --solve deploy_time=10s --format json >"$T/solve.json" 2>"$T/err"; rc=$?
+r=$(python3 -c 'import json,sys; print(repr(json.loads(open(sys.argv[1]).read())["solved"]["value"]))' "$T/solve.json" 2>/dev/null)
+"$D" --batch --rext "$r" --format json >"$T/rerun.json" 2>&1
+pycheck "solved_rext_rerun_in_batch_meets_the_target_to_1e-6" '
+import json, sys
+s = json.loads(open(sys.argv[1]).read()); r = json.loads(open(sys.argv[2]).read())
+assert s["solved"]["key"] == "circuit.external_resistance" and s["solved"]["target"] == 10
+assert s["r_ext_ohm"] == r["r_ext_ohm"]
+assert abs(r["deploy_time_s"] - 10) <= 1e-6 * 10, r["deploy_time_s"]
+assert abs(s["solved"]["residual"]) <= 1e-6 * 10
+' "$T/solve.json" "$T/rerun.json"
+"$D" --batch --solve latch_energy=2mJ --format json >"$T/se.json" 2>&1
+r=$(python3 -c 'import json,sys; print(repr(json.loads(open(sys.argv[1]).read())["solved"]["value"]))' "$T/se.json" 2>/dev/null)
+"$D" --batch --rext "$r" --format json >"$T/rerun2.json" 2>&1
+pycheck "a_latch_energy_target_reruns_to_1e-6" '
+import json, sys
+r = json.loads(open(sys.argv[1]).read())
+assert abs(r["latch_kinetic_energy_j"] - 2e-3) <= 1e-6 * 2e-3, r["latch_kinetic_energy_j"]
+' "$T/rerun2.json"
+"$D" --batch --solve deploy_time=3s --for spring.stiffness --within 0.05:1N*m/rad --format json >"$T/sk.json" 2>&1
+pycheck "solve_for_another_key_within_a_range" '
+import json, sys
+s = json.loads(open(sys.argv[1]).read())
+assert s["solved"]["key"] == "spring.stiffness" and 0.05 <= s["solved"]["value"] <= 1
+assert abs(s["deploy_time_s"] - 3) <= 3e-6
+' "$T/sk.json"
+"$D" --batch --solve deploy_time=30s >/dev/null 2>"$T/err"; rc=$?
+check "an_unreachable_target_is_exit_2_naming_the_reachable_range" sh -c "[ $rc -eq 2 ] && grep -q 'not reachable' '$T/err' && grep -q 'ranges from .* (at 10000 ohm) to .* (at 0 ohm)' '$T/err'"
+"$D" --batch --solve deploy_tim=3s >/dev/null 2>"$T/err"; rc=$?
+check "an_unknown_target_quantity_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'deploy_time' '$T/err'"
+"$D" --batch --solve deploy_time=3s --rext 0,10 >/dev/null 2>&1
+check "solve_with_a_rext_list_is_a_usage_error" [ $? -eq 2 ]
+
+# -- design window -------------------------------------------------------------------
+W="--set requirements.deploy_time_max=8s --set requirements.latch_speed_max=10deg/s"
+"$D" --batch $W --design-window --format json >"$T/win.json" 2>"$T/err"; rc=$?
+pycheck "design_window_json_is_one_object_then_the_run_at_the_recommended_value" '
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+w = json.loads(lines[0]); r = json.loads(lines[1])
+assert sorted(w) == ["key", "min_margin_rel", "recommended", "windows"], sorted(w)
+assert w["key"] == "circuit.external_resistance" and len(w["windows"]) == 1
+a, b = w["windows"][0]
+assert a < w["recommended"] < b
+assert abs(r["r_ext_ohm"] - w["recommended"]) <= 1e-9 * w["recommended"]
+assert abs(min(x["margin_rel"] for x in r["requirements"]) - w["min_margin_rel"]) < 1e-8
+print(repr(a), repr(b), file=open(sys.argv[2], "w"))
+' "$T/win.json" "$T/edges"
+set -- $(cat "$T/edges" 2>/dev/null)
+"$D" --batch $W --rext "$1,$2" --format json >"$T/edges.json" 2>&1
+pycheck "design_window_edges_are_where_a_margin_crosses_zero" '
+import json, sys
+a, b = [json.loads(l) for l in open(sys.argv[1])]
+qa = {x["name"]: x for x in a["requirements"]}; qb = {x["name"]: x for x in b["requirements"]}
+assert abs(a["deploy_time_s"] - 8) <= 1e-6 * 8 and qa["deploy_time_max"]["pass"], a["deploy_time_s"]
+assert abs(b["latch_speed_deg_s"] - 10) <= 1e-6 * 10 and qb["latch_speed_max"]["pass"], b["latch_speed_deg_s"]
+' "$T/edges.json"
+"$D" --batch --set requirements.deploy_time_max=5s --set requirements.latch_speed_max=10deg/s --design-window --format json >"$T/none.json" 2>"$T/err"; rc=$?
+check "an_empty_window_says_which_requirement_excludes_what" sh -c "[ $rc -eq 0 ] && grep -q '\"windows\":\[\]' '$T/none.json' && grep -q 'deploy_time_max fails on 0 ohm' '$T/err' && grep -q 'latch_speed_max fails on' '$T/err'"
+"$D" --batch --design-window >/dev/null 2>"$T/err"; rc=$?
+check "a_design_window_without_requirements_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no requirement' '$T/err'"
+exit 0
