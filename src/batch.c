@@ -244,8 +244,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         const char *ku = study_key_unit(o->for_key, &kf);
         const char *qu = study_quantity_unit(o->target.q, &qf);
         for (size_t k = 0; k < sol->nroots; k++)
-            fprintf(out, "solved: %s.%s = %.10g %s gives %s = %.10g %s (residual %.3g %s)\n",
-                    settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf, ku,
+            fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g %s (residual %.3g %s)\n",
+                    settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
+                    ku[0] ? " " : "", ku,
                     study_quantity_name(o->target.q), o->target.value / qf, qu, sol->residual[k] / qf, qu);
     }
     report_end(out, o->format, &dw, &rw, &notes);
