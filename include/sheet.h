@@ -8,12 +8,15 @@
 #include "design.h"
 #include "diag.h"
 #include "model.h"
+#include "study.h"
 
 typedef enum sheet_row_kind {
     ROW_GROUP,     /* a part's heading: "motor"                  */
     ROW_SETTING,   /* an editable design value                   */
     ROW_DERIVED,   /* a read-only formula row                    */
-    ROW_RESULT     /* a read-only result of the current design   */
+    ROW_RESULT,    /* a read-only result of the current design   */
+    ROW_REQUIREMENT /* a requirement judged on the current run:
+                       id is its settings_id (requirements group) */
 } sheet_row_kind;
 
 enum sheet_derived {
@@ -31,9 +34,25 @@ typedef struct sheet_row {
     const char *title;  /* group or section name for ROW_GROUP             */
 } sheet_row;
 
-#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + 16)
+#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + STUDY_REQ_MAX + 16)
 #define SHEET_UNDO 128
 #define SHEET_MAX_FAMILY 8
+
+/* The sweep view's data: deployment time and latch speed of the design
+ * against R_ext, recomputed with the design while the view is shown. */
+#define SHEET_SWEEP_POINTS 150
+typedef struct sheet_sweep {
+    int enabled;                          /* keep it current on rerun     */
+    size_t n;                             /* points computed              */
+    double from, to;                      /* R_ext range, ohm             */
+    double r_ext[SHEET_SWEEP_POINTS];
+    double deploy_time[SHEET_SWEEP_POINTS];   /* s, NaN: no latch         */
+    double latch_speed[SHEET_SWEEP_POINTS];   /* rad/s, NaN: no latch     */
+    unsigned char pass[SHEET_SWEEP_POINTS];   /* every requirement passes */
+    size_t nreq;                          /* requirements set            */
+    model_kind kind;                      /* the model the sweep ran      */
+    int failed;                           /* points the solver failed on  */
+} sheet_sweep;
 
 typedef struct sheet {
     design d;                          /* the design as edited               */
@@ -55,6 +74,8 @@ typedef struct sheet {
     model_kind used;                   /* model of the current design        */
     diag_warnings warnings;            /* the design's physics warnings      */
     double dt;                         /* trajectory sample interval, s      */
+    study_reqs reqs;                   /* requirements judged on cases[0]    */
+    sheet_sweep sweep;                 /* the sweep view's data              */
 } sheet;
 
 /* Start with design D (valid) loaded from PATH (NULL/"" for none). */
@@ -93,6 +114,22 @@ void sheet_format_family(const sheet *s, char *buf, size_t len);
 
 /* Recompute derived rows and rerun the design and its family. */
 ds_status sheet_rerun(sheet *s, diag *e);
+
+/* Set numeric key ID to SI value SI as one undo step (the solve key). */
+ds_status sheet_set_value(sheet *s, settings_id id, double si, diag *e);
+
+/* Solve for R_ext: TARGET as typed ("deploy_time=8s"); on success R_ext
+ * is set to the answer (the root nearest the present R_ext when there are
+ * several) as one undo step and MSG says what was done; otherwise nothing
+ * changes and E says why (the reachable range when it is out of reach). */
+ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag *e);
+
+/* The requirement of row ROW (a ROW_REQUIREMENT), or NULL when the design
+ * does not set it or the run failed. */
+const study_req *sheet_requirement(const sheet *s, const sheet_row *row);
+
+/* Recompute the sweep view's data (done by sheet_rerun while enabled). */
+ds_status sheet_sweep_update(sheet *s, diag *e);
 
 /* Texts of a row: label, value and unit (any may be NULL). */
 void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t llen,

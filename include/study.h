@@ -143,6 +143,7 @@ typedef struct study_sweep_opts {
     model_sample_fn sample;     /* NULL: no trajectory                      */
     void *sample_user;
     study_point_fn before;      /* NULL, or called before each point's run  */
+    model_kind kind;            /* MODEL_AUTO (simulation.model) or forced   */
 } study_sweep_opts;
 
 /* Run D at every point of the grid of AXES (the first axis outermost),

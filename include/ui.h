@@ -27,7 +27,7 @@ typedef enum ui_mode {
     MODE_PICKER     /* a preset list with type-to-filter                */
 } ui_mode;
 
-typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY } ui_prompt_kind;
+typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY, PROMPT_SOLVE } ui_prompt_kind;
 typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN } ui_confirm_kind;
 
 /* The line editor of MODE_EDIT and MODE_PROMPT. */
@@ -67,6 +67,7 @@ typedef struct ui_app {
     size_t top;              /* first sheet row shown                   */
     char default_path[1024]; /* the shipped default design's path       */
     ui_picker picker;
+    char last_target[128];   /* the solve key's last target             */
 } ui_app;
 
 /* Key handlers: one table drives dispatch and the help screen. */
@@ -99,6 +100,12 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* The sweep view (key s): deployment time and latch speed against R_ext
+ * from app->sh.sweep, drawn into the whole grid G (src/ui_sweep.c).
+ * Returns a plot code (PLOT_OK). */
+struct plot_grid;
+int ui_sweep_render(const ui_app *app, struct plot_grid *g);
 
 /* Run the screen; returns the process exit status. */
 int ui_main(const cli_options *o);

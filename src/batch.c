@@ -224,7 +224,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_window(out, o->format, win, &search);
     report_begin_cols(out, o->format, d.path, &rc.cols);
     if (!win || win->nwindows > 0) {
-        study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row };
+        study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row, MODEL_AUTO };
         s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
         if (s != DS_OK) {
             if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)

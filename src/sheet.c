@@ -7,6 +7,8 @@
 
 #include "units.h"
 
+static void append_requirement_rows(sheet *s);
+
 static void build_rows(sheet *s)
 {
     const char *group = "";
@@ -24,6 +26,7 @@ static void build_rows(sheet *s)
     s->rows[s->nrows++] = (sheet_row){ ROW_GROUP, 0, "results" };
     for (int i = 0; i < RES_COUNT; i++)
         s->rows[s->nrows++] = (sheet_row){ ROW_RESULT, i, NULL };
+    append_requirement_rows(s);
 }
 
 static int same_values(const design *a, const design *b)
@@ -279,6 +282,8 @@ void sheet_format_family(const sheet *s, char *buf, size_t len)
         used += (size_t)snprintf(buf + used, len - used, "%s%g", k ? "," : "", s->family[k]);
 }
 
+static ds_status sheet_after_rerun(sheet *s, diag *e);
+
 ds_status sheet_rerun(sheet *s, diag *e)
 {
     model_params p;
@@ -308,9 +313,10 @@ ds_status sheet_rerun(sheet *s, diag *e)
     if (want < 1e-4) want = 1e-4;
     if (want < s->dt * 0.5 || want > s->dt * 2) {
         s->dt = want;
-        return model_run_cases(&s->d, s->cases, s->ncases, s->dt, e);
+        if ((st = model_run_cases(&s->d, s->cases, s->ncases, s->dt, e)) != DS_OK)
+            return st;
     }
-    return DS_OK;
+    return sheet_after_rerun(s, e);
 }
 
 static void fmt(char *buf, size_t len, const char *f, double v)
@@ -363,6 +369,22 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         }
         return;
     }
+    case ROW_REQUIREMENT: {
+        const settings_info *in = &settings_table[row->id];
+        const study_req *q = sheet_requirement(s, row);
+        put(label, llen, in->name);
+        put(unit, ulen, in->display_unit);
+        if (!q) {
+            put(value, vlen, "-");
+        } else if (!isfinite(q->margin)) {
+            put(value, vlen, "no latch");
+        } else if (value) {
+            double f;
+            study_key_unit((settings_id)row->id, &f);
+            snprintf(value, vlen, "%+.4g", q->margin / f);
+        }
+        return;
+    }
     case ROW_RESULT: {
         const model_case *c = &s->cases[0];
         const model_result *r = &c->result;
@@ -385,4 +407,133 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         return;
     }
     }
+}
+
+/* ---- requirements, solve, sweep view (issue 7) ------------------------- */
+
+/* The "requirements" check section: one row per requirement key, after the
+ * results; the rows show the margin of the current run. */
+static void append_requirement_rows(sheet *s)
+{
+    s->rows[s->nrows++] = (sheet_row){ ROW_GROUP, 0, "requirements check" };
+    for (int i = 0; i < S_COUNT; i++)
+        if (strcmp(settings_table[i].group, "requirements") == 0 && s->nrows < SHEET_MAX_ROWS)
+            s->rows[s->nrows++] = (sheet_row){ ROW_REQUIREMENT, i, NULL };
+}
+
+const study_req *sheet_requirement(const sheet *s, const sheet_row *row)
+{
+    if (row->kind != ROW_REQUIREMENT || s->ncases == 0 || s->cases[0].status != DS_OK)
+        return NULL;
+    for (size_t k = 0; k < s->reqs.n; k++)
+        if ((int)s->reqs.r[k].key == row->id)
+            return &s->reqs.r[k];
+    return NULL;
+}
+
+static ds_status sheet_after_rerun(sheet *s, diag *e)
+{
+    if (s->ncases > 0 && s->cases[0].status == DS_OK)
+        study_requirements_eval(&s->d, &s->cases[0].result, &s->reqs);
+    else
+        s->reqs.n = 0;
+    return s->sweep.enabled ? sheet_sweep_update(s, e) : DS_OK;
+}
+
+ds_status sheet_set_value(sheet *s, settings_id id, double si, diag *e)
+{
+    design next = s->d;
+    ds_status st = design_set_value(&next, id, si, "the sheet", e);
+    if (st != DS_OK)
+        return st;
+    return commit(s, &next, e);
+}
+
+ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag *e)
+{
+    study_target t;
+    study_search srch;
+    char err[1024];
+    if (study_target_parse(target, &t, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s", err);
+    study_solution *sol = malloc(sizeof *sol);
+    if (!sol)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    study_search_default(&s->d, S_CIRCUIT_REXT, &srch);
+    ds_status st = study_solve(&s->d, &t, &srch, sol, e);
+    if (st == DS_OK && sol->nroots == 0) {
+        study_solution_explain(sol, &t, &srch, err, sizeof err);
+        st = diag_fail(e, DS_ERR_INPUT, "%s", err);
+    }
+    if (st != DS_OK) {
+        free(sol);
+        return st;
+    }
+    double now = design_get(&s->d, S_CIRCUIT_REXT);
+    size_t best = 0;
+    for (size_t k = 1; k < sol->nroots; k++)
+        if (fabs(sol->x[k] - now) < fabs(sol->x[best] - now))
+            best = k;
+    double x = sol->x[best], f;
+    const char *u = study_quantity_unit(t.q, &f);
+    size_t nroots = sol->nroots;
+    free(sol);
+    if ((st = sheet_set_value(s, S_CIRCUIT_REXT, x, e)) != DS_OK)
+        return st;
+    snprintf(msg, len, "R_ext %.6g ohm gives %s = %.6g %s%s", x, study_quantity_name(t.q), t.value / f, u,
+             nroots > 1 ? " (the root nearest the old R_ext; there are others)" : "");
+    return DS_OK;
+}
+
+static int sweep_point(const study_point *pt, void *user)
+{
+    sheet_sweep *sw = user;
+    size_t k = pt->index;
+    if (k >= SHEET_SWEEP_POINTS)
+        return 1;
+    sw->r_ext[k] = pt->values[0];
+    if (pt->status != DS_OK) {
+        sw->deploy_time[k] = sw->latch_speed[k] = NAN;
+        sw->pass[k] = 0;
+        sw->failed++;
+    } else {
+        sw->deploy_time[k] = study_quantity_value(pt->result, STUDY_Q_DEPLOY_TIME);
+        sw->latch_speed[k] = study_quantity_value(pt->result, STUDY_Q_LATCH_SPEED);
+        sw->pass[k] = (unsigned char)pt->reqs->all_pass;
+    }
+    sw->n = k + 1;
+    return 0;
+}
+
+ds_status sheet_sweep_update(sheet *s, diag *e)
+{
+    sheet_sweep *sw = &s->sweep;
+    double now = design_get(&s->d, S_CIRCUIT_REXT);
+    /* 0 to 4 x R_ext (at least 10 ohm); with a design window within
+       10 kohm, 0 to twice its far edge (and the current design) instead */
+    double hi = fmax(4.0 * now, 10.0);
+    sw->n = 0;
+    sw->failed = 0;
+    sw->nreq = study_requirements_count(&s->d);
+    if (sw->nreq > 0) {
+        study_window *w = malloc(sizeof *w);
+        study_search srch;
+        diag we = { "" };
+        study_search_default(&s->d, S_CIRCUIT_REXT, &srch);
+        srch.scan = 60;
+        if (w && study_design_window(&s->d, &srch, w, &we) == DS_OK && w->nwindows > 0 &&
+            w->to[w->nwindows - 1] < srch.to)
+            hi = fmax(2.0 * w->to[w->nwindows - 1], 1.1 * now);
+        free(w);
+    }
+    if (hi > settings_table[S_CIRCUIT_REXT].max)
+        hi = settings_table[S_CIRCUIT_REXT].max;
+    study_range r = { STUDY_RANGE_STEP, SHEET_SWEEP_POINTS, 0.0, hi, hi / (SHEET_SWEEP_POINTS - 1), NULL };
+    study_axis ax = { S_CIRCUIT_REXT, &r };
+    /* the full model is stiff: the view follows the reduced one (L -> 0) */
+    sw->kind = s->used == MODEL_FULL ? MODEL_REDUCED : s->used;
+    study_sweep_opts so = { 0.0, NULL, NULL, NULL, sw->kind };
+    sw->from = 0.0;
+    sw->to = hi;
+    return study_sweep(&s->d, &ax, 1, &so, sweep_point, sw, e);
 }

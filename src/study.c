@@ -478,7 +478,7 @@ ds_status study_run_at(const design *d, settings_id key, double x, model_result 
 ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
                       const study_sweep_opts *opts, study_point_fn fn, void *user, diag *e)
 {
-    study_sweep_opts none = { 0.0, NULL, NULL, NULL };
+    study_sweep_opts none = { 0.0, NULL, NULL, NULL, MODEL_AUTO };
     size_t idx[STUDY_MAX_AXES] = { 0 }, total = 1;
     ds_status st = DS_OK;
     int validate = 0;
@@ -527,7 +527,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             goto done;
         }
         model_params p;
-        if ((st = model_params_from_design(w, pt.r_ext, MODEL_AUTO, &p, e)) != DS_OK)
+        if ((st = model_params_from_design(w, pt.r_ext, opts->kind, &p, e)) != DS_OK)
             goto done;
         st = model_run(&p, &res, opts->dt, opts->sample, opts->sample_user, &ce);
         if (st == DS_ERR_SOLVER) {

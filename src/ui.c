@@ -26,7 +26,7 @@
 
 enum color_role {
     CR_NORMAL, CR_TITLE, CR_HEADING, CR_CURSOR, CR_DERIVED, CR_RESULT, CR_WARNING,
-    CR_ERROR, CR_AXIS, CR_TICK, CR_REFLINE, CR_LEGEND, CR_CURRENT, CR_SERIES0,
+    CR_ERROR, CR_AXIS, CR_TICK, CR_REFLINE, CR_LEGEND, CR_CURRENT, CR_PASS, CR_FAIL, CR_SERIES0,
     CR_COUNT = CR_SERIES0 + PLOT_FAMILY_GLYPHS
 };
 
@@ -51,6 +51,8 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_REFLINE] = { COLOR_RED, -1, A_NORMAL },
         [CR_LEGEND] = { -1, -1, A_NORMAL },
         [CR_CURRENT] = { COLOR_YELLOW, -1, A_BOLD },
+        [CR_PASS] = { COLOR_GREEN, -1, A_NORMAL },
+        [CR_FAIL] = { COLOR_RED, -1, A_BOLD },
         [CR_SERIES0 + 0] = { COLOR_CYAN, -1, A_NORMAL },
         [CR_SERIES0 + 1] = { COLOR_MAGENTA, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { COLOR_GREEN, -1, A_NORMAL },
@@ -74,6 +76,8 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_REFLINE] = { -1, -1, A_NORMAL },
         [CR_LEGEND] = { -1, -1, A_NORMAL },
         [CR_CURRENT] = { -1, -1, A_BOLD },
+        [CR_PASS] = { -1, -1, A_NORMAL },
+        [CR_FAIL] = { -1, -1, A_BOLD },
         [CR_SERIES0 + 0] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 1] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 3] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 4] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 5] = { -1, -1, A_NORMAL },
@@ -124,11 +128,13 @@ static enum color_role plot_color(plot_role r)
 
 typedef struct ui_glyphs {
     const char *ohm, *deg, *deg_s, *modified, *sep, *warn;
+    const char *pass, *fail;   /* a requirement's state, for NO_COLOR too */
 } ui_glyphs;
 
 static const ui_glyphs glyph_rows[2] = {
-    { "ohm", "deg", "deg/s", "[modified]", " | ", "!" },
-    { "\xce\xa9", "\xc2\xb0", "\xc2\xb0/s", "\xe2\x97\x8f modified", " \xe2\x94\x82 ", "\xe2\x9a\xa0" },
+    { "ohm", "deg", "deg/s", "[modified]", " | ", "!", "+", "x" },
+    { "\xce\xa9", "\xc2\xb0", "\xc2\xb0/s", "\xe2\x97\x8f modified", " \xe2\x94\x82 ", "\xe2\x9a\xa0",
+      "\xe2\x9c\x93", "\xe2\x9c\x97" },
 };
 
 static const ui_glyphs *G(const ui_app *app)
@@ -284,9 +290,14 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         int derived = row->kind == ROW_DERIVED ||
                       (row->kind == ROW_SETTING && design_derivation(&s->d, (settings_id)row->id, NULL, 0));
         enum color_role cr = derived ? CR_DERIVED : row->kind == ROW_RESULT ? CR_RESULT : CR_NORMAL;
+        const study_req *req = row->kind == ROW_REQUIREMENT ? sheet_requirement(s, row) : NULL;
+        if (req)
+            cr = req->pass ? CR_PASS : CR_FAIL;
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
+        if (req) /* the glyph says it without colour */
+            mvaddstr(row_y, 0, req->pass ? G(app)->pass : G(app)->fail);
         put_clipped(row_y, 1, label_w, label);
         int vx = 1 + label_w + 1;
         if (is_cursor && app->mode == MODE_EDIT) {
@@ -346,6 +357,13 @@ typedef enum { PLOT_THETA, PLOT_OMEGA, PLOT_CURRENT } plot_kind;
 static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
 {
     sheet *s = &app->sh;
+    if (s->sweep.enabled) {
+        plot_grid sg = { 0, 0, NULL };
+        if (plot_grid_init(&sg, w, h) == PLOT_OK && ui_sweep_render(app, &sg) == PLOT_OK)
+            blit(&sg, y0, x0);
+        plot_grid_free(&sg);
+        return;
+    }
     size_t n = s->ncases;
     int nplots = app->show_current ? 3 : 2;
     plot_grid g = { 0, 0, NULL };
@@ -443,7 +461,9 @@ static void draw_status(ui_app *app, int y, int w)
     mvhline(y, 0, ' ', w);
     if (app->mode == MODE_PROMPT) {
         const char *what = app->prompt == PROMPT_WRITE ? "write to: "
-                         : app->prompt == PROMPT_OPEN ? "open: " : "R_ext family (ohm): ";
+                         : app->prompt == PROMPT_OPEN ? "open: "
+                         : app->prompt == PROMPT_SOLVE ? "solve for R_ext, e.g. deploy_time=8s: "
+                         : "R_ext family (ohm): ";
         int pw = (int)strlen(what);
         attrset(role_attr(CR_HEADING));
         mvaddstr(y, 0, what);

@@ -225,6 +225,22 @@ static unsigned key_current_plot(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_sweep_view(ui_app *app, int key)
+{
+    (void)key;
+    app->sh.sweep.enabled = !app->sh.sweep.enabled;
+    return app->sh.sweep.enabled ? UI_RERUN : UI_REDRAW;
+}
+
+static unsigned key_solve(ui_app *app, int key)
+{
+    (void)key;
+    line_start(app, app->last_target[0] ? app->last_target : "deploy_time=");
+    app->prompt = PROMPT_SOLVE;
+    app->mode = MODE_PROMPT;
+    return UI_REDRAW;
+}
+
 static unsigned key_help(ui_app *app, int key)
 {
     (void)key;
@@ -405,7 +421,6 @@ const ui_key ui_keys[] = {
     { KEY_RIGHT, "Right/l", "nudge the value up", key_right },
     { 'l', NULL, NULL, key_right },
     { '+', "+ / -", "R_ext up / down by 1 ohm, from anywhere", key_rext_up },
-    { '=', NULL, NULL, key_rext_up },
     { '-', NULL, NULL, key_rext_down },
     { KEY_PPAGE, "PgUp/PgDn", "R_ext up / down by 10 ohm (also > and <)", key_rext_coarse_up },
     { '>', NULL, NULL, key_rext_coarse_up },
@@ -419,6 +434,8 @@ const ui_key ui_keys[] = {
     { CTRL('r'), "Ctrl-R", "redo", key_redo },
     { 'f', "f", "edit the R_ext family overlaid on the plots", key_family },
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
+    { 's', "s", "sweep view: deployment time and latch speed against R_ext, limits, feasible band", key_sweep_view },
+    { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
@@ -529,6 +546,17 @@ static unsigned finish_line(ui_app *app)
             return UI_REDRAW;
         }
         return UI_RERUN;
+    case PROMPT_SOLVE: {
+        char msg[512];
+        if (!text[0]) return UI_REDRAW;
+        snprintf(app->last_target, sizeof app->last_target, "%.120s", text);
+        if (sheet_solve(&app->sh, text, msg, sizeof msg, &e) != DS_OK) {
+            ui_set_message(app, 1, "%s", e.msg);
+            return UI_REDRAW;
+        }
+        ui_set_message(app, 0, "%s (u undoes)", msg);
+        return UI_RERUN;
+    }
     }
     return UI_REDRAW;
 }

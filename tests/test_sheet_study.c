@@ -1,0 +1,171 @@
+/* test_sheet_study: the screen's design answers without a screen: the
+ * requirements rows judge the current run, the solve key sets R_ext to a
+ * value that meets the target as one undo step (or changes nothing and says
+ * why), and the sweep view's data follow the design. */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "plot.h"
+#include "sheet.h"
+#include "ui.h"
+#include "units.h"
+
+static const char *DESIGN =
+    "motor = { terminal_resistance = \"4.09 ohm\"; inductance = \"180 uH\";\n"
+    "  back_emf_constant = \"16 mNm/A\"; torque_constant = \"16 mNm/A\";\n"
+    "  rotor_inertia = \"3.8 gcm^2\"; viscous_friction = 3.77e-7; };\n"
+    "gearbox = { ratio = 159; efficiency = \"80 %\"; };\n"
+    "panel = { inertia = \"0.18 kg m^2\"; hinge_friction = 0.001; };\n"
+    "spring = { stiffness = \"0.15 N m/rad\"; preload_angle = \"180 deg\"; };\n"
+    "circuit = { external_resistance = \"50 ohm\"; };\n"
+    "requirements = { deploy_time_max = \"6 s\"; latch_speed_max = \"15 deg/s\"; };\n";
+
+static sheet *make(void)
+{
+    static sheet s;
+    design d;
+    diag e = { "" };
+    design_init(&d);
+    if (design_load_string(&d, DESIGN, "test.cfg", &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    assert_int_equal(sheet_init(&s, &d, "test.cfg", &e), DS_OK);
+    assert_int_equal(sheet_rerun(&s, &e), DS_OK);
+    return &s;
+}
+
+static const sheet_row *req_row(const sheet *s, settings_id id)
+{
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_REQUIREMENT && s->rows[r].id == (int)id)
+            return &s->rows[r];
+    fail_msg("no requirement row for %s", settings_table[id].name);
+    return NULL;
+}
+
+static void requirement_rows_show_the_margin_of_the_current_run(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    const study_req *t = sheet_requirement(s, req_row(s, S_REQ_TIME_MAX));
+    const study_req *v = sheet_requirement(s, req_row(s, S_REQ_LATCH_SPEED));
+    assert_non_null(t);
+    assert_non_null(v);
+    const model_result *r = &s->cases[0].result;
+    assert_rel(t->margin, 6.0 - r->deploy_time, 1e-15);
+    assert_true(t->pass);
+    assert_rel(v->margin, 15 * UNITS_DEG - r->latch_speed, 1e-12);
+    assert_false(v->pass); /* 50 ohm is fast */
+    /* a requirement not set has a row but no judgement */
+    assert_null(sheet_requirement(s, req_row(s, S_REQ_PEAK_CURRENT)));
+    char label[64], value[64], unit[32];
+    sheet_row_text(s, req_row(s, S_REQ_LATCH_SPEED), label, sizeof label, value, sizeof value, unit, sizeof unit);
+    assert_string_equal(label, "latch_speed_max");
+    assert_string_equal(unit, "deg/s");
+    assert_rel(strtod(value, NULL), v->margin / UNITS_DEG, 1e-3);
+    assert_true(value[0] == '-');
+    sheet_free(s);
+}
+
+static void the_solve_key_sets_rext_as_one_undo_step(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char msg[256];
+    assert_int_equal(sheet_solve(s, "deploy_time=5s", msg, sizeof msg, &e), DS_OK);
+    assert_non_null(strstr(msg, "deploy_time = 5 s"));
+    double x = design_get(&s->d, S_CIRCUIT_REXT);
+    assert_true(x > 0 && x < 50);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-6);
+    assert_true(sheet_undo(s));
+    assert_true(design_get(&s->d, S_CIRCUIT_REXT) == 50.0);
+    assert_false(sheet_undo(s));
+    sheet_free(s);
+}
+
+static void an_unreachable_target_changes_nothing_and_says_why(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char msg[256];
+    assert_int_equal(sheet_solve(s, "deploy_time=100s", msg, sizeof msg, &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "not reachable"));
+    assert_true(design_get(&s->d, S_CIRCUIT_REXT) == 50.0);
+    assert_false(sheet_undo(s));
+    assert_int_equal(sheet_solve(s, "deploy_time=5 A", msg, sizeof msg, &e), DS_ERR_INPUT);
+    sheet_free(s);
+}
+
+static void the_sweep_view_data_follow_the_design(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    s->sweep.enabled = 1;
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    const sheet_sweep *sw = &s->sweep;
+    assert_int_equal(sw->n, SHEET_SWEEP_POINTS);
+    /* 0 to twice the window's far edge, and past the current 50 ohm */
+    assert_true(sw->r_ext[0] == 0.0 && sw->to >= 55.0 - 1e-9);
+    /* without Coulomb friction, more resistance deploys faster */
+    for (size_t k = 1; k < sw->n; k++)
+        assert_true(sw->deploy_time[k] < sw->deploy_time[k - 1]);
+    /* the feasible points are exactly those meeting both limits */
+    size_t npass = 0;
+    for (size_t k = 0; k < sw->n; k++) {
+        int want = sw->deploy_time[k] <= 6.0 && sw->latch_speed[k] <= 15 * UNITS_DEG;
+        assert_int_equal(sw->pass[k], want);
+        npass += want;
+    }
+    assert_true(npass > 0);
+    /* a change of the design moves the curve: a stiffer spring is faster at
+       R_ext = 0 (the first point, whatever the range) */
+    double t0 = sw->deploy_time[0];
+    assert_int_equal(sheet_edit(s, S_SPRING_K, "0.3", &e), DS_OK);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    assert_true(s->sweep.r_ext[0] == 0.0);
+    assert_true(s->sweep.deploy_time[0] < t0);
+    sheet_free(s);
+}
+
+static void the_sweep_view_draws_limits_feasible_band_and_current_design(void **state)
+{
+    (void)state;
+    static ui_app app;
+    sheet *s = make();
+    diag e = { "" };
+    s->sweep.enabled = 1;
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    memset(&app, 0, sizeof app);
+    app.sh = *s; /* a shallow copy: freed once, through s */
+    plot_grid g = { 0, 0, NULL };
+    assert_int_equal(plot_grid_init(&g, 90, 30), PLOT_OK);
+    assert_int_equal(ui_sweep_render(&app, &g), PLOT_OK);
+    static char text[90 * 31 * 5];
+    plot_grid_to_text(&g, text, sizeof text);
+    assert_non_null(strstr(text, "deploy time [s]"));
+    assert_non_null(strstr(text, "latch speed [deg/s]"));
+    assert_non_null(strstr(text, "feasible"));
+    assert_non_null(strstr(text, "max 6 s"));
+    assert_non_null(strstr(text, "max 15 deg/s"));
+    assert_non_null(strstr(text, "R_ext 50 ohm"));
+    assert_non_null(strstr(text, "R_ext [ohm]"));
+    plot_grid_free(&g);
+    sheet_free(s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(requirement_rows_show_the_margin_of_the_current_run),
+        cmocka_unit_test(the_solve_key_sets_rext_as_one_undo_step),
+        cmocka_unit_test(an_unreachable_target_changes_nothing_and_says_why),
+        cmocka_unit_test(the_sweep_view_data_follow_the_design),
+        cmocka_unit_test(the_sweep_view_draws_limits_feasible_band_and_current_design),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
