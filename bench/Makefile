@@ -17,20 +17,25 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys
+all: bench_solvers bench_keys bench_sweep
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm
 
+bench_sweep: bench_sweep.c $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_sweep.c $(CORE_SRC) \
+	    $(DEPS_LIBS) -lm
+
 bench_keys: bench_keys.c
 	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
 
-run: bench_solvers bench_keys
+run: bench_solvers bench_keys bench_sweep
 	./bench_solvers
+	./bench_sweep ../configs/default.cfg
 	$(MAKE) -C .. all
 	./bench_keys ../deploysim ../configs/default.cfg 200
 	./bench_keys ../deploysim ../configs/default.cfg 20 -- --set simulation.model=full
 
 clean:
-	rm -f bench_solvers bench_keys
+	rm -f bench_solvers bench_keys bench_sweep

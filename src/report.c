@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fmtnum.h"
 #include "units.h"
 
 int report_format_parse(const char *s, report_format *f)
@@ -47,21 +48,109 @@ void report_json_string(FILE *out, const char *s)
     fputc('"', out);
 }
 
-/* A number for JSON: finite with 10 significant digits, else null. */
-static void json_num(FILE *out, const char *key, double v)
+/* A row is built in a buffer and written with one fwrite: a sweep prints
+ * some twenty numbers per run, and stdio's per-call locking and printf's
+ * format parsing cost more than the run (numbers: src/fmtnum.c). */
+typedef struct rowbuf {
+    FILE *out;
+    size_t n;
+    char b[8192];
+} rowbuf;
+
+static void rb_flush(rowbuf *r)
 {
-    if (isfinite(v))
-        fprintf(out, ",\"%s\":%.10g", key, v);
-    else
-        fprintf(out, ",\"%s\":null", key);
+    if (r->n)
+        fwrite(r->b, 1, r->n, r->out);
+    r->n = 0;
 }
 
-static void csv_num(FILE *out, double v)
+static void rb_mem(rowbuf *r, const char *s, size_t len)
 {
+    if (r->n + len > sizeof r->b) {
+        rb_flush(r);
+        if (len > sizeof r->b) {
+            fwrite(s, 1, len, r->out);
+            return;
+        }
+    }
+    memcpy(r->b + r->n, s, len);
+    r->n += len;
+}
+
+static void rb_str(rowbuf *r, const char *s)
+{
+    rb_mem(r, s, strlen(s));
+}
+
+static void rb_chr(rowbuf *r, char c)
+{
+    rb_mem(r, &c, 1);
+}
+
+static void rb_num(rowbuf *r, double v)
+{
+    char t[FMTNUM_MAX];
+    rb_mem(r, t, fmtnum_g10(v, t));
+}
+
+/* %.17g: values that must read back exactly (swept and solved values) */
+static void rb_exact(rowbuf *r, double v)
+{
+    char t[40];
+    rb_mem(r, t, (size_t)snprintf(t, sizeof t, "%.17g", v));
+}
+
+static void rb_size(rowbuf *r, size_t v)
+{
+    char t[24];
+    int i = (int)sizeof t;
+    do {
+        t[--i] = (char)('0' + v % 10);
+        v /= 10;
+    } while (v);
+    rb_mem(r, t + i, sizeof t - (size_t)i);
+}
+
+/* S as a JSON string literal (with quotes), plain runs copied at once */
+static void rb_json_string(rowbuf *r, const char *s)
+{
+    rb_chr(r, '"');
+    const unsigned char *p = (const unsigned char *)s, *run = p;
+    for (; *p; p++) {
+        if (*p != '"' && *p != '\\' && *p >= 0x20)
+            continue;
+        rb_mem(r, (const char *)run, (size_t)(p - run));
+        char esc[8];
+        if (*p == '"' || *p == '\\')
+            snprintf(esc, sizeof esc, "\\%c", *p);
+        else if (*p == '\n')
+            snprintf(esc, sizeof esc, "\\n");
+        else
+            snprintf(esc, sizeof esc, "\\u%04x", *p);
+        rb_str(r, esc);
+        run = p + 1;
+    }
+    rb_mem(r, (const char *)run, (size_t)(p - run));
+    rb_chr(r, '"');
+}
+
+/* A number for JSON: finite with 10 significant digits, else null. */
+static void json_num(rowbuf *r, const char *key, double v)
+{
+    rb_str(r, ",\"");
+    rb_str(r, key);
+    rb_str(r, "\":");
     if (isfinite(v))
-        fprintf(out, ",%.10g", v);
+        rb_num(r, v);
     else
-        fputc(',', out);
+        rb_str(r, "null");
+}
+
+static void csv_num(rowbuf *r, double v)
+{
+    rb_chr(r, ',');
+    if (isfinite(v))
+        rb_num(r, v);
 }
 
 #define CSV_COLUMNS "r_ext_ohm,model,outcome,deployed,deploy_time_s,latch_speed_deg_s," \
@@ -168,67 +257,85 @@ static double req_shown(settings_id key, double v)
     return v / factor;
 }
 
-static void json_extras(FILE *out, const report_columns *c, const report_extra *x)
+static void json_extras(rowbuf *out, const report_columns *c, const report_extra *x)
 {
     char name[96];
     if (x->reqs) {
-        fputs(",\"requirements\":[", out);
+        rb_str(out, ",\"requirements\":[");
         for (size_t k = 0; k < x->reqs->n; k++) {
             const study_req *q = &x->reqs->r[k];
-            fprintf(out, "%s{\"name\":\"%s\"", k ? "," : "", q->name);
+            rb_str(out, k ? ",{\"name\":\"" : "{\"name\":\"");
+            rb_str(out, q->name);
+            rb_chr(out, '"');
             json_num(out, "limit", q->limit);
             json_num(out, "value", q->value);
             json_num(out, "margin", q->margin);
             json_num(out, "margin_rel", q->margin_rel);
-            fprintf(out, ",\"pass\":%s}", q->pass ? "true" : "false");
+            rb_str(out, q->pass ? ",\"pass\":true}" : ",\"pass\":false}");
         }
-        fputc(']', out);
+        rb_chr(out, ']');
     }
     if (c->nsweep) {
-        fputs(",\"sweep\":{", out);
+        rb_str(out, ",\"sweep\":{");
         for (size_t k = 0; k < c->nsweep; k++) {
             key_name(c->sweep_key[k], name, sizeof name);
-            fprintf(out, "%s\"%s\":%.17g", k ? "," : "", name, x->sweep_value[k]);
+            rb_str(out, k ? ",\"" : "\"");
+            rb_str(out, name);
+            rb_str(out, "\":");
+            rb_exact(out, x->sweep_value[k]);
         }
-        fputc('}', out);
+        rb_chr(out, '}');
     }
     if (c->solved) {
         key_name(x->solved_key, name, sizeof name);
-        fprintf(out, ",\"solved\":{\"key\":\"%s\",\"value\":%.17g", name, x->solved_value);
+        rb_str(out, ",\"solved\":{\"key\":\"");
+        rb_str(out, name);
+        rb_str(out, "\",\"value\":");
+        rb_exact(out, x->solved_value);
         json_num(out, "target", x->solved_target);
         json_num(out, "residual", x->solved_residual);
-        fputc('}', out);
+        rb_chr(out, '}');
     }
 }
 
-static void csv_extras(FILE *out, const report_columns *c, const report_extra *x)
+static void csv_extras(rowbuf *out, const report_columns *c, const report_extra *x)
 {
     char name[96];
-    for (size_t k = 0; k < c->nsweep; k++)
-        fprintf(out, ",%.17g", x->sweep_value[k]);
+    for (size_t k = 0; k < c->nsweep; k++) {
+        rb_chr(out, ',');
+        rb_exact(out, x->sweep_value[k]);
+    }
     for (size_t k = 0; k < c->nreq; k++) {
         const study_req *q = x->reqs && k < x->reqs->n ? &x->reqs->r[k] : NULL;
         if (!q) {
-            fputs(",,,,,", out);
+            rb_str(out, ",,,,,");
             continue;
         }
         csv_num(out, q->limit);
         csv_num(out, q->value);
         csv_num(out, q->margin);
         csv_num(out, q->margin_rel);
-        fputs(q->pass ? ",true" : ",false", out);
+        rb_str(out, q->pass ? ",true" : ",false");
     }
     if (c->solved) {
         key_name(x->solved_key, name, sizeof name);
-        fprintf(out, ",%s,%.17g", name, x->solved_value);
+        rb_chr(out, ',');
+        rb_str(out, name);
+        rb_chr(out, ',');
+        rb_exact(out, x->solved_value);
         csv_num(out, x->solved_target);
         csv_num(out, x->solved_residual);
     }
     if (c->window) {
-        fputs(",\"", out);
-        for (size_t j = 0; x->window && j < x->window->nwindows; j++)
-            fprintf(out, "%s%.17g:%.17g", j ? ";" : "", x->window->from[j], x->window->to[j]);
-        fputc('"', out);
+        rb_str(out, ",\"");
+        for (size_t j = 0; x->window && j < x->window->nwindows; j++) {
+            if (j)
+                rb_chr(out, ';');
+            rb_exact(out, x->window->from[j]);
+            rb_chr(out, ':');
+            rb_exact(out, x->window->to[j]);
+        }
+        rb_chr(out, '"');
         csv_num(out, x->window ? x->window->min_margin_rel : NAN);
     }
 }
@@ -257,7 +364,8 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
     static const report_extra no_extra = { 0 };
     if (!c) c = &no_cols;
     if (!x) x = &no_extra;
-    diag_warnings rw = { 0 };
+    diag_warnings rw; /* 5 KiB: counts set, texts filled as needed */
+    rw.n = rw.dropped = 0;
     report_run_warnings(r, &rw);
     const double deg = 1.0 / UNITS_DEG;
     switch (f) {
@@ -275,71 +383,101 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         fputc('\n', out);
         break;
     }
-    case REPORT_JSON:
-        fprintf(out, "{\"r_ext_ohm\":%.10g,\"model\":\"%s\",\"outcome\":\"%s\",\"deployed\":%s",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
-                r->deployed ? "true" : "false");
-        json_num(out, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
-        json_num(out, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
-        json_num(out, "peak_speed_deg_s", r->peak_speed * deg);
-        json_num(out, "peak_current_a", r->peak_current);
-        json_num(out, "final_angle_deg", r->final_angle * deg);
-        json_num(out, "final_time_s", r->final_time);
-        json_num(out, "latch_kinetic_energy_j", r->latch_ke);
-        json_num(out, "energy_spring_j", r->e_spring);
-        json_num(out, "energy_external_resistor_j", r->e_external);
-        json_num(out, "energy_winding_j", r->e_winding);
-        json_num(out, "energy_viscous_j", r->e_viscous);
-        json_num(out, "energy_coulomb_j", r->e_coulomb);
-        json_num(out, "energy_gear_j", r->e_gear);
-        json_num(out, "energy_magnetic_j", r->e_magnetic);
-        json_num(out, "energy_imbalance", r->energy_imbalance);
-        fprintf(out, ",\"steps\":%zu,\"rejected_steps\":%zu,\"rhs_evals\":%zu,\"gear_mode_switches\":%zu",
-                r->steps, r->rejected, r->rhs_evals, r->mode_switches);
-        fputs(",\"warnings\":[", out);
+    case REPORT_JSON: {
+        static rowbuf rb; /* 8 KiB: not on the stack of every row */
+        rb.out = out;
+        rb.n = 0;
+        rb_str(&rb, "{\"r_ext_ohm\":");
+        rb_num(&rb, r->r_ext);
+        rb_str(&rb, ",\"model\":\"");
+        rb_str(&rb, model_kind_name(r->used));
+        rb_str(&rb, "\",\"outcome\":\"");
+        rb_str(&rb, outcome_word(r->outcome));
+        rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
+        json_num(&rb, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
+        json_num(&rb, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
+        json_num(&rb, "peak_speed_deg_s", r->peak_speed * deg);
+        json_num(&rb, "peak_current_a", r->peak_current);
+        json_num(&rb, "final_angle_deg", r->final_angle * deg);
+        json_num(&rb, "final_time_s", r->final_time);
+        json_num(&rb, "latch_kinetic_energy_j", r->latch_ke);
+        json_num(&rb, "energy_spring_j", r->e_spring);
+        json_num(&rb, "energy_external_resistor_j", r->e_external);
+        json_num(&rb, "energy_winding_j", r->e_winding);
+        json_num(&rb, "energy_viscous_j", r->e_viscous);
+        json_num(&rb, "energy_coulomb_j", r->e_coulomb);
+        json_num(&rb, "energy_gear_j", r->e_gear);
+        json_num(&rb, "energy_magnetic_j", r->e_magnetic);
+        json_num(&rb, "energy_imbalance", r->energy_imbalance);
+        rb_str(&rb, ",\"steps\":");
+        rb_size(&rb, r->steps);
+        rb_str(&rb, ",\"rejected_steps\":");
+        rb_size(&rb, r->rejected);
+        rb_str(&rb, ",\"rhs_evals\":");
+        rb_size(&rb, r->rhs_evals);
+        rb_str(&rb, ",\"gear_mode_switches\":");
+        rb_size(&rb, r->mode_switches);
+        rb_str(&rb, ",\"warnings\":[");
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
-            if (k) fputc(',', out);
-            report_json_string(out, k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n]);
+            if (k) rb_chr(&rb, ',');
+            rb_json_string(&rb, k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n]);
         }
-        fputs("],\"notes\":[", out);
+        rb_str(&rb, "],\"notes\":[");
         for (size_t k = 0; k < notes->n; k++) {
-            if (k) fputc(',', out);
-            report_json_string(out, notes->msg[k]);
+            if (k) rb_chr(&rb, ',');
+            rb_json_string(&rb, notes->msg[k]);
         }
-        fputc(']', out);
-        json_extras(out, c, x);
-        fputs("}\n", out);
+        rb_chr(&rb, ']');
+        json_extras(&rb, c, x);
+        rb_str(&rb, "}\n");
+        rb_flush(&rb);
         break;
-    case REPORT_CSV:
-        fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
-                r->deployed ? "true" : "false");
-        csv_num(out, r->deployed ? r->deploy_time : NAN);
-        csv_num(out, r->deployed ? r->latch_speed * deg : NAN);
-        csv_num(out, r->peak_speed * deg);
-        csv_num(out, r->peak_current);
-        csv_num(out, r->final_angle * deg);
-        csv_num(out, r->final_time);
-        csv_num(out, r->latch_ke);
-        csv_num(out, r->e_spring);
-        csv_num(out, r->e_external);
-        csv_num(out, r->e_winding);
-        csv_num(out, r->e_viscous);
-        csv_num(out, r->e_coulomb);
-        csv_num(out, r->e_gear);
-        csv_num(out, r->energy_imbalance);
-        fprintf(out, ",%zu,%zu,%zu,\"", r->steps, r->rejected, r->rhs_evals);
+    }
+    case REPORT_CSV: {
+        static rowbuf rb;
+        rb.out = out;
+        rb.n = 0;
+        rb_num(&rb, r->r_ext);
+        rb_chr(&rb, ',');
+        rb_str(&rb, model_kind_name(r->used));
+        rb_chr(&rb, ',');
+        rb_str(&rb, outcome_word(r->outcome));
+        rb_str(&rb, r->deployed ? ",true" : ",false");
+        csv_num(&rb, r->deployed ? r->deploy_time : NAN);
+        csv_num(&rb, r->deployed ? r->latch_speed * deg : NAN);
+        csv_num(&rb, r->peak_speed * deg);
+        csv_num(&rb, r->peak_current);
+        csv_num(&rb, r->final_angle * deg);
+        csv_num(&rb, r->final_time);
+        csv_num(&rb, r->latch_ke);
+        csv_num(&rb, r->e_spring);
+        csv_num(&rb, r->e_external);
+        csv_num(&rb, r->e_winding);
+        csv_num(&rb, r->e_viscous);
+        csv_num(&rb, r->e_coulomb);
+        csv_num(&rb, r->e_gear);
+        csv_num(&rb, r->energy_imbalance);
+        rb_chr(&rb, ',');
+        rb_size(&rb, r->steps);
+        rb_chr(&rb, ',');
+        rb_size(&rb, r->rejected);
+        rb_chr(&rb, ',');
+        rb_size(&rb, r->rhs_evals);
+        rb_str(&rb, ",\"");
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             const char *m = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];
-            if (k) fputs("; ", out);
+            if (k) rb_str(&rb, "; ");
             for (; *m; m++) {
-                if (*m == '"') fputc('"', out);
-                fputc(*m, out);
+                if (*m == '"') rb_chr(&rb, '"');
+                rb_chr(&rb, *m);
             }
         }
-        fputc('"', out);
-        csv_extras(out, c, x);
-        fputc('\n', out);
+        rb_chr(&rb, '"');
+        csv_extras(&rb, c, x);
+        rb_chr(&rb, '\n');
+        rb_flush(&rb);
         break;
+    }
     }
 }
 
@@ -372,7 +510,10 @@ void report_window(FILE *out, report_format f, const study_window *w, const stud
             fprintf(out, ",\"recommended\":%.17g", w->recommended);
         else
             fputs(",\"recommended\":null", out);
-        json_num(out, "min_margin_rel", w->min_margin_rel);
+        if (isfinite(w->min_margin_rel))
+            fprintf(out, ",\"min_margin_rel\":%.10g", w->min_margin_rel);
+        else
+            fputs(",\"min_margin_rel\":null", out);
         if (w->nwindows == 0) {
             fputs(",\"excluded\":[", out);
             for (size_t i = 0; i < w->nreq; i++) {
