@@ -29,8 +29,8 @@ CMOCKA_CFLAGS := $(shell $(PKG) --cflags cmocka 2>/dev/null)
 CMOCKA_LIBS   := $(shell $(PKG) --libs cmocka 2>/dev/null)
 CPPFLAGS += -Iinclude -D_POSIX_C_SOURCE=200809L -DDEPLOYSIM_VERSION='"$(VERSION)"' \
             -DDEPLOYSIM_SHAREDIR='"$(SHAREDIR)"'
-CFLAGS   += $(WARN) $(OPT) $(DEPS_CFLAGS)
-LDLIBS   += $(DEPS_LIBS) -lm
+CFLAGS   += $(WARN) $(OPT) $(DEPS_CFLAGS) -pthread
+LDLIBS   += $(DEPS_LIBS) -lm -pthread
 
 # The core knows nothing about curses: only src/ui*.c include it.
 MAIN_SRC = src/main.c

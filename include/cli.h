@@ -29,6 +29,18 @@ typedef struct cli_options {
     settings_id for_key;
     int has_within;                /* --within FROM:TO, SI                   */
     double within_from, within_to;
+    int cases;                     /* --cases: nominal and every case        */
+    const char *case_name;         /* --case NAME                            */
+    int worst_case;                /* --worst-case                           */
+    int monte_carlo;               /* --monte-carlo N                        */
+    unsigned long long mc_samples;
+    unsigned long long seed;       /* --seed S (default 1)                   */
+    unsigned threads;              /* --threads T (default: online CPUs)     */
+    const char *samples_out;       /* --samples-out FILE                     */
+    int has_range;                 /* --sample-range FROM:TO                 */
+    unsigned long long range_from, range_to;
+    const char *summarize[CLI_MAX_SETS]; /* --summarize FILE...              */
+    size_t n_summarize;
     const char *sets[CLI_MAX_SETS];/* --set KEY=VALUE, in order              */
     size_t n_sets;
     const char *model;             /* --model auto|full|reduced, or NULL     */
@@ -61,6 +73,10 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e);
 /* --list-presets: name, kind, source and key figures; returns the exit
  * status (2 when a preset file does not load). */
 int cli_list_presets(const cli_options *o, FILE *out, FILE *err);
+
+/* --worst-case, --monte-carlo and --summarize (src/batch_tol.c): the exit
+ * status. */
+int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err);
 
 /* Batch mode; returns the process exit status.  Results go to OUT,
  * messages to ERR. */

@@ -13,6 +13,44 @@
 #define DESIGN_TEXT_MAX 128
 #define DESIGN_ORIGIN_MAX 320
 
+/* Named cases and tolerances (the design file's "cases" and "tolerances"
+ * groups, which mirror the design's groups: cases = { cold = { environment =
+ * { temperature = "-40 C"; }; }; }; tolerances = { spring = { stiffness =
+ * "10 %"; }; };).  Bounded, so that a design copies as one value. */
+#define DESIGN_CASES_MAX 16          /* named cases                         */
+#define DESIGN_CASE_KEYS_MAX 32      /* overrides in one case               */
+#define DESIGN_TOL_MAX 32            /* toleranced keys                     */
+#define DESIGN_NAME_MAX 32           /* a case's name, with the NUL         */
+#define DESIGN_WHERE_MAX 64          /* "file:line" of an entry             */
+
+typedef struct design_override {
+    settings_id key;                 /* a numeric key                       */
+    double value;                    /* SI                                  */
+    char origin[DESIGN_WHERE_MAX];
+} design_override;
+
+typedef struct design_case {
+    char name[DESIGN_NAME_MAX];
+    size_t n;
+    design_override o[DESIGN_CASE_KEYS_MAX];
+} design_case;
+
+typedef enum design_dist {
+    DESIGN_DIST_UNIFORM = 0,         /* uniform on [-band, +band]           */
+    DESIGN_DIST_NORMAL               /* normal, 3 sigma = band, truncated at
+                                        +-band so the corners stay bounds   */
+} design_dist;
+
+/* A symmetric band about the (case's) nominal value x: x (1 +- pct/100)
+ * when relative, x +- band (SI) when absolute. */
+typedef struct design_tolerance {
+    settings_id key;
+    int relative;                    /* 1: "10 %"                           */
+    double amount;                   /* percent when relative, else SI      */
+    design_dist dist;
+    char origin[DESIGN_WHERE_MAX];
+} design_tolerance;
+
 typedef struct design {
     double num[S_COUNT];                    /* SI value of SET_REAL/SET_COUNT  */
     char text[S_COUNT][DESIGN_TEXT_MAX];    /* value of SET_TEXT/SET_CHOICE    */
@@ -21,6 +59,10 @@ typedef struct design {
     char path[1024];                        /* the file last loaded, or ""     */
     char preset[3][64];                     /* preset each of motor, gearbox,
                                                panel came from (preset_kind) */
+    size_t ncases;                          /* named cases, in file order     */
+    design_case cases[DESIGN_CASES_MAX];
+    size_t ntol;                            /* toleranced keys, in file order */
+    design_tolerance tol[DESIGN_TOL_MAX];
 } design;
 
 /* Every setting at its default; required ones unset (NaN). */
@@ -86,6 +128,18 @@ ds_status design_validate(const design *d, diag *e);
  * against friction, preload short of the latch angle.  Appends to W (the
  * caller clears W->n). */
 void design_physics_warnings(const design *d, diag_warnings *w);
+
+/* Parse a tolerance as files and --set give it: "10 %", "+-10 %",
+ * "0.05", "5 mNm", "10 % normal", "2 K uniform" for key ID.  Fills T
+ * (not its origin).  0, or -1 with WHY. */
+int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len);
+
+/* The case named NAME, or NULL. */
+const design_case *design_find_case(const design *d, const char *name);
+
+/* Apply case C's overrides to D (checked against each key's range).
+ * D is unchanged on error, which names the case, key and origin. */
+ds_status design_apply_case(design *d, const design_case *c, diag *e);
 
 /* Write D as a design file that loads back to the same values bit for bit. */
 ds_status design_write(const design *d, FILE *out, diag *e);

@@ -38,7 +38,9 @@ const char *model_outcome_name(model_outcome o);
 /* Every quantity the equations use, in SI, output side unless named _r. */
 typedef struct model_params {
     double n, eta_f, eta_b;       /* ratio, forward / back-drive efficiency  */
-    double R, R_ext, R_tot, L;    /* ohm, ohm, ohm, H                         */
+    double R, R_ext, R_tot, L;    /* ohm, ohm, ohm, H (R, R_ext at the
+                                     environment's temperature)              */
+    double R_ext_label;           /* R_ext as given, the run's r_ext (0: R_ext)*/
     double k_e, k_t;              /* V s/rad, N m/A                           */
     double J_out, J_r;            /* J_panel + J_gear; rotor inertia         */
     double F_out, F_r;            /* F_hinge + F_gear; rotor viscous         */
@@ -52,6 +54,7 @@ typedef struct model_params {
 
 /* Derived quantities, the sheet's formula rows (back-driving, f = 1/eta_b). */
 typedef struct model_derived {
+    double R, k_t;                /* R and k_t at environment.temperature     */
     double R_tot;                 /* R + R_ext                                */
     double J_tot;                 /* J_out + n^2 J_r / eta_b                  */
     double F_tot;                 /* F_out + n^2 F_r / eta_b                  */

@@ -38,6 +38,11 @@ typedef struct report_columns {
     settings_id sweep_key[STUDY_MAX_AXES];
     int solved;
     int window;                          /* rows carry the design window   */
+    int cased;                           /* rows carry "case"              */
+    int worst;                           /* rows carry "worst_case" and the
+                                            toleranced keys' "values"      */
+    size_t nvalues;
+    settings_id value_key[DESIGN_TOL_MAX];
 } report_columns;
 
 /* The extras of one row (NULL members: none). */
@@ -49,6 +54,9 @@ typedef struct report_extra {
     double solved_value, solved_target, solved_residual;
     /* window: the design window (CSV and text; JSON prints its own line) */
     const study_window *window;
+    const char *case_name;               /* "nominal", "cold" (cased)      */
+    const char *worst_case;              /* "longest_deploy_time" (worst)  */
+    double values[DESIGN_TOL_MAX];       /* SI, one per value_key (worst)  */
 } report_extra;
 
 /* The columns for design D with the given swept keys. */

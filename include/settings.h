@@ -60,6 +60,12 @@ enum {
       "datasheet: stall torque M_H at the nominal voltage") \
     X(MOTOR_IS,          "motor", "stall_current", SET_REAL, DIM_CURRENT, 0, 0, 1e5, SETF_OPTIONAL | SETF_MIN_OPEN, "A", \
       "datasheet: stall current at the nominal voltage") \
+    X(MOTOR_TREF,        "motor", "reference_temperature", SET_REAL, DIM_TEMPERATURE, 293.15, 0, 1000, SETF_MIN_OPEN, "K", \
+      "temperature at which R, k_e and k_t are given (FAULHABER sheets: 22 C, maxon: 25 C)") \
+    X(MOTOR_ALPHA,       "motor", "winding_tempco", SET_REAL, DIM_TEMPCO, 0.00393, -0.1, 0.1, 0, "1/K", \
+      "temperature coefficient alpha of R: R(T) = R (1 + alpha (T - T_ref)); copper 0.00393 /K") \
+    X(MOTOR_BETA,        "motor", "magnet_tempco", SET_REAL, DIM_TEMPCO, 0, -0.1, 0.1, 0, "1/K", \
+      "temperature coefficient beta of k_e and k_t: k(T) = k (1 + beta (T - T_ref))") \
     X(MOTOR_TAU_M,       "motor", "mechanical_time_constant", SET_REAL, DIM_TIME, 0, 0, 1e3, SETF_OPTIONAL | SETF_MIN_OPEN, "ms", \
       "datasheet: mechanical time constant tau_m (checked against R J / (k_e k_t))") \
     X(GEAR_NAME,         "gearbox", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
@@ -100,6 +106,12 @@ enum {
       "angle at which the panel latches") \
     X(CIRCUIT_REXT,      "circuit", "external_resistance", SET_REAL, DIM_RESISTANCE, 0, 0, 1e9, 0, "ohm", \
       "external resistor R_ext across the motor terminals") \
+    X(CIRCUIT_TCR,       "circuit", "resistor_tempco", SET_REAL, DIM_TEMPCO, 0, -0.1, 0.1, 0, "ppm/K", \
+      "temperature coefficient of R_ext (\"50 ppm/K\"), about circuit.reference_temperature") \
+    X(CIRCUIT_TREF,      "circuit", "reference_temperature", SET_REAL, DIM_TEMPERATURE, 293.15, 0, 1000, SETF_MIN_OPEN, "K", \
+      "temperature at which R_ext is given") \
+    X(ENV_T,             "environment", "temperature", SET_REAL, DIM_TEMPERATURE, 293.15, 0, 1000, SETF_MIN_OPEN, "K", \
+      "temperature of the mechanism during the deployment (\"-40 C\", \"233.15 K\")") \
     X(REQ_TIME_MIN,      "requirements", "deploy_time_min", SET_REAL, DIM_TIME, 0, 0, 1e6, SETF_OPTIONAL, "s", \
       "requirement: deployment takes at least this long (not given: no requirement)") \
     X(REQ_TIME_MAX,      "requirements", "deploy_time_max", SET_REAL, DIM_TIME, 0, 0, 1e6, SETF_OPTIONAL, "s", \

@@ -20,6 +20,7 @@ typedef enum sheet_row_kind {
 } sheet_row_kind;
 
 enum sheet_derived {
+    DER_R_T, DER_K_T, /* R and k_t at environment.temperature */
     DER_RTOT, DER_JTOT, DER_FTOT, DER_CMOTOR, DER_TAU_E, DER_TAU_FAST, DER_TAU_SLOW,
     DER_ZETA, DER_MODEL, DER_COUNT
 };

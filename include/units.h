@@ -32,6 +32,10 @@ typedef enum units_dim {
     DIM_CURRENT,        /* A                                               */
     DIM_VOLTAGE,        /* V                                               */
     DIM_ENERGY,         /* J (the dimension of a torque, named as energy)  */
+    DIM_TEMPERATURE,    /* K, absolute; "-40 C", "233.15 K", "-40 degC",
+                           "-40 °C"; a unit is mandatory (C or K)           */
+    DIM_TEMPCO,         /* 1/K: "0.00393 /K", "50 ppm/K", "0.4 %/K"; a bare
+                           number is per kelvin                             */
     DIM_COUNT
 } units_dim;
 
@@ -42,6 +46,11 @@ typedef enum units_dim {
  * Returns 0 on success; on failure returns -1 and writes a one-line reason
  * (no file or key: the caller adds those) into ERR. */
 int units_parse(const char *text, units_dim dim, double *si, char *err, size_t errlen);
+
+/* A temperature difference or band ("5 K", "5 C", "5 degC"; no offset:
+ * a kelvin and a degree Celsius are the same step) for DIM_TEMPERATURE; any
+ * other DIM is parsed as units_parse does.  0, or -1 + ERR. */
+int units_parse_delta(const char *text, units_dim dim, double *si, char *err, size_t errlen);
 
 /* Same, for a bare number already read by the config parser: only checks
  * that DIM accepts a bare number (angles do not).  Returns 0 or -1 + ERR. */

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "outfile.h"
+#include "tolerance.h"
 #include "units.h"
 
 /* The most trajectory rows batch mode writes (about 0.6 GB of CSV). */
@@ -68,6 +69,7 @@ typedef struct row_ctx {
     settings_id solved_key;
     const study_window *window;
     double worst_residual_rel;
+    const char *case_name;      /* the case the rows run (--cases, --case) */
 } row_ctx;
 
 static int before_row(const study_point *pt, void *user)
@@ -100,6 +102,7 @@ static int emit_row(const study_point *pt, void *user)
             c->worst_residual_rel = rel;
     }
     x.window = c->window;
+    x.case_name = c->case_name;
     report_run_ex(c->out, c->format, pt->result, c->dw, c->notes, &c->cols, &x);
     report_run_warnings(pt->result, c->rw);
     return ferror(c->out) ? 1 : 0;
@@ -125,8 +128,24 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     traj_ctx tc = { NULL, 0.0, &rows };
 
     memset(&rc, 0, sizeof rc);
+    if (o->worst_case || o->monte_carlo || o->n_summarize)
+        return batch_tolerance_main(o, out, err);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
+    /* --case NAME: the case is the design; --cases: each in turn below */
+    size_t case_last = o->cases ? d.ncases : 0;
+    if (o->case_name) {
+        const design_case *dc = design_find_case(&d, o->case_name);
+        if (!dc) {
+            s = diag_fail(&e, DS_ERR_INPUT, "--case %s: the design has no such case (%zu case%s%s)", o->case_name,
+                          d.ncases, d.ncases == 1 ? "" : "s", d.ncases ? ": see --cases" : "");
+            goto fail;
+        }
+        design base = d;
+        if ((s = tol_case_design(&base, (size_t)(dc - base.cases) + 1, &d, &e)) != DS_OK)
+            goto fail;
+        rc.case_name = o->case_name;
+    }
     /* the grid: each --sweep in order, then --rext (the fastest) */
     for (size_t k = 0; k < o->n_sweeps; k++) {
         axes[naxes++] = (study_axis){ o->sweep_key[k], &o->sweep[k] };
@@ -219,13 +238,27 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_columns_for(&rc.cols, &d, swept, nswept);
         rc.cols.solved = solved;
         rc.cols.window = window;
+        rc.cols.cased = o->cases || o->case_name;
     }
     if (win && o->format == REPORT_JSON)
         report_window(out, o->format, win, &search);
     report_begin_cols(out, o->format, d.path, &rc.cols);
     if (!win || win->nwindows > 0) {
         study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row, MODEL_AUTO };
-        s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
+        if (!o->cases) {
+            s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
+        } else {
+            /* --cases: the nominal design, then each case, each over the R_ext */
+            design *dc = malloc(sizeof *dc);
+            s = dc ? DS_OK : diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            for (size_t ci = 0; ci <= case_last && s == DS_OK; ci++) {
+                if ((s = tol_case_design(&d, ci, dc, &e)) != DS_OK)
+                    break;
+                rc.case_name = tol_case_name(&d, ci);
+                s = study_sweep(dc, axes, naxes, &so, emit_row, &rc, &e);
+            }
+            free(dc);
+        }
         if (s != DS_OK) {
             if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)
                 s = diag_fail(&e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "

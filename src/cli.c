@@ -18,6 +18,11 @@ void cli_usage(FILE *out)
           "                 [--set KEY=VALUE]...\n"
           "                 [--model full|reduced|auto] [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
+          "                 [--cases | --case NAME]\n"
+          "       deploysim --batch [DESIGN.cfg] --worst-case [--case NAME] [--rext R]\n"
+          "       deploysim --batch [DESIGN.cfg] --monte-carlo N [--seed S] [--threads T]\n"
+          "                 [--sample-range FROM:TO] [--samples-out FILE] [--case NAME]\n"
+          "       deploysim --batch --summarize FILE... [--format text|json]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
           "       deploysim --help | --version\n"
           "\n"
@@ -35,6 +40,15 @@ void cli_usage(FILE *out)
           "  --design-window    where along R_ext (or --for KEY) every requirement passes\n"
           "  --for KEY          the key --solve and --design-window vary (default R_ext)\n"
           "  --within FROM:TO   the range they search (default 0:10000 ohm for R_ext)\n"
+          "  --cases            run the nominal design and every named case (rows carry \"case\")\n"
+          "  --case NAME        run the named case only\n"
+          "  --worst-case       the tolerance corners (and cases) giving the longest and shortest\n"
+          "                     deployment, highest latch speed and energy, largest peak current\n"
+          "  --monte-carlo N    N samples within the tolerances: summary, deployed fraction, yield\n"
+          "  --seed S           the samples' seed (default 1); --threads T (default: all CPUs)\n"
+          "  --sample-range A:B run samples A..B-1 of the N only (split the work)\n"
+          "  --samples-out FILE write one row per sample (for --summarize)\n"
+          "  --summarize FILE.. the summary of the samples in the files of one N, seed\n"
           "  --set KEY=VALUE    override a design value, with a unit as in files, e.g.\n"
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
@@ -158,6 +172,23 @@ static ds_status parse_within(const char *text, settings_id key, cli_options *o,
     return s;
 }
 
+/* A whole number in [LO, HI] for option OPT. */
+static ds_status parse_count(const char *opt, const char *v, unsigned long long lo, unsigned long long hi,
+                             unsigned long long *out, diag *e)
+{
+    char *end;
+    errno = 0;
+    if (!(*v >= '0' && *v <= '9'))
+        return diag_fail(e, DS_ERR_INPUT, "%s %s: expected a whole number", opt, v);
+    unsigned long long x = strtoull(v, &end, 10);
+    if (errno || *end != '\0')
+        return diag_fail(e, DS_ERR_INPUT, "%s %s: expected a whole number", opt, v);
+    if (x < lo || x > hi)
+        return diag_fail(e, DS_ERR_INPUT, "%s %s: out of range [%llu, %llu]", opt, v, lo, hi);
+    *out = x;
+    return DS_OK;
+}
+
 void cli_free(cli_options *o)
 {
     study_range_free(&o->rext);
@@ -171,6 +202,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     memset(o, 0, sizeof *o);
     o->trajectory_dt = 0.01;
     o->list_kind = -1;
+    o->seed = 1;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v;
         int bad = 0;
@@ -219,6 +251,49 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
         } else if (is_opt(a, "--within")) {
             if (!(v = opt_value(argc, argv, &i, "--within", e, &bad))) return DS_ERR_INPUT;
             within = v;
+        } else if (strcmp(a, "--cases") == 0) {
+            o->cases = 1;
+        } else if (is_opt(a, "--case")) {
+            if (!(v = opt_value(argc, argv, &i, "--case", e, &bad))) return DS_ERR_INPUT;
+            o->case_name = v;
+        } else if (strcmp(a, "--worst-case") == 0) {
+            o->worst_case = 1;
+        } else if (is_opt(a, "--monte-carlo")) {
+            if (!(v = opt_value(argc, argv, &i, "--monte-carlo", e, &bad))) return DS_ERR_INPUT;
+            if (parse_count("--monte-carlo", v, 1, 100000000ull, &o->mc_samples, e) != DS_OK) return DS_ERR_INPUT;
+            o->monte_carlo = 1;
+        } else if (is_opt(a, "--seed")) {
+            if (!(v = opt_value(argc, argv, &i, "--seed", e, &bad))) return DS_ERR_INPUT;
+            if (parse_count("--seed", v, 0, ~0ull, &o->seed, e) != DS_OK) return DS_ERR_INPUT;
+        } else if (is_opt(a, "--threads")) {
+            unsigned long long t;
+            if (!(v = opt_value(argc, argv, &i, "--threads", e, &bad))) return DS_ERR_INPUT;
+            if (parse_count("--threads", v, 1, 64, &t, e) != DS_OK) return DS_ERR_INPUT;
+            o->threads = (unsigned)t;
+        } else if (is_opt(a, "--samples-out")) {
+            if (!(v = opt_value(argc, argv, &i, "--samples-out", e, &bad))) return DS_ERR_INPUT;
+            o->samples_out = v;
+        } else if (is_opt(a, "--sample-range")) {
+            if (!(v = opt_value(argc, argv, &i, "--sample-range", e, &bad))) return DS_ERR_INPUT;
+            char buf[64];
+            const char *colon = strchr(v, ':');
+            if (!colon || (size_t)(colon - v) >= sizeof buf)
+                return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: expected FROM:TO, e.g. 0:1000", v);
+            snprintf(buf, sizeof buf, "%.*s", (int)(colon - v), v);
+            if (parse_count("--sample-range", buf, 0, 100000000ull, &o->range_from, e) != DS_OK ||
+                parse_count("--sample-range", colon + 1, 0, 100000000ull, &o->range_to, e) != DS_OK)
+                return DS_ERR_INPUT;
+            if (!(o->range_from < o->range_to))
+                return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: FROM must be below TO", v);
+            o->has_range = 1;
+        } else if (strcmp(a, "--summarize") == 0) {
+            while (i + 1 < argc && argv[i + 1][0] != '-') {
+                if (o->n_summarize >= CLI_MAX_SETS)
+                    return diag_fail(e, DS_ERR_INPUT, "--summarize: at most %d files", CLI_MAX_SETS);
+                o->summarize[o->n_summarize++] = argv[++i];
+            }
+            if (o->n_summarize == 0)
+                return diag_fail(e, DS_ERR_INPUT, "--summarize needs one or more sample files");
         } else if (is_opt(a, "--set")) {
             if (!(v = opt_value(argc, argv, &i, "--set", e, &bad))) return DS_ERR_INPUT;
             if (o->n_sets >= CLI_MAX_SETS)
@@ -259,6 +334,25 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     }
     if (!o->has_for)
         o->for_key = S_CIRCUIT_REXT;
+    {
+        int modes = o->cases + o->worst_case + o->monte_carlo + (o->n_summarize > 0) + o->solve +
+                    o->design_window + (o->n_sweeps > 0);
+        if (modes > 1)
+            return diag_fail(e, DS_ERR_INPUT, "--cases, --worst-case, --monte-carlo, --summarize, --solve, "
+                             "--design-window and --sweep: one at a time");
+        if (o->cases && o->case_name)
+            return diag_fail(e, DS_ERR_INPUT, "--cases runs every case; --case NAME one: not both");
+        if ((o->has_range || o->samples_out || o->threads) && !o->monte_carlo)
+            return diag_fail(e, DS_ERR_INPUT, "--sample-range, --samples-out and --threads go with --monte-carlo");
+        if (o->has_range && o->range_to > o->mc_samples)
+            return diag_fail(e, DS_ERR_INPUT, "--sample-range %llu:%llu is beyond the %llu samples",
+                             o->range_from, o->range_to, o->mc_samples);
+        if ((o->monte_carlo || o->n_summarize) && o->n_rext > 1)
+            return diag_fail(e, DS_ERR_INPUT, "--monte-carlo runs one R_ext: give a single --rext value");
+        if ((o->worst_case || o->monte_carlo || o->n_summarize || o->cases) && (o->export_path || o->trajectory))
+            return diag_fail(e, DS_ERR_INPUT, "--export and --trajectory go with plain runs, not with "
+                             "--cases, --worst-case, --monte-carlo or --summarize");
+    }
     if (within) {
         ds_status s = parse_within(within, o->for_key, o, e);
         if (s) return s;

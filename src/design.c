@@ -542,6 +542,37 @@ static int resolve_include(const char *from, const char *path, char *out, size_t
     return n >= 0 && (size_t)n < len ? 0 : -1;
 }
 
+/* The value of key ID that the libconfig setting S holds: 0, or -1 + WHY. */
+static int parse_config_value(settings_id id, const config_setting_t *s, double *num,
+                              char txt[DESIGN_TEXT_MAX], char *why, size_t len)
+{
+    int rc;
+    switch (config_setting_type(s)) {
+    case CONFIG_TYPE_INT:
+        rc = value_from_number(id, (double)config_setting_get_int(s), num, why, len);
+        break;
+    case CONFIG_TYPE_INT64:
+        rc = value_from_number(id, (double)config_setting_get_int64(s), num, why, len);
+        break;
+    case CONFIG_TYPE_FLOAT:
+        rc = value_from_number(id, config_setting_get_float(s), num, why, len);
+        break;
+    case CONFIG_TYPE_STRING:
+        rc = value_from_text(id, config_setting_get_string(s), num, txt, why, len);
+        break;
+    case CONFIG_TYPE_BOOL:
+        snprintf(why, len, "expected %s, not true/false",
+                 info(id)->type == SET_TEXT ? "a quoted text" : "a number or a quoted value with its unit");
+        rc = -1;
+        break;
+    default:
+        snprintf(why, len, "expected a single value, not a group or list");
+        rc = -1;
+        break;
+    }
+    return rc;
+}
+
 /* Apply one setting S of group member ID, found in file NAME. */
 static ds_status apply_setting(design *d, settings_id id, const config_setting_t *s, const char *name,
                                diag *e)
@@ -552,33 +583,315 @@ static ds_status apply_setting(design *d, settings_id id, const config_setting_t
     unsigned line = config_setting_source_line(s);
 
     key_of(id, key);
-    switch (config_setting_type(s)) {
-    case CONFIG_TYPE_INT:
-        rc = value_from_number(id, (double)config_setting_get_int(s), &num, why, sizeof why);
-        break;
-    case CONFIG_TYPE_INT64:
-        rc = value_from_number(id, (double)config_setting_get_int64(s), &num, why, sizeof why);
-        break;
-    case CONFIG_TYPE_FLOAT:
-        rc = value_from_number(id, config_setting_get_float(s), &num, why, sizeof why);
-        break;
-    case CONFIG_TYPE_STRING:
-        rc = value_from_text(id, config_setting_get_string(s), &num, txt, why, sizeof why);
-        break;
-    case CONFIG_TYPE_BOOL:
-        snprintf(why, sizeof why, "expected %s, not true/false",
-                 info(id)->type == SET_TEXT ? "a quoted text" : "a number or a quoted value with its unit");
-        rc = -1;
-        break;
-    default:
-        snprintf(why, sizeof why, "expected a single value, not a group or list");
-        rc = -1;
-        break;
-    }
+    rc = parse_config_value(id, s, &num, txt, why, sizeof why);
     if (rc != 0)
         return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: %s", name, line, key, why);
     snprintf(origin, sizeof origin, "%s:%u", name, line);
     assign(d, id, num, txt, origin);
+    return DS_OK;
+}
+
+static int known_group(const char *g);
+static const char *key_elsewhere(const char *group, const char *name, char buf[96]);
+
+/* ---- cases and tolerances -------------------------------------------------- */
+
+/* A case's name: letters, digits, '_' and '-', starting with a letter (as
+ * libconfig names are), shorter than DESIGN_NAME_MAX; not "nominal". */
+static int valid_case_name(const char *n, char *why, size_t len)
+{
+    size_t l = strlen(n);
+    if (l == 0 || l >= DESIGN_NAME_MAX) {
+        snprintf(why, len, "a case's name has 1 to %d characters", DESIGN_NAME_MAX - 1);
+        return -1;
+    }
+    if (!isalpha((unsigned char)n[0])) {
+        snprintf(why, len, "a case's name starts with a letter");
+        return -1;
+    }
+    for (const char *p = n; *p; p++)
+        if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') {
+            snprintf(why, len, "a case's name holds only letters, digits, '_' and '-'");
+            return -1;
+        }
+    if (strcmp(n, "nominal") == 0) {
+        snprintf(why, len, "\"nominal\" names the design without a case");
+        return -1;
+    }
+    return 0;
+}
+
+const design_case *design_find_case(const design *d, const char *name)
+{
+    for (size_t k = 0; k < d->ncases; k++)
+        if (strcmp(d->cases[k].name, name) == 0)
+            return &d->cases[k];
+    return NULL;
+}
+
+/* The case CNAME, added (empty) when new; NULL + WHY when full. */
+static design_case *case_add(design *d, const char *cname, char *why, size_t len)
+{
+    design_case *c = (design_case *)design_find_case(d, cname);
+    if (!c) {
+        if (d->ncases >= DESIGN_CASES_MAX) {
+            snprintf(why, len, "at most %d cases", DESIGN_CASES_MAX);
+            return NULL;
+        }
+        c = &d->cases[d->ncases++];
+        memset(c, 0, sizeof *c);
+        snprintf(c->name, sizeof c->name, "%s", cname);
+    }
+    return c;
+}
+
+/* Set override ID = V in case CNAME (created if new); overrides are kept in
+ * key order, so that a written design loads back identically. */
+static int case_set(design *d, const char *cname, settings_id id, double v, const char *origin,
+                    char *why, size_t len)
+{
+    design_case *c = case_add(d, cname, why, len);
+    if (!c)
+        return -1;
+    size_t k = 0;
+    while (k < c->n && c->o[k].key < id)
+        k++;
+    if (k == c->n || c->o[k].key != id) {
+        if (c->n >= DESIGN_CASE_KEYS_MAX) {
+            snprintf(why, len, "at most %d keys in one case", DESIGN_CASE_KEYS_MAX);
+            return -1;
+        }
+        memmove(&c->o[k + 1], &c->o[k], (c->n - k) * sizeof c->o[0]);
+        c->n++;
+    }
+    c->o[k].key = id;
+    c->o[k].value = v + 0.0;
+    snprintf(c->o[k].origin, sizeof c->o[k].origin, "%s", origin);
+    return 0;
+}
+
+/* Set (or, with amount 0, remove) the tolerance of T->key; key order. */
+static int tol_set(design *d, const design_tolerance *t, char *why, size_t len)
+{
+    size_t k = 0;
+    while (k < d->ntol && d->tol[k].key < t->key)
+        k++;
+    int found = k < d->ntol && d->tol[k].key == t->key;
+    if (t->amount == 0.0) {
+        if (found) {
+            memmove(&d->tol[k], &d->tol[k + 1], (d->ntol - k - 1) * sizeof d->tol[0]);
+            d->ntol--;
+        }
+        return 0;
+    }
+    if (!found) {
+        if (d->ntol >= DESIGN_TOL_MAX) {
+            snprintf(why, len, "at most %d toleranced keys", DESIGN_TOL_MAX);
+            return -1;
+        }
+        memmove(&d->tol[k + 1], &d->tol[k], (d->ntol - k) * sizeof d->tol[0]);
+        d->ntol++;
+    }
+    d->tol[k] = *t;
+    return 0;
+}
+
+int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len)
+{
+    char buf[128], err[256];
+    if (!valid_id(id) || info(id)->type != SET_REAL) {
+        snprintf(why, len, "only a numeric key has a tolerance");
+        return -1;
+    }
+    if (strlen(text) >= sizeof buf) {
+        snprintf(why, len, "too long a tolerance");
+        return -1;
+    }
+    snprintf(buf, sizeof buf, "%s", text);
+    char *p = buf;
+    size_t n = strlen(p);
+    while (n > 0 && isspace((unsigned char)p[n - 1]))
+        p[--n] = '\0';
+    memset(t, 0, sizeof *t);
+    t->key = id;
+    t->dist = DESIGN_DIST_UNIFORM;
+    static const struct { const char *w; design_dist d; } words[] = {
+        { "normal", DESIGN_DIST_NORMAL }, { "gaussian", DESIGN_DIST_NORMAL }, { "uniform", DESIGN_DIST_UNIFORM },
+    };
+    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
+        size_t wl = strlen(words[k].w);
+        if (n > wl && strcmp(p + n - wl, words[k].w) == 0 && isspace((unsigned char)p[n - wl - 1])) {
+            t->dist = words[k].d;
+            n -= wl;
+            p[n] = '\0';
+            while (n > 0 && isspace((unsigned char)p[n - 1]))
+                p[--n] = '\0';
+            break;
+        }
+    }
+    while (isspace((unsigned char)*p))
+        p++;
+    if (strncmp(p, "\xC2\xB1", 2) == 0)          /* U+00B1 plus-minus sign */
+        p += 2;
+    else if (strncmp(p, "+/-", 3) == 0)
+        p += 3;
+    else if (strncmp(p, "+-", 2) == 0)
+        p += 2;
+    n = strlen(p);
+    double v;
+    if (n > 0 && p[n - 1] == '%') {
+        p[n - 1] = '\0';
+        if (units_parse(p, DIM_NONE, &v, err, sizeof err) != 0) {
+            snprintf(why, len, "%s (expected a band such as \"10 %%\" or \"0.05\", and optionally normal)", err);
+            return -1;
+        }
+        if (!(v >= 0.0 && v < 100.0)) {
+            snprintf(why, len, "%.6g %% is not a band in [0, 100) %%", v);
+            return -1;
+        }
+        t->relative = 1;
+    } else {
+        if (units_parse_delta(p, info(id)->dim, &v, err, sizeof err) != 0) {
+            snprintf(why, len, "%s (expected a band such as \"10 %%\" or one in the key's unit, and "
+                     "optionally normal)", err);
+            return -1;
+        }
+        if (!(v >= 0.0)) {
+            snprintf(why, len, "a band is not negative (it is symmetric: +- the value)");
+            return -1;
+        }
+    }
+    t->amount = v + 0.0;
+    return 0;
+}
+
+ds_status design_apply_case(design *d, const design_case *c, diag *e)
+{
+    char why[WHY_MAX], key[96], origin[DESIGN_ORIGIN_MAX];
+    for (size_t k = 0; k < c->n; k++)
+        if (check_value(c->o[k].key, c->o[k].value, why, sizeof why) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "%s: cases.%s.%s: %s", c->o[k].origin[0] ? c->o[k].origin : "--set",
+                             c->name, key_of(c->o[k].key, key), why);
+    for (size_t k = 0; k < c->n; k++) {
+        snprintf(origin, sizeof origin, "case %s (%s)", c->name, c->o[k].origin);
+        assign(d, c->o[k].key, c->o[k].value, "", origin);
+    }
+    return DS_OK;
+}
+
+/* An unknown GROUP.KNAME inside a case or the tolerances, as a message. */
+static void unknown_key_why(const char *gname, const char *kname, char *why, size_t len)
+{
+    char buf[96];
+    const char *sug = key_elsewhere(gname, kname, buf);
+    if (!sug)
+        sug = settings_suggest(gname, kname);
+    if (sug)
+        snprintf(why, len, "unknown key (did you mean %s?)", sug);
+    else
+        snprintf(why, len, "unknown key");
+}
+
+/* cases = { NAME = { GROUP = { KEY = VALUE; ... }; ... }; ... }; of file NAME. */
+static ds_status apply_cases(design *d, const config_setting_t *g, const char *name, diag *e)
+{
+    char why[WHY_MAX], origin[DESIGN_WHERE_MAX], txt[DESIGN_TEXT_MAX];
+    if (!config_setting_is_group(g))
+        return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases: expected a group of cases, e.g. cases = { cold = { "
+                         "environment = { temperature = \"-40 C\"; }; }; };", name, config_setting_source_line(g));
+    for (int i = 0; i < config_setting_length(g); i++) {
+        const config_setting_t *c = config_setting_get_elem(g, (unsigned)i);
+        const char *cname = config_setting_name(c);
+        unsigned cl = config_setting_source_line(c);
+        if (valid_case_name(cname, why, sizeof why) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: %s", name, cl, cname, why);
+        if (!config_setting_is_group(c))
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: a case is a group of the design's groups, "
+                             "e.g. %s = { environment = { temperature = \"-40 C\"; }; };", name, cl, cname, cname);
+        if (!case_add(d, cname, why, sizeof why))
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: %s", name, cl, cname, why);
+        for (int j = 0; j < config_setting_length(c); j++) {
+            const config_setting_t *gr = config_setting_get_elem(c, (unsigned)j);
+            const char *gname = config_setting_name(gr);
+            unsigned gl = config_setting_source_line(gr);
+            if (!config_setting_is_group(gr))
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s: expected a group such as "
+                                 "gearbox = { efficiency = \"50 %%\"; };", name, gl, cname, gname);
+            if (!known_group(gname))
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s: unknown group", name, gl, cname, gname);
+            for (int k = 0; k < config_setting_length(gr); k++) {
+                const config_setting_t *s = config_setting_get_elem(gr, (unsigned)k);
+                const char *kname = config_setting_name(s);
+                unsigned kl = config_setting_source_line(s);
+                int id = settings_find(gname, kname);
+                double num = 0.0;
+                if (id == SETTINGS_NONE) {
+                    unknown_key_why(gname, kname, why, sizeof why);
+                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
+                }
+                if (info((settings_id)id)->type != SET_REAL && info((settings_id)id)->type != SET_COUNT)
+                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: a case overrides numeric keys only",
+                                     name, kl, cname, gname, kname);
+                if (parse_config_value((settings_id)id, s, &num, txt, why, sizeof why) != 0)
+                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
+                snprintf(origin, sizeof origin, "%.48s:%u", name, kl);
+                if (case_set(d, cname, (settings_id)id, num, origin, why, sizeof why) != 0)
+                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
+            }
+        }
+    }
+    return DS_OK;
+}
+
+/* tolerances = { GROUP = { KEY = "10 %"; ... }; ... }; of file NAME. */
+static ds_status apply_tolerances(design *d, const config_setting_t *g, const char *name, diag *e)
+{
+    char why[WHY_MAX];
+    if (!config_setting_is_group(g))
+        return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances: expected a group, e.g. tolerances = { spring = { "
+                         "stiffness = \"10 %%\"; }; };", name, config_setting_source_line(g));
+    for (int j = 0; j < config_setting_length(g); j++) {
+        const config_setting_t *gr = config_setting_get_elem(g, (unsigned)j);
+        const char *gname = config_setting_name(gr);
+        unsigned gl = config_setting_source_line(gr);
+        if (!config_setting_is_group(gr) || !known_group(gname))
+            return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s: %s", name, gl, gname,
+                             config_setting_is_group(gr) ? "unknown group"
+                             : "expected a group such as spring = { stiffness = \"10 %\"; };");
+        for (int k = 0; k < config_setting_length(gr); k++) {
+            const config_setting_t *s = config_setting_get_elem(gr, (unsigned)k);
+            const char *kname = config_setting_name(s);
+            unsigned kl = config_setting_source_line(s);
+            int id = settings_find(gname, kname);
+            design_tolerance t;
+            int rc;
+            if (id == SETTINGS_NONE) {
+                unknown_key_why(gname, kname, why, sizeof why);
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s.%s: %s", name, kl, gname, kname, why);
+            }
+            int ct = config_setting_type(s);
+            if (ct == CONFIG_TYPE_STRING) {
+                rc = design_tolerance_parse((settings_id)id, config_setting_get_string(s), &t, why, sizeof why);
+            } else if (ct == CONFIG_TYPE_INT || ct == CONFIG_TYPE_INT64 || ct == CONFIG_TYPE_FLOAT) {
+                double v = ct == CONFIG_TYPE_FLOAT ? config_setting_get_float(s)
+                         : (double)config_setting_get_int64(s);
+                char txt[64];
+                units_format_roundtrip(v, txt, sizeof txt);
+                rc = design_tolerance_parse((settings_id)id, txt, &t, why, sizeof why);
+                if (rc == 0 && info((settings_id)id)->dim == DIM_TEMPERATURE)
+                    rc = -1, snprintf(why, sizeof why, "a temperature band needs a unit: K or C");
+            } else {
+                snprintf(why, sizeof why, "expected a band such as \"10 %%\" or \"0.05\"");
+                rc = -1;
+            }
+            if (rc == 0) {
+                snprintf(t.origin, sizeof t.origin, "%.48s:%u", name, kl);
+                rc = tol_set(d, &t, why, sizeof why);
+            }
+            if (rc != 0)
+                return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s.%s: %s", name, kl, gname, kname, why);
+        }
+    }
     return DS_OK;
 }
 
@@ -617,6 +930,18 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
                 return st;
             continue;
         }
+        if (strcmp(gname, "cases") == 0) {
+            ds_status st = apply_cases(d, g, name, e);
+            if (st != DS_OK)
+                return st;
+            continue;
+        }
+        if (strcmp(gname, "tolerances") == 0) {
+            ds_status st = apply_tolerances(d, g, name, e);
+            if (st != DS_OK)
+                return st;
+            continue;
+        }
         if (!config_setting_is_group(g)) {
             const char *home = key_elsewhere("", gname, buf);
             if (home)
@@ -631,7 +956,8 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
                 return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (did you mean %s?)", name, line,
                                  gname, sug);
             return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (the groups are motor, gearbox, panel, "
-                             "spring, deployment, circuit, simulation)", name, line, gname);
+                             "spring, deployment, circuit, environment, requirements, simulation, "
+                             "cases, tolerances)", name, line, gname);
         }
         const config_setting_t *ps = pk >= 0 ? config_setting_get_member(g, "preset") : NULL;
         if (ps) {
@@ -911,6 +1237,43 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
             *o++ = *p;
         }
         *o = '\0';
+    }
+    /* --set cases.cold.environment.temperature="-40 C",
+     * --set tolerances.spring.stiffness="10 %" */
+    if (strncmp(key, "cases.", 6) == 0 || strncmp(key, "tolerances.", 11) == 0) {
+        int is_case = key[0] == 'c';
+        char cname[DESIGN_NAME_MAX * 4] = "";
+        const char *dotted = key + (is_case ? 6 : 11);
+        if (is_case) {
+            const char *dot = strchr(dotted, '.');
+            if (!dot || (size_t)(dot - dotted) >= sizeof cname)
+                return diag_fail(e, DS_ERR_INPUT, "--set %s: expected cases.NAME.group.key=value", assignment);
+            snprintf(cname, sizeof cname, "%.*s", (int)(dot - dotted), dotted);
+            if (valid_case_name(cname, why, sizeof why) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
+            dotted = dot + 1;
+        }
+        int cid = settings_find_dotted(dotted);
+        if (cid == SETTINGS_NONE) {
+            const char *sug = settings_suggest(NULL, dotted);
+            return diag_fail(e, DS_ERR_INPUT, "--set %s: unknown key %s%s%s%s", assignment, dotted,
+                             sug ? " (did you mean " : "", sug ? sug : "", sug ? "?)" : "");
+        }
+        if (is_case) {
+            if (info((settings_id)cid)->type != SET_REAL && info((settings_id)cid)->type != SET_COUNT)
+                return diag_fail(e, DS_ERR_INPUT, "--set %s: a case overrides numeric keys only", assignment);
+            if (value_from_text((settings_id)cid, value, &num, txt, why, sizeof why) != 0 ||
+                case_set(d, cname, (settings_id)cid, num, "--set", why, sizeof why) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
+            return DS_OK;
+        }
+        design_tolerance t;
+        if (design_tolerance_parse((settings_id)cid, value, &t, why, sizeof why) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
+        snprintf(t.origin, sizeof t.origin, "--set");
+        if (tol_set(d, &t, why, sizeof why) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
+        return DS_OK;
     }
     /* --set motor=NAME or --set motor.preset=NAME selects a preset */
     char grp[32];
@@ -1207,6 +1570,19 @@ static void exact_value(settings_id id, double v, char *buf, size_t len)
         snprintf(buf, len, "\"%s rad\"", num);
         return;
     }
+    if (s->dim == DIM_TEMPERATURE) {
+        /* "-40 C" when it reads back exactly, else kelvin */
+        char text[80];
+        units_format_c(v - 273.15, 15, num, sizeof num);
+        snprintf(text, sizeof text, "%s C", num);
+        if (units_parse(text, DIM_TEMPERATURE, &back, err, sizeof err) == 0 && memcmp(&back, &v, sizeof v) == 0) {
+            snprintf(buf, len, "\"%s\"", text);
+            return;
+        }
+        units_format_roundtrip(v, num, sizeof num);
+        snprintf(buf, len, "\"%s K\"", num);
+        return;
+    }
     /* A bare number; always a float literal for libconfig ("3.0", not "3",
      * so that -0.0 and large values keep their type and sign). */
     units_format_roundtrip(v, num, sizeof num);
@@ -1263,6 +1639,71 @@ static void write_setting(const design *d, settings_id id, FILE *out)
     fprintf(out, "    %s = %s;  # %s%s\n", s->name, val, unit, s->help);
 }
 
+/* The text of tolerance T that design_tolerance_parse reads back to T. */
+static void tolerance_text(const design_tolerance *t, char *buf, size_t len)
+{
+    char num[64];
+    units_dim dim = info(t->key)->dim;
+    const char *dist = t->dist == DESIGN_DIST_NORMAL ? " normal" : "";
+    units_format_roundtrip(t->amount, num, sizeof num);
+    if (t->relative)
+        snprintf(buf, len, "%s %%%s", num, dist);
+    else if (dim == DIM_NONE)
+        snprintf(buf, len, "%s%s", num, dist);
+    else
+        snprintf(buf, len, "%s %s%s", num, units_si_name(dim), dist);
+}
+
+/* The cases and tolerances groups (overrides and keys are in key order, so
+ * each design group is one block). */
+static void write_cases_and_tolerances(const design *d, FILE *out)
+{
+    char val[128];
+    if (d->ncases > 0) {
+        fputs("\n# Named cases: overrides of the design above (--cases runs each).\ncases = {\n", out);
+        for (size_t c = 0; c < d->ncases; c++) {
+            const design_case *dc = &d->cases[c];
+            const char *open = NULL;
+            fprintf(out, "    %s = {\n", dc->name);
+            for (size_t k = 0; k < dc->n; k++) {
+                const settings_info *s = info(dc->o[k].key);
+                if (!open || strcmp(open, s->group) != 0) {
+                    if (open)
+                        fputs("        };\n", out);
+                    open = s->group;
+                    fprintf(out, "        %s = {\n", open);
+                }
+                exact_value(dc->o[k].key, dc->o[k].value, val, sizeof val);
+                fprintf(out, "            %s = %s;\n", s->name, val);
+            }
+            if (open)
+                fputs("        };\n", out);
+            fputs("    };\n", out);
+        }
+        fputs("};\n", out);
+    }
+    if (d->ntol > 0) {
+        const char *open = NULL;
+        fputs("\n# Tolerances: symmetric bands about the nominal values (--worst-case,\n"
+              "# --monte-carlo); \"10 %\" is relative, a value in the key's unit absolute.\n"
+              "tolerances = {\n", out);
+        for (size_t k = 0; k < d->ntol; k++) {
+            const settings_info *s = info(d->tol[k].key);
+            if (!open || strcmp(open, s->group) != 0) {
+                if (open)
+                    fputs("    };\n", out);
+                open = s->group;
+                fprintf(out, "    %s = {\n", open);
+            }
+            tolerance_text(&d->tol[k], val, sizeof val);
+            fprintf(out, "        %s = ", s->name);
+            write_string(out, val);
+            fputs(";\n", out);
+        }
+        fputs("    };\n};\n", out);
+    }
+}
+
 ds_status design_write(const design *d, FILE *out, diag *e)
 {
     fputs("# deploysim design, written by deploysim\n"
@@ -1279,6 +1720,7 @@ ds_status design_write(const design *d, FILE *out, diag *e)
                 write_setting(d, (settings_id)i, out);
         fputs("};\n", out);
     }
+    write_cases_and_tolerances(d, out);
     if (ferror(out))
         return diag_fail(e, DS_ERR_IO, "cannot write the design: %s", strerror(errno ? errno : EIO));
     return DS_OK;

@@ -41,6 +41,8 @@ const char *model_outcome_name(model_outcome o)
 void model_derive(const model_params *p, model_derived *out)
 {
     double n2 = p->n * p->n;
+    out->R = p->R;
+    out->k_t = p->k_t;
     out->R_tot = p->R_tot;
     out->J_tot = p->J_out + n2 * p->J_r / p->eta_b;
     out->F_tot = p->F_out + n2 * p->F_r / p->eta_b;
@@ -71,12 +73,20 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     p->n = design_get(d, S_GEAR_N);
     p->eta_f = design_get(d, S_GEAR_ETA);
     p->eta_b = design_get(d, S_GEAR_ETA_B);
-    p->R = design_get(d, S_MOTOR_R);
-    p->R_ext = r_ext;
-    p->R_tot = p->R + r_ext;
+    /* at the environment's temperature T: R(T) = R_ref (1 + alpha (T - T_ref)),
+       k(T) = k_ref (1 + beta (T - T_ref)) for k_e and k_t, and
+       R_ext(T) = R_ext (1 + tcr (T - T_ref,ext)) */
+    double T = design_get(d, S_ENV_T);
+    double fr = 1.0 + design_get(d, S_MOTOR_ALPHA) * (T - design_get(d, S_MOTOR_TREF));
+    double fk = 1.0 + design_get(d, S_MOTOR_BETA) * (T - design_get(d, S_MOTOR_TREF));
+    double fx = 1.0 + design_get(d, S_CIRCUIT_TCR) * (T - design_get(d, S_CIRCUIT_TREF));
+    p->R = design_get(d, S_MOTOR_R) * fr;
+    p->R_ext = r_ext * fx;
+    p->R_ext_label = r_ext;
+    p->R_tot = p->R + p->R_ext;
     p->L = design_get(d, S_MOTOR_L);
-    p->k_e = design_get(d, S_MOTOR_KE);
-    p->k_t = design_get(d, S_MOTOR_KT);
+    p->k_e = design_get(d, S_MOTOR_KE) * fk;
+    p->k_t = design_get(d, S_MOTOR_KT) * fk;
     p->J_out = design_get(d, S_PANEL_J) + design_get(d, S_GEAR_J);
     p->J_r = design_get(d, S_MOTOR_J);
     p->F_out = design_get(d, S_PANEL_F) + design_get(d, S_GEAR_F);
@@ -97,6 +107,10 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
         p->requested = kind;
     if (!(r_ext >= 0) || !isfinite(r_ext))
         return diag_fail(e, DS_ERR_INPUT, "R_ext %g ohm: must be a finite value >= 0", r_ext);
+    if (!(fr > 0) || !(fk > 0) || !(fx > 0))
+        return diag_fail(e, DS_ERR_INPUT, "at environment.temperature %.6g K the %s would not be "
+                         "positive: check the temperature coefficients", T,
+                         !(fr > 0) ? "winding resistance" : !(fk > 0) ? "motor constant" : "external resistance");
     if (!(p->R_tot > 0))
         return diag_fail(e, DS_ERR_INPUT, "R + R_ext must be > 0");
     if (p->requested == MODEL_FULL && !(p->L > 0))
@@ -348,7 +362,7 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
 
     memset(r, 0, sizeof *r);
     memset(&rc, 0, sizeof rc);
-    r->r_ext = p->R_ext;
+    r->r_ext = p->R_ext_label != 0.0 ? p->R_ext_label : p->R_ext;
     r->used = p->used;
     r->deploy_time = r->latch_speed = NAN;
     rc.sys.p = p;

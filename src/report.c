@@ -202,6 +202,10 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         }
         for (size_t k = 0; k < c->nreq; k++)
             fprintf(out, "  %16.16s", settings_table[c->req_key[k]].name);
+        if (c->cased)
+            fprintf(out, "  %-12s", "case");
+        if (c->worst)
+            fprintf(out, "  %-21s", "worst case");
         fputc('\n', out);
         fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
                 "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
@@ -225,6 +229,15 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
             fputs(",solved_key,solved_value,solved_target,solved_residual", out);
         if (c->window)
             fputs(",design_window,min_margin_rel", out);
+        if (c->cased)
+            fputs(",case", out);
+        if (c->worst) {
+            fputs(",worst_case", out);
+            for (size_t k = 0; k < c->nvalues; k++) {
+                key_name(c->value_key[k], name, sizeof name);
+                fprintf(out, ",%s", name);
+            }
+        }
         fputc('\n', out);
         break;
     case REPORT_JSON:
@@ -296,6 +309,23 @@ static void json_extras(rowbuf *out, const report_columns *c, const report_extra
         json_num(out, "residual", x->solved_residual);
         rb_chr(out, '}');
     }
+    if (c->cased) {
+        rb_str(out, ",\"case\":");
+        rb_json_string(out, x->case_name ? x->case_name : "nominal");
+    }
+    if (c->worst) {
+        rb_str(out, ",\"worst_case\":");
+        rb_json_string(out, x->worst_case ? x->worst_case : "");
+        rb_str(out, ",\"values\":{");
+        for (size_t k = 0; k < c->nvalues; k++) {
+            key_name(c->value_key[k], name, sizeof name);
+            rb_str(out, k ? ",\"" : "\"");
+            rb_str(out, name);
+            rb_str(out, "\":");
+            rb_exact(out, x->values[k]);
+        }
+        rb_chr(out, '}');
+    }
 }
 
 static void csv_extras(rowbuf *out, const report_columns *c, const report_extra *x)
@@ -338,6 +368,18 @@ static void csv_extras(rowbuf *out, const report_columns *c, const report_extra 
         rb_chr(out, '"');
         csv_num(out, x->window ? x->window->min_margin_rel : NAN);
     }
+    if (c->cased) {
+        rb_chr(out, ',');
+        rb_str(out, x->case_name ? x->case_name : "nominal");
+    }
+    if (c->worst) {
+        rb_chr(out, ',');
+        rb_str(out, x->worst_case ? x->worst_case : "");
+        for (size_t k = 0; k < c->nvalues; k++) {
+            rb_chr(out, ',');
+            rb_exact(out, x->values[k]);
+        }
+    }
 }
 
 static void text_extras(FILE *out, const report_columns *c, const report_extra *x)
@@ -355,6 +397,10 @@ static void text_extras(FILE *out, const report_columns *c, const report_extra *
             snprintf(cell, sizeof cell, "%+.4g %s", req_shown(q->key, q->margin), q->pass ? "ok" : "FAIL");
         fprintf(out, "  %16s", cell);
     }
+    if (c->cased)
+        fprintf(out, "  %-12s", x->case_name ? x->case_name : "nominal");
+    if (c->worst)
+        fprintf(out, "  %-21s", x->worst_case ? x->worst_case : "");
 }
 
 void report_run_ex(FILE *out, report_format f, const model_result *r, const diag_warnings *design_w,

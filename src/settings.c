@@ -11,7 +11,7 @@ const settings_info settings_table[S_COUNT] = {
 };
 
 const char *const settings_groups[] = {
-    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "requirements", "simulation", NULL
+    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "environment", "requirements", "simulation", NULL
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };

@@ -356,6 +356,8 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
     case ROW_DERIVED: {
         const model_derived *d = &s->derived;
         switch (row->id) {
+        case DER_R_T: put(label, llen, "R at temperature"); fmt(value, vlen, "%.6g", d->R); put(unit, ulen, "ohm"); break;
+        case DER_K_T: put(label, llen, "k_t at temperature"); fmt(value, vlen, "%.6g", d->k_t * 1e3); put(unit, ulen, "mNm/A"); break;
         case DER_RTOT: put(label, llen, "R_tot"); fmt(value, vlen, "%.6g", d->R_tot); put(unit, ulen, "ohm"); break;
         case DER_JTOT: put(label, llen, "J_tot"); fmt(value, vlen, "%.6g", d->J_tot); put(unit, ulen, "kg m^2"); break;
         case DER_FTOT: put(label, llen, "F_tot"); fmt(value, vlen, "%.6g", d->F_tot); put(unit, ulen, "N m s/rad"); break;

@@ -15,13 +15,14 @@
 
 /* Exponents over the base quantities; the radian is kept as its own base so
  * that angles and per-angle values are told apart. */
-enum { B_KG, B_M, B_S, B_A, B_RAD, B_COUNT };
+enum { B_KG, B_M, B_S, B_A, B_RAD, B_K, B_COUNT };
 
 typedef struct dimv {
     int e[B_COUNT];
 } dimv;
 
-#define DV(kg, m, s, a, rad) { { kg, m, s, a, rad } }
+#define DV(kg, m, s, a, rad) { { kg, m, s, a, rad, 0 } }
+#define DVK(k) { { 0, 0, 0, 0, 0, k } }  /* kelvin^k: temperature steps  */
 
 static const dimv DV_ONE = DV(0, 0, 0, 0, 0);
 
@@ -91,6 +92,12 @@ static const dim_info dims[DIM_COUNT] = {
                            "V, e.g. \"12 V\"" },
     [DIM_ENERGY]       = { DV(1, 2, -2, 0, 0), 99, 0, "energy", "J",
                            "J, e.g. \"5 mJ\"" },
+    /* the absolute temperature is parsed apart (parse_temperature: the
+       Celsius scale has an offset); as a product it is a kelvin step */
+    [DIM_TEMPERATURE]  = { DVK(1), 99, 0, "temperature", "K",
+                           "C or K, e.g. \"-40 C\" or \"233.15 K\"" },
+    [DIM_TEMPCO]       = { DVK(-1), 99, 0, "temperature coefficient", "1/K",
+                           "1/K, e.g. \"0.00393 /K\" or \"50 ppm/K\"" },
 };
 
 /* Names of dimensions that are no setting's but that a mistyped value may
@@ -134,7 +141,7 @@ static void describe(dimv d, char *buf, size_t len)
             snprintf(buf, len, "%s %s", article(other_dims[i].name), other_dims[i].name);
             return;
         }
-    static const char *const base[B_COUNT] = { "kg", "m", "s", "A", "rad" };
+    static const char *const base[B_COUNT] = { "kg", "m", "s", "A", "rad", "K" };
     size_t n = (size_t)snprintf(buf, len, "of dimension");
     for (int i = 0; i < B_COUNT && n < len; i++) {
         if (d.e[i] == 0)
@@ -177,6 +184,7 @@ typedef struct atom {
 #define D_RAD DV(0, 0, 0, 0, 1)
 #define D_RADPS DV(0, 0, -1, 0, 1)
 #define D_0 DV(0, 0, 0, 0, 0)
+#define D_K DVK(1)
 
 #define SIMPLE(n, f, d, p) { n, 1.0, D_0, f, d, p }
 
@@ -204,6 +212,15 @@ static const atom atoms[] = {
     SIMPLE("rev", 2.0 * UNITS_PI, D_RAD, 0),
     SIMPLE("rpm", UNITS_RPM, D_RADPS, 1),    /* krpm */
     SIMPLE("%", 0.01, D_0, 0),
+    SIMPLE("ppm", 1e-6, D_0, 0),
+    /* kelvin steps (a temperature coefficient's "/K"; "C" and "degC" as
+       steps are the same size); an absolute Celsius temperature is not a
+       product and is parsed by parse_temperature */
+    SIMPLE("K", 1.0, D_K, 0),
+    SIMPLE("C", 1.0, D_K, 0),
+    SIMPLE("degC", 1.0, D_K, 0),
+    SIMPLE("\xE2\x84\x83", 1.0, D_K, 0),  /* U+2103 degree Celsius sign */
+    SIMPLE("\xC2\xB0" "C", 1.0, D_K, 0),   /* U+00B0 and C               */
     SIMPLE("in", INCH, D_M, 0),
     SIMPLE("oz", OZF, D_N, 0),               /* ounce-force: "oz-in" = oz * in */
     SIMPLE("ozf", OZF, D_N, 0),
@@ -458,8 +475,12 @@ static int parse_product(const char **pp, int depth, qty *out, const char **bad,
                 int exp = 1;
                 if (*p == '%') {
                     p++;
+                } else if (strncmp(p, "\xC2\xB0" "C", 3) == 0) {
+                    p += 3;                          /* "°C": a kelvin step */
                 } else if (strncmp(p, "\xC2\xB0", 2) == 0) {
                     p += 2;
+                } else if (strncmp(p, "\xE2\x84\x83", 3) == 0) {
+                    p += 3;
                 } else {
                     while ((n = letter_len(p)) > 0)
                         p += n;
@@ -695,6 +716,57 @@ static void trim_copy(const char *s, char *buf, size_t len)
     buf[n] = '\0';
 }
 
+/* The scale of an absolute temperature's unit U (trimmed): 1 for kelvin,
+ * 2 for Celsius ("C", "degC", "deg C", "°C", "° C", "℃"), 0 for neither. */
+static int temperature_scale(const char *u)
+{
+    static const char *const celsius[] = { "C", "degC", "deg C", "\xC2\xB0" "C", "\xC2\xB0 C",
+                                           "\xE2\x84\x83", "celsius", "Celsius", NULL };
+    if (strcmp(u, "K") == 0 || strcmp(u, "kelvin") == 0)
+        return 1;
+    for (int i = 0; celsius[i]; i++)
+        if (strcmp(u, celsius[i]) == 0)
+            return 2;
+    return 0;
+}
+
+/* TEXT as a temperature: in kelvin into *SI, or, with DELTA, as a step
+ * (no Celsius offset).  T_K = t_C + 273.15 (the Celsius scale's definition). */
+static int parse_temperature(const char *text, int delta, double *si, char *err, size_t errlen)
+{
+    char shown[64], unit[64];
+    const char *rest;
+    double v;
+    trim_copy(text ? text : "", shown, sizeof shown);
+    if (parse_number(text ? text : "", &v, &rest, err, errlen) != 0)
+        return -1;
+    trim_copy(rest, unit, sizeof unit);
+    if (!unit[0]) {
+        snprintf(err, errlen, "\"%s\" is a plain number: a temperature needs a unit: C or K "
+                 "(write \"%.6g C\" or \"%.6g K\")", shown, v, v);
+        return -1;
+    }
+    int scale = temperature_scale(unit);
+    if (!scale) {
+        snprintf(err, errlen, "\"%s\" is not a temperature (expected %s)", shown, dims[DIM_TEMPERATURE].expected);
+        return -1;
+    }
+    double x = (scale == 2 && !delta) ? v + 273.15 : v;
+    if (!delta && !(x >= 0.0)) {
+        snprintf(err, errlen, "\"%s\" is below absolute zero", shown);
+        return -1;
+    }
+    *si = x + 0.0;
+    return 0;
+}
+
+int units_parse_delta(const char *text, units_dim dim, double *si, char *err, size_t errlen)
+{
+    if (dim == DIM_TEMPERATURE)
+        return parse_temperature(text, 1, si, err, errlen);
+    return units_parse(text, dim, si, err, errlen);
+}
+
 int units_parse(const char *text, units_dim dim, double *si, char *err, size_t errlen)
 {
     char shown[64], unit[64];
@@ -709,12 +781,23 @@ int units_parse(const char *text, units_dim dim, double *si, char *err, size_t e
     }
     if (!text)
         text = "";
+    if (dim == DIM_TEMPERATURE)
+        return parse_temperature(text, 0, si, err, errlen);
     trim_copy(text, shown, sizeof shown);
     if (parse_number(text, &v, &rest, err, errlen) != 0)
         return -1;
     p = skip_spaces(rest);
     if (*p == '\0')
         return units_accept_bare(v, dim, si, err, errlen);
+    /* "/K" and "1/K": a unit that is all denominator */
+    int per = 0;
+    if (*p == '/') {
+        per = 1;
+        p++;
+    } else if (p[0] == '1' && skip_spaces(p + 1)[0] == '/') {
+        per = 1;
+        p = skip_spaces(p + 1) + 1;
+    }
 
     trim_copy(p, unit, sizeof unit);
     if (parse_product(&p, 0, &q, &bad, &why) != 0) {
@@ -740,6 +823,10 @@ int units_parse(const char *text, units_dim dim, double *si, char *err, size_t e
             break;
         }
         return -1;
+    }
+    if (per) {
+        q.f = 1.0 / q.f;
+        q.d = dimv_neg(q.d);
     }
 
     int m = dim_match(dim, q.d);
@@ -780,6 +867,11 @@ int units_accept_bare(double value, units_dim dim, double *si, char *err, size_t
     }
     if (!isfinite(value)) {
         snprintf(err, errlen, "%g is not a finite number", value);
+        return -1;
+    }
+    if (dim == DIM_TEMPERATURE) {
+        snprintf(err, errlen, "a temperature needs a unit: C or K (write \"%.6g C\" or \"%.6g K\")",
+                 value, value);
         return -1;
     }
     if (dim == DIM_ANGLE) {

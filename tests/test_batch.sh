@@ -192,6 +192,7 @@ check "a_failed_write_of_the_results_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 
 check "nothing_is_written_when_an_output_cannot_be_opened" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/e1.cfg' ]"
 "$D" --batch --set "motor.no_load_speed=163 s^-1" >/dev/null 2>"$T/err"; rc=$?
 check "a_frequency_is_not_taken_for_a_speed" sh -c "[ $rc -eq 2 ] && grep -q 'frequency, not a speed' '$T/err'"
-"$D" --batch --format json --set "spring.preload_angle=83.566 deg" >"$T/out" 2>&1
+# tuned at the motor's reference temperature (22 C: R, k as printed)
+"$D" --batch --format json --set "spring.preload_angle=83.566 deg" --set "environment.temperature=22 C" >"$T/out" 2>&1
 check "a_panel_that_just_reaches_the_latch_latches" grep -q '"outcome":"latched"' "$T/out"
 exit 0

@@ -219,7 +219,7 @@ static void units_takes_a_bare_number_as_si(void **state)
 {
     (void)state;
     for (int d = 0; d < DIM_COUNT; d++) {
-        if (d == DIM_ANGLE)
+        if (d == DIM_ANGLE || d == DIM_TEMPERATURE)
             continue;
         double v = 0.0;
         char err[256];
@@ -232,6 +232,53 @@ static void units_takes_a_bare_number_as_si(void **state)
     assert_int_equal(units_accept_bare(INFINITY, DIM_TORQUE, &v, err, sizeof err), -1);
     assert_non_null(strstr(err, "not a finite number"));
     assert_true(v == 3.0);
+}
+
+static void units_reads_temperatures_in_celsius_and_kelvin(void **state)
+{
+    (void)state;
+    /* T_K = t_C + 273.15 by the Celsius scale's definition */
+    assert_true(parse_ok("-40 C", DIM_TEMPERATURE) == -40.0 + 273.15);
+    assert_true(parse_ok("233.15 K", DIM_TEMPERATURE) == 233.15);
+    assert_true(parse_ok("-40 degC", DIM_TEMPERATURE) == -40.0 + 273.15);
+    assert_true(parse_ok("-40 \xC2\xB0" "C", DIM_TEMPERATURE) == -40.0 + 273.15);
+    assert_true(parse_ok("-40\xC2\xB0" "C", DIM_TEMPERATURE) == -40.0 + 273.15);
+    assert_true(parse_ok("+85 C", DIM_TEMPERATURE) == 85.0 + 273.15);
+    assert_true(parse_ok("\xE2\x88\x92" "40 \xE2\x84\x83", DIM_TEMPERATURE) == -40.0 + 273.15);
+    assert_true(parse_ok("22,5 C", DIM_TEMPERATURE) == 22.5 + 273.15);
+    double v = 1.0;
+    char err[256];
+    /* a bare number is ambiguous (20 K or 20 C?), below 0 K is no temperature */
+    assert_int_equal(units_parse("20", DIM_TEMPERATURE, &v, err, sizeof err), -1);
+    assert_non_null(strstr(err, "needs a unit"));
+    assert_int_equal(units_accept_bare(20.0, DIM_TEMPERATURE, &v, err, sizeof err), -1);
+    assert_int_equal(units_parse("-300 C", DIM_TEMPERATURE, &v, err, sizeof err), -1);
+    assert_non_null(strstr(err, "absolute zero"));
+    assert_int_equal(units_parse("20 ohm", DIM_TEMPERATURE, &v, err, sizeof err), -1);
+    assert_non_null(strstr(err, "not a temperature"));
+    assert_true(v == 1.0);
+    /* a band or difference has no offset */
+    assert_int_equal(units_parse_delta("5 C", DIM_TEMPERATURE, &v, err, sizeof err), 0);
+    assert_true(v == 5.0);
+    assert_int_equal(units_parse_delta("5 K", DIM_TEMPERATURE, &v, err, sizeof err), 0);
+    assert_true(v == 5.0);
+}
+
+static void units_reads_temperature_coefficients(void **state)
+{
+    (void)state;
+    assert_rel(parse_ok("0.00393 /K", DIM_TEMPCO), 0.00393, TOL);
+    assert_rel(parse_ok("0.00393 1/K", DIM_TEMPCO), 0.00393, TOL);
+    assert_rel(parse_ok("0.00393 K^-1", DIM_TEMPCO), 0.00393, TOL);
+    assert_rel(parse_ok("0.00393 /\xC2\xB0" "C", DIM_TEMPCO), 0.00393, TOL);
+    assert_rel(parse_ok("50 ppm/K", DIM_TEMPCO), 50e-6, TOL);
+    assert_rel(parse_ok("-0.2 %/K", DIM_TEMPCO), -0.002, TOL);
+    assert_rel(parse_ok("0.004", DIM_TEMPCO), 0.004, TOL);
+    double v;
+    char err[256];
+    assert_int_equal(units_parse("50 ppm", DIM_TEMPCO, &v, err, sizeof err), -1);
+    assert_int_equal(units_parse("50 K", DIM_TEMPCO, &v, err, sizeof err), -1);
+    assert_int_equal(units_parse("2 ohm/K", DIM_TEMPCO, &v, err, sizeof err), -1);
 }
 
 static void units_reads_digit_groups_signs_and_exponents(void **state)
@@ -371,6 +418,8 @@ int main(void)
         cmocka_unit_test(units_reads_mass_time_speed_current_and_voltage),
         cmocka_unit_test(units_reads_a_percentage_as_a_fraction),
         cmocka_unit_test(units_takes_a_bare_number_as_si),
+        cmocka_unit_test(units_reads_temperatures_in_celsius_and_kelvin),
+        cmocka_unit_test(units_reads_temperature_coefficients),
         cmocka_unit_test(units_reads_digit_groups_signs_and_exponents),
         cmocka_unit_test(units_rejects_what_is_not_a_finite_number),
         cmocka_unit_test(units_rejects_unknown_units_and_trailing_junk),

@@ -1,0 +1,101 @@
+/* montecarlo: samples of a design within its tolerances, on POSIX threads,
+ * and their summary; above the model (via tolerance.h), below batch mode
+ * and the screen.
+ *
+ * Sample i draws key k's deviation from its own counter-based stream:
+ * u = hash(seed, i, k, j) (SplitMix64's finaliser applied to the counter,
+ * j numbering the draws a key needs), so a sample's values depend only on
+ * (seed, i), never on the thread that runs it or on the other samples: any
+ * thread count and any split of 0..N-1 into ranges give the same samples.
+ * Uniform keys take u uniform on [-1, 1]; normal keys a standard normal
+ * (Box-Muller) divided by 3, redrawn beyond +-3 sigma (the band's ends).
+ *
+ * The summary is computed from the records of all N samples in index order
+ * (sorted copies for the percentiles, sums in sorted order), so one run and
+ * the union of split runs' sample files give byte-identical summaries.
+ */
+#ifndef DEPLOYSIM_MONTECARLO_H
+#define DEPLOYSIM_MONTECARLO_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include "design.h"
+#include "diag.h"
+#include "study.h"
+
+#define MC_SAMPLES_MAX 100000000u   /* most samples one study may hold      */
+#define MC_THREADS_MAX 64
+
+/* The deviation u in [-1, 1] of tolerance K (distribution DIST) in sample I. */
+double mc_draw(uint64_t seed, uint64_t i, unsigned k, design_dist dist);
+
+/* What the summary needs of one sample (SI, deg/s for the latch speed as
+ * the summary reports it; NaN where undefined). */
+typedef struct mc_record {
+    uint64_t index;
+    int deployed;
+    int pass;                     /* every requirement passes (1 with none) */
+    unsigned fails;               /* bit r: requirement r fails             */
+    double deploy_time_s, latch_speed_deg_s, latch_kinetic_energy_j, peak_current_a;
+} mc_record;
+
+typedef int (*mc_progress_fn)(size_t done, size_t total, void *user); /* != 0: stop */
+
+typedef struct mc_opts {
+    uint64_t samples;             /* N: the sequence is 0 .. N-1            */
+    uint64_t from, to;            /* the slice run: [from, to), to <= N     */
+    uint64_t seed;
+    unsigned threads;             /* 1 .. MC_THREADS_MAX                    */
+    FILE *samples_out;            /* NULL, or per-sample rows (mc_write_*)  */
+    mc_progress_fn progress;      /* NULL, or called now and then (main thread) */
+    void *user;
+} mc_opts;
+
+/* The requirements the records' bits refer to (the design's, in order). */
+typedef struct mc_reqs {
+    size_t n;
+    char name[STUDY_REQ_MAX][32];
+} mc_reqs;
+
+/* Run samples [from, to) of design D (a case's design, at its own R_ext)
+ * into *RECS (malloc'd, to - from of them, index order).  The error of a
+ * sample the solver fails on names the sample and its values. */
+ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e);
+
+/* The per-sample file: a header ("# deploysim monte-carlo samples=N
+ * seed=S", the requirements and the keys), then one CSV row per sample with
+ * the values at round-trip precision. */
+void mc_write_header(FILE *out, const design *d, const mc_opts *o, const mc_reqs *reqs);
+void mc_write_record(FILE *out, const mc_record *r, const double *values, size_t nvalues);
+
+/* Read sample files PATHS (N of them) back: every file must name the same
+ * samples count, seed and requirements, and together they must hold every
+ * index 0 .. samples-1 exactly once.  *RECS (malloc'd) in index order. */
+ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
+                        uint64_t *seed, mc_reqs *reqs, diag *e);
+
+typedef struct mc_stat {
+    size_t n;                     /* defined values                          */
+    double min, p01, median, mean, p99, max;
+} mc_stat;
+
+typedef struct mc_summary {
+    uint64_t samples, seed;
+    double deployed_fraction;
+    double yield;                 /* NaN without requirements                */
+    mc_stat deploy_time_s, latch_speed_deg_s, latch_kinetic_energy_j, peak_current_a;
+    size_t nreq;
+    double fail_fraction[STUDY_REQ_MAX];
+    int most_failed;              /* index of the requirement failing most, -1 none */
+} mc_summary;
+
+/* The summary of N records (all samples, index order). */
+ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,
+                       mc_summary *s, diag *e);
+
+/* {"monte_carlo": {...}} on one line, or a text table. */
+void mc_print_json(FILE *out, const mc_summary *s, const mc_reqs *reqs);
+void mc_print_text(FILE *out, const mc_summary *s, const mc_reqs *reqs);
+
+#endif

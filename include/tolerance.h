@@ -1,0 +1,94 @@
+/* tolerance: a design's named cases and tolerance bands turned into runs,
+ * above the model and below batch mode and the screen (both call these):
+ *
+ *   - the list of cases a study runs: "nominal" and each named case;
+ *   - a tolerance point: each toleranced key at nominal + u * band, with u
+ *     in [-1, 1] per key (u = +-1: a corner);
+ *   - the worst case: over the corners of the tolerance box (every one of
+ *     the 2^k for k <= TOL_EXHAUSTIVE_MAX, else searched from the signs of
+ *     the sensitivities) and over the cases, the runs that give the longest
+ *     and the shortest deployment, the highest latch speed and latch energy
+ *     and the largest peak current.
+ *
+ * A panel that does not latch has no deployment time: for the longest
+ * deployment it counts as the worst of all (infinitely long); for the
+ * shortest, the latch speed and the latch energy it does not count.
+ */
+#ifndef DEPLOYSIM_TOLERANCE_H
+#define DEPLOYSIM_TOLERANCE_H
+
+#include <stddef.h>
+#include "design.h"
+#include "diag.h"
+#include "model.h"
+#include "study.h"
+
+#define TOL_EXHAUSTIVE_MAX 12       /* up to 2^12 corners are all run       */
+
+/* The case list: index 0 is the nominal design, 1..ncases its named cases.
+ * tol_case_name(d, 0) is "nominal". */
+const char *tol_case_name(const design *d, size_t index);
+
+/* D with case INDEX applied (0: a copy of D) into *OUT. */
+ds_status tol_case_design(const design *d, size_t index, design *out, diag *e);
+
+/* The nominal value of tolerance T in design D, and its band (SI, >= 0). */
+double tol_nominal(const design *d, const design_tolerance *t);
+double tol_band(const design *d, const design_tolerance *t);
+
+/* Check that every tolerance of D keeps its key in range at both ends of
+ * its band.  The error names the key and where the tolerance was set. */
+ds_status tol_check(const design *d, diag *e);
+
+/* The SI values of D's toleranced keys at point U (u[k] in [-1, 1]). */
+void tol_values(const design *d, const double *u, double *values);
+
+/* Set D's toleranced keys to VALUES (as tol_values gives them) in place:
+ * the fast path of a sample (no copy of the design). */
+void tol_set_values(design *d, const double *values);
+
+typedef enum tol_goal {
+    TOL_LONGEST_TIME = 0,   /* "longest_deploy_time"                        */
+    TOL_SHORTEST_TIME,      /* "shortest_deploy_time"                       */
+    TOL_MAX_LATCH_SPEED,    /* "highest_latch_speed"                        */
+    TOL_MAX_LATCH_ENERGY,   /* "highest_latch_energy"                       */
+    TOL_MAX_PEAK_CURRENT,   /* "largest_peak_current"                       */
+    TOL_GOALS
+} tol_goal;
+
+const char *tol_goal_name(tol_goal g);
+
+/* The goal's objective of run R, larger is worse; -inf when R does not
+ * count for the goal (see above). */
+double tol_goal_value(tol_goal g, const model_result *r);
+
+typedef struct tol_worst_one {
+    int found;                      /* 0: no run counts for this goal        */
+    size_t case_index;              /* 0 nominal, 1.. named cases            */
+    double u[DESIGN_TOL_MAX];       /* the corner: -1 or +1 per tolerance    */
+    double values[DESIGN_TOL_MAX];  /* the toleranced keys' SI values there  */
+    double objective;
+    model_result result;
+    study_reqs reqs;
+} tol_worst_one;
+
+typedef struct tol_worst {
+    size_t ntol;                    /* toleranced keys (k)                   */
+    size_t ncases;                  /* cases searched                         */
+    int exhaustive;                 /* 1: all 2^k corners of every case run   */
+    size_t runs;                    /* model runs spent                       */
+    tol_worst_one w[TOL_GOALS];
+} tol_worst;
+
+/* The worst cases of design D (at its own R_ext) over the cases
+ * FIRST_CASE .. LAST_CASE (indices as above) and the corners of D's
+ * tolerances.  A solver failure at a corner is an error (DS_ERR_SOLVER). */
+ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
+                         tol_worst *out, diag *e);
+
+/* One run of design W (a case's design with its tolerance values set) at
+ * its circuit.external_resistance, judged against W's requirements (REQS
+ * may be NULL). */
+ds_status tol_run(const design *w, model_result *r, study_reqs *reqs, diag *e);
+
+#endif

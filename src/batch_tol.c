@@ -1,0 +1,195 @@
+/* batch_tol: the batch faces of the tolerance studies: --worst-case (one
+ * row per worst case, in the usual row schema with "worst_case" and
+ * "values"), --monte-carlo (a summary, optionally per-sample rows) and
+ * --summarize (the summary of sample files). */
+#include "cli.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "montecarlo.h"
+#include "outfile.h"
+#include "tolerance.h"
+
+/* The case range the options ask for: every case, or the one --case names. */
+static ds_status case_range(const cli_options *o, const design *d, size_t *first, size_t *last, diag *e)
+{
+    *first = 0;
+    *last = d->ncases;
+    if (!o->case_name)
+        return DS_OK;
+    const design_case *c = design_find_case(d, o->case_name);
+    if (!c)
+        return diag_fail(e, DS_ERR_INPUT, "--case %s: the design has no such case", o->case_name);
+    *first = *last = (size_t)(c - d->cases) + 1;
+    return DS_OK;
+}
+
+static ds_status worst_case(const cli_options *o, const design *d, FILE *out, diag *e)
+{
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    report_columns cols;
+    size_t first, last;
+    ds_status st = case_range(o, d, &first, &last, e);
+    tol_worst *w = malloc(sizeof *w);
+    design *at = malloc(sizeof *at);
+    if (!w || !at) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+    if (st != DS_OK)
+        goto cleanup;
+    if (d->ntol == 0) {
+        st = diag_fail(e, DS_ERR_INPUT, "--worst-case: the design has no tolerances (give tolerances = { ... }; "
+                       "or --set tolerances.spring.stiffness=\"10 %%\")");
+        goto cleanup;
+    }
+    design_physics_warnings(d, &dw);
+    design_notes(d, &notes);
+    report_columns_for(&cols, d, NULL, 0);
+    cols.cased = 1;
+    cols.worst = 1;
+    cols.nvalues = d->ntol;
+    for (size_t k = 0; k < d->ntol; k++)
+        cols.value_key[k] = d->tol[k].key;
+    report_begin_cols(out, o->format, d->path, &cols);
+    size_t nr = o->n_rext > 1 ? o->n_rext : 1;
+    for (size_t j = 0; j < nr; j++) {
+        *at = *d;
+        if (o->n_rext > 1 && (st = design_set_value(at, S_CIRCUIT_REXT, study_range_value(&o->rext, j), "--rext",
+                                                    e)) != DS_OK)
+            goto cleanup;
+        if ((st = tol_worst_case(at, first, last, w, e)) != DS_OK)
+            goto cleanup;
+        for (int g = 0; g < TOL_GOALS; g++) {
+            const tol_worst_one *one = &w->w[g];
+            report_extra x;
+            if (!one->found)
+                continue;
+            memset(&x, 0, sizeof x);
+            x.reqs = cols.nreq ? &one->reqs : NULL;
+            x.case_name = tol_case_name(d, one->case_index);
+            x.worst_case = tol_goal_name((tol_goal)g);
+            memcpy(x.values, one->values, d->ntol * sizeof *x.values);
+            report_run_ex(out, o->format, &one->result, &dw, &notes, &cols, &x);
+            report_run_warnings(&one->result, &rw);
+        }
+        if (o->format == REPORT_TEXT) {
+            if (w->exhaustive)
+                fprintf(out, "worst case: all 2^%zu corners of %zu toleranced key%s in %zu case%s (%zu runs)\n",
+                        w->ntol, w->ntol, w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", w->runs);
+            else
+                fprintf(out, "worst case: %zu toleranced keys are more than %d: searched from the sensitivities' "
+                        "signs, not every corner (%zu runs in %zu case%s)\n", w->ntol, TOL_EXHAUSTIVE_MAX, w->runs,
+                        w->ncases, w->ncases == 1 ? "" : "s");
+        }
+    }
+    if (!w->exhaustive)
+        fprintf(stderr, "deploysim: note: %zu toleranced keys (more than %d): the worst cases were searched from "
+                "the sensitivities' signs, not from every corner\n", w->ntol, TOL_EXHAUSTIVE_MAX);
+    report_end(out, o->format, &dw, &rw, &notes);
+cleanup:
+    free(w);
+    free(at);
+    return st;
+}
+
+static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs)
+{
+    if (o->format == REPORT_JSON)
+        mc_print_json(out, s, reqs);
+    else
+        mc_print_text(out, s, reqs);
+}
+
+static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, diag *e)
+{
+    design *dc = malloc(sizeof *dc);
+    mc_record *recs = NULL;
+    mc_reqs reqs;
+    mc_summary sum;
+    outfile so = { 0 };
+    int have_so = 0;
+    size_t first, last;
+    ds_status st = dc ? case_range(o, d, &first, &last, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    if (st != DS_OK)
+        goto cleanup;
+    if ((st = tol_case_design(d, o->case_name ? first : 0, dc, e)) != DS_OK)
+        goto cleanup;
+    mc_opts mo;
+    memset(&mo, 0, sizeof mo);
+    mo.samples = o->mc_samples;
+    mo.from = o->has_range ? o->range_from : 0;
+    mo.to = o->has_range ? o->range_to : o->mc_samples;
+    mo.seed = o->seed;
+    if (o->threads) {
+        mo.threads = o->threads;
+    } else {
+        long n = sysconf(_SC_NPROCESSORS_ONLN);
+        mo.threads = n < 1 ? 1 : n > MC_THREADS_MAX ? MC_THREADS_MAX : (unsigned)n;
+    }
+    if (o->samples_out) {
+        if ((st = outfile_open(&so, o->samples_out, o->force, e)) != DS_OK)
+            goto cleanup;
+        have_so = 1;
+        mo.samples_out = so.fp;
+    }
+    if ((st = mc_run(dc, &mo, &recs, &reqs, e)) != DS_OK)
+        goto cleanup;
+    if ((st = mc_summarize(recs, (size_t)(mo.to - mo.from), mo.seed, &reqs, &sum, e)) != DS_OK)
+        goto cleanup;
+    if (have_so) {
+        have_so = 0;
+        if ((st = outfile_commit(&so, e)) != DS_OK)
+            goto cleanup;
+    }
+    print_summary(o, out, &sum, &reqs);
+cleanup:
+    if (have_so)
+        outfile_abort(&so);
+    free(recs);
+    free(dc);
+    return st;
+}
+
+static ds_status summarize(const cli_options *o, FILE *out, diag *e)
+{
+    mc_record *recs = NULL;
+    uint64_t n = 0, seed = 0;
+    mc_reqs reqs;
+    mc_summary sum;
+    ds_status st = mc_read_files(o->summarize, o->n_summarize, &recs, &n, &seed, &reqs, e);
+    if (st == DS_OK && (st = mc_summarize(recs, (size_t)n, seed, &reqs, &sum, e)) == DS_OK)
+        print_summary(o, out, &sum, &reqs);
+    free(recs);
+    return st;
+}
+
+int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err)
+{
+    diag e = { "" };
+    ds_status st;
+    design *d = NULL;
+    if (o->n_summarize) {
+        st = summarize(o, out, &e);
+        goto done;
+    }
+    if (!(d = malloc(sizeof *d))) {
+        st = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+        goto done;
+    }
+    if ((st = cli_load_design(o, d, &e)) != DS_OK)
+        goto done;
+    st = o->worst_case ? worst_case(o, d, out, &e) : monte_carlo(o, d, out, &e);
+done:
+    free(d);
+    if (st == DS_OK && (fflush(out) != 0 || ferror(out)))
+        st = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+    if (st != DS_OK) {
+        fprintf(err, "deploysim: %s\n", e.msg);
+        return diag_exit_code(st);
+    }
+    return 0;
+}

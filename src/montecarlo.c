@@ -1,0 +1,571 @@
+/* montecarlo: tolerance samples on POSIX threads, sample files and the
+ * summary (see include/montecarlo.h). */
+#include "montecarlo.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "tolerance.h"
+#include "units.h"
+
+/* ---- the counter-based stream -------------------------------------------- */
+
+/* SplitMix64's finaliser (Steele, Lea and Flood, "Fast splittable
+ * pseudorandom number generators", OOPSLA 2014; the constants are those of
+ * java.util.SplittableRandom): a bijection of 64-bit words that mixes every
+ * input bit into every output bit. */
+static uint64_t mix64(uint64_t z)
+{
+    z += UINT64_C(0x9E3779B97F4A7C15);
+    z = (z ^ (z >> 30)) * UINT64_C(0xBF58476D1CE4E5B9);
+    z = (z ^ (z >> 27)) * UINT64_C(0x94D049BB133111EB);
+    return z ^ (z >> 31);
+}
+
+/* Draw J of key K in sample I: a uniform double in (0, 1), from the top 53
+ * bits of the hash of the counter (seed, i, k, j). */
+static double uniform01(uint64_t seed, uint64_t i, unsigned k, unsigned j)
+{
+    uint64_t h = mix64(mix64(mix64(seed) ^ i) ^ (((uint64_t)k << 32) | j));
+    return ((double)(h >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+double mc_draw(uint64_t seed, uint64_t i, unsigned k, design_dist dist)
+{
+    if (dist != DESIGN_DIST_NORMAL)
+        return 2.0 * uniform01(seed, i, k, 0) - 1.0;
+    /* Box-Muller: z = sqrt(-2 ln u1) cos(2 pi u2) is standard normal; redrawn
+     * (next pair of counters) beyond 3 sigma, so |u| = |z| / 3 <= 1. */
+    for (unsigned j = 0; j < 64; j += 2) {
+        double u1 = uniform01(seed, i, k, j), u2 = uniform01(seed, i, k, j + 1);
+        double z = sqrt(-2.0 * log(u1)) * cos(2.0 * UNITS_PI * u2);
+        if (fabs(z) <= 3.0)
+            return z / 3.0;
+    }
+    return 0.0; /* 32 draws beyond 3 sigma: probability 0.0027^32 */
+}
+
+/* ---- running ------------------------------------------------------------- */
+
+#define CHUNK 32
+
+typedef struct pool {
+    const design *d;
+    const mc_opts *o;
+    mc_record *recs;
+    double *values;               /* (to - from) x ntol, or NULL           */
+    pthread_mutex_t lock;
+    uint64_t next, done;          /* next sample to claim, samples finished */
+    int stop;                     /* set on error or by the progress hook  */
+    ds_status status;
+    diag err;
+} pool;
+
+static void *worker(void *arg)
+{
+    pool *pl = arg;
+    const design *d = pl->d;
+    size_t nt = d->ntol;
+    design *w = malloc(sizeof *w);
+    diag e = { "" };
+    ds_status st = DS_OK;
+    if (!w) {
+        st = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    *w = *d;
+    for (;;) {
+        uint64_t a, b;
+        pthread_mutex_lock(&pl->lock);
+        if (pl->stop || pl->next >= pl->o->to) {
+            pthread_mutex_unlock(&pl->lock);
+            break;
+        }
+        a = pl->next;
+        b = a + CHUNK < pl->o->to ? a + CHUNK : pl->o->to;
+        pl->next = b;
+        pthread_mutex_unlock(&pl->lock);
+        for (uint64_t i = a; i < b; i++) {
+            double u[DESIGN_TOL_MAX], v[DESIGN_TOL_MAX];
+            model_result r;
+            study_reqs q;
+            for (size_t k = 0; k < nt; k++)
+                u[k] = mc_draw(pl->o->seed, i, (unsigned)k, d->tol[k].dist);
+            tol_values(d, u, v);
+            tol_set_values(w, v);
+            if ((st = tol_run(w, &r, &q, &e)) != DS_OK) {
+                char msg[sizeof e.msg];
+                snprintf(msg, sizeof msg, "%s", e.msg);
+                diag_fail(&e, st, "sample %llu: %s", (unsigned long long)i, msg);
+                goto out;
+            }
+            mc_record *rec = &pl->recs[i - pl->o->from];
+            rec->index = i;
+            rec->deployed = r.deployed;
+            rec->pass = q.all_pass;
+            rec->fails = 0;
+            for (size_t k = 0; k < q.n; k++)
+                if (!q.r[k].pass)
+                    rec->fails |= 1u << k;
+            rec->deploy_time_s = study_quantity_value(&r, STUDY_Q_DEPLOY_TIME);
+            rec->latch_speed_deg_s = study_quantity_value(&r, STUDY_Q_LATCH_SPEED) / UNITS_DEG;
+            rec->latch_kinetic_energy_j = study_quantity_value(&r, STUDY_Q_LATCH_ENERGY);
+            rec->peak_current_a = study_quantity_value(&r, STUDY_Q_PEAK_CURRENT);
+            if (pl->values)
+                memcpy(pl->values + (i - pl->o->from) * nt, v, nt * sizeof *v);
+        }
+        pthread_mutex_lock(&pl->lock);
+        pl->done += b - a;
+        pthread_mutex_unlock(&pl->lock);
+    }
+out:
+    if (st != DS_OK) {
+        pthread_mutex_lock(&pl->lock);
+        if (pl->status == DS_OK) {
+            pl->status = st;
+            pl->err = e;
+        }
+        pl->stop = 1;
+        pthread_mutex_unlock(&pl->lock);
+    }
+    free(w);
+    return NULL;
+}
+
+static void reqs_of(const design *d, mc_reqs *reqs)
+{
+    model_result none;
+    study_reqs q;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(d, &none, &q);
+    reqs->n = q.n;
+    for (size_t k = 0; k < q.n; k++)
+        snprintf(reqs->name[k], sizeof reqs->name[k], "%s", q.r[k].name);
+}
+
+ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e)
+{
+    pool pl;
+    pthread_t th[MC_THREADS_MAX];
+    unsigned nth = 0;
+    ds_status st;
+    *recs = NULL;
+    if (!(o->from <= o->to && o->to <= o->samples && o->samples <= MC_SAMPLES_MAX))
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range %llu:%llu is not within 0:%llu",
+                         (unsigned long long)o->from, (unsigned long long)o->to,
+                         (unsigned long long)o->samples);
+    if (d->ntol == 0)
+        return diag_fail(e, DS_ERR_INPUT, "the design has no tolerances (give tolerances = { ... }; or "
+                         "--set tolerances.spring.stiffness=\"10 %%\")");
+    if ((st = tol_check(d, e)) != DS_OK)
+        return st;
+    reqs_of(d, reqs);
+    memset(&pl, 0, sizeof pl);
+    pl.d = d;
+    pl.o = o;
+    size_t n = (size_t)(o->to - o->from);
+    pl.recs = calloc(n ? n : 1, sizeof *pl.recs);
+    if (o->samples_out)
+        pl.values = calloc(n ? n * d->ntol : 1, sizeof *pl.values);
+    if (!pl.recs || (o->samples_out && !pl.values)) {
+        free(pl.recs);
+        free(pl.values);
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory for %zu samples", n);
+    }
+    pl.next = o->from;
+    pthread_mutex_init(&pl.lock, NULL);
+    unsigned want = o->threads < 1 ? 1 : o->threads > MC_THREADS_MAX ? MC_THREADS_MAX : o->threads;
+    for (; nth < want; nth++)
+        if (pthread_create(&th[nth], NULL, worker, &pl) != 0)
+            break;
+    if (nth == 0)
+        worker(&pl); /* no thread could start: run here */
+    /* progress from this thread while the workers run */
+    while (o->progress && nth > 0) {
+        pthread_mutex_lock(&pl.lock);
+        uint64_t done = pl.done;
+        int over = pl.stop || done >= n;
+        pthread_mutex_unlock(&pl.lock);
+        if (over)
+            break;
+        if (o->progress((size_t)done, n, o->user)) {
+            pthread_mutex_lock(&pl.lock);
+            pl.stop = 1;
+            if (pl.status == DS_OK) {
+                pl.status = DS_ERR_INPUT;
+                diag_fail(&pl.err, DS_ERR_INPUT, "interrupted after %llu of %zu samples",
+                          (unsigned long long)done, n);
+            }
+            pthread_mutex_unlock(&pl.lock);
+            break;
+        }
+        struct timespec ts = { 0, 50 * 1000 * 1000 };
+        nanosleep(&ts, NULL);
+    }
+    for (unsigned k = 0; k < nth; k++)
+        pthread_join(th[k], NULL);
+    pthread_mutex_destroy(&pl.lock);
+    if (pl.status != DS_OK) {
+        *e = pl.err;
+        free(pl.recs);
+        free(pl.values);
+        return pl.status;
+    }
+    if (o->samples_out) {
+        mc_write_header(o->samples_out, d, o, reqs);
+        for (size_t i = 0; i < n; i++)
+            mc_write_record(o->samples_out, &pl.recs[i], pl.values + i * d->ntol, d->ntol);
+    }
+    free(pl.values);
+    *recs = pl.recs;
+    return DS_OK;
+}
+
+/* ---- sample files ---------------------------------------------------------- */
+
+#define MAGIC "# deploysim monte-carlo samples="
+
+void mc_write_header(FILE *out, const design *d, const mc_opts *o, const mc_reqs *reqs)
+{
+    fprintf(out, MAGIC "%llu seed=%llu range=%llu:%llu\n# requirements:", (unsigned long long)o->samples,
+            (unsigned long long)o->seed, (unsigned long long)o->from, (unsigned long long)o->to);
+    for (size_t k = 0; k < reqs->n; k++)
+        fprintf(out, "%s%s", k ? "," : " ", reqs->name[k]);
+    fputs("\nindex,deployed,pass,fails,deploy_time_s,latch_speed_deg_s,latch_kinetic_energy_j,peak_current_a", out);
+    for (size_t k = 0; k < d->ntol; k++)
+        fprintf(out, ",%s.%s", settings_table[d->tol[k].key].group, settings_table[d->tol[k].key].name);
+    fputc('\n', out);
+}
+
+/* V with round-trip precision, '.' whatever the locale; empty for NaN. */
+static void put_exact(FILE *out, double v)
+{
+    char t[40];
+    fputc(',', out);
+    if (isnan(v))
+        return;
+    units_format_c(v, 17, t, sizeof t);
+    fputs(t, out);
+}
+
+void mc_write_record(FILE *out, const mc_record *r, const double *values, size_t nvalues)
+{
+    fprintf(out, "%llu,%d,%d,%u", (unsigned long long)r->index, r->deployed, r->pass, r->fails);
+    put_exact(out, r->deploy_time_s);
+    put_exact(out, r->latch_speed_deg_s);
+    put_exact(out, r->latch_kinetic_energy_j);
+    put_exact(out, r->peak_current_a);
+    for (size_t k = 0; k < nvalues; k++)
+        put_exact(out, values[k]);
+    fputc('\n', out);
+}
+
+/* The next comma-separated field of *P as a double (empty: NaN). */
+static int field_double(char **p, double *v)
+{
+    char *s = *p, *end;
+    if (*s == ',' || *s == '\n' || *s == '\0') {
+        *v = NAN;
+    } else {
+        errno = 0;
+        *v = strtod(s, &end);
+        if (end == s)
+            return -1;
+        s = end;
+    }
+    if (*s == ',')
+        s++;
+    else if (*s != '\n' && *s != '\0')
+        return -1;
+    *p = s;
+    return 0;
+}
+
+static int field_u64(char **p, uint64_t *v)
+{
+    char *s = *p, *end;
+    if (*s < '0' || *s > '9')
+        return -1;
+    errno = 0;
+    unsigned long long x = strtoull(s, &end, 10);
+    if (errno || end == s)
+        return -1;
+    *v = x;
+    s = end;
+    if (*s == ',')
+        s++;
+    else if (*s != '\n' && *s != '\0')
+        return -1;
+    *p = s;
+    return 0;
+}
+
+ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
+                        uint64_t *seed, mc_reqs *reqs, diag *e)
+{
+    mc_record *all = NULL;
+    unsigned char *seen = NULL;
+    char line[8192], reqline[sizeof line] = "";
+    ds_status st = DS_OK;
+    uint64_t have = 0;
+    *recs = NULL;
+    for (size_t f = 0; f < n; f++) {
+        FILE *in = fopen(paths[f], "r");
+        unsigned long long ns, sd, ra, rb;
+        if (!in)
+            return free(all), free(seen), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
+        if (!fgets(line, sizeof line, in) ||
+            sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu", &ns, &sd, &ra, &rb) != 4 ||
+            ns > MC_SAMPLES_MAX || ns == 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", paths[f]);
+            goto next;
+        }
+        if (f == 0) {
+            *samples = ns;
+            *seed = sd;
+            all = calloc((size_t)ns, sizeof *all);
+            seen = calloc((size_t)ns, 1);
+            if (!all || !seen) {
+                st = diag_fail(e, DS_ERR_NOMEM, "out of memory for %llu samples", ns);
+                goto next;
+            }
+        } else if (ns != *samples || sd != *seed) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:1: samples=%llu seed=%llu, but %s has samples=%llu seed=%llu: "
+                           "not one run's slices", paths[f], ns, sd, paths[0],
+                           (unsigned long long)*samples, (unsigned long long)*seed);
+            goto next;
+        }
+        if (!fgets(line, sizeof line, in) || strncmp(line, "# requirements:", 15) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:2: expected the \"# requirements:\" line", paths[f]);
+            goto next;
+        }
+        if (f == 0) {
+            snprintf(reqline, sizeof reqline, "%s", line);
+            reqs->n = 0;
+            for (char *tok = strtok(line + 15, ", \n"); tok && reqs->n < STUDY_REQ_MAX; tok = strtok(NULL, ", \n"))
+                snprintf(reqs->name[reqs->n++], sizeof reqs->name[0], "%s", tok);
+        } else if (strcmp(reqline, line) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:2: other requirements than %s's", paths[f], paths[0]);
+            goto next;
+        }
+        if (!fgets(line, sizeof line, in) || strncmp(line, "index,", 6) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", paths[f]);
+            goto next;
+        }
+        for (unsigned long ln = 4; fgets(line, sizeof line, in); ln++) {
+            char *p = line;
+            uint64_t idx, dep, pass, fails;
+            mc_record r;
+            if (field_u64(&p, &idx) || field_u64(&p, &dep) || field_u64(&p, &pass) || field_u64(&p, &fails) ||
+                field_double(&p, &r.deploy_time_s) || field_double(&p, &r.latch_speed_deg_s) ||
+                field_double(&p, &r.latch_kinetic_energy_j) || field_double(&p, &r.peak_current_a)) {
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: malformed sample row", paths[f], ln);
+                goto next;
+            }
+            if (idx >= *samples) {
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu beyond samples=%llu", paths[f], ln,
+                               (unsigned long long)idx, (unsigned long long)*samples);
+                goto next;
+            }
+            if (seen[idx]) {
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu appears twice (overlapping ranges?)",
+                               paths[f], ln, (unsigned long long)idx);
+                goto next;
+            }
+            r.index = idx;
+            r.deployed = dep != 0;
+            r.pass = pass != 0;
+            r.fails = (unsigned)fails;
+            seen[idx] = 1;
+            all[idx] = r;
+            have++;
+        }
+        if (ferror(in))
+            st = diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno ? errno : EIO));
+    next:
+        fclose(in);
+        if (st != DS_OK) {
+            free(all);
+            free(seen);
+            return st;
+        }
+    }
+    if (n == 0 || have != *samples) {
+        uint64_t first = 0;
+        while (seen && first < *samples && seen[first])
+            first++;
+        st = diag_fail(e, DS_ERR_INPUT, "the files hold %llu of %llu samples (sample %llu is missing)",
+                       (unsigned long long)have, (unsigned long long)(n ? *samples : 0),
+                       (unsigned long long)first);
+        free(all);
+        free(seen);
+        return st;
+    }
+    free(seen);
+    *recs = all;
+    return DS_OK;
+}
+
+/* ---- the summary ------------------------------------------------------------ */
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* Percentile P of sorted V[0..N) by linear interpolation between order
+ * statistics (Hyndman and Fan's definition 7, R's and NumPy's default):
+ * h = (n - 1) p, x = v[floor h] + (h - floor h) (v[floor h + 1] - v[floor h]). */
+static double percentile(const double *v, size_t n, double p)
+{
+    double h = (double)(n - 1) * p;
+    size_t lo = (size_t)floor(h);
+    if (lo + 1 >= n)
+        return v[n - 1];
+    return v[lo] + (h - (double)lo) * (v[lo + 1] - v[lo]);
+}
+
+static void stat_of(double *v, size_t n, mc_stat *s)
+{
+    s->n = n;
+    if (n == 0) {
+        s->min = s->p01 = s->median = s->mean = s->p99 = s->max = NAN;
+        return;
+    }
+    qsort(v, n, sizeof *v, cmp_double);
+    double sum = 0.0;
+    for (size_t k = 0; k < n; k++)
+        sum += v[k];
+    s->min = v[0];
+    s->max = v[n - 1];
+    s->p01 = percentile(v, n, 0.01);
+    s->median = percentile(v, n, 0.5);
+    s->p99 = percentile(v, n, 0.99);
+    s->mean = sum / (double)n;
+}
+
+ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,
+                       mc_summary *s, diag *e)
+{
+    double *v = malloc((n ? n : 1) * sizeof *v);
+    size_t m, deployed = 0, passed = 0, fails[STUDY_REQ_MAX] = { 0 };
+    if (!v)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    memset(s, 0, sizeof *s);
+    s->samples = n;
+    s->seed = seed;
+    for (size_t i = 0; i < n; i++) {
+        deployed += recs[i].deployed != 0;
+        passed += recs[i].pass != 0;
+        for (size_t k = 0; k < reqs->n; k++)
+            fails[k] += (recs[i].fails >> k) & 1u;
+    }
+#define COLLECT(field) \
+    do { \
+        m = 0; \
+        for (size_t i = 0; i < n; i++) \
+            if (!isnan(recs[i].field)) \
+                v[m++] = recs[i].field; \
+        stat_of(v, m, &s->field); \
+    } while (0)
+    COLLECT(deploy_time_s);
+    COLLECT(latch_speed_deg_s);
+    COLLECT(latch_kinetic_energy_j);
+    COLLECT(peak_current_a);
+#undef COLLECT
+    free(v);
+    s->deployed_fraction = n ? (double)deployed / (double)n : NAN;
+    s->nreq = reqs->n;
+    s->yield = reqs->n && n ? (double)passed / (double)n : NAN;
+    s->most_failed = -1;
+    for (size_t k = 0; k < reqs->n; k++) {
+        s->fail_fraction[k] = n ? (double)fails[k] / (double)n : NAN;
+        if (fails[k] > 0 && (s->most_failed < 0 || fails[k] > fails[s->most_failed]))
+            s->most_failed = (int)k;
+    }
+    return DS_OK;
+}
+
+/* %.10g with '.', or null. */
+static void json_num(FILE *out, double v)
+{
+    char t[40];
+    if (!isfinite(v)) {
+        fputs("null", out);
+        return;
+    }
+    units_format_c(v, 10, t, sizeof t);
+    fputs(t, out);
+}
+
+static void json_stat(FILE *out, const char *name, const mc_stat *st)
+{
+    fprintf(out, ", \"%s\": {\"min\": ", name);
+    json_num(out, st->min);
+    fputs(", \"p01\": ", out);
+    json_num(out, st->p01);
+    fputs(", \"median\": ", out);
+    json_num(out, st->median);
+    fputs(", \"mean\": ", out);
+    json_num(out, st->mean);
+    fputs(", \"p99\": ", out);
+    json_num(out, st->p99);
+    fputs(", \"max\": ", out);
+    json_num(out, st->max);
+    fputc('}', out);
+}
+
+void mc_print_json(FILE *out, const mc_summary *s, const mc_reqs *reqs)
+{
+    fprintf(out, "{\"monte_carlo\": {\"samples\": %llu, \"seed\": %llu, \"deployed_fraction\": ",
+            (unsigned long long)s->samples, (unsigned long long)s->seed);
+    json_num(out, s->deployed_fraction);
+    fputs(", \"yield\": ", out);
+    json_num(out, s->yield);
+    json_stat(out, "deploy_time_s", &s->deploy_time_s);
+    json_stat(out, "latch_speed_deg_s", &s->latch_speed_deg_s);
+    json_stat(out, "latch_kinetic_energy_j", &s->latch_kinetic_energy_j);
+    json_stat(out, "peak_current_a", &s->peak_current_a);
+    if (reqs->n) {
+        fputs(", \"most_failed_requirement\": ", out);
+        if (s->most_failed >= 0)
+            fprintf(out, "\"%s\"", reqs->name[s->most_failed]);
+        else
+            fputs("null", out);
+        fputs(", \"requirement_fail_fraction\": {", out);
+        for (size_t k = 0; k < reqs->n; k++) {
+            fprintf(out, "%s\"%s\": ", k ? ", " : "", reqs->name[k]);
+            json_num(out, s->fail_fraction[k]);
+        }
+        fputc('}', out);
+    }
+    fputs("}}\n", out);
+}
+
+static void text_stat(FILE *out, const char *name, const char *unit, const mc_stat *st)
+{
+    fprintf(out, "%-24s %-6s %12.6g %12.6g %12.6g %12.6g %12.6g %12.6g %9zu\n", name, unit, st->min, st->p01,
+            st->median, st->mean, st->p99, st->max, st->n);
+}
+
+void mc_print_text(FILE *out, const mc_summary *s, const mc_reqs *reqs)
+{
+    fprintf(out, "monte carlo: %llu samples, seed %llu; deployed %.6g %%", (unsigned long long)s->samples,
+            (unsigned long long)s->seed, 100.0 * s->deployed_fraction);
+    if (reqs->n)
+        fprintf(out, "; yield %.6g %% (every requirement passes)", 100.0 * s->yield);
+    fprintf(out, "\n%-24s %-6s %12s %12s %12s %12s %12s %12s %9s\n", "quantity", "unit", "min", "p01", "median",
+            "mean", "p99", "max", "defined");
+    text_stat(out, "deploy_time", "s", &s->deploy_time_s);
+    text_stat(out, "latch_speed", "deg/s", &s->latch_speed_deg_s);
+    text_stat(out, "latch_kinetic_energy", "J", &s->latch_kinetic_energy_j);
+    text_stat(out, "peak_current", "A", &s->peak_current_a);
+    for (size_t k = 0; k < reqs->n; k++)
+        fprintf(out, "requirement %-20s fails in %.6g %% of the samples%s\n", reqs->name[k],
+                100.0 * s->fail_fraction[k], (int)k == s->most_failed ? " (the most)" : "");
+}

@@ -1,0 +1,232 @@
+/* tolerance: cases, tolerance points and the worst-case search (see
+ * include/tolerance.h). */
+#include "tolerance.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *tol_case_name(const design *d, size_t index)
+{
+    if (index == 0 || index > d->ncases)
+        return "nominal";
+    return d->cases[index - 1].name;
+}
+
+ds_status tol_case_design(const design *d, size_t index, design *out, diag *e)
+{
+    *out = *d;
+    if (index == 0)
+        return DS_OK;
+    if (index > d->ncases)
+        return diag_fail(e, DS_ERR_INPUT, "no case %zu", index);
+    ds_status st = design_apply_case(out, &d->cases[index - 1], e);
+    if (st == DS_OK)
+        st = design_validate(out, e);
+    if (st != DS_OK) {
+        char msg[sizeof e->msg];
+        snprintf(msg, sizeof msg, "%s", e->msg);
+        diag_fail(e, st, "case %s: %s", d->cases[index - 1].name, msg);
+    }
+    return st;
+}
+
+double tol_nominal(const design *d, const design_tolerance *t)
+{
+    return design_get(d, t->key);
+}
+
+double tol_band(const design *d, const design_tolerance *t)
+{
+    return t->relative ? fabs(tol_nominal(d, t)) * t->amount / 100.0 : t->amount;
+}
+
+ds_status tol_check(const design *d, diag *e)
+{
+    char why[512], key[96];
+    for (size_t k = 0; k < d->ntol; k++) {
+        const design_tolerance *t = &d->tol[k];
+        double x = tol_nominal(d, t), b = tol_band(d, t);
+        snprintf(key, sizeof key, "%s.%s", settings_table[t->key].group, settings_table[t->key].name);
+        if (!isfinite(x))
+            return diag_fail(e, DS_ERR_INPUT, "tolerances.%s (%s): the key has no value to vary", key,
+                             t->origin[0] ? t->origin : "--set");
+        for (int s = -1; s <= 1; s += 2)
+            if (design_check_value(t->key, x + s * b, why, sizeof why) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "tolerances.%s (%s): at %s the band: %s", key,
+                                 t->origin[0] ? t->origin : "--set", s < 0 ? "the low end of" : "the high end of",
+                                 why);
+    }
+    return DS_OK;
+}
+
+void tol_values(const design *d, const double *u, double *values)
+{
+    for (size_t k = 0; k < d->ntol; k++)
+        values[k] = tol_nominal(d, &d->tol[k]) + u[k] * tol_band(d, &d->tol[k]);
+}
+
+void tol_set_values(design *d, const double *values)
+{
+    for (size_t k = 0; k < d->ntol; k++) {
+        d->num[d->tol[k].key] = values[k];
+        d->given[d->tol[k].key] = 1;
+    }
+}
+
+const char *tol_goal_name(tol_goal g)
+{
+    static const char *const names[TOL_GOALS] = {
+        "longest_deploy_time", "shortest_deploy_time", "highest_latch_speed", "highest_latch_energy",
+        "largest_peak_current"
+    };
+    return (unsigned)g < TOL_GOALS ? names[g] : "?";
+}
+
+double tol_goal_value(tol_goal g, const model_result *r)
+{
+    switch (g) {
+    case TOL_LONGEST_TIME: return r->deployed ? r->deploy_time : HUGE_VAL;
+    case TOL_SHORTEST_TIME: return r->deployed ? -r->deploy_time : -HUGE_VAL;
+    case TOL_MAX_LATCH_SPEED: return r->deployed ? fabs(r->latch_speed) : -HUGE_VAL;
+    case TOL_MAX_LATCH_ENERGY: return r->deployed ? r->latch_ke : -HUGE_VAL;
+    case TOL_MAX_PEAK_CURRENT: return r->peak_current;
+    case TOL_GOALS: break;
+    }
+    return -HUGE_VAL;
+}
+
+ds_status tol_run(const design *w, model_result *r, study_reqs *reqs, diag *e)
+{
+    model_params p;
+    ds_status st = model_params_from_design(w, design_get(w, S_CIRCUIT_REXT), MODEL_AUTO, &p, e);
+    if (st != DS_OK)
+        return st;
+    if ((st = model_run(&p, r, 0.0, NULL, NULL, e)) != DS_OK)
+        return st;
+    if (reqs)
+        study_requirements_eval(w, r, reqs);
+    return DS_OK;
+}
+
+/* The search's state: the case's nominal design (base), a scratch copy (w)
+ * whose toleranced keys each run sets. */
+typedef struct search {
+    const design *base;
+    design *w;
+    size_t case_index;
+    tol_worst *out;
+} search;
+
+/* Run corner U and keep it for every goal it is worse for.  *OBJ (may be
+ * NULL) receives the objectives. */
+static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], diag *e)
+{
+    double values[DESIGN_TOL_MAX];
+    model_result r;
+    tol_values(s->base, u, values);
+    tol_set_values(s->w, values);
+    ds_status st = tol_run(s->w, &r, NULL, e);
+    s->out->runs++;
+    if (st != DS_OK)
+        return st;
+    for (int g = 0; g < TOL_GOALS; g++) {
+        double v = tol_goal_value((tol_goal)g, &r);
+        if (obj)
+            obj[g] = v;
+        tol_worst_one *o = &s->out->w[g];
+        if (v == -HUGE_VAL || (o->found && !(v > o->objective)))
+            continue;
+        o->found = 1;
+        o->objective = v;
+        o->case_index = s->case_index;
+        memcpy(o->u, u, s->base->ntol * sizeof *u);
+        memcpy(o->values, values, s->base->ntol * sizeof *values);
+        o->result = r;
+        study_requirements_eval(s->w, &r, &o->reqs);
+    }
+    return DS_OK;
+}
+
+/* Every corner: bit j of the counter set means u_j = +1. */
+static ds_status all_corners(search *s, diag *e)
+{
+    size_t k = s->base->ntol;
+    double u[DESIGN_TOL_MAX];
+    for (size_t m = 0; m < ((size_t)1 << k); m++) {
+        for (size_t j = 0; j < k; j++)
+            u[j] = (m >> j) & 1 ? 1.0 : -1.0;
+        ds_status st = run_point(s, u, NULL, e);
+        if (st != DS_OK)
+            return st;
+    }
+    return DS_OK;
+}
+
+/* k > TOL_EXHAUSTIVE_MAX: the sign of each key's effect on each goal from
+ * one-at-a-time runs at u_j = +-1, the corner those signs point to, then one
+ * pass of single flips from it, kept when they make it worse. */
+static ds_status by_sensitivities(search *s, diag *e)
+{
+    size_t k = s->base->ntol;
+    double u[DESIGN_TOL_MAX] = { 0 }, up[DESIGN_TOL_MAX][TOL_GOALS], dn[DESIGN_TOL_MAX][TOL_GOALS];
+    double obj[TOL_GOALS];
+    ds_status st = run_point(s, u, NULL, e);
+    for (size_t j = 0; j < k && st == DS_OK; j++) {
+        u[j] = 1.0;
+        st = run_point(s, u, up[j], e);
+        u[j] = -1.0;
+        if (st == DS_OK)
+            st = run_point(s, u, dn[j], e);
+        u[j] = 0.0;
+    }
+    for (int g = 0; g < TOL_GOALS && st == DS_OK; g++) {
+        double c[DESIGN_TOL_MAX], best;
+        for (size_t j = 0; j < k; j++)
+            c[j] = dn[j][g] > up[j][g] ? -1.0 : 1.0;
+        if ((st = run_point(s, c, obj, e)) != DS_OK)
+            break;
+        best = obj[g];
+        for (size_t j = 0; j < k && st == DS_OK; j++) {
+            c[j] = -c[j];
+            st = run_point(s, c, obj, e);
+            if (st == DS_OK && obj[g] > best)
+                best = obj[g];
+            else
+                c[j] = -c[j];
+        }
+    }
+    return st;
+}
+
+ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
+                         tol_worst *out, diag *e)
+{
+    design *base = malloc(sizeof *base), *w = malloc(sizeof *w);
+    ds_status st = DS_OK;
+    memset(out, 0, sizeof *out);
+    out->ntol = d->ntol;
+    out->exhaustive = d->ntol <= TOL_EXHAUSTIVE_MAX;
+    if (!base || !w) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+    if (last_case > d->ncases)
+        last_case = d->ncases;
+    for (size_t c = first_case; c <= last_case; c++) {
+        if ((st = tol_case_design(d, c, base, e)) != DS_OK)
+            goto cleanup;
+        if ((st = tol_check(base, e)) != DS_OK)
+            goto cleanup;
+        *w = *base;
+        search s = { base, w, c, out };
+        st = out->exhaustive ? all_corners(&s, e) : by_sensitivities(&s, e);
+        if (st != DS_OK)
+            goto cleanup;
+        out->ncases++;
+    }
+cleanup:
+    free(base);
+    free(w);
+    return st;
+}
