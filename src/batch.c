@@ -141,8 +141,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                           d.ncases, d.ncases == 1 ? "" : "s", d.ncases ? ": see --cases" : "");
             goto fail;
         }
+        size_t ci = (size_t)(dc - d.cases) + 1;
         design base = d;
-        if ((s = tol_case_design(&base, (size_t)(dc - base.cases) + 1, &d, &e)) != DS_OK)
+        if ((s = tol_case_design(&base, ci, &d, &e)) != DS_OK)
             goto fail;
         rc.case_name = o->case_name;
     }

@@ -720,7 +720,7 @@ int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t
     };
     for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
         size_t wl = strlen(words[k].w);
-        if (n > wl && strcmp(p + n - wl, words[k].w) == 0 && isspace((unsigned char)p[n - wl - 1])) {
+        if (n > wl && strcmp(p + n - wl, words[k].w) == 0 && !isalpha((unsigned char)p[n - wl - 1])) {
             t->dist = words[k].d;
             n -= wl;
             p[n] = '\0';

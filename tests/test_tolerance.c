@@ -1,0 +1,308 @@
+/* test_tolerance: temperature physics against the formula written here,
+ * cases and tolerances in design files (errors, export round trip), the
+ * worst-case corners against Monte Carlo samples of the same tolerances,
+ * and the counter-based streams (thread count, split ranges). */
+#include "testutil.h"
+
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "montecarlo.h"
+#include "tolerance.h"
+
+static design load_default(const char *extra)
+{
+    design d;
+    diag e = { "" };
+    char text[4096];
+    design_init(&d);
+    snprintf(text, sizeof text, "@include \"configs/default.cfg\"\n%s", extra ? extra : "");
+    if (design_load_string(&d, text, "t.cfg", &e) != DS_OK || design_validate(&d, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    return d;
+}
+
+static model_params params_at(const design *d, const char *temperature)
+{
+    design w = *d;
+    diag e = { "" };
+    model_params p;
+    if (design_set_text(&w, S_ENV_T, temperature, "test", &e) != DS_OK ||
+        model_params_from_design(&w, 50.0, MODEL_AUTO, &p, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    return p;
+}
+
+static void winding_resistance_at_minus_40_and_plus_85_matches_the_formula(void **state)
+{
+    (void)state;
+    design d = load_default("motor = { magnet_tempco = \"-0.2 %/K\"; };\n");
+    /* the FAULHABER preset gives R = 4.09 ohm, k = 16 mNm/A at 22 C, copper */
+    const double R = 4.09, k = 0.016, a = 0.00393, b = -0.002, Tref = 22.0;
+    const double T[2] = { -40.0, 85.0 };
+    const char *text[2] = { "-40 C", "+85 C" };
+    for (int i = 0; i < 2; i++) {
+        model_params p = params_at(&d, text[i]);
+        assert_rel(p.R, R * (1.0 + a * (T[i] - Tref)), 1e-14);
+        assert_rel(p.k_t, k * (1.0 + b * (T[i] - Tref)), 1e-14);
+        assert_rel(p.k_e, 1.68e-3 / (2.0 * 3.14159265358979323846 / 60.0) * (1.0 + b * (T[i] - Tref)), 1e-14);
+        assert_rel(p.R_tot, p.R + 50.0, 1e-15);
+    }
+    /* at the reference temperature nothing changes */
+    model_params p = params_at(&d, "295.15 K");
+    assert_rel(p.R, R, 1e-15);
+    /* a resistor tempco moves R_ext about its own reference, not the label */
+    design w = d;
+    diag e = { "" };
+    assert_int_equal(design_set_assignment(&w, "circuit.resistor_tempco=50 ppm/K", &e), DS_OK);
+    p = params_at(&w, "+85 C");
+    assert_rel(p.R_ext, 50.0 * (1.0 + 50e-6 * (85.0 - 20.0)), 1e-14);
+    assert_true(p.R_ext_label == 50.0);
+}
+
+static model_result run_design(const design *d)
+{
+    model_result r;
+    diag e = { "" };
+    if (tol_run(d, &r, NULL, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    return r;
+}
+
+static void a_cold_case_deploys_slower_than_nominal(void **state)
+{
+    (void)state;
+    design d = load_default("cases = { cold = { environment = { temperature = \"-40 C\"; }; };\n"
+                            "          hot = { environment = { temperature = \"+85 C\"; }; }; };\n");
+    design c;
+    diag e = { "" };
+    assert_int_equal(d.ncases, 2);
+    assert_string_equal(tol_case_name(&d, 0), "nominal");
+    assert_string_equal(tol_case_name(&d, 1), "cold");
+    model_result nom = run_design(&d);
+    assert_int_equal(tol_case_design(&d, 1, &c, &e), DS_OK);
+    assert_true(design_get(&c, S_ENV_T) == -40.0 + 273.15);
+    model_result cold = run_design(&c);
+    assert_int_equal(tol_case_design(&d, 2, &c, &e), DS_OK);
+    model_result hot = run_design(&c);
+    /* lower R, more current for the same speed, more damping: slower */
+    assert_true(cold.deployed && nom.deployed && hot.deployed);
+    assert_true(cold.deploy_time > nom.deploy_time);
+    assert_true(hot.deploy_time < nom.deploy_time);
+    assert_true(cold.latch_speed < nom.latch_speed);
+}
+
+static void case_and_tolerance_errors_name_the_case_key_file_and_line(void **state)
+{
+    (void)state;
+    struct { const char *text, *want[4]; } bad[] = {
+        { "cases = {\n cold = {\n  gearbox = {\n   efficency = \"50 %\"; }; }; };\n",
+          { "t.cfg:4", "cases.cold.gearbox.efficency", "did you mean gearbox.efficiency", NULL } },
+        { "cases = {\n hot = { environment = {\n temperature = \"85\"; }; }; };\n",
+          { "t.cfg:3", "cases.hot.environment.temperature", "needs a unit", NULL } },
+        { "cases = { cold = { gearbox = { efficiency = \"150 %\"; }; }; };\n",
+          { "t.cfg:1", "cases.cold.gearbox.efficiency", "out of range", NULL } },
+        { "cases = { cold = { motor = { name = \"x\"; }; }; };\n",
+          { "t.cfg:1", "cases.cold.motor.name", "numeric keys only", NULL } },
+        { "cases = { nominal = { spring = { stiffness = 0.1; }; }; };\n",
+          { "t.cfg:1", "cases.nominal", NULL } },
+        { "tolerances = {\n spring = {\n  stiffness = \"ten %\"; }; };\n",
+          { "t.cfg:3", "tolerances.spring.stiffness", "not a number", NULL } },
+        { "tolerances = { spring = { stifness = \"10 %\"; }; };\n",
+          { "t.cfg:1", "tolerances.spring.stifness", "did you mean spring.stiffness", NULL } },
+        { "tolerances = { panel = { inertia = \"5 ohm\"; }; };\n",
+          { "tolerances.panel.inertia", "not an inertia", NULL } },
+        { "tolerances = { environment = { temperature = 5; }; };\n",
+          { "tolerances.environment.temperature", "needs a unit", NULL } },
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        design d;
+        diag e = { "" };
+        design_init(&d);
+        assert_int_equal(design_load_string(&d, bad[i].text, "t.cfg", &e), DS_ERR_INPUT);
+        for (int k = 0; k < 4 && bad[i].want[k]; k++)
+            if (!strstr(e.msg, bad[i].want[k]))
+                fail_msg("case %zu: \"%s\" lacks \"%s\"", i, e.msg, bad[i].want[k]);
+        assert_int_equal(d.ncases, 0);
+        assert_int_equal(d.ntol, 0);
+    }
+    /* a band that leaves the key's range is an error naming the tolerance */
+    design d = load_default("tolerances = { gearbox = { efficiency = \"0.5\"; }; };\n");
+    diag e = { "" };
+    assert_int_equal(tol_check(&d, &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "tolerances.gearbox.efficiency (t.cfg:2)"));
+}
+
+static void cases_and_tolerances_export_and_load_back_identically(void **state)
+{
+    (void)state;
+    design d = load_default("cases = { cold = { environment = { temperature = \"-40 C\"; };\n"
+                            "  gearbox = { efficiency = \"50 %\"; }; panel = { hinge_friction_torque = \"3 mNm\"; }; };\n"
+                            "  hot = { environment = { temperature = \"+85.3 C\"; }; }; };\n"
+                            "tolerances = { spring = { stiffness = \"10 %\"; }; panel = { inertia = \"5 % normal\"; };\n"
+                            "  motor = { terminal_resistance = \"8.3 %\"; }; gearbox = { backdrive_efficiency = 0.05; };\n"
+                            "  deployment = { latch_angle = \"0.7 deg\"; }; environment = { temperature = \"5 K\"; }; };\n");
+    diag e = { "" };
+    assert_int_equal(design_set_assignment(&d, "cases.windy.spring.stiffness=0.2 N m/rad", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "tolerances.motor.torque_constant=+-2 % uniform", &e), DS_OK);
+    char path[] = "/tmp/deploysim-tol-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    assert_int_equal(design_write(&d, f, &e), DS_OK);
+    fclose(f);
+    design b;
+    design_init(&b);
+    ds_status st = design_load(&b, path, &e);
+    unlink(path);
+    if (st != DS_OK)
+        fail_msg("%s", e.msg);
+    assert_int_equal(b.ncases, 3);
+    assert_int_equal(b.ntol, d.ntol);
+    for (size_t c = 0; c < d.ncases; c++) {
+        assert_string_equal(b.cases[c].name, d.cases[c].name);
+        assert_int_equal(b.cases[c].n, d.cases[c].n);
+        for (size_t k = 0; k < d.cases[c].n; k++) {
+            assert_int_equal(b.cases[c].o[k].key, d.cases[c].o[k].key);
+            assert_memory_equal(&b.cases[c].o[k].value, &d.cases[c].o[k].value, sizeof(double));
+        }
+    }
+    for (size_t k = 0; k < d.ntol; k++) {
+        assert_int_equal(b.tol[k].key, d.tol[k].key);
+        assert_int_equal(b.tol[k].relative, d.tol[k].relative);
+        assert_int_equal(b.tol[k].dist, d.tol[k].dist);
+        assert_memory_equal(&b.tol[k].amount, &d.tol[k].amount, sizeof(double));
+    }
+    assert_int_equal(d.tol[0].key, S_MOTOR_R); /* kept in key order */
+}
+
+static const char *TOLS =
+    "tolerances = { spring = { stiffness = \"10 %\"; }; panel = { inertia = \"5 %\"; };\n"
+    "  motor = { terminal_resistance = \"8 %\"; }; gearbox = { backdrive_efficiency = \"0.05\"; }; };\n";
+
+static void worst_case_corners_bound_every_monte_carlo_sample(void **state)
+{
+    (void)state;
+    design d = load_default(TOLS);
+    tol_worst w;
+    diag e = { "" };
+    assert_int_equal(tol_worst_case(&d, 0, 0, &w, &e), DS_OK);
+    assert_true(w.exhaustive);
+    assert_int_equal(w.runs, 16);
+    for (int g = 0; g < TOL_GOALS; g++)
+        assert_true(w.w[g].found);
+    double tmax = w.w[TOL_LONGEST_TIME].result.deploy_time, tmin = w.w[TOL_SHORTEST_TIME].result.deploy_time;
+    double vmax = w.w[TOL_MAX_LATCH_SPEED].result.latch_speed / UNITS_DEG;
+    double emax = w.w[TOL_MAX_LATCH_ENERGY].result.latch_ke, imax = w.w[TOL_MAX_PEAK_CURRENT].result.peak_current;
+    /* the corners: a stiffer spring, a lighter panel deploy faster */
+    assert_true(w.w[TOL_SHORTEST_TIME].u[3] == 1.0 && w.w[TOL_SHORTEST_TIME].u[2] == -1.0);
+    assert_true(tmax > tmin);
+    mc_opts o = { 600, 0, 600, 7, 2, NULL, NULL, NULL };
+    mc_record *r;
+    mc_reqs q;
+    assert_int_equal(mc_run(&d, &o, &r, &q, &e), DS_OK);
+    const double slack = 1e-7; /* the solver's tolerance on each run */
+    for (size_t i = 0; i < 600; i++) {
+        assert_true(r[i].deployed);
+        assert_true(r[i].deploy_time_s <= tmax * (1 + slack) && r[i].deploy_time_s >= tmin * (1 - slack));
+        assert_true(r[i].latch_speed_deg_s <= vmax * (1 + slack));
+        assert_true(r[i].latch_kinetic_energy_j <= emax * (1 + slack));
+        assert_true(r[i].peak_current_a <= imax * (1 + slack));
+    }
+    free(r);
+}
+
+static void same_seed_gives_the_same_samples_for_any_thread_count_and_split(void **state)
+{
+    (void)state;
+    design d = load_default(TOLS);
+    diag e = { "" };
+    mc_record *one, *two, *part;
+    mc_reqs q;
+    mc_opts o = { 300, 0, 300, 42, 1, NULL, NULL, NULL };
+    assert_int_equal(mc_run(&d, &o, &one, &q, &e), DS_OK);
+    o.threads = 2;
+    assert_int_equal(mc_run(&d, &o, &two, &q, &e), DS_OK);
+    assert_memory_equal(one, two, 300 * sizeof *one);
+    o.from = 123;
+    o.to = 200;
+    assert_int_equal(mc_run(&d, &o, &part, &q, &e), DS_OK);
+    assert_memory_equal(part, one + 123, 77 * sizeof *one);
+    o.seed = 43;
+    free(part);
+    assert_int_equal(mc_run(&d, &o, &part, &q, &e), DS_OK);
+    assert_true(memcmp(part, one + 123, 77 * sizeof *one) != 0);
+    free(one);
+    free(two);
+    free(part);
+}
+
+static void draws_are_uniform_or_truncated_normal_within_the_band(void **state)
+{
+    (void)state;
+    const size_t n = 200000;
+    double su = 0, su2 = 0, sn = 0, sn2 = 0;
+    for (size_t i = 0; i < n; i++) {
+        double u = mc_draw(1, i, 3, DESIGN_DIST_UNIFORM), z = mc_draw(1, i, 3, DESIGN_DIST_NORMAL);
+        assert_true(u > -1.0 && u < 1.0 && z >= -1.0 && z <= 1.0);
+        su += u, su2 += u * u, sn += z, sn2 += z * z;
+    }
+    /* uniform on [-1, 1]: mean 0, variance 1/3; normal / 3: variance
+     * (1 - 6 phi(3) / (2 Phi(3) - 1)) / 9 = 0.973336 / 9 (truncated at 3) */
+    assert_abs(su / n, 0.0, 0.006);
+    assert_abs(su2 / n, 1.0 / 3.0, 0.004);
+    assert_abs(sn / n, 0.0, 0.002);
+    assert_abs(sn2 / n, 0.97333 / 9.0, 0.0015);
+    /* the streams of two keys and two samples differ */
+    assert_true(mc_draw(1, 0, 0, DESIGN_DIST_UNIFORM) != mc_draw(1, 0, 1, DESIGN_DIST_UNIFORM));
+    assert_true(mc_draw(1, 0, 0, DESIGN_DIST_UNIFORM) != mc_draw(1, 1, 0, DESIGN_DIST_UNIFORM));
+}
+
+static void summary_percentiles_follow_linear_interpolation(void **state)
+{
+    (void)state;
+    mc_record r[5];
+    mc_reqs q = { 1, { "deploy_time_max" } };
+    mc_summary s;
+    diag e = { "" };
+    const double t[5] = { 5, 1, 4, 2, 3 };
+    memset(r, 0, sizeof r);
+    for (int i = 0; i < 5; i++) {
+        r[i].index = (uint64_t)i;
+        r[i].deployed = i != 4;
+        r[i].deploy_time_s = i != 4 ? t[i] : NAN;
+        r[i].latch_speed_deg_s = r[i].latch_kinetic_energy_j = NAN;
+        r[i].peak_current_a = t[i];
+        r[i].pass = i < 2;
+        r[i].fails = i < 2 ? 0 : 1;
+    }
+    assert_int_equal(mc_summarize(r, 5, 9, &q, &s, &e), DS_OK);
+    /* deploy times 1, 2, 4, 5 (one did not latch): h = 3 p */
+    assert_int_equal(s.deploy_time_s.n, 4);
+    assert_true(s.deploy_time_s.min == 1 && s.deploy_time_s.max == 5);
+    assert_rel(s.deploy_time_s.median, 3.0, 1e-15);
+    assert_rel(s.deploy_time_s.p01, 1.0 + 0.03, 1e-14);
+    assert_rel(s.deploy_time_s.p99, 4.0 + 0.97, 1e-14);
+    assert_rel(s.deploy_time_s.mean, 3.0, 1e-15);
+    assert_rel(s.peak_current_a.median, 3.0, 1e-15);
+    assert_rel(s.deployed_fraction, 0.8, 1e-15);
+    assert_rel(s.yield, 0.4, 1e-15);
+    assert_int_equal(s.most_failed, 0);
+    assert_true(isnan(s.latch_speed_deg_s.mean));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(winding_resistance_at_minus_40_and_plus_85_matches_the_formula),
+        cmocka_unit_test(a_cold_case_deploys_slower_than_nominal),
+        cmocka_unit_test(case_and_tolerance_errors_name_the_case_key_file_and_line),
+        cmocka_unit_test(cases_and_tolerances_export_and_load_back_identically),
+        cmocka_unit_test(worst_case_corners_bound_every_monte_carlo_sample),
+        cmocka_unit_test(same_seed_gives_the_same_samples_for_any_thread_count_and_split),
+        cmocka_unit_test(draws_are_uniform_or_truncated_normal_within_the_band),
+        cmocka_unit_test(summary_percentiles_follow_linear_interpolation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

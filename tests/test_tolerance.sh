@@ -1,0 +1,98 @@
+#!/bin/sh
+# test_tolerance: batch mode's cases, worst case and Monte Carlo: rows
+# labelled by case, worst-case rows with their values, the same seed giving
+# byte-identical summaries for 1 and 2 threads and for a run split into
+# three sample ranges and summarised, and bad input exit 2.
+# Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
+D=${DEPLOYSIM:-./deploysim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+n=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
+
+CASES='--set cases.cold.environment.temperature=-40C --set cases.hot.environment.temperature=+85C'
+TOL='--set tolerances.spring.stiffness=10% --set tolerances.panel.inertia=5%normal --set tolerances.motor.terminal_resistance=8% --set tolerances.gearbox.backdrive_efficiency=0.05'
+
+# -- cases ------------------------------------------------------------------------
+"$D" --batch $CASES --cases --rext 10,50 --format json >"$T/cases.json" 2>"$T/err"; rc=$?
+check "cases_run_exits_0" [ $rc -eq 0 ]
+pycheck "cases_label_every_row_nominal_first_and_cold_is_slower" '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert [(r["case"], r["r_ext_ohm"]) for r in rows] == [("nominal", 10), ("nominal", 50), ("cold", 10), ("cold", 50), ("hot", 10), ("hot", 50)], rows
+t = {(r["case"], r["r_ext_ohm"]): r["deploy_time_s"] for r in rows}
+for R in (10, 50):
+    assert t[("cold", R)] > t[("nominal", R)] > t[("hot", R)], t
+' "$T/cases.json"
+"$D" --batch $CASES --case cold --format csv >"$T/cold.csv" 2>&1
+check "case_name_runs_one_case_with_a_case_column" sh -c "head -1 '$T/cold.csv' | grep -q ',case\$' && [ \$(wc -l <'$T/cold.csv') -eq 2 ] && tail -1 '$T/cold.csv' | grep -q ',cold\$'"
+"$D" --batch $CASES --case windy >/dev/null 2>"$T/err"; rc=$?
+check "an_unknown_case_is_exit_2_naming_it" sh -c "[ $rc -eq 2 ] && grep -q 'windy' '$T/err'"
+"$D" --batch --set cases.cold.environment.temperature=-40 >/dev/null 2>"$T/err"; rc=$?
+check "a_bare_case_temperature_is_exit_2_asking_for_a_unit" sh -c "[ $rc -eq 2 ] && grep -q 'cases.cold.environment.temperature=-40: .*needs a unit' '$T/err'"
+printf '@include "%s/configs/default.cfg"\ncases = {\n  cold = {\n    gearbox = { efficiency = "150 %%"; };\n  };\n};\n' "$(pwd)" >"$T/bad.cfg"
+"$D" --batch "$T/bad.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "a_bad_case_value_in_a_file_is_exit_2_with_file_line_case_and_key" sh -c "[ $rc -eq 2 ] && grep -q 'bad.cfg:4: cases.cold.gearbox.efficiency: ' '$T/err'"
+
+# -- worst case --------------------------------------------------------------------
+"$D" --batch $TOL $CASES --worst-case --format json >"$T/wc.json" 2>"$T/err"; rc=$?
+check "worst_case_exits_0" [ $rc -eq 0 ]
+pycheck "worst_case_rows_name_the_goal_case_and_values_and_are_extreme" '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+names = [r["worst_case"] for r in rows]
+assert names == ["longest_deploy_time", "shortest_deploy_time", "highest_latch_speed", "highest_latch_energy", "largest_peak_current"], names
+keys = ["motor.terminal_resistance", "gearbox.backdrive_efficiency", "panel.inertia", "spring.stiffness"]
+for r in rows:
+    assert list(r["values"]) == keys, r["values"]
+    assert r["case"] in ("nominal", "cold", "hot")
+w = {r["worst_case"]: r for r in rows}
+assert w["longest_deploy_time"]["case"] == "cold" and w["shortest_deploy_time"]["case"] == "hot"
+assert w["longest_deploy_time"]["deploy_time_s"] > w["shortest_deploy_time"]["deploy_time_s"]
+v = w["shortest_deploy_time"]["values"]
+assert abs(v["spring.stiffness"] - 0.165) < 1e-12 and abs(v["panel.inertia"] - 0.171) < 1e-12, v
+' "$T/wc.json"
+"$D" --batch --worst-case >/dev/null 2>"$T/err"; rc=$?
+check "worst_case_without_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no tolerances' '$T/err'"
+
+# -- Monte Carlo ---------------------------------------------------------------------
+"$D" --batch $TOL --monte-carlo 300 --seed 5 --threads 1 --format json >"$T/mc1.json" 2>"$T/err"; rc=$?
+check "monte_carlo_exits_0" [ $rc -eq 0 ]
+"$D" --batch $TOL --monte-carlo 300 --seed 5 --threads 2 --format json >"$T/mc2.json" 2>&1
+check "one_and_two_threads_give_byte_identical_summaries" cmp -s "$T/mc1.json" "$T/mc2.json"
+for r in 0:100 100:200 200:300; do
+    "$D" --batch $TOL --monte-carlo 300 --seed 5 --sample-range $r --samples-out "$T/s$r.csv" >/dev/null 2>"$T/err" || cat "$T/err"
+done
+"$D" --batch --summarize "$T/s200:300.csv" "$T/s0:100.csv" "$T/s100:200.csv" --format json >"$T/sum.json" 2>"$T/err"
+check "three_ranges_summarised_equal_one_run_byte_for_byte" cmp -s "$T/mc1.json" "$T/sum.json"
+pycheck "monte_carlo_json_has_the_summary_fields" '
+import json, sys
+m = json.load(open(sys.argv[1]))["monte_carlo"]
+assert m["samples"] == 300 and m["seed"] == 5 and m["deployed_fraction"] == 1 and m["yield"] is None
+for q in ("deploy_time_s", "latch_speed_deg_s", "latch_kinetic_energy_j", "peak_current_a"):
+    s = m[q]
+    assert list(s) == ["min", "p01", "median", "mean", "p99", "max"], list(s)
+    assert s["min"] <= s["p01"] <= s["median"] <= s["p99"] <= s["max"] and s["min"] <= s["mean"] <= s["max"]
+' "$T/mc1.json"
+"$D" --batch $TOL --monte-carlo 300 --seed 6 --format json --set requirements.deploy_time_max=1.6s --set requirements.latch_speed_max=80deg/s >"$T/y.json" 2>&1
+pycheck "yield_is_the_fraction_passing_every_requirement_and_names_the_worst" '
+import json, sys
+m = json.load(open(sys.argv[1]))["monte_carlo"]
+f = m["requirement_fail_fraction"]
+assert 0 < m["yield"] < 1 and m["yield"] <= 1 - max(f.values()) + 1e-12, m
+assert m["most_failed_requirement"] == max(f, key=f.get)
+' "$T/y.json"
+"$D" --batch --summarize "$T/s0:100.csv" "$T/s200:300.csv" >/dev/null 2>"$T/err"; rc=$?
+check "summarising_with_a_range_missing_is_exit_2_naming_it" sh -c "[ $rc -eq 2 ] && grep -q 'sample 100 is missing' '$T/err'"
+"$D" --batch --summarize "$T/s0:100.csv" "$T/s0:100.csv" "$T/s100:200.csv" "$T/s200:300.csv" >/dev/null 2>"$T/err"; rc=$?
+check "summarising_overlapping_ranges_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'appears twice' '$T/err'"
+"$D" --batch $TOL --monte-carlo 10 --sample-range 5:20 >/dev/null 2>"$T/err"; rc=$?
+check "a_sample_range_beyond_n_is_exit_2" [ $rc -eq 2 ]
+"$D" --batch --monte-carlo 10 >/dev/null 2>"$T/err"; rc=$?
+check "monte_carlo_without_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no tolerances' '$T/err'"
+"$D" --batch --set tolerances.gearbox.efficiency=0.5 --monte-carlo 10 >/dev/null 2>"$T/err"; rc=$?
+check "a_band_leaving_the_range_is_exit_2_naming_the_tolerance" sh -c "[ $rc -eq 2 ] && grep -q 'tolerances.gearbox.efficiency (--set)' '$T/err'"
+exit 0
