@@ -35,6 +35,7 @@ run: bench_solvers bench_keys bench_sweep
 	./bench_sweep ../configs/default.cfg
 	$(MAKE) -C .. all
 	./bench_keys ../deploysim ../configs/default.cfg 200
+	./bench_keys -k s ../deploysim ../configs/default.cfg 200
 	./bench_keys ../deploysim ../configs/default.cfg 20 -- --set simulation.model=full
 
 clean:

@@ -9,7 +9,10 @@
  * redraw) and 'j'/'k' (move the cursor: redraw only), the peer that shows
  * what the terminal path itself costs.
  *
- *   usage: bench_keys PROGRAM DESIGN [PRESSES] [-- EXTRA ARGS...]
+ * With -k KEYS, KEYS are typed once before the measurement (-k s: with the
+ * sweep view shown, so that every +/- also recomputes its 150 runs).
+ *
+ *   usage: bench_keys [-k KEYS] PROGRAM DESIGN [PRESSES] [-- EXTRA ARGS...]
  */
 #define _DEFAULT_SOURCE
 #include <errno.h>
@@ -75,8 +78,15 @@ static void report(const char *what, double *v, size_t n, double *p95_out)
 
 int main(int argc, char **argv)
 {
+    const char *first = NULL;
+    if (argc > 2 && strcmp(argv[1], "-k") == 0) {
+        first = argv[2];
+        argv[2] = argv[0];
+        argv += 2;
+        argc -= 2;
+    }
     if (argc < 3) {
-        fprintf(stderr, "usage: %s PROGRAM DESIGN [PRESSES] [-- ARGS...]\n", argv[0]);
+        fprintf(stderr, "usage: %s [-k KEYS] PROGRAM DESIGN [PRESSES] [-- ARGS...]\n", argv[0]);
         return 2;
     }
     int presses = argc > 3 && strcmp(argv[3], "--") != 0 ? atoi(argv[3]) : 100;
@@ -110,6 +120,11 @@ int main(int argc, char **argv)
         kill(pid, SIGTERM);
         return 1;
     }
+    if (first && (write(fd, first, strlen(first)) != (ssize_t)strlen(first) || drain(fd, 5000, &bytes) < 0)) {
+        fprintf(stderr, "bench_keys: no update after %s\n", first);
+        kill(pid, SIGTERM);
+        return 1;
+    }
     double *rerun = calloc((size_t)presses, sizeof *rerun);
     double *redraw = calloc((size_t)presses, sizeof *redraw);
     size_t bytes_rerun = 0, bytes_redraw = 0;
@@ -137,7 +152,7 @@ int main(int argc, char **argv)
     double p_rerun, p_redraw;
     printf("key press -> finished screen update, 100x30 pty, %d presses each (%s", presses, argv[2]);
     for (int i = 2; i < na; i++) printf(" %s", args[i]);
-    printf(")\n");
+    printf(")%s%s\n", first ? ", after typing " : "", first ? first : "");
     report("+/- (rerun design + family, redraw)", rerun, (size_t)presses, &p_rerun);
     report("j/k (redraw only: the peer)", redraw, (size_t)presses, &p_redraw);
     printf("bytes per update: rerun %.0f, redraw %.0f\n", (double)bytes_rerun / presses,

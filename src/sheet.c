@@ -505,6 +505,20 @@ static int sweep_point(const study_point *pt, void *user)
     return 0;
 }
 
+typedef struct window_end {
+    const double *xs;
+    size_t n;
+    long last;              /* the last scan point where all pass, or -1 */
+} window_end;
+
+static int last_feasible(const study_point *pt, void *user)
+{
+    window_end *w = user;
+    if (pt->status == DS_OK && pt->reqs->all_pass)
+        w->last = (long)pt->index;
+    return 0;
+}
+
 ds_status sheet_sweep_update(sheet *s, diag *e)
 {
     sheet_sweep *sw = &s->sweep;
@@ -516,15 +530,22 @@ ds_status sheet_sweep_update(sheet *s, diag *e)
     sw->failed = 0;
     sw->nreq = study_requirements_count(&s->d);
     if (sw->nreq > 0) {
-        study_window *w = malloc(sizeof *w);
+        /* where the feasible values end: a coarse scan of 0 .. 10 kohm (40
+           runs, no refinement: the view needs a range, not an edge) */
         study_search srch;
-        diag we = { "" };
         study_search_default(&s->d, S_CIRCUIT_REXT, &srch);
-        srch.scan = 60;
-        if (w && study_design_window(&s->d, &srch, w, &we) == DS_OK && w->nwindows > 0 &&
-            w->to[w->nwindows - 1] < srch.to)
-            hi = fmax(2.0 * w->to[w->nwindows - 1], 1.1 * now);
-        free(w);
+        srch.scan = 40;
+        double xs[40];
+        for (size_t k = 0; k < srch.scan; k++)
+            xs[k] = study_search_point(&srch, k);
+        study_range r = { STUDY_RANGE_LIST, srch.scan, xs[0], xs[srch.scan - 1], 0.0, xs };
+        study_axis ax = { S_CIRCUIT_REXT, &r };
+        study_sweep_opts so = { 0.0, NULL, NULL, NULL, s->used == MODEL_FULL ? MODEL_REDUCED : s->used };
+        window_end we = { xs, srch.scan, -1 };
+        diag ce = { "" };
+        if (study_sweep(&s->d, &ax, 1, &so, last_feasible, &we, &ce) == DS_OK && we.last >= 0 &&
+            (size_t)we.last + 1 < srch.scan)
+            hi = fmax(2.0 * xs[we.last + 1], 1.1 * now);
     }
     if (hi > settings_table[S_CIRCUIT_REXT].max)
         hi = settings_table[S_CIRCUIT_REXT].max;
