@@ -144,8 +144,11 @@ static ds_status parse_within(const char *text, settings_id key, cli_options *o,
     *strchr(buf, ':') = ',';
     if (strchr(buf, ':'))
         return diag_fail(e, DS_ERR_INPUT, "--within %s: expected FROM:TO, e.g. --within 0:200", text);
-    if (study_range_parse(buf, settings_table[key].dim, &r, err, sizeof err) != 0)
-        return diag_fail(e, DS_ERR_INPUT, "--within %s", err);
+    if (study_range_parse(buf, settings_table[key].dim, &r, err, sizeof err) != 0) {
+        /* the reason without the rewritten text it quotes first */
+        const char *why = strstr(err, "\": ");
+        return diag_fail(e, DS_ERR_INPUT, "--within %s: %s", text, why ? why + 3 : err);
+    }
     o->within_from = r.list[0];
     o->within_to = r.list[1];
     ds_status s = DS_OK;

@@ -140,6 +140,21 @@ s = json.loads(open(sys.argv[1]).read())
 assert s["solved"]["key"] == "spring.stiffness" and 0.05 <= s["solved"]["value"] <= 1
 assert abs(s["deploy_time_s"] - 3) <= 3e-6
 ' "$T/sk.json"
+# peak current against the gear ratio rises (more back-EMF) then falls (the
+# panel is slowed to a crawl): two roots, each reproduced by a rerun
+"$D" --batch --solve peak_current=0.05A --for gearbox.ratio --format json >"$T/two.json" 2>&1
+pycheck "a_non_monotone_response_gives_every_root_and_each_reruns_to_1e-6" '
+import json, subprocess, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert len(rows) == 2, len(rows)
+n = [r["solved"]["value"] for r in rows]
+assert n[0] < n[1]
+for v in n:
+    out = subprocess.run([sys.argv[2], "--batch", "--set", "gearbox.ratio=%r" % v, "--format", "json"],
+                         stdout=subprocess.PIPE, check=True).stdout
+    i = json.loads(out)["peak_current_a"]
+    assert abs(i - 0.05) <= 1e-6 * 0.05, (v, i)
+' "$T/two.json" "$D"
 "$D" --batch --solve deploy_time=30s >/dev/null 2>"$T/err"; rc=$?
 check "an_unreachable_target_is_exit_2_naming_the_reachable_range" sh -c "[ $rc -eq 2 ] && grep -q 'not reachable' '$T/err' && grep -q 'ranges from .* (at 10000 ohm) to .* (at 0 ohm)' '$T/err'"
 "$D" --batch --solve deploy_tim=3s >/dev/null 2>"$T/err"; rc=$?
