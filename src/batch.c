@@ -20,6 +20,8 @@ typedef struct traj_ctx {
     FILE *fp;
     double r_ext;
     size_t *rows;   /* rows written over all runs */
+    size_t nswept;  /* --sweep keys: their values end each row */
+    double swept[STUDY_MAX_AXES];
 } traj_ctx;
 
 static int write_sample(double t, double th, double w, double i, void *user)
@@ -27,8 +29,14 @@ static int write_sample(double t, double th, double w, double i, void *user)
     traj_ctx *c = user;
     if (++*c->rows > (size_t)TRAJECTORY_ROWS_MAX)
         return 1;
-    fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g\n", c->r_ext, t, th / UNITS_DEG,
+    fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g", c->r_ext, t, th / UNITS_DEG,
             w / UNITS_DEG, i);
+    for (size_t k = 0; k < c->nswept; k++) {
+        char v[40];
+        units_format_roundtrip(c->swept[k], v, sizeof v);
+        fprintf(c->fp, ",%s", v);
+    }
+    fputc('\n', c->fp);
     return ferror(c->fp) ? 1 : 0;
 }
 
@@ -74,6 +82,8 @@ static int before_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
     c->tc->r_ext = pt->r_ext;
+    for (size_t k = 0; k < c->tc->nswept && k < pt->naxes; k++)
+        c->tc->swept[k] = pt->values[k];
     return 0;
 }
 
@@ -122,7 +132,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     study_window *win = NULL;
     study_search search;
     row_ctx rc;
-    traj_ctx tc = { NULL, 0.0, &rows };
+    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 } };
 
     memset(&rc, 0, sizeof rc);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
@@ -149,7 +159,12 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         have_traj = 1;
         tc.fp = traj.fp;
         guard_temp(traj.tmp);
-        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a\n", traj.fp);
+        /* with --sweep, the swept keys' values (SI) tell the runs apart */
+        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a", traj.fp);
+        for (size_t k = 0; k < o->n_sweeps; k++)
+            fprintf(traj.fp, ",%s.%s", settings_table[o->sweep_key[k]].group, settings_table[o->sweep_key[k]].name);
+        fputc('\n', traj.fp);
+        tc.nswept = o->n_sweeps;
     }
     if (o->export_path && (s = design_export(&d, o->export_path, o->force, &e)) != DS_OK)
         goto fail;

@@ -93,11 +93,13 @@ static void rb_num(rowbuf *r, double v)
     rb_mem(r, t, fmtnum_g10(v, t));
 }
 
-/* %.17g: values that must read back exactly (swept and solved values) */
+/* values that must read back exactly (swept and solved values): the
+ * shorter of %.15g and %.17g that does */
 static void rb_exact(rowbuf *r, double v)
 {
     char t[40];
-    rb_mem(r, t, (size_t)snprintf(t, sizeof t, "%.17g", v));
+    units_format_roundtrip(v, t, sizeof t);
+    rb_str(r, t);
 }
 
 static void rb_size(rowbuf *r, size_t v)
@@ -504,10 +506,18 @@ void report_window(FILE *out, report_format f, const study_window *w, const stud
     case REPORT_JSON:
         fprintf(out, "{\"key\":\"%s\",\"windows\":[", name);
         for (size_t j = 0; j < w->nwindows; j++)
-            fprintf(out, "%s[%.17g,%.17g]", j ? "," : "", w->from[j], w->to[j]);
+        {
+            char a[40], b[40];
+            units_format_roundtrip(w->from[j], a, sizeof a);
+            units_format_roundtrip(w->to[j], b, sizeof b);
+            fprintf(out, "%s[%s,%s]", j ? "," : "", a, b);
+        }
         fputc(']', out);
-        if (isfinite(w->recommended))
-            fprintf(out, ",\"recommended\":%.17g", w->recommended);
+        if (isfinite(w->recommended)) {
+            char a[40];
+            units_format_roundtrip(w->recommended, a, sizeof a);
+            fprintf(out, ",\"recommended\":%s", a);
+        }
         else
             fputs(",\"recommended\":null", out);
         if (isfinite(w->min_margin_rel))
