@@ -121,7 +121,8 @@ ds_status sheet_set_value(sheet *s, settings_id id, double si, diag *e);
 /* Solve for R_ext: TARGET as typed ("deploy_time=8s"); on success R_ext
  * is set to the answer (the root nearest the present R_ext when there are
  * several) as one undo step and MSG says what was done; otherwise nothing
- * changes and E says why (the reachable range when it is out of reach). */
+ * changes and E says why (the reachable range when it is out of reach).
+ * A design on the full model is solved on the reduced one (MSG says so). */
 ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag *e);
 
 /* The requirement of row ROW (a ROW_REQUIREMENT), or NULL when the design

@@ -460,7 +460,22 @@ ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag 
     if (!sol)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     study_search_default(&s->d, S_CIRCUIT_REXT, &srch);
-    ds_status st = study_solve(&s->d, &t, &srch, sol, e);
+    /* the full model is stiff: 200 runs of it would freeze the screen for
+       seconds, so the search runs the reduced model (L -> 0) and says so */
+    int reduced = s->used == MODEL_FULL;
+    design *dd = &s->d, *copy = NULL;
+    if (reduced) {
+        copy = malloc(sizeof *copy);
+        if (!copy) {
+            free(sol);
+            return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        }
+        *copy = s->d;
+        snprintf(copy->text[S_SIM_MODEL], sizeof copy->text[S_SIM_MODEL], "reduced");
+        dd = copy;
+    }
+    ds_status st = study_solve(dd, &t, &srch, sol, e);
+    free(copy);
     if (st == DS_OK && sol->nroots == 0) {
         study_solution_explain(sol, &t, &srch, err, sizeof err);
         st = diag_fail(e, DS_ERR_INPUT, "%s", err);
@@ -480,7 +495,8 @@ ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag 
     free(sol);
     if ((st = sheet_set_value(s, S_CIRCUIT_REXT, x, e)) != DS_OK)
         return st;
-    snprintf(msg, len, "R_ext %.6g ohm gives %s = %.6g %s%s", x, study_quantity_name(t.q), t.value / f, u,
+    snprintf(msg, len, "R_ext %.6g ohm gives %s = %.6g %s%s%s", x, study_quantity_name(t.q), t.value / f, u,
+             reduced ? " in the reduced model" : "",
              nroots > 1 ? " (the root nearest the old R_ext; there are others)" : "");
     return DS_OK;
 }

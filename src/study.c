@@ -189,15 +189,25 @@ static int parse_item(const char *item, const char *unit, units_dim dim, double 
     return 0;
 }
 
+static int parse_range(char *buf, const char *text, units_dim dim, study_range *r, char *err, size_t len);
+
 int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len)
 {
-    char buf[4096];
     memset(r, 0, sizeof *r);
-    if (strlen(text) >= sizeof buf) {
-        snprintf(err, len, "range too long (more than %zu characters)", sizeof buf - 1);
+    char *buf = malloc(strlen(text) + 1);
+    if (!buf) {
+        snprintf(err, len, "out of memory");
         return -1;
     }
-    snprintf(buf, sizeof buf, "%s", text);
+    strcpy(buf, text);
+    int rc = parse_range(buf, text, dim, r, err, len);
+    free(buf);
+    return rc;
+}
+
+/* study_range_parse on BUF, a copy of TEXT that it may cut up. */
+static int parse_range(char *buf, const char *text, units_dim dim, study_range *r, char *err, size_t len)
+{
     char *s = trim(buf);
     if (!s[0]) {
         snprintf(err, len, "an empty range (give e.g. 0,10,20 or 0:100:0.5 or 1:1000*40)");

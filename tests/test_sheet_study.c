@@ -86,6 +86,24 @@ static void the_solve_key_sets_rext_as_one_undo_step(void **state)
     sheet_free(s);
 }
 
+static void a_full_model_design_is_solved_on_the_reduced_model(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char msg[256];
+    assert_int_equal(sheet_edit(s, S_SIM_MODEL, "full", &e), DS_OK);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    assert_int_equal(s->used, MODEL_FULL);
+    assert_int_equal(sheet_solve(s, "deploy_time=5s", msg, sizeof msg, &e), DS_OK);
+    assert_non_null(strstr(msg, "reduced model"));
+    assert_string_equal(s->d.text[S_SIM_MODEL], "full"); /* the design keeps its model */
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    /* L/R_tot is microseconds against seconds: the models agree closely */
+    assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-3);
+    sheet_free(s);
+}
+
 static void an_unreachable_target_changes_nothing_and_says_why(void **state)
 {
     (void)state;
@@ -163,6 +181,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(requirement_rows_show_the_margin_of_the_current_run),
         cmocka_unit_test(the_solve_key_sets_rext_as_one_undo_step),
+        cmocka_unit_test(a_full_model_design_is_solved_on_the_reduced_model),
         cmocka_unit_test(an_unreachable_target_changes_nothing_and_says_why),
         cmocka_unit_test(the_sweep_view_data_follow_the_design),
         cmocka_unit_test(the_sweep_view_draws_limits_feasible_band_and_current_design),
