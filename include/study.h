@@ -146,6 +146,11 @@ typedef struct study_sweep_opts {
     model_kind kind;            /* MODEL_AUTO (simulation.model) or forced   */
 } study_sweep_opts;
 
+/* Whether every point of the grid gives a valid design (the cross-key
+ * rules: latch beyond start, R + R_ext > 0), checked at the grid's corners
+ * and every list value; study_sweep checks it too, before its first run. */
+ds_status study_sweep_check(const design *d, const study_axis *axes, size_t naxes, diag *e);
+
 /* Run D at every point of the grid of AXES (the first axis outermost),
  * calling FN after each run.  Memory is one design copy whatever the count.
  * A solver failure is a point with status DS_ERR_SOLVER, not an error; an

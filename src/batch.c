@@ -147,6 +147,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         if (o->n_sweeps > 0)
             swept[nswept++] = S_CIRCUIT_REXT;
     }
+    if ((s = study_sweep_check(&d, axes, naxes, &e)) != DS_OK)
+        goto fail;
     if (o->trajectory) {
         if (o->export_path && strcmp(o->export_path, o->trajectory) == 0) {
             s = diag_fail(&e, DS_ERR_INPUT, "--export and --trajectory name the same file (%s)",

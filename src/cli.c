@@ -277,6 +277,9 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     if (o->export_path && (o->n_sweeps > 0 || o->solve || o->design_window))
         return diag_fail(e, DS_ERR_INPUT, "--export writes one design: not with --sweep, --solve or "
                          "--design-window");
+    for (size_t k = 0; k < o->n_sweeps; k++)
+        if (o->sweep_key[k] == S_CIRCUIT_REXT && o->n_rext > 0)
+            return diag_fail(e, DS_ERR_INPUT, "--sweep circuit.external_resistance and --rext: give R_ext once");
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",

@@ -439,7 +439,7 @@ static void ctx_free(evalctx *c)
     c->work = NULL;
 }
 
-static ds_status set_key(design *w, settings_id key, double x, int validate, diag *e)
+static ds_status set_key(design *w, settings_id key, double x, int validate, const char *origin, diag *e)
 {
     ds_status st;
     if (key == S_CIRCUIT_REXT && x >= 0 && x <= settings_table[key].max) {
@@ -447,7 +447,7 @@ static ds_status set_key(design *w, settings_id key, double x, int validate, dia
         w->given[key] = 1;
         return DS_OK;
     }
-    if ((st = design_set_value(w, key, x, "the study", e)) != DS_OK)
+    if ((st = design_set_value(w, key, x, origin, e)) != DS_OK)
         return st;
     if (validate && (st = design_validate(w, e)) != DS_OK)
         return st;
@@ -458,7 +458,7 @@ static ds_status set_key(design *w, settings_id key, double x, int validate, dia
 static ds_status ctx_run(evalctx *c, double x, model_result *r, study_reqs *q, diag *e)
 {
     model_params p;
-    ds_status st = set_key(c->work, c->key, x, c->validate, e);
+    ds_status st = set_key(c->work, c->key, x, c->validate, "the search", e);
     if (st != DS_OK)
         return st;
     if ((st = model_params_from_design(c->work, design_get(c->work, S_CIRCUIT_REXT), MODEL_AUTO, &p, e)) != DS_OK)
@@ -485,6 +485,59 @@ ds_status study_run_at(const design *d, settings_id key, double x, model_result 
 
 /* ---- sweeps ----------------------------------------------------------------- */
 
+/* The values of an axis worth checking: both ends of a range, every value
+ * of a list. */
+static size_t corner_count(const study_range *r)
+{
+    return r->kind == STUDY_RANGE_LIST ? r->n : (r->n > 1 ? 2 : 1);
+}
+
+static double corner_value(const study_range *r, size_t k)
+{
+    return r->kind == STUDY_RANGE_LIST ? r->list[k] : study_range_value(r, k == 0 ? 0 : r->n - 1);
+}
+
+static ds_status check_corners(const design *d, design *w, const study_axis *axes, size_t naxes, diag *e)
+{
+    int any = 0;
+    for (size_t a = 0; a < naxes; a++)
+        any |= axes[a].key != S_CIRCUIT_REXT;
+    if (!any)
+        return DS_OK;
+    size_t idx[STUDY_MAX_AXES] = { 0 }, total = 1;
+    for (size_t a = 0; a < naxes; a++) {
+        size_t c = corner_count(axes[a].range);
+        if (total > 100000 / c)
+            return DS_OK; /* long lists on several axes: checked as they run */
+        total *= c;
+    }
+    for (size_t i = 0; i < total; i++) {
+        ds_status st;
+        *w = *d;
+        for (size_t a = 0; a < naxes; a++)
+            if ((st = set_key(w, axes[a].key, corner_value(axes[a].range, idx[a]), 0, "the sweep", e)) != DS_OK)
+                return st;
+        if ((st = design_validate(w, e)) != DS_OK)
+            return st;
+        for (size_t a = naxes; a-- > 0;) {
+            if (++idx[a] < corner_count(axes[a].range))
+                break;
+            idx[a] = 0;
+        }
+    }
+    return DS_OK;
+}
+
+ds_status study_sweep_check(const design *d, const study_axis *axes, size_t naxes, diag *e)
+{
+    design *w = malloc(sizeof *w);
+    if (!w)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    ds_status st = check_corners(d, w, axes, naxes, e);
+    free(w);
+    return st;
+}
+
 ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
                       const study_sweep_opts *opts, study_point_fn fn, void *user, diag *e)
 {
@@ -507,6 +560,13 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
     design *w = malloc(sizeof *w);
     if (!w)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    /* the cross-key rules (latch beyond start, R + R_ext > 0) are monotone
+       in each value: checking every corner of the grid (each list value)
+       finds a bad point before any row is written */
+    if ((st = check_corners(d, w, axes, naxes, e)) != DS_OK) {
+        free(w);
+        return st;
+    }
     *w = *d;
     study_point pt;
     model_result res;
@@ -521,7 +581,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             if (i > 0 && v == pt.values[a])
                 continue;
             pt.values[a] = v;
-            if ((st = set_key(w, axes[a].key, v, 0, e)) != DS_OK)
+            if ((st = set_key(w, axes[a].key, v, 0, "the sweep", e)) != DS_OK)
                 goto done;
         }
         if (validate && (st = design_validate(w, e)) != DS_OK)

@@ -110,6 +110,10 @@ assert abs(float(rows[-1]["spring.stiffness"]) - 0.3) < 1e-15
 check "sweep_of_an_unknown_key_suggests_one" sh -c "[ $rc -eq 2 ] && grep -q 'did you mean spring.stiffness' '$T/err'"
 "$D" --batch --sweep gearbox.efficiency=0.5:1.5:0.5 >/dev/null 2>"$T/err"; rc=$?
 check "sweep_out_of_the_keys_range_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'out of range' '$T/err'"
+"$D" --batch --sweep "deployment.latch_angle=-10:90:50 deg" --format csv >"$T/out" 2>"$T/err"; rc=$?
+check "a_sweep_point_breaking_a_cross_key_rule_is_exit_2_before_any_row" sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q 'latch_angle (-10 deg, the sweep) must be beyond' '$T/err'"
+"$D" --batch --sweep circuit.external_resistance=0,1 --rext 5 >/dev/null 2>"$T/err"; rc=$?
+check "rext_given_twice_is_a_usage_error" sh -c "[ $rc -eq 2 ] && grep -q 'give R_ext once' '$T/err'"
 "$D" --batch --sweep spring.stiffness=0.1,0.2 --export "$T/x.cfg" >/dev/null 2>&1; rc=$?
 check "export_with_a_sweep_is_a_usage_error" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/x.cfg' ]"
 
