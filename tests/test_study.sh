@@ -11,12 +11,38 @@ ok() { n=$((n + 1)); echo "ok $n - $1"; }
 no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
 check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
 pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
+# Checks that need nothing from each other are queued and run at the end in
+# one Python process (each interpreter start costs more than the check).
+mkdir -p "$T/q"
+pyq() {
+    qd="$T/q/$(printf '%03d' "$(ls "$T/q" | wc -l)")"; mkdir -p "$qd"
+    printf '%s' "$1" >"$qd/name"; printf '%s' "$2" >"$qd/code.py"; shift 2
+    for a in "$@"; do printf '%s\n' "$a"; done >"$qd/args"
+}
+run_queue() {
+    python3 - "$T/q" "$n" <<'PY'
+import os, sys, traceback
+q, n = sys.argv[1], int(sys.argv[2])
+for d in sorted(os.listdir(q)):
+    p = os.path.join(q, d)
+    name = open(os.path.join(p, "name")).read()
+    code = open(os.path.join(p, "code.py")).read()
+    sys.argv = ["check"] + open(os.path.join(p, "args")).read().splitlines()
+    n += 1
+    try:
+        exec(compile(code, name, "exec"), {"__name__": "__check__"})
+        print("ok %d - %s" % (n, name))
+    except BaseException:
+        print("not ok %d - %s" % (n, name))
+        print("#   " + traceback.format_exc().rstrip().replace("\n", "\n#   "))
+PY
+}
 
 REQ="--set requirements.deploy_time_max=20s --set requirements.latch_speed_max=5deg/s --set requirements.peak_current_max=0.2A"
 # -- requirements ---------------------------------------------------------------
 "$D" --batch $REQ --rext 0,50 --format json >"$T/req.json" 2>"$T/err"; rc=$?
 check "a_failed_requirement_is_a_result_exit_0" [ $rc -eq 0 ]
-pycheck "requirements_json_has_limit_value_margins_and_pass_in_si" '
+pyq "requirements_json_has_limit_value_margins_and_pass_in_si" '
 import json, sys, math
 rows = [json.loads(l) for l in open(sys.argv[1])]
 for r in rows:
@@ -35,7 +61,7 @@ a, b = rows
 assert {x["name"]: x["pass"] for x in b["requirements"]}["latch_speed_max"] is False
 ' "$T/req.json"
 "$D" --batch $REQ --set panel.hinge_friction_torque="0.5 N m" --format json >"$T/stall.json" 2>&1
-pycheck "a_panel_that_does_not_latch_fails_the_time_and_speed_requirements" '
+pyq "a_panel_that_does_not_latch_fails_the_time_and_speed_requirements" '
 import json, sys
 r = json.loads(open(sys.argv[1]).read())
 q = {x["name"]: x for x in r["requirements"]}
@@ -45,7 +71,7 @@ assert q["latch_speed_max"]["pass"] is False
 assert q["peak_current_max"]["pass"] is True
 ' "$T/stall.json"
 "$D" --batch $REQ --rext 0,50 --format csv >"$T/req.csv" 2>&1
-pycheck "csv_gets_requirement_columns" '
+pyq "csv_gets_requirement_columns" '
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert rows[0]["deploy_time_max_limit"] == "20" and rows[1]["latch_speed_max_pass"] == "false"
@@ -64,7 +90,7 @@ check "a_requirement_in_the_wrong_unit_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -
 "$D" --batch --rext 0:100:0.5 --format csv >"$T/r.csv" 2>&1
 check "rext_step_range_is_inclusive_of_its_end" sh -c "[ \$(wc -l <'$T/r.csv') -eq 202 ] && tail -1 '$T/r.csv' | grep -q '^100,'"
 "$D" --batch --rext 1:1000*40 --format json >"$T/log.json" 2>&1
-pycheck "rext_log_range_gives_count_values_spaced_in_log" '
+pyq "rext_log_range_gives_count_values_spaced_in_log" '
 import json, sys
 x = [json.loads(l)["r_ext_ohm"] for l in open(sys.argv[1])]
 assert len(x) == 40 and x[0] == 1 and x[-1] == 1000
@@ -89,7 +115,7 @@ assert big - small < 2048, (small, big)
 
 # -- sweeps ------------------------------------------------------------------------
 "$D" --batch --sweep 'spring.stiffness=0.1,0.15 N m/rad' --rext 0,50 --format json >"$T/grid.json" 2>"$T/err"; rc=$?
-pycheck "sweep_and_rext_make_a_grid_and_rows_name_the_swept_keys" '
+pyq "sweep_and_rext_make_a_grid_and_rows_name_the_swept_keys" '
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 assert [(r["sweep"]["spring.stiffness"], r["sweep"]["circuit.external_resistance"]) for r in rows] == \
@@ -99,7 +125,7 @@ assert all(r["r_ext_ohm"] == r["sweep"]["circuit.external_resistance"] for r in 
 assert rows[2]["deploy_time_s"] < rows[0]["deploy_time_s"]
 ' "$T/grid.json"
 "$D" --batch --sweep spring.stiffness=0.05:0.3:0.05N*m/rad --sweep gearbox.efficiency=50:100:25% --format csv >"$T/g2.csv" 2>&1
-pycheck "two_sweeps_with_units_attached_give_the_grid_in_csv" '
+pyq "two_sweeps_with_units_attached_give_the_grid_in_csv" '
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 assert len(rows) == 18, len(rows)
@@ -121,7 +147,7 @@ check "export_with_a_sweep_is_a_usage_error" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/
 "$D" --batch --solve deploy_time=10s --format json >"$T/solve.json" 2>"$T/err"; rc=$?
 r=$(python3 -c 'import json,sys; print(repr(json.loads(open(sys.argv[1]).read())["solved"]["value"]))' "$T/solve.json" 2>/dev/null)
 "$D" --batch --rext "$r" --format json >"$T/rerun.json" 2>&1
-pycheck "solved_rext_rerun_in_batch_meets_the_target_to_1e-6" '
+pyq "solved_rext_rerun_in_batch_meets_the_target_to_1e-6" '
 import json, sys
 s = json.loads(open(sys.argv[1]).read()); r = json.loads(open(sys.argv[2]).read())
 assert s["solved"]["key"] == "circuit.external_resistance" and s["solved"]["target"] == 10
@@ -132,13 +158,13 @@ assert abs(s["solved"]["residual"]) <= 1e-6 * 10
 "$D" --batch --solve latch_energy=2mJ --format json >"$T/se.json" 2>&1
 r=$(python3 -c 'import json,sys; print(repr(json.loads(open(sys.argv[1]).read())["solved"]["value"]))' "$T/se.json" 2>/dev/null)
 "$D" --batch --rext "$r" --format json >"$T/rerun2.json" 2>&1
-pycheck "a_latch_energy_target_reruns_to_1e-6" '
+pyq "a_latch_energy_target_reruns_to_1e-6" '
 import json, sys
 r = json.loads(open(sys.argv[1]).read())
 assert abs(r["latch_kinetic_energy_j"] - 2e-3) <= 1e-6 * 2e-3, r["latch_kinetic_energy_j"]
 ' "$T/rerun2.json"
 "$D" --batch --solve deploy_time=3s --for spring.stiffness --within 0.05:1N*m/rad --format json >"$T/sk.json" 2>&1
-pycheck "solve_for_another_key_within_a_range" '
+pyq "solve_for_another_key_within_a_range" '
 import json, sys
 s = json.loads(open(sys.argv[1]).read())
 assert s["solved"]["key"] == "spring.stiffness" and 0.05 <= s["solved"]["value"] <= 1
@@ -147,7 +173,7 @@ assert abs(s["deploy_time_s"] - 3) <= 3e-6
 # peak current against the gear ratio rises (more back-EMF) then falls (the
 # panel is slowed to a crawl): two roots, each reproduced by a rerun
 "$D" --batch --solve peak_current=0.05A --for gearbox.ratio --format json >"$T/two.json" 2>&1
-pycheck "a_non_monotone_response_gives_every_root_and_each_reruns_to_1e-6" '
+pyq "a_non_monotone_response_gives_every_root_and_each_reruns_to_1e-6" '
 import json, subprocess, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 assert len(rows) == 2, len(rows)
@@ -183,7 +209,7 @@ print(repr(a), repr(b), file=open(sys.argv[2], "w"))
 ' "$T/win.json" "$T/edges"
 set -- $(cat "$T/edges" 2>/dev/null)
 "$D" --batch $W --rext "$1,$2" --format json >"$T/edges.json" 2>&1
-pycheck "design_window_edges_are_where_a_margin_crosses_zero" '
+pyq "design_window_edges_are_where_a_margin_crosses_zero" '
 import json, sys
 a, b = [json.loads(l) for l in open(sys.argv[1])]
 qa = {x["name"]: x for x in a["requirements"]}; qb = {x["name"]: x for x in b["requirements"]}
@@ -194,4 +220,5 @@ assert abs(b["latch_speed_deg_s"] - 10) <= 1e-6 * 10 and qb["latch_speed_max"]["
 check "an_empty_window_says_which_requirement_excludes_what" sh -c "[ $rc -eq 0 ] && grep -q '\"windows\":\[\]' '$T/none.json' && grep -q 'deploy_time_max fails on 0 ohm' '$T/err' && grep -q 'latch_speed_max fails on' '$T/err'"
 "$D" --batch --design-window >/dev/null 2>"$T/err"; rc=$?
 check "a_design_window_without_requirements_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no requirement' '$T/err'"
+run_queue
 exit 0
