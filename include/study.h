@@ -241,6 +241,11 @@ ds_status study_design_window(const design *d, const study_search *s, study_wind
  * requirement: deploy_time_max fails on 0 .. 3.2 ohm; ..." */
 void study_window_explain(const study_window *w, const study_search *s, char *buf, size_t len);
 
+/* Run design D as it is (its own R_ext and model) and judge it against
+ * its requirements (REQS may be NULL): for callers that build their own
+ * variants of a design (named cases, Monte Carlo samples, a fit). */
+ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e);
+
 /* Run D with KEY at SI value X (R_ext or any numeric key): the building
  * block of the searches, for callers that rerun at a found value. */
 ds_status study_run_at(const design *d, settings_id key, double x, model_result *r,

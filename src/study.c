@@ -455,19 +455,26 @@ static ds_status set_key(design *w, settings_id key, double x, int validate, con
 }
 
 /* Run at X; DS_ERR_SOLVER is a failed point (message in E). */
+
 static ds_status ctx_run(evalctx *c, double x, model_result *r, study_reqs *q, diag *e)
 {
-    model_params p;
     ds_status st = set_key(c->work, c->key, x, c->validate, "the search", e);
     if (st != DS_OK)
         return st;
-    if ((st = model_params_from_design(c->work, design_get(c->work, S_CIRCUIT_REXT), MODEL_AUTO, &p, e)) != DS_OK)
-        return st;
     c->runs++;
+    return study_run(c->work, r, q, e);
+}
+
+ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e)
+{
+    model_params p;
+    ds_status st = model_params_from_design(d, design_get(d, S_CIRCUIT_REXT), MODEL_AUTO, &p, e);
+    if (st != DS_OK)
+        return st;
     if ((st = model_run(&p, r, 0.0, NULL, NULL, e)) != DS_OK)
         return st;
-    if (q)
-        study_requirements_eval(c->work, r, q);
+    if (reqs)
+        study_requirements_eval(d, r, reqs);
     return DS_OK;
 }
 
