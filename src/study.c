@@ -455,7 +455,6 @@ static ds_status set_key(design *w, settings_id key, double x, int validate, con
 }
 
 /* Run at X; DS_ERR_SOLVER is a failed point (message in E). */
-
 static ds_status ctx_run(evalctx *c, double x, model_result *r, study_reqs *q, diag *e)
 {
     ds_status st = set_key(c->work, c->key, x, c->validate, "the search", e);
