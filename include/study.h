@@ -146,6 +146,11 @@ typedef struct study_sweep_opts {
     model_kind kind;            /* MODEL_AUTO (simulation.model) or forced   */
 } study_sweep_opts;
 
+/* Whether every point of the grid gives a valid design (the cross-key
+ * rules: latch beyond start, R + R_ext > 0), checked at the grid's corners
+ * and every list value; study_sweep checks it too, before its first run. */
+ds_status study_sweep_check(const design *d, const study_axis *axes, size_t naxes, diag *e);
+
 /* Run D at every point of the grid of AXES (the first axis outermost),
  * calling FN after each run.  Memory is one design copy whatever the count.
  * A solver failure is a point with status DS_ERR_SOLVER, not an error; an
@@ -235,6 +240,11 @@ ds_status study_design_window(const design *d, const study_search *s, study_wind
 /* "no circuit.external_resistance in 0 .. 10000 ohm meets every
  * requirement: deploy_time_max fails on 0 .. 3.2 ohm; ..." */
 void study_window_explain(const study_window *w, const study_search *s, char *buf, size_t len);
+
+/* Run design D as it is (its own R_ext and model) and judge it against
+ * its requirements (REQS may be NULL): for callers that build their own
+ * variants of a design (named cases, Monte Carlo samples, a fit). */
+ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e);
 
 /* Run D with KEY at SI value X (R_ext or any numeric key): the building
  * block of the searches, for callers that rerun at a found value. */

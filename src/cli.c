@@ -158,8 +158,11 @@ static ds_status parse_within(const char *text, settings_id key, cli_options *o,
     *strchr(buf, ':') = ',';
     if (strchr(buf, ':'))
         return diag_fail(e, DS_ERR_INPUT, "--within %s: expected FROM:TO, e.g. --within 0:200", text);
-    if (study_range_parse(buf, settings_table[key].dim, &r, err, sizeof err) != 0)
-        return diag_fail(e, DS_ERR_INPUT, "--within %s", err);
+    if (study_range_parse(buf, settings_table[key].dim, &r, err, sizeof err) != 0) {
+        /* the reason without the rewritten text it quotes first */
+        const char *why = strstr(err, "\": ");
+        return diag_fail(e, DS_ERR_INPUT, "--within %s: %s", text, why ? why + 3 : err);
+    }
     o->within_from = r.list[0];
     o->within_to = r.list[1];
     ds_status s = DS_OK;
@@ -368,6 +371,9 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     if (o->export_path && (o->n_sweeps > 0 || o->solve || o->design_window))
         return diag_fail(e, DS_ERR_INPUT, "--export writes one design: not with --sweep, --solve or "
                          "--design-window");
+    for (size_t k = 0; k < o->n_sweeps; k++)
+        if (o->sweep_key[k] == S_CIRCUIT_REXT && o->n_rext > 0)
+            return diag_fail(e, DS_ERR_INPUT, "--sweep circuit.external_resistance and --rext: give R_ext once");
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",
