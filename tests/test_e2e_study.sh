@@ -22,8 +22,9 @@ wait_for() {
     done
     return 1
 }
+# at the motor's reference temperature (22 C): R and k as the sheet prints them
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
-    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set requirements.deploy_time_max=8s --set requirements.latch_speed_max=10deg/s; sleep 30"
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set requirements.deploy_time_max=8s --set requirements.latch_speed_max=10deg/s --set environment.temperature=22C; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" End
 if wait_for '✗latch_speed_max' && grep -q '✓deploy_time_max' "$T/screen"; then
