@@ -17,7 +17,7 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys bench_sweep
+all: bench_solvers bench_keys bench_sweep bench_mc
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
@@ -27,16 +27,21 @@ bench_sweep: bench_sweep.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_sweep.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm
 
+bench_mc: bench_mc.c gsl_peer.h $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_mc.c $(CORE_SRC) \
+	    $(DEPS_LIBS) -lm -pthread
+
 bench_keys: bench_keys.c
 	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
 
-run: bench_solvers bench_keys bench_sweep
+run: bench_solvers bench_keys bench_sweep bench_mc
 	./bench_solvers
 	./bench_sweep ../configs/default.cfg
+	./bench_mc ../configs/default.cfg
 	$(MAKE) -C .. all
 	./bench_keys ../deploysim ../configs/default.cfg 200
 	./bench_keys -k s ../deploysim ../configs/default.cfg 200
 	./bench_keys ../deploysim ../configs/default.cfg 20 -- --set simulation.model=full
 
 clean:
-	rm -f bench_solvers bench_keys bench_sweep
+	rm -f bench_solvers bench_keys bench_sweep bench_mc
