@@ -101,6 +101,11 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
 #endif
     ;
 
+/* Keys C (overlay the named cases) and W (worst case and a quick Monte
+ * Carlo into the results): src/ui_cases.c. */
+unsigned ui_key_cases_overlay(ui_app *app, int key);
+unsigned ui_key_tolerance(ui_app *app, int key);
+
 /* The sweep view (key s): deployment time and latch speed against R_ext
  * from app->sh.sweep, drawn into the whole grid G (src/ui_sweep.c).
  * Returns a plot code (PLOT_OK). */

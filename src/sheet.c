@@ -27,6 +27,7 @@ static void build_rows(sheet *s)
     for (int i = 0; i < RES_COUNT; i++)
         s->rows[s->nrows++] = (sheet_row){ ROW_RESULT, i, NULL };
     append_requirement_rows(s);
+    sheet_tol_append_rows(s);
 }
 
 static int same_values(const design *a, const design *b)
@@ -286,6 +287,7 @@ static ds_status sheet_after_rerun(sheet *s, diag *e);
 
 ds_status sheet_rerun(sheet *s, diag *e)
 {
+    s->tol.valid = 0;
     model_params p;
     double r_ext = design_get(&s->d, S_CIRCUIT_REXT);
     ds_status st = model_params_from_design(&s->d, r_ext, MODEL_AUTO, &p, e);
@@ -295,6 +297,12 @@ ds_status sheet_rerun(sheet *s, diag *e)
     s->used = p.used;
     s->warnings.n = 0;
     design_physics_warnings(&s->d, &s->warnings);
+    if (s->family_cases) {
+        /* the named cases overlaid instead of the R_ext family */
+        if ((st = sheet_rerun_cases(s, e)) != DS_OK)
+            return st;
+        return sheet_after_rerun(s, e);
+    }
     s->cases[0].r_ext = r_ext;
     s->ncases = 1;
     for (size_t k = 0; k < s->nfamily; k++)
@@ -371,6 +379,9 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         }
         return;
     }
+    case ROW_TOLERANCE:
+        sheet_tol_row_text(s, row->id, label, llen, value, vlen, unit, ulen);
+        return;
     case ROW_REQUIREMENT: {
         const settings_info *in = &settings_table[row->id];
         const study_req *q = sheet_requirement(s, row);

@@ -376,7 +376,10 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
         return;
     /* each plot's series, in display units, once for both passes */
     for (size_t k = 0; k < n; k++)
-        snprintf(labels[k], sizeof labels[k], "%g %s", s->cases[k].r_ext, G(app)->ohm);
+        if (s->family_cases)
+            snprintf(labels[k], sizeof labels[k], "%s", s->case_label[k]);
+        else
+            snprintf(labels[k], sizeof labels[k], "%g %s", s->cases[k].r_ext, G(app)->ohm);
     for (int pk = 0; pk < nplots; pk++) {
         for (size_t k = 0; k < n; k++) {
             const model_case *c = &s->cases[k];

@@ -436,6 +436,8 @@ const ui_key ui_keys[] = {
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
     { 's', "s", "sweep view: deployment time and latch speed against R_ext, limits, feasible band", key_sweep_view },
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
+    { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_key_cases_overlay },
+    { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops", ui_key_tolerance },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
