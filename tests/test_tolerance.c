@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "montecarlo.h"
+#include "sheet.h"
 #include "tolerance.h"
 
 static design load_default(const char *extra)
@@ -292,6 +293,41 @@ static void summary_percentiles_follow_linear_interpolation(void **state)
     assert_true(isnan(s.latch_speed_deg_s.mean));
 }
 
+static void the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table(void **state)
+{
+    (void)state;
+    design d = load_default("environment = { temperature = \"-40 C\"; };\n"
+                            "motor = { magnet_tempco = \"-0.1 %/K\"; };\n"
+                            "cases = { hot = { environment = { temperature = \"+85 C\"; }; }; };\n");
+    static sheet s;
+    diag e = { "" };
+    char label[128], value[64], unit[32];
+    assert_int_equal(sheet_init(&s, &d, "t.cfg", &e), DS_OK);
+    assert_int_equal(sheet_rerun(&s, &e), DS_OK);
+    sheet_row r = { ROW_DERIVED, DER_R_T, NULL };
+    sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
+    assert_rel(strtod(value, NULL), 4.09 * (1 + 0.00393 * (-40.0 - 22.0)), 1e-5);
+    r.id = DER_K_T;
+    sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
+    assert_rel(strtod(value, NULL), 16.0 * (1 - 0.001 * (-40.0 - 22.0)), 1e-5);
+    assert_string_equal(unit, "mNm/A");
+    /* the cases overlay: nominal and hot at the present R_ext */
+    s.family_cases = 1;
+    assert_int_equal(sheet_rerun(&s, &e), DS_OK);
+    assert_int_equal(s.ncases, 2);
+    assert_string_equal(s.case_label[1], "hot");
+    assert_true(s.cases[1].result.deploy_time < s.cases[0].result.deploy_time);
+    /* W without tolerances says so; with them the table fills */
+    assert_int_equal(sheet_tol_run(&s, NULL, NULL, &e), DS_ERR_INPUT);
+    assert_int_equal(design_set_assignment(&s.d, "tolerances.spring.stiffness=10 %", &e), DS_OK);
+    assert_int_equal(sheet_tol_run(&s, NULL, NULL, &e), DS_OK);
+    r = (sheet_row){ ROW_TOLERANCE, TOLROW_LONGEST, NULL };
+    sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
+    assert_string_equal(label, "longest deployment (nominal)"); /* -40 C is the nominal here */
+    assert_rel(strtod(value, NULL), s.tol.worst.w[TOL_LONGEST_TIME].result.deploy_time, 1e-4);
+    sheet_free(&s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -303,6 +339,7 @@ int main(void)
         cmocka_unit_test(same_seed_gives_the_same_samples_for_any_thread_count_and_split),
         cmocka_unit_test(draws_are_uniform_or_truncated_normal_within_the_band),
         cmocka_unit_test(summary_percentiles_follow_linear_interpolation),
+        cmocka_unit_test(the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
