@@ -67,8 +67,15 @@ int ui_sweep_render(const ui_app *app, plot_grid *g)
         pn[1].y[k] = sw->latch_speed[k] * pn[1].scale;
     }
     double now = design_get(&s->d, S_CIRCUIT_REXT);
-    char title[96], marker[48], limit_label[2][48];
-    snprintf(title, sizeof title, "sweep of R_ext%s%s", sw->kind != s->used ? " (" : "",
+    char title[160], marker[48], limit_label[2][48];
+    /* the feasible span of the sweep's points, in the title */
+    char span[64] = "";
+    size_t f0, nf0 = sw->nreq ? longest_run(sw, sw->deploy_time, 1, 0, sw->n ? sw->n - 1 : 0, &f0) : 0;
+    if (nf0 > 0)
+        snprintf(span, sizeof span, ", feasible %.3g..%.3g %s", sw->r_ext[f0], sw->r_ext[f0 + nf0 - 1], ohm);
+    else if (sw->nreq)
+        snprintf(span, sizeof span, ", nothing feasible");
+    snprintf(title, sizeof title, "sweep of R_ext%s%s%s", span, sw->kind != s->used ? " (" : "",
              sw->kind != s->used ? "reduced model)" : "");
     snprintf(marker, sizeof marker, "R_ext %g %s", now, ohm);
     int h = g->height, w = g->width, label_w = 0, rc = PLOT_OK;
