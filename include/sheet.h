@@ -97,7 +97,9 @@ settings_id sheet_current(const sheet *s);
 /* Move the cursor by DELTA setting rows (clamped); to the first (-big) etc. */
 void sheet_move(sheet *s, int delta);
 
-/* Set ID from text as typed ("180 uH", "4.3"); on error nothing changes. */
+/* Set ID from text as typed ("180 uH", "4.3"); on error nothing changes.
+ * An optional key (a datasheet figure, a requirement) is cleared by "" or
+ * "-". */
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 
 /* Nudge ID by STEPS (+-1 fine, +-10 coarse): R_ext by 1 ohm per step,

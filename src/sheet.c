@@ -180,6 +180,14 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e)
 {
     design next = s->d;
     const settings_info *in = &settings_table[id];
+    /* an optional figure (a datasheet value, a requirement) is cleared by
+       an empty entry or "-" */
+    if ((in->flags & SETF_OPTIONAL) && (text[0] == '\0' || strcmp(text, "-") == 0)) {
+        next.num[id] = NAN;
+        next.given[id] = 0;
+        next.origin[id][0] = '\0';
+        return commit(s, &next, e);
+    }
     char with_unit[320];
     /* on the sheet a number without a unit is in the unit the row shows */
     if (in->type == SET_REAL && in->display_unit[0] && bare_number(text)) {

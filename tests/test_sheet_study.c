@@ -68,6 +68,23 @@ static void requirement_rows_show_the_margin_of_the_current_run(void **state)
     sheet_free(s);
 }
 
+static void a_requirement_is_cleared_by_an_empty_entry(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_edit(s, S_REQ_LATCH_SPEED, "-", &e), DS_OK);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    assert_null(sheet_requirement(s, req_row(s, S_REQ_LATCH_SPEED)));
+    assert_int_equal(s->reqs.n, 1);
+    assert_int_equal(sheet_edit(s, S_REQ_LATCH_SPEED, "", &e), DS_OK); /* already clear: no step */
+    assert_true(sheet_undo(s));
+    assert_rel(design_get(&s->d, S_REQ_LATCH_SPEED), 15 * UNITS_DEG, 1e-15);
+    /* a required key is not cleared */
+    assert_int_equal(sheet_edit(s, S_SPRING_K, "", &e), DS_ERR_INPUT);
+    sheet_free(s);
+}
+
 static void the_solve_key_sets_rext_as_one_undo_step(void **state)
 {
     (void)state;
@@ -180,6 +197,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(requirement_rows_show_the_margin_of_the_current_run),
+        cmocka_unit_test(a_requirement_is_cleared_by_an_empty_entry),
         cmocka_unit_test(the_solve_key_sets_rext_as_one_undo_step),
         cmocka_unit_test(a_full_model_design_is_solved_on_the_reduced_model),
         cmocka_unit_test(an_unreachable_target_changes_nothing_and_says_why),
