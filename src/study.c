@@ -1021,7 +1021,11 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto done;
     }
-    study_reqs q0 = { 0 };
+    /* the requirements' names, in the order every run reports them */
+    study_reqs q0;
+    model_result none;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(d, &none, &q0);
     for (size_t k = 0; k < n; k++) {
         model_result r;
         study_reqs q;
@@ -1037,8 +1041,6 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
                 g[k * stride + i] = -1.0;
             continue;
         }
-        if (k == 0 || q0.n == 0)
-            q0 = q;
         g[k * stride] = q.min_margin;
         for (size_t i = 0; i < nreq; i++)
             g[k * stride + 1 + i] = isfinite(q.r[i].margin_rel) ? q.r[i].margin_rel : -1.0;
