@@ -203,7 +203,7 @@ typedef struct study_solution {
 
 /* Find every value of S->key in [from, to] where T's quantity equals its
  * value: a scan brackets sign changes, Brent's method refines each to
- * about 1e-12 of the range.  DS_OK also when nothing is found (nroots 0;
+ * about 1e-13 of the range.  DS_OK also when nothing is found (nroots 0;
  * study_solution_explain says why). */
 ds_status study_solve(const design *d, const study_target *t, const study_search *s,
                       study_solution *out, diag *e);
