@@ -88,7 +88,7 @@ ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
 
 /* One run of design W (a case's design with its tolerance values set) at
  * its circuit.external_resistance, judged against W's requirements (REQS
- * may be NULL). */
+ * may be NULL): study_run. */
 ds_status tol_run(const design *w, model_result *r, study_reqs *reqs, diag *e);
 
 #endif

@@ -98,15 +98,7 @@ double tol_goal_value(tol_goal g, const model_result *r)
 
 ds_status tol_run(const design *w, model_result *r, study_reqs *reqs, diag *e)
 {
-    model_params p;
-    ds_status st = model_params_from_design(w, design_get(w, S_CIRCUIT_REXT), MODEL_AUTO, &p, e);
-    if (st != DS_OK)
-        return st;
-    if ((st = model_run(&p, r, 0.0, NULL, NULL, e)) != DS_OK)
-        return st;
-    if (reqs)
-        study_requirements_eval(w, r, reqs);
-    return DS_OK;
+    return study_run(w, r, reqs, e);
 }
 
 /* The search's state: the case's nominal design (base), a scratch copy (w)
