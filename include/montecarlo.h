@@ -94,8 +94,10 @@ typedef struct mc_summary {
 ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,
                        mc_summary *s, diag *e);
 
-/* {"monte_carlo": {...}} on one line, or a text table. */
+/* {"monte_carlo": {...}} on one line, a text table, or CSV (one row per
+ * quantity, the scalars repeated). */
 void mc_print_json(FILE *out, const mc_summary *s, const mc_reqs *reqs);
+void mc_print_csv(FILE *out, const mc_summary *s, const mc_reqs *reqs);
 void mc_print_text(FILE *out, const mc_summary *s, const mc_reqs *reqs);
 
 #endif

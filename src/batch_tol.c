@@ -77,6 +77,18 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
             report_run_warnings(&one->result, &rw);
         }
         if (o->format == REPORT_TEXT) {
+            for (int g = 0; g < TOL_GOALS; g++) {
+                if (!w->w[g].found)
+                    continue;
+                fprintf(out, "%s (%s):", tol_goal_name((tol_goal)g), tol_case_name(d, w->w[g].case_index));
+                for (size_t k = 0; k < d->ntol; k++) {
+                    double f;
+                    const char *u = study_key_unit(d->tol[k].key, &f);
+                    fprintf(out, "%s %s.%s = %.6g%s%s", k ? "," : "", settings_table[d->tol[k].key].group,
+                            settings_table[d->tol[k].key].name, w->w[g].values[k] / f, u[0] ? " " : "", u);
+                }
+                fputc('\n', out);
+            }
             if (w->exhaustive)
                 fprintf(out, "worst case: all 2^%zu corners of %zu toleranced key%s in %zu case%s (%zu runs)\n",
                         w->ntol, w->ntol, w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", w->runs);
@@ -100,6 +112,8 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
 {
     if (o->format == REPORT_JSON)
         mc_print_json(out, s, reqs);
+    else if (o->format == REPORT_CSV)
+        mc_print_csv(out, s, reqs);
     else
         mc_print_text(out, s, reqs);
 }

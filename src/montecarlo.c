@@ -569,3 +569,37 @@ void mc_print_text(FILE *out, const mc_summary *s, const mc_reqs *reqs)
         fprintf(out, "requirement %-20s fails in %.6g %% of the samples%s\n", reqs->name[k],
                 100.0 * s->fail_fraction[k], (int)k == s->most_failed ? " (the most)" : "");
 }
+
+/* %.10g with '.', or empty. */
+static void csv_num(FILE *out, double v)
+{
+    char t[40];
+    fputc(',', out);
+    if (!isfinite(v))
+        return;
+    units_format_c(v, 10, t, sizeof t);
+    fputs(t, out);
+}
+
+void mc_print_csv(FILE *out, const mc_summary *s, const mc_reqs *reqs)
+{
+    const struct { const char *name; const mc_stat *st; } q[] = {
+        { "deploy_time_s", &s->deploy_time_s }, { "latch_speed_deg_s", &s->latch_speed_deg_s },
+        { "latch_kinetic_energy_j", &s->latch_kinetic_energy_j }, { "peak_current_a", &s->peak_current_a },
+    };
+    fputs("quantity,samples,seed,deployed_fraction,yield,most_failed_requirement,min,p01,median,mean,p99,max,"
+          "defined\n", out);
+    for (size_t k = 0; k < sizeof q / sizeof q[0]; k++) {
+        fprintf(out, "%s,%llu,%llu", q[k].name, (unsigned long long)s->samples, (unsigned long long)s->seed);
+        csv_num(out, s->deployed_fraction);
+        csv_num(out, s->yield);
+        fprintf(out, ",%s", s->most_failed >= 0 ? reqs->name[s->most_failed] : "");
+        csv_num(out, q[k].st->min);
+        csv_num(out, q[k].st->p01);
+        csv_num(out, q[k].st->median);
+        csv_num(out, q[k].st->mean);
+        csv_num(out, q[k].st->p99);
+        csv_num(out, q[k].st->max);
+        fprintf(out, ",%zu\n", q[k].st->n);
+    }
+}

@@ -214,6 +214,48 @@ static void worst_case_corners_bound_every_monte_carlo_sample(void **state)
     free(r);
 }
 
+static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds(void **state)
+{
+    (void)state;
+    design d = load_default("tolerances = { motor = { terminal_resistance = \"8 %\"; torque_constant = \"3 %\";\n"
+                            "  rotor_inertia = \"10 %\"; viscous_friction = \"20 %\"; };\n"
+                            "  gearbox = { ratio = \"0.5 %\"; efficiency = \"0.05\"; };\n"
+                            "  panel = { inertia = \"5 %\"; hinge_friction = \"20 %\"; };\n"
+                            "  spring = { stiffness = \"10 %\"; preload_angle = \"2 deg\"; };\n"
+                            "  deployment = { latch_angle = \"0.5 deg\"; };\n"
+                            "  circuit = { external_resistance = \"1 %\"; }; environment = { temperature = \"10 K\"; }; };\n");
+    tol_worst *w = malloc(sizeof *w);
+    diag e = { "" };
+    assert_non_null(w);
+    assert_int_equal(d.ntol, 13);
+    assert_int_equal(tol_worst_case(&d, 0, 0, w, &e), DS_OK);
+    assert_false(w->exhaustive);
+    assert_true(w->runs < 200);
+    /* every corner, by hand */
+    double best[TOL_GOALS], u[DESIGN_TOL_MAX], v[DESIGN_TOL_MAX];
+    for (int g = 0; g < TOL_GOALS; g++)
+        best[g] = -HUGE_VAL;
+    design x = d;
+    for (unsigned m = 0; m < (1u << 13); m++) {
+        model_result r;
+        for (unsigned j = 0; j < 13; j++)
+            u[j] = (m >> j) & 1 ? 1.0 : -1.0;
+        tol_values(&d, u, v);
+        tol_set_values(&x, v);
+        if (tol_run(&x, &r, NULL, &e) != DS_OK)
+            fail_msg("%s", e.msg);
+        for (int g = 0; g < TOL_GOALS; g++)
+            if (tol_goal_value((tol_goal)g, &r) > best[g])
+                best[g] = tol_goal_value((tol_goal)g, &r);
+    }
+    for (int g = 0; g < TOL_GOALS; g++) {
+        assert_true(w->w[g].found);
+        assert_true(w->w[g].objective <= best[g]);
+        assert_rel(w->w[g].objective, best[g], 1e-9);
+    }
+    free(w);
+}
+
 static void same_seed_gives_the_same_samples_for_any_thread_count_and_split(void **state)
 {
     (void)state;
@@ -336,6 +378,7 @@ int main(void)
         cmocka_unit_test(case_and_tolerance_errors_name_the_case_key_file_and_line),
         cmocka_unit_test(cases_and_tolerances_export_and_load_back_identically),
         cmocka_unit_test(worst_case_corners_bound_every_monte_carlo_sample),
+        cmocka_unit_test(beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds),
         cmocka_unit_test(same_seed_gives_the_same_samples_for_any_thread_count_and_split),
         cmocka_unit_test(draws_are_uniform_or_truncated_normal_within_the_band),
         cmocka_unit_test(summary_percentiles_follow_linear_interpolation),

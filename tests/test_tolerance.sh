@@ -55,6 +55,8 @@ assert w["longest_deploy_time"]["deploy_time_s"] > w["shortest_deploy_time"]["de
 v = w["shortest_deploy_time"]["values"]
 assert abs(v["spring.stiffness"] - 0.165) < 1e-12 and abs(v["panel.inertia"] - 0.171) < 1e-12, v
 ' "$T/wc.json"
+"$D" --batch $TOL --worst-case >"$T/wc.txt" 2>&1
+check "worst_case_text_names_the_values_of_each_worst_case" sh -c "grep -q '^shortest_deploy_time (nominal): motor.terminal_resistance = 4.4172 ohm, gearbox.backdrive_efficiency = 0.65, panel.inertia = 0.171 kg m^2, spring.stiffness = 0.165 N m/rad' '$T/wc.txt' && grep -q 'all 2^4 corners' '$T/wc.txt'"
 "$D" --batch --worst-case >/dev/null 2>"$T/err"; rc=$?
 check "worst_case_without_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no tolerances' '$T/err'"
 
@@ -85,6 +87,17 @@ f = m["requirement_fail_fraction"]
 assert 0 < m["yield"] < 1 and m["yield"] <= 1 - max(f.values()) + 1e-12, m
 assert m["most_failed_requirement"] == max(f, key=f.get)
 ' "$T/y.json"
+"$D" --batch --summarize "$T/s0:100.csv" "$T/s100:200.csv" "$T/s200:300.csv" --format csv >"$T/sum.csv" 2>&1
+pycheck "the_csv_summary_has_one_row_per_quantity_matching_the_json" '
+import csv, json, sys
+m = json.load(open(sys.argv[1]))["monte_carlo"]
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert [r["quantity"] for r in rows] == ["deploy_time_s", "latch_speed_deg_s", "latch_kinetic_energy_j", "peak_current_a"]
+for r in rows:
+    for k in ("min", "p01", "median", "mean", "p99", "max"):
+        assert float(r[k]) == m[r["quantity"]][k], (r, k)
+    assert r["samples"] == "300" and r["seed"] == "5" and r["defined"] == "300"
+' "$T/mc1.json" "$T/sum.csv"
 "$D" --batch --summarize "$T/s0:100.csv" "$T/s200:300.csv" >/dev/null 2>"$T/err"; rc=$?
 check "summarising_with_a_range_missing_is_exit_2_naming_it" sh -c "[ $rc -eq 2 ] && grep -q 'sample 100 is missing' '$T/err'"
 "$D" --batch --summarize "$T/s0:100.csv" "$T/s0:100.csv" "$T/s100:200.csv" "$T/s200:300.csv" >/dev/null 2>"$T/err"; rc=$?
