@@ -309,7 +309,7 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
 {
     mc_record *all = NULL;
     unsigned char *seen = NULL;
-    char line[8192], reqline[sizeof line] = "";
+    char line[8192], reqline[sizeof line] = "", colline[sizeof line] = "";
     ds_status st = DS_OK;
     uint64_t have = 0;
     *recs = NULL;
@@ -354,6 +354,13 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
         }
         if (!fgets(line, sizeof line, in) || strncmp(line, "index,", 6) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", paths[f]);
+            goto next;
+        }
+        if (f == 0) {
+            snprintf(colline, sizeof colline, "%s", line);
+        } else if (strcmp(colline, line) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:3: other toleranced keys than %s's: not one run's slices",
+                           paths[f], paths[0]);
             goto next;
         }
         for (unsigned long ln = 4; fgets(line, sizeof line, in); ln++) {
