@@ -229,10 +229,43 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
 
 #define MAGIC "# deploysim monte-carlo samples="
 
+/* FNV-1a (64 bit) over N bytes at P, from H. */
+static uint64_t fnv1a(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t k = 0; k < n; k++)
+        h = (h ^ b[k]) * UINT64_C(0x100000001B3);
+    return h;
+}
+
+/* A fingerprint of what the samples depend on: every effective value, the
+ * model choice and the tolerances (slices of other designs do not mix). */
+static uint64_t design_fingerprint(const design *d)
+{
+    uint64_t h = UINT64_C(0xCBF29CE484222325);
+    for (int i = 0; i < S_COUNT; i++) {
+        if (settings_table[i].type == SET_REAL || settings_table[i].type == SET_COUNT) {
+            double v = design_get(d, (settings_id)i) + 0.0;
+            h = fnv1a(h, &v, sizeof v);
+        } else if (settings_table[i].type == SET_CHOICE) {
+            h = fnv1a(h, d->text[i], strlen(d->text[i]));
+        }
+    }
+    for (size_t k = 0; k < d->ntol; k++) {
+        int key = (int)d->tol[k].key, rel = d->tol[k].relative, dist = (int)d->tol[k].dist;
+        h = fnv1a(h, &key, sizeof key);
+        h = fnv1a(h, &rel, sizeof rel);
+        h = fnv1a(h, &d->tol[k].amount, sizeof d->tol[k].amount);
+        h = fnv1a(h, &dist, sizeof dist);
+    }
+    return h;
+}
+
 void mc_write_header(FILE *out, const design *d, const mc_opts *o, const mc_reqs *reqs)
 {
-    fprintf(out, MAGIC "%llu seed=%llu range=%llu:%llu\n# requirements:", (unsigned long long)o->samples,
-            (unsigned long long)o->seed, (unsigned long long)o->from, (unsigned long long)o->to);
+    fprintf(out, MAGIC "%llu seed=%llu range=%llu:%llu design=%016llx\n# requirements:",
+            (unsigned long long)o->samples, (unsigned long long)o->seed, (unsigned long long)o->from,
+            (unsigned long long)o->to, (unsigned long long)design_fingerprint(d));
     for (size_t k = 0; k < reqs->n; k++)
         fprintf(out, "%s%s", k ? "," : " ", reqs->name[k]);
     fputs("\nindex,deployed,pass,fails,deploy_time_s,latch_speed_deg_s,latch_kinetic_energy_j,peak_current_a", out);
@@ -312,14 +345,15 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
     char line[8192], reqline[sizeof line] = "", colline[sizeof line] = "";
     ds_status st = DS_OK;
     uint64_t have = 0;
+    unsigned long long fp0 = 0;
     *recs = NULL;
     for (size_t f = 0; f < n; f++) {
         FILE *in = fopen(paths[f], "r");
-        unsigned long long ns, sd, ra, rb;
+        unsigned long long ns, sd, ra, rb, fp;
         if (!in)
             return free(all), free(seen), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
         if (!fgets(line, sizeof line, in) ||
-            sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu", &ns, &sd, &ra, &rb) != 4 ||
+            sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu design=%llx", &ns, &sd, &ra, &rb, &fp) != 5 ||
             ns > MC_SAMPLES_MAX || ns == 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", paths[f]);
             goto next;
@@ -327,12 +361,17 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
         if (f == 0) {
             *samples = ns;
             *seed = sd;
+            fp0 = fp;
             all = calloc((size_t)ns, sizeof *all);
             seen = calloc((size_t)ns, 1);
             if (!all || !seen) {
                 st = diag_fail(e, DS_ERR_NOMEM, "out of memory for %llu samples", ns);
                 goto next;
             }
+        } else if (fp != fp0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:1: the samples of another design than %s's (design=%016llx, "
+                           "not %016llx): not one run's slices", paths[f], paths[0], fp, fp0);
+            goto next;
         } else if (ns != *samples || sd != *seed) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:1: samples=%llu seed=%llu, but %s has samples=%llu seed=%llu: "
                            "not one run's slices", paths[f], ns, sd, paths[0],

@@ -104,7 +104,10 @@ check "summarising_with_a_range_missing_is_exit_2_naming_it" sh -c "[ $rc -eq 2 
 check "summarising_overlapping_ranges_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'appears twice' '$T/err'"
 "$D" --batch $TOL --set tolerances.panel.hinge_friction=5% --monte-carlo 300 --seed 5 --sample-range 200:300 --samples-out "$T/other.csv" >/dev/null 2>&1
 "$D" --batch --summarize "$T/s0:100.csv" "$T/s100:200.csv" "$T/other.csv" >/dev/null 2>"$T/err"; rc=$?
-check "summarising_slices_of_other_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'other toleranced keys' '$T/err'"
+check "summarising_slices_of_other_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'another design' '$T/err'"
+"$D" --batch $TOL --set spring.stiffness=0.16 --monte-carlo 300 --seed 5 --sample-range 200:300 --samples-out "$T/other2.csv" >/dev/null 2>&1
+"$D" --batch --summarize "$T/s0:100.csv" "$T/s100:200.csv" "$T/other2.csv" >/dev/null 2>"$T/err"; rc=$?
+check "summarising_slices_of_another_design_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'another design' '$T/err'"
 "$D" --batch $TOL --monte-carlo 10 --sample-range 5:20 >/dev/null 2>"$T/err"; rc=$?
 check "a_sample_range_beyond_n_is_exit_2" [ $rc -eq 2 ]
 "$D" --batch --monte-carlo 10 >/dev/null 2>"$T/err"; rc=$?
