@@ -5,6 +5,7 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -118,6 +119,36 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
         mc_print_text(out, s, reqs);
 }
 
+/* The --samples-out temporary file while it is written: removed if the run
+ * is killed (as batch.c does for --trajectory). */
+static char g_tmp[1040];
+
+static void on_kill(int sig)
+{
+    if (g_tmp[0])
+        unlink(g_tmp);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void guard_temp(const char *tmp)
+{
+    snprintf(g_tmp, sizeof g_tmp, "%s", tmp ? tmp : "");
+    void (*h)(int) = tmp ? on_kill : SIG_DFL;
+    signal(SIGINT, h);
+    signal(SIGTERM, h);
+    signal(SIGHUP, h);
+}
+
+/* Progress on stderr when it is a terminal. */
+static int progress(size_t done, size_t total, void *user)
+{
+    (void)user;
+    fprintf(stderr, "\rdeploysim: monte carlo: %zu of %zu samples", done, total);
+    fflush(stderr);
+    return 0;
+}
+
 static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, diag *e)
 {
     design *dc = malloc(sizeof *dc);
@@ -149,20 +180,31 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
             goto cleanup;
         have_so = 1;
         mo.samples_out = so.fp;
+        guard_temp(so.tmp);
     }
-    if ((st = mc_run(dc, &mo, &recs, &reqs, e)) != DS_OK)
+    int tty = isatty(STDERR_FILENO);
+    if (tty)
+        mo.progress = progress;
+    st = mc_run(dc, &mo, &recs, &reqs, e);
+    if (tty)
+        fputs("\r\033[K", stderr);
+    if (st != DS_OK)
         goto cleanup;
     if ((st = mc_summarize(recs, (size_t)(mo.to - mo.from), mo.seed, &reqs, &sum, e)) != DS_OK)
         goto cleanup;
     if (have_so) {
         have_so = 0;
-        if ((st = outfile_commit(&so, e)) != DS_OK)
+        st = outfile_commit(&so, e);
+        guard_temp(NULL);
+        if (st != DS_OK)
             goto cleanup;
     }
     print_summary(o, out, &sum, &reqs);
 cleanup:
-    if (have_so)
+    if (have_so) {
         outfile_abort(&so);
+        guard_temp(NULL);
+    }
     free(recs);
     free(dc);
     return st;
