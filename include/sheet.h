@@ -127,7 +127,7 @@ void sheet_move(sheet *s, int delta);
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 
 /* Nudge ID by STEPS (+-1 fine, +-10 coarse): R_ext by 1 ohm per step,
- * angles by 1 deg, other numbers by 1 % (from 0: by 0.1 display unit), a
+ * angles by 1 deg, temperatures by 1 K, other numbers by 1 % (from 0: by 0.1 display unit), a
  * choice to the next/previous word; clamped to the valid range. */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 

@@ -228,6 +228,8 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
         double deg = round((v / UNITS_DEG + steps) * 1e9) / 1e9;
         snprintf(text, sizeof text, "%.12g deg", deg);
         return sheet_edit(s, id, text, e);
+    } else if (in->dim == DIM_TEMPERATURE) {
+        nv = v + steps * 1.0; /* by 1 K */
     } else if (in->type == SET_COUNT) {
         double step = fmax(1.0, round(fabs(v) * 0.01));
         nv = v + steps * step;
@@ -249,7 +251,7 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
     if (nv < in->min || ((in->flags & SETF_MIN_OPEN) && nv <= in->min))
         nv = (in->flags & SETF_MIN_OPEN) ? v : in->min;
     /* SI with a unit-free marker: design_set_text, not the sheet's rule */
-    snprintf(text, sizeof text, "%.17g", nv);
+    snprintf(text, sizeof text, in->dim == DIM_TEMPERATURE ? "%.17g K" : "%.17g", nv); /* a unit is mandatory */
     design next = s->d;
     ds_status st = design_set_text(&next, id, text, "the sheet", e);
     if (st != DS_OK)

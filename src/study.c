@@ -275,6 +275,18 @@ static int parse_range(char *buf, const char *text, units_dim dim, study_range *
         for (int k = 0; k < np; k++)
             if (parse_item(parts[k], unit, dim, &v[k], text, err, len) != 0)
                 return -1;
+        if (np == 3 && dim == DIM_TEMPERATURE) {
+            /* a temperature step is a difference: no Celsius offset */
+            char b[256], why[256];
+            if (parts[2][number_len(parts[2])] == '\0' && unit[0])
+                snprintf(b, sizeof b, "%s %s", parts[2], unit);
+            else
+                snprintf(b, sizeof b, "%s", parts[2]);
+            if (units_parse_delta(b, dim, &v[2], why, sizeof why) != 0) {
+                fail(err, len, "\"%s\": %s", text, why);
+                return -1;
+            }
+        }
         r->from = v[0];
         r->to = v[1];
         if (log_count >= 0) {

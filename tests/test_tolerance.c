@@ -353,6 +353,12 @@ static void the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table(v
     sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
     assert_rel(strtod(value, NULL), 16.0 * (1 - 0.001 * (-40.0 - 22.0)), 1e-5);
     assert_string_equal(unit, "mNm/A");
+    /* a temperature nudges by 1 K */
+    double t0 = design_get(&s.d, S_ENV_T);
+    assert_int_equal(sheet_nudge(&s, S_ENV_T, 10, &e), DS_OK);
+    assert_rel(design_get(&s.d, S_ENV_T), t0 + 10.0, 1e-15);
+    assert_int_equal(sheet_nudge(&s, S_ENV_T, -10, &e), DS_OK);
+    assert_int_equal(sheet_rerun(&s, &e), DS_OK);
     /* the cases overlay: nominal and hot at the present R_ext */
     s.family_cases = 1;
     assert_int_equal(sheet_rerun(&s, &e), DS_OK);

@@ -37,6 +37,16 @@ printf '@include "%s/configs/default.cfg"\ncases = {\n  cold = {\n    gearbox = 
 "$D" --batch "$T/bad.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "a_bad_case_value_in_a_file_is_exit_2_with_file_line_case_and_key" sh -c "[ $rc -eq 2 ] && grep -q 'bad.cfg:4: cases.cold.gearbox.efficiency: ' '$T/err'"
 
+"$D" --batch --sweep "environment.temperature=-40:85:25 C" --format json >"$T/tsweep.json" 2>&1
+pycheck "a_temperature_sweep_steps_in_kelvin_and_colder_is_slower" '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+T = [r["sweep"]["environment.temperature"] for r in rows]
+assert len(T) == 6 and all(abs(a - b) < 1e-9 for a, b in zip(T, [233.15 + 25 * k for k in range(6)])), T
+t = [r["deploy_time_s"] for r in rows]
+assert all(a > b for a, b in zip(t, t[1:])), t
+' "$T/tsweep.json"
+
 # -- worst case --------------------------------------------------------------------
 "$D" --batch $TOL $CASES --worst-case --format json >"$T/wc.json" 2>"$T/err"; rc=$?
 check "worst_case_exits_0" [ $rc -eq 0 ]
