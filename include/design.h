@@ -1,5 +1,6 @@
 /* design: one mechanism design (motor, gearbox, panel, spring, deployment,
- * circuit, simulation values) as the settings table describes it; loading it
+ * circuit, environment, requirements, simulation values, and its named cases
+ * and tolerances) as the settings table describes it; loading it
  * from libconfig files (with @include), overriding single keys (--set, the
  * sheet), validating it, and writing it back out atomically.
  */
