@@ -167,6 +167,9 @@ ds_status sheet_rerun_cases(sheet *s, diag *e);
  * Carlo samples (PROGRESS may stop them), of the current design into
  * s->tol.  DS_ERR_INPUT without tolerances. */
 ds_status sheet_tol_run(sheet *s, mc_progress_fn progress, void *user, diag *e);
+/* The same with a progress hook for the worst-case search too. */
+ds_status sheet_tol_run_ex(sheet *s, tol_progress_fn wc_progress, mc_progress_fn progress, void *user,
+                           diag *e);
 
 /* The table's rows: appended by the row builder. */
 void sheet_tol_append_rows(sheet *s);

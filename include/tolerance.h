@@ -86,6 +86,13 @@ typedef struct tol_worst {
 ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
                          tol_worst *out, diag *e);
 
+/* The same, calling PROGRESS(runs done, runs planned, USER) every 64 runs
+ * (NULL: never); a nonzero return stops the search (DS_ERR_INPUT,
+ * "interrupted"). */
+typedef int (*tol_progress_fn)(size_t done, size_t total, void *user);
+ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
+                            void *user, tol_worst *out, diag *e);
+
 /* One run of design W (a case's design with its tolerance values set) at
  * its circuit.external_resistance, judged against W's requirements (REQS
  * may be NULL): study_run. */

@@ -30,13 +30,19 @@ ds_status sheet_rerun_cases(sheet *s, diag *e)
 
 ds_status sheet_tol_run(sheet *s, mc_progress_fn progress, void *user, diag *e)
 {
+    return sheet_tol_run_ex(s, NULL, progress, user, e);
+}
+
+ds_status sheet_tol_run_ex(sheet *s, tol_progress_fn wc_progress, mc_progress_fn progress, void *user,
+                           diag *e)
+{
     mc_record *recs = NULL;
     ds_status st;
     s->tol.valid = 0;
     if (s->d.ntol == 0)
         return diag_fail(e, DS_ERR_INPUT, "the design has no tolerances (tolerances = { spring = { stiffness "
                          "= \"10 %%\"; }; }; in the design file)");
-    if ((st = tol_worst_case(&s->d, 0, s->d.ncases, &s->tol.worst, e)) != DS_OK)
+    if ((st = tol_worst_case_ex(&s->d, 0, s->d.ncases, wc_progress, user, &s->tol.worst, e)) != DS_OK)
         return st;
     long cpus = sysconf(_SC_NPROCESSORS_ONLN);
     mc_opts o = { SHEET_TOL_SAMPLES, 0, SHEET_TOL_SAMPLES, 1, cpus < 1 ? 1u : cpus > 8 ? 8u : (unsigned)cpus,

@@ -108,6 +108,9 @@ typedef struct search {
     design *w;
     size_t case_index;
     tol_worst *out;
+    tol_progress_fn progress;
+    void *user;
+    size_t planned;             /* runs over all cases, for the progress */
 } search;
 
 /* Run corner U and keep it for every goal it is worse for.  *OBJ (may be
@@ -122,6 +125,9 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     s->out->runs++;
     if (st != DS_OK)
         return st;
+    if (s->progress && s->out->runs % 64 == 0 && s->progress(s->out->runs, s->planned, s->user))
+        return diag_fail(e, DS_ERR_INPUT, "worst case interrupted after %zu of %zu runs", s->out->runs,
+                         s->planned);
     for (int g = 0; g < TOL_GOALS; g++) {
         double v = tol_goal_value((tol_goal)g, &r);
         if (obj)
@@ -194,6 +200,12 @@ static ds_status by_sensitivities(search *s, diag *e)
 ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
                          tol_worst *out, diag *e)
 {
+    return tol_worst_case_ex(d, first_case, last_case, NULL, NULL, out, e);
+}
+
+ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
+                            void *user, tol_worst *out, diag *e)
+{
     design *base = malloc(sizeof *base), *w = malloc(sizeof *w);
     ds_status st = DS_OK;
     memset(out, 0, sizeof *out);
@@ -211,7 +223,8 @@ ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
         if ((st = tol_check(base, e)) != DS_OK)
             goto cleanup;
         *w = *base;
-        search s = { base, w, c, out };
+        size_t k = d->ntol, per = out->exhaustive ? (size_t)1 << k : 1 + 2 * k + TOL_GOALS * (1 + k);
+        search s = { base, w, c, out, progress, user, per * (last_case - first_case + 1) };
         st = out->exhaustive ? all_corners(&s, e) : by_sensitivities(&s, e);
         if (st != DS_OK)
             goto cleanup;

@@ -21,20 +21,30 @@ unsigned ui_key_cases_overlay(ui_app *app, int key)
     return UI_RERUN;
 }
 
-/* The Monte Carlo's progress on the bottom line; Esc (or q) stops it. */
-static int progress(size_t done, size_t total, void *user)
+/* Progress on the bottom line; Esc (or q) stops the run. */
+static int show(const char *what, size_t done, size_t total)
 {
-    (void)user;
-    int h = getmaxy(stdscr), w = getmaxx(stdscr);
+    int h = getmaxy(stdscr);
     move(h - 1, 0);
     clrtoeol();
-    mvprintw(h - 1, 0, "%.*s", w > 0 ? w - 1 : 0, "");
-    mvprintw(h - 1, 0, "Monte Carlo: %zu of %zu samples ... (Esc stops)", done, total);
+    mvprintw(h - 1, 0, "%s: %zu of %zu ... (Esc stops)", what, done, total);
     refresh();
     nodelay(stdscr, TRUE);
     int c = getch();
     nodelay(stdscr, FALSE);
     return c == 27 || c == 'q';
+}
+
+static int mc_progress(size_t done, size_t total, void *user)
+{
+    (void)user;
+    return show("Monte Carlo samples", done, total);
+}
+
+static int wc_progress(size_t done, size_t total, void *user)
+{
+    (void)user;
+    return show("worst case runs", done, total);
 }
 
 unsigned ui_key_tolerance(ui_app *app, int key)
@@ -45,7 +55,7 @@ unsigned ui_key_tolerance(ui_app *app, int key)
     mvprintw(h - 1, 0, "worst case: running the corners of every case ...");
     clrtoeol();
     refresh();
-    if (sheet_tol_run(&app->sh, progress, NULL, &e) != DS_OK) {
+    if (sheet_tol_run_ex(&app->sh, wc_progress, mc_progress, NULL, &e) != DS_OK) {
         ui_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }

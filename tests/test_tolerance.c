@@ -214,6 +214,13 @@ static void worst_case_corners_bound_every_monte_carlo_sample(void **state)
     free(r);
 }
 
+static int stop_at_once(size_t done, size_t total, void *user)
+{
+    (void)total;
+    ++*(size_t *)user;
+    return done >= 64;
+}
+
 static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds(void **state)
 {
     (void)state;
@@ -253,6 +260,12 @@ static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enume
         assert_true(w->w[g].objective <= best[g]);
         assert_rel(w->w[g].objective, best[g], 1e-9);
     }
+    /* a progress hook sees the runs and can stop the search */
+    size_t calls = 0;
+    assert_int_equal(tol_worst_case_ex(&d, 0, 0, stop_at_once, &calls, w, &e), DS_ERR_INPUT);
+    assert_int_equal(calls, 1);
+    assert_int_equal(w->runs, 64);
+    assert_non_null(strstr(e.msg, "interrupted after 64"));
     free(w);
 }
 
