@@ -22,7 +22,7 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] --worst-case [--case NAME] [--rext R]\n"
           "       deploysim --batch [DESIGN.cfg] --monte-carlo N [--seed S] [--threads T]\n"
           "                 [--sample-range FROM:TO] [--samples-out FILE] [--case NAME]\n"
-          "       deploysim --batch --summarize FILE... [--format text|json]\n"
+          "       deploysim --batch --summarize FILE... [--format text|json|csv]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
           "       deploysim --help | --version\n"
           "\n"
