@@ -3,8 +3,10 @@
 #include "tolerance.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 const char *tol_case_name(const design *d, size_t index)
 {
@@ -161,6 +163,80 @@ static ds_status all_corners(search *s, diag *e)
     return DS_OK;
 }
 
+/* Every corner on threads (no progress hook): the masks split into
+ * contiguous blocks, one per thread, each keeping its own worst; merged in
+ * block order with the same strict ">" the sequential loop uses, so the
+ * earliest corner wins a tie and the answer is the sequential one. */
+#define CORNER_THREADS_MAX 8
+
+typedef struct corner_job {
+    const design *base;
+    size_t case_index, from, to;  /* masks [from, to)                     */
+    tol_worst local;
+    ds_status st;
+    diag e;
+} corner_job;
+
+static void *corner_worker(void *arg)
+{
+    corner_job *j = arg;
+    design *w = malloc(sizeof *w);
+    double u[DESIGN_TOL_MAX];
+    size_t k = j->base->ntol;
+    if (!w) {
+        j->st = diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+        return NULL;
+    }
+    *w = *j->base;
+    search s = { j->base, w, j->case_index, &j->local, NULL, NULL, 0 };
+    for (size_t m = j->from; m < j->to && j->st == DS_OK; m++) {
+        for (size_t b = 0; b < k; b++)
+            u[b] = (m >> b) & 1 ? 1.0 : -1.0;
+        j->st = run_point(&s, u, NULL, &j->e);
+    }
+    free(w);
+    return NULL;
+}
+
+static ds_status all_corners_threaded(search *s, unsigned nth, diag *e)
+{
+    size_t total = (size_t)1 << s->base->ntol;
+    pthread_t th[CORNER_THREADS_MAX];
+    int started[CORNER_THREADS_MAX] = { 0 };
+    corner_job *jobs = calloc(nth, sizeof *jobs);
+    ds_status st = DS_OK;
+    if (!jobs)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    for (unsigned t = 0; t < nth; t++) {
+        jobs[t].base = s->base;
+        jobs[t].case_index = s->case_index;
+        jobs[t].from = total * t / nth;
+        jobs[t].to = total * (t + 1) / nth;
+        started[t] = pthread_create(&th[t], NULL, corner_worker, &jobs[t]) == 0;
+        if (!started[t])
+            corner_worker(&jobs[t]);
+    }
+    for (unsigned t = 0; t < nth; t++)
+        if (started[t])
+            pthread_join(th[t], NULL);
+    for (unsigned t = 0; t < nth && st == DS_OK; t++) {
+        s->out->runs += jobs[t].local.runs;
+        if (jobs[t].st != DS_OK) {
+            *e = jobs[t].e;
+            st = jobs[t].st;
+            break;
+        }
+        for (int g = 0; g < TOL_GOALS; g++) {
+            const tol_worst_one *o = &jobs[t].local.w[g];
+            tol_worst_one *dst = &s->out->w[g];
+            if (o->found && (!dst->found || o->objective > dst->objective))
+                *dst = *o;
+        }
+    }
+    free(jobs);
+    return st;
+}
+
 /* k > TOL_EXHAUSTIVE_MAX: the sign of each key's effect on each goal from
  * one-at-a-time runs at u_j = +-1, the corner those signs point to, then one
  * pass of single flips from it, kept when they make it worse. */
@@ -225,7 +301,14 @@ ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case
         *w = *base;
         size_t k = d->ntol, per = out->exhaustive ? (size_t)1 << k : 1 + 2 * k + TOL_GOALS * (1 + k);
         search s = { base, w, c, out, progress, user, per * (last_case - first_case + 1) };
-        st = out->exhaustive ? all_corners(&s, e) : by_sensitivities(&s, e);
+        long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+        unsigned nth = cpus < 1 ? 1u : cpus > CORNER_THREADS_MAX ? CORNER_THREADS_MAX : (unsigned)cpus;
+        if (!out->exhaustive)
+            st = by_sensitivities(&s, e);
+        else if (progress || nth < 2 || ((size_t)1 << k) < 64)
+            st = all_corners(&s, e);
+        else
+            st = all_corners_threaded(&s, nth, e);
         if (st != DS_OK)
             goto cleanup;
         out->ncases++;

@@ -221,6 +221,38 @@ static int stop_at_once(size_t done, size_t total, void *user)
     return done >= 64;
 }
 
+static int never_stop(size_t done, size_t total, void *user)
+{
+    (void)done;
+    (void)total;
+    (void)user;
+    return 0;
+}
+
+static void the_threaded_corner_search_gives_the_sequential_answer(void **state)
+{
+    (void)state;
+    design d = load_default("cases = { hot = { environment = { temperature = \"+85 C\"; }; }; };\n"
+                            "tolerances = { spring = { stiffness = \"10 %\"; preload_angle = \"2 deg\"; };\n"
+                            "  panel = { inertia = \"5 %\"; }; motor = { terminal_resistance = \"8 %\"; };\n"
+                            "  gearbox = { backdrive_efficiency = \"0.05\"; ratio = \"1 %\"; };\n"
+                            "  environment = { temperature = \"5 K\"; }; };\n");
+    tol_worst *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    diag e = { "" };
+    assert_true(a && b);
+    assert_int_equal(tol_worst_case(&d, 0, 1, a, &e), DS_OK);                           /* threaded */
+    assert_int_equal(tol_worst_case_ex(&d, 0, 1, never_stop, NULL, b, &e), DS_OK);       /* one thread */
+    assert_int_equal(a->runs, 2 * 128);
+    assert_int_equal(b->runs, a->runs);
+    for (int g = 0; g < TOL_GOALS; g++) {
+        assert_int_equal(a->w[g].case_index, b->w[g].case_index);
+        assert_memory_equal(a->w[g].u, b->w[g].u, d.ntol * sizeof(double));
+        assert_memory_equal(&a->w[g].objective, &b->w[g].objective, sizeof(double));
+    }
+    free(a);
+    free(b);
+}
+
 static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds(void **state)
 {
     (void)state;
@@ -397,6 +429,7 @@ int main(void)
         cmocka_unit_test(case_and_tolerance_errors_name_the_case_key_file_and_line),
         cmocka_unit_test(cases_and_tolerances_export_and_load_back_identically),
         cmocka_unit_test(worst_case_corners_bound_every_monte_carlo_sample),
+        cmocka_unit_test(the_threaded_corner_search_gives_the_sequential_answer),
         cmocka_unit_test(beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds),
         cmocka_unit_test(same_seed_gives_the_same_samples_for_any_thread_count_and_split),
         cmocka_unit_test(draws_are_uniform_or_truncated_normal_within_the_band),
