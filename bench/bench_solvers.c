@@ -384,7 +384,7 @@ static int run_plain(void *vc, run_out *o)
     plain_case *c = vc;
     double y[3] = { c->p.th0, 0, 0 };
     ode_event ev = { ev_latch_plain, +1 };
-    ode_system sys = { rhs_plain, c->g.full ? 3 : 2, 0, &c->g };
+    ode_system sys = { rhs_plain, c->g.full ? 3 : 2, 0, &c->g, NULL };
     ode_options opt;
     ode_stats st;
     ode_options_default(&opt);

@@ -26,6 +26,13 @@ typedef enum model_kind { MODEL_AUTO = 0, MODEL_FULL, MODEL_REDUCED } model_kind
 const char *model_kind_name(model_kind k);
 int model_kind_parse(const char *s, model_kind *k);
 
+/* The ODE method of a run (simulation.solver, --solver).  "auto": Rodas4
+ * (stiff, analytic Jacobian) for the full model, DP45 for the reduced. */
+typedef enum model_solver { SOLVER_AUTO = 0, SOLVER_DP45, SOLVER_RODAS4 } model_solver;
+
+const char *model_solver_name(model_solver s);   /* "auto", "dp45", "rodas4" */
+int model_solver_parse(const char *s, model_solver *out);
+
 typedef enum model_outcome {
     OUTCOME_LATCHED = 0,  /* reached the latch angle                         */
     OUTCOME_STALLED,      /* omega fell to 0 before the latch                 */
@@ -48,6 +55,9 @@ typedef struct model_params {
     size_t max_steps;
     model_kind requested;         /* from simulation.model                   */
     model_kind used;              /* FULL or REDUCED after "auto"            */
+    model_solver solver_requested;/* from simulation.solver                  */
+    model_solver solver;          /* DP45 or RODAS4 after "auto"             */
+    int fell_back;                /* set by model_params_fall_back            */
 } model_params;
 
 /* Derived quantities, the sheet's formula rows (back-driving, f = 1/eta_b). */
@@ -65,16 +75,32 @@ typedef struct model_derived {
 
 /* Fill P from design D with external resistance R_EXT (use
  * design_get(d, S_CIRCUIT_REXT) for the design's own) and KIND (MODEL_AUTO
- * to follow simulation.model; the "auto" rule picks REDUCED when
- * L/R_tot < 1e-3 tau_mech_fast).  D must be valid. */
+ * to follow simulation.model).  The "auto" rule: REDUCED when L = 0 or
+ * L/R_tot < rtol * tau_mech_fast (the reduction's error, O(L/R_tot /
+ * tau_mech_fast) relative, is then below the solver's tolerance), else
+ * FULL.  The solver follows simulation.solver; "auto" is RODAS4 for the
+ * full model and DP45 for the reduced.  D must be valid. */
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e);
+
+/* Pick the solver "auto" means for P's model (P->solver_requested AUTO), or
+ * the requested one. */
+void model_params_pick_solver(model_params *p);
+
+/* Under "auto" (P->requested MODEL_AUTO), a full-model run the solver could
+ * not finish is run again with the reduced model: switch P to it (and the
+ * solver "auto" picks) and return 1; 0 when P was not picked by "auto".
+ * No design that the reduced model can run then fails under "auto". */
+int model_params_fall_back(model_params *p);
 
 void model_derive(const model_params *p, model_derived *out);
 
 typedef struct model_result {
     double r_ext;
     model_kind used;
+    model_solver solver;          /* DP45 or RODAS4                           */
+    int fell_back;                /* 1: "auto"'s full model failed, this is
+                                     the reduced model's result (P's flag)    */
     model_outcome outcome;
     int deployed;                 /* outcome == OUTCOME_LATCHED               */
     double deploy_time;           /* s; NaN unless deployed                   */

@@ -1,10 +1,16 @@
-/* ode: an adaptive explicit Runge-Kutta solver in the layers of GSL's odeiv2:
+/* ode: adaptive one-step solvers in the layers of GSL's odeiv2:
  *
- *   system   (ode_system)  right-hand side callback, dimension, parameters
+ *   system   (ode_system)  right-hand side callback, dimension, parameters,
+ *                          optional analytic Jacobian
  *   stepper  (ode_dp45_*)  Dormand-Prince 5(4) step with FSAL and a 4th-order
- *                          continuous extension (dense output)
- *   control  (ode_control) mixed rtol/atol error norm and PI step-size law
- *   driver   (ode_solve)   step limits, event location, error codes
+ *                          continuous extension (dense output): explicit
+ *            (ode_rodas4_*) Rodas4, a stiffly accurate L-stable Rosenbrock-
+ *                          Wanner method of order 4(3) with a 3rd-order dense
+ *                          output: linearly implicit, for stiff systems
+ *   control  (ode_control) mixed rtol/atol error norm; PI step-size law
+ *                          (DP45), Gustafsson's predictive law (Rodas4)
+ *   driver   (ode_solve)   either stepper (ode_options.method): step limits,
+ *                          event location on the dense output, error codes
  *
  * It knows nothing about panels or motors.
  */
@@ -18,14 +24,32 @@
 /* dy/dt = f(t, y).  Returns 0, or non-zero to abort the solve. */
 typedef int (*ode_rhs_fn)(double t, const double *y, double *dydt, void *params);
 
+/* The Jacobian at (t, y): dfdy[i * dim + j] = df_i/dy_j (row-major, dim x
+ * dim) and dfdt[i] = df_i/dt.  A quadrature (a state past err_dim) must not
+ * feed back: its column is zero (its row, the integrand's derivatives, is
+ * needed).  Returns 0, or non-zero to abort the solve. */
+typedef int (*ode_jac_fn)(double t, const double *y, double *dfdy, double *dfdt, void *params);
+
 typedef struct ode_system {
     ode_rhs_fn rhs;
     size_t dim;      /* number of states, <= ODE_MAX_DIM                       */
     size_t err_dim;  /* the first err_dim states enter the error norm; the rest
                         are quadratures (integrated, not step-controlling);
                         0 means all                                           */
-    void *params;    /* handed to rhs and the event functions                 */
+    void *params;    /* handed to rhs, jac and the event functions            */
+    ode_jac_fn jac;  /* analytic Jacobian; needed by ODE_RODAS4, else NULL    */
 } ode_system;
+
+/* The stepper the driver uses. */
+typedef enum ode_method {
+    ODE_DP45 = 0,    /* Dormand-Prince 5(4), explicit: non-stiff systems      */
+    ODE_RODAS4 = 1   /* Rodas4, Rosenbrock-Wanner 4(3): stiff systems         */
+} ode_method;
+
+/* "dp45", "rodas4". */
+const char *ode_method_name(ode_method m);
+/* Parse one of those names; 0, or -1 if unknown. */
+int ode_method_parse(const char *s, ode_method *m);
 
 typedef enum ode_status {
     ODE_OK = 0,           /* reached t_end                                    */
@@ -49,28 +73,65 @@ const char *ode_status_text(ode_status s);
 int ode_dp45_step(const ode_system *sys, double t, const double *y, double h,
                   double k[7][ODE_MAX_DIM], double *y_new, double *y_err);
 
-/* Dense output over an accepted step [t0, t0+h]. */
+/* Dense output over an accepted step [t0, t0+h], of either stepper (the
+ * tag says which polynomial r holds). */
 typedef struct ode_dense {
+    ode_method method;        /* the stepper that built it                    */
     size_t dim;
     double t0, h;             /* the polynomial spans [t0, t0 + h]            */
     double t1;                /* valid up to t1 <= t0 + h (a step cut short
                                  by an event ends at the event)              */
-    double r[5][ODE_MAX_DIM]; /* Hairer's rcont1..rcont5                      */
+    double r[5][ODE_MAX_DIM]; /* DP45: Hairer's rcont1..rcont5; RODAS4: y0,
+                                 y1 and the two correction terms of RODAS's
+                                 CONTRO (r[4] unused)                         */
 } ode_dense;
 
 /* Build the dense output of the step just taken by ode_dp45_step. */
 void ode_dense_build(ode_dense *d, size_t dim, double t0, double h,
                      const double *y0, const double *y1, double k[7][ODE_MAX_DIM]);
 
-/* y(t) for t in [t0, t0+h] (4th order). */
+/* y(t) for t in [t0, t0+h] (4th order for DP45, 3rd for RODAS4). */
 void ode_dense_eval(const ode_dense *d, double t, double *y);
 
-/* dy/dt of the interpolant at t; equals f(t0, y0) and f(t0+h, y1) at the ends. */
+/* dy/dt of the interpolant at t; for DP45 it equals f(t0, y0) and
+ * f(t0+h, y1) at the ends (for RODAS4 only to the interpolant's order). */
 void ode_dense_deriv(const ode_dense *d, double t, double *dy);
 
 /* One component of y(t), and of dy/dt (cheaper than a whole state). */
 double ode_dense_eval1(const ode_dense *d, size_t i, double t);
 double ode_dense_deriv1(const ode_dense *d, size_t i, double t);
+
+/* ---- stepper: Rodas4 ------------------------------------------------------ */
+
+/* Workspace of one Rodas4 step.  f0, jac and dfdt hold f, df/dy and df/dt
+ * at the step's start (ode_rodas4_prepare); they stay valid for a retry of
+ * the same step with another h (a rejection). */
+typedef struct ode_rodas4_work {
+    double f0[ODE_MAX_DIM];
+    double jac[ODE_MAX_DIM * ODE_MAX_DIM]; /* row-major, dim x dim            */
+    double dfdt[ODE_MAX_DIM];
+    double lu[ODE_MAX_DIM * ODE_MAX_DIM];  /* LU of I/(h gamma) - J, err_dim
+                                              square, row-major              */
+    int piv[ODE_MAX_DIM];
+    double u[6][ODE_MAX_DIM];              /* the stage increments u1..u6     */
+} ode_rodas4_work;
+
+/* Evaluate the Jacobian at (t, y) into W, and f(t, y) unless F0 gives it.
+ * Returns 0, or the rhs's / jac's non-zero code. */
+int ode_rodas4_prepare(const ode_system *sys, double t, const double *y, const double *f0,
+                       ode_rodas4_work *w);
+
+/* One Rodas4 step from (t, y) with step h, W prepared at (t, y): y_new
+ * holds the 4th-order solution, y_err the embedded error estimate (y_new
+ * minus the 3rd-order solution).  Costs 5 rhs evaluations and one LU of
+ * the err_dim block.  A singular iteration matrix gives y_err = HUGE_VAL
+ * (a failed step).  Returns 0, or the rhs's non-zero code. */
+int ode_rodas4_step(const ode_system *sys, double t, const double *y, double h,
+                    ode_rodas4_work *w, double *y_new, double *y_err);
+
+/* Build the dense output of the step just taken by ode_rodas4_step. */
+void ode_rodas4_dense_build(ode_dense *d, size_t dim, double t0, double h, const double *y0,
+                            const double *y1, const ode_rodas4_work *w);
 
 /* ---- control ------------------------------------------------------------- */
 
@@ -82,6 +143,10 @@ typedef struct ode_control {
     double beta;        /* PI memory exponent, 0.04 (Hairer's DOPRI5)      */
     double err_old;     /* previous accepted error norm (PI memory)        */
     double log_err_old; /* its logarithm                                   */
+    /* predictive controller (Rodas4) */
+    double h_acc;       /* the last accepted step, 0 before the first      */
+    double err_acc;     /* its error norm, at least 1e-2                   */
+    int rejected;       /* the last attempt was rejected                   */
 } ode_control;
 
 void ode_control_init(ode_control *c, double rtol, double atol);
@@ -96,6 +161,19 @@ double ode_error_norm(const ode_control *c, size_t n, const double *y,
  *   rejected (err > 1):  fac = safety * err^-(1/5 - 0.75 beta), at most 1
  * clipped to [fac_min, fac_max].  Updates err_old when accepted. */
 double ode_control_factor(ode_control *c, double err, int accepted);
+
+/* Step-size factor h_new / h after a step of size H with error norm ERR,
+ * for a method whose error estimate is O(h^q), q = 4 (Rodas4): Gustafsson's
+ * predictive controller as in Hairer & Wanner's RODAS,
+ *   fac = err^(1/q) / safety,
+ *   accepted, after an accepted step (h_acc, err_acc):
+ *     fac = max(fac, (h_acc / h) (err^2 / err_acc)^(1/q) / safety),
+ *   h_new / h = 1/fac clipped to [fac_min, fac_max], and at most 1 on the
+ *   step after a rejection.  Updates h_acc, err_acc, rejected. */
+double ode_control_factor_pred(ode_control *c, double err, double h, int accepted);
+
+/* Forget the controllers' memory (after an event restarted the system). */
+void ode_control_reset(ode_control *c);
 
 /* ---- driver -------------------------------------------------------------- */
 
@@ -131,6 +209,8 @@ typedef struct ode_options {
     double hmax;        /* step cap; 0: none                               */
     size_t max_steps;   /* hard limit on attempted steps                   */
     double event_tol;   /* events located to this in t (1e-12)             */
+    ode_method method;  /* the stepper: ODE_DP45 (default) or ODE_RODAS4,
+                           which needs sys->jac                            */
 } ode_options;
 
 void ode_options_default(ode_options *o);
@@ -139,6 +219,7 @@ typedef struct ode_stats {
     size_t steps;       /* accepted steps                                  */
     size_t rejected;    /* rejected steps                                  */
     size_t rhs_evals;   /* right-hand-side evaluations                     */
+    size_t jac_evals;   /* Jacobian evaluations (Rodas4)                   */
     size_t events;      /* events located                                  */
     double t;           /* where the solve ended                           */
     int stop_event;     /* index of the event that stopped it, or -1       */

@@ -102,6 +102,8 @@ enum {
       "external resistor R_ext across the motor terminals") \
     X(SIM_MODEL,         "simulation", "model", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
       "auto, full (with L) or reduced (L -> 0)") \
+    X(SIM_SOLVER,        "simulation", "solver", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
+      "auto, dp45 (explicit, the paper's) or rodas4 (stiff, for the full model)") \
     X(SIM_RTOL,          "simulation", "rtol", SET_REAL, DIM_NONE, 1e-8, 1e-14, 1e-2, 0, "", \
       "relative tolerance of the solver") \
     X(SIM_ATOL,          "simulation", "atol", SET_REAL, DIM_NONE, 1e-10, 1e-16, 1, SETF_MIN_OPEN, "", \
@@ -138,6 +140,11 @@ extern const char *const settings_groups[];
 
 /* Choices of simulation.model, NULL-terminated: "auto", "full", "reduced". */
 extern const char *const settings_model_choices[];
+
+/* The choices of a SET_CHOICE setting, NULL-terminated, the default first
+ * (simulation.model: as above; simulation.solver: "auto", "dp45",
+ * "rodas4"); NULL for any other setting. */
+const char *const *settings_choices(int id);
 
 /* Look up "group.name"; SETTINGS_NONE if unknown. */
 int settings_find(const char *group, const char *name);

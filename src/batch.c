@@ -97,7 +97,21 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         traj_ctx tc = { have_traj ? traj.fp : NULL, rexts[k], &rows };
         if ((s = model_params_from_design(&d, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
             goto fail;
+        long traj_at = have_traj ? ftell(traj.fp) : 0;
+        size_t rows_at = rows;
         s = model_run(&p, &r, o->trajectory_dt, have_traj ? write_sample : NULL, &tc, &e);
+        if (s == DS_ERR_SOLVER && model_params_fall_back(&p)) {
+            /* "auto" never fails where the reduced model runs: drop the
+             * failed run's samples and run the reduced model instead */
+            if (have_traj && (traj_at < 0 || fflush(traj.fp) != 0 ||
+                              ftruncate(fileno(traj.fp), traj_at) != 0 ||
+                              fseek(traj.fp, traj_at, SEEK_SET) != 0)) {
+                s = diag_fail(&e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
+                goto fail;
+            }
+            rows = rows_at;
+            s = model_run(&p, &r, o->trajectory_dt, have_traj ? write_sample : NULL, &tc, &e);
+        }
         if (s == DS_ERR_SOLVER) {
             fprintf(err, "deploysim: %s\n", e.msg);
             solver_failed = 1;

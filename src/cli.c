@@ -14,7 +14,8 @@ void cli_usage(FILE *out)
 {
     fputs("usage: deploysim [DESIGN.cfg] [--ascii] [--set KEY=VALUE]...\n"
           "       deploysim --batch [DESIGN.cfg] [--rext LIST] [--set KEY=VALUE]...\n"
-          "                 [--model full|reduced|auto] [--format text|json|csv]\n"
+          "                 [--model full|reduced|auto] [--solver auto|dp45|rodas4]\n"
+          "                 [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
           "       deploysim --help | --version\n"
@@ -27,6 +28,8 @@ void cli_usage(FILE *out)
           "  --set KEY=VALUE    override a design value, with a unit as in files, e.g.\n"
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
+          "  --solver S         auto (default: rodas4 for the full model, dp45 for the\n"
+          "                     reduced), dp45 (explicit) or rodas4 (stiff)\n"
           "  --format F         text (default), json (one object per line) or csv\n"
           "  --trajectory FILE  write r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a samples\n"
           "  --trajectory-dt S  sample interval of the trajectory, seconds (default 0.01)\n"
@@ -144,6 +147,12 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             if (model_kind_parse(v, &k) != 0)
                 return diag_fail(e, DS_ERR_INPUT, "--model: \"%s\": expected auto, full or reduced", v);
             o->model = v;
+        } else if (is_opt(a, "--solver")) {
+            if (!(v = opt_value(argc, argv, &i, "--solver", e, &bad))) return DS_ERR_INPUT;
+            model_solver sv;
+            if (model_solver_parse(v, &sv) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, dp45 or rodas4", v);
+            o->solver = v;
         } else if (is_opt(a, "--format")) {
             if (!(v = opt_value(argc, argv, &i, "--format", e, &bad))) return DS_ERR_INPUT;
             if (report_format_parse(v, &o->format) != 0)
@@ -210,6 +219,8 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
         if ((s = design_set_assignment(d, o->sets[k], e)) != DS_OK)
             return s;
     if (o->model && (s = design_set_text(d, S_SIM_MODEL, o->model, "--model", e)) != DS_OK)
+        return s;
+    if (o->solver && (s = design_set_text(d, S_SIM_SOLVER, o->solver, "--solver", e)) != DS_OK)
         return s;
     if (o->n_rext == 1) {
         char v[64];

@@ -108,18 +108,20 @@ static int value_from_text(settings_id id, const char *text, double *num, char t
         }
         snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
         return 0;
-    case SET_CHOICE:
-        for (int i = 0; settings_model_choices[i]; i++)
-            if (strcmp(text, settings_model_choices[i]) == 0) {
+    case SET_CHOICE: {
+        const char *const *ch = settings_choices(id);
+        for (int i = 0; ch[i]; i++)
+            if (strcmp(text, ch[i]) == 0) {
                 snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
                 return 0;
             }
         snprintf(why, len, "\"%.40s\" is not one of", text);
-        for (int i = 0; settings_model_choices[i]; i++) {
+        for (int i = 0; ch[i]; i++) {
             size_t n = strlen(why);
-            snprintf(why + n, len - n, "%s %s", i ? "," : "", settings_model_choices[i]);
+            snprintf(why + n, len - n, "%s %s", i ? "," : "", ch[i]);
         }
         return -1;
+    }
     case SET_COUNT:
     case SET_REAL: {
         double v;
@@ -148,7 +150,14 @@ static int value_from_number(settings_id id, double v, double *num, char *why, s
         return -1;
     }
     if (s->type == SET_CHOICE) {
-        snprintf(why, len, "expected one of \"auto\", \"full\", \"reduced\", not a number");
+        const char *const *ch = settings_choices(id);
+        snprintf(why, len, "expected one of");
+        for (int i = 0; ch[i]; i++) {
+            size_t n = strlen(why);
+            snprintf(why + n, len - n, "%s \"%s\"", i ? "," : "", ch[i]);
+        }
+        size_t n = strlen(why);
+        snprintf(why + n, len - n, ", not a number");
         return -1;
     }
     if (units_accept_bare(v, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
@@ -186,7 +195,7 @@ void design_init(design *d)
             d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM | SETF_OPTIONAL)) ? NAN : s->def;
             break;
         case SET_CHOICE:
-            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_model_choices[0]);
+            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_choices(i)[0]);
             break;
         case SET_TEXT:
             break;

@@ -27,6 +27,24 @@ int model_kind_parse(const char *s, model_kind *k)
     return 0;
 }
 
+const char *model_solver_name(model_solver s)
+{
+    switch (s) {
+    case SOLVER_DP45: return "dp45";
+    case SOLVER_RODAS4: return "rodas4";
+    default: return "auto";
+    }
+}
+
+int model_solver_parse(const char *s, model_solver *out)
+{
+    if (strcmp(s, "auto") == 0) *out = SOLVER_AUTO;
+    else if (strcmp(s, "dp45") == 0) *out = SOLVER_DP45;
+    else if (strcmp(s, "rodas4") == 0) *out = SOLVER_RODAS4;
+    else return -1;
+    return 0;
+}
+
 const char *model_outcome_name(model_outcome o)
 {
     switch (o) {
@@ -103,13 +121,40 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
         return diag_fail(e, DS_ERR_INPUT,
                          "motor.inductance: the full model needs an inductance > 0");
     if (p->requested == MODEL_AUTO) {
+        /* The reduced model is the full one's outer (slow-manifold)
+         * solution: their difference is O(eps) relative, eps = (L/R_tot) /
+         * tau_mech_fast (Tikhonov).  It is provably as accurate as the solve
+         * only when eps is below rtol; then it is also the cheaper one. */
         model_derived dv;
         model_derive(p, &dv);
-        p->used = (p->L > 0 && !(dv.tau_e < 1e-3 * dv.tau_mech_fast)) ? MODEL_FULL : MODEL_REDUCED;
+        p->used = (p->L > 0 && !(dv.tau_e < p->rtol * dv.tau_mech_fast)) ? MODEL_FULL : MODEL_REDUCED;
     } else {
         p->used = p->requested;
     }
+    p->solver_requested = SOLVER_AUTO;
+    if (d->text[S_SIM_SOLVER][0] &&
+        model_solver_parse(d->text[S_SIM_SOLVER], &p->solver_requested) != 0)
+        p->solver_requested = SOLVER_AUTO;
+    model_params_pick_solver(p);
     return DS_OK;
+}
+
+void model_params_pick_solver(model_params *p)
+{
+    if (p->solver_requested != SOLVER_AUTO)
+        p->solver = p->solver_requested;
+    else
+        p->solver = p->used == MODEL_FULL ? SOLVER_RODAS4 : SOLVER_DP45;
+}
+
+int model_params_fall_back(model_params *p)
+{
+    if (p->requested != MODEL_AUTO || p->used != MODEL_FULL)
+        return 0;
+    p->used = MODEL_REDUCED;
+    p->fell_back = 1;
+    model_params_pick_solver(p);
+    return 1;
 }
 
 /* ---- the ODE system ------------------------------------------------------ */
@@ -190,6 +235,52 @@ static int rhs(double t, const double *y, double *dy, void *params)
     if (c->q_gear >= 0) {
         double tau_m = c->p->J_r * c->p->n * wdot + q;
         dy[c->q_gear] = (c->f - 1.0) * c->p->n * tau_m * w;
+    }
+    return 0;
+}
+
+/* The analytic Jacobian of rhs() (Rodas4), row-major dim x dim; df/dt = 0.
+ * Within a gear mode the mechanical and electrical rows are constant; the
+ * quadrature rows are the integrands' derivatives (their columns are zero:
+ * the quadratures do not feed back). */
+static int jacobian(double t, const double *y, double *J, double *dfdt, void *params)
+{
+    (void)t;
+    const sys_ctx *c = params;
+    const model_params *p = c->p;
+    const size_t n = c->q_gear >= 0 ? (size_t)c->q_gear + 1
+                     : c->q_i2 >= 0 ? (size_t)c->q_i2 + 1 : c->q_w2 + 1;
+    double w = y[1], i = current_of(c, y);
+    /* d wdot / d(theta, omega, i); d q / d(omega, i); in the reduced model i
+     * = c_i w folds into the omega column */
+    double dq_dw = c->full ? c->q_w : c->q_w - p->k_t * c->c_i;
+    double dq_di = c->full ? -p->k_t : 0.0;
+    double dwd[3] = { -p->k_s * c->inv_j, (-p->F_out - c->fn * dq_dw) * c->inv_j,
+                      -c->fn * dq_di * c->inv_j };
+    memset(J, 0, n * n * sizeof *J);
+    memset(dfdt, 0, n * sizeof *dfdt);
+    J[0 * n + 1] = 1.0;
+    J[1 * n + 0] = dwd[0];
+    J[1 * n + 1] = dwd[1];
+    if (c->full) {
+        J[1 * n + 2] = dwd[2];
+        J[2 * n + 1] = c->e_w;
+        J[2 * n + 2] = c->e_i;
+    }
+    J[c->q_w2 * n + 1] = 2.0 * w;
+    if (c->q_i2 >= 0)
+        J[(size_t)c->q_i2 * n + 2] = 2.0 * i;
+    if (c->q_gear >= 0) {
+        /* g = (f - 1) n tau_m w, tau_m = J_r n wdot + q */
+        double S, q;
+        torques(c, y, i, &S, &q);
+        double wdot = (S - c->fn * q) * c->inv_j;
+        double tau_m = p->J_r * p->n * wdot + q, g = (c->f - 1.0) * p->n;
+        double *row = &J[(size_t)c->q_gear * n];
+        row[0] = g * (p->J_r * p->n * dwd[0]) * w;
+        row[1] = g * ((p->J_r * p->n * dwd[1] + dq_dw) * w + tau_m);
+        if (c->full)
+            row[2] = g * (p->J_r * p->n * dwd[2] + dq_di) * w;
     }
     return 0;
 }
@@ -350,6 +441,8 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     memset(&rc, 0, sizeof rc);
     r->r_ext = p->R_ext;
     r->used = p->used;
+    r->solver = p->solver == SOLVER_RODAS4 ? SOLVER_RODAS4 : SOLVER_DP45;
+    r->fell_back = p->fell_back;
     r->deploy_time = r->latch_speed = NAN;
     rc.sys.p = p;
     rc.sys.full = (p->used == MODEL_FULL);
@@ -382,9 +475,10 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
      * friction would have to be overcome from the output (ev_gear > 0). */
     set_mode(&rc.sys, ev_gear(0.0, y, &rc.sys) >= 0.0);
 
-    ode_system sys = { rhs, dim, rc.sys.full ? 3 : 2, &rc.sys };
+    ode_system sys = { rhs, dim, rc.sys.full ? 3 : 2, &rc.sys, jacobian };
     ode_options opt;
     ode_options_default(&opt);
+    opt.method = r->solver == SOLVER_RODAS4 ? ODE_RODAS4 : ODE_DP45;
     opt.rtol = p->rtol;
     opt.atol = p->atol;
     opt.max_steps = p->max_steps;
@@ -398,11 +492,15 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
         return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
     if (s != ODE_OK && s != ODE_STOPPED)
         return diag_fail(e, DS_ERR_SOLVER,
-                         "R_ext %g ohm, %s model: the solver stopped at t = %.6g s: %s "
+                         "R_ext %g ohm, %s model, %s: the solver stopped at t = %.6g s: %s "
                          "(%zu steps, %zu rejected)%s",
-                         p->R_ext, model_kind_name(p->used), st.t, ode_status_text(s),
+                         p->R_ext, model_kind_name(p->used), model_solver_name(r->solver), st.t,
+                         ode_status_text(s),
                          st.steps, st.rejected,
                          s != ODE_ERR_MAX_STEPS ? ""
+                         : r->solver == SOLVER_DP45 && p->used == MODEL_FULL
+                             ? "; the full model is stiff: use the stiff solver (--solver rodas4), "
+                               "or raise simulation.max_steps"
                          : p->used == MODEL_FULL ? "; raise simulation.max_steps, or use the "
                                                    "reduced model (--model reduced)"
                                                  : "; raise simulation.max_steps or loosen simulation.rtol");
@@ -513,6 +611,11 @@ ds_status model_run_cases(const design *d, model_case *cases, size_t n, double d
         c->trace.n = 0;
         c->error[0] = '\0';
         c->status = model_run(&p, &c->result, dt, trace_push, &c->trace, &ce);
+        if (c->status == DS_ERR_SOLVER && model_params_fall_back(&p)) {
+            c->trace.n = 0;
+            ce.msg[0] = '\0';
+            c->status = model_run(&p, &c->result, dt, trace_push, &c->trace, &ce);
+        }
         if (c->status == DS_ERR_NOMEM)
             return diag_fail(e, DS_ERR_NOMEM, "%s", ce.msg);
         if (c->status != DS_OK)

@@ -1,5 +1,6 @@
-/* ode: Dormand-Prince 5(4) with FSAL, dense output, PI step control and an
- * event-locating driver (see include/ode.h for the layers). */
+/* ode: Dormand-Prince 5(4) with FSAL and Rodas4 (Rosenbrock-Wanner), each
+ * with its dense output; PI and predictive step control; one event-locating
+ * driver for both (see include/ode.h for the layers). */
 #include "ode.h"
 
 #include <float.h>
@@ -18,6 +19,19 @@ const char *ode_status_text(ode_status s)
     case ODE_ERR_BADARG: return "invalid arguments";
     }
     return "unknown status";
+}
+
+const char *ode_method_name(ode_method m)
+{
+    return m == ODE_RODAS4 ? "rodas4" : "dp45";
+}
+
+int ode_method_parse(const char *s, ode_method *m)
+{
+    if (strcmp(s, "dp45") == 0) *m = ODE_DP45;
+    else if (strcmp(s, "rodas4") == 0) *m = ODE_RODAS4;
+    else return -1;
+    return 0;
 }
 
 /* ---- stepper ------------------------------------------------------------
@@ -83,6 +97,7 @@ int ode_dp45_step(const ode_system *sys, double t, const double *y, double h,
 void ode_dense_build(ode_dense *d, size_t dim, double t0, double h,
                      const double *y0, const double *y1, double k[7][ODE_MAX_DIM])
 {
+    d->method = ODE_DP45;
     d->dim = dim;
     d->t0 = t0;
     d->h = h;
@@ -102,6 +117,8 @@ void ode_dense_build(ode_dense *d, size_t dim, double t0, double h,
 double ode_dense_eval1(const ode_dense *d, size_t i, double t)
 {
     double s = (t - d->t0) / d->h, s1 = 1.0 - s;
+    if (d->method == ODE_RODAS4)
+        return s1 * d->r[0][i] + s * (d->r[1][i] + s1 * (d->r[2][i] + s * d->r[3][i]));
     return d->r[0][i] + s * (d->r[1][i] + s1 * (d->r[2][i] + s * (d->r[3][i] + s1 * d->r[4][i])));
 }
 
@@ -114,6 +131,12 @@ void ode_dense_eval(const ode_dense *d, double t, double *y)
 double ode_dense_deriv1(const ode_dense *d, size_t i, double t)
 {
     double s = (t - d->t0) / d->h, s1 = 1.0 - s;
+    if (d->method == ODE_RODAS4) {
+        /* y = (1-s) y0 + s B, B = y1 + (1-s) C, C = r3 + s r4 */
+        double C = d->r[2][i] + s * d->r[3][i];
+        double B = d->r[1][i] + s1 * C, dB = -C + s1 * d->r[3][i];
+        return (-d->r[0][i] + B + s * dB) / d->h;
+    }
     /* y = r1 + s C, C = r2 + (1-s) B, B = r3 + s A, A = r4 + (1-s) r5 */
     double A = d->r[3][i] + s1 * d->r[4][i], dA = -d->r[4][i];
     double B = d->r[2][i] + s * A, dB = A + s * dA;
@@ -127,6 +150,220 @@ void ode_dense_deriv(const ode_dense *d, double t, double *dy)
         dy[i] = ode_dense_deriv1(d, i, t);
 }
 
+/* ---- stepper: Rodas4 ------------------------------------------------------
+ * Hairer, E. and Wanner, G., "Solving Ordinary Differential Equations II:
+ * Stiff and Differential-Algebraic Problems", 2nd ed., Springer 1996, sec.
+ * VI.4 (the method RODAS), with the coefficients exactly as in their RODAS
+ * code (rodas.f, ROCOE, METH = 1); they are given there as 16-digit
+ * decimals, not as fractions.  The method in the form without matrix-vector
+ * products: with W = I/(h gamma) - J,
+ *   W u_i = f(t + c_i h, y + sum_j<i a_ij u_j) + sum_j<i (c_ij / h) u_j
+ *           + h d_i df/dt,                                   i = 1..6
+ * (c_5 = c_6 = 1, d_5 = d_6 = 0).  It is stiffly accurate: the stage-6
+ * argument y + sum a_6j u_j = y_hat (3rd order, a_6j = a_5j, a_65 = 1) and
+ * y_new = y_hat + u6 (4th order), so the error estimate is u6.  Dense output
+ * (RODAS's CONTRO, 3rd order):
+ *   y(t0 + s h) = (1-s) y0 + s (y1 + (1-s) (r3 + s r4)),
+ *   r3 = sum_j d2j u_j, r4 = sum_j d3j u_j (j = 1..5). */
+static const double RG = 0.25; /* gamma */
+static const double RC2 = 0.386, RC3 = 0.21, RC4 = 0.63;
+static const double RD1 = 0.25, RD2 = -0.1043, RD3 = 0.1035, RD4 = -0.3620000000000023e-01;
+static const double RA21 = 1.544;
+static const double RA31 = 0.9466785280815826, RA32 = 0.2557011698983284;
+static const double RA41 = 3.314825187068521, RA42 = 2.896124015972201,
+                    RA43 = 0.9986419139977817;
+static const double RA51 = 1.221224509226641, RA52 = 6.019134481288629,
+                    RA53 = 12.53708332932087, RA54 = -0.6878860361058950;
+static const double RC21 = -5.6688;
+static const double RC31 = -2.430093356833875, RC32 = -0.2063599157091915;
+static const double RC41 = -0.1073529058151375, RC42 = -9.594562251023355,
+                    RC43 = -20.47028614809616;
+static const double RC51 = 7.496443313967647, RC52 = -10.24680431464352,
+                    RC53 = -33.99990352819905, RC54 = 11.70890893206160;
+static const double RC61 = 8.083246795921522, RC62 = -7.981132988064893,
+                    RC63 = -31.52159432874371, RC64 = 16.31930543123136,
+                    RC65 = -6.058818238834054;
+static const double RD21 = 10.12623508344586, RD22 = -7.487995877610167,
+                    RD23 = -34.80091861555747, RD24 = -7.992771707568823,
+                    RD25 = 1.025137723295662;
+static const double RD31 = -0.6762803392801253, RD32 = 6.087714651680015,
+                    RD33 = 16.43084320892478, RD34 = 24.76722511418386,
+                    RD35 = -6.594389125716872;
+
+/* LU with partial pivoting of the n x n row-major A, in place.  0, or -1
+ * if singular. */
+static int lu_factor(size_t n, double *a, int *piv)
+{
+    for (size_t k = 0; k < n; k++) {
+        size_t p = k;
+        double big = fabs(a[k * n + k]);
+        for (size_t i = k + 1; i < n; i++)
+            if (fabs(a[i * n + k]) > big) {
+                big = fabs(a[i * n + k]);
+                p = i;
+            }
+        piv[k] = (int)p;
+        if (!(big > 0.0) || !isfinite(big))
+            return -1;
+        if (p != k)
+            for (size_t j = 0; j < n; j++) {
+                double tmp = a[k * n + j];
+                a[k * n + j] = a[p * n + j];
+                a[p * n + j] = tmp;
+            }
+        double inv = 1.0 / a[k * n + k];
+        for (size_t i = k + 1; i < n; i++) {
+            double m = (a[i * n + k] *= inv);
+            if (m != 0.0)
+                for (size_t j = k + 1; j < n; j++)
+                    a[i * n + j] -= m * a[k * n + j];
+        }
+    }
+    return 0;
+}
+
+static void lu_solve(size_t n, const double *lu, const int *piv, double *b)
+{
+    /* the row swaps (whole rows were swapped: L is in its final order),
+     * then L z = P b and U x = z */
+    for (size_t k = 0; k < n; k++) {
+        size_t p = (size_t)piv[k];
+        if (p != k) {
+            double tmp = b[k];
+            b[k] = b[p];
+            b[p] = tmp;
+        }
+    }
+    for (size_t k = 0; k < n; k++)
+        for (size_t i = k + 1; i < n; i++)
+            b[i] -= lu[i * n + k] * b[k];
+    for (size_t k = n; k-- > 0;) {
+        double s = b[k];
+        for (size_t j = k + 1; j < n; j++)
+            s -= lu[k * n + j] * b[j];
+        b[k] = s / lu[k * n + k];
+    }
+}
+
+int ode_rodas4_prepare(const ode_system *sys, double t, const double *y, const double *f0,
+                       ode_rodas4_work *w)
+{
+    int rc;
+    if (f0)
+        memcpy(w->f0, f0, sys->dim * sizeof *f0);
+    else if ((rc = sys->rhs(t, y, w->f0, sys->params)) != 0)
+        return rc;
+    return sys->jac(t, y, w->jac, w->dfdt, sys->params);
+}
+
+/* Solve W u = b for one stage, W = I/(h gamma) - J.  The err_dim block by
+ * the LU; a quadrature row q (state past err_dim, zero column) then reads
+ *   u_q / (h gamma) - sum_j<ne J_qj u_j = b_q,
+ * so it is integrated by the same stages with its exact Jacobian row, and
+ * keeps the method's order and stiff accuracy at no extra factorisation. */
+static void stage_solve(const ode_system *sys, size_t ne, double hg, const ode_rodas4_work *w,
+                        double *b)
+{
+    size_t n = sys->dim;
+    lu_solve(ne, w->lu, w->piv, b);
+    for (size_t q = ne; q < n; q++) {
+        double s = b[q];
+        for (size_t j = 0; j < ne; j++)
+            s += w->jac[q * n + j] * b[j];
+        b[q] = hg * s;
+    }
+}
+
+int ode_rodas4_step(const ode_system *sys, double t, const double *y, double h,
+                    ode_rodas4_work *w, double *y_new, double *y_err)
+{
+    const size_t n = sys->dim;
+    const size_t ne = (sys->err_dim == 0 || sys->err_dim > n) ? n : sys->err_dim;
+    const double hg = h * RG, ih = 1.0 / h;
+    double yt[ODE_MAX_DIM], ft[ODE_MAX_DIM];
+    double (*u)[ODE_MAX_DIM] = w->u;
+    size_t i;
+    int rc;
+
+    for (i = 0; i < ne; i++) {
+        for (size_t j = 0; j < ne; j++)
+            w->lu[i * ne + j] = -w->jac[i * n + j];
+        w->lu[i * ne + i] += 1.0 / hg;
+    }
+    if (lu_factor(ne, w->lu, w->piv) != 0) {
+        for (i = 0; i < n; i++)
+            y_new[i] = y[i], y_err[i] = HUGE_VAL;
+        return 0;
+    }
+    for (i = 0; i < n; i++)
+        u[0][i] = w->f0[i] + h * RD1 * w->dfdt[i];
+    stage_solve(sys, ne, hg, w, u[0]);
+
+    for (i = 0; i < n; i++)
+        yt[i] = y[i] + RA21 * u[0][i];
+    if ((rc = sys->rhs(t + RC2 * h, yt, ft, sys->params)) != 0) return rc;
+    for (i = 0; i < n; i++)
+        u[1][i] = ft[i] + h * RD2 * w->dfdt[i] + ih * RC21 * u[0][i];
+    stage_solve(sys, ne, hg, w, u[1]);
+
+    for (i = 0; i < n; i++)
+        yt[i] = y[i] + RA31 * u[0][i] + RA32 * u[1][i];
+    if ((rc = sys->rhs(t + RC3 * h, yt, ft, sys->params)) != 0) return rc;
+    for (i = 0; i < n; i++)
+        u[2][i] = ft[i] + h * RD3 * w->dfdt[i] + ih * (RC31 * u[0][i] + RC32 * u[1][i]);
+    stage_solve(sys, ne, hg, w, u[2]);
+
+    for (i = 0; i < n; i++)
+        yt[i] = y[i] + RA41 * u[0][i] + RA42 * u[1][i] + RA43 * u[2][i];
+    if ((rc = sys->rhs(t + RC4 * h, yt, ft, sys->params)) != 0) return rc;
+    for (i = 0; i < n; i++)
+        u[3][i] = ft[i] + h * RD4 * w->dfdt[i]
+                  + ih * (RC41 * u[0][i] + RC42 * u[1][i] + RC43 * u[2][i]);
+    stage_solve(sys, ne, hg, w, u[3]);
+
+    for (i = 0; i < n; i++)
+        yt[i] = y[i] + RA51 * u[0][i] + RA52 * u[1][i] + RA53 * u[2][i] + RA54 * u[3][i];
+    if ((rc = sys->rhs(t + h, yt, ft, sys->params)) != 0) return rc;
+    for (i = 0; i < n; i++)
+        u[4][i] = ft[i] + ih * (RC51 * u[0][i] + RC52 * u[1][i] + RC53 * u[2][i]
+                                + RC54 * u[3][i]);
+    stage_solve(sys, ne, hg, w, u[4]);
+
+    for (i = 0; i < n; i++)
+        yt[i] += u[4][i]; /* the embedded (3rd-order) solution */
+    if ((rc = sys->rhs(t + h, yt, ft, sys->params)) != 0) return rc;
+    for (i = 0; i < n; i++)
+        u[5][i] = ft[i] + ih * (RC61 * u[0][i] + RC62 * u[1][i] + RC63 * u[2][i]
+                                + RC64 * u[3][i] + RC65 * u[4][i]);
+    stage_solve(sys, ne, hg, w, u[5]);
+
+    for (i = 0; i < n; i++) {
+        y_new[i] = yt[i] + u[5][i];
+        y_err[i] = u[5][i];
+    }
+    return 0;
+}
+
+void ode_rodas4_dense_build(ode_dense *d, size_t dim, double t0, double h, const double *y0,
+                            const double *y1, const ode_rodas4_work *w)
+{
+    const double (*u)[ODE_MAX_DIM] = w->u;
+    d->method = ODE_RODAS4;
+    d->dim = dim;
+    d->t0 = t0;
+    d->h = h;
+    d->t1 = t0 + h;
+    for (size_t i = 0; i < dim; i++) {
+        d->r[0][i] = y0[i];
+        d->r[1][i] = y1[i];
+        d->r[2][i] = RD21 * u[0][i] + RD22 * u[1][i] + RD23 * u[2][i] + RD24 * u[3][i]
+                     + RD25 * u[4][i];
+        d->r[3][i] = RD31 * u[0][i] + RD32 * u[1][i] + RD33 * u[2][i] + RD34 * u[3][i]
+                     + RD35 * u[4][i];
+        d->r[4][i] = 0.0;
+    }
+}
+
 /* ---- control ------------------------------------------------------------ */
 
 void ode_control_init(ode_control *c, double rtol, double atol)
@@ -137,8 +374,16 @@ void ode_control_init(ode_control *c, double rtol, double atol)
     c->fac_min = 0.2;
     c->fac_max = 10.0;
     c->beta = 0.04;
+    ode_control_reset(c);
+}
+
+void ode_control_reset(ode_control *c)
+{
     c->err_old = 1e-4;
     c->log_err_old = log(1e-4);
+    c->h_acc = 0.0;
+    c->err_acc = 1e-2;
+    c->rejected = 0;
 }
 
 double ode_error_norm(const ode_control *c, size_t n, const double *y,
@@ -178,6 +423,28 @@ double ode_control_factor(ode_control *c, double err, int accepted)
     return fac;
 }
 
+double ode_control_factor_pred(ode_control *c, double err, double h, int accepted)
+{
+    /* Gustafsson's predictive controller, RODAS's form: see ode.h */
+    const double q = 4.0;
+    double fac = err > 0.0 ? pow(err, 1.0 / q) / c->safety : 1.0 / c->fac_max;
+    if (accepted) {
+        if (c->h_acc > 0.0 && err > 0.0) {
+            double pred = (c->h_acc / h) * pow(err * err / c->err_acc, 1.0 / q) / c->safety;
+            if (pred > fac) fac = pred;
+        }
+        c->h_acc = h;
+        c->err_acc = fmax(1e-2, err);
+    }
+    double r = 1.0 / fac;
+    if (r < c->fac_min) r = c->fac_min;
+    if (r > c->fac_max) r = c->fac_max;
+    if (accepted && c->rejected && r > 1.0) r = 1.0;
+    if (!accepted && r > 1.0) r = 1.0;
+    c->rejected = !accepted;
+    return r;
+}
+
 /* ---- driver ------------------------------------------------------------- */
 
 void ode_options_default(ode_options *o)
@@ -188,6 +455,7 @@ void ode_options_default(ode_options *o)
     o->hmax = 0.0;
     o->max_steps = 1000000;
     o->event_tol = 1e-12;
+    o->method = ODE_DP45;
 }
 
 static int all_finite(size_t n, const double *v)
@@ -200,10 +468,11 @@ static int all_finite(size_t n, const double *v)
 
 /* Initial step (Hairer, Norsett, Wanner, sec. II.4, "Starting step size"):
  * h0 = 0.01 |y0|/|f0|, an explicit Euler trial for the second derivative,
- * then h1 = (0.01 / max(|f0|, |f'|))^(1/5), h = min(100 h0, h1). */
+ * then h1 = (0.01 / max(|f0|, |f'|))^(1/p) for a method of order p,
+ * h = min(100 h0, h1). */
 static double initial_step(const ode_system *sys, const ode_control *c, double t0,
                            const double *y0, const double *f0, double span, double hmax,
-                           size_t *evals)
+                           double order, size_t *evals)
 {
     size_t n = sys->err_dim;
     double d0 = 0, d1 = 0, y1[ODE_MAX_DIM], f1[ODE_MAX_DIM];
@@ -230,7 +499,7 @@ static double initial_step(const ode_system *sys, const ode_control *c, double t
     }
     d2 = sqrt(d2 / (double)n) / h;
     double dm = fmax(d1, d2);
-    double h1 = (dm <= 1e-15) ? fmax(1e-6, h * 1e-3) : pow(0.01 / dm, 0.2);
+    double h1 = (dm <= 1e-15) ? fmax(1e-6, h * 1e-3) : pow(0.01 / dm, 1.0 / order);
     h = fmin(100 * h, h1);
     h = fmin(h, span);
     if (hmax > 0) h = fmin(h, hmax);
@@ -286,6 +555,7 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
 {
     double k[7][ODE_MAX_DIM], y_new[ODE_MAX_DIM], y_err[ODE_MAX_DIM];
     double g_prev[ODE_MAX_DIM], g_new[ODE_MAX_DIM];
+    ode_rodas4_work rw; /* Rodas4 only */
     ode_control ctl;
     ode_dense dense;
     ode_status status = ODE_OK;
@@ -293,17 +563,23 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
     size_t en;
     double t = t0, h;
     int last = 0;
+    const int rodas = opt->method == ODE_RODAS4;
+    int fresh = 2; /* Rodas4: 1 take f and the Jacobian at (t, y); 2 the same,
+                      with f(t, y) already in k[0]; 0 both are current */
 
     memset(stats, 0, sizeof *stats);
     stats->t = t0;
     stats->stop_event = -1;
     if (!sys || !sys->rhs || n == 0 || n > ODE_MAX_DIM || !(t_end > t0) ||
-        !(opt->rtol > 0) || !(opt->atol > 0) || nevents > ODE_MAX_DIM || opt->max_steps == 0)
+        !(opt->rtol > 0) || !(opt->atol > 0) || nevents > ODE_MAX_DIM || opt->max_steps == 0 ||
+        (opt->method != ODE_DP45 && opt->method != ODE_RODAS4) || (rodas && !sys->jac))
         return ODE_ERR_BADARG;
     en = (sys->err_dim == 0 || sys->err_dim > n) ? n : sys->err_dim;
     ode_system s = *sys;
     s.err_dim = en;
     ode_control_init(&ctl, opt->rtol, opt->atol);
+    if (rodas)
+        ctl.fac_max = 6.0; /* RODAS's bounds: 0.2 <= h_new / h <= 6 */
 
     if (s.rhs(t, y, k[0], s.params) != 0) return ODE_ERR_CALLBACK;
     stats->rhs_evals++;
@@ -312,7 +588,8 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
         g_prev[j] = events[j].g(t, y, s.params);
 
     h = opt->h0 > 0 ? opt->h0
-                    : initial_step(&s, &ctl, t, y, k[0], t_end - t0, opt->hmax, &stats->rhs_evals);
+                    : initial_step(&s, &ctl, t, y, k[0], t_end - t0, opt->hmax,
+                                   rodas ? 4.0 : 5.0, &stats->rhs_evals);
     if (opt->hmax > 0 && h > opt->hmax) h = opt->hmax;
 
     for (;;) {
@@ -329,24 +606,53 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             status = ODE_ERR_STEP_SIZE;
             break;
         }
-        int rc = ode_dp45_step(&s, t, y, h, k, y_new, y_err);
-        stats->rhs_evals += 6;
+        int rc;
+        if (rodas) {
+            if (fresh) {
+                /* f(t, y) is k[0] (the first step, or after a restart) or
+                 * is evaluated here */
+                rc = ode_rodas4_prepare(&s, t, y, fresh == 2 ? k[0] : NULL, &rw);
+                stats->rhs_evals += fresh == 2 ? 0 : 1;
+                stats->jac_evals++;
+                if (rc != 0) {
+                    status = ODE_ERR_CALLBACK;
+                    break;
+                }
+                if (!all_finite(n, rw.f0) || !all_finite(n * n, rw.jac) || !all_finite(n, rw.dfdt)) {
+                    status = ODE_ERR_NONFINITE;
+                    break;
+                }
+                fresh = 0;
+            }
+            rc = ode_rodas4_step(&s, t, y, h, &rw, y_new, y_err);
+            stats->rhs_evals += 5;
+        } else {
+            rc = ode_dp45_step(&s, t, y, h, k, y_new, y_err);
+            stats->rhs_evals += 6;
+        }
         if (rc != 0) {
             status = ODE_ERR_CALLBACK;
             break;
         }
-        double err = all_finite(n, y_new) && all_finite(n, k[6]) && all_finite(en, y_err)
+        double err = all_finite(n, y_new) && (rodas || all_finite(n, k[6])) && all_finite(en, y_err)
                          ? ode_error_norm(&ctl, en, y, y_new, y_err)
                          : HUGE_VAL;
         if (!(err <= 1.0)) {
-            /* rejected: y and k[0] are untouched; shrink and retry */
+            /* rejected: y, k[0] and the Jacobian are untouched; shrink and
+             * retry */
             stats->rejected++;
-            h *= isfinite(err) ? ode_control_factor(&ctl, err, 0) : ctl.fac_min;
+            if (!isfinite(err))
+                h *= ctl.fac_min;
+            else
+                h *= rodas ? ode_control_factor_pred(&ctl, err, h, 0) : ode_control_factor(&ctl, err, 0);
             continue;
         }
 
         /* accepted */
-        ode_dense_build(&dense, n, t, h, y, y_new, k);
+        if (rodas)
+            ode_rodas4_dense_build(&dense, n, t, h, y, y_new, &rw);
+        else
+            ode_dense_build(&dense, n, t, h, y, y_new, k);
         double t_step_end = last ? t_end : t + h;
 
         /* events: the earliest crossing that stops or restarts ends the step */
@@ -428,7 +734,7 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             status = ODE_ERR_CALLBACK;
             break;
         }
-        double fac = ode_control_factor(&ctl, err, 1);
+        double fac = rodas ? ode_control_factor_pred(&ctl, err, h, 1) : ode_control_factor(&ctl, err, 1);
         t = t_fire;
         memcpy(y, y_new, n * sizeof *y);
         stats->t = t;
@@ -449,15 +755,18 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             }
             for (size_t j = 0; j < nevents; j++)
                 g_prev[j] = ((int)j == fired) ? 0.0 : events[j].g(t, y, s.params);
-            ctl.err_old = 1e-4;
-            ctl.log_err_old = log(1e-4);
+            ode_control_reset(&ctl);
+            fresh = 2; /* Rodas4: f(t, y) is k[0]; a new Jacobian */
             if (t >= t_end) {
                 status = ODE_OK;
                 break;
             }
             continue;
         }
-        memcpy(k[0], k[6], n * sizeof k[0][0]); /* FSAL */
+        if (rodas)
+            fresh = 1;
+        else
+            memcpy(k[0], k[6], n * sizeof k[0][0]); /* FSAL */
         for (size_t j = 0; j < nevents; j++)
             if (g_new[j] != 0.0 || g_prev[j] != 0.0)
                 g_prev[j] = g_new[j];

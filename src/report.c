@@ -17,6 +17,9 @@ int report_format_parse(const char *s, report_format *f)
 
 void report_run_warnings(const model_result *r, diag_warnings *w)
 {
+    if (r->fell_back)
+        diag_warn(w, "R_ext %g ohm: the solver could not finish the full model; this is the "
+                  "reduced model's result (simulation.model = auto)", r->r_ext);
     if (fabs(r->energy_imbalance) > 1e-2)
         diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                   "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
@@ -64,7 +67,7 @@ static void csv_num(FILE *out, double v)
         fputc(',', out);
 }
 
-#define CSV_COLUMNS "r_ext_ohm,model,outcome,deployed,deploy_time_s,latch_speed_deg_s," \
+#define CSV_COLUMNS "r_ext_ohm,model,solver,outcome,deployed,deploy_time_s,latch_speed_deg_s," \
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
@@ -75,11 +78,11 @@ void report_begin(FILE *out, report_format f, const char *design_name)
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
-                "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+                "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps");
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
-                "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+                "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
         break;
     case REPORT_CSV:
         fputs(CSV_COLUMNS "\n", out);
@@ -113,15 +116,18 @@ void report_run(FILE *out, report_format f, const model_result *r,
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome), t, l,
+        fprintf(out, "%8g  %-7s  %-6s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
+                r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
+                outcome_word(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps);
         break;
     }
     case REPORT_JSON:
-        fprintf(out, "{\"r_ext_ohm\":%.10g,\"model\":\"%s\",\"outcome\":\"%s\",\"deployed\":%s",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
+        fprintf(out, "{\"r_ext_ohm\":%.10g,\"model\":\"%s\",\"solver\":\"%s\",\"outcome\":\"%s\","
+                "\"deployed\":%s",
+                r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
+                outcome_word(r->outcome),
                 r->deployed ? "true" : "false");
         json_num(out, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
         json_num(out, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
@@ -153,7 +159,8 @@ void report_run(FILE *out, report_format f, const model_result *r,
         fputs("]}\n", out);
         break;
     case REPORT_CSV:
-        fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
+        fprintf(out, "%.10g,%s,%s,%s,%s", r->r_ext, model_kind_name(r->used),
+                model_solver_name(r->solver), outcome_word(r->outcome),
                 r->deployed ? "true" : "false");
         csv_num(out, r->deployed ? r->deploy_time : NAN);
         csv_num(out, r->deployed ? r->latch_speed * deg : NAN);

@@ -15,6 +15,14 @@ const char *const settings_groups[] = {
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
+static const char *const solver_choices[] = { "auto", "dp45", "rodas4", NULL };
+
+const char *const *settings_choices(int id)
+{
+    if (id == S_SIM_MODEL) return settings_model_choices;
+    if (id == S_SIM_SOLVER) return solver_choices;
+    return NULL;
+}
 
 int settings_find(const char *group, const char *name)
 {
@@ -140,9 +148,14 @@ void settings_write_man(FILE *out)
         case SET_TEXT:
             fputs("Text.\n", out);
             break;
-        case SET_CHOICE:
-            fputs("One of: auto (default), full, reduced.\n", out);
+        case SET_CHOICE: {
+            const char *const *ch = settings_choices(i);
+            fputs("One of:", out);
+            for (int c = 0; ch && ch[c]; c++)
+                fprintf(out, "%s %s%s", c ? "," : "", ch[c], c ? "" : " (default)");
+            fputs(".\n", out);
             break;
+        }
         case SET_COUNT:
             fprintf(out, "Whole number from %.0f to %.0f; default %.0f.\n", s->min, s->max, s->def);
             break;

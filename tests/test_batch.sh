@@ -49,17 +49,48 @@ check "text_table_lists_both_runs" sh -c "grep -q '^ *0 ' '$T/txt' && grep -q '^
 
 # -- full vs reduced --------------------------------------------------------
 "$D" --batch --rext 20 --format json --model full >"$T/full" 2>&1
+"$D" --batch --rext 20 --format json --model full --solver dp45 >"$T/full45" 2>&1
 "$D" --batch --rext 20 --format json --model reduced >"$T/red" 2>&1
 if py '
 import json, sys
 f = json.loads(open(sys.argv[1]).read()); r = json.loads(open(sys.argv[2]).read())
-assert f["model"] == "full" and r["model"] == "reduced"
+e = json.loads(open(sys.argv[3]).read())
+assert f["model"] == "full" and r["model"] == "reduced" and e["model"] == "full"
+assert f["solver"] == "rodas4" and r["solver"] == "dp45" and e["solver"] == "dp45"
 assert abs(f["deploy_time_s"] - r["deploy_time_s"]) <= 1e-4 * r["deploy_time_s"]
-assert f["steps"] > 10 * r["steps"]
-' "$T/full" "$T/red" 2>"$T/pyerr"; then ok "full_and_reduced_agree_and_full_is_stiff"
-else no "full_and_reduced_agree_and_full_is_stiff" "$(cat "$T/pyerr")"; fi
+assert abs(f["deploy_time_s"] - e["deploy_time_s"]) <= 1e-7 * e["deploy_time_s"]
+# stiff: the explicit method is held at its stability limit, Rodas4 is not
+assert e["steps"] > 10 * r["steps"] and e["steps"] > 100 * f["steps"]
+' "$T/full" "$T/red" "$T/full45" 2>"$T/pyerr"; then ok "full_and_reduced_agree_and_full_is_stiff_for_dp45_only"
+else no "full_and_reduced_agree_and_full_is_stiff_for_dp45_only" "$(cat "$T/pyerr")"; fi
 "$D" --batch --format json >"$T/auto" 2>&1
-check "auto_picks_the_reduced_model_for_the_default_design" grep -q '"model":"reduced"' "$T/auto"
+check "auto_picks_the_full_model_and_the_stiff_solver_for_the_default_design" \
+    sh -c "grep -q '\"model\":\"full\",\"solver\":\"rodas4\"' '$T/auto'"
+"$D" --batch --format text --rext 0,50 >"$T/txt" 2>&1
+check "text_summary_names_the_solver" sh -c "grep -q 'solver' '$T/txt' && grep -q ' rodas4 ' '$T/txt'"
+"$D" --batch --solver nonsense >/dev/null 2>"$T/err"; rc=$?
+check "an_unknown_solver_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q -- '--solver' '$T/err'"
+# issue 12.5: designs the reduced model runs must not fail under auto
+"$D" --batch --format json --set motor.back_emf_constant=7.9 >"$T/out" 2>"$T/err"; rc=$?
+check "heavy_damping_does_not_fail_under_auto" sh -c "[ $rc -eq 0 ] && grep -q '\"outcome\":\"latched\"' '$T/out'"
+"$D" --batch configs/paper-table1.cfg --format json --set motor.terminal_resistance=0.0885 \
+    --set 'motor.inductance=2.33 uH' --rext 0 >"$T/out" 2>"$T/err"; rc=$?
+check "a_tiny_resistance_and_inductance_does_not_fail_under_auto" sh -c "[ $rc -eq 0 ] && grep -q '\"model\":\"full\"' '$T/out'"
+# the safety net: a full model the solver cannot finish (here: a step limit
+# the reduced model fits in) falls back to the reduced one, with a warning,
+# and the trajectory holds only the run that counts
+"$D" --batch --format json --set simulation.max_steps=40 --trajectory "$T/fb.csv" >"$T/out" 2>"$T/err"; rc=$?
+if [ $rc -eq 0 ] && py '
+import json, sys, csv
+r = json.loads(open(sys.argv[1]).read())
+assert r["model"] == "reduced" and r["solver"] == "dp45" and r["outcome"] == "latched", r["model"]
+assert any("reduced model" in w for w in r["warnings"]), r["warnings"]
+t = [float(x[1]) for x in list(csv.reader(open(sys.argv[2])))[1:]]
+assert t[0] == 0 and all(a < b for a, b in zip(t, t[1:])), "trajectory not one run"
+' "$T/out" "$T/fb.csv" 2>"$T/pyerr"; then ok "auto_falls_back_to_the_reduced_model_when_the_full_one_fails"
+else no "auto_falls_back_to_the_reduced_model_when_the_full_one_fails" "rc $rc $(cat "$T/pyerr" "$T/err")"; fi
+"$D" --batch --format json --model full --set simulation.max_steps=40 >/dev/null 2>"$T/err"; rc=$?
+check "a_forced_full_model_does_not_fall_back" sh -c "[ $rc -eq 1 ] && grep -q 'step limit' '$T/err'"
 
 # -- --set ------------------------------------------------------------------
 "$D" --batch --format json --set spring.stiffness="0.075 N m/rad" >"$T/soft" 2>&1
@@ -192,6 +223,7 @@ check "a_failed_write_of_the_results_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 
 check "nothing_is_written_when_an_output_cannot_be_opened" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/e1.cfg' ]"
 "$D" --batch --set "motor.no_load_speed=163 s^-1" >/dev/null 2>"$T/err"; rc=$?
 check "a_frequency_is_not_taken_for_a_speed" sh -c "[ $rc -eq 2 ] && grep -q 'frequency, not a speed' '$T/err'"
-"$D" --batch --format json --set "spring.preload_angle=83.566 deg" >"$T/out" 2>&1
+# (tuned to the reduced model: the full one stalls 3e-5 deg short of the latch)
+"$D" --batch --format json --model reduced --set "spring.preload_angle=83.566 deg" >"$T/out" 2>&1
 check "a_panel_that_just_reaches_the_latch_latches" grep -q '"outcome":"latched"' "$T/out"
 exit 0

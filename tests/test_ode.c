@@ -26,7 +26,7 @@ static int rhs_harmonic(double t, const double *y, double *dy, void *p)
 
 static double fixed_step_error(int nsteps)
 {
-    ode_system sys = { rhs_expsin, 1, 1, NULL };
+    ode_system sys = { rhs_expsin, 1, 1, NULL, NULL };
     double k[7][ODE_MAX_DIM], y[1] = { 1.0 }, yn[1], ye[1];
     double T = 2.0, h = T / nsteps, t = 0;
     rhs_expsin(0, y, k[0], NULL);
@@ -54,7 +54,7 @@ static void stepper_error_estimate_is_fourth_order(void **state)
     (void)state;
     /* the embedded estimate of one step from t=0 scales as h^5 (local error
      * of the 4th-order formula) */
-    ode_system sys = { rhs_expsin, 1, 1, NULL };
+    ode_system sys = { rhs_expsin, 1, 1, NULL, NULL };
     double k[7][ODE_MAX_DIM], y[1] = { 1.0 }, yn[1], e1[1], e2[1];
     rhs_expsin(0.3, y, k[0], NULL);
     ode_dp45_step(&sys, 0.3, y, 0.1, k, yn, e1);
@@ -68,7 +68,7 @@ static void stepper_error_estimate_is_fourth_order(void **state)
 static void dense_output_matches_step_ends_and_derivatives(void **state)
 {
     (void)state;
-    ode_system sys = { rhs_harmonic, 2, 2, NULL };
+    ode_system sys = { rhs_harmonic, 2, 2, NULL, NULL };
     double k[7][ODE_MAX_DIM], y[2] = { 0, 1 }, yn[2], ye[2], v[2], dv[2];
     rhs_harmonic(0, y, k[0], NULL);
     ode_dp45_step(&sys, 0, y, 0.2, k, yn, ye);
@@ -104,7 +104,7 @@ static void dense_output_is_exact_for_quartic_solutions(void **state)
 {
     (void)state;
     /* y' = 4 t^3: y = t^4 is within the interpolant's order */
-    ode_system sys = { NULL, 1, 1, NULL };
+    ode_system sys = { NULL, 1, 1, NULL, NULL };
     (void)sys;
     double t0 = 0.5, h = 0.4;
     double k[7][ODE_MAX_DIM];
@@ -126,7 +126,7 @@ static void adaptive_error_falls_with_rtol(void **state)
     double prev = HUGE_VAL;
     for (int e = 4; e <= 12; e += 2) {
         double rtol = pow(10.0, -e);
-        ode_system sys = { rhs_harmonic, 2, 0, NULL };
+        ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
         ode_options o;
         ode_options_default(&o);
         o.rtol = rtol;
@@ -155,7 +155,7 @@ static double ev_sin_half(double t, const double *y, void *p)
 static void solver_locates_event_on_sine_to_tolerance(void **state)
 {
     (void)state;
-    ode_system sys = { rhs_harmonic, 2, 0, NULL };
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     o.rtol = 1e-12;
@@ -189,7 +189,7 @@ static void solver_locates_latch_event_to_tolerance(void **state)
     (void)state;
     /* y = t^4 is integrated and interpolated exactly, so only the root
      * finder's tolerance (1e-12 in t) separates t* from 0.1^(1/4) */
-    ode_system sys = { rhs_cubic, 1, 0, NULL };
+    ode_system sys = { rhs_cubic, 1, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     o.h0 = 0.3; /* several steps, the event inside one */
@@ -206,7 +206,7 @@ static void event_direction_filters_crossings(void **state)
 {
     (void)state;
     /* falling only: sin t = 0.5 falling at 5 pi / 6 */
-    ode_system sys = { rhs_harmonic, 2, 0, NULL };
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     o.rtol = 1e-12;
@@ -247,7 +247,7 @@ static void restart_event_switches_the_system_once(void **state)
 {
     (void)state;
     double a = 1.0;
-    ode_system sys = { rhs_slope, 1, 0, &a };
+    ode_system sys = { rhs_slope, 1, 0, &a, NULL };
     ode_options o;
     ode_options_default(&o);
     ode_event ev = { ev_one, 0 };
@@ -281,7 +281,7 @@ static int check_contiguous(const ode_dense *d, void *user)
 static void rejected_steps_restore_state(void **state)
 {
     (void)state;
-    ode_system sys = { rhs_sharp, 1, 0, NULL };
+    ode_system sys = { rhs_sharp, 1, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     o.rtol = 1e-9;
@@ -302,7 +302,7 @@ static void rejected_steps_restore_state(void **state)
 static void step_limit_is_reported(void **state)
 {
     (void)state;
-    ode_system sys = { rhs_harmonic, 2, 0, NULL };
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     o.rtol = 1e-10;
@@ -326,7 +326,7 @@ static int rhs_blowup(double t, const double *y, double *dy, void *p)
 static void non_finite_state_is_an_error_not_a_hang(void **state)
 {
     (void)state;
-    ode_system sys = { rhs_blowup, 1, 0, NULL };
+    ode_system sys = { rhs_blowup, 1, 0, NULL, NULL };
     ode_options o;
     ode_options_default(&o);
     double y[1] = { 1.0 };
@@ -353,8 +353,8 @@ static void quadrature_states_do_not_control_the_step(void **state)
     ode_options_default(&o);
     ode_stats a, b;
     double y2[2] = { 0, 1 }, y3[3] = { 0, 1, 0 };
-    ode_system s2 = { rhs_harmonic, 2, 0, NULL };
-    ode_system s3 = { rhs_with_quadrature, 3, 2, NULL };
+    ode_system s2 = { rhs_harmonic, 2, 0, NULL, NULL };
+    ode_system s3 = { rhs_with_quadrature, 3, 2, NULL, NULL };
     ode_solve(&s2, 0, y2, 5.0, &o, NULL, 0, NULL, NULL, NULL, &a);
     ode_solve(&s3, 0, y3, 5.0, &o, NULL, 0, NULL, NULL, NULL, &b);
     assert_int_equal(a.steps, b.steps);
@@ -368,7 +368,7 @@ static void bad_arguments_are_refused(void **state)
     ode_options_default(&o);
     ode_stats st;
     double y[2] = { 0, 1 };
-    ode_system sys = { rhs_harmonic, 2, 0, NULL };
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
     assert_int_equal(ode_solve(&sys, 1.0, y, 1.0, &o, NULL, 0, NULL, NULL, NULL, &st), ODE_ERR_BADARG);
     o.rtol = 0;
     assert_int_equal(ode_solve(&sys, 0.0, y, 1.0, &o, NULL, 0, NULL, NULL, NULL, &st), ODE_ERR_BADARG);
