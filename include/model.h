@@ -56,7 +56,8 @@ typedef struct model_params {
     model_kind requested;         /* from simulation.model                   */
     model_kind used;              /* FULL or REDUCED after "auto"            */
     model_solver solver_requested;/* from simulation.solver                  */
-    model_solver solver;          /* DP45 or RODAS4 after "auto"             */
+    model_solver solver;          /* DP45 or RODAS4 after "auto" (model_run
+                                     takes AUTO as model_params_pick_solver) */
     int fell_back;                /* set by model_params_fall_back            */
 } model_params;
 

@@ -441,7 +441,8 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     memset(&rc, 0, sizeof rc);
     r->r_ext = p->R_ext;
     r->used = p->used;
-    r->solver = p->solver == SOLVER_RODAS4 ? SOLVER_RODAS4 : SOLVER_DP45;
+    r->solver = p->solver != SOLVER_AUTO ? p->solver
+                : p->used == MODEL_FULL ? SOLVER_RODAS4 : SOLVER_DP45;
     r->fell_back = p->fell_back;
     r->deploy_time = r->latch_speed = NAN;
     rc.sys.p = p;

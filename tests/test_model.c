@@ -193,13 +193,14 @@ static void reduced_model_matches_closed_form_with_r_ext_zero(void **state)
     check_against_closed_form(paper(0, MODEL_REDUCED));
 }
 
+static model_params lossy_case(void);
+static model_params slow_inductance_case(void);
+static model_params coulomb_case(void);
+
 static void lossy_backdrive_and_start_angle_match_closed_form(void **state)
 {
     (void)state;
-    model_params p = paper(20, MODEL_REDUCED);
-    p.eta_b = p.eta_f = 0.7;
-    p.th0 = 10 * DEG;
-    check_against_closed_form(p);
+    check_against_closed_form(lossy_case());
 }
 
 static void stiff_full_model_matches_closed_form(void **state)
@@ -211,29 +212,17 @@ static void stiff_full_model_matches_closed_form(void **state)
 static void slow_inductance_full_model_matches_closed_form(void **state)
 {
     (void)state;
-    /* L/R of a tenth of a second: the current visibly lags the speed */
-    model_params p = paper(30, MODEL_FULL);
-    p.L = 3.0;
-    p.eta_b = p.eta_f = 0.8;
-    check_against_closed_form(p);
+    check_against_closed_form(slow_inductance_case());
 }
 
 static void coulomb_friction_shifts_the_closed_form(void **state)
 {
     (void)state;
-    model_params p = paper(50, MODEL_REDUCED);
-    p.T_out = 0.02;
-    p.T_r = 0.08e-3;
-    check_against_closed_form(p);
+    check_against_closed_form(coulomb_case());
 }
 
-static void stall_angle_matches_closed_form(void **state)
+static void check_stall_against_closed_form(model_params p)
 {
-    (void)state;
-    /* Friction larger than the spring torque at the latch: the panel
-     * starts, slows and sticks where omega first returns to zero. */
-    model_params p = paper(50, MODEL_REDUCED);
-    p.T_out = 0.3; /* between k_s (pi - pi/2) = 0.236 and k_s pi = 0.471 */
     model_result r;
     diag e = { "" };
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
@@ -249,6 +238,72 @@ static void stall_angle_matches_closed_form(void **state)
     assert_rel(r.final_time, (double)t_stop, 1e-7);
     assert_rel(r.final_angle, (double)x[0], 1e-7);
     assert_true(r.final_angle < p.th_latch);
+}
+
+/* Friction larger than the spring torque at the latch: the panel starts,
+ * slows and sticks where omega first returns to zero. */
+static model_params stall_case(void)
+{
+    model_params p = paper(50, MODEL_REDUCED);
+    p.T_out = 0.3; /* between k_s (pi - pi/2) = 0.236 and k_s pi = 0.471 */
+    return p;
+}
+
+static void stall_angle_matches_closed_form(void **state)
+{
+    (void)state;
+    check_stall_against_closed_form(stall_case());
+}
+
+/* The same design with the full model and the given solver. */
+static model_params as_full(model_params p, model_solver solver)
+{
+    p.requested = p.used = MODEL_FULL;
+    p.solver = solver;
+    return p;
+}
+
+static model_params lossy_case(void)
+{
+    model_params p = paper(20, MODEL_REDUCED);
+    p.eta_b = p.eta_f = 0.7;
+    p.th0 = 10 * DEG;
+    return p;
+}
+
+static model_params slow_inductance_case(void)
+{
+    /* L/R of a tenth of a second: the current visibly lags the speed */
+    model_params p = paper(30, MODEL_FULL);
+    p.L = 3.0;
+    p.eta_b = p.eta_f = 0.8;
+    return p;
+}
+
+static model_params coulomb_case(void)
+{
+    model_params p = paper(50, MODEL_REDUCED);
+    p.T_out = 0.02;
+    p.T_r = 0.08e-3;
+    return p;
+}
+
+static void every_closed_form_case_holds_for_the_full_model_with_rodas4(void **state)
+{
+    (void)state;
+    const model_params cases[] = { paper(50, MODEL_REDUCED), paper(0, MODEL_REDUCED),
+                                   lossy_case(), paper(10, MODEL_FULL),
+                                   slow_inductance_case(), coulomb_case() };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+        check_against_closed_form(as_full(cases[k], SOLVER_RODAS4));
+    check_stall_against_closed_form(as_full(stall_case(), SOLVER_RODAS4));
+}
+
+static void the_full_model_matches_closed_form_with_dp45_too(void **state)
+{
+    (void)state;
+    check_against_closed_form(as_full(paper(10, MODEL_FULL), SOLVER_DP45));
+    check_against_closed_form(as_full(slow_inductance_case(), SOLVER_DP45));
 }
 
 static void a_panel_that_just_passes_the_latch_latches(void **state)
@@ -347,7 +402,31 @@ static void energy_balances_for_the_full_model(void **state)
     p.eta_b = 0.75;
     p.eta_f = 0.9;
     p.T_out = 0.01;
-    check_balance(p, 1e-6);
+    check_balance(as_full(p, SOLVER_RODAS4), 1e-6);
+    check_balance(as_full(p, SOLVER_DP45), 1e-6);
+    /* and with the paper's stiff 180 uH, where the quadratures see the
+     * microsecond transient */
+    check_balance(as_full(paper(20, MODEL_FULL), SOLVER_RODAS4), 1e-6);
+}
+
+static void energy_balances_through_gear_mode_switches_with_rodas4(void **state)
+{
+    (void)state;
+    model_params p = paper(200, MODEL_FULL);
+    p.th_pre = 40 * DEG;
+    p.J_r = 2e-5;
+    p.k_e = p.k_t;
+    p.eta_b = 0.7;
+    p.eta_f = 0.5;
+    p.solver = SOLVER_RODAS4;
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.solver, SOLVER_RODAS4);
+    assert_true(r.mode_switches >= 1);
+    if (!(fabs(r.energy_imbalance) <= 1e-6))
+        fail_msg("energy imbalance %.3g with %zu switches", r.energy_imbalance, r.mode_switches);
+    assert_true(r.e_gear > 0);
 }
 
 static void energy_balances_through_gear_mode_switches(void **state)
@@ -399,8 +478,81 @@ static void full_and_reduced_agree_on_the_paper_case(void **state)
         assert_rel(rr.deploy_time, rf.deploy_time, 1e-4);
         assert_rel(rr.latch_speed, rf.latch_speed, 1e-4);
         assert_rel(rr.peak_current, rf.peak_current, 1e-3);
-        assert_true(rf.steps > 10 * rr.steps); /* the full model is stiff */
+        /* the full model is stiff: DP45 is held at its stability limit,
+         * Rodas4 (what auto uses) is not */
+        model_params pd = as_full(pf, SOLVER_DP45);
+        model_result rd;
+        assert_int_equal(model_run(&pd, &rd, 0, NULL, NULL, &e), DS_OK);
+        assert_int_equal(rf.solver, SOLVER_RODAS4);
+        assert_rel(rd.deploy_time, rf.deploy_time, 1e-7);
+        assert_true(rd.steps > 10 * rr.steps);
+        assert_true(rd.steps > 100 * rf.steps);
     }
+}
+
+static void auto_rule_weighs_the_electrical_time_constant_against_rtol(void **state)
+{
+    (void)state;
+    /* eps = (L/R_tot) / tau_mech_fast: reduced only when eps < rtol */
+    design d;
+    diag e = { "" };
+    design_init(&d);
+    assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
+    model_params p;
+    model_derived dv;
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
+    model_derive(&p, &dv);
+    double eps = dv.tau_e / dv.tau_mech_fast;
+    assert_true(eps > p.rtol);
+    assert_int_equal(p.used, MODEL_FULL);
+    assert_int_equal(p.solver, SOLVER_RODAS4);
+    /* loosen rtol past eps: the reduced model is as accurate, and DP45 */
+    char v[64];
+    snprintf(v, sizeof v, "simulation.rtol=%.17g", 2 * eps);
+    assert_int_equal(design_set_assignment(&d, v, &e), DS_OK);
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
+    assert_int_equal(p.used, MODEL_REDUCED);
+    assert_int_equal(p.solver, SOLVER_DP45);
+    /* a forced solver is kept; the fall-back applies only under auto */
+    assert_int_equal(design_set_assignment(&d, "simulation.solver=rodas4", &e), DS_OK);
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
+    assert_int_equal(p.solver, SOLVER_RODAS4);
+    assert_int_equal(model_params_fall_back(&p), 0);
+    assert_int_equal(design_set_assignment(&d, "simulation.rtol=1e-8", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "simulation.solver=auto", &e), DS_OK);
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
+    assert_int_equal(model_params_fall_back(&p), 1);
+    assert_int_equal(p.used, MODEL_REDUCED);
+    assert_int_equal(p.solver, SOLVER_DP45);
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_FULL, &p, &e), DS_OK);
+    assert_int_equal(model_params_fall_back(&p), 0);
+}
+
+static void heavy_damping_and_a_tiny_winding_finish_under_auto(void **state)
+{
+    (void)state;
+    /* issue 12.5: both failed after 5 million DP45 steps on the full model */
+    design d;
+    diag e = { "" };
+    model_params p;
+    model_result r;
+    design_init(&d);
+    assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "motor.back_emf_constant=7.9", &e), DS_OK);
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
+    assert_int_equal(p.used, MODEL_FULL);
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    assert_false(r.fell_back);
+    assert_true(r.steps < 10000);
+    design_init(&d);
+    assert_int_equal(design_load(&d, "configs/paper-table1.cfg", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "motor.terminal_resistance=0.0885", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "motor.inductance=2.33 uH", &e), DS_OK);
+    assert_int_equal(model_params_from_design(&d, 0, MODEL_AUTO, &p, &e), DS_OK);
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
+    assert_false(r.fell_back);
+    assert_true(r.steps < 10000);
 }
 
 static void auto_picks_reduced_for_microsecond_electrical_time_constant(void **state)
@@ -481,6 +633,8 @@ int main(void)
         cmocka_unit_test(slow_inductance_full_model_matches_closed_form),
         cmocka_unit_test(coulomb_friction_shifts_the_closed_form),
         cmocka_unit_test(stall_angle_matches_closed_form),
+        cmocka_unit_test(every_closed_form_case_holds_for_the_full_model_with_rodas4),
+        cmocka_unit_test(the_full_model_matches_closed_form_with_dp45_too),
         cmocka_unit_test(a_panel_that_just_passes_the_latch_latches),
         cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
         cmocka_unit_test(timeout_is_a_result_not_an_error),
@@ -488,9 +642,12 @@ int main(void)
         cmocka_unit_test(energy_balances_for_the_reduced_model),
         cmocka_unit_test(energy_balances_for_the_full_model),
         cmocka_unit_test(energy_balances_through_gear_mode_switches),
+        cmocka_unit_test(energy_balances_through_gear_mode_switches_with_rodas4),
         cmocka_unit_test(paper_printed_back_emf_constant_breaks_the_energy_balance),
         cmocka_unit_test(full_and_reduced_agree_on_the_paper_case),
         cmocka_unit_test(auto_picks_reduced_for_microsecond_electrical_time_constant),
+        cmocka_unit_test(auto_rule_weighs_the_electrical_time_constant_against_rtol),
+        cmocka_unit_test(heavy_damping_and_a_tiny_winding_finish_under_auto),
         cmocka_unit_test(peak_speed_is_the_interior_maximum),
         cmocka_unit_test(samples_cover_the_run_on_a_uniform_grid),
     };

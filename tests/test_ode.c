@@ -1,4 +1,5 @@
-/* test_ode: the Dormand-Prince solver against problems with known solutions. */
+/* test_ode: the Dormand-Prince and Rodas4 solvers against problems with known
+ * solutions. */
 #include "testutil.h"
 
 #include <string.h>
@@ -389,6 +390,348 @@ static void pi_controller_grows_and_shrinks_within_bounds(void **state)
     assert_true(ode_control_factor(&c, 1.5, 0) <= 1.0);
 }
 
+/* ---- Rodas4 ---------------------------------------------------------------- */
+
+static int jac_zero(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)t;
+    (void)y;
+    (void)p;
+    J[0] = 0;
+    dfdt[0] = 0;
+    return 0;
+}
+
+static int jac_expsin(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)p;
+    J[0] = cos(t);
+    dfdt[0] = -y[0] * sin(t);
+    return 0;
+}
+
+/* y' = A y, A = [[-a, b], [b, -a]] with a = 50.5, b = 49.5: eigenvalues -1
+ * and -100, y(0) = (1, 0): y = ((e^-t + e^-100t)/2, (e^-t - e^-100t)/2) */
+static int rhs_lin2(double t, const double *y, double *dy, void *p)
+{
+    (void)t;
+    (void)p;
+    dy[0] = -50.5 * y[0] + 49.5 * y[1];
+    dy[1] = 49.5 * y[0] - 50.5 * y[1];
+    return 0;
+}
+
+static int jac_lin2(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)t;
+    (void)y;
+    (void)p;
+    J[0] = -50.5, J[1] = 49.5, J[2] = 49.5, J[3] = -50.5;
+    dfdt[0] = dfdt[1] = 0;
+    return 0;
+}
+
+/* fixed-step Rodas4 from 0 to T in NSTEPS: the error of component 0 */
+static double rodas_fixed_error(const ode_system *sys, double *y, double T, int nsteps,
+                                double exact)
+{
+    ode_rodas4_work w;
+    double yn[ODE_MAX_DIM], ye[ODE_MAX_DIM], t = 0, h = T / nsteps;
+    for (int i = 0; i < nsteps; i++) {
+        ode_rodas4_prepare(sys, t, y, NULL, &w);
+        ode_rodas4_step(sys, t, y, h, &w, yn, ye);
+        memcpy(y, yn, sys->dim * sizeof *y);
+        t += h;
+    }
+    return fabs(y[0] - exact);
+}
+
+static void rodas4_observed_order_is_four(void **state)
+{
+    (void)state;
+    /* non-autonomous (the df/dt terms count), and linear stiff with a
+     * closed form: halving h divides the global error by 2^4 */
+    ode_system s1 = { rhs_expsin, 1, 1, NULL, jac_expsin };
+    ode_system s2 = { rhs_lin2, 2, 2, NULL, jac_lin2 };
+    for (int n = 40; n <= 80; n *= 2) {
+        double a[1] = { 1 }, b[1] = { 1 };
+        double e1 = rodas_fixed_error(&s1, a, 2.0, n, exp(sin(2.0)));
+        double e2 = rodas_fixed_error(&s1, b, 2.0, 2 * n, exp(sin(2.0)));
+        double order = log2(e1 / e2);
+        if (fabs(order - 4.0) > 0.3)
+            fail_msg("y' = y cos t: observed order %.3f between %d and %d steps", order, n, 2 * n);
+        double exact = 0.5 * (exp(-2.0) + exp(-200.0));
+        double c[2] = { 1, 0 }, d[2] = { 1, 0 };
+        e1 = rodas_fixed_error(&s2, c, 2.0, n, exact);
+        e2 = rodas_fixed_error(&s2, d, 2.0, 2 * n, exact);
+        order = log2(e1 / e2);
+        if (fabs(order - 4.0) > 0.3)
+            fail_msg("linear stiff: observed order %.3f between %d and %d steps", order, n, 2 * n);
+    }
+}
+
+static void rodas4_error_estimate_is_third_order(void **state)
+{
+    (void)state;
+    /* the estimate is y_new minus the 3rd-order solution: O(h^4) per step */
+    ode_system sys = { rhs_expsin, 1, 1, NULL, jac_expsin };
+    ode_rodas4_work w;
+    double y[1] = { 1.0 }, yn[1], e1[1], e2[1];
+    ode_rodas4_prepare(&sys, 0.3, y, NULL, &w);
+    ode_rodas4_step(&sys, 0.3, y, 0.1, &w, yn, e1);
+    ode_rodas4_step(&sys, 0.3, y, 0.05, &w, yn, e2);
+    double order = log2(fabs(e1[0]) / fabs(e2[0]));
+    if (fabs(order - 4.0) > 0.5)
+        fail_msg("local error estimate order %.3f, expected 4", order);
+}
+
+static void rodas4_dense_output_is_third_order_and_matches_the_ends(void **state)
+{
+    (void)state;
+    ode_system sys = { rhs_expsin, 1, 1, NULL, jac_expsin };
+    ode_rodas4_work w;
+    ode_dense d;
+    double err[2];
+    for (int j = 0; j < 2; j++) {
+        double h = 0.2 / (1 << j), t0 = 0.4, y[1] = { exp(sin(0.4)) }, yn[1], ye[1];
+        ode_rodas4_prepare(&sys, t0, y, NULL, &w);
+        ode_rodas4_step(&sys, t0, y, h, &w, yn, ye);
+        ode_rodas4_dense_build(&d, 1, t0, h, y, yn, &w);
+        assert_abs(ode_dense_eval1(&d, 0, t0), y[0], 1e-15);
+        assert_abs(ode_dense_eval1(&d, 0, t0 + h), yn[0], 1e-15);
+        /* the derivative of the interpolant against the exact y' */
+        double tm = t0 + 0.5 * h;
+        assert_abs(ode_dense_deriv1(&d, 0, tm), exp(sin(tm)) * cos(tm), 1e-3);
+        double ts = t0 + 0.35 * h;
+        err[j] = fabs(ode_dense_eval1(&d, 0, ts) - exp(sin(ts)));
+    }
+    /* local error of a 3rd-order interpolant: O(h^4) */
+    double order = log2(err[0] / err[1]);
+    if (fabs(order - 4.0) > 0.5)
+        fail_msg("dense output local order %.3f, expected 4", order);
+}
+
+/* y' = -1e8 (y - cos t) - sin t: y = cos t + (y0 - 1) e^(-1e8 t) */
+static int rhs_very_stiff(double t, const double *y, double *dy, void *p)
+{
+    (void)p;
+    dy[0] = -1e8 * (y[0] - cos(t)) - sin(t);
+    return 0;
+}
+
+static int jac_very_stiff(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)y;
+    (void)p;
+    J[0] = -1e8;
+    dfdt[0] = -1e8 * sin(t) - cos(t);
+    return 0;
+}
+
+static void rodas4_is_l_stable_on_a_very_stiff_problem(void **state)
+{
+    (void)state;
+    /* one step of h = 0.1 = 1e7 time constants lands on the smooth
+     * solution (stiff accuracy, R(inf) = 0), where an explicit method
+     * would need 1e7 steps */
+    ode_system sys = { rhs_very_stiff, 1, 1, NULL, jac_very_stiff };
+    ode_rodas4_work w;
+    double y[1] = { 3.0 }, yn[1], ye[1];
+    ode_rodas4_prepare(&sys, 0, y, NULL, &w);
+    ode_rodas4_step(&sys, 0, y, 0.1, &w, yn, ye);
+    assert_abs(yn[0], cos(0.1), 1e-5); /* the transient of 2 is gone */
+    /* and adaptively to 1e-8 in few steps */
+    ode_options o;
+    ode_options_default(&o);
+    o.method = ODE_RODAS4;
+    o.rtol = 1e-8;
+    o.atol = 1e-10;
+    ode_stats st;
+    y[0] = 3.0;
+    assert_int_equal(ode_solve(&sys, 0, y, 2.0, &o, NULL, 0, NULL, NULL, NULL, &st), ODE_OK);
+    assert_abs(y[0], cos(2.0), 1e-7);
+    assert_true(st.steps < 500);
+    assert_true(st.jac_evals >= st.steps);
+}
+
+static int rhs_quadratic(double t, const double *y, double *dy, void *p)
+{
+    (void)y;
+    (void)p;
+    dy[0] = 3 * t * t;
+    return 0;
+}
+
+static int jac_quadratic(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)y;
+    (void)p;
+    J[0] = 0;
+    dfdt[0] = 6 * t;
+    return 0;
+}
+
+static double ev_cubic(double t, const double *y, void *p)
+{
+    (void)t;
+    (void)p;
+    return y[0] - 0.1;
+}
+
+static void rodas4_locates_events_on_its_dense_output(void **state)
+{
+    (void)state;
+    /* y = t^3 is integrated and interpolated exactly (4th-order step,
+     * 3rd-order dense output), so only the root finder's 1e-12 separates
+     * the event from 0.1^(1/3) */
+    ode_system sys = { rhs_quadratic, 1, 0, NULL, jac_quadratic };
+    ode_options o;
+    ode_options_default(&o);
+    o.method = ODE_RODAS4;
+    o.h0 = 0.3;
+    o.hmax = 0.3;
+    ode_event ev = { ev_cubic, +1 };
+    double y[1] = { 0 };
+    ode_stats st;
+    assert_int_equal(ode_solve(&sys, 0, y, 2.0, &o, &ev, 1, NULL, NULL, NULL, &st), ODE_STOPPED);
+    assert_abs(st.t, cbrt(0.1), 1e-12);
+    assert_true(st.t >= cbrt(0.1) - 1e-15);
+    assert_abs(y[0], 0.1, 1e-12);
+}
+
+static int jac_harmonic(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)t;
+    (void)y;
+    (void)p;
+    J[0] = 0, J[1] = 1, J[2] = -1, J[3] = 0;
+    dfdt[0] = dfdt[1] = 0;
+    return 0;
+}
+
+static void rodas4_locates_the_sine_event_and_restarts(void **state)
+{
+    (void)state;
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, jac_harmonic };
+    ode_options o;
+    ode_options_default(&o);
+    o.method = ODE_RODAS4;
+    o.rtol = 1e-12;
+    o.atol = 1e-14;
+    ode_event ev = { ev_sin_half, +1 };
+    double y[2] = { 0, 1 };
+    ode_stats st;
+    assert_int_equal(ode_solve(&sys, 0, y, 10.0, &o, &ev, 1, NULL, NULL, NULL, &st), ODE_STOPPED);
+    assert_abs(st.t, asin(0.5), 1e-10);
+    /* a restart event switches the system once, as with DP45 */
+    double a = 1.0;
+    ode_system ss = { rhs_slope, 1, 0, &a, jac_zero };
+    ode_event e1 = { ev_one, 0 };
+    double z[1] = { 0 };
+    o.rtol = 1e-6;
+    o.atol = 1e-9;
+    assert_int_equal(ode_solve(&ss, 0, z, 3.0, &o, &e1, 1, flip, NULL, &a, &st), ODE_OK);
+    assert_int_equal(st.events, 1);
+    assert_abs(z[0], -1.0, 1e-11);
+}
+
+/* y0' = y1, y1' = -y0, y2' = y0^2 (a quadrature: y2 = t/2 - sin(2t)/4) */
+static int rhs_harm_quad(double t, const double *y, double *dy, void *p)
+{
+    (void)t;
+    (void)p;
+    dy[0] = y[1];
+    dy[1] = -y[0];
+    dy[2] = y[0] * y[0];
+    return 0;
+}
+
+static int jac_harm_quad(double t, const double *y, double *J, double *dfdt, void *p)
+{
+    (void)t;
+    (void)p;
+    memset(J, 0, 9 * sizeof *J);
+    J[1] = 1;
+    J[3] = -1;
+    J[6] = 2 * y[0];
+    dfdt[0] = dfdt[1] = dfdt[2] = 0;
+    return 0;
+}
+
+static void rodas4_integrates_quadratures_to_order_four(void **state)
+{
+    (void)state;
+    /* the quadrature goes through the same stages with its Jacobian row,
+     * and converges at the method's order without entering the error norm */
+    ode_system sys = { rhs_harm_quad, 3, 2, NULL, jac_harm_quad };
+    double err[2];
+    for (int j = 0; j < 2; j++) {
+        double y[3] = { 0, 1, 0 };
+        int n = 40 << j;
+        ode_rodas4_work w;
+        double yn[3], ye[3], t = 0, h = 2.0 / n;
+        for (int i = 0; i < n; i++) {
+            ode_rodas4_prepare(&sys, t, y, NULL, &w);
+            ode_rodas4_step(&sys, t, y, h, &w, yn, ye);
+            memcpy(y, yn, sizeof y);
+            t += h;
+        }
+        err[j] = fabs(y[2] - (1.0 - sin(4.0) / 4.0));
+    }
+    double order = log2(err[0] / err[1]);
+    if (fabs(order - 4.0) > 0.3)
+        fail_msg("quadrature observed order %.3f", order);
+    /* and the quadrature does not control the step */
+    ode_options o;
+    ode_options_default(&o);
+    o.method = ODE_RODAS4;
+    ode_system s2 = { rhs_harmonic, 2, 0, NULL, jac_harmonic };
+    ode_stats a, b;
+    double y2[2] = { 0, 1 }, y3[3] = { 0, 1, 0 };
+    ode_solve(&s2, 0, y2, 5.0, &o, NULL, 0, NULL, NULL, NULL, &a);
+    ode_solve(&sys, 0, y3, 5.0, &o, NULL, 0, NULL, NULL, NULL, &b);
+    assert_int_equal(a.steps, b.steps);
+    assert_abs(y3[0], y2[0], 0);
+    assert_abs(y3[2], 2.5 - sin(10.0) / 4.0, 1e-5);
+}
+
+static void rodas4_without_a_jacobian_is_refused(void **state)
+{
+    (void)state;
+    ode_options o;
+    ode_options_default(&o);
+    o.method = ODE_RODAS4;
+    ode_stats st;
+    double y[2] = { 0, 1 };
+    ode_system sys = { rhs_harmonic, 2, 0, NULL, NULL };
+    assert_int_equal(ode_solve(&sys, 0.0, y, 1.0, &o, NULL, 0, NULL, NULL, NULL, &st), ODE_ERR_BADARG);
+    ode_method m;
+    assert_int_equal(ode_method_parse("rodas4", &m), 0);
+    assert_int_equal(m, ODE_RODAS4);
+    assert_string_equal(ode_method_name(ODE_DP45), "dp45");
+    assert_int_equal(ode_method_parse("rk4", &m), -1);
+}
+
+static void predictive_controller_stays_within_bounds(void **state)
+{
+    (void)state;
+    ode_control c;
+    ode_control_init(&c, 1e-6, 1e-9);
+    c.fac_max = 6.0;
+    double up = ode_control_factor_pred(&c, 1e-12, 1e-3, 1);
+    assert_true(up <= 6.0 && up > 1.0);
+    double down = ode_control_factor_pred(&c, 1e6, 1e-3, 0);
+    assert_true(down >= c.fac_min && down < 1.0);
+    /* after a rejection the next accepted step does not grow */
+    assert_true(ode_control_factor_pred(&c, 1e-6, 2e-4, 1) <= 1.0);
+    /* an error that grows from step to step is predicted to grow further:
+     * a smaller factor than the plain err^-1/4 law */
+    ode_control_init(&c, 1e-6, 1e-9);
+    ode_control_factor_pred(&c, 0.01, 1e-3, 1);
+    double f = ode_control_factor_pred(&c, 0.5, 1e-3, 1);
+    assert_true(f < pow(0.5, -0.25) * c.safety);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -407,6 +750,15 @@ int main(void)
         cmocka_unit_test(quadrature_states_do_not_control_the_step),
         cmocka_unit_test(bad_arguments_are_refused),
         cmocka_unit_test(pi_controller_grows_and_shrinks_within_bounds),
+        cmocka_unit_test(rodas4_observed_order_is_four),
+        cmocka_unit_test(rodas4_error_estimate_is_third_order),
+        cmocka_unit_test(rodas4_dense_output_is_third_order_and_matches_the_ends),
+        cmocka_unit_test(rodas4_is_l_stable_on_a_very_stiff_problem),
+        cmocka_unit_test(rodas4_locates_events_on_its_dense_output),
+        cmocka_unit_test(rodas4_locates_the_sine_event_and_restarts),
+        cmocka_unit_test(rodas4_integrates_quadratures_to_order_four),
+        cmocka_unit_test(rodas4_without_a_jacobian_is_refused),
+        cmocka_unit_test(predictive_controller_stays_within_bounds),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
