@@ -3,7 +3,7 @@
 #   make run        install missing packages, build, open the default design
 #   make check      install missing packages, build, run every test
 #   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
-#   make bench      build and run the benchmarks (needs libgsl-dev)
+#   make bench      build and run the benchmarks (needs libgsl-dev, libsundials-dev)
 #   make install PREFIX=/usr/local DESTDIR=
 VERSION   = 0.1.0
 PREFIX   ?= /usr/local
@@ -52,7 +52,7 @@ endif
 # Debian packages each target needs (checked with dpkg, installed when root).
 PKGS_BUILD = gcc make pkg-config libconfig-dev libncurses-dev
 PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux python3 procps
-PKGS_BENCH = $(PKGS_BUILD) libgsl-dev
+PKGS_BENCH = $(PKGS_BUILD) libgsl-dev libsundials-dev
 
 SHELL = /bin/sh
 .PHONY: FORCE all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man

@@ -1,8 +1,9 @@
-# bench: deploysim's solver against GSL odeiv2 on the paper family.
-#   make -C bench        build bench_solvers (needs libgsl-dev, libconfig-dev) and bench_keys
+# bench: deploysim's solvers against GSL odeiv2 and SUNDIALS CVODE on the paper family.
+#   make -C bench        build bench_solvers (needs libgsl-dev, libsundials-dev,
+#                        libconfig-dev) and bench_keys
 #   make -C bench run    build and run it (about a minute; see README.md)
 #   make -C bench clean
-# From the top: `make bench` installs libgsl-dev if missing, builds and runs.
+# From the top: `make bench` installs libgsl-dev and libsundials-dev if missing, builds and runs.
 CC       ?= cc
 PKG      ?= pkg-config
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes -Werror
@@ -11,6 +12,9 @@ BENCH_CPPFLAGS = -I../include -D_POSIX_C_SOURCE=200809L -DDEPLOYSIM_VERSION='"be
                  -DDEPLOYSIM_SHAREDIR='"/usr/local/share/deploysim"'
 DEPS_CFLAGS := $(shell $(PKG) --cflags gsl libconfig)
 DEPS_LIBS   := $(shell $(PKG) --libs gsl libconfig)
+# SUNDIALS (Debian libsundials-dev) ships no pkg-config file
+CVODE_LIBS   = -lsundials_cvode -lsundials_sunlinsoldense -lsundials_sunmatrixdense \
+               -lsundials_nvecserial
 
 # The core, as the program links it (no main.c, no UI files).
 CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../src/*.c))
@@ -21,7 +25,7 @@ all: bench_solvers bench_keys
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
-	    $(DEPS_LIBS) -lm
+	    $(DEPS_LIBS) $(CVODE_LIBS) -lm
 
 bench_keys: bench_keys.c
 	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
@@ -30,7 +34,8 @@ run: bench_solvers bench_keys
 	./bench_solvers
 	$(MAKE) -C .. all
 	./bench_keys ../deploysim ../configs/default.cfg 200
-	./bench_keys ../deploysim ../configs/default.cfg 20 -- --set simulation.model=full
+	for d in ../configs/default.cfg ../configs/paper-table1.cfg; do \
+	    ./bench_keys ../deploysim $$d 100 -- --set simulation.model=full || exit 1; done
 
 clean:
 	rm -f bench_solvers bench_keys

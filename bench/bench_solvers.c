@@ -1,18 +1,25 @@
-/* bench_solvers: deploysim's solver against GSL's odeiv2 on the paper family
- * (see bench/README.md for what is measured and how to read the output).
+/* bench_solvers: deploysim's solvers against GSL's odeiv2 and SUNDIALS CVODE
+ * on the paper family (see bench/README.md for what is measured and how to
+ * read the output).
  *
  * One run of this program measures, for the reduced (2-state) and the full
  * (3-state, stiff) model at R_ext = 0, 10, 20, 30, 50 ohm:
- *   - deploysim's model_run (the program's own path: DP5(4), dense output,
- *     event location, the energy quadratures as extra states);
+ *   - deploysim's model_run (the program's own path: DP5(4) on the reduced
+ *     model, Rodas4 on the full one, as "auto" picks; dense output, event
+ *     location, the energy quadratures as extra states), and on the full
+ *     model also model_run forced to DP45;
  *   - deploysim's ode_solve on the plain 2-/3-state right-hand side with only
  *     the latch event (the solver alone, without the model's extras);
  *   - GSL gsl_odeiv2 rkf45, rk8pd and msbdf on the same plain right-hand side
  *     (rkf45 twice: first step 1e-6 s, GSL's example value, and 1e-3 s);
+ *   - SUNDIALS CVODE (BDF, dense direct solver with the analytic Jacobian,
+ *     its own root finding for the latch) on the same right-hand side;
  * each against the exact latch time of the linear model, computed here from
  * the matrix exponential in long double (no ODE solver involved).
- * It also times the 5-curve family of the reduced model including formatting
- * one result line per curve, as the interactive screen does.
+ * Then a work-precision table on the full model (rtol 1e-6, 1e-8, 1e-10,
+ * atol = rtol / 100) for ours, CVODE and msbdf; the 5-curve families
+ * including formatting one result line per curve, as the interactive screen
+ * does; and two single designs loaded from configs/.
  */
 #include <complex.h>
 #include <float.h>
@@ -25,6 +32,12 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "design.h"
 #include "model.h"
 #include "ode.h"
 
@@ -366,6 +379,21 @@ static int run_model(void *vc, run_out *o)
     return 0;
 }
 
+/* model_run on a design as loaded (the outcome is not checked) */
+static int run_model_any(void *vc, run_out *o)
+{
+    ds_case *c = vc;
+    model_result r;
+    diag e;
+    memset(o, 0, sizeof *o);
+    if (model_run(&c->p, &r, 0.0, NULL, NULL, &e) != DS_OK)
+        return -1;
+    o->ok = 1;
+    o->steps = r.steps;
+    o->t_latch = r.final_time;
+    return 0;
+}
+
 /* deploysim's ode_solve on the plain rhs, latch event only */
 typedef struct plain_case {
     model_params p;
@@ -384,12 +412,13 @@ static int run_plain(void *vc, run_out *o)
     plain_case *c = vc;
     double y[3] = { c->p.th0, 0, 0 };
     ode_event ev = { ev_latch_plain, +1 };
-    ode_system sys = { rhs_plain, c->g.full ? 3 : 2, 0, &c->g, NULL };
+    ode_system sys = { rhs_plain, c->g.full ? 3 : 2, 0, &c->g, jac_plain };
     ode_options opt;
     ode_stats st;
     ode_options_default(&opt);
-    opt.rtol = RTOL;
-    opt.atol = ATOL;
+    opt.method = c->g.full ? ODE_RODAS4 : ODE_DP45; /* as model_run's "auto" */
+    opt.rtol = c->p.rtol;
+    opt.atol = c->p.atol;
     opt.max_steps = MAX_STEPS;
     memset(o, 0, sizeof *o);
     c->g.nf = 0;
@@ -400,6 +429,7 @@ static int run_plain(void *vc, run_out *o)
     o->steps = st.steps;
     o->rejected = st.rejected;
     o->nf = st.rhs_evals; /* == c->g.nf */
+    o->nj = st.jac_evals;
     o->t_latch = st.t;
     return 0;
 }
@@ -514,6 +544,107 @@ static int run_gsl(void *vc, run_out *o)
     return 0;
 }
 
+/* SUNDIALS CVODE: BDF (variable order 1-5), Newton with the dense direct
+ * solver and the analytic Jacobian, the latch by CVODE's own root finding
+ * (rising only).  Allocated once per problem, CVodeReInit per run. */
+typedef struct cv_case {
+    model_params p;
+    gctx g;
+    SUNContext ctx;
+    void *mem;
+    N_Vector y;
+    SUNMatrix A;
+    SUNLinearSolver LS;
+} cv_case;
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector yd, void *ud)
+{
+    return rhs_plain(t, NV_DATA_S(y), NV_DATA_S(yd), ud);
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vector t1,
+                  N_Vector t2, N_Vector t3)
+{
+    (void)fy;
+    (void)t1;
+    (void)t2;
+    (void)t3;
+    gctx *c = ud;
+    int n = c->full ? 3 : 2;
+    double m[9], dt[3];
+    jac_plain(t, NV_DATA_S(y), m, dt, ud);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            SM_ELEMENT_D(J, i, j) = m[i * n + j];
+    return 0;
+}
+
+static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud)
+{
+    (void)t;
+    const gctx *c = ud;
+    g[0] = NV_Ith_S(y, 0) - c->p->th_latch;
+    return 0;
+}
+
+static int cv_setup(cv_case *c)
+{
+    int n = c->g.full ? 3 : 2, dir = 1;
+    if (SUNContext_Create(NULL, &c->ctx) != 0) return -1;
+    c->y = N_VNew_Serial(n, c->ctx);
+    c->A = SUNDenseMatrix(n, n, c->ctx);
+    c->mem = CVodeCreate(CV_BDF, c->ctx);
+    if (!c->y || !c->A || !c->mem) return -1;
+    for (int i = 0; i < n; i++) NV_Ith_S(c->y, i) = 0.0;
+    NV_Ith_S(c->y, 0) = c->p.th0;
+    c->LS = SUNLinSol_Dense(c->y, c->A, c->ctx);
+    if (!c->LS || CVodeInit(c->mem, cv_rhs, 0.0, c->y) != CV_SUCCESS ||
+        CVodeSetUserData(c->mem, &c->g) != CV_SUCCESS ||
+        CVodeSStolerances(c->mem, c->p.rtol, c->p.atol) != CV_SUCCESS ||
+        CVodeSetLinearSolver(c->mem, c->LS, c->A) != CV_SUCCESS ||
+        CVodeSetJacFn(c->mem, cv_jac) != CV_SUCCESS ||
+        CVodeSetMaxNumSteps(c->mem, (long)MAX_STEPS) != CV_SUCCESS ||
+        CVodeRootInit(c->mem, 1, cv_root) != CV_SUCCESS ||
+        CVodeSetRootDirection(c->mem, &dir) != CV_SUCCESS)
+        return -1;
+    return 0;
+}
+
+static void cv_free(cv_case *c)
+{
+    CVodeFree(&c->mem);
+    SUNLinSolFree(c->LS);
+    SUNMatDestroy(c->A);
+    N_VDestroy(c->y);
+    SUNContext_Free(&c->ctx);
+}
+
+static int run_cvode(void *vc, run_out *o)
+{
+    cv_case *c = vc;
+    int n = c->g.full ? 3 : 2;
+    double t = 0;
+    memset(o, 0, sizeof *o);
+    c->g.nf = c->g.nj = 0;
+    for (int i = 0; i < n; i++) NV_Ith_S(c->y, i) = 0.0;
+    NV_Ith_S(c->y, 0) = c->p.th0;
+    if (CVodeReInit(c->mem, 0.0, c->y) != CV_SUCCESS)
+        return -1;
+    int flag = CVode(c->mem, MAX_TIME, c->y, &t, CV_NORMAL);
+    if (flag != CV_ROOT_RETURN)
+        return -1;
+    long ns = 0, nf = 0;
+    CVodeGetNumSteps(c->mem, &ns);
+    CVodeGetNumErrTestFails(c->mem, &nf);
+    o->steps = (unsigned long)ns;
+    o->rejected = (unsigned long)nf;
+    o->nf = c->g.nf;
+    o->nj = c->g.nj;
+    o->t_latch = t;
+    o->ok = 1;
+    return 0;
+}
+
 /* the 5-curve family of the reduced model including one formatted line each */
 typedef struct family_case {
     model_params p[N_REXT];
@@ -606,10 +737,11 @@ static double time_us(run_fn f, void *ctx, long *reps_out)
 
 /* ---- main ----------------------------------------------------------------- */
 
-enum { SV_MODEL, SV_PLAIN, SV_RKF45, SV_RKF45_ALT, SV_RK8PD, SV_MSBDF, SV_COUNT };
+enum { SV_MODEL, SV_MODEL_DP45, SV_PLAIN, SV_RKF45, SV_RKF45_ALT, SV_RK8PD, SV_MSBDF, SV_CVODE,
+       SV_COUNT };
 static const char *const SOLVER_NAME[SV_COUNT] = {
-    "deploysim model_run", "deploysim ode_solve", "gsl rkf45", "gsl rkf45 h0=1e-3",
-    "gsl rk8pd", "gsl msbdf"
+    "deploysim model_run", "deploysim run dp45", "deploysim ode_solve", "gsl rkf45",
+    "gsl rkf45 h0=1e-3", "gsl rk8pd", "gsl msbdf", "sundials cvode bdf"
 };
 
 typedef struct row {
@@ -622,12 +754,135 @@ static row R[2][N_REXT][SV_COUNT];
 static double STEP_ERR[2][N_REXT]; /* msbdf: |theta error| at its last step, in s */
 static double T_EXACT[2][N_REXT], T_RES[2][N_REXT];
 
+static const gsl_odeiv2_step_type *gsl_type(int sv)
+{
+    switch (sv) {
+    case SV_RKF45:
+    case SV_RKF45_ALT: return gsl_odeiv2_step_rkf45;
+    case SV_RK8PD: return gsl_odeiv2_step_rk8pd;
+    case SV_MSBDF: return gsl_odeiv2_step_msbdf;
+    default: return NULL;
+    }
+}
+
+/* Measure the solvers USE[sv] on model M (0 reduced, 1 full) at REXT[k]
+ * with RTOL, ATOL: one check run each (into OUT[sv].o, err), then
+ * N_REPEAT calibrated loops, all solvers interleaved round by round, so that
+ * a change in machine load hits them alike and the ratios stay fair.
+ * Returns -1 if a solver could not be set up. */
+static int measure(int m, int k, double rtol, double atol, const int use[SV_COUNT],
+                   row out[SV_COUNT])
+{
+    model_kind kind = m ? MODEL_FULL : MODEL_REDUCED;
+    static ds_case dc, dc45;
+    static plain_case pc;
+    static gsl_case gc[SV_COUNT];
+    static cv_case cv;
+    run_fn fn[SV_COUNT] = { 0 };
+    void *ctx[SV_COUNT] = { 0 };
+    long reps[SV_COUNT];
+    double v[SV_COUNT][N_REPEAT];
+    int rc = 0;
+
+    make_params(&dc.p, REXT[k], kind);
+    dc.p.rtol = rtol;
+    dc.p.atol = atol;
+    dc.p.solver = SOLVER_AUTO;
+    fn[SV_MODEL] = run_model;
+    ctx[SV_MODEL] = &dc;
+    dc45 = dc;
+    dc45.p.solver = SOLVER_DP45;
+    fn[SV_MODEL_DP45] = run_model;
+    ctx[SV_MODEL_DP45] = &dc45;
+    pc.p = dc.p;
+    pc.g.p = &pc.p;
+    pc.g.full = m;
+    fn[SV_PLAIN] = run_plain;
+    ctx[SV_PLAIN] = &pc;
+    for (int sv = SV_RKF45; sv <= SV_MSBDF; sv++) {
+        gsl_case *g = &gc[sv];
+        g->d = NULL;
+        if (!use[sv])
+            continue;
+        g->p = dc.p;
+        g->g.p = &g->p;
+        g->g.full = m;
+        g->sys.function = rhs_plain;
+        g->sys.jacobian = jac_plain;
+        g->sys.dimension = m ? 3 : 2;
+        g->sys.params = &g->g;
+        g->locate = (sv == SV_MSBDF) ? LOC_HERMITE5 : LOC_RESTEP;
+        g->h0 = (sv == SV_RKF45_ALT) ? GSL_H0_ALT : GSL_H0;
+        g->d = gsl_odeiv2_driver_alloc_standard_new(&g->sys, gsl_type(sv), g->h0, atol, rtol,
+                                                    1.0, 0.0);
+        if (!g->d) {
+            fprintf(stderr, "bench_solvers: gsl driver alloc failed\n");
+            return -1;
+        }
+        gsl_odeiv2_driver_set_nmax(g->d, MAX_STEPS);
+        fn[sv] = run_gsl;
+        ctx[sv] = g;
+    }
+    if (use[SV_CVODE]) {
+        memset(&cv, 0, sizeof cv);
+        cv.p = dc.p;
+        cv.g.p = &cv.p;
+        cv.g.full = m;
+        if (cv_setup(&cv) != 0) {
+            fprintf(stderr, "bench_solvers: CVODE setup failed\n");
+            rc = -1;
+            goto cleanup;
+        }
+        fn[SV_CVODE] = run_cvode;
+        ctx[SV_CVODE] = &cv;
+    }
+    for (int sv = 0; sv < SV_COUNT; sv++) {
+        row *r = &out[sv];
+        memset(r, 0, sizeof *r);
+        r->err = r->us = NAN;
+        reps[sv] = 0;
+        if (!use[sv])
+            continue;
+        if (fn[sv](ctx[sv], &r->o) != 0 || !r->o.ok) {
+            r->o.ok = 0;
+            continue;
+        }
+        r->err = fabs(r->o.t_latch - T_EXACT[m][k]);
+        reps[sv] = r->reps = calibrate(fn[sv], ctx[sv]);
+    }
+    for (int rep = 0; rep < N_REPEAT; rep++)
+        for (int sv = 0; sv < SV_COUNT; sv++)
+            if (reps[sv] > 0)
+                v[sv][rep] = loop_time(fn[sv], ctx[sv], reps[sv]) / (double)reps[sv];
+    for (int sv = 0; sv < SV_COUNT; sv++) {
+        row *r = &out[sv];
+        if (reps[sv] > 0) {
+            qsort(v[sv], N_REPEAT, sizeof v[sv][0], cmp_double);
+            r->us = 1e6 * v[sv][N_REPEAT / 2];
+        }
+        if (use[sv])
+            fprintf(stderr, "  measured %-7s R_ext %2.0f rtol %-6g %-20s %10.1f us (%ld per loop)\n",
+                    m ? "full" : "reduced", REXT[k], rtol, SOLVER_NAME[sv], r->us, reps[sv]);
+    }
+cleanup:
+    for (int sv = SV_RKF45; sv <= SV_MSBDF; sv++)
+        if (gc[sv].d) {
+            gsl_odeiv2_driver_free(gc[sv].d);
+            gc[sv].d = NULL;
+        }
+    if (use[SV_CVODE] && cv.ctx)
+        cv_free(&cv);
+    return rc;
+}
+
+/* the work-precision table: full model, ours against the implicit peers */
+#define N_WP 3
+static const double WP_RTOL[N_WP] = { 1e-6, 1e-8, 1e-10 };
+static row WPR[N_WP][N_REXT][SV_COUNT];
+
 int main(void)
 {
     gsl_set_error_handler_off();
-    const gsl_odeiv2_step_type *gtype[SV_COUNT] = { NULL, NULL, gsl_odeiv2_step_rkf45,
-                                                   gsl_odeiv2_step_rkf45,
-                                                   gsl_odeiv2_step_rk8pd, gsl_odeiv2_step_msbdf };
 
     time_t now = time(NULL);
     char date[64];
@@ -635,9 +890,9 @@ int main(void)
     printf("deploysim solver benchmark, %s\n", date);
     printf("paper family: n=159 eta=1 R=4.09 ohm L=180 uH k_e=1.68 mV/rpm k_t=16 mNm/A "
            "J_out=0.18 J_r=3.8e-7 F_out=0.001 F_r=3.77e-7 k_s=0.15 th_pre=pi th0=0 latch=pi/2\n");
-    printf("rtol %g, atol %g for every solver; GSL: gsl_odeiv2_control_standard_new(atol, "
-           "rtol, 1, 0), first step %g s (one rkf45 row: %g s)\n", RTOL, ATOL, GSL_H0,
-           GSL_H0_ALT);
+    printf("main table: rtol %g, atol %g for every solver; GSL: gsl_odeiv2_control_standard_new(atol, "
+           "rtol, 1, 0), first step %g s (one rkf45 row: %g s); CVODE: CVodeSStolerances(rtol, atol), "
+           "BDF, dense Newton, analytic Jacobian, CVodeRootInit\n", RTOL, ATOL, GSL_H0, GSL_H0_ALT);
     printf("timing: median of %d loops of >= %.1f s each, CLOCK_MONOTONIC\n\n", N_REPEAT,
            MIN_LOOP_S);
 
@@ -666,91 +921,91 @@ int main(void)
            "   on the full model it is expm's rounding in ~21 squarings: errors below it are "
            "marked * in the table)\n\n");
 
-    /* measure: per problem, all solvers interleaved round by round, so that
-     * a change in machine load hits them alike and the ratios stay fair */
     for (int m = 0; m < 2; m++)
         for (int k = 0; k < N_REXT; k++) {
-            model_kind kind = m ? MODEL_FULL : MODEL_REDUCED;
-            ds_case dc;
-            plain_case pc;
-            gsl_case gc[SV_COUNT];
-            run_fn fn[SV_COUNT];
-            void *ctx[SV_COUNT];
-            long reps[SV_COUNT];
-            double v[SV_COUNT][N_REPEAT];
-
-            make_params(&dc.p, REXT[k], kind);
-            fn[SV_MODEL] = run_model;
-            ctx[SV_MODEL] = &dc;
-            make_params(&pc.p, REXT[k], kind);
-            pc.g.p = &pc.p;
-            pc.g.full = m;
-            fn[SV_PLAIN] = run_plain;
-            ctx[SV_PLAIN] = &pc;
-            for (int sv = SV_RKF45; sv < SV_COUNT; sv++) {
-                gsl_case *g = &gc[sv];
-                make_params(&g->p, REXT[k], kind);
-                g->g.p = &g->p;
-                g->g.full = m;
-                g->sys.function = rhs_plain;
-                g->sys.jacobian = jac_plain;
-                g->sys.dimension = m ? 3 : 2;
-                g->sys.params = &g->g;
-                g->locate = (sv == SV_MSBDF) ? LOC_HERMITE5 : LOC_RESTEP;
-                g->h0 = (sv == SV_RKF45_ALT) ? GSL_H0_ALT : GSL_H0;
-                g->d = gsl_odeiv2_driver_alloc_standard_new(&g->sys, gtype[sv], g->h0, ATOL,
-                                                            RTOL, 1.0, 0.0);
-                if (!g->d) {
-                    fprintf(stderr, "bench_solvers: gsl driver alloc failed\n");
-                    return 1;
-                }
-                gsl_odeiv2_driver_set_nmax(g->d, MAX_STEPS);
-                fn[sv] = run_gsl;
-                ctx[sv] = g;
+            int use[SV_COUNT];
+            for (int sv = 0; sv < SV_COUNT; sv++)
+                use[sv] = 1;
+            use[SV_MODEL_DP45] = m; /* on the reduced model it is model_run itself */
+            if (measure(m, k, RTOL, ATOL, use, R[m][k]) != 0)
+                return 1;
+            const row *r = &R[m][k][SV_MSBDF];
+            if (r->o.ok) {
+                /* msbdf: the integration's own error at a step point, as a time */
+                model_params p;
+                linsys ls;
+                make_params(&p, REXT[k], m ? MODEL_FULL : MODEL_REDUCED);
+                linsys_of(&p, m, &ls);
+                ld th = theta_expm(&ls, r->o.t_step, 0.25L);
+                STEP_ERR[m][k] = fabs((double)((ld)r->o.th_step - th)) / r->o.w_step;
             }
-            for (int sv = 0; sv < SV_COUNT; sv++) {
-                row *r = &R[m][k][sv];
-                r->err = r->us = NAN;
-                reps[sv] = 0;
-                if (fn[sv](ctx[sv], &r->o) != 0 || !r->o.ok) {
-                    r->o.ok = 0;
-                    continue;
-                }
-                r->err = fabs(r->o.t_latch - T_EXACT[m][k]);
-                if (sv == SV_MSBDF) {
-                    /* the integration's own error at a step point, as a time */
-                    linsys ls;
-                    linsys_of(&gc[sv].p, m, &ls);
-                    ld th = theta_expm(&ls, r->o.t_step, 0.25L);
-                    STEP_ERR[m][k] = fabs((double)((ld)r->o.th_step - th)) / r->o.w_step;
-                }
-                reps[sv] = r->reps = calibrate(fn[sv], ctx[sv]);
-            }
-            for (int rep = 0; rep < N_REPEAT; rep++)
-                for (int sv = 0; sv < SV_COUNT; sv++)
-                    if (reps[sv] > 0)
-                        v[sv][rep] = loop_time(fn[sv], ctx[sv], reps[sv]) / (double)reps[sv];
-            for (int sv = 0; sv < SV_COUNT; sv++) {
-                row *r = &R[m][k][sv];
-                if (reps[sv] > 0) {
-                    qsort(v[sv], N_REPEAT, sizeof v[sv][0], cmp_double);
-                    r->us = 1e6 * v[sv][N_REPEAT / 2];
-                }
-                fprintf(stderr, "  measured %-7s R_ext %2.0f %-20s %10.1f us (%ld per loop)\n",
-                        m ? "full" : "reduced", REXT[k], SOLVER_NAME[sv], r->us, reps[sv]);
-            }
-            for (int sv = SV_RKF45; sv < SV_COUNT; sv++)
-                gsl_odeiv2_driver_free(gc[sv].d);
         }
 
-    family_case fam;
-    for (int k = 0; k < N_REXT; k++)
+    /* work-precision: full model */
+    for (int q = 0; q < N_WP; q++)
+        for (int k = 0; k < N_REXT; k++) {
+            int use[SV_COUNT] = { 0 };
+            use[SV_MODEL] = use[SV_PLAIN] = use[SV_MSBDF] = use[SV_CVODE] = 1;
+            if (measure(1, k, WP_RTOL[q], WP_RTOL[q] / 100, use, WPR[q][k]) != 0)
+                return 1;
+        }
+
+    static family_case fam, famf;
+    for (int k = 0; k < N_REXT; k++) {
         make_params(&fam.p[k], REXT[k], MODEL_REDUCED);
-    run_out fo;
+        /* the full family at the design defaults (simulation.rtol 1e-8,
+         * atol 1e-10), with the solver "auto" picks: Rodas4 */
+        make_params(&famf.p[k], REXT[k], MODEL_FULL);
+        famf.p[k].rtol = 1e-8;
+        famf.p[k].atol = 1e-10;
+        famf.p[k].solver = SOLVER_AUTO;
+    }
+    run_out fo, ffo;
     long fam_reps = 0;
-    double fam_us = NAN;
+    double fam_us = NAN, famf_us = NAN;
     if (run_family(&fam, &fo) == 0)
         fam_us = time_us(run_family, &fam, &fam_reps);
+    if (run_family(&famf, &ffo) == 0)
+        famf_us = time_us(run_family, &famf, &fam_reps);
+    double famf_err = 0;
+    for (int k = 0; k < N_REXT; k++) {
+        model_result r;
+        diag e;
+        if (model_run(&famf.p[k], &r, 0.0, NULL, NULL, &e) == DS_OK && r.deployed)
+            famf_err = fmax(famf_err, fabs(r.deploy_time - T_EXACT[1][k]) / T_EXACT[1][k]);
+        else
+            famf_err = NAN;
+    }
+
+    /* two designs from configs/, as the program loads them, with the full
+     * model forced: the paper's file at 0 ohm, and heavy damping */
+    const char *dname[2] = { "paper-table1.cfg at 0 ohm, --model full",
+                             "default.cfg with back_emf_constant = 7.9, --model full" };
+    double dus[2] = { NAN, NAN };
+    size_t dsteps[2] = { 0, 0 };
+    int dok[2] = { 0, 0 };
+    for (int j = 0; j < 2; j++) {
+        design d;
+        diag e = { "" };
+        static ds_case dcs;
+        design_init(&d);
+        if (design_load(&d, j == 0 ? "../configs/paper-table1.cfg" : "../configs/default.cfg", &e) != DS_OK ||
+            (j == 1 && design_set_assignment(&d, "motor.back_emf_constant=7.9", &e) != DS_OK) ||
+            model_params_from_design(&d, j == 0 ? 0.0 : design_get(&d, S_CIRCUIT_REXT), MODEL_FULL,
+                                     &dcs.p, &e) != DS_OK) {
+            fprintf(stderr, "bench_solvers: %s: %s\n", dname[j], e.msg);
+            continue;
+        }
+        model_result r;
+        if (model_run(&dcs.p, &r, 0.0, NULL, NULL, &e) != DS_OK) {
+            fprintf(stderr, "bench_solvers: %s: %s\n", dname[j], e.msg);
+            continue;
+        }
+        dok[j] = 1;
+        dsteps[j] = r.steps;
+        long reps;
+        dus[j] = time_us(run_model_any, &dcs, &reps);
+    }
 
     /* table */
     printf("%-7s %5s  %-20s %8s %5s %9s %5s  %-18s %10s %11s %6s\n", "model", "R_ext",
@@ -761,6 +1016,8 @@ int main(void)
             double base = R[m][k][SV_RKF45].us;
             for (int sv = 0; sv < SV_COUNT; sv++) {
                 const row *r = &R[m][k][sv];
+                if (sv == SV_MODEL_DP45 && m == 0)
+                    continue; /* model_run is DP45 on the reduced model */
                 if (!r->o.ok) {
                     printf("%-7s %5.0f  %-20s  FAILED\n", m ? "full" : "reduced", REXT[k],
                            SOLVER_NAME[sv]);
@@ -778,7 +1035,9 @@ int main(void)
            "(GSL rkf45/rk8pd: 1 + one fixed re-step per Newton iteration; msbdf: 2 for the "
            "quintic Hermite);\n"
            "model_run's rhs also integrates the energy quadratures (1 reduced, 2 full); jac: Jacobian "
-           "evaluations (msbdf only)\n\n");
+           "evaluations (ode_solve with Rodas4, msbdf, CVODE);\n"
+           "deploysim model_run and ode_solve use DP45 on the reduced model and Rodas4 on the full "
+           "one (as \"auto\"); \"run dp45\" is model_run forced to DP45\n\n");
 
     /* summary */
     printf("summary\n");
@@ -824,14 +1083,14 @@ int main(void)
     double full_sum = 0;
     for (int k = 0; k < N_REXT; k++)
         full_sum += R[1][k][SV_MODEL].us;
-    printf("  full model, us per run (rhs evals); the 5-curve full family costs about %.0f ms "
-           "of model_run:\n", 1e-3 * full_sum);
-    printf("    %5s %22s %22s %22s %22s\n", "R_ext", "model_run", "gsl rkf45", "gsl rk8pd",
-           "gsl msbdf");
+    printf("  full model at rtol %g, us per run (rhs evals); the 5-curve full family costs "
+           "about %.3f ms of model_run:\n", RTOL, 1e-3 * full_sum);
+    printf("    %5s %22s %22s %22s %22s %22s\n", "R_ext", "model_run (rodas4)", "run dp45",
+           "gsl rkf45", "gsl msbdf", "cvode bdf");
     for (int k = 0; k < N_REXT; k++) {
         printf("    %5.0f", REXT[k]);
-        const int cols[4] = { SV_MODEL, SV_RKF45, SV_RK8PD, SV_MSBDF };
-        for (int j = 0; j < 4; j++) {
+        const int cols[5] = { SV_MODEL, SV_MODEL_DP45, SV_RKF45, SV_MSBDF, SV_CVODE };
+        for (int j = 0; j < 5; j++) {
             const row *r = &R[1][k][cols[j]];
             char cell[64];
             snprintf(cell, sizeof cell, "%.1f (%lu)", r->us, r->o.nf);
@@ -851,6 +1110,70 @@ int main(void)
         printf("\n");
     }
     printf("  exact-solution self-check: largest difference %.2e s\n", worst_check);
+
+    /* work-precision */
+    printf("\nwork-precision, full model, the 5 R_ext (atol = rtol / 100): worst |latch error| "
+           "relative to the exact latch time, and the family's time (sum of the 5 per-run "
+           "medians)\n");
+    printf("  %-20s", "solver");
+    for (int q = 0; q < N_WP; q++)
+        printf("   rtol %-6g: %9s %9s %8s", WP_RTOL[q], "rel err", "ms", "rhs");
+    printf("\n");
+    const int wps[4] = { SV_MODEL, SV_PLAIN, SV_CVODE, SV_MSBDF };
+    double wp_err[N_WP][SV_COUNT], wp_ms[N_WP][SV_COUNT];
+    for (int j = 0; j < 4; j++) {
+        int sv = wps[j];
+        printf("  %-20s", SOLVER_NAME[sv]);
+        for (int q = 0; q < N_WP; q++) {
+            double err = 0, us = 0;
+            unsigned long nf = 0;
+            for (int k = 0; k < N_REXT; k++) {
+                const row *r = &WPR[q][k][sv];
+                if (!r->o.ok) {
+                    err = NAN;
+                    break;
+                }
+                err = fmax(err, r->err / T_EXACT[1][k]);
+                us += r->us;
+                nf += r->o.nf;
+            }
+            wp_err[q][sv] = err;
+            wp_ms[q][sv] = 1e-3 * us;
+            printf("               %9.2e %9.4f %8lu", err, 1e-3 * us, nf);
+        }
+        printf("\n");
+    }
+    printf("  (model_run integrates 2 energy quadratures as well, tracks the peaks on the dense "
+           "output and locates the stall event too; the others only the latch)\n");
+
+    /* the targets of issue 9 */
+    printf("\ntargets\n");
+    printf("  full family at the design defaults (rtol 1e-8, atol 1e-10), model_run (rodas4) + "
+           "one snprintf line each: %.4f ms, worst latch error %.2e relative (%lu steps, %lu rhs "
+           "in all)  [target <= 0.25 ms, <= 1e-8]\n", 1e-3 * famf_us, famf_err, ffo.steps, ffo.nf);
+    double ours_err = wp_err[1][SV_MODEL], ours_ms = wp_ms[1][SV_MODEL];
+    int best = -1;
+    for (int q = 0; q < N_WP; q++)
+        if (wp_err[q][SV_CVODE] <= ours_err && (best < 0 || wp_ms[q][SV_CVODE] < wp_ms[best][SV_CVODE]))
+            best = q;
+    if (best >= 0)
+        printf("  CVODE at equal or better accuracy: rtol %g, error %.2e, %.4f ms: ours (rtol 1e-8, "
+               "%.2e, %.4f ms) is %.2fx faster  [target >= 3x]\n", WP_RTOL[best],
+               wp_err[best][SV_CVODE], wp_ms[best][SV_CVODE], ours_err, ours_ms,
+               wp_ms[best][SV_CVODE] / ours_ms);
+    else
+        printf("  CVODE reaches model_run's error at rtol 1e-8 (%.2e) at none of the rtols "
+               "measured\n", ours_err);
+    printf("  same rtol 1e-8: CVODE %.4f ms at %.2e; ours %.2fx faster; GSL msbdf %.4f ms at %.2e\n",
+           wp_ms[1][SV_CVODE], wp_err[1][SV_CVODE], wp_ms[1][SV_CVODE] / ours_ms,
+           wp_ms[1][SV_MSBDF], wp_err[1][SV_MSBDF]);
+    for (int j = 0; j < 2; j++)
+        if (dok[j])
+            printf("  %s: %.3f ms per run (%zu steps)  [target < 10 ms]\n", dname[j],
+                   1e-3 * dus[j], dsteps[j]);
+        else
+            printf("  %s: FAILED\n", dname[j]);
     printf("\nfamily output (last iteration):\n%s", fam.buf);
+    printf("full family output (last iteration):\n%s", famf.buf);
     return 0;
 }

@@ -190,8 +190,9 @@ static const double RD31 = -0.6762803392801253, RD32 = 6.087714651680015,
                     RD33 = 16.43084320892478, RD34 = 24.76722511418386,
                     RD35 = -6.594389125716872;
 
-/* LU with partial pivoting of the n x n row-major A, in place.  0, or -1
- * if singular. */
+/* LU with partial pivoting of the n x n row-major A, in place, U's
+ * diagonal stored as its reciprocals (the solves multiply).  0, or -1 if
+ * singular. */
 static int lu_factor(size_t n, double *a, int *piv)
 {
     for (size_t k = 0; k < n; k++) {
@@ -212,6 +213,7 @@ static int lu_factor(size_t n, double *a, int *piv)
                 a[p * n + j] = tmp;
             }
         double inv = 1.0 / a[k * n + k];
+        a[k * n + k] = inv;
         for (size_t i = k + 1; i < n; i++) {
             double m = (a[i * n + k] *= inv);
             if (m != 0.0)
@@ -241,7 +243,7 @@ static void lu_solve(size_t n, const double *lu, const int *piv, double *b)
         double s = b[k];
         for (size_t j = k + 1; j < n; j++)
             s -= lu[k * n + j] * b[j];
-        b[k] = s / lu[k * n + k];
+        b[k] = s * lu[k * n + k];
     }
 }
 
@@ -257,7 +259,10 @@ int ode_rodas4_prepare(const ode_system *sys, double t, const double *y, const d
 }
 
 /* Solve W u = b for one stage, W = I/(h gamma) - J.  The err_dim block by
- * the LU; a quadrature row q (state past err_dim, zero column) then reads
+ * W^-1, formed once per step from the LU (ne solves with the unit vectors):
+ * six stages then cost six matrix-vector products, which have no chain of
+ * dependent divisions.  A quadrature row q (state past err_dim, zero
+ * column) then reads
  *   u_q / (h gamma) - sum_j<ne J_qj u_j = b_q,
  * so it is integrated by the same stages with its exact Jacobian row, and
  * keeps the method's order and stiff accuracy at no extra factorisation. */
@@ -265,7 +270,15 @@ static void stage_solve(const ode_system *sys, size_t ne, double hg, const ode_r
                         double *b)
 {
     size_t n = sys->dim;
-    lu_solve(ne, w->lu, w->piv, b);
+    double x[ODE_MAX_DIM];
+    for (size_t i = 0; i < ne; i++) {
+        const double *row = &w->lu[i * ne];
+        double acc = 0.0;
+        for (size_t j = 0; j < ne; j++)
+            acc += row[j] * b[j];
+        x[i] = acc;
+    }
+    memcpy(b, x, ne * sizeof *b);
     for (size_t q = ne; q < n; q++) {
         double s = b[q];
         for (size_t j = 0; j < ne; j++)
@@ -294,6 +307,18 @@ int ode_rodas4_step(const ode_system *sys, double t, const double *y, double h,
         for (i = 0; i < n; i++)
             y_new[i] = y[i], y_err[i] = HUGE_VAL;
         return 0;
+    }
+    {
+        /* W^-1 from the LU, column by column, then stored row-major in lu */
+        double inv[ODE_MAX_DIM * ODE_MAX_DIM], e[ODE_MAX_DIM];
+        for (size_t j = 0; j < ne; j++) {
+            memset(e, 0, ne * sizeof *e);
+            e[j] = 1.0;
+            lu_solve(ne, w->lu, w->piv, e);
+            for (i = 0; i < ne; i++)
+                inv[i * ne + j] = e[i];
+        }
+        memcpy(w->lu, inv, ne * ne * sizeof *inv);
     }
     for (i = 0; i < n; i++)
         u[0][i] = w->f0[i] + h * RD1 * w->dfdt[i];
@@ -426,11 +451,11 @@ double ode_control_factor(ode_control *c, double err, int accepted)
 double ode_control_factor_pred(ode_control *c, double err, double h, int accepted)
 {
     /* Gustafsson's predictive controller, RODAS's form: see ode.h */
-    const double q = 4.0;
-    double fac = err > 0.0 ? pow(err, 1.0 / q) / c->safety : 1.0 / c->fac_max;
+    /* q = 4: x^(1/q) = sqrt(sqrt(x)), cheaper than pow */
+    double fac = err > 0.0 ? sqrt(sqrt(err)) / c->safety : 1.0 / c->fac_max;
     if (accepted) {
         if (c->h_acc > 0.0 && err > 0.0) {
-            double pred = (c->h_acc / h) * pow(err * err / c->err_acc, 1.0 / q) / c->safety;
+            double pred = (c->h_acc / h) * sqrt(sqrt(err * err / c->err_acc)) / c->safety;
             if (pred > fac) fac = pred;
         }
         c->h_acc = h;
