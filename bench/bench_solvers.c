@@ -681,10 +681,14 @@ static int run_family(void *vc, run_out *o)
 
 /* ---- timing --------------------------------------------------------------- */
 
+/* CLOCK_MONOTONIC; CLOCK_PROCESS_CPUTIME_ID for the one CPU-time figure
+ * (the machine may be shared: CPU time leaves out the time others ran) */
+static clockid_t g_clock = CLOCK_MONOTONIC;
+
 static double now_s(void)
 {
     struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
+    clock_gettime(g_clock, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
@@ -965,8 +969,13 @@ int main(void)
     double fam_us = NAN, famf_us = NAN;
     if (run_family(&fam, &fo) == 0)
         fam_us = time_us(run_family, &fam, &fam_reps);
-    if (run_family(&famf, &ffo) == 0)
+    double famf_cpu_us = NAN;
+    if (run_family(&famf, &ffo) == 0) {
         famf_us = time_us(run_family, &famf, &fam_reps);
+        g_clock = CLOCK_PROCESS_CPUTIME_ID;
+        famf_cpu_us = time_us(run_family, &famf, &fam_reps);
+        g_clock = CLOCK_MONOTONIC;
+    }
     double famf_err = 0;
     for (int k = 0; k < N_REXT; k++) {
         model_result r;
@@ -1149,8 +1158,9 @@ int main(void)
     /* the targets of issue 9 */
     printf("\ntargets\n");
     printf("  full family at the design defaults (rtol 1e-8, atol 1e-10), model_run (rodas4) + "
-           "one snprintf line each: %.4f ms, worst latch error %.2e relative (%lu steps, %lu rhs "
-           "in all)  [target <= 0.25 ms, <= 1e-8]\n", 1e-3 * famf_us, famf_err, ffo.steps, ffo.nf);
+           "one snprintf line each: %.4f ms (CPU time: %.4f ms), worst latch error %.2e relative "
+           "(%lu steps, %lu rhs in all)  [target <= 0.25 ms, <= 1e-8]\n", 1e-3 * famf_us,
+           1e-3 * famf_cpu_us, famf_err, ffo.steps, ffo.nf);
     double ours_err = wp_err[1][SV_MODEL], ours_ms = wp_ms[1][SV_MODEL];
     int best = -1;
     for (int q = 0; q < N_WP; q++)

@@ -430,7 +430,8 @@ static void draw_summary(ui_app *app, int y, int w)
         n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy - (%s at %.4g%s)%speak %.4g %s",
                       gl->sep, model_outcome_name(r->outcome), r->final_angle / UNITS_DEG, gl->deg,
                       gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
-    snprintf(buf + n, sizeof buf - (size_t)n, "%s%s model", gl->sep, model_kind_name(s->used));
+    snprintf(buf + n, sizeof buf - (size_t)n, "%s%s model, %s", gl->sep, model_kind_name(r->used),
+             model_solver_name(r->solver));
     attrset(role_attr(CR_RESULT));
     mvhline(y, 0, ' ', w);
     put_clipped(y, 0, w, buf);
