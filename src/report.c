@@ -67,11 +67,11 @@ static void csv_num(FILE *out, double v)
         fputc(',', out);
 }
 
-#define CSV_COLUMNS "r_ext_ohm,model,solver,outcome,deployed,deploy_time_s,latch_speed_deg_s," \
+#define CSV_COLUMNS "r_ext_ohm,model,outcome,deployed,deploy_time_s,latch_speed_deg_s," \
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings"
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver"
 
 void report_begin(FILE *out, report_format f, const char *design_name)
 {
@@ -159,8 +159,7 @@ void report_run(FILE *out, report_format f, const model_result *r,
         fputs("]}\n", out);
         break;
     case REPORT_CSV:
-        fprintf(out, "%.10g,%s,%s,%s,%s", r->r_ext, model_kind_name(r->used),
-                model_solver_name(r->solver), outcome_word(r->outcome),
+        fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
                 r->deployed ? "true" : "false");
         csv_num(out, r->deployed ? r->deploy_time : NAN);
         csv_num(out, r->deployed ? r->latch_speed * deg : NAN);
@@ -185,7 +184,8 @@ void report_run(FILE *out, report_format f, const model_result *r,
                 fputc(*m, out);
             }
         }
-        fputs("\"\n", out);
+        /* the solver last, so that the columns before it keep their places */
+        fprintf(out, "\",%s\n", model_solver_name(r->solver));
         break;
     }
 }

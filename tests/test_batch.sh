@@ -44,6 +44,8 @@ else no "json_rows_have_the_fields_in_order_and_slow_down_with_less_resistance" 
 
 "$D" --batch --rext 0,50 --format csv >"$T/csv" 2>&1
 check "csv_has_a_header_and_one_row_per_run" sh -c "[ \$(wc -l <'$T/csv') -eq 3 ] && head -1 '$T/csv' | grep -q '^r_ext_ohm,model,'"
+check "csv_names_the_solver_last_keeping_the_columns_before_it" \
+    sh -c "head -1 '$T/csv' | grep -q '^r_ext_ohm,model,outcome,deployed,deploy_time_s,.*,warnings,solver\$' && tail -1 '$T/csv' | grep -q ',rodas4\$'"
 "$D" --batch --rext 0,50 --format text >"$T/txt" 2>&1
 check "text_table_lists_both_runs" sh -c "grep -q '^ *0 ' '$T/txt' && grep -q '^ *50 ' '$T/txt'"
 
