@@ -110,9 +110,9 @@ typedef struct ode_rodas4_work {
     double f0[ODE_MAX_DIM];
     double jac[ODE_MAX_DIM * ODE_MAX_DIM]; /* row-major, dim x dim            */
     double dfdt[ODE_MAX_DIM];
-    double lu[ODE_MAX_DIM * ODE_MAX_DIM];  /* (I/(h gamma) - J)^-1 of the
-                                              err_dim block, row-major (from
-                                              its LU with partial pivoting)  */
+    double lu[ODE_MAX_DIM * ODE_MAX_DIM];  /* LU of I/(h gamma) - J, err_dim
+                                              block, row-major, partial
+                                              pivoting (reciprocal pivots)   */
     int piv[ODE_MAX_DIM];
     double u[6][ODE_MAX_DIM];              /* the stage increments u1..u6     */
 } ode_rodas4_work;

@@ -259,10 +259,9 @@ int ode_rodas4_prepare(const ode_system *sys, double t, const double *y, const d
 }
 
 /* Solve W u = b for one stage, W = I/(h gamma) - J.  The err_dim block by
- * W^-1, formed once per step from the LU (ne solves with the unit vectors):
- * six stages then cost six matrix-vector products, which have no chain of
- * dependent divisions.  A quadrature row q (state past err_dim, zero
- * column) then reads
+ * its LU (one factorisation per step, U's reciprocal pivots: no division in
+ * the six solves).  A quadrature row q (state past err_dim, zero column)
+ * then reads
  *   u_q / (h gamma) - sum_j<ne J_qj u_j = b_q,
  * so it is integrated by the same stages with its exact Jacobian row, and
  * keeps the method's order and stiff accuracy at no extra factorisation. */
@@ -270,15 +269,7 @@ static void stage_solve(const ode_system *sys, size_t ne, double hg, const ode_r
                         double *b)
 {
     size_t n = sys->dim;
-    double x[ODE_MAX_DIM];
-    for (size_t i = 0; i < ne; i++) {
-        const double *row = &w->lu[i * ne];
-        double acc = 0.0;
-        for (size_t j = 0; j < ne; j++)
-            acc += row[j] * b[j];
-        x[i] = acc;
-    }
-    memcpy(b, x, ne * sizeof *b);
+    lu_solve(ne, w->lu, w->piv, b);
     for (size_t q = ne; q < n; q++) {
         double s = b[q];
         for (size_t j = 0; j < ne; j++)
@@ -308,18 +299,7 @@ int ode_rodas4_step(const ode_system *sys, double t, const double *y, double h,
             y_new[i] = y[i], y_err[i] = HUGE_VAL;
         return 0;
     }
-    {
-        /* W^-1 from the LU, column by column, then stored row-major in lu */
-        double inv[ODE_MAX_DIM * ODE_MAX_DIM], e[ODE_MAX_DIM];
-        for (size_t j = 0; j < ne; j++) {
-            memset(e, 0, ne * sizeof *e);
-            e[j] = 1.0;
-            lu_solve(ne, w->lu, w->piv, e);
-            for (i = 0; i < ne; i++)
-                inv[i * ne + j] = e[i];
-        }
-        memcpy(w->lu, inv, ne * ne * sizeof *inv);
-    }
+
     for (i = 0; i < n; i++)
         u[0][i] = w->f0[i] + h * RD1 * w->dfdt[i];
     stage_solve(sys, ne, hg, w, u[0]);
