@@ -193,6 +193,7 @@ static void reduced_model_matches_closed_form_with_r_ext_zero(void **state)
     check_against_closed_form(paper(0, MODEL_REDUCED));
 }
 
+static void check_balance(model_params p, double tol);
 static model_params lossy_case(void);
 static model_params slow_inductance_case(void);
 static model_params coulomb_case(void);
@@ -304,6 +305,22 @@ static void the_full_model_matches_closed_form_with_dp45_too(void **state)
     (void)state;
     check_against_closed_form(as_full(paper(10, MODEL_FULL), SOLVER_DP45));
     check_against_closed_form(as_full(slow_inductance_case(), SOLVER_DP45));
+}
+
+static void the_reduced_model_matches_closed_form_with_rodas4(void **state)
+{
+    (void)state;
+    /* --solver rodas4 on the reduced model: its Jacobian folds i = c_i w
+     * into the omega column */
+    model_params p = paper(0, MODEL_REDUCED);
+    p.solver = SOLVER_RODAS4;
+    check_against_closed_form(p);
+    p = lossy_case();
+    p.solver = SOLVER_RODAS4;
+    check_against_closed_form(p);
+    p = coulomb_case();
+    p.solver = SOLVER_RODAS4;
+    check_balance(p, 1e-6);
 }
 
 static void a_panel_that_just_passes_the_latch_latches(void **state)
@@ -635,6 +652,7 @@ int main(void)
         cmocka_unit_test(stall_angle_matches_closed_form),
         cmocka_unit_test(every_closed_form_case_holds_for_the_full_model_with_rodas4),
         cmocka_unit_test(the_full_model_matches_closed_form_with_dp45_too),
+        cmocka_unit_test(the_reduced_model_matches_closed_form_with_rodas4),
         cmocka_unit_test(a_panel_that_just_passes_the_latch_latches),
         cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
         cmocka_unit_test(timeout_is_a_result_not_an_error),
