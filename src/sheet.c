@@ -359,7 +359,15 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         case DER_TAU_FAST: put(label, llen, "tau_mech fast"); fmt(value, vlen, "%.4g", d->tau_mech_fast); put(unit, ulen, "s"); break;
         case DER_TAU_SLOW: put(label, llen, "tau_mech slow"); fmt(value, vlen, "%.4g", d->tau_mech_slow); put(unit, ulen, "s"); break;
         case DER_ZETA: put(label, llen, "damping ratio"); fmt(value, vlen, "%.4g", d->zeta); break;
-        case DER_MODEL: put(label, llen, "model in use"); put(value, vlen, model_kind_name(s->used)); break;
+        case DER_MODEL:
+            /* the run's own (auto may have fallen back), with its solver */
+            put(label, llen, "model in use");
+            if (s->ncases > 0 && value)
+                snprintf(value, vlen, "%s, %s", model_kind_name(s->cases[0].result.used),
+                         model_solver_name(s->cases[0].result.solver));
+            else
+                put(value, vlen, model_kind_name(s->used));
+            break;
         default: break;
         }
         return;
