@@ -387,6 +387,12 @@ static void step_limit_is_a_solver_error_with_a_message(void **state)
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
     assert_non_null(strstr(e.msg, "step limit"));
     assert_non_null(strstr(e.msg, "max_steps"));
+    /* DP45 forced on the stiff full model: the message points to rodas4 */
+    p.solver = SOLVER_DP45;
+    p.max_steps = 1000;
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
+    assert_non_null(strstr(e.msg, "dp45"));
+    assert_non_null(strstr(e.msg, "--solver rodas4"));
 }
 
 static void check_balance(model_params p, double tol)
