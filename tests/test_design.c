@@ -1042,6 +1042,7 @@ static void design_formats_values_in_their_display_units(void **state)
         { S_SPRING_PRE, "180" },    /* deg    */
         { S_DEPLOY_LATCH, "90" },   /* deg    */
         { S_SIM_MODEL, "reduced" },
+        { S_SIM_SOLVER, "auto" },
         { S_SIM_MAX_STEPS, "5000000" },
         { S_SIM_MAX_TIME, "600" },
     };
