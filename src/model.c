@@ -248,8 +248,9 @@ static int jacobian(double t, const double *y, double *J, double *dfdt, void *pa
     (void)t;
     const sys_ctx *c = params;
     const model_params *p = c->p;
-    const size_t n = c->q_gear >= 0 ? (size_t)c->q_gear + 1
-                     : c->q_i2 >= 0 ? (size_t)c->q_i2 + 1 : c->q_w2 + 1;
+    size_t n = c->q_w2 + 1; /* the dimension: past the last quadrature */
+    if (c->q_i2 >= 0 && (size_t)c->q_i2 + 1 > n) n = (size_t)c->q_i2 + 1;
+    if (c->q_gear >= 0 && (size_t)c->q_gear + 1 > n) n = (size_t)c->q_gear + 1;
     double w = y[1], i = current_of(c, y);
     /* d wdot / d(theta, omega, i); d q / d(omega, i); in the reduced model i
      * = c_i w folds into the omega column */
