@@ -646,6 +646,39 @@ static void samples_cover_the_run_on_a_uniform_grid(void **state)
     assert_int_equal(s.n, (size_t)floor(r.deploy_time / 0.01) + 2);
 }
 
+typedef struct { const linear *L; double worst; size_t n; } dense_check;
+
+static int check_sample(double t, double th, double w, double i, void *user)
+{
+    dense_check *c = user;
+    ld x[MX];
+    linear_at(c->L, t, x);
+    double d = fmax(fabs(th - (double)x[0]), fmax(fabs(w - (double)x[1]), fabs(i - (double)x[2])));
+    if (d > c->worst) c->worst = d;
+    c->n++;
+    return 0;
+}
+
+static void rodas4_samples_follow_the_closed_form_between_steps(void **state)
+{
+    (void)state;
+    /* the trajectory comes from Rodas4's dense output between its steps
+     * (about 60 ms apart here): angle, speed and current on a 1 ms grid */
+    model_params p = as_full(paper(20, MODEL_FULL), SOLVER_RODAS4);
+    p.rtol = 1e-8; /* the design default */
+    p.atol = 1e-10;
+    linear L = linear_of(&p);
+    dense_check c = { &L, 0, 0 };
+    model_result r;
+    diag e = { "" };
+    assert_int_equal(model_run(&p, &r, 1e-3, check_sample, &c, &e), DS_OK);
+    assert_true(c.n > 1000);
+    if (!(r.steps < c.n / 10))
+        fail_msg("%zu steps for %zu samples", r.steps, c.n);
+    if (!(c.worst < 2e-8)) /* 3e-9 measured at rtol 1e-8 */
+        fail_msg("dense output off the closed form by %.3g (%zu steps)", c.worst, r.steps);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -659,6 +692,7 @@ int main(void)
         cmocka_unit_test(every_closed_form_case_holds_for_the_full_model_with_rodas4),
         cmocka_unit_test(the_full_model_matches_closed_form_with_dp45_too),
         cmocka_unit_test(the_reduced_model_matches_closed_form_with_rodas4),
+        cmocka_unit_test(rodas4_samples_follow_the_closed_form_between_steps),
         cmocka_unit_test(a_panel_that_just_passes_the_latch_latches),
         cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
         cmocka_unit_test(timeout_is_a_result_not_an_error),
