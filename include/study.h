@@ -140,7 +140,9 @@ typedef int (*study_point_fn)(const study_point *pt, void *user);
 
 typedef struct study_sweep_opts {
     double dt;                  /* trajectory sample interval (with sample) */
-    model_sample_fn sample;     /* NULL: no trajectory                      */
+    model_sample_fn sample;     /* NULL: no trajectory; a point whose full
+                                   model "auto" reruns reduced starts again
+                                   at t = 0                                 */
     void *sample_user;
     study_point_fn before;      /* NULL, or called before each point's run  */
     model_kind kind;            /* MODEL_AUTO (simulation.model) or forced   */

@@ -22,11 +22,27 @@ typedef struct traj_ctx {
     size_t *rows;   /* rows written over all runs */
     size_t nswept;  /* --sweep keys: their values end each row */
     double swept[STUDY_MAX_AXES];
+    long run_at;    /* file offset where this point's run began, or -1 */
+    size_t rows_at; /* *rows there */
 } traj_ctx;
 
 static int write_sample(double t, double th, double w, double i, void *user)
 {
     traj_ctx *c = user;
+    if (t == 0.0) {
+        /* Every run samples t = 0 first.  A second start within one point
+         * is "auto" rerunning the reduced model after the full one failed
+         * (model_params_fall_back): drop the failed run's rows. */
+        if (c->run_at < 0) {
+            c->run_at = ftell(c->fp);
+            c->rows_at = *c->rows;
+        } else if (fflush(c->fp) != 0 || ftruncate(fileno(c->fp), c->run_at) != 0 ||
+                   fseek(c->fp, c->run_at, SEEK_SET) != 0) {
+            return 1;
+        } else {
+            *c->rows = c->rows_at;
+        }
+    }
     if (++*c->rows > (size_t)TRAJECTORY_ROWS_MAX)
         return 1;
     fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g", c->r_ext, t, th / UNITS_DEG,
@@ -82,6 +98,7 @@ static int before_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
     c->tc->r_ext = pt->r_ext;
+    c->tc->run_at = -1;
     for (size_t k = 0; k < c->tc->nswept && k < pt->naxes; k++)
         c->tc->swept[k] = pt->values[k];
     return 0;
@@ -132,7 +149,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     study_window *win = NULL;
     study_search search;
     row_ctx rc;
-    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 } };
+    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
 
     memset(&rc, 0, sizeof rc);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)

@@ -18,6 +18,9 @@ int report_format_parse(const char *s, report_format *f)
 
 void report_run_warnings(const model_result *r, diag_warnings *w)
 {
+    if (r->fell_back)
+        diag_warn(w, "R_ext %g ohm: the solver could not finish the full model; this is the "
+                  "reduced model's result (simulation.model = auto)", r->r_ext);
     if (fabs(r->energy_imbalance) > 1e-2)
         diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                   "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
@@ -159,7 +162,7 @@ static void csv_num(rowbuf *r, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings"
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver"
 
 void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep)
 {
@@ -195,8 +198,8 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
-                "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
+                "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps");
         for (size_t k = 0; k < c->nsweep; k++) {
             key_name(c->sweep_key[k], name, sizeof name);
@@ -205,8 +208,8 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         for (size_t k = 0; k < c->nreq; k++)
             fprintf(out, "  %16.16s", settings_table[c->req_key[k]].name);
         fputc('\n', out);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
-                "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
+                "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
         for (size_t k = 0; k < c->nsweep; k++)
             fprintf(out, "  %14s", settings_table[c->sweep_key[k]].display_unit);
         for (size_t k = 0; k < c->nreq; k++)
@@ -377,8 +380,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome), t, l,
+        fprintf(out, "%8g  %-7s  %-6s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
+                r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
+                outcome_word(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps);
         text_extras(out, c, x);
@@ -393,6 +397,8 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_num(&rb, r->r_ext);
         rb_str(&rb, ",\"model\":\"");
         rb_str(&rb, model_kind_name(r->used));
+        rb_str(&rb, "\",\"solver\":\"");
+        rb_str(&rb, model_solver_name(r->solver));
         rb_str(&rb, "\",\"outcome\":\"");
         rb_str(&rb, outcome_word(r->outcome));
         rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
@@ -474,7 +480,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
                 rb_chr(&rb, *m);
             }
         }
-        rb_chr(&rb, '"');
+        /* the solver after the fixed columns, so that those keep their places */
+        rb_str(&rb, "\",");
+        rb_str(&rb, model_solver_name(r->solver));
         csv_extras(&rb, c, x);
         rb_chr(&rb, '\n');
         rb_flush(&rb);

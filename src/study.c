@@ -470,7 +470,10 @@ ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e)
     ds_status st = model_params_from_design(d, design_get(d, S_CIRCUIT_REXT), MODEL_AUTO, &p, e);
     if (st != DS_OK)
         return st;
-    if ((st = model_run(&p, r, 0.0, NULL, NULL, e)) != DS_OK)
+    st = model_run(&p, r, 0.0, NULL, NULL, e);
+    if (st == DS_ERR_SOLVER && model_params_fall_back(&p))
+        st = model_run(&p, r, 0.0, NULL, NULL, e); /* "auto": the reduced model */
+    if (st != DS_OK)
         return st;
     if (reqs)
         study_requirements_eval(d, r, reqs);
@@ -606,6 +609,12 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
         if ((st = model_params_from_design(w, pt.r_ext, opts->kind, &p, e)) != DS_OK)
             goto done;
         st = model_run(&p, &res, opts->dt, opts->sample, opts->sample_user, &ce);
+        if (st == DS_ERR_SOLVER && model_params_fall_back(&p)) {
+            /* "auto" never fails where the reduced model runs; the sample
+             * callback sees the rerun start again at t = 0 */
+            ce.msg[0] = '\0';
+            st = model_run(&p, &res, opts->dt, opts->sample, opts->sample_user, &ce);
+        }
         if (st == DS_ERR_SOLVER) {
             pt.status = DS_ERR_SOLVER;
             pt.error = ce.msg;

@@ -96,6 +96,9 @@ static void the_solve_key_sets_rext_as_one_undo_step(void **state)
     double x = design_get(&s->d, S_CIRCUIT_REXT);
     assert_true(x > 0 && x < 50);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    /* auto runs the full model on rodas4, and the search used it too */
+    assert_int_equal(s->cases[0].result.used, MODEL_FULL);
+    assert_null(strstr(msg, "reduced"));
     assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-6);
     assert_true(sheet_undo(s));
     assert_true(design_get(&s->d, S_CIRCUIT_REXT) == 50.0);
@@ -103,13 +106,15 @@ static void the_solve_key_sets_rext_as_one_undo_step(void **state)
     sheet_free(s);
 }
 
-static void a_full_model_design_is_solved_on_the_reduced_model(void **state)
+static void a_full_model_design_on_dp45_is_solved_on_the_reduced_model(void **state)
 {
     (void)state;
     sheet *s = make();
     diag e = { "" };
     char msg[256];
     assert_int_equal(sheet_edit(s, S_SIM_MODEL, "full", &e), DS_OK);
+    /* DP45 forced: the full model is too slow for a 200-run search */
+    assert_int_equal(sheet_edit(s, S_SIM_SOLVER, "dp45", &e), DS_OK);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
     assert_int_equal(s->used, MODEL_FULL);
     assert_int_equal(sheet_solve(s, "deploy_time=5s", msg, sizeof msg, &e), DS_OK);
@@ -199,7 +204,7 @@ int main(void)
         cmocka_unit_test(requirement_rows_show_the_margin_of_the_current_run),
         cmocka_unit_test(a_requirement_is_cleared_by_an_empty_entry),
         cmocka_unit_test(the_solve_key_sets_rext_as_one_undo_step),
-        cmocka_unit_test(a_full_model_design_is_solved_on_the_reduced_model),
+        cmocka_unit_test(a_full_model_design_on_dp45_is_solved_on_the_reduced_model),
         cmocka_unit_test(an_unreachable_target_changes_nothing_and_says_why),
         cmocka_unit_test(the_sweep_view_data_follow_the_design),
         cmocka_unit_test(the_sweep_view_draws_limits_feasible_band_and_current_design),
