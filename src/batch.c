@@ -74,9 +74,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         rexts[0] = design_get(&d, S_CIRCUIT_REXT);
     }
     if (o->trajectory) {
-        if (o->export_path && strcmp(o->export_path, o->trajectory) == 0) {
-            s = diag_fail(&e, DS_ERR_INPUT, "--export and --trajectory name the same file (%s)",
-                          o->trajectory);
+        if (o->export_path && outfile_same_target(o->export_path, o->trajectory)) {
+            s = diag_fail(&e, DS_ERR_INPUT, "--export %s and --trajectory %s name the same file",
+                          o->export_path, o->trajectory);
             goto fail;
         }
         /* every output is opened before anything is written */
@@ -115,16 +115,18 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);
+    /* the results first: a trajectory is not committed beside results
+     * that could not be written */
+    if (fflush(out) != 0 || ferror(out)) {
+        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        goto fail;
+    }
     if (have_traj) {
         have_traj = 0;
         s = outfile_commit(&traj, &e);
         guard_temp(NULL);
         if (s != DS_OK)
             goto fail;
-    }
-    if (fflush(out) != 0 || ferror(out)) {
-        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
-        goto fail;
     }
     return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
 fail:

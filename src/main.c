@@ -1,4 +1,5 @@
 /* main: dispatch between --help/--version, batch mode and the screen. */
+#include <signal.h>
 #include <stdio.h>
 
 #include "cli.h"
@@ -9,6 +10,11 @@ int main(int argc, char **argv)
 {
     cli_options o;
     diag e = { "" };
+    /* a closed pipe or the file size limit is a write error (EPIPE, EFBIG)
+     * that the normal error path reports, removing temporary files; not a
+     * signal that kills the program with them left behind */
+    signal(SIGPIPE, SIG_IGN);
+    signal(SIGXFSZ, SIG_IGN);
     ds_status s = cli_parse(argc, argv, &o, &e);
     if (s != DS_OK) {
         fprintf(stderr, "deploysim: %s\n", e.msg);
