@@ -33,6 +33,21 @@ void design_init(design *d);
  * the key.  D is unchanged on failure. */
 ds_status design_load(design *d, const char *path, diag *e);
 
+/* One budget covers everything one load reads: the file, its includes,
+ * the presets it names and theirs (at most FILES files, BYTES bytes and
+ * ENTRIES settings and list items in all; one file is at most 1 MB and 4096
+ * entries).  design_load and design_load_string open the default budget
+ * below unless one is open already; a task that loads many files
+ * (--list-presets, the screen's picker) opens its own around them.  WHAT
+ * names the task in messages ("the preset listing").  Calls nest. */
+#define DESIGN_LOAD_FILES_MAX 256
+#define DESIGN_LOAD_BYTES_MAX (4L << 20)
+#define DESIGN_LOAD_ENTRIES_MAX 16384L
+void design_budget_begin(const char *what, long files, long bytes, long entries);
+void design_budget_end(void);
+/* Whether the open budget ran out (every further load would fail). */
+int design_budget_exhausted(void);
+
 /* Load from a string (NAME is used in messages and to resolve includes). */
 ds_status design_load_string(design *d, const char *text, const char *name, diag *e);
 

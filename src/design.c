@@ -24,9 +24,15 @@
 #include "outfile.h"
 #include "preset.h"
 #include "units.h"
+#include "utf8.h"
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
-#define DESIGN_FILE_MAX (16L << 20)   /* bytes; a design is a few hundred  */
+#define DESIGN_FILE_MAX (1L << 20)    /* bytes of one file; a design is a
+                                         few kB                            */
+#define DESIGN_ENTRIES_MAX 4096       /* settings and list items of one
+                                         file; a design has about 60.
+                                         libconfig 1.5's duplicate check is
+                                         quadratic in a group's size       */
 #define WHY_MAX 512
 #define PATH_TEXT_MAX 1024            /* = sizeof ((design *)0)->path      */
 
@@ -101,13 +107,22 @@ static int value_from_text(settings_id id, const char *text, double *num, char t
 {
     const settings_info *s = info(id);
     switch (s->type) {
-    case SET_TEXT:
-        if (strlen(text) >= DESIGN_TEXT_MAX) {
+    case SET_TEXT: {
+        size_t tl = strlen(text), good = utf8_valid_prefix(text);
+        if (tl >= DESIGN_TEXT_MAX) {
             snprintf(why, len, "text longer than %d characters", DESIGN_TEXT_MAX - 1);
+            return -1;
+        }
+        /* refused rather than repaired: the text goes into JSON, and a
+         * Latin-1 file would be shown wrong wherever it went */
+        if (good < tl) {
+            snprintf(why, len, "not valid UTF-8 text (byte 0x%02X after \"%.*s\"); save the file as UTF-8",
+                     (unsigned char)text[good], (int)(good < 40 ? good : 40), text);
             return -1;
         }
         snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
         return 0;
+    }
     case SET_CHOICE:
         for (int i = 0; settings_model_choices[i]; i++)
             if (strcmp(text, settings_model_choices[i]) == 0) {
@@ -334,10 +349,93 @@ typedef struct inc_frame {
 typedef struct load_ctx {
     inc_frame st[INCLUDE_DEPTH_MAX + 1];
     int n;
-    int loads;   /* files loaded in all, to stop include "diamonds"        */
 } load_ctx;
 
-#define INCLUDE_LOADS_MAX 256
+/* What one load may read in all (see design_budget_begin): every file it
+ * reads, included ones and presets (and theirs) too, counts against one
+ * budget, so that include "diamonds" and presets that include each other
+ * cannot multiply the work. */
+static struct load_budget {
+    int depth;                       /* begin/end nesting                   */
+    const char *what;                /* "one design", "the preset listing"  */
+    long files, bytes, entries;      /* read so far                         */
+    long files_max, bytes_max, entries_max;
+    int exhausted;                   /* a load failed for the budget        */
+} g_budget;
+
+void design_budget_begin(const char *what, long files, long bytes, long entries)
+{
+    if (g_budget.depth++ > 0)
+        return; /* inside another load's budget: share it */
+    g_budget.what = what;
+    g_budget.files = g_budget.bytes = g_budget.entries = 0;
+    g_budget.exhausted = 0;
+    g_budget.files_max = files;
+    g_budget.bytes_max = bytes;
+    g_budget.entries_max = entries;
+}
+
+int design_budget_exhausted(void)
+{
+    return g_budget.depth > 0 && g_budget.exhausted;
+}
+
+void design_budget_end(void)
+{
+    if (g_budget.depth > 0)
+        g_budget.depth--;
+}
+
+static void budget_default(void)
+{
+    design_budget_begin("one design", DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX);
+}
+
+/* If P starts a string or a comment, the last character of it (the NUL
+ * when it is not closed), counting its newlines in *LINE; else NULL. */
+static const char *skip_text(const char *p, int *line)
+{
+    const char *q;
+    if (*p == '"') {
+        for (q = p + 1; *q && *q != '"'; q++) {
+            if (*q == '\\' && q[1]) q++;
+            else if (*q == '\n') ++*line;
+        }
+        return q;
+    }
+    if (*p == '#' || (*p == '/' && p[1] == '/')) {
+        for (q = p; q[1] && q[1] != '\n'; q++)
+            ;
+        return q;
+    }
+    if (*p == '/' && p[1] == '*') {
+        for (q = p + 2; *q && !(*q == '*' && q[1] == '/'); q++)
+            if (*q == '\n') ++*line;
+        return *q ? q + 1 : q;
+    }
+    return NULL;
+}
+
+/* Settings and list items of TEXT (outside strings and comments): its '=',
+ * ':' and ','.  *LINE receives the line where it passes MAX. */
+static long count_entries(const char *t, long max, int *at_line)
+{
+    long n = 0;
+    int line = 1;
+    const char *end;
+    *at_line = 0;
+    for (const char *p = t; *p; p++) {
+        if (*p == '\n') {
+            line++;
+        } else if ((end = skip_text(p, &line)) != NULL) {
+            if (!*end) break;
+            p = end;
+        } else if ((*p == '=' || *p == ':' || *p == ',') && ++n > max && !*at_line) {
+            *at_line = line;
+        }
+    }
+    return n;
+}
 
 /* One "@include" line of a file. */
 typedef struct include_line {
@@ -429,34 +527,53 @@ cleanup:
     return err;
 }
 
+/* Whether the digits [P, Q) (leading zeros skipped) exceed the decimal
+ * or hexadecimal number MAX of the same base, given as digits. */
+static int digits_exceed(const char *p, const char *q, const char *max)
+{
+    while (p < q - 1 && *p == '0')
+        p++;
+    size_t nd = (size_t)(q - p), nm = strlen(max);
+    if (nd != nm)
+        return nd > nm;
+    for (size_t k = 0; k < nd; k++) {
+        int a = tolower((unsigned char)p[k]), b = max[k];
+        if (a != b)
+            return a > b; /* '0'-'9' < 'a'-'f' in ASCII */
+    }
+    return 0;
+}
+
 /* libconfig 1.5 silently wraps integer literals beyond 32 bits
- * (5000000000 becomes 705032704): find one outside strings and comments.
- * Returns its line, or 0. */
-static int find_wide_integer(const char *t, char *tok, size_t len)
+ * (5000000000 becomes 705032704, 0x100000005 becomes 5, 0xFFFFFFFF -1)
+ * and those with an L suffix beyond 64 bits: find one outside strings and
+ * comments.  (It has no octal literals: 010 is ten.)  Returns its line, or
+ * 0; *HEX says whether it was written in hexadecimal. */
+static int find_wide_integer(const char *t, char *tok, size_t len, int *hex)
 {
     int line = 1;
+    const char *end;
     for (const char *p = t; *p; p++) {
         if (*p == '\n') {
             line++;
-        } else if (*p == '"') {
-            for (p++; *p && *p != '"'; p++) {
-                if (*p == '\\' && p[1]) p++;
-                else if (*p == '\n') line++;
-            }
-            if (!*p) break;
-        } else if (*p == '#' || (*p == '/' && p[1] == '/')) {
-            while (p[1] && p[1] != '\n') p++;
-        } else if (*p == '/' && p[1] == '*') {
-            for (p += 2; *p && !(*p == '*' && p[1] == '/'); p++)
-                if (*p == '\n') line++;
-            if (!*p) break;
-            p++;
+        } else if ((end = skip_text(p, &line)) != NULL) {
+            if (!*end) break;
+            p = end;
         } else if (*p >= '0' && *p <= '9' && (p == t || !(isalnum((unsigned char)p[-1]) || p[-1] == '.' || p[-1] == '_'))) {
-            const char *q = p;
-            while (*q >= '0' && *q <= '9') q++;
-            int integer = !(*q == '.' || *q == 'e' || *q == 'E' || *q == 'x' || *q == 'X' || *q == 'L');
-            size_t nd = (size_t)(q - p);
-            if (integer && nd >= 10 && strtod(p, NULL) > 2147483647.0) {
+            const char *q = p, *dg = p;
+            *hex = p[0] == '0' && (p[1] == 'x' || p[1] == 'X') && isxdigit((unsigned char)p[2]);
+            if (*hex) {
+                dg = q = p + 2;
+                while (isxdigit((unsigned char)*q)) q++;
+            } else {
+                while (*q >= '0' && *q <= '9') q++;
+            }
+            int wide = *q == 'L';  /* a 64-bit literal */
+            int integer = *hex || !(*q == '.' || *q == 'e' || *q == 'E');
+            const char *max = *hex ? (wide ? "7fffffffffffffff" : "7fffffff")
+                                   : (wide ? "9223372036854775807" : "2147483647");
+            if (integer && digits_exceed(dg, q, max)) {
+                size_t nd = (size_t)(q - p);
                 snprintf(tok, len, "%.*s", (int)(nd < 40 ? nd : 40), p);
                 return line;
             }
@@ -695,10 +812,30 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
             goto cleanup;
     }
     char wide[48];
-    int wl = find_wide_integer(text, wide, sizeof wide);
+    int hex = 0;
+    int wl = find_wide_integer(text, wide, sizeof wide, &hex);
+    if (wl && hex) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format "
+                       "(it would wrap); write it in decimal with a point or an exponent (%.17g)", name, wl,
+                       wide, strtod(wide, NULL));
+        goto cleanup;
+    }
     if (wl) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format; "
                        "write it as %s.0 or with an exponent (%.3g)", name, wl, wide, wide, strtod(wide, NULL));
+        goto cleanup;
+    }
+    int el;
+    long ne = count_entries(text, DESIGN_ENTRIES_MAX, &el);
+    if (el) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d settings and list items in one file; a "
+                       "design has about 60", name, el, DESIGN_ENTRIES_MAX);
+        goto cleanup;
+    }
+    if ((g_budget.entries += ne) > g_budget.entries_max) {
+        g_budget.exhausted = 1;
+        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld settings read for %s (includes and presets "
+                       "in all)", name, g_budget.entries_max, g_budget.what);
         goto cleanup;
     }
     if (!config_read_string(&cfg, text)) {
@@ -743,9 +880,15 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: include loop: %s", from, from_line, chain);
         goto cleanup;
     }
-    if (++c->loads > INCLUDE_LOADS_MAX) {
-        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d files included in all", from ? from : path,
-                       from_line, INCLUDE_LOADS_MAX);
+    char at[PATH_TEXT_MAX + 16];
+    if (from)
+        snprintf(at, sizeof at, "%s:%d", from, from_line);
+    else
+        snprintf(at, sizeof at, "%s", path);
+    if (++g_budget.files > g_budget.files_max) {
+        g_budget.exhausted = 1;
+        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld files read for %s (includes and presets in all)",
+                       at, g_budget.files_max, g_budget.what);
         goto cleanup;
     }
     if (c->n > INCLUDE_DEPTH_MAX) {
@@ -756,6 +899,12 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
     err = read_all(path, &text);
     if (err)
         goto open_failed;
+    if ((g_budget.bytes += (long)strlen(text)) > g_budget.bytes_max) {
+        g_budget.exhausted = 1;
+        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld MB read for %s (includes and presets in all)",
+                       at, g_budget.bytes_max >> 20, g_budget.what);
+        goto cleanup;
+    }
 
     c->st[c->n].real = real;
     snprintf(c->st[c->n].shown, sizeof c->st[c->n].shown, "%s", path);
@@ -768,6 +917,7 @@ open_failed:
     ;
     const char *why = err == EILSEQ ? "not a text file (it holds a NUL byte)"
                     : err == EINVAL ? "not a regular file"
+                    : err == EFBIG ? "larger than a design file can be (more than 1 MB)"
                     : strerror(err);
     if (!from)
         st = diag_fail(e, DS_ERR_IO, "%s: %s", path, why);
@@ -793,7 +943,9 @@ ds_status design_load(design *d, const char *path, diag *e)
         goto cleanup;
     }
     *tmp = *d;
+    budget_default();
     st = load_file(tmp, path, NULL, 0, NULL, c, e);
+    design_budget_end();
     if (st == DS_OK) {
         snprintf(tmp->path, sizeof tmp->path, "%s", path);
         *d = *tmp;
@@ -827,7 +979,12 @@ ds_status design_load_string(design *d, const char *text, const char *name, diag
     }
     snprintf(c->st[0].shown, sizeof c->st[0].shown, "%s", name);
     c->n = 1;
-    st = load_text(tmp, copy, name, c, e);
+    budget_default();
+    g_budget.bytes += (long)len;
+    st = len > (size_t)DESIGN_FILE_MAX
+         ? diag_fail(e, DS_ERR_INPUT, "%s: larger than a design file can be (more than 1 MB)", name)
+         : load_text(tmp, copy, name, c, e);
+    design_budget_end();
     if (st == DS_OK) {
         snprintf(tmp->path, sizeof tmp->path, "%s", name);
         *d = *tmp;

@@ -15,6 +15,11 @@
 
 #include "design.h"
 
+/* What one listing may read in all (see design_budget_begin). */
+#define PRESET_LIST_FILES_MAX 4096
+#define PRESET_LIST_BYTES_MAX (16L << 20)
+#define PRESET_LIST_ENTRIES_MAX 65536L
+
 static const char *const kind_names[PRESET_KINDS] = { "motor", "gearhead", "panel" };
 static const char *const kind_groups[PRESET_KINDS] = { "motor", "gearbox", "panel" };
 static const char *const kind_dirs[PRESET_KINDS] = { "motors", "gearheads", "panels" };
@@ -202,6 +207,9 @@ ds_status preset_list(int kind, const char *near_file, preset_info **out, size_t
     *n = 0;
     if (!d)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    /* one budget for the whole listing, not one per preset */
+    design_budget_begin("the preset listing", PRESET_LIST_FILES_MAX, PRESET_LIST_BYTES_MAX,
+                        PRESET_LIST_ENTRIES_MAX);
     for (int k = 0; k < PRESET_KINDS; k++) {
         if (kind >= 0 && k != kind)
             continue;
@@ -233,6 +241,7 @@ ds_status preset_list(int kind, const char *near_file, preset_info **out, size_t
                         closedir(dh);
                         free(list);
                         free(d);
+                        design_budget_end();
                         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
                     }
                     list = nl;
@@ -245,15 +254,24 @@ ds_status preset_list(int kind, const char *near_file, preset_info **out, size_t
                 snprintf(info->path, sizeof info->path, "%.900s/%.100s", dir, de->d_name);
                 diag pe = { "" };
                 design_init(d);
-                if (design_load_preset_file(d, kind_groups[k], info->path, name, "--list-presets", &pe) != DS_OK)
+                if (design_load_preset_file(d, kind_groups[k], info->path, name, "--list-presets", &pe) != DS_OK) {
                     snprintf(info->error, sizeof info->error, "%.399s", pe.msg);
-                else
+                    if (design_budget_exhausted()) { /* stop at once, not once per preset */
+                        closedir(dh);
+                        free(list);
+                        free(d);
+                        design_budget_end();
+                        *n = 0;
+                        return diag_fail(e, DS_ERR_INPUT, "%s", pe.msg);
+                    }
+                } else
                     figures(info, d);
             }
             closedir(dh);
         }
     }
     free(d);
+    design_budget_end();
     if (*n > 1)
         qsort(list, *n, sizeof *list, by_kind_then_name);
     *out = list;

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "units.h"
+#include "utf8.h"
 
 int report_format_parse(const char *s, report_format *f)
 {
@@ -35,7 +36,13 @@ void report_json_string(FILE *out, const char *s)
 {
     fputc('"', out);
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
+        size_t seq = utf8_sequence((const char *)p);
+        if (seq == 0) {
+            fputs("\\ufffd", out); /* JSON is UTF-8: a stray byte becomes U+FFFD */
+        } else if (seq > 1) {
+            fwrite(p, 1, seq, out);
+            p += seq - 1;
+        } else if (*p == '"' || *p == '\\')
             fprintf(out, "\\%c", *p);
         else if (*p == '\n')
             fputs("\\n", out);

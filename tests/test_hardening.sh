@@ -61,4 +61,61 @@ check "a_closed_pipe_leaves_no_temporary_file" no_temp
 check "a_trajectory_past_the_file_size_limit_is_exit_2_and_leaves_nothing" \
     sh -c "[ $rc -eq 2 ] && [ ! -e '$T/big.csv' ] && grep -q 'File too large' '$T/err'"
 check "the_file_size_limit_leaves_no_temporary_file" no_temp
+
+# -- 1: one read budget for a whole load, presets included --------------------------
+# presets that each include a file 255 times that names the next preset: with
+# a fresh budget per preset this is 255^3 loads (hours)
+M="$T/xdg/deploysim/motors"; mkdir -p "$M"
+for l in 0 1 2; do
+    awk -v f="i$l.cfg" 'BEGIN { for (i = 0; i < 255; i++) printf "@include \"%s\"\n", f }' >"$M/p$l.cfg"
+    echo "motor = \"p$((l + 1))\";" >"$M/i$l.cfg"
+done
+cp configs/motors/faulhaber-2232u012sr.cfg "$M/p3.cfg"
+printf '@include "%s/configs/default.cfg"\nmotor = "p0";\n' "$(pwd)" >"$T/nest.cfg"
+XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --batch "$T/nest.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "nested_include_presets_fail_fast_with_one_budget_per_design" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'more than 256 files read for one design (includes and presets in all)' '$T/err'"
+XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >/dev/null 2>"$T/err"; rc=$?
+check "nested_include_presets_fail_the_preset_listing_fast" \
+    sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$T/err') -eq 1 ] && grep -q 'files read for the preset listing' '$T/err'"
+rm -rf "$T/xdg" "$T/nest.cfg"
+
+# -- 4: designs larger than a design can be -----------------------------------------
+awk 'BEGIN { print "motor = {"; for (i = 0; i < 25000; i++) printf "  k%d = 1;\n", i; print "};" }' >"$T/keys.cfg"
+timeout 10 "$D" --batch "$T/keys.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "a_design_with_25000_keys_is_refused_before_parsing" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'keys.cfg:4097: more than 4096 settings and list items in one file' '$T/err'"
+awk 'BEGIN { for (i = 0; i < 22000; i++) printf "# %s\n", "padding padding padding padding padding padding" }' >"$T/big.cfg"
+timeout 10 "$D" --batch "$T/big.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "a_design_file_over_1_MB_is_refused" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'big.cfg: larger than a design file can be (more than 1 MB)' '$T/err'"
+rm -f "$T/keys.cfg" "$T/big.cfg"
+
+# -- 6: hexadecimal integers do not wrap ---------------------------------------------
+for v in 0x100000005 0xFFFFFFFF 0x8000000000000000L 99999999999999999999L; do
+    printf '@include "%s/configs/default.cfg"\nspring = { stiffness = %s; };\n' "$(pwd)" "$v" >"$T/hex.cfg"
+    "$D" --batch "$T/hex.cfg" >/dev/null 2>"$T/err"; rc=$?
+    check "integer_literal_${v}_is_refused_not_wrapped" \
+        sh -c "[ $rc -eq 2 ] && grep -q 'hex.cfg:2: ${v%L}: too large for a whole number' '$T/err'"
+done
+printf '@include "%s/configs/default.cfg"\ngearbox = { ratio = 0x2B; };\n' "$(pwd)" >"$T/hex.cfg"
+"$D" --batch --format json "$T/hex.cfg" >/dev/null 2>"$T/err"
+check "a_hexadecimal_integer_that_fits_is_taken" [ $? -eq 0 ]
+rm -f "$T/hex.cfg"
+
+# -- 9: text that is not UTF-8 ------------------------------------------------------
+printf '@include "%s/configs/default.cfg"\nmotor = { source = "caf\351 \377"; };\n' "$(pwd)" >"$T/latin1.cfg"
+"$D" --batch --format json "$T/latin1.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "text_that_is_not_utf8_is_refused_at_load_naming_file_line_and_key" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'latin1.cfg:2: motor.source: not valid UTF-8 text (byte 0xE9' '$T/err'"
+"$D" --batch --format json --set "$(printf 'motor.name=\377')" >/dev/null 2>"$T/err"; rc=$?
+check "a_set_text_that_is_not_utf8_is_refused" sh -c "[ $rc -eq 2 ] && grep -q 'not valid UTF-8' '$T/err'"
+printf '@include "%s/configs/default.cfg"\nmotor = { source = "Gr\303\266\303\237e \342\202\254 \360\237\224\247"; };\n' "$(pwd)" >"$T/utf8.cfg"
+"$D" --batch --format json "$T/utf8.cfg" >"$T/out" 2>&1
+check "utf8_text_goes_into_json_as_valid_json" python3 -c '
+import json, sys
+r = json.loads(open(sys.argv[1], encoding="utf-8").read())
+assert any("Gr\u00f6\u00dfe \u20ac \U0001f527" in n for n in r["notes"]), r["notes"]
+' "$T/out"
+rm -f "$T/latin1.cfg" "$T/utf8.cfg"
 exit 0

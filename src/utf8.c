@@ -1,0 +1,60 @@
+/* utf8: well-formed UTF-8 (see include/utf8.h).  The table of RFC 3629
+ * section 4: the second byte's range depends on the first byte,
+ *   00-7F
+ *   C2-DF 80-BF
+ *   E0    A0-BF 80-BF      (no overlong forms)
+ *   E1-EC 80-BF 80-BF
+ *   ED    80-9F 80-BF      (no surrogates D800-DFFF)
+ *   EE-EF 80-BF 80-BF
+ *   F0    90-BF 80-BF 80-BF
+ *   F1-F3 80-BF 80-BF 80-BF
+ *   F4    80-8F 80-BF 80-BF (nothing above U+10FFFF)
+ */
+#include "utf8.h"
+
+#include <string.h>
+
+static int in(unsigned char c, unsigned lo, unsigned hi)
+{
+    return c >= lo && c <= hi;
+}
+
+size_t utf8_sequence(const char *str)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    unsigned char c = s[0];
+    unsigned lo = 0x80, hi = 0xBF;
+    size_t n;
+    if (c < 0x80)
+        return 1;
+    if (in(c, 0xC2, 0xDF))
+        n = 2;
+    else if (in(c, 0xE0, 0xEF))
+        n = 3;
+    else if (in(c, 0xF0, 0xF4))
+        n = 4;
+    else
+        return 0;
+    if (c == 0xE0) lo = 0xA0;
+    if (c == 0xED) hi = 0x9F;
+    if (c == 0xF0) lo = 0x90;
+    if (c == 0xF4) hi = 0x8F;
+    if (!in(s[1], lo, hi))
+        return 0; /* also stops at the NUL */
+    for (size_t k = 2; k < n; k++)
+        if (!in(s[k], 0x80, 0xBF))
+            return 0;
+    return n;
+}
+
+size_t utf8_valid_prefix(const char *s)
+{
+    size_t at = 0;
+    while (s[at]) {
+        size_t n = utf8_sequence(s + at);
+        if (!n)
+            return at;
+        at += n;
+    }
+    return at;
+}

@@ -1,0 +1,62 @@
+/* test_utf8: well-formed UTF-8 as RFC 3629 defines it, and the JSON writer
+ * that must never emit anything else. */
+#include "testutil.h"
+#include "report.h"
+#include "utf8.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void utf8_accepts_ascii_and_every_sequence_length(void **state)
+{
+    (void)state;
+    assert_int_equal(utf8_valid_prefix("plain ascii"), 11);
+    assert_int_equal(utf8_sequence("\xC3\xB6"), 2);           /* U+00F6 */
+    assert_int_equal(utf8_sequence("\xE2\x82\xAC"), 3);       /* U+20AC */
+    assert_int_equal(utf8_sequence("\xF0\x9F\x94\xA7"), 4);   /* U+1F527 */
+    assert_int_equal(utf8_sequence("\xF4\x8F\xBF\xBF"), 4);   /* U+10FFFF, the last */
+    assert_int_equal(utf8_sequence("\xED\x9F\xBF"), 3);       /* U+D7FF, before the surrogates */
+    const char *s = "Gr\xC3\xB6\xC3\x9F" "e \xE2\x82\xAC";
+    assert_int_equal(utf8_valid_prefix(s), strlen(s));
+}
+
+static void utf8_refuses_stray_overlong_surrogate_and_too_large_sequences(void **state)
+{
+    (void)state;
+    assert_int_equal(utf8_sequence("\xFF"), 0);
+    assert_int_equal(utf8_sequence("\x80"), 0);               /* a lone continuation byte */
+    assert_int_equal(utf8_sequence("\xC0\x80"), 0);           /* overlong NUL */
+    assert_int_equal(utf8_sequence("\xC1\xBF"), 0);           /* overlong */
+    assert_int_equal(utf8_sequence("\xE0\x9F\xBF"), 0);       /* overlong 3-byte */
+    assert_int_equal(utf8_sequence("\xF0\x8F\xBF\xBF"), 0);   /* overlong 4-byte */
+    assert_int_equal(utf8_sequence("\xED\xA0\x80"), 0);       /* U+D800, a surrogate */
+    assert_int_equal(utf8_sequence("\xF4\x90\x80\x80"), 0);   /* U+110000 */
+    assert_int_equal(utf8_sequence("\xF5\x80\x80\x80"), 0);
+    assert_int_equal(utf8_sequence("\xE2\x82"), 0);           /* cut short by the NUL */
+    assert_int_equal(utf8_sequence("\xE2\x82x"), 0);
+    assert_int_equal(utf8_valid_prefix("caf\xE9 au lait"), 3);
+    assert_int_equal(utf8_valid_prefix("ok \xE2\x82\xAC \xFF"), 7);
+}
+
+static void json_string_turns_bytes_that_are_not_utf8_into_replacement_characters(void **state)
+{
+    (void)state;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    report_json_string(f, "a\xFF" "b \xE2\x82\xAC \"q\" \x01 \xE2\x82");
+    fclose(f);
+    assert_string_equal(buf, "\"a\\ufffdb \xE2\x82\xAC \\\"q\\\" \\u0001 \\ufffd\\ufffd\"");
+    free(buf);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(utf8_accepts_ascii_and_every_sequence_length),
+        cmocka_unit_test(utf8_refuses_stray_overlong_surrogate_and_too_large_sequences),
+        cmocka_unit_test(json_string_turns_bytes_that_are_not_utf8_into_replacement_characters),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
