@@ -20,6 +20,8 @@ SAN      ?=
 ifeq ($(SAN),1)
 BUILD    ?= build-san
 OPT       = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+# libconfig's own leak on a syntax error is suppressed (tests/lsan.supp)
+export LSAN_OPTIONS := suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0$(if $(LSAN_OPTIONS),:$(LSAN_OPTIONS))
 else
 BUILD    ?= build
 endif

@@ -118,4 +118,10 @@ r = json.loads(open(sys.argv[1], encoding="utf-8").read())
 assert any("Gr\u00f6\u00dfe \u20ac \U0001f527" in n for n in r["notes"]), r["notes"]
 ' "$T/out"
 rm -f "$T/latin1.cfg" "$T/utf8.cfg"
+# -- 10: libconfig's own leak does not turn exit 2 into 1 under the sanitizer ---------
+printf 'motor = { name "abc"; };\n' >"$T/leak.cfg"
+"$D" --batch "$T/leak.cfg" >/dev/null 2>"$T/err"; rc=$?
+check "a_syntax_error_at_a_string_is_exit_2_under_the_sanitizer_too" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'leak.cfg:1: syntax error' '$T/err' && ! grep -q Sanitizer '$T/err'"
+rm -f "$T/leak.cfg"
 exit 0
