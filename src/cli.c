@@ -45,17 +45,24 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name, di
 {
     size_t n = strlen(name);
     const char *a = argv[*i];
-    if (strncmp(a, name, n) == 0 && a[n] == '=')
-        return a + n + 1;
-    if (strcmp(a, name) == 0) {
+    const char *v = NULL;
+    if (strncmp(a, name, n) == 0 && a[n] == '=') {
+        v = a + n + 1;
+    } else if (strcmp(a, name) == 0) {
         if (*i + 1 >= argc) {
             *bad = 1;
             diag_fail(e, DS_ERR_INPUT, "%s needs a value (see --help)", name);
             return NULL;
         }
-        return argv[++*i];
+        v = argv[++*i];
     }
-    return NULL;
+    /* --trajectory= would run everything and then fail to open "" */
+    if (v && !v[0]) {
+        *bad = 1;
+        diag_fail(e, DS_ERR_INPUT, "%s: an empty value (see --help)", name);
+        return NULL;
+    }
+    return v;
 }
 
 static int is_opt(const char *a, const char *name)
@@ -97,6 +104,21 @@ static ds_status parse_rext(const char *list, cli_options *o, diag *e)
     }
     if (o->n_rext == 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext: no values (give e.g. 0,10,20,30,50)");
+    return DS_OK;
+}
+
+/* --list-presets [KIND] [DESIGN] takes a kind and a design file (whose
+ * folder is searched first) and prints text or JSON: anything else is
+ * refused before anything is listed. */
+static ds_status check_list_presets(const cli_options *o, diag *e)
+{
+    if (!o->list_presets)
+        return DS_OK;
+    if (o->design_path && access(o->design_path, F_OK) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: \"%s\": not a kind (motor, gearhead, panel) "
+                         "nor a design file", o->design_path);
+    if (o->format == REPORT_CSV)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: --format csv is not supported (text or json)");
     return DS_OK;
 }
 
@@ -171,6 +193,8 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             o->design_path = a;
         }
     }
+    if (check_list_presets(o, e) != DS_OK)
+        return DS_ERR_INPUT;
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",

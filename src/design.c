@@ -139,6 +139,11 @@ static int value_from_text(settings_id id, const char *text, double *num, char t
     case SET_REAL: {
         double v;
         char err[256];
+        /* a count is a plain number: "100 %" would be taken as 1 */
+        if (s->type == SET_COUNT && text[strspn(text, "0123456789 \t.,eE+-")]) {
+            snprintf(why, len, "\"%.40s\": a count takes a plain whole number, without a unit", text);
+            return -1;
+        }
         if (units_parse(text, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
             snprintf(why, len, "%s", err);
             return -1;

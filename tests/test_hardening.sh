@@ -124,4 +124,21 @@ printf 'motor = { name "abc"; };\n' >"$T/leak.cfg"
 check "a_syntax_error_at_a_string_is_exit_2_under_the_sanitizer_too" \
     sh -c "[ $rc -eq 2 ] && grep -q 'leak.cfg:1: syntax error' '$T/err' && ! grep -q Sanitizer '$T/err'"
 rm -f "$T/leak.cfg"
+# -- 11: loose command-line edges, each refused up front naming the option -----------
+"$D" --batch --set simulation.max_steps="100 %" >"$T/out" 2>"$T/err"; rc=$?
+check "a_count_with_a_unit_is_refused" \
+    sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '--set simulation.max_steps=100 %: .*plain whole number' '$T/err'"
+"$D" --list-presets nonsense >"$T/out" 2>"$T/err"; rc=$?
+check "list_presets_with_an_unknown_kind_is_exit_2" \
+    sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '--list-presets: \"nonsense\"' '$T/err'"
+"$D" --list-presets configs/default.cfg >"$T/out" 2>&1
+check "list_presets_still_takes_a_design_file" sh -c "[ $? -eq 0 ] && grep -q faulhaber-2232u012sr '$T/out'"
+"$D" --list-presets --format csv >"$T/out" 2>"$T/err"; rc=$?
+check "list_presets_refuses_csv" \
+    sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '--list-presets: --format csv' '$T/err'"
+for opt in --trajectory --export --set --rext --model --format --trajectory-dt; do
+    "$D" --batch "$opt=" >"$T/out" 2>"$T/err"; rc=$?
+    check "an_empty_${opt#--}_value_is_refused_up_front" \
+        sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '^deploysim: $opt' '$T/err'"
+done
 exit 0
