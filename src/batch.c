@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "outfile.h"
+#include "progress.h"
 #include "units.h"
 
 /* The most trajectory rows batch mode writes (about 0.6 GB of CSV). */
@@ -23,6 +24,10 @@ typedef struct traj_ctx {
 static int write_sample(double t, double th, double w, double i, void *user)
 {
     traj_ctx *c = user;
+    if (progress_tick(t))
+        return 1; /* Ctrl-C */
+    if (!c->fp)
+        return 0;
     if (++*c->rows > (size_t)TRAJECTORY_ROWS_MAX)
         return 1;
     fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g\n", c->r_ext, t, th / UNITS_DEG,
@@ -59,7 +64,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     outfile traj = { 0 };
     int have_traj = 0, solver_failed = 0;
-    size_t rows = 0;
+    size_t rows = 0, done = 0;
     ds_status s;
     double rexts[CLI_MAX_REXT];
     size_t nr;
@@ -91,13 +96,19 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     design_physics_warnings(&d, &dw);
     design_notes(&d, &notes);
     report_begin(out, o->format, d.path);
-    for (size_t k = 0; k < nr; k++) {
+    progress_begin(isatty(fileno(err)) ? err : NULL, nr);
+    for (size_t k = 0; k < nr && !progress_interrupted(); k++) {
         model_params p;
         model_result r;
         traj_ctx tc = { have_traj ? traj.fp : NULL, rexts[k], &rows };
         if ((s = model_params_from_design(&d, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
             goto fail;
-        s = model_run(&p, &r, o->trajectory_dt, have_traj ? write_sample : NULL, &tc, &e);
+        /* without a trajectory, a sample at every step for the progress line */
+        progress_run(k, rexts[k], p.max_time);
+        s = model_run(&p, &r, have_traj ? o->trajectory_dt : 0.0, write_sample, &tc, &e);
+        progress_run_end();
+        if (progress_interrupted())
+            break;
         if (s == DS_ERR_SOLVER) {
             fprintf(err, "deploysim: %s\n", e.msg);
             solver_failed = 1;
@@ -113,8 +124,22 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         }
         report_run(out, o->format, &r, &dw, &notes);
         report_run_warnings(&r, &rw);
+        done++;
     }
+    progress_end();
     report_end(out, o->format, &dw, &rw, &notes);
+    if (progress_interrupted()) {
+        /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
+        s = diag_fail(&e, DS_ERR_INPUT, "interrupted: %zu of %zu runs done%s", done, nr,
+                      have_traj ? "; the trajectory is not written" : "");
+        fflush(out);
+        if (have_traj) {
+            outfile_abort(&traj);
+            guard_temp(NULL);
+        }
+        fprintf(err, "deploysim: %s\n", e.msg);
+        return PROGRESS_EXIT_INTERRUPTED;
+    }
     /* the results first: a trajectory is not committed beside results
      * that could not be written */
     if (fflush(out) != 0 || ferror(out)) {
@@ -130,6 +155,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     }
     return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
 fail:
+    progress_end();
     if (have_traj) {
         outfile_abort(&traj);
         guard_temp(NULL);

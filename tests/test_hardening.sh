@@ -141,4 +141,59 @@ for opt in --trajectory --export --set --rext --model --format --trajectory-dt; 
     check "an_empty_${opt#--}_value_is_refused_up_front" \
         sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '^deploysim: $opt' '$T/err'"
 done
+# -- 12: progress on a terminal, Ctrl-C stops cleanly with what is done ----------------
+SLOW="--batch configs/default.cfg --model full --set motor.inductance=10uH --format json"
+if python3 - "$D" "$T" $SLOW <<'PY' 2>"$T/pyerr"
+import os, pty, subprocess, sys, time
+d, t, args = sys.argv[1], sys.argv[2], sys.argv[3:]
+# stderr on a pseudo-terminal: a run that takes over a second shows progress
+master, slave = pty.openpty()
+env = dict(os.environ, DEPLOYSIM_PROGRESS_AFTER="0.05")  # the run takes ~0.3 s
+p = subprocess.Popen([d] + args + ["--rext", "0"], stdout=subprocess.DEVNULL, stderr=slave, env=env)
+os.close(slave)
+seen = b""
+while True:
+    try:
+        chunk = os.read(master, 4096)
+    except OSError:
+        break
+    if not chunk:
+        break
+    seen += chunk
+p.wait()
+assert p.returncode == 0, p.returncode
+assert b"deploysim: run 1 of 1 (R_ext 0 ohm): t = " in seen, seen
+assert seen.endswith(b"\r\x1b[K"), seen[-40:]  # the line is cleared at the end
+PY
+then ok "a_run_over_a_second_shows_progress_on_a_terminal_and_clears_it"
+else no "a_run_over_a_second_shows_progress_on_a_terminal_and_clears_it" "$(cat "$T/pyerr")"; fi
+if python3 - "$D" "$T" $SLOW <<'PY' 2>"$T/pyerr"
+import json, os, signal, subprocess, sys, time
+d, t, args = sys.argv[1], sys.argv[2], sys.argv[3:]
+dfl = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)
+# three quick runs, then slow ones: Ctrl-C during the first slow one
+cmd = [d] + args + ["--rext", "50,50,50,0,0,0,0", "--trajectory", t + "/int.csv"]
+p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=dfl)
+time.sleep(0.5)
+p.send_signal(signal.SIGINT)
+out, err = p.communicate(timeout=20)
+assert p.returncode == 130, (p.returncode, err)
+rows = [json.loads(l) for l in out.decode().splitlines()]
+assert all(r["outcome"] == "latched" for r in rows)
+assert b"interrupted: %d of 7 runs done; the trajectory is not written" % len(rows) in err, err
+assert len(rows) < 7
+assert not any(f.startswith("int.csv") for f in os.listdir(t)), os.listdir(t)
+# pressed twice: stop at once, still without leaving the temporary file
+p = subprocess.Popen(cmd[:-4] + ["--rext", "0,0", "--trajectory", t + "/int.csv"],
+                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=dfl)
+time.sleep(0.15)
+p.send_signal(signal.SIGINT)
+time.sleep(0.01)
+p.send_signal(signal.SIGINT)
+p.communicate(timeout=20)
+assert p.returncode in (-signal.SIGINT, 130), p.returncode
+assert not any(f.startswith("int.csv") for f in os.listdir(t)), os.listdir(t)
+PY
+then ok "ctrl_c_prints_the_runs_done_exits_130_and_leaves_no_temporary_file"
+else no "ctrl_c_prints_the_runs_done_exits_130_and_leaves_no_temporary_file" "$(cat "$T/pyerr")"; fi
 exit 0
