@@ -37,7 +37,7 @@ void cli_usage(FILE *out)
           "                     search path; a design names one as motor = \"NAME\";\n"
           "\n"
           "Exit status: 0 success (a panel that does not deploy is a result), 1 solver\n"
-          "failure, 2 bad usage or bad input.  See deploysim(1).\n", out);
+          "failure, 2 bad usage or bad input, 130 stopped by Ctrl-C.  See deploysim(1).\n", out);
 }
 
 /* "--opt value" or "--opt=value" */
