@@ -4,6 +4,7 @@
 #   make check      install missing packages, build, run every test
 #   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
 #   make bench      build and run the benchmarks (needs libgsl-dev)
+#   make fuzz       run each libFuzzer target FUZZ_SECONDS (60) s (needs clang)
 #   make install PREFIX=/usr/local DESTDIR=
 VERSION   = 0.1.0
 PREFIX   ?= /usr/local
@@ -55,9 +56,13 @@ endif
 PKGS_BUILD = gcc make pkg-config libconfig-dev libncurses-dev
 PKGS_CHECK = $(PKGS_BUILD) libcmocka-dev tmux python3 procps
 PKGS_BENCH = $(PKGS_BUILD) libgsl-dev
+# libFuzzer's runtime is libclang-rt-N-dev for the installed clang N (found
+# once clang is there: deps-fuzz asks a second make)
+PKGS_FUZZ  = $(PKGS_BUILD) clang
+CLANG_MAJOR = $(shell clang --version 2>/dev/null | sed -n 's/.*clang version \([0-9]*\).*/\1/p' | head -n 1)
 
 SHELL = /bin/sh
-.PHONY: FORCE all run check test-bin deps-build deps-check deps-bench install uninstall clean bench man
+.PHONY: FORCE all run check test-bin deps-build deps-check deps-bench deps-fuzz deps-fuzz-rt install uninstall clean bench man fuzz
 
 all: $(PROG)
 
@@ -77,6 +82,50 @@ FORCE:
 
 $(BUILD) $(BUILD)/tests:
 	mkdir -p $@
+
+# ---- fuzzing (tests/fuzz/) --------------------------------------------------
+# Each target is built twice: by make check with $(CC) and tests/fuzz/driver.c
+# (a main that feeds it the kept regression inputs and the seeds), and by
+# make fuzz with clang's libFuzzer, ASan and UBSan.  configs/ next to the
+# binaries makes the shipped presets findable, as next to ./deploysim.
+FUZZ_TARGETS  = units design set
+FUZZ_SECONDS ?= 60
+FUZZ_CC      ?= clang
+FUZZ_BUILD    = build-fuzz
+FUZZ_FLAGS    = -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_OBJ      = $(CORE_SRC:src/%.c=$(FUZZ_BUILD)/%.o)
+FUZZ_HDRS     = tests/fuzz/fuzz.h $(wildcard include/*.h)
+FUZZ_DRIVERS  = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
+.SECONDARY: $(FUZZ_OBJ)
+
+$(BUILD)/fuzz $(FUZZ_BUILD):
+	mkdir -p $@
+	ln -sfn $(CURDIR)/configs $@/configs
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/driver.c tests/fuzz/fuzz_common.c $(FUZZ_HDRS) $(CORE_OBJ) | $(BUILD)/fuzz
+	$(CC) $(CPPFLAGS) -Itests/fuzz $(CFLAGS) -o $@ $< tests/fuzz/driver.c tests/fuzz/fuzz_common.c $(CORE_OBJ) $(LDLIBS)
+
+$(FUZZ_BUILD)/%.o: src/%.c $(wildcard include/*.h) | $(FUZZ_BUILD)
+	$(FUZZ_CC) $(CPPFLAGS) $(WARN) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link $(DEPS_CFLAGS) -c -o $@ $<
+
+$(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.c $(FUZZ_HDRS) $(FUZZ_OBJ) | $(FUZZ_BUILD)
+	$(FUZZ_CC) $(CPPFLAGS) -Itests/fuzz $(WARN) $(FUZZ_FLAGS) -fsanitize=fuzzer $(DEPS_CFLAGS) -o $@ $< \
+	    tests/fuzz/fuzz_common.c $(FUZZ_OBJ) $(LDLIBS)
+
+# the dictionary: syntax and units, and every group and key of the table
+$(FUZZ_BUILD)/deploysim.dict: tests/fuzz/keys-syntax.dict include/settings.h | $(FUZZ_BUILD)
+	{ cat tests/fuzz/keys-syntax.dict; \
+	  sed -n 's/^ *X([A-Z_0-9]*, *"\([a-z]*\)", *"\([a-z_0-9]*\)".*/"\1"\n"\2"/p' include/settings.h | sort -u; } >$@
+
+deps-fuzz:
+	$(call need_pkgs,$(PKGS_FUZZ))
+	@$(MAKE) --no-print-directory deps-fuzz-rt
+deps-fuzz-rt:
+	$(call need_pkgs,libclang-rt-$(CLANG_MAJOR)-dev)
+
+fuzz: deps-fuzz
+	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%) $(FUZZ_BUILD)/deploysim.dict
+	@sh tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 $(BUILD)/tests/%: tests/%.c tests/testutil.h $(CORE_OBJ) $(UI_OBJ) | $(BUILD)/tests
 	$(CC) $(CPPFLAGS) -Itests $(CFLAGS) $(CMOCKA_CFLAGS) -o $@ $< $(CORE_OBJ) $(UI_OBJ) $(LDLIBS) $(CMOCKA_LIBS)
@@ -109,7 +158,7 @@ check: deps-check
 	@$(MAKE) --no-print-directory test-bin
 	@sh tests/run.sh $(BUILD) $(PROG) $(TESTS)
 
-test-bin: $(PROG) $(TEST_BIN)
+test-bin: $(PROG) $(TEST_BIN) $(FUZZ_DRIVERS)
 
 bench: deps-bench
 	@$(MAKE) --no-print-directory -C bench
@@ -135,5 +184,5 @@ uninstall:
 	rm -rf $(DESTDIR)$(SHAREDIR)
 
 clean:
-	rm -rf build build-san deploysim deploysim-san
+	rm -rf build build-san build-fuzz deploysim deploysim-san
 	-@$(MAKE) --no-print-directory -C bench clean 2>/dev/null || true

@@ -4,6 +4,7 @@
 #   usage: run.sh BUILD_DIR PROGRAM test_a test_b ...
 build=$1; prog=$2; shift 2
 export DEPLOYSIM="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")"
+export DEPLOYSIM_BUILD="$build"   # tests/test_fuzz.sh runs $build/fuzz/fuzz_*
 passed=0; failed=0; broken=""
 for t in "$@"; do
     out=$(timeout 300 "$build/tests/$t" 2>&1); rc=$?  # a hang is a failure

@@ -1,0 +1,22 @@
+#!/bin/sh
+# test_fuzz: every input the fuzzers ever found (tests/fuzz/regressions/) and
+# their seeds, through the fuzz targets' own entry points and oracles,
+# compiled with the normal compiler (tests/fuzz/driver.c).  Prints "ok N -
+# name" or "not ok N - name" per target (counted by tests/run.sh).
+B=${DEPLOYSIM_BUILD:-build}
+n=0
+for t in units design set; do
+    case $t in
+    units)  seeds="tests/fuzz/seeds/units" ;;
+    design) seeds="configs configs/motors configs/gearheads configs/panels" ;;
+    set)    seeds="tests/fuzz/seeds/set" ;;
+    esac
+    n=$((n + 1))
+    if out=$(timeout 120 "$B/fuzz/fuzz_$t" "tests/fuzz/regressions/$t" $seeds 2>&1); then
+        echo "ok $n - fuzz_${t}_replays_its_regression_inputs_and_seeds ($(printf '%s\n' "$out" | tail -n 1))"
+    else
+        echo "not ok $n - fuzz_${t}_replays_its_regression_inputs_and_seeds"
+        printf '%s\n' "$out" | tail -n 20 | sed 's/^/#   /'
+    fi
+done
+exit 0
