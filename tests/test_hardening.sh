@@ -119,10 +119,12 @@ assert any("Gr\u00f6\u00dfe \u20ac \U0001f527" in n for n in r["notes"]), r["not
 ' "$T/out"
 rm -f "$T/latin1.cfg" "$T/utf8.cfg"
 # -- 10: libconfig's own leak does not turn exit 2 into 1 under the sanitizer ---------
-printf 'motor = { name "abc"; };\n' >"$T/leak.cfg"
-"$D" --batch "$T/leak.cfg" >/dev/null 2>"$T/err"; rc=$?
-check "a_syntax_error_at_a_string_is_exit_2_under_the_sanitizer_too" \
-    sh -c "[ $rc -eq 2 ] && grep -q 'leak.cfg:1: syntax error' '$T/err' && ! grep -q Sanitizer '$T/err'"
+for s in '"abc"' '""'; do
+    printf 'motor = { name %s; };\n' "$s" >"$T/leak.cfg"
+    "$D" --batch "$T/leak.cfg" >/dev/null 2>"$T/err"; rc=$?
+    check "a_syntax_error_at_the_string_${s}_is_exit_2_under_the_sanitizer_too" \
+        sh -c "[ $rc -eq 2 ] && grep -q 'leak.cfg:1: syntax error' '$T/err' && ! grep -q Sanitizer '$T/err'"
+done
 rm -f "$T/leak.cfg"
 # -- 11: loose command-line edges, each refused up front naming the option -----------
 "$D" --batch --set simulation.max_steps="100 %" >"$T/out" 2>"$T/err"; rc=$?
