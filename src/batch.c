@@ -103,9 +103,11 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         traj_ctx tc = { have_traj ? traj.fp : NULL, rexts[k], &rows };
         if ((s = model_params_from_design(&d, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
             goto fail;
-        /* without a trajectory, a sample at every step for the progress line */
+        /* without a trajectory, samples on a fine grid only for the progress
+         * line and Ctrl-C (a million per run at most; sampling is passive) */
         progress_run(k, rexts[k], p.max_time);
-        s = model_run(&p, &r, have_traj ? o->trajectory_dt : 0.0, write_sample, &tc, &e);
+        double dt = have_traj ? o->trajectory_dt : fmin(p.max_time * 1e-6, 1e-3);
+        s = model_run(&p, &r, dt, write_sample, &tc, &e);
         progress_run_end();
         if (progress_interrupted())
             break;
