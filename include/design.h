@@ -34,12 +34,12 @@ void design_init(design *d);
 ds_status design_load(design *d, const char *path, diag *e);
 
 /* One budget covers everything one load reads: the file, its includes,
- * the presets it names and theirs (at most FILES files, BYTES bytes and
- * ENTRIES settings and list items in all; one file is at most 1 MB and 4096
- * entries).  design_load and design_load_string open the default budget
- * below unless one is open already; a task that loads many files
- * (--list-presets, the screen's picker) opens its own around them.  WHAT
- * names the task in messages ("the preset listing").  Calls nest. */
+ * the presets it names and theirs (at most the DESIGN_LOAD_* figures in all;
+ * one file is at most 1 MB and 4096 settings and list items).  A task that
+ * loads many designs (--list-presets, the screen's picker) opens its own
+ * budget around them (FILES files, BYTES bytes and ENTRIES entries in all,
+ * WHAT naming it in messages: "the preset listing"); each design load in it
+ * still has its own default budget too.  Calls nest. */
 #define DESIGN_LOAD_FILES_MAX 256
 #define DESIGN_LOAD_BYTES_MAX (4L << 20)
 #define DESIGN_LOAD_ENTRIES_MAX 16384L

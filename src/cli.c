@@ -363,7 +363,7 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
     for (size_t k = 0; k < n; k++) {
         const preset_info *p = &list[k];
         if (p->error[0]) {
-            fprintf(err, "deploysim: %s\n", p->error);
+            fprintf(err, "deploysim: %s preset %s: %s\n", preset_kind_name(p->kind), p->name, p->error);
             status = 2;
             continue;
         }

@@ -359,25 +359,47 @@ typedef struct load_ctx {
 /* What one load may read in all (see design_budget_begin): every file it
  * reads, included ones and presets (and theirs) too, counts against one
  * budget, so that include "diamonds" and presets that include each other
- * cannot multiply the work. */
-static struct load_budget {
-    int depth;                       /* begin/end nesting                   */
+ * cannot multiply the work.  Inside a task's budget (a preset listing) each
+ * design load has its own default budget as well: a bad preset fails alone,
+ * and the listing stops only when the task's budget is spent. */
+typedef struct budget_level {
     const char *what;                /* "one design", "the preset listing"  */
     long files, bytes, entries;      /* read so far                         */
     long files_max, bytes_max, entries_max;
-    int exhausted;                   /* a load failed for the budget        */
+} budget_level;
+
+static struct {
+    int depth;                       /* begin/end nesting                   */
+    int nlevels;                     /* 1, or 2: a load inside a task       */
+    int inner_depth;                 /* the depth level 1 began at          */
+    int exhausted;                   /* the task's (level 0) budget ran out */
+    int task;                        /* level 0 is a task's: loads in it get
+                                        their own level 1 as well          */
+    budget_level lv[2];
 } g_budget;
 
-void design_budget_begin(const char *what, long files, long bytes, long entries)
+static void level_init(budget_level *b, const char *what, long files, long bytes, long entries)
+{
+    memset(b, 0, sizeof *b);
+    b->what = what;
+    b->files_max = files;
+    b->bytes_max = bytes;
+    b->entries_max = entries;
+}
+
+static void budget_open(const char *what, long files, long bytes, long entries, int task)
 {
     if (g_budget.depth++ > 0)
         return; /* inside another load's budget: share it */
-    g_budget.what = what;
-    g_budget.files = g_budget.bytes = g_budget.entries = 0;
+    g_budget.nlevels = 1;
     g_budget.exhausted = 0;
-    g_budget.files_max = files;
-    g_budget.bytes_max = bytes;
-    g_budget.entries_max = entries;
+    g_budget.task = task;
+    level_init(&g_budget.lv[0], what, files, bytes, entries);
+}
+
+void design_budget_begin(const char *what, long files, long bytes, long entries)
+{
+    budget_open(what, files, bytes, entries, 1);
 }
 
 int design_budget_exhausted(void)
@@ -389,11 +411,48 @@ void design_budget_end(void)
 {
     if (g_budget.depth > 0)
         g_budget.depth--;
+    if (g_budget.nlevels == 2 && g_budget.depth < g_budget.inner_depth)
+        g_budget.nlevels = 1;
 }
 
+/* design_load and design_load_string: a load's own budget, shared with
+ * the loads it makes (presets), and within a task's budget. */
 static void budget_default(void)
 {
-    design_budget_begin("one design", DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX);
+    const char *what = "one design";
+    if (g_budget.depth > 0 && g_budget.nlevels == 1 && g_budget.task) {
+        g_budget.nlevels = 2;
+        g_budget.inner_depth = ++g_budget.depth;
+        level_init(&g_budget.lv[1], what, DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX);
+        return;
+    }
+    budget_open(what, DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX, 0);
+}
+
+/* Count FILES, BYTES and ENTRIES read against every open budget; AT names
+ * where, for the message. */
+static ds_status budget_charge(long files, long bytes, long entries, const char *at, diag *e)
+{
+    for (int l = 0; l < g_budget.nlevels; l++) {
+        budget_level *b = &g_budget.lv[l];
+        const char *over = NULL;
+        long limit = 0;
+        b->files += files;
+        b->bytes += bytes;
+        b->entries += entries;
+        if (b->files > b->files_max)
+            over = "files", limit = b->files_max;
+        else if (b->bytes > b->bytes_max)
+            over = "MB", limit = b->bytes_max >> 20;
+        else if (b->entries > b->entries_max)
+            over = "settings", limit = b->entries_max;
+        if (over) {
+            g_budget.exhausted |= l == 0;
+            return diag_fail(e, DS_ERR_INPUT, "%s: more than %ld %s read for %s (includes and presets in all)",
+                             at, limit, over, b->what);
+        }
+    }
+    return DS_OK;
 }
 
 /* If P starts a string or a comment, the last character of it (the NUL
@@ -837,12 +896,8 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
                        "design has about 60", name, el, DESIGN_ENTRIES_MAX);
         goto cleanup;
     }
-    if ((g_budget.entries += ne) > g_budget.entries_max) {
-        g_budget.exhausted = 1;
-        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld settings read for %s (includes and presets "
-                       "in all)", name, g_budget.entries_max, g_budget.what);
+    if ((st = budget_charge(0, 0, ne, name, e)) != DS_OK)
         goto cleanup;
-    }
     if (!config_read_string(&cfg, text)) {
         /* libconfig 1.5 mostly says just "syntax error" */
         const char *t = config_error_text(&cfg) ? config_error_text(&cfg) : "";
@@ -890,12 +945,8 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
         snprintf(at, sizeof at, "%s:%d", from, from_line);
     else
         snprintf(at, sizeof at, "%s", path);
-    if (++g_budget.files > g_budget.files_max) {
-        g_budget.exhausted = 1;
-        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld files read for %s (includes and presets in all)",
-                       at, g_budget.files_max, g_budget.what);
+    if ((st = budget_charge(1, 0, 0, at, e)) != DS_OK)
         goto cleanup;
-    }
     if (c->n > INCLUDE_DEPTH_MAX) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: includes nested deeper than %d levels", from, from_line,
                        INCLUDE_DEPTH_MAX);
@@ -904,12 +955,8 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
     err = read_all(path, &text);
     if (err)
         goto open_failed;
-    if ((g_budget.bytes += (long)strlen(text)) > g_budget.bytes_max) {
-        g_budget.exhausted = 1;
-        st = diag_fail(e, DS_ERR_INPUT, "%s: more than %ld MB read for %s (includes and presets in all)",
-                       at, g_budget.bytes_max >> 20, g_budget.what);
+    if ((st = budget_charge(0, (long)strlen(text), 0, at, e)) != DS_OK)
         goto cleanup;
-    }
 
     c->st[c->n].real = real;
     snprintf(c->st[c->n].shown, sizeof c->st[c->n].shown, "%s", path);
@@ -985,10 +1032,10 @@ ds_status design_load_string(design *d, const char *text, const char *name, diag
     snprintf(c->st[0].shown, sizeof c->st[0].shown, "%s", name);
     c->n = 1;
     budget_default();
-    g_budget.bytes += (long)len;
-    st = len > (size_t)DESIGN_FILE_MAX
-         ? diag_fail(e, DS_ERR_INPUT, "%s: larger than a design file can be (more than 1 MB)", name)
-         : load_text(tmp, copy, name, c, e);
+    if (len > (size_t)DESIGN_FILE_MAX)
+        st = diag_fail(e, DS_ERR_INPUT, "%s: larger than a design file can be (more than 1 MB)", name);
+    else if ((st = budget_charge(0, (long)len, 0, name, e)) == DS_OK)
+        st = load_text(tmp, copy, name, c, e);
     design_budget_end();
     if (st == DS_OK) {
         snprintf(tmp->path, sizeof tmp->path, "%s", name);

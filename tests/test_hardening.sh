@@ -75,9 +75,16 @@ printf '@include "%s/configs/default.cfg"\nmotor = "p0";\n' "$(pwd)" >"$T/nest.c
 XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --batch "$T/nest.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "nested_include_presets_fail_fast_with_one_budget_per_design" \
     sh -c "[ $rc -eq 2 ] && grep -q 'more than 256 files read for one design (includes and presets in all)' '$T/err'"
-XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >/dev/null 2>"$T/err"; rc=$?
-check "nested_include_presets_fail_the_preset_listing_fast" \
-    sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$T/err') -eq 1 ] && grep -q 'files read for the preset listing' '$T/err'"
+XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
+check "nested_include_presets_fail_alone_in_the_preset_listing" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'motor preset p0: .*more than 256 files read for one design' '$T/err' &&
+           grep -q '^p3 ' '$T/out' && grep -q '^faulhaber-2232u012sr ' '$T/out'"
+# twenty such presets: the listing's own budget (4096 files) stops it at once
+for k in $(seq 10 29); do cp "$M/p0.cfg" "$M/q$k.cfg"; done
+XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
+check "many_such_presets_stop_the_listing_with_one_message" \
+    sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$T/err') -eq 1 ] && [ ! -s '$T/out' ] &&
+           grep -q 'more than 4096 files read for the preset listing' '$T/err'"
 rm -rf "$T/xdg" "$T/nest.cfg"
 
 # -- 4: designs larger than a design can be -----------------------------------------
