@@ -395,5 +395,10 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
             fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);
     }
     free(list);
+    /* a closed pipe or a full disk is an error, not a listing */
+    if (fflush(out) != 0 || ferror(out)) {
+        fprintf(err, "deploysim: cannot write the listing: %s\n", strerror(errno ? errno : EIO));
+        return 2;
+    }
     return status;
 }

@@ -61,6 +61,9 @@ check "a_closed_pipe_leaves_no_temporary_file" no_temp
 check "a_trajectory_past_the_file_size_limit_is_exit_2_and_leaves_nothing" \
     sh -c "[ $rc -eq 2 ] && [ ! -e '$T/big.csv' ] && grep -q 'File too large' '$T/err'"
 check "the_file_size_limit_leaves_no_temporary_file" no_temp
+"$D" --list-presets >/dev/full 2>"$T/err"; rc=$?
+check "a_preset_listing_that_cannot_be_written_is_exit_2" \
+    sh -c "[ $rc -eq 2 ] && grep -q 'cannot write the listing' '$T/err'"
 
 # -- 1: one read budget for a whole load, presets included --------------------------
 # presets that each include a file 255 times that names the next preset: with
