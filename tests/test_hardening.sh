@@ -186,7 +186,14 @@ dfl = lambda: signal.signal(signal.SIGINT, signal.SIG_DFL)
 # three quick runs, then slow ones: Ctrl-C during the first slow one
 cmd = [d] + args + ["--rext", "50,50,50,0,0,0,0", "--trajectory", t + "/int.csv"]
 p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=dfl)
-time.sleep(0.5)
+# wait until the runs write rows (the temporary trajectory grows), however
+# loaded the machine is, then press Ctrl-C
+deadline = time.time() + 20
+while time.time() < deadline:
+    tmp = [f for f in os.listdir(t) if f.startswith("int.csv.")]
+    if tmp and os.path.getsize(os.path.join(t, tmp[0])) > 0:
+        break
+    time.sleep(0.02)
 p.send_signal(signal.SIGINT)
 out, err = p.communicate(timeout=20)
 assert p.returncode == 130, (p.returncode, err)
