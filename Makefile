@@ -88,7 +88,7 @@ $(BUILD) $(BUILD)/tests:
 # (a main that feeds it the kept regression inputs and the seeds), and by
 # make fuzz with clang's libFuzzer, ASan and UBSan.  configs/ next to the
 # binaries makes the shipped presets findable, as next to ./deploysim.
-FUZZ_TARGETS  = units design set
+FUZZ_TARGETS  = units design set cli
 FUZZ_SECONDS ?= 60
 FUZZ_CC      ?= clang
 FUZZ_BUILD    = build-fuzz

@@ -13,6 +13,7 @@ for t in "$@"; do
     units)  seeds="tests/fuzz/seeds/units" ;;
     design) seeds="configs configs/motors configs/gearheads configs/panels" ;;
     set)    seeds="tests/fuzz/seeds/set" ;;
+    cli)    seeds="tests/fuzz/seeds/cli" ;;
     esac
     corpus="$build/corpus/$t"; art="$build/artifacts/$t"
     mkdir -p "$corpus" "$art" "tests/fuzz/regressions/$t"
