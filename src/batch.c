@@ -21,6 +21,8 @@ typedef struct traj_ctx {
     FILE *fp;
     double r_ext;
     size_t *rows;   /* rows written over all runs */
+    size_t nswept;  /* --sweep keys: their values end each row */
+    double swept[STUDY_MAX_AXES];
 } traj_ctx;
 
 static int write_sample(double t, double th, double w, double i, void *user)
@@ -32,8 +34,14 @@ static int write_sample(double t, double th, double w, double i, void *user)
         return 0;
     if (++*c->rows > (size_t)TRAJECTORY_ROWS_MAX)
         return 1;
-    fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g\n", c->r_ext, t, th / UNITS_DEG,
+    fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g", c->r_ext, t, th / UNITS_DEG,
             w / UNITS_DEG, i);
+    for (size_t k = 0; k < c->nswept; k++) {
+        char v[40];
+        units_format_roundtrip(c->swept[k], v, sizeof v);
+        fprintf(c->fp, ",%s", v);
+    }
+    fputc('\n', c->fp);
     return ferror(c->fp) ? 1 : 0;
 }
 
@@ -81,6 +89,8 @@ static int before_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
     c->tc->r_ext = pt->r_ext;
+    for (size_t k = 0; k < c->tc->nswept && k < pt->naxes; k++)
+        c->tc->swept[k] = pt->values[k];
     if (progress_interrupted())
         return 1;
     progress_run(pt->index, pt->r_ext, c->max_time);
@@ -134,7 +144,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     study_window *win = NULL;
     study_search search;
     row_ctx rc;
-    traj_ctx tc = { NULL, 0.0, &rows };
+    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 } };
 
     memset(&rc, 0, sizeof rc);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
@@ -149,6 +159,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         if (o->n_sweeps > 0)
             swept[nswept++] = S_CIRCUIT_REXT;
     }
+    if ((s = study_sweep_check(&d, axes, naxes, &e)) != DS_OK)
+        goto fail;
     if (o->trajectory) {
         if (o->export_path && outfile_same_target(o->export_path, o->trajectory)) {
             s = diag_fail(&e, DS_ERR_INPUT, "--export %s and --trajectory %s name the same file",
@@ -161,7 +173,12 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         have_traj = 1;
         tc.fp = traj.fp;
         guard_temp(traj.tmp);
-        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a\n", traj.fp);
+        /* with --sweep, the swept keys' values (SI) tell the runs apart */
+        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a", traj.fp);
+        for (size_t k = 0; k < o->n_sweeps; k++)
+            fprintf(traj.fp, ",%s.%s", settings_table[o->sweep_key[k]].group, settings_table[o->sweep_key[k]].name);
+        fputc('\n', traj.fp);
+        tc.nswept = o->n_sweeps;
     }
     if (o->export_path && (s = design_export(&d, o->export_path, o->force, &e)) != DS_OK)
         goto fail;
@@ -243,7 +260,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         for (size_t k = 0; k < naxes; k++)
             rc.runs *= axes[k].range->n;
         double dt = have_traj ? o->trajectory_dt : fmin(rc.max_time * 1e-6, 1e-3);
-        study_sweep_opts so = { dt, write_sample, &tc, before_row };
+        study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
         progress_begin(isatty(fileno(err)) ? err : NULL, rc.runs);
         s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
         progress_end();
@@ -275,6 +292,16 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     }
     if (win && o->format == REPORT_TEXT)
         report_window(out, o->format, win, &search);
+    if (sol && o->format == REPORT_TEXT) {
+        double kf, qf;
+        const char *ku = study_key_unit(o->for_key, &kf);
+        const char *qu = study_quantity_unit(o->target.q, &qf);
+        for (size_t k = 0; k < sol->nroots; k++)
+            fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g %s (residual %.3g %s)\n",
+                    settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
+                    ku[0] ? " " : "", ku,
+                    study_quantity_name(o->target.q), o->target.value / qf, qu, sol->residual[k] / qf, qu);
+    }
     report_end(out, o->format, &dw, &rw, &notes);
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
