@@ -139,7 +139,12 @@ ds_status outfile_commit(outfile *o, diag *e)
     if (!err && o->replace) {
         /* still the file that was checked at open? */
         struct stat st;
-        if (lstat(o->path, &st) != 0 || st.st_dev != o->dev || st.st_ino != o->ino)
+        int there = lstat(o->path, &st) == 0;
+        int same = there && st.st_dev == o->dev && st.st_ino == o->ino;
+        /* a link whose target realpath() could not name: the target counts */
+        if (!same && there && S_ISLNK(st.st_mode) && stat(o->path, &st) == 0)
+            same = st.st_dev == o->dev && st.st_ino == o->ino;
+        if (!same)
             why = "was replaced by another file while this one was written; not overwritten";
         else if (rename(o->tmp, o->path) != 0)
             err = errno;
