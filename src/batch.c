@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "outfile.h"
+#include "progress.h"
 #include "units.h"
 
 /* The most trajectory rows batch mode writes (about 0.6 GB of CSV). */
@@ -29,6 +30,10 @@ typedef struct traj_ctx {
 static int write_sample(double t, double th, double w, double i, void *user)
 {
     traj_ctx *c = user;
+    if (progress_tick(t))
+        return 1; /* Ctrl-C */
+    if (!c->fp)
+        return 0;
     if (t == 0.0) {
         /* Every run samples t = 0 first.  A second start within one point
          * is "auto" rerunning the reduced model after the full one failed
@@ -92,6 +97,8 @@ typedef struct row_ctx {
     settings_id solved_key;
     const study_window *window;
     double worst_residual_rel;
+    size_t runs, done;          /* for the progress line and Ctrl-C */
+    double max_time;
 } row_ctx;
 
 static int before_row(const study_point *pt, void *user)
@@ -101,12 +108,17 @@ static int before_row(const study_point *pt, void *user)
     c->tc->run_at = -1;
     for (size_t k = 0; k < c->tc->nswept && k < pt->naxes; k++)
         c->tc->swept[k] = pt->values[k];
+    if (progress_interrupted())
+        return 1;
+    progress_run(pt->index, pt->r_ext, c->max_time);
     return 0;
 }
 
 static int emit_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
+    progress_run_end();
+    c->done++;
     if (pt->status == DS_ERR_SOLVER) {
         fprintf(c->err, "deploysim: %s\n", pt->error);
         c->solver_failed = 1;
@@ -167,9 +179,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if ((s = study_sweep_check(&d, axes, naxes, &e)) != DS_OK)
         goto fail;
     if (o->trajectory) {
-        if (o->export_path && strcmp(o->export_path, o->trajectory) == 0) {
-            s = diag_fail(&e, DS_ERR_INPUT, "--export and --trajectory name the same file (%s)",
-                          o->trajectory);
+        if (o->export_path && outfile_same_target(o->export_path, o->trajectory)) {
+            s = diag_fail(&e, DS_ERR_INPUT, "--export %s and --trajectory %s name the same file",
+                          o->export_path, o->trajectory);
             goto fail;
         }
         /* every output is opened before anything is written */
@@ -258,8 +270,32 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_window(out, o->format, win, &search);
     report_begin_cols(out, o->format, d.path, &rc.cols);
     if (!win || win->nwindows > 0) {
-        study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row, MODEL_AUTO };
+        /* without a trajectory, samples on a fine grid only for the progress
+         * line and Ctrl-C (a million per run at most; sampling is passive) */
+        rc.max_time = design_get(&d, S_SIM_MAX_TIME);
+        rc.runs = 1;
+        for (size_t k = 0; k < naxes; k++)
+            rc.runs *= axes[k].range->n;
+        double dt = have_traj ? o->trajectory_dt : fmin(rc.max_time * 1e-6, 1e-3);
+        study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
+        progress_begin(isatty(fileno(err)) ? err : NULL, rc.runs);
         s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
+        progress_end();
+        if (progress_interrupted()) {
+            /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
+            report_end(out, o->format, &dw, &rw, &notes);
+            fflush(out);
+            s = diag_fail(&e, DS_ERR_INPUT, "interrupted: %zu of %zu runs done%s", rc.done, rc.runs,
+                          have_traj ? "; the trajectory is not written" : "");
+            if (have_traj) {
+                have_traj = 0;
+                outfile_abort(&traj);
+                guard_temp(NULL);
+            }
+            fprintf(err, "deploysim: %s\n", e.msg);
+            status = PROGRESS_EXIT_INTERRUPTED;
+            goto cleanup;
+        }
         if (s != DS_OK) {
             if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)
                 s = diag_fail(&e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "
@@ -287,16 +323,18 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
                 "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));
+    /* the results first: a trajectory is not committed beside results
+     * that could not be written */
+    if (fflush(out) != 0 || ferror(out)) {
+        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        goto fail;
+    }
     if (have_traj) {
         have_traj = 0;
         s = outfile_commit(&traj, &e);
         guard_temp(NULL);
         if (s != DS_OK)
             goto fail;
-    }
-    if (fflush(out) != 0 || ferror(out)) {
-        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
-        goto fail;
     }
     status = rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
     goto cleanup;

@@ -51,7 +51,7 @@ void cli_usage(FILE *out)
           "                     search path; a design names one as motor = \"NAME\";\n"
           "\n"
           "Exit status: 0 success (a panel that does not deploy is a result), 1 solver\n"
-          "failure, 2 bad usage or bad input.  See deploysim(1).\n", out);
+          "failure, 2 bad usage or bad input, 130 stopped by Ctrl-C.  See deploysim(1).\n", out);
 }
 
 /* "--opt value" or "--opt=value" */
@@ -59,17 +59,24 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name, di
 {
     size_t n = strlen(name);
     const char *a = argv[*i];
-    if (strncmp(a, name, n) == 0 && a[n] == '=')
-        return a + n + 1;
-    if (strcmp(a, name) == 0) {
+    const char *v = NULL;
+    if (strncmp(a, name, n) == 0 && a[n] == '=') {
+        v = a + n + 1;
+    } else if (strcmp(a, name) == 0) {
         if (*i + 1 >= argc) {
             *bad = 1;
             diag_fail(e, DS_ERR_INPUT, "%s needs a value (see --help)", name);
             return NULL;
         }
-        return argv[++*i];
+        v = argv[++*i];
     }
-    return NULL;
+    /* --trajectory= would run everything and then fail to open "" */
+    if (v && !v[0]) {
+        *bad = 1;
+        diag_fail(e, DS_ERR_INPUT, "%s: an empty value (see --help)", name);
+        return NULL;
+    }
+    return v;
 }
 
 static int is_opt(const char *a, const char *name)
@@ -88,6 +95,21 @@ static ds_status parse_rext(const char *list, cli_options *o, diag *e)
     if (study_range_check(&o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s: %s", list, err);
     o->n_rext = o->rext.n;
+    return DS_OK;
+}
+
+/* --list-presets [KIND] [DESIGN] takes a kind and a design file (whose
+ * folder is searched first) and prints text or JSON: anything else is
+ * refused before anything is listed. */
+static ds_status check_list_presets(const cli_options *o, diag *e)
+{
+    if (!o->list_presets)
+        return DS_OK;
+    if (o->design_path && access(o->design_path, F_OK) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: \"%s\": not a kind (motor, gearhead, panel) "
+                         "nor a design file", o->design_path);
+    if (o->format == REPORT_CSV)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: --format csv is not supported (text or json)");
     return DS_OK;
 }
 
@@ -289,6 +311,8 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     for (size_t k = 0; k < o->n_sweeps; k++)
         if (o->sweep_key[k] == S_CIRCUIT_REXT && o->n_rext > 0)
             return diag_fail(e, DS_ERR_INPUT, "--sweep circuit.external_resistance and --rext: give R_ext once");
+    if (check_list_presets(o, e) != DS_OK)
+        return DS_ERR_INPUT;
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",
@@ -356,7 +380,7 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
     for (size_t k = 0; k < n; k++) {
         const preset_info *p = &list[k];
         if (p->error[0]) {
-            fprintf(err, "deploysim: %s\n", p->error);
+            fprintf(err, "deploysim: %s preset %s: %s\n", preset_kind_name(p->kind), p->name, p->error);
             status = 2;
             continue;
         }
@@ -388,5 +412,10 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
             fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);
     }
     free(list);
+    /* a closed pipe or a full disk is an error, not a listing */
+    if (fflush(out) != 0 || ferror(out)) {
+        fprintf(err, "deploysim: cannot write the listing: %s\n", strerror(errno ? errno : EIO));
+        return 2;
+    }
     return status;
 }
