@@ -16,7 +16,8 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] [--rext RANGE] [--sweep KEY=RANGE]...\n"
           "                 [--solve Q=VALUE | --design-window] [--for KEY] [--within FROM:TO]\n"
           "                 [--set KEY=VALUE]...\n"
-          "                 [--model full|reduced|auto] [--format text|json|csv]\n"
+          "                 [--model full|reduced|auto] [--solver auto|dp45|rodas4]\n"
+          "                 [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "                 [--cases | --case NAME]\n"
           "       deploysim --batch [DESIGN.cfg] --worst-case [--case NAME] [--rext R]\n"
@@ -52,6 +53,8 @@ void cli_usage(FILE *out)
           "  --set KEY=VALUE    override a design value, with a unit as in files, e.g.\n"
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
+          "  --solver S         auto (default: rodas4 for the full model, dp45 for the\n"
+          "                     reduced), dp45 (explicit) or rodas4 (stiff)\n"
           "  --format F         text (default), json (one object per line) or csv\n"
           "  --trajectory FILE  write r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a samples\n"
           "  --trajectory-dt S  sample interval of the trajectory, seconds (default 0.01)\n"
@@ -62,7 +65,7 @@ void cli_usage(FILE *out)
           "                     search path; a design names one as motor = \"NAME\";\n"
           "\n"
           "Exit status: 0 success (a panel that does not deploy is a result), 1 solver\n"
-          "failure, 2 bad usage or bad input.  See deploysim(1).\n", out);
+          "failure, 2 bad usage or bad input, 130 stopped by Ctrl-C.  See deploysim(1).\n", out);
 }
 
 /* "--opt value" or "--opt=value" */
@@ -70,17 +73,24 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name, di
 {
     size_t n = strlen(name);
     const char *a = argv[*i];
-    if (strncmp(a, name, n) == 0 && a[n] == '=')
-        return a + n + 1;
-    if (strcmp(a, name) == 0) {
+    const char *v = NULL;
+    if (strncmp(a, name, n) == 0 && a[n] == '=') {
+        v = a + n + 1;
+    } else if (strcmp(a, name) == 0) {
         if (*i + 1 >= argc) {
             *bad = 1;
             diag_fail(e, DS_ERR_INPUT, "%s needs a value (see --help)", name);
             return NULL;
         }
-        return argv[++*i];
+        v = argv[++*i];
     }
-    return NULL;
+    /* --trajectory= would run everything and then fail to open "" */
+    if (v && !v[0]) {
+        *bad = 1;
+        diag_fail(e, DS_ERR_INPUT, "%s: an empty value (see --help)", name);
+        return NULL;
+    }
+    return v;
 }
 
 static int is_opt(const char *a, const char *name)
@@ -99,6 +109,21 @@ static ds_status parse_rext(const char *list, cli_options *o, diag *e)
     if (study_range_check(&o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s: %s", list, err);
     o->n_rext = o->rext.n;
+    return DS_OK;
+}
+
+/* --list-presets [KIND] [DESIGN] takes a kind and a design file (whose
+ * folder is searched first) and prints text or JSON: anything else is
+ * refused before anything is listed. */
+static ds_status check_list_presets(const cli_options *o, diag *e)
+{
+    if (!o->list_presets)
+        return DS_OK;
+    if (o->design_path && access(o->design_path, F_OK) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: \"%s\": not a kind (motor, gearhead, panel) "
+                         "nor a design file", o->design_path);
+    if (o->format == REPORT_CSV)
+        return diag_fail(e, DS_ERR_INPUT, "--list-presets: --format csv is not supported (text or json)");
     return DS_OK;
 }
 
@@ -308,6 +333,12 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             if (model_kind_parse(v, &k) != 0)
                 return diag_fail(e, DS_ERR_INPUT, "--model: \"%s\": expected auto, full or reduced", v);
             o->model = v;
+        } else if (is_opt(a, "--solver")) {
+            if (!(v = opt_value(argc, argv, &i, "--solver", e, &bad))) return DS_ERR_INPUT;
+            model_solver sv;
+            if (model_solver_parse(v, &sv) != 0)
+                return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, dp45 or rodas4", v);
+            o->solver = v;
         } else if (is_opt(a, "--format")) {
             if (!(v = opt_value(argc, argv, &i, "--format", e, &bad))) return DS_ERR_INPUT;
             if (report_format_parse(v, &o->format) != 0)
@@ -374,6 +405,8 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     for (size_t k = 0; k < o->n_sweeps; k++)
         if (o->sweep_key[k] == S_CIRCUIT_REXT && o->n_rext > 0)
             return diag_fail(e, DS_ERR_INPUT, "--sweep circuit.external_resistance and --rext: give R_ext once");
+    if (check_list_presets(o, e) != DS_OK)
+        return DS_ERR_INPUT;
     if (o->export_path && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",
@@ -414,6 +447,8 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
             return s;
     if (o->model && (s = design_set_text(d, S_SIM_MODEL, o->model, "--model", e)) != DS_OK)
         return s;
+    if (o->solver && (s = design_set_text(d, S_SIM_SOLVER, o->solver, "--solver", e)) != DS_OK)
+        return s;
     if (o->n_rext == 1) {
         char v[64];
         snprintf(v, sizeof v, "%.17g", study_range_value(&o->rext, 0));
@@ -439,7 +474,7 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
     for (size_t k = 0; k < n; k++) {
         const preset_info *p = &list[k];
         if (p->error[0]) {
-            fprintf(err, "deploysim: %s\n", p->error);
+            fprintf(err, "deploysim: %s preset %s: %s\n", preset_kind_name(p->kind), p->name, p->error);
             status = 2;
             continue;
         }
@@ -471,5 +506,10 @@ int cli_list_presets(const cli_options *o, FILE *out, FILE *err)
             fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);
     }
     free(list);
+    /* a closed pipe or a full disk is an error, not a listing */
+    if (fflush(out) != 0 || ferror(out)) {
+        fprintf(err, "deploysim: cannot write the listing: %s\n", strerror(errno ? errno : EIO));
+        return 2;
+    }
     return status;
 }
