@@ -557,6 +557,17 @@ static int last_feasible(const study_point *pt, void *user)
     return 0;
 }
 
+/* The model the sweep view runs: the design's own, but the reduced one
+ * (L -> 0) for a full model on DP45, whose stiffness would cost seconds per
+ * 150 runs (on rodas4 a full-model run costs tens of microseconds). */
+static model_kind sweep_model(const sheet *s)
+{
+    model_solver sv = SOLVER_AUTO;
+    if (model_solver_parse(s->d.text[S_SIM_SOLVER], &sv) != 0)
+        sv = SOLVER_AUTO;
+    return s->used == MODEL_FULL && sv == SOLVER_DP45 ? MODEL_REDUCED : s->used;
+}
+
 ds_status sheet_sweep_update(sheet *s, diag *e)
 {
     sheet_sweep *sw = &s->sweep;
@@ -578,7 +589,7 @@ ds_status sheet_sweep_update(sheet *s, diag *e)
             xs[k] = study_search_point(&srch, k);
         study_range r = { STUDY_RANGE_LIST, srch.scan, xs[0], xs[srch.scan - 1], 0.0, xs };
         study_axis ax = { S_CIRCUIT_REXT, &r };
-        study_sweep_opts so = { 0.0, NULL, NULL, NULL, s->used == MODEL_FULL ? MODEL_REDUCED : s->used };
+        study_sweep_opts so = { 0.0, NULL, NULL, NULL, sweep_model(s) };
         window_end we = { xs, srch.scan, -1 };
         diag ce = { "" };
         if (study_sweep(&s->d, &ax, 1, &so, last_feasible, &we, &ce) == DS_OK && we.last >= 0 &&
@@ -589,8 +600,7 @@ ds_status sheet_sweep_update(sheet *s, diag *e)
         hi = settings_table[S_CIRCUIT_REXT].max;
     study_range r = { STUDY_RANGE_STEP, SHEET_SWEEP_POINTS, 0.0, hi, hi / (SHEET_SWEEP_POINTS - 1), NULL };
     study_axis ax = { S_CIRCUIT_REXT, &r };
-    /* the full model is stiff: the view follows the reduced one (L -> 0) */
-    sw->kind = s->used == MODEL_FULL ? MODEL_REDUCED : s->used;
+    sw->kind = sweep_model(s);
     study_sweep_opts so = { 0.0, NULL, NULL, NULL, sw->kind };
     sw->from = 0.0;
     sw->to = hi;
