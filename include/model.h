@@ -20,6 +20,7 @@
 #include <stddef.h>
 #include "design.h"
 #include "diag.h"
+#include "margin.h"
 
 typedef enum model_kind { MODEL_AUTO = 0, MODEL_FULL, MODEL_REDUCED } model_kind;
 
@@ -42,7 +43,8 @@ typedef struct model_params {
     double k_e, k_t;              /* V s/rad, N m/A                           */
     double J_out, J_r;            /* J_panel + J_gear; rotor inertia         */
     double F_out, F_r;            /* F_hinge + F_gear; rotor viscous         */
-    double T_out, T_r;            /* output-side and motor Coulomb torques   */
+    double T_out, T_r;            /* output-side (hinge, gear, harness) and
+                                     motor Coulomb torques                   */
     double k_s, th_pre, th0, th_latch;
     double rtol, atol, max_time;
     size_t max_steps;
@@ -91,6 +93,10 @@ typedef struct model_result {
            e_viscous, e_coulomb, e_gear;
     double energy_imbalance;      /* (spring - sum of the rest) / spring      */
     size_t steps, rejected, rhs_evals, mode_switches;
+    margin_report margins;        /* motorisation margins of the design (they
+                                     do not depend on R_ext): filled by
+                                     model_run_cases and batch mode with
+                                     margin_from_design; valid = 0 otherwise */
 } model_result;
 
 /* Called with samples (t, theta, omega, current) on a uniform grid of step

@@ -90,6 +90,8 @@ enum {
       "viscous hinge friction F_hinge") \
     X(PANEL_TF,          "panel", "hinge_friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
       "constant hinge friction torque") \
+    X(PANEL_HARNESS,     "panel", "harness_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
+      "constant resistive torque of the cable harness across the hinge (ECSS Table 4-2: HA)") \
     X(SPRING_K,          "spring", "stiffness", SET_REAL, DIM_STIFFNESS, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "N m/rad", \
       "torsional stiffness k_s of all springs together") \
     X(SPRING_PRE,        "spring", "preload_angle", SET_REAL, DIM_ANGLE, 0, -62.83185307179586, 62.83185307179586, SETF_REQUIRED, "deg", \
@@ -109,7 +111,9 @@ enum {
     X(SIM_MAX_TIME,      "simulation", "max_time", SET_REAL, DIM_TIME, 600, 0, 1e6, SETF_MIN_OPEN, "s", \
       "simulated time after which a panel that has not latched is reported") \
     X(SIM_MAX_STEPS,     "simulation", "max_steps", SET_COUNT, DIM_NONE, 5e6, 1, 1e8, 0, "", \
-      "hard limit on solver steps per run; reaching it is an error")
+      "hard limit on solver steps per run; reaching it is an error") \
+    X(MARGIN_FACTORS,    "margins", "factors", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
+      "motorisation factor set: theoretical (analysis) or measured (resistive torques measured at worst case)")
 
 typedef enum settings_id {
 #define SETTINGS_ENUM(id, g, n, t, d, def, lo, hi, f, u, h) S_##id,
@@ -138,6 +142,11 @@ extern const char *const settings_groups[];
 
 /* Choices of simulation.model, NULL-terminated: "auto", "full", "reduced". */
 extern const char *const settings_model_choices[];
+
+/* The choices of SET_CHOICE setting ID, NULL-terminated, the default first
+ * (simulation.model: settings_model_choices; margins.factors:
+ * "theoretical", "measured"). */
+const char *const *settings_choices(settings_id id);
 
 /* Look up "group.name"; SETTINGS_NONE if unknown. */
 int settings_find(const char *group, const char *name);

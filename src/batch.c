@@ -90,6 +90,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     design_physics_warnings(&d, &dw);
     design_notes(&d, &notes);
+    margin_design_notes(&d, &notes);
     report_begin(out, o->format, d.path);
     for (size_t k = 0; k < nr; k++) {
         model_params p;
@@ -111,6 +112,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                 s = diag_fail(&e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
             goto fail;
         }
+        margin_from_design(&d, &r.margins);
         report_run(out, o->format, &r, &dw, &notes);
         report_run_warnings(&r, &rw);
     }

@@ -108,18 +108,20 @@ static int value_from_text(settings_id id, const char *text, double *num, char t
         }
         snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
         return 0;
-    case SET_CHOICE:
-        for (int i = 0; settings_model_choices[i]; i++)
-            if (strcmp(text, settings_model_choices[i]) == 0) {
+    case SET_CHOICE: {
+        const char *const *choices = settings_choices(id);
+        for (int i = 0; choices[i]; i++)
+            if (strcmp(text, choices[i]) == 0) {
                 snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
                 return 0;
             }
         snprintf(why, len, "\"%.40s\" is not one of", text);
-        for (int i = 0; settings_model_choices[i]; i++) {
+        for (int i = 0; choices[i]; i++) {
             size_t n = strlen(why);
-            snprintf(why + n, len - n, "%s %s", i ? "," : "", settings_model_choices[i]);
+            snprintf(why + n, len - n, "%s %s", i ? "," : "", choices[i]);
         }
         return -1;
+    }
     case SET_COUNT:
     case SET_REAL: {
         double v;
@@ -148,7 +150,13 @@ static int value_from_number(settings_id id, double v, double *num, char *why, s
         return -1;
     }
     if (s->type == SET_CHOICE) {
-        snprintf(why, len, "expected one of \"auto\", \"full\", \"reduced\", not a number");
+        const char *const *choices = settings_choices(id);
+        snprintf(why, len, "expected one of");
+        for (int i = 0; choices[i]; i++) {
+            size_t n = strlen(why);
+            snprintf(why + n, len - n, "%s \"%s\"", i ? "," : "", choices[i]);
+        }
+        snprintf(why + strlen(why), len - strlen(why), ", not a number");
         return -1;
     }
     if (units_accept_bare(v, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
@@ -186,7 +194,7 @@ void design_init(design *d)
             d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM | SETF_OPTIONAL)) ? NAN : s->def;
             break;
         case SET_CHOICE:
-            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_model_choices[0]);
+            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_choices((settings_id)i)[0]);
             break;
         case SET_TEXT:
             break;
@@ -1128,7 +1136,8 @@ void design_physics_warnings(const design *d, diag_warnings *w)
 
     double ks = d->num[S_SPRING_K], pre = d->num[S_SPRING_PRE], latch = d->num[S_DEPLOY_LATCH];
     double n = d->num[S_GEAR_N], eta_b = design_get(d, S_GEAR_ETA_B);
-    double friction = d->num[S_PANEL_TF] + d->num[S_GEAR_TF] + n * design_get(d, S_MOTOR_TF) / eta_b;
+    double friction = d->num[S_PANEL_TF] + d->num[S_PANEL_HARNESS] + d->num[S_GEAR_TF]
+                      + n * design_get(d, S_MOTOR_TF) / eta_b;
     double spring = ks * (pre - latch);
     if (isfinite(spring) && isfinite(friction) && spring <= friction)
         diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "

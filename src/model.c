@@ -81,7 +81,7 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     p->J_r = design_get(d, S_MOTOR_J);
     p->F_out = design_get(d, S_PANEL_F) + design_get(d, S_GEAR_F);
     p->F_r = design_get(d, S_MOTOR_F);
-    p->T_out = design_get(d, S_PANEL_TF) + design_get(d, S_GEAR_TF);
+    p->T_out = design_get(d, S_PANEL_TF) + design_get(d, S_PANEL_HARNESS) + design_get(d, S_GEAR_TF);
     p->T_r = design_get(d, S_MOTOR_TF);
     p->k_s = design_get(d, S_SPRING_K);
     p->th_pre = design_get(d, S_SPRING_PRE);
@@ -513,6 +513,7 @@ ds_status model_run_cases(const design *d, model_case *cases, size_t n, double d
         c->trace.n = 0;
         c->error[0] = '\0';
         c->status = model_run(&p, &c->result, dt, trace_push, &c->trace, &ce);
+        margin_from_design(d, &c->result.margins);
         if (c->status == DS_ERR_NOMEM)
             return diag_fail(e, DS_ERR_NOMEM, "%s", ce.msg);
         if (c->status != DS_OK)

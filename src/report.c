@@ -68,18 +68,63 @@ static void csv_num(FILE *out, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings"
+                    "energy_imbalance,steps,rejected_steps,rhs_evals," MARGIN_CSV_COLUMNS "warnings"
+/* the motorisation margins (margin.h); an empty cell: nothing resists */
+#define MARGIN_CSV_COLUMNS "margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
+                           "margin_nasa_angle_deg,margin_factors,"
+
+/* The "margins" object of a JSON row (margin.h): edition, clause and factor
+ * set with each standard's minimum over the travel and where it occurs. */
+static void json_margins(FILE *out, const margin_report *m)
+{
+    const struct { const char *key, *cite; const margin_value *v; } std[2] = {
+        { MARGIN_ECSS_KEY, MARGIN_ECSS_CITE, &m->ecss },
+        { MARGIN_NASA_KEY, MARGIN_NASA_CITE, &m->nasa },
+    };
+    fputs(",\"margins\":{", out);
+    for (int k = 0; k < 2; k++) {
+        fprintf(out, "%s\"%s\":{\"min\":", k ? "," : "", std[k].key);
+        if (isfinite(std[k].v->min))
+            fprintf(out, "%.10g,\"angle_deg\":%.10g", std[k].v->min, std[k].v->angle / UNITS_DEG);
+        else
+            fputs("null,\"angle_deg\":null", out);
+        fprintf(out, ",\"factors\":\"%s\",\"standard\":\"%s\"}", margin_factors_name(m->factors),
+                std[k].cite);
+    }
+    fputc('}', out);
+}
+
+static void csv_margins(FILE *out, const margin_report *m)
+{
+    const margin_value *v[2] = { &m->ecss, &m->nasa };
+    for (int k = 0; k < 2; k++) {
+        csv_num(out, v[k]->min);
+        csv_num(out, isfinite(v[k]->min) ? v[k]->angle / UNITS_DEG : NAN);
+    }
+    fprintf(out, ",%s", margin_factors_name(m->factors));
+}
+
+/* A margin for the text table: "inf" when nothing resists. */
+static void text_margin(char *buf, size_t len, const margin_report *m, const margin_value *v)
+{
+    if (!m->valid)
+        snprintf(buf, len, "-");
+    else if (isfinite(v->min))
+        snprintf(buf, len, "%.4g", v->min);
+    else
+        snprintf(buf, len, "inf");
+}
 
 void report_begin(FILE *out, report_format f, const char *design_name)
 {
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s\n",
                 "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
-                "latch KE", "E(R_ext)", "steps");
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
-                "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+                "latch KE", "E(R_ext)", "steps", "m ECSS", "m NASA");
+        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s\n",
+                "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "", "", "");
         break;
     case REPORT_CSV:
         fputs(CSV_COLUMNS "\n", out);
@@ -113,10 +158,13 @@ void report_run(FILE *out, report_format f, const model_result *r,
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
+        char me[32], mn[32];
+        text_margin(me, sizeof me, &r->margins, &r->margins.ecss);
+        text_margin(mn, sizeof mn, &r->margins, &r->margins.nasa);
+        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s\n",
                 r->r_ext, model_kind_name(r->used), outcome_word(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
-                r->e_external, r->steps);
+                r->e_external, r->steps, me, mn);
         break;
     }
     case REPORT_JSON:
@@ -140,6 +188,8 @@ void report_run(FILE *out, report_format f, const model_result *r,
         json_num(out, "energy_imbalance", r->energy_imbalance);
         fprintf(out, ",\"steps\":%zu,\"rejected_steps\":%zu,\"rhs_evals\":%zu,\"gear_mode_switches\":%zu",
                 r->steps, r->rejected, r->rhs_evals, r->mode_switches);
+        if (r->margins.valid)
+            json_margins(out, &r->margins);
         fputs(",\"warnings\":[", out);
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             if (k) fputc(',', out);
@@ -169,7 +219,12 @@ void report_run(FILE *out, report_format f, const model_result *r,
         csv_num(out, r->e_coulomb);
         csv_num(out, r->e_gear);
         csv_num(out, r->energy_imbalance);
-        fprintf(out, ",%zu,%zu,%zu,\"", r->steps, r->rejected, r->rhs_evals);
+        fprintf(out, ",%zu,%zu,%zu", r->steps, r->rejected, r->rhs_evals);
+        if (r->margins.valid)
+            csv_margins(out, &r->margins);
+        else
+            fputs(",,,,,", out);
+        fputs(",\"", out);
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             const char *m = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];
             if (k) fputs("; ", out);

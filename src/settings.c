@@ -11,10 +11,21 @@ const settings_info settings_table[S_COUNT] = {
 };
 
 const char *const settings_groups[] = {
-    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "simulation", NULL
+    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "simulation", "margins", NULL
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
+
+/* margins.factors: the two columns of ECSS-E-ST-33-01C Table 4-2 (see margin.h) */
+static const char *const margin_factor_choices[] = { "theoretical", "measured", NULL };
+
+const char *const *settings_choices(settings_id id)
+{
+    switch (id) {
+    case S_MARGIN_FACTORS: return margin_factor_choices;
+    default: return settings_model_choices;
+    }
+}
 
 int settings_find(const char *group, const char *name)
 {
@@ -140,9 +151,14 @@ void settings_write_man(FILE *out)
         case SET_TEXT:
             fputs("Text.\n", out);
             break;
-        case SET_CHOICE:
-            fputs("One of: auto (default), full, reduced.\n", out);
+        case SET_CHOICE: {
+            const char *const *c = settings_choices((settings_id)i);
+            fputs("One of:", out);
+            for (int k = 0; c[k]; k++)
+                fprintf(out, "%s %s%s", k ? "," : "", c[k], k ? "" : " (default)");
+            fputs(".\n", out);
             break;
+        }
         case SET_COUNT:
             fprintf(out, "Whole number from %.0f to %.0f; default %.0f.\n", s->min, s->max, s->def);
             break;

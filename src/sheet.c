@@ -196,14 +196,15 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
     if (in->type == SET_TEXT)
         return diag_fail(e, DS_ERR_INPUT, "%s.%s is text: press Enter to edit it", in->group, in->name);
     if (in->type == SET_CHOICE) {
+        const char *const *choices = settings_choices(id);
         int n = 0, cur = 0;
-        while (settings_model_choices[n]) {
-            if (strcmp(settings_model_choices[n], s->d.text[id]) == 0)
+        while (choices[n]) {
+            if (strcmp(choices[n], s->d.text[id]) == 0)
                 cur = n;
             n++;
         }
         int next = ((cur + (steps > 0 ? 1 : -1)) % n + n) % n;
-        return sheet_edit(s, id, settings_model_choices[next], e);
+        return sheet_edit(s, id, choices[next], e);
     }
     double v = design_get(&s->d, id), nv;
     if (!isfinite(v))

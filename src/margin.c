@@ -1,0 +1,142 @@
+/* margin: motorisation margins of the spring actuator over the travel
+ * (ECSS-E-ST-33-01C 4.7.5.3, NASA-STD-5017B eq. 4-1; see include/margin.h). */
+#include "margin.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "units.h"
+
+const char *margin_factors_name(margin_factors f)
+{
+    return f == MARGIN_MEASURED ? "measured" : "theoretical";
+}
+
+/* ECSS-E-ST-33-01C Table 4-2, minimum uncertainty factors of the resistive
+ * components used here: friction FR and harness HA, theoretical / measured. */
+static const double ecss_fr[2] = { 3.0, 1.5 };
+static const double ecss_ha[2] = { 3.0, 1.5 };
+/* 4.7.5.3.1d: Tmin = 2 x (factored resistive torques) + 1.25 TD + TL. */
+#define ECSS_MOTORISATION_FACTOR 2.0
+/* 4.7.5.3.2e: the torque a spring actuator supplies, times at most 0.8. */
+#define ECSS_SPRING_FACTOR 0.8
+
+/* NASA-STD-5017B Table 1, FSv (variable: friction, viscous drag, harness):
+ * "Theory or analysis" 3.00; test data (development, qualification, lot
+ * acceptance at extremes, acceptance at ambient) 2.50. */
+static const double nasa_fsv[2] = { 3.0, 2.5 };
+
+void margin_inputs_from_design(const design *d, margin_inputs *in)
+{
+    memset(in, 0, sizeof *in);
+    in->k_s = design_get(d, S_SPRING_K);
+    in->th_pre = design_get(d, S_SPRING_PRE);
+    in->th0 = design_get(d, S_DEPLOY_START);
+    in->th_latch = design_get(d, S_DEPLOY_LATCH);
+    /* the motor's friction as the output sees it while it is back-driven */
+    in->friction = design_get(d, S_PANEL_TF) + design_get(d, S_GEAR_TF)
+                   + design_get(d, S_GEAR_N) * design_get(d, S_MOTOR_TF) / design_get(d, S_GEAR_ETA_B);
+    in->harness = design_get(d, S_PANEL_HARNESS);
+    in->factors = strcmp(d->text[S_MARGIN_FACTORS], "measured") == 0 ? MARGIN_MEASURED
+                                                                       : MARGIN_THEORETICAL;
+}
+
+static double ecss_tmin(const margin_inputs *in)
+{
+    int f = in->factors == MARGIN_MEASURED;
+    return ECSS_MOTORISATION_FACTOR * (ecss_fr[f] * in->friction + ecss_ha[f] * in->harness);
+}
+
+static double nasa_resist(const margin_inputs *in)
+{
+    int f = in->factors == MARGIN_MEASURED;
+    return nasa_fsv[f] * (in->friction + in->harness);
+}
+
+/* T / R - 1, +inf when nothing resists (and the spring pushes forward). */
+static double ratio_margin(double t, double r)
+{
+    if (r > 0)
+        return t / r - 1.0;
+    return t > 0 ? HUGE_VAL : t < 0 ? -HUGE_VAL : -1.0;
+}
+
+void margin_at(const margin_inputs *in, double th, double *ecss, double *nasa)
+{
+    double spring = in->k_s * (in->th_pre - th);
+    if (ecss)
+        *ecss = ratio_margin(ECSS_SPRING_FACTOR * spring, ecss_tmin(in));
+    if (nasa)
+        *nasa = ratio_margin(spring, nasa_resist(in));
+}
+
+/* With a linear spring and constant resistive torques both margins are
+ * affine in th, so the minimum over the travel is at one end; the travel is
+ * still scanned on a grid (ends exact) so that the rule holds if a torque
+ * ever comes to depend on the angle. */
+#define MARGIN_GRID 360
+
+void margin_compute(const margin_inputs *in, margin_report *out)
+{
+    memset(out, 0, sizeof *out);
+    out->valid = 1;
+    out->factors = in->factors;
+    out->ecss_tmin = ecss_tmin(in);
+    out->nasa_resist = nasa_resist(in);
+    out->ecss.min = out->nasa.min = HUGE_VAL;
+    out->ecss.angle = out->nasa.angle = in->th0;
+    for (int k = 0; k <= MARGIN_GRID; k++) {
+        double th = k == MARGIN_GRID ? in->th_latch
+                                     : in->th0 + (in->th_latch - in->th0) * k / MARGIN_GRID;
+        double me, mn;
+        margin_at(in, th, &me, &mn);
+        if (me < out->ecss.min) {
+            out->ecss.min = me;
+            out->ecss.angle = th;
+        }
+        if (mn < out->nasa.min) {
+            out->nasa.min = mn;
+            out->nasa.angle = th;
+        }
+    }
+}
+
+void margin_from_design(const design *d, margin_report *out)
+{
+    margin_inputs in;
+    margin_inputs_from_design(d, &in);
+    margin_compute(&in, out);
+}
+
+void margin_warnings(const margin_report *m, double required, diag_warnings *w)
+{
+    if (!m->valid)
+        return;
+    if (m->ecss.min < required)
+        diag_warn(w, "motorisation margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
+                  m->ecss.min, MARGIN_ECSS_CITE, margin_factors_name(m->factors),
+                  m->ecss.angle / UNITS_DEG, required);
+    if (m->nasa.min < required)
+        diag_warn(w, "torque margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
+                  m->nasa.min, MARGIN_NASA_CITE, margin_factors_name(m->factors),
+                  m->nasa.angle / UNITS_DEG, required);
+}
+
+void margin_notes(const margin_report *m, const margin_inputs *in, diag_warnings *n)
+{
+    int f = m->factors == MARGIN_MEASURED;
+    diag_warn(n, "margins (quasi-static, gear output, %s factors): ECSS-E-ST-33-01C (6 March 2009) "
+              "4.7.5.3, Table 4-2: Tmin = 2 (%.3g FR + %.3g HA) = %.4g N m vs 0.8 x spring; "
+              "NASA-STD-5017B (6 December 2022) eq. 4-1, Table 1: FSv %.2f; FR %.4g N m, HA %.4g N m",
+              margin_factors_name(m->factors), ecss_fr[f], ecss_ha[f], m->ecss_tmin, nasa_fsv[f],
+              in->friction, in->harness);
+}
+
+void margin_design_notes(const design *d, diag_warnings *n)
+{
+    margin_inputs in;
+    margin_report m;
+    margin_inputs_from_design(d, &in);
+    margin_compute(&in, &m);
+    margin_notes(&m, &in, n);
+}
