@@ -12,6 +12,7 @@
 
 #define CLI_MAX_REXT 64
 #define CLI_MAX_SETS 64
+#define CLI_MAX_MEASURED 64
 
 typedef struct cli_options {
     int batch;                     /* --batch                                */
@@ -31,12 +32,24 @@ typedef struct cli_options {
     int man_files, man_keys;       /* --print-man-files/-keys (the build) */
     int list_presets;              /* --list-presets [KIND]                */
     int list_kind;                 /* a preset_kind, or -1 for all         */
+    /* design answers (src/answers.c): calibration, plot, report */
+    const char *calibrate;         /* --calibrate KEY[,KEY]                */
+    const char *measured[CLI_MAX_MEASURED];   /* --measured SPEC, in order */
+    size_t n_measured;
+    const char *measured_traj[CLI_MAX_MEASURED]; /* --measured-trajectory  */
+    size_t n_measured_traj;
+    const char *plot_path;         /* --plot FILE.svg                      */
+    const char *report_path;       /* --report FILE.md                     */
 } cli_options;
 
 /* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message. */
 ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e);
 
 void cli_usage(FILE *out);
+
+/* The value of option NAME at ARGV[*I] ("--opt value", advancing *I, or
+ * "--opt=value"); NULL with a message in E when it is missing. */
+const char *cli_option_value(int argc, char **argv, int *i, const char *name, diag *e);
 
 /* The default design: configs/default.cfg next to the binary, else the
  * installed share directory's default.cfg. */

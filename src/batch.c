@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "answers.h"
 #include "outfile.h"
 #include "units.h"
 
@@ -64,6 +65,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     double rexts[CLI_MAX_REXT];
     size_t nr;
 
+    if (o->calibrate)
+        return answers_calibrate_main(o, out, err);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
     if (o->n_rext > 0) {
@@ -117,6 +120,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);
+    if ((s = answers_write_files(o, &d, rexts, nr, &e)) != DS_OK)
+        goto fail;
     if (have_traj) {
         have_traj = 0;
         s = outfile_commit(&traj, &e);

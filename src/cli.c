@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "answers.h"
 #include "preset.h"
 #include "units.h"
 
@@ -16,6 +17,8 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] [--rext LIST] [--set KEY=VALUE]...\n"
           "                 [--model full|reduced|auto] [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
+          "                 [--plot FILE.svg] [--report FILE.md]\n"
+          "       deploysim --calibrate KEY[,KEY] --measured SPEC... [--measured-trajectory CSV]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
           "       deploysim --help | --version\n"
           "\n"
@@ -32,6 +35,11 @@ void cli_usage(FILE *out)
           "  --trajectory-dt S  sample interval of the trajectory, seconds (default 0.01)\n"
           "  --export FILE      write the effective design as a design file (atomic)\n"
           "  --force            let --export and --trajectory overwrite an existing file\n"
+          "  --calibrate KEYS   fit KEY[,KEY] to --measured values and trajectories\n"
+          "  --measured SPEC    e.g. 'r_ext=50ohm,deploy_time=10s' (or latch_speed=...)\n"
+          "  --measured-trajectory FILE  CSV with t_s,theta_deg[,r_ext_ohm] and a header\n"
+          "  --plot FILE.svg    draw theta(t) and omega(t) of the family as SVG\n"
+          "  --report FILE.md   write a Markdown design report with its plots beside it\n"
           "  --ascii            draw the screen with ASCII only\n"
           "  --list-presets [K] list the vendor presets (motor, gearhead, panel) on the\n"
           "                     search path; a design names one as motor = \"NAME\";\n"
@@ -56,6 +64,12 @@ static const char *opt_value(int argc, char **argv, int *i, const char *name, di
         return argv[++*i];
     }
     return NULL;
+}
+
+const char *cli_option_value(int argc, char **argv, int *i, const char *name, diag *e)
+{
+    int bad = 0;
+    return opt_value(argc, argv, i, name, e, &bad);
 }
 
 static int is_opt(const char *a, const char *name)
@@ -162,6 +176,10 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
         } else if (is_opt(a, "--export")) {
             if (!(v = opt_value(argc, argv, &i, "--export", e, &bad))) return DS_ERR_INPUT;
             o->export_path = v;
+        } else if (is_opt(a, "--calibrate") || is_opt(a, "--measured") || is_opt(a, "--plot")
+                   || is_opt(a, "--measured-trajectory") || is_opt(a, "--report")) {
+            ds_status s = answers_parse_option(argc, argv, &i, o, e);
+            if (s) return s;
         } else if (a[0] == '-' && a[1] != '\0') {
             return diag_fail(e, DS_ERR_INPUT, "unknown option %s (see --help)", a);
         } else if (o->design_path) {
@@ -171,7 +189,10 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
             o->design_path = a;
         }
     }
-    if (o->export_path && o->n_rext > 1)
+    ds_status as = answers_check_options(o, e);
+    if (as)
+        return as;
+    if (o->export_path && o->n_rext > 1 && !o->calibrate)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",
                          o->n_rext);

@@ -1,0 +1,25 @@
+/* answers: batch mode's design answers -- the --calibrate / --measured /
+ * --measured-trajectory front end (fit, print, export, runs of the fitted
+ * design) and the --plot / --report files written after a batch run.  The
+ * maths lives in calibrate.c, margin.c, svg.c and mdreport.c. */
+#ifndef DEPLOYSIM_ANSWERS_H
+#define DEPLOYSIM_ANSWERS_H
+
+#include <stdio.h>
+#include "cli.h"
+
+/* Parse the option at ARGV[*I] (one of the above) into O. */
+ds_status answers_parse_option(int argc, char **argv, int *i, cli_options *o, diag *e);
+
+/* Cross-option rules once all are parsed; the answers options imply --batch. */
+ds_status answers_check_options(cli_options *o, diag *e);
+
+/* --calibrate: returns the process exit status. */
+int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err);
+
+/* --plot and --report for design D run at the NR values REXTS (atomic files;
+ * nothing when neither was asked for). */
+ds_status answers_write_files(const cli_options *o, const design *d, const double *rexts,
+                              size_t nr, diag *e);
+
+#endif

@@ -1,0 +1,88 @@
+/* calibrate: fit one or a few numeric design keys to test data (deployment
+ * times, latch speeds, a measured trajectory theta(t)) by bounded nonlinear
+ * least squares on model runs, with the fit's uncertainty and whether the
+ * data identify the keys at all.
+ *
+ * Residuals are made dimensionless so that times, speeds and angles can be
+ * fitted together:  deploy time and latch speed relative to the measured
+ * value, an angle relative to the travel (latch - start angle):
+ *   w_i = (model_i - measured_i) / scale_i,   cost = 1/2 sum w_i^2.
+ * The keys are moved in scaled variables u_k = x_k / s_k (s_k the start
+ * value), bounded to each key's valid range in the settings table
+ * (projected Levenberg-Marquardt with an active set: a key at a bound whose
+ * gradient points out of the range is held there).  The Jacobian is by
+ * central differences on runs at tightened solver tolerances (rtol 1e-10).
+ * Uncertainty (one sigma) from  Cov = s^2 (J^T J)^-1,  s^2 = 2 cost / (m - p)
+ * (undefined when there are no more measurements than keys: m = p).
+ * Identifiability: m >= p, every key moves the residuals, and no pair's
+ * correlation |rho_ij| = |Cov_ij| / sqrt(Cov_ii Cov_jj) exceeds 0.999; the
+ * condition number of the column-normalised J is reported with it.
+ */
+#ifndef DEPLOYSIM_CALIBRATE_H
+#define DEPLOYSIM_CALIBRATE_H
+
+#include <stddef.h>
+#include "design.h"
+#include "diag.h"
+
+#define CALIB_MAX_KEYS 4
+#define CALIB_CORR_MAX 0.999      /* above: the keys trade off, not identified */
+
+typedef enum calib_quantity {
+    CALIB_DEPLOY_TIME = 0,        /* s, time to the latch                     */
+    CALIB_LATCH_SPEED,            /* rad/s at the latch                       */
+    CALIB_ANGLE                   /* rad at time t (a trajectory sample)      */
+} calib_quantity;
+
+/* "deploy_time", "latch_speed", "theta" */
+const char *calib_quantity_name(calib_quantity q);
+
+typedef struct calib_point {
+    calib_quantity q;
+    double r_ext;                 /* ohm, the run it belongs to               */
+    double t;                     /* s, CALIB_ANGLE only                      */
+    double value;                 /* measured, SI                             */
+    char where[96];               /* "--measured 2", "traj.csv:14"            */
+} calib_point;
+
+typedef struct calib_problem {
+    settings_id keys[CALIB_MAX_KEYS];
+    size_t n_keys;
+    const calib_point *pts;
+    size_t n_pts;
+} calib_problem;
+
+typedef struct calib_result {
+    double value[CALIB_MAX_KEYS]; /* fitted, SI                               */
+    double sigma[CALIB_MAX_KEYS]; /* one sigma, SI; NaN when m = p or at a bound */
+    int at_bound[CALIB_MAX_KEYS]; /* held at a bound of the valid range       */
+    double *model;                /* n_pts model values at the fit, SI        */
+    double *residual;             /* n_pts: model - measured, SI              */
+    double rms;                   /* sqrt(mean w_i^2), dimensionless          */
+    int identifiable;
+    double condition;             /* of the column-normalised J; inf if singular */
+    double max_corr;              /* largest |rho_ij|, 0 for one key          */
+    char why[320];                /* why not identifiable, or ""              */
+    size_t iterations, runs;
+} calib_result;
+
+void calib_result_free(calib_result *r);
+
+/* Fit PB's keys of design D (valid) to PB's points.  OUT receives D with the
+ * fitted values (origin "--calibrate").  Returns DS_ERR_INPUT with a message
+ * naming the measurement when the data cannot be reached within the keys'
+ * valid ranges (the best fit sits at a bound and misses), or when the model
+ * cannot produce a measured quantity (the panel does not latch); the
+ * solver's errors are DS_ERR_SOLVER. */
+ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res, design *out,
+                    diag *e);
+
+/* Append the samples of a measured trajectory PATH to *PTS (realloc'd, *N
+ * points): CSV with a header naming t_s and theta_deg and optionally
+ * r_ext_ohm (other columns are ignored, so deploysim's own --trajectory
+ * output reads back); '#' lines are comments.  Without r_ext_ohm the
+ * samples belong to R_EXT_DEFAULT.  Errors name the file and line. */
+ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_point **pts,
+                                size_t *n, diag *e);
+
+#endif

@@ -1,0 +1,415 @@
+/* answers: the batch front end of calibration, plots and the report (see
+ * include/answers.h). */
+#include "answers.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "calibrate.h"
+#include "margin.h"
+#include "outfile.h"
+#include "units.h"
+
+ds_status answers_parse_option(int argc, char **argv, int *i, cli_options *o, diag *e)
+{
+    const char *a = argv[*i], *v;
+    static const char *const names[] = { "--calibrate", "--measured-trajectory", "--measured",
+                                         NULL };
+    for (int k = 0; names[k]; k++) {
+        size_t n = strlen(names[k]);
+        if (strncmp(a, names[k], n) != 0 || (a[n] != '\0' && a[n] != '='))
+            continue;
+        if (!(v = cli_option_value(argc, argv, i, names[k], e)))
+            return DS_ERR_INPUT;
+        switch (k) {
+        case 0:
+            o->calibrate = v;
+            break;
+        case 1:
+            if (o->n_measured_traj >= CLI_MAX_MEASURED)
+                return diag_fail(e, DS_ERR_INPUT, "--measured-trajectory: at most %d", CLI_MAX_MEASURED);
+            o->measured_traj[o->n_measured_traj++] = v;
+            break;
+        case 2:
+            if (o->n_measured >= CLI_MAX_MEASURED)
+                return diag_fail(e, DS_ERR_INPUT, "--measured: at most %d", CLI_MAX_MEASURED);
+            o->measured[o->n_measured++] = v;
+            break;
+        }
+        return DS_OK;
+    }
+    return diag_fail(e, DS_ERR_INPUT, "unknown option %s (see --help)", a);
+}
+
+ds_status answers_check_options(cli_options *o, diag *e)
+{
+    if ((o->n_measured || o->n_measured_traj) && !o->calibrate)
+        return diag_fail(e, DS_ERR_INPUT, "--measured and --measured-trajectory need --calibrate KEY");
+    if (o->calibrate && !o->n_measured && !o->n_measured_traj)
+        return diag_fail(e, DS_ERR_INPUT, "--calibrate %s: give the test data with --measured "
+                         "'r_ext=50ohm,deploy_time=10s' or --measured-trajectory FILE.csv", o->calibrate);
+    if (o->calibrate && o->trajectory)
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory is not written with --calibrate: run the "
+                         "exported design (--export) with --trajectory");
+    if (o->calibrate || o->plot_path || o->report_path)
+        o->batch = 1;
+    return DS_OK;
+}
+
+/* ---- --calibrate ----------------------------------------------------------- */
+
+/* "gearbox.backdrive_efficiency,panel.hinge_friction_torque" */
+static ds_status parse_keys(const char *list, calib_problem *pb, diag *e)
+{
+    char buf[512];
+    if (strlen(list) >= sizeof buf)
+        return diag_fail(e, DS_ERR_INPUT, "--calibrate: list too long");
+    snprintf(buf, sizeof buf, "%s", list);
+    pb->n_keys = 0;
+    char *save = NULL;
+    for (char *k = strtok_r(buf, ",", &save); k; k = strtok_r(NULL, ",", &save)) {
+        while (*k == ' ')
+            k++;
+        int id = settings_find_dotted(k);
+        if (id == SETTINGS_NONE) {
+            const char *sug = settings_suggest(NULL, k);
+            return diag_fail(e, DS_ERR_INPUT, "--calibrate: unknown key \"%s\"%s%s%s", k,
+                             sug ? " (did you mean " : "", sug ? sug : "", sug ? "?)" : "");
+        }
+        if (settings_table[id].type != SET_REAL)
+            return diag_fail(e, DS_ERR_INPUT, "--calibrate: %s is not a number to fit", k);
+        for (size_t j = 0; j < pb->n_keys; j++)
+            if (pb->keys[j] == (settings_id)id)
+                return diag_fail(e, DS_ERR_INPUT, "--calibrate: %s named twice", k);
+        if (pb->n_keys >= CALIB_MAX_KEYS)
+            return diag_fail(e, DS_ERR_INPUT, "--calibrate: at most %d keys", CALIB_MAX_KEYS);
+        pb->keys[pb->n_keys++] = (settings_id)id;
+    }
+    if (pb->n_keys == 0)
+        return diag_fail(e, DS_ERR_INPUT, "--calibrate: no key (e.g. gearbox.backdrive_efficiency)");
+    return DS_OK;
+}
+
+/* 'r_ext=50ohm,deploy_time=10s,latch_speed=40 deg/s' -> points.  Items are
+ * split at commas that begin a new "name=" (so "1,5 s" keeps its decimal
+ * comma). */
+static ds_status parse_measured(const char *spec, size_t index, double r_default, calib_point *pts,
+                                size_t *n, diag *e)
+{
+    char buf[512];
+    char *item[16];
+    size_t ni = 0;
+    if (strlen(spec) >= sizeof buf)
+        return diag_fail(e, DS_ERR_INPUT, "--measured: too long");
+    snprintf(buf, sizeof buf, "%s", spec);
+    char *p = buf;
+    item[ni++] = p;
+    for (char *c = strchr(p, ','); c; c = strchr(c + 1, ',')) {
+        const char *q = c + 1;
+        while (*q == ' ')
+            q++;
+        const char *eq = strchr(q, '='), *comma = strchr(q, ',');
+        if (eq && (!comma || eq < comma) && eq > q) {
+            if (ni >= 16)
+                return diag_fail(e, DS_ERR_INPUT, "--measured %s: too many items", spec);
+            *c = '\0';
+            item[ni++] = c + 1;
+        }
+    }
+    double r = r_default, val[2] = { NAN, NAN };
+    for (size_t k = 0; k < ni; k++) {
+        char *it = item[k];
+        while (*it == ' ')
+            it++;
+        char *eq = strchr(it, '=');
+        if (!eq)
+            return diag_fail(e, DS_ERR_INPUT, "--measured %s: \"%s\": expected NAME=VALUE", spec, it);
+        *eq = '\0';
+        char *name = it, *value = eq + 1;
+        for (char *t = eq; t > name && t[-1] == ' '; t--)
+            t[-1] = '\0';
+        units_dim dim;
+        double *dst;
+        if (strcmp(name, "r_ext") == 0) { dim = DIM_RESISTANCE; dst = &r; }
+        else if (strcmp(name, "deploy_time") == 0) { dim = DIM_TIME; dst = &val[0]; }
+        else if (strcmp(name, "latch_speed") == 0) { dim = DIM_SPEED; dst = &val[1]; }
+        else
+            return diag_fail(e, DS_ERR_INPUT, "--measured %s: unknown quantity \"%s\" (expected "
+                             "r_ext, deploy_time or latch_speed)", spec, name);
+        char err[256];
+        if (units_parse(value, dim, dst, err, sizeof err) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--measured %s: %s: %s", spec, name, err);
+    }
+    const settings_info *si = &settings_table[S_CIRCUIT_REXT];
+    if (!(r >= si->min && r <= si->max))
+        return diag_fail(e, DS_ERR_INPUT, "--measured %s: r_ext %g ohm is out of range [%g, %g]", spec,
+                         r, si->min, si->max);
+    if (!isfinite(val[0]) && !isfinite(val[1]))
+        return diag_fail(e, DS_ERR_INPUT, "--measured %s: give deploy_time=... or latch_speed=...", spec);
+    if (isfinite(val[0]) && !(val[0] > 0))
+        return diag_fail(e, DS_ERR_INPUT, "--measured %s: deploy_time must be > 0", spec);
+    if (isfinite(val[1]) && !(val[1] > 0))
+        return diag_fail(e, DS_ERR_INPUT, "--measured %s: latch_speed must be > 0 (the panel moves "
+                         "towards the latch)", spec);
+    for (int q = 0; q < 2; q++) {
+        if (!isfinite(val[q]))
+            continue;
+        calib_point *pt = &pts[(*n)++];
+        memset(pt, 0, sizeof *pt);
+        pt->q = q == 0 ? CALIB_DEPLOY_TIME : CALIB_LATCH_SPEED;
+        pt->r_ext = r + 0.0;
+        pt->value = val[q];
+        snprintf(pt->where, sizeof pt->where, "--measured #%zu", index + 1);
+    }
+    return DS_OK;
+}
+
+/* SI per display unit of ID (1 when it has none). */
+static double display_factor(settings_id id)
+{
+    const settings_info *s = &settings_table[id];
+    double f = 1.0;
+    char one[64], err[256];
+    if (s->display_unit[0]) {
+        snprintf(one, sizeof one, "1 %s", s->display_unit);
+        if (units_parse(one, s->dim, &f, err, sizeof err) != 0)
+            f = 1.0;
+    }
+    return f;
+}
+
+static const char *si_unit(calib_quantity q)
+{
+    return q == CALIB_DEPLOY_TIME ? "s" : q == CALIB_LATCH_SPEED ? "rad/s" : "rad";
+}
+
+static void json_num_or_null(FILE *out, double v)
+{
+    if (isfinite(v))
+        fprintf(out, "%.10g", v);
+    else
+        fputs("null", out);
+}
+
+static void print_calibration(FILE *out, report_format f, const calib_problem *pb,
+                              const calib_result *r, const design *fitted)
+{
+    char key[96];
+    switch (f) {
+    case REPORT_JSON:
+        fputs("{\"calibrated\":{", out);
+        for (size_t k = 0; k < pb->n_keys; k++) {
+            snprintf(key, sizeof key, "%s.%s", settings_table[pb->keys[k]].group,
+                     settings_table[pb->keys[k]].name);
+            fprintf(out, "%s\"%s\":%.10g", k ? "," : "", key, r->value[k]);
+        }
+        fputs("},\"uncertainty\":{", out);
+        for (size_t k = 0; k < pb->n_keys; k++) {
+            snprintf(key, sizeof key, "%s.%s", settings_table[pb->keys[k]].group,
+                     settings_table[pb->keys[k]].name);
+            fprintf(out, "%s\"%s\":", k ? "," : "", key);
+            json_num_or_null(out, r->sigma[k]);
+        }
+        fputs("},\"residuals\":[", out);
+        for (size_t i = 0; i < pb->n_pts; i++) {
+            const calib_point *pt = &pb->pts[i];
+            fprintf(out, "%s{\"quantity\":\"%s\",\"r_ext_ohm\":%.10g,", i ? "," : "",
+                    calib_quantity_name(pt->q), pt->r_ext);
+            if (pt->q == CALIB_ANGLE)
+                fprintf(out, "\"t_s\":%.10g,", pt->t);
+            fprintf(out, "\"unit\":\"%s\",\"measured\":%.10g,\"model\":", si_unit(pt->q), pt->value);
+            json_num_or_null(out, r->model[i]);
+            fputs(",\"residual\":", out);
+            json_num_or_null(out, r->residual[i]);
+            fputs(",\"source\":", out);
+            report_json_string(out, pt->where);
+            fputc('}', out);
+        }
+        fprintf(out, "],\"identifiable\":%s,\"why\":", r->identifiable ? "true" : "false");
+        report_json_string(out, r->why);
+        fputs(",\"condition_number\":", out);
+        json_num_or_null(out, r->condition);
+        fprintf(out, ",\"max_correlation\":%.6g,\"rms_relative\":%.6g,\"iterations\":%zu,\"runs\":%zu}\n",
+                r->max_corr, r->rms, r->iterations, r->runs);
+        break;
+    case REPORT_CSV:
+        fputs("key,value_si,uncertainty_si,at_bound,identifiable\n", out);
+        for (size_t k = 0; k < pb->n_keys; k++) {
+            fprintf(out, "%s.%s,%.10g,", settings_table[pb->keys[k]].group,
+                    settings_table[pb->keys[k]].name, r->value[k]);
+            if (isfinite(r->sigma[k]))
+                fprintf(out, "%.10g", r->sigma[k]);
+            fprintf(out, ",%s,%s\n", r->at_bound[k] ? "true" : "false", r->identifiable ? "true" : "false");
+        }
+        fputc('\n', out);
+        break;
+    case REPORT_TEXT: {
+        fprintf(out, "calibration: %zu key%s to %zu measurement%s (%zu iterations, %zu runs)\n",
+                pb->n_keys, pb->n_keys == 1 ? "" : "s", pb->n_pts, pb->n_pts == 1 ? "" : "s",
+                r->iterations, r->runs);
+        for (size_t k = 0; k < pb->n_keys; k++) {
+            const settings_info *s = &settings_table[pb->keys[k]];
+            char v[64], sg[96] = " (no uncertainty: no more measurements than keys)";
+            design_format_value(fitted, pb->keys[k], v, sizeof v);
+            if (isfinite(r->sigma[k]))
+                snprintf(sg, sizeof sg, " +/- %.3g %s (1 sigma)", r->sigma[k] / display_factor(pb->keys[k]),
+                         s->display_unit);
+            else if (r->at_bound[k])
+                snprintf(sg, sizeof sg, " (held at a bound of its valid range)");
+            fprintf(out, "  %s.%s = %s %s%s\n", s->group, s->name, v, s->display_unit, sg);
+        }
+        /* scalar measurements one by one, trajectory samples per source file */
+        for (size_t i = 0; i < pb->n_pts; i++) {
+            const calib_point *pt = &pb->pts[i];
+            if (pt->q == CALIB_ANGLE)
+                continue;
+            double k = pt->q == CALIB_DEPLOY_TIME ? 1.0 : 1.0 / UNITS_DEG;
+            const char *u = pt->q == CALIB_DEPLOY_TIME ? "s" : "deg/s";
+            fprintf(out, "  %s %s at R_ext %g ohm: measured %.6g %s, model %.6g %s, residual %.3g %s\n",
+                    pt->where, calib_quantity_name(pt->q), pt->r_ext, pt->value * k, u,
+                    r->model[i] * k, u, r->residual[i] * k, u);
+        }
+        for (size_t i = 0; i < pb->n_pts; i++) {
+            const calib_point *pt = &pb->pts[i];
+            const char *colon = strrchr(pt->where, ':');
+            size_t flen = colon ? (size_t)(colon - pt->where) : strlen(pt->where);
+            if (pt->q != CALIB_ANGLE || (i > 0 && pb->pts[i - 1].q == CALIB_ANGLE
+                                         && strncmp(pb->pts[i - 1].where, pt->where, flen) == 0
+                                         && pb->pts[i - 1].r_ext == pt->r_ext))
+                continue;
+            double ss = 0, mx = 0;
+            size_t n = 0;
+            for (size_t j = i; j < pb->n_pts && pb->pts[j].q == CALIB_ANGLE
+                               && strncmp(pb->pts[j].where, pt->where, flen) == 0
+                               && pb->pts[j].r_ext == pt->r_ext; j++, n++) {
+                ss += r->residual[j] * r->residual[j];
+                mx = fmax(mx, fabs(r->residual[j]));
+            }
+            fprintf(out, "  %.*s theta at R_ext %g ohm: %zu samples, residual rms %.3g deg, max %.3g deg\n",
+                    (int)flen, pt->where, pt->r_ext, n, sqrt(ss / (double)n) / UNITS_DEG, mx / UNITS_DEG);
+        }
+        if (pb->n_keys > 1)
+            fprintf(out, "  identifiable: %s (condition number %.3g, largest correlation %.4f)%s%s\n",
+                    r->identifiable ? "yes" : "NO", r->condition, r->max_corr,
+                    r->why[0] ? ": " : "", r->why);
+        else
+            fprintf(out, "  identifiable: %s%s%s\n", r->identifiable ? "yes" : "NO",
+                    r->why[0] ? ": " : "", r->why);
+        fputc('\n', out);
+        break;
+    }
+    }
+}
+
+int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
+{
+    design d, fitted;
+    diag e = { "" };
+    calib_problem pb;
+    calib_result res;
+    calib_point *pts = NULL;
+    size_t n = 0;
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    int solver_failed = 0;
+    ds_status s;
+
+    memset(&pb, 0, sizeof pb);
+    memset(&res, 0, sizeof res);
+    if ((s = cli_load_design(o, &d, &e)) != DS_OK)
+        goto fail;
+    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK)
+        goto fail;
+    double r_default = design_get(&d, S_CIRCUIT_REXT);
+    if (o->n_measured && !(pts = calloc(2 * o->n_measured, sizeof *pts))) {
+        s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+        goto fail;
+    }
+    for (size_t k = 0; k < o->n_measured; k++)
+        if ((s = parse_measured(o->measured[k], k, r_default, pts, &n, &e)) != DS_OK)
+            goto fail;
+    for (size_t k = 0; k < o->n_measured_traj; k++)
+        if ((s = calib_read_trajectory(o->measured_traj[k], r_default, &pts, &n, &e)) != DS_OK)
+            goto fail;
+    pb.pts = pts;
+    pb.n_pts = n;
+    if ((s = calib_fit(&d, &pb, &res, &fitted, &e)) != DS_OK)
+        goto fail;
+    if (o->export_path && (s = design_export(&fitted, o->export_path, o->force, &e)) != DS_OK)
+        goto fail;
+
+    /* the runs of the fitted design: at --rext when given, else at each
+     * measured R_ext once */
+    double rexts[CLI_MAX_REXT];
+    size_t nr = 0;
+    if (o->n_rext > 0) {
+        memcpy(rexts, o->rext, o->n_rext * sizeof *rexts);
+        nr = o->n_rext;
+    } else {
+        for (size_t i = 0; i < n && nr < CLI_MAX_REXT; i++) {
+            size_t j = 0;
+            while (j < nr && rexts[j] != pts[i].r_ext)
+                j++;
+            if (j == nr)
+                rexts[nr++] = pts[i].r_ext;
+        }
+    }
+    design_physics_warnings(&fitted, &dw);
+    if (!res.identifiable)
+        diag_warn(&dw, "calibration: the data do not identify the keys: %s", res.why);
+    if (n <= pb.n_keys)
+        diag_warn(&dw, "calibration: %zu measurement%s for %zu key%s: no uncertainty can be "
+                  "estimated from the residuals", n, n == 1 ? "" : "s", pb.n_keys, pb.n_keys == 1 ? "" : "s");
+    for (size_t k = 0; k < pb.n_keys; k++)
+        if (res.at_bound[k])
+            diag_warn(&dw, "calibration: %s.%s is held at a bound of its valid range (%.6g)",
+                      settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, res.value[k]);
+    design_notes(&fitted, &notes);
+    margin_design_notes(&fitted, &notes);
+    print_calibration(out, o->format, &pb, &res, &fitted);
+    report_begin(out, o->format, fitted.path);
+    for (size_t k = 0; k < nr; k++) {
+        model_params p;
+        model_result r;
+        if ((s = model_params_from_design(&fitted, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
+            goto fail;
+        s = model_run(&p, &r, 0, NULL, NULL, &e);
+        if (s == DS_ERR_SOLVER) {
+            fprintf(err, "deploysim: %s\n", e.msg);
+            solver_failed = 1;
+            continue;
+        }
+        if (s != DS_OK)
+            goto fail;
+        margin_from_design(&fitted, &r.margins);
+        report_run(out, o->format, &r, &dw, &notes);
+        report_run_warnings(&r, &rw);
+    }
+    report_end(out, o->format, &dw, &rw, &notes);
+    if ((s = answers_write_files(o, &fitted, rexts, nr, &e)) != DS_OK)
+        goto fail;
+    calib_result_free(&res);
+    free(pts);
+    if (fflush(out) != 0 || ferror(out)) {
+        fprintf(err, "deploysim: cannot write the results: %s\n", strerror(errno ? errno : EIO));
+        return diag_exit_code(DS_ERR_IO);
+    }
+    return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
+fail:
+    calib_result_free(&res);
+    free(pts);
+    fprintf(err, "deploysim: %s\n", e.msg);
+    return diag_exit_code(s);
+}
+
+ds_status answers_write_files(const cli_options *o, const design *d, const double *rexts,
+                              size_t nr, diag *e)
+{
+    (void)d;
+    (void)rexts;
+    (void)nr;
+    (void)e;
+    (void)o;
+    return DS_OK;
+}

@@ -1,0 +1,772 @@
+/* calibrate: bounded least-squares fit of design keys to test data (see
+ * include/calibrate.h for the residuals, the scaling and the statistics). */
+#include "calibrate.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+#include "units.h"
+
+#define CALIB_RTOL 1e-10          /* solver tolerances of the fit's runs      */
+#define CALIB_ATOL 1e-12
+#define CALIB_FD_STEP 1e-4        /* central-difference step, relative        */
+#define CALIB_MAX_ITER 100
+#define CALIB_TRACE_STEPS 8192    /* samples of a trajectory run to t_max     */
+#define CALIB_SCAN 13             /* log-spaced start values over the range   */
+#define CALIB_MISS 1e-3           /* rms above this at a bound: not reachable */
+
+const char *calib_quantity_name(calib_quantity q)
+{
+    switch (q) {
+    case CALIB_DEPLOY_TIME: return "deploy_time";
+    case CALIB_LATCH_SPEED: return "latch_speed";
+    case CALIB_ANGLE: return "theta";
+    }
+    return "?";
+}
+
+void calib_result_free(calib_result *r)
+{
+    free(r->model);
+    free(r->residual);
+    r->model = r->residual = NULL;
+}
+
+/* ---- one evaluation: a model run per measured R_ext --------------------- */
+
+typedef struct traj {
+    double *t, *th, *w;
+    size_t n, cap;
+    double t_need;                /* store samples until one reaches this     */
+    int failed;
+} traj;
+
+static int traj_push(double t, double th, double w, double i, void *user)
+{
+    (void)i;
+    traj *tr = user;
+    if (tr->n > 0 && tr->t[tr->n - 1] >= tr->t_need)
+        return 0;
+    if (tr->n == tr->cap) {
+        size_t cap = tr->cap ? 2 * tr->cap : 1024;
+        double *a;
+        if (!(a = realloc(tr->t, cap * sizeof *a))) goto oom;
+        tr->t = a;
+        if (!(a = realloc(tr->th, cap * sizeof *a))) goto oom;
+        tr->th = a;
+        if (!(a = realloc(tr->w, cap * sizeof *a))) goto oom;
+        tr->w = a;
+        tr->cap = cap;
+    }
+    tr->t[tr->n] = t;
+    tr->th[tr->n] = th;
+    tr->w[tr->n] = w;
+    tr->n++;
+    return 0;
+oom:
+    tr->failed = 1;
+    return 1;
+}
+
+/* theta(t) from the samples: the cubic Hermite interpolant of theta with
+ * its derivative omega at both ends of the sample interval (error O(h^4)),
+ * and after the run's end (latched, stalled) the final angle. */
+static double traj_theta(const traj *tr, double t)
+{
+    size_t n = tr->n;
+    if (n == 0)
+        return NAN;
+    if (t >= tr->t[n - 1])
+        return tr->th[n - 1];
+    if (t <= tr->t[0])
+        return tr->th[0];
+    size_t lo = 0, hi = n - 1;     /* t[lo] <= t < t[hi] */
+    while (hi - lo > 1) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (tr->t[mid] <= t) lo = mid;
+        else hi = mid;
+    }
+    double h = tr->t[hi] - tr->t[lo], s = (t - tr->t[lo]) / h;
+    double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
+    double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
+    return h00 * tr->th[lo] + h10 * h * tr->w[lo] + h01 * tr->th[hi] + h11 * h * tr->w[hi];
+}
+
+typedef struct fit {
+    const calib_problem *pb;
+    design *work;                 /* the design with the trial values         */
+    double lo[CALIB_MAX_KEYS], hi[CALIB_MAX_KEYS], s[CALIB_MAX_KEYS];
+    double *scale;                /* n_pts: residual scale                    */
+    double *rext;                 /* distinct R_ext values                    */
+    double *t_need;               /* per R_ext: last trajectory time, or -1   */
+    size_t *group;                /* n_pts: index into rext                   */
+    size_t n_groups;
+    traj tr;
+    size_t runs;
+} fit;
+
+static void set_keys(fit *f, const double *x)
+{
+    for (size_t k = 0; k < f->pb->n_keys; k++) {
+        settings_id id = f->pb->keys[k];
+        f->work->num[id] = x[k];
+        f->work->given[id] = 1;
+        snprintf(f->work->origin[id], DESIGN_ORIGIN_MAX, "--calibrate");
+    }
+}
+
+/* Model values of every point at key values X (SI); a quantity the run does
+ * not produce (no latch) is NaN.  DS_ERR_SOLVER/NOMEM on failure. */
+static ds_status evaluate(fit *f, const double *x, double *model, diag *e)
+{
+    set_keys(f, x);
+    for (size_t g = 0; g < f->n_groups; g++) {
+        model_params p;
+        model_result r;
+        ds_status st = model_params_from_design(f->work, f->rext[g], MODEL_AUTO, &p, e);
+        if (st != DS_OK)
+            return st;
+        p.rtol = fmin(p.rtol, CALIB_RTOL);
+        p.atol = fmin(p.atol, CALIB_ATOL);
+        int sampled = f->t_need[g] >= 0;
+        f->tr.n = 0;
+        f->tr.failed = 0;
+        f->tr.t_need = f->t_need[g];
+        double dt = sampled ? fmax(f->t_need[g], 1e-6) / CALIB_TRACE_STEPS : 0;
+        st = model_run(&p, &r, dt, sampled ? traj_push : NULL, &f->tr, e);
+        f->runs++;
+        if (st != DS_OK)
+            return st;
+        for (size_t i = 0; i < f->pb->n_pts; i++) {
+            if (f->group[i] != g)
+                continue;
+            const calib_point *pt = &f->pb->pts[i];
+            switch (pt->q) {
+            case CALIB_DEPLOY_TIME: model[i] = r.deployed ? r.deploy_time : NAN; break;
+            case CALIB_LATCH_SPEED: model[i] = r.deployed ? r.latch_speed : NAN; break;
+            case CALIB_ANGLE: model[i] = traj_theta(&f->tr, pt->t); break;
+            }
+        }
+    }
+    return DS_OK;
+}
+
+/* Weighted residuals W and the cost; +inf when a model value is missing. */
+static double cost_of(const fit *f, const double *model, double *w)
+{
+    double c = 0;
+    for (size_t i = 0; i < f->pb->n_pts; i++) {
+        w[i] = (model[i] - f->pb->pts[i].value) / f->scale[i];
+        c += 0.5 * w[i] * w[i];
+    }
+    return isfinite(c) ? c : HUGE_VAL;
+}
+
+/* ---- small dense linear algebra (p <= CALIB_MAX_KEYS) ------------------- */
+
+/* Solve A x = b (n x n, row-major, copied) by Gaussian elimination with
+ * partial pivoting; returns -1 when A is singular. */
+static int solve(size_t n, const double *A_in, const double *b_in, double *x)
+{
+    double A[CALIB_MAX_KEYS][CALIB_MAX_KEYS + 1];
+    for (size_t i = 0; i < n; i++) {
+        for (size_t j = 0; j < n; j++)
+            A[i][j] = A_in[i * n + j];
+        A[i][n] = b_in[i];
+    }
+    for (size_t c = 0; c < n; c++) {
+        size_t piv = c;
+        for (size_t r = c + 1; r < n; r++)
+            if (fabs(A[r][c]) > fabs(A[piv][c]))
+                piv = r;
+        if (!(fabs(A[piv][c]) > 0))
+            return -1;
+        if (piv != c)
+            for (size_t j = 0; j <= n; j++) {
+                double t = A[c][j];
+                A[c][j] = A[piv][j];
+                A[piv][j] = t;
+            }
+        for (size_t r = c + 1; r < n; r++) {
+            double m = A[r][c] / A[c][c];
+            for (size_t j = c; j <= n; j++)
+                A[r][j] -= m * A[c][j];
+        }
+    }
+    for (size_t i = n; i-- > 0;) {
+        double s = A[i][n];
+        for (size_t j = i + 1; j < n; j++)
+            s -= A[i][j] * x[j];
+        x[i] = s / A[i][i];
+    }
+    return 0;
+}
+
+/* Eigenvalues of the symmetric n x n matrix S by cyclic Jacobi rotations. */
+static void sym_eigen(size_t n, const double *S, double *ev)
+{
+    double a[CALIB_MAX_KEYS][CALIB_MAX_KEYS];
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j++)
+            a[i][j] = S[i * n + j];
+    for (int sweep = 0; sweep < 60; sweep++) {
+        double off = 0;
+        for (size_t i = 0; i < n; i++)
+            for (size_t j = i + 1; j < n; j++)
+                off += a[i][j] * a[i][j];
+        if (off < 1e-300)
+            break;
+        for (size_t pi = 0; pi < n; pi++)
+            for (size_t q = pi + 1; q < n; q++) {
+                if (a[pi][q] == 0)
+                    continue;
+                /* the rotation that zeroes a[pi][q] (Golub & Van Loan 8.4) */
+                double th = (a[q][q] - a[pi][pi]) / (2 * a[pi][q]);
+                double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1));
+                double c = 1 / sqrt(t * t + 1), s = t * c;
+                for (size_t k = 0; k < n; k++) {
+                    double akp = a[k][pi], akq = a[k][q];
+                    a[k][pi] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for (size_t k = 0; k < n; k++) {
+                    double apk = a[pi][k], aqk = a[q][k];
+                    a[pi][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+            }
+    }
+    for (size_t i = 0; i < n; i++)
+        ev[i] = a[i][i];
+}
+
+/* ---- the fit ------------------------------------------------------------- */
+
+static double clampd(double v, double lo, double hi)
+{
+    return v < lo ? lo : v > hi ? hi : v;
+}
+
+/* The Jacobian dW/du (m x p, row-major) at X by central differences in the
+ * scaled variables, one-sided at a bound. */
+static ds_status jacobian(fit *f, const double *x, double *J, double *tmp_model, double *tmp_w,
+                          double *tmp_w2, diag *e)
+{
+    size_t m = f->pb->n_pts, p = f->pb->n_keys;
+    for (size_t k = 0; k < p; k++) {
+        double xp[CALIB_MAX_KEYS], xm[CALIB_MAX_KEYS];
+        memcpy(xp, x, p * sizeof *x);
+        memcpy(xm, x, p * sizeof *x);
+        double h = CALIB_FD_STEP * fmax(fabs(x[k]), f->s[k] * 1e-3);
+        xp[k] = fmin(x[k] + h, f->hi[k]);
+        xm[k] = fmax(x[k] - h, f->lo[k]);
+        ds_status st = evaluate(f, xp, tmp_model, e);
+        if (st != DS_OK)
+            return st;
+        cost_of(f, tmp_model, tmp_w);
+        if ((st = evaluate(f, xm, tmp_model, e)) != DS_OK)
+            return st;
+        cost_of(f, tmp_model, tmp_w2);
+        double du = (xp[k] - xm[k]) / f->s[k];
+        for (size_t i = 0; i < m; i++)
+            J[i * p + k] = (tmp_w[i] - tmp_w2[i]) / du;
+    }
+    return DS_OK;
+}
+
+static const char *key_name(settings_id id, char *buf, size_t len)
+{
+    snprintf(buf, len, "%s.%s", settings_table[id].group, settings_table[id].name);
+    return buf;
+}
+
+/* The message for data the keys cannot reach: the measurement that misses
+ * most, what the model gives at the best fit, and the keys at their bounds. */
+static ds_status unreachable(const fit *f, const double *x, const double *model, const double *w,
+                             const int *held, diag *e)
+{
+    const calib_problem *pb = f->pb;
+    size_t worst = 0;
+    for (size_t i = 1; i < pb->n_pts; i++)
+        if (!(fabs(w[i]) <= fabs(w[worst])))
+            worst = i;
+    const calib_point *pt = &pb->pts[worst];
+    char keys[256] = "", name[80];
+    for (size_t k = 0; k < pb->n_keys; k++) {
+        size_t n = strlen(keys);
+        snprintf(keys + n, sizeof keys - n, "%s%s = %.6g%s", k ? ", " : "",
+                 key_name(pb->keys[k], name, sizeof name), x[k],
+                 held[k] ? (x[k] <= f->lo[k] ? " (its lower bound)" : " (its upper bound)") : "");
+    }
+    const char *unit = pt->q == CALIB_DEPLOY_TIME ? "s" : pt->q == CALIB_LATCH_SPEED ? "deg/s" : "deg";
+    double k = pt->q == CALIB_DEPLOY_TIME ? 1.0 : 1.0 / UNITS_DEG;
+    char got[64], at[48] = "";
+    if (isfinite(model[worst]))
+        snprintf(got, sizeof got, "%.6g %s", model[worst] * k, unit);
+    else
+        snprintf(got, sizeof got, "no latch");
+    if (pt->q == CALIB_ANGLE)
+        snprintf(at, sizeof at, " at t = %.6g s", pt->t);
+    return diag_fail(e, DS_ERR_INPUT,
+                     "%s: %s = %.6g %s%s at R_ext %g ohm cannot be reached within the keys' valid "
+                     "ranges: the closest fit, %s, gives %s", pt->where, calib_quantity_name(pt->q),
+                     pt->value * k, unit, at, pt->r_ext, keys, got);
+}
+
+static ds_status setup(fit *f, const design *d, const calib_problem *pb, diag *e)
+{
+    size_t m = pb->n_pts;
+    f->pb = pb;
+    if (!(f->work = malloc(sizeof *f->work)) || !(f->scale = calloc(m, sizeof *f->scale))
+        || !(f->rext = calloc(m, sizeof *f->rext)) || !(f->t_need = calloc(m, sizeof *f->t_need))
+        || !(f->group = calloc(m, sizeof *f->group)))
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    *f->work = *d;
+    double travel = fabs(design_get(d, S_DEPLOY_LATCH) - design_get(d, S_DEPLOY_START));
+    for (size_t i = 0; i < m; i++) {
+        const calib_point *pt = &pb->pts[i];
+        size_t g = 0;
+        while (g < f->n_groups && f->rext[g] != pt->r_ext)
+            g++;
+        if (g == f->n_groups) {
+            f->rext[g] = pt->r_ext;
+            f->t_need[g] = -1;
+            f->n_groups++;
+        }
+        f->group[i] = g;
+        if (pt->q == CALIB_ANGLE) {
+            f->scale[i] = travel > 0 ? travel : 1.0;
+            f->t_need[g] = fmax(f->t_need[g], pt->t);
+        } else {
+            f->scale[i] = pt->value != 0 ? fabs(pt->value) : 1.0;
+        }
+    }
+    for (size_t k = 0; k < pb->n_keys; k++) {
+        const settings_info *s = &settings_table[pb->keys[k]];
+        char name[80];
+        if (s->type != SET_REAL)
+            return diag_fail(e, DS_ERR_INPUT, "--calibrate: %s is not a number to fit",
+                             key_name(pb->keys[k], name, sizeof name));
+        f->lo[k] = s->min;
+        f->hi[k] = s->max;
+        if (s->flags & SETF_MIN_OPEN) /* (min, max]: stay just inside */
+            f->lo[k] = s->min + 1e-12 * fmax(1.0, fabs(s->max - s->min));
+    }
+    return DS_OK;
+}
+
+/* A start value for key K when the design's is 0 or gives no usable cost:
+ * the best of CALIB_SCAN log-spaced values over the key's range. */
+static ds_status scan_start(fit *f, double *x, size_t k, double *model, double *w, diag *e)
+{
+    double lo = fmax(f->lo[k], f->hi[k] * 1e-12), hi = f->hi[k];
+    double best = HUGE_VAL, bx = x[k];
+    for (int j = 0; j < CALIB_SCAN; j++) {
+        x[k] = lo * pow(hi / lo, (double)j / (CALIB_SCAN - 1));
+        diag te = { "" };
+        ds_status st = evaluate(f, x, model, &te);
+        if (st == DS_ERR_NOMEM)
+            return diag_fail(e, st, "%s", te.msg);
+        double c = st == DS_OK ? cost_of(f, model, w) : HUGE_VAL;
+        if (c < best) {
+            best = c;
+            bx = x[k];
+        }
+    }
+    x[k] = bx;
+    return DS_OK;
+}
+
+ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res, design *out,
+                    diag *e)
+{
+    fit f;
+    size_t m = pb->n_pts, p = pb->n_keys;
+    double x[CALIB_MAX_KEYS], xt[CALIB_MAX_KEYS];
+    double *model = NULL, *w = NULL, *wt = NULL, *mt = NULL, *J = NULL, *w2 = NULL;
+    int held[CALIB_MAX_KEYS] = { 0 };
+    ds_status st = DS_OK;
+    char name[80];
+
+    memset(&f, 0, sizeof f);
+    memset(res, 0, sizeof *res);
+    if (p == 0 || p > CALIB_MAX_KEYS)
+        return diag_fail(e, DS_ERR_INPUT, "--calibrate: give 1 to %d keys", CALIB_MAX_KEYS);
+    if (m == 0)
+        return diag_fail(e, DS_ERR_INPUT, "--calibrate needs measurements (--measured or "
+                         "--measured-trajectory)");
+    if ((st = setup(&f, d, pb, e)) != DS_OK)
+        goto cleanup;
+    model = calloc(m, sizeof *model);
+    mt = calloc(m, sizeof *mt);
+    w = calloc(m, sizeof *w);
+    wt = calloc(m, sizeof *wt);
+    w2 = calloc(m, sizeof *w2);
+    J = calloc(m * p, sizeof *J);
+    res->model = calloc(m, sizeof *res->model);
+    res->residual = calloc(m, sizeof *res->residual);
+    if (!model || !mt || !w || !wt || !w2 || !J || !res->model || !res->residual) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+
+    /* start values: the design's, scanned over the range when that is 0 or
+     * gives no cost (a measured time the start value cannot produce) */
+    for (size_t k = 0; k < p; k++)
+        x[k] = clampd(design_get(d, pb->keys[k]), f.lo[k], f.hi[k]);
+    for (size_t k = 0; k < p; k++) {
+        diag te = { "" };
+        ds_status es = evaluate(&f, x, model, &te);
+        if (es == DS_ERR_NOMEM) {
+            st = diag_fail(e, es, "%s", te.msg);
+            goto cleanup;
+        }
+        if (!(x[k] > 0) || es != DS_OK || !isfinite(cost_of(&f, model, w)))
+            if ((st = scan_start(&f, x, k, model, w, e)) != DS_OK)
+                goto cleanup;
+    }
+    for (size_t k = 0; k < p; k++)
+        f.s[k] = fabs(x[k]) > 0 ? fabs(x[k]) : fmax(f.hi[k] * 1e-12, 1e-300);
+    if ((st = evaluate(&f, x, model, e)) != DS_OK)
+        goto cleanup;
+    double cost = cost_of(&f, model, w);
+    if (!isfinite(cost)) {
+        st = unreachable(&f, x, model, w, held, e);
+        goto cleanup;
+    }
+
+    /* projected Levenberg-Marquardt:
+     *   (J^T J + lambda diag(J^T J)) du = -J^T w  over the free keys  */
+    double lambda = 1e-3;
+    size_t it;
+    for (it = 0; it < CALIB_MAX_ITER; it++) {
+        if ((st = jacobian(&f, x, J, mt, wt, w2, e)) != DS_OK)
+            goto cleanup;
+        double A[CALIB_MAX_KEYS * CALIB_MAX_KEYS], g[CALIB_MAX_KEYS];
+        for (size_t a = 0; a < p; a++) {
+            g[a] = 0;
+            for (size_t i = 0; i < m; i++)
+                g[a] += J[i * p + a] * w[i];
+            for (size_t b = 0; b < p; b++) {
+                double s = 0;
+                for (size_t i = 0; i < m; i++)
+                    s += J[i * p + a] * J[i * p + b];
+                A[a * p + b] = s;
+            }
+        }
+        /* the active set: at a bound with the descent direction outward */
+        size_t fr[CALIB_MAX_KEYS], nf = 0;
+        for (size_t k = 0; k < p; k++) {
+            held[k] = (x[k] <= f.lo[k] && g[k] > 0) || (x[k] >= f.hi[k] && g[k] < 0);
+            if (!held[k])
+                fr[nf++] = k;
+        }
+        if (nf == 0 || cost == 0)
+            break;
+        int accepted = 0, converged = 0;
+        for (int tries = 0; tries < 30 && !accepted; tries++) {
+            double Af[CALIB_MAX_KEYS * CALIB_MAX_KEYS], gf[CALIB_MAX_KEYS], du[CALIB_MAX_KEYS];
+            for (size_t a = 0; a < nf; a++) {
+                gf[a] = -g[fr[a]];
+                for (size_t b = 0; b < nf; b++)
+                    Af[a * nf + b] = A[fr[a] * p + fr[b]];
+                double dg = A[fr[a] * p + fr[a]];
+                Af[a * nf + a] += lambda * (dg > 0 ? dg : 1.0);
+            }
+            if (solve(nf, Af, gf, du) != 0) {
+                lambda *= 10;
+                continue;
+            }
+            double step = 0;
+            memcpy(xt, x, p * sizeof *x);
+            for (size_t a = 0; a < nf; a++) {
+                size_t k = fr[a];
+                xt[k] = clampd(x[k] + du[a] * f.s[k], f.lo[k], f.hi[k]);
+                step = fmax(step, fabs(xt[k] - x[k]) / fmax(fabs(x[k]), f.s[k] * 1e-3));
+            }
+            if (step < 1e-13) {
+                converged = 1;
+                break;
+            }
+            diag te = { "" };
+            ds_status es = evaluate(&f, xt, mt, &te);
+            if (es == DS_ERR_NOMEM) {
+                st = diag_fail(e, es, "%s", te.msg);
+                goto cleanup;
+            }
+            double ct = es == DS_OK ? cost_of(&f, mt, wt) : HUGE_VAL;
+            if (ct <= cost) {
+                accepted = 1;
+                converged = step < 1e-11 || cost - ct <= 1e-15 * cost;
+                memcpy(x, xt, p * sizeof *x);
+                memcpy(model, mt, m * sizeof *model);
+                memcpy(w, wt, m * sizeof *w);
+                cost = ct;
+                lambda = fmax(lambda * 0.3, 1e-12);
+            } else {
+                lambda *= 10;
+            }
+        }
+        if (converged || !accepted)
+            break;
+    }
+    res->iterations = it;
+
+    /* the statistics at the fit */
+    if ((st = evaluate(&f, x, model, e)) != DS_OK || (st = jacobian(&f, x, J, mt, wt, w2, e)) != DS_OK)
+        goto cleanup;
+    cost = cost_of(&f, model, w);
+    res->rms = sqrt(2 * cost / (double)m);
+    for (size_t k = 0; k < p; k++) {
+        double g = 0;
+        for (size_t i = 0; i < m; i++)
+            g += J[i * p + k] * w[i];
+        held[k] = (x[k] <= f.lo[k] && g > 0) || (x[k] >= f.hi[k] && g < 0);
+        res->at_bound[k] = held[k];
+    }
+    for (size_t k = 0; k < p; k++)
+        if (held[k] && res->rms > CALIB_MISS) {
+            st = unreachable(&f, x, model, w, held, e);
+            goto cleanup;
+        }
+    for (size_t i = 0; i < m; i++) {
+        res->model[i] = model[i];
+        res->residual[i] = model[i] - pb->pts[i].value;
+    }
+    memcpy(res->value, x, p * sizeof *x);
+
+    double A[CALIB_MAX_KEYS * CALIB_MAX_KEYS], N[CALIB_MAX_KEYS * CALIB_MAX_KEYS];
+    double cov[CALIB_MAX_KEYS * CALIB_MAX_KEYS], norm[CALIB_MAX_KEYS];
+    for (size_t a = 0; a < p; a++)
+        for (size_t b = 0; b < p; b++) {
+            double s = 0;
+            for (size_t i = 0; i < m; i++)
+                s += J[i * p + a] * J[i * p + b];
+            A[a * p + b] = s;
+        }
+    res->identifiable = 1;
+    res->why[0] = '\0';
+    for (size_t k = 0; k < p; k++) {
+        norm[k] = sqrt(A[k * p + k]);
+        res->sigma[k] = NAN;
+        if (!(norm[k] > 1e-9)) {
+            res->identifiable = 0;
+            snprintf(res->why, sizeof res->why, "%s does not change the measured quantities",
+                     key_name(pb->keys[k], name, sizeof name));
+        }
+    }
+    for (size_t a = 0; a < p; a++)
+        for (size_t b = 0; b < p; b++)
+            N[a * p + b] = norm[a] > 0 && norm[b] > 0 ? A[a * p + b] / (norm[a] * norm[b]) : 0;
+    double ev[CALIB_MAX_KEYS], emin = HUGE_VAL, emax = 0;
+    sym_eigen(p, N, ev);
+    for (size_t k = 0; k < p; k++) {
+        emin = fmin(emin, ev[k]);
+        emax = fmax(emax, ev[k]);
+    }
+    res->condition = emin > 0 ? sqrt(emax / emin) : HUGE_VAL;
+    /* (J^T J)^-1, column by column */
+    int inv_ok = 1;
+    for (size_t c = 0; c < p && inv_ok; c++) {
+        double ecol[CALIB_MAX_KEYS] = { 0 }, col[CALIB_MAX_KEYS];
+        ecol[c] = 1;
+        if (solve(p, A, ecol, col) != 0)
+            inv_ok = 0;
+        for (size_t r = 0; r < p && inv_ok; r++)
+            cov[r * p + c] = col[r];
+    }
+    if (m < p) {
+        res->identifiable = 0;
+        snprintf(res->why, sizeof res->why, "%zu measurement%s for %zu keys: the keys trade off",
+                 m, m == 1 ? "" : "s", p);
+    } else if (!inv_ok || !isfinite(res->condition)) {
+        res->identifiable = 0;
+        if (!res->why[0])
+            snprintf(res->why, sizeof res->why, "the Jacobian is singular: the keys trade off");
+    }
+    if (inv_ok) {
+        for (size_t a = 0; a < p; a++)
+            for (size_t b = a + 1; b < p; b++) {
+                double rho = cov[a * p + b] / sqrt(cov[a * p + a] * cov[b * p + b]);
+                if (fabs(rho) > res->max_corr)
+                    res->max_corr = fabs(rho);
+                if (fabs(rho) > CALIB_CORR_MAX && res->identifiable) {
+                    char n2[80];
+                    res->identifiable = 0;
+                    snprintf(res->why, sizeof res->why, "%s and %s trade off (correlation %.6f): "
+                             "measure more R_ext values or a trajectory",
+                             key_name(pb->keys[a], name, sizeof name),
+                             key_name(pb->keys[b], n2, sizeof n2), rho);
+                }
+            }
+        if (m > p)
+            for (size_t k = 0; k < p; k++)
+                if (!held[k] && cov[k * p + k] >= 0)
+                    res->sigma[k] = f.s[k] * sqrt(2 * cost / (double)(m - p) * cov[k * p + k]);
+    }
+    set_keys(&f, x);
+    *out = *f.work;
+cleanup:
+    res->runs = f.runs;
+    free(model);
+    free(mt);
+    free(w);
+    free(wt);
+    free(w2);
+    free(J);
+    free(f.work);
+    free(f.scale);
+    free(f.rext);
+    free(f.t_need);
+    free(f.group);
+    free(f.tr.t);
+    free(f.tr.th);
+    free(f.tr.w);
+    if (st != DS_OK)
+        calib_result_free(res);
+    return st;
+}
+
+/* ---- reading a measured trajectory -------------------------------------- */
+
+#define CALIB_TRAJ_ROWS_MAX 1000000
+
+/* Split LINE at commas in place into at most MAX fields; returns the count. */
+static size_t split_csv(char *line, char **field, size_t max)
+{
+    size_t n = 0;
+    char *p = line;
+    while (n < max) {
+        while (*p == ' ' || *p == '\t')
+            p++;
+        field[n++] = p;
+        char *c = strchr(p, ',');
+        char *end = c ? c : p + strlen(p);
+        while (end > p && (end[-1] == ' ' || end[-1] == '\t' || end[-1] == '\r' || end[-1] == '\n'))
+            end--;
+        if (!c) {
+            *end = '\0';
+            break;
+        }
+        *end = '\0';
+        p = c + 1;
+    }
+    return n;
+}
+
+static int parse_number(const char *s, double *v)
+{
+    char *end;
+    if (!*s)
+        return -1;
+    *v = strtod(s, &end);
+    while (*end == ' ')
+        end++;
+    return *end == '\0' && isfinite(*v) ? 0 : -1;
+}
+
+ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_point **pts,
+                                size_t *n, diag *e)
+{
+    FILE *fp = fopen(path, "r");
+    char line[4096];
+    char *field[64];
+    int c_t = -1, c_th = -1, c_r = -1;
+    size_t lineno = 0, ncols = 0, start = *n, cap = *n;
+    ds_status st = DS_OK;
+    if (!fp)
+        return diag_fail(e, DS_ERR_IO, "%s: cannot open the measured trajectory: %s", path,
+                         strerror(errno));
+    while (fgets(line, sizeof line, fp)) {
+        lineno++;
+        if (!strchr(line, '\n') && !feof(fp)) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: line longer than %zu characters", path, lineno,
+                           sizeof line - 2);
+            goto cleanup;
+        }
+        char *q = line;
+        while (*q == ' ' || *q == '\t')
+            q++;
+        if (*q == '\0' || *q == '\n' || *q == '\r' || *q == '#')
+            continue;
+        size_t nf = split_csv(q, field, 64);
+        if (c_t < 0) { /* the header */
+            for (size_t k = 0; k < nf; k++) {
+                if (strcmp(field[k], "t_s") == 0) c_t = (int)k;
+                else if (strcmp(field[k], "theta_deg") == 0) c_th = (int)k;
+                else if (strcmp(field[k], "r_ext_ohm") == 0) c_r = (int)k;
+            }
+            if (c_t < 0 || c_th < 0) {
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: the header must name the columns t_s and "
+                               "theta_deg (and optionally r_ext_ohm), e.g. \"t_s,theta_deg\"", path,
+                               lineno);
+                goto cleanup;
+            }
+            ncols = nf;
+            continue;
+        }
+        if (nf < ncols) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: %zu columns, the header has %zu", path, lineno,
+                           nf, ncols);
+            goto cleanup;
+        }
+        double t, th, r = r_ext_default;
+        const char *bad = NULL;
+        if (parse_number(field[c_t], &t) != 0) bad = "t_s";
+        else if (parse_number(field[c_th], &th) != 0) bad = "theta_deg";
+        else if (c_r >= 0 && parse_number(field[c_r], &r) != 0) bad = "r_ext_ohm";
+        if (bad) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: %s: \"%.40s\" is not a number", path, lineno, bad,
+                           field[!strcmp(bad, "t_s") ? c_t : !strcmp(bad, "theta_deg") ? c_th : c_r]);
+            goto cleanup;
+        }
+        if (t < 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: t_s %g: times start at the release, t = 0", path,
+                           lineno, t);
+            goto cleanup;
+        }
+        const settings_info *si = &settings_table[S_CIRCUIT_REXT];
+        if (!(r >= si->min && r <= si->max)) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: r_ext_ohm %g is out of range [%g, %g]", path,
+                           lineno, r, si->min, si->max);
+            goto cleanup;
+        }
+        if (*n - start >= CALIB_TRAJ_ROWS_MAX) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: more than %d samples", path, lineno,
+                           CALIB_TRAJ_ROWS_MAX);
+            goto cleanup;
+        }
+        if (*n == cap) {
+            size_t nc = cap ? 2 * cap : 256;
+            calib_point *np = realloc(*pts, nc * sizeof *np);
+            if (!np) {
+                st = diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", path);
+                goto cleanup;
+            }
+            *pts = np;
+            cap = nc;
+        }
+        calib_point *pt = &(*pts)[(*n)++];
+        memset(pt, 0, sizeof *pt);
+        pt->q = CALIB_ANGLE;
+        pt->r_ext = r + 0.0;
+        pt->t = t;
+        pt->value = th * UNITS_DEG;
+        snprintf(pt->where, sizeof pt->where, "%.80s:%zu", path, lineno);
+    }
+    if (ferror(fp)) {
+        st = diag_fail(e, DS_ERR_IO, "%s: read error", path);
+        goto cleanup;
+    }
+    if (c_t < 0)
+        st = diag_fail(e, DS_ERR_INPUT, "%s: empty: expected a header t_s,theta_deg and samples", path);
+    else if (*n == start)
+        st = diag_fail(e, DS_ERR_INPUT, "%s: a header but no samples", path);
+cleanup:
+    fclose(fp);
+    return st;
+}

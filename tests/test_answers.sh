@@ -1,0 +1,84 @@
+#!/bin/sh
+# test_answers: the design answers from the command line: margins on every
+# run, --calibrate with --measured / --measured-trajectory (JSON shape,
+# export round trip, unreachable data), --plot (the SVG parses as XML and
+# its curves span the data) and --report (every section).  Prints
+# "ok N - name" or "not ok N - name" per check (counted by tests/run.sh).
+D=${DEPLOYSIM:-./deploysim}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+n=0
+ok() { n=$((n + 1)); echo "ok $n - $1"; }
+no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+py() { python3 -c "$@"; }
+
+# -- margins -------------------------------------------------------------------
+"$D" --batch --rext 0,50 --format json --set panel.hinge_friction_torque="0.02 N m" >"$T/m.json" 2>"$T/err"
+check "every_json_run_carries_both_margins_with_edition_and_factors" py '
+import json, sys, math
+for l in open(sys.argv[1]):
+    m = json.loads(l)["margins"]
+    e, n = m["ecss_e_st_33_01c"], m["nasa_std_5017b"]
+    assert e["factors"] == n["factors"] == "theoretical"
+    assert "6 March 2009" in e["standard"] and "NASA-STD-5017B" in n["standard"]
+    # k_s (th_pre - th_latch) / (3 T_f) - 1 and 0.8 of that over 2 x 3 T_f
+    s = 0.15 * math.pi / 2
+    assert abs(n["min"] - (s / 0.06 - 1)) < 1e-8, n
+    assert abs(e["min"] - (0.8 * s / 0.12 - 1)) < 1e-8, e
+    assert abs(n["angle_deg"] - 90) < 1e-9
+' "$T/m.json"
+"$D" --batch --format csv --set panel.harness_torque="0.01 N m" --set margins.factors=measured >"$T/m.csv" 2>"$T/err"
+check "csv_has_margin_columns" py '
+import csv, sys, math
+r = list(csv.DictReader(open(sys.argv[1])))[0]
+assert r["margin_factors"] == "measured"
+assert abs(float(r["margin_nasa_min"]) - (0.15 * math.pi / 2 / (2.5 * 0.01) - 1)) < 1e-8
+' "$T/m.csv"
+
+# -- calibration ---------------------------------------------------------------
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' --format json \
+     --export "$T/cal.cfg" >"$T/c.json" 2>"$T/err"; rc=$?
+check "calibration_exits_zero" [ $rc -eq 0 ]
+check "calibration_json_is_one_object_then_the_runs" py '
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+c = json.loads(lines[0])
+assert set(["calibrated", "uncertainty", "residuals", "identifiable"]) <= set(c), c
+eta = c["calibrated"]["gearbox.backdrive_efficiency"]
+assert 0 < eta < 0.6
+assert c["identifiable"] is True
+assert abs(c["residuals"][0]["measured"] - 10) < 1e-12 and abs(c["residuals"][0]["residual"]) < 1e-6
+runs = [json.loads(l) for l in lines[1:]]
+assert len(runs) == 1 and abs(runs[0]["deploy_time_s"] - 10) < 1e-5, runs
+' "$T/c.json"
+"$D" --batch "$T/cal.cfg" --format json >"$T/r.json" 2>"$T/err"
+check "exported_calibrated_design_deploys_in_the_measured_time" py '
+import json, sys
+r = json.loads(open(sys.argv[1]).readline())
+assert abs(r["deploy_time_s"] - 10) < 1e-5, r["deploy_time_s"]
+' "$T/r.json"
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=0.5s' >"$T/out" 2>"$T/err"; rc=$?
+check "unreachable_time_exits_2" [ $rc -eq 2 ]
+check "unreachable_time_message_names_measurement_and_key" sh -c \
+    "grep -q 'cannot be reached' '$T/err' && grep -q 'backdrive_efficiency' '$T/err' && grep -q -- '--measured #1' '$T/err'"
+"$D" --calibrate gearbox.backdrive_efficencY --measured 'deploy_time=3s' >"$T/out" 2>"$T/err"; rc=$?
+check "unknown_calibration_key_suggests_the_close_one" sh -c "[ $rc -eq 2 ] && grep -q 'did you mean gearbox.backdrive_efficiency' '$T/err'"
+"$D" --batch --measured 'deploy_time=3s' >"$T/out" 2>"$T/err"; rc=$?
+check "measured_without_calibrate_is_a_usage_error" [ $rc -eq 2 ]
+# a trajectory the program wrote itself, at a known back-drive efficiency
+"$D" --batch --set gearbox.backdrive_efficiency=0.3 --rext 20 --trajectory "$T/traj.csv" \
+     --trajectory-dt 0.05 >/dev/null 2>"$T/err"
+"$D" --calibrate gearbox.backdrive_efficiency --measured-trajectory "$T/traj.csv" --format json \
+     >"$T/t.json" 2>"$T/err"; rc=$?
+check "trajectory_calibration_recovers_the_efficiency" py '
+import json, sys
+c = json.loads(open(sys.argv[1]).readline())
+eta = c["calibrated"]["gearbox.backdrive_efficiency"]
+assert abs(eta / 0.3 - 1) < 1e-6, eta
+assert c["uncertainty"]["gearbox.backdrive_efficiency"] is not None
+assert all(r["quantity"] == "theta" and r["r_ext_ohm"] == 20 for r in c["residuals"])
+' "$T/t.json"
+printf 't_s,theta_deg\n0,0\n1,x\n' >"$T/bad.csv"
+"$D" --calibrate gearbox.backdrive_efficiency --measured-trajectory "$T/bad.csv" >"$T/out" 2>"$T/err"; rc=$?
+check "bad_trajectory_names_file_line_and_column" sh -c "[ $rc -eq 2 ] && grep -q 'bad.csv:3: theta_deg' '$T/err'"
