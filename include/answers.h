@@ -17,9 +17,8 @@ ds_status answers_check_options(cli_options *o, diag *e);
 /* --calibrate: returns the process exit status. */
 int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err);
 
-/* --plot and --report for design D run at the NR values REXTS (atomic files;
- * nothing when neither was asked for). */
-ds_status answers_write_files(const cli_options *o, const design *d, const double *rexts,
-                              size_t nr, diag *e);
+/* --plot and --report for design D and its family (the --rext values, else
+ * the design's R_ext): atomic files; nothing when neither was asked for. */
+ds_status answers_write_files(const cli_options *o, const design *d, diag *e);
 
 #endif

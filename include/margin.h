@@ -84,6 +84,11 @@ void margin_notes(const margin_report *m, const margin_inputs *in, diag_warnings
 /* margin_notes for design D. */
 void margin_design_notes(const design *d, diag_warnings *n);
 
+/* The standards' check for design D when requirements.motorisation_margin_min
+ * is not given (a given one is judged as a requirement, study.h): a warning
+ * for each margin below 0. */
+void margin_design_warnings(const design *d, diag_warnings *w);
+
 /* A warning when a margin is below REQUIRED (0 as the standards say). */
 void margin_warnings(const margin_report *m, double required, diag_warnings *w);
 

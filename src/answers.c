@@ -12,6 +12,9 @@
 #include "outfile.h"
 #include "units.h"
 
+/* The most R_ext values of a calibration's runs, a plot or a report. */
+#define ANSWERS_MAX_REXT 64
+
 ds_status answers_parse_option(int argc, char **argv, int *i, cli_options *o, diag *e)
 {
     const char *a = argv[*i], *v;
@@ -57,6 +60,25 @@ ds_status answers_check_options(cli_options *o, diag *e)
         o->batch = 1;
     return DS_OK;
 }
+
+/* The R_ext values of the family: --rext, else the design's. */
+static ds_status rext_list(const cli_options *o, const design *d, double *rexts, size_t *nr, diag *e)
+{
+    *nr = 0;
+    if (o->n_rext == 0) {
+        rexts[(*nr)++] = design_get(d, S_CIRCUIT_REXT);
+        return DS_OK;
+    }
+    if (o->n_rext > ANSWERS_MAX_REXT)
+        return diag_fail(e, DS_ERR_INPUT, "--rext: at most %d values with --calibrate, --plot or "
+                         "--report (got %zu)", ANSWERS_MAX_REXT, o->n_rext);
+    for (size_t k = 0; k < o->n_rext; k++)
+        rexts[(*nr)++] = study_range_value(&o->rext, k);
+    return DS_OK;
+}
+
+static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
+                                size_t nr, diag *e);
 
 /* ---- --calibrate ----------------------------------------------------------- */
 
@@ -341,13 +363,13 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
 
     /* the runs of the fitted design: at --rext when given, else at each
      * measured R_ext once */
-    double rexts[CLI_MAX_REXT];
+    double rexts[ANSWERS_MAX_REXT];
     size_t nr = 0;
     if (o->n_rext > 0) {
-        memcpy(rexts, o->rext, o->n_rext * sizeof *rexts);
-        nr = o->n_rext;
+        if ((s = rext_list(o, &fitted, rexts, &nr, &e)) != DS_OK)
+            goto fail;
     } else {
-        for (size_t i = 0; i < n && nr < CLI_MAX_REXT; i++) {
+        for (size_t i = 0; i < n && nr < ANSWERS_MAX_REXT; i++) {
             size_t j = 0;
             while (j < nr && rexts[j] != pts[i].r_ext)
                 j++;
@@ -367,6 +389,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
                       settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, res.value[k]);
     design_notes(&fitted, &notes);
     margin_design_notes(&fitted, &notes);
+    margin_design_warnings(&fitted, &dw);
     print_calibration(out, o->format, &pb, &res, &fitted);
     report_begin(out, o->format, fitted.path);
     for (size_t k = 0; k < nr; k++) {
@@ -387,7 +410,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);
-    if ((s = answers_write_files(o, &fitted, rexts, nr, &e)) != DS_OK)
+    if ((s = write_files_at(o, &fitted, rexts, nr, &e)) != DS_OK)
         goto fail;
     calib_result_free(&res);
     free(pts);
@@ -403,8 +426,8 @@ fail:
     return diag_exit_code(s);
 }
 
-ds_status answers_write_files(const cli_options *o, const design *d, const double *rexts,
-                              size_t nr, diag *e)
+static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
+                                size_t nr, diag *e)
 {
     (void)d;
     (void)rexts;
@@ -412,4 +435,16 @@ ds_status answers_write_files(const cli_options *o, const design *d, const doubl
     (void)e;
     (void)o;
     return DS_OK;
+}
+
+ds_status answers_write_files(const cli_options *o, const design *d, diag *e)
+{
+    double rexts[ANSWERS_MAX_REXT];
+    size_t nr = 0;
+    if (!o->plot_path && !o->report_path)
+        return DS_OK;
+    ds_status s = rext_list(o, d, rexts, &nr, e);
+    if (s != DS_OK)
+        return s;
+    return write_files_at(o, d, rexts, nr, e);
 }

@@ -140,3 +140,12 @@ void margin_design_notes(const design *d, diag_warnings *n)
     margin_compute(&in, &m);
     margin_notes(&m, &in, n);
 }
+
+void margin_design_warnings(const design *d, diag_warnings *w)
+{
+    margin_report m;
+    if (isfinite(d->num[S_REQ_MOTOR_MARGIN]))
+        return;
+    margin_from_design(d, &m);
+    margin_warnings(&m, 0.0, w);
+}

@@ -11,7 +11,8 @@ const settings_info settings_table[S_COUNT] = {
 };
 
 const char *const settings_groups[] = {
-    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "simulation", "margins", NULL
+    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "requirements", "simulation",
+    "margins", NULL
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };

@@ -7,6 +7,7 @@
 
 #include "margin.h"
 #include "model.h"
+#include "study.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -151,6 +152,47 @@ static void harness_torque_resists_in_the_dynamics(void **state)
     assert_rel(r.e_coulomb, 0.02 * PI / 2, 1e-12);
 }
 
+static void motorisation_margin_is_judged_as_a_requirement(void **state)
+{
+    (void)state;
+    design d;
+    model_result r;
+    study_reqs q;
+    /* NASA 0.2356 / 0.09 - 1 = 1.618, ECSS 0.8 x 0.2356 / 0.18 - 1 = 0.0472:
+     * the smaller is judged */
+    load(&d, "panel.hinge_friction_torque=0.03|requirements.motorisation_margin_min=0.5");
+    memset(&r, 0, sizeof r);
+    margin_from_design(&d, &r.margins);
+    study_requirements_eval(&d, &r, &q);
+    assert_int_equal(q.n, 1);
+    assert_string_equal(q.r[0].name, "motorisation_margin_min");
+    assert_rel(q.r[0].value, 0.8 * 0.15 * (PI / 2) / 0.18 - 1.0, 1e-13);
+    assert_false(q.r[0].pass);
+    /* passes below the margin; a result without margins is judged from the design */
+    load(&d, "panel.hinge_friction_torque=0.03|requirements.motorisation_margin_min=0.04");
+    memset(&r, 0, sizeof r);
+    study_requirements_eval(&d, &r, &q);
+    assert_true(q.r[0].pass);
+    /* nothing resists: +inf passes */
+    load(&d, "requirements.motorisation_margin_min=0");
+    study_requirements_eval(&d, &r, &q);
+    assert_true(q.r[0].pass);
+}
+
+static void an_unset_margin_requirement_warns_below_zero(void **state)
+{
+    (void)state;
+    design d;
+    diag_warnings w = { 0 };
+    load(&d, "panel.hinge_friction_torque=0.2");
+    margin_design_warnings(&d, &w);
+    assert_int_equal(w.n, 2);
+    w.n = 0;
+    load(&d, "panel.hinge_friction_torque=0.2|requirements.motorisation_margin_min=-1");
+    margin_design_warnings(&d, &w);
+    assert_int_equal(w.n, 0); /* a given requirement is judged as one, not warned twice */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -161,6 +203,8 @@ int main(void)
         cmocka_unit_test(nothing_resisting_gives_an_infinite_margin),
         cmocka_unit_test(a_negative_margin_is_warned_with_the_standard),
         cmocka_unit_test(harness_torque_resists_in_the_dynamics),
+        cmocka_unit_test(motorisation_margin_is_judged_as_a_requirement),
+        cmocka_unit_test(an_unset_margin_requirement_warns_below_zero),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
