@@ -9,6 +9,7 @@
 
 #include "calibrate.h"
 #include "margin.h"
+#include "mdreport.h"
 #include "outfile.h"
 #include "units.h"
 
@@ -19,7 +20,7 @@ ds_status answers_parse_option(int argc, char **argv, int *i, cli_options *o, di
 {
     const char *a = argv[*i], *v;
     static const char *const names[] = { "--calibrate", "--measured-trajectory", "--measured",
-                                         NULL };
+                                         "--plot", "--report", NULL };
     for (int k = 0; names[k]; k++) {
         size_t n = strlen(names[k]);
         if (strncmp(a, names[k], n) != 0 || (a[n] != '\0' && a[n] != '='))
@@ -39,6 +40,12 @@ ds_status answers_parse_option(int argc, char **argv, int *i, cli_options *o, di
             if (o->n_measured >= CLI_MAX_MEASURED)
                 return diag_fail(e, DS_ERR_INPUT, "--measured: at most %d", CLI_MAX_MEASURED);
             o->measured[o->n_measured++] = v;
+            break;
+        case 3:
+            o->plot_path = v;
+            break;
+        case 4:
+            o->report_path = v;
             break;
         }
         return DS_OK;
@@ -426,15 +433,105 @@ fail:
     return diag_exit_code(s);
 }
 
+/* The report's figure PATH for report REPORT: REPORT without ".md", then
+ * SUFFIX ("-deployment.svg"); LINK receives its name relative to the
+ * report's folder. */
+static ds_status figure_path(const char *report, const char *suffix, char *path, size_t len,
+                             const char **link, diag *e)
+{
+    size_t n = strlen(report);
+    if (n > 3 && strcmp(report + n - 3, ".md") == 0)
+        n -= 3;
+    if (n + strlen(suffix) + 1 > len)
+        return diag_fail(e, DS_ERR_INPUT, "--report %s: path too long", report);
+    memcpy(path, report, n);
+    memcpy(path + n, suffix, strlen(suffix) + 1);
+    const char *slash = strrchr(path, '/');
+    *link = slash ? slash + 1 : path;
+    return DS_OK;
+}
+
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
                                 size_t nr, diag *e)
 {
-    (void)d;
-    (void)rexts;
-    (void)nr;
-    (void)e;
-    (void)o;
-    return DS_OK;
+    outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 };
+    outfile *open_files[4];
+    size_t nopen = 0;
+    model_case *cases = NULL;
+    char fam[1024], mar[1024];
+    const char *fam_link = NULL, *mar_link = NULL;
+    ds_status st = DS_OK;
+    margin_report m;
+
+    if (!o->plot_path && !o->report_path)
+        return DS_OK;
+    margin_from_design(d, &m);
+    int margin_plot = isfinite(m.ecss.min) || isfinite(m.nasa.min);
+    if (o->report_path) {
+        if ((st = figure_path(o->report_path, "-deployment.svg", fam, sizeof fam, &fam_link, e)) != DS_OK
+            || (st = figure_path(o->report_path, "-margins.svg", mar, sizeof mar, &mar_link, e)) != DS_OK)
+            return st;
+        if (strcmp(fam, o->report_path) == 0 || strcmp(mar, o->report_path) == 0)
+            return diag_fail(e, DS_ERR_INPUT, "--report %s: give a name ending in .md", o->report_path);
+        if (o->plot_path && (!strcmp(o->plot_path, fam) || !strcmp(o->plot_path, mar)
+                             || !strcmp(o->plot_path, o->report_path)))
+            return diag_fail(e, DS_ERR_INPUT, "--plot %s: the report writes that file", o->plot_path);
+    }
+    const char *others[3] = { o->export_path, o->trajectory, NULL };
+    for (int k = 0; others[k]; k++)
+        if ((o->plot_path && !strcmp(others[k], o->plot_path))
+            || (o->report_path && !strcmp(others[k], o->report_path)))
+            return diag_fail(e, DS_ERR_INPUT, "%s is named by two outputs", others[k]);
+
+    /* the family, with traces */
+    if (!(cases = calloc(nr, sizeof *cases)))
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    for (size_t k = 0; k < nr; k++)
+        cases[k].r_ext = rexts[k];
+    if ((st = model_run_cases(d, cases, nr, 0.005, e)) != DS_OK)
+        goto cleanup;
+
+    /* every file is opened before any is written, and committed together */
+    if (o->plot_path) {
+        if ((st = outfile_open(&f_plot, o->plot_path, o->force, e)) != DS_OK)
+            goto cleanup;
+        open_files[nopen++] = &f_plot;
+    }
+    if (o->report_path) {
+        if ((st = outfile_open(&f_md, o->report_path, o->force, e)) != DS_OK)
+            goto cleanup;
+        open_files[nopen++] = &f_md;
+        if ((st = outfile_open(&f_fam, fam, o->force, e)) != DS_OK)
+            goto cleanup;
+        open_files[nopen++] = &f_fam;
+        if (margin_plot) {
+            if ((st = outfile_open(&f_mar, mar, o->force, e)) != DS_OK)
+                goto cleanup;
+            open_files[nopen++] = &f_mar;
+        }
+    }
+    if (o->plot_path && (st = mdreport_family_svg(f_plot.fp, d, cases, nr, e)) != DS_OK)
+        goto cleanup;
+    if (o->report_path) {
+        mdreport_input in = { d, cases, nr, NULL, fam_link, margin_plot ? mar_link : NULL };
+        if ((st = mdreport_family_svg(f_fam.fp, d, cases, nr, e)) != DS_OK
+            || (margin_plot && (st = mdreport_margin_svg(f_mar.fp, d, e)) != DS_OK)
+            || (st = mdreport_write(f_md.fp, &in, e)) != DS_OK)
+            goto cleanup;
+    }
+    while (nopen > 0) {
+        outfile *f = open_files[0];
+        memmove(open_files, open_files + 1, --nopen * sizeof *open_files);
+        if ((st = outfile_commit(f, e)) != DS_OK)
+            goto cleanup;
+    }
+cleanup:
+    for (size_t k = 0; k < nopen; k++)
+        outfile_abort(open_files[k]);
+    for (size_t k = 0; cases && k < nr; k++)
+        model_trace_free(&cases[k].trace);
+    free(cases);
+    return st;
 }
 
 ds_status answers_write_files(const cli_options *o, const design *d, diag *e)

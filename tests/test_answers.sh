@@ -82,3 +82,61 @@ assert all(r["quantity"] == "theta" and r["r_ext_ohm"] == 20 for r in c["residua
 printf 't_s,theta_deg\n0,0\n1,x\n' >"$T/bad.csv"
 "$D" --calibrate gearbox.backdrive_efficiency --measured-trajectory "$T/bad.csv" >"$T/out" 2>"$T/err"; rc=$?
 check "bad_trajectory_names_file_line_and_column" sh -c "[ $rc -eq 2 ] && grep -q 'bad.csv:3: theta_deg' '$T/err'"
+
+# -- plot and report -------------------------------------------------------------
+mkdir -p "$T/rep"
+"$D" --batch --rext 0,20,50 --format json --set panel.hinge_friction_torque="0.02 N m" \
+     --set requirements.deploy_time_max=10s --set requirements.latch_speed_max="20 deg/s" \
+     --plot "$T/fam.svg" --report "$T/rep/review.md" >"$T/p.json" 2>"$T/err"; rc=$?
+check "plot_and_report_exit_zero" [ $rc -eq 0 ]
+# the curves' pixel extents against the data: t from 0 to the deploy time,
+# theta from the start (0) to the latch (90 deg), mapped by the panel's own
+# data range and pixel rectangle; within a pixel
+check "svg_parses_and_its_curves_span_the_data_within_a_pixel" py '
+import json, sys
+import xml.etree.ElementTree as ET
+ns = "{http://www.w3.org/2000/svg}"
+runs = [json.loads(l) for l in open(sys.argv[2])]
+root = ET.parse(sys.argv[1]).getroot()
+assert root.tag == ns + "svg"
+panels = root.findall(ns + "g[@class=\"panel\"]")
+assert len(panels) == 2, len(panels)
+th = panels[0]
+a = {k: float(th.get("data-" + k)) for k in ("x-min", "x-max", "y-min", "y-max", "px-left", "px-top", "px-width", "px-height")}
+X = lambda x: a["px-left"] + (x - a["x-min"]) / (a["x-max"] - a["x-min"]) * a["px-width"]
+Y = lambda y: a["px-top"] + a["px-height"] - (y - a["y-min"]) / (a["y-max"] - a["y-min"]) * a["px-height"]
+lines = th.findall(ns + "polyline")
+assert len(lines) == len(runs) == 3
+for pl, r in zip(lines, runs):
+    pts = [tuple(map(float, p.split(","))) for p in pl.get("points").split()]
+    xs = [p[0] for p in pts]; ys = [p[1] for p in pts]
+    assert abs(min(xs) - X(0)) <= 1 and abs(max(xs) - X(r["deploy_time_s"])) <= 1, (min(xs), max(xs), r["deploy_time_s"])
+    assert abs(max(ys) - Y(0)) <= 1 and abs(min(ys) - Y(90)) <= 1, (min(ys), max(ys))
+text = " ".join(t.text or "" for t in root.iter(ns + "text"))
+for want in ("R_ext = 0 ohm", "R_ext = 50 ohm", "time t [s]", "angle theta [deg]", "speed omega [deg/s]",
+             "latch 90 deg", "deploy_time_max 10 s", "latch_speed_max 20 deg/s"):
+    assert want in text, want
+' "$T/fam.svg" "$T/p.json"
+check "report_has_every_section_and_its_figures" py '
+import sys, os
+import xml.etree.ElementTree as ET
+md = open(sys.argv[1]).read()
+for s in ("# Design report", "## Design", "## Results for the family", "## Requirements",
+          "## Motorisation margins", "## Cases, worst case and Monte Carlo", "## Warnings", "## Notes",
+          "## Plots", "ECSS-E-ST-33-01C (6 March 2009)", "NASA-STD-5017B (6 December 2022)",
+          "theoretical", "deploy_time_max", "**FAIL**", "typed (--set)", "datasheet:",
+          "default: follows gearbox.efficiency", "](review-deployment.svg)", "](review-margins.svg)"):
+    assert s in md, s
+d = os.path.dirname(sys.argv[1])
+for f in ("review-deployment.svg", "review-margins.svg"):
+    ET.parse(os.path.join(d, f))
+' "$T/rep/review.md"
+"$D" --batch --report "$T/rep/review.md" >/dev/null 2>"$T/err"; rc=$?
+check "report_does_not_overwrite_without_force" sh -c "[ $rc -eq 2 ] && grep -q 'force' '$T/err'"
+rm -f "$T/rep/review-deployment.svg"
+"$D" --batch --report "$T/rep/review.md" >/dev/null 2>"$T/err"
+check "a_refused_report_leaves_no_figure_half_written" sh -c "[ ! -e '$T/rep/review-deployment.svg' ] && ! ls '$T/rep' | grep -q tmp"
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --rext 0,50 --report "$T/cal.md" >/dev/null 2>"$T/err"; rc=$?
+check "a_calibrated_design_report_names_the_calibrated_value" sh -c \
+    "[ $rc -eq 0 ] && grep -q 'calibrated to test data' '$T/cal.md'"

@@ -1,0 +1,38 @@
+/* mdreport: the Markdown design report a mechanism engineer attaches to a
+ * design review -- the design table with each value's source (file, preset
+ * and its datasheet, derived, typed, default), the family's results, the
+ * requirements with their margins, the motorisation margins (margin.h),
+ * every warning and note, links to the plots -- and the report's figures as
+ * SVG (svg.h): theta(t) and omega(t) of the family as the paper's Fig. 5
+ * and 6, and the motorisation margins over the travel. */
+#ifndef DEPLOYSIM_MDREPORT_H
+#define DEPLOYSIM_MDREPORT_H
+
+#include <stdio.h>
+#include "design.h"
+#include "diag.h"
+#include "model.h"
+
+/* theta(t) and omega(t) of the family CASES (run, with traces), the latch
+ * angle and the requirement limits as reference lines, a legend with the
+ * R_ext values. */
+ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *cases, size_t n,
+                              diag *e);
+
+/* Both motorisation margins over the travel from the start to the latch
+ * angle, the line at 0 and a requirements.motorisation_margin_min. */
+ds_status mdreport_margin_svg(FILE *out, const design *d, diag *e);
+
+typedef struct mdreport_input {
+    const design *d;
+    const model_case *cases;      /* the family, run                        */
+    size_t ncases;
+    const diag_warnings *extra;   /* more warnings (calibration), or NULL   */
+    const char *family_svg;       /* link to the family plot, or NULL       */
+    const char *margin_svg;       /* link to the margin plot, or NULL       */
+} mdreport_input;
+
+/* Write the report.  DS_ERR_IO on a write error. */
+ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e);
+
+#endif

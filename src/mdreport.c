@@ -1,0 +1,401 @@
+/* mdreport: the Markdown design report and its SVG figures (see
+ * include/mdreport.h). */
+#include "mdreport.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "margin.h"
+#include "report.h"
+#include "study.h"
+#include "svg.h"
+#include "units.h"
+
+#define DEG (1.0 / UNITS_DEG)
+
+/* ---- figures ------------------------------------------------------------- */
+
+ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *cases, size_t n,
+                              diag *e)
+{
+    svg_series *th = calloc(n ? n : 1, sizeof *th), *om = calloc(n ? n : 1, sizeof *om);
+    double **deg = calloc(n ? 2 * n : 1, sizeof *deg);
+    char (*label)[48] = calloc(n ? n : 1, sizeof *label);
+    ds_status st = DS_OK;
+    size_t ns = 0;
+    if (!th || !om || !deg || !label) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+    for (size_t k = 0; k < n; k++) {
+        const model_trace *tr = &cases[k].trace;
+        if (cases[k].status != DS_OK || tr->n == 0)
+            continue;
+        double *a = malloc(tr->n * sizeof *a), *b = malloc(tr->n * sizeof *b);
+        deg[2 * ns] = a;
+        deg[2 * ns + 1] = b;
+        if (!a || !b) {
+            st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+            ns++;
+            goto cleanup;
+        }
+        for (size_t i = 0; i < tr->n; i++) {
+            a[i] = tr->theta[i] * DEG;
+            b[i] = tr->omega[i] * DEG;
+        }
+        snprintf(label[ns], sizeof label[ns], "R_ext = %g ohm", cases[k].r_ext);
+        th[ns] = (svg_series){ tr->t, a, tr->n, label[ns] };
+        om[ns] = (svg_series){ tr->t, b, tr->n, label[ns] };
+        ns++;
+    }
+    if (ns == 0) {
+        st = diag_fail(e, DS_ERR_INPUT, "no run of the family has a trajectory to plot");
+        goto cleanup;
+    }
+    /* reference lines: the latch; requirement limits where they are set */
+    svg_ref rth[4], rom[4];
+    size_t nth = 0, nom = 0;
+    char lt[64], lmax[64], lmin[64], lls[64], lps[64];
+    snprintf(lt, sizeof lt, "latch %.6g deg", design_get(d, S_DEPLOY_LATCH) * DEG);
+    rth[nth++] = (svg_ref){ 0, design_get(d, S_DEPLOY_LATCH) * DEG, lt };
+    if (isfinite(d->num[S_REQ_TIME_MAX])) {
+        snprintf(lmax, sizeof lmax, "deploy_time_max %.6g s", d->num[S_REQ_TIME_MAX]);
+        rth[nth++] = (svg_ref){ 1, d->num[S_REQ_TIME_MAX], lmax };
+    }
+    if (isfinite(d->num[S_REQ_TIME_MIN])) {
+        snprintf(lmin, sizeof lmin, "deploy_time_min %.6g s", d->num[S_REQ_TIME_MIN]);
+        rth[nth++] = (svg_ref){ 1, d->num[S_REQ_TIME_MIN], lmin };
+    }
+    if (isfinite(d->num[S_REQ_LATCH_SPEED])) {
+        snprintf(lls, sizeof lls, "latch_speed_max %.6g deg/s", d->num[S_REQ_LATCH_SPEED] * DEG);
+        rom[nom++] = (svg_ref){ 0, d->num[S_REQ_LATCH_SPEED] * DEG, lls };
+    }
+    if (isfinite(d->num[S_REQ_PEAK_SPEED])) {
+        snprintf(lps, sizeof lps, "peak_speed_max %.6g deg/s", d->num[S_REQ_PEAK_SPEED] * DEG);
+        rom[nom++] = (svg_ref){ 0, d->num[S_REQ_PEAK_SPEED] * DEG, lps };
+    }
+    svg_panel panels[2] = {
+        { "Panel angle (paper Fig. 5)", "time t [s]", "angle theta [deg]", th, ns, rth, nth },
+        { "Panel angular speed (paper Fig. 6)", "time t [s]", "speed omega [deg/s]", om, ns, rom, nom },
+    };
+    char title[160];
+    snprintf(title, sizeof title, "Deployment of %.140s", d->path[0] ? d->path : "the design");
+    st = svg_write(out, title, panels, 2, 1, e);
+cleanup:
+    if (deg)
+        for (size_t k = 0; k < 2 * ns; k++)
+            free(deg[k]);
+    free(deg);
+    free(th);
+    free(om);
+    free(label);
+    return st;
+}
+
+#define MARGIN_PLOT_POINTS 181
+
+ds_status mdreport_margin_svg(FILE *out, const design *d, diag *e)
+{
+    margin_inputs in;
+    double a[MARGIN_PLOT_POINTS], me[MARGIN_PLOT_POINTS], mn[MARGIN_PLOT_POINTS];
+    margin_inputs_from_design(d, &in);
+    for (int k = 0; k < MARGIN_PLOT_POINTS; k++) {
+        double th = in.th0 + (in.th_latch - in.th0) * k / (MARGIN_PLOT_POINTS - 1);
+        a[k] = th * DEG;
+        margin_at(&in, th, &me[k], &mn[k]);
+    }
+    if (!isfinite(me[0]) && !isfinite(mn[0]))
+        return diag_fail(e, DS_ERR_INPUT, "the motorisation margins are infinite (no resistive "
+                         "torque): nothing to plot");
+    char le[128], ln[128], lr[64];
+    snprintf(le, sizeof le, "ECSS (%s)", margin_factors_name(in.factors));
+    snprintf(ln, sizeof ln, "NASA (%s)", margin_factors_name(in.factors));
+    svg_series s[2] = { { a, me, MARGIN_PLOT_POINTS, le }, { a, mn, MARGIN_PLOT_POINTS, ln } };
+    svg_ref r[2] = { { 0, 0.0, "margin 0" } };
+    size_t nr = 1;
+    if (isfinite(d->num[S_REQ_MOTOR_MARGIN]) && d->num[S_REQ_MOTOR_MARGIN] != 0) {
+        snprintf(lr, sizeof lr, "motorisation_margin_min %.4g", d->num[S_REQ_MOTOR_MARGIN]);
+        r[nr++] = (svg_ref){ 0, d->num[S_REQ_MOTOR_MARGIN], lr };
+    }
+    svg_panel p = { "ECSS-E-ST-33-01C 4.7.5.3 and NASA-STD-5017B eq. 4-1", "panel angle theta [deg]",
+                    "motorisation margin [-]", s, 2, r, nr };
+    return svg_write(out, "Motorisation margins over the travel", &p, 1, 0, e);
+}
+
+/* ---- the report ------------------------------------------------------------ */
+
+/* Markdown table cell text: '|' escaped, newlines dropped. */
+static void md_cell(FILE *out, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '|')
+            fputs("\\|", out);
+        else if (*s == '\n' || *s == '\r')
+            fputc(' ', out);
+        else
+            fputc(*s, out);
+    }
+}
+
+/* Where value ID comes from, in words. */
+static void source_of(const design *d, settings_id id, char *buf, size_t len)
+{
+    char how[256];
+    const char *o = d->origin[id];
+    if (!d->given[id] && design_derivation(d, id, how, sizeof how)) {
+        snprintf(buf, len, "derived: %s", how);
+    } else if (!d->given[id] && (settings_table[id].flags & SETF_DEFAULT_FROM)) {
+        settings_id from = settings_default_from(id);
+        snprintf(buf, len, "default: follows %s.%s", settings_table[from].group, settings_table[from].name);
+    } else if (!d->given[id]) {
+        snprintf(buf, len, "default");
+    } else if (strncmp(o, "preset ", 7) == 0) {
+        /* a preset's value: the datasheet the preset cites.  The origin is
+         * "preset NAME (file:line)": keep "preset NAME". */
+        const char *g = settings_table[id].group;
+        settings_id src = strcmp(g, "gearbox") == 0 ? S_GEAR_SOURCE
+                          : strcmp(g, "panel") == 0 ? S_PANEL_SOURCE : S_MOTOR_SOURCE;
+        const char *paren = strstr(o, " (");
+        int plen = paren ? (int)(paren - o) : (int)strlen(o);
+        if (d->text[src][0] && id != src)
+            snprintf(buf, len, "datasheet: %.160s (%.*s)", d->text[src], plen, o);
+        else
+            snprintf(buf, len, "%.*s", plen, o);
+    } else if (strcmp(o, "--calibrate") == 0) {
+        snprintf(buf, len, "calibrated to test data (--calibrate)");
+    } else if (strncmp(o, "--", 2) == 0 || strstr(o, "sheet") || strstr(o, "screen")) {
+        snprintf(buf, len, "typed (%s)", o);
+    } else {
+        snprintf(buf, len, "design file %s", o);
+    }
+}
+
+static void section_design(FILE *out, const design *d)
+{
+    fputs("## Design\n\n| key | value | unit | source |\n|---|---|---|---|\n", out);
+    for (int i = 0; i < S_COUNT; i++) {
+        const settings_info *s = &settings_table[i];
+        char v[160], src[480];
+        design_format_value(d, (settings_id)i, v, sizeof v);
+        if (!v[0])
+            continue; /* a text or datasheet figure not given */
+        source_of(d, (settings_id)i, src, sizeof src);
+        fprintf(out, "| %s.%s | ", s->group, s->name);
+        md_cell(out, v);
+        fputs(" | ", out);
+        md_cell(out, s->type == SET_REAL ? s->display_unit : "");
+        fputs(" | ", out);
+        md_cell(out, src);
+        fputs(" |\n", out);
+    }
+    fputc('\n', out);
+}
+
+static void fmt(char *buf, size_t len, double v, const char *f)
+{
+    if (isfinite(v))
+        snprintf(buf, len, f, v);
+    else
+        snprintf(buf, len, "-");
+}
+
+static void section_results(FILE *out, const mdreport_input *in)
+{
+    fputs("## Results for the family\n\n"
+          "| R_ext [ohm] | model | outcome | deploy time [s] | latch speed [deg/s] | "
+          "peak speed [deg/s] | peak current [A] | latch kinetic energy [J] | energy in R_ext [J] |\n"
+          "|---|---|---|---|---|---|---|---|---|\n", out);
+    for (size_t k = 0; k < in->ncases; k++) {
+        const model_case *c = &in->cases[k];
+        const model_result *r = &c->result;
+        if (c->status != DS_OK) {
+            fprintf(out, "| %g | - | solver failed: ", c->r_ext);
+            md_cell(out, c->error);
+            fputs(" | | | | | | |\n", out);
+            continue;
+        }
+        char t[32], l[32], p[32], i[32], ke[32], ex[32];
+        fmt(t, sizeof t, r->deployed ? r->deploy_time : NAN, "%.4g");
+        fmt(l, sizeof l, r->deployed ? r->latch_speed * DEG : NAN, "%.4g");
+        fmt(p, sizeof p, r->peak_speed * DEG, "%.4g");
+        fmt(i, sizeof i, r->peak_current, "%.4g");
+        fmt(ke, sizeof ke, r->latch_ke, "%.4g");
+        fmt(ex, sizeof ex, r->e_external, "%.4g");
+        fprintf(out, "| %g | %s | %s | %s | %s | %s | %s | %s | %s |\n", c->r_ext,
+                model_kind_name(r->used), model_outcome_name(r->outcome), t, l, p, i, ke, ex);
+    }
+    fputc('\n', out);
+}
+
+static void section_requirements(FILE *out, const mdreport_input *in)
+{
+    fputs("## Requirements\n\n", out);
+    if (study_requirements_count(in->d) == 0) {
+        fputs("The design sets no requirements (the `requirements` group of the design file). "
+              "The motorisation margins are still checked against 0, as the standards say "
+              "(see below).\n\n", out);
+        return;
+    }
+    fputs("Each cell: the value, the signed margin to the limit and whether it passes.\n\n"
+          "| requirement | limit |", out);
+    for (size_t k = 0; k < in->ncases; k++)
+        fprintf(out, " R_ext %g ohm |", in->cases[k].r_ext);
+    fputs("\n|---|---|", out);
+    for (size_t k = 0; k < in->ncases; k++)
+        fputs("---|", out);
+    fputc('\n', out);
+    study_reqs q0;
+    model_result none;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(in->d, &none, &q0);
+    for (size_t j = 0; j < q0.n; j++) {
+        double f;
+        const char *u = study_quantity_unit(q0.r[j].q, &f);
+        fprintf(out, "| %s | %s %.6g %s |", q0.r[j].name, q0.r[j].is_min ? ">=" : "<=",
+                q0.r[j].limit / f, u);
+        for (size_t k = 0; k < in->ncases; k++) {
+            const model_case *c = &in->cases[k];
+            if (c->status != DS_OK) {
+                fputs(" solver failed |", out);
+                continue;
+            }
+            study_reqs q;
+            study_requirements_eval(in->d, &c->result, &q);
+            const study_req *r = &q.r[j];
+            if (isfinite(r->value))
+                fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
+            else if (isinf(r->value))
+                fprintf(out, " %s |", r->pass ? "inf, pass" : "**FAIL**");
+            else
+                fputs(" no latch **FAIL** |", out);
+        }
+        fputc('\n', out);
+    }
+    fputc('\n', out);
+}
+
+static void margin_line(FILE *out, const char *name, const char *cite, const margin_value *v,
+                        const margin_report *m)
+{
+    if (isfinite(v->min))
+        fprintf(out, "| %s | %s | %s | %.4g | %.4g | %s |\n", name, cite,
+                margin_factors_name(m->factors), v->min, v->angle * DEG, v->min >= 0 ? "pass" : "**FAIL**");
+    else
+        fprintf(out, "| %s | %s | %s | inf | - | pass (nothing resists) |\n", name, cite,
+                margin_factors_name(m->factors));
+}
+
+static void section_margins(FILE *out, const mdreport_input *in)
+{
+    margin_inputs mi;
+    margin_report m;
+    margin_inputs_from_design(in->d, &mi);
+    margin_compute(&mi, &m);
+    fputs("## Motorisation margins\n\n"
+          "Quasi-static, at the gear output, over the travel from the start to the latch angle "
+          "(ECSS-E-ST-33-01C 4.7.5.3.1f leaves kinetic effects out: the damper's braking and the "
+          "viscous friction are not resistive torques here). The spring is the actuator.\n\n"
+          "| standard | clause, edition | factors | smallest margin | at angle [deg] | check (>= 0) |\n"
+          "|---|---|---|---|---|---|\n", out);
+    margin_line(out, "ECSS", MARGIN_ECSS_CITE, &m.ecss, &m);
+    margin_line(out, "NASA", MARGIN_NASA_CITE, &m.nasa, &m);
+    fprintf(out, "\nResistive torques (output side): friction FR %.6g N m (hinge %.6g, gearhead %.6g, "
+            "motor %.6g N m x n / eta_b = %.6g), harness HA %.6g N m. ECSS Tmin = 2 x (FR and HA "
+            "factored by Table 4-2) = %.6g N m against 0.8 x the spring torque (4.7.5.3.2e); NASA's "
+            "factored resistance = %.6g N m against the spring torque as it is. Spring torque at the "
+            "latch: %.6g N m.\n\n",
+            mi.friction, design_get(in->d, S_PANEL_TF), design_get(in->d, S_GEAR_TF),
+            design_get(in->d, S_MOTOR_TF), design_get(in->d, S_GEAR_N) * design_get(in->d, S_MOTOR_TF)
+                                               / design_get(in->d, S_GEAR_ETA_B),
+            mi.harness, m.ecss_tmin, m.nasa_resist, mi.k_s * (mi.th_pre - mi.th_latch));
+    if (in->margin_svg)
+        fprintf(out, "![Motorisation margins over the travel](%s)\n\n", in->margin_svg);
+    else
+        fputs("(No margin plot: with no resistive torque the margins are infinite.)\n\n", out);
+}
+
+/* Cases, worst case and Monte Carlo summaries come with issue 8 (the design
+ * file's cases and tolerances); until then the section says so. */
+static void section_cases(FILE *out, const mdreport_input *in)
+{
+    (void)in;
+    fputs("## Cases, worst case and Monte Carlo\n\n"
+          "This version of deploysim has no load cases, worst-case corners or Monte Carlo runs "
+          "for a design: the family above is the design at each R_ext. (This section lists them "
+          "once the design can carry them.)\n\n", out);
+}
+
+static void list(FILE *out, const char *head, const diag_warnings *w, size_t *count)
+{
+    for (size_t k = 0; k < w->n; k++) {
+        fprintf(out, "- %s", head);
+        md_cell(out, w->msg[k]);
+        fputc('\n', out);
+        (*count)++;
+    }
+    if (w->dropped)
+        fprintf(out, "- ... and %zu more like these\n", w->dropped);
+}
+
+static void section_warnings(FILE *out, const mdreport_input *in)
+{
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    size_t count = 0;
+    design_physics_warnings(in->d, &dw);
+    margin_design_warnings(in->d, &dw);
+    for (size_t k = 0; k < in->ncases; k++) {
+        if (in->cases[k].status != DS_OK)
+            diag_warn(&rw, "R_ext %g ohm: %s", in->cases[k].r_ext, in->cases[k].error);
+        else
+            report_run_warnings(&in->cases[k].result, &rw);
+    }
+    design_notes(in->d, &notes);
+    margin_design_notes(in->d, &notes);
+    fputs("## Warnings\n\n", out);
+    list(out, "", &dw, &count);
+    list(out, "", &rw, &count);
+    if (in->extra)
+        list(out, "", in->extra, &count);
+    if (count == 0)
+        fputs("None.\n", out);
+    fputs("\n## Notes\n\n", out);
+    count = 0;
+    list(out, "", &notes, &count);
+    if (count == 0)
+        fputs("None.\n", out);
+    fputc('\n', out);
+}
+
+ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
+{
+    char when[64] = "";
+    time_t now = time(NULL);
+    struct tm tmv;
+    if (gmtime_r(&now, &tmv))
+        strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", &tmv);
+    fputs("# Design report: ", out);
+    md_cell(out, in->d->path[0] ? in->d->path : "design");
+    fprintf(out, "\n\nWritten by deploysim %s on %s. Model: the paper's panel-spring-gearhead-motor "
+            "system (sections III-V) with the gearhead's efficiencies and Coulomb friction; units SI "
+            "unless shown.\n\n", DEPLOYSIM_VERSION, when);
+    fputs("Sections: [Design](#design), [Results for the family](#results-for-the-family), "
+          "[Requirements](#requirements), [Motorisation margins](#motorisation-margins), "
+          "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), "
+          "[Warnings](#warnings), [Plots](#plots).\n\n", out);
+    section_design(out, in->d);
+    section_results(out, in);
+    section_requirements(out, in);
+    section_margins(out, in);
+    section_cases(out, in);
+    section_warnings(out, in);
+    fputs("## Plots\n\n", out);
+    if (in->family_svg)
+        fprintf(out, "![Panel angle and speed of the family](%s)\n\n", in->family_svg);
+    if (in->margin_svg)
+        fprintf(out, "![Motorisation margins](%s)\n\n", in->margin_svg);
+    if (ferror(out))
+        return diag_fail(e, DS_ERR_IO, "cannot write the report");
+    return DS_OK;
+}
