@@ -598,7 +598,7 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
                     char n2[80];
                     res->identifiable = 0;
                     snprintf(res->why, sizeof res->why, "%s and %s trade off (correlation %.6f): "
-                             "measure more R_ext values or a trajectory",
+                             "measure at more R_ext values",
                              key_name(pb->keys[a], name, sizeof name),
                              key_name(pb->keys[b], n2, sizeof n2), rho);
                 }
