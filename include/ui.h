@@ -64,6 +64,8 @@ typedef struct ui_app {
     int utf8;                /* braille and UTF-8 glyphs                */
     int color;               /* colour scheme in use (else monochrome)  */
     int show_current;        /* third plot: i(t)                        */
+    int show_margin;         /* the plots show the motorisation margins
+                                over the travel instead (margin.h)      */
     size_t top;              /* first sheet row shown                   */
     char default_path[1024]; /* the shipped default design's path       */
     ui_picker picker;

@@ -381,6 +381,13 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         case RES_CURRENT: put(label, llen, "peak current"); if (ok) fmt(value, vlen, "%.4g", r->peak_current); put(unit, ulen, "A"); break;
         case RES_KE: put(label, llen, "latch kinetic energy"); if (ok) fmt(value, vlen, "%.4g", r->latch_ke * 1e3); put(unit, ulen, "mJ"); break;
         case RES_EEXT: put(label, llen, "energy into R_ext"); if (ok) fmt(value, vlen, "%.4g", r->e_external); put(unit, ulen, "J"); break;
+        case RES_MARGIN:
+            /* the smallest over the travel of each standard (margin.h) */
+            put(label, llen, "motorisation margin");
+            if (ok && r->margins.valid && value)
+                snprintf(value, vlen, "%.3g / %.3g", r->margins.ecss.min, r->margins.nasa.min);
+            put(unit, ulen, "ECSS/NASA");
+            break;
         default: break;
         }
         return;

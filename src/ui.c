@@ -16,6 +16,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "margin.h"
 #include "plot.h"
 #include "units.h"
 
@@ -412,6 +413,52 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
     plot_grid_free(&g);
 }
 
+/* The motorisation margins (margin.h) over the travel, both standards, with
+ * the line at 0: what the M key shows in place of theta(t) and omega(t). */
+#define MARGIN_SAMPLES 91
+
+static void draw_margin_plot(ui_app *app, int y0, int x0, int h, int w)
+{
+    const sheet *s = &app->sh;
+    margin_inputs in;
+    double th[MARGIN_SAMPLES], me[MARGIN_SAMPLES], mn[MARGIN_SAMPLES];
+    plot_grid g = { 0, 0, NULL };
+    margin_inputs_from_design(&s->d, &in);
+    int finite = 1;
+    for (int k = 0; k < MARGIN_SAMPLES; k++) {
+        double a = in.th0 + (in.th_latch - in.th0) * k / (MARGIN_SAMPLES - 1);
+        th[k] = a / UNITS_DEG;
+        margin_at(&in, a, &me[k], &mn[k]);
+        finite &= isfinite(me[k]) && isfinite(mn[k]);
+    }
+    if (!finite) {
+        attrset(role_attr(CR_RESULT));
+        put_clipped(y0 + 1, x0, w, " motorisation margins: infinite (no resistive torque)");
+        put_clipped(y0 + 2, x0, w, " M: back to the plots of theta(t) and omega(t)");
+        attrset(A_NORMAL);
+        return;
+    }
+    if (plot_grid_init(&g, w, h) != PLOT_OK)
+        return;
+    plot_series ser[2] = { { th, me, MARGIN_SAMPLES, "ECSS-E-ST-33-01C", 1 },
+                           { th, mn, MARGIN_SAMPLES, "NASA-STD-5017B", 0 } };
+    plot_spec sp = plot_spec_default();
+    char title[96], xt[32];
+    snprintf(title, sizeof title, "motorisation margin, %s factors", margin_factors_name(in.factors));
+    snprintf(xt, sizeof xt, "theta [%s]", G(app)->deg);
+    sp.title = title;
+    sp.y_title = "margin [-]";
+    sp.x_title = xt;
+    sp.has_ref = 1;
+    sp.ref_y = 0.0;
+    sp.ref_label = "0";
+    sp.legend = 1;
+    plot_layout lay;
+    plot_render(&g, 0, 0, w, h, &sp, ser, 2, app->utf8 ? PLOT_GLYPHS_BRAILLE : PLOT_GLYPHS_ASCII, &lay);
+    blit(&g, y0, x0);
+    plot_grid_free(&g);
+}
+
 static void draw_summary(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
@@ -573,7 +620,10 @@ static void draw(ui_app *app)
     if (sw < 30) sw = 30;
     if (sw > 50) sw = 50;
     draw_title(app, w);
-    draw_plots(app, 1, sw + 1, h - 3, w - sw - 1);
+    if (app->show_margin)
+        draw_margin_plot(app, 1, sw + 1, h - 3, w - sw - 1);
+    else
+        draw_plots(app, 1, sw + 1, h - 3, w - sw - 1);
     draw_summary(app, h - 2, w);
     draw_status(app, h - 1, w);
     draw_sheet(app, 1, h - 3, sw); /* last: it may place the edit cursor */

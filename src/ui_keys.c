@@ -225,6 +225,13 @@ static unsigned key_current_plot(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_margin_plot(ui_app *app, int key)
+{
+    (void)key;
+    app->show_margin = !app->show_margin;
+    return UI_REDRAW;
+}
+
 static unsigned key_help(ui_app *app, int key)
 {
     (void)key;
@@ -419,6 +426,7 @@ const ui_key ui_keys[] = {
     { CTRL('r'), "Ctrl-R", "redo", key_redo },
     { 'f', "f", "edit the R_ext family overlaid on the plots", key_family },
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
+    { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },

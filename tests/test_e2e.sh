@@ -74,6 +74,14 @@ strip_notes() { sed 's/,"notes":\[.*\]}$/}/' "$1"; }
 if [ "$(strip_notes "$T/batch.json")" = "$(strip_notes "$T/back.json")" ]; then ok "written_design_loads_back_to_the_same_result"
 else no "written_design_loads_back_to_the_same_result" "$(cat "$T/batch.json" "$T/back.json")"; fi
 
+# M shows the motorisation margins in place of the plots (the default
+# design has no Coulomb torque: infinite margins), and M again goes back
+tmux send-keys -t "$S" M
+if wait_for 'motorisation margins: infinite'; then ok "M_shows_the_motorisation_margins"
+else no "M_shows_the_motorisation_margins" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" M
+if wait_for 'theta \['; then ok "M_again_shows_the_plots"; else no "M_again_shows_the_plots" "$(cat "$T/screen")"; fi
+
 # resize at any moment
 alive=1
 for size in "60 20" "40 12" "100 30"; do

@@ -235,6 +235,31 @@ static void results_rows_say_deployed_or_where_it_stalled(void **state)
     sheet_free(s);
 }
 
+static void margin_row_shows_both_standards_closed_forms(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char label[64], value[64], unit[32], want[64];
+    int seen = 0;
+    assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.02 N m", &e), DS_OK);
+    sheet_rerun(s, &e);
+    /* spring torque at the latch 0.15 x pi/2; ECSS 0.8 x that / (2 x 3 T_f),
+     * NASA that / (3 T_f), each minus 1 */
+    double sp = 0.15 * UNITS_PI / 2;
+    snprintf(want, sizeof want, "%.3g / %.3g", 0.8 * sp / 0.12 - 1, sp / 0.06 - 1);
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_RESULT && s->rows[r].id == RES_MARGIN) {
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, unit, sizeof unit);
+            assert_string_equal(label, "motorisation margin");
+            assert_string_equal(value, want);
+            assert_string_equal(unit, "ECSS/NASA");
+            seen = 1;
+        }
+    assert_true(seen);
+    sheet_free(s);
+}
+
 static void traces_stay_bounded_for_long_runs(void **state)
 {
     (void)state;
@@ -270,6 +295,7 @@ int main(void)
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
         cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
         cmocka_unit_test(traces_stay_bounded_for_long_runs),
+        cmocka_unit_test(margin_row_shows_both_standards_closed_forms),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
