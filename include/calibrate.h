@@ -64,6 +64,7 @@ typedef struct calib_result {
     double max_corr;              /* largest |rho_ij|, 0 for one key          */
     char why[320];                /* why not identifiable, or ""              */
     size_t iterations, runs;
+    int converged;                /* 0: stopped at the iteration limit       */
 } calib_result;
 
 void calib_result_free(calib_result *r);

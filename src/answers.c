@@ -256,7 +256,8 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
             report_json_string(out, pt->where);
             fputc('}', out);
         }
-        fprintf(out, "],\"identifiable\":%s,\"why\":", r->identifiable ? "true" : "false");
+        fprintf(out, "],\"identifiable\":%s,\"converged\":%s,\"why\":", r->identifiable ? "true" : "false",
+                r->converged ? "true" : "false");
         report_json_string(out, r->why);
         fputs(",\"condition_number\":", out);
         json_num_or_null(out, r->condition);
@@ -385,6 +386,9 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         }
     }
     design_physics_warnings(&fitted, &dw);
+    if (!res.converged)
+        diag_warn(&dw, "calibration: the fit stopped after %zu iterations without converging: the keys "
+                  "may trade off along a valley (see identifiable)", res.iterations);
     if (!res.identifiable)
         diag_warn(&dw, "calibration: the data do not identify the keys: %s", res.why);
     if (n <= pb.n_keys)

@@ -515,6 +515,8 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
             break;
     }
     res->iterations = it;
+    /* the loop ends on a small step, no further decrease, or the limit */
+    res->converged = it < CALIB_MAX_ITER;
 
     /* the statistics at the fit */
     if ((st = evaluate(&f, x, model, e)) != DS_OK || (st = jacobian(&f, x, J, mt, wt, w2, e)) != DS_OK)
