@@ -155,6 +155,16 @@ static void two_keys_fitted_to_three_deploy_times_are_recovered(void **state)
  * a seeded generator (xorshift64*, Box-Muller). */
 static uint64_t rng = 88172645463325252ull;
 
+/* A seed spread over all 64 bits (splitmix64), so that small seeds give
+ * well-mixed streams from the first draw. */
+static void seed(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    rng = (x ^ (x >> 31)) | 1;
+}
+
 static double uniform01(void)
 {
     rng ^= rng >> 12;
@@ -237,7 +247,7 @@ static void noisy_trajectory_is_recovered_within_its_uncertainty(void **state)
     snprintf(d.text[S_SIM_MODEL], DESIGN_TEXT_MAX, "reduced");
     design tr = d;
     set(&tr, S_GEAR_ETA_B, 0.3);
-    rng = 20261215;
+    seed(20261215);
     double noise = 0.2 * DEG; /* an encoder's or a video's scatter */
     size_t n = trajectory(&tr, 50, 0.05, noise, pts, 400);
     settings_id k = S_GEAR_ETA_B;
@@ -251,6 +261,37 @@ static void noisy_trajectory_is_recovered_within_its_uncertainty(void **state)
         ss += res.residual[j] * res.residual[j];
     assert_rel(sqrt(ss / (double)n), noise, 0.15);
     calib_result_free(&res);
+}
+
+/* The reported sigma is the scatter the estimate really has: the spread of
+ * the estimates over 16 noise draws against the mean reported sigma. */
+static void reported_uncertainty_matches_the_scatter_over_noise_draws(void **state)
+{
+    (void)state;
+    design d, fitted;
+    calib_result res;
+    calib_point pts[120];
+    load(&d);
+    snprintf(d.text[S_SIM_MODEL], DESIGN_TEXT_MAX, "reduced");
+    design tr = d;
+    set(&tr, S_GEAR_ETA_B, 0.3);
+    double est[16], sig = 0, mean = 0, var = 0;
+    settings_id k = S_GEAR_ETA_B;
+    for (int j = 0; j < 16; j++) {
+        seed((uint64_t)j + 1);
+        size_t n = trajectory(&tr, 50, 0.05, 0.5 * DEG, pts, 120);
+        fit_ok(&d, &k, 1, pts, n, &res, &fitted);
+        est[j] = res.value[0];
+        sig += res.sigma[0] / 16;
+        mean += est[j] / 16;
+        calib_result_free(&res);
+    }
+    for (int j = 0; j < 16; j++)
+        var += (est[j] - mean) * (est[j] - mean) / 15;
+    double sd = sqrt(var);
+    /* 16 draws: the sample sd is within a factor 1.6 of the truth at ~99 % */
+    assert_true(sd > sig / 1.6 && sd < sig * 1.6);
+    assert_true(fabs(mean - 0.3) < 3 * sig / 4.0); /* the mean of 16: sigma / 4 */
 }
 
 static void two_keys_from_one_time_are_not_identifiable(void **state)
@@ -330,6 +371,7 @@ int main(void)
         cmocka_unit_test(one_key_fitted_to_a_trajectory_is_recovered),
         cmocka_unit_test(two_keys_fitted_to_two_trajectories_are_recovered),
         cmocka_unit_test(noisy_trajectory_is_recovered_within_its_uncertainty),
+        cmocka_unit_test(reported_uncertainty_matches_the_scatter_over_noise_draws),
         cmocka_unit_test(two_keys_from_one_time_are_not_identifiable),
         cmocka_unit_test(a_time_the_model_cannot_reach_is_an_input_error),
         cmocka_unit_test(trajectory_file_reads_back_the_programs_own_output),
