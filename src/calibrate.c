@@ -530,11 +530,17 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
         held[k] = (x[k] <= f.lo[k] && g > 0) || (x[k] >= f.hi[k] && g < 0);
         res->at_bound[k] = held[k];
     }
+    /* Not reachable: the best fit sits at a bound and misses, or it misses
+     * although there are no more measurements than keys (they should be met
+     * exactly: the quantity has a limit inside the range, e.g. the longest
+     * deployment time friction can give before the panel stalls). */
+    int miss = res->rms > CALIB_MISS && m <= p;
     for (size_t k = 0; k < p; k++)
-        if (held[k] && res->rms > CALIB_MISS) {
-            st = unreachable(&f, x, model, w, held, e);
-            goto cleanup;
-        }
+        miss |= held[k] && res->rms > CALIB_MISS;
+    if (miss) {
+        st = unreachable(&f, x, model, w, held, e);
+        goto cleanup;
+    }
     for (size_t i = 0; i < m; i++) {
         res->model[i] = model[i];
         res->residual[i] = model[i] - pb->pts[i].value;

@@ -311,21 +311,36 @@ static void two_keys_from_one_time_are_not_identifiable(void **state)
     calib_result_free(&res);
 }
 
-static void a_time_the_model_cannot_reach_is_an_input_error(void **state)
+/* Fitting KEY to deploy time T at 50 ohm is refused, naming key and quantity. */
+static void assert_unreachable(settings_id key, double t, const char *name)
 {
-    (void)state;
     design d, fitted;
     calib_result res;
     diag e = { "" };
     load(&d);
     snprintf(d.text[S_SIM_MODEL], DESIGN_TEXT_MAX, "reduced");
-    /* with eta_b = 1 (its upper bound) the panel still needs over 1 s */
-    calib_point pt = time_point(50, 0.5);
-    calib_problem pb = { { S_GEAR_ETA_B }, 1, &pt, 1 };
+    calib_point pt = time_point(50, t);
+    calib_problem pb = { { key }, 1, &pt, 1 };
     assert_int_equal(calib_fit(&d, &pb, &res, &fitted, &e), DS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "cannot be reached"));
-    assert_non_null(strstr(e.msg, "gearbox.backdrive_efficiency"));
+    assert_non_null(strstr(e.msg, name));
     assert_non_null(strstr(e.msg, "deploy_time"));
+}
+
+static void a_time_the_model_cannot_reach_is_an_input_error(void **state)
+{
+    (void)state;
+    /* with eta_b = 1 (its upper bound) the panel still needs over 1 s */
+    assert_unreachable(S_GEAR_ETA_B, 0.5, "gearbox.backdrive_efficiency");
+}
+
+/* Hinge friction lengthens the deployment only up to the friction at which
+ * the panel stalls short of the latch (about 4.6 s at 50 ohm here): 10 s is
+ * out of reach although the best fit is inside the key's range. */
+static void a_time_beyond_the_stall_limit_is_an_input_error(void **state)
+{
+    (void)state;
+    assert_unreachable(S_PANEL_TF, 10.0, "panel.hinge_friction_torque");
 }
 
 static void trajectory_file_reads_back_the_programs_own_output(void **state)
@@ -374,6 +389,7 @@ int main(void)
         cmocka_unit_test(reported_uncertainty_matches_the_scatter_over_noise_draws),
         cmocka_unit_test(two_keys_from_one_time_are_not_identifiable),
         cmocka_unit_test(a_time_the_model_cannot_reach_is_an_input_error),
+        cmocka_unit_test(a_time_beyond_the_stall_limit_is_an_input_error),
         cmocka_unit_test(trajectory_file_reads_back_the_programs_own_output),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
