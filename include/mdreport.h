@@ -30,6 +30,8 @@ typedef struct mdreport_input {
     const diag_warnings *extra;   /* more warnings (calibration), or NULL   */
     const char *family_svg;       /* link to the family plot, or NULL       */
     const char *margin_svg;       /* link to the margin plot, or NULL       */
+    const char *calibration;      /* the calibration's summary (text), when
+                                     the design was fitted to test data    */
 } mdreport_input;
 
 /* Write the report.  DS_ERR_IO on a write error. */

@@ -84,8 +84,14 @@ static ds_status rext_list(const cli_options *o, const design *d, double *rexts,
     return DS_OK;
 }
 
+/* The report's extras from a calibration: its text summary and warnings. */
+typedef struct report_extras {
+    const char *calibration;
+    const diag_warnings *warnings;
+} report_extras;
+
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
-                                size_t nr, diag *e);
+                                size_t nr, const report_extras *x, diag *e);
 
 /* ---- --calibrate ----------------------------------------------------------- */
 
@@ -341,7 +347,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     calib_result res;
     calib_point *pts = NULL;
     size_t n = 0;
-    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 }, cw = { 0 }; /* cw: the fit's own */
     int solver_failed = 0;
     ds_status s;
 
@@ -385,19 +391,21 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
                 rexts[nr++] = pts[i].r_ext;
         }
     }
-    design_physics_warnings(&fitted, &dw);
     if (!res.converged)
-        diag_warn(&dw, "calibration: the fit stopped after %zu iterations without converging: the keys "
+        diag_warn(&cw, "calibration: the fit stopped after %zu iterations without converging: the keys "
                   "may trade off along a valley (see identifiable)", res.iterations);
     if (!res.identifiable)
-        diag_warn(&dw, "calibration: the data do not identify the keys: %s", res.why);
+        diag_warn(&cw, "calibration: the data do not identify the keys: %s", res.why);
     if (n <= pb.n_keys)
-        diag_warn(&dw, "calibration: %zu measurement%s for %zu key%s: no uncertainty can be "
+        diag_warn(&cw, "calibration: %zu measurement%s for %zu key%s: no uncertainty can be "
                   "estimated from the residuals", n, n == 1 ? "" : "s", pb.n_keys, pb.n_keys == 1 ? "" : "s");
     for (size_t k = 0; k < pb.n_keys; k++)
         if (res.at_bound[k])
-            diag_warn(&dw, "calibration: %s.%s is held at a bound of its valid range (%.6g)",
+            diag_warn(&cw, "calibration: %s.%s is held at a bound of its valid range (%.6g)",
                       settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, res.value[k]);
+    design_physics_warnings(&fitted, &dw);
+    for (size_t k = 0; k < cw.n; k++)
+        diag_warn(&dw, "%s", cw.msg[k]);
     design_notes(&fitted, &notes);
     margin_design_notes(&fitted, &notes);
     margin_design_warnings(&fitted, &dw);
@@ -421,7 +429,24 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);
-    if ((s = write_files_at(o, &fitted, rexts, nr, &e)) != DS_OK)
+    if (o->report_path) {
+        /* the report carries the calibration's text summary */
+        char *text = NULL;
+        size_t tlen = 0;
+        FILE *mem = open_memstream(&text, &tlen);
+        if (!mem) {
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+        print_calibration(mem, REPORT_TEXT, &pb, &res, &fitted);
+        fclose(mem);
+        report_extras x = { text, &cw };
+        s = write_files_at(o, &fitted, rexts, nr, &x, &e);
+        free(text);
+    } else {
+        s = write_files_at(o, &fitted, rexts, nr, NULL, &e);
+    }
+    if (s != DS_OK)
         goto fail;
     calib_result_free(&res);
     free(pts);
@@ -456,7 +481,7 @@ static ds_status figure_path(const char *report, const char *suffix, char *path,
 }
 
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
-                                size_t nr, diag *e)
+                                size_t nr, const report_extras *x, diag *e)
 {
     outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 };
     outfile *open_files[4];
@@ -517,7 +542,8 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
     if (o->plot_path && (st = mdreport_family_svg(f_plot.fp, d, cases, nr, e)) != DS_OK)
         goto cleanup;
     if (o->report_path) {
-        mdreport_input in = { d, cases, nr, NULL, fam_link, margin_plot ? mar_link : NULL };
+        mdreport_input in = { d, cases, nr, x ? x->warnings : NULL, fam_link,
+                              margin_plot ? mar_link : NULL, x ? x->calibration : NULL };
         if ((st = mdreport_family_svg(f_fam.fp, d, cases, nr, e)) != DS_OK
             || (margin_plot && (st = mdreport_margin_svg(f_mar.fp, d, e)) != DS_OK)
             || (st = mdreport_write(f_md.fp, &in, e)) != DS_OK)
@@ -547,5 +573,5 @@ ds_status answers_write_files(const cli_options *o, const design *d, diag *e)
     ds_status s = rext_list(o, d, rexts, &nr, e);
     if (s != DS_OK)
         return s;
-    return write_files_at(o, d, rexts, nr, e);
+    return write_files_at(o, d, rexts, nr, NULL, e);
 }

@@ -380,10 +380,17 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     fprintf(out, "\n\nWritten by deploysim %s on %s. Model: the paper's panel-spring-gearhead-motor "
             "system (sections III-V) with the gearhead's efficiencies and Coulomb friction; units SI "
             "unless shown.\n\n", DEPLOYSIM_VERSION, when);
-    fputs("Sections: [Design](#design), [Results for the family](#results-for-the-family), "
+    fprintf(out, "Sections: %s[Design](#design), [Results for the family](#results-for-the-family), "
           "[Requirements](#requirements), [Motorisation margins](#motorisation-margins), "
           "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), "
-          "[Warnings](#warnings), [Plots](#plots).\n\n", out);
+          "[Warnings](#warnings), [Plots](#plots).\n\n",
+            in->calibration ? "[Calibration to test data](#calibration-to-test-data), " : "");
+    if (in->calibration) {
+        fputs("## Calibration to test data\n\nThe design's values marked \"calibrated\" were fitted "
+              "to these measurements (deploysim --calibrate):\n\n```\n", out);
+        fputs(in->calibration, out);
+        fputs("```\n\n", out);
+    }
     section_design(out, in->d);
     section_results(out, in);
     section_requirements(out, in);

@@ -139,4 +139,4 @@ check "a_refused_report_leaves_no_figure_half_written" sh -c "[ ! -e '$T/rep/rev
 "$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
      --rext 0,50 --report "$T/cal.md" >/dev/null 2>"$T/err"; rc=$?
 check "a_calibrated_design_report_names_the_calibrated_value" sh -c \
-    "[ $rc -eq 0 ] && grep -q 'calibrated to test data' '$T/cal.md'"
+    "[ $rc -eq 0 ] && grep -q 'calibrated to test data' '$T/cal.md' && grep -q '^## Calibration to test data' '$T/cal.md' && grep -q 'deploy_time at R_ext 50 ohm: measured 10 s' '$T/cal.md'"
