@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "answers.h"
 #include "outfile.h"
 #include "progress.h"
 #include "units.h"
@@ -163,6 +164,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     row_ctx rc;
     traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
 
+    if (o->calibrate)
+        return answers_calibrate_main(o, out, err);
     memset(&rc, 0, sizeof rc);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
@@ -201,6 +204,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     design_physics_warnings(&d, &dw);
     design_notes(&d, &notes);
+    margin_design_notes(&d, &notes);
+    margin_design_warnings(&d, &dw);
 
     /* --solve and --design-window search first; their answers are the rows */
     if (o->solve || o->design_window) {
@@ -320,6 +325,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                     study_quantity_name(o->target.q), o->target.value / qf, qu, sol->residual[k] / qf, qu);
     }
     report_end(out, o->format, &dw, &rw, &notes);
+    if ((s = answers_write_files(o, &d, &e)) != DS_OK)
+        goto fail;
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
                 "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));

@@ -1366,7 +1366,8 @@ void design_physics_warnings(const design *d, diag_warnings *w)
 
     double ks = d->num[S_SPRING_K], pre = d->num[S_SPRING_PRE], latch = d->num[S_DEPLOY_LATCH];
     double n = d->num[S_GEAR_N], eta_b = design_get(d, S_GEAR_ETA_B);
-    double friction = d->num[S_PANEL_TF] + d->num[S_GEAR_TF] + n * design_get(d, S_MOTOR_TF) / eta_b;
+    double friction = d->num[S_PANEL_TF] + d->num[S_PANEL_HARNESS] + d->num[S_GEAR_TF]
+                      + n * design_get(d, S_MOTOR_TF) / eta_b;
     double spring = ks * (pre - latch);
     if (isfinite(spring) && isfinite(friction) && spring <= friction)
         diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "

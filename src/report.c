@@ -169,7 +169,63 @@ static void csv_num(rowbuf *r, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver"
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver," MARGIN_CSV_COLUMNS
+/* the motorisation margins (margin.h); an empty cell: nothing resists */
+#define MARGIN_CSV_COLUMNS "margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
+                           "margin_nasa_angle_deg,margin_factors"
+
+/* The "margins" object of a JSON row (margin.h): edition, clause and factor
+ * set with each standard's minimum over the travel and where it occurs. */
+static void json_margins(rowbuf *rb, const margin_report *m)
+{
+    const struct { const char *key, *cite; const margin_value *v; } std[2] = {
+        { MARGIN_ECSS_KEY, MARGIN_ECSS_CITE, &m->ecss },
+        { MARGIN_NASA_KEY, MARGIN_NASA_CITE, &m->nasa },
+    };
+    rb_str(rb, ",\"margins\":{");
+    for (int k = 0; k < 2; k++) {
+        if (k)
+            rb_chr(rb, ',');
+        rb_chr(rb, '"');
+        rb_str(rb, std[k].key);
+        rb_str(rb, "\":{\"min\":");
+        if (isfinite(std[k].v->min)) {
+            rb_num(rb, std[k].v->min);
+            rb_str(rb, ",\"angle_deg\":");
+            rb_num(rb, std[k].v->angle / UNITS_DEG);
+        } else {
+            rb_str(rb, "null,\"angle_deg\":null");
+        }
+        rb_str(rb, ",\"factors\":\"");
+        rb_str(rb, margin_factors_name(m->factors));
+        rb_str(rb, "\",\"standard\":");
+        rb_json_string(rb, std[k].cite);
+        rb_chr(rb, '}');
+    }
+    rb_chr(rb, '}');
+}
+
+static void csv_margins(rowbuf *rb, const margin_report *m)
+{
+    const margin_value *v[2] = { &m->ecss, &m->nasa };
+    for (int k = 0; k < 2; k++) {
+        csv_num(rb, v[k]->min);
+        csv_num(rb, isfinite(v[k]->min) ? v[k]->angle / UNITS_DEG : NAN);
+    }
+    rb_chr(rb, ',');
+    rb_str(rb, margin_factors_name(m->factors));
+}
+
+/* A margin for the text table: "inf" when nothing resists. */
+static void text_margin(char *buf, size_t len, const margin_report *m, const margin_value *v)
+{
+    if (!m->valid)
+        snprintf(buf, len, "-");
+    else if (isfinite(v->min))
+        snprintf(buf, len, "%.4g", v->min);
+    else
+        snprintf(buf, len, "inf");
+}
 
 void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep)
 {
@@ -205,9 +261,9 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
                 "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
-                "latch KE", "E(R_ext)", "steps");
+                "latch KE", "E(R_ext)", "steps", "m ECSS", "m NASA");
         for (size_t k = 0; k < c->nsweep; k++) {
             key_name(c->sweep_key[k], name, sizeof name);
             fprintf(out, "  %14.14s", name);
@@ -215,8 +271,8 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         for (size_t k = 0; k < c->nreq; k++)
             fprintf(out, "  %16.16s", settings_table[c->req_key[k]].name);
         fputc('\n', out);
-        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
-                "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
+                "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "", "", "");
         for (size_t k = 0; k < c->nsweep; k++)
             fprintf(out, "  %14s", settings_table[c->sweep_key[k]].display_unit);
         for (size_t k = 0; k < c->nreq; k++)
@@ -387,11 +443,14 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-6s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
+        char me[32], mn[32];
+        text_margin(me, sizeof me, &r->margins, &r->margins.ecss);
+        text_margin(mn, sizeof mn, &r->margins, &r->margins.nasa);
+        fprintf(out, "%8g  %-7s  %-6s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s",
                 r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
                 outcome_word(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
-                r->e_external, r->steps);
+                r->e_external, r->steps, me, mn);
         text_extras(out, c, x);
         fputc('\n', out);
         break;
@@ -432,6 +491,8 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_size(&rb, r->rhs_evals);
         rb_str(&rb, ",\"gear_mode_switches\":");
         rb_size(&rb, r->mode_switches);
+        if (r->margins.valid)
+            json_margins(&rb, &r->margins);
         rb_str(&rb, ",\"warnings\":[");
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             if (k) rb_chr(&rb, ',');
@@ -487,9 +548,14 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
                 rb_chr(&rb, *m);
             }
         }
-        /* the solver after the fixed columns, so that those keep their places */
+        /* the solver and the margins after the fixed columns, so that those keep
+         * their places */
         rb_str(&rb, "\",");
         rb_str(&rb, model_solver_name(r->solver));
+        if (r->margins.valid)
+            csv_margins(&rb, &r->margins);
+        else
+            rb_str(&rb, ",,,,,");
         csv_extras(&rb, c, x);
         rb_chr(&rb, '\n');
         rb_flush(&rb);

@@ -11,16 +11,20 @@ const settings_info settings_table[S_COUNT] = {
 };
 
 const char *const settings_groups[] = {
-    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "requirements", "simulation", NULL
+    "motor", "gearbox", "panel", "spring", "deployment", "circuit", "requirements", "simulation",
+    "margins", NULL
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
 static const char *const solver_choices[] = { "auto", "dp45", "rodas4", NULL };
+/* margins.factors: the two columns of ECSS-E-ST-33-01C Table 4-2 (see margin.h) */
+static const char *const margin_factor_choices[] = { "theoretical", "measured", NULL };
 
 const char *const *settings_choices(int id)
 {
     if (id == S_SIM_MODEL) return settings_model_choices;
     if (id == S_SIM_SOLVER) return solver_choices;
+    if (id == S_MARGIN_FACTORS) return margin_factor_choices;
     return NULL;
 }
 

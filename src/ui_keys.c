@@ -225,6 +225,13 @@ static unsigned key_current_plot(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_margin_plot(ui_app *app, int key)
+{
+    (void)key;
+    app->show_margin = !app->show_margin;
+    return UI_REDRAW;
+}
+
 static unsigned key_sweep_view(ui_app *app, int key)
 {
     (void)key;
@@ -436,6 +443,7 @@ const ui_key ui_keys[] = {
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
     { 's', "s", "sweep view: deployment time and latch speed against R_ext, limits, feasible band", key_sweep_view },
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
+    { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
