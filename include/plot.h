@@ -95,6 +95,8 @@ typedef enum plot_role {
     PLOT_ROLE_CURRENT,       /* the current design's curve                 */
     PLOT_ROLE_SERIES0,       /* family series k: PLOT_ROLE_SERIES0 + k % 8 */
     PLOT_ROLE_SERIES_LAST = PLOT_ROLE_SERIES0 + PLOT_FAMILY_GLYPHS - 1,
+    PLOT_ROLE_MARK,          /* the vertical marker (deployment time)      */
+    PLOT_ROLE_CURSOR,        /* the vertical read-out cursor               */
     PLOT_ROLE_COUNT
 } plot_role;
 
@@ -144,7 +146,25 @@ typedef struct plot_spec {
     int marker_every;        /* braille markers: every N data columns;
                                 0: PLOT_MARKER_EVERY; < 0: no markers      */
     int y_label_width;       /* minimum width of the y tick label column   */
+    const int *slots;        /* NULL: family glyphs and roles by position
+                                among the family series; else slots[i] >= 0
+                                is series i's family index, so that a
+                                series keeps its glyph and colour when
+                                others are left out                       */
+    int has_mark;            /* a dotted vertical line at mark_x (the
+                                deployment time), under the curves        */
+    double mark_x;
+    int has_cursor;          /* a vertical cursor line at cursor_x, over
+                                the curves                                */
+    double cursor_x;
 } plot_spec;
+
+/* With auto_y, every row spans the same value and each y tick sits on the
+ * row whose values it is: the ticks are a whole number of rows apart, the
+ * lowest at the bottom row's lowest dot; the range runs on from the top
+ * tick to the top of the data area (y_max may lie above the last tick).
+ * A value v is in row data_y + data_h - 1 - floor((v - y_min) /
+ * (y_max - y_min) * (data_h * sub_h - 1) + 0.5) / sub_h. */
 
 /* Where plot_render() put things (grid coordinates) and the final ranges. */
 typedef struct plot_layout {

@@ -32,8 +32,19 @@ typedef struct sheet_row {
 } sheet_row;
 
 #define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + 16)
+/* Significant digits of every number on the screen (sheet rows, summary,
+ * results pane, family table): one precision, so that the same quantity
+ * reads the same wherever it is shown. */
+#define SHEET_DIGITS 5
 #define SHEET_UNDO 128
 #define SHEET_MAX_FAMILY 8
+
+/* What undo restores: the design and the R_ext family. */
+typedef struct sheet_state {
+    design d;
+    double family[SHEET_MAX_FAMILY];
+    size_t nfamily;
+} sheet_state;
 
 typedef struct sheet {
     design d;                          /* the design as edited               */
@@ -42,18 +53,25 @@ typedef struct sheet {
     sheet_row rows[SHEET_MAX_ROWS];
     size_t nrows;
     size_t cursor;                     /* index into rows (a ROW_SETTING)    */
-    design *undo;                      /* SHEET_UNDO earlier states, oldest 1st */
+    struct sheet_state *undo;          /* SHEET_UNDO earlier states, oldest 1st */
     size_t undo_len;
-    design *redo;                      /* SHEET_UNDO undone states, newest last */
+    struct sheet_state *redo;          /* SHEET_UNDO undone states, newest last */
     size_t redo_len;
     design *saved;                     /* the state last loaded or written   */
     double family[SHEET_MAX_FAMILY];   /* the other R_ext values, ohm        */
     size_t nfamily;
     model_case cases[1 + SHEET_MAX_FAMILY]; /* [0] the design itself        */
     size_t ncases;
+    int case_slot[1 + SHEET_MAX_FAMILY]; /* family index of each case (-1 for
+                                            [0]): its glyph and colour, kept
+                                            when a member equals R_ext     */
     model_derived derived;
     model_kind used;                   /* model of the current design        */
-    diag_warnings warnings;            /* the design's physics warnings      */
+    diag_warnings warnings;            /* the design's physics warnings and,
+                                          after them, the current run's (as
+                                          batch mode prints them)           */
+    size_t n_design_warnings;          /* how many of them are the design's  */
+    unsigned char warned[SHEET_MAX_ROWS]; /* rows a warning is about        */
     double dt;                         /* trajectory sample interval, s      */
 } sheet;
 
@@ -73,21 +91,31 @@ void sheet_mark_saved(sheet *s, const char *path);
 /* The setting under the cursor. */
 settings_id sheet_current(const sheet *s);
 
-/* Move the cursor by DELTA setting rows (clamped); to the first (-big) etc. */
+/* Whether the cursor is on a setting (else on a derived or result row,
+ * which can be read but not edited). */
+int sheet_on_setting(const sheet *s);
+
+/* Move the cursor by DELTA rows (clamped; group headings are skipped): over
+ * the settings, then the derived and result rows; to the first (-big) etc. */
 void sheet_move(sheet *s, int delta);
 
 /* Set ID from text as typed ("180 uH", "4.3"); on error nothing changes. */
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 
 /* Nudge ID by STEPS (+-1 fine, +-10 coarse): R_ext by 1 ohm per step,
- * angles by 1 deg, other numbers by 1 % (from 0: by 0.1 display unit), a
- * choice to the next/previous word; clamped to the valid range. */
+ * angles by 1 deg, other numbers by 1 %, a choice to the next/previous word;
+ * clamped to the valid range.  From 0 a number steps by 1 % of the largest
+ * related value (the same dimension elsewhere in the design, reflected
+ * through the gear ratio between motor and output side); nudging down
+ * below that step reaches 0.  A value at a bound, or at 0 with nothing
+ * related to size a step from, fails with a message saying so. */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
 int sheet_undo(sheet *s);   /* 1 if something was undone */
 int sheet_redo(sheet *s);
 
-/* Parse a family list "0,10,20,30,50" (ohm). */
+/* Parse a family list "0,10,20,30,50" or "0 10 20" (ohm; a value may carry
+ * its unit: "0, 1 kohm"), as one undo step. */
 ds_status sheet_set_family(sheet *s, const char *list, diag *e);
 void sheet_format_family(const sheet *s, char *buf, size_t len);
 
@@ -97,5 +125,27 @@ ds_status sheet_rerun(sheet *s, diag *e);
 /* Texts of a row: label, value and unit (any may be NULL). */
 void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t llen,
                     char *value, size_t vlen, char *unit, size_t ulen);
+
+/* The row's value in at most WIDTH cells: a number loses digits (never its
+ * exponent) until it fits; text is cut with a final '~'. */
+void sheet_row_value_fit(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen);
+
+/* A line about the row under the cursor: its full value (shortest text that
+ * reads back exactly, and SI) and where it comes from ("typed", "from
+ * paper.cfg:12", "preset maxon-re25", "derived from ...", a formula). */
+void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len);
+
+/* V with SHEET_DIGITS significant digits, compactly ("1.5775", "8.6249e-5",
+ * "0", "-"); with at most WIDTH cells (0: no limit), fewer digits as needed
+ * but never a cut exponent. */
+void sheet_format_number(double v, int width, char *buf, size_t len);
+
+/* The end of the time axis: shortly after the last case of the first
+ * NCASES ends (a latched case at its latch, one that rests short of the
+ * latch when it comes to rest, not at max_time). */
+double sheet_time_axis_end(const sheet *s, size_t ncases);
+
+/* Derived: the oscillation of the linearised system J s^2 + c s + k_s. */
+int sheet_underdamped(const sheet *s, double *period, double *decay_time);
 
 #endif

@@ -24,8 +24,13 @@ typedef enum ui_mode {
     MODE_PROMPT,    /* a line of input on the status line               */
     MODE_CONFIRM,   /* a y/n question on the status line                */
     MODE_HELP,      /* the key table                                    */
-    MODE_PICKER     /* a preset list with type-to-filter                */
+    MODE_PICKER,    /* a preset list with type-to-filter                */
+    MODE_LOG,       /* the session's messages, scrollable               */
+    MODE_TABLE      /* the results of the whole family                  */
 } ui_mode;
+
+#define UI_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
+#define UI_LOG_LEN 1100
 
 typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY } ui_prompt_kind;
 typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN } ui_confirm_kind;
@@ -67,7 +72,22 @@ typedef struct ui_app {
     size_t top;              /* first sheet row shown                   */
     char default_path[1024]; /* the shipped default design's path       */
     ui_picker picker;
+    char log[UI_LOG_MAX][UI_LOG_LEN]; /* every message of the session     */
+    size_t log_n;            /* entries in log (a ring once full)        */
+    size_t log_total;        /* messages ever logged                     */
+    size_t log_top;          /* MODE_LOG: first line shown               */
+    diag_warnings logged;    /* the warnings last put in the log          */
+    char recovery_file[1024];/* the recovery notice's file (o offers it)  */
+    int zoom;                /* plots' time axis: the current design only */
+    int cursor_on;           /* the plots' read-out cursor is shown       */
+    double cursor_t;         /* its time, s                              */
 } ui_app;
+
+/* The I-th oldest message kept in the log. */
+const char *ui_log_entry(const ui_app *app, size_t i);
+
+/* Log the current warnings that were not in the previous batch. */
+void ui_log_new_warnings(ui_app *app);
 
 /* Key handlers: one table drives dispatch and the help screen. */
 typedef unsigned (*ui_key_fn)(ui_app *app, int key);
@@ -92,6 +112,7 @@ unsigned ui_dispatch(ui_app *app, int key);
 unsigned ui_line_key(ui_app *app, int key);
 unsigned ui_confirm_key(ui_app *app, int key);
 unsigned ui_picker_key(ui_app *app, int key);
+unsigned ui_log_key(ui_app *app, int key);
 void ui_picker_close(ui_app *app);
 
 void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)

@@ -426,6 +426,8 @@ static int beats(const render *r, size_t i, long j)
 static size_t family_index(const render *r, size_t i)
 {
     size_t k = 0;
+    if (r->spec->slots && r->spec->slots[i] >= 0)
+        return (size_t)r->spec->slots[i];
     for (size_t j = 0; j < i; j++)
         if (!r->s[j].current)
             k++;
@@ -765,6 +767,19 @@ static void draw_series(render *r)
     }
 }
 
+/* A vertical line at X across the data area: dotted (every other row) or
+ * solid. */
+static void draw_vline(render *r, double x, const char *glyph, int dotted, plot_role role)
+{
+    double eps = (r->ax.hi - r->ax.lo) * 1e-9;
+    if (!isfinite(x) || x < r->ax.lo - eps || x > r->ax.hi + eps)
+        return;
+    int col = col_of_x(r, x);
+    for (int y = 0; y < r->data_h; y++)
+        if (!dotted || y % 2 == 1)
+            put_cell(r->g, col, r->data_y + y, glyph, role);
+}
+
 static int is_series_role(plot_role role)
 {
     return role == PLOT_ROLE_CURRENT ||
@@ -919,7 +934,35 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
     /* Columns: y labels depend on data_h only; x ticks on data_w. */
     /* ticks at least two rows apart, but 3 allowed (-d, 0, d need them) */
     int max_y = (data_h - 1) / 2 + 1;
-    make_axis(&r.ay, ylo, yhi, spec->auto_y, max_y < 3 ? 3 : max_y);
+    if (max_y < 3)
+        max_y = 3;
+    if (spec->auto_y) {
+        /* of the tick counts allowed, the one that leaves the fewest rows
+         * above the top tick (ties: more ticks) */
+        int best = max_y, best_left = data_h;
+        for (int m = max_y; m >= 2; m--) {
+            make_axis(&r.ay, ylo, yhi, 1, m);
+            if (r.ay.n < 2)
+                continue;
+            int k = (data_h - 1) / (r.ay.n - 1);
+            int left = k >= 1 ? (data_h - 1) - k * (r.ay.n - 1) : data_h;
+            if (left < best_left) {
+                best_left = left;
+                best = m;
+            }
+        }
+        max_y = best;
+    }
+    make_axis(&r.ay, ylo, yhi, spec->auto_y, max_y);
+    if (spec->auto_y && r.ay.n >= 2) {
+        /* ticks a whole number K of rows apart: each lands on its own row,
+         * the rows between them evenly; the range runs to the top row */
+        int k = (data_h - 1) / (r.ay.n - 1);
+        if (k >= 1) {
+            double step = (r.ay.tick[r.ay.n - 1] - r.ay.tick[0]) / (r.ay.n - 1);
+            r.ay.hi = r.ay.lo + (double)(r.hs - 1) * step / ((double)k * r.sub_h);
+        }
+    }
     int label_w = r.ay.label_w;
     if (spec->y_label_width > label_w)
         label_w = spec->y_label_width;
@@ -971,8 +1014,12 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
         put_text(g, x, r.data_y + data_h + 1 + xl, x0 + w - x, spec->x_title, PLOT_ROLE_TITLE);
     }
     draw_ref_line(&r, 0);
+    if (spec->has_mark)
+        draw_vline(&r, spec->mark_x, r.braille ? "\xe2\x94\x8a" : ":", 1, PLOT_ROLE_MARK); /* ┊ */
     draw_series(&r);
     draw_ref_line(&r, 1);
+    if (spec->has_cursor)
+        draw_vline(&r, spec->cursor_x, r.braille ? "\xe2\x94\x83" : "|", 0, PLOT_ROLE_CURSOR); /* ┃ */
 
     free(r.bits);
     free(r.owner);

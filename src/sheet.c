@@ -1,10 +1,13 @@
 /* sheet: the screen's state without drawing (see include/sheet.h). */
 #include "sheet.h"
 
+#include <ctype.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "report.h"
 #include "units.h"
 
 static void build_rows(sheet *s)
@@ -66,7 +69,25 @@ void sheet_free(sheet *s)
     free(s->undo);
     free(s->redo);
     free(s->saved);
-    s->undo = s->redo = s->saved = NULL;
+    s->undo = s->redo = NULL;
+    s->saved = NULL;
+}
+
+static sheet_state state_of(const sheet *s)
+{
+    sheet_state st;
+    st.d = s->d;
+    memcpy(st.family, s->family, sizeof st.family);
+    st.nfamily = s->nfamily;
+    return st;
+}
+
+static void restore(sheet *s, const sheet_state *st)
+{
+    s->d = st->d;
+    memcpy(s->family, st->family, sizeof s->family);
+    s->nfamily = st->nfamily;
+    update_modified(s);
 }
 
 /* Record the present state before a change. */
@@ -76,7 +97,7 @@ static void push_undo(sheet *s)
         memmove(s->undo, s->undo + 1, (SHEET_UNDO - 1) * sizeof *s->undo);
         s->undo_len--;
     }
-    s->undo[s->undo_len++] = s->d;
+    s->undo[s->undo_len++] = state_of(s);
     s->redo_len = 0;
 }
 
@@ -84,9 +105,8 @@ int sheet_undo(sheet *s)
 {
     if (s->undo_len == 0)
         return 0;
-    s->redo[s->redo_len++] = s->d;
-    s->d = s->undo[--s->undo_len];
-    update_modified(s);
+    s->redo[s->redo_len++] = state_of(s);
+    restore(s, &s->undo[--s->undo_len]);
     return 1;
 }
 
@@ -94,9 +114,8 @@ int sheet_redo(sheet *s)
 {
     if (s->redo_len == 0)
         return 0;
-    s->undo[s->undo_len++] = s->d;
-    s->d = s->redo[--s->redo_len];
-    update_modified(s);
+    s->undo[s->undo_len++] = state_of(s);
+    restore(s, &s->redo[--s->redo_len]);
     return 1;
 }
 
@@ -144,13 +163,18 @@ settings_id sheet_current(const sheet *s)
     return (settings_id)s->rows[s->cursor].id;
 }
 
+int sheet_on_setting(const sheet *s)
+{
+    return s->rows[s->cursor].kind == ROW_SETTING;
+}
+
 void sheet_move(sheet *s, int delta)
 {
     int step = delta > 0 ? 1 : -1;
     size_t c = s->cursor;
     for (int moved = 0; moved != delta;) {
         long next = (long)c + step;
-        while (next >= 0 && next < (long)s->nrows && s->rows[next].kind != ROW_SETTING)
+        while (next >= 0 && next < (long)s->nrows && s->rows[next].kind == ROW_GROUP)
             next += step;
         if (next < 0 || next >= (long)s->nrows)
             break;
@@ -189,6 +213,45 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e)
     return commit(s, &next, e);
 }
 
+/* Which side of the gearhead ID lives on: 1 motor side, 0 output side. */
+static int motor_side(settings_id id)
+{
+    return strcmp(settings_table[id].group, "motor") == 0;
+}
+
+/* How a quantity of dimension DIM scales from the output side to the motor
+ * side: inertia and viscous friction by 1/n^2, torque by 1/n. */
+static double reflect(const sheet *s, units_dim dim, int from_motor, int to_motor)
+{
+    double n = design_get(&s->d, S_GEAR_N);
+    if (from_motor == to_motor || !(n > 0))
+        return 1.0;
+    double f = dim == DIM_INERTIA || dim == DIM_VISCOUS ? n * n : dim == DIM_TORQUE ? n : 1.0;
+    return to_motor ? 1.0 / f : f;
+}
+
+/* The size of a step from 0 for ID: 1 % of the largest related value, or 0
+ * when there is none. */
+static double step_from_zero(const sheet *s, settings_id id)
+{
+    const settings_info *in = &settings_table[id];
+    double big = 0.0;
+    if (in->dim == DIM_NONE)
+        return 0.01; /* a ratio or efficiency: 0.01 */
+    for (int j = 0; j < S_COUNT; j++) {
+        const settings_info *o = &settings_table[j];
+        if (j == (int)id || o->type != SET_REAL || o->dim != in->dim)
+            continue;
+        double v = fabs(design_get(&s->d, (settings_id)j));
+        if (!isfinite(v) || v == 0.0)
+            continue;
+        v *= reflect(s, in->dim, motor_side((settings_id)j), motor_side(id));
+        if (v > big)
+            big = v;
+    }
+    return 0.01 * big;
+}
+
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
 {
     const settings_info *in = &settings_table[id];
@@ -219,15 +282,19 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
     } else if (in->type == SET_COUNT) {
         double step = fmax(1.0, round(fabs(v) * 0.01));
         nv = v + steps * step;
-    } else if (v != 0.0) {
-        nv = v * pow(1.01, steps);
     } else {
-        double unit = 1.0;
-        char u[64], err[128];
-        snprintf(u, sizeof u, "1 %s", in->display_unit);
-        if (in->display_unit[0] && units_parse(u, in->dim, &unit, err, sizeof err) != 0)
-            unit = 1.0;
-        nv = steps * 0.1 * unit;
+        double step0 = step_from_zero(s, id);
+        if (v == 0.0) {
+            if (!(step0 > 0))
+                return diag_fail(e, DS_ERR_INPUT, "%s.%s is 0 and nothing related sizes a step: "
+                                 "press Enter to type a value", in->group, in->name);
+            nv = steps * step0;
+        } else {
+            nv = v * pow(1.01, steps);
+            /* down past the step from zero: zero (where the range has it) */
+            if (steps < 0 && fabs(nv) < step0 * (1 - 1e-12) && in->min <= 0.0 && !(in->flags & SETF_MIN_OPEN))
+                nv = 0.0;
+        }
     }
     if (in->type == SET_COUNT)
         nv = round(nv);
@@ -236,6 +303,13 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
         nv = in->max;
     if (nv < in->min || ((in->flags & SETF_MIN_OPEN) && nv <= in->min))
         nv = (in->flags & SETF_MIN_OPEN) ? v : in->min;
+    if (nv == v) {
+        char shown[64];
+        design_format_value(&s->d, id, shown, sizeof shown);
+        return diag_fail(e, DS_ERR_INPUT, "%s.%s is at its %s value (%s%s%s)", in->group, in->name,
+                         steps < 0 ? "lowest" : "highest", shown, in->display_unit[0] ? " " : "",
+                         in->display_unit);
+    }
     /* SI with a unit-free marker: design_set_text, not the sheet's rule */
     snprintf(text, sizeof text, "%.17g", nv);
     design next = s->d;
@@ -245,15 +319,35 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
     return commit(s, &next, e);
 }
 
+/* A token of a family list that is a unit, not a number: "ohm", "kohm". */
+static int is_unit_word(const char *t)
+{
+    return !(isdigit((unsigned char)t[0]) || ((t[0] == '-' || t[0] == '+' || t[0] == '.') &&
+                                               (isdigit((unsigned char)t[1]) || t[1] == '.')));
+}
+
 ds_status sheet_set_family(sheet *s, const char *list, diag *e)
 {
     double v[SHEET_MAX_FAMILY];
     size_t n = 0;
-    char buf[512];
+    char buf[512], items[SHEET_MAX_FAMILY + 1][128];
+    size_t nitems = 0;
     snprintf(buf, sizeof buf, "%s", list);
+    /* split at commas and blanks; a unit word joins the number before it */
     char *save = NULL;
-    for (char *tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+    for (char *tok = strtok_r(buf, ", \t", &save); tok; tok = strtok_r(NULL, ", \t", &save)) {
+        if (is_unit_word(tok) && nitems > 0) {
+            size_t l = strlen(items[nitems - 1]);
+            snprintf(items[nitems - 1] + l, sizeof items[0] - l, " %.60s", tok);
+            continue;
+        }
+        if (nitems == SHEET_MAX_FAMILY + 1)
+            return diag_fail(e, DS_ERR_INPUT, "family: at most %d values", SHEET_MAX_FAMILY);
+        snprintf(items[nitems++], sizeof items[0], "%.100s", tok);
+    }
+    for (size_t i = 0; i < nitems; i++) {
         char err[256];
+        const char *tok = items[i];
         if (n == SHEET_MAX_FAMILY)
             return diag_fail(e, DS_ERR_INPUT, "family: at most %d values", SHEET_MAX_FAMILY);
         if (units_parse(tok, DIM_RESISTANCE, &v[n], err, sizeof err) != 0)
@@ -266,6 +360,9 @@ ds_status sheet_set_family(sheet *s, const char *list, diag *e)
         if (!dup)
             n++;
     }
+    if (n == s->nfamily && memcmp(v, s->family, n * sizeof *v) == 0)
+        return DS_OK;
+    push_undo(s);
     memcpy(s->family, v, n * sizeof *v);
     s->nfamily = n;
     return DS_OK;
@@ -279,6 +376,68 @@ void sheet_format_family(const sheet *s, char *buf, size_t len)
         used += (size_t)snprintf(buf + used, len - used, "%s%g", k ? "," : "", s->family[k]);
 }
 
+/* Whether warning M names KEY ("motor.torque_constant") as a whole word. */
+static int names_key(const char *m, const char *key)
+{
+    size_t n = strlen(key);
+    for (const char *p = strstr(m, key); p; p = strstr(p + 1, key)) {
+        char after = p[n];
+        char before = p > m ? p[-1] : ' ';
+        if (!(isalnum((unsigned char)after) || after == '_') &&
+            !(isalnum((unsigned char)before) || before == '_' || before == '.'))
+            return 1;
+    }
+    return 0;
+}
+
+static void mark_setting(sheet *s, settings_id id)
+{
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_SETTING && s->rows[r].id == (int)id)
+            s->warned[r] = 1;
+}
+
+static void mark_result(sheet *s, sheet_row_kind kind, int id)
+{
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == kind && s->rows[r].id == id)
+            s->warned[r] = 1;
+}
+
+/* After the runs: the current run's warnings (as batch mode prints them)
+ * after the design's, and the rows they are about. */
+static ds_status rerun_finish(sheet *s, diag *e)
+{
+    (void)e;
+    s->warnings.n = s->n_design_warnings;
+    if (s->ncases > 0 && s->cases[0].status == DS_OK) {
+        const model_result *r = &s->cases[0].result;
+        report_run_warnings(r, &s->warnings);
+    }
+    memset(s->warned, 0, sizeof s->warned);
+    for (size_t k = 0; k < s->warnings.n; k++) {
+        const char *m = s->warnings.msg[k];
+        char key[96];
+        for (int i = 0; i < S_COUNT; i++) {
+            snprintf(key, sizeof key, "%s.%s", settings_table[i].group, settings_table[i].name);
+            if (names_key(m, key))
+                mark_setting(s, (settings_id)i);
+        }
+        if (k >= s->n_design_warnings) {
+            if (strstr(m, "energy balance")) {
+                mark_setting(s, S_MOTOR_KE);
+                mark_setting(s, S_MOTOR_KT);
+                mark_result(s, ROW_RESULT, RES_EEXT);
+            } else {
+                mark_result(s, ROW_RESULT, RES_OUTCOME);
+            }
+        }
+        if (strstr(m, "spring torque at the latch"))
+            mark_setting(s, S_SPRING_K);
+    }
+    return DS_OK;
+}
+
 ds_status sheet_rerun(sheet *s, diag *e)
 {
     model_params p;
@@ -289,13 +448,20 @@ ds_status sheet_rerun(sheet *s, diag *e)
     model_derive(&p, &s->derived);
     s->used = p.used;
     s->warnings.n = 0;
+    s->warnings.dropped = 0;
     design_physics_warnings(&s->d, &s->warnings);
+    s->n_design_warnings = s->warnings.n;
     s->cases[0].r_ext = r_ext;
+    s->case_slot[0] = -1;
     s->ncases = 1;
     for (size_t k = 0; k < s->nfamily; k++)
-        if (s->family[k] != r_ext) /* the current design is drawn already */
+        if (s->family[k] != r_ext) { /* the current design is drawn already */
+            s->case_slot[s->ncases] = (int)k;
             s->cases[s->ncases++].r_ext = s->family[k];
+        }
     st = model_run_cases(&s->d, s->cases, s->ncases, s->dt, e);
+    if (st == DS_OK)
+        st = rerun_finish(s, e);
     if (st != DS_OK)
         return st;
     /* sample finely enough for the plot's resolution next time: about
@@ -308,15 +474,12 @@ ds_status sheet_rerun(sheet *s, diag *e)
     if (want < 1e-4) want = 1e-4;
     if (want < s->dt * 0.5 || want > s->dt * 2) {
         s->dt = want;
-        return model_run_cases(&s->d, s->cases, s->ncases, s->dt, e);
+        st = model_run_cases(&s->d, s->cases, s->ncases, s->dt, e);
+        if (st == DS_OK)
+            st = rerun_finish(s, e);
+        return st;
     }
     return DS_OK;
-}
-
-static void fmt(char *buf, size_t len, const char *f, double v)
-{
-    if (buf)
-        snprintf(buf, len, f, v);
 }
 
 static void put(char *buf, size_t len, const char *text)
@@ -325,64 +488,340 @@ static void put(char *buf, size_t len, const char *text)
         snprintf(buf, len, "%s", text);
 }
 
+/* "1.5e-05" -> "1.5e-5", "2e+06" -> "2e6": the exponent without padding. */
+static void compact_exponent(char *t)
+{
+    char *e = strchr(t, 'e');
+    if (!e)
+        return;
+    char *p = e + 1, *q = e + 1;
+    if (*p == '+')
+        p++;
+    else if (*p == '-')
+        *q++ = *p++;
+    while (*p == '0' && p[1])
+        p++;
+    memmove(q, p, strlen(p) + 1);
+}
+
+void sheet_format_number(double v, int width, char *buf, size_t len)
+{
+    if (!buf || !len)
+        return;
+    if (!isfinite(v)) {
+        snprintf(buf, len, "-");
+        return;
+    }
+    for (int digits = SHEET_DIGITS; digits >= 1; digits--) {
+        snprintf(buf, len, "%.*g", digits, v + 0.0);
+        compact_exponent(buf);
+        if (width <= 0 || (int)strlen(buf) <= width)
+            return;
+    }
+}
+
+/* The shortest decimal text of V that reads back to V exactly. */
+static void shortest(double v, char *buf, size_t len)
+{
+    int p0 = fabs(v) >= 1 && fabs(v) < 1e17 ? (int)floor(log10(fabs(v))) + 1 : 1;
+    for (int p = p0; p <= 17; p++) {
+        snprintf(buf, len, "%.*g", p, v + 0.0);
+        if (strtod(buf, NULL) == v)
+            break;
+    }
+    compact_exponent(buf);
+}
+
+/* SI per display unit of setting ID (1 without one). */
+static double display_factor(settings_id id)
+{
+    const settings_info *in = &settings_table[id];
+    double f = 1.0;
+    char one[64], err[256];
+    if (!in->display_unit[0])
+        return 1.0;
+    snprintf(one, sizeof one, "1 %s", in->display_unit);
+    if (units_parse(one, in->dim, &f, err, sizeof err) != 0)
+        return 1.0;
+    return f;
+}
+
+int sheet_underdamped(const sheet *s, double *period, double *decay_time)
+{
+    const model_derived *d = &s->derived;
+    double k = design_get(&s->d, S_SPRING_K);
+    if (!(d->zeta < 1.0) || !(d->J_tot > 0) || !(k > 0))
+        return 0;
+    double wn = sqrt(k / d->J_tot);
+    double wd = wn * sqrt(1.0 - d->zeta * d->zeta);
+    if (period)
+        *period = 2.0 * UNITS_PI / wd;
+    if (decay_time) /* the envelope exp(-t / tau), tau = 2 J / c */
+        *decay_time = d->c_tot > 0 ? 2.0 * d->J_tot / d->c_tot : INFINITY;
+    return 1;
+}
+
+/* A row's number in the unit its row shows; 0 when it has none (text, or
+ * not given). */
+static int row_number(const sheet *s, const sheet_row *row, double *v)
+{
+    const model_derived *d = &s->derived;
+    const model_case *c = &s->cases[0];
+    const model_result *r = &c->result;
+    int ok = s->ncases > 0 && c->status == DS_OK;
+    double per = NAN, decay = NAN;
+    int under = sheet_underdamped(s, &per, &decay);
+    *v = NAN;
+    switch (row->kind) {
+    case ROW_GROUP:
+        return 0;
+    case ROW_SETTING: {
+        const settings_info *in = &settings_table[row->id];
+        if (in->type != SET_REAL && in->type != SET_COUNT)
+            return 0;
+        *v = design_get(&s->d, (settings_id)row->id);
+        if (in->type == SET_REAL)
+            *v /= display_factor((settings_id)row->id);
+        return isfinite(*v);
+    }
+    case ROW_DERIVED:
+        switch (row->id) {
+        case DER_RTOT: *v = d->R_tot; break;
+        case DER_JTOT: *v = d->J_tot; break;
+        case DER_FTOT: *v = d->F_tot; break;
+        case DER_CMOTOR: *v = d->c_motor; break;
+        case DER_TAU_E: *v = d->tau_e * 1e6; break;
+        case DER_TAU_FAST: *v = under ? per : d->tau_mech_fast; break;
+        case DER_TAU_SLOW: *v = under ? decay : d->tau_mech_slow; break;
+        case DER_ZETA: *v = d->zeta; break;
+        default: return 0;
+        }
+        return isfinite(*v);
+    case ROW_RESULT:
+        if (!ok)
+            return 0;
+        switch (row->id) {
+        case RES_TIME: *v = r->deployed ? r->deploy_time : NAN; break;
+        case RES_LATCH: *v = r->deployed ? r->latch_speed / UNITS_DEG : NAN; break;
+        case RES_PEAK: *v = r->peak_speed / UNITS_DEG; break;
+        case RES_CURRENT: *v = r->peak_current; break;
+        case RES_KE: *v = r->deployed ? r->latch_ke : NAN; break;
+        case RES_EEXT: *v = r->e_external; break;
+        default: return 0;
+        }
+        return isfinite(*v);
+    }
+    return 0;
+}
+
+static const char *row_label(const sheet *s, const sheet_row *row, const char **unit)
+{
+    int under = sheet_underdamped(s, NULL, NULL);
+    *unit = "";
+    switch (row->kind) {
+    case ROW_GROUP:
+        return row->title;
+    case ROW_SETTING:
+        if (settings_table[row->id].type == SET_REAL)
+            *unit = settings_table[row->id].display_unit;
+        return settings_table[row->id].name;
+    case ROW_DERIVED:
+        switch (row->id) {
+        case DER_RTOT: *unit = "ohm"; return "R_tot";
+        case DER_JTOT: *unit = "kg m^2"; return "J_tot";
+        case DER_FTOT: *unit = "N m s/rad"; return "F_tot";
+        case DER_CMOTOR: *unit = "N m s/rad"; return "motor damping c";
+        case DER_TAU_E: *unit = "us"; return "tau_e = L/R_tot";
+        case DER_TAU_FAST: *unit = "s"; return under ? "period (underdamped)" : "tau_mech fast";
+        case DER_TAU_SLOW: *unit = "s"; return under ? "decay time 2J/c" : "tau_mech slow";
+        case DER_ZETA:
+            return s->derived.zeta < 1.0 ? "zeta (underdamped)" : s->derived.zeta > 1.0 ? "zeta (overdamped)"
+                                                                                  : "zeta (critical)";
+        case DER_MODEL: return "model in use";
+        default: return "";
+        }
+    case ROW_RESULT:
+        switch (row->id) {
+        case RES_OUTCOME: return "outcome";
+        case RES_TIME: *unit = "s"; return "deployment time";
+        case RES_LATCH: *unit = "deg/s"; return "latch speed";
+        case RES_PEAK: *unit = "deg/s"; return "peak speed";
+        case RES_CURRENT: *unit = "A"; return "peak current";
+        case RES_KE: *unit = "J"; return "latch kinetic energy";
+        case RES_EEXT: *unit = "J"; return "energy into R_ext";
+        default: return "";
+        }
+    }
+    return "";
+}
+
+/* The row's value as text (numbers with at most WIDTH cells, 0: any). */
+static void row_value(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen)
+{
+    double v;
+    const model_case *c = &s->cases[0];
+    const model_result *r = &c->result;
+    if (!value)
+        return;
+    value[0] = '\0';
+    if (row->kind == ROW_GROUP)
+        return;
+    if (row_number(s, row, &v)) {
+        if (row->kind == ROW_SETTING && settings_table[row->id].type == SET_COUNT)
+            snprintf(value, vlen, "%.0f", v);
+        else
+            sheet_format_number(v, width, value, vlen);
+        return;
+    }
+    if (row->kind == ROW_SETTING) {
+        const settings_info *in = &settings_table[row->id];
+        if (in->type == SET_TEXT || in->type == SET_CHOICE)
+            snprintf(value, vlen, "%s", s->d.text[row->id]);
+        else
+            put(value, vlen, "-"); /* a datasheet figure not given */
+        return;
+    }
+    if (row->kind == ROW_DERIVED) {
+        put(value, vlen, row->id == DER_MODEL ? model_kind_name(s->used) : "-");
+        return;
+    }
+    int ok = s->ncases > 0 && c->status == DS_OK;
+    if (row->id == RES_OUTCOME) {
+        if (!ok)
+            put(value, vlen, "solver failed");
+        else if (r->deployed)
+            put(value, vlen, model_outcome_name(r->outcome));
+        else {
+            char a[32];
+            sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
+            snprintf(value, vlen, "%s at %s deg", model_outcome_name(r->outcome), a);
+        }
+        return;
+    }
+    put(value, vlen, "-");
+}
+
 void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t llen,
                     char *value, size_t vlen, char *unit, size_t ulen)
 {
-    put(label, llen, "");
-    put(value, vlen, "");
-    put(unit, ulen, "");
-    switch (row->kind) {
-    case ROW_GROUP:
-        put(label, llen, row->title);
+    const char *u;
+    put(label, llen, row_label(s, row, &u));
+    put(unit, ulen, u);
+    row_value(s, row, 0, value, vlen);
+}
+
+void sheet_row_value_fit(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen)
+{
+    row_value(s, row, width, value, vlen);
+    if (width > 0 && vlen > (size_t)width + 1 && strlen(value) > (size_t)width) {
+        value[width - 1] = '~';
+        value[width] = '\0';
+    }
+}
+
+static const char *derived_formula(int id)
+{
+    switch (id) {
+    case DER_RTOT: return "R + R_ext";
+    case DER_JTOT: return "J_panel + J_gear + n^2 J_rotor / eta_b";
+    case DER_FTOT: return "F_hinge + F_gear + n^2 F_rotor / eta_b";
+    case DER_CMOTOR: return "n^2 k_t k_e / (eta_b R_tot)";
+    case DER_TAU_E: return "L / R_tot";
+    case DER_TAU_FAST: return "of J_tot s^2 + c s + k_s (underdamped: 2 pi / omega_d)";
+    case DER_TAU_SLOW: return "of J_tot s^2 + c s + k_s (underdamped: envelope 2 J_tot / c)";
+    case DER_ZETA: return "c / (2 sqrt(k_s J_tot)), c = F_tot + motor damping";
+    case DER_MODEL: return "simulation.model; auto: reduced when tau_e < 1e-3 tau_mech";
+    default: return "";
+    }
+}
+
+void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len)
+{
+    const char *unit;
+    const char *label = row_label(s, row, &unit);
+    char val[64] = "", si[64] = "";
+    double v;
+    buf[0] = '\0';
+    if (row->kind == ROW_GROUP)
         return;
-    case ROW_SETTING: {
-        const settings_info *in = &settings_table[row->id];
-        put(label, llen, in->name);
-        if (value) {
-            design_format_value(&s->d, (settings_id)row->id, value, vlen);
-            if (in->type == SET_REAL && !isfinite(design_get(&s->d, (settings_id)row->id)))
-                put(value, vlen, "-"); /* a datasheet figure not given */
+    if (row->kind == ROW_SETTING && settings_table[row->id].type == SET_REAL && row_number(s, row, &v)) {
+        /* the shortest text that, typed with its unit, gives the value */
+        settings_id id = (settings_id)row->id;
+        double x = design_get(&s->d, id), back;
+        char t[96], err[256];
+        int p0 = fabs(v) >= 1 ? (int)floor(log10(fabs(v))) + 1 : 1; /* no "1.8e+02" */
+        for (int p = p0 < 17 ? p0 : 17; p <= 17; p++) {
+            snprintf(val, sizeof val, "%.*g", p, v);
+            snprintf(t, sizeof t, "%s %s", val, settings_table[id].display_unit);
+            if (units_parse(t, settings_table[id].dim, &back, err, sizeof err) == 0 && back == x)
+                break;
         }
-        if (in->type == SET_REAL)
-            put(unit, ulen, in->display_unit);
-        return;
+        compact_exponent(val);
+    } else if (row_number(s, row, &v)) {
+        shortest(v, val, sizeof val);
+    } else {
+        row_value(s, row, 0, val, sizeof val);
+        unit = "";
     }
-    case ROW_DERIVED: {
-        const model_derived *d = &s->derived;
-        switch (row->id) {
-        case DER_RTOT: put(label, llen, "R_tot"); fmt(value, vlen, "%.6g", d->R_tot); put(unit, ulen, "ohm"); break;
-        case DER_JTOT: put(label, llen, "J_tot"); fmt(value, vlen, "%.6g", d->J_tot); put(unit, ulen, "kg m^2"); break;
-        case DER_FTOT: put(label, llen, "F_tot"); fmt(value, vlen, "%.6g", d->F_tot); put(unit, ulen, "N m s/rad"); break;
-        case DER_CMOTOR: put(label, llen, "motor damping c"); fmt(value, vlen, "%.6g", d->c_motor); put(unit, ulen, "N m s/rad"); break;
-        case DER_TAU_E: put(label, llen, "tau_e = L/R_tot"); fmt(value, vlen, "%.4g", d->tau_e * 1e6); put(unit, ulen, "us"); break;
-        case DER_TAU_FAST: put(label, llen, "tau_mech fast"); fmt(value, vlen, "%.4g", d->tau_mech_fast); put(unit, ulen, "s"); break;
-        case DER_TAU_SLOW: put(label, llen, "tau_mech slow"); fmt(value, vlen, "%.4g", d->tau_mech_slow); put(unit, ulen, "s"); break;
-        case DER_ZETA: put(label, llen, "damping ratio"); fmt(value, vlen, "%.4g", d->zeta); break;
-        case DER_MODEL: put(label, llen, "model in use"); put(value, vlen, model_kind_name(s->used)); break;
-        default: break;
+    const char *sp = unit[0] ? " " : "";
+    if (row->kind == ROW_SETTING) {
+        settings_id id = (settings_id)row->id;
+        const settings_info *in = &settings_table[id];
+        char how[240], src[400];
+        double x = design_get(&s->d, id);
+        if (in->type == SET_REAL && isfinite(x) && display_factor(id) != 1.0) {
+            char t[48];
+            shortest(x, t, sizeof t);
+            snprintf(si, sizeof si, " = %s %s", t, units_si_name(in->dim));
         }
+        if (design_derivation(&s->d, id, how, sizeof how))
+            snprintf(src, sizeof src, "derived %s", how);
+        else if (!s->d.given[id])
+            snprintf(src, sizeof src, (in->flags & SETF_DEFAULT_FROM) ? "default: follows %s" : "default%s",
+                     (in->flags & SETF_DEFAULT_FROM) ? settings_table[settings_default_from(id)].name : "");
+        else if (strcmp(s->d.origin[id], "the sheet") == 0 || strcmp(s->d.origin[id], "the picker") == 0)
+            snprintf(src, sizeof src, "%s", strcmp(s->d.origin[id], "the sheet") == 0 ? "typed" : "picked");
+        else if (strncmp(s->d.origin[id], "preset ", 7) == 0) {
+            /* "preset NAME (file:line)": the name is what matters */
+            snprintf(src, sizeof src, "%.300s", s->d.origin[id]);
+            char *paren = strstr(src, " (");
+            if (paren)
+                *paren = '\0';
+        } else
+            snprintf(src, sizeof src, "from %.300s", s->d.origin[id][0] ? s->d.origin[id] : "the file");
+        snprintf(buf, len, "%s.%s = %s%s%s%s  [%s]", in->group, in->name, val, sp, unit, si, src);
         return;
     }
-    case ROW_RESULT: {
-        const model_case *c = &s->cases[0];
-        const model_result *r = &c->result;
-        int ok = s->ncases > 0 && c->status == DS_OK;
-        switch (row->id) {
-        case RES_OUTCOME:
-            put(label, llen, "outcome");
-            if (!ok) put(value, vlen, "solver failed");
-            else if (r->deployed) put(value, vlen, "deployed");
-            else if (value) snprintf(value, vlen, "%s at %.4g deg", model_outcome_name(r->outcome), r->final_angle / UNITS_DEG);
-            break;
-        case RES_TIME: put(label, llen, "deployment time"); if (ok && r->deployed) fmt(value, vlen, "%.5g", r->deploy_time); else put(value, vlen, "-"); put(unit, ulen, "s"); break;
-        case RES_LATCH: put(label, llen, "latch speed"); if (ok && r->deployed) fmt(value, vlen, "%.5g", r->latch_speed / UNITS_DEG); else put(value, vlen, "-"); put(unit, ulen, "deg/s"); break;
-        case RES_PEAK: put(label, llen, "peak speed"); if (ok) fmt(value, vlen, "%.5g", r->peak_speed / UNITS_DEG); put(unit, ulen, "deg/s"); break;
-        case RES_CURRENT: put(label, llen, "peak current"); if (ok) fmt(value, vlen, "%.4g", r->peak_current); put(unit, ulen, "A"); break;
-        case RES_KE: put(label, llen, "latch kinetic energy"); if (ok) fmt(value, vlen, "%.4g", r->latch_ke * 1e3); put(unit, ulen, "mJ"); break;
-        case RES_EEXT: put(label, llen, "energy into R_ext"); if (ok) fmt(value, vlen, "%.4g", r->e_external); put(unit, ulen, "J"); break;
-        default: break;
+    if (row->kind == ROW_DERIVED) {
+        snprintf(buf, len, "%s = %s%s%s  [derived: %s]", label, val, sp, unit, derived_formula(row->id));
+        return;
+    }
+    char rx[32];
+    sheet_format_number(s->ncases ? s->cases[0].r_ext : NAN, 0, rx, sizeof rx);
+    snprintf(buf, len, "%s = %s%s%s  [result of the run at R_ext %s ohm]", label, val, sp, unit, rx);
+}
+
+double sheet_time_axis_end(const sheet *s, size_t ncases)
+{
+    double t_end = 0.0;
+    if (ncases > s->ncases)
+        ncases = s->ncases;
+    for (size_t k = 0; k < ncases; k++) {
+        const model_case *c = &s->cases[k];
+        const model_trace *tr = &c->trace;
+        if (c->status != DS_OK || tr->n == 0)
+            continue;
+        double t = c->result.final_time;
+        if (!c->result.deployed) {
+            /* at rest from the last sample that still moves */
+            double still = 1e-3 * fmax(c->result.peak_speed, 1e-12);
+            size_t i = tr->n - 1;
+            while (i > 0 && fabs(tr->omega[i]) <= still)
+                i--;
+            t = tr->t[i + 1 < tr->n ? i + 1 : i];
         }
-        return;
+        if (t > t_end)
+            t_end = t;
     }
-    }
+    return t_end > 0 ? t_end * 1.05 : 1.0;
 }

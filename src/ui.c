@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "plot.h"
+#include "textwrap.h"
 #include "units.h"
 
 #define MIN_W 60
@@ -26,7 +27,7 @@
 
 enum color_role {
     CR_NORMAL, CR_TITLE, CR_HEADING, CR_CURSOR, CR_DERIVED, CR_RESULT, CR_WARNING,
-    CR_ERROR, CR_AXIS, CR_TICK, CR_REFLINE, CR_LEGEND, CR_CURRENT, CR_SERIES0,
+    CR_ERROR, CR_AXIS, CR_TICK, CR_REFLINE, CR_LEGEND, CR_CURRENT, CR_MARK, CR_PCURSOR, CR_SERIES0,
     CR_COUNT = CR_SERIES0 + PLOT_FAMILY_GLYPHS
 };
 
@@ -51,6 +52,8 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_REFLINE] = { COLOR_RED, -1, A_NORMAL },
         [CR_LEGEND] = { -1, -1, A_NORMAL },
         [CR_CURRENT] = { COLOR_YELLOW, -1, A_BOLD },
+        [CR_MARK] = { COLOR_YELLOW, -1, A_NORMAL },
+        [CR_PCURSOR] = { COLOR_WHITE, -1, A_BOLD },
         [CR_SERIES0 + 0] = { COLOR_CYAN, -1, A_NORMAL },
         [CR_SERIES0 + 1] = { COLOR_MAGENTA, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { COLOR_GREEN, -1, A_NORMAL },
@@ -65,7 +68,7 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_TITLE] = { -1, -1, A_REVERSE },
         [CR_HEADING] = { -1, -1, A_BOLD },
         [CR_CURSOR] = { -1, -1, A_REVERSE },
-        [CR_DERIVED] = { -1, -1, A_NORMAL },
+        [CR_DERIVED] = { -1, -1, A_DIM },
         [CR_RESULT] = { -1, -1, A_BOLD },
         [CR_WARNING] = { -1, -1, A_BOLD },
         [CR_ERROR] = { -1, -1, A_BOLD | A_UNDERLINE },
@@ -74,6 +77,8 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_REFLINE] = { -1, -1, A_NORMAL },
         [CR_LEGEND] = { -1, -1, A_NORMAL },
         [CR_CURRENT] = { -1, -1, A_BOLD },
+        [CR_MARK] = { -1, -1, A_NORMAL },
+        [CR_PCURSOR] = { -1, -1, A_BOLD },
         [CR_SERIES0 + 0] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 1] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 3] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 4] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 5] = { -1, -1, A_NORMAL },
@@ -113,6 +118,8 @@ static enum color_role plot_color(plot_role r)
     case PLOT_ROLE_REFLINE: return CR_REFLINE;
     case PLOT_ROLE_LEGEND: return CR_LEGEND;
     case PLOT_ROLE_CURRENT: return CR_CURRENT;
+    case PLOT_ROLE_MARK: return CR_MARK;
+    case PLOT_ROLE_CURSOR: return CR_PCURSOR;
     default:
         if (r >= PLOT_ROLE_SERIES0 && r <= PLOT_ROLE_SERIES_LAST)
             return (enum color_role)(CR_SERIES0 + (r - PLOT_ROLE_SERIES0));
@@ -246,24 +253,91 @@ static void draw_title(ui_app *app, int w)
     attrset(A_NORMAL);
 }
 
+/* Draw TEXT wrapped at word boundaries into rows Y0.. of W cells from
+ * column X (the first line after PREFIX, the others indented to match);
+ * at most MAXROWS rows.  Returns the rows used. */
+static int put_wrapped(int y0, int x, int w, int maxrows, const char *prefix, const char *text)
+{
+    int pw = textwrap_cells(prefix, strlen(prefix));
+    int rows = 0;
+    size_t off = 0, next;
+    if (w - pw < 4)
+        pw = 0;
+    while (rows < maxrows && text[off]) {
+        size_t n = textwrap_line(text + off, w - pw, &next);
+        if (rows == 0 && pw)
+            mvaddstr(y0, x, prefix);
+        mvaddnstr(y0 + rows, x + pw, text + off, (int)n);
+        rows++;
+        if (!next)
+            break;
+        off += next;
+    }
+    return rows;
+}
+
+static int wrapped_rows(int w, const char *prefix, const char *text)
+{
+    int pw = textwrap_cells(prefix, strlen(prefix));
+    if (w - pw < 4)
+        pw = 0;
+    return textwrap_count(text, w - pw);
+}
+
+/* The sheet's width for a terminal W wide: room for labels, values and
+ * units, and more for long text values on a wide terminal. */
+static int sheet_width(const ui_app *app, int w)
+{
+    int label_w = 0;
+    for (size_t r = 0; r < app->sh.nrows; r++) {
+        char label[96];
+        sheet_row_text(&app->sh, &app->sh.rows[r], label, sizeof label, NULL, 0, NULL, 0);
+        int l = (int)strlen(label);
+        if (app->sh.rows[r].kind != ROW_GROUP && l > label_w)
+            label_w = l;
+    }
+    int full = 2 + label_w + 1 + 11 + 1 + 9;
+    int sw = w < 100 ? w * 57 / 100 : w * 40 / 100;
+    if (w >= 100 && sw < full)
+        sw = full;
+    if (sw > full + 40)
+        sw = full + 40;
+    if (sw < 30)
+        sw = 30;
+    return sw;
+}
+
 static void draw_sheet(ui_app *app, int y0, int h, int w)
 {
     sheet *s = &app->sh;
-    int unit_w = 9, value_w = 9;
-    int label_w = w - unit_w - value_w - 3;
+    int unit_w = 9, label_w = 0;
+    for (size_t r = 0; r < s->nrows; r++) {
+        char label[96];
+        sheet_row_text(s, &s->rows[r], label, sizeof label, NULL, 0, NULL, 0);
+        if (s->rows[r].kind != ROW_GROUP && (int)strlen(label) > label_w)
+            label_w = (int)strlen(label);
+    }
+    if (label_w > w - 2 - 8 - 1 - unit_w - 1)
+        label_w = w - 2 - 8 - 1 - unit_w - 1;
     if (label_w < 8) label_w = 8;
+    int vx = 2 + label_w + 1;
+    int value_w = w - vx - 1 - unit_w;
+    if (value_w > 14) { /* numbers need no more: give it to text values */
+        value_w = 14;
+    }
+    /* the lines below the rows: the warnings, wrapped in full */
+    int wlines = 0;
+    for (size_t k = 0; k < s->warnings.n; k++)
+        wlines += wrapped_rows(w, "! ", s->warnings.msg[k]);
+    size_t total = s->nrows + (size_t)wlines;
     /* keep the cursor visible, with a heading above it when possible */
     if (s->cursor < app->top + 1)
         app->top = s->cursor > 0 ? s->cursor - 1 : 0;
     if (s->cursor >= app->top + (size_t)h)
         app->top = s->cursor - (size_t)h + 1;
-    /* on the last value, show what lies below it: derived rows, results and
-     * warnings (as far as the cursor stays on screen) */
-    size_t last = s->nrows;
-    while (last > 0 && s->rows[last - 1].kind != ROW_SETTING)
-        last--;
-    if (last > 0 && s->cursor == last - 1) {
-        size_t total = s->nrows + 2 * s->warnings.n;
+    /* on the last row, show everything below it (the warnings), as far as
+     * the cursor stays on screen */
+    if (s->cursor == s->nrows - 1) {
         size_t want = total > (size_t)h ? total - (size_t)h : 0;
         if (want > s->cursor) want = s->cursor;
         if (want > app->top) app->top = want;
@@ -272,54 +346,70 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
     int row_y = y0;
     for (size_t r = app->top; r < s->nrows && row_y < y0 + h; r++, row_y++) {
         const sheet_row *row = &s->rows[r];
-        char label[96], value[128], unit[32];
-        sheet_row_text(s, row, label, sizeof label, value, sizeof value, unit, sizeof unit);
+        char label[96], value[160], unit[32];
+        sheet_row_text(s, row, label, sizeof label, NULL, 0, unit, sizeof unit);
         if (row->kind == ROW_GROUP) {
             attrset(role_attr(CR_HEADING));
             put_clipped(row_y, 0, w, label);
             attrset(A_NORMAL);
             continue;
         }
-        /* formulas, and values derived from datasheet figures, look alike */
+        int is_text = row->kind == ROW_SETTING && settings_table[row->id].type != SET_REAL &&
+                      settings_table[row->id].type != SET_COUNT;
+        if (row->kind == ROW_RESULT && row->id == RES_OUTCOME)
+            is_text = 1;
+        if (row->kind == ROW_DERIVED && row->id == DER_MODEL)
+            is_text = 1;
+        sheet_row_value_fit(s, row, is_text ? w - vx : value_w, value, sizeof value);
+        /* formulas, and values derived from datasheet figures, look alike:
+         * '=' in the margin (also without colour); '!' a warning's row */
         int derived = row->kind == ROW_DERIVED ||
                       (row->kind == ROW_SETTING && design_derivation(&s->d, (settings_id)row->id, NULL, 0));
         enum color_role cr = derived ? CR_DERIVED : row->kind == ROW_RESULT ? CR_RESULT : CR_NORMAL;
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
-        put_clipped(row_y, 1, label_w, label);
-        int vx = 1 + label_w + 1;
+        put_clipped(row_y, 2, label_w, label);
         if (is_cursor && app->mode == MODE_EDIT) {
             cursor_y = row_y;
             cursor_x = put_line(&app->line, row_y, vx, w - vx);
+        } else if (is_text) {
+            put_clipped(row_y, vx, w - vx, value);
         } else {
             int vl = (int)strlen(value);
-            if (row->kind == ROW_SETTING && settings_table[row->id].type == SET_TEXT) {
-                put_clipped(row_y, vx, value_w + 1 + unit_w, value);
-            } else {
-                put_clipped(row_y, vx + (vl < value_w ? value_w - vl : 0), value_w, value);
-                put_clipped(row_y, vx + value_w + 1, unit_w, unit);
-            }
+            put_clipped(row_y, vx + (vl < value_w ? value_w - vl : 0), value_w, value);
+            put_clipped(row_y, vx + value_w + 1, unit_w, unit);
+        }
+        if (s->warned[r]) {
+            attrset(role_attr(CR_WARNING));
+            mvaddstr(row_y, 0, G(app)->warn);
+        } else if (derived) {
+            mvaddstr(row_y, 0, "=");
         }
         attrset(A_NORMAL);
     }
-    /* the physics warnings stay visible under the results */
+    /* the warnings stay visible under the results, in full */
+    size_t skip = app->top > s->nrows ? app->top - s->nrows : 0;
     for (size_t k = 0; k < s->warnings.n && row_y < y0 + h; k++) {
-        const char *m = s->warnings.msg[k];
         attrset(role_attr(CR_WARNING));
-        size_t len = strlen(m);
-        size_t off = 0;
-        int first = 1;
-        while (off < len && row_y < y0 + h) {
-            int cw = w - 2;
-            char line[400];
-            snprintf(line, sizeof line, "%s%.*s", first ? G(app)->warn : " ", cw, m + off);
-            put_clipped(row_y++, 0, w, line);
-            off += (size_t)cw;
-            first = 0;
+        char prefix[8];
+        snprintf(prefix, sizeof prefix, "%s ", G(app)->warn);
+        int need = wrapped_rows(w, "! ", s->warnings.msg[k]);
+        if (skip >= (size_t)need) {
+            skip -= (size_t)need;
+            continue;
         }
+        row_y += put_wrapped(row_y, 0, w, y0 + h - row_y, prefix, s->warnings.msg[k]);
         attrset(A_NORMAL);
     }
+    attrset(A_NORMAL);
+    /* say when there is more above or below */
+    attrset(role_attr(CR_HEADING));
+    if (app->top > 0)
+        mvaddstr(y0, w - 6, app->utf8 ? " \xe2\x96\xb2more" : " ^more");
+    if (app->top + (size_t)h < total)
+        mvaddstr(y0 + h - 1, w - 6, app->utf8 ? " \xe2\x96\xbcmore" : " vmore");
+    attrset(A_NORMAL);
     if (cursor_y >= 0) {
         move(cursor_y, cursor_x);
         curs_set(1);
@@ -343,6 +433,33 @@ static void blit(const plot_grid *g, int y0, int x0)
 
 typedef enum { PLOT_THETA, PLOT_OMEGA, PLOT_CURRENT } plot_kind;
 
+/* The time axis the plots show: 0 .. shortly after the last run ends (the
+ * current design's only when zoomed). */
+static double plot_t_end(const ui_app *app)
+{
+    return sheet_time_axis_end(&app->sh, app->zoom ? 1 : app->sh.ncases);
+}
+
+/* The current design's state at time T, interpolated in its trace. */
+static int trace_at(const model_trace *tr, double t, double *th, double *om, double *cur)
+{
+    if (tr->n == 0)
+        return 0;
+    size_t i = 0;
+    while (i + 1 < tr->n && tr->t[i + 1] < t)
+        i++;
+    if (i + 1 >= tr->n || t <= tr->t[0]) {
+        size_t j = t <= tr->t[0] ? 0 : tr->n - 1;
+        *th = tr->theta[j], *om = tr->omega[j], *cur = tr->current[j];
+        return t <= tr->t[tr->n - 1] + 1e-12;
+    }
+    double f = (t - tr->t[i]) / (tr->t[i + 1] - tr->t[i]);
+    *th = tr->theta[i] + f * (tr->theta[i + 1] - tr->theta[i]);
+    *om = tr->omega[i] + f * (tr->omega[i + 1] - tr->omega[i]);
+    *cur = tr->current[i] + f * (tr->current[i + 1] - tr->current[i]);
+    return 1;
+}
+
 static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
 {
     sheet *s = &app->sh;
@@ -351,18 +468,31 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
     plot_grid g = { 0, 0, NULL };
     plot_series series[3][1 + SHEET_MAX_FAMILY];
     double *ybuf[3][1 + SHEET_MAX_FAMILY] = { { 0 } };
-    char labels[1 + SHEET_MAX_FAMILY][32];
+    char labels[1 + SHEET_MAX_FAMILY][48];
+    int slots[1 + SHEET_MAX_FAMILY];
+    double t_end = plot_t_end(app);
     if (w < PLOT_MIN_W || h < PLOT_MIN_H * nplots)
         nplots = 2;
     if (plot_grid_init(&g, w, h) != PLOT_OK)
         return;
-    /* each plot's series, in display units, once for both passes */
-    for (size_t k = 0; k < n; k++)
-        snprintf(labels[k], sizeof labels[k], "%g %s", s->cases[k].r_ext, G(app)->ohm);
+    /* each plot's series, in display units, once for both passes; up to
+     * the end of the time axis (so that the y range fits what is shown) */
+    for (size_t k = 0; k < n; k++) {
+        char r[32];
+        sheet_format_number(s->cases[k].r_ext, 0, r, sizeof r);
+        snprintf(labels[k], sizeof labels[k], "%s %s", r, G(app)->ohm);
+        slots[k] = s->case_slot[k];
+    }
     for (int pk = 0; pk < nplots; pk++) {
         for (size_t k = 0; k < n; k++) {
             const model_case *c = &s->cases[k];
             size_t m = c->status == DS_OK ? c->trace.n : 0;
+            size_t shown = 0;
+            while (shown < m && c->trace.t[shown] <= t_end)
+                shown++;
+            if (shown < m)
+                shown++; /* one more: the line runs to the edge */
+            m = shown;
             const double *src = pk == PLOT_THETA ? c->trace.theta
                               : pk == PLOT_OMEGA ? c->trace.omega : c->trace.current;
             double scale = pk == PLOT_CURRENT ? 1.0 : 1.0 / UNITS_DEG;
@@ -373,6 +503,8 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
             series[pk][k] = (plot_series){ m ? c->trace.t : NULL, ybuf[pk][k], m, labels[k], k == 0 };
         }
     }
+    const model_result *r0 = &s->cases[0].result;
+    int latched = n > 0 && s->cases[0].status == DS_OK && r0->deployed;
     /* render twice: the second pass aligns the stacked plots' data areas */
     int label_w = 0;
     for (int pass = 0; pass < 2; pass++) {
@@ -381,7 +513,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
             plot_spec sp = plot_spec_default();
             char yt[48], ref[48];
             if (pk == PLOT_THETA) {
-                snprintf(yt, sizeof yt, "theta [%s]", G(app)->deg);
+                snprintf(yt, sizeof yt, "theta [%s]%s", G(app)->deg, app->zoom ? "  (zoom: z)" : "");
                 sp.has_ref = 1;
                 sp.ref_y = design_get(&s->d, S_DEPLOY_LATCH) / UNITS_DEG;
                 snprintf(ref, sizeof ref, "latch %g%s", sp.ref_y, G(app)->deg);
@@ -394,6 +526,14 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
                 snprintf(yt, sizeof yt, "current [A]");
                 sp.legend = 0;
             }
+            sp.auto_x = 0;
+            sp.x_min = 0.0;
+            sp.x_max = t_end;
+            sp.slots = slots;
+            sp.has_mark = latched;
+            sp.mark_x = latched ? r0->deploy_time : 0.0;
+            sp.has_cursor = app->cursor_on;
+            sp.cursor_x = app->cursor_t;
             sp.y_title = yt;
             sp.show_x_labels = (pk == nplots - 1);
             sp.x_title = (pk == nplots - 1) ? "t [s]" : NULL;
@@ -412,27 +552,149 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
     plot_grid_free(&g);
 }
 
+/* A line of fields separated by SEP: the fields of lowest importance (the
+ * highest PRIO) are dropped until the rest fit in W cells; a field is never
+ * cut. */
+typedef struct field {
+    char text[160];
+    int prio;   /* 0 most important */
+} field;
+
+static void put_fields(int y, int w, const field *f, size_t n, const char *sep)
+{
+    char buf[1200];
+    int maxprio = 0;
+    for (size_t i = 0; i < n; i++)
+        if (f[i].prio > maxprio) maxprio = f[i].prio;
+    for (int limit = maxprio; limit >= 0; limit--) {
+        size_t used = 0;
+        buf[0] = '\0';
+        for (size_t i = 0; i < n; i++) {
+            if (f[i].prio > limit || !f[i].text[0])
+                continue;
+            used += (size_t)snprintf(buf + used, sizeof buf - used, "%s%s", used ? sep : " ", f[i].text);
+            if (used >= sizeof buf) used = sizeof buf - 1;
+        }
+        if (textwrap_cells(buf, strlen(buf)) <= w || limit == 0)
+            break;
+    }
+    put_clipped(y, 0, w, buf);
+}
+
+static void num(char *buf, size_t len, double v)
+{
+    sheet_format_number(v, 0, buf, len);
+}
+
 static void draw_summary(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
     const model_case *c = &s->cases[0];
     const model_result *r = &c->result;
     const ui_glyphs *gl = G(app);
-    char buf[512];
-    int n = snprintf(buf, sizeof buf, " R_ext %g %s", design_get(&s->d, S_CIRCUIT_REXT), gl->ohm);
-    if (s->ncases == 0 || c->status != DS_OK)
-        n += snprintf(buf + n, sizeof buf - (size_t)n, "%ssolver failed", gl->sep);
-    else if (r->deployed)
-        n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy %.5g s%slatch %.4g %s%speak %.4g %s",
-                      gl->sep, r->deploy_time, gl->sep, r->latch_speed / UNITS_DEG, gl->deg_s,
-                      gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
-    else
-        n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy - (%s at %.4g%s)%speak %.4g %s",
-                      gl->sep, model_outcome_name(r->outcome), r->final_angle / UNITS_DEG, gl->deg,
-                      gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
-    snprintf(buf + n, sizeof buf - (size_t)n, "%s%s model", gl->sep, model_kind_name(s->used));
+    field f[6];
+    size_t n = 0;
+    char a[32], b[32];
+    memset(f, 0, sizeof f);
+    num(a, sizeof a, design_get(&s->d, S_CIRCUIT_REXT));
+    snprintf(f[n].text, sizeof f[n].text, "R_ext %s %s", a, gl->ohm), f[n++].prio = 0;
+    if (s->ncases == 0 || c->status != DS_OK) {
+        snprintf(f[n].text, sizeof f[n].text, "solver failed"), f[n++].prio = 0;
+    } else if (r->deployed) {
+        num(a, sizeof a, r->deploy_time);
+        snprintf(f[n].text, sizeof f[n].text, "deploy %s s", a), f[n++].prio = 0;
+        num(a, sizeof a, r->latch_speed / UNITS_DEG);
+        snprintf(f[n].text, sizeof f[n].text, "latch %s %s", a, gl->deg_s), f[n++].prio = 1;
+    } else {
+        num(a, sizeof a, r->final_angle / UNITS_DEG);
+        num(b, sizeof b, r->final_time);
+        snprintf(f[n].text, sizeof f[n].text, "%s at %s%s", model_outcome_name(r->outcome), a, gl->deg),
+            f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "t %s s", b), f[n++].prio = 2;
+    }
+    if (s->ncases > 0 && c->status == DS_OK) {
+        num(a, sizeof a, r->peak_speed / UNITS_DEG);
+        snprintf(f[n].text, sizeof f[n].text, "peak %s %s", a, gl->deg_s), f[n++].prio = 2;
+    }
+    snprintf(f[n].text, sizeof f[n].text, "%s model", model_kind_name(s->used)), f[n++].prio = 3;
     attrset(role_attr(CR_RESULT));
     mvhline(y, 0, ' ', w);
+    put_fields(y, w, f, n, gl->sep);
+    attrset(A_NORMAL);
+}
+
+/* The results pane: damping, latch energy, peak current, warnings. */
+static void draw_results(ui_app *app, int y, int w)
+{
+    const sheet *s = &app->sh;
+    const model_case *c = &s->cases[0];
+    const model_result *r = &c->result;
+    const ui_glyphs *gl = G(app);
+    int ok = s->ncases > 0 && c->status == DS_OK;
+    field f[6];
+    size_t n = 0;
+    char a[32], b[32];
+    memset(f, 0, sizeof f);
+    double per, decay;
+    num(a, sizeof a, s->derived.zeta);
+    if (sheet_underdamped(s, &per, &decay)) {
+        num(b, sizeof b, per);
+        snprintf(f[n].text, sizeof f[n].text, "%s %s underdamped, period %s s", app->utf8 ? "\xce\xb6" : "zeta",
+                 a, b), f[n++].prio = 0;
+    } else {
+        snprintf(f[n].text, sizeof f[n].text, "%s %s %s", app->utf8 ? "\xce\xb6" : "zeta", a,
+                 s->derived.zeta > 1 ? "overdamped" : "critical"), f[n++].prio = 0;
+    }
+    if (ok) {
+        if (r->deployed)
+            num(a, sizeof a, r->latch_ke);
+        snprintf(f[n].text, sizeof f[n].text, "latch KE %s%s", r->deployed ? a : "-", r->deployed ? " J" : ""),
+            f[n++].prio = 0;
+        num(a, sizeof a, r->peak_current);
+        snprintf(f[n].text, sizeof f[n].text, "peak I %s A", a), f[n++].prio = 1;
+        num(a, sizeof a, r->e_external);
+        snprintf(f[n].text, sizeof f[n].text, "E(R_ext) %s J", a), f[n++].prio = 3;
+    }
+    if (s->warnings.n)
+        snprintf(f[n].text, sizeof f[n].text, "%s %zu warning%s (L lists)", gl->warn, s->warnings.n,
+                 s->warnings.n == 1 ? "" : "s"), f[n++].prio = 0;
+    else
+        snprintf(f[n].text, sizeof f[n].text, "no warnings"), f[n++].prio = 2;
+    attrset(role_attr(s->warnings.n ? CR_WARNING : CR_NORMAL));
+    mvhline(y, 0, ' ', w);
+    put_fields(y, w, f, n, gl->sep);
+    attrset(A_NORMAL);
+}
+
+/* The line above the summary: the plot cursor's read-out, or the selected
+ * row's full value and where it comes from. */
+static void draw_info(ui_app *app, int y, int w)
+{
+    const sheet *s = &app->sh;
+    char buf[1400];
+    mvhline(y, 0, ' ', w);
+    if (app->cursor_on && s->ncases > 0 && s->cases[0].status == DS_OK) {
+        double th, om, cur;
+        char t[32], a[32], b[32], c[32];
+        num(t, sizeof t, app->cursor_t);
+        if (trace_at(&s->cases[0].trace, app->cursor_t, &th, &om, &cur)) {
+            num(a, sizeof a, th / UNITS_DEG);
+            num(b, sizeof b, om / UNITS_DEG);
+            num(c, sizeof c, cur);
+            snprintf(buf, sizeof buf, " cursor t %s s%s%s %s%s%s%s %s %s%si %s A   ([ ] move, Esc hides)", t,
+                     G(app)->sep, app->utf8 ? "\xce\xb8" : "theta", a, G(app)->deg, G(app)->sep,
+                     app->utf8 ? "\xcf\x89" : "omega", b, G(app)->deg_s, G(app)->sep, c);
+        } else {
+            snprintf(buf, sizeof buf, " cursor t %s s: after the run ended   ([ ] move, Esc hides)", t);
+        }
+        attrset(role_attr(CR_HEADING));
+        put_clipped(y, 0, w, buf);
+        attrset(A_NORMAL);
+        return;
+    }
+    buf[0] = ' ';
+    sheet_row_info(s, &s->rows[s->cursor], buf + 1, sizeof buf - 1);
+    attrset(role_attr(CR_DERIVED));
     put_clipped(y, 0, w, buf);
     attrset(A_NORMAL);
 }
@@ -465,14 +727,27 @@ static void draw_status(ui_app *app, int y, int w)
         return;
     }
     if (app->message[0]) {
+        /* a long message takes the lines above, wrapped at word boundaries,
+         * in full (up to 4 lines; L shows it again) */
         attrset(role_attr(app->message_is_error ? CR_ERROR : CR_NORMAL));
-        put_clipped(y, 0, w, app->message);
-    } else if (app->sh.warnings.n > 0) {
-        snprintf(buf, sizeof buf, "%s %s", G(app)->warn, app->sh.warnings.msg[0]);
-        attrset(role_attr(CR_WARNING));
-        put_clipped(y, 0, w, buf);
+        int n = textwrap_count(app->message, w);
+        if (n > 4) n = 4;
+        for (int k = 0; k < n; k++)
+            mvhline(y - n + 1 + k, 0, ' ', w);
+        put_wrapped(y - n + 1, 0, w, n, "", app->message);
     } else {
-        put_clipped(y, 0, w, "Enter edit  +/- R_ext  u undo  w write  o open  f family  ? help");
+        static const struct { const char *text; int prio; } hints[] = {
+            { "Enter edit", 0 }, { "+/- R_ext", 0 }, { "u undo", 1 }, { "w write", 1 }, { "o open", 2 },
+            { "f family", 2 }, { "z zoom", 3 }, { "[ ] cursor", 3 }, { "r table", 3 }, { "L messages", 1 },
+            { "? help", 0 },
+        };
+        field f[16];
+        size_t n = 0;
+        for (size_t i = 0; i < sizeof hints / sizeof hints[0]; i++) {
+            snprintf(f[n].text, sizeof f[n].text, "%s", hints[i].text);
+            f[n++].prio = hints[i].prio;
+        }
+        put_fields(y, w, f, n, "  ");
     }
     attrset(A_NORMAL);
 }
@@ -505,48 +780,216 @@ static void draw_help(ui_app *app, int h, int w)
         attrset(A_NORMAL);
         put_clipped(y, x + 13, cw - 14, ui_keys[k].help);
     }
-    put_clipped(h - 1, 1, w - 2, "While editing: Enter accepts, Esc cancels, Ctrl-U clears.");
+    put_clipped(h - 1, 1, w - 2, "Editing: Enter accepts, Esc cancels, Ctrl-U clears, Tab completes a file name.  "
+                "Margin: = derived, ! a warning is about it.");
+}
+
+/* The message log: every message of the session, wrapped, newest last. */
+static void draw_log(ui_app *app, int h, int w)
+{
+    erase();
+    attrset(role_attr(CR_TITLE));
+    mvhline(0, 0, ' ', w);
+    char title[128];
+    snprintf(title, sizeof title, " messages of this session (%zu)   Up/Down PgUp/PgDn scroll, any other key returns",
+             app->log_total);
+    put_clipped(0, 0, w, title);
+    attrset(A_NORMAL);
+    /* lines of all entries */
+    int total = 0;
+    for (size_t i = 0; i < app->log_n; i++)
+        total += wrapped_rows(w - 1, "- ", ui_log_entry(app, i));
+    int rows = h - 1;
+    if (app->log_top > (size_t)(total > rows ? total - rows : 0))
+        app->log_top = (size_t)(total > rows ? total - rows : 0);
+    int line = 0, y = 1;
+    for (size_t i = 0; i < app->log_n && y < h; i++) {
+        const char *m = ui_log_entry(app, i);
+        int need = wrapped_rows(w - 1, "- ", m);
+        if (line + need <= (int)app->log_top) {
+            line += need;
+            continue;
+        }
+        /* draw the entry, skipping the lines above the view */
+        int pw = 2;
+        size_t off = 0, next;
+        int k = 0;
+        while (m[off] && y < h) {
+            size_t nb = textwrap_line(m + off, w - 1 - pw, &next);
+            if (line + k >= (int)app->log_top) {
+                int warn = strncmp(m, "warning:", 8) == 0;
+                attrset(role_attr(warn ? CR_WARNING : CR_NORMAL));
+                if (k == 0)
+                    mvaddstr(y, 0, "-");
+                mvaddnstr(y, pw, m + off, (int)nb);
+                y++;
+            }
+            k++;
+            if (!next)
+                break;
+            off += next;
+        }
+        line += need;
+    }
+    attrset(A_NORMAL);
+    if (app->log_n == 0)
+        mvaddstr(2, 2, "(no messages yet)");
+}
+
+/* The results of the whole family, one row per R_ext. */
+static void draw_table(ui_app *app, int h, int w)
+{
+    const sheet *s = &app->sh;
+    erase();
+    attrset(role_attr(CR_TITLE));
+    mvhline(0, 0, ' ', w);
+    put_clipped(0, 0, w, " results of the R_ext family (any key returns)");
+    attrset(A_NORMAL);
+    static const char *head[] = { "R_ext ohm", "outcome", "deploy s", "latch deg/s", "peak deg/s",
+                                  "peak I A", "latch KE J", "E(R_ext) J", "final deg" };
+    enum { NCOL = 9 };
+    int cw[NCOL];
+    char cellv[1 + SHEET_MAX_FAMILY][NCOL][64];
+    size_t order[1 + SHEET_MAX_FAMILY];
+    size_t n = s->ncases;
+    for (size_t k = 0; k < n; k++)
+        order[k] = k;
+    for (size_t a = 1; a < n; a++) /* by R_ext */
+        for (size_t b = a; b > 0 && s->cases[order[b]].r_ext < s->cases[order[b - 1]].r_ext; b--) {
+            size_t t = order[b]; order[b] = order[b - 1]; order[b - 1] = t;
+        }
+    for (int c = 0; c < NCOL; c++)
+        cw[c] = (int)strlen(head[c]);
+    for (size_t k = 0; k < n; k++) {
+        const model_case *c = &s->cases[order[k]];
+        const model_result *r = &c->result;
+        int ok = c->status == DS_OK;
+        num(cellv[k][0], 64, c->r_ext);
+        snprintf(cellv[k][1], 64, "%s", ok ? model_outcome_name(r->outcome) : "solver failed");
+        num(cellv[k][2], 64, ok && r->deployed ? r->deploy_time : NAN);
+        num(cellv[k][3], 64, ok && r->deployed ? r->latch_speed / UNITS_DEG : NAN);
+        num(cellv[k][4], 64, ok ? r->peak_speed / UNITS_DEG : NAN);
+        num(cellv[k][5], 64, ok ? r->peak_current : NAN);
+        num(cellv[k][6], 64, ok && r->deployed ? r->latch_ke : NAN);
+        num(cellv[k][7], 64, ok ? r->e_external : NAN);
+        num(cellv[k][8], 64, ok ? r->final_angle / UNITS_DEG : NAN);
+        for (int col = 0; col < NCOL; col++)
+            if ((int)strlen(cellv[k][col]) > cw[col])
+                cw[col] = (int)strlen(cellv[k][col]);
+    }
+    /* as many columns as fit, in this order */
+    int x = 1, ncol = 0;
+    for (int col = 0; col < NCOL && x + cw[col] <= w; col++, ncol++)
+        x += cw[col] + 2;
+    attrset(role_attr(CR_HEADING));
+    x = 1;
+    for (int col = 0; col < ncol; col++) {
+        mvprintw(2, x, col == 1 ? "%-*s" : "%*s", cw[col], head[col]);
+        x += cw[col] + 2;
+    }
+    attrset(A_NORMAL);
+    for (size_t k = 0; k < n && 3 + (int)k < h; k++) {
+        int cur = order[k] == 0;
+        attrset(role_attr(cur ? CR_RESULT : CR_NORMAL));
+        x = 1;
+        for (int col = 0; col < ncol; col++) {
+            mvprintw(3 + (int)k, x, col == 1 ? "%-*s" : "%*s", cw[col], cellv[k][col]);
+            x += cw[col] + 2;
+        }
+        if (cur && x + 10 < w)
+            mvaddstr(3 + (int)k, x, "(this design)");
+    }
+    attrset(A_NORMAL);
+}
+
+/* A box of ACS lines (ASCII on terminals without them). */
+static void frame(int y0, int x0, int h, int w)
+{
+    mvaddch(y0, x0, ACS_ULCORNER);
+    mvhline(y0, x0 + 1, ACS_HLINE, w - 2);
+    mvaddch(y0, x0 + w - 1, ACS_URCORNER);
+    mvvline(y0 + 1, x0, ACS_VLINE, h - 2);
+    mvvline(y0 + 1, x0 + w - 1, ACS_VLINE, h - 2);
+    mvaddch(y0 + h - 1, x0, ACS_LLCORNER);
+    mvhline(y0 + h - 1, x0 + 1, ACS_HLINE, w - 2);
+    mvaddch(y0 + h - 1, x0 + w - 1, ACS_LRCORNER);
 }
 
 static void draw_picker(ui_app *app, int h, int w)
 {
     const ui_picker *pk = &app->picker;
-    int bw = w - 4 < 96 ? w - 4 : 96, bh = h - 4;
-    int x0 = (w - bw) / 2, y0 = 2;
-    char buf[400];
-    attrset(role_attr(CR_TITLE));
+    int bw = w < 140 ? w : 140;
+    int bh = (int)(pk->nshown ? pk->nshown : 1) + 3 + 5;
+    if (bh > h - 2) bh = h - 2;
+    int x0 = (w - bw) / 2, y0 = 1;
+    char buf[600];
+    /* blank the box, then frame it */
+    attrset(role_attr(CR_NORMAL));
     for (int y = y0; y < y0 + bh; y++)
         mvhline(y, x0, ' ', bw);
-    snprintf(buf, sizeof buf, " %s presets  filter: %s_   (Enter takes, Esc cancels)",
+    attrset(role_attr(CR_HEADING));
+    frame(y0, x0, bh, bw);
+    snprintf(buf, sizeof buf, " %s presets   filter: %s_   (type to filter, Enter takes, Esc cancels) ",
              preset_kind_name(pk->kind), pk->filter);
-    put_clipped(y0, x0, bw, buf);
+    put_clipped(y0, x0 + 2, bw - 4, buf);
     attrset(A_NORMAL);
-    int rows = bh - 2;
+    int iw = bw - 4; /* inner width */
+    int ix = x0 + 2;
+    /* columns: name, title, key figures, each as wide as its widest */
+    int nw = 4, tw = 5;
+    for (size_t k = 0; k < pk->nshown; k++) {
+        const preset_info *p = &pk->list[pk->shown[k]];
+        if ((int)strlen(p->name) > nw) nw = (int)strlen(p->name);
+        if ((int)textwrap_cells(p->title, strlen(p->title)) > tw) tw = textwrap_cells(p->title, strlen(p->title));
+    }
+    if (nw > iw / 3) nw = iw / 3;
+    if (tw > iw - nw - 2 - 20) tw = iw - nw - 2 - 20;
+    if (tw < 8) tw = 8;
+    int fx = nw + 2 + tw + 2;
+    attrset(role_attr(CR_HEADING));
+    snprintf(buf, sizeof buf, "%-*s  %-*s  %s", nw, "name", tw, "title", "key figures");
+    put_clipped(y0 + 1, ix, iw, buf);
+    attrset(A_NORMAL);
+    int detail = 4; /* rows for the selected preset's full figures */
+    int rows = bh - 3 - detail;
+    if (rows < 1) { rows = bh - 3; detail = 0; }
     size_t top = pk->sel >= (size_t)rows ? pk->sel - (size_t)rows + 1 : 0;
+    if (pk->nshown == 0) {
+        attrset(role_attr(CR_WARNING));
+        snprintf(buf, sizeof buf, "no preset matches \"%s\" (Backspace widens the filter)", pk->filter);
+        put_clipped(y0 + 2, ix, iw, buf);
+        attrset(A_NORMAL);
+    }
     for (int r = 0; r < rows; r++) {
-        int y = y0 + 1 + r;
-        attrset(role_attr(CR_NORMAL));
-        mvhline(y, x0, ' ', bw);
         size_t k = top + (size_t)r;
         if (k >= pk->nshown)
-            continue;
+            break;
+        int y = y0 + 2 + r;
         const preset_info *p = &pk->list[pk->shown[k]];
-        char figs[160];
+        char figs[400];
         preset_figures_text(p, figs, sizeof figs);
-        snprintf(buf, sizeof buf, " %-24s %-30.30s %s", p->name, p->title, figs);
         attrset(role_attr(k == pk->sel ? CR_CURSOR : CR_NORMAL));
-        put_clipped(y, x0, bw, buf);
+        mvhline(y, ix, ' ', iw);
+        put_clipped(y, ix, nw, p->name);
+        put_clipped(y, ix + nw + 2, tw, p->title);
+        if (fx < iw)
+            put_clipped(y, ix + fx, iw - fx, figs);
+        attrset(A_NORMAL);
     }
-    attrset(role_attr(CR_TITLE));
-    mvhline(y0 + bh - 1, x0, ' ', bw);
-    if (pk->nshown > 0) {
+    if (detail && pk->nshown > 0) {
         const preset_info *p = &pk->list[pk->shown[pk->sel]];
-        snprintf(buf, sizeof buf, " source: %s", p->source[0] ? p->source : "(none given)");
-        put_clipped(y0 + bh - 1, x0, bw, buf);
-    } else {
-        put_clipped(y0 + bh - 1, x0, bw, " nothing matches");
+        char figs[400];
+        int y = y0 + bh - 1 - detail;
+        attrset(role_attr(CR_HEADING));
+        mvhline(y, x0 + 1, ACS_HLINE, bw - 2);
+        attrset(A_NORMAL);
+        preset_figures_text(p, figs, sizeof figs);
+        snprintf(buf, sizeof buf, "selected: %s", p->title);
+        put_clipped(y + 1, ix, iw, buf);
+        int used = put_wrapped(y + 2, ix, iw, detail - 2, "", figs);
+        snprintf(buf, sizeof buf, "source: %s", p->source[0] ? p->source : "(none given)");
+        put_wrapped(y + 2 + used, ix, iw, detail - 2 - used > 0 ? detail - 2 - used : 0, "", buf);
     }
-    attrset(A_NORMAL);
 }
 
 static void draw(ui_app *app)
@@ -569,14 +1012,26 @@ static void draw(ui_app *app)
         refresh();
         return;
     }
-    int sw = w * 52 / 100; /* the sheet; the plots get the rest */
-    if (sw < 30) sw = 30;
-    if (sw > 50) sw = 50;
+    if (app->mode == MODE_LOG) {
+        draw_log(app, h, w);
+        refresh();
+        return;
+    }
+    if (app->mode == MODE_TABLE) {
+        draw_table(app, h, w);
+        refresh();
+        return;
+    }
+    int sw = sheet_width(app, w); /* the sheet; the plots get the rest */
+    int body = h - 5;
     draw_title(app, w);
-    draw_plots(app, 1, sw + 1, h - 3, w - sw - 1);
-    draw_summary(app, h - 2, w);
+    draw_plots(app, 1, sw + 1, body, w - sw - 1);
+    if (app->mode != MODE_PICKER)
+        draw_info(app, h - 4, w);
+    draw_summary(app, h - 3, w);
+    draw_results(app, h - 2, w);
     draw_status(app, h - 1, w);
-    draw_sheet(app, 1, h - 3, sw); /* last: it may place the edit cursor */
+    draw_sheet(app, 1, body, sw); /* last: it may place the edit cursor */
     if (app->mode == MODE_PROMPT)
         draw_status(app, h - 1, w);
     if (app->mode == MODE_PICKER)
@@ -599,7 +1054,9 @@ static unsigned handle_key(ui_app *app, int ch)
     case MODE_PROMPT: return ui_line_key(app, ch);
     case MODE_CONFIRM: return ui_confirm_key(app, ch);
     case MODE_PICKER: return ui_picker_key(app, ch);
-    case MODE_HELP: break;
+    case MODE_LOG: return ui_log_key(app, ch);
+    case MODE_HELP:
+    case MODE_TABLE: break;
     }
     app->mode = MODE_NORMAL;
     return UI_REDRAW;
@@ -649,6 +1106,7 @@ int ui_main(const cli_options *o)
             strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tmv);
         snprintf(aside, sizeof aside, "%.*s-%s.cfg", (int)(strlen(recov) - 4), recov, stamp);
         const char *where = rename(recov, aside) == 0 ? aside : recov;
+        snprintf(app.recovery_file, sizeof app.recovery_file, "%.1000s", where);
         ui_set_message(&app, 0, "a dropped session's unsaved design was saved to %s (o opens it)", where);
     }
 
@@ -684,6 +1142,7 @@ int ui_main(const cli_options *o)
                 ui_set_message(&app, 1, "%s", e.msg);
             else if (app.sh.ncases > 0 && app.sh.cases[0].status != DS_OK)
                 ui_set_message(&app, 1, "%s", app.sh.cases[0].error);
+            ui_log_new_warnings(&app);
         }
         if (flags & UI_REDRAW)
             draw(&app);

@@ -16,6 +16,21 @@
 #define CTRL(c) ((c) & 0x1f)
 #define KEY_ESC 27
 
+static void log_add(ui_app *app, const char *text)
+{
+    size_t slot = app->log_total % UI_LOG_MAX;
+    snprintf(app->log[slot], sizeof app->log[slot], "%s", text);
+    app->log_total++;
+    if (app->log_n < UI_LOG_MAX)
+        app->log_n++;
+}
+
+const char *ui_log_entry(const ui_app *app, size_t i)
+{
+    size_t first = app->log_total - app->log_n;
+    return app->log[(first + i) % UI_LOG_MAX];
+}
+
 void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
 {
     va_list ap;
@@ -23,6 +38,38 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
     vsnprintf(app->message, sizeof app->message, fmt, ap);
     va_end(ap);
     app->message_is_error = is_error;
+    char entry[UI_LOG_LEN];
+    snprintf(entry, sizeof entry, "%s%s", is_error ? "error: " : "", app->message);
+    log_add(app, entry);
+}
+
+void ui_log_new_warnings(ui_app *app)
+{
+    const diag_warnings *w = &app->sh.warnings;
+    for (size_t k = 0; k < w->n; k++) {
+        int seen = 0;
+        for (size_t j = 0; j < app->logged.n && !seen; j++)
+            seen = strcmp(app->logged.msg[j], w->msg[k]) == 0;
+        if (!seen) {
+            char entry[UI_LOG_LEN];
+            snprintf(entry, sizeof entry, "warning: %s", w->msg[k]);
+            log_add(app, entry);
+        }
+    }
+    app->logged = *w;
+}
+
+unsigned ui_log_key(ui_app *app, int key)
+{
+    switch (key) {
+    case KEY_UP: case 'k': if (app->log_top > 0) app->log_top--; return UI_REDRAW;
+    case KEY_DOWN: case 'j': app->log_top++; return UI_REDRAW;
+    case KEY_PPAGE: app->log_top = app->log_top > 10 ? app->log_top - 10 : 0; return UI_REDRAW;
+    case KEY_NPAGE: case ' ': app->log_top += 10; return UI_REDRAW;
+    case KEY_HOME: app->log_top = 0; return UI_REDRAW;
+    case KEY_END: app->log_top = (size_t)-1 / 2; return UI_REDRAW;
+    default: app->mode = MODE_NORMAL; return UI_REDRAW;
+    }
 }
 
 static void line_start(ui_app *app, const char *text)
@@ -93,15 +140,27 @@ static unsigned nudge(ui_app *app, settings_id id, int steps)
     return UI_RERUN;
 }
 
+/* The cursor is on a derived or result row: say so. */
+static unsigned read_only(ui_app *app)
+{
+    ui_set_message(app, 0, "a %s row: read-only (it follows from the values above)",
+                   app->sh.rows[app->sh.cursor].kind == ROW_DERIVED ? "derived" : "result");
+    return UI_REDRAW;
+}
+
 static unsigned key_left(ui_app *app, int key)
 {
     (void)key;
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     return nudge(app, sheet_current(&app->sh), -1);
 }
 
 static unsigned key_right(ui_app *app, int key)
 {
     (void)key;
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     return nudge(app, sheet_current(&app->sh), +1);
 }
 
@@ -133,6 +192,8 @@ static unsigned key_edit(ui_app *app, int key)
 {
     (void)key;
     char value[128];
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     settings_id id = sheet_current(&app->sh);
     design_format_value(&app->sh.d, id, value, sizeof value);
     const settings_info *in = &settings_table[id];
@@ -201,7 +262,8 @@ static unsigned key_write(ui_app *app, int key)
 static unsigned key_open(ui_app *app, int key)
 {
     (void)key;
-    line_start(app, "");
+    /* after the recovery notice, o offers the file it names */
+    line_start(app, app->recovery_file);
     app->prompt = PROMPT_OPEN;
     app->mode = MODE_PROMPT;
     return UI_REDRAW;
@@ -222,6 +284,54 @@ static unsigned key_current_plot(ui_app *app, int key)
 {
     (void)key;
     app->show_current = !app->show_current;
+    return UI_REDRAW;
+}
+
+static unsigned key_log(ui_app *app, int key)
+{
+    (void)key;
+    app->mode = MODE_LOG;
+    app->log_top = (size_t)-1 / 2; /* the newest at the bottom */
+    return UI_REDRAW;
+}
+
+static unsigned key_table(ui_app *app, int key)
+{
+    (void)key;
+    app->mode = MODE_TABLE;
+    return UI_REDRAW;
+}
+
+static unsigned key_zoom(ui_app *app, int key)
+{
+    (void)key;
+    app->zoom = !app->zoom;
+    ui_set_message(app, 0, app->zoom ? "time axis: the current design (z: the whole family)"
+                                     : "time axis: the whole family");
+    return UI_REDRAW;
+}
+
+/* The read-out cursor moves by 1/100 (1/10 with { }) of the time axis. */
+static unsigned key_cursor(ui_app *app, int key)
+{
+    double t_end = sheet_time_axis_end(&app->sh, app->zoom ? 1 : app->sh.ncases);
+    double step = t_end / ((key == '{' || key == '}') ? 10.0 : 100.0);
+    if (!app->cursor_on) {
+        app->cursor_on = 1;
+        const model_result *r = &app->sh.cases[0].result;
+        app->cursor_t = app->sh.ncases && r->deployed ? r->deploy_time / 2 : t_end / 2;
+    } else {
+        app->cursor_t += (key == '[' || key == '{') ? -step : step;
+    }
+    if (app->cursor_t < 0) app->cursor_t = 0;
+    if (app->cursor_t > t_end) app->cursor_t = t_end;
+    return UI_REDRAW;
+}
+
+static unsigned key_cursor_off(ui_app *app, int key)
+{
+    (void)key;
+    app->cursor_on = 0;
     return UI_REDRAW;
 }
 
@@ -398,9 +508,9 @@ const ui_key ui_keys[] = {
     { 'k', NULL, NULL, key_up },
     { KEY_DOWN, "Down/j", "move to the next value", key_down },
     { 'j', NULL, NULL, key_down },
-    { KEY_HOME, "Home/End", "first / last value", key_page_top },
+    { KEY_HOME, "Home/End", "first value / last row (the results and warnings)", key_page_top },
     { KEY_END, NULL, NULL, key_page_top },
-    { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm)", key_left },
+    { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm; from 0 by 1 % of related values)", key_left },
     { 'h', NULL, NULL, key_left },
     { KEY_RIGHT, "Right/l", "nudge the value up", key_right },
     { 'l', NULL, NULL, key_right },
@@ -424,6 +534,14 @@ const ui_key ui_keys[] = {
     { 'p', "p", "pick a panel preset", key_pick_panel },
     { 'w', "w", "write the design to a file", key_write },
     { 'o', "o", "open another design file", key_open },
+    { 'z', "z", "zoom the time axis to the current design / the whole family", key_zoom },
+    { '[', "[ / ]", "move the plots' read-out cursor (t, theta, omega) back / on", key_cursor },
+    { ']', NULL, NULL, key_cursor },
+    { '{', "{ / }", "move the read-out cursor in bigger steps", key_cursor },
+    { '}', NULL, NULL, key_cursor },
+    { KEY_ESC, "Esc", "hide the read-out cursor", key_cursor_off },
+    { 'r', "r", "results table of the whole R_ext family", key_table },
+    { 'L', "L", "all messages and warnings of this session (scrollable)", key_log },
     { CTRL('l'), "Ctrl-L", "redraw the screen", key_refresh },
     { '?', "?", "this help", key_help },
     { 'q', "q", "quit (asks first if there are unsaved changes)", key_quit },
@@ -484,6 +602,7 @@ static unsigned do_open(ui_app *app, const char *path)
         return UI_REDRAW;
     }
     ui_set_message(app, 0, "opened %s", path);
+    app->recovery_file[0] = '\0';
     return UI_RERUN;
 }
 

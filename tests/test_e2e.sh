@@ -99,6 +99,47 @@ if [ -s "$T/stty.before" ] && cmp -s "$T/stty.before" "$T/stty.after"; then ok "
 else no "terminal_modes_are_restored_after_q"; fi
 tmux kill-session -t "$S" 2>/dev/null
 
+# paper-table1 at 80x24: every warning batch mode prints is on the sheet in
+# full, wrapped at word boundaries (End shows the last rows), and in the log
+S="paper"
+tmux -f /dev/null new-session -d -s "$S" -x 80 -y 24 \
+    "LANG=C.UTF-8 XDG_STATE_HOME='$T/state2' '$D' '$OLDPWD/configs/paper-table1.cfg'; sleep 30"
+wait_for 'deploy [0-9]' >/dev/null
+tmux send-keys -t "$S" End
+sleep 0.3
+wait_for 'disagree' >/dev/null
+"$D" --batch "$OLDPWD/configs/paper-table1.cfg" --format json 2>/dev/null >"$T/paper.json"
+missing=$(python3 -c '
+import json, sys, re
+ws = json.loads(open(sys.argv[1]).read())["warnings"]
+lines = [l[:45].lstrip("!\u26a0=") for l in open(sys.argv[2], encoding="utf-8").read().splitlines()]
+text = re.sub(r"\s+", " ", " ".join(lines))
+print(" | ".join(w for w in ws if re.sub(r"\s+", " ", w) not in text))
+' "$T/paper.json" "$T/screen")
+if [ -s "$T/paper.json" ] && [ -z "$missing" ]; then ok "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24"
+else no "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24" "missing: $missing
+$(cat "$T/screen")"; fi
+# the rows the warnings are about are marked
+if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S" Home; sleep 0.3; screen | grep -Eq '^(!|⚠) back_emf_constant'; }; then
+    ok "rows_a_warning_is_about_are_marked"
+else no "rows_a_warning_is_about_are_marked" "$(screen)"; fi
+tmux send-keys -t "$S" L
+wait_for 'messages of this session' >/dev/null
+if grep -q 'energy balance' "$T/screen" && grep -q 'back_emf_constant' "$T/screen"; then ok "L_lists_the_session_messages"
+else no "L_lists_the_session_messages" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" q
+# the results pane at 80x24: zeta, latch energy, peak current, warnings
+wait_for 'deploy [0-9]' >/dev/null
+if grep -q 'latch KE' "$T/screen" && grep -Eq '(ζ|zeta) [0-9]' "$T/screen" && grep -q '2 warnings' "$T/screen"; then
+    ok "results_pane_is_visible_at_80x24"
+else no "results_pane_is_visible_at_80x24" "$(cat "$T/screen")"; fi
+# a family typed with blanks is taken
+tmux send-keys -t "$S" f C-u "0 10 20" Enter
+sleep 0.3
+if wait_for '20 Ω' && ! grep -q 'unknown unit' "$T/screen"; then ok "a_family_typed_with_blanks_is_taken"
+else no "a_family_typed_with_blanks_is_taken" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
 # every terminal type users log in with, with and without colour
 for term in xterm screen tmux-256color vt100 linux; do
     rm -f "$T/exit"
@@ -135,6 +176,13 @@ tmux kill-session -t "$S" 2>/dev/null
 S="again"
 tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
-if wait_for 'saved to .*recovery'; then ok "the_next_start_says_where_the_recovery_file_is"
+# the notice is wrapped over lines, in full, with the file's name
+joined() { tr -s ' \n' '  ' <"$T/screen"; }
+i=0; while [ $i -lt 100 ] && ! joined | grep -Eq 'saved to .*recovery-[0-9-]+\.cfg \(o opens it\)'; do
+    sleep 0.05; i=$((i + 1)); screen >"$T/screen"; done
+if joined | grep -Eq 'saved to .*recovery-[0-9-]+\.cfg \(o opens it\)'; then ok "the_next_start_says_where_the_recovery_file_is"
 else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" o
+if wait_for 'open: .*recovery-[0-9-]+\.cfg'; then ok "o_after_the_recovery_notice_offers_that_file"
+else no "o_after_the_recovery_notice_offers_that_file" "$(cat "$T/screen")"; fi
 exit 0

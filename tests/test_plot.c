@@ -1030,7 +1030,95 @@ static void plot_lists_an_empty_series_in_the_legend_without_drawing_it(void **s
     /* nothing but empty series: axes over 0 .. 1, no curve */
     assert_int_equal(plot_render(&g, 0, 0, 40, 14, &s, ser, 1, PLOT_GLYPHS_BRAILLE, &l), PLOT_OK);
     assert_int_equal(count_series_cells(&g, &l), 0);
-    assert_true(l.x_min == 0.0 && l.x_max == 1.0 && l.y_min == 0.0 && l.y_max == 1.0);
+    /* (auto y: the range runs on from the top tick to the top row) */
+    assert_true(l.x_min == 0.0 && l.x_max == 1.0 && l.y_min == 0.0 && l.y_max >= 1.0);
+    plot_grid_free(&g);
+}
+
+/* The row the header comment of plot.h gives for value V. */
+static int row_of_value(const plot_layout *l, double v)
+{
+    int hs = l->data_h * l->sub_h;
+    long dot = lround((v - l->y_min) / (l->y_max - l->y_min) * (hs - 1));
+    return l->data_y + (int)((hs - 1 - dot) / l->sub_h);
+}
+
+/* At 80x24 the latch line (90) sat on the row labelled 100, and at 60x20
+ * the ticks 100/50/0 fell on unevenly spaced rows. */
+static void plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100(void **state)
+{
+    (void)state;
+    double x[] = { 0, 1, 2, 3 }, y[] = { 0, 40, 80, 90 };
+    plot_series ser[1] = { { x, y, 4, "a", 1 } };
+    for (int mode = 0; mode < 2; mode++) {
+        for (int h = 7; h <= 30; h++) {
+            plot_grid g;
+            new_grid(&g, 50, h);
+            plot_spec s = plot_spec_default();
+            s.has_ref = 1;
+            s.ref_y = 90;
+            s.legend = 0;
+            plot_layout l;
+            assert_int_equal(plot_render(&g, 0, 0, 50, h, &s, ser, 1, (plot_glyphs)mode, &l), PLOT_OK);
+            /* the rows holding a tick label, top to bottom */
+            int rows[64] = { 0 }, nr = 0;
+            for (int yy = l.data_y; yy < l.data_y + l.data_h; yy++)
+                if (role_at(&g, l.axis_col - 1, yy) == PLOT_ROLE_TICK_LABEL)
+                    rows[nr++] = yy;
+            assert_true(nr >= 2);
+            assert_int_equal(nr, l.ny_ticks);
+            for (int i = 2; i < nr; i++)
+                if (rows[i] - rows[i - 1] != rows[1] - rows[0])
+                    fail_msg("h=%d mode %d: tick rows %d %d %d not evenly spaced", h, mode, rows[i - 2],
+                             rows[i - 1], rows[i]);
+            /* each label's value lies in its row; the lowest is 0 */
+            char text[64];
+            assert_int_equal(row_of_value(&l, 0.0), rows[nr - 1]);
+            row_text(&g, 0, rows[0], l.axis_col, text, sizeof text);
+            double vtop = strtod(text, NULL);
+            assert_int_equal(row_of_value(&l, vtop), rows[0]);
+            /* the latch line is on its own row, below the 100 row */
+            int ref_row = -1;
+            for (int yy = l.data_y; yy < l.data_y + l.data_h; yy++)
+                if (role_at(&g, l.data_x + l.data_w / 2, yy) == PLOT_ROLE_REFLINE ||
+                    role_at(&g, l.data_x + l.data_w / 2 + 1, yy) == PLOT_ROLE_REFLINE)
+                    ref_row = yy;
+            assert_int_equal(ref_row, row_of_value(&l, 90.0));
+            /* (unless a dot spans so much that 90 rounds to 100's dot) */
+            double per_dot = (l.y_max - l.y_min) / (l.data_h * l.sub_h - 1);
+            if (vtop == 100.0 && per_dot < 20)
+                assert_true(ref_row > rows[0]);
+            plot_grid_free(&g);
+        }
+    }
+}
+
+/* A series keeps its family glyph when others are left out (slots). */
+static void plot_family_glyphs_follow_their_slots(void **state)
+{
+    (void)state;
+    plot_grid g;
+    new_grid(&g, 40, 12);
+    double x[] = { 0, 1 }, y0[] = { 0, 1 }, y1[] = { 1, 0 };
+    plot_series ser[2] = { { x, y0, 2, "this", 1 }, { x, y1, 2, "third", 0 } };
+    int slots[2] = { -1, 2 };
+    plot_spec s = plot_spec_default();
+    s.slots = slots;
+    plot_layout l;
+    assert_int_equal(plot_render(&g, 0, 0, 40, 12, &s, ser, 2, PLOT_GLYPHS_ASCII, &l), PLOT_OK);
+    char text[256], all[1024] = "";
+    for (int yy = 0; yy < 3; yy++) {
+        row_text(&g, yy, 0, 40, text, sizeof text);
+        strcat(all, text);
+    }
+    strcpy(text, all);
+    /* family index 2: glyph 'x', role SERIES0 + 2, whatever its position */
+    assert_non_null(strstr(text, "x third"));
+    int found = 0;
+    for (int yy = l.data_y; yy < l.data_y + l.data_h; yy++)
+        for (int xx = l.data_x; xx < l.data_x + l.data_w; xx++)
+            found |= role_at(&g, xx, yy) == PLOT_ROLE_SERIES0 + 2;
+    assert_true(found);
     plot_grid_free(&g);
 }
 
@@ -1187,6 +1275,8 @@ int main(void)
         cmocka_unit_test(plot_gives_a_flat_line_a_non_zero_range),
         cmocka_unit_test(plot_draws_a_single_point),
         cmocka_unit_test(plot_lists_an_empty_series_in_the_legend_without_drawing_it),
+        cmocka_unit_test(plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100),
+        cmocka_unit_test(plot_family_glyphs_follow_their_slots),
         cmocka_unit_test(plot_refuses_nan_and_inf_samples),
         cmocka_unit_test(plot_refuses_a_rectangle_too_small_for_axes),
         cmocka_unit_test(plot_refuses_bad_arguments),

@@ -85,9 +85,12 @@ static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
     assert_abs(design_get(&s->d, S_CIRCUIT_REXT), 0.0, 0);
     assert_int_equal(sheet_nudge(s, S_GEAR_ETA, +100, &e), DS_OK);
     assert_abs(design_get(&s->d, S_GEAR_ETA), 1.0, 0);
-    /* from zero: a tenth of the display unit (mNm) */
-    assert_int_equal(sheet_nudge(s, S_MOTOR_TF, +1, &e), DS_OK);
-    assert_rel(design_get(&s->d, S_MOTOR_TF), 0.1e-3, 1e-12);
+    /* at its bound: it says so instead of doing nothing */
+    assert_int_equal(sheet_nudge(s, S_CIRCUIT_REXT, -1, &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "lowest"));
+    /* from zero, with nothing related to size a step on: it asks for a value */
+    assert_int_equal(sheet_nudge(s, S_MOTOR_TF, +1, &e), DS_ERR_INPUT);
+    assert_non_null(strstr(e.msg, "type a value"));
     /* a count moves by at least 1; a figure not given says so */
     sheet_edit(s, S_SIM_MAX_STEPS, "10", &e);
     assert_int_equal(sheet_nudge(s, S_SIM_MAX_STEPS, +1, &e), DS_OK);
@@ -102,6 +105,167 @@ static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
     /* the model choice cycles */
     assert_int_equal(sheet_nudge(s, S_SIM_MODEL, +1, &e), DS_OK);
     assert_string_equal(s->d.text[S_SIM_MODEL], "full");
+    sheet_free(s);
+}
+
+/* Gearbox inertia 0 -> 0.1 kg m^2 (half the panel's) was the old step, and
+ * nudging down never returned to 0. */
+static void nudging_from_zero_steps_by_a_related_size_and_down_reaches_zero(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    /* related inertias: the panel's 0.18 kg m^2 and the rotor's 3.8e-7
+     * reflected to the output side (x n^2 = 159^2): the larger is 0.18 */
+    assert_int_equal(design_get(&s->d, S_GEAR_J), 0.0);
+    assert_int_equal(sheet_nudge(s, S_GEAR_J, +1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_GEAR_J), 0.01 * 0.18, 1e-12);
+    assert_int_equal(sheet_nudge(s, S_GEAR_J, +1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_GEAR_J), 0.01 * 0.18 * 1.01, 1e-12);
+    assert_int_equal(sheet_nudge(s, S_GEAR_J, -1, &e), DS_OK);
+    assert_int_equal(sheet_nudge(s, S_GEAR_J, -1, &e), DS_OK);
+    assert_abs(design_get(&s->d, S_GEAR_J), 0.0, 0);
+    /* motor side: the output side's values reflected down by n^2 */
+    assert_int_equal(sheet_edit(s, S_MOTOR_J, "0", &e), DS_OK);
+    assert_int_equal(sheet_nudge(s, S_MOTOR_J, +1, &e), DS_OK);
+    assert_rel(design_get(&s->d, S_MOTOR_J), 0.01 * 0.18 / (159.0 * 159.0), 1e-12);
+    sheet_free(s);
+}
+
+static void family_accepts_blanks_and_units_and_is_undoable(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_set_family(s, "0 10 20", &e), DS_OK);
+    assert_int_equal(s->nfamily, 3);
+    assert_abs(s->family[2], 20, 0);
+    assert_int_equal(sheet_set_family(s, "5 ohm, 1 kohm 7", &e), DS_OK);
+    assert_int_equal(s->nfamily, 3);
+    assert_abs(s->family[1], 1000, 0);
+    assert_abs(s->family[2], 7, 0);
+    assert_true(sheet_undo(s));
+    assert_int_equal(s->nfamily, 3);
+    assert_abs(s->family[2], 20, 0);
+    assert_true(sheet_redo(s));
+    assert_abs(s->family[1], 1000, 0);
+    sheet_free(s);
+}
+
+static void numbers_keep_their_exponent_and_one_precision(void **state)
+{
+    (void)state;
+    char b[32];
+    sheet_format_number(8.62493e-5, 0, b, sizeof b);
+    assert_string_equal(b, "8.6249e-5");
+    sheet_format_number(8.62493e-5, 7, b, sizeof b);
+    assert_string_equal(b, "8.62e-5");
+    sheet_format_number(1.57749, 0, b, sizeof b);
+    assert_string_equal(b, "1.5775");
+    sheet_format_number(74.4694, 0, b, sizeof b);
+    assert_string_equal(b, "74.469");
+    sheet_format_number(NAN, 0, b, sizeof b);
+    assert_string_equal(b, "-");
+    sheet_format_number(2e6, 0, b, sizeof b);
+    assert_string_equal(b, "2e6");
+}
+
+static void a_panel_that_stalls_shows_no_latch_energy_and_a_short_time_axis(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char label[64], value[64], unit[16];
+    assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    const model_result *r = &s->cases[0].result;
+    assert_false(r->deployed);
+    for (size_t k = 0; k < s->nrows; k++)
+        if (s->rows[k].kind == ROW_RESULT && s->rows[k].id == RES_KE) {
+            sheet_row_text(s, &s->rows[k], label, sizeof label, value, sizeof value, unit, sizeof unit);
+            assert_string_equal(value, "-");
+            assert_string_equal(unit, "J"); /* the same unit as the other energy */
+        }
+    /* the axis ends shortly after the last run comes to rest, far short of
+     * max_time */
+    double t_end = sheet_time_axis_end(s, s->ncases);
+    double last = 0;
+    for (size_t k = 0; k < s->ncases; k++)
+        if (s->cases[k].result.final_time > last)
+            last = s->cases[k].result.final_time;
+    assert_true(t_end <= 1.06 * last);
+    assert_true(t_end < design_get(&s->d, S_SIM_MAX_TIME) / 2);
+    sheet_free(s);
+}
+
+static void an_underdamped_design_shows_its_period_and_decay_time(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_edit(s, S_CIRCUIT_REXT, "1e6", &e), DS_OK); /* no motor damping */
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    double per, decay;
+    assert_true(s->derived.zeta < 1);
+    assert_true(sheet_underdamped(s, &per, &decay));
+    /* independent: J s^2 + c s + k_s with the derived J_tot and c_tot */
+    double J = s->derived.J_tot, c = s->derived.c_tot, k = 0.15;
+    double wd = sqrt(k / J - c * c / (4 * J * J));
+    assert_rel(per, 2 * UNITS_PI / wd, 1e-12);
+    assert_rel(decay, 2 * J / c, 1e-12);
+    char label[64], value[64];
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_DERIVED && s->rows[r].id == DER_TAU_FAST) {
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
+            assert_non_null(strstr(label, "underdamped"));
+        }
+    sheet_free(s);
+}
+
+static void warnings_include_the_run_and_mark_their_rows(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    /* k_e 2 pi too large: the design warning and the run's energy balance */
+    assert_int_equal(sheet_edit(s, S_MOTOR_KE, "100.53 mNm/A", &e), DS_OK);
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    int design_w = 0, energy_w = 0;
+    for (size_t k = 0; k < s->warnings.n; k++) {
+        design_w |= strstr(s->warnings.msg[k], "back_emf_constant") != NULL;
+        energy_w |= strstr(s->warnings.msg[k], "energy balance") != NULL;
+    }
+    assert_true(design_w);
+    assert_true(energy_w);
+    for (size_t r = 0; r < s->nrows; r++) {
+        const sheet_row *row = &s->rows[r];
+        int about = (row->kind == ROW_SETTING && (row->id == S_MOTOR_KE || row->id == S_MOTOR_KT)) ||
+                    (row->kind == ROW_RESULT && row->id == RES_EEXT);
+        if (about)
+            assert_true(s->warned[r]);
+        if (row->kind == ROW_SETTING && row->id == S_PANEL_J)
+            assert_false(s->warned[r]);
+    }
+    sheet_free(s);
+}
+
+static void row_info_gives_the_full_value_and_its_source(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    char buf[512];
+    sheet_rerun(s, &e);
+    for (size_t r = 0; r < s->nrows; r++)
+        if (s->rows[r].kind == ROW_SETTING && s->rows[r].id == S_MOTOR_L) {
+            sheet_row_info(s, &s->rows[r], buf, sizeof buf);
+            assert_non_null(strstr(buf, "= 180 uH"));
+            assert_non_null(strstr(buf, " H  ["));  /* and in SI, exactly as stored */
+            assert_non_null(strstr(buf, "test.cfg:1"));
+            sheet_edit(s, S_MOTOR_L, "181", &e);
+            sheet_row_info(s, &s->rows[r], buf, sizeof buf);
+            assert_non_null(strstr(buf, "typed"));
+        }
     sheet_free(s);
 }
 
@@ -148,7 +312,8 @@ static void undo_history_is_bounded(void **state)
     sheet_free(s);
 }
 
-static void cursor_moves_over_settings_only(void **state)
+/* The cursor stopped at max_steps: the last rows could not be reached. */
+static void cursor_skips_headings_and_reaches_the_last_rows(void **state)
 {
     (void)state;
     sheet *s = make();
@@ -157,8 +322,11 @@ static void cursor_moves_over_settings_only(void **state)
     assert_int_equal(sheet_current(s), S_MOTOR_NAME);
     sheet_move(s, S_GEAR_NAME - S_MOTOR_NAME); /* past the motor's rows and the gearbox heading */
     assert_int_equal(sheet_current(s), S_GEAR_NAME);
+    assert_true(sheet_on_setting(s));
     sheet_move(s, 1000);
-    assert_int_equal(sheet_current(s), S_COUNT - 1);
+    assert_int_equal(s->cursor, s->nrows - 1);
+    assert_int_equal(s->rows[s->cursor].kind, ROW_RESULT);
+    assert_false(sheet_on_setting(s));
     sheet_free(s);
 }
 
@@ -226,7 +394,7 @@ static void results_rows_say_deployed_or_where_it_stalled(void **state)
     for (size_t r = 0; r < s->nrows; r++)
         if (s->rows[r].kind == ROW_RESULT && s->rows[r].id == RES_OUTCOME) {
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
-            assert_string_equal(value, "deployed");
+            assert_string_equal(value, model_outcome_name(OUTCOME_LATCHED));
             assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
             sheet_rerun(s, &e);
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
@@ -265,7 +433,14 @@ int main(void)
         cmocka_unit_test(nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent),
         cmocka_unit_test(undo_and_redo_walk_the_history),
         cmocka_unit_test(undo_history_is_bounded),
-        cmocka_unit_test(cursor_moves_over_settings_only),
+        cmocka_unit_test(cursor_skips_headings_and_reaches_the_last_rows),
+        cmocka_unit_test(nudging_from_zero_steps_by_a_related_size_and_down_reaches_zero),
+        cmocka_unit_test(family_accepts_blanks_and_units_and_is_undoable),
+        cmocka_unit_test(numbers_keep_their_exponent_and_one_precision),
+        cmocka_unit_test(a_panel_that_stalls_shows_no_latch_energy_and_a_short_time_axis),
+        cmocka_unit_test(an_underdamped_design_shows_its_period_and_decay_time),
+        cmocka_unit_test(warnings_include_the_run_and_mark_their_rows),
+        cmocka_unit_test(row_info_gives_the_full_value_and_its_source),
         cmocka_unit_test(derived_rows_follow_the_formulas),
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
         cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
