@@ -61,6 +61,10 @@ const char *units_dim_name(units_dim dim);
  * For writing values that must load back bit for bit. */
 void units_format_roundtrip(double v, char *buf, size_t len);
 
+/* Drop the padding of a printf exponent in place: "1e-09" -> "1e-9",
+ * "2e+06" -> "2e6" (the same value, read back by strtod). */
+void units_compact_exponent(char *t);
+
 /* Conversions used by the display and export paths. */
 #define UNITS_PI 3.14159265358979323846
 #define UNITS_DEG (UNITS_PI / 180.0)          /* rad per degree        */

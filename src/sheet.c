@@ -488,21 +488,6 @@ static void put(char *buf, size_t len, const char *text)
         snprintf(buf, len, "%s", text);
 }
 
-/* "1.5e-05" -> "1.5e-5", "2e+06" -> "2e6": the exponent without padding. */
-static void compact_exponent(char *t)
-{
-    char *e = strchr(t, 'e');
-    if (!e)
-        return;
-    char *p = e + 1, *q = e + 1;
-    if (*p == '+')
-        p++;
-    else if (*p == '-')
-        *q++ = *p++;
-    while (*p == '0' && p[1])
-        p++;
-    memmove(q, p, strlen(p) + 1);
-}
 
 void sheet_format_number(double v, int width, char *buf, size_t len)
 {
@@ -514,7 +499,7 @@ void sheet_format_number(double v, int width, char *buf, size_t len)
     }
     for (int digits = SHEET_DIGITS; digits >= 1; digits--) {
         snprintf(buf, len, "%.*g", digits, v + 0.0);
-        compact_exponent(buf);
+        units_compact_exponent(buf);
         if (width <= 0 || (int)strlen(buf) <= width)
             return;
     }
@@ -529,7 +514,7 @@ static void shortest(double v, char *buf, size_t len)
         if (strtod(buf, NULL) == v)
             break;
     }
-    compact_exponent(buf);
+    units_compact_exponent(buf);
 }
 
 /* SI per display unit of setting ID (1 without one). */
@@ -756,7 +741,7 @@ void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len)
             if (units_parse(t, settings_table[id].dim, &back, err, sizeof err) == 0 && back == x)
                 break;
         }
-        compact_exponent(val);
+        units_compact_exponent(val);
     } else if (row_number(s, row, &v)) {
         shortest(v, val, sizeof val);
     } else {

@@ -11,6 +11,8 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "design_edit.h"
+#include "fileprompt.h"
 #include "units.h"
 
 #define CTRL(c) ((c) & 0x1f)
@@ -532,8 +534,8 @@ const ui_key ui_keys[] = {
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
-    { 'w', "w", "write the design to a file", key_write },
-    { 'o', "o", "open another design file", key_open },
+    { 'w', "w", "write the design (over a design file: only the changed values, the rest as written)", key_write },
+    { 'o', "o", "open another design file (Tab completes, ~ is home)", key_open },
     { 'z', "z", "zoom the time axis to the current design / the whole family", key_zoom },
     { '[', "[ / ]", "move the plots' read-out cursor (t, theta, omega) back / on", key_cursor },
     { ']', NULL, NULL, key_cursor },
@@ -580,11 +582,30 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
+static int is_directory(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* Write the design to PATH: over an existing design file by editing it in
+ * place (what the user wrote stays), else in the generated form. */
 static unsigned do_write(ui_app *app, const char *path)
 {
     diag e = { "" };
-    if (design_export(&app->sh.d, path, 1, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+    int nchanged = 0;
+    if (file_exists(path)) {
+        if (design_edit_write(&app->sh.d, path, &nchanged, &e) != DS_OK) {
+            ui_set_message(app, 1, "write failed, %s is unchanged: %s", path, e.msg);
+            return UI_REDRAW;
+        }
+        sheet_mark_saved(&app->sh, path);
+        ui_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was", path, nchanged,
+                       nchanged == 1 ? "" : "s");
+        return UI_REDRAW;
+    }
+    if (design_export(&app->sh.d, path, 0, &e) != DS_OK) {
+        ui_set_message(app, 1, "write failed, nothing written: %s", e.msg);
         return UI_REDRAW;
     }
     sheet_mark_saved(&app->sh, path);
@@ -623,9 +644,25 @@ static unsigned finish_line(ui_app *app)
         return UI_RERUN;
     }
     app->mode = MODE_NORMAL;
+    char path[1024];
+    if (app->prompt != PROMPT_FAMILY) {
+        if (!text[0]) {
+            ui_set_message(app, 1, "no file name given: %s", app->prompt == PROMPT_WRITE ? "nothing written"
+                                                                                         : "nothing opened");
+            return UI_REDRAW;
+        }
+        if (fileprompt_expand(text, path, sizeof path) != 0) {
+            ui_set_message(app, 1, "%s: cannot expand ~ (HOME is not set) or the name is too long", text);
+            return UI_REDRAW;
+        }
+        text = path;
+    }
     switch (app->prompt) {
     case PROMPT_WRITE:
-        if (!text[0]) return UI_REDRAW;
+        if (is_directory(text)) {
+            ui_set_message(app, 1, "%s is a folder: nothing written (give a file name)", text);
+            return UI_REDRAW;
+        }
         if (file_exists(text)) {
             snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
             app->confirm = CONFIRM_OVERWRITE;
@@ -634,7 +671,6 @@ static unsigned finish_line(ui_app *app)
         }
         return do_write(app, text);
     case PROMPT_OPEN:
-        if (!text[0]) return UI_REDRAW;
         if (app->sh.modified) {
             snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
             app->confirm = CONFIRM_OPEN;
@@ -691,6 +727,18 @@ unsigned ui_line_key(ui_app *app, int key)
     case CTRL('u'):
         l->len = l->pos = 0;
         l->buf[0] = '\0';
+        return UI_REDRAW;
+    case '\t':
+        if (app->mode == MODE_PROMPT && app->prompt != PROMPT_FAMILY) {
+            char matches[400];
+            l->buf[l->pos] = '\0'; /* complete what is before the cursor */
+            int n = fileprompt_complete(l->buf, sizeof l->buf, matches, sizeof matches);
+            l->len = l->pos = strlen(l->buf);
+            if (n == 0)
+                ui_set_message(app, 0, "no file matches");
+            else if (n > 1)
+                ui_set_message(app, 0, "%d matches: %s", n, matches);
+        }
         return UI_REDRAW;
     default:
         /* printable ASCII, and the bytes of UTF-8 characters */

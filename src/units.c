@@ -788,3 +788,18 @@ int units_accept_bare(double value, units_dim dim, double *si, char *err, size_t
     *si = value;
     return 0;
 }
+
+void units_compact_exponent(char *t)
+{
+    char *x = strchr(t, 'e');
+    if (!x)
+        return;
+    char *p = x + 1, *q = x + 1;
+    if (*p == '+')
+        p++;
+    else if (*p == '-')
+        *q++ = *p++;
+    while (*p == '0' && p[1])
+        p++;
+    memmove(q, p, strlen(p) + 1);
+}

@@ -138,6 +138,49 @@ tmux send-keys -t "$S" f C-u "0 10 20" Enter
 sleep 0.3
 if wait_for '20 Ω' && ! grep -q 'unknown unit' "$T/screen"; then ok "a_family_typed_with_blanks_is_taken"
 else no "a_family_typed_with_blanks_is_taken" "$(cat "$T/screen")"; fi
+# the read-out cursor and zoom
+tmux send-keys -t "$S" ']'
+if wait_for 'cursor t [0-9.]+ s'; then ok "the_plot_cursor_reads_out_t_theta_omega"
+else no "the_plot_cursor_reads_out_t_theta_omega" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" Escape z
+if wait_for 'zoom: z'; then ok "z_zooms_the_time_axis_to_the_current_design"
+else no "z_zooms_the_time_axis_to_the_current_design" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
+# w over an existing design keeps the file as written, changing only the
+# value that changed, in its unit; the file prompts expand ~, complete with
+# Tab, and say why nothing was written
+mkdir -p "$T/home"
+cp "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg"
+: >"$T/home/abc-design.cfg"
+S="edit"
+tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
+    "HOME='$T/home' LANG=C.UTF-8 XDG_STATE_HOME='$T/state3' '$D' '$T/home/mine.cfg'; sleep 30"
+wait_for 'deploy [0-9]' >/dev/null
+tmux send-keys -t "$S" +
+wait_for 'R_ext 51 ' >/dev/null
+tmux send-keys -t "$S" w
+wait_for 'write to:' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'overwrite\?' >/dev/null
+tmux send-keys -t "$S" y
+wait_for 'wrote ' >/dev/null
+changed=$(diff "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg" | grep -c '^[<>]')
+if [ "$changed" -eq 2 ] && grep -q '^  external_resistance = "51 ohm";       # sec. VI-B' "$T/home/mine.cfg"; then
+    ok "w_over_a_design_changes_only_the_changed_value_in_its_unit"
+else no "w_over_a_design_changes_only_the_changed_value_in_its_unit" "$(diff "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg")"; fi
+tmux send-keys -t "$S" w C-u '~/abc' Tab
+if wait_for 'write to: ~/abc-design\.cfg'; then ok "tab_completes_a_file_name_after_tilde"
+else no "tab_completes_a_file_name_after_tilde" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" C-u Enter
+if wait_for 'no file name given'; then ok "an_empty_file_name_says_so"
+else no "an_empty_file_name_says_so" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" w C-u '~' Enter
+if wait_for 'is a folder: nothing written'; then ok "writing_to_a_folder_refuses_at_once"
+else no "writing_to_a_folder_refuses_at_once" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" w C-u '/proc/x.cfg' Enter
+if wait_for 'write failed'; then ok "a_failed_write_says_it_failed_and_why"
+else no "a_failed_write_says_it_failed_and_why" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S" 2>/dev/null
 
 # every terminal type users log in with, with and without colour

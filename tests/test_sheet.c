@@ -269,6 +269,22 @@ static void row_info_gives_the_full_value_and_its_source(void **state)
     sheet_free(s);
 }
 
+/* Hiding the family member equal to R_ext reassigned the others' glyphs. */
+static void family_members_keep_their_slots_when_one_equals_r_ext(void **state)
+{
+    (void)state;
+    sheet *s = make();
+    diag e = { "" };
+    assert_int_equal(sheet_edit(s, S_CIRCUIT_REXT, "10", &e), DS_OK); /* family 0,10,20,30,50 */
+    assert_int_equal(sheet_rerun(s, &e), DS_OK);
+    assert_int_equal(s->ncases, 5);
+    assert_int_equal(s->case_slot[0], -1);
+    for (size_t k = 1; k < s->ncases; k++)
+        assert_abs(s->family[s->case_slot[k]], s->cases[k].r_ext, 0);
+    assert_int_equal(s->case_slot[2], 2); /* 20 ohm stays the third member */
+    sheet_free(s);
+}
+
 static void undo_and_redo_walk_the_history(void **state)
 {
     (void)state;
@@ -441,6 +457,7 @@ int main(void)
         cmocka_unit_test(an_underdamped_design_shows_its_period_and_decay_time),
         cmocka_unit_test(warnings_include_the_run_and_mark_their_rows),
         cmocka_unit_test(row_info_gives_the_full_value_and_its_source),
+        cmocka_unit_test(family_members_keep_their_slots_when_one_equals_r_ext),
         cmocka_unit_test(derived_rows_follow_the_formulas),
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
         cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),

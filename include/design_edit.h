@@ -1,0 +1,33 @@
+/* design_edit: writing a design over an existing design file the way
+ * `git config` edits one: everything the user wrote (comments, layout, units
+ * as typed, preset names, @include lines) stays; only values that changed
+ * are rewritten, each in the unit its line had, as the shortest decimal that
+ * reads back to the value exactly; keys the file did not set are added in
+ * their group (the group is added when missing).  A new file is written in
+ * the generated form (design_export). */
+#ifndef DEPLOYSIM_DESIGN_EDIT_H
+#define DEPLOYSIM_DESIGN_EDIT_H
+
+#include "design.h"
+
+/* Edit TEXT, the contents of design file NAME (used for messages and to
+ * resolve @include), so that it loads to D's values.  On DS_OK *OUT is the
+ * edited text (malloc'd; the caller frees it) and *NCHANGED (may be NULL)
+ * the number of values rewritten or added.  Fails (DS_ERR_INPUT, nothing
+ * returned) when TEXT is not a design file that loads, when its layout is
+ * beyond this editor (then write to a new file), or when the edited text
+ * would not load back to D. */
+ds_status design_edit_text(const design *d, const char *text, const char *name, char **out,
+                           int *nchanged, diag *e);
+
+/* Validate D, read the design file PATH, edit it as design_edit_text does
+ * and write it back atomically (src/outfile.c: temporary file, fsync,
+ * rename).  PATH is untouched on any failure. */
+ds_status design_edit_write(const design *d, const char *path, int *nchanged, diag *e);
+
+/* The shortest decimal text X such that "X UNIT" reads (units_parse) as
+ * exactly SI in dimension DIM; "" when no text of at most 17 digits does.
+ * UNIT "" means a bare SI number. */
+void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len);
+
+#endif
