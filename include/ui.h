@@ -76,6 +76,7 @@ typedef struct ui_app {
     size_t log_n;            /* entries in log (a ring once full)        */
     size_t log_total;        /* messages ever logged                     */
     size_t log_top;          /* MODE_LOG: first line shown               */
+    size_t help_top;         /* MODE_HELP: first line shown              */
     diag_warnings logged;    /* the warnings last put in the log          */
     char recovery_file[1024];/* the recovery notice's file (o offers it)  */
     int zoom;                /* plots' time axis: the current design only */

@@ -631,35 +631,38 @@ static void draw_results(ui_app *app, int y, int w)
     const model_result *r = &c->result;
     const ui_glyphs *gl = G(app);
     int ok = s->ncases > 0 && c->status == DS_OK;
-    field f[6];
+    field f[8];
     size_t n = 0;
     char a[32], b[32];
     memset(f, 0, sizeof f);
     double per, decay;
+    const char *z = app->utf8 ? "\xce\xb6" : "zeta";
     num(a, sizeof a, s->derived.zeta);
     if (sheet_underdamped(s, &per, &decay)) {
         num(b, sizeof b, per);
-        snprintf(f[n].text, sizeof f[n].text, "%s %s underdamped, period %s s", app->utf8 ? "\xce\xb6" : "zeta",
-                 a, b), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s %s underdamped", z, a), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "period %s s", b), f[n++].prio = 4;
     } else {
-        snprintf(f[n].text, sizeof f[n].text, "%s %s %s", app->utf8 ? "\xce\xb6" : "zeta", a,
-                 s->derived.zeta > 1 ? "overdamped" : "critical"), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s %s %s", z, a, s->derived.zeta > 1 ? "overdamped" : "critical"),
+            f[n++].prio = 0;
     }
     if (ok) {
         if (r->deployed)
             num(a, sizeof a, r->latch_ke);
         snprintf(f[n].text, sizeof f[n].text, "latch KE %s%s", r->deployed ? a : "-", r->deployed ? " J" : ""),
-            f[n++].prio = 0;
+            f[n++].prio = 1;
         num(a, sizeof a, r->peak_current);
-        snprintf(f[n].text, sizeof f[n].text, "peak I %s A", a), f[n++].prio = 1;
+        snprintf(f[n].text, sizeof f[n].text, "peak I %s A", a), f[n++].prio = 2;
         num(a, sizeof a, r->e_external);
-        snprintf(f[n].text, sizeof f[n].text, "E(R_ext) %s J", a), f[n++].prio = 3;
+        snprintf(f[n].text, sizeof f[n].text, "E(R_ext) %s J", a), f[n++].prio = 5;
     }
     if (s->warnings.n)
-        snprintf(f[n].text, sizeof f[n].text, "%s %zu warning%s (L lists)", gl->warn, s->warnings.n,
+        snprintf(f[n].text, sizeof f[n].text, "%s %zu warning%s", gl->warn, s->warnings.n,
                  s->warnings.n == 1 ? "" : "s"), f[n++].prio = 0;
     else
-        snprintf(f[n].text, sizeof f[n].text, "no warnings"), f[n++].prio = 2;
+        snprintf(f[n].text, sizeof f[n].text, "no warnings"), f[n++].prio = 3;
+    if (s->warnings.n)
+        snprintf(f[n].text, sizeof f[n].text, "L lists them"), f[n++].prio = 3;
     attrset(role_attr(s->warnings.n ? CR_WARNING : CR_NORMAL));
     mvhline(y, 0, ' ', w);
     put_fields(y, w, f, n, gl->sep);
@@ -754,31 +757,38 @@ static void draw_status(ui_app *app, int y, int w)
 
 static void draw_help(ui_app *app, int h, int w)
 {
-    (void)app;
     erase();
     attrset(role_attr(CR_TITLE));
     mvhline(0, 0, ' ', w);
-    mvaddstr(0, 1, "deploysim keys (any key returns)");
+    mvaddstr(0, 1, "deploysim keys (Up/Down scroll, any other key returns)");
     attrset(A_NORMAL);
-    size_t n = 0;
-    for (size_t k = 0; k < ui_nkeys; k++)
-        n += ui_keys[k].help != NULL;
-    int rows = h - 4;
-    int cols = (int)n > rows ? 2 : 1; /* two columns on a short terminal */
-    int cw = w / cols;
-    size_t i = 0;
+    /* one column, each key's help wrapped in full; scrolled by help_top */
+    int rows = h - 3, line = 0, y = 2;
+    int hw = w - 14;
     for (size_t k = 0; k < ui_nkeys; k++) {
         if (!ui_keys[k].help)
             continue;
-        int c = (int)i / rows, y = 2 + (int)i % rows;
-        i++;
-        if (c >= cols)
+        int need = textwrap_count(ui_keys[k].help, hw);
+        if (line + need <= (int)app->help_top) {
+            line += need;
+            continue;
+        }
+        if (y + need > 2 + rows)
             break;
-        int x = c * cw;
         attrset(role_attr(CR_HEADING));
-        put_clipped(y, x + 1, 11, ui_keys[k].name);
+        put_clipped(y, 1, 11, ui_keys[k].name);
         attrset(A_NORMAL);
-        put_clipped(y, x + 13, cw - 14, ui_keys[k].help);
+        y += put_wrapped(y, 13, hw, need, "", ui_keys[k].help);
+        line += need;
+    }
+    int total = 0;
+    for (size_t k = 0; k < ui_nkeys; k++)
+        if (ui_keys[k].help)
+            total += textwrap_count(ui_keys[k].help, hw);
+    if ((int)app->help_top + rows < total) {
+        attrset(role_attr(CR_HEADING));
+        mvaddstr(2 + rows - 1, w - 12, app->utf8 ? " \xe2\x96\xbcmore" : " vmore");
+        attrset(A_NORMAL);
     }
     put_clipped(h - 1, 1, w - 2, "Editing: Enter accepts, Esc cancels, Ctrl-U clears, Tab completes a file name.  "
                 "Margin: = derived, ! a warning is about it.");
@@ -1056,6 +1066,16 @@ static unsigned handle_key(ui_app *app, int ch)
     case MODE_PICKER: return ui_picker_key(app, ch);
     case MODE_LOG: return ui_log_key(app, ch);
     case MODE_HELP:
+        if (ch == KEY_DOWN || ch == 'j' || ch == KEY_NPAGE || ch == ' ') {
+            app->help_top += ch == KEY_NPAGE || ch == ' ' ? 10 : 1;
+            return UI_REDRAW;
+        }
+        if (ch == KEY_UP || ch == 'k' || ch == KEY_PPAGE) {
+            size_t d = ch == KEY_PPAGE ? 10 : 1;
+            app->help_top = app->help_top > d ? app->help_top - d : 0;
+            return UI_REDRAW;
+        }
+        break;
     case MODE_TABLE: break;
     }
     app->mode = MODE_NORMAL;

@@ -341,6 +341,7 @@ static unsigned key_help(ui_app *app, int key)
 {
     (void)key;
     app->mode = MODE_HELP;
+    app->help_top = 0;
     return UI_REDRAW;
 }
 
