@@ -470,8 +470,11 @@ unsigned ui_picker_key(ui_app *app, int key)
     case '\n':
     case '\r':
     case KEY_ENTER: {
-        if (pk->nshown == 0)
+        if (pk->nshown == 0) {
+            ui_set_message(app, 1, "no %s preset matches \"%s\": Backspace widens the filter, Esc cancels",
+                           preset_kind_name(pk->kind), pk->filter);
             return UI_REDRAW;
+        }
         const preset_info *p = &pk->list[pk->shown[pk->sel]];
         design next = app->sh.d;
         diag e = { "" };

@@ -58,6 +58,12 @@ print(" ".join(n for n in names if n not in screen) or ("" if len(rows) == len(n
 ' "$T/presets.json" "$T/screen")
 if [ -s "$T/presets.json" ] && [ -z "$missing" ]; then ok "motor_picker_lists_what_list_presets_lists"
 else no "motor_picker_lists_what_list_presets_lists" "missing: $missing"; fi
+# a framed table; a filter with no match says so, and so does Enter
+if grep -q '┌─ motor presets' "$T/screen" && grep -q '└──' "$T/screen"; then ok "the_picker_is_a_framed_table"
+else no "the_picker_is_a_framed_table" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" x y z q
+if wait_for 'no preset matches "xyzq"'; then ok "a_filter_with_no_match_says_so"
+else no "a_filter_with_no_match_says_so" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" Escape
 wait_for 'cancelled' >/dev/null
 
@@ -119,6 +125,9 @@ print(" | ".join(w for w in ws if re.sub(r"\s+", " ", w) not in text))
 if [ -s "$T/paper.json" ] && [ -z "$missing" ]; then ok "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24"
 else no "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24" "missing: $missing
 $(cat "$T/screen")"; fi
+# derived rows are marked in the margin, colour or not
+if grep -Eq '^= R_tot ' "$T/screen" || grep -Eq '^= zeta' "$T/screen"; then ok "derived_rows_are_marked_without_colour"
+else no "derived_rows_are_marked_without_colour" "$(cat "$T/screen")"; fi
 # the rows the warnings are about are marked
 if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S" Home; sleep 0.3; screen | grep -Eq '^(!|⚠) back_emf_constant'; }; then
     ok "rows_a_warning_is_about_are_marked"
