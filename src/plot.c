@@ -937,21 +937,27 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
     if (max_y < 3)
         max_y = 3;
     if (spec->auto_y) {
-        /* of the tick counts allowed, the one that leaves the fewest rows
-         * above the top tick (ties: more ticks) */
-        int best = max_y, best_left = data_h;
+        /* of the tick counts allowed, the most ticks that leave at most a
+         * sixth of the rows blank above the top tick; else the fewest
+         * blank rows */
+        int best = max_y, best_left = data_h, best_n = 0, fine = -1;
+        int slack = (data_h - 1) / 6 > 1 ? (data_h - 1) / 6 : 1;
         for (int m = max_y; m >= 2; m--) {
             make_axis(&r.ay, ylo, yhi, 1, m);
             if (r.ay.n < 2)
                 continue;
             int k = (data_h - 1) / (r.ay.n - 1);
             int left = k >= 1 ? (data_h - 1) - k * (r.ay.n - 1) : data_h;
+            if (left <= slack && r.ay.n > best_n) {
+                best_n = r.ay.n;
+                fine = m;
+            }
             if (left < best_left) {
                 best_left = left;
                 best = m;
             }
         }
-        max_y = best;
+        max_y = fine > 0 ? fine : best;
     }
     make_axis(&r.ay, ylo, yhi, spec->auto_y, max_y);
     if (spec->auto_y && r.ay.n >= 2) {

@@ -1074,9 +1074,11 @@ static void plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100(void **s
             /* each label's value lies in its row; the lowest is 0 */
             char text[64];
             assert_int_equal(row_of_value(&l, 0.0), rows[nr - 1]);
-            row_text(&g, 0, rows[0], l.axis_col, text, sizeof text);
+            row_text(&g, rows[0], 0, l.axis_col, text, sizeof text);
             double vtop = strtod(text, NULL);
-            assert_int_equal(row_of_value(&l, vtop), rows[0]);
+            if (row_of_value(&l, vtop) != rows[0])
+                fail_msg("h=%d mode %d: top tick %g (\"%s\") on row %d, its value's row is %d", h, mode, vtop,
+                         text, rows[0], row_of_value(&l, vtop));
             /* the latch line is on its own row, below the 100 row */
             int ref_row = -1;
             for (int yy = l.data_y; yy < l.data_y + l.data_h; yy++)
