@@ -64,7 +64,7 @@ typedef struct ui_app {
     ui_prompt_kind prompt;
     ui_confirm_kind confirm;
     char pending_path[1024]; /* the file a confirmation is about        */
-    char message[512];       /* the status line's last message          */
+    char message[1024];      /* the status line's last message          */
     int message_is_error;
     int utf8;                /* braille and UTF-8 glyphs                */
     int color;               /* colour scheme in use (else monochrome)  */

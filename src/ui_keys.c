@@ -131,11 +131,18 @@ static unsigned key_page_top(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_edit(ui_app *app, int key);
+
 static unsigned nudge(ui_app *app, settings_id id, int steps)
 {
     diag e = { "" };
     if (sheet_nudge(&app->sh, id, steps, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        /* at 0 with nothing to size a step on: ask for the value */
+        int ask = strstr(e.msg, "nothing related") != NULL && id == sheet_current(&app->sh) &&
+                  sheet_on_setting(&app->sh);
+        ui_set_message(app, ask ? 0 : 1, "%s", e.msg);
+        if (ask)
+            key_edit(app, 0);
         return UI_REDRAW;
     }
     app->message[0] = '\0';
