@@ -154,6 +154,9 @@ typedef struct plot_spec {
     int has_mark;            /* a dotted vertical line at mark_x (the
                                 deployment time), under the curves        */
     double mark_x;
+    const double *axis_marks; /* NULL, or one x per series (NaN: none): the
+                                series' glyph on the x axis at that x (the
+                                deployment time of each run)              */
     int has_cursor;          /* a vertical cursor line at cursor_x, over
                                 the curves                                */
     double cursor_x;

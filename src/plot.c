@@ -1024,6 +1024,13 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
         draw_vline(&r, spec->mark_x, r.braille ? "\xe2\x94\x8a" : ":", 1, PLOT_ROLE_MARK); /* ┊ */
     draw_series(&r);
     draw_ref_line(&r, 1);
+    if (spec->axis_marks)
+        for (size_t i = 0; i < nseries; i++) {
+            double mx = spec->axis_marks[i];
+            double eps = (r.ax.hi - r.ax.lo) * 1e-9;
+            if (isfinite(mx) && mx >= r.ax.lo - eps && mx <= r.ax.hi + eps)
+                put_cell(g, col_of_x(&r, mx), r.data_y + r.data_h, series_glyph(&r, i), series_role(&r, i));
+        }
     if (spec->has_cursor)
         draw_vline(&r, spec->cursor_x, r.braille ? "\xe2\x94\x83" : "|", 0, PLOT_ROLE_CURSOR); /* ┃ */
 

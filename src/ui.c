@@ -470,6 +470,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
     double *ybuf[3][1 + SHEET_MAX_FAMILY] = { { 0 } };
     char labels[1 + SHEET_MAX_FAMILY][48];
     int slots[1 + SHEET_MAX_FAMILY];
+    double marks[1 + SHEET_MAX_FAMILY];
     double t_end = plot_t_end(app);
     if (w < PLOT_MIN_W || h < PLOT_MIN_H * nplots)
         nplots = 2;
@@ -482,6 +483,8 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
         sheet_format_number(s->cases[k].r_ext, 0, r, sizeof r);
         snprintf(labels[k], sizeof labels[k], "%s %s", r, G(app)->ohm);
         slots[k] = s->case_slot[k];
+        const model_case *c = &s->cases[k];
+        marks[k] = c->status == DS_OK && c->result.deployed ? c->result.deploy_time : NAN;
     }
     for (int pk = 0; pk < nplots; pk++) {
         for (size_t k = 0; k < n; k++) {
@@ -532,6 +535,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
             sp.slots = slots;
             sp.has_mark = latched;
             sp.mark_x = latched ? r0->deploy_time : 0.0;
+            sp.axis_marks = marks;
             sp.has_cursor = app->cursor_on;
             sp.cursor_x = app->cursor_t;
             sp.y_title = yt;

@@ -1095,6 +1095,40 @@ static void plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100(void **s
     }
 }
 
+/* Each run's deployment time is marked on the x axis with its glyph; the
+ * current design's also by a dotted line. */
+static void plot_marks_the_deployment_times(void **state)
+{
+    (void)state;
+    plot_grid g;
+    new_grid(&g, 41, 12);
+    double x[] = { 0, 10 }, y0[] = { 0, 1 }, y1[] = { 0, 2 };
+    plot_series ser[2] = { { x, y0, 2, "this", 1 }, { x, y1, 2, "other", 0 } };
+    double marks[2] = { 5, NAN };
+    plot_spec s = plot_spec_default();
+    s.legend = 0;
+    s.auto_x = 0;
+    s.x_min = 0;
+    s.x_max = 10;
+    s.axis_marks = marks;
+    s.has_mark = 1;
+    s.mark_x = 5;
+    plot_layout l;
+    assert_int_equal(plot_render(&g, 0, 0, 41, 12, &s, ser, 2, PLOT_GLYPHS_ASCII, &l), PLOT_OK);
+    int col = l.data_x + (int)lround(0.5 * (l.data_w - 1));
+    const plot_cell *c = plot_grid_cell(&g, col, l.axis_row);
+    assert_string_equal(c->glyph, "*");
+    assert_int_equal(c->role, PLOT_ROLE_CURRENT);
+    int dots = 0;
+    for (int yy = l.data_y; yy < l.axis_row; yy++)
+        dots += role_at(&g, col, yy) == PLOT_ROLE_MARK;
+    assert_true(dots >= 1); /* every other row, where no curve passes */
+    /* the NaN mark: no "o" on the axis */
+    for (int xx = l.data_x; xx < l.data_x + l.data_w; xx++)
+        assert_true(strcmp(plot_grid_cell(&g, xx, l.axis_row)->glyph, "o") != 0);
+    plot_grid_free(&g);
+}
+
 /* A series keeps its family glyph when others are left out (slots). */
 static void plot_family_glyphs_follow_their_slots(void **state)
 {
@@ -1279,6 +1313,7 @@ int main(void)
         cmocka_unit_test(plot_lists_an_empty_series_in_the_legend_without_drawing_it),
         cmocka_unit_test(plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100),
         cmocka_unit_test(plot_family_glyphs_follow_their_slots),
+        cmocka_unit_test(plot_marks_the_deployment_times),
         cmocka_unit_test(plot_refuses_nan_and_inf_samples),
         cmocka_unit_test(plot_refuses_a_rectangle_too_small_for_axes),
         cmocka_unit_test(plot_refuses_bad_arguments),
