@@ -22,7 +22,7 @@ enum sheet_derived {
 };
 
 enum sheet_result {
-    RES_OUTCOME, RES_TIME, RES_LATCH, RES_PEAK, RES_CURRENT, RES_KE, RES_EEXT, RES_COUNT
+    RES_OUTCOME, RES_TIME, RES_LATCH, RES_PEAK, RES_CURRENT, RES_KE, RES_ESPRING, RES_EEXT, RES_COUNT
 };
 
 typedef struct sheet_row {

@@ -428,6 +428,7 @@ static ds_status rerun_finish(sheet *s, diag *e)
                 mark_setting(s, S_MOTOR_KE);
                 mark_setting(s, S_MOTOR_KT);
                 mark_result(s, ROW_RESULT, RES_EEXT);
+                mark_result(s, ROW_RESULT, RES_ESPRING);
             } else {
                 mark_result(s, ROW_RESULT, RES_OUTCOME);
             }
@@ -591,6 +592,7 @@ static int row_number(const sheet *s, const sheet_row *row, double *v)
         case RES_PEAK: *v = r->peak_speed / UNITS_DEG; break;
         case RES_CURRENT: *v = r->peak_current; break;
         case RES_KE: *v = r->deployed ? r->latch_ke : NAN; break;
+        case RES_ESPRING: *v = r->e_spring; break;
         case RES_EEXT: *v = r->e_external; break;
         default: return 0;
         }
@@ -633,6 +635,7 @@ static const char *row_label(const sheet *s, const sheet_row *row, const char **
         case RES_PEAK: *unit = "deg/s"; return "peak speed";
         case RES_CURRENT: *unit = "A"; return "peak current";
         case RES_KE: *unit = "J"; return "latch kinetic energy";
+        case RES_ESPRING: *unit = "J"; return "spring energy released";
         case RES_EEXT: *unit = "J"; return "energy into R_ext";
         default: return "";
         }
