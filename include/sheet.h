@@ -145,6 +145,10 @@ void sheet_format_number(double v, int width, char *buf, size_t len);
  * latch when it comes to rest, not at max_time). */
 double sheet_time_axis_end(const sheet *s, size_t ncases);
 
+/* A run's outcome for the screen: the outcome's word, and for a panel that
+ * did not latch where it ended ("latched", "stalled at 77.2 deg"). */
+void sheet_outcome_text(const model_result *r, char *buf, size_t len);
+
 /* Derived: the oscillation of the linearised system J s^2 + c s + k_s. */
 int sheet_underdamped(const sheet *s, double *period, double *decay_time);
 

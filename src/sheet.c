@@ -518,6 +518,18 @@ static void shortest(double v, char *buf, size_t len)
     units_compact_exponent(buf);
 }
 
+void sheet_outcome_text(const model_result *r, char *buf, size_t len)
+{
+    /* the outcome's word (model_outcome_name), and where it ended */
+    char a[32];
+    if (r->deployed) {
+        snprintf(buf, len, "%s", model_outcome_name(r->outcome));
+        return;
+    }
+    sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
+    snprintf(buf, len, "%s at %s deg", model_outcome_name(r->outcome), a);
+}
+
 /* SI per display unit of setting ID (1 without one). */
 static double display_factor(settings_id id)
 {
@@ -677,13 +689,8 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
     if (row->id == RES_OUTCOME) {
         if (!ok)
             put(value, vlen, "solver failed");
-        else if (r->deployed)
-            put(value, vlen, model_outcome_name(r->outcome));
-        else {
-            char a[32];
-            sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
-            snprintf(value, vlen, "%s at %s deg", model_outcome_name(r->outcome), a);
-        }
+        else
+            sheet_outcome_text(r, value, vlen);
         return;
     }
     put(value, vlen, "-");

@@ -610,10 +610,8 @@ static void draw_summary(ui_app *app, int y, int w)
         num(a, sizeof a, r->latch_speed / UNITS_DEG);
         snprintf(f[n].text, sizeof f[n].text, "latch %s %s", a, gl->deg_s), f[n++].prio = 1;
     } else {
-        num(a, sizeof a, r->final_angle / UNITS_DEG);
+        sheet_outcome_text(r, f[n].text, sizeof f[n].text), f[n++].prio = 0;
         num(b, sizeof b, r->final_time);
-        snprintf(f[n].text, sizeof f[n].text, "%s at %s%s", model_outcome_name(r->outcome), a, gl->deg),
-            f[n++].prio = 0;
         snprintf(f[n].text, sizeof f[n].text, "t %s s", b), f[n++].prio = 2;
     }
     if (s->ncases > 0 && c->status == DS_OK) {
