@@ -707,7 +707,10 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
 
 void sheet_row_value_fit(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen)
 {
+    double v;
     row_value(s, row, width, value, vlen);
+    if (row_number(s, row, &v))
+        return; /* a number is never cut: it has lost digits to fit */
     if (width > 0 && vlen > (size_t)width + 1 && strlen(value) > (size_t)width) {
         value[width - 1] = '~';
         value[width] = '\0';

@@ -376,8 +376,12 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         } else if (is_text) {
             put_clipped(row_y, vx, w - vx, value);
         } else {
+            /* right-aligned; a number too wide even with one digit runs
+             * left into the label's space rather than lose its exponent */
             int vl = (int)strlen(value);
-            put_clipped(row_y, vx + (vl < value_w ? value_w - vl : 0), value_w, value);
+            int x = vx + value_w - vl;
+            if (x < 2) x = 2;
+            put_clipped(row_y, x, vl, value);
             put_clipped(row_y, vx + value_w + 1, unit_w, unit);
         }
         if (s->warned[r]) {
