@@ -142,6 +142,12 @@ wait_for 'deploy [0-9]' >/dev/null
 if grep -q 'latch KE' "$T/screen" && grep -Eq '(ζ|zeta) [0-9]' "$T/screen" && grep -q '2 warnings' "$T/screen"; then
     ok "results_pane_is_visible_at_80x24"
 else no "results_pane_is_visible_at_80x24" "$(cat "$T/screen")"; fi
+# a value with an exponent keeps it at 80 columns (the maxon RE 25's
+# derived viscous friction was shown as "8.62493e-")
+tmux send-keys -t "$S" m C-u r e 2 5 Enter
+wait_for 'preset maxon-re25' >/dev/null
+if grep -Eq 'viscous_friction +[0-9.]+e-[0-9]+ N m s/rad' "$T/screen"; then ok "an_exponent_is_never_cut_at_80_columns"
+else no "an_exponent_is_never_cut_at_80_columns" "$(cat "$T/screen")"; fi
 # a family typed with blanks is taken
 tmux send-keys -t "$S" f C-u "0 10 20" Enter
 sleep 0.3
