@@ -519,15 +519,30 @@ static int plan(const design *d, const design *old, scan *sc, int presets, edit 
                 txt = dup_printf("\n%s%s", adds[g], "");
             rc |= add_edit(ed, ned, at, at, txt);
         } else if (en) {
-            /* motor = "preset";  ->  motor = { preset = "preset"; ... }; */
-            char *pre = malloc(en->value.b - en->value.a + 1);
-            if (pre) {
-                memcpy(pre, t + en->value.a, en->value.b - en->value.a);
-                pre[en->value.b - en->value.a] = '\0';
-            }
-            txt = pre ? dup_printf("{\n    preset = %s;\n%s}", pre, adds[g]) : NULL;
-            free(pre);
-            rc |= add_edit(ed, ned, en->value.a, en->value.b, txt);
+            /* motor = "preset";  # note  ->  motor = {
+             *     preset = "preset";  # note
+             *     ...
+             * };                     (the line's comment stays with the name) */
+            size_t p = en->value.b, eol;
+            while (t[p] == ' ' || t[p] == '\t')
+                p++;
+            if (t[p] == ';' || t[p] == ',')
+                p++;
+            size_t after = p;
+            while (t[p] == ' ' || t[p] == '\t')
+                p++;
+            int comment = t[p] == '#' || (t[p] == '/' && t[p + 1] == '/');
+            eol = after;
+            if (comment)
+                while (t[eol] && t[eol] != '\n')
+                    eol++;
+            size_t pl = en->value.b - en->value.a, cl = eol - after;
+            size_t need = pl + cl + strlen(adds[g]) + 32;
+            txt = malloc(need);
+            if (txt)
+                snprintf(txt, need, "{\n    preset = %.*s;%.*s\n%s};", (int)pl, t + en->value.a, (int)cl, t + after,
+                         adds[g]);
+            rc |= add_edit(ed, ned, en->value.a, eol, txt);
         } else {
             size_t end = strlen(t);
             size_t need = strlen(adds[g]) + strlen(settings_groups[g]) + 16;

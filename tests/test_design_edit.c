@@ -169,7 +169,8 @@ static void a_preset_name_is_kept_and_a_change_overrides_it_in_the_file(void **s
     assert_int_equal(design_set_text(&d, S_MOTOR_R, "4.5 ohm", "the sheet", &e), DS_OK);
     assert_int_equal(design_edit_text(&d, text, "configs/default.cfg", &out, &n, &e), DS_OK);
     assert_int_equal(n, 1);
-    assert_non_null(strstr(out, "preset = \"faulhaber-2232u012sr\";"));
+    /* the preset line keeps the comment the user wrote after it */
+    assert_non_null(strstr(out, "preset = \"faulhaber-2232u012sr\";     # R 4.09 ohm, k_e 1.68 mV/rpm"));
     assert_non_null(strstr(out, "terminal_resistance = \"4.5 ohm\";"));
     assert_non_null(strstr(out, "gearbox = \"faulhaber-22-7-159\";"));
     load(&back, out, "configs/default.cfg");
