@@ -71,6 +71,7 @@ typedef struct sheet {
                                           after them, the current run's (as
                                           batch mode prints them)           */
     size_t n_design_warnings;          /* how many of them are the design's  */
+    diag_warnings family_warnings;     /* the other runs' (family) warnings  */
     unsigned char warned[SHEET_MAX_ROWS]; /* rows a warning is about        */
     double dt;                         /* trajectory sample interval, s      */
 } sheet;

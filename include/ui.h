@@ -78,6 +78,7 @@ typedef struct ui_app {
     size_t log_top;          /* MODE_LOG: first line shown               */
     size_t help_top;         /* MODE_HELP: first line shown              */
     diag_warnings logged;    /* the warnings last put in the log          */
+    diag_warnings logged_family; /* the family runs' ones                 */
     char recovery_file[1024];/* the recovery notice's file (o offers it)  */
     int zoom;                /* plots' time axis: the current design only */
     int cursor_on;           /* the plots' read-out cursor is shown       */
@@ -87,7 +88,8 @@ typedef struct ui_app {
 /* The I-th oldest message kept in the log. */
 const char *ui_log_entry(const ui_app *app, size_t i);
 
-/* Log the current warnings that were not in the previous batch. */
+/* Log the current warnings (the design's and its run's, then the family
+ * runs') that were not in the previous batch. */
 void ui_log_new_warnings(ui_app *app);
 
 /* Key handlers: one table drives dispatch and the help screen. */

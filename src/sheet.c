@@ -414,6 +414,10 @@ static ds_status rerun_finish(sheet *s, diag *e)
         const model_result *r = &s->cases[0].result;
         report_run_warnings(r, &s->warnings);
     }
+    s->family_warnings.n = s->family_warnings.dropped = 0;
+    for (size_t k = 1; k < s->ncases; k++)
+        if (s->cases[k].status == DS_OK)
+            report_run_warnings(&s->cases[k].result, &s->family_warnings);
     memset(s->warned, 0, sizeof s->warned);
     for (size_t k = 0; k < s->warnings.n; k++) {
         const char *m = s->warnings.msg[k];

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "plot.h"
+#include "report.h"
 #include "textwrap.h"
 #include "units.h"
 
@@ -859,11 +860,11 @@ static void draw_table(ui_app *app, int h, int w)
     erase();
     attrset(role_attr(CR_TITLE));
     mvhline(0, 0, ' ', w);
-    put_clipped(0, 0, w, " results of the R_ext family (any key returns)");
+    put_clipped(0, 0, w, " results of the R_ext family (any key returns; L lists the warnings)");
     attrset(A_NORMAL);
     static const char *head[] = { "R_ext ohm", "outcome", "deploy s", "latch deg/s", "peak deg/s",
-                                  "peak I A", "latch KE J", "E(R_ext) J", "final deg" };
-    enum { NCOL = 9 };
+                                  "peak I A", "latch KE J", "E(R_ext) J", "final deg", "warnings" };
+    enum { NCOL = 10 };
     int cw[NCOL];
     char cellv[1 + SHEET_MAX_FAMILY][NCOL][64];
     size_t order[1 + SHEET_MAX_FAMILY];
@@ -889,6 +890,11 @@ static void draw_table(ui_app *app, int h, int w)
         num(cellv[k][6], 64, ok && r->deployed ? r->latch_ke : NAN);
         num(cellv[k][7], 64, ok ? r->e_external : NAN);
         num(cellv[k][8], 64, ok ? r->final_angle / UNITS_DEG : NAN);
+        /* the run's own warnings, as batch mode prints them for it */
+        diag_warnings rw = { 0, 0, { "" } };
+        if (ok)
+            report_run_warnings(r, &rw);
+        snprintf(cellv[k][9], 64, "%zu", rw.n);
         for (int col = 0; col < NCOL; col++)
             if ((int)strlen(cellv[k][col]) > cw[col])
                 cw[col] = (int)strlen(cellv[k][col]);

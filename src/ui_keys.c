@@ -45,20 +45,26 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
     log_add(app, entry);
 }
 
-void ui_log_new_warnings(ui_app *app)
+static void log_new(ui_app *app, const diag_warnings *w, const diag_warnings *before, const char *what)
 {
-    const diag_warnings *w = &app->sh.warnings;
     for (size_t k = 0; k < w->n; k++) {
         int seen = 0;
-        for (size_t j = 0; j < app->logged.n && !seen; j++)
-            seen = strcmp(app->logged.msg[j], w->msg[k]) == 0;
+        for (size_t j = 0; j < before->n && !seen; j++)
+            seen = strcmp(before->msg[j], w->msg[k]) == 0;
         if (!seen) {
             char entry[UI_LOG_LEN];
-            snprintf(entry, sizeof entry, "warning: %s", w->msg[k]);
+            snprintf(entry, sizeof entry, "%s: %s", what, w->msg[k]);
             log_add(app, entry);
         }
     }
-    app->logged = *w;
+}
+
+void ui_log_new_warnings(ui_app *app)
+{
+    log_new(app, &app->sh.warnings, &app->logged, "warning");
+    log_new(app, &app->sh.family_warnings, &app->logged_family, "warning (family)");
+    app->logged = app->sh.warnings;
+    app->logged_family = app->sh.family_warnings;
 }
 
 unsigned ui_log_key(ui_app *app, int key)

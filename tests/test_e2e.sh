@@ -134,7 +134,8 @@ if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S"
 else no "rows_a_warning_is_about_are_marked" "$(screen)"; fi
 tmux send-keys -t "$S" L
 wait_for 'messages of this session' >/dev/null
-if grep -q 'energy balance' "$T/screen" && grep -q 'back_emf_constant' "$T/screen"; then ok "L_lists_the_session_messages"
+if grep -q 'energy balance' "$T/screen" && grep -q 'back_emf_constant' "$T/screen" &&
+   grep -q 'warning (family): R_ext 0 ohm' "$T/screen"; then ok "L_lists_the_session_messages"
 else no "L_lists_the_session_messages" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" q
 # the results pane at 80x24: zeta, latch energy, peak current, warnings
