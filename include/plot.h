@@ -146,6 +146,8 @@ typedef struct plot_spec {
     int marker_every;        /* braille markers: every N data columns;
                                 0: PLOT_MARKER_EVERY; < 0: no markers      */
     int y_label_width;       /* minimum width of the y tick label column   */
+    int y_from_current;      /* auto_y from the current series only (and
+                                ref_y): the others are clipped            */
     const int *slots;        /* NULL: family glyphs and roles by position
                                 among the family series; else slots[i] >= 0
                                 is series i's family index, so that a

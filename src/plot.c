@@ -865,6 +865,8 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
             }
             xlo = fmin(xlo, x);
             xhi = fmax(xhi, x);
+            if (spec->y_from_current && !series[i].current)
+                continue;
             ylo = fmin(ylo, y);
             yhi = fmax(yhi, y);
         }

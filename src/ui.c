@@ -541,6 +541,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
             sp.has_mark = latched;
             sp.mark_x = latched ? r0->deploy_time : 0.0;
             sp.axis_marks = marks;
+            sp.y_from_current = app->zoom; /* zoomed: the current design fills the plot */
             sp.has_cursor = app->cursor_on;
             sp.cursor_x = app->cursor_t;
             sp.y_title = yt;

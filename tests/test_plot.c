@@ -1129,6 +1129,24 @@ static void plot_marks_the_deployment_times(void **state)
     plot_grid_free(&g);
 }
 
+/* Zoomed on the current design: its data alone set the y range. */
+static void plot_y_range_can_follow_the_current_series_alone(void **state)
+{
+    (void)state;
+    plot_grid g;
+    new_grid(&g, 40, 14);
+    double x[] = { 0, 1 }, ya[] = { 0, 1 }, yb[] = { 0, 100 };
+    plot_series ser[2] = { { x, ya, 2, "this", 1 }, { x, yb, 2, "other", 0 } };
+    plot_spec s = plot_spec_default();
+    plot_layout l;
+    assert_int_equal(plot_render(&g, 0, 0, 40, 14, &s, ser, 2, PLOT_GLYPHS_ASCII, &l), PLOT_OK);
+    assert_true(l.y_max >= 100);
+    s.y_from_current = 1;
+    assert_int_equal(plot_render(&g, 0, 0, 40, 14, &s, ser, 2, PLOT_GLYPHS_ASCII, &l), PLOT_OK);
+    assert_true(l.y_max >= 1 && l.y_max < 2);
+    plot_grid_free(&g);
+}
+
 /* A series keeps its family glyph when others are left out (slots). */
 static void plot_family_glyphs_follow_their_slots(void **state)
 {
@@ -1314,6 +1332,7 @@ int main(void)
         cmocka_unit_test(plot_ticks_sit_on_their_rows_evenly_and_the_latch_below_100),
         cmocka_unit_test(plot_family_glyphs_follow_their_slots),
         cmocka_unit_test(plot_marks_the_deployment_times),
+        cmocka_unit_test(plot_y_range_can_follow_the_current_series_alone),
         cmocka_unit_test(plot_refuses_nan_and_inf_samples),
         cmocka_unit_test(plot_refuses_a_rectangle_too_small_for_axes),
         cmocka_unit_test(plot_refuses_bad_arguments),
