@@ -553,7 +553,7 @@ const ui_key ui_keys[] = {
     { 'p', "p", "pick a panel preset", key_pick_panel },
     { 'w', "w", "write the design (over a design file: only the changed values, the rest as written)", key_write },
     { 'o', "o", "open another design file (Tab completes, ~ is home)", key_open },
-    { 'z', "z", "zoom the time axis to the current design / the whole family", key_zoom },
+    { 'z', "z", "zoom the plots to the current design (time and y) / the whole family", key_zoom },
     { '[', "[ / ]", "move the plots' read-out cursor (t, theta, omega) back / on", key_cursor },
     { ']', NULL, NULL, key_cursor },
     { '{', "{ / }", "move the read-out cursor in bigger steps", key_cursor },
