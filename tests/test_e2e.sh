@@ -143,6 +143,12 @@ wait_for 'deploy [0-9]' >/dev/null
 if grep -q 'latch KE' "$T/screen" && grep -Eq '(ζ|zeta) [0-9]' "$T/screen" && grep -q '2 warnings' "$T/screen"; then
     ok "results_pane_is_visible_at_80x24"
 else no "results_pane_is_visible_at_80x24" "$(cat "$T/screen")"; fi
+# at 80 columns the summary and key lines drop whole fields, never cut one
+sum=$(grep -E '^ R_ext [0-9.]+ Ω' "$T/screen" | tail -n 1 | sed 's/ *$//')
+keys=$(tail -n 1 "$T/screen" | sed 's/ *$//')
+if printf '%s' "$sum" | grep -Eq '(°/s|model|[0-9] s)$' && printf '%s' "$keys" | grep -q '? help$'; then
+    ok "summary_and_key_lines_keep_whole_fields_at_80_columns"
+else no "summary_and_key_lines_keep_whole_fields_at_80_columns" "[$sum] [$keys]"; fi
 # a value with an exponent keeps it at 80 columns (the maxon RE 25's
 # derived viscous friction was shown as "8.62493e-")
 tmux send-keys -t "$S" m C-u r e 2 5 Enter
