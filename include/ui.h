@@ -32,7 +32,7 @@ typedef enum ui_mode {
 #define UI_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
 #define UI_LOG_LEN 1100
 
-typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY } ui_prompt_kind;
+typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY, PROMPT_SOLVE } ui_prompt_kind;
 typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN } ui_confirm_kind;
 
 /* The line editor of MODE_EDIT and MODE_PROMPT. */
@@ -83,6 +83,7 @@ typedef struct ui_app {
     int zoom;                /* plots' time axis: the current design only */
     int cursor_on;           /* the plots' read-out cursor is shown       */
     double cursor_t;         /* its time, s                              */
+    char last_target[128];   /* the solve key's last target             */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */
@@ -123,6 +124,12 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* The sweep view (key s): deployment time and latch speed against R_ext
+ * from app->sh.sweep, drawn into the whole grid G (src/ui_sweep.c).
+ * Returns a plot code (PLOT_OK). */
+struct plot_grid;
+int ui_sweep_render(const ui_app *app, struct plot_grid *g);
 
 /* Run the screen; returns the process exit status. */
 int ui_main(const cli_options *o);

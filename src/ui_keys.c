@@ -350,6 +350,22 @@ static unsigned key_cursor_off(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_sweep_view(ui_app *app, int key)
+{
+    (void)key;
+    app->sh.sweep.enabled = !app->sh.sweep.enabled;
+    return app->sh.sweep.enabled ? UI_RERUN : UI_REDRAW;
+}
+
+static unsigned key_solve(ui_app *app, int key)
+{
+    (void)key;
+    line_start(app, app->last_target[0] ? app->last_target : "deploy_time=");
+    app->prompt = PROMPT_SOLVE;
+    app->mode = MODE_PROMPT;
+    return UI_REDRAW;
+}
+
 static unsigned key_help(ui_app *app, int key)
 {
     (void)key;
@@ -534,7 +550,6 @@ const ui_key ui_keys[] = {
     { KEY_RIGHT, "Right/l", "nudge the value up", key_right },
     { 'l', NULL, NULL, key_right },
     { '+', "+ / -", "R_ext up / down by 1 ohm, from anywhere", key_rext_up },
-    { '=', NULL, NULL, key_rext_up },
     { '-', NULL, NULL, key_rext_down },
     { KEY_PPAGE, "PgUp/PgDn", "R_ext up / down by 10 ohm (also > and <)", key_rext_coarse_up },
     { '>', NULL, NULL, key_rext_coarse_up },
@@ -548,6 +563,8 @@ const ui_key ui_keys[] = {
     { CTRL('r'), "Ctrl-R", "redo", key_redo },
     { 'f', "f", "edit the R_ext family overlaid on the plots", key_family },
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
+    { 's', "s", "sweep view: deployment time and latch speed against R_ext, limits, feasible band", key_sweep_view },
+    { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
@@ -662,7 +679,7 @@ static unsigned finish_line(ui_app *app)
     }
     app->mode = MODE_NORMAL;
     char path[1024];
-    if (app->prompt != PROMPT_FAMILY) {
+    if (app->prompt == PROMPT_WRITE || app->prompt == PROMPT_OPEN) {
         if (!text[0]) {
             ui_set_message(app, 1, "no file name given: %s", app->prompt == PROMPT_WRITE ? "nothing written"
                                                                                          : "nothing opened");
@@ -701,6 +718,17 @@ static unsigned finish_line(ui_app *app)
             return UI_REDRAW;
         }
         return UI_RERUN;
+    case PROMPT_SOLVE: {
+        char msg[512];
+        if (!text[0]) return UI_REDRAW;
+        snprintf(app->last_target, sizeof app->last_target, "%.120s", text);
+        if (sheet_solve(&app->sh, text, msg, sizeof msg, &e) != DS_OK) {
+            ui_set_message(app, 1, "%s", e.msg);
+            return UI_REDRAW;
+        }
+        ui_set_message(app, 0, "%s (u undoes)", msg);
+        return UI_RERUN;
+    }
     }
     return UI_REDRAW;
 }
@@ -746,7 +774,7 @@ unsigned ui_line_key(ui_app *app, int key)
         l->buf[0] = '\0';
         return UI_REDRAW;
     case '\t':
-        if (app->mode == MODE_PROMPT && app->prompt != PROMPT_FAMILY) {
+        if (app->mode == MODE_PROMPT && (app->prompt == PROMPT_WRITE || app->prompt == PROMPT_OPEN)) {
             char matches[400];
             l->buf[l->pos] = '\0'; /* complete what is before the cursor */
             int n = fileprompt_complete(l->buf, sizeof l->buf, matches, sizeof matches);

@@ -125,9 +125,6 @@ print(" | ".join(w for w in ws if re.sub(r"\s+", " ", w) not in text))
 if [ -s "$T/paper.json" ] && [ -z "$missing" ]; then ok "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24"
 else no "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24" "missing: $missing
 $(cat "$T/screen")"; fi
-# derived rows are marked in the margin, colour or not
-if grep -Eq '^= R_tot ' "$T/screen" || grep -Eq '^= zeta' "$T/screen"; then ok "derived_rows_are_marked_without_colour"
-else no "derived_rows_are_marked_without_colour" "$(cat "$T/screen")"; fi
 # the rows the warnings are about are marked
 if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S" Home; sleep 0.3; screen | grep -Eq '^(!|⚠) back_emf_constant'; }; then
     ok "rows_a_warning_is_about_are_marked"
@@ -155,6 +152,9 @@ tmux send-keys -t "$S" m C-u r e 2 5 Enter
 wait_for 'preset maxon-re25' >/dev/null
 if grep -Eq 'viscous_friction +[0-9.]+e-[0-9]+ N m s/rad' "$T/screen"; then ok "an_exponent_is_never_cut_at_80_columns"
 else no "an_exponent_is_never_cut_at_80_columns" "$(cat "$T/screen")"; fi
+# a value derived from datasheet figures is marked in the margin, colour or not
+if grep -Eq '^= viscous_friction' "$T/screen"; then ok "derived_rows_are_marked_without_colour"
+else no "derived_rows_are_marked_without_colour" "$(cat "$T/screen")"; fi
 # a family typed with blanks is taken
 tmux send-keys -t "$S" f C-u "0 10 20" Enter
 sleep 0.3

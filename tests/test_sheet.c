@@ -341,8 +341,17 @@ static void cursor_skips_headings_and_reaches_the_last_rows(void **state)
     assert_true(sheet_on_setting(s));
     sheet_move(s, 1000);
     assert_int_equal(s->cursor, s->nrows - 1);
-    assert_int_equal(s->rows[s->cursor].kind, ROW_RESULT);
+    assert_true(s->rows[s->cursor].kind != ROW_SETTING && s->rows[s->cursor].kind != ROW_GROUP);
     assert_false(sheet_on_setting(s));
+    /* on the way: the derived and result rows */
+    int derived = 0, results = 0;
+    sheet_move(s, -1000);
+    for (int k = 0; k < 200; k++) {
+        derived |= s->rows[s->cursor].kind == ROW_DERIVED;
+        results |= s->rows[s->cursor].kind == ROW_RESULT;
+        sheet_move(s, 1);
+    }
+    assert_true(derived && results);
     sheet_free(s);
 }
 
