@@ -644,7 +644,12 @@ static void draw_summary(ui_app *app, int y, int w)
         num(a, sizeof a, r->peak_speed / UNITS_DEG);
         snprintf(f[n].text, sizeof f[n].text, "peak %s %s", a, gl->deg_s), f[n++].prio = 2;
     }
-    snprintf(f[n].text, sizeof f[n].text, "%s model", model_kind_name(s->used)), f[n++].prio = 3;
+    /* the run's model (auto may have fallen back) and solver */
+    if (s->ncases > 0)
+        snprintf(f[n].text, sizeof f[n].text, "%s model, %s", model_kind_name(r->used),
+                 model_solver_name(r->solver)), f[n++].prio = 3;
+    else
+        snprintf(f[n].text, sizeof f[n].text, "%s model", model_kind_name(s->used)), f[n++].prio = 3;
     attrset(role_attr(CR_RESULT));
     mvhline(y, 0, ' ', w);
     put_fields(y, w, f, n, gl->sep);
