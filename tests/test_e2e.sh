@@ -58,6 +58,12 @@ print(" ".join(n for n in names if n not in screen) or ("" if len(rows) == len(n
 ' "$T/presets.json" "$T/screen")
 if [ -s "$T/presets.json" ] && [ -z "$missing" ]; then ok "motor_picker_lists_what_list_presets_lists"
 else no "motor_picker_lists_what_list_presets_lists" "missing: $missing"; fi
+# a framed table; a filter with no match says so, and so does Enter
+if grep -q '┌─ motor presets' "$T/screen" && grep -q '└──' "$T/screen"; then ok "the_picker_is_a_framed_table"
+else no "the_picker_is_a_framed_table" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" x y z q
+if wait_for 'no preset matches "xyzq"'; then ok "a_filter_with_no_match_says_so"
+else no "a_filter_with_no_match_says_so" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" Escape
 wait_for 'cancelled' >/dev/null
 
@@ -107,6 +113,106 @@ if [ -s "$T/stty.before" ] && cmp -s "$T/stty.before" "$T/stty.after"; then ok "
 else no "terminal_modes_are_restored_after_q"; fi
 tmux kill-session -t "$S" 2>/dev/null
 
+# paper-table1 at 80x24: every warning batch mode prints is on the sheet in
+# full, wrapped at word boundaries (End shows the last rows), and in the log
+S="paper"
+tmux -f /dev/null new-session -d -s "$S" -x 80 -y 24 \
+    "LANG=C.UTF-8 XDG_STATE_HOME='$T/state2' '$D' '$OLDPWD/configs/paper-table1.cfg'; sleep 30"
+wait_for 'deploy [0-9]' >/dev/null
+tmux send-keys -t "$S" End
+sleep 0.3
+wait_for 'disagree' >/dev/null
+"$D" --batch "$OLDPWD/configs/paper-table1.cfg" --format json 2>/dev/null >"$T/paper.json"
+missing=$(python3 -c '
+import json, sys, re
+ws = json.loads(open(sys.argv[1]).read())["warnings"]
+lines = [l[:45].lstrip("!\u26a0=") for l in open(sys.argv[2], encoding="utf-8").read().splitlines()]
+text = re.sub(r"\s+", " ", " ".join(lines))
+print(" | ".join(w for w in ws if re.sub(r"\s+", " ", w) not in text))
+' "$T/paper.json" "$T/screen")
+if [ -s "$T/paper.json" ] && [ -z "$missing" ]; then ok "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24"
+else no "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24" "missing: $missing
+$(cat "$T/screen")"; fi
+# the rows the warnings are about are marked
+if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S" Home; sleep 0.3; screen | grep -Eq '^(!|⚠) back_emf_constant'; }; then
+    ok "rows_a_warning_is_about_are_marked"
+else no "rows_a_warning_is_about_are_marked" "$(screen)"; fi
+tmux send-keys -t "$S" L
+wait_for 'messages of this session' >/dev/null
+if grep -q 'energy balance' "$T/screen" && grep -q 'back_emf_constant' "$T/screen" &&
+   grep -q 'warning (family): R_ext 0 ohm' "$T/screen"; then ok "L_lists_the_session_messages"
+else no "L_lists_the_session_messages" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" q
+# the results pane at 80x24: zeta, latch energy, peak current, warnings
+wait_for 'deploy [0-9]' >/dev/null
+if grep -q 'latch KE' "$T/screen" && grep -Eq '(ζ|zeta) [0-9]' "$T/screen" && grep -q '2 warnings' "$T/screen"; then
+    ok "results_pane_is_visible_at_80x24"
+else no "results_pane_is_visible_at_80x24" "$(cat "$T/screen")"; fi
+# at 80 columns the summary and key lines drop whole fields, never cut one
+sum=$(grep -E '^ R_ext [0-9.]+ Ω' "$T/screen" | tail -n 1 | sed 's/ *$//')
+keys=$(tail -n 1 "$T/screen" | sed 's/ *$//')
+if printf '%s' "$sum" | grep -Eq '(°/s|model|[0-9] s)$' && printf '%s' "$keys" | grep -q '? help$'; then
+    ok "summary_and_key_lines_keep_whole_fields_at_80_columns"
+else no "summary_and_key_lines_keep_whole_fields_at_80_columns" "[$sum] [$keys]"; fi
+# a value with an exponent keeps it at 80 columns (the maxon RE 25's
+# derived viscous friction was shown as "8.62493e-")
+tmux send-keys -t "$S" m C-u r e 2 5 Enter
+wait_for 'preset maxon-re25' >/dev/null
+if grep -Eq 'viscous_friction +[0-9.]+e-[0-9]+ N m s/rad' "$T/screen"; then ok "an_exponent_is_never_cut_at_80_columns"
+else no "an_exponent_is_never_cut_at_80_columns" "$(cat "$T/screen")"; fi
+# a value derived from datasheet figures is marked in the margin, colour or not
+if grep -Eq '^= viscous_friction' "$T/screen"; then ok "derived_rows_are_marked_without_colour"
+else no "derived_rows_are_marked_without_colour" "$(cat "$T/screen")"; fi
+# a family typed with blanks is taken
+tmux send-keys -t "$S" f C-u "0 10 20" Enter
+sleep 0.3
+if wait_for '20 Ω' && ! grep -q 'unknown unit' "$T/screen"; then ok "a_family_typed_with_blanks_is_taken"
+else no "a_family_typed_with_blanks_is_taken" "$(cat "$T/screen")"; fi
+# the read-out cursor and zoom
+tmux send-keys -t "$S" ']'
+if wait_for 'cursor t [0-9.]+ s'; then ok "the_plot_cursor_reads_out_t_theta_omega"
+else no "the_plot_cursor_reads_out_t_theta_omega" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" Escape z
+if wait_for 'zoom: z'; then ok "z_zooms_the_time_axis_to_the_current_design"
+else no "z_zooms_the_time_axis_to_the_current_design" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
+# w over an existing design keeps the file as written, changing only the
+# value that changed, in its unit; the file prompts expand ~, complete with
+# Tab, and say why nothing was written
+mkdir -p "$T/home"
+cp "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg"
+: >"$T/home/abc-design.cfg"
+S="edit"
+tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
+    "HOME='$T/home' LANG=C.UTF-8 XDG_STATE_HOME='$T/state3' '$D' '$T/home/mine.cfg'; sleep 30"
+wait_for 'deploy [0-9]' >/dev/null
+tmux send-keys -t "$S" +
+wait_for 'R_ext 51 ' >/dev/null
+tmux send-keys -t "$S" w
+wait_for 'write to:' >/dev/null
+tmux send-keys -t "$S" Enter
+wait_for 'overwrite\?' >/dev/null
+tmux send-keys -t "$S" y
+wait_for 'wrote ' >/dev/null
+changed=$(diff "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg" | grep -c '^[<>]')
+if [ "$changed" -eq 2 ] && grep -q '^  external_resistance = "51 ohm";       # sec. VI-B' "$T/home/mine.cfg"; then
+    ok "w_over_a_design_changes_only_the_changed_value_in_its_unit"
+else no "w_over_a_design_changes_only_the_changed_value_in_its_unit" "$(diff "$OLDPWD/configs/paper-table1.cfg" "$T/home/mine.cfg")"; fi
+tmux send-keys -t "$S" w C-u '~/abc' Tab
+if wait_for 'write to: ~/abc-design\.cfg'; then ok "tab_completes_a_file_name_after_tilde"
+else no "tab_completes_a_file_name_after_tilde" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" C-u Enter
+if wait_for 'no file name given'; then ok "an_empty_file_name_says_so"
+else no "an_empty_file_name_says_so" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" w C-u '~' Enter
+if wait_for 'is a folder: nothing written'; then ok "writing_to_a_folder_refuses_at_once"
+else no "writing_to_a_folder_refuses_at_once" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" w C-u '/proc/x.cfg' Enter
+if wait_for 'write failed'; then ok "a_failed_write_says_it_failed_and_why"
+else no "a_failed_write_says_it_failed_and_why" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
 # every terminal type users log in with, with and without colour
 for term in xterm screen tmux-256color vt100 linux; do
     rm -f "$T/exit"
@@ -143,6 +249,13 @@ tmux kill-session -t "$S" 2>/dev/null
 S="again"
 tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
-if wait_for 'saved to .*recovery'; then ok "the_next_start_says_where_the_recovery_file_is"
+# the notice is wrapped over lines, in full, with the file's name
+joined() { tr -s ' \n' '  ' <"$T/screen"; }
+i=0; while [ $i -lt 100 ] && ! joined | grep -Eq 'saved to .*recovery-[0-9-]+\.cfg \(o opens it\)'; do
+    sleep 0.05; i=$((i + 1)); screen >"$T/screen"; done
+if joined | grep -Eq 'saved to .*recovery-[0-9-]+\.cfg \(o opens it\)'; then ok "the_next_start_says_where_the_recovery_file_is"
 else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" o
+if wait_for 'open: .*recovery-[0-9-]+\.cfg'; then ok "o_after_the_recovery_notice_offers_that_file"
+else no "o_after_the_recovery_notice_offers_that_file" "$(cat "$T/screen")"; fi
 exit 0

@@ -26,7 +26,7 @@ tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
     "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set requirements.deploy_time_max=8s --set requirements.latch_speed_max=10deg/s; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" End
-if wait_for '✗latch_speed_max' && grep -q '✓deploy_time_max' "$T/screen"; then
+if wait_for '✗ ?latch_speed_max' && grep -Eq '✓ ?deploy_time_max' "$T/screen"; then
     ok "requirement_rows_carry_a_pass_or_fail_glyph_without_colour"
 else no "requirement_rows_carry_a_pass_or_fail_glyph_without_colour" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" s
