@@ -778,7 +778,7 @@ static const char *derived_formula(int id)
     case DER_TAU_FAST: return "of J_tot s^2 + c s + k_s (underdamped: 2 pi / omega_d)";
     case DER_TAU_SLOW: return "of J_tot s^2 + c s + k_s (underdamped: envelope 2 J_tot / c)";
     case DER_ZETA: return "c / (2 sqrt(k_s J_tot)), c = F_tot + motor damping";
-    case DER_MODEL: return "simulation.model; auto: reduced when tau_e < 1e-3 tau_mech";
+    case DER_MODEL: return "simulation.model; auto: reduced when L = 0 or tau_e / tau_mech fast < rtol";
     default: return "";
     }
 }
