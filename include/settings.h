@@ -96,6 +96,8 @@ enum {
       "viscous hinge friction F_hinge") \
     X(PANEL_TF,          "panel", "hinge_friction_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
       "constant hinge friction torque") \
+    X(PANEL_HARNESS,     "panel", "harness_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
+      "constant resistive torque of the cable harness across the hinge (ECSS Table 4-2: HA)") \
     X(SPRING_K,          "spring", "stiffness", SET_REAL, DIM_STIFFNESS, 0, 0, 1e6, SETF_REQUIRED | SETF_MIN_OPEN, "N m/rad", \
       "torsional stiffness k_s of all springs together") \
     X(SPRING_PRE,        "spring", "preload_angle", SET_REAL, DIM_ANGLE, 0, -62.83185307179586, 62.83185307179586, SETF_REQUIRED, "deg", \
@@ -124,6 +126,8 @@ enum {
       "requirement: highest motor current magnitude during the deployment") \
     X(REQ_PEAK_SPEED,    "requirements", "peak_speed_max", SET_REAL, DIM_SPEED, 0, 0, 1e6, SETF_OPTIONAL, "deg/s", \
       "requirement: highest angular speed during the deployment") \
+    X(REQ_MOTOR_MARGIN,  "requirements", "motorisation_margin_min", SET_REAL, DIM_NONE, 0, -1, 1e3, SETF_OPTIONAL, "", \
+      "requirement: smallest motorisation margin (ECSS-E-ST-33-01C 4.7.5.3 and NASA-STD-5017B eq. 4-1, the smaller); not given: 0 as the standards say, checked as a warning") \
     X(SIM_MODEL,         "simulation", "model", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
       "auto, full (with L) or reduced (L -> 0)") \
     X(SIM_SOLVER,        "simulation", "solver", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
@@ -135,7 +139,9 @@ enum {
     X(SIM_MAX_TIME,      "simulation", "max_time", SET_REAL, DIM_TIME, 600, 0, 1e6, SETF_MIN_OPEN, "s", \
       "simulated time after which a panel that has not latched is reported") \
     X(SIM_MAX_STEPS,     "simulation", "max_steps", SET_COUNT, DIM_NONE, 5e6, 1, 1e8, 0, "", \
-      "hard limit on solver steps per run; reaching it is an error")
+      "hard limit on solver steps per run; reaching it is an error") \
+    X(MARGIN_FACTORS,    "margins", "factors", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
+      "motorisation factor set: theoretical (analysis) or measured (resistive torques measured at worst case)")
 
 typedef enum settings_id {
 #define SETTINGS_ENUM(id, g, n, t, d, def, lo, hi, f, u, h) S_##id,
@@ -167,7 +173,8 @@ extern const char *const settings_model_choices[];
 
 /* The choices of a SET_CHOICE setting, NULL-terminated, the default first
  * (simulation.model: as above; simulation.solver: "auto", "dp45",
- * "rodas4"); NULL for any other setting. */
+ * "rodas4"; margins.factors: "theoretical", "measured"); NULL for any
+ * other setting. */
 const char *const *settings_choices(int id);
 
 /* Look up "group.name"; SETTINGS_NONE if unknown. */

@@ -34,6 +34,8 @@ typedef enum study_quantity {
     STUDY_Q_LATCH_ENERGY,  /* J, latch_kinetic_energy_j                       */
     STUDY_Q_PEAK_CURRENT,  /* A, peak_current_a                               */
     STUDY_Q_PEAK_SPEED,    /* rad/s, peak_speed_deg_s                         */
+    STUDY_Q_MOTOR_MARGIN,  /* 1, the smaller of the two motorisation margins
+                              (margin.h: ECSS-E-ST-33-01C, NASA-STD-5017B)  */
     STUDY_Q_COUNT
 } study_quantity;
 

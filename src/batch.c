@@ -10,6 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "answers.h"
 #include "outfile.h"
 #include "progress.h"
 #include "tolerance.h"
@@ -166,6 +167,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     row_ctx rc;
     traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
 
+    if (o->calibrate)
+        return answers_calibrate_main(o, out, err);
     memset(&rc, 0, sizeof rc);
     if (o->worst_case || o->monte_carlo || o->n_summarize)
         return batch_tolerance_main(o, out, err);
@@ -221,6 +224,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     design_physics_warnings(&d, &dw);
     design_notes(&d, &notes);
+    margin_design_notes(&d, &notes);
+    margin_design_warnings(&d, &dw);
 
     /* --solve and --design-window search first; their answers are the rows */
     if (o->solve || o->design_window) {
@@ -355,6 +360,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                     study_quantity_name(o->target.q), o->target.value / qf, qu, sol->residual[k] / qf, qu);
     }
     report_end(out, o->format, &dw, &rw, &notes);
+    if ((s = answers_write_files(o, &d, &e)) != DS_OK)
+        goto fail;
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
                 "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));

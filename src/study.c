@@ -2,6 +2,8 @@
  * window (see include/study.h). */
 #include "study.h"
 
+#include "margin.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -21,6 +23,7 @@ static const struct {
     [STUDY_Q_LATCH_ENERGY] = { "latch_energy", DIM_ENERGY, "mJ", 1e-3 },
     [STUDY_Q_PEAK_CURRENT] = { "peak_current", DIM_CURRENT, "A", 1.0 },
     [STUDY_Q_PEAK_SPEED] = { "peak_speed", DIM_SPEED, "deg/s", UNITS_DEG },
+    [STUDY_Q_MOTOR_MARGIN] = { "motorisation_margin", DIM_NONE, "", 1.0 },
 };
 
 const char *study_quantity_name(study_quantity q)
@@ -58,6 +61,8 @@ double study_quantity_value(const model_result *r, study_quantity q)
     case STUDY_Q_LATCH_ENERGY: return r->deployed ? r->latch_ke : NAN;
     case STUDY_Q_PEAK_CURRENT: return r->peak_current;
     case STUDY_Q_PEAK_SPEED: return r->peak_speed;
+    case STUDY_Q_MOTOR_MARGIN:
+        return r->margins.valid ? fmin(r->margins.ecss.min, r->margins.nasa.min) : NAN;
     default: return NAN;
     }
 }
@@ -78,6 +83,7 @@ static const struct {
     { S_REQ_LATCH_ENERGY, STUDY_Q_LATCH_ENERGY, 0, 1 },
     { S_REQ_PEAK_CURRENT, STUDY_Q_PEAK_CURRENT, 0, 0 },
     { S_REQ_PEAK_SPEED, STUDY_Q_PEAK_SPEED, 0, 1 },
+    { S_REQ_MOTOR_MARGIN, STUDY_Q_MOTOR_MARGIN, 1, 0 },
 };
 #define NREQS (sizeof REQS / sizeof REQS[0])
 
@@ -105,7 +111,14 @@ void study_requirements_eval(const design *d, const model_result *r, study_reqs 
         q->is_min = REQS[k].is_min;
         q->limit = limit;
         q->value = study_quantity_value(r, REQS[k].q);
-        if (!isfinite(q->value) || (REQS[k].needs_latch && !r->deployed)) {
+        if (REQS[k].q == STUDY_Q_MOTOR_MARGIN && !r->margins.valid) {
+            /* a result from a caller that did not fill the margins */
+            margin_report m;
+            margin_from_design(d, &m);
+            q->value = fmin(m.ecss.min, m.nasa.min);
+        }
+        /* (a motorisation margin is +inf when nothing resists: a pass) */
+        if (isnan(q->value) || (REQS[k].needs_latch && !r->deployed)) {
             q->margin = q->margin_rel = NAN;
             q->pass = 0;
         } else {
@@ -487,6 +500,7 @@ ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e)
         st = model_run(&p, r, 0.0, NULL, NULL, e); /* "auto": the reduced model */
     if (st != DS_OK)
         return st;
+    margin_from_design(d, &r->margins);
     if (reqs)
         study_requirements_eval(d, r, reqs);
     return DS_OK;
@@ -634,6 +648,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             diag_fail(e, st, "%s", ce.msg);
             goto done;
         } else {
+            margin_from_design(w, &res.margins);
             study_requirements_eval(w, &res, &reqs);
             pt.reqs = &reqs;
         }

@@ -11,10 +11,27 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "design_edit.h"
+#include "fileprompt.h"
 #include "units.h"
 
 #define CTRL(c) ((c) & 0x1f)
 #define KEY_ESC 27
+
+static void log_add(ui_app *app, const char *text)
+{
+    size_t slot = app->log_total % UI_LOG_MAX;
+    snprintf(app->log[slot], sizeof app->log[slot], "%s", text);
+    app->log_total++;
+    if (app->log_n < UI_LOG_MAX)
+        app->log_n++;
+}
+
+const char *ui_log_entry(const ui_app *app, size_t i)
+{
+    size_t first = app->log_total - app->log_n;
+    return app->log[(first + i) % UI_LOG_MAX];
+}
 
 void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
 {
@@ -23,6 +40,44 @@ void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
     vsnprintf(app->message, sizeof app->message, fmt, ap);
     va_end(ap);
     app->message_is_error = is_error;
+    char entry[UI_LOG_LEN];
+    snprintf(entry, sizeof entry, "%s%s", is_error ? "error: " : "", app->message);
+    log_add(app, entry);
+}
+
+static void log_new(ui_app *app, const diag_warnings *w, const diag_warnings *before, const char *what)
+{
+    for (size_t k = 0; k < w->n; k++) {
+        int seen = 0;
+        for (size_t j = 0; j < before->n && !seen; j++)
+            seen = strcmp(before->msg[j], w->msg[k]) == 0;
+        if (!seen) {
+            char entry[UI_LOG_LEN];
+            snprintf(entry, sizeof entry, "%s: %s", what, w->msg[k]);
+            log_add(app, entry);
+        }
+    }
+}
+
+void ui_log_new_warnings(ui_app *app)
+{
+    log_new(app, &app->sh.warnings, &app->logged, "warning");
+    log_new(app, &app->sh.family_warnings, &app->logged_family, "warning (family)");
+    app->logged = app->sh.warnings;
+    app->logged_family = app->sh.family_warnings;
+}
+
+unsigned ui_log_key(ui_app *app, int key)
+{
+    switch (key) {
+    case KEY_UP: case 'k': if (app->log_top > 0) app->log_top--; return UI_REDRAW;
+    case KEY_DOWN: case 'j': app->log_top++; return UI_REDRAW;
+    case KEY_PPAGE: app->log_top = app->log_top > 10 ? app->log_top - 10 : 0; return UI_REDRAW;
+    case KEY_NPAGE: case ' ': app->log_top += 10; return UI_REDRAW;
+    case KEY_HOME: app->log_top = 0; return UI_REDRAW;
+    case KEY_END: app->log_top = (size_t)-1 / 2; return UI_REDRAW;
+    default: app->mode = MODE_NORMAL; return UI_REDRAW;
+    }
 }
 
 static void line_start(ui_app *app, const char *text)
@@ -82,26 +137,45 @@ static unsigned key_page_top(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_edit(ui_app *app, int key);
+
 static unsigned nudge(ui_app *app, settings_id id, int steps)
 {
     diag e = { "" };
     if (sheet_nudge(&app->sh, id, steps, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        /* at 0 with nothing to size a step on: ask for the value */
+        int ask = strstr(e.msg, "nothing related") != NULL && id == sheet_current(&app->sh) &&
+                  sheet_on_setting(&app->sh);
+        ui_set_message(app, ask ? 0 : 1, "%s", e.msg);
+        if (ask)
+            key_edit(app, 0);
         return UI_REDRAW;
     }
     app->message[0] = '\0';
     return UI_RERUN;
 }
 
+/* The cursor is on a derived or result row: say so. */
+static unsigned read_only(ui_app *app)
+{
+    ui_set_message(app, 0, "a %s row: read-only (it follows from the values above)",
+                   app->sh.rows[app->sh.cursor].kind == ROW_DERIVED ? "derived" : "result");
+    return UI_REDRAW;
+}
+
 static unsigned key_left(ui_app *app, int key)
 {
     (void)key;
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     return nudge(app, sheet_current(&app->sh), -1);
 }
 
 static unsigned key_right(ui_app *app, int key)
 {
     (void)key;
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     return nudge(app, sheet_current(&app->sh), +1);
 }
 
@@ -133,6 +207,8 @@ static unsigned key_edit(ui_app *app, int key)
 {
     (void)key;
     char value[128];
+    if (!sheet_on_setting(&app->sh))
+        return read_only(app);
     settings_id id = sheet_current(&app->sh);
     design_format_value(&app->sh.d, id, value, sizeof value);
     const settings_info *in = &settings_table[id];
@@ -201,7 +277,8 @@ static unsigned key_write(ui_app *app, int key)
 static unsigned key_open(ui_app *app, int key)
 {
     (void)key;
-    line_start(app, "");
+    /* after the recovery notice, o offers the file it names */
+    line_start(app, app->recovery_file);
     app->prompt = PROMPT_OPEN;
     app->mode = MODE_PROMPT;
     return UI_REDRAW;
@@ -225,6 +302,61 @@ static unsigned key_current_plot(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+static unsigned key_margin_plot(ui_app *app, int key)
+{
+    (void)key;
+    app->show_margin = !app->show_margin;
+    return UI_REDRAW;
+}
+
+static unsigned key_log(ui_app *app, int key)
+{
+    (void)key;
+    app->mode = MODE_LOG;
+    app->log_top = (size_t)-1 / 2; /* the newest at the bottom */
+    return UI_REDRAW;
+}
+
+static unsigned key_table(ui_app *app, int key)
+{
+    (void)key;
+    app->mode = MODE_TABLE;
+    return UI_REDRAW;
+}
+
+static unsigned key_zoom(ui_app *app, int key)
+{
+    (void)key;
+    app->zoom = !app->zoom;
+    ui_set_message(app, 0, app->zoom ? "time axis: the current design (z: the whole family)"
+                                     : "time axis: the whole family");
+    return UI_REDRAW;
+}
+
+/* The read-out cursor moves by 1/100 (1/10 with { }) of the time axis. */
+static unsigned key_cursor(ui_app *app, int key)
+{
+    double t_end = sheet_time_axis_end(&app->sh, app->zoom ? 1 : app->sh.ncases);
+    double step = t_end / ((key == '{' || key == '}') ? 10.0 : 100.0);
+    if (!app->cursor_on) {
+        app->cursor_on = 1;
+        const model_result *r = &app->sh.cases[0].result;
+        app->cursor_t = app->sh.ncases && r->deployed ? r->deploy_time / 2 : t_end / 2;
+    } else {
+        app->cursor_t += (key == '[' || key == '{') ? -step : step;
+    }
+    if (app->cursor_t < 0) app->cursor_t = 0;
+    if (app->cursor_t > t_end) app->cursor_t = t_end;
+    return UI_REDRAW;
+}
+
+static unsigned key_cursor_off(ui_app *app, int key)
+{
+    (void)key;
+    app->cursor_on = 0;
+    return UI_REDRAW;
+}
+
 static unsigned key_sweep_view(ui_app *app, int key)
 {
     (void)key;
@@ -245,6 +377,7 @@ static unsigned key_help(ui_app *app, int key)
 {
     (void)key;
     app->mode = MODE_HELP;
+    app->help_top = 0;
     return UI_REDRAW;
 }
 
@@ -373,8 +506,11 @@ unsigned ui_picker_key(ui_app *app, int key)
     case '\n':
     case '\r':
     case KEY_ENTER: {
-        if (pk->nshown == 0)
+        if (pk->nshown == 0) {
+            ui_set_message(app, 1, "no %s preset matches \"%s\": Backspace widens the filter, Esc cancels",
+                           preset_kind_name(pk->kind), pk->filter);
             return UI_REDRAW;
+        }
         const preset_info *p = &pk->list[pk->shown[pk->sel]];
         design next = app->sh.d;
         diag e = { "" };
@@ -414,9 +550,9 @@ const ui_key ui_keys[] = {
     { 'k', NULL, NULL, key_up },
     { KEY_DOWN, "Down/j", "move to the next value", key_down },
     { 'j', NULL, NULL, key_down },
-    { KEY_HOME, "Home/End", "first / last value", key_page_top },
+    { KEY_HOME, "Home/End", "first value / last row (the results and warnings)", key_page_top },
     { KEY_END, NULL, NULL, key_page_top },
-    { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm)", key_left },
+    { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm; from 0 by 1 % of related values)", key_left },
     { 'h', NULL, NULL, key_left },
     { KEY_RIGHT, "Right/l", "nudge the value up", key_right },
     { 'l', NULL, NULL, key_right },
@@ -438,11 +574,20 @@ const ui_key ui_keys[] = {
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
     { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_key_cases_overlay },
     { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops", ui_key_tolerance },
+    { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
-    { 'w', "w", "write the design to a file", key_write },
-    { 'o', "o", "open another design file", key_open },
+    { 'w', "w", "write the design (over a design file: only the changed values, the rest as written)", key_write },
+    { 'o', "o", "open another design file (Tab completes, ~ is home)", key_open },
+    { 'z', "z", "zoom the plots to the current design (time and y) / the whole family", key_zoom },
+    { '[', "[ / ]", "move the plots' read-out cursor (t, theta, omega) back / on", key_cursor },
+    { ']', NULL, NULL, key_cursor },
+    { '{', "{ / }", "move the read-out cursor in bigger steps", key_cursor },
+    { '}', NULL, NULL, key_cursor },
+    { KEY_ESC, "Esc", "hide the read-out cursor", key_cursor_off },
+    { 'r', "r", "results table of the whole R_ext family", key_table },
+    { 'L', "L", "all messages and warnings of this session (scrollable)", key_log },
     { CTRL('l'), "Ctrl-L", "redraw the screen", key_refresh },
     { '?', "?", "this help", key_help },
     { 'q', "q", "quit (asks first if there are unsaved changes)", key_quit },
@@ -481,11 +626,30 @@ static int file_exists(const char *path)
     return stat(path, &st) == 0;
 }
 
+static int is_directory(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* Write the design to PATH: over an existing design file by editing it in
+ * place (what the user wrote stays), else in the generated form. */
 static unsigned do_write(ui_app *app, const char *path)
 {
     diag e = { "" };
-    if (design_export(&app->sh.d, path, 1, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+    int nchanged = 0;
+    if (file_exists(path)) {
+        if (design_edit_write(&app->sh.d, path, &nchanged, &e) != DS_OK) {
+            ui_set_message(app, 1, "write failed, %s is unchanged: %s", path, e.msg);
+            return UI_REDRAW;
+        }
+        sheet_mark_saved(&app->sh, path);
+        ui_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was", path, nchanged,
+                       nchanged == 1 ? "" : "s");
+        return UI_REDRAW;
+    }
+    if (design_export(&app->sh.d, path, 0, &e) != DS_OK) {
+        ui_set_message(app, 1, "write failed, nothing written: %s", e.msg);
         return UI_REDRAW;
     }
     sheet_mark_saved(&app->sh, path);
@@ -503,6 +667,7 @@ static unsigned do_open(ui_app *app, const char *path)
         return UI_REDRAW;
     }
     ui_set_message(app, 0, "opened %s", path);
+    app->recovery_file[0] = '\0';
     return UI_RERUN;
 }
 
@@ -523,9 +688,25 @@ static unsigned finish_line(ui_app *app)
         return UI_RERUN;
     }
     app->mode = MODE_NORMAL;
+    char path[1024];
+    if (app->prompt == PROMPT_WRITE || app->prompt == PROMPT_OPEN) {
+        if (!text[0]) {
+            ui_set_message(app, 1, "no file name given: %s", app->prompt == PROMPT_WRITE ? "nothing written"
+                                                                                         : "nothing opened");
+            return UI_REDRAW;
+        }
+        if (fileprompt_expand(text, path, sizeof path) != 0) {
+            ui_set_message(app, 1, "%s: cannot expand ~ (HOME is not set) or the name is too long", text);
+            return UI_REDRAW;
+        }
+        text = path;
+    }
     switch (app->prompt) {
     case PROMPT_WRITE:
-        if (!text[0]) return UI_REDRAW;
+        if (is_directory(text)) {
+            ui_set_message(app, 1, "%s is a folder: nothing written (give a file name)", text);
+            return UI_REDRAW;
+        }
         if (file_exists(text)) {
             snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
             app->confirm = CONFIRM_OVERWRITE;
@@ -534,7 +715,6 @@ static unsigned finish_line(ui_app *app)
         }
         return do_write(app, text);
     case PROMPT_OPEN:
-        if (!text[0]) return UI_REDRAW;
         if (app->sh.modified) {
             snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
             app->confirm = CONFIRM_OPEN;
@@ -602,6 +782,18 @@ unsigned ui_line_key(ui_app *app, int key)
     case CTRL('u'):
         l->len = l->pos = 0;
         l->buf[0] = '\0';
+        return UI_REDRAW;
+    case '\t':
+        if (app->mode == MODE_PROMPT && (app->prompt == PROMPT_WRITE || app->prompt == PROMPT_OPEN)) {
+            char matches[400];
+            l->buf[l->pos] = '\0'; /* complete what is before the cursor */
+            int n = fileprompt_complete(l->buf, sizeof l->buf, matches, sizeof matches);
+            l->len = l->pos = strlen(l->buf);
+            if (n == 0)
+                ui_set_message(app, 0, "no file matches");
+            else if (n > 1)
+                ui_set_message(app, 0, "%d matches: %s", n, matches);
+        }
         return UI_REDRAW;
     default:
         /* printable ASCII, and the bytes of UTF-8 characters */
