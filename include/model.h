@@ -5,14 +5,25 @@
  *
  *   L di/dt + (R + R_ext) i + k_e n w = 0                       (full model)
  *   i = -k_e n w / (R + R_ext)                                  (reduced, L -> 0)
- *   (J_out + f n^2 J_r) dw/dt = k_s (th_pre - th) - F_out w - T_out
- *                               - f n (F_r n w + T_r - k_t i)
+ *   (J_out + f n^2 J_r) dw/dt = k_s (th_pre - th) - F_out w - s T_out
+ *                               - f n (F_r n w + s T_r - k_t i)
  *
  * with J_out = J_panel + J_gear, F_out = F_hinge + F_gear, T_out the output
- * side Coulomb torques and T_r the motor's, all opposing w > 0.  f = 1/eta_b
- * while the panel back-drives the motor (the motor-side load torque
- * tau_m = J_r n dw/dt + F_r n w + T_r - k_t i is positive) and f = eta_f when
- * the power flow reverses; the switch is located as an event.
+ * side Coulomb torques and T_r the motor's, opposing the motion: s = sign(w)
+ * (+1 deploying, -1 turning back).  The gear's power flow sets f: f = 1/eta_b
+ * while the panel back-drives the motor (s tau_m > 0, the motor-side load
+ * torque tau_m = J_r n dw/dt + F_r n w + s T_r - k_t i) and f = eta_f while
+ * the motor side drives the output (s tau_m < 0); the switch is an event.
+ *
+ * At w = 0 the panel sticks (w held at 0; in the full model the current
+ * still decays, L di/dt = -R_tot i) while the spring torque A = k_s (th_pre
+ * - th) lies in the band the friction and the lossy gear can hold:
+ *   n lo(-T_r - k_t i) - T_out <= A <= n hi(T_r - k_t i) + T_out,
+ *   hi(x) = x/eta_b (x > 0) or eta_f x,  lo(x) = eta_f x (x > 0) or x/eta_b
+ * (a gear at rest passes any output torque between eta_f n tau_m and
+ * n tau_m / eta_b).  It breaks away forward or backward when A leaves the
+ * band; sticking, breaking away and turning back are events.  Static
+ * friction equals kinetic friction (the same T_out, T_r).
  */
 #ifndef DEPLOYSIM_MODEL_H
 #define DEPLOYSIM_MODEL_H
@@ -27,13 +38,30 @@ const char *model_kind_name(model_kind k);
 int model_kind_parse(const char *s, model_kind *k);
 
 typedef enum model_outcome {
-    OUTCOME_LATCHED = 0,  /* reached the latch angle                         */
-    OUTCOME_STALLED,      /* omega fell to 0 before the latch                 */
-    OUTCOME_NOT_STARTED,  /* spring torque at the start does not beat friction*/
-    OUTCOME_TIMEOUT       /* simulation.max_time reached before the latch     */
+    OUTCOME_LATCHED = 0,  /* "latched": reached the latch angle              */
+    OUTCOME_NOT_STARTED,  /* "not_started": the spring torque at the start
+                             does not leave the friction and gear band     */
+    OUTCOME_TIMEOUT,      /* "timeout": simulation.max_time reached while
+                             still moving (or held by a decaying current)  */
+    OUTCOME_RESTS,        /* "rests": comes to rest short of the latch,
+                             never having turned back                      */
+    OUTCOME_TURNED_BACK_RESTS,      /* "turned_back_rests": turned back
+                             (max_angle), then came to rest                */
+    OUTCOME_TURNED_BACK_OSCILLATES  /* "turned_back_oscillates": reversed at
+                             least twice and still moving at max_time      */
 } model_outcome;
 
+/* The outcome's word: the one source for the summary, JSON/CSV and screen. */
 const char *model_outcome_name(model_outcome o);
+
+/* "At rest" without sticking: a run ends at rest when its energy about the
+ * rest angle th_eq of the current motion (w = 0, i = 0, the Coulomb torques
+ * at their kinetic values),
+ *   V = 1/2 J_f w^2 + 1/2 k_s (th - th_eq)^2 + 1/2 f (k_t/k_e) L i^2,
+ * which does not grow while the gear's mode holds, falls below
+ * 1/2 k_s MODEL_REST_BAND^2: from then on |th - th_eq| <= MODEL_REST_BAND.
+ * This is how an overdamped approach, which never reaches w = 0, ends. */
+#define MODEL_REST_BAND (1e-3 * 3.14159265358979323846 / 180.0) /* rad: 0.001 deg */
 
 /* Every quantity the equations use, in SI, output side unless named _r. */
 typedef struct model_params {
@@ -79,11 +107,22 @@ typedef struct model_result {
     int deployed;                 /* outcome == OUTCOME_LATCHED               */
     double deploy_time;           /* s; NaN unless deployed                   */
     double latch_speed;           /* rad/s at the latch; NaN unless deployed  */
-    double peak_speed;            /* rad/s                                    */
-    double peak_current;          /* A, magnitude                             */
+    double peak_speed;            /* rad/s, magnitude (either direction)      */
+    double peak_current;          /* A, magnitude (the trajectory's current is
+                                     negative while braking a deployment)     */
     double final_time, final_angle, final_speed, final_current;
+    double max_angle;             /* rad: the largest angle reached           */
+    double rest_angle;            /* rad: where it rests (the angle it stuck
+                                     at, or th_eq of the final approach); NaN
+                                     unless the outcome rests                 */
+    double rest_time;             /* s: when it sticks for good, or enters the
+                                     rest band for good (MODEL_REST_BAND); NaN
+                                     unless the outcome rests                 */
     double latch_ke;              /* J: panel + gear + rotor kinetic energy at
-                                     the latch (0 unless deployed)            */
+                                     the latch, 1/2 (J_out + n^2 J_r) w^2, the
+                                     rotor at full weight (0 unless deployed) */
+    double latch_ke_panel;        /* J: panel and gear side only, 1/2 J_out w^2:
+                                     what the latch itself must absorb        */
     /* Energy ledger over the run, J.  spring = released spring energy; the
        balance  spring = kinetic + magnetic + winding + external + viscous +
        coulomb + gear  holds when k_e = k_t in SI.                           */
@@ -91,7 +130,16 @@ typedef struct model_result {
            e_viscous, e_coulomb, e_gear;
     double energy_imbalance;      /* (spring - sum of the rest) / spring      */
     size_t steps, rejected, rhs_evals, mode_switches;
+    size_t reversals;             /* changes of direction of motion           */
+    size_t sticks;                /* times it stuck at w = 0                   */
+    int turned_back;              /* 1 if it ever moved backwards (w < 0)     */
 } model_result;
+
+/* One line for a run, with the outcome's word first ("rests at 65.40844 deg
+ * after 196.02 s", ...); and a short one for the screen ("rests at 65.41 deg",
+ * "turned_back_rests at 180 deg", "latched"). */
+void model_outcome_describe(const model_result *r, char *buf, size_t len);
+void model_outcome_short(const model_result *r, char *buf, size_t len);
 
 /* Called with samples (t, theta, omega, current) on a uniform grid of step
  * DT from t = 0 (DT <= 0: at every accepted step), and at the final time.

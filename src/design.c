@@ -1132,7 +1132,7 @@ void design_physics_warnings(const design *d, diag_warnings *w)
     double spring = ks * (pre - latch);
     if (isfinite(spring) && isfinite(friction) && spring <= friction)
         diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "
-                  "the panel may stall before latching", spring, friction);
+                  "the panel may come to rest before latching", spring, friction);
     if (isfinite(pre) && isfinite(latch) && pre <= latch)
         diag_warn(w, "spring.preload_angle (%.6g deg) is not beyond deployment.latch_angle (%.6g deg): "
                   "the spring pushes back before the latch", pre / UNITS_DEG, latch / UNITS_DEG);

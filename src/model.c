@@ -4,6 +4,7 @@
 #include "model.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -31,11 +32,65 @@ const char *model_outcome_name(model_outcome o)
 {
     switch (o) {
     case OUTCOME_LATCHED: return "latched";
-    case OUTCOME_STALLED: return "stalled";
-    case OUTCOME_NOT_STARTED: return "did not start";
-    case OUTCOME_TIMEOUT: return "not latched by max_time";
+    case OUTCOME_NOT_STARTED: return "not_started";
+    case OUTCOME_TIMEOUT: return "timeout";
+    case OUTCOME_RESTS: return "rests";
+    case OUTCOME_TURNED_BACK_RESTS: return "turned_back_rests";
+    case OUTCOME_TURNED_BACK_OSCILLATES: return "turned_back_oscillates";
     }
     return "?";
+}
+
+void model_outcome_describe(const model_result *r, char *buf, size_t len)
+{
+    const double deg = 180.0 / 3.14159265358979323846;
+    const char *w = model_outcome_name(r->outcome);
+    switch (r->outcome) {
+    case OUTCOME_LATCHED:
+        snprintf(buf, len, "%s after %.6g s at %.5g deg/s", w, r->deploy_time, r->latch_speed * deg);
+        break;
+    case OUTCOME_NOT_STARTED:
+        snprintf(buf, len, "%s: the spring torque does not overcome the friction at %.5g deg", w,
+                 r->final_angle * deg);
+        break;
+    case OUTCOME_RESTS:
+        snprintf(buf, len, "%s at %.7g deg after %.5g s", w, r->rest_angle * deg, r->rest_time);
+        break;
+    case OUTCOME_TURNED_BACK_RESTS:
+        snprintf(buf, len, "%s: turned back at %.5g deg, rests at %.7g deg after %.5g s", w,
+                 r->max_angle * deg, r->rest_angle * deg, r->rest_time);
+        break;
+    case OUTCOME_TURNED_BACK_OSCILLATES:
+        snprintf(buf, len, "%s: turned back at %.5g deg, still moving at %.5g deg after %.5g s", w,
+                 r->max_angle * deg, r->final_angle * deg, r->final_time);
+        break;
+    case OUTCOME_TIMEOUT:
+    default:
+        snprintf(buf, len, "%s: not latched after %.5g s, at %.5g deg", w, r->final_time,
+                 r->final_angle * deg);
+        break;
+    }
+}
+
+void model_outcome_short(const model_result *r, char *buf, size_t len)
+{
+    const double deg = 180.0 / 3.14159265358979323846;
+    const char *w = model_outcome_name(r->outcome);
+    switch (r->outcome) {
+    case OUTCOME_RESTS:
+    case OUTCOME_TURNED_BACK_RESTS:
+        snprintf(buf, len, "%s at %.4g deg", w, r->rest_angle * deg);
+        break;
+    case OUTCOME_TURNED_BACK_OSCILLATES:
+        snprintf(buf, len, "%s (max %.4g deg)", w, r->max_angle * deg);
+        break;
+    case OUTCOME_TIMEOUT:
+        snprintf(buf, len, "%s at %.4g deg", w, r->final_angle * deg);
+        break;
+    default:
+        snprintf(buf, len, "%s", w);
+        break;
+    }
 }
 
 void model_derive(const model_params *p, model_derived *out)
@@ -118,43 +173,58 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
  * integrals the ledger cannot get otherwise.  Viscous losses are F w^2, so
  * one integral of w^2 serves them all; the resistors dissipate R i^2, so one
  * of i^2 (in the reduced model i is proportional to w: none); Coulomb
- * friction does T (theta - theta0) of work: none; the gearhead loses
- * (f - 1) n tau_m w, an integral only when it has losses. */
+ * friction does T |w| of work: one integral of |w| (the path); the gearhead
+ * loses (f - 1) n tau_m w, an integral only when it has losses. */
 
 typedef struct sys_ctx {
     const model_params *p;
     int full;          /* 1: state i is integrated                         */
+    int lossy;         /* the gear has losses: its mode matters            */
     size_t q_w2;       /* index of the integral of w^2                    */
+    size_t q_path;     /* index of the integral of |w|                    */
     int q_i2;          /* index of the integral of i^2 (full model), or -1*/
     int q_gear;        /* index of the gear losses (lossy gearhead), or -1 */
+    int dir;           /* +1 deploying, -1 turning back, 0 stuck (w = 0)   */
     double f;          /* reflection factor: 1/eta_b back-driving, eta_f
                           when the motor side drives the output           */
     int backdrive;     /* 1 while the panel back-drives the motor          */
     /* constants of the right-hand side, set by set_mode() */
-    double s0;         /* k_s th_pre - T_out                               */
+    double s0;         /* k_s th_pre - dir T_out                           */
     double c_i;        /* reduced model: i = c_i w, c_i = -k_e n / R_tot    */
-    double q0, q_w;    /* q = q0 + q_w w - k_t i: T_r and F_r n            */
+    double q0, q_w;    /* q = q0 + q_w w - k_t i: dir T_r and F_r n        */
     double fn;         /* f n                                              */
-    double inv_j;      /* 1 / (J_out + f n^2 J_r)                          */
+    double J_f;        /* J_out + f n^2 J_r                                */
+    double inv_j;      /* 1 / J_f                                          */
     double e_w, e_i;   /* full model: di/dt = e_w w + e_i i                */
+    double th_eq;      /* rest angle of the current motion (see rest_gap)  */
+    int eq_valid;      /* 1 if the motion can end at th_eq in this mode    */
 } sys_ctx;
 
-/* Fix the gear's mode (back-driven or driving) and the constants. */
-static void set_mode(sys_ctx *c, int backdrive)
+/* Fix the direction of motion (or stuck, DIR = 0), the gear's mode
+ * (back-driven or driving) and the constants. */
+static void set_mode(sys_ctx *c, int dir, int backdrive)
 {
     const model_params *p = c->p;
+    c->dir = dir;
     c->backdrive = backdrive;
     c->f = backdrive ? 1.0 / p->eta_b : p->eta_f;
-    c->s0 = p->k_s * p->th_pre - p->T_out;
+    c->s0 = p->k_s * p->th_pre - dir * p->T_out;
     c->c_i = -p->k_e * p->n / p->R_tot;
-    c->q0 = p->T_r;
+    c->q0 = dir * p->T_r;
     c->q_w = p->F_r * p->n;
     c->fn = c->f * p->n;
-    c->inv_j = 1.0 / (p->J_out + c->f * p->n * p->n * p->J_r);
+    c->J_f = p->J_out + c->f * p->n * p->n * p->J_r;
+    c->inv_j = 1.0 / c->J_f;
     if (c->full) {
         c->e_w = -p->k_e * p->n / p->L;
         c->e_i = -p->R_tot / p->L;
     }
+    /* w = 0, i = 0: k_s (th_pre - th_eq) = dir (T_out + f n T_r).  The
+     * motion can settle there only in the mode that holds at that point:
+     * tau_m = dir T_r there, back-driven unless T_r = 0 (then both modes
+     * share th_eq). */
+    c->th_eq = p->th_pre - dir * (p->T_out + c->f * p->n * p->T_r) / p->k_s;
+    c->eq_valid = dir != 0 && (backdrive || p->T_r == 0.0);
 }
 
 static double current_of(const sys_ctx *c, const double *y)
@@ -177,7 +247,20 @@ static int rhs(double t, const double *y, double *dy, void *params)
 {
     (void)t;
     const sys_ctx *c = params;
+    const model_params *p = c->p;
     double w = y[1], i = current_of(c, y), S, q;
+    if (c->dir == 0) {
+        /* stuck: w stays 0, the current decays through the resistors */
+        dy[0] = dy[1] = 0.0;
+        if (c->full)
+            dy[2] = c->e_i * i;
+        dy[c->q_w2] = dy[c->q_path] = 0.0;
+        if (c->q_i2 >= 0)
+            dy[c->q_i2] = i * i;
+        if (c->q_gear >= 0)
+            dy[c->q_gear] = 0.0;
+        return 0;
+    }
     torques(c, y, i, &S, &q);
     double wdot = (S - c->fn * q) * c->inv_j;
     dy[0] = w;
@@ -185,16 +268,67 @@ static int rhs(double t, const double *y, double *dy, void *params)
     if (c->full)
         dy[2] = c->e_w * w + c->e_i * i;
     dy[c->q_w2] = w * w;
+    dy[c->q_path] = c->dir * w;
     if (c->q_i2 >= 0)
         dy[c->q_i2] = i * i;
     if (c->q_gear >= 0) {
-        double tau_m = c->p->J_r * c->p->n * wdot + q;
-        dy[c->q_gear] = (c->f - 1.0) * c->p->n * tau_m * w;
+        double tau_m = p->J_r * p->n * wdot + q;
+        dy[c->q_gear] = (c->f - 1.0) * p->n * tau_m * w;
     }
     return 0;
 }
 
-enum { EV_LATCH, EV_STALL, EV_GEAR, EV_COUNT };
+/* ---- the gear's rest band and the break-away test --------------------- */
+
+/* The output torque range a gear at rest passes for motor-side torque x
+ * (times n): between eta_f x and x / eta_b, ordered by the sign of x. */
+static double gear_hi(const model_params *p, double x)
+{
+    return x > 0 ? x / p->eta_b : p->eta_f * x;
+}
+
+static double gear_lo(const model_params *p, double x)
+{
+    return x > 0 ? p->eta_f * x : x / p->eta_b;
+}
+
+/* > 0 when the spring torque at rest beats the most the friction and the
+ * gear can hold forward (break away forward), resp. backward. */
+static double break_fwd(const model_params *p, double th, double i)
+{
+    double A = p->k_s * (p->th_pre - th);
+    return A - p->T_out - p->n * gear_hi(p, p->T_r - p->k_t * i);
+}
+
+static double break_bwd(const model_params *p, double th, double i)
+{
+    double A = p->k_s * (p->th_pre - th);
+    return p->n * gear_lo(p, -p->T_r - p->k_t * i) - A - p->T_out;
+}
+
+/* The direction the panel at rest in state Y moves off in, or 0 if it
+ * stays.  Both cannot be positive: hi >= lo and hi, lo are increasing. */
+static int rest_decision(const sys_ctx *c, const double *y)
+{
+    double i = c->full ? y[2] : 0.0;
+    if (break_fwd(c->p, y[0], i) > 0) return +1;
+    if (break_bwd(c->p, y[0], i) > 0) return -1;
+    return 0;
+}
+
+/* Stuck for good: the current decays monotonically to 0 and the break-away
+ * functions are monotone in i, so the band holds forever if it holds now
+ * and at i = 0. */
+static int stuck_for_good(const sys_ctx *c, const double *y)
+{
+    return !(break_fwd(c->p, y[0], 0.0) > 0) && !(break_bwd(c->p, y[0], 0.0) > 0);
+}
+
+/* ---- events --------------------------------------------------------------
+ * Each event function is defined in every mode; where it does not apply it
+ * is a positive constant (the driver takes every sign anew at a restart). */
+
+enum { EV_LATCH, EV_STOP, EV_GEAR, EV_BREAK_FWD, EV_BREAK_BWD, EV_REST, EV_COUNT };
 
 static double ev_latch(double t, const double *y, void *params)
 {
@@ -203,23 +337,71 @@ static double ev_latch(double t, const double *y, void *params)
     return y[0] - c->p->th_latch;
 }
 
-static double ev_stall(double t, const double *y, void *params)
+/* The speed in the direction of motion falls to 0 (to stick or turn). */
+static double ev_stop(double t, const double *y, void *params)
 {
     (void)t;
-    (void)params;
-    return y[1];
+    const sys_ctx *c = params;
+    return c->dir == 0 ? 1.0 : c->dir * y[1];
 }
 
-/* Sign of the motor-side load torque tau_m.  Multiplying tau_m by the
- * positive (J_out + f n^2 J_r) gives J_r n S + J_out q, which does not depend
- * on f: both sides of the switch agree on it, so the switch cannot chatter. */
+/* Motor-side load torque tau_m times the positive (J_out + f n^2 J_r):
+ * J_r n S + J_out q, which does not depend on f: both sides of the switch
+ * agree on it, so the switch cannot chatter. */
+static double gear_torque(const sys_ctx *c, const double *y)
+{
+    double S, q;
+    torques(c, y, current_of(c, y), &S, &q);
+    return c->p->J_r * c->p->n * S + c->p->J_out * q;
+}
+
 static double ev_gear(double t, const double *y, void *params)
 {
     (void)t;
     const sys_ctx *c = params;
-    double S, q;
-    torques(c, y, current_of(c, y), &S, &q);
-    return c->p->J_r * c->p->n * S + c->p->J_out * q;
+    return (c->dir == 0 || !c->lossy) ? 1.0 : gear_torque(c, y);
+}
+
+static double ev_break_fwd(double t, const double *y, void *params)
+{
+    (void)t;
+    const sys_ctx *c = params;
+    return c->dir != 0 || !c->full ? -1.0 : break_fwd(c->p, y[0], y[2]);
+}
+
+static double ev_break_bwd(double t, const double *y, void *params)
+{
+    (void)t;
+    const sys_ctx *c = params;
+    return c->dir != 0 || !c->full ? -1.0 : break_bwd(c->p, y[0], y[2]);
+}
+
+/* V - 1/2 k_s band^2 with V the energy about th_eq (see MODEL_REST_BAND),
+ * x = th - th_eq.  Without motor Coulomb friction th_eq is the same in both
+ * gear modes and the whole system's energy
+ *   V = 1/2 (J_out + n^2 J_r) w^2 + 1/2 k_s x^2 + 1/2 (k_t/k_e) L i^2
+ * has dV/dt = -(F_out + n^2 F_r) w^2 - (k_t/k_e) R_tot i^2 - gear losses
+ * <= 0 in either mode.  With T_r > 0 the motion can settle only back-
+ * driving; there V = 1/2 J_f w^2 + 1/2 k_s x^2 + 1/2 f (k_t/k_e) L i^2 has
+ * dV/dt = -(F_out + f n^2 F_r) w^2 - f (k_t/k_e) R_tot i^2 <= 0.  (Both by
+ * the equations of motion, whatever k_e and k_t.) */
+static double rest_gap(const sys_ctx *c, const double *y)
+{
+    const model_params *p = c->p;
+    double x = y[0] - c->th_eq, w = y[1];
+    double J = p->T_r == 0.0 ? p->J_out + p->n * p->n * p->J_r : c->J_f;
+    double fl = p->T_r == 0.0 ? 1.0 : c->f;
+    double V = 0.5 * J * w * w + 0.5 * p->k_s * x * x;
+    if (c->full)
+        V += 0.5 * fl * (p->k_t / p->k_e) * p->L * y[2] * y[2];
+    return V - 0.5 * p->k_s * MODEL_REST_BAND * MODEL_REST_BAND;
+}
+
+static double ev_rest(double t, const double *y, void *params)
+{
+    (void)t;
+    const sys_ctx *c = params;
+    return c->eq_valid ? rest_gap(c, y) : 1.0;
 }
 
 typedef struct run_ctx {
@@ -231,24 +413,87 @@ typedef struct run_ctx {
     void *user;
     int sample_failed;
     double last_sample_t;
+    int last_dir;      /* the last direction of motion (+1 or -1)          */
+    int at_rest;       /* the run ended at rest (stuck for good or settled)*/
 } run_ctx;
+
+/* Start moving in direction DIR from rest: the gear's mode follows the sign
+ * of the power through it, dir tau_m (tau_m's sign at w = 0 is that of
+ * gear_torque, which does not depend on the mode). */
+static void start_moving(run_ctx *rc, int dir, const double *y)
+{
+    sys_ctx *c = &rc->sys;
+    set_mode(c, dir, 1);
+    if (c->lossy)
+        set_mode(c, dir, dir * gear_torque(c, y) >= 0.0);
+    if (rc->last_dir != 0 && dir != rc->last_dir)
+        rc->r->reversals++;
+    if (dir < 0)
+        rc->r->turned_back = 1;
+    rc->last_dir = dir;
+}
+
+/* The panel is at rest at Y (w = 0): move off, or stick (for good or while
+ * a current decays).  Returns the driver's action. */
+static int come_to_rest(run_ctx *rc, double t, double *y)
+{
+    y[1] = 0.0; /* the event's own zero */
+    int dir = rest_decision(&rc->sys, y);
+    if (dir != 0) {
+        start_moving(rc, dir, y);
+        return ODE_EVENT_RESTART;
+    }
+    rc->r->sticks++;
+    if (stuck_for_good(&rc->sys, y)) {
+        rc->at_rest = 1;
+        rc->r->rest_time = t;
+        rc->r->rest_angle = y[0];
+        set_mode(&rc->sys, 0, rc->sys.backdrive);
+        return ODE_EVENT_STOP;
+    }
+    set_mode(&rc->sys, 0, rc->sys.backdrive);
+    return ODE_EVENT_RESTART;
+}
+
+/* The run ends at rest in the band about th_eq. */
+static int settle(run_ctx *rc, double t)
+{
+    rc->at_rest = 1;
+    rc->r->rest_time = t;
+    rc->r->rest_angle = rc->sys.th_eq;
+    return ODE_EVENT_STOP;
+}
 
 static int on_event(int index, double t, double *y, void *user)
 {
     run_ctx *rc = user;
-    (void)t;
-    (void)y;
+    int act;
     switch (index) {
     case EV_LATCH:
-    case EV_STALL:
         return ODE_EVENT_STOP;
+    case EV_STOP:
+        act = come_to_rest(rc, t, y);
+        break;
     case EV_GEAR:
-        set_mode(&rc->sys, !rc->sys.backdrive);
+        set_mode(&rc->sys, rc->sys.dir, !rc->sys.backdrive);
         rc->r->mode_switches++;
-        return ODE_EVENT_RESTART;
+        act = ODE_EVENT_RESTART;
+        break;
+    case EV_BREAK_FWD:
+    case EV_BREAK_BWD:
+        start_moving(rc, index == EV_BREAK_FWD ? +1 : -1, y);
+        act = ODE_EVENT_RESTART;
+        break;
+    case EV_REST:
+        return settle(rc, t);
     default:
         return ODE_EVENT_CONTINUE;
     }
+    /* a new mode may start inside the band already (V of the new mode or
+     * direction, not crossing it): then it has settled here */
+    if (act == ODE_EVENT_RESTART && rc->sys.eq_valid && rest_gap(&rc->sys, y) <= 0)
+        return settle(rc, t);
+    return act;
 }
 
 /* Largest value of component IDX on the step, where its derivative changes
@@ -282,6 +527,14 @@ static double interior_max(const ode_dense *d, size_t idx, double sign)
     return sign * ode_dense_eval1(d, idx, 0.5 * (a + b));
 }
 
+/* Largest magnitude of component IDX on the step: the ends and the
+ * interior extrema of either sign. */
+static double step_peak(const ode_dense *d, size_t idx)
+{
+    double end = fabs(ode_dense_eval1(d, idx, d->t1));
+    return fmax(end, fmax(interior_max(d, idx, 1.0), interior_max(d, idx, -1.0)));
+}
+
 static int on_step(const ode_dense *d, void *user)
 {
     run_ctx *rc = user;
@@ -290,17 +543,17 @@ static int on_step(const ode_dense *d, void *user)
     double y[ODE_MAX_DIM];
 
     /* peaks: at the step's end, and inside where the derivative turns */
-    double w_end = ode_dense_eval1(d, 1, d->t1);
-    double w_in = interior_max(d, 1, 1.0);
-    double w_pk = fmax(w_end, w_in);
+    double w_pk = step_peak(d, 1);
     if (w_pk > r->peak_speed)
         r->peak_speed = w_pk;
     if (c->full) {
-        double i_end = fabs(ode_dense_eval1(d, 2, d->t1));
-        double i_pk = fmax(i_end, fmax(interior_max(d, 2, 1.0), interior_max(d, 2, -1.0)));
+        double i_pk = step_peak(d, 2);
         if (i_pk > r->peak_current)
             r->peak_current = i_pk;
     }
+    double th_pk = fmax(ode_dense_eval1(d, 0, d->t1), interior_max(d, 0, 1.0));
+    if (th_pk > r->max_angle)
+        r->max_angle = th_pk;
     if (rc->sample) {
         while (rc->dt > 0 && rc->next_sample <= d->t1) {
             double ts = rc->next_sample;
@@ -333,6 +586,31 @@ static int on_step(const ode_dense *d, void *user)
     return 0;
 }
 
+/* The energy ledger and the kinetic energies from the final state Y. */
+static void ledger(const sys_ctx *c, const double *y, model_result *r)
+{
+    const model_params *p = c->p;
+    double n = p->n;
+    double J_kin = p->J_out + n * n * p->J_r;
+    double w2 = y[c->q_w2];
+    double i2 = c->full ? y[c->q_i2]
+                        : w2 * (p->k_e * n / p->R_tot) * (p->k_e * n / p->R_tot);
+    double a0 = p->th_pre - p->th0, a1 = p->th_pre - y[0];
+    r->e_spring = 0.5 * p->k_s * (a0 * a0 - a1 * a1);
+    r->e_kinetic = 0.5 * J_kin * y[1] * y[1];
+    r->e_magnetic = c->full ? 0.5 * p->L * y[2] * y[2] : 0.0;
+    r->e_winding = p->R * i2;
+    r->e_external = p->R_ext * i2;
+    r->e_viscous = (p->F_out + p->F_r * n * n) * w2;
+    r->e_coulomb = (p->T_out + n * p->T_r) * y[c->q_path];
+    r->e_gear = c->q_gear >= 0 ? y[c->q_gear] : 0.0;
+    r->latch_ke = r->deployed ? r->e_kinetic : 0.0;
+    r->latch_ke_panel = r->deployed ? 0.5 * p->J_out * y[1] * y[1] : 0.0;
+    double sum = r->e_kinetic + r->e_magnetic + r->e_winding + r->e_external + r->e_viscous
+                 + r->e_coulomb + r->e_gear;
+    r->energy_imbalance = r->e_spring != 0 ? (r->e_spring - sum) / r->e_spring : 0.0;
+}
+
 ds_status model_run(const model_params *p, model_result *r, double dt,
                     model_sample_fn sample, void *user, diag *e)
 {
@@ -340,25 +618,26 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     double y[ODE_MAX_DIM] = { 0 };
     ode_event events[EV_COUNT] = {
         [EV_LATCH] = { ev_latch, +1 },
-        [EV_STALL] = { ev_stall, -1 },
+        [EV_STOP] = { ev_stop, -1 },
         [EV_GEAR] = { ev_gear, 0 },
+        [EV_BREAK_FWD] = { ev_break_fwd, +1 },
+        [EV_BREAK_BWD] = { ev_break_bwd, +1 },
+        [EV_REST] = { ev_rest, -1 },
     };
-    size_t nevents = (p->eta_b != 1.0 || p->eta_f != 1.0) ? EV_COUNT : EV_GEAR;
-    /* (the gear's mode matters only when it has losses) */
 
     memset(r, 0, sizeof *r);
     memset(&rc, 0, sizeof rc);
     r->r_ext = p->R_ext;
     r->used = p->used;
-    r->deploy_time = r->latch_speed = NAN;
+    r->deploy_time = r->latch_speed = r->rest_angle = r->rest_time = NAN;
     rc.sys.p = p;
     rc.sys.full = (p->used == MODEL_FULL);
-    int lossy = (p->eta_b != 1.0 || p->eta_f != 1.0);
+    rc.sys.lossy = (p->eta_b != 1.0 || p->eta_f != 1.0);
     size_t dim = rc.sys.full ? 3 : 2;
     rc.sys.q_w2 = dim++;
+    rc.sys.q_path = dim++;
     rc.sys.q_i2 = rc.sys.full ? (int)dim++ : -1;
-    rc.sys.q_gear = lossy ? (int)dim++ : -1;
-    set_mode(&rc.sys, 1);
+    rc.sys.q_gear = rc.sys.lossy ? (int)dim++ : -1;
     rc.r = r;
     rc.dt = dt;
     rc.sample = sample;
@@ -366,21 +645,24 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     rc.last_sample_t = -1.0;
 
     y[0] = p->th0;
-    double n = p->n;
-    /* Does it start?  At rest the panel moves only if the spring torque
-     * beats the output friction plus the motor's, reflected as n/eta_b. */
-    double start_torque = p->k_s * (p->th_pre - p->th0);
-    double hold = p->T_out + n * p->T_r / p->eta_b;
-    if (!(start_torque > hold)) {
+    r->max_angle = p->th0;
+    /* Does it start?  At rest with no current, the panel moves off only if
+     * the spring torque leaves the band the friction and the gear hold. */
+    int dir = rest_decision(&rc.sys, y);
+    if (dir == 0) {
         r->outcome = OUTCOME_NOT_STARTED;
         r->final_angle = p->th0;
         if (sample && sample(0.0, p->th0, 0.0, 0.0, user) != 0)
             return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
         return DS_OK;
     }
-    /* The motor side is back-driven at the start unless the rotor's own
-     * friction would have to be overcome from the output (ev_gear > 0). */
-    set_mode(&rc.sys, ev_gear(0.0, y, &rc.sys) >= 0.0);
+    start_moving(&rc, dir, y);
+    if (rc.sys.eq_valid && rest_gap(&rc.sys, y) <= 0) {
+        /* it starts within the rest band of where it moves to */
+        rc.at_rest = 1;
+        r->rest_time = 0.0;
+        r->rest_angle = rc.sys.th_eq;
+    }
 
     ode_system sys = { rhs, dim, rc.sys.full ? 3 : 2, &rc.sys };
     ode_options opt;
@@ -388,9 +670,10 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     opt.rtol = p->rtol;
     opt.atol = p->atol;
     opt.max_steps = p->max_steps;
-    ode_stats st;
-    ode_status s = ode_solve(&sys, 0.0, y, p->max_time, &opt, events, nevents, on_event,
-                             on_step, &rc, &st);
+    ode_stats st = { 0, 0, 0, 0, 0.0, -1 };
+    ode_status s = rc.at_rest ? ODE_STOPPED
+                              : ode_solve(&sys, 0.0, y, p->max_time, &opt, events, EV_COUNT,
+                                          on_event, on_step, &rc, &st);
     r->steps = st.steps;
     r->rejected = st.rejected;
     r->rhs_evals = st.rhs_evals;
@@ -410,42 +693,27 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
         r->outcome = OUTCOME_LATCHED;
         r->deploy_time = st.t;
         r->latch_speed = y[1];
-    } else if (s == ODE_STOPPED && st.stop_event == EV_STALL) {
-        r->outcome = OUTCOME_STALLED;
-        y[1] = 0.0; /* the event's own zero */
+    } else if (s == ODE_STOPPED && rc.at_rest) {
+        r->outcome = r->turned_back ? OUTCOME_TURNED_BACK_RESTS : OUTCOME_RESTS;
     } else {
-        r->outcome = OUTCOME_TIMEOUT;
+        r->outcome = (r->turned_back && r->reversals >= 2) ? OUTCOME_TURNED_BACK_OSCILLATES
+                                                          : OUTCOME_TIMEOUT;
     }
     r->deployed = (r->outcome == OUTCOME_LATCHED);
     r->final_time = st.t;
     r->final_angle = y[0];
     r->final_speed = y[1];
     r->final_current = current_of(&rc.sys, y);
+    if (y[0] > r->max_angle)
+        r->max_angle = y[0];
     if (!rc.sys.full)
-        r->peak_current = p->k_e * n * r->peak_speed / p->R_tot;
-    if (sample && rc.last_sample_t < st.t) {
+        r->peak_current = p->k_e * p->n * r->peak_speed / p->R_tot;
+    if (sample && (rc.last_sample_t < st.t || rc.last_sample_t < 0)) {
         int sr = sample(st.t, y[0], y[1], r->final_current, user);
         if (sr != 0 && sr != MODEL_SAMPLE_COARSER)
             return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
     }
-
-    double J_kin = p->J_out + n * n * p->J_r;
-    double w2 = y[rc.sys.q_w2];
-    double i2 = rc.sys.full ? y[rc.sys.q_i2]
-                            : w2 * (p->k_e * n / p->R_tot) * (p->k_e * n / p->R_tot);
-    double a0 = p->th_pre - p->th0, a1 = p->th_pre - y[0];
-    r->e_spring = 0.5 * p->k_s * (a0 * a0 - a1 * a1);
-    r->e_kinetic = 0.5 * J_kin * y[1] * y[1];
-    r->e_magnetic = rc.sys.full ? 0.5 * p->L * y[2] * y[2] : 0.0;
-    r->e_winding = p->R * i2;
-    r->e_external = p->R_ext * i2;
-    r->e_viscous = (p->F_out + p->F_r * n * n) * w2;
-    r->e_coulomb = (p->T_out + n * p->T_r) * (y[0] - p->th0);
-    r->e_gear = rc.sys.q_gear >= 0 ? y[rc.sys.q_gear] : 0.0;
-    r->latch_ke = r->deployed ? r->e_kinetic : 0.0;
-    double sum = r->e_kinetic + r->e_magnetic + r->e_winding + r->e_external + r->e_viscous
-                 + r->e_coulomb + r->e_gear;
-    r->energy_imbalance = r->e_spring != 0 ? (r->e_spring - sum) / r->e_spring : 0.0;
+    ledger(&rc.sys, y, r);
     return DS_OK;
 }
 

@@ -20,15 +20,11 @@ void report_run_warnings(const model_result *r, diag_warnings *w)
     if (fabs(r->energy_imbalance) > 1e-2)
         diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                   "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
-    if (r->outcome == OUTCOME_STALLED)
-        diag_warn(w, "R_ext %g ohm: the panel stalls at %.4g deg after %.4g s and does not latch",
-                  r->r_ext, r->final_angle / UNITS_DEG, r->final_time);
-    else if (r->outcome == OUTCOME_NOT_STARTED)
-        diag_warn(w, "R_ext %g ohm: the spring torque does not overcome the friction at the "
-                  "start angle: the panel does not move", r->r_ext);
-    else if (r->outcome == OUTCOME_TIMEOUT)
-        diag_warn(w, "R_ext %g ohm: not latched within simulation.max_time (%.4g s), at %.4g deg",
-                  r->r_ext, r->final_time, r->final_angle / UNITS_DEG);
+    if (r->outcome != OUTCOME_LATCHED) {
+        char what[200];
+        model_outcome_describe(r, what, sizeof what);
+        diag_warn(w, "R_ext %g ohm: the panel does not latch: %s", r->r_ext, what);
+    }
 }
 
 void report_json_string(FILE *out, const char *s)
@@ -68,17 +64,18 @@ static void csv_num(FILE *out, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings"
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,max_angle_deg,rest_angle_deg," \
+                    "rest_time_s,latch_kinetic_energy_panel_j,warnings"
 
 void report_begin(FILE *out, report_format f, const char *design_name)
 {
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+        fprintf(out, "%8s  %-7s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
                 "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps");
-        fprintf(out, "%8s  %-7s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
+        fprintf(out, "%8s  %-7s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s\n",
                 "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
         break;
     case REPORT_CSV:
@@ -87,17 +84,6 @@ void report_begin(FILE *out, report_format f, const char *design_name)
     case REPORT_JSON:
         break;
     }
-}
-
-static const char *outcome_word(model_outcome o)
-{
-    switch (o) {
-    case OUTCOME_LATCHED: return "latched";
-    case OUTCOME_STALLED: return "stalled";
-    case OUTCOME_NOT_STARTED: return "not_started";
-    case OUTCOME_TIMEOUT: return "timeout";
-    }
-    return "?";
 }
 
 void report_run(FILE *out, report_format f, const model_result *r,
@@ -113,15 +99,15 @@ void report_run(FILE *out, report_format f, const model_result *r,
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome), t, l,
+        fprintf(out, "%8g  %-7s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu\n",
+                r->r_ext, model_kind_name(r->used), model_outcome_name(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps);
         break;
     }
     case REPORT_JSON:
         fprintf(out, "{\"r_ext_ohm\":%.10g,\"model\":\"%s\",\"outcome\":\"%s\",\"deployed\":%s",
-                r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
+                r->r_ext, model_kind_name(r->used), model_outcome_name(r->outcome),
                 r->deployed ? "true" : "false");
         json_num(out, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
         json_num(out, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
@@ -129,7 +115,11 @@ void report_run(FILE *out, report_format f, const model_result *r,
         json_num(out, "peak_current_a", r->peak_current);
         json_num(out, "final_angle_deg", r->final_angle * deg);
         json_num(out, "final_time_s", r->final_time);
+        json_num(out, "max_angle_deg", r->max_angle * deg);
+        json_num(out, "rest_angle_deg", r->rest_angle * deg);
+        json_num(out, "rest_time_s", r->rest_time);
         json_num(out, "latch_kinetic_energy_j", r->latch_ke);
+        json_num(out, "latch_kinetic_energy_panel_j", r->latch_ke_panel);
         json_num(out, "energy_spring_j", r->e_spring);
         json_num(out, "energy_external_resistor_j", r->e_external);
         json_num(out, "energy_winding_j", r->e_winding);
@@ -138,8 +128,9 @@ void report_run(FILE *out, report_format f, const model_result *r,
         json_num(out, "energy_gear_j", r->e_gear);
         json_num(out, "energy_magnetic_j", r->e_magnetic);
         json_num(out, "energy_imbalance", r->energy_imbalance);
-        fprintf(out, ",\"steps\":%zu,\"rejected_steps\":%zu,\"rhs_evals\":%zu,\"gear_mode_switches\":%zu",
-                r->steps, r->rejected, r->rhs_evals, r->mode_switches);
+        fprintf(out, ",\"steps\":%zu,\"rejected_steps\":%zu,\"rhs_evals\":%zu,\"gear_mode_switches\":%zu"
+                ",\"reversals\":%zu,\"sticks\":%zu",
+                r->steps, r->rejected, r->rhs_evals, r->mode_switches, r->reversals, r->sticks);
         fputs(",\"warnings\":[", out);
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             if (k) fputc(',', out);
@@ -153,7 +144,7 @@ void report_run(FILE *out, report_format f, const model_result *r,
         fputs("]}\n", out);
         break;
     case REPORT_CSV:
-        fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), outcome_word(r->outcome),
+        fprintf(out, "%.10g,%s,%s,%s", r->r_ext, model_kind_name(r->used), model_outcome_name(r->outcome),
                 r->deployed ? "true" : "false");
         csv_num(out, r->deployed ? r->deploy_time : NAN);
         csv_num(out, r->deployed ? r->latch_speed * deg : NAN);
@@ -169,7 +160,12 @@ void report_run(FILE *out, report_format f, const model_result *r,
         csv_num(out, r->e_coulomb);
         csv_num(out, r->e_gear);
         csv_num(out, r->energy_imbalance);
-        fprintf(out, ",%zu,%zu,%zu,\"", r->steps, r->rejected, r->rhs_evals);
+        fprintf(out, ",%zu,%zu,%zu", r->steps, r->rejected, r->rhs_evals);
+        csv_num(out, r->max_angle * deg);
+        csv_num(out, r->rest_angle * deg);
+        csv_num(out, r->rest_time);
+        csv_num(out, r->latch_ke_panel);
+        fputs(",\"", out);
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             const char *m = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];
             if (k) fputs("; ", out);

@@ -371,8 +371,7 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         case RES_OUTCOME:
             put(label, llen, "outcome");
             if (!ok) put(value, vlen, "solver failed");
-            else if (r->deployed) put(value, vlen, "deployed");
-            else if (value) snprintf(value, vlen, "%s at %.4g deg", model_outcome_name(r->outcome), r->final_angle / UNITS_DEG);
+            else if (value) model_outcome_short(r, value, vlen);
             break;
         case RES_TIME: put(label, llen, "deployment time"); if (ok && r->deployed) fmt(value, vlen, "%.5g", r->deploy_time); else put(value, vlen, "-"); put(unit, ulen, "s"); break;
         case RES_LATCH: put(label, llen, "latch speed"); if (ok && r->deployed) fmt(value, vlen, "%.5g", r->latch_speed / UNITS_DEG); else put(value, vlen, "-"); put(unit, ulen, "deg/s"); break;

@@ -426,10 +426,12 @@ static void draw_summary(ui_app *app, int y, int w)
         n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy %.5g s%slatch %.4g %s%speak %.4g %s",
                       gl->sep, r->deploy_time, gl->sep, r->latch_speed / UNITS_DEG, gl->deg_s,
                       gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
-    else
-        n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy - (%s at %.4g%s)%speak %.4g %s",
-                      gl->sep, model_outcome_name(r->outcome), r->final_angle / UNITS_DEG, gl->deg,
-                      gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
+    else {
+        char what[96];
+        model_outcome_short(r, what, sizeof what);
+        n += snprintf(buf + n, sizeof buf - (size_t)n, "%sdeploy - (%s)%speak %.4g %s",
+                      gl->sep, what, gl->sep, r->peak_speed / UNITS_DEG, gl->deg_s);
+    }
     snprintf(buf + n, sizeof buf - (size_t)n, "%s%s model", gl->sep, model_kind_name(s->used));
     attrset(role_attr(CR_RESULT));
     mvhline(y, 0, ' ', w);

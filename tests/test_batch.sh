@@ -194,4 +194,40 @@ check "nothing_is_written_when_an_output_cannot_be_opened" sh -c "[ $rc -eq 2 ] 
 check "a_frequency_is_not_taken_for_a_speed" sh -c "[ $rc -eq 2 ] && grep -q 'frequency, not a speed' '$T/err'"
 "$D" --batch --format json --set "spring.preload_angle=83.566 deg" >"$T/out" 2>&1
 check "a_panel_that_just_reaches_the_latch_latches" grep -q '"outcome":"latched"' "$T/out"
+# -- motion in both directions: the issue's measured cases --------------------
+"$D" --batch --format json --rext 0 --model full --set motor.inductance="3 H" >"$T/o1" 2>&1
+"$D" --batch --format json --set deployment.latch_angle="200 deg" >"$T/o2" 2>&1
+for r in 0 0.05 0.2; do
+    "$D" --batch --format json --rext $r --set panel.hinge_friction_torque="0.3 N m" || echo FAIL
+done >"$T/o3" 2>&1
+for rt in 1e-6 1e-10; do
+    "$D" --batch --format json --rext 0 --set panel.hinge_friction_torque="0.3 N m" --set simulation.rtol=$rt || echo FAIL
+done >"$T/o4" 2>&1
+if py '
+import json, sys
+rel = lambda a, b, t: abs(a - b) <= t * abs(b)
+a = json.loads(open(sys.argv[1]).read())
+assert a["outcome"] == "latched" and a["sticks"] == 1, a
+assert rel(a["deploy_time_s"], 12.0233385, 1e-6) and abs(a["latch_speed_deg_s"] - 4.8948) < 5e-5, a
+b = json.loads(open(sys.argv[2]).read())
+assert b["outcome"] == "turned_back_rests" and abs(b["max_angle_deg"] - 193.9) < 0.05, b
+assert b["rest_angle_deg"] == 180 and b["deploy_time_s"] is None, b
+c = [json.loads(l) for l in open(sys.argv[3])]
+assert len(c) == 3 and all(r["outcome"] == "rests" for r in c), c
+assert all(rel(r["rest_angle_deg"], 65.40844, 1e-6) for r in c), c
+d = [json.loads(l) for l in open(sys.argv[4])]
+assert rel(d[0]["rest_time_s"], d[1]["rest_time_s"], 1e-6) and rel(d[0]["rest_time_s"], c[0]["rest_time_s"], 1e-6), d
+assert rel(a["latch_kinetic_energy_panel_j"], 0.5 * 0.18 * (a["latch_speed_deg_s"] * 3.141592653589793 / 180) ** 2, 1e-9), a
+' "$T/o1" "$T/o2" "$T/o3" "$T/o4" 2>"$T/pyerr"; then ok "the_measured_cases_latch_turn_back_and_rest_as_they_should"
+else no "the_measured_cases_latch_turn_back_and_rest_as_they_should" "$(cat "$T/pyerr")"; fi
+"$D" --batch --set deployment.latch_angle="200 deg" >"$T/txt" 2>&1
+check "the_text_summary_uses_the_outcome_words" sh -c "grep -q ' turned_back_rests ' '$T/txt' && grep -q 'does not latch: turned_back_rests: turned back at 193.86 deg, rests at 180 deg' '$T/txt'"
+"$D" --batch --format csv --set deployment.latch_angle="200 deg" >"$T/csv" 2>&1
+if py '
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert rows[0]["outcome"] == "turned_back_rests" and abs(float(rows[0]["max_angle_deg"]) - 193.86) < 0.01, rows
+assert float(rows[0]["rest_angle_deg"]) == 180 and rows[0]["latch_kinetic_energy_panel_j"] == "0", rows
+' "$T/csv" 2>"$T/pyerr"; then ok "csv_carries_the_rest_and_turning_point_columns"
+else no "csv_carries_the_rest_and_turning_point_columns" "$(cat "$T/pyerr")"; fi
 exit 0

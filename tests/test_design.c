@@ -791,7 +791,7 @@ static void design_warns_when_the_spring_cannot_beat_friction_at_the_latch(void 
     design_physics_warnings(&d, &w);
     assert_int_equal(w.n, 1);
     assert_string_equal(w.msg[0], "the spring torque at the latch (0.02618 N m) does not exceed the friction "
-                                  "(0.0288 N m): the panel may stall before latching");
+                                  "(0.0288 N m): the panel may come to rest before latching");
 
     /* a back-drive efficiency of its own counts: 66 * 0.08e-3 / 0.1 = 0.0528 */
     w.n = 0;

@@ -166,6 +166,83 @@ static ld linear_first_crossing(const linear *L, int idx, ld level, int dir, ld 
     return 0.5L * (a + b);
 }
 
+/* x(s) = expm(A s) x0 */
+static void propagate(const linear *L, ld s, const ld x0[MX], ld out[MX])
+{
+    ld e[MX][MX];
+    expm(L->n, (ld(*)[MX])L->a, s, e);
+    for (int i = 0; i < L->n; i++) {
+        out[i] = 0;
+        for (int j = 0; j < L->n; j++)
+            out[i] += e[i][j] * x0[j];
+    }
+}
+
+typedef ld (*state_fn)(const linear *L, const ld *x, const void *u);
+
+/* First t in (0, t_max] where G turns >= 0 along the exact solution from X0
+ * at t = 0: march with the exact one-step map expm(A dt), then bisect to
+ * 1e-13 s.  XT gets the state there; -1 if there is none. */
+static ld first_root(const linear *L, const ld x0[MX], state_fn g, const void *u, ld dt,
+                     ld t_max, ld xt[MX])
+{
+    ld e[MX][MX], x[MX], xn[MX];
+    expm(L->n, (ld(*)[MX])L->a, dt, e);
+    memcpy(x, x0, sizeof x);
+    for (ld t = 0; t < t_max; t += dt) {
+        for (int i = 0; i < L->n; i++) {
+            xn[i] = 0;
+            for (int j = 0; j < L->n; j++)
+                xn[i] += e[i][j] * x[j];
+        }
+        if (g(L, xn, u) >= 0) {
+            ld lo = 0, hi = dt, xm[MX];
+            for (int it = 0; it < 200 && hi - lo > 1e-13L; it++) {
+                ld m = 0.5L * (lo + hi);
+                propagate(L, m, x, xm);
+                if (g(L, xm, u) >= 0) hi = m;
+                else lo = m;
+            }
+            propagate(L, hi, x, xt);
+            return t + hi;
+        }
+        memcpy(x, xn, sizeof x);
+    }
+    return -1;
+}
+
+static ld g_omega_falls(const linear *L, const ld *x, const void *u)
+{
+    (void)L;
+    (void)u;
+    return -x[1];
+}
+
+static ld g_latch(const linear *L, const ld *x, const void *u)
+{
+    (void)L;
+    return x[0] - ((const model_params *)u)->th_latch;
+}
+
+/* The rest criterion of include/model.h on the exact solution, forward
+ * motion back-driving the gear: V = 1/2 J w^2 + 1/2 k (th - th_eq)^2
+ * (+ 1/2 f (k_t/k_e) L i^2) has fallen to 1/2 k band^2; J = J_out + f n^2
+ * J_r, or without motor Coulomb friction J_out + n^2 J_r and f = 1. */
+static ld g_rested(const linear *L, const ld *x, const void *u)
+{
+    const model_params *p = u;
+    ld f = 1.0L / p->eta_b;
+    ld th_eq = p->th_pre - (p->T_out + f * p->n * p->T_r) / p->k_s;
+    if (p->T_r == 0)
+        f = 1;
+    ld J = p->J_out + f * p->n * p->n * p->J_r;
+    ld d = x[0] - th_eq;
+    ld V = 0.5L * J * x[1] * x[1] + 0.5L * p->k_s * d * d;
+    if (L->n == 4)
+        V += 0.5L * f * p->k_t / p->k_e * p->L * x[2] * x[2];
+    return 0.5L * p->k_s * (ld)MODEL_REST_BAND * MODEL_REST_BAND - V;
+}
+
 static void check_against_closed_form(model_params p)
 {
     model_result r;
@@ -237,7 +314,8 @@ static void stall_angle_matches_closed_form(void **state)
     model_result r;
     diag e = { "" };
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
-    assert_int_equal(r.outcome, OUTCOME_STALLED);
+    assert_int_equal(r.outcome, OUTCOME_RESTS);
+    assert_int_equal(r.sticks, 1);
     assert_false(r.deployed);
     assert_true(isnan(r.deploy_time));
     linear L = linear_of(&p);
@@ -249,6 +327,10 @@ static void stall_angle_matches_closed_form(void **state)
     assert_rel(r.final_time, (double)t_stop, 1e-7);
     assert_rel(r.final_angle, (double)x[0], 1e-7);
     assert_true(r.final_angle < p.th_latch);
+    /* it sticks for good where it stops: within the friction band */
+    assert_rel(r.rest_time, (double)t_stop, 1e-7);
+    assert_rel(r.rest_angle, (double)x[0], 1e-7);
+    assert_rel(r.max_angle, (double)x[0], 1e-7);
 }
 
 static void a_panel_that_just_passes_the_latch_latches(void **state)
@@ -273,12 +355,16 @@ static void a_panel_that_just_passes_the_latch_latches(void **state)
     double t_peak = PI / (sqrt(p.k_s / J) * sqrt(1 - zeta * zeta));
     assert_true(r.deploy_time < t_peak);
     assert_rel(r.final_angle, p.th_latch, 1e-12);
-    /* and just short of it, it stalls short of the latch */
+    /* and just short of it, it turns back short of the latch at the
+     * closed form's peak, swings about the preload angle and rests there */
     p.th_pre = p.th_latch * (1 - 1e-4) / (1 + os);
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
-    assert_int_equal(r.outcome, OUTCOME_STALLED);
-    assert_true(r.final_angle < p.th_latch);
-    assert_rel(r.final_time, t_peak, 1e-6);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
+    assert_true(r.turned_back);
+    assert_true(r.max_angle < p.th_latch);
+    assert_rel(r.max_angle, p.th_pre * (1 + os), 1e-7);
+    assert_rel(r.rest_angle, p.th_pre, 1e-15);
+    assert_true(fabs(r.final_angle - p.th_pre) <= MODEL_REST_BAND);
 }
 
 static void panel_that_cannot_beat_friction_does_not_start(void **state)
@@ -317,7 +403,7 @@ static void step_limit_is_a_solver_error_with_a_message(void **state)
     assert_non_null(strstr(e.msg, "max_steps"));
 }
 
-static void check_balance(model_params p, double tol)
+static model_result check_balance(model_params p, double tol)
 {
     model_result r;
     p.k_e = p.k_t; /* the balance holds only when they are equal in SI */
@@ -326,6 +412,7 @@ static void check_balance(model_params p, double tol)
     assert_true(r.e_spring > 0);
     if (!(fabs(r.energy_imbalance) <= tol))
         fail_msg("energy imbalance %.3g (spring %.9g J)", r.energy_imbalance, r.e_spring);
+    return r;
 }
 
 static void energy_balances_for_the_reduced_model(void **state)
@@ -366,7 +453,8 @@ static void energy_balances_through_gear_mode_switches(void **state)
     diag e = { "" };
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_OK);
     assert_true(r.mode_switches >= 1);
-    assert_int_equal(r.outcome, OUTCOME_STALLED);
+    assert_true(r.reversals >= 1);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
     if (!(fabs(r.energy_imbalance) <= 1e-6))
         fail_msg("energy imbalance %.3g with %zu switches", r.energy_imbalance, r.mode_switches);
     assert_true(r.e_gear > 0);
@@ -444,6 +532,260 @@ static void peak_speed_is_the_interior_maximum(void **state)
     assert_rel(r.peak_current, p.k_e * p.n * (double)x[1] / p.R_tot, 1e-8);
 }
 
+/* ---- motion in both directions, sticking, honest outcomes ------------- */
+
+/* The default design (configs/default.cfg: the paper's hardware with the
+ * gearhead's 60 %). */
+static model_params default_design(double r_ext, model_kind kind)
+{
+    model_params p = paper(r_ext, kind);
+    p.eta_f = p.eta_b = 0.6;
+    return p;
+}
+
+/* Run P; the run itself must succeed. */
+static model_result run_ok(const model_params *p)
+{
+    model_result r;
+    diag e = { "" };
+    if (model_run(p, &r, 0, NULL, NULL, &e) != DS_OK)
+        fail_msg("model_run: %s", e.msg);
+    return r;
+}
+
+static void full_model_holds_in_the_gear_while_the_current_decays_then_latches(void **state)
+{
+    (void)state;
+    /* --rext 0 --model full --set motor.inductance="3 H": at w = 0 the
+     * braking current still flows and the lossy gear holds the panel until
+     * it has decayed enough; then the panel deploys. */
+    model_params p = default_design(0, MODEL_FULL);
+    p.L = 3.0;
+    model_result r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    assert_int_equal(r.sticks, 1);
+    assert_int_equal(r.reversals, 0);
+    assert_int_equal(r.mode_switches, 0);
+    /* the closed form, piecewise: moving until w = 0 at th_s with i_s < 0;
+     * held while i = i_s exp(-R t / L) (the spring torque lies between
+     * eta_f n (-k_t i) and n (-k_t i) / eta_b); off again from rest when
+     * k_s (th_pre - th_s) = n (-k_t i) / eta_b */
+    linear L = linear_of(&p);
+    ld xs[MX], xl[MX];
+    ld t_s = first_root(&L, L.x0, g_omega_falls, NULL, 1e-3L, 100, xs);
+    assert_true(t_s > 0);
+    ld A = p.k_s * (p.th_pre - xs[0]), tau_m = -p.k_t * xs[2];
+    assert_true(A < p.n * tau_m / p.eta_b && A > p.eta_f * p.n * tau_m);
+    ld i_b = -A * p.eta_b / (p.n * p.k_t);
+    ld t_b = t_s + p.L / p.R_tot * logl(xs[2] / i_b);
+    ld x3[MX] = { xs[0], 0, i_b, 1 };
+    ld t_l = first_root(&L, x3, g_latch, &p, 1e-3L, 100, xl);
+    assert_true(t_l > 0);
+    assert_rel(r.deploy_time, (double)(t_b + t_l), 1e-8);
+    assert_rel(r.latch_speed, (double)xl[1], 1e-7);
+    /* the reference values */
+    assert_rel(r.deploy_time, 12.0233385, 1e-6);
+    assert_abs(r.latch_speed / DEG, 4.8948, 0.5e-4);
+    /* the ledger balances through the stick */
+    model_result rb = check_balance(p, 1e-6);
+    assert_int_equal(rb.sticks, 1);
+}
+
+/* A realistic design whose full model reverses twice in the first
+ * milliseconds (the current lags the speed by L/R), then creeps to the
+ * latch: no Coulomb friction and a lossless gear, so the whole run is one
+ * linear system whatever the direction. */
+static model_params reversing(model_kind kind)
+{
+    model_params p;
+    memset(&p, 0, sizeof p);
+    p.n = 300;
+    p.eta_f = p.eta_b = 1.0;
+    p.R = 0.5;
+    p.R_ext = 0;
+    p.R_tot = 0.5;
+    p.L = 1e-3;
+    p.k_e = p.k_t = 0.03;
+    p.J_out = 0.02;
+    p.J_r = 1e-8;
+    p.F_out = 0.001;
+    p.k_s = 1;
+    p.th_pre = 180 * DEG;
+    p.th_latch = 90 * DEG;
+    p.rtol = 1e-8;
+    p.atol = 1e-10;
+    p.max_time = 600;
+    p.max_steps = 5000000;
+    p.requested = p.used = kind;
+    return p;
+}
+
+static void a_design_that_reverses_twice_still_latches(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2; k++) {
+        model_params p = reversing(k ? MODEL_REDUCED : MODEL_FULL);
+        model_result r = run_ok(&p);
+        assert_int_equal(r.outcome, OUTCOME_LATCHED);
+        linear L = linear_of(&p);
+        ld xl[MX], xr[MX];
+        ld t_l = first_root(&L, L.x0, g_latch, &p, 1e-2L, 200, xl);
+        assert_rel(r.deploy_time, (double)t_l, 1e-7);
+        assert_rel(r.latch_speed, (double)xl[1], 1e-6);
+        /* the issue's 112.2900 s: the full model to 1e-6; the reduced
+         * model (L -> 0) latches 0.6 ms later, 112.2906 s */
+        assert_rel(r.deploy_time, 112.2900, p.used == MODEL_FULL ? 1e-6 : 1e-5);
+        if (p.used == MODEL_FULL) {
+            assert_int_equal(r.reversals, 2);
+            assert_true(r.turned_back);
+            /* the exact solution does turn back within the first 10 ms */
+            assert_true(first_root(&L, L.x0, g_omega_falls, NULL, 1e-6L, 1e-2L, xr) > 0);
+        } else {
+            assert_int_equal(r.reversals, 0);
+        }
+        assert_true(fabs(r.energy_imbalance) <= 1e-6);
+    }
+}
+
+static void a_latch_beyond_the_preload_turns_back_at_the_largest_angle(void **state)
+{
+    (void)state;
+    /* --set deployment.latch_angle="200 deg": the panel turns back at
+     * 193.9 deg and swings about the preload angle until it rests there */
+    model_params p = default_design(50, MODEL_REDUCED);
+    p.th_latch = 200 * DEG;
+    model_result r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
+    assert_true(r.turned_back);
+    assert_abs(r.max_angle / DEG, 193.9, 0.05);
+    assert_rel(r.rest_angle, p.th_pre, 1e-15);
+    assert_true(fabs(r.final_angle - p.th_pre) <= MODEL_REST_BAND);
+    assert_true(r.rest_time > 0 && r.rest_time == r.final_time);
+    /* lossless, the largest angle is the closed form's first turning point */
+    p = paper(25, MODEL_REDUCED);
+    p.th_latch = 200 * DEG;
+    r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
+    linear L = linear_of(&p);
+    ld xt[MX];
+    assert_true(first_root(&L, L.x0, g_omega_falls, NULL, 1e-3L, 100, xt) > 0);
+    assert_rel(r.max_angle, (double)xt[0], 1e-8);
+}
+
+static void an_overdamped_approach_rests_at_a_tolerance_independent_time(void **state)
+{
+    (void)state;
+    /* --rext 0 --set panel.hinge_friction_torque="0.3 N m": the panel
+     * creeps towards th_eq = th_pre - T / k_s and never reaches w = 0 */
+    const double rtols[] = { 1e-6, 1e-8, 1e-10 };
+    model_params p = default_design(0, MODEL_REDUCED);
+    p.T_out = 0.3;
+    linear L = linear_of(&p);
+    ld xt[MX];
+    ld t_rest = first_root(&L, L.x0, g_rested, &p, 1e-2L, 1000, xt);
+    assert_true(t_rest > 0);
+    for (size_t k = 0; k < 3; k++) {
+        p.rtol = rtols[k];
+        p.atol = 1e-10;
+        model_result r = run_ok(&p);
+        assert_int_equal(r.outcome, OUTCOME_RESTS);
+        assert_int_equal(r.sticks, 0);
+        assert_rel(r.rest_angle / DEG, 65.40844, 1e-6);
+        assert_rel(r.rest_angle, p.th_pre - p.T_out / p.k_s, 1e-15);
+        assert_rel(r.rest_time, (double)t_rest, 1e-6);
+        assert_true(fabs(r.final_angle - r.rest_angle) <= MODEL_REST_BAND);
+    }
+    /* nearby R_ext: the same outcome and angle, no flip to a timeout */
+    const double rexts[] = { 0.01, 0.1, 0.5, 1, 2 };
+    for (size_t k = 0; k < 5; k++) {
+        model_params q = default_design(rexts[k], MODEL_REDUCED);
+        q.T_out = 0.3;
+        model_result r = run_ok(&q);
+        assert_int_equal(r.outcome, OUTCOME_RESTS);
+        assert_rel(r.rest_angle, p.th_pre - p.T_out / p.k_s, 1e-15);
+        assert_true(r.rest_time < q.max_time);
+    }
+}
+
+static void the_full_model_rests_by_the_same_criterion(void **state)
+{
+    (void)state;
+    model_params p = default_design(0, MODEL_FULL);
+    p.T_out = 0.3;
+    p.L = 0.05;
+    model_result r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_RESTS);
+    linear L = linear_of(&p);
+    ld xt[MX];
+    ld t_rest = first_root(&L, L.x0, g_rested, &p, 1e-2L, 1000, xt);
+    assert_rel(r.rest_time, (double)t_rest, 1e-6);
+}
+
+static void energy_balances_through_sticks_and_reversals(void **state)
+{
+    (void)state;
+    /* Coulomb friction on both sides, a lossy gear with unequal
+     * efficiencies and a heavy rotor, the full model: it passes the
+     * preload, turns back three times, switching the gear's mode, and
+     * sticks inside the friction band */
+    model_params p = paper(200, MODEL_FULL);
+    p.L = 0.5;
+    p.th_pre = 40 * DEG;
+    p.J_r = 2e-5;
+    p.T_out = 0.002;
+    p.T_r = 0.01e-3;
+    p.eta_b = 0.7;
+    p.eta_f = 0.5;
+    model_result r = check_balance(p, 1e-6);
+    assert_true(r.reversals >= 2);
+    assert_true(r.mode_switches >= 1);
+    assert_true(r.sticks >= 1);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
+    assert_true(r.e_coulomb > (p.T_out + p.n * p.T_r) * (r.max_angle - p.th0));
+    /* the same in the reduced model */
+    p.used = p.requested = MODEL_REDUCED;
+    r = check_balance(p, 1e-6);
+    assert_true(r.reversals >= 2);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_RESTS);
+}
+
+static void a_panel_still_swinging_at_max_time_oscillates(void **state)
+{
+    (void)state;
+    model_params p = paper(1e6, MODEL_REDUCED);
+    p.th_latch = 370 * DEG; /* beyond the undamped swing, 2 th_pre */
+    p.max_time = 30;
+    model_result r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_TURNED_BACK_OSCILLATES);
+    assert_true(r.reversals >= 2);
+    assert_true(isnan(r.rest_time) && isnan(r.rest_angle));
+    assert_abs(r.final_time, 30, 1e-12);
+}
+
+static void outcome_words_are_the_documented_ones(void **state)
+{
+    (void)state;
+    assert_string_equal(model_outcome_name(OUTCOME_LATCHED), "latched");
+    assert_string_equal(model_outcome_name(OUTCOME_NOT_STARTED), "not_started");
+    assert_string_equal(model_outcome_name(OUTCOME_TIMEOUT), "timeout");
+    assert_string_equal(model_outcome_name(OUTCOME_RESTS), "rests");
+    assert_string_equal(model_outcome_name(OUTCOME_TURNED_BACK_RESTS), "turned_back_rests");
+    assert_string_equal(model_outcome_name(OUTCOME_TURNED_BACK_OSCILLATES),
+                        "turned_back_oscillates");
+}
+
+static void latch_kinetic_energy_of_the_panel_side_leaves_out_the_rotor(void **state)
+{
+    (void)state;
+    model_params p = default_design(50, MODEL_REDUCED);
+    model_result r = run_ok(&p);
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    double w = r.latch_speed;
+    assert_rel(r.latch_ke, 0.5 * (p.J_out + p.n * p.n * p.J_r) * w * w, 1e-14);
+    assert_rel(r.latch_ke_panel, 0.5 * p.J_out * w * w, 1e-14);
+    assert_true(r.latch_ke_panel < r.latch_ke);
+}
+
 typedef struct { size_t n; double t_last; int bad; } samples;
 
 static int count_sample(double t, double th, double w, double i, void *user)
@@ -493,6 +835,15 @@ int main(void)
         cmocka_unit_test(auto_picks_reduced_for_microsecond_electrical_time_constant),
         cmocka_unit_test(peak_speed_is_the_interior_maximum),
         cmocka_unit_test(samples_cover_the_run_on_a_uniform_grid),
+        cmocka_unit_test(full_model_holds_in_the_gear_while_the_current_decays_then_latches),
+        cmocka_unit_test(a_design_that_reverses_twice_still_latches),
+        cmocka_unit_test(a_latch_beyond_the_preload_turns_back_at_the_largest_angle),
+        cmocka_unit_test(an_overdamped_approach_rests_at_a_tolerance_independent_time),
+        cmocka_unit_test(the_full_model_rests_by_the_same_criterion),
+        cmocka_unit_test(energy_balances_through_sticks_and_reversals),
+        cmocka_unit_test(a_panel_still_swinging_at_max_time_oscillates),
+        cmocka_unit_test(outcome_words_are_the_documented_ones),
+        cmocka_unit_test(latch_kinetic_energy_of_the_panel_side_leaves_out_the_rotor),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

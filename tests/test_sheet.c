@@ -216,7 +216,7 @@ static void rerun_runs_the_design_and_its_family_without_duplicates(void **state
     sheet_free(s);
 }
 
-static void results_rows_say_deployed_or_where_it_stalled(void **state)
+static void results_rows_say_latched_or_where_it_rests(void **state)
 {
     (void)state;
     sheet *s = make();
@@ -226,11 +226,11 @@ static void results_rows_say_deployed_or_where_it_stalled(void **state)
     for (size_t r = 0; r < s->nrows; r++)
         if (s->rows[r].kind == ROW_RESULT && s->rows[r].id == RES_OUTCOME) {
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
-            assert_string_equal(value, "deployed");
+            assert_string_equal(value, "latched");
             assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
             sheet_rerun(s, &e);
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
-            assert_non_null(strstr(value, "stalled at"));
+            assert_string_equal(value, "rests at 77.2 deg"); /* overshoots th_eq = 65.41 deg, sticks */
         }
     sheet_free(s);
 }
@@ -268,7 +268,7 @@ int main(void)
         cmocka_unit_test(cursor_moves_over_settings_only),
         cmocka_unit_test(derived_rows_follow_the_formulas),
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
-        cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
+        cmocka_unit_test(results_rows_say_latched_or_where_it_rests),
         cmocka_unit_test(traces_stay_bounded_for_long_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
