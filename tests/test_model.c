@@ -721,6 +721,34 @@ static void the_full_model_rests_by_the_same_criterion(void **state)
     assert_rel(r.rest_time, (double)t_rest, 1e-6);
 }
 
+static void the_mirror_image_run_breaks_away_backward_at_the_same_times(void **state)
+{
+    (void)state;
+    /* th -> 2 th_pre - th, w -> -w, i -> -i maps the equations onto
+     * themselves (friction opposes the motion either way): a panel started
+     * as far beyond the preload as the stowed one is short of it moves
+     * backward, is held by the gear while the current decays, breaks away
+     * backward and rests at the mirror image */
+    model_params p = default_design(0, MODEL_FULL);
+    p.L = 3.0;
+    p.T_out = 0.02;
+    p.th_latch = 3 * PI; /* out of reach */
+    model_result fwd = run_ok(&p);
+    assert_int_equal(fwd.outcome, OUTCOME_RESTS);
+    assert_int_equal(fwd.sticks, 1);
+    p.th0 = 2 * p.th_pre - p.th0;
+    model_result bwd = run_ok(&p);
+    assert_int_equal(bwd.outcome, OUTCOME_TURNED_BACK_RESTS);
+    assert_int_equal(bwd.sticks, 1);
+    assert_int_equal(bwd.reversals, 0);
+    assert_rel(bwd.max_angle, p.th0, 0);
+    assert_rel(bwd.rest_time, fwd.rest_time, 1e-7);
+    assert_rel(bwd.rest_angle, 2 * p.th_pre - fwd.rest_angle, 1e-12);
+    assert_rel(bwd.peak_speed, fwd.peak_speed, 1e-7);
+    assert_rel(bwd.peak_current, fwd.peak_current, 1e-7);
+    assert_rel(bwd.e_coulomb, fwd.e_coulomb, 1e-7);
+}
+
 static void energy_balances_through_sticks_and_reversals(void **state)
 {
     (void)state;
@@ -840,6 +868,7 @@ int main(void)
         cmocka_unit_test(a_latch_beyond_the_preload_turns_back_at_the_largest_angle),
         cmocka_unit_test(an_overdamped_approach_rests_at_a_tolerance_independent_time),
         cmocka_unit_test(the_full_model_rests_by_the_same_criterion),
+        cmocka_unit_test(the_mirror_image_run_breaks_away_backward_at_the_same_times),
         cmocka_unit_test(energy_balances_through_sticks_and_reversals),
         cmocka_unit_test(a_panel_still_swinging_at_max_time_oscillates),
         cmocka_unit_test(outcome_words_are_the_documented_ones),
