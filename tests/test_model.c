@@ -638,8 +638,24 @@ static void a_design_that_reverses_twice_still_latches(void **state)
         if (p.used == MODEL_FULL) {
             assert_int_equal(r.reversals, 2);
             assert_true(r.turned_back);
-            /* the exact solution does turn back within the first 10 ms */
+            /* the exact solution does turn back within the first 10 ms,
+             * and its speed changes sign exactly twice in the first 50 */
             assert_true(first_root(&L, L.x0, g_omega_falls, NULL, 1e-6L, 1e-2L, xr) > 0);
+            ld e1[MX][MX], x[MX], xn[MX];
+            expm(L.n, L.a, 1e-6L, e1);
+            memcpy(x, L.x0, sizeof x);
+            int changes = 0;
+            for (int s = 0; s < 50000; s++) {
+                for (int i = 0; i < L.n; i++) {
+                    xn[i] = 0;
+                    for (int j = 0; j < L.n; j++)
+                        xn[i] += e1[i][j] * x[j];
+                }
+                if (s > 0 && (xn[1] < 0) != (x[1] < 0))
+                    changes++;
+                memcpy(x, xn, sizeof x);
+            }
+            assert_int_equal(changes, 2);
         } else {
             assert_int_equal(r.reversals, 0);
         }
