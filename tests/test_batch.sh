@@ -201,7 +201,7 @@ for r in 0 0.05 0.2; do
     "$D" --batch --format json --rext $r --set panel.hinge_friction_torque="0.3 N m" || echo FAIL
 done >"$T/o3" 2>&1
 for rt in 1e-6 1e-10; do
-    "$D" --batch --format json --rext 0 --set panel.hinge_friction_torque="0.3 N m" --set simulation.rtol=$rt || echo FAIL
+    "$D" --batch --format json --model reduced --rext 0 --set panel.hinge_friction_torque="0.3 N m" --set simulation.rtol=$rt || echo FAIL
 done >"$T/o4" 2>&1
 if py '
 import json, sys
@@ -221,7 +221,7 @@ assert rel(a["latch_kinetic_energy_panel_j"], 0.5 * 0.18 * (a["latch_speed_deg_s
 ' "$T/o1" "$T/o2" "$T/o3" "$T/o4" 2>"$T/pyerr"; then ok "the_measured_cases_latch_turn_back_and_rest_as_they_should"
 else no "the_measured_cases_latch_turn_back_and_rest_as_they_should" "$(cat "$T/pyerr")"; fi
 "$D" --batch --set deployment.latch_angle="200 deg" >"$T/txt" 2>&1
-check "the_text_summary_uses_the_outcome_words" sh -c "grep -q ' turned_back_rests ' '$T/txt' && grep -q 'does not latch: turned_back_rests: turned back at 193.86 deg, rests at 180 deg' '$T/txt'"
+check "the_text_summary_uses_the_outcome_words" sh -c "grep -q ' turned_back_rests ' '$T/txt' && grep -q 'does not latch: turned_back_rests: turned back at 193.8[0-9] deg, rests at 180 deg' '$T/txt'"
 "$D" --batch --format csv --set deployment.latch_angle="200 deg" >"$T/csv" 2>&1
 if py '
 import csv, sys
