@@ -670,7 +670,9 @@ ds_status model_run(const model_params *p, model_result *r, double dt,
     opt.rtol = p->rtol;
     opt.atol = p->atol;
     opt.max_steps = p->max_steps;
-    ode_stats st = { 0, 0, 0, 0, 0.0, -1 };
+    ode_stats st;
+    memset(&st, 0, sizeof st);
+    st.stop_event = -1;
     ode_status s = rc.at_rest ? ODE_STOPPED
                               : ode_solve(&sys, 0.0, y, p->max_time, &opt, events, EV_COUNT,
                                           on_event, on_step, &rc, &st);
