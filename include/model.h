@@ -55,12 +55,16 @@ typedef enum model_outcome {
 const char *model_outcome_name(model_outcome o);
 
 /* "At rest" without sticking: a run ends at rest when its energy about the
- * rest angle th_eq of the current motion (w = 0, i = 0, the Coulomb torques
- * at their kinetic values),
- *   V = 1/2 J_f w^2 + 1/2 k_s (th - th_eq)^2 + 1/2 f (k_t/k_e) L i^2,
- * which does not grow while the gear's mode holds, falls below
- * 1/2 k_s MODEL_REST_BAND^2: from then on |th - th_eq| <= MODEL_REST_BAND.
- * This is how an overdamped approach, which never reaches w = 0, ends. */
+ * rest angle th_eq = th_pre - s (T_out + f n T_r) / k_s of the current
+ * motion (w = 0, i = 0, the Coulomb torques at their kinetic values),
+ *   V = 1/2 J w^2 + 1/2 k_s (th - th_eq)^2 + 1/2 g (k_t/k_e) L i^2,
+ * falls below 1/2 k_s MODEL_REST_BAND^2: V never grows, so from then on
+ * |th - th_eq| <= MODEL_REST_BAND.  Without motor Coulomb friction th_eq is
+ * the same in both gear modes and J = J_out + n^2 J_r, g = 1 (the whole
+ * system's energy); with it the approach can end only back-driving, and
+ * J = J_out + n^2 J_r / eta_b, g = 1/eta_b (the back-driven mode's).  This
+ * is how an overdamped approach, which never reaches w = 0, ends; the time
+ * it does so does not depend on the solver's tolerance. */
 #define MODEL_REST_BAND (1e-3 * 3.14159265358979323846 / 180.0) /* rad: 0.001 deg */
 
 /* Every quantity the equations use, in SI, output side unless named _r. */
