@@ -304,7 +304,7 @@ static void coulomb_friction_shifts_the_closed_form(void **state)
     check_against_closed_form(p);
 }
 
-static void stall_angle_matches_closed_form(void **state)
+static void panel_sticks_for_good_where_the_closed_form_stops(void **state)
 {
     (void)state;
     /* Friction larger than the spring torque at the latch: the panel
@@ -866,7 +866,7 @@ int main(void)
         cmocka_unit_test(stiff_full_model_matches_closed_form),
         cmocka_unit_test(slow_inductance_full_model_matches_closed_form),
         cmocka_unit_test(coulomb_friction_shifts_the_closed_form),
-        cmocka_unit_test(stall_angle_matches_closed_form),
+        cmocka_unit_test(panel_sticks_for_good_where_the_closed_form_stops),
         cmocka_unit_test(a_panel_that_just_passes_the_latch_latches),
         cmocka_unit_test(panel_that_cannot_beat_friction_does_not_start),
         cmocka_unit_test(timeout_is_a_result_not_an_error),
