@@ -140,7 +140,9 @@ typedef int (*study_point_fn)(const study_point *pt, void *user);
 
 typedef struct study_sweep_opts {
     double dt;                  /* trajectory sample interval (with sample) */
-    model_sample_fn sample;     /* NULL: no trajectory                      */
+    model_sample_fn sample;     /* NULL: no trajectory; a point whose full
+                                   model "auto" reruns reduced starts again
+                                   at t = 0                                 */
     void *sample_user;
     study_point_fn before;      /* NULL, or called before each point's run  */
     model_kind kind;            /* MODEL_AUTO (simulation.model) or forced   */
@@ -203,7 +205,7 @@ typedef struct study_solution {
 
 /* Find every value of S->key in [from, to] where T's quantity equals its
  * value: a scan brackets sign changes, Brent's method refines each to
- * about 1e-12 of the range.  DS_OK also when nothing is found (nroots 0;
+ * about 1e-13 of the range.  DS_OK also when nothing is found (nroots 0;
  * study_solution_explain says why). */
 ds_status study_solve(const design *d, const study_target *t, const study_search *s,
                       study_solution *out, diag *e);

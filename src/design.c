@@ -24,9 +24,15 @@
 #include "outfile.h"
 #include "preset.h"
 #include "units.h"
+#include "utf8.h"
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
-#define DESIGN_FILE_MAX (16L << 20)   /* bytes; a design is a few hundred  */
+#define DESIGN_FILE_MAX (1L << 20)    /* bytes of one file; a design is a
+                                         few kB                            */
+#define DESIGN_ENTRIES_MAX 4096       /* settings and list items of one
+                                         file; a design has about 60.
+                                         libconfig 1.5's duplicate check is
+                                         quadratic in a group's size       */
 #define WHY_MAX 512
 #define PATH_TEXT_MAX 1024            /* = sizeof ((design *)0)->path      */
 
@@ -101,29 +107,45 @@ static int value_from_text(settings_id id, const char *text, double *num, char t
 {
     const settings_info *s = info(id);
     switch (s->type) {
-    case SET_TEXT:
-        if (strlen(text) >= DESIGN_TEXT_MAX) {
+    case SET_TEXT: {
+        size_t tl = strlen(text), good = utf8_valid_prefix(text);
+        if (tl >= DESIGN_TEXT_MAX) {
             snprintf(why, len, "text longer than %d characters", DESIGN_TEXT_MAX - 1);
+            return -1;
+        }
+        /* refused rather than repaired: the text goes into JSON, and a
+         * Latin-1 file would be shown wrong wherever it went */
+        if (good < tl) {
+            snprintf(why, len, "not valid UTF-8 text (byte 0x%02X after \"%.*s\"); save the file as UTF-8",
+                     (unsigned char)text[good], (int)(good < 40 ? good : 40), text);
             return -1;
         }
         snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
         return 0;
-    case SET_CHOICE:
-        for (int i = 0; settings_model_choices[i]; i++)
-            if (strcmp(text, settings_model_choices[i]) == 0) {
+    }
+    case SET_CHOICE: {
+        const char *const *ch = settings_choices(id);
+        for (int i = 0; ch[i]; i++)
+            if (strcmp(text, ch[i]) == 0) {
                 snprintf(txt, DESIGN_TEXT_MAX, "%s", text);
                 return 0;
             }
         snprintf(why, len, "\"%.40s\" is not one of", text);
-        for (int i = 0; settings_model_choices[i]; i++) {
+        for (int i = 0; ch[i]; i++) {
             size_t n = strlen(why);
-            snprintf(why + n, len - n, "%s %s", i ? "," : "", settings_model_choices[i]);
+            snprintf(why + n, len - n, "%s %s", i ? "," : "", ch[i]);
         }
         return -1;
+    }
     case SET_COUNT:
     case SET_REAL: {
         double v;
         char err[256];
+        /* a count is a plain number: "100 %" would be taken as 1 */
+        if (s->type == SET_COUNT && text[strspn(text, "0123456789 \t.,eE+-")]) {
+            snprintf(why, len, "\"%.40s\": a count takes a plain whole number, without a unit", text);
+            return -1;
+        }
         if (units_parse(text, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
             snprintf(why, len, "%s", err);
             return -1;
@@ -148,7 +170,14 @@ static int value_from_number(settings_id id, double v, double *num, char *why, s
         return -1;
     }
     if (s->type == SET_CHOICE) {
-        snprintf(why, len, "expected one of \"auto\", \"full\", \"reduced\", not a number");
+        const char *const *ch = settings_choices(id);
+        snprintf(why, len, "expected one of");
+        for (int i = 0; ch[i]; i++) {
+            size_t n = strlen(why);
+            snprintf(why + n, len - n, "%s \"%s\"", i ? "," : "", ch[i]);
+        }
+        size_t n = strlen(why);
+        snprintf(why + n, len - n, ", not a number");
         return -1;
     }
     if (units_accept_bare(v, s->type == SET_COUNT ? DIM_NONE : s->dim, &v, err, sizeof err) != 0) {
@@ -186,7 +215,7 @@ void design_init(design *d)
             d->num[i] = (s->flags & (SETF_REQUIRED | SETF_DEFAULT_FROM | SETF_OPTIONAL)) ? NAN : s->def;
             break;
         case SET_CHOICE:
-            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_model_choices[0]);
+            snprintf(d->text[i], DESIGN_TEXT_MAX, "%s", settings_choices(i)[0]);
             break;
         case SET_TEXT:
             break;
@@ -334,10 +363,152 @@ typedef struct inc_frame {
 typedef struct load_ctx {
     inc_frame st[INCLUDE_DEPTH_MAX + 1];
     int n;
-    int loads;   /* files loaded in all, to stop include "diamonds"        */
 } load_ctx;
 
-#define INCLUDE_LOADS_MAX 256
+/* What one load may read in all (see design_budget_begin): every file it
+ * reads, included ones and presets (and theirs) too, counts against one
+ * budget, so that include "diamonds" and presets that include each other
+ * cannot multiply the work.  Inside a task's budget (a preset listing) each
+ * design load has its own default budget as well: a bad preset fails alone,
+ * and the listing stops only when the task's budget is spent. */
+typedef struct budget_level {
+    const char *what;                /* "one design", "the preset listing"  */
+    long files, bytes, entries;      /* read so far                         */
+    long files_max, bytes_max, entries_max;
+} budget_level;
+
+static struct {
+    int depth;                       /* begin/end nesting                   */
+    int nlevels;                     /* 1, or 2: a load inside a task       */
+    int inner_depth;                 /* the depth level 1 began at          */
+    int exhausted;                   /* the task's (level 0) budget ran out */
+    int task;                        /* level 0 is a task's: loads in it get
+                                        their own level 1 as well          */
+    budget_level lv[2];
+} g_budget;
+
+static void level_init(budget_level *b, const char *what, long files, long bytes, long entries)
+{
+    memset(b, 0, sizeof *b);
+    b->what = what;
+    b->files_max = files;
+    b->bytes_max = bytes;
+    b->entries_max = entries;
+}
+
+static void budget_open(const char *what, long files, long bytes, long entries, int task)
+{
+    if (g_budget.depth++ > 0)
+        return; /* inside another load's budget: share it */
+    g_budget.nlevels = 1;
+    g_budget.exhausted = 0;
+    g_budget.task = task;
+    level_init(&g_budget.lv[0], what, files, bytes, entries);
+}
+
+void design_budget_begin(const char *what, long files, long bytes, long entries)
+{
+    budget_open(what, files, bytes, entries, 1);
+}
+
+int design_budget_exhausted(void)
+{
+    return g_budget.depth > 0 && g_budget.exhausted;
+}
+
+void design_budget_end(void)
+{
+    if (g_budget.depth > 0)
+        g_budget.depth--;
+    if (g_budget.nlevels == 2 && g_budget.depth < g_budget.inner_depth)
+        g_budget.nlevels = 1;
+}
+
+/* design_load and design_load_string: a load's own budget, shared with
+ * the loads it makes (presets), and within a task's budget. */
+static void budget_default(void)
+{
+    const char *what = "one design";
+    if (g_budget.depth > 0 && g_budget.nlevels == 1 && g_budget.task) {
+        g_budget.nlevels = 2;
+        g_budget.inner_depth = ++g_budget.depth;
+        level_init(&g_budget.lv[1], what, DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX);
+        return;
+    }
+    budget_open(what, DESIGN_LOAD_FILES_MAX, DESIGN_LOAD_BYTES_MAX, DESIGN_LOAD_ENTRIES_MAX, 0);
+}
+
+/* Count FILES, BYTES and ENTRIES read against every open budget; AT names
+ * where, for the message. */
+static ds_status budget_charge(long files, long bytes, long entries, const char *at, diag *e)
+{
+    for (int l = 0; l < g_budget.nlevels; l++) {
+        budget_level *b = &g_budget.lv[l];
+        const char *over = NULL;
+        long limit = 0;
+        b->files += files;
+        b->bytes += bytes;
+        b->entries += entries;
+        if (b->files > b->files_max)
+            over = "files", limit = b->files_max;
+        else if (b->bytes > b->bytes_max)
+            over = "MB", limit = b->bytes_max >> 20;
+        else if (b->entries > b->entries_max)
+            over = "settings", limit = b->entries_max;
+        if (over) {
+            g_budget.exhausted |= l == 0;
+            return diag_fail(e, DS_ERR_INPUT, "%s: more than %ld %s read for %s (includes and presets in all)",
+                             at, limit, over, b->what);
+        }
+    }
+    return DS_OK;
+}
+
+/* If P starts a string or a comment, the last character of it (the NUL
+ * when it is not closed), counting its newlines in *LINE; else NULL. */
+static const char *skip_text(const char *p, int *line)
+{
+    const char *q;
+    if (*p == '"') {
+        for (q = p + 1; *q && *q != '"'; q++) {
+            if (*q == '\\' && q[1]) q++;
+            else if (*q == '\n') ++*line;
+        }
+        return q;
+    }
+    if (*p == '#' || (*p == '/' && p[1] == '/')) {
+        for (q = p; q[1] && q[1] != '\n'; q++)
+            ;
+        return q;
+    }
+    if (*p == '/' && p[1] == '*') {
+        for (q = p + 2; *q && !(*q == '*' && q[1] == '/'); q++)
+            if (*q == '\n') ++*line;
+        return *q ? q + 1 : q;
+    }
+    return NULL;
+}
+
+/* Settings and list items of TEXT (outside strings and comments): its '=',
+ * ':' and ','.  *LINE receives the line where it passes MAX. */
+static long count_entries(const char *t, long max, int *at_line)
+{
+    long n = 0;
+    int line = 1;
+    const char *end;
+    *at_line = 0;
+    for (const char *p = t; *p; p++) {
+        if (*p == '\n') {
+            line++;
+        } else if ((end = skip_text(p, &line)) != NULL) {
+            if (!*end) break;
+            p = end;
+        } else if ((*p == '=' || *p == ':' || *p == ',') && ++n > max && !*at_line) {
+            *at_line = line;
+        }
+    }
+    return n;
+}
 
 /* One "@include" line of a file. */
 typedef struct include_line {
@@ -429,34 +600,53 @@ cleanup:
     return err;
 }
 
+/* Whether the digits [P, Q) (leading zeros skipped) exceed the decimal
+ * or hexadecimal number MAX of the same base, given as digits. */
+static int digits_exceed(const char *p, const char *q, const char *max)
+{
+    while (p < q - 1 && *p == '0')
+        p++;
+    size_t nd = (size_t)(q - p), nm = strlen(max);
+    if (nd != nm)
+        return nd > nm;
+    for (size_t k = 0; k < nd; k++) {
+        int a = tolower((unsigned char)p[k]), b = max[k];
+        if (a != b)
+            return a > b; /* '0'-'9' < 'a'-'f' in ASCII */
+    }
+    return 0;
+}
+
 /* libconfig 1.5 silently wraps integer literals beyond 32 bits
- * (5000000000 becomes 705032704): find one outside strings and comments.
- * Returns its line, or 0. */
-static int find_wide_integer(const char *t, char *tok, size_t len)
+ * (5000000000 becomes 705032704, 0x100000005 becomes 5, 0xFFFFFFFF -1)
+ * and those with an L suffix beyond 64 bits: find one outside strings and
+ * comments.  (It has no octal literals: 010 is ten.)  Returns its line, or
+ * 0; *HEX says whether it was written in hexadecimal. */
+static int find_wide_integer(const char *t, char *tok, size_t len, int *hex)
 {
     int line = 1;
+    const char *end;
     for (const char *p = t; *p; p++) {
         if (*p == '\n') {
             line++;
-        } else if (*p == '"') {
-            for (p++; *p && *p != '"'; p++) {
-                if (*p == '\\' && p[1]) p++;
-                else if (*p == '\n') line++;
-            }
-            if (!*p) break;
-        } else if (*p == '#' || (*p == '/' && p[1] == '/')) {
-            while (p[1] && p[1] != '\n') p++;
-        } else if (*p == '/' && p[1] == '*') {
-            for (p += 2; *p && !(*p == '*' && p[1] == '/'); p++)
-                if (*p == '\n') line++;
-            if (!*p) break;
-            p++;
+        } else if ((end = skip_text(p, &line)) != NULL) {
+            if (!*end) break;
+            p = end;
         } else if (*p >= '0' && *p <= '9' && (p == t || !(isalnum((unsigned char)p[-1]) || p[-1] == '.' || p[-1] == '_'))) {
-            const char *q = p;
-            while (*q >= '0' && *q <= '9') q++;
-            int integer = !(*q == '.' || *q == 'e' || *q == 'E' || *q == 'x' || *q == 'X' || *q == 'L');
-            size_t nd = (size_t)(q - p);
-            if (integer && nd >= 10 && strtod(p, NULL) > 2147483647.0) {
+            const char *q = p, *dg = p;
+            *hex = p[0] == '0' && (p[1] == 'x' || p[1] == 'X') && isxdigit((unsigned char)p[2]);
+            if (*hex) {
+                dg = q = p + 2;
+                while (isxdigit((unsigned char)*q)) q++;
+            } else {
+                while (*q >= '0' && *q <= '9') q++;
+            }
+            int wide = *q == 'L';  /* a 64-bit literal */
+            int integer = *hex || !(*q == '.' || *q == 'e' || *q == 'E');
+            const char *max = *hex ? (wide ? "7fffffffffffffff" : "7fffffff")
+                                   : (wide ? "9223372036854775807" : "2147483647");
+            if (integer && digits_exceed(dg, q, max)) {
+                size_t nd = (size_t)(q - p);
                 snprintf(tok, len, "%.*s", (int)(nd < 40 ? nd : 40), p);
                 return line;
             }
@@ -695,12 +885,28 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
             goto cleanup;
     }
     char wide[48];
-    int wl = find_wide_integer(text, wide, sizeof wide);
+    int hex = 0;
+    int wl = find_wide_integer(text, wide, sizeof wide, &hex);
+    if (wl && hex) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format "
+                       "(it would wrap); write it in decimal with a point or an exponent (%.17g)", name, wl,
+                       wide, strtod(wide, NULL));
+        goto cleanup;
+    }
     if (wl) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format; "
                        "write it as %s.0 or with an exponent (%.3g)", name, wl, wide, wide, strtod(wide, NULL));
         goto cleanup;
     }
+    int el;
+    long ne = count_entries(text, DESIGN_ENTRIES_MAX, &el);
+    if (el) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d settings and list items in one file; a "
+                       "design has about 60", name, el, DESIGN_ENTRIES_MAX);
+        goto cleanup;
+    }
+    if ((st = budget_charge(0, 0, ne, name, e)) != DS_OK)
+        goto cleanup;
     if (!config_read_string(&cfg, text)) {
         /* libconfig 1.5 mostly says just "syntax error" */
         const char *t = config_error_text(&cfg) ? config_error_text(&cfg) : "";
@@ -743,11 +949,13 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: include loop: %s", from, from_line, chain);
         goto cleanup;
     }
-    if (++c->loads > INCLUDE_LOADS_MAX) {
-        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d files included in all", from ? from : path,
-                       from_line, INCLUDE_LOADS_MAX);
+    char at[PATH_TEXT_MAX + 16];
+    if (from)
+        snprintf(at, sizeof at, "%s:%d", from, from_line);
+    else
+        snprintf(at, sizeof at, "%s", path);
+    if ((st = budget_charge(1, 0, 0, at, e)) != DS_OK)
         goto cleanup;
-    }
     if (c->n > INCLUDE_DEPTH_MAX) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: includes nested deeper than %d levels", from, from_line,
                        INCLUDE_DEPTH_MAX);
@@ -756,6 +964,8 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
     err = read_all(path, &text);
     if (err)
         goto open_failed;
+    if ((st = budget_charge(0, (long)strlen(text), 0, at, e)) != DS_OK)
+        goto cleanup;
 
     c->st[c->n].real = real;
     snprintf(c->st[c->n].shown, sizeof c->st[c->n].shown, "%s", path);
@@ -768,6 +978,7 @@ open_failed:
     ;
     const char *why = err == EILSEQ ? "not a text file (it holds a NUL byte)"
                     : err == EINVAL ? "not a regular file"
+                    : err == EFBIG ? "larger than a design file can be (more than 1 MB)"
                     : strerror(err);
     if (!from)
         st = diag_fail(e, DS_ERR_IO, "%s: %s", path, why);
@@ -793,7 +1004,9 @@ ds_status design_load(design *d, const char *path, diag *e)
         goto cleanup;
     }
     *tmp = *d;
+    budget_default();
     st = load_file(tmp, path, NULL, 0, NULL, c, e);
+    design_budget_end();
     if (st == DS_OK) {
         snprintf(tmp->path, sizeof tmp->path, "%s", path);
         *d = *tmp;
@@ -827,7 +1040,12 @@ ds_status design_load_string(design *d, const char *text, const char *name, diag
     }
     snprintf(c->st[0].shown, sizeof c->st[0].shown, "%s", name);
     c->n = 1;
-    st = load_text(tmp, copy, name, c, e);
+    budget_default();
+    if (len > (size_t)DESIGN_FILE_MAX)
+        st = diag_fail(e, DS_ERR_INPUT, "%s: larger than a design file can be (more than 1 MB)", name);
+    else if ((st = budget_charge(0, (long)len, 0, name, e)) == DS_OK)
+        st = load_text(tmp, copy, name, c, e);
+    design_budget_end();
     if (st == DS_OK) {
         snprintf(tmp->path, sizeof tmp->path, "%s", name);
         *d = *tmp;

@@ -6,6 +6,7 @@
 
 #include "fmtnum.h"
 #include "units.h"
+#include "utf8.h"
 
 int report_format_parse(const char *s, report_format *f)
 {
@@ -18,6 +19,9 @@ int report_format_parse(const char *s, report_format *f)
 
 void report_run_warnings(const model_result *r, diag_warnings *w)
 {
+    if (r->fell_back)
+        diag_warn(w, "R_ext %g ohm: the solver could not finish the full model; this is the "
+                  "reduced model's result (simulation.model = auto)", r->r_ext);
     if (fabs(r->energy_imbalance) > 1e-2)
         diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                   "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
@@ -32,7 +36,13 @@ void report_json_string(FILE *out, const char *s)
 {
     fputc('"', out);
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
+        size_t seq = utf8_sequence((const char *)p);
+        if (seq == 0) {
+            fputs("\\ufffd", out); /* JSON is UTF-8: a stray byte becomes U+FFFD */
+        } else if (seq > 1) {
+            fwrite(p, 1, seq, out);
+            p += seq - 1;
+        } else if (*p == '"' || *p == '\\')
             fprintf(out, "\\%c", *p);
         else if (*p == '\n')
             fputs("\\n", out);
@@ -156,7 +166,7 @@ static void csv_num(rowbuf *r, double v)
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
                     "energy_imbalance,steps,rejected_steps,rhs_evals,max_angle_deg,rest_angle_deg," \
-                    "rest_time_s,latch_kinetic_energy_panel_j,warnings"
+                    "rest_time_s,latch_kinetic_energy_panel_j,warnings,solver"
 
 void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep)
 {
@@ -192,8 +202,8 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
-                "R_ext", "model", "outcome", "deploy", "latch", "peak", "peak I", "final",
+        fprintf(out, "%8s  %-7s  %-6s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
+                "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps");
         for (size_t k = 0; k < c->nsweep; k++) {
             key_name(c->sweep_key[k], name, sizeof name);
@@ -202,8 +212,8 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         for (size_t k = 0; k < c->nreq; k++)
             fprintf(out, "  %16.16s", settings_table[c->req_key[k]].name);
         fputc('\n', out);
-        fprintf(out, "%8s  %-7s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
-                "[ohm]", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
+        fprintf(out, "%8s  %-7s  %-6s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s",
+                "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "");
         for (size_t k = 0; k < c->nsweep; k++)
             fprintf(out, "  %14s", settings_table[c->sweep_key[k]].display_unit);
         for (size_t k = 0; k < c->nreq; k++)
@@ -363,8 +373,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
             snprintf(t, sizeof t, "%.6g", r->deploy_time);
             snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
         }
-        fprintf(out, "%8g  %-7s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
-                r->r_ext, model_kind_name(r->used), model_outcome_name(r->outcome), t, l,
+        fprintf(out, "%8g  %-7s  %-6s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu",
+                r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
+                model_outcome_name(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps);
         text_extras(out, c, x);
@@ -379,6 +390,8 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_num(&rb, r->r_ext);
         rb_str(&rb, ",\"model\":\"");
         rb_str(&rb, model_kind_name(r->used));
+        rb_str(&rb, "\",\"solver\":\"");
+        rb_str(&rb, model_solver_name(r->solver));
         rb_str(&rb, "\",\"outcome\":\"");
         rb_str(&rb, model_outcome_name(r->outcome));
         rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
@@ -472,7 +485,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
                 rb_chr(&rb, *m);
             }
         }
-        rb_chr(&rb, '"');
+        /* the solver after the fixed columns, so that those keep their places */
+        rb_str(&rb, "\",");
+        rb_str(&rb, model_solver_name(r->solver));
         csv_extras(&rb, c, x);
         rb_chr(&rb, '\n');
         rb_flush(&rb);

@@ -207,14 +207,15 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
     if (in->type == SET_TEXT)
         return diag_fail(e, DS_ERR_INPUT, "%s.%s is text: press Enter to edit it", in->group, in->name);
     if (in->type == SET_CHOICE) {
+        const char *const *ch = settings_choices(id);
         int n = 0, cur = 0;
-        while (settings_model_choices[n]) {
-            if (strcmp(settings_model_choices[n], s->d.text[id]) == 0)
+        while (ch[n]) {
+            if (strcmp(ch[n], s->d.text[id]) == 0)
                 cur = n;
             n++;
         }
         int next = ((cur + (steps > 0 ? 1 : -1)) % n + n) % n;
-        return sheet_edit(s, id, settings_model_choices[next], e);
+        return sheet_edit(s, id, ch[next], e);
     }
     double v = design_get(&s->d, id), nv;
     if (!isfinite(v))
@@ -372,7 +373,15 @@ void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t ll
         case DER_TAU_FAST: put(label, llen, "tau_mech fast"); fmt(value, vlen, "%.4g", d->tau_mech_fast); put(unit, ulen, "s"); break;
         case DER_TAU_SLOW: put(label, llen, "tau_mech slow"); fmt(value, vlen, "%.4g", d->tau_mech_slow); put(unit, ulen, "s"); break;
         case DER_ZETA: put(label, llen, "damping ratio"); fmt(value, vlen, "%.4g", d->zeta); break;
-        case DER_MODEL: put(label, llen, "model in use"); put(value, vlen, model_kind_name(s->used)); break;
+        case DER_MODEL:
+            /* the run's own (auto may have fallen back), with its solver */
+            put(label, llen, "model in use");
+            if (s->ncases > 0 && value)
+                snprintf(value, vlen, "%s, %s", model_kind_name(s->cases[0].result.used),
+                         model_solver_name(s->cases[0].result.solver));
+            else
+                put(value, vlen, model_kind_name(s->used));
+            break;
         default: break;
         }
         return;
@@ -467,9 +476,14 @@ ds_status sheet_solve(sheet *s, const char *target, char *msg, size_t len, diag 
     if (!sol)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     study_search_default(&s->d, S_CIRCUIT_REXT, &srch);
-    /* the full model is stiff: 200 runs of it would freeze the screen for
-       seconds, so the search runs the reduced model (L -> 0) and says so */
-    int reduced = s->used == MODEL_FULL;
+    /* the full model is stiff: 200 runs of it on DP45 would freeze the
+       screen for seconds, so with simulation.solver = dp45 the search runs
+       the reduced model (L -> 0) and says so; on rodas4 (auto) a full-model
+       run costs tens of microseconds and the search uses it */
+    model_solver sv = SOLVER_AUTO;
+    if (model_solver_parse(s->d.text[S_SIM_SOLVER], &sv) != 0)
+        sv = SOLVER_AUTO;
+    int reduced = s->used == MODEL_FULL && sv == SOLVER_DP45;
     design *dd = &s->d, *copy = NULL;
     if (reduced) {
         copy = malloc(sizeof *copy);
