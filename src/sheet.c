@@ -538,14 +538,8 @@ static void shortest(double v, char *buf, size_t len)
 
 void sheet_outcome_text(const model_result *r, char *buf, size_t len)
 {
-    /* the outcome's word (model_outcome_name), and where it ended */
-    char a[32];
-    if (r->deployed) {
-        snprintf(buf, len, "%s", model_outcome_name(r->outcome));
-        return;
-    }
-    sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
-    snprintf(buf, len, "%s at %s deg", model_outcome_name(r->outcome), a);
+    /* the outcome's word and where it ended: the model's one formatter */
+    model_outcome_short(r, buf, len);
 }
 
 /* SI per display unit of setting ID (1 without one). */

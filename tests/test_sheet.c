@@ -418,7 +418,7 @@ static void rerun_runs_the_design_and_its_family_without_duplicates(void **state
     sheet_free(s);
 }
 
-static void results_rows_say_deployed_or_where_it_stalled(void **state)
+static void results_rows_say_latched_or_where_it_rests(void **state)
 {
     (void)state;
     sheet *s = make();
@@ -432,7 +432,7 @@ static void results_rows_say_deployed_or_where_it_stalled(void **state)
             assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
             sheet_rerun(s, &e);
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
-            assert_non_null(strstr(value, "stalled at"));
+            assert_string_equal(value, "rests at 77.2 deg"); /* overshoots th_eq = 65.41 deg, sticks */
         }
     sheet_free(s);
 }
@@ -503,7 +503,7 @@ int main(void)
         cmocka_unit_test(family_members_keep_their_slots_when_one_equals_r_ext),
         cmocka_unit_test(derived_rows_follow_the_formulas),
         cmocka_unit_test(rerun_runs_the_design_and_its_family_without_duplicates),
-        cmocka_unit_test(results_rows_say_deployed_or_where_it_stalled),
+        cmocka_unit_test(results_rows_say_latched_or_where_it_rests),
         cmocka_unit_test(traces_stay_bounded_for_long_runs),
         cmocka_unit_test(margin_row_shows_both_standards_closed_forms),
     };
