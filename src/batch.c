@@ -12,6 +12,7 @@
 
 #include "answers.h"
 #include "outfile.h"
+#include "progress.h"
 #include "units.h"
 
 /* The most trajectory rows batch mode writes (about 0.6 GB of CSV). */
@@ -23,11 +24,31 @@ typedef struct traj_ctx {
     size_t *rows;   /* rows written over all runs */
     size_t nswept;  /* --sweep keys: their values end each row */
     double swept[STUDY_MAX_AXES];
+    long run_at;    /* file offset where this point's run began, or -1 */
+    size_t rows_at; /* *rows there */
 } traj_ctx;
 
 static int write_sample(double t, double th, double w, double i, void *user)
 {
     traj_ctx *c = user;
+    if (progress_tick(t))
+        return 1; /* Ctrl-C */
+    if (!c->fp)
+        return 0;
+    if (t == 0.0) {
+        /* Every run samples t = 0 first.  A second start within one point
+         * is "auto" rerunning the reduced model after the full one failed
+         * (model_params_fall_back): drop the failed run's rows. */
+        if (c->run_at < 0) {
+            c->run_at = ftell(c->fp);
+            c->rows_at = *c->rows;
+        } else if (fflush(c->fp) != 0 || ftruncate(fileno(c->fp), c->run_at) != 0 ||
+                   fseek(c->fp, c->run_at, SEEK_SET) != 0) {
+            return 1;
+        } else {
+            *c->rows = c->rows_at;
+        }
+    }
     if (++*c->rows > (size_t)TRAJECTORY_ROWS_MAX)
         return 1;
     fprintf(c->fp, "%.10g,%.10g,%.10g,%.10g,%.10g", c->r_ext, t, th / UNITS_DEG,
@@ -77,20 +98,28 @@ typedef struct row_ctx {
     settings_id solved_key;
     const study_window *window;
     double worst_residual_rel;
+    size_t runs, done;          /* for the progress line and Ctrl-C */
+    double max_time;
 } row_ctx;
 
 static int before_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
     c->tc->r_ext = pt->r_ext;
+    c->tc->run_at = -1;
     for (size_t k = 0; k < c->tc->nswept && k < pt->naxes; k++)
         c->tc->swept[k] = pt->values[k];
+    if (progress_interrupted())
+        return 1;
+    progress_run(pt->index, pt->r_ext, c->max_time);
     return 0;
 }
 
 static int emit_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
+    progress_run_end();
+    c->done++;
     if (pt->status == DS_ERR_SOLVER) {
         fprintf(c->err, "deploysim: %s\n", pt->error);
         c->solver_failed = 1;
@@ -133,7 +162,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     study_window *win = NULL;
     study_search search;
     row_ctx rc;
-    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 } };
+    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
 
     if (o->calibrate)
         return answers_calibrate_main(o, out, err);
@@ -153,9 +182,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if ((s = study_sweep_check(&d, axes, naxes, &e)) != DS_OK)
         goto fail;
     if (o->trajectory) {
-        if (o->export_path && strcmp(o->export_path, o->trajectory) == 0) {
-            s = diag_fail(&e, DS_ERR_INPUT, "--export and --trajectory name the same file (%s)",
-                          o->trajectory);
+        if (o->export_path && outfile_same_target(o->export_path, o->trajectory)) {
+            s = diag_fail(&e, DS_ERR_INPUT, "--export %s and --trajectory %s name the same file",
+                          o->export_path, o->trajectory);
             goto fail;
         }
         /* every output is opened before anything is written */
@@ -246,8 +275,32 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_window(out, o->format, win, &search);
     report_begin_cols(out, o->format, d.path, &rc.cols);
     if (!win || win->nwindows > 0) {
-        study_sweep_opts so = { o->trajectory_dt, have_traj ? write_sample : NULL, &tc, before_row, MODEL_AUTO };
+        /* without a trajectory, samples on a fine grid only for the progress
+         * line and Ctrl-C (a million per run at most; sampling is passive) */
+        rc.max_time = design_get(&d, S_SIM_MAX_TIME);
+        rc.runs = 1;
+        for (size_t k = 0; k < naxes; k++)
+            rc.runs *= axes[k].range->n;
+        double dt = have_traj ? o->trajectory_dt : fmin(rc.max_time * 1e-6, 1e-3);
+        study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
+        progress_begin(isatty(fileno(err)) ? err : NULL, rc.runs);
         s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
+        progress_end();
+        if (progress_interrupted()) {
+            /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
+            report_end(out, o->format, &dw, &rw, &notes);
+            fflush(out);
+            s = diag_fail(&e, DS_ERR_INPUT, "interrupted: %zu of %zu runs done%s", rc.done, rc.runs,
+                          have_traj ? "; the trajectory is not written" : "");
+            if (have_traj) {
+                have_traj = 0;
+                outfile_abort(&traj);
+                guard_temp(NULL);
+            }
+            fprintf(err, "deploysim: %s\n", e.msg);
+            status = PROGRESS_EXIT_INTERRUPTED;
+            goto cleanup;
+        }
         if (s != DS_OK) {
             if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)
                 s = diag_fail(&e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "
@@ -277,16 +330,18 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
                 "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));
+    /* the results first: a trajectory is not committed beside results
+     * that could not be written */
+    if (fflush(out) != 0 || ferror(out)) {
+        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        goto fail;
+    }
     if (have_traj) {
         have_traj = 0;
         s = outfile_commit(&traj, &e);
         guard_temp(NULL);
         if (s != DS_OK)
             goto fail;
-    }
-    if (fflush(out) != 0 || ferror(out)) {
-        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
-        goto fail;
     }
     status = rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
     goto cleanup;

@@ -16,16 +16,17 @@ const char *const settings_groups[] = {
 };
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
+static const char *const solver_choices[] = { "auto", "dp45", "rodas4", NULL };
 
 /* margins.factors: the two columns of ECSS-E-ST-33-01C Table 4-2 (see margin.h) */
 static const char *const margin_factor_choices[] = { "theoretical", "measured", NULL };
 
-const char *const *settings_choices(settings_id id)
+const char *const *settings_choices(int id)
 {
-    switch (id) {
-    case S_MARGIN_FACTORS: return margin_factor_choices;
-    default: return settings_model_choices;
-    }
+    if (id == S_SIM_MODEL) return settings_model_choices;
+    if (id == S_SIM_SOLVER) return solver_choices;
+    if (id == S_MARGIN_FACTORS) return margin_factor_choices;
+    return NULL;
 }
 
 int settings_find(const char *group, const char *name)
@@ -153,10 +154,10 @@ void settings_write_man(FILE *out)
             fputs("Text.\n", out);
             break;
         case SET_CHOICE: {
-            const char *const *c = settings_choices((settings_id)i);
+            const char *const *ch = settings_choices(i);
             fputs("One of:", out);
-            for (int k = 0; c[k]; k++)
-                fprintf(out, "%s %s%s", k ? "," : "", c[k], k ? "" : " (default)");
+            for (int c = 0; ch && ch[c]; c++)
+                fprintf(out, "%s %s%s", c ? "," : "", ch[c], c ? "" : " (default)");
             fputs(".\n", out);
             break;
         }

@@ -483,7 +483,10 @@ ds_status study_run(const design *d, model_result *r, study_reqs *reqs, diag *e)
     ds_status st = model_params_from_design(d, design_get(d, S_CIRCUIT_REXT), MODEL_AUTO, &p, e);
     if (st != DS_OK)
         return st;
-    if ((st = model_run(&p, r, 0.0, NULL, NULL, e)) != DS_OK)
+    st = model_run(&p, r, 0.0, NULL, NULL, e);
+    if (st == DS_ERR_SOLVER && model_params_fall_back(&p))
+        st = model_run(&p, r, 0.0, NULL, NULL, e); /* "auto": the reduced model */
+    if (st != DS_OK)
         return st;
     margin_from_design(d, &r->margins);
     if (reqs)
@@ -620,6 +623,12 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
         if ((st = model_params_from_design(w, pt.r_ext, opts->kind, &p, e)) != DS_OK)
             goto done;
         st = model_run(&p, &res, opts->dt, opts->sample, opts->sample_user, &ce);
+        if (st == DS_ERR_SOLVER && model_params_fall_back(&p)) {
+            /* "auto" never fails where the reduced model runs; the sample
+             * callback sees the rerun start again at t = 0 */
+            ce.msg[0] = '\0';
+            st = model_run(&p, &res, opts->dt, opts->sample, opts->sample_user, &ce);
+        }
         if (st == DS_ERR_SOLVER) {
             pt.status = DS_ERR_SOLVER;
             pt.error = ce.msg;
@@ -1036,7 +1045,11 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto done;
     }
-    study_reqs q0 = { 0 };
+    /* the requirements' names, in the order every run reports them */
+    study_reqs q0;
+    model_result none;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(d, &none, &q0);
     for (size_t k = 0; k < n; k++) {
         model_result r;
         study_reqs q;
@@ -1052,8 +1065,6 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
                 g[k * stride + i] = -1.0;
             continue;
         }
-        if (k == 0 || q0.n == 0)
-            q0 = q;
         g[k * stride] = q.min_margin;
         for (size_t i = 0; i < nreq; i++)
             g[k * stride + 1 + i] = isfinite(q.r[i].margin_rel) ? q.r[i].margin_rel : -1.0;
