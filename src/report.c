@@ -169,10 +169,9 @@ static void csv_num(rowbuf *r, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver" MARGIN_CSV_COLUMNS
-/* the motorisation margins (margin.h), after the solver so that the fixed
- * columns keep their places; an empty cell: nothing resists */
-#define MARGIN_CSV_COLUMNS ",margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver," MARGIN_CSV_COLUMNS
+/* the motorisation margins (margin.h); an empty cell: nothing resists */
+#define MARGIN_CSV_COLUMNS "margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
                            "margin_nasa_angle_deg,margin_factors"
 
 /* The "margins" object of a JSON row (margin.h): edition, clause and factor
@@ -549,7 +548,8 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
                 rb_chr(&rb, *m);
             }
         }
-        /* the solver after the fixed columns, so that those keep their places */
+        /* the solver and the margins after the fixed columns, so that those keep
+         * their places */
         rb_str(&rb, "\",");
         rb_str(&rb, model_solver_name(r->solver));
         if (r->margins.valid)

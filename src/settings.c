@@ -17,7 +17,6 @@ const char *const settings_groups[] = {
 
 const char *const settings_model_choices[] = { "auto", "full", "reduced", NULL };
 static const char *const solver_choices[] = { "auto", "dp45", "rodas4", NULL };
-
 /* margins.factors: the two columns of ECSS-E-ST-33-01C Table 4-2 (see margin.h) */
 static const char *const margin_factor_choices[] = { "theoretical", "measured", NULL };
 
