@@ -25,15 +25,11 @@ void report_run_warnings(const model_result *r, diag_warnings *w)
     if (fabs(r->energy_imbalance) > 1e-2)
         diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                   "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
-    if (r->outcome == OUTCOME_STALLED)
-        diag_warn(w, "R_ext %g ohm: the panel stalls at %.4g deg after %.4g s and does not latch",
-                  r->r_ext, r->final_angle / UNITS_DEG, r->final_time);
-    else if (r->outcome == OUTCOME_NOT_STARTED)
-        diag_warn(w, "R_ext %g ohm: the spring torque does not overcome the friction at the "
-                  "start angle: the panel does not move", r->r_ext);
-    else if (r->outcome == OUTCOME_TIMEOUT)
-        diag_warn(w, "R_ext %g ohm: not latched within simulation.max_time (%.4g s), at %.4g deg",
-                  r->r_ext, r->final_time, r->final_angle / UNITS_DEG);
+    if (r->outcome != OUTCOME_LATCHED) {
+        char what[200];
+        model_outcome_describe(r, what, sizeof what);
+        diag_warn(w, "R_ext %g ohm: the panel does not latch: %s", r->r_ext, what);
+    }
 }
 
 void report_json_string(FILE *out, const char *s)
@@ -169,7 +165,8 @@ static void csv_num(rowbuf *r, double v)
                     "peak_speed_deg_s,peak_current_a,final_angle_deg,final_time_s," \
                     "latch_kinetic_energy_j,energy_spring_j,energy_external_resistor_j," \
                     "energy_winding_j,energy_viscous_j,energy_coulomb_j,energy_gear_j," \
-                    "energy_imbalance,steps,rejected_steps,rhs_evals,warnings,solver," MARGIN_CSV_COLUMNS
+                    "energy_imbalance,steps,rejected_steps,rhs_evals,max_angle_deg,rest_angle_deg," \
+                    "rest_time_s,latch_kinetic_energy_panel_j,warnings,solver," MARGIN_CSV_COLUMNS
 /* the motorisation margins (margin.h); an empty cell: nothing resists */
 #define MARGIN_CSV_COLUMNS "margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
                            "margin_nasa_angle_deg,margin_factors"
@@ -261,7 +258,7 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
     switch (f) {
     case REPORT_TEXT:
         fprintf(out, "deploysim: %s\n", design_name);
-        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
+        fprintf(out, "%8s  %-7s  %-6s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
                 "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps", "m ECSS", "m NASA");
         for (size_t k = 0; k < c->nsweep; k++) {
@@ -275,7 +272,7 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         if (c->worst)
             fprintf(out, "  %-21s", "worst case");
         fputc('\n', out);
-        fprintf(out, "%8s  %-7s  %-6s  %-10s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
+        fprintf(out, "%8s  %-7s  %-6s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s",
                 "[ohm]", "", "", "", "[s]", "[deg/s]", "[deg/s]", "[A]", "[deg]", "[J]", "[J]", "", "", "");
         for (size_t k = 0; k < c->nsweep; k++)
             fprintf(out, "  %14s", settings_table[c->sweep_key[k]].display_unit);
@@ -311,17 +308,6 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
     case REPORT_JSON:
         break;
     }
-}
-
-static const char *outcome_word(model_outcome o)
-{
-    switch (o) {
-    case OUTCOME_LATCHED: return "latched";
-    case OUTCOME_STALLED: return "stalled";
-    case OUTCOME_NOT_STARTED: return "not_started";
-    case OUTCOME_TIMEOUT: return "timeout";
-    }
-    return "?";
 }
 
 void report_run(FILE *out, report_format f, const model_result *r,
@@ -492,9 +478,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         char me[32], mn[32];
         text_margin(me, sizeof me, &r->margins, &r->margins.ecss);
         text_margin(mn, sizeof mn, &r->margins, &r->margins.nasa);
-        fprintf(out, "%8g  %-7s  %-6s  %-10s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s",
+        fprintf(out, "%8g  %-7s  %-6s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s",
                 r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
-                outcome_word(r->outcome), t, l,
+                model_outcome_name(r->outcome), t, l,
                 r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
                 r->e_external, r->steps, me, mn);
         text_extras(out, c, x);
@@ -512,7 +498,7 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_str(&rb, "\",\"solver\":\"");
         rb_str(&rb, model_solver_name(r->solver));
         rb_str(&rb, "\",\"outcome\":\"");
-        rb_str(&rb, outcome_word(r->outcome));
+        rb_str(&rb, model_outcome_name(r->outcome));
         rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
         json_num(&rb, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
         json_num(&rb, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
@@ -520,7 +506,11 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         json_num(&rb, "peak_current_a", r->peak_current);
         json_num(&rb, "final_angle_deg", r->final_angle * deg);
         json_num(&rb, "final_time_s", r->final_time);
+        json_num(&rb, "max_angle_deg", r->max_angle * deg);
+        json_num(&rb, "rest_angle_deg", r->rest_angle * deg);
+        json_num(&rb, "rest_time_s", r->rest_time);
         json_num(&rb, "latch_kinetic_energy_j", r->latch_ke);
+        json_num(&rb, "latch_kinetic_energy_panel_j", r->latch_ke_panel);
         json_num(&rb, "energy_spring_j", r->e_spring);
         json_num(&rb, "energy_external_resistor_j", r->e_external);
         json_num(&rb, "energy_winding_j", r->e_winding);
@@ -537,6 +527,10 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_size(&rb, r->rhs_evals);
         rb_str(&rb, ",\"gear_mode_switches\":");
         rb_size(&rb, r->mode_switches);
+        rb_str(&rb, ",\"reversals\":");
+        rb_size(&rb, r->reversals);
+        rb_str(&rb, ",\"sticks\":");
+        rb_size(&rb, r->sticks);
         if (r->margins.valid)
             json_margins(&rb, &r->margins);
         rb_str(&rb, ",\"warnings\":[");
@@ -563,7 +557,7 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_chr(&rb, ',');
         rb_str(&rb, model_kind_name(r->used));
         rb_chr(&rb, ',');
-        rb_str(&rb, outcome_word(r->outcome));
+        rb_str(&rb, model_outcome_name(r->outcome));
         rb_str(&rb, r->deployed ? ",true" : ",false");
         csv_num(&rb, r->deployed ? r->deploy_time : NAN);
         csv_num(&rb, r->deployed ? r->latch_speed * deg : NAN);
@@ -585,6 +579,10 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const diag
         rb_size(&rb, r->rejected);
         rb_chr(&rb, ',');
         rb_size(&rb, r->rhs_evals);
+        csv_num(&rb, r->max_angle * deg);
+        csv_num(&rb, r->rest_angle * deg);
+        csv_num(&rb, r->rest_time);
+        csv_num(&rb, r->latch_ke_panel);
         rb_str(&rb, ",\"");
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             const char *m = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];

@@ -244,7 +244,7 @@ static void a_panel_that_does_not_latch_fails_time_and_speed_requirements(void *
                            "  peak_current_max = \"0.2 A\"; };\n");
     model_result r;
     memset(&r, 0, sizeof r);
-    r.outcome = OUTCOME_STALLED;
+    r.outcome = OUTCOME_RESTS;
     r.deploy_time = r.latch_speed = NAN;
     r.peak_speed = 5 * DEG;
     r.peak_current = 0.1;
