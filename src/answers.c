@@ -63,6 +63,11 @@ ds_status answers_check_options(cli_options *o, diag *e)
     if (o->calibrate && o->trajectory)
         return diag_fail(e, DS_ERR_INPUT, "--trajectory is not written with --calibrate: run the "
                          "exported design (--export) with --trajectory");
+    /* they run the design's own --rext family: refuse what they would ignore */
+    if ((o->calibrate || o->plot_path || o->report_path) && (o->n_sweeps > 0 || o->solve || o->design_window))
+        return diag_fail(e, DS_ERR_INPUT, "%s runs the design's own --rext family: not with --sweep, "
+                         "--solve or --design-window",
+                         o->calibrate ? "--calibrate" : o->plot_path ? "--plot" : "--report");
     if (o->calibrate || o->plot_path || o->report_path)
         o->batch = 1;
     return DS_OK;

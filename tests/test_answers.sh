@@ -140,3 +140,13 @@ check "a_refused_report_leaves_no_figure_half_written" sh -c "[ ! -e '$T/rep/rev
      --rext 0,50 --report "$T/cal.md" >/dev/null 2>"$T/err"; rc=$?
 check "a_calibrated_design_report_names_the_calibrated_value" sh -c \
     "[ $rc -eq 0 ] && grep -q 'calibrated to test data' '$T/cal.md' && grep -q '^## Calibration to test data' '$T/cal.md' && grep -q 'deploy_time at R_ext 50 ohm: measured 10 s' '$T/cal.md'"
+# --plot, --report and --calibrate run the design's own family: with --solve,
+# --design-window or --sweep they would show the unsolved design, so refused
+"$D" --batch --solve deploy_time=8s --report "$T/solved.md" >/dev/null 2>"$T/err"; rc=$?
+check "report_with_solve_is_refused_not_written_for_the_unsolved_design" sh -c \
+    "[ $rc -eq 2 ] && grep -q -- '--report' '$T/err' && [ ! -e '$T/solved.md' ]"
+"$D" --batch --sweep spring.stiffness=0.05,0.1N*m/rad --plot "$T/swept.svg" >/dev/null 2>"$T/err"; rc=$?
+check "plot_with_sweep_is_refused" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/swept.svg' ]"
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --design-window >/dev/null 2>"$T/err"; rc=$?
+check "calibrate_with_design_window_is_refused" sh -c "[ $rc -eq 2 ] && grep -q -- '--calibrate' '$T/err'"
