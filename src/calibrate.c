@@ -138,6 +138,12 @@ static ds_status evaluate(fit *f, const double *x, double *model, diag *e)
         f->tr.t_need = f->t_need[g];
         double dt = sampled ? fmax(f->t_need[g], 1e-6) / CALIB_TRACE_STEPS : 0;
         st = model_run(&p, &r, dt, sampled ? traj_push : NULL, &f->tr, e);
+        if (st == DS_ERR_SOLVER && model_params_fall_back(&p)) {
+            /* "auto": the reduced model, as every other run (model.h) */
+            f->tr.n = 0;
+            f->tr.failed = 0;
+            st = model_run(&p, &r, dt, sampled ? traj_push : NULL, &f->tr, e);
+        }
         f->runs++;
         if (st != DS_OK)
             return st;

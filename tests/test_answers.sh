@@ -150,3 +150,13 @@ check "plot_with_sweep_is_refused" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/swept.svg'
 "$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
      --design-window >/dev/null 2>"$T/err"; rc=$?
 check "calibrate_with_design_window_is_refused" sh -c "[ $rc -eq 2 ] && grep -q -- '--calibrate' '$T/err'"
+# the fit's runs follow "auto" as every other run does: a full model the
+# solver cannot finish (a step limit the reduced model fits in) falls back
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --set simulation.max_steps=300 --format json >"$T/fb.json" 2>"$T/err"; rc=$?
+check "calibration_under_auto_falls_back_to_the_reduced_model_like_every_run" py '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert abs(rows[0]["residuals"][0]["model"] - 10) < 1e-6, rows[0]
+assert rows[1]["outcome"] == "latched", rows[1]
+' "$T/fb.json"
