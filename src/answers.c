@@ -11,6 +11,7 @@
 #include "margin.h"
 #include "mdreport.h"
 #include "outfile.h"
+#include "study.h"
 #include "units.h"
 
 /* The most R_ext values of a calibration's runs, a plot or a report. */
@@ -415,7 +416,10 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     margin_design_notes(&fitted, &notes);
     margin_design_warnings(&fitted, &dw);
     print_calibration(out, o->format, &pb, &res, &fitted);
-    report_begin(out, o->format, fitted.path);
+    /* the runs' rows as batch's: with the design's requirements judged */
+    report_columns cols;
+    report_columns_for(&cols, &fitted, NULL, 0);
+    report_begin_cols(out, o->format, fitted.path, &cols);
     for (size_t k = 0; k < nr; k++) {
         model_params p;
         model_result r;
@@ -432,7 +436,12 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         if (s != DS_OK)
             goto fail;
         margin_from_design(&fitted, &r.margins);
-        report_run(out, o->format, &r, &dw, &notes);
+        study_reqs q;
+        report_extra x;
+        memset(&x, 0, sizeof x);
+        study_requirements_eval(&fitted, &r, &q);
+        x.reqs = cols.nreq ? &q : NULL;
+        report_run_ex(out, o->format, &r, &dw, &notes, &cols, &x);
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);

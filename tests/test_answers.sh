@@ -160,3 +160,13 @@ rows = [json.loads(l) for l in open(sys.argv[1])]
 assert abs(rows[0]["residuals"][0]["model"] - 10) < 1e-6, rows[0]
 assert rows[1]["outcome"] == "latched", rows[1]
 ' "$T/fb.json"
+# the calibrated design's runs are judged against its requirements, as batch
+# rows are: a 20 s limit on the 10 s measured deployment leaves 10 s
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --set requirements.deploy_time_max=20s --format json >"$T/cr.json" 2>"$T/err"
+check "calibrated_runs_carry_the_designs_requirements" py '
+import json, sys
+q = [json.loads(l) for l in open(sys.argv[1])][1]["requirements"][0]
+assert q["name"] == "deploy_time_max" and q["pass"] is True, q
+assert abs(q["margin"] - (20 - 10)) < 1e-6 and abs(q["margin_rel"] - 0.5) < 1e-6, q
+' "$T/cr.json"
