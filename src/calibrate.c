@@ -74,7 +74,7 @@ oom:
 
 /* theta(t) from the samples: the cubic Hermite interpolant of theta with
  * its derivative omega at both ends of the sample interval (error O(h^4)),
- * and after the run's end (latched, stalled) the final angle. */
+ * and after the run's end (latched, rests, timeout) the final angle. */
 static double traj_theta(const traj *tr, double t)
 {
     size_t n = tr->n;
