@@ -128,7 +128,8 @@ void study_requirements_eval(const design *d, const model_result *r, study_reqs 
         }
         if (!q->pass)
             out->all_pass = 0;
-        double m = isfinite(q->margin_rel) ? q->margin_rel : -1.0;
+        /* no margin (no latch) is a failure; an infinite one a pass */
+        double m = isnan(q->margin_rel) ? -1.0 : q->margin_rel;
         if (m < out->min_margin)
             out->min_margin = m;
     }
@@ -971,7 +972,7 @@ static double window_g(double x, void *user)
     if (w->which < 0)
         return q.min_margin;
     double m = q.r[w->which].margin_rel;
-    return isfinite(m) ? m : -1.0;
+    return isnan(m) ? -1.0 : m;
 }
 
 /* The edge between A (g = GA) and B (g = GB) where g crosses 0, as the

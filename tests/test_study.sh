@@ -220,5 +220,15 @@ assert abs(b["latch_speed_deg_s"] - 10) <= 1e-6 * 10 and qb["latch_speed_max"]["
 check "an_empty_window_says_which_requirement_excludes_what" sh -c "[ $rc -eq 0 ] && grep -q '\"windows\":\[\]' '$T/none.json' && grep -q 'deploy_time_max fails on 0 ohm' '$T/err' && grep -q 'latch_speed_max fails on' '$T/err'"
 "$D" --batch --design-window >/dev/null 2>"$T/err"; rc=$?
 check "a_design_window_without_requirements_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no requirement' '$T/err'"
+# nothing resists: the motorisation margin is infinite, a pass (margin.h), so
+# it does not close the window; the deployment-time limit alone sets it
+"$D" --batch --design-window --set requirements.deploy_time_max=20s --set requirements.motorisation_margin_min=0 \
+     --format json >"$T/inf.json" 2>"$T/err"; rc=$?
+pycheck "an_infinite_motorisation_margin_passes_in_the_design_window" '
+import json, sys
+w = json.loads(open(sys.argv[1]).readline())
+assert w["windows"] == [[0, 10000]], w
+assert w["min_margin_rel"] is not None and w["min_margin_rel"] > 0, w
+' "$T/inf.json"
 run_queue
 exit 0
