@@ -11,6 +11,7 @@
 #include "margin.h"
 #include "mdreport.h"
 #include "outfile.h"
+#include "study.h"
 #include "units.h"
 
 /* The most R_ext values of a calibration's runs, a plot or a report. */
@@ -63,6 +64,11 @@ ds_status answers_check_options(cli_options *o, diag *e)
     if (o->calibrate && o->trajectory)
         return diag_fail(e, DS_ERR_INPUT, "--trajectory is not written with --calibrate: run the "
                          "exported design (--export) with --trajectory");
+    /* they run the design's own --rext family: refuse what they would ignore */
+    if ((o->calibrate || o->plot_path || o->report_path) && (o->n_sweeps > 0 || o->solve || o->design_window))
+        return diag_fail(e, DS_ERR_INPUT, "%s runs the design's own --rext family: not with --sweep, "
+                         "--solve or --design-window",
+                         o->calibrate ? "--calibrate" : o->plot_path ? "--plot" : "--report");
     if (o->calibrate || o->plot_path || o->report_path)
         o->batch = 1;
     return DS_OK;
@@ -410,13 +416,18 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     margin_design_notes(&fitted, &notes);
     margin_design_warnings(&fitted, &dw);
     print_calibration(out, o->format, &pb, &res, &fitted);
-    report_begin(out, o->format, fitted.path);
+    /* the runs' rows as batch's: with the design's requirements judged */
+    report_columns cols;
+    report_columns_for(&cols, &fitted, NULL, 0);
+    report_begin_cols(out, o->format, fitted.path, &cols);
     for (size_t k = 0; k < nr; k++) {
         model_params p;
         model_result r;
         if ((s = model_params_from_design(&fitted, rexts[k], MODEL_AUTO, &p, &e)) != DS_OK)
             goto fail;
         s = model_run(&p, &r, 0, NULL, NULL, &e);
+        if (s == DS_ERR_SOLVER && model_params_fall_back(&p))
+            s = model_run(&p, &r, 0, NULL, NULL, &e); /* "auto": the reduced model */
         if (s == DS_ERR_SOLVER) {
             fprintf(err, "deploysim: %s\n", e.msg);
             solver_failed = 1;
@@ -425,7 +436,12 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         if (s != DS_OK)
             goto fail;
         margin_from_design(&fitted, &r.margins);
-        report_run(out, o->format, &r, &dw, &notes);
+        study_reqs q;
+        report_extra x;
+        memset(&x, 0, sizeof x);
+        study_requirements_eval(&fitted, &r, &q);
+        x.reqs = cols.nreq ? &q : NULL;
+        report_run_ex(out, o->format, &r, &dw, &notes, &cols, &x);
         report_run_warnings(&r, &rw);
     }
     report_end(out, o->format, &dw, &rw, &notes);

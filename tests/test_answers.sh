@@ -140,3 +140,33 @@ check "a_refused_report_leaves_no_figure_half_written" sh -c "[ ! -e '$T/rep/rev
      --rext 0,50 --report "$T/cal.md" >/dev/null 2>"$T/err"; rc=$?
 check "a_calibrated_design_report_names_the_calibrated_value" sh -c \
     "[ $rc -eq 0 ] && grep -q 'calibrated to test data' '$T/cal.md' && grep -q '^## Calibration to test data' '$T/cal.md' && grep -q 'deploy_time at R_ext 50 ohm: measured 10 s' '$T/cal.md'"
+# --plot, --report and --calibrate run the design's own family: with --solve,
+# --design-window or --sweep they would show the unsolved design, so refused
+"$D" --batch --solve deploy_time=8s --report "$T/solved.md" >/dev/null 2>"$T/err"; rc=$?
+check "report_with_solve_is_refused_not_written_for_the_unsolved_design" sh -c \
+    "[ $rc -eq 2 ] && grep -q -- '--report' '$T/err' && [ ! -e '$T/solved.md' ]"
+"$D" --batch --sweep spring.stiffness=0.05,0.1N*m/rad --plot "$T/swept.svg" >/dev/null 2>"$T/err"; rc=$?
+check "plot_with_sweep_is_refused" sh -c "[ $rc -eq 2 ] && [ ! -e '$T/swept.svg' ]"
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --design-window >/dev/null 2>"$T/err"; rc=$?
+check "calibrate_with_design_window_is_refused" sh -c "[ $rc -eq 2 ] && grep -q -- '--calibrate' '$T/err'"
+# the fit's runs follow "auto" as every other run does: a full model the
+# solver cannot finish (a step limit the reduced model fits in) falls back
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --set simulation.max_steps=300 --format json >"$T/fb.json" 2>"$T/err"; rc=$?
+check "calibration_under_auto_falls_back_to_the_reduced_model_like_every_run" py '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+assert abs(rows[0]["residuals"][0]["model"] - 10) < 1e-6, rows[0]
+assert rows[1]["outcome"] == "latched", rows[1]
+' "$T/fb.json"
+# the calibrated design's runs are judged against its requirements, as batch
+# rows are: a 20 s limit on the 10 s measured deployment leaves 10 s
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'r_ext=50ohm,deploy_time=10s' \
+     --set requirements.deploy_time_max=20s --format json >"$T/cr.json" 2>"$T/err"
+check "calibrated_runs_carry_the_designs_requirements" py '
+import json, sys
+q = [json.loads(l) for l in open(sys.argv[1])][1]["requirements"][0]
+assert q["name"] == "deploy_time_max" and q["pass"] is True, q
+assert abs(q["margin"] - (20 - 10)) < 1e-6 and abs(q["margin_rel"] - 0.5) < 1e-6, q
+' "$T/cr.json"
