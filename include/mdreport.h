@@ -2,7 +2,8 @@
  * design review -- the design table with each value's source (file, preset
  * and its datasheet, derived, typed, default), the family's results, the
  * requirements with their margins, the motorisation margins (margin.h),
- * every warning and note, links to the plots -- and the report's figures as
+ * the named cases, worst case and a Monte Carlo summary (tolerance.h,
+ * montecarlo.h) when the design has them, every warning and note, links to the plots -- and the report's figures as
  * SVG (svg.h): theta(t) and omega(t) of the family as the paper's Fig. 5
  * and 6, and the motorisation margins over the travel. */
 #ifndef DEPLOYSIM_MDREPORT_H
@@ -33,6 +34,11 @@ typedef struct mdreport_input {
     const char *calibration;      /* the calibration's summary (text), when
                                      the design was fitted to test data    */
 } mdreport_input;
+
+/* The report's Monte Carlo summary, when the design has tolerances: a
+ * fixed, modest sample count and seed (the report says them). */
+#define MDREPORT_MC_SAMPLES 2000u
+#define MDREPORT_MC_SEED 1u
 
 /* Write the report.  DS_ERR_IO on a write error. */
 ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e);

@@ -80,6 +80,10 @@ typedef struct tol_worst {
     tol_worst_one w[TOL_GOALS];
 } tol_worst;
 
+/* How W was searched, in words: "all 2^4 corners of 4 toleranced keys in
+ * 3 cases (48 runs)", or that the corners came from the sensitivities. */
+void tol_worst_describe(const tol_worst *w, char *buf, size_t len);
+
 /* The worst cases of design D (at its own R_ext) over the cases
  * FIRST_CASE .. LAST_CASE (indices as above) and the corners of D's
  * tolerances.  A solver failure at a corner is an error (DS_ERR_SOLVER). */

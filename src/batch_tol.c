@@ -90,13 +90,9 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 }
                 fputc('\n', out);
             }
-            if (w->exhaustive)
-                fprintf(out, "worst case: all 2^%zu corners of %zu toleranced key%s in %zu case%s (%zu runs)\n",
-                        w->ntol, w->ntol, w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", w->runs);
-            else
-                fprintf(out, "worst case: %zu toleranced keys are more than %d: searched from the sensitivities' "
-                        "signs, not every corner (%zu runs in %zu case%s)\n", w->ntol, TOL_EXHAUSTIVE_MAX, w->runs,
-                        w->ncases, w->ncases == 1 ? "" : "s");
+            char how[256];
+            tol_worst_describe(w, how, sizeof how);
+            fprintf(out, "worst case: %s\n", how);
         }
     }
     if (!w->exhaustive)

@@ -8,9 +8,11 @@
 #include <time.h>
 
 #include "margin.h"
+#include "montecarlo.h"
 #include "report.h"
 #include "study.h"
 #include "svg.h"
+#include "tolerance.h"
 #include "units.h"
 
 #define DEG (1.0 / UNITS_DEG)
@@ -316,15 +318,201 @@ static void section_margins(FILE *out, const mdreport_input *in)
         fputs("(No margin plot: with no resistive torque the margins are infinite.)\n\n", out);
 }
 
-/* Cases, worst case and Monte Carlo summaries come with issue 8 (the design
- * file's cases and tolerances); until then the section says so. */
-static void section_cases(FILE *out, const mdreport_input *in)
+/* One cell per requirement of D: pass or **FAIL** in run Q. */
+static void req_cells(FILE *out, const study_reqs *q)
 {
-    (void)in;
-    fputs("## Cases, worst case and Monte Carlo\n\n"
-          "This version of deploysim has no load cases, worst-case corners or Monte Carlo runs "
-          "for a design: the family above is the design at each R_ext. (This section lists them "
-          "once the design can carry them.)\n\n", out);
+    for (size_t j = 0; j < q->n; j++)
+        fputs(q->r[j].pass ? " pass |" : " **FAIL** |", out);
+}
+
+/* The header cells of req_cells: the requirements' names. */
+static void req_heads(FILE *out, const design *d, const char *sep)
+{
+    study_reqs q0;
+    model_result none;
+    memset(&none, 0, sizeof none);
+    study_requirements_eval(d, &none, &q0);
+    for (size_t j = 0; j < q0.n; j++)
+        fprintf(out, sep ? "%s" : " %s |", sep ? sep : q0.r[j].name);
+}
+
+/* The named cases (and the nominal design) at the design's R_ext. */
+static ds_status cases_table(FILE *out, const design *d, design *w, diag *e)
+{
+    fprintf(out, "### Cases\n\nThe nominal design and each named case of the design file, at R_ext = %g ohm "
+            "(circuit.external_resistance).\n\n| case | outcome | deploy time [s] | latch speed [deg/s] | "
+            "latch kinetic energy [J] | peak current [A] |", design_get(d, S_CIRCUIT_REXT));
+    req_heads(out, d, NULL);
+    fputs("\n|---|---|---|---|---|---|", out);
+    req_heads(out, d, "---|");
+    fputc('\n', out);
+    for (size_t c = 0; c <= d->ncases; c++) {
+        model_result r;
+        study_reqs q;
+        ds_status st = tol_case_design(d, c, w, e);
+        if (st == DS_OK)
+            st = tol_run(w, &r, &q, e);
+        if (st != DS_OK) {
+            char why[sizeof e->msg];
+            snprintf(why, sizeof why, "%s", e->msg);
+            return diag_fail(e, st, "case %s: %s", tol_case_name(d, c), why);
+        }
+        char t[32], l[32], ke[32], i[32];
+        fmt(t, sizeof t, r.deployed ? r.deploy_time : NAN, "%.4g");
+        fmt(l, sizeof l, r.deployed ? r.latch_speed * DEG : NAN, "%.4g");
+        fmt(ke, sizeof ke, r.latch_ke, "%.4g");
+        fmt(i, sizeof i, r.peak_current, "%.4g");
+        fputs("| ", out);
+        md_cell(out, tol_case_name(d, c));
+        fprintf(out, " | %s | %s | %s | %s | %s |", model_outcome_name(r.outcome), t, l, ke, i);
+        req_cells(out, &q);
+        fputc('\n', out);
+    }
+    fputc('\n', out);
+    return DS_OK;
+}
+
+/* The quantity each worst-case goal is about. */
+static study_quantity goal_quantity(tol_goal g)
+{
+    switch (g) {
+    case TOL_MAX_LATCH_SPEED: return STUDY_Q_LATCH_SPEED;
+    case TOL_MAX_LATCH_ENERGY: return STUDY_Q_LATCH_ENERGY;
+    case TOL_MAX_PEAK_CURRENT: return STUDY_Q_PEAK_CURRENT;
+    default: return STUDY_Q_DEPLOY_TIME;
+    }
+}
+
+static ds_status worst_table(FILE *out, const design *d, diag *e)
+{
+    tol_worst *w = malloc(sizeof *w);
+    if (!w)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    ds_status st = tol_worst_case(d, 0, d->ncases, w, e);
+    if (st != DS_OK)
+        goto cleanup;
+    char how[256];
+    tol_worst_describe(w, how, sizeof how);
+    fprintf(out, "### Worst case\n\nSearched: %s", how);
+    fprintf(out, ", at R_ext = %g ohm. Each row: the run that is worst for the goal, and the toleranced "
+            "values that produce it.\n\n| worst case | case | value |", design_get(d, S_CIRCUIT_REXT));
+    int nreq = study_requirements_count(d) > 0;
+    if (nreq)
+        fputs(" requirements |", out);
+    for (size_t k = 0; k < d->ntol; k++) {
+        double f;
+        const char *u = study_key_unit(d->tol[k].key, &f);
+        fprintf(out, " %s.%s%s%s%s |", settings_table[d->tol[k].key].group, settings_table[d->tol[k].key].name,
+                u[0] ? " [" : "", u, u[0] ? "]" : "");
+    }
+    fputs(nreq ? "\n|---|---|---|---|" : "\n|---|---|---|", out);
+    for (size_t k = 0; k < d->ntol; k++)
+        fputs("---|", out);
+    fputc('\n', out);
+    for (int g = 0; g < TOL_GOALS; g++) {
+        const tol_worst_one *one = &w->w[g];
+        if (!one->found)
+            continue;
+        double f;
+        study_quantity q = goal_quantity((tol_goal)g);
+        const char *u = study_quantity_unit(q, &f);
+        double v = study_quantity_value(&one->result, q);
+        fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
+        md_cell(out, tol_case_name(d, one->case_index));
+        if (isfinite(v))
+            fprintf(out, " | %.5g %s |", v / f, u);
+        else
+            fprintf(out, " | %s |", model_outcome_name(one->result.outcome));
+        if (nreq)
+            fputs(one->reqs.all_pass ? " pass |" : " **FAIL** |", out);
+        for (size_t k = 0; k < d->ntol; k++) {
+            study_key_unit(d->tol[k].key, &f);
+            fprintf(out, " %.6g |", one->values[k] / f);
+        }
+        fputc('\n', out);
+    }
+    fputc('\n', out);
+cleanup:
+    free(w);
+    return st;
+}
+
+static void stat_row(FILE *out, const char *name, const char *unit, const mc_stat *s)
+{
+    if (s->n == 0) {
+        fprintf(out, "| %s [%s] | - | - | - | - | - | - | 0 |\n", name, unit);
+        return;
+    }
+    fprintf(out, "| %s [%s] | %.5g | %.5g | %.5g | %.5g | %.5g | %.5g | %zu |\n", name, unit, s->min, s->p01,
+            s->median, s->mean, s->p99, s->max, s->n);
+}
+
+static ds_status mc_table(FILE *out, const design *d, diag *e)
+{
+    mc_record *recs = NULL;
+    mc_reqs reqs;
+    mc_summary s;
+    mc_opts mo;
+    memset(&mo, 0, sizeof mo);
+    mo.samples = MDREPORT_MC_SAMPLES;
+    mo.to = MDREPORT_MC_SAMPLES;
+    mo.seed = MDREPORT_MC_SEED;
+    mo.threads = 1; /* the samples do not depend on the thread count */
+    ds_status st = mc_run(d, &mo, &recs, &reqs, e);
+    if (st == DS_OK)
+        st = mc_summarize(recs, (size_t)mo.samples, mo.seed, &reqs, &s, e);
+    free(recs);
+    if (st != DS_OK)
+        return st;
+    fprintf(out, "### Monte Carlo\n\n%llu samples of the nominal design within its tolerances, seed %llu, at "
+            "R_ext = %g ohm (the command line's `--monte-carlo %llu --seed %llu` gives the same "
+            "numbers; `--case NAME` samples a case). Deployed: %.6g %% of the samples",
+            (unsigned long long)s.samples, (unsigned long long)s.seed, design_get(d, S_CIRCUIT_REXT),
+            (unsigned long long)s.samples, (unsigned long long)s.seed, 100.0 * s.deployed_fraction);
+    if (reqs.n)
+        fprintf(out, "; yield (every requirement passes): %.6g %%", 100.0 * s.yield);
+    fputs(".\n\n| quantity | min | p01 | median | mean | p99 | max | defined |\n"
+          "|---|---|---|---|---|---|---|---|\n", out);
+    stat_row(out, "deploy time", "s", &s.deploy_time_s);
+    stat_row(out, "latch speed", "deg/s", &s.latch_speed_deg_s);
+    stat_row(out, "latch kinetic energy", "J", &s.latch_kinetic_energy_j);
+    stat_row(out, "peak current", "A", &s.peak_current_a);
+    if (reqs.n) {
+        fputs("\n| requirement | fails in [% of the samples] |\n|---|---|\n", out);
+        for (size_t k = 0; k < reqs.n; k++)
+            fprintf(out, "| %s | %.6g%s |\n", reqs.name[k], 100.0 * s.fail_fraction[k],
+                    (int)k == s.most_failed ? " (the most)" : "");
+    }
+    fputc('\n', out);
+    return DS_OK;
+}
+
+/* The design file's named cases, the worst case over its tolerances and a
+ * Monte Carlo summary (tolerance.h, montecarlo.h), as the design has them. */
+static ds_status section_cases(FILE *out, const mdreport_input *in, diag *e)
+{
+    const design *d = in->d;
+    fputs("## Cases, worst case and Monte Carlo\n\n", out);
+    if (d->ncases == 0 && d->ntol == 0) {
+        fputs("The design has no named cases (`cases`) and no tolerances (`tolerances`): the family above "
+              "is the whole study.\n\n", out);
+        return DS_OK;
+    }
+    if (d->ncases == 0)
+        fputs("The design has no named cases (`cases`).\n\n", out);
+    else {
+        design *w = malloc(sizeof *w);
+        ds_status st = w ? cases_table(out, d, w, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        free(w);
+        if (st != DS_OK)
+            return st;
+    }
+    if (d->ntol == 0) {
+        fputs("The design has no tolerances (`tolerances`): no worst case or Monte Carlo.\n\n", out);
+        return DS_OK;
+    }
+    ds_status st = worst_table(out, d, e);
+    return st == DS_OK ? mc_table(out, d, e) : st;
 }
 
 static void list(FILE *out, const char *head, const diag_warnings *w, size_t *count)
@@ -395,7 +583,9 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     section_results(out, in);
     section_requirements(out, in);
     section_margins(out, in);
-    section_cases(out, in);
+    ds_status st = section_cases(out, in, e);
+    if (st != DS_OK)
+        return st;
     section_warnings(out, in);
     fputs("## Plots\n\n", out);
     if (in->family_svg)

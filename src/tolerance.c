@@ -15,6 +15,17 @@ const char *tol_case_name(const design *d, size_t index)
     return d->cases[index - 1].name;
 }
 
+void tol_worst_describe(const tol_worst *w, char *buf, size_t len)
+{
+    if (w->exhaustive)
+        snprintf(buf, len, "all 2^%zu corners of %zu toleranced key%s in %zu case%s (%zu runs)", w->ntol, w->ntol,
+                 w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", w->runs);
+    else
+        snprintf(buf, len, "%zu toleranced keys are more than %d: searched from the sensitivities' signs, not "
+                 "every corner (%zu runs in %zu case%s)", w->ntol, TOL_EXHAUSTIVE_MAX, w->runs, w->ncases,
+                 w->ncases == 1 ? "" : "s");
+}
+
 ds_status tol_case_design(const design *d, size_t index, design *out, diag *e)
 {
     *out = *d;

@@ -131,6 +131,59 @@ d = os.path.dirname(sys.argv[1])
 for f in ("review-deployment.svg", "review-margins.svg"):
     ET.parse(os.path.join(d, f))
 ' "$T/rep/review.md"
+check "a_design_without_cases_or_tolerances_says_so_in_one_sentence" py '
+import sys
+md = open(sys.argv[1]).read()
+sec = md.split("## Cases, worst case and Monte Carlo\n\n", 1)[1].split("\n## ", 1)[0]
+assert sec.strip().startswith("The design has no named cases") and sec.count(".") == 1, sec
+assert "version" not in sec and "###" not in sec, sec
+' "$T/rep/review.md"
+# a design with cases and tolerances: each subsection, a row per case, a row
+# per worst case naming its case, and the same Monte Carlo numbers as
+# --monte-carlo 2000 --seed 1 prints (batch_tol.c, read back from its JSON);
+# deploy_time_max 1.6 s fails the cold case (1.71 s) only
+CT="--set requirements.deploy_time_max=1.6s"
+"$D" --batch configs/cases-example.cfg $CT --report "$T/cases.md" >/dev/null 2>"$T/err"; rc=$?
+"$D" --batch configs/cases-example.cfg $CT --monte-carlo 2000 --seed 1 --format json >"$T/mc.json" 2>>"$T/err"
+"$D" --batch configs/cases-example.cfg $CT --worst-case --format json >"$T/wc.json" 2>>"$T/err"
+"$D" --batch configs/cases-example.cfg $CT --cases --format json >"$T/cs.json" 2>>"$T/err"
+check "a_design_with_cases_and_tolerances_reports_cases_worst_case_and_monte_carlo" py '
+import sys, json
+md = open(sys.argv[1]).read()
+sec = md.split("## Cases, worst case and Monte Carlo\n\n", 1)[1].split("\n## ", 1)[0]
+part = {}
+for chunk in sec.split("### ")[1:]:
+    title, body = chunk.split("\n", 1)
+    part[title] = [l for l in body.splitlines() if l.startswith("| ") and not l.startswith("|---")]
+assert list(part) == ["Cases", "Worst case", "Monte Carlo"], list(part)
+rows = lambda t: {l.split("|")[1].strip(): [c.strip() for c in l.split("|")[2:-1]] for l in part[t][1:]}
+cases = rows("Cases")
+want = {}
+for l in open(sys.argv[4]):
+    r = json.loads(l)
+    want[r["case"]] = r
+assert set(cases) == {"nominal", "cold", "hot"} == set(want), (cases, want)
+for name, r in want.items():
+    c = cases[name]
+    assert c[0] == r["outcome"], (name, c, r["outcome"])
+    assert abs(float(c[1]) - r["deploy_time_s"]) <= 1e-3 * r["deploy_time_s"], (name, c)
+    assert abs(float(c[2]) - r["latch_speed_deg_s"]) <= 1e-3 * r["latch_speed_deg_s"], (name, c)
+    assert [x for x in c[5:]] == ["pass" if q["pass"] else "**FAIL**" for q in r["requirements"]], (name, c)
+assert cases["cold"][5] == "**FAIL**" and cases["nominal"][5] == "pass", cases
+worst = rows("Worst case")
+wc = [json.loads(l) for l in open(sys.argv[3])]
+assert set(worst) == {r["worst_case"] for r in wc}, (worst, wc)
+for r in wc:
+    assert worst[r["worst_case"]][0] == r["case"], (r["worst_case"], worst[r["worst_case"]], r["case"])
+mc = json.loads(open(sys.argv[2]).readline())["monte_carlo"]
+assert "2000 samples" in sec and "seed 1" in sec and "yield" in sec and "Deployed:" in sec
+stats = rows("Monte Carlo")
+dt = stats["deploy time [s]"]
+ref = mc["deploy_time_s"]
+for k, v in zip(("min", "p01", "median", "mean", "p99", "max"), dt):
+    assert abs(float(v) - ref[k]) <= 1e-4 * abs(ref[k]), (k, v, ref[k])
+' "$T/cases.md" "$T/mc.json" "$T/wc.json" "$T/cs.json"
+[ $rc -eq 0 ] || no "cases_report_exit_zero" "$(cat "$T/err")"
 "$D" --batch --report "$T/rep/review.md" >/dev/null 2>"$T/err"; rc=$?
 check "report_does_not_overwrite_without_force" sh -c "[ $rc -eq 2 ] && grep -q 'force' '$T/err'"
 rm -f "$T/rep/review-deployment.svg"
