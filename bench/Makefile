@@ -27,7 +27,7 @@ bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
 	    $(DEPS_LIBS) $(CVODE_LIBS) -lm
 
-bench_sweep: bench_sweep.c $(CORE_SRC) $(wildcard ../include/*.h)
+bench_sweep: bench_sweep.c gsl_peer.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_sweep.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm
 

@@ -32,6 +32,7 @@
 #include <time.h>
 
 #include "cli.h"
+#include "gsl_peer.h"
 #include "model.h"
 #include "study.h"
 
@@ -57,45 +58,6 @@ static double median(double *v, int n)
 {
     qsort(v, (size_t)n, sizeof *v, cmp_double);
     return v[n / 2];
-}
-
-/* ---- the GSL peer: src/model.c's reduced rhs with f = 1/eta_b, no Coulomb
- * friction (the default design has none), no quadratures ---------------- */
-static int rhs_plain(double t, const double *y, double *dy, void *params)
-{
-    (void)t;
-    const model_params *p = params;
-    double n = p->n, f = 1.0 / p->eta_b, w = y[1];
-    double i = -p->k_e * n * w / p->R_tot;
-    double S = p->k_s * (p->th_pre - y[0]) - p->F_out * w;
-    double q = p->F_r * n * w - p->k_t * i;
-    dy[0] = w;
-    dy[1] = (S - f * n * q) / (p->J_out + f * n * n * p->J_r);
-    return GSL_SUCCESS;
-}
-
-static double gsl_solve(gsl_odeiv2_driver *d, gsl_odeiv2_system *sys, const model_params *p)
-{
-    double y[2] = { p->th0, 0 }, yp[2], t = 0, tp = 0, h = 1e-3;
-    gsl_odeiv2_evolve_reset(d->e);
-    gsl_odeiv2_step_reset(d->s);
-    while (y[0] < p->th_latch) {
-        tp = t;
-        memcpy(yp, y, sizeof y);
-        if (gsl_odeiv2_evolve_apply(d->e, d->c, d->s, sys, &t, p->max_time, &h, y) != GSL_SUCCESS)
-            return NAN;
-        if (t >= p->max_time)
-            return NAN;
-    }
-    /* cubic Hermite on theta over [tp, t], bisection for the latch */
-    double H = t - tp, a = 0, b = 1;
-    for (int it = 0; it < 60; it++) {
-        double s = 0.5 * (a + b), s2 = s * s, s3 = s2 * s;
-        double th = (2 * s3 - 3 * s2 + 1) * yp[0] + (s3 - 2 * s2 + s) * H * yp[1]
-                  + (-2 * s3 + 3 * s2) * y[0] + (s3 - s2) * H * y[1];
-        if (th >= p->th_latch) b = s; else a = s;
-    }
-    return tp + 0.5 * (a + b) * H;
 }
 
 /* ---- deploysim's batch mode in process -------------------------------- */
@@ -159,7 +121,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "bench_sweep: %s\n", e.msg);
             return 2;
         }
-    gsl_odeiv2_system sys = { rhs_plain, NULL, 2, &p[0] };
+    gsl_odeiv2_system sys = { peer_rhs, NULL, 2, &p[0] };
     gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_standard_new(&sys, gsl_odeiv2_step_rkf45, 1e-3, ATOL,
                                                                   RTOL, 1.0, 0.0);
     double reps[REPEATS], check = 0;
@@ -167,7 +129,7 @@ int main(int argc, char **argv)
         double t0 = now_s();
         for (int k = 0; k < NPTS; k++) {
             sys.params = &p[k];
-            check += gsl_solve(drv, &sys, &p[k]);
+            check += peer_solve(drv, &sys, &p[k]);
         }
         reps[r] = (now_s() - t0) / NPTS * 1e6;
     }

@@ -2,7 +2,7 @@
  * model's right-hand side (src/model.c's, f = 1/eta_b, no Coulomb friction:
  * the default design has none, no quadratures) and a solve to the latch
  * (gsl_odeiv2_evolve_apply; the latch located by cubic Hermite on the last
- * step).  The same as bench_sweep.c's peer. */
+ * step).  Used by bench_sweep and bench_mc. */
 #ifndef DEPLOYSIM_BENCH_GSL_PEER_H
 #define DEPLOYSIM_BENCH_GSL_PEER_H
 

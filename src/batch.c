@@ -296,14 +296,15 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         report_window(out, o->format, win, &search);
     report_begin_cols(out, o->format, d.path, &rc.cols);
     if (!win || win->nwindows > 0) {
-        /* without a trajectory, samples on a fine grid only for the progress
-         * line and Ctrl-C (a million per run at most; sampling is passive) */
+        /* without a trajectory, a sample at each accepted step only for the
+         * progress line and Ctrl-C: a fine time grid cost 8x the solve per
+         * row (bench/bench_sweep) */
         rc.max_time = design_get(&d, S_SIM_MAX_TIME);
         rc.runs = 1;
         for (size_t k = 0; k < naxes; k++)
             rc.runs *= axes[k].range->n;
         rc.runs *= o->cases ? case_last + 1 : 1;
-        double dt = have_traj ? o->trajectory_dt : fmin(rc.max_time * 1e-6, 1e-3);
+        double dt = have_traj ? o->trajectory_dt : 0.0;
         study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
         progress_begin(isatty(fileno(err)) ? err : NULL, rc.runs);
         if (!o->cases) {
