@@ -1,6 +1,6 @@
 /* fuzz_units: the unit parser on any text, for every dimension.  Oracles:
- * a failure always says why; a success is finite, and (for a dimension that
- * takes bare SI numbers) the value written as the exporter writes numbers
+ * a failure always says why; a success is finite, and the value written as
+ * the exporter writes numbers (a temperature with " K"; angles are left out)
  * reads back bit for bit. */
 #include "fuzz.h"
 
@@ -28,6 +28,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (dim == DIM_ANGLE)
             continue;
         units_format_roundtrip(v, num, sizeof num);
+        if (dim == DIM_TEMPERATURE) /* a unit is mandatory: written in kelvin */
+            strncat(num, " K", sizeof num - strlen(num) - 1);
         if (units_parse(num, (units_dim)dim, &back, err, sizeof err) != 0 || memcmp(&back, &v, sizeof v) != 0)
             fuzz_fail("\"%s\" (dim %d) = %.17g, written \"%s\", reads back as %.17g (%s)", s, dim, v, num,
                       back, err);
