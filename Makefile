@@ -154,7 +154,7 @@ fuzz: deps-fuzz
 	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%) $(FUZZ_BUILD)/deploysim.dict
 	@sh tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h tests/paper.h $(CORE_OBJ) $(UI_OBJ) | $(BUILD)/tests
+$(BUILD)/tests/%: tests/%.c tests/testutil.h tests/paper.h tests/expm.h $(CORE_OBJ) $(UI_OBJ) | $(BUILD)/tests
 	$(CC) $(ALL_CPPFLAGS) -Itests $(ALL_CFLAGS) $(CMOCKA_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(CORE_OBJ) $(UI_OBJ) $(LDLIBS) $(CMOCKA_LIBS)
 
 # Install what a target needs: apt-get as root, else print the command.

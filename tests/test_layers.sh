@@ -13,7 +13,7 @@ import glob, os, re, sys
 LAYERS = [
     ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus cfgsyntax"),
     ("design", "preset design design_read design_write design_edit ground margin"),
-    ("ode", "ode"),
+    ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
     ("study", "study tolerance montecarlo calibrate"),

@@ -1,0 +1,160 @@
+/* SPDX-License-Identifier: MIT */
+/* lti: the closed-form solution of a linear time-invariant system
+ *
+ *   x' = A x + b,   x in R^n, n = 2 or 3, A stable (every eigenvalue in the
+ *                   open left half-plane, so A is invertible),
+ *
+ * between two events: the state at any time, the first root of an affine
+ * function of the state (never stepped over), and the integral of a
+ * quadratic function of the state, each exact to rounding.  The solver
+ * layer under the model, beside ode: it knows nothing about panels.
+ *
+ * Method.  With x_eq = -A^-1 b and y = x - x_eq, y' = A y.  The spectrum is
+ * split into at most one real eigenvalue mu (n = 3: the one farthest from
+ * the other two) and a pair alpha +- gamma, the roots of
+ * q(s) = s^2 - 2 alpha s + delta, gamma^2 = alpha^2 - delta (< 0: a complex
+ * pair).  On the pair's invariant subspace (A - alpha I)^2 = gamma^2 I
+ * (Cayley-Hamilton), so there
+ *   e^{A t} u = a(t) u + b(t) (A - alpha I) u,
+ *   a = e^{alpha t} cosh(gamma t),  b = e^{alpha t} sinh(gamma t) / gamma,
+ * entire functions of gamma^2 (cos and sin / beta for a complex pair,
+ * t e^{alpha t} at gamma = 0): Putzer's and Lagrange-Sylvester's polynomial
+ * form of the exponential (E. J. Putzer, "Avoiding the Jordan canonical form
+ * in the discussion of linear systems with constant coefficients", Amer.
+ * Math. Monthly 73 (1966) 2-7; C. Moler and C. Van Loan, "Nineteen dubious
+ * ways to compute the exponential of a matrix, twenty-five years later",
+ * SIAM Review 45 (2003) 3-49, section 4).  It is evaluated as sums of
+ * exponentials with expm1 (b = e^{l1 t} (1 - e^{-2 gamma t}) / (2 gamma)),
+ * so it stays exact to rounding through a repeated root (critical damping)
+ * and needs no eigenvectors.  (Real roots far apart, gamma >= |alpha| / 2,
+ * use the eigenvector form e^{lam1 t}, e^{lam2 t} instead, where a and b
+ * would cancel.)  The real eigenvalue's part comes from its
+ * spectral projector q(A) / q(mu), which needs mu well apart from the pair
+ * (|q(mu)| >= 1e-4 (mu^2 + |delta|)); the full model's fast
+ * electrical pole is.  So
+ *
+ *   y(t) = E(t) v + a(t) u + b(t) u',  phi = (E, a, b),  E = e^{mu t},
+ *   v = q(A) y0 / q(mu),  u = y0 - v,  u' = (A - alpha I) u,
+ *   x(t) = x0 + (phi(t) - phi(0)) . (v, u, u')
+ *
+ * (the increments phi(t) - phi(0) by expm1, so that x(t) - x0 carries the
+ * rounding of the motion, not of x_eq), and every affine function of x is
+ * k0 + k . (phi(t) - phi(0)).
+ *
+ * Roots.  phi' = (mu E, alpha a + gamma^2 b, a + alpha b), and for s >= 0
+ * |E(t+s)| <= E(t), |a(t+s)| <= Kc |a| + Kg |b|, |b(t+s)| <= Ks |a| + Kc |b|
+ * (sup over s >= 0 of the pair's propagator's entries, from alpha, gamma).
+ * That bounds |g''| by M on [t, oo), so g keeps its sign while
+ * |g(t)| + sign(g) g'(t) s - M s^2 / 2 > 0: the search steps by that bound
+ * (a root cannot lie inside a step), then brackets and refines the root by
+ * safeguarded Newton to 1e-14 relative in time.
+ *
+ * Integrals.  int phi phi^T over [0, h]: the E terms by expm1, the pair's
+ * by the Lyapunov equation N G + G N^T = z z^T |_0^h of its coordinates
+ * z = (a, b), z' = N z, N = [[alpha, gamma^2], [1, alpha]] (a damped pair),
+ * or by complex exponentials (a lightly damped one, beta > |alpha|), the
+ * mixed ones by (N + mu I)^-1 (E z)|_0^h. */
+#ifndef DEPLOYSIM_LTI_H
+#define DEPLOYSIM_LTI_H
+
+#include <stddef.h>
+
+#define LTI_MAX 3
+
+typedef enum lti_status {
+    LTI_OK = 0,
+    LTI_UNSTABLE,     /* an eigenvalue is not in the open left half-plane    */
+    LTI_CLOSE_ROOTS,  /* n = 3 and no eigenvalue is well apart from the rest */
+    LTI_BADARG,
+    LTI_NO_PROGRESS   /* the root search stalled (an iteration limit)        */
+} lti_status;
+
+const char *lti_status_text(lti_status s);
+
+/* One mode: A and b, and what follows from them alone. */
+typedef struct lti_mode {
+    int n;
+    double A[LTI_MAX][LTI_MAX], b[LTI_MAX];
+    double x_eq[LTI_MAX];     /* -A^-1 b                                     */
+    int has_mu;               /* n = 3: the separate real eigenvalue          */
+    double mu;                /* it (0 when !has_mu)                          */
+    double alpha, delta, gam2;/* the pair: q(s) = s^2 - 2 alpha s + delta     */
+    double lam1, lam2, gam;   /* gam2 > 0: the real roots (lam1 = delta/lam2
+                                 the slow one, lam2 = alpha - gam); gam2 < 0:
+                                 gam = beta, the imaginary part              */
+    double qmu;               /* q(mu)                                        */
+    int eig;                  /* real roots far apart (gamma >= |alpha| / 2):
+                                 phi = (E, e^{lam1 t}, e^{lam2 t}) and the
+                                 eigenvector basis instead of (a, b)         */
+    int decoupled;            /* n = 3, the third state fast: Kokotovic's
+                                 decoupling (lti.c) instead of q(A)/q(mu)    */
+    double s[2], p[2];        /* its slow subspace x_3 = s x_m, fast p       */
+    double As[2][2];          /* and the slow 2 x 2 system                    */
+    double Kc, Ks, Kg;        /* sup over s >= 0 of e^{alpha s} |cosh|,
+                                 |sinh / gamma| and |gamma^2 sinh / gamma|    */
+} lti_mode;
+
+/* A piece: a mode started from x0 at local time 0. */
+typedef struct lti_piece {
+    const lti_mode *m;
+    double x0[LTI_MAX];       /* the state at the start                       */
+    double w[3][LTI_MAX];     /* the basis vectors v, u, u' (v = 0 if !has_mu) */
+} lti_piece;
+
+/* An affine function of the state in the piece's terms: k0 + k . (phi(t)
+ * - phi(0)), k0 its value at the start.  Relative to the start, so that
+ * near the start its rounding is that of the increments, not of c . x_eq
+ * (for a stiff contact's k (th - th_latch) that would be eps k th_latch). */
+typedef struct lti_fn {
+    double k0, k[3];
+} lti_fn;
+
+/* Set up mode M from A (n x n, row-major) and B.  LTI_UNSTABLE or
+ * LTI_CLOSE_ROOTS when the closed form does not apply. */
+lti_status lti_mode_init(lti_mode *m, int n, const double *A, const double *b);
+
+/* Start a piece of M at state X0. */
+void lti_piece_init(lti_piece *p, const lti_mode *m, const double *x0);
+
+/* phi(t) - phi(0) (the increments, each computed without cancellation)
+ * and, when DPHI is not NULL, phi'(t). */
+void lti_phi(const lti_mode *m, double t, double phi[3], double dphi[3]);
+
+/* The state x(t) and, when DX is not NULL, x'(t). */
+void lti_state(const lti_piece *p, double t, double *x, double *dx);
+
+/* The function c . x + d of the piece, G0 its value at the start (the
+ * caller's own evaluation); and its time derivative. */
+lti_fn lti_fn_affine(const lti_piece *p, const double *c, double g0);
+lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
+double lti_fn_eval(const lti_fn *f, const double phi[3]);
+
+/* The first time t in (t_lo, t_hi] at which one of the N functions F with
+ * SIGN[j] = +1 or -1 (the sign they have just after t_lo; 0: not watched)
+ * reaches zero or the other sign.  Returns its index in *WHICH (-1: none in
+ * the interval) and the time in *T, the far end of a bracket at most
+ * 1e-14 (T_ABS + t) wide (T_ABS: the piece's start in absolute time, for
+ * the tolerance), so that the sign has changed at *T.  Ties go to the
+ * lowest index. */
+lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                          double t_lo, double t_hi, double t_abs, int *which, double *t);
+
+/* The sign of F just after t: its value's, else (or when AT_ZERO: F is
+ * known to be 0 at t, its value only rounding) its first or second
+ * derivative's; 0 when all vanish. */
+int lti_sign_after(const lti_piece *p, const lti_fn *f, double t, int at_zero);
+
+/* The integrals of phi over [0, h]. */
+typedef struct lti_ints {
+    double G[3][3];           /* int phi phi^T dt (symmetric)                 */
+    double I[3];              /* int phi dt                                   */
+} lti_ints;
+
+void lti_gram(const lti_mode *m, double h, lti_ints *g);
+
+/* int_0^h of x^T Q x + l . x + c0 (Q symmetric n x n, row-major), given
+ * lti_gram's integrals G over the same [0, h]. */
+double lti_quad_integral(const lti_piece *p, const double *Q, const double *l, double c0, double h,
+                         const lti_ints *g);
+
+#endif
