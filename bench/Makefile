@@ -25,7 +25,7 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys bench_sweep bench_mc bench_window
+all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
@@ -39,6 +39,10 @@ bench_mc: bench_mc.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcar
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_mc.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm -pthread
 
+bench_exact: bench_exact.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_exact.c $(CORE_SRC) \
+	    $(DEPS_LIBS) -lm -pthread
+
 bench_window: bench_window.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(CONFIG_CFLAGS) -o $@ bench_window.c $(CORE_SRC) \
 	    $(CONFIG_LIBS) -lm -pthread
@@ -46,7 +50,8 @@ bench_window: bench_window.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
 bench_keys: bench_keys.c
 	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
 
-run: bench_solvers bench_keys bench_sweep bench_mc bench_window
+run: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
+	./bench_exact ../configs
 	./bench_solvers
 	./bench_window ../configs/default.cfg
 	./bench_sweep ../configs/default.cfg
@@ -58,4 +63,4 @@ run: bench_solvers bench_keys bench_sweep bench_mc bench_window
 	    ./bench_keys ../deploysim $$d 100 -- --set simulation.model=full || exit 1; done
 
 clean:
-	rm -f bench_solvers bench_keys bench_sweep bench_mc
+	rm -f bench_solvers bench_keys bench_sweep bench_mc bench_exact

@@ -50,7 +50,7 @@ typedef struct cli_options {
     const char *sets[CLI_MAX_SETS];/* --set KEY=VALUE, in order              */
     size_t n_sets;
     const char *model;             /* --model auto|full|reduced, or NULL     */
-    const char *solver;            /* --solver auto|dp45|rodas4, or NULL     */
+    const char *solver;            /* --solver auto|exact|dp45|rodas4, or NULL */
     report_format format;          /* --format                               */
     const char *trajectory;        /* --trajectory FILE                      */
     double trajectory_dt;          /* --trajectory-dt SECONDS (0.01)         */

@@ -38,11 +38,15 @@ typedef enum model_kind { MODEL_AUTO = 0, MODEL_FULL, MODEL_REDUCED } model_kind
 const char *model_kind_name(model_kind k);
 int model_kind_parse(const char *s, model_kind *k);
 
-/* The ODE method of a run (simulation.solver, --solver).  "auto": Rodas4
- * (stiff, analytic Jacobian) for the full model, DP45 for the reduced. */
-typedef enum model_solver { SOLVER_AUTO = 0, SOLVER_DP45, SOLVER_RODAS4 } model_solver;
+/* The method of a run (simulation.solver, --solver).  "exact": the closed
+ * form between events (include/lti.h; the model is linear and time-
+ * invariant within each mode), for every design without air drag or
+ * gravity on a tilted hinge; "rodas4" (stiff, analytic Jacobian) and
+ * "dp45" (the paper's RK45) integrate step by step.  "auto": see
+ * model_params_pick_solver. */
+typedef enum model_solver { SOLVER_AUTO = 0, SOLVER_DP45, SOLVER_RODAS4, SOLVER_EXACT } model_solver;
 
-const char *model_solver_name(model_solver s);   /* "auto", "dp45", "rodas4" */
+const char *model_solver_name(model_solver s);   /* "auto", "dp45", "rodas4", "exact" */
 int model_solver_parse(const char *s, model_solver *out);
 
 typedef enum model_outcome {
@@ -114,8 +118,9 @@ typedef struct model_params {
     model_kind requested;         /* from simulation.model                   */
     model_kind used;              /* FULL or REDUCED after "auto"            */
     model_solver solver_requested;/* from simulation.solver                  */
-    model_solver solver;          /* DP45 or RODAS4 after "auto" (model_run
-                                     takes AUTO as model_params_pick_solver) */
+    model_solver solver;          /* DP45, RODAS4 or EXACT after "auto"
+                                     (model_run takes AUTO as
+                                     model_params_pick_solver)               */
     int fell_back;                /* set by model_params_fall_back            */
     /* The latch (see "Lock-up" below): latch.*, SI */
     double latch_k, latch_d;      /* contact stiffness, damping               */
@@ -161,6 +166,10 @@ typedef struct model_derived {
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e);
 
+/* 1 when P's model is linear and time-invariant within each mode (no air
+ * drag, no gravity on a tilted hinge): the exact solver takes it. */
+int model_params_linear(const model_params *p);
+
 /* Pick the solver "auto" means for P's model (P->solver_requested AUTO), or
  * the requested one. */
 void model_params_pick_solver(model_params *p);
@@ -176,7 +185,9 @@ void model_derive(const model_params *p, model_derived *out);
 typedef struct model_result {
     double r_ext;
     model_kind used;
-    model_solver solver;          /* DP45 or RODAS4                           */
+    model_solver solver;          /* DP45, RODAS4 or EXACT: the one that ran
+                                     (EXACT falls back to RODAS4 for a run with
+                                     a mode its closed form does not take)    */
     int fell_back;                /* 1: "auto"'s full model failed, this is
                                      the reduced model's result (P's flag)    */
     model_outcome outcome;

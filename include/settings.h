@@ -194,7 +194,7 @@ enum {
     X(SIM_MODEL,         "simulation", "model", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
       "auto, full (with L) or reduced (L -> 0)") \
     X(SIM_SOLVER,        "simulation", "solver", SET_CHOICE, DIM_NONE, 0, 0, 0, 0, "", \
-      "auto, dp45 (explicit, the paper's) or rodas4 (stiff, for the full model)") \
+      "auto, exact (closed form between events), dp45 (explicit, the paper's RK45) or rodas4 (stiff)") \
     X(SIM_RTOL,          "simulation", "rtol", SET_REAL, DIM_NONE, 1e-8, 1e-14, 1e-2, 0, "", \
       "relative tolerance of the solver") \
     X(SIM_ATOL,          "simulation", "atol", SET_REAL, DIM_NONE, 1e-10, 1e-16, 1, SETF_MIN_OPEN, "", \
@@ -242,7 +242,7 @@ extern const settings_info settings_table[S_COUNT];
  * margin_factors (margin.h) list their values in these orders. */
 #define SETTINGS_CHOICES(C) \
     C(SIM_MODEL, "auto", "full", "reduced") \
-    C(SIM_SOLVER, "auto", "dp45", "rodas4") \
+    C(SIM_SOLVER, "auto", "dp45", "rodas4", "exact") \
     C(MARGIN_FACTORS, "theoretical", "measured")
 
 /* Each SETF_DEFAULT_FROM key and the key whose value is its default:

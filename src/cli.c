@@ -23,7 +23,7 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] [--rext RANGE] [--sweep KEY=RANGE]...\n"
           "                 [--solve Q=VALUE | --design-window] [--for KEY] [--within FROM:TO]\n"
           "                 [--set KEY=VALUE]...\n"
-          "                 [--model full|reduced|auto] [--solver auto|dp45|rodas4]\n"
+          "                 [--model full|reduced|auto] [--solver auto|exact|dp45|rodas4]\n"
           "                 [--format text|json|csv]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "                 [--plot FILE.svg] [--report FILE.md]\n"
@@ -70,7 +70,9 @@ void cli_usage(FILE *out)
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
           "  --solver S         auto (default: rodas4 for the full model, dp45 for the\n"
-          "                     reduced), dp45 (explicit) or rodas4 (stiff)\n"
+          "                     reduced), exact (closed form between events; not with\n"
+          "                     air drag or gravity on a tilted hinge), dp45 (explicit\n"
+          "                     RK45) or rodas4 (stiff)\n"
           "  --format F         text (default), json (one object per line) or csv\n"
           "  --trajectory FILE  write r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a samples\n"
           "  --trajectory-dt S  sample interval of the trajectory, seconds (default 0.01)\n"
@@ -395,7 +397,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_SOLVER: {
         model_solver sv;
         if (model_solver_parse(v, &sv) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, dp45 or rodas4", v);
+            return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, exact, dp45 or rodas4", v);
         o->solver = v;
         break;
     }

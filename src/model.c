@@ -4,12 +4,14 @@
  * results and energy ledger. */
 #include "model.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "ground.h"
+#include "lti.h"
 #include "ode.h"
 
 /* The words are the settings table's (SETTINGS_CHOICES), in enum order. */
@@ -29,7 +31,7 @@ int model_kind_parse(const char *s, model_kind *k)
 
 const char *model_solver_name(model_solver s)
 {
-    return (unsigned)s <= SOLVER_RODAS4 ? settings_choices(S_SIM_SOLVER)[s] : "auto";
+    return (unsigned)s <= SOLVER_EXACT ? settings_choices(S_SIM_SOLVER)[s] : "auto";
 }
 
 int model_solver_parse(const char *s, model_solver *out)
@@ -326,8 +328,20 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
         p->used = p->requested;
     }
     p->solver_requested = (model_solver)design_choice(d, S_SIM_SOLVER);
+    if (p->solver_requested == SOLVER_EXACT && !model_params_linear(p))
+        return diag_fail(e, DS_ERR_INPUT,
+                         "simulation.solver = exact needs a model that is linear between events, and %s "
+                         "(%s): use auto, rodas4 or dp45",
+                         p->k_air != 0.0 ? "environment.air_density > 0 adds air drag"
+                                         : "environment.hinge_tilt > 0 with environment.gravity > 0 adds gravity",
+                         p->k_air != 0.0 ? "a torque in w|w|" : "a torque in sin(theta)");
     model_params_pick_solver(p);
     return DS_OK;
+}
+
+int model_params_linear(const model_params *p)
+{
+    return p->G == 0.0 && p->k_air == 0.0;
 }
 
 void model_params_pick_solver(model_params *p)
@@ -1258,12 +1272,56 @@ static void latch_step(run_ctx *rc, const ode_dense *d)
     }
 }
 
+/* The sampler's calls for a stretch of the trajectory ending at T1: each
+ * grid point up to T1 (or T1 itself when dt <= 0), the state from AT(SRC,
+ * t, y).  Returns 0, or 1 when the sampler failed. */
+typedef void (*state_at_fn)(const void *src, double t, double *y);
+
+/* One sample at TS; 0, MODEL_SAMPLE_COARSER, or 1 when the sampler failed. */
+static int sample_one(run_ctx *rc, double ts, state_at_fn at, const void *src)
+{
+    double y[ODE_MAX_DIM];
+    at(src, ts, y);
+    int sr = rc->sample(ts, y[0], y[1], current_of(&rc->sys, y), rc->user);
+    if (sr != 0 && sr != MODEL_SAMPLE_COARSER) {
+        rc->sample_failed = 1;
+        return 1;
+    }
+    rc->last_sample_t = ts;
+    return sr;
+}
+
+static int sample_until(run_ctx *rc, double t1, state_at_fn at, const void *src)
+{
+    while (rc->dt > 0 && rc->next_sample <= t1) {
+        double ts = rc->next_sample;
+        int sr = sample_one(rc, ts, at, src);
+        if (sr == 1)
+            return 1;
+        if (sr == MODEL_SAMPLE_COARSER) {
+            rc->dt *= 2.0;
+            rc->sample_k = (size_t)floor(ts / rc->dt);
+        }
+        do { /* the next grid point strictly after this one */
+            rc->sample_k++;
+            rc->next_sample = (double)rc->sample_k * rc->dt;
+        } while (rc->next_sample <= ts);
+    }
+    if (rc->dt <= 0 && sample_one(rc, t1, at, src) == 1)
+        return 1;
+    return 0;
+}
+
+static void dense_at(const void *src, double t, double *y)
+{
+    ode_dense_eval(src, t, y);
+}
+
 static int on_step(const ode_dense *d, void *user)
 {
     run_ctx *rc = user;
     model_result *r = rc->r;
     const sys_ctx *c = &rc->sys;
-    double y[ODE_MAX_DIM];
 
     if (rc->sys.latch) {
         latch_step(rc, d);
@@ -1281,35 +1339,8 @@ static int on_step(const ode_dense *d, void *user)
     double th_pk = fmax(ode_dense_eval1(d, 0, d->t1), interior_max(d, 0, 1.0));
     if (th_pk > r->max_angle)
         r->max_angle = th_pk;
-    if (rc->sample) {
-        while (rc->dt > 0 && rc->next_sample <= d->t1) {
-            double ts = rc->next_sample;
-            ode_dense_eval(d, ts, y);
-            int sr = rc->sample(ts, y[0], y[1], current_of(c, y), rc->user);
-            if (sr != 0 && sr != MODEL_SAMPLE_COARSER) {
-                rc->sample_failed = 1;
-                return 1;
-            }
-            rc->last_sample_t = ts;
-            if (sr == MODEL_SAMPLE_COARSER) {
-                rc->dt *= 2.0;
-                rc->sample_k = (size_t)floor(ts / rc->dt);
-            }
-            do { /* the next grid point strictly after this one */
-                rc->sample_k++;
-                rc->next_sample = (double)rc->sample_k * rc->dt;
-            } while (rc->next_sample <= ts);
-        }
-        if (rc->dt <= 0) {
-            ode_dense_eval(d, d->t1, y);
-            int sr = rc->sample(d->t1, y[0], y[1], current_of(c, y), rc->user);
-            if (sr != 0 && sr != MODEL_SAMPLE_COARSER) {
-                rc->sample_failed = 1;
-                return 1;
-            }
-            rc->last_sample_t = d->t1;
-        }
-    }
+    if (rc->sample && sample_until(rc, d->t1, dense_at, d))
+        return 1;
     return 0;
 }
 
@@ -1431,6 +1462,519 @@ static void latch_setup(run_ctx *rc, size_t *dim)
     }
 }
 
+/* ---- the exact solver (simulation.solver = "exact") ----------------------
+ * Within a mode (direction, gear mode, the latch's pieces, the Coulomb
+ * torques) the system is x' = A x + b, solved in closed form by lti (see
+ * include/lti.h): A is the analytic Jacobian's state block and b = rhs(0);
+ * every event function but the rest energy is affine in the state, c . x
+ * + d with d its value at 0 and c_j its value at the unit vector e_j less
+ * d; every quadrature's integrand is quadratic, x^T Q x + l . x + c0 from
+ * its values at 0, +-e_j and e_i + e_j.  So the physics is the same
+ * right-hand side and the same event functions as the step-by-step
+ * solvers', read off as matrices.  Each piece runs to the first event (the
+ * lti root search cannot step over one), and the handlers of the step-by-
+ * step path (on_event) decide the next mode.  The rest energy V is
+ * non-increasing within a mode (rest_gap): it can have fallen below its
+ * band within a piece only if it is below at the piece's end, where it is
+ * looked at, then located by bisection.  Peaks are the closed form's
+ * stationary points (roots of the derivative), the ledger's integrals are
+ * lti's closed-form integrals, samples the closed form at their times. */
+
+#define EXACT_NQ (ODE_MAX_DIM)
+#define EXACT_CACHE 32 /* modes kept: direction, gear mode and the latch's pieces */
+
+typedef struct exact_piece {
+    lti_piece pc;
+    int n;                      /* states: 2 (reduced) or 3 (full)          */
+    double t0;                  /* the piece's start, absolute time          */
+    double x0[ODE_MAX_DIM];     /* the whole state there, quadratures too    */
+} exact_piece;
+
+/* The piece's state at absolute time T (quadratures: as at the start). */
+static void exact_at(const void *src, double t, double *y)
+{
+    const exact_piece *e = src;
+    memcpy(y, e->x0, sizeof e->x0);
+    lti_state(&e->pc, t - e->t0, y, NULL);
+}
+
+/* The functions whose peaks a run reports, each affine within a piece:
+ * the speed, the current (full model), the latch's contact torques and the
+ * gear's signed output torque (compliant latch). */
+enum { W_SPEED, W_CURRENT, W_TAU_STOP, W_TAU_PAWL, W_TAU_GEAR, W_COUNT };
+
+static double ev_tau_stop(double t, const double *y, void *params)
+{
+    (void)t;
+    latch_eval L;
+    latch_contact(params, y[0], y[1], &L);
+    return L.tau_stop;
+}
+
+static double ev_tau_pawl(double t, const double *y, void *params)
+{
+    (void)t;
+    latch_eval L;
+    latch_contact(params, y[0], y[1], &L);
+    return L.tau_pawl;
+}
+
+static double ev_tau_gear(double t, const double *y, void *params)
+{
+    (void)t;
+    const sys_ctx *c = params;
+    double S, q;
+    torques(c, y, current_of(c, y), &S, &q);
+    double wdot = (S - c->fn * q) * c->inv_j;
+    return c->fn * (c->p->J_r * c->p->n * wdot + q);
+}
+
+static double ev_speed(double t, const double *y, void *params)
+{
+    (void)t;
+    (void)params;
+    return y[1];
+}
+
+static double ev_current(double t, const double *y, void *params)
+{
+    (void)t;
+    return current_of(params, y);
+}
+
+static const ode_event_fn watch_fn[W_COUNT] = { ev_speed, ev_current, ev_tau_stop, ev_tau_pawl, ev_tau_gear };
+
+/* One mode as the closed form needs it, read off the right-hand side and
+ * the event functions once (they are affine, the integrands quadratic, in
+ * the state) and kept for the mode's next pieces. */
+/* What rhs and the event functions depend on beyond P: a mode. */
+typedef struct exact_key {
+    int dir, backdrive, reg_stop, reg_pawl, armed, contacted, in_cam;
+    double T_out_now;
+} exact_key;
+
+static exact_key key_of(const sys_ctx *c)
+{
+    exact_key k = { c->dir, c->backdrive, c->reg_stop, c->reg_pawl, c->armed, c->contacted, c->in_cam,
+                    c->T_out_now };
+    return k;
+}
+
+static int key_eq(const exact_key *a, const exact_key *b)
+{
+    return a->dir == b->dir && a->backdrive == b->backdrive && a->reg_stop == b->reg_stop
+           && a->reg_pawl == b->reg_pawl && a->armed == b->armed && a->contacted == b->contacted
+           && a->in_cam == b->in_cam && a->T_out_now == b->T_out_now;
+}
+
+typedef struct exact_mode {
+    int used;
+    unsigned long stamp;          /* last use, for replacement              */
+    exact_key key;
+    lti_status st;                /* LTI_OK, or why the closed form cannot  */
+    lti_mode m;
+    double ev_c[EV_ALL][3], ev_d[EV_ALL];   /* event j: ev_c . x + ev_d    */
+    double w_c[W_COUNT][3], w_d[W_COUNT];   /* the peaks' functions        */
+    double Q[EXACT_NQ][9], l[EXACT_NQ][3], c0[EXACT_NQ]; /* quadrature k's
+                                     integrand x^T Q x + l . x + c0       */
+} exact_mode;
+
+typedef struct exact_cache {
+    exact_mode mode[EXACT_CACHE];
+    unsigned long clock;
+} exact_cache;
+
+/* c . x + d of the affine function EV: d its value at 0, c_j at e_j less d. */
+static void affine_of(ode_event_fn ev, sys_ctx *c, int n, double *cv, double *d)
+{
+    double y[ODE_MAX_DIM] = { 0 };
+    *d = ev(0.0, y, c);
+    cv[0] = cv[1] = cv[2] = 0.0;
+    for (int j = 0; j < n; j++) {
+        y[j] = 1.0;
+        cv[j] = ev(0.0, y, c) - *d;
+        y[j] = 0.0;
+    }
+}
+
+/* The quadratures' integrands (rhs's entries from N on) at a state with
+ * only y[i] (and y[j]) set. */
+static void quad_at(sys_ctx *c, int n, int i, double vi, int j, double vj, double *out)
+{
+    double y[ODE_MAX_DIM] = { 0 }, dy[ODE_MAX_DIM];
+    if (i >= 0)
+        y[i] += vi;
+    if (j >= 0)
+        y[j] += vj;
+    rhs(0.0, y, dy, c);
+    for (size_t k = (size_t)n; k < c->dim; k++)
+        out[k - (size_t)n] = dy[k];
+}
+
+/* Fill M for the current mode of C. */
+static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, size_t nev)
+{
+    int n = c->full ? 3 : 2;
+    double J[ODE_MAX_DIM * ODE_MAX_DIM], dfdt[ODE_MAX_DIM], dy[ODE_MAX_DIM], z[ODE_MAX_DIM] = { 0 };
+    double A[9], b[3];
+    jacobian(0.0, z, J, dfdt, c);
+    rhs(0.0, z, dy, c);
+    for (int i = 0; i < n; i++) {
+        b[i] = dy[i];
+        for (int j = 0; j < n; j++)
+            A[i * n + j] = J[(size_t)i * c->dim + (size_t)j];
+    }
+    M->st = lti_mode_init(&M->m, n, A, b);
+    for (size_t j = 0; j < nev; j++)
+        if (j != EV_REST)
+            affine_of(events[j].g, c, n, M->ev_c[j], &M->ev_d[j]);
+    for (int k = 0; k < W_COUNT; k++)
+        affine_of(watch_fn[k], c, n, M->w_c[k], &M->w_d[k]);
+    /* x^T Q x + l . x + c0 from the values at 0, +-e_i and e_i + e_j */
+    size_t nq = c->dim - (size_t)n;
+    double f0[EXACT_NQ], fp[3][EXACT_NQ], fm[3][EXACT_NQ], fij[EXACT_NQ];
+    if (nq > EXACT_NQ)
+        nq = EXACT_NQ;
+    quad_at(c, n, -1, 0, -1, 0, f0);
+    for (int i = 0; i < n; i++) {
+        quad_at(c, n, i, 1.0, -1, 0, fp[i]);
+        quad_at(c, n, i, -1.0, -1, 0, fm[i]);
+    }
+    for (size_t q = 0; q < nq; q++) {
+        M->c0[q] = f0[q];
+        for (int i = 0; i < n; i++) {
+            M->l[q][i] = 0.5 * (fp[i][q] - fm[i][q]);
+            M->Q[q][i * n + i] = 0.5 * (fp[i][q] + fm[i][q]) - f0[q];
+        }
+    }
+    for (int i = 0; i < n; i++)
+        for (int j = i + 1; j < n; j++) {
+            quad_at(c, n, i, 1.0, j, 1.0, fij);
+            for (size_t q = 0; q < nq; q++)
+                M->Q[q][i * n + j] = M->Q[q][j * n + i] = 0.5 * (fij[q] - fp[i][q] - fp[j][q] + f0[q]);
+        }
+}
+
+/* The mode of C from the cache, filled on first use. */
+static const exact_mode *exact_mode_of(exact_cache *X, sys_ctx *c, const ode_event *events, size_t nev,
+                                       size_t *evals)
+{
+    exact_mode *M = NULL, *old = &X->mode[0];
+    exact_key key = key_of(c);
+    for (int k = 0; k < EXACT_CACHE; k++) {
+        exact_mode *q = &X->mode[k];
+        if (q->used && key_eq(&q->key, &key)) {
+            M = q;
+            break;
+        }
+        if (!q->used) {
+            old = q; /* the slots fill in order: none used after it */
+            break;
+        }
+        if (q->stamp < old->stamp)
+            old = q;
+    }
+    if (!M) {
+        M = old;
+        M->used = 1;
+        M->key = key;
+        exact_mode_fill(M, c, events, nev);
+        *evals += c->full ? 12u : 8u;
+    }
+    M->stamp = ++X->clock;
+    return M;
+}
+
+/* The ledger's integrals over the piece [0, H], added to Y's quadratures. */
+static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact_piece *e, double h, double *y)
+{
+    int n = e->n;
+    lti_ints G;
+    lti_gram(&M->m, h, &G);
+    for (size_t k = (size_t)n; k < c->dim && k - (size_t)n < EXACT_NQ; k++) {
+        size_t q = k - (size_t)n;
+        y[k] += lti_quad_integral(&e->pc, M->Q[q], M->l[q], M->c0[q], h, &G);
+    }
+}
+
+/* Stuck in the full model: theta and w = 0 held, i = i0 e^{-t / tau_e}.
+ * The break-away functions are monotone in i, so in t: each crosses at
+ * most once, bracketed by its value at t_hi.  Returns the event (-1: none)
+ * and its time after T in *TE. */
+static int exact_stuck(run_ctx *rc, double t, double *y, double t_hi, double *te)
+{
+    sys_ctx *c = &rc->sys;
+    const model_params *p = c->p;
+    double tau = p->L / p->R_tot, i0 = y[2], h = t_hi - t;
+    int best = -1;
+    double tb = h;
+    for (int ev = EV_BREAK_FWD; ev <= EV_BREAK_BWD; ev++) {
+        double (*g)(const sys_ctx *, double, double) = ev == EV_BREAK_FWD ? break_fwd : break_bwd;
+        if (g(c, y[0], i0) > 0 || !(g(c, y[0], i0 * exp(-h / tau)) > 0))
+            continue;
+        double a = 0.0, b = h;
+        for (int it = 0; it < 200 && b - a > 1e-14 * (t + b); it++) {
+            double m = 0.5 * (a + b);
+            if (!(m > a && m < b))
+                break;
+            if (g(c, y[0], i0 * exp(-m / tau)) > 0)
+                b = m;
+            else
+                a = m;
+        }
+        if (best < 0 || b < tb) {
+            best = ev;
+            tb = b;
+        }
+    }
+    *te = tb;
+    if (c->q_i2 >= 0)
+        y[c->q_i2] += i0 * i0 * 0.5 * tau * -expm1(-2.0 * tb / tau);
+    return best;
+}
+
+static void stuck_at(const void *src, double t, double *y)
+{
+    const double *s = src; /* t0, tau, then the state */
+    memcpy(y, s + 2, ODE_MAX_DIM * sizeof *y);
+    y[2] = s[4] * exp(-(t - s[0]) / s[1]);
+}
+
+/* The peaks over [0, H] of the watched functions BASE (derivatives D,
+ * signs SD): the ends and the roots of the derivatives.  PK[k] >= |base|. */
+static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, lti_fn *d, int *sd, size_t nw, double h,
+                              double *pk)
+{
+    double phi[3], t = 0.0;
+    lti_phi(e->pc.m, h, phi, NULL);
+    for (size_t k = 0; k < nw; k++)
+        pk[k] = fmax(fabs(base[k].k0), fabs(lti_fn_eval(&base[k], phi)));
+    for (;;) {
+        int w;
+        lti_status s = lti_first_root(&e->pc, d, sd, nw, t, h, e->t0, &w, &t);
+        if (s != LTI_OK || w < 0)
+            return s;
+        lti_phi(e->pc.m, t, phi, NULL);
+        pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
+        sd[w] = -sd[w];
+    }
+}
+
+/* The run from (0, Y) to T_END by the closed form.  *UNSUPPORTED: a mode
+ * that lti does not take (close roots, no progress): the caller runs again
+ * with Rodas4. */
+static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_event *events, size_t nev,
+                              ode_stats *st, int *unsupported)
+{
+    sys_ctx *c = &rc->sys;
+    const model_params *p = c->p;
+    model_result *r = rc->r;
+    exact_piece e;
+    exact_cache *X = malloc(sizeof *X);
+    double t = 0.0;
+    int fired = -1;
+    const int n = c->full ? 3 : 2;
+    /* each event's function (c, d) and its sign at the last piece's end:
+     * a function the new mode leaves as it was keeps its sign (the fired
+     * one's flipped), so that rounding in the new piece's closed form at
+     * its start cannot make an event fire twice */
+    double prev_c[EV_ALL][3], prev_d[EV_ALL];
+    int prev_sign[EV_ALL], have_prev = 0;
+    ode_status status = ODE_OK;
+    *unsupported = 0;
+    if (!X)
+        return ODE_ERR_CALLBACK;
+    X->clock = 0;
+    for (int k = 0; k < EXACT_CACHE; k++)
+        X->mode[k].used = 0;
+    for (;;) {
+        if (st->steps >= p->max_steps) {
+            status = ODE_ERR_MAX_STEPS;
+            goto done;
+        }
+        st->t = t;
+        if (!(t < t_end))
+            goto done;
+        int which = -1;
+        double h;
+        if (c->dir == 0) {
+            if (!c->full) {
+                /* nothing can change: held to the end */
+                st->t = t_end;
+                goto done;
+            }
+            double s[2 + ODE_MAX_DIM];
+            s[0] = t;
+            s[1] = p->L / p->R_tot;
+            memcpy(s + 2, y, ODE_MAX_DIM * sizeof *y);
+            which = exact_stuck(rc, t, y, t_end, &h);
+            have_prev = 0;
+            if (rc->sample && sample_until(rc, t + h, stuck_at, s)) {
+                status = ODE_ERR_CALLBACK;
+                goto done;
+            }
+            y[2] = s[4] * exp(-h / s[1]);
+        } else {
+            const exact_mode *M = exact_mode_of(X, c, events, nev, &st->rhs_evals);
+            if (M->st != LTI_OK)
+                goto unsupported;
+            e.n = n;
+            e.t0 = t;
+            memcpy(e.x0, y, sizeof e.x0);
+            lti_piece_init(&e.pc, &M->m, y);
+            /* the events' functions and their signs just after t, then the
+             * peaks' derivatives: one search for all */
+            lti_fn fn[EV_ALL + W_COUNT], base[W_COUNT];
+            int sign[EV_ALL + W_COUNT], wk[W_COUNT];
+            size_t nw = 0;
+            for (size_t j = 0; j < nev; j++) {
+                const double *cv = M->ev_c[j];
+                double d = M->ev_d[j];
+                sign[j] = 0;
+                if (j == EV_REST)
+                    continue;
+                int same = have_prev && prev_sign[j] != 0 && d == prev_d[j] && cv[0] == prev_c[j][0]
+                           && cv[1] == prev_c[j][1] && cv[2] == prev_c[j][2];
+                memcpy(prev_c[j], cv, sizeof prev_c[j]);
+                prev_d[j] = d;
+                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0)
+                    continue; /* constant in this mode: cannot cross */
+                double g0 = events[j].g(t, y, c);
+                fn[j] = lti_fn_affine(&e.pc, cv, g0);
+                double noise = 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
+                                                     + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
+                if (same)
+                    sign[j] = prev_sign[j];
+                else if ((int)j == fired || fabs(g0) <= noise)
+                    sign[j] = lti_sign_after(&e.pc, &fn[j], 0.0, 1);
+                else
+                    sign[j] = g0 > 0 ? 1 : -1;
+            }
+            for (int k = 0; k < W_COUNT; k++) {
+                if ((k == W_CURRENT && !c->full) || (k >= W_TAU_STOP && !c->compliant))
+                    continue;
+                const double *cv = M->w_c[k];
+                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && M->w_d[k] == 0.0)
+                    continue;
+                base[nw] = lti_fn_affine(&e.pc, cv, watch_fn[k](t, y, c));
+                fn[nev + nw] = lti_fn_deriv(&e.pc, &base[nw]);
+                sign[nev + nw] = lti_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
+                wk[nw++] = k;
+            }
+            double tau = 0.0, hmax = t_end - t, pk[W_COUNT];
+            for (size_t k = 0; k < nw; k++)
+                pk[k] = fabs(base[k].k0);
+            int swd[W_COUNT];
+            for (size_t k = 0; k < nw; k++)
+                swd[k] = sign[nev + k];
+            h = hmax;
+            for (;;) {
+                int w;
+                double tr, phi[3];
+                if (lti_first_root(&e.pc, fn, sign, nev + nw, tau, hmax, t, &w, &tr) != LTI_OK)
+                    goto unsupported;
+                if (w < 0)
+                    break;
+                if ((size_t)w >= nev) {
+                    /* a peak of a watched function */
+                    size_t k = (size_t)w - nev;
+                    lti_phi(&M->m, tr, phi, NULL);
+                    pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+                    sign[w] = -sign[w];
+                    tau = tr;
+                    continue;
+                }
+                int dir = events[w].direction;
+                if (dir == 0 || (dir > 0) == (sign[w] < 0)) {
+                    which = w;
+                    h = tr;
+                    break;
+                }
+                sign[w] = -sign[w]; /* crossed the other way: watch on */
+                tau = tr;
+            }
+            /* the signs at the piece's end, the event's flipped */
+            for (size_t j = 0; j < nev; j++)
+                prev_sign[j] = (int)j == which ? -sign[j] : sign[j];
+            have_prev = 1;
+            /* the rest energy, non-increasing: below its band by h? */
+            if (c->eq_valid) {
+                double ye[ODE_MAX_DIM];
+                exact_at(&e, t + h, ye);
+                if (rest_gap(c, ye) <= 0) {
+                    double a = 0.0, bb = h;
+                    for (int it = 0; it < 200 && bb - a > 1e-14 * (t + bb); it++) {
+                        double mid = 0.5 * (a + bb);
+                        if (!(mid > a && mid < bb))
+                            break;
+                        exact_at(&e, t + mid, ye);
+                        if (rest_gap(c, ye) <= 0)
+                            bb = mid;
+                        else
+                            a = mid;
+                    }
+                    if (bb < h || which < 0) {
+                        which = EV_REST;
+                        h = bb;
+                        /* the peaks again, up to the shorter end */
+                        if (exact_peaks(&e, base, fn + nev, swd, nw, h, pk) != LTI_OK)
+                            goto unsupported;
+                    }
+                }
+            }
+            {
+                double phi[3];
+                lti_phi(&M->m, h, phi, NULL);
+                for (size_t k = 0; k < nw; k++) {
+                    double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+                    double *dst = wk[k] == W_SPEED     ? &r->peak_speed
+                                  : wk[k] == W_CURRENT ? &r->peak_current
+                                  : wk[k] == W_TAU_GEAR ? &r->gear_peak_torque
+                                                        : &r->latch_peak_torque;
+                    if (v > *dst)
+                        *dst = v;
+                }
+            }
+            exact_quadratures(c, M, &e, h, y);
+            if (rc->sample && sample_until(rc, t + h, exact_at, &e)) {
+                status = ODE_ERR_CALLBACK;
+                goto done;
+            }
+            lti_state(&e.pc, h, y, NULL);
+            /* theta is monotone within a piece (w keeps its sign) */
+            if (y[0] > r->max_angle)
+                r->max_angle = y[0];
+            if (c->compliant && c->contacted && p->th_latch - y[0] > r->latch_rebound)
+                r->latch_rebound = p->th_latch - y[0];
+        }
+        st->steps++;
+        t += h;
+        st->t = t;
+        if (which < 0) {
+            st->t = t_end;
+            goto done;
+        }
+        st->events++;
+        int act = on_event(which, t, y, rc);
+        if (act < 0) {
+            status = ODE_ERR_CALLBACK;
+            goto done;
+        }
+        if (act == ODE_EVENT_STOP) {
+            st->stop_event = which;
+            status = ODE_STOPPED;
+            goto done;
+        }
+        fired = which;
+    }
+unsupported:
+    *unsupported = 1;
+    status = ODE_ERR_BADARG;
+done:
+    free(X);
+    return status;
+}
+
 static ds_status run_once(const model_params *p, model_result *r, double dt,
                           model_sample_fn sample, void *user, diag *e)
 {
@@ -1514,9 +2058,18 @@ static ds_status run_once(const model_params *p, model_result *r, double dt,
     st.stop_event = -1;
     if (rc.sys.compliant)
         events[EV_LATCH].direction = 0; /* the stop's face, both ways */
+    size_t nev = p->latch_path ? EV_ALL : EV_COUNT;
+    int unsupported = 0;
     ode_status s = rc.at_rest ? ODE_STOPPED
-                              : ode_solve(&sys, 0.0, y, p->max_time, &opt, events,
-                                          p->latch_path ? EV_ALL : EV_COUNT, on_event, on_step, &rc, &st);
+                   : r->solver == SOLVER_EXACT ? exact_solve(&rc, y, p->max_time, events, nev, &st, &unsupported)
+                   : ode_solve(&sys, 0.0, y, p->max_time, &opt, events, nev, on_event, on_step, &rc, &st);
+    if (unsupported) {
+        /* a mode the closed form does not take (lti_mode_init): the whole
+         * run by Rodas4, the sampler starting again at t = 0 */
+        model_params q = *p;
+        q.solver = SOLVER_RODAS4;
+        return run_once(&q, r, dt, sample, user, e);
+    }
     r->steps = st.steps;
     r->rejected = st.rejected;
     r->rhs_evals = st.rhs_evals;

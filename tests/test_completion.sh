@@ -50,7 +50,7 @@ if [ "$all" = 1 ]; then ok "bash_offers_every_option_in_help"; else no "bash_off
 check "bash_completes_an_option_prefix" "$(comp "--monte")" "--monte-carlo"
 check "bash_offers_the_format_words" "$(comp "--batch --format ")" "csv json text"
 check "bash_completes_format_after_an_equals_sign" "$(comp "--format=j")" "json"
-check "bash_offers_the_solvers" "$(comp "--solver ")" "auto dp45 rodas4"
+check "bash_offers_the_solvers" "$(comp "--solver ")" "auto dp45 exact rodas4"
 check "bash_offers_the_preset_kinds_to_list" "$(comp "--list-presets g")" "gearhead"
 check "bash_completes_a_set_key_with_an_equals_sign" "$(comp "--set spring.stiff")" "spring.stiffness="
 # the units: the one it is shown in (uH), then SI (H), appended to the number

@@ -119,6 +119,8 @@ static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
     assert_string_equal(s->d.text[S_SIM_SOLVER], "dp45");
     assert_int_equal(sheet_nudge(s, S_SIM_SOLVER, -1, &e), DS_OK);
     assert_int_equal(sheet_nudge(s, S_SIM_SOLVER, -1, &e), DS_OK);
+    assert_string_equal(s->d.text[S_SIM_SOLVER], "exact");
+    assert_int_equal(sheet_nudge(s, S_SIM_SOLVER, -1, &e), DS_OK);
     assert_string_equal(s->d.text[S_SIM_SOLVER], "rodas4");
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
     assert_int_equal(s->cases[0].result.solver, SOLVER_RODAS4);
