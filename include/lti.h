@@ -60,6 +60,7 @@
 #include <stddef.h>
 
 #define LTI_MAX 3
+#define LTI_NPHI 6 /* lti_phi's values: phi(t) - phi(0), then phi(t) */
 
 typedef enum lti_status {
     LTI_OK = 0,
@@ -90,6 +91,8 @@ typedef struct lti_mode {
                                  decoupling (lti.c) instead of q(A)/q(mu)    */
     double s[2], p[2];        /* its slow subspace x_3 = s x_m, fast p       */
     double As[2][2];          /* and the slow 2 x 2 system                    */
+    double t_floor;           /* the root search's least step: 1e-15 of the
+                                 fastest time constant                        */
     double Kc, Ks, Kg;        /* sup over s >= 0 of e^{alpha s} |cosh|,
                                  |sinh / gamma| and |gamma^2 sinh / gamma|    */
 } lti_mode;
@@ -101,12 +104,16 @@ typedef struct lti_piece {
     double w[3][LTI_MAX];     /* the basis vectors v, u, u' (v = 0 if !has_mu) */
 } lti_piece;
 
-/* An affine function of the state in the piece's terms: k0 + k . (phi(t)
- * - phi(0)), k0 its value at the start.  Relative to the start, so that
- * near the start its rounding is that of the increments, not of c . x_eq
- * (for a stiff contact's k (th - th_latch) that would be eps k th_latch). */
+/* An affine function of the state in the piece's terms, in two forms:
+ * k0 + k . (phi(t) - phi(0)), k0 its value at the start, and
+ * ka + k . phi(t), ka = c . x_eq + d; n0, na the size of the terms that
+ * made k0 and ka.  lti_fn_eval takes the form whose terms are smaller:
+ * relative to the start while near it (for a stiff contact's k (th -
+ * th_latch), c . x_eq alone would carry eps k th_latch), relative to the
+ * equilibrium once decayed to it (so that a speed decaying to 0 gets
+ * there, not to the rounding of its start value). */
 typedef struct lti_fn {
-    double k0, k[3];
+    double k0, n0, ka, na, k[3];
 } lti_fn;
 
 /* Set up mode M from A (n x n, row-major) and B.  LTI_UNSTABLE or
@@ -116,18 +123,19 @@ lti_status lti_mode_init(lti_mode *m, int n, const double *A, const double *b);
 /* Start a piece of M at state X0. */
 void lti_piece_init(lti_piece *p, const lti_mode *m, const double *x0);
 
-/* phi(t) - phi(0) (the increments, each computed without cancellation)
- * and, when DPHI is not NULL, phi'(t). */
-void lti_phi(const lti_mode *m, double t, double phi[3], double dphi[3]);
+/* PHI[0..2] = phi(t) - phi(0) (the increments, each computed without
+ * cancellation), PHI[3..5] = phi(t); when DPHI is not NULL, phi'(t). */
+void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3]);
 
 /* The state x(t) and, when DX is not NULL, x'(t). */
 void lti_state(const lti_piece *p, double t, double *x, double *dx);
 
 /* The function c . x + d of the piece, G0 its value at the start (the
- * caller's own evaluation); and its time derivative. */
-lti_fn lti_fn_affine(const lti_piece *p, const double *c, double g0);
+ * caller's own evaluation); and its time derivative.  lti_fn_eval takes
+ * lti_phi's values. */
+lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0);
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
-double lti_fn_eval(const lti_fn *f, const double phi[3]);
+double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
 
 /* The first time t in (t_lo, t_hi] at which one of the N functions F with
  * SIGN[j] = +1 or -1 (the sign they have just after t_lo; 0: not watched)

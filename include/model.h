@@ -170,8 +170,10 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
  * drag, no gravity on a tilted hinge): the exact solver takes it. */
 int model_params_linear(const model_params *p);
 
-/* Pick the solver "auto" means for P's model (P->solver_requested AUTO), or
- * the requested one. */
+/* Pick the solver "auto" means for P (P->solver_requested AUTO): exact
+ * when the model is linear between events (model_params_linear), else
+ * Rodas4 for the full model and DP45 for the reduced; or the requested
+ * one. */
 void model_params_pick_solver(model_params *p);
 
 /* Under "auto" (P->requested MODEL_AUTO), a full-model run the solver could

@@ -257,6 +257,7 @@ lti_status lti_mode_init(lti_mode *m, int n, const double *A, const double *b)
             return LTI_CLOSE_ROOTS;
     }
     pair_bounds(m);
+    m->t_floor = 1e-15 / fmax(fabs(m->mu), fabs(m->alpha) + sqrt(fabs(m->gam2)));
     double nb[LTI_MAX];
     for (int i = 0; i < n; i++)
         nb[i] = -b[i];
@@ -349,26 +350,21 @@ static double expm1_u(double x)
     return x < -40.0 ? -1.0 + exp_u(x) : expm1(x);
 }
 
-/* phi(0): (1, 1, 0), or (1, 1, 1) in the eigenvector form (E = 0 without
- * mu: v = 0 then). */
-static void phi_zero(const lti_mode *m, double z[3])
-{
-    z[0] = m->has_mu ? 1.0 : 0.0;
-    z[1] = 1.0;
-    z[2] = m->eig ? 1.0 : 0.0;
-}
-
-void lti_phi(const lti_mode *m, double t, double phi[3], double dphi[3])
+void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
 {
     /* the increments phi(t) - phi(0), each without cancellation:
-     * e^{x} - 1 by expm1, e^{al t} cos(bt) - 1 = expm1_u(al t) cos(bt) -
-     * 2 sin^2(bt / 2), e^{l1 t} (1 + em / 2) - 1 = expm1_u(l1 t) + e^{l1 t} em / 2 */
+     * e^{x} - 1 by expm1, e^{al t} cos(bt) - 1 = expm1(al t) cos(bt) -
+     * 2 sin^2(bt / 2), e^{l1 t} (1 + em / 2) - 1 = expm1(l1 t) + e^{l1 t} em / 2;
+     * and phi(t) itself, which a decaying function needs to reach 0 */
     double E = m->has_mu ? exp_u(m->mu * t) : 0.0, a, b;
     phi[0] = m->has_mu ? expm1_u(m->mu * t) : 0.0;
+    phi[3] = E;
     if (m->eig) {
         double e1 = exp_u(m->lam1 * t), e2 = exp_u(m->lam2 * t);
         phi[1] = expm1_u(m->lam1 * t);
         phi[2] = expm1_u(m->lam2 * t);
+        phi[4] = e1;
+        phi[5] = e2;
         if (dphi) {
             dphi[0] = m->mu * E;
             dphi[1] = m->lam1 * e1;
@@ -397,6 +393,8 @@ void lti_phi(const lti_mode *m, double t, double phi[3], double dphi[3])
         phi[1] = expm1_u(m->alpha * t);
     }
     phi[2] = b;
+    phi[4] = a;
+    phi[5] = b;
     if (dphi) {
         dphi[0] = m->mu * E;
         dphi[1] = m->alpha * a + m->gam2 * b;
@@ -404,20 +402,20 @@ void lti_phi(const lti_mode *m, double t, double phi[3], double dphi[3])
     }
 }
 
-/* phi(t) itself: the increments plus phi(0). */
-static void basis(const lti_mode *m, double t, double phi[3])
+/* phi(t) itself. */
+static void basis(const lti_mode *m, double t, double out[3])
 {
-    double z[3];
+    double phi[LTI_NPHI];
     lti_phi(m, t, phi, NULL);
-    phi_zero(m, z);
-    for (int k = 0; k < 3; k++)
-        phi[k] += z[k];
+    out[0] = phi[3];
+    out[1] = phi[4];
+    out[2] = phi[5];
 }
 
 void lti_state(const lti_piece *p, double t, double *x, double *dx)
 {
     const lti_mode *m = p->m;
-    double phi[3], dphi[3];
+    double phi[LTI_NPHI], dphi[3];
     lti_phi(m, t, phi, dphi);
     for (int i = 0; i < m->n; i++) {
         x[i] = p->x0[i] + (phi[0] * p->w[0][i] + phi[1] * p->w[1][i] + phi[2] * p->w[2][i]);
@@ -426,15 +424,22 @@ void lti_state(const lti_piece *p, double t, double *x, double *dx)
     }
 }
 
-lti_fn lti_fn_affine(const lti_piece *p, const double *c, double g0)
+lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0)
 {
     lti_fn f;
-    f.k0 = g0;
+    double geq = d, mag = fabs(d);
     for (int k = 0; k < 3; k++)
         f.k[k] = 0.0;
-    for (int i = 0; i < p->m->n; i++)
+    for (int i = 0; i < p->m->n; i++) {
+        geq += c[i] * p->m->x_eq[i];
+        mag += fabs(c[i] * p->m->x_eq[i]);
         for (int k = 0; k < 3; k++)
             f.k[k] += c[i] * p->w[k][i];
+    }
+    f.k0 = g0;
+    f.n0 = fabs(g0);
+    f.ka = geq;
+    f.na = mag;
     return f;
 }
 
@@ -442,7 +447,6 @@ lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f)
 {
     const lti_mode *m = p->m;
     lti_fn g;
-    double z[3];
     g.k[0] = m->mu * f->k[0];
     if (m->eig) {
         g.k[1] = m->lam1 * f->k[1];
@@ -451,26 +455,40 @@ lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f)
         g.k[1] = m->alpha * f->k[1] + f->k[2];
         g.k[2] = m->gam2 * f->k[1] + m->alpha * f->k[2];
     }
-    /* f'(t) = g.k . phi(t) = g(0) + g.k . (phi(t) - phi(0)) */
-    phi_zero(m, z);
-    g.k0 = g.k[0] * z[0] + g.k[1] * z[1] + g.k[2] * z[2];
+    /* f'(t) = g.k . phi(t), its equilibrium value 0; its value at the
+     * start g.k . phi(0), phi(0) = (1, 1, 0) or (1, 1, 1) */
+    double z[3] = { m->has_mu ? 1.0 : 0.0, 1.0, m->eig ? 1.0 : 0.0 };
+    g.k0 = g.n0 = 0.0;
+    for (int k = 0; k < 3; k++) {
+        g.k0 += g.k[k] * z[k];
+        g.n0 += fabs(g.k[k] * z[k]);
+    }
+    g.ka = g.na = 0.0;
     return g;
 }
 
-double lti_fn_eval(const lti_fn *f, const double phi[3])
+double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI])
 {
-    return f->k0 + f->k[0] * phi[0] + f->k[1] * phi[1] + f->k[2] * phi[2];
+    /* both forms, k0 + k . (phi - phi(0)) and ka + k . phi; the one whose
+     * terms are smaller carries less rounding (near the start the first,
+     * once the motion has decayed to its equilibrium the second) */
+    double r = f->k0, mr = f->n0, a = f->ka, ma = f->na;
+    for (int k = 0; k < 3; k++) {
+        double tr = f->k[k] * phi[k], ta = f->k[k] * phi[3 + k];
+        r += tr;
+        mr += fabs(tr);
+        a += ta;
+        ma += fabs(ta);
+    }
+    return mr <= ma ? r : a;
 }
 
 /* The bound on |f''| over [t, oo) from phi(t) (lti.h): the real
  * eigenvalue's term decays; the pair's coordinates after s are the
  * propagator e^{N s} applied to (a, b), whose entries are bounded. */
-static double second_bound(const lti_mode *m, const lti_fn *f, const double inc[3])
+static double second_bound(const lti_mode *m, const lti_fn *f, const double all[LTI_NPHI])
 {
-    double phi[3], z[3];
-    phi_zero(m, z);
-    for (int k = 0; k < 3; k++)
-        phi[k] = inc[k] + z[k];
+    const double *phi = all + 3;
     double al = m->alpha, g2 = m->gam2, s2 = al * al + g2;
     if (m->eig)
         return fabs(f->k[0]) * m->mu * m->mu * fabs(phi[0]) + fabs(f->k[1]) * m->lam1 * m->lam1 * phi[1]
@@ -482,22 +500,38 @@ static double second_bound(const lti_mode *m, const lti_fn *f, const double inc[
            + fabs(w2) * (m->Ks * A + m->Kc * B);
 }
 
-/* The step s over which G + D s - M s^2 / 2 stays positive. */
+/* sqrt(r^2 + x) without overflow for a large |r| */
+static double root_sum(double r, double x)
+{
+    double a = fabs(r);
+    return a > 1e100 ? a * sqrt(1.0 + x / a / a) : sqrt(r * r + x);
+}
+
+/* The step s over which G + D s - M s^2 / 2 stays positive; in the ratios
+ * r = D / G, q = M / G, so that a function decayed to 1e-300 steps as one
+ * of size 1. */
 static double safe_step(double G, double D, double M)
 {
     if (!(M > 0))
         return D >= 0 ? HUGE_VAL : G / -D;
-    double r = sqrt(D * D + 2.0 * M * G);
-    return D >= 0 ? (D + r) / M : 2.0 * G / (r - D);
+    if (!(G > 0))
+        return D > 0 ? 2.0 * D / M : 0.0;
+    double r = D / G, q = M / G, sq = root_sum(r, 2.0 * q);
+    return r >= 0 ? (r + sq) / q : 2.0 / (sq - r);
 }
 
-/* The step by which G + D s + M s^2 / 2 has reached 0 (D < 0, D^2 >= 2 M G):
- * the root is then certain before it. */
+/* With D < 0: the step by which G + D s + M s^2 / 2 has reached 0, where
+ * the root is then certain, or HUGE_VAL when it never does (D^2 < 2 M G). */
 static double sure_step(double G, double D, double M)
 {
+    if (!(D < 0) || !(G > 0))
+        return HUGE_VAL;
     if (!(M > 0))
         return G / -D;
-    return 2.0 * G / (-D + sqrt(D * D - 2.0 * M * G));
+    double r = D / G, q = M / G;
+    if (!(r * r >= 2.0 * q) && !(fabs(r) > 1e100))
+        return HUGE_VAL;
+    return 2.0 / (-r + root_sum(r, -2.0 * q));
 }
 
 static double time_tol(double t_abs, double t)
@@ -508,7 +542,7 @@ static double time_tol(double t_abs, double t)
 /* S f and S f' at t in one evaluation. */
 static double value_slope(const lti_mode *m, const lti_fn *f, int S, double t, double *d)
 {
-    double phi[3], dphi[3];
+    double phi[LTI_NPHI], dphi[3];
     lti_phi(m, t, phi, dphi);
     *d = S * (f->k[0] * dphi[0] + f->k[1] * dphi[1] + f->k[2] * dphi[2]);
     return S * lti_fn_eval(f, phi);
@@ -581,7 +615,7 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
                              double t_lo, double t_hi, double t_abs, int *which, double *t_out)
 {
     const lti_mode *m = p->m;
-    double phi[3], dphi[3], phn[3], dphn[3], t = t_lo, sj[64];
+    double phi[LTI_NPHI], dphi[3], phn[LTI_NPHI], dphn[3], t = t_lo, sj[64];
     *which = -1;
     *t_out = t_hi;
     if (!(t_hi > t_lo))
@@ -603,7 +637,7 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
             sj[j] = safe_step(G, D, M);
             if (sj[j] < s_min)
                 s_min = sj[j];
-            if (D < 0 && D * D >= 2.0 * M * G) {
+            {
                 double su = sure_step(G, D, M);
                 if (su < sure) {
                     sure = su;
@@ -611,8 +645,9 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
                 }
             }
         }
-        /* no step below a few units of rounding of t (at a double root) */
-        double floor_s = 4.0 * DBL_EPSILON * fmax(fabs(t_abs + t), 1e-300) + DBL_MIN;
+        /* no step below a few units of rounding of t, nor below 1e-15 of
+         * the fastest time constant (a function at zero within rounding) */
+        double floor_s = fmax(4.0 * DBL_EPSILON * fabs(t_abs + t), m->t_floor);
         if (s_min < floor_s)
             s_min = floor_s;
         if (j_sure >= 0) {
@@ -678,7 +713,7 @@ lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, 
                           double t_lo, double t_hi, double t_abs, int *which, double *t_out)
 {
     int s[64], armed[64];
-    double phi[3], dphi[3];
+    double phi[LTI_NPHI], dphi[3];
     if (n > 64)
         return LTI_BADARG;
     *which = -1;
@@ -721,15 +756,20 @@ lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, 
 
 int lti_sign_after(const lti_piece *p, const lti_fn *f, double t, int at_zero)
 {
-    double phi[3];
+    double phi[LTI_NPHI];
     lti_phi(p->m, t, phi, NULL);
-    lti_fn d1 = lti_fn_deriv(p, f), d2 = lti_fn_deriv(p, &d1);
-    double v[3] = { at_zero ? 0.0 : lti_fn_eval(f, phi), lti_fn_eval(&d1, phi), lti_fn_eval(&d2, phi) };
-    for (int i = 0; i < 3; i++)
-        if (v[i] != 0.0)
-            return v[i] > 0 ? 1 : -1;
     double g = lti_fn_eval(f, phi);
-    return g > 0 ? 1 : g < 0 ? -1 : 0;
+    if (!at_zero && g != 0.0)
+        return g > 0 ? 1 : -1;
+    lti_fn d1 = lti_fn_deriv(p, f);
+    double v = lti_fn_eval(&d1, phi);
+    if (v == 0.0) {
+        lti_fn d2 = lti_fn_deriv(p, &d1);
+        v = lti_fn_eval(&d2, phi);
+    }
+    if (v == 0.0)
+        v = g;
+    return v > 0 ? 1 : v < 0 ? -1 : 0;
 }
 
 /* (e^z - 1) / z for complex z = x + i y, as (re, im). */
@@ -743,34 +783,54 @@ static void cphi1(double x, double y, double h, double *re, double *im)
     *im = (ni * x - nr * y) / d;
 }
 
-/* 8-point Gauss-Legendre on [-1, 1] (nodes +-x, weights w; Abramowitz and
- * Stegun, Table 25.4): exact to rounding for the basis's products over a
- * piece on which they change by at most half an e-fold or radian, where
- * the closed forms below would cancel (a short piece: a - 1 ~ h). */
-static const double GL_X[4] = { 0.18343464249564980494, 0.52553240991632898582, 0.79666647741362673959,
-                                0.96028985649753623168 };
-static const double GL_W[4] = { 0.36268378337836198297, 0.31370664587788728734, 0.22238103445337447054,
-                                0.10122853629037625915 };
+/* Gauss-Legendre on [-1, 1], 3, 5 and 8 points (nodes +-x, weights w;
+ * Abramowitz and Stegun, Table 25.4).  The error of n points on a piece
+ * over which the basis changes by rho h (rho its fastest rate) is about
+ * (rho h)^2n / (2n)!: below 1e-16 relative for 3 points at rho h <= 0.01,
+ * 5 at <= 0.1 and 8 at <= 0.5, where the closed forms below would cancel
+ * (a short piece: a - 1 ~ h). */
+static const double GL3_X[2] = { 0.0, 0.77459666924148337704 };
+static const double GL3_W[2] = { 0.88888888888888888889, 0.55555555555555555556 };
+static const double GL5_X[3] = { 0.0, 0.53846931010568309104, 0.90617984593866399280 };
+static const double GL5_W[3] = { 0.56888888888888888889, 0.47862867049936646804, 0.23692688505618908751 };
+static const double GL8_X[4] = { 0.18343464249564980494, 0.52553240991632898582, 0.79666647741362673959,
+                                 0.96028985649753623168 };
+static const double GL8_W[4] = { 0.36268378337836198297, 0.31370664587788728734, 0.22238103445337447054,
+                                 0.10122853629037625915 };
 
-/* int phi phi^T and int phi over [0, h] by Gauss-Legendre */
-static void gram_gl(const lti_mode *m, double h, double G[3][3], double I[3])
+static void gl_add(const lti_mode *m, double h, double x, double w, double G[3][3], double I[3])
+{
+    double phi[3];
+    basis(m, 0.5 * h * (1.0 + x), phi);
+    w *= 0.5 * h;
+    for (int i = 0; i < 3; i++) {
+        I[i] += w * phi[i];
+        for (int j = 0; j < 3; j++)
+            G[i][j] += w * phi[i] * phi[j];
+    }
+}
+
+/* int phi phi^T and int phi over [0, h] by Gauss-Legendre, RH = rho h */
+static void gram_gl(const lti_mode *m, double h, double rh, double G[3][3], double I[3])
 {
     memset(G, 0, 9 * sizeof G[0][0]);
     memset(I, 0, 3 * sizeof I[0]);
-    for (int q = 0; q < 8; q++) {
-        double x = q < 4 ? -GL_X[q] : GL_X[q - 4], w = 0.5 * h * GL_W[q < 4 ? q : q - 4], phi[3];
-        basis(m, 0.5 * h * (1.0 + x), phi);
-        for (int i = 0; i < 3; i++) {
-            I[i] += w * phi[i];
-            for (int j = 0; j < 3; j++)
-                G[i][j] += w * phi[i] * phi[j];
+    const double *X = rh <= 0.01 ? GL3_X : rh <= 0.1 ? GL5_X : GL8_X;
+    const double *W = rh <= 0.01 ? GL3_W : rh <= 0.1 ? GL5_W : GL8_W;
+    int k = rh <= 0.01 ? 2 : rh <= 0.1 ? 3 : 4;
+    for (int q = 0; q < k; q++) {
+        if (X[q] == 0.0) {
+            gl_add(m, h, 0.0, W[q], G, I);
+        } else {
+            gl_add(m, h, -X[q], W[q], G, I);
+            gl_add(m, h, X[q], W[q], G, I);
         }
     }
 }
 
 void lti_gram(const lti_mode *m, double h, lti_ints *g)
 {
-    double inc[3], (*G)[3] = g->G, *I = g->I;
+    double inc[LTI_NPHI], (*G)[3] = g->G, *I = g->I;
     memset(g, 0, sizeof *g);
     if (m->eig) {
         /* int e^{(l_i + l_j) t} = expm1((l_i + l_j) h) / (l_i + l_j) */
@@ -784,9 +844,10 @@ void lti_gram(const lti_mode *m, double h, lti_ints *g)
         return;
     }
     double al = m->alpha, g2 = m->gam2, de = m->delta;
-    int gl_pair = (fabs(al) + sqrt(fabs(g2))) * h <= 0.5, gl_mu = !m->has_mu || fabs(m->mu) * h <= 0.5;
+    double rp = (fabs(al) + sqrt(fabs(g2))) * h, rm = m->has_mu ? fabs(m->mu) * h : 0.0;
+    int gl_pair = rp <= 0.5, gl_mu = rm <= 0.5;
     if (gl_pair && gl_mu) {
-        gram_gl(m, h, G, I);
+        gram_gl(m, h, fmax(rp, rm), G, I);
         if (!m->has_mu) {
             I[0] = G[0][0] = G[0][1] = G[0][2] = G[1][0] = G[2][0] = 0.0;
         }
@@ -796,7 +857,7 @@ void lti_gram(const lti_mode *m, double h, lti_ints *g)
     double ah1 = inc[1], ah = 1.0 + ah1, bh = inc[2];
     if (gl_pair) {
         double Gq[3][3], Iq[3];
-        gram_gl(m, h, Gq, Iq);
+        gram_gl(m, h, rp, Gq, Iq);
         for (int i = 1; i < 3; i++) {
             I[i] = Iq[i];
             for (int j = 1; j < 3; j++)

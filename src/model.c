@@ -348,6 +348,8 @@ void model_params_pick_solver(model_params *p)
 {
     if (p->solver_requested != SOLVER_AUTO)
         p->solver = p->solver_requested;
+    else if (model_params_linear(p))
+        p->solver = SOLVER_EXACT;
     else
         p->solver = p->used == MODEL_FULL ? SOLVER_RODAS4 : SOLVER_DP45;
 }
@@ -1742,13 +1744,13 @@ static void stuck_at(const void *src, double t, double *y)
 
 /* The peaks over [0, H] of the watched functions BASE (derivatives D,
  * signs SD): the ends and the roots of the derivatives.  PK[k] >= |base|. */
-static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, lti_fn *d, int *sd, size_t nw, double h,
-                              double *pk)
+static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lti_fn *d, int *sd, size_t nw,
+                              double h, double *pk)
 {
-    double phi[3], t = 0.0;
-    lti_phi(e->pc.m, h, phi, NULL);
+    double phi[LTI_NPHI], t = 0.0;
+    lti_phi(e->pc.m, 0.0, phi, NULL);
     for (size_t k = 0; k < nw; k++)
-        pk[k] = fmax(fabs(base[k].k0), fabs(lti_fn_eval(&base[k], phi)));
+        pk[k] = fabs(lti_fn_eval(&base[k], phi));
     for (;;) {
         int w;
         lti_status s = lti_first_root(&e->pc, d, sd, nw, t, h, e->t0, &w, &t);
@@ -1840,7 +1842,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0)
                     continue; /* constant in this mode: cannot cross */
                 double g0 = events[j].g(t, y, c);
-                fn[j] = lti_fn_affine(&e.pc, cv, g0);
+                fn[j] = lti_fn_affine(&e.pc, cv, d, g0);
                 double noise = 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
                                                      + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
                 if (same)
@@ -1856,21 +1858,21 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 const double *cv = M->w_c[k];
                 if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && M->w_d[k] == 0.0)
                     continue;
-                base[nw] = lti_fn_affine(&e.pc, cv, watch_fn[k](t, y, c));
+                base[nw] = lti_fn_affine(&e.pc, cv, M->w_d[k], watch_fn[k](t, y, c));
                 fn[nev + nw] = lti_fn_deriv(&e.pc, &base[nw]);
                 sign[nev + nw] = lti_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
                 wk[nw++] = k;
             }
             double tau = 0.0, hmax = t_end - t, pk[W_COUNT];
-            for (size_t k = 0; k < nw; k++)
-                pk[k] = fabs(base[k].k0);
             int swd[W_COUNT];
-            for (size_t k = 0; k < nw; k++)
+            for (size_t k = 0; k < nw; k++) {
+                pk[k] = fabs(watch_fn[wk[k]](t, y, c));
                 swd[k] = sign[nev + k];
+            }
             h = hmax;
             for (;;) {
                 int w;
-                double tr, phi[3];
+                double tr, phi[LTI_NPHI];
                 if (lti_first_root(&e.pc, fn, sign, nev + nw, tau, hmax, t, &w, &tr) != LTI_OK)
                     goto unsupported;
                 if (w < 0)
@@ -1897,12 +1899,13 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
             for (size_t j = 0; j < nev; j++)
                 prev_sign[j] = (int)j == which ? -sign[j] : sign[j];
             have_prev = 1;
-            /* the rest energy, non-increasing: below its band by h? */
+            /* The rest energy V is non-increasing within the mode: below its
+             * band by the piece's end, it fell there once (bisection); the
+             * peaks are then taken again, up to the rest. */
             if (c->eq_valid) {
-                double ye[ODE_MAX_DIM];
-                exact_at(&e, t + h, ye);
+                double a = 0.0, bb = h, ye[ODE_MAX_DIM];
+                exact_at(&e, t + bb, ye);
                 if (rest_gap(c, ye) <= 0) {
-                    double a = 0.0, bb = h;
                     for (int it = 0; it < 200 && bb - a > 1e-14 * (t + bb); it++) {
                         double mid = 0.5 * (a + bb);
                         if (!(mid > a && mid < bb))
@@ -1913,17 +1916,17 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                         else
                             a = mid;
                     }
-                    if (bb < h || which < 0) {
+                    if (which < 0 || bb < h) {
                         which = EV_REST;
                         h = bb;
-                        /* the peaks again, up to the shorter end */
+                        /* the peaks again, up to the rest */
                         if (exact_peaks(&e, base, fn + nev, swd, nw, h, pk) != LTI_OK)
                             goto unsupported;
                     }
                 }
             }
             {
-                double phi[3];
+                double phi[LTI_NPHI];
                 lti_phi(&M->m, h, phi, NULL);
                 for (size_t k = 0; k < nw; k++) {
                     double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
@@ -1999,8 +2002,14 @@ static ds_status run_once(const model_params *p, model_result *r, double dt,
     memset(&rc, 0, sizeof rc);
     r->r_ext = p->R_ext_label != 0.0 ? p->R_ext_label : p->R_ext;
     r->used = p->used;
-    r->solver = p->solver != SOLVER_AUTO ? p->solver
-                : p->used == MODEL_FULL ? SOLVER_RODAS4 : SOLVER_DP45;
+    if (p->solver != SOLVER_AUTO) {
+        r->solver = p->solver;
+    } else {
+        model_params q = *p;
+        q.solver_requested = SOLVER_AUTO;
+        model_params_pick_solver(&q);
+        r->solver = q.solver;
+    }
     r->fell_back = p->fell_back;
     r->deploy_time = r->latch_speed = r->rest_angle = r->rest_time = NAN;
     r->latch_peak_torque = r->gear_peak_torque = r->latch_rebound = r->latch_settle_time = NAN;

@@ -1167,7 +1167,7 @@ ds_status sheet_solve_on(const design *d, model_kind used, const char *target, d
     study_search_default(d, S_CIRCUIT_REXT, &srch);
     /* the full model is stiff: 200 runs of it on DP45 would take seconds,
        so with simulation.solver = dp45 the search runs the reduced model
-       (L -> 0) and says so; on rodas4 (auto) a full-model run costs tens of
+       (L -> 0) and says so; on exact (auto) or rodas4 a full-model run costs
        microseconds and the search uses it */
     model_solver sv = (model_solver)design_choice(d, S_SIM_SOLVER);
     int reduced = used == MODEL_FULL && sv == SOLVER_DP45;
@@ -1254,7 +1254,7 @@ static int last_feasible(const study_point *pt, void *user)
 
 /* The model the sweep view runs: the design's own, but the reduced one
  * (L -> 0) for a full model on DP45, whose stiffness would cost seconds per
- * 150 runs (on rodas4 a full-model run costs tens of microseconds). */
+ * 150 runs (on exact or rodas4 a full-model run costs microseconds). */
 static model_kind sweep_model(const design *d, model_kind used)
 {
     model_solver sv = (model_solver)design_choice(d, S_SIM_SOLVER);

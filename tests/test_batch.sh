@@ -46,7 +46,7 @@ else no "json_rows_have_the_fields_in_order_and_slow_down_with_less_resistance" 
 "$D" --batch --rext 0,50 --format csv >"$T/csv" 2>&1
 check "csv_has_a_header_and_one_row_per_run" sh -c "[ \$(wc -l <'$T/csv') -eq 3 ] && head -1 '$T/csv' | grep -q '^r_ext_ohm,model,'"
 check "csv_adds_the_solver_and_margins_after_the_columns_it_had" \
-    sh -c "head -1 '$T/csv' | grep -q '^r_ext_ohm,model,outcome,deployed,deploy_time_s,.*,rhs_evals,.*,warnings,solver,margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min,margin_nasa_angle_deg,margin_factors,latch_peak_torque_nm,' && tail -1 '$T/csv' | grep -q ',rodas4,'"
+    sh -c "head -1 '$T/csv' | grep -q '^r_ext_ohm,model,outcome,deployed,deploy_time_s,.*,rhs_evals,.*,warnings,solver,margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min,margin_nasa_angle_deg,margin_factors,latch_peak_torque_nm,' && tail -1 '$T/csv' | grep -q ',exact,'"
 check "csv_adds_the_lock_up_after_the_margins" \
     sh -c "head -1 '$T/csv' | grep -q ',margin_factors,latch_peak_torque_nm,gear_peak_torque_nm,latch_rebound_deg,latch_impacts,latch_settle_time_s,energy_latch_elastic_j,energy_latch_damping_j,energy_latch_cam_j,energy_air_drag_j,energy_gravity_j,energy_offload_rig_j,energy_harness_j\$'"
 "$D" --batch --rext 0,50 --format text >"$T/txt" 2>&1
@@ -61,18 +61,23 @@ import json, sys
 f = json.loads(open(sys.argv[1]).read()); r = json.loads(open(sys.argv[2]).read())
 e = json.loads(open(sys.argv[3]).read())
 assert f["model"] == "full" and r["model"] == "reduced" and e["model"] == "full"
-assert f["solver"] == "rodas4" and r["solver"] == "dp45" and e["solver"] == "dp45"
+assert f["solver"] == "exact" and r["solver"] == "exact" and e["solver"] == "dp45"
 assert abs(f["deploy_time_s"] - r["deploy_time_s"]) <= 1e-4 * r["deploy_time_s"]
 assert abs(f["deploy_time_s"] - e["deploy_time_s"]) <= 1e-7 * e["deploy_time_s"]
-# stiff: the explicit method is held at its stability limit, Rodas4 is not
-assert e["steps"] > 10 * r["steps"] and e["steps"] > 100 * f["steps"]
+# stiff: the explicit method is held at its stability limit; the closed form
+# takes one piece on either model
+assert e["steps"] > 10000 and f["steps"] == 1 and r["steps"] == 1
 ' "$T/full" "$T/red" "$T/full45" 2>"$T/pyerr"; then ok "full_and_reduced_agree_and_full_is_stiff_for_dp45_only"
 else no "full_and_reduced_agree_and_full_is_stiff_for_dp45_only" "$(cat "$T/pyerr")"; fi
 "$D" --batch --format json >"$T/auto" 2>&1
-check "auto_picks_the_full_model_and_the_stiff_solver_for_the_default_design" \
-    sh -c "grep -q '\"model\":\"full\",\"solver\":\"rodas4\"' '$T/auto'"
+check "auto_picks_the_full_model_and_the_exact_solver_for_the_default_design" \
+    sh -c "grep -q '\"model\":\"full\",\"solver\":\"exact\"' '$T/auto'"
+"$D" --batch --format json --set environment.air_density=1.2kg/m^3 --set panel.width=0.6m \
+    --set panel.length=0.6m >"$T/air" 2>&1
+check "auto_picks_the_stiff_solver_for_a_design_with_air_drag" \
+    sh -c "grep -q '\"model\":\"full\",\"solver\":\"rodas4\"' '$T/air'"
 "$D" --batch --format text --rext 0,50 >"$T/txt" 2>&1
-check "text_summary_names_the_solver" sh -c "grep -q 'solver' '$T/txt' && grep -q ' rodas4 ' '$T/txt'"
+check "text_summary_names_the_solver" sh -c "grep -q 'solver' '$T/txt' && grep -q ' exact ' '$T/txt'"
 "$D" --batch --solver nonsense >/dev/null 2>"$T/err"; rc=$?
 check "an_unknown_solver_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q -- '--solver' '$T/err'"
 # issue 12.5: designs the reduced model runs must not fail under auto
@@ -81,10 +86,11 @@ check "heavy_damping_does_not_fail_under_auto" sh -c "[ $rc -eq 0 ] && grep -q '
 "$D" --batch configs/paper-table1.cfg --format json --set motor.terminal_resistance=0.0885 \
     --set 'motor.inductance=2.33 uH' --rext 0 >"$T/out" 2>"$T/err"; rc=$?
 check "a_tiny_resistance_and_inductance_does_not_fail_under_auto" sh -c "[ $rc -eq 0 ] && grep -q '\"model\":\"full\"' '$T/out'"
-# the safety net: a full model the solver cannot finish (here: a step limit
-# the reduced model fits in) falls back to the reduced one, with a warning,
-# and the trajectory holds only the run that counts
-"$D" --batch --format json --set simulation.max_steps=40 --trajectory "$T/fb.csv" >"$T/out" 2>"$T/err"; rc=$?
+# the safety net: a full model the solver cannot finish (here: DP45 on the
+# stiff full model against a step limit the reduced model fits in) falls back
+# to the reduced one, with a warning, and the trajectory holds only the run
+# that counts
+"$D" --batch --format json --solver dp45 --set simulation.max_steps=40 --trajectory "$T/fb.csv" >"$T/out" 2>"$T/err"; rc=$?
 if [ $rc -eq 0 ] && py '
 import json, sys, csv
 r = json.loads(open(sys.argv[1]).read())
@@ -94,7 +100,7 @@ t = [float(x[1]) for x in list(csv.reader(open(sys.argv[2])))[1:]]
 assert t[0] == 0 and all(a < b for a, b in zip(t, t[1:])), "trajectory not one run"
 ' "$T/out" "$T/fb.csv" 2>"$T/pyerr"; then ok "auto_falls_back_to_the_reduced_model_when_the_full_one_fails"
 else no "auto_falls_back_to_the_reduced_model_when_the_full_one_fails" "rc $rc $(cat "$T/pyerr" "$T/err")"; fi
-"$D" --batch --format json --model full --set simulation.max_steps=40 >/dev/null 2>"$T/err"; rc=$?
+"$D" --batch --format json --model full --solver dp45 --set simulation.max_steps=40 >/dev/null 2>"$T/err"; rc=$?
 check "a_forced_full_model_does_not_fall_back" sh -c "[ $rc -eq 1 ] && grep -q 'step limit' '$T/err'"
 
 # -- --set ------------------------------------------------------------------
@@ -170,7 +176,7 @@ check "negative_rext_is_exit_2" [ $rc -eq 2 ]
 # -- results that are not errors, and errors that are the solver's ------------
 "$D" --batch --format json --set panel.hinge_friction_torque="0.5 N m" >"$T/out" 2>&1; rc=$?
 check "a_panel_that_does_not_deploy_is_a_result" sh -c "[ $rc -eq 0 ] && grep -q '\"deployed\":false' '$T/out' && grep -q '\"deploy_time_s\":null' '$T/out'"
-"$D" --batch --set simulation.max_steps=5 >/dev/null 2>"$T/err"; rc=$?
+"$D" --batch --solver rodas4 --set simulation.max_steps=5 >/dev/null 2>"$T/err"; rc=$?
 check "step_limit_is_exit_1_with_a_message" sh -c "[ $rc -eq 1 ] && grep -q 'step limit' '$T/err'"
 
 # -- the paper's printed k_e ---------------------------------------------------

@@ -70,7 +70,8 @@ else no "a_passing_summary_is_green" "$(grep 'R_ext 50' "$T/colour" | od -c | he
 tmux send-keys -t "$S" q
 tmux kill-session -t "$S" 2>/dev/null
 
-# W on a design of 2^12 corners in 4 cases (16384 runs, some seconds): the
+# W on a design of 2^12 corners in 4 cases (16384 runs, some seconds on the
+# step-by-step rodas4; the exact solver would finish before a key lands): the
 # screen stays live -- resize, keys, Esc -- and a hangup writes the
 # recovery file at once
 cat >"$T/long.cfg" <<EOF
@@ -92,7 +93,7 @@ EOF
 S=long
 rm -f "$T/exit"
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
-    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$T/long.cfg' 2>'$T/long.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$T/long.cfg' --set simulation.solver=rodas4 2>'$T/long.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" W
 if wait_for 'W: worst case runs [0-9]+ of [0-9]+'; then ok "W_shows_its_progress_on_the_status_line"
@@ -147,7 +148,7 @@ else no "a_hangup_during_W_writes_the_recovery_file_at_once" "${ms} ms; $(cat "$
 # the worst case short
 S=mcstop
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 60 \
-    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set latch.stiffness=1e6 --set 'tolerances.spring.stiffness=10 %' --set requirements.deploy_time_max=8s; sleep 30"
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set simulation.solver=rodas4 --set latch.stiffness=1e6 --set 'tolerances.spring.stiffness=10 %' --set requirements.deploy_time_max=8s; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" W
 if wait_for 'Monte Carlo samples [1-9][0-9]* of 2000' 600; then

@@ -85,7 +85,7 @@ check "an_ignored_sighup_stays_ignored_and_the_trajectory_is_written" \
 rm -rf "$T"/*
 
 # -- 6: exit statuses: every run a solver failure is 1 in every mode -----------------
-FAIL="--set simulation.max_steps=10"
+FAIL="--set simulation.max_steps=10 --set simulation.solver=rodas4"
 for mode in "" "--solve deploy_time=1s" "$C/cases-example.cfg --design-window" "--plot p.svg" "--report r.md" \
             "$C/cases-example.cfg --worst-case" "$C/cases-example.cfg --monte-carlo 10" "--sweep spring.stiffness=1:2*2" \
             "$C/cases-example.cfg --cases" "--calibrate gearbox.backdrive_efficiency --measured deploy_time=2s"; do

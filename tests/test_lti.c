@@ -221,7 +221,7 @@ static void first_root_is_never_stepped_over(void **state)
              * nudged */
             double tr = k->T * (double)rand() / RAND_MAX;
             d = -(truth_g(k, cv, 0.0, tr)) + 1e-3 * ((double)rand() / RAND_MAX - 0.5);
-            lti_fn f = lti_fn_affine(&p, cv, truth_g(k, cv, d, 0.0));
+            lti_fn f = lti_fn_affine(&p, cv, d, truth_g(k, cv, d, 0.0));
             double g0 = truth_g(k, cv, d, 0.0);
             if (g0 == 0.0)
                 continue;
@@ -293,7 +293,7 @@ static void a_grazing_function_is_not_stepped_over(void **state)
     lti_piece_init(&p, &m, k->x0);
     double c[2] = { 0, 1 }, tmax = 0;
     /* the speed's first zero: the peak of th */
-    lti_fn w = lti_fn_affine(&p, c, k->x0[1]);
+    lti_fn w = lti_fn_affine(&p, c, 0.0, k->x0[1]);
     int sg = 1, which;
         assert_int_equal(lti_first_root(&p, &w, &sg, 1, 1e-9, 100.0, 0.0, &which, &tmax), LTI_OK);
     assert_int_equal(which, 0);
@@ -301,7 +301,7 @@ static void a_grazing_function_is_not_stepped_over(void **state)
     lti_state(&p, tmax, x, NULL);
     for (int e = 3; e <= 12; e++) {
         double cth[2] = { 1, 0 };
-        lti_fn f = lti_fn_affine(&p, cth, k->x0[0] - (x[0] - pow(10.0, -e)));
+        lti_fn f = lti_fn_affine(&p, cth, -(x[0] - pow(10.0, -e)), k->x0[0] - (x[0] - pow(10.0, -e)));
         int s2 = -1, w2;
         double t;
         assert_int_equal(lti_first_root(&p, &f, &s2, 1, 0.0, 100.0, 0.0, &w2, &t), LTI_OK);

@@ -446,13 +446,25 @@ static void step_limit_is_a_solver_error_with_a_message(void **state)
 {
     (void)state;
     model_params p = paper_auto(0, MODEL_FULL);
+    p.solver = SOLVER_RODAS4;
     p.max_steps = 100;
     model_result r;
     diag e = { "" };
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
     assert_non_null(strstr(e.msg, "step limit"));
     assert_non_null(strstr(e.msg, "max_steps"));
+    /* the exact solver counts its pieces against the same limit: a
+     * compliant latch's contacts need hundreds */
+    p = paper_auto(50, MODEL_REDUCED);
+    p.latch_k = 1e6;
+    p.latch_d = 1;
+    p.latch_path = 1;
+    p.max_steps = 10;
+    assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
+    assert_non_null(strstr(e.msg, "exact"));
+    assert_non_null(strstr(e.msg, "max_steps"));
     /* DP45 forced on the stiff full model: the message points to rodas4 */
+    p = paper_auto(0, MODEL_FULL);
     p.solver = SOLVER_DP45;
     p.max_steps = 1000;
     assert_int_equal(model_run(&p, &r, 0, NULL, NULL, &e), DS_ERR_SOLVER);
@@ -569,11 +581,12 @@ static void full_and_reduced_agree_on_the_paper_case(void **state)
         assert_rel(rr.latch_speed, rf.latch_speed, 1e-4);
         assert_rel(rr.peak_current, rf.peak_current, 1e-3);
         /* the full model is stiff: DP45 is held at its stability limit,
-         * Rodas4 (what auto uses) is not */
+         * Rodas4 is not, and exact (what auto uses) is one piece */
         model_params pd = as_full(pf, SOLVER_DP45);
         model_result rd;
         assert_int_equal(model_run(&pd, &rd, 0, NULL, NULL, &e), DS_OK);
-        assert_int_equal(rf.solver, SOLVER_RODAS4);
+        assert_int_equal(rf.solver, SOLVER_EXACT);
+        assert_int_equal(rf.steps, 1);
         assert_rel(rd.deploy_time, rf.deploy_time, 1e-7);
         assert_true(rd.steps > 10 * rr.steps);
         assert_true(rd.steps > 100 * rf.steps);
@@ -595,14 +608,23 @@ static void auto_rule_weighs_the_electrical_time_constant_against_rtol(void **st
     double eps = dv.tau_e / dv.tau_mech_fast;
     assert_true(eps > p.rtol);
     assert_int_equal(p.used, MODEL_FULL);
-    assert_int_equal(p.solver, SOLVER_RODAS4);
-    /* loosen rtol past eps: the reduced model is as accurate, and DP45 */
+    assert_int_equal(p.solver, SOLVER_EXACT); /* linear between events */
+    /* loosen rtol past eps: the reduced model is as accurate */
     char v[64];
     snprintf(v, sizeof v, "simulation.rtol=%.17g", 2 * eps);
     assert_int_equal(design_set_assignment(&d, v, &e), DS_OK);
     assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
     assert_int_equal(p.used, MODEL_REDUCED);
-    assert_int_equal(p.solver, SOLVER_DP45);
+    assert_int_equal(p.solver, SOLVER_EXACT);
+    /* with air drag (not linear) auto's solver follows the model: DP45 on
+     * the reduced one, Rodas4 on the full */
+    model_params q = p;
+    q.k_air = 1e-3;
+    model_params_pick_solver(&q);
+    assert_int_equal(q.solver, SOLVER_DP45);
+    q.used = MODEL_FULL;
+    model_params_pick_solver(&q);
+    assert_int_equal(q.solver, SOLVER_RODAS4);
     /* a forced solver is kept; the fall-back applies only under auto */
     assert_int_equal(design_set_assignment(&d, "simulation.solver=rodas4", &e), DS_OK);
     assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
@@ -613,7 +635,7 @@ static void auto_rule_weighs_the_electrical_time_constant_against_rtol(void **st
     assert_int_equal(model_params_from_design(&d, 50, MODEL_AUTO, &p, &e), DS_OK);
     assert_int_equal(model_params_fall_back(&p), 1);
     assert_int_equal(p.used, MODEL_REDUCED);
-    assert_int_equal(p.solver, SOLVER_DP45);
+    assert_int_equal(p.solver, SOLVER_EXACT);
     assert_int_equal(model_params_from_design(&d, 50, MODEL_FULL, &p, &e), DS_OK);
     assert_int_equal(model_params_fall_back(&p), 0);
 }

@@ -236,7 +236,7 @@ assert w["min_margin_rel"] is not None and w["min_margin_rel"] > 0, w
 ' "$T/inf.json"
 # a window that ends where the solver fails says so: the run just below
 # its lower edge is a solver failure, not a failing requirement
-M="--set simulation.max_steps=60 --set requirements.deploy_time_max=3s --set requirements.latch_speed_max=80deg/s"
+M="--set simulation.solver=rodas4 --set simulation.max_steps=60 --set requirements.deploy_time_max=3s --set requirements.latch_speed_max=80deg/s"
 "$D" --batch $M --design-window --format json 2>/dev/null | head -n 1 >"$T/sf.json"
 "$D" --batch $M --design-window 2>/dev/null | grep '^design window' >"$T/sf.txt"
 lo=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())["windows"][0][0] * 0.99)' "$T/sf.json")
