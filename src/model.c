@@ -1482,7 +1482,7 @@ static void latch_setup(run_ctx *rc, size_t *dim)
  * stationary points (roots of the derivative), the ledger's integrals are
  * lti's closed-form integrals, samples the closed form at their times. */
 
-#define EXACT_NQ (ODE_MAX_DIM)
+#define EXACT_NQ 8 /* quadratures: w^2, path, i^2, gear, air, latch, cam */
 #define EXACT_CACHE 32 /* modes kept: direction, gear mode and the latch's pieces */
 
 typedef struct exact_piece {
@@ -1772,7 +1772,9 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
     const model_params *p = c->p;
     model_result *r = rc->r;
     exact_piece e;
-    exact_cache *X = malloc(sizeof *X);
+    /* one cache per thread, reused run after run (no allocation a run) */
+    static _Thread_local exact_cache cache;
+    exact_cache *X = &cache;
     double t = 0.0;
     int fired = -1;
     const int n = c->full ? 3 : 2;
@@ -1784,8 +1786,8 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
     int prev_sign[EV_ALL], have_prev = 0;
     ode_status status = ODE_OK;
     *unsupported = 0;
-    if (!X)
-        return ODE_ERR_CALLBACK;
+    if (c->dim - (size_t)n > EXACT_NQ)
+        goto unsupported;
     X->clock = 0;
     for (int k = 0; k < EXACT_CACHE; k++)
         X->mode[k].used = 0;
@@ -1833,7 +1835,10 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 const double *cv = M->ev_c[j];
                 double d = M->ev_d[j];
                 sign[j] = 0;
-                if (j == EV_REST)
+                /* a contact law's switches matter only in that contact (its
+                 * start is the face's event, which sets the law's piece) */
+                if (j == EV_REST || ((j == EV_L_S1 || j == EV_L_S2) && c->reg_stop == LR_APART)
+                    || ((j == EV_L_P1 || j == EV_L_P2) && c->reg_pawl == LR_APART))
                     continue;
                 int same = have_prev && prev_sign[j] != 0 && d == prev_d[j] && cv[0] == prev_c[j][0]
                            && cv[1] == prev_c[j][1] && cv[2] == prev_c[j][2];
@@ -1974,7 +1979,6 @@ unsupported:
     *unsupported = 1;
     status = ODE_ERR_BADARG;
 done:
-    free(X);
     return status;
 }
 
