@@ -722,8 +722,10 @@ lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, 
     for (size_t j = 0; j < n; j++) {
         s[j] = sign[j];
         armed[j] = 1;
+        if (!sign[j])
+            continue; /* not watched: F[j] may be unset */
         double G = sign[j] * lti_fn_eval(&f[j], phi);
-        if (!sign[j] || G > 0)
+        if (G > 0)
             continue;
         double D = sign[j] * (f[j].k[0] * dphi[0] + f[j].k[1] * dphi[1] + f[j].k[2] * dphi[2]);
         if (D > 0 && G == 0)
