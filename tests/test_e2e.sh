@@ -10,20 +10,7 @@ no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | 
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 T=$(mktemp -d)
 S="deploysim-e2e-$$"
-export TMUX_TMPDIR="$T"   # a private tmux server
-cleanup() { tmux kill-server >/dev/null 2>&1; rm -rf "$T"; }
-trap cleanup EXIT
-screen() { tmux capture-pane -p -t "$S"; }
-# wait until the screen matches a pattern (up to ~5 s)
-wait_for() {
-    i=0
-    while [ $i -lt "${2:-100}" ]; do
-        screen >"$T/screen" 2>/dev/null
-        grep -Eq "$1" "$T/screen" && return 0
-        sleep 0.05; i=$((i + 1))
-    done
-    return 1
-}
+. "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 summary() { grep -E 'R_ext [0-9.]+ (ohm|Ω)' "$T/screen" | tail -n 1; }
 rext_of() { summary | sed -E 's/.*R_ext ([0-9.]+) .*/\1/'; }
 deploy_of() { summary | sed -E 's/.*deploy ([0-9.e+-]+) s.*/\1/'; }
@@ -93,25 +80,27 @@ if wait_for 'theta \['; then ok "M_again_shows_the_plots"; else no "M_again_show
 
 # resize at any moment
 alive=1
+# (each size is waited for: the screen redrawn at it, its last row that
+# size's key line or the too-small notice)
 for size in "60 20" "40 12" "100 30"; do
     set -- $size
     tmux resize-window -t "$S" -x "$1" -y "$2" 2>/dev/null
-    sleep 0.3
-    screen >"$T/screen"
+    wait_until '[ "$(wc -l <"$T/screen")" -eq '"$2"' ] && grep -Eq "help|too small" "$T/screen"' || alive=0
     [ -e "$T/exit" ] && alive=0
 done
-tmux resize-window -t "$S" -x 40 -y 12; sleep 0.3
-screen >"$T/small"
+tmux resize-window -t "$S" -x 40 -y 12
+wait_for 'too small' >/dev/null
+cp "$T/screen" "$T/small"
 tmux resize-window -t "$S" -x 100 -y 30
 if [ $alive -eq 1 ] && [ ! -e "$T/exit" ]; then ok "resizing_does_not_crash"; else no "resizing_does_not_crash"; fi
 if grep -q 'too small' "$T/small"; then ok "a_too_small_terminal_says_so"; else no "a_too_small_terminal_says_so" "$(cat "$T/small")"; fi
 if wait_for 'deploy [0-9]'; then ok "screen_redraws_after_growing_back"; else no "screen_redraws_after_growing_back" "$(cat "$T/screen")"; fi
 
 tmux send-keys -t "$S" q
-i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+wait_file "$T/exit"
 if grep -q 'EXIT=0' "$T/exit" 2>/dev/null; then ok "q_gives_the_shell_back_with_status_0"
 else no "q_gives_the_shell_back_with_status_0" "$(cat "$T/exit" 2>/dev/null) $(screen)"; fi
-sleep 0.2
+wait_file "$T/stty.after"
 if [ -s "$T/stty.before" ] && cmp -s "$T/stty.before" "$T/stty.after"; then ok "terminal_modes_are_restored_after_q"
 else no "terminal_modes_are_restored_after_q"; fi
 tmux kill-session -t "$S" 2>/dev/null
@@ -122,9 +111,7 @@ S="paper"
 tmux -f /dev/null new-session -d -s "$S" -x 80 -y 24 \
     "LANG=C.UTF-8 XDG_STATE_HOME='$T/state2' '$D' '$OLDPWD/configs/paper-table1.cfg'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
-tmux send-keys -t "$S" End
-sleep 0.3
-wait_for 'disagree' >/dev/null
+key_wait 'grep -q disagree "$T/screen"' End
 "$D" --batch "$OLDPWD/configs/paper-table1.cfg" --format json 2>/dev/null >"$T/paper.json"
 missing=$(python3 -c '
 import json, sys, re
@@ -137,7 +124,7 @@ if [ -s "$T/paper.json" ] && [ -z "$missing" ]; then ok "warnings_batch_prints_a
 else no "warnings_batch_prints_are_on_the_sheet_in_full_at_80x24" "missing: $missing
 $(cat "$T/screen")"; fi
 # the rows the warnings are about are marked
-if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || { tmux send-keys -t "$S" Home; sleep 0.3; screen | grep -Eq '^(!|⚠) back_emf_constant'; }; then
+if grep -Eq '^(!|⚠) back_emf_constant' "$T/screen" || key_wait 'grep -Eq "^(!|⚠) back_emf_constant" "$T/screen"' Home; then
     ok "rows_a_warning_is_about_are_marked"
 else no "rows_a_warning_is_about_are_marked" "$(screen)"; fi
 tmux send-keys -t "$S" L
@@ -147,7 +134,7 @@ if grep -q 'energy balance' "$T/screen" && grep -q 'back_emf_constant' "$T/scree
 else no "L_lists_the_session_messages" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" q
 # the results pane at 80x24: zeta, latch energy, peak current, warnings
-wait_for 'deploy [0-9]' >/dev/null
+wait_until '! grep -q "messages of this session" "$T/screen" && grep -Eq "deploy [0-9]" "$T/screen"'
 if grep -q 'latch KE' "$T/screen" && grep -Eq '(ζ|zeta) [0-9]' "$T/screen" && grep -q '2 warnings' "$T/screen"; then
     ok "results_pane_is_visible_at_80x24"
 else no "results_pane_is_visible_at_80x24" "$(cat "$T/screen")"; fi
@@ -168,7 +155,6 @@ if grep -Eq '^= viscous_friction' "$T/screen"; then ok "derived_rows_are_marked_
 else no "derived_rows_are_marked_without_colour" "$(cat "$T/screen")"; fi
 # a family typed with blanks is taken
 tmux send-keys -t "$S" f C-u "0 10 20" Enter
-sleep 0.3
 if wait_for '20 Ω' && ! grep -q 'unknown unit' "$T/screen"; then ok "a_family_typed_with_blanks_is_taken"
 else no "a_family_typed_with_blanks_is_taken" "$(cat "$T/screen")"; fi
 # the read-out cursor and zoom
@@ -258,8 +244,10 @@ for term in xterm xterm-256color screen screen-256color tmux-256color vt100 linu
         wait_for '^ *MC yield.*\[?' 40 >/dev/null || keys="End: $(tail -n 6 "$T/screen")"
         tmux send-keys -t "$S" Home
         wait_for '^ motor\.name = ' 40 >/dev/null || keys="$keys Home: $(tail -n 6 "$T/screen")"
+        # PgDn: a page on, the first row gone (the screen before the key
+        # has motor rows too: wait for both)
         tmux send-keys -t "$S" NPage
-        wait_for '^ (gearbox|motor)\.[a-z_]+ = ' 40 >/dev/null && ! grep -q '^ motor\.name = ' "$T/screen" ||
+        wait_until 'grep -Eq "^ (gearbox|motor)\.[a-z_]+ = " "$T/screen" && ! grep -q "^ motor\.name = " "$T/screen"' ||
             keys="$keys PgDn: $(tail -n 6 "$T/screen")"
         tmux send-keys -t "$S" F1
         wait_for 'deploysim keys' 40 >/dev/null || keys="$keys F1: $(head -n 2 "$T/screen")"
@@ -279,7 +267,7 @@ for term in xterm xterm-256color screen screen-256color tmux-256color vt100 linu
         tmux send-keys -t "$S" x
         wait_for 'deploy [0-9]' >/dev/null
         tmux send-keys -t "$S" q
-        i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+        wait_file "$T/exit"
     fi
     if grep -q 'EXIT=0' "$T/exit" 2>/dev/null; then ok "runs_and_quits_on_TERM_$term"
     else no "runs_and_quits_on_TERM_$term" "$(cat "$T/screen")"; fi
@@ -304,7 +292,7 @@ tmux send-keys -t hup2 -
 wait_for 'R_ext 49 ' >/dev/null
 p1=$(pid_of hup); p2=$(pid_of hup2)
 [ -n "$p1" ] && [ -n "$p2" ] && kill -HUP "$p1" "$p2"
-i=0; while { [ ! -e "$T/exit" ] || [ ! -e "$T/exit2" ]; } && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+wait_until '[ -s "$T/exit" ] && [ -s "$T/exit2" ]'
 nrec=$(ls "$T/state/deploysim/" 2>/dev/null | grep -c '^recovery-default-.*\.cfg$')
 r52=""; r49=""
 for f in "$T/state/deploysim"/recovery-default-*.cfg; do
@@ -327,8 +315,7 @@ tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
 # the notice is wrapped over lines, in full, with the file's name
 joined() { tr -s ' \n' '  ' <"$T/screen"; }
-i=0; while [ $i -lt 100 ] && ! joined | grep -Eq 'saved to .*recovery-default-[0-9TZ-]+\.seen\.cfg \(o opens it\)'; do
-    sleep 0.05; i=$((i + 1)); screen >"$T/screen"; done
+wait_until 'joined | grep -Eq "saved to .*recovery-default-[0-9TZ-]+\.seen\.cfg \(o opens it\)"'
 if joined | grep -Eq 'saved to .*recovery-default-[0-9TZ-]+\.seen\.cfg \(o opens it\)'; then ok "the_next_start_says_where_the_recovery_file_is"
 else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" o
@@ -354,7 +341,7 @@ wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" +
 wait_for 'R_ext 51 ' >/dev/null
 p=$(pid_of "$S"); [ -n "$p" ] && kill -TERM "$p"
-i=0; while [ ! -e "$T/exit" ] && [ $i -lt 100 ]; do sleep 0.05; i=$((i + 1)); done
+wait_file "$T/exit"
 if grep -q 'EXIT=143' "$T/exit" 2>/dev/null && grep -q 'could NOT be saved: .*blocked' "$T/term.err"; then
     ok "an_unwritable_recovery_file_is_reported_on_sigterm"
 else no "an_unwritable_recovery_file_is_reported_on_sigterm" "$(cat "$T/exit" "$T/term.err" 2>&1)"; fi

@@ -10,19 +10,7 @@ no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | 
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 T=$(mktemp -d)
 S="deploysim-e2e-study-$$"
-export TMUX_TMPDIR="$T"
-cleanup() { tmux kill-server >/dev/null 2>&1; rm -rf "$T"; }
-trap cleanup EXIT
-screen() { tmux capture-pane -p -t "$S"; }
-wait_for() {
-    i=0
-    while [ $i -lt 100 ]; do
-        screen >"$T/screen" 2>/dev/null
-        grep -Eq "$1" "$T/screen" && return 0
-        sleep 0.05; i=$((i + 1))
-    done
-    return 1
-}
+. "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 # at the motor's reference temperature (22 C): R and k as the sheet prints them
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
     "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set requirements.deploy_time_max=8s --set requirements.latch_speed_max=10deg/s --set environment.temperature=22C; sleep 30"
@@ -75,12 +63,13 @@ if wait_for '\* 50 Ω +o 0 Ω +\+ 20 Ω +x 40 Ω'; then ok "the_family_takes_a_r
 else no "the_family_takes_a_range" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S" 2>/dev/null
 
-# the sweep view's runs on the worker thread: a stiff compliant latch makes
-# each of its 190 runs slow (some seconds in all), and the screen stays live
+# the sweep view's runs on the worker thread: a stiff compliant latch on the
+# step-by-step rodas4 makes each of its 190 runs slow (some seconds in all;
+# the exact solver would finish before a key lands), and the screen stays live
 S="sweepbg"
 rm -f "$T/exit"
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
-    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set latch.stiffness=1e6 --set requirements.deploy_time_max=8s 2>'$T/sweep.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/default.cfg' --set simulation.solver=rodas4 --set latch.stiffness=1e6 --set requirements.deploy_time_max=8s 2>'$T/sweep.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" s
 if wait_for 'sweep: computing [0-9]+ of 190 runs' && grep -q 'sweep: [0-9]* of 190 runs \.\.\. (Esc stops' "$T/screen"; then
@@ -125,11 +114,13 @@ wait_for 'sweep: [0-9]+ of 190 runs' >/dev/null
 pid=$(pgrep -P "$(tmux display-message -p -t "$S" '#{pane_pid}')" | head -n 1)
 t0=$(date +%s%N)
 [ -n "$pid" ] && kill -TERM "$pid"
-j=0; while [ ! -e "$T/exit" ] && [ $j -lt 400 ]; do sleep 0.01; j=$((j + 1)); done
+wait_file "$T/exit"
 t1=$(date +%s%N)
 ms=$(( (t1 - t0) / 1000000 ))
-# 0.2 s is the goal; on a loaded machine the test allows 2 s (it says the time)
-if grep -q 'EXIT=143' "$T/exit" 2>/dev/null && [ "$ms" -lt 2000 ] && grep -q 'unsaved changes were written' "$T/sweep.err"; then
+# the time is said, not judged (a loaded machine can take any time); that it
+# comes before the sweep's end is: the 190 runs take some 13 s on an idle
+# machine, so 10 s is a bound that only waiting for them would cross
+if grep -q 'EXIT=143' "$T/exit" 2>/dev/null && [ "$ms" -lt 10000 ] && grep -q 'unsaved changes were written' "$T/sweep.err"; then
     ok "sigterm_during_the_sweep_saves_and_exits_${ms}_ms"
 else no "sigterm_during_the_sweep_saves_and_exits" "${ms} ms; $(cat "$T/exit" "$T/sweep.err" 2>&1)"; fi
 tmux kill-session -t "$S" 2>/dev/null

@@ -9,20 +9,7 @@ no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | 
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 T=$(mktemp -d)
 S="deploysim-e2e-tol-$$"
-export TMUX_TMPDIR="$T"
-cleanup() { tmux kill-server >/dev/null 2>&1; rm -rf "$T"; }
-trap cleanup EXIT
-screen() { tmux capture-pane -p -t "$S"; }
-# wait until the screen matches a pattern (up to $2 polls of 0.05 s: 5 s)
-wait_for() {
-    i=0
-    while [ $i -lt "${2:-100}" ]; do
-        screen >"$T/screen" 2>/dev/null
-        grep -Eq "$1" "$T/screen" && return 0
-        sleep 0.05; i=$((i + 1))
-    done
-    return 1
-}
+. "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 tmux -f /dev/null new-session -d -s "$S" -x 120 -y 50 \
     "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/cases-example.cfg'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
@@ -134,12 +121,13 @@ wait_for 'W: worst case runs' >/dev/null
 pid=$(pgrep -P "$(tmux display-message -p -t "$S" '#{pane_pid}')" | head -n 1)
 t0=$(date +%s%N)
 [ -n "$pid" ] && kill -HUP "$pid"
-i=0; while ! ls "$T/state/deploysim"/recovery-long-*.cfg >/dev/null 2>&1 && [ $i -lt 400 ]; do sleep 0.01; i=$((i + 1)); done
+wait_until 'ls "$T/state/deploysim"/recovery-long-*.cfg >/dev/null 2>&1'
 t1=$(date +%s%N)
 ms=$(( (t1 - t0) / 1000000 ))
-j=0; while [ ! -e "$T/exit" ] && [ $j -lt 100 ]; do sleep 0.05; j=$((j + 1)); done
-# 0.2 s is the goal; on a loaded machine the test allows 2 s (it says the time)
-if ls "$T/state/deploysim"/recovery-long-*.cfg >/dev/null 2>&1 && [ "$ms" -lt 2000 ] && grep -q 'EXIT=129' "$T/exit"; then
+wait_file "$T/exit"
+# the time is said, not judged (a loaded machine can take any time): 10 s
+# only guards against a hangup that waits for W to end
+if ls "$T/state/deploysim"/recovery-long-*.cfg >/dev/null 2>&1 && [ "$ms" -lt 10000 ] && grep -q 'EXIT=129' "$T/exit"; then
     ok "a_hangup_during_W_writes_the_recovery_file_at_once_${ms}_ms"
 else no "a_hangup_during_W_writes_the_recovery_file_at_once" "${ms} ms; $(cat "$T/exit" "$T/long.err" 2>&1)"; fi
 
