@@ -70,8 +70,15 @@ CORE_OBJ = $(CORE_SRC:src/%.c=$(BUILD)/%.o)
 UI_OBJ   = $(UI_SRC:src/%.c=$(BUILD)/%.o)
 MAIN_OBJ = $(MAIN_SRC:src/%.c=$(BUILD)/%.o)
 
-TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-TEST_BIN = $(TESTS:%=$(BUILD)/tests/%)
+# The tests: the C programs (tests/test_*.c) and the shell tests
+# (tests/test_*.sh).  make check TESTS="test_latch.sh test_model" runs those
+# only.  The slowest come first, so that make -j2 check ends sooner.
+CTESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
+SHTESTS  = $(notdir $(wildcard tests/test_*.sh))
+SLOW_TESTS = test_e2e_tolerance.sh test_install.sh test_latch test_exact test_hardening2.sh \
+             test_row_texts.sh test_e2e.sh test_man.sh
+TESTS   ?= $(filter $(CTESTS) $(SHTESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(CTESTS) $(SHTESTS))
+TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
 
 ifeq ($(SAN),1)
 PROG ?= deploysim-san
@@ -191,9 +198,19 @@ run: $(AUTO_DEPS_BUILD)
 	@$(MAKE) --no-print-directory all
 	./$(PROG) configs/default.cfg
 
+# make check: build everything first (no test runs while a binary it uses
+# is rebuilt), then one target a test, as many at once as -j says, each
+# printing its lines when it ends; then the summary: the failing tests with
+# the lines that explain them, and "N passed, N failed".
 check: $(AUTO_DEPS_CHECK)
 	@$(MAKE) --no-print-directory test-bin
-	@sh tests/run.sh $(BUILD) $(PROG) $(TESTS)
+	@rm -rf $(BUILD)/check
+	@$(MAKE) --no-print-directory --output-sync=target $(TESTS:%=$(BUILD)/check/%.res)
+	@sh tests/run.sh summary $(BUILD) $(TESTS)
+
+# a test's result (always run anew: make check removes them first)
+$(BUILD)/check/%.res:
+	@sh tests/run.sh one $(BUILD) $(PROG) $*
 
 test-bin: $(PROG) $(TEST_BIN) $(FUZZ_DRIVERS)
 

@@ -1,32 +1,68 @@
 #!/bin/sh
 # SPDX-License-Identifier: MIT
-# Run every test program and shell test; print one closing line
-# "N passed, N failed" (and exit non-zero on any failure).
-#   usage: run.sh BUILD_DIR PROGRAM test_a test_b ...
-build=$1; prog=$2; shift 2
-export DEPLOYSIM="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")"
-export DEPLOYSIM_BUILD="$build"   # tests/test_fuzz.sh runs $build/fuzz/fuzz_*
-passed=0; failed=0; broken=""
-for t in "$@"; do
-    out=$(timeout 300 "$build/tests/$t" 2>&1); rc=$?  # a hang is a failure
-    printf '%s\n' "$out" | grep -E '^\[ +(OK|FAILED|PASSED|  ERROR) +\]|^\[ (RUN|ERROR|SKIPPED) ' | grep -v '^\[ RUN' | sed "s/^/$t: /"
-    p=$(printf '%s\n' "$out" | sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' | tail -n 1)
-    f=$(printf '%s\n' "$out" | sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' | tail -n 1)
+# The test runner behind make check: one test at a time, so that make runs
+# them in parallel (make -j2 check) and runs any one (make check
+# TESTS=test_latch.sh), then the summary.
+#   run.sh one BUILD PROGRAM TEST   run TEST (a program of BUILD/tests, or
+#       tests/TEST.sh), print its result lines at once, keep its whole
+#       output in BUILD/check/TEST.log and "PASSED FAILED" in TEST.res
+#   run.sh summary BUILD TEST ...   each failing test's name and the lines
+#       that explain its failures, then "N passed, N failed" (exit 1 on any
+#       failure, or on a test that left no result)
+# A test that exits non-zero with no failing check counts one failure (a
+# crash); a hang is one too: each test has 600 s.
+mode=$1; build=$2
+case "$mode" in
+one)
+    prog=$3; t=$4
+    export DEPLOYSIM="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")"
+    export DEPLOYSIM_BUILD="$build"   # tests/test_fuzz.sh runs $build/fuzz/fuzz_*
+    mkdir -p "$build/check"
+    log="$build/check/$t.log"
+    case "$t" in
+    *.sh) timeout 600 sh "tests/$t" >"$log" 2>&1; rc=$?
+          p=$(grep -c '^ok ' "$log"); f=$(grep -c '^not ok ' "$log")
+          shown=$(sed "s|^|$t: |" "$log") ;;
+    *)    timeout 600 "$build/tests/$t" >"$log" 2>&1; rc=$?
+          p=$(sed -n 's/^\[  PASSED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+          f=$(sed -n 's/^\[  FAILED  \] \([0-9]*\) test.*/\1/p' "$log" | tail -n 1)
+          shown=$(grep -E '^\[ +(OK|FAILED|PASSED|  ERROR) +\]|^\[ (ERROR|SKIPPED) ' "$log" | sed "s/^/$t: /") ;;
+    esac
     p=${p:-0}; f=${f:-0}
-    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; printf '%s\n' "$out" | tail -n 20; fi
-    [ "$f" -ne 0 ] && broken="$broken $t"
-    passed=$((passed + p)); failed=$((failed + f))
-done
-for s in tests/test_*.sh; do
-    [ -e "$s" ] || continue
-    out=$(timeout 600 sh "$s" 2>&1); rc=$?
-    printf '%s\n' "$out" | sed "s|^|$(basename "$s"): |"
-    p=$(printf '%s\n' "$out" | grep -c '^ok ')
-    f=$(printf '%s\n' "$out" | grep -c '^not ok ')
-    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then f=1; fi
-    [ "$f" -ne 0 ] && broken="$broken $(basename "$s")"
-    passed=$((passed + p)); failed=$((failed + f))
-done
-[ -n "$broken" ] && echo "failing:$broken"
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+    if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+        f=1; shown="$shown
+$t: exit status $rc with no failing check (a crash, or 124: a hang)"
+    fi
+    printf '%s\n' "$shown"
+    echo "$p $f" >"$build/check/$t.res"
+    ;;
+summary)
+    shift 2
+    passed=0; failed=0; broken=""
+    for t in "$@"; do
+        res="$build/check/$t.res"; log="$build/check/$t.log"
+        if [ ! -s "$res" ]; then
+            echo "== $t left no result (no such test, or it was not run)"
+            broken="$broken $t"; failed=$((failed + 1)); continue
+        fi
+        read -r p f <"$res"
+        passed=$((passed + p)); failed=$((failed + f))
+        [ "$f" -eq 0 ] && continue
+        broken="$broken $t"
+        # the lines that explain it: TAP's "not ok" and its "#" lines,
+        # cmocka's failures with the lines before them, or the last lines
+        echo "== $t failed ($log):"
+        case "$t" in
+        *.sh) awk '/^not ok /{s=1; print; next} s && /^#/{print; next} {s=0}' "$log" | head -n 60 ;;
+        *)    grep -B 4 -E '^\[  (FAILED|ERROR) ' "$log" | grep -v '^\[ RUN' | head -n 60 ;;
+        esac
+        grep -qE '^not ok |^\[  FAILED  \]' "$log" || tail -n 20 "$log"
+    done
+    [ -n "$broken" ] && echo "failing:$broken"
+    echo "$passed passed, $failed failed"
+    [ "$failed" -eq 0 ]
+    ;;
+*)
+    echo "usage: run.sh one BUILD PROGRAM TEST | run.sh summary BUILD TEST ..." >&2
+    exit 2 ;;
+esac
