@@ -21,6 +21,13 @@ Grammar, in indented (4 spaces) and fenced code blocks:
 Commands of one file run in order in one scratch folder, so a file one
 writes can be read by the next.  Each file gets its own folder.
 
+A reader runs them by hand from the repository root, every document in the
+same folder, so the files a document writes (new files in its folder) must
+be ones the repository's .gitignore lists (a run leaves nothing untracked),
+and no two documents may write a file of the same name (the second would
+meet the first's: "exists; use --force").  Each file adds a test for the
+first, and a last test checks the second.
+
 --update rewrites the shown outputs in place from what the commands print
 (make docs-update); it prints which blocks changed.
 
@@ -32,6 +39,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import fnmatch
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TIMING = "  # timing"
@@ -118,6 +126,57 @@ def run(cmd, cwd, env):
     return p.returncode, [o.rstrip() for o in out]
 
 
+def ignore_patterns():
+    """The patterns of ROOT/.gitignore: [(pattern, anchored, dir_only)]
+    (comments, blanks and negations, which the repository does not use,
+    are left out)."""
+    pats = []
+    try:
+        with open(os.path.join(ROOT, ".gitignore"), encoding="utf-8") as fh:
+            for line in fh:
+                line = line.rstrip("\n").rstrip()
+                if not line or line.startswith("#") or line.startswith("!"):
+                    continue
+                dir_only = line.endswith("/")
+                line = line.rstrip("/")
+                anchored = "/" in line
+                pats.append((line.lstrip("/"), anchored, dir_only))
+    except OSError:
+        pass
+    return pats
+
+
+def ignored(rel, pats):
+    """Whether the file REL (a path relative to the root) is ignored."""
+    parts = rel.split("/")
+    for pat, anchored, dir_only in pats:
+        # the file itself, or a folder it is in
+        for k in range(len(parts), 0, -1):
+            if dir_only and k == len(parts):
+                continue
+            if anchored:
+                if fnmatch.fnmatchcase("/".join(parts[:k]), pat):
+                    return True
+            elif fnmatch.fnmatchcase(parts[k - 1], pat):
+                return True
+    return False
+
+
+def tree(top):
+    """The files below TOP, as paths relative to it (HOME and the program
+    left out)."""
+    out = set()
+    for d, dirs, names in os.walk(top):
+        rel = os.path.relpath(d, top)
+        if rel == "home" or rel.startswith("home" + os.sep):
+            continue
+        for n in names:
+            r = os.path.normpath(os.path.join(rel, n)).replace(os.sep, "/")
+            if r != "deploysim":
+                out.add(r)
+    return out
+
+
 def matches(shown, got):
     if len(shown) != len(got):
         return False
@@ -139,23 +198,36 @@ def main():
     from concurrent.futures import ThreadPoolExecutor
     with ThreadPoolExecutor(max_workers=2) as pool:
         results = list(pool.map(lambda f: check_file(f, prog, dict(env), update), files))
+    # no two documents write a file of the same name
+    writers = {}
+    for f, (_, wrote) in zip(files, results):
+        for w in wrote:
+            writers.setdefault(w, []).append(f)
+    shared = sorted((w, fs) for w, fs in writers.items() if len(fs) > 1)
     n = failed = 0
-    for f, rows in zip(files, results):
+    for f, (rows, _) in zip(files, results):
         for good, name, detail in rows:
             n += 1
             failed += not good
             print("%s %d - %s" % ("ok" if good else "not ok", n, name))
             for line in detail:
                 print("#   " + line)
+    if len(files) > 1:
+        n += 1
+        failed += bool(shared)
+        print("%s %d - no two documents write a file of the same name (%d files written)"
+              % ("not ok" if shared else "ok", n, len(writers)))
+        for w, fs in shared:
+            print("#   %s: written by %s" % (w, ", ".join(fs)))
     if update:
         print("# docs updated: review with git diff")
     return 1 if failed else 0
 
 
 def check_file(f, prog, env, update):
-    """Run file F's commands: [(good, name, detail lines)]; with UPDATE,
-    rewrite its shown outputs."""
-    rows = []
+    """Run file F's commands: ([(good, name, detail lines)], the files
+    they wrote); with UPDATE, rewrite its shown outputs."""
+    rows, wrote = [], []
     path = os.path.join(ROOT, f)
     with open(path, encoding="utf-8") as fh:
         lines = fh.read().split("\n")
@@ -168,6 +240,7 @@ def check_file(f, prog, env, update):
         os.makedirs(os.path.join(scratch, "home"))
         env["HOME"] = os.path.join(scratch, "home")
         edits = []
+        before = tree(scratch)
         for c in commands(lines):
             name = "%s:%d: %s" % (f, c["line"] + 1, c["cmd"].split("\n")[0][:70])
             try:
@@ -196,9 +269,14 @@ def check_file(f, prog, env, update):
             with open(path, "w", encoding="utf-8") as fh:
                 fh.write("\n".join(lines))
             rows.append((True, "%s: %d output(s) rewritten" % (f, len(edits)), []))
+        wrote = sorted(tree(scratch) - before)
+        pats = ignore_patterns()
+        loose = [w for w in wrote if not ignored(w, pats)]
+        rows.append((not loose, "%s: the %d file(s) it writes are in .gitignore" % (f, len(wrote)),
+                     ["%s: not in .gitignore (a reader's run leaves it untracked)" % w for w in loose]))
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
-    return rows
+    return rows, wrote
 
 
 def difflines(shown, got):

@@ -22,5 +22,20 @@ if [ "$1" != --update ]; then
        grep -q "^    $v\$" "$T/doc.md" && grep -q '^More\.$' "$T/doc.md"; then
         echo "ok 2 - docs_update_rewrites_only_the_outputs_that_differ"
     else echo "not ok 2 - docs_update_rewrites_only_the_outputs_that_differ"; diff "$T/orig.md" "$T/doc.md" | sed 's/^/#   /'; fi
+    # a file a document writes must be in .gitignore (*.tmp is), and no two
+    # documents may write one of the same name
+    printf 'A.\n\n    $ echo a > written-by-a-doc.txt; echo c > also.tmp\n\n' >"$T/a.md"
+    cp "$T/a.md" "$T/b.md"
+    printf 'C.\n\n    $ echo c > c.tmp\n\n' >"$T/c.md"
+    out=$(python3 tests/docs.py "$D" "$T/a.md" "$T/b.md" "$T/c.md" 2>&1)
+    if [ "$(printf '%s\n' "$out" | grep -c '^not ok')" = 3 ] &&
+       printf '%s\n' "$out" | grep -q '^not ok 2 - .*a.md: the 2 file(s) it writes are in .gitignore' &&
+       printf '%s\n' "$out" | grep -q '^#   written-by-a-doc.txt: not in .gitignore' &&
+       ! printf '%s\n' "$out" | grep -q '^#   also.tmp: not in' &&
+       printf '%s\n' "$out" | grep -q '^ok 6 - .*c.md: the 1 file(s) it writes are in .gitignore' &&
+       printf '%s\n' "$out" | grep -q '^not ok 7 - no two documents write' &&
+       printf '%s\n' "$out" | grep -q '^#   also.tmp: written by .*a.md, .*b.md'; then
+        echo "ok 3 - docs_test_fails_on_a_written_file_git_would_track_or_two_documents_write"
+    else echo "not ok 3 - docs_test_fails_on_a_written_file_git_would_track_or_two_documents_write"; printf '%s\n' "$out" | sed 's/^/#   /'; fi
 fi
 exec python3 tests/docs.py "$D" "$@"
