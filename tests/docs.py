@@ -14,7 +14,9 @@ Grammar, in indented (4 spaces) and fenced code blocks:
     The lines after it, up to the next "$ " line or the end of the block, are
     what it prints (stdout and stderr together), compared exactly, trailing
     blanks aside.  A shown output line ending in "  # timing" is
-    timing-dependent: any line matches it (and --update keeps it).
+    timing-dependent: any line matches it (and --update keeps it).  The
+    command must exit 0, unless it ends in "# exit N" (then it must exit
+    N): an example shows an error only when it says it is about one.
   * an indented block of commands shown without output (its first line but
     comments starts "./deploysim "): every line is run and must succeed,
     unless it ends in "# exit N" (then it must exit N).
@@ -104,8 +106,9 @@ def commands(lines):
                 while shown and not shown[-1].strip():
                     shown.pop()
                 start = body[first][0] if first < len(body) else body[k - 1][0] + 1
+                m = re.search(r"#\s*exit (\d+)\s*$", cmd)
                 yield {"line": idx, "cmd": cmd, "first": start, "end": start + len(shown),
-                       "shown": shown, "indent": ind, "check": "output"}
+                       "shown": shown, "indent": ind, "check": "output", "status": int(m.group(1)) if m else 0}
                 continue
             if kind == "indented" and runnable and text.strip() and not text.startswith("#"):
                 cmd = text
@@ -253,16 +256,18 @@ def check_file(f, prog, env, update):
                 else:
                     rows.append((False, name, ["exit %s, expected %d" % (rc, c["status"])] + got[-5:]))
                 continue
+            bad_status = [] if rc == c["status"] else [
+                "exit %s, expected %d (an example about its error ends in '# exit N')" % (rc, c["status"])]
             if matches(c["shown"], got):
-                rows.append((True, name, []))
+                rows.append((not bad_status, name, bad_status + (got[-5:] if bad_status else [])))
                 continue
             if update:
                 keep = [s if s.endswith(TIMING) else None for s in c["shown"]]
                 out = [keep[k] if k < len(keep) and keep[k] else g for k, g in enumerate(got)]
                 edits.append((c["first"], c["end"], [(c["indent"] + o).rstrip() for o in out]))
-                rows.append((True, name + " # updated", []))
+                rows.append((not bad_status, name + " # updated", bad_status))
                 continue
-            rows.append((False, name, difflines(c["shown"], got)))
+            rows.append((False, name, bad_status + difflines(c["shown"], got)))
         if update and edits:
             for first, end, new in sorted(edits, reverse=True):
                 lines[first:end] = new

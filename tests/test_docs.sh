@@ -37,5 +37,13 @@ if [ "$1" != --update ]; then
        printf '%s\n' "$out" | grep -q '^#   also.tmp: written by .*a.md, .*b.md'; then
         echo "ok 3 - docs_test_fails_on_a_written_file_git_would_track_or_two_documents_write"
     else echo "not ok 3 - docs_test_fails_on_a_written_file_git_would_track_or_two_documents_write"; printf '%s\n' "$out" | sed 's/^/#   /'; fi
+    # a shown command must exit 0 unless it is marked "# exit N"
+    printf 'E.\n\n    $ ./deploysim --batch nonesuch.cfg\n    deploysim: nonesuch.cfg: No such file or directory\n    $ ./deploysim --batch nonesuch.cfg   # exit 2\n    deploysim: nonesuch.cfg: No such file or directory\n    $ ./deploysim --version >/dev/null   # exit 2\n\n' >"$T/e.md"
+    out=$(python3 tests/docs.py "$D" "$T/e.md" 2>&1)
+    if printf '%s\n' "$out" | grep -q '^not ok 1 - ' && printf '%s\n' "$out" | grep -q '^#   exit 2, expected 0' &&
+       printf '%s\n' "$out" | grep -q '^ok 2 - ' && printf '%s\n' "$out" | grep -q '^not ok 3 - ' &&
+       printf '%s\n' "$out" | grep -q '^#   exit 0, expected 2'; then
+        echo "ok 4 - docs_test_fails_on_a_shown_command_that_exits_otherwise_than_marked"
+    else echo "not ok 4 - docs_test_fails_on_a_shown_command_that_exits_otherwise_than_marked"; printf '%s\n' "$out" | sed 's/^/#   /'; fi
 fi
 exec python3 tests/docs.py "$D" "$@"
