@@ -28,7 +28,7 @@
  * computed at the output of the gear (NASA asks for both sides of a torque
  * multiplier; the motor side is not the actuator here).  Both margins must
  * be >= 0 (ECSS 4.7.5.3.2b, NASA eq. 4-1).  The source transcriptions and
- * what was not legible are in shared/datasheets/standards.md (the ECSS
+ * what was not legible are in docs/datasheets.md, §2 and §3 (the ECSS
  * Tmin equation's coefficients on FR, HY, HA, HD were taken from Table 4-2).
  */
 #ifndef DEPLOYSIM_MARGIN_H
