@@ -115,9 +115,12 @@ wait_for 'W: worst case runs' >/dev/null
 tmux send-keys -t "$S" s
 if wait_for 'deploy time \[s\]' 100 && grep -q 'W: worst case runs' "$T/screen"; then ok "the_sweep_view_runs_beside_W"
 else no "the_sweep_view_runs_beside_W" "$(cat "$T/screen")"; fi
+# (Esc's stop is waited for before W: an Esc and a key in one write read
+# as Alt and the key)
 tmux send-keys -t "$S" s Escape
+wait_until 'grep -q "stopped: the worst case" "$T/screen" && ! grep -q "W: worst case runs" "$T/screen"'
 tmux send-keys -t "$S" W
-wait_for 'W: worst case runs' >/dev/null
+wait_for 'W: worst case runs' || no "W_runs_again_after_a_stop" "$(cat "$T/screen")"
 pid=$(pgrep -P "$(tmux display-message -p -t "$S" '#{pane_pid}')" | head -n 1)
 t0=$(date +%s%N)
 [ -n "$pid" ] && kill -HUP "$pid"
