@@ -28,7 +28,9 @@ wait_until() {
     while :; do
         screen >"$T/screen" 2>/dev/null
         eval "$1" && return 0
-        [ "$(now_s)" -ge "$end" ] && return 1
+        if [ "$(now_s)" -ge "$end" ]; then
+            echo "# (a wait gave up after $SCREEN_GUARD s: $1)" >&2; return 1
+        fi
         sleep 0.05
     done
 }
