@@ -1254,17 +1254,151 @@ static double step_fmax(const ode_dense *d, const sys_ctx *c,
     return fmax(best, fmax(f1, f2));
 }
 
-/* The latch's peaks over a step, with the system as it was in the step. */
+/* Each contact's torque at Y, and the gear's signed torque (f n tau_m;
+ * |.| of it is gear_torque_at): affine in the state within a step of a
+ * linear design, whose modes and contact pieces are fixed between events. */
+static double stop_torque_at(const sys_ctx *c, const double *y)
+{
+    latch_eval L;
+    latch_contact(c, y[0], y[1], &L);
+    return L.tau_stop;
+}
+
+static double pawl_torque_at(const sys_ctx *c, const double *y)
+{
+    latch_eval L;
+    latch_contact(c, y[0], y[1], &L);
+    return L.tau_pawl;
+}
+
+static double gear_signed_at(const sys_ctx *c, const double *y)
+{
+    if (c->dir == 0)
+        return 0.0;
+    double S, q;
+    torques(c, y, current_of(c, y), &S, &q);
+    double wdot = (S - c->fn * q) * c->inv_j;
+    return c->fn * (c->p->J_r * c->p->n * wdot + q);
+}
+
+/* P'(s) for P(s) = sum_k p_k s^k of degree 4 at most. */
+static double poly_d1(const double *p, double s)
+{
+    return p[1] + s * (2.0 * p[2] + s * (3.0 * p[3] + s * 4.0 * p[4]));
+}
+
+/* The stationary points of P (degree <= 4, p[0..4]) in (0, SMAX): P' is
+ * monotone between the roots of P'' (a quadratic, solved in closed form
+ * with the cancellation-free form of its roots), so each of those pieces
+ * holds at most one root of P', found by bisection when P' changes sign
+ * over it (to the last bit: at most 64 halvings).  Returns how many. */
+static int poly_stationary(const double *p, double smax, double *out)
+{
+    double e0 = 2.0 * p[2], e1 = 6.0 * p[3], e2 = 12.0 * p[4];   /* P'' */
+    double brk[4] = { 0.0 };
+    int nb = 1, n = 0;
+    if (e2 != 0.0) {
+        double disc = e1 * e1 - 4.0 * e2 * e0;
+        if (disc >= 0.0) {
+            double qq = -0.5 * (e1 + copysign(sqrt(disc), e1));
+            double r1 = qq / e2, r2 = qq != 0.0 ? e0 / qq : r1;
+            if (r1 > r2) { double tmp = r1; r1 = r2; r2 = tmp; }
+            if (r1 > 0.0 && r1 < smax) brk[nb++] = r1;
+            if (r2 > 0.0 && r2 < smax && r2 != r1) brk[nb++] = r2;
+        }
+    } else if (e1 != 0.0) {
+        double r1 = -e0 / e1;
+        if (r1 > 0.0 && r1 < smax) brk[nb++] = r1;
+    }
+    brk[nb++] = smax;
+    for (int j = 0; j + 1 < nb; j++) {
+        double a = brk[j], b = brk[j + 1], fa = poly_d1(p, a), fb = poly_d1(p, b);
+        if (fa == 0.0) {
+            if (a > 0.0) out[n++] = a;
+            continue;
+        }
+        if (!(fa * fb < 0.0))
+            continue;
+        for (int it = 0; it < 64; it++) {
+            double m = 0.5 * (a + b), fm = poly_d1(p, m);
+            if (!(m > a && m < b))
+                break;
+            if ((fm < 0.0) == (fa < 0.0)) { a = m; fa = fm; } else b = m;
+        }
+        out[n++] = 0.5 * (a + b);
+    }
+    return n;
+}
+
+/* The largest value of SIGN F over the step, F affine in the state (a
+ * linear design's function within one mode and contact piece): F along the
+ * interpolant is then a polynomial in s = (t - t0)/h of the interpolant's
+ * degree (3 for RODAS4, 4 for DP45), whose maximum over [t0, t1] is at an
+ * end or at one of its stationary points, all found (poly_stationary);
+ * F itself is evaluated there, the polynomial only places them.  F's
+ * coefficients are read off at 0 and the unit states. */
+static double step_affine_max(const ode_dense *d, const sys_ctx *c,
+                              double (*F)(const sys_ctx *, const double *), double sign)
+{
+    int n = c->full ? 3 : 2;
+    double y[ODE_MAX_DIM] = { 0 }, cv[3], f0 = F(c, y);
+    for (int j = 0; j < n; j++) {
+        y[j] = 1.0;
+        cv[j] = F(c, y) - f0;
+        y[j] = 0.0;
+    }
+    /* the interpolant's monomial coefficients, component by component */
+    double p[5] = { 0 };
+    for (int j = 0; j < n; j++) {
+        const double r0 = d->r[0][j], r1 = d->r[1][j], r2 = d->r[2][j], r3 = d->r[3][j];
+        double m[5];
+        if (d->method == ODE_RODAS4) {
+            /* (1-s) r0 + s r1 + s(1-s) r2 + s^2 (1-s) r3 */
+            m[0] = r0; m[1] = (r1 - r0) + r2; m[2] = r3 - r2; m[3] = -r3; m[4] = 0.0;
+        } else {
+            /* r0 + s r1 + s(1-s) r2 + s^2 (1-s) r3 + s^2 (1-s)^2 r4 */
+            const double r4 = d->r[4][j];
+            m[0] = r0; m[1] = r1 + r2; m[2] = (r3 - r2) + r4; m[3] = -r3 - 2.0 * r4; m[4] = r4;
+        }
+        for (int k = 1; k < 5; k++)
+            p[k] += cv[j] * m[k];
+    }
+    double st[3], best = sign * F(c, (ode_dense_eval(d, d->t0, y), y));
+    ode_dense_eval(d, d->t1, y);
+    best = fmax(best, sign * F(c, y));
+    int ns = poly_stationary(p, (d->t1 - d->t0) / d->h, st);
+    for (int k = 0; k < ns; k++) {
+        ode_dense_eval(d, d->t0 + st[k] * d->h, y);
+        best = fmax(best, sign * F(c, y));
+    }
+    return best;
+}
+
+/* The latch's peaks over a step, with the system as it was in the step.
+ * A linear design's are the affine functions' maxima on the interpolant
+ * (a contact whose piece carries no torque is skipped); a nonlinear one's
+ * (air drag, gravity on a tilted hinge) the sampled search of step_fmax. */
 static void latch_step(run_ctx *rc, const ode_dense *d)
 {
     const sys_ctx *c = &rc->step_sys;
     model_result *r = rc->r;
     if (!c->compliant)
         return;
-    double lt = step_fmax(d, c, latch_torque_at);
+    double lt, gt;
+    if (model_params_linear(c->p) && d->h > 0.0) {
+        lt = 0.0;
+        if (c->reg_stop == LR_2K || c->reg_stop == LR_KD)
+            lt = step_affine_max(d, c, stop_torque_at, 1.0);
+        if (c->armed && (c->reg_pawl == LR_2K || c->reg_pawl == LR_KD))
+            lt = fmax(lt, step_affine_max(d, c, pawl_torque_at, 1.0));
+        gt = c->dir == 0 ? 0.0
+           : fmax(step_affine_max(d, c, gear_signed_at, 1.0), step_affine_max(d, c, gear_signed_at, -1.0));
+    } else {
+        lt = step_fmax(d, c, latch_torque_at);
+        gt = step_fmax(d, c, gear_torque_at);
+    }
     if (lt > r->latch_peak_torque)
         r->latch_peak_torque = lt;
-    double gt = step_fmax(d, c, gear_torque_at);
     if (gt > r->gear_peak_torque)
         r->gear_peak_torque = gt;
     if (c->contacted) {
