@@ -1196,17 +1196,24 @@ static double latch_torque_at(const sys_ctx *c, const double *y)
     return fmax(L.tau_stop, L.tau_pawl);
 }
 
-/* |torque through the gear's output| at Y: J_out w' = S - f n tau_m, the
- * gear passes f n tau_m (f for the way power flows).  Stuck (w held at 0)
- * it is not counted: it is then within the friction band. */
-static double gear_torque_at(const sys_ctx *c, const double *y)
+/* The torque through the gear's output at Y, signed: J_out w' = S - f n
+ * tau_m, the gear passes f n tau_m (f for the way power flows).  Stuck (w
+ * held at 0) it is not counted: it is then within the friction band.
+ * Affine in the state within a step of a linear design. */
+static double gear_signed_at(const sys_ctx *c, const double *y)
 {
     if (c->dir == 0)
         return 0.0;
     double S, q;
     torques(c, y, current_of(c, y), &S, &q);
     double wdot = (S - c->fn * q) * c->inv_j;
-    return fabs(c->fn * (c->p->J_r * c->p->n * wdot + q));
+    return c->fn * (c->p->J_r * c->p->n * wdot + q);
+}
+
+/* |torque through the gear's output| at Y. */
+static double gear_torque_at(const sys_ctx *c, const double *y)
+{
+    return fabs(gear_signed_at(c, y));
 }
 
 /* The largest value of F along the step's interpolant: 8 equal parts,
@@ -1254,8 +1261,7 @@ static double step_fmax(const ode_dense *d, const sys_ctx *c,
     return fmax(best, fmax(f1, f2));
 }
 
-/* Each contact's torque at Y, and the gear's signed torque (f n tau_m;
- * |.| of it is gear_torque_at): affine in the state within a step of a
+/* Each contact's torque at Y: affine in the state within a step of a
  * linear design, whose modes and contact pieces are fixed between events. */
 static double stop_torque_at(const sys_ctx *c, const double *y)
 {
@@ -1269,16 +1275,6 @@ static double pawl_torque_at(const sys_ctx *c, const double *y)
     latch_eval L;
     latch_contact(c, y[0], y[1], &L);
     return L.tau_pawl;
-}
-
-static double gear_signed_at(const sys_ctx *c, const double *y)
-{
-    if (c->dir == 0)
-        return 0.0;
-    double S, q;
-    torques(c, y, current_of(c, y), &S, &q);
-    double wdot = (S - c->fn * q) * c->inv_j;
-    return c->fn * (c->p->J_r * c->p->n * wdot + q);
 }
 
 /* P'(s) for P(s) = sum_k p_k s^k of degree 4 at most. */
