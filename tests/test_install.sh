@@ -2,12 +2,17 @@
 # SPDX-License-Identifier: MIT
 # test_install: make install into a temporary prefix; the installed program
 # finds its default design and presets in share/deploysim from anywhere.
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-if make -s -j2 install PREFIX="$T/usr" BUILD="$T/build" PROG="$T/deploysim" SAN= >"$T/log" 2>&1; then
+. tests/tap.sh
+# make install with ARGS and nothing of a make that runs this test (make
+# check, or debian/rules' dh_auto_test with ZSHCOMPDIR=...vendor-completions):
+# make hands its command line on in MAKEFLAGS (MAKEOVERRIDES, MFLAGS) and
+# exports those variables, and the Makefile's ?= install paths would take
+# them from the environment.  The user's CC and CFLAGS stay.
+install_into() {
+    (unset MAKEFLAGS MAKEOVERRIDES MFLAGS MAKELEVEL DESTDIR BASHCOMPDIR ZSHCOMPDIR
+     exec make -s -j2 install BUILD="$T/build" PROG="$T/deploysim" SAN= "$@") >"$T/log" 2>&1
+}
+if install_into PREFIX="$T/usr"; then
     ok "make_install_into_a_prefix"
 else no "make_install_into_a_prefix" "$(tail -5 "$T/log")"; exit 0; fi
 for f in bin/deploysim share/man/man1/deploysim.1 share/deploysim/default.cfg \
@@ -17,6 +22,15 @@ for f in bin/deploysim share/man/man1/deploysim.1 share/deploysim/default.cfg \
 done
 if [ -z "$missing" ]; then ok "install_puts_binary_man_page_designs_presets_and_completion_in_place"
 else no "install_puts_binary_man_page_designs_presets_and_completion_in_place" "missing:$missing"; fi
+# as the Debian package installs: staged in DESTDIR, zsh completion in the
+# ZSHCOMPDIR given (the build above is reused: the same share directory)
+S=$T/stage$T/usr
+if ! install_into PREFIX="$T/usr" DESTDIR="$T/stage" ZSHCOMPDIR="$T/usr/share/zsh/vendor-completions"; then
+    no "destdir_and_zshcompdir_are_honoured" "$(tail -5 "$T/log")"
+elif [ -x "$S/bin/deploysim" ] && [ -e "$S/share/zsh/vendor-completions/_deploysim" ] &&
+     [ -e "$S/share/bash-completion/completions/deploysim" ] && [ ! -e "$S/share/zsh/site-functions" ]; then
+    ok "destdir_and_zshcompdir_are_honoured"
+else no "destdir_and_zshcompdir_are_honoured" "$(cd "$T/stage" && find . -name '*deploysim' | sort)"; fi
 out=$(cd / && HOME="$T" XDG_CONFIG_HOME= "$T/usr/bin/deploysim" --batch --format json 2>&1)
 if printf '%s' "$out" | grep -q '"deployed":true' && printf '%s' "$out" | grep -q 'preset faulhaber-2232u012sr'; then
     ok "installed_program_runs_the_default_design_from_share"
