@@ -234,7 +234,9 @@ static void outfile_of_concurrent_writers_exactly_one_wins(void **state)
             if (outfile_open(&o, p, 0, &e) != DS_OK)
                 _exit(3);
             fprintf(o.fp, "writer %d\n", k);
-            (void)read(go[0], &c, 1); /* all open before any commits */
+            /* all open before any commits: EOF once the parent closes */
+            if (read(go[0], &c, 1) < 0)
+                _exit(4);
             _exit(outfile_commit(&o, &e) == DS_OK ? 0 : 2);
         }
     }
