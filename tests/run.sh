@@ -5,7 +5,8 @@
 # TESTS=test_latch.sh), then the summary.
 #   run.sh one BUILD PROGRAM TEST   run TEST (a program of BUILD/tests, or
 #       tests/TEST.sh), print its result lines at once, keep its whole
-#       output in BUILD/check/TEST.log and "PASSED FAILED" in TEST.res
+#       output in BUILD/check/TEST.log and "PASSED FAILED SECONDS" in
+#       TEST.res
 #   run.sh summary BUILD TEST ...   each failing test's name and the lines
 #       that explain its failures, then "N passed, N failed" (exit 1 on any
 #       failure, or on a test that left no result)
@@ -19,6 +20,7 @@ one)
     export DEPLOYSIM_BUILD="$build"   # tests/test_fuzz.sh runs $build/fuzz/fuzz_*
     mkdir -p "$build/check"
     log="$build/check/$t.log"
+    t0=$(date +%s.%N)
     case "$t" in
     *.sh) timeout 600 sh "tests/$t" >"$log" 2>&1; rc=$?
           p=$(grep -c '^ok ' "$log"); f=$(grep -c '^not ok ' "$log")
@@ -34,7 +36,7 @@ one)
 $t: exit status $rc with no failing check (a crash, or 124: a hang)"
     fi
     printf '%s\n' "$shown"
-    echo "$p $f" >"$build/check/$t.res"
+    echo "$p $f $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')" >"$build/check/$t.res"
     ;;
 summary)
     shift 2
@@ -45,7 +47,7 @@ summary)
             echo "== $t left no result (no such test, or it was not run)"
             broken="$broken $t"; failed=$((failed + 1)); continue
         fi
-        read -r p f <"$res"
+        read -r p f _ <"$res"
         passed=$((passed + p)); failed=$((failed + f))
         [ "$f" -eq 0 ] && continue
         broken="$broken $t"
@@ -58,6 +60,10 @@ summary)
         esac
         grep -qE '^not ok |^\[  FAILED  \]' "$log" || tail -n 20 "$log"
     done
+    # the slowest five (what make -j2 check's time is made of)
+    for t in "$@"; do
+        [ -s "$build/check/$t.res" ] && echo "$(cut -d' ' -f3 "$build/check/$t.res") $t"
+    done | sort -rn | head -n 5 | awk '{ s = s sep $2 " " $1 " s"; sep = ", " } END { if (s != "") print "slowest: " s }'
     [ -n "$broken" ] && echo "failing:$broken"
     echo "$passed passed, $failed failed"
     [ "$failed" -eq 0 ]
