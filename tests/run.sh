@@ -19,6 +19,14 @@ one)
     export DEPLOYSIM="$(cd "$(dirname "$prog")" && pwd)/$(basename "$prog")"
     export DEPLOYSIM_BUILD="$build"   # tests/test_fuzz.sh runs $build/fuzz/fuzz_*
     mkdir -p "$build/check"
+    # the tests' python3 is Debian's, which make check installs: a shim
+    # first on PATH (pyenv's costs 0.3 s a start, the tests start it
+    # hundreds of times) is passed over
+    if [ -x /usr/bin/python3 ]; then
+        mkdir -p "$build/check/bin"
+        [ -e "$build/check/bin/python3" ] || ln -s /usr/bin/python3 "$build/check/bin/python3" 2>/dev/null
+        PATH="$(cd "$build/check/bin" && pwd):$PATH"; export PATH
+    fi
     log="$build/check/$t.log"
     t0=$(date +%s.%N)
     case "$t" in

@@ -7,10 +7,12 @@
 # check, or debian/rules' dh_auto_test with ZSHCOMPDIR=...vendor-completions):
 # make hands its command line on in MAKEFLAGS (MAKEOVERRIDES, MFLAGS) and
 # exports those variables, and the Makefile's ?= install paths would take
-# them from the environment.  The user's CC and CFLAGS stay.
+# them from the environment.  The user's CC and CFLAGS stay; with no CFLAGS
+# of the user's the build is -O0 (what it installs is the test, not its
+# speed: a third of the -O2 build's time).
 install_into() {
     (unset MAKEFLAGS MAKEOVERRIDES MFLAGS MAKELEVEL DESTDIR BASHCOMPDIR ZSHCOMPDIR
-     exec make -s -j2 install BUILD="$T/build" PROG="$T/deploysim" SAN= "$@") >"$T/log" 2>&1
+     exec make -s -j2 install BUILD="$T/build" PROG="$T/deploysim" SAN= CFLAGS="${CFLAGS--O0 -g}" "$@") >"$T/log" 2>&1
 }
 if install_into PREFIX="$T/usr"; then
     ok "make_install_into_a_prefix"
