@@ -86,6 +86,10 @@ size_t study_requirements_count(const design *d);
  * them (the settings table's), or -1 when KEY is no requirement. */
 int study_requirement_rank(settings_id key);
 
+/* The quantity requirement KEY bounds (deploy_time_max: STUDY_Q_DEPLOY_TIME),
+ * or STUDY_Q_COUNT when KEY is no requirement. */
+study_quantity study_requirement_quantity(settings_id key);
+
 /* The requirements D sets, in judging order (name, key, limit), judged on
  * no run: their values are NaN and they fail. */
 void study_requirements_list(const design *d, study_reqs *out);

@@ -209,6 +209,33 @@ static void csv_num(rowbuf *r, double v)
 #define MARGIN_CSV_COLUMNS "margin_ecss_min,margin_ecss_angle_deg,margin_nasa_min," \
                            "margin_nasa_angle_deg,margin_factors"
 
+/* A requirement's limit, value and margin in CSV are in the unit of its
+ * quantity's own column above (latch_speed_max in deg/s as
+ * latch_speed_deg_s, latch_energy_max in J as latch_kinetic_energy_j): the
+ * column names end in that column's unit.  JSON keeps SI (study_req, run.h). */
+static const struct {
+    const char *suffix; /* of the quantity's column: "_deg_s"         */
+    double si;          /* SI per that unit                            */
+} CSV_QUNIT[STUDY_Q_COUNT] = {
+    [STUDY_Q_DEPLOY_TIME] = { "_s", 1.0 },           /* deploy_time_s          */
+    [STUDY_Q_LATCH_SPEED] = { "_deg_s", UNITS_DEG },  /* latch_speed_deg_s      */
+    [STUDY_Q_LATCH_ENERGY] = { "_j", 1.0 },          /* latch_kinetic_energy_j */
+    [STUDY_Q_PEAK_CURRENT] = { "_a", 1.0 },          /* peak_current_a         */
+    [STUDY_Q_PEAK_SPEED] = { "_deg_s", UNITS_DEG },   /* peak_speed_deg_s       */
+    [STUDY_Q_MOTOR_MARGIN] = { "", 1.0 },            /* margin_ecss_min        */
+    [STUDY_Q_LATCH_TORQUE] = { "_nm", 1.0 },         /* latch_peak_torque_nm   */
+    [STUDY_Q_GEAR_TORQUE] = { "_nm", 1.0 },          /* gear_peak_torque_nm    */
+    [STUDY_Q_LATCH_REBOUND] = { "_deg", UNITS_DEG },  /* latch_rebound_deg      */
+};
+
+/* Requirement KEY's CSV unit: the column suffix and SI per unit. */
+static const char *csv_req_unit(settings_id key, double *si)
+{
+    study_quantity q = study_requirement_quantity(key);
+    *si = q < STUDY_Q_COUNT ? CSV_QUNIT[q].si : 1.0;
+    return q < STUDY_Q_COUNT ? CSV_QUNIT[q].suffix : "";
+}
+
 /* The "margins" object of a JSON row (margin.h): edition, clause and factor
  * set with each standard's minimum over the travel and where it occurs. */
 static void json_margins(rowbuf *rb, const margin_report *m)
@@ -403,7 +430,9 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         }
         for (size_t k = 0; k < c->nreq; k++) {
             const char *n = settings_table[c->req_key[k]].name;
-            fprintf(out, ",%s_limit,%s_value,%s_margin,%s_margin_rel,%s_pass", n, n, n, n, n);
+            double si;
+            const char *u = csv_req_unit(c->req_key[k], &si);
+            fprintf(out, ",%s_limit%s,%s_value%s,%s_margin%s,%s_margin_rel,%s_pass", n, u, n, u, n, u, n, n);
         }
         if (c->solved)
             fputs(",solved_key,solved_value,solved_target,solved_residual", out);
@@ -512,9 +541,11 @@ static void csv_extras(rowbuf *out, const report_columns *c, const report_extra 
             rb_str(out, ",,,,,");
             continue;
         }
-        csv_num(out, q->limit);
-        csv_num(out, q->value);
-        csv_num(out, q->margin);
+        double si;
+        csv_req_unit(q->key, &si);
+        csv_num(out, q->limit / si);
+        csv_num(out, q->value / si);
+        csv_num(out, q->margin / si);
         csv_num(out, q->margin_rel);
         rb_str(out, q->pass ? ",true" : ",false");
     }

@@ -120,6 +120,12 @@ int study_requirement_rank(settings_id key)
     return -1;
 }
 
+study_quantity study_requirement_quantity(settings_id key)
+{
+    int k = study_requirement_rank(key);
+    return k < 0 ? STUDY_Q_COUNT : REQS[k].q;
+}
+
 void study_requirements_eval(const design *d, const model_result *r, const margin_report *m, study_reqs *out)
 {
     out->n = 0;

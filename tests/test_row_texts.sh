@@ -216,16 +216,22 @@ want = {o["case"]: {q["name"]: q for q in o["requirements"]} for o in rows}
 assert "deploy_time_min" in want["cold"] and "deploy_time_min" not in want["nominal"], want
 assert not want["cold"]["deploy_time_min"]["pass"]  # 1.711 s < 1.75 s
 names = sorted({n for r in want.values() for n in r})
-# CSV: each requirement's five cells, by name
+# CSV: each requirement's five cells, by name, in its quantity's CSV unit
+# (deploy_time_s, latch_speed_deg_s); JSON is in SI
+unit = {"deploy_time_min": ("_s", 1.0), "deploy_time_max": ("_s", 1.0),
+        "latch_speed_max": ("_deg_s", 3.141592653589793 / 180)}
+assert sorted(unit) == names, names
 table = list(csv.DictReader(open(sys.argv[2])))
 assert len(table) == 3
 for r in table:
     for n in names:
         q = want[r["case"]].get(n)
+        u, si = unit[n]
         if q is None:
-            assert r[n + "_limit"] == r[n + "_pass"] == "", (r["case"], n, r[n + "_limit"])
+            assert r[n + "_limit" + u] == r[n + "_pass"] == "", (r["case"], n, r[n + "_limit" + u])
         else:
-            assert abs(float(r[n + "_margin"]) - q["margin"]) <= 1e-9 * max(1, abs(q["margin"])), (r["case"], n)
+            m = q["margin"] / si
+            assert abs(float(r[n + "_margin" + u]) - m) <= 1e-9 * max(1, abs(m)), (r["case"], n)
             assert r[n + "_pass"] == ("true" if q["pass"] else "false"), (r["case"], n)
 # text: the cell right-aligned under each requirement's name
 lines = open(sys.argv[3]).read().splitlines()

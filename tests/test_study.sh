@@ -75,10 +75,72 @@ assert q["peak_current_max"]["pass"] is True
 pyq "csv_gets_requirement_columns" '
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert rows[0]["deploy_time_max_limit"] == "20" and rows[1]["latch_speed_max_pass"] == "false"
-assert float(rows[0]["deploy_time_max_margin"]) == 20 - float(rows[0]["deploy_time_s"]) or \
-       abs(float(rows[0]["deploy_time_max_margin"]) - (20 - float(rows[0]["deploy_time_s"]))) < 1e-8
+assert rows[0]["deploy_time_max_limit_s"] == "20" and rows[1]["latch_speed_max_pass"] == "false"
+assert float(rows[0]["deploy_time_max_margin_s"]) == 20 - float(rows[0]["deploy_time_s"]) or \
+       abs(float(rows[0]["deploy_time_max_margin_s"]) - (20 - float(rows[0]["deploy_time_s"]))) < 1e-8
 ' "$T/req.csv"
+# every requirement kind, on a compliant latch so that the lock-up's have values
+ALLREQ="--set requirements.deploy_time_min=1s --set requirements.deploy_time_max=20s
+ --set requirements.latch_speed_max=80deg/s --set requirements.latch_speed_min=10deg/s
+ --set requirements.latch_energy_max=500mJ --set requirements.latch_energy_min=20mJ
+ --set requirements.peak_current_max=0.2A --set requirements.peak_speed_max=100deg/s
+ --set requirements.motorisation_margin_min=0.5 --set requirements.latch_torque_max=30Nm
+ --set requirements.gear_torque_max=10Nm --set requirements.latch_rebound_max=1deg"
+"$D" --batch $ALLREQ --set 'latch.stiffness=1e4 N m/rad' --set 'latch.damping=1 N m s/rad' --format csv \
+    >"$T/allreq.csv" 2>&1
+"$D" --batch $ALLREQ --set 'latch.stiffness=1e4 N m/rad' --set 'latch.damping=1 N m s/rad' --format json \
+    >"$T/allreq.json" 2>&1
+pyq "csv_requirement_columns_are_in_their_quantitys_csv_unit" '
+import csv, json, math, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 1, rows
+r = rows[0]
+# name: (the quantity column of the CSV, its unit suffix, the limit as set, a minimum?)
+want = {
+    "deploy_time_min": ("deploy_time_s", "_s", 1, 1), "deploy_time_max": ("deploy_time_s", "_s", 20, 0),
+    "latch_speed_max": ("latch_speed_deg_s", "_deg_s", 80, 0),
+    "latch_energy_max": ("latch_kinetic_energy_j", "_j", 0.5, 0),
+    "peak_current_max": ("peak_current_a", "_a", 0.2, 0),
+    "peak_speed_max": ("peak_speed_deg_s", "_deg_s", 100, 0),
+    "motorisation_margin_min": (None, "", 0.5, 1),
+    "latch_speed_min": ("latch_speed_deg_s", "_deg_s", 10, 1),
+    "latch_energy_min": ("latch_kinetic_energy_j", "_j", 0.02, 1),
+    "latch_torque_max": ("latch_peak_torque_nm", "_nm", 30, 0),
+    "gear_torque_max": ("gear_peak_torque_nm", "_nm", 10, 0),
+    "latch_rebound_max": ("latch_rebound_deg", "_deg", 1, 0),
+}
+cols = list(r)
+first = cols.index("energy_harness_j") + 1
+expect = []
+for n, (qc, u, lim, is_min) in want.items():
+    expect += [n + "_limit" + u, n + "_value" + u, n + "_margin" + u, n + "_margin_rel", n + "_pass"]
+assert cols[first:] == expect, cols[first:]
+for n, (qc, u, lim, is_min) in want.items():
+    limit, margin = float(r[n + "_limit" + u]), r[n + "_margin" + u]
+    assert limit == lim, (n, limit, lim)               # 80 deg/s reads 80, not 1.396 (rad/s)
+    if qc is None:                                     # the motorisation margin: the smaller standard
+        ms = [float(r[c]) for c in ("margin_ecss_min", "margin_nasa_min") if r[c]]
+        if not ms:
+            assert r[n + "_value" + u] == "" and r[n + "_pass"] == "true", r
+            continue
+        q = min(ms)
+    else:
+        q = float(r[qc])
+    v = float(r[n + "_value" + u])
+    assert abs(v - q) <= 1e-9 * abs(q), (n, v, qc, q)  # the same scale as the quantity column
+    m = (v - limit) if is_min else (limit - v)
+    assert abs(float(margin) - m) <= 1e-8 * max(abs(m), abs(limit)), (n, margin, m)
+    assert abs(float(r[n + "_margin_rel"]) - m / abs(limit)) <= 1e-8, n
+    assert r[n + "_pass"] == ("true" if m >= 0 else "false"), n
+# JSON keeps its names and SI
+j = json.loads(open(sys.argv[2]).readline())
+q = {x["name"]: x for x in j["requirements"]}
+assert list(q) == list(want), list(q)
+for x in j["requirements"]:
+    assert sorted(x) == ["limit", "margin", "margin_rel", "name", "pass", "value"], sorted(x)
+for n, si in (("latch_speed_max", 80 * math.pi / 180), ("latch_energy_max", 0.5), ("latch_rebound_max", math.pi / 180)):
+    assert abs(q[n]["limit"] - si) <= 1e-9 * si, (n, q[n]["limit"], si)  # rad/s, J, rad: 10 digits
+' "$T/allreq.csv" "$T/allreq.json"
 "$D" --batch $REQ --rext 0,50 >"$T/req.txt" 2>&1
 check "text_gets_requirement_columns_with_pass_and_fail" sh -c "grep -q 'latch_speed_max' '$T/req.txt' && grep -q 'FAIL' '$T/req.txt' && grep -q ' ok' '$T/req.txt'"
 "$D" --batch $REQ --export "$T/req.cfg" >/dev/null 2>&1
