@@ -23,10 +23,43 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "cfgsyntax.h"
 #include "preset.h"
 #include "units.h"
 #include "utf8.h"
+
+/* libconfig before 1.7.3 drops a string token that is the lookahead at a
+ * syntax error (motor = { name "abc"; };) without freeing it: its grammar
+ * has no %destructor for TOK_STRING.  Upstream: hyperrealm/libconfig issue
+ * #142, fixed by pull request #155 in 1.7.3; Debian 12 ships 1.5.  The
+ * load fails (exit 2) and loses some 64 bytes, once, so a sanitizer build
+ * suppresses exactly that leak: an allocation made in the
+ * scanner (libconfig_yylex: an empty string's byte) or in its string
+ * buffer (strbuf_append).  The scanner's tokens are the grammar's to free;
+ * every other leak through libconfig (a missing config_destroy: settings
+ * allocated by the grammar's actions) is still reported.  Built into
+ * every sanitizer binary that links the loader (deploysim-san, the tests,
+ * the fuzz targets), so no LSAN_OPTIONS are needed; print_suppressions=0
+ * keeps the error message the only output (LSAN_OPTIONS may set it back). */
+#if defined(__SANITIZE_ADDRESS__)
+#define DS_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DS_LSAN 1
+#endif
+#endif
+#ifdef DS_LSAN
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_options(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libconfig_yylex\n"
+           "leak:strbuf_append\n";
+}
+const char *__lsan_default_options(void)
+{
+    return "print_suppressions=0";
+}
+#endif
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
 #define DESIGN_FILE_MAX (1L << 20)    /* bytes of one file; a design is a
@@ -877,12 +910,8 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
     }
     if ((st = budget_charge(c->budget, 0, 0, ne, name, e)) != DS_OK)
         goto cleanup;
-    /* a syntax error at a string would leak in libconfig 1.5 (cfgsyntax.h) */
-    int sl = cfgsyntax_string_error(text);
-    if (sl) {
-        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: syntax error", name, sl);
-        goto cleanup;
-    }
+    /* (a syntax error at a string leaks the string in libconfig < 1.7.3:
+     * see the LeakSanitizer suppression at the top of this file) */
     if (!config_read_string(&cfg, text)) {
         /* libconfig 1.5 mostly says just "syntax error" */
         const char *t = config_error_text(&cfg) ? config_error_text(&cfg) : "";

@@ -346,6 +346,56 @@ static void design_load_reports_syntax_errors_with_file_and_line(void **state)
                ":1: syntax error: duplicate setting name");
 }
 
+/* A syntax error at a string token: libconfig 1.5 leaks the string there
+ * (hyperrealm/libconfig issue #142; the loader's LeakSanitizer suppression,
+ * src/design_read.c), and the message is still the file, the line (where
+ * the string ends, written here by hand) and "syntax error", nothing more;
+ * under SAN=1 any other leak on these paths fails this test. */
+static void design_load_reports_a_syntax_error_at_a_string_at_its_line(void **state)
+{
+    (void)state;
+    static const struct { const char *text; int line; } v[] = {
+        { "motor = { name \"abc\"; };", 1 }, /* what tests/test_hardening.sh shows */
+        { "motor = { name \"\"; };", 1 },    /* an empty string: its 1-byte calloc */
+        { "a = 1 \"x\";", 1 },
+        { "a = [1 \"x\"];", 1 },
+        { "\"x\" = 1;", 1 },
+        { "a = { b = 1; } \"s\"", 1 },
+        { "a = 1;\nb =\n\"m\nl\" \"z\";\nc \"q\";", 5 },
+        { "a = ( \"x\", \"y\" \"z\", (\"q\") ) \"w\";", 1 },
+        { "a = 1.5e3 \"x\";", 1 },
+        { "a = .5 \"x\";", 1 },
+        { "a = 0x1FL \"x\";", 1 },
+        { "a = TRUE \"x\";", 1 },
+        { "a = 3L \"x\";", 1 },
+        { "a = { \"x\" }", 1 },
+        { "/* \"x\"\n */ a = 1;\n\n \"y\"", 4 },
+        { "a = 1 \"x\\\\\";", 1 },          /* "x\\" ends at its second quote */
+        { "a = 1 \"x\\\\\\\"\";", 1 },    /* "x\\\"" */
+        { "g = { a = 1; A = 2; b \"x\"; };", 1 },
+        { "l = ( { a = 1; }, { a = 2; } ) \"x\";", 1 },
+        { "a = (1, \"x\", 2L, true) \"y\";", 1 },
+        { "motor = {\n  name = \"a\";\n  \"b\" = 1;\n};", 3 }, /* a string where a name must be */
+    };
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) {
+        design d;
+        diag e = { "" };
+        char want[1200];
+        design_init(&d);
+        const char *path = put("design.cfg", v[k].text);
+        assert_int_equal(design_load(&d, path, &e), DS_ERR_INPUT);
+        snprintf(want, sizeof want, "%s:%d: syntax error", path, v[k].line);
+        if (strcmp(e.msg, want) != 0)
+            fail_msg("\"%s\": \"%s\", expected \"%s\"", v[k].text, e.msg, want);
+    }
+    /* the errors libconfig raises before a later string: its own words */
+    load_fails("design.cfg", "m = {\n v = \"6\";\n v = \"6 V\";\n s =2 \"6 V\";\n};", DS_ERR_INPUT,
+               ":3: syntax error: duplicate setting name");
+    load_fails("design.cfg", "a = [1, \"x\"];\nb = 2 \"s\";", DS_ERR_INPUT,
+               ":1: syntax error: mismatched element type in array");
+    load_fails("design.cfg", "a = [ \"x\", ] \"w\";", DS_ERR_INPUT, ":1: syntax error");
+}
+
 static void design_load_reports_a_file_it_cannot_open(void **state)
 {
     (void)state;
@@ -1103,6 +1153,7 @@ int main(void)
         cmocka_unit_test(design_load_rejects_values_out_of_range_or_not_finite),
         cmocka_unit_test(design_load_rejects_a_bare_angle_and_values_of_the_wrong_type),
         cmocka_unit_test(design_load_reports_syntax_errors_with_file_and_line),
+        cmocka_unit_test(design_load_reports_a_syntax_error_at_a_string_at_its_line),
         cmocka_unit_test(design_load_reports_a_file_it_cannot_open),
         cmocka_unit_test(design_load_leaves_the_design_unchanged_on_failure),
         cmocka_unit_test(design_load_string_names_the_text_in_messages),

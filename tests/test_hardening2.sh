@@ -143,7 +143,7 @@ assert all(abs(math.log10(x) - (-310 + 310 * k / 3)) < 1e-9 for k, x in enumerat
     fi
 done
 
-# -- 9: libconfig's leak at a string is avoided: exit 2 under the sanitizer, no suppression --
+# -- 9: libconfig's leak at a string: exit 2 under the sanitizer, no report, no LSAN_OPTIONS --
 k=0
 for text in 'motor = { name "abc"; };' 'spring = { stiffness = 1 "x"; };' 'cases = { cold = { "x" }; };' \
             'motor = { source = "a" "b"; }; "c"'; do

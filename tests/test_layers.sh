@@ -11,7 +11,7 @@ import glob, os, re, sys
 
 # The layers, lowest first (the README's "Layout" lists the same).
 LAYERS = [
-    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus cfgsyntax"),
+    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus"),
     ("design", "preset design design_read design_write design_edit ground margin"),
     ("ode", "ode lti"),
     ("model", "model"),

@@ -6,8 +6,8 @@
 # copied into tests/fuzz/regressions/TARGET/, which make check replays.
 #   usage: run.sh BUILD SECONDS TARGET...
 build=$1; seconds=$2; shift 2
-# no leak suppression: libconfig's leak on a syntax error at a string is
-# avoided (src/cfgsyntax.c refuses such a text before libconfig sees it)
+# no LSAN_OPTIONS: the one leak suppressed (libconfig 1.5's at a syntax
+# error at a string) is built into the targets (src/design_read.c)
 found=0
 for t in "$@"; do
     case $t in
