@@ -198,18 +198,24 @@ run: $(AUTO_DEPS_BUILD)
 	@$(MAKE) --no-print-directory all
 	./$(PROG) configs/default.cfg
 
-# make check: build everything first (no test runs while a binary it uses
-# is rebuilt), then one target a test, as many at once as -j says, each
-# printing its lines when it ends; then the summary: the failing tests with
-# the lines that explain them, and "N passed, N failed".
+# make check: one target a test, as many at once as -j says, each printing
+# its lines when it ends; then the summary: the failing tests with the lines
+# that explain them, and "N passed, N failed".  A test waits for what it
+# runs (a C test its program, a shell test ./deploysim, test_fuzz.sh the
+# fuzz drivers), not for the rest of the build: the shell tests run while
+# the test programs compile.  Every test runs anew each time (FORCE).
 check: $(AUTO_DEPS_CHECK)
-	@$(MAKE) --no-print-directory test-bin
 	@rm -rf $(BUILD)/check
 	@$(MAKE) --no-print-directory --output-sync=target $(TESTS:%=$(BUILD)/check/%.res)
 	@sh tests/run.sh summary $(BUILD) $(TESTS)
 
-# a test's result (always run anew: make check removes them first)
-$(BUILD)/check/%.res:
+$(CTESTS:%=$(BUILD)/check/%.res): $(BUILD)/check/%.res: $(BUILD)/tests/% FORCE
+	@sh tests/run.sh one $(BUILD) $(PROG) $*
+$(SHTESTS:%=$(BUILD)/check/%.res): $(BUILD)/check/%.res: $(PROG) FORCE
+	@sh tests/run.sh one $(BUILD) $(PROG) $*
+$(BUILD)/check/test_fuzz.sh.res: $(FUZZ_DRIVERS)
+# a name that is no test: its run says so (and the summary counts it failed)
+$(BUILD)/check/%.res: FORCE
 	@sh tests/run.sh one $(BUILD) $(PROG) $*
 
 test-bin: $(PROG) $(TEST_BIN) $(FUZZ_DRIVERS)
