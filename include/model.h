@@ -125,6 +125,8 @@ typedef struct model_params {
     /* The latch (see "Lock-up" below): latch.*, SI */
     double latch_k, latch_d;      /* contact stiffness, damping               */
     double latch_free_play;       /* rad: the pawl at th_latch - free_play    */
+    double latch_impact_frac;     /* an impact: a contact begun at a closing
+                                     speed >= this x the latch speed         */
     double latch_cam_T, latch_cam_travel; /* the pawl's cam: N m over rad     */
     double gear_rated_T, gear_peak_T; /* gearbox ratings, N m; NaN: not given */
     int latch_path;               /* 1: the latch code runs (a compliant stop

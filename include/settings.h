@@ -141,6 +141,8 @@ enum {
       "contact damping of the end stop and the pawl") \
     X(LATCH_FREE_PLAY,   "latch", "free_play", SET_REAL, DIM_ANGLE, 0, 0, 0.5235987755982988, 0, "deg", \
       "how far the panel may fall back from the stop before the pawl (a one-way stop at latch_angle - free_play) holds it") \
+    X(LATCH_IMPACT_FRAC, "latch", "impact_threshold", SET_REAL, DIM_NONE, 0.01, 0, 1, 0, "", \
+      "latch_impacts counts a contact (stop or pawl) begun at a closing speed of at least this fraction of the latch speed (the first contact's); 0 counts every contact") \
     X(LATCH_CAM_T,       "latch", "engage_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e3, 0, "N m", \
       "the pawl's cam: a torque resisting the motion over the engagement travel, until the panel reaches the stop") \
     X(LATCH_CAM_TRAVEL,  "latch", "engage_travel", SET_REAL, DIM_ANGLE, 0, 0, 1.5707963267948966, 0, "deg", \

@@ -295,6 +295,7 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     p->latch_k = design_get(d, S_LATCH_K);
     p->latch_d = design_get(d, S_LATCH_D);
     p->latch_free_play = design_get(d, S_LATCH_FREE_PLAY);
+    p->latch_impact_frac = design_get(d, S_LATCH_IMPACT_FRAC);
     p->latch_cam_T = design_get(d, S_LATCH_CAM_T);
     p->latch_cam_travel = design_get(d, S_LATCH_CAM_TRAVEL);
     p->gear_rated_T = d->num[S_GEAR_RATED_T];
@@ -993,6 +994,9 @@ typedef struct run_ctx {
     sys_ctx step_sys;  /* the system as it was during the step on_step is
                           handed (handlers change sys at the step's end)  */
     double contact_ke, contact_ke_panel; /* kinetic energies at contact   */
+    double t_stop_contact;        /* when the stop's and the pawl's last   */
+    double t_pawl_contact;        /* contacts began (a face crossed once may
+                                     be seen by two events: counted once)   */
 } run_ctx;
 
 /* Start moving in direction DIR from rest: the gear's mode follows the sign
@@ -1060,6 +1064,19 @@ static void latch_remode(run_ctx *rc, const double *y)
     }
 }
 
+/* A contact begun at closing speed V (> 0) is an impact when V is at least
+ * latch.impact_threshold of the latch speed (the first contact's).  A
+ * contact at a face the panel rests against with no free play (the stop
+ * and the pawl together) chatters at speeds that fall without end; how many
+ * of those crossings a solver resolves depends on its tolerances, so that
+ * counting every contact does not converge.  Above a fixed fraction of the
+ * latch speed the count is the physics' (a bounce at 1 % of the latch speed
+ * carries 1e-4 of its energy). */
+static int is_impact(const run_ctx *rc, double v)
+{
+    return v > 0 && v >= rc->sys.p->latch_impact_frac * rc->r->latch_speed;
+}
+
 /* The panel crosses the stop's face: the first contact latches it (the
  * deployment's time and speed), the pawl has dropped, the cam is done. */
 static int latch_stop_event(run_ctx *rc, double t, const double *y)
@@ -1067,8 +1084,13 @@ static int latch_stop_event(run_ctx *rc, double t, const double *y)
     sys_ctx *c = &rc->sys;
     const model_params *p = c->p;
     model_result *r = rc->r;
-    if (y[1] > 0)
-        r->latch_impacts++;
+    /* (the stop's face crossed once may be seen by two events: the stop's,
+     * and the pawl's located just past it) */
+    if (y[1] > 0 && t != rc->t_stop_contact) {
+        rc->t_stop_contact = t;
+        if (!c->contacted || is_impact(rc, y[1]))
+            r->latch_impacts++;
+    }
     if (!c->contacted) {
         c->contacted = 1;
         c->armed = 1;
@@ -1086,15 +1108,19 @@ static int latch_event(run_ctx *rc, int index, double t, const double *y)
 {
     sys_ctx *c = &rc->sys;
     /* an event at the stop's face (the pawl's, without free play) may be
-     * located just past it: the stop's own is then not seen to cross */
-    if (c->compliant && !c->contacted && y[0] >= c->p->th_latch && y[1] > 0)
+     * located just past it, or on it: the stop's own is then not seen to
+     * cross (its function is 0 where the step restarts) */
+    if (c->compliant && y[0] >= c->p->th_latch && y[1] > 0
+        && (!c->contacted || (index == EV_L_PAWL && c->th_pawl == c->p->th_latch)))
         latch_stop_event(rc, t, y);
     if (index == EV_L_PAWL) {
         if (y[1] > 0 && !c->armed) {
             c->armed = 1; /* passed: it holds from now on */
             set_mode(c, c->dir, c->backdrive);
-        } else if (y[1] < 0 && c->armed) {
-            rc->r->latch_impacts++;
+        } else if (y[1] < 0 && c->armed && t != rc->t_pawl_contact) {
+            rc->t_pawl_contact = t;
+            if (is_impact(rc, -y[1]))
+                rc->r->latch_impacts++;
         }
     } else if (index == EV_L_CAM) {
         c->in_cam = y[1] > 0;
@@ -1113,6 +1139,11 @@ static int on_event(int index, double t, double *y, void *user)
         if (!rc->sys.compliant)
             return ODE_EVENT_STOP;
         act = latch_stop_event(rc, t, y);
+        /* with no free play the pawl's face is the stop's: one crossing,
+         * located once (the stop's, the first event), begins the pawl's
+         * contact too when the panel falls back */
+        if (rc->sys.th_pawl == rc->sys.p->th_latch && y[1] < 0)
+            act = latch_event(rc, EV_L_PAWL, t, y);
         break;
     case EV_L_PAWL:
     case EV_L_CAM:
@@ -2134,6 +2165,7 @@ static ds_status run_once(const model_params *p, model_result *r, double dt,
 
     memset(r, 0, sizeof *r);
     memset(&rc, 0, sizeof rc);
+    rc.t_stop_contact = rc.t_pawl_contact = -HUGE_VAL;
     r->r_ext = p->R_ext_label != 0.0 ? p->R_ext_label : p->R_ext;
     r->used = p->used;
     if (p->solver != SOLVER_AUTO) {

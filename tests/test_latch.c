@@ -337,6 +337,89 @@ static void a_rigid_latch_leaves_every_result_identical(void **state)
     }
 }
 
+/* Contact starts counted by the test from a dense sample of the run's
+ * trajectory: crossings of a face (the stop's at th_latch upward, the
+ * pawl's at th_latch - free_play downward once past it) at a speed of at
+ * least FRAC of the first contact's, the speed at the crossing taken
+ * from the samples on its two sides (linear in t between them). */
+typedef struct crossing_count {
+    double th_stop, th_pawl, frac, v0, t_prev, th_prev, w_prev;
+    int armed, have_prev;
+    size_t n;
+} crossing_count;
+
+static int count_crossings(double t, double theta, double omega, double current, void *user)
+{
+    (void)current;
+    crossing_count *c = user;
+    if (c->have_prev) {
+        double faces[2] = { c->th_stop, c->th_pawl };
+        for (int f = 0; f < 2; f++) {
+            double a = c->th_prev - faces[f], b = theta - faces[f];
+            int up = a < 0 && b >= 0, down = a > 0 && b <= 0;
+            if (!(f == 0 ? up : (down && c->armed)))
+                continue;
+            double s = a / (a - b), v = fabs(c->w_prev + s * (omega - c->w_prev));
+            if (c->v0 == 0.0) {
+                c->v0 = v;
+                c->n++;
+            } else if (v >= c->frac * c->v0) {
+                c->n++;
+            }
+        }
+        if (c->th_prev < c->th_pawl && theta >= c->th_pawl)
+            c->armed = 1;
+    }
+    c->t_prev = t;
+    c->th_prev = theta;
+    c->w_prev = omega;
+    c->have_prev = 1;
+    return 0;
+}
+
+/* latch_impacts counts the contacts begun at a closing speed of at least
+ * latch.impact_threshold of the latch speed.  Without free play the panel
+ * chatters between the stop and the pawl (one face): the count is the
+ * same for every solver and tolerance, and equals the crossings a dense
+ * sample of the trajectory shows; a threshold of 0 counts every contact. */
+static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory(void **state)
+{
+    (void)state;
+    static const double frac[] = { 0.0, 0.01, 0.3 };
+    static const double free_play[] = { 0.0, 0.5 * DEG };
+    static const model_solver solvers[] = { SOLVER_EXACT, SOLVER_RODAS4, SOLVER_DP45 };
+    static const double rtol[] = { 1e-6, 1e-10 };
+    for (size_t fp = 0; fp < 2; fp++)
+        for (size_t k = 0; k < sizeof frac / sizeof frac[0]; k++) {
+            model_params p = paper_ledger(50, MODEL_REDUCED, SOLVER_EXACT);
+            compliant(&p, 1e6, 1.0, free_play[fp]);
+            p.latch_impact_frac = frac[k];
+            crossing_count cc = { p.th_latch, p.th_latch - p.latch_free_play, frac[k], 0, 0, 0, 0, 0, 0, 0 };
+            model_result r;
+            diag e = { "" };
+            if (model_run(&p, &r, 2e-6, count_crossings, &cc, &e) != DS_OK)
+                fail_msg("model_run: %s", e.msg);
+            size_t want = r.latch_impacts;
+            /* the sampled count: within one of the events' (a contact at
+             * the threshold's edge, its speed between two samples) */
+            if (cc.n + 1 < want || cc.n > want + 1)
+                fail_msg("free play %g deg, threshold %g: %zu impacts, %zu crossings sampled",
+                         free_play[fp] / DEG, frac[k], want, cc.n);
+            for (size_t s = 0; s < 3; s++)
+                for (size_t t = 0; t < 2; t++) {
+                    model_params q = p;
+                    q.solver_requested = q.solver = solvers[s];
+                    q.rtol = rtol[t];
+                    model_result rq = run_ok(&q);
+                    if (rq.latch_impacts != want)
+                        fail_msg("free play %g deg, threshold %g: solver %d rtol %g counts %zu, exact %zu",
+                                 free_play[fp] / DEG, frac[k], (int)solvers[s], rtol[t], rq.latch_impacts, want);
+                }
+            if (fp == 0 && k == 1)
+                assert_true(want > 10);
+        }
+}
+
 /* The design's defaults: a rigid latch, the latch code off. */
 static void the_defaults_keep_the_latch_code_off(void **state)
 {
@@ -376,6 +459,7 @@ int main(void)
         cmocka_unit_test(a_damped_latch_settles_within_a_hundredth_of_a_degree_of_its_rest),
         cmocka_unit_test(a_cam_too_strong_stops_the_panel_short_where_its_work_equals_the_spring_energy),
         cmocka_unit_test(a_rigid_latch_leaves_every_result_identical),
+        cmocka_unit_test(impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory),
         cmocka_unit_test(the_defaults_keep_the_latch_code_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
