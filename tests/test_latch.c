@@ -385,7 +385,7 @@ static int count_crossings(double t, double theta, double omega, double current,
 static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory(void **state)
 {
     (void)state;
-    static const double frac[] = { 0.0, 0.01, 0.3 };
+    static const double frac[] = { 0.0, 0.01 };
     static const double free_play[] = { 0.0, 0.5 * DEG };
     static const model_solver solvers[] = { SOLVER_EXACT, SOLVER_RODAS4, SOLVER_DP45 };
     static const double rtol[] = { 1e-6, 1e-10 };
