@@ -119,13 +119,18 @@ typedef struct study_search {
     settings_id key;            /* circuit.external_resistance by default   */
     double from, to;            /* SI, from < to                             */
     size_t scan;                /* points of the base grid (see below)       */
+    double log_floor;           /* a log grid's first point after from:
+                                   to x this (0: 1e-5)                       */
 } study_search;
 
 /* The default search of KEY for design D: R_ext from 0 to 10 kohm; another
  * key over its valid range cut to 1/1000 .. 1000 times its present value
  * (when that is not 0), a temperature to its present value +- 200 K, each
  * cut further to where the design stays valid (a winding resistance that
- * stays positive); 400 base-grid points. */
+ * stays positive).  The base grid: 4800 points, a log grid's first point
+ * after from at 1e-6 of to (R_ext: 0.01 ohm, then 0.288 % a step); with a
+ * compliant latch (latch.stiffness > 0, a run some milliseconds) 400
+ * points from 1e-5 of to (0.1 ohm, then 2.93 %). */
 void study_search_default(const design *d, settings_id key, study_search *s);
 
 /* Whether the search's base grid is logarithmic: a key that is not an angle

@@ -576,7 +576,11 @@ void study_search_default(const design *d, settings_id key, study_search *s)
 {
     const settings_info *in = &settings_table[key];
     s->key = key;
-    s->scan = 400;
+    /* the exact solver's runs cost microseconds: a grid ten times finer
+       than a compliant latch's costs less than its grid did on rodas4 */
+    int cheap = !(design_get(d, S_LATCH_K) > 0);
+    s->scan = cheap ? 4800 : 400;
+    s->log_floor = cheap ? 1e-6 : 1e-5;
     if (key == S_CIRCUIT_REXT) {
         s->from = 0.0;
         s->to = 1e4;
@@ -617,7 +621,7 @@ int study_search_is_log(const study_search *s)
 /* The first point of a log grid's logarithmic part. */
 static double log_lo(const study_search *s)
 {
-    return fmax(s->from, s->to * 1e-5);
+    return fmax(s->from, s->to * (s->log_floor > 0 ? s->log_floor : 1e-5));
 }
 
 double study_search_point(const study_search *s, size_t k)
@@ -1183,7 +1187,9 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
         } else if (k + 1 < sc.n && !isnan(fa) && !isnan(sc.v[k + 1].q) && sc.v[k + 1].q != t->value &&
                    (fa < 0) != (sc.v[k + 1].q < t->value)) {
             int ok;
-            x = brent_zero(solve_f, &rc, sc.v[k].x, sc.v[k + 1].x, fa, sc.v[k + 1].q - t->value, tol, &ok);
+            /* to the last bits of x (Brent's 2 eps |x|): a run costs
+               microseconds; TOL only tells one root from another */
+            x = brent_zero(solve_f, &rc, sc.v[k].x, sc.v[k + 1].x, fa, sc.v[k + 1].q - t->value, 0.0, &ok);
             if (sc.hard != DS_OK) {
                 st = sc.hard;
                 goto done;
