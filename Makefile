@@ -136,8 +136,12 @@ $(BUILD)/fuzz $(FUZZ_BUILD):
 	mkdir -p $@
 	ln -sfn $(CURDIR)/configs $@/configs
 
-$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/driver.c tests/fuzz/fuzz_common.c $(FUZZ_HDRS) $(CORE_OBJ) | $(BUILD)/fuzz
-	$(CC) $(ALL_CPPFLAGS) -Itests/fuzz $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< tests/fuzz/driver.c tests/fuzz/fuzz_common.c $(CORE_OBJ) $(LDLIBS)
+# (the driver and the common part compiled once, not once a target)
+$(BUILD)/fuzz/driver.o $(BUILD)/fuzz/fuzz_common.o: $(BUILD)/fuzz/%.o: tests/fuzz/%.c $(FUZZ_HDRS) | $(BUILD)/fuzz
+	$(CC) $(ALL_CPPFLAGS) -Itests/fuzz $(ALL_CFLAGS) -c -o $@ $<
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(BUILD)/fuzz/driver.o $(BUILD)/fuzz/fuzz_common.o $(FUZZ_HDRS) $(CORE_OBJ) | $(BUILD)/fuzz
+	$(CC) $(ALL_CPPFLAGS) -Itests/fuzz $(ALL_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(BUILD)/fuzz/driver.o $(BUILD)/fuzz/fuzz_common.o $(CORE_OBJ) $(LDLIBS)
 
 $(FUZZ_BUILD)/%.o: src/%.c $(wildcard include/*.h) | $(FUZZ_BUILD)
 	$(FUZZ_CC) $(ALL_CPPFLAGS) $(WARN) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link $(DEPS_CFLAGS) -c -o $@ $<
