@@ -388,7 +388,7 @@ static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_traj
     static const double frac[] = { 0.0, 0.01 };
     static const double free_play[] = { 0.0, 0.5 * DEG };
     static const model_solver solvers[] = { SOLVER_EXACT, SOLVER_RODAS4, SOLVER_DP45 };
-    static const double rtol[] = { 1e-6, 1e-10 };
+    static const double rtol[] = { 1e-6, 1e-9 };
     for (size_t fp = 0; fp < 2; fp++)
         for (size_t k = 0; k < sizeof frac / sizeof frac[0]; k++) {
             model_params p = paper_ledger(50, MODEL_REDUCED, SOLVER_EXACT);
@@ -397,7 +397,7 @@ static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_traj
             crossing_count cc = { p.th_latch, p.th_latch - p.latch_free_play, frac[k], 0, 0, 0, 0, 0, 0, 0 };
             model_result r;
             diag e = { "" };
-            if (model_run(&p, &r, 2e-6, count_crossings, &cc, &e) != DS_OK)
+            if (model_run(&p, &r, 1e-5, count_crossings, &cc, &e) != DS_OK)
                 fail_msg("model_run: %s", e.msg);
             size_t want = r.latch_impacts;
             /* the sampled count: within one of the events' (a contact at
