@@ -165,8 +165,13 @@ fuzz: deps-fuzz
 	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%) $(FUZZ_BUILD)/deploysim.dict
 	@sh tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-$(BUILD)/tests/%: tests/%.c tests/testutil.h tests/paper.h tests/expm.h $(CORE_OBJ) $(UI_OBJ) | $(BUILD)/tests
-	$(CC) $(ALL_CPPFLAGS) -Itests $(ALL_CFLAGS) $(CMOCKA_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(CORE_OBJ) $(UI_OBJ) $(LDLIBS) $(CMOCKA_LIBS)
+# the test programs link what they use of an archive of the objects (a
+# test of one module does not link the screen)
+$(BUILD)/libdeploysim.a: $(CORE_OBJ) $(UI_OBJ)
+	rm -f $@ && $(AR) rcs $@ $^
+
+$(BUILD)/tests/%: tests/%.c tests/testutil.h tests/paper.h tests/expm.h $(BUILD)/libdeploysim.a | $(BUILD)/tests
+	$(CC) $(ALL_CPPFLAGS) -Itests $(ALL_CFLAGS) $(CMOCKA_CFLAGS) $(ALL_LDFLAGS) -o $@ $< $(BUILD)/libdeploysim.a $(LDLIBS) $(CMOCKA_LIBS)
 
 # Install what a target needs: apt-get as root, else print the command.
 define need_pkgs
