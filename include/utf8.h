@@ -34,4 +34,14 @@ size_t utf8_fit(const char *s, size_t n, int width, int *cells);
 /* The cells of the first N bytes of S (or up to its NUL). */
 int utf8_cells(const char *s, size_t n);
 
+/* S made safe to show on a terminal or in a text document (a design
+ * file's names and sources, paths, messages): each C0 control and DEL as
+ * its C escape (\t, \n, \r) or \xNN, each C1 control (U+0080..U+009F) as
+ * \u00NN, each byte that starts no well-formed sequence as \xNN; valid
+ * UTF-8 text (and '\\') unchanged.  Into BUF of LEN > 0 bytes, NUL-
+ * terminated, cut between whole characters and escapes when it does not
+ * fit (UTF8_ESCAPED_MAX(strlen(S)) always fits); returns BUF. */
+#define UTF8_ESCAPED_MAX(n) (4 * (n) + 1)
+char *utf8_escape(const char *s, char *buf, size_t len);
+
 #endif

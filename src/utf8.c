@@ -16,6 +16,7 @@
 #endif
 #include "utf8.h"
 
+#include <stdio.h>
 #include <string.h>
 #include <wchar.h>
 
@@ -104,4 +105,39 @@ int utf8_cells(const char *s, size_t n)
     int used;
     utf8_fit(s, n, 1 << 30, &used);
     return used;
+}
+
+/* The escape of the character (or bad byte) at S of LEN bytes into OUT
+ * (8 bytes), or 0 when it shows as itself. */
+static int escape_one(const unsigned char *s, size_t len, char out[8])
+{
+    if (len == 0)
+        return snprintf(out, 8, "\\x%02x", s[0]);
+    if (len == 1 && (s[0] < 0x20 || s[0] == 0x7f)) {
+        if (s[0] == '\t' || s[0] == '\n' || s[0] == '\r')
+            return snprintf(out, 8, "\\%c", s[0] == '\t' ? 't' : s[0] == '\n' ? 'n' : 'r');
+        return snprintf(out, 8, "\\x%02x", s[0]);
+    }
+    if (len == 2 && s[0] == 0xC2 && s[1] < 0xA0) /* U+0080..U+009F */
+        return snprintf(out, 8, "\\u%04x", (unsigned)(s[1] & 0x3F) | 0x80u);
+    return 0;
+}
+
+char *utf8_escape(const char *str, char *buf, size_t len)
+{
+    const unsigned char *s = (const unsigned char *)str;
+    size_t at = 0;
+    while (*s) {
+        size_t n = utf8_sequence((const char *)s);
+        char esc[8];
+        int e = escape_one(s, n, esc);
+        size_t take = e ? (size_t)e : n;
+        if (at + take >= len)
+            break;
+        memcpy(buf + at, e ? (const unsigned char *)esc : s, take);
+        at += take;
+        s += n ? n : 1;
+    }
+    buf[at] = '\0';
+    return buf;
 }

@@ -81,6 +81,25 @@ static void cells_count_wide_characters_twice_and_combining_marks_not_at_all(voi
     setlocale(LC_CTYPE, "C");
 }
 
+/* Text for a terminal: control characters (C0, DEL, C1) and stray bytes
+ * escaped, valid UTF-8 (CJK, accents) and backslashes kept; a cut never
+ * splits an escape or a character. */
+static void escape_shows_control_characters_and_keeps_utf8_text(void **state)
+{
+    (void)state;
+    char buf[UTF8_ESCAPED_MAX(64)];
+    assert_string_equal(utf8_escape("\x1b]0;pwned\x07\x1b[31mRED", buf, sizeof buf),
+                        "\\x1b]0;pwned\\x07\\x1b[31mRED");
+    assert_string_equal(utf8_escape("a\tb\nc\rd\x7f" "e\\", buf, sizeof buf), "a\\tb\\nc\\rd\\x7fe\\");
+    assert_string_equal(utf8_escape("csi \xC2\x9B" "1m \xC2\xA0 \xFF", buf, sizeof buf),
+                        "csi \\u009b1m \xC2\xA0 \\xff");
+    const char *jp = "\xE5\xA4\xAA\xE9\x99\xBD \xC3\xB6 \xE2\x82\xAC";
+    assert_string_equal(utf8_escape(jp, buf, sizeof buf), jp);
+    assert_string_equal(utf8_escape("ab\x1b", buf, 6), "ab");    /* not "ab\x1" */
+    assert_string_equal(utf8_escape("a\xE5\xA4\xAA", buf, 3), "a"); /* not half of U+592A */
+    assert_string_equal(utf8_escape("", buf, 1), "");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -88,6 +107,7 @@ int main(void)
         cmocka_unit_test(utf8_accepts_ascii_and_every_sequence_length),
         cmocka_unit_test(utf8_refuses_stray_overlong_surrogate_and_too_large_sequences),
         cmocka_unit_test(json_string_turns_bytes_that_are_not_utf8_into_replacement_characters),
+        cmocka_unit_test(escape_shows_control_characters_and_keeps_utf8_text),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
