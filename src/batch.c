@@ -17,6 +17,7 @@
 #include "progress.h"
 #include "tolerance.h"
 #include "units.h"
+#include "utf8.h"
 #include "design_read.h"
 #include "design_write.h"
 
@@ -588,11 +589,14 @@ int batch_list_presets(const cli_options *o, FILE *out, FILE *err)
                         p->fig[0], p->fig[1], p->fig[2]);
             continue;
         }
-        char figs[160];
+        /* the title and source as a terminal shows them (utf8.h): the title
+         * cut at 32 bytes between characters and escapes */
+        char figs[160], title[33], source[UTF8_ESCAPED_MAX(sizeof p->source)];
         preset_figures_text(p, figs, sizeof figs);
-        fprintf(out, "%-26s %-9s %-32.32s %s\n", p->name, preset_kind_name(p->kind), p->title, figs);
+        fprintf(out, "%-26s %-9s %-32s %s\n", p->name, preset_kind_name(p->kind),
+                utf8_escape(p->title, title, sizeof title), figs);
         if (p->source[0])
-            fprintf(out, "%-26s %-9s source: %s\n", "", "", p->source);
+            fprintf(out, "%-26s %-9s source: %s\n", "", "", utf8_escape(p->source, source, sizeof source));
     }
     free(list);
     /* a closed pipe or a full disk is an error, not a listing */

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* diag: status codes and messages (see include/diag.h). */
 #include "diag.h"
+#include "utf8.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -8,10 +9,14 @@
 ds_status diag_fail(diag *d, ds_status status, const char *fmt, ...)
 {
     if (d) {
+        /* a message is one line that a terminal shows as it is: a control
+         * character quoted from a file or an argument is escaped (utf8.h) */
+        char raw[sizeof d->msg];
         va_list ap;
         va_start(ap, fmt);
-        vsnprintf(d->msg, sizeof d->msg, fmt, ap);
+        vsnprintf(raw, sizeof raw, fmt, ap);
         va_end(ap);
+        utf8_escape(raw, d->msg, sizeof d->msg);
     }
     return status;
 }

@@ -43,6 +43,15 @@ void report_json_string(FILE *out, const char *s)
     fputc('"', out);
 }
 
+/* "HEAD: TEXT\n" on a terminal or in a text file: TEXT's control characters
+ * escaped (a design file's source in a note, a path of up to
+ * 1024 bytes: utf8_escape). */
+static void text_line(FILE *out, const char *head, const char *text)
+{
+    char shown[UTF8_ESCAPED_MAX(1024)];
+    fprintf(out, "%s: %s\n", head, utf8_escape(text, shown, sizeof shown));
+}
+
 /* A row is built in a buffer and written with one fwrite: a sweep prints
  * some twenty numbers per run, and stdio's per-call locking and printf's
  * format parsing cost more than the run (numbers: src/fmtnum.c). */
@@ -398,7 +407,7 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
         c = &none;
     switch (f) {
     case REPORT_TEXT:
-        fprintf(out, "deploysim: %s\n", design_name);
+        text_line(out, "deploysim", design_name);
         fprintf(out, "%8s  %-7s  %-6s  %-22s  %9s  %10s  %10s  %9s  %9s  %10s  %10s  %7s  %8s  %8s  %9s  %9s",
                 "R_ext", "model", "solver", "outcome", "deploy", "latch", "peak", "peak I", "final",
                 "latch KE", "E(R_ext)", "steps", "m ECSS", "m NASA", "latch T", "gear T");
@@ -747,8 +756,9 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
         rb_str(&rb, ",\"");
         for (size_t k = 0; k < design_w->n + rw.n; k++) {
             const char *t = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];
+            char shown[UTF8_ESCAPED_MAX(sizeof design_w->msg[0])];
             if (k) rb_str(&rb, "; ");
-            for (; *t; t++) {
+            for (t = utf8_escape(t, shown, sizeof shown); *t; t++) {
                 if (*t == '"') rb_chr(&rb, '"');
                 rb_chr(&rb, *t);
             }
@@ -780,15 +790,15 @@ void report_end(FILE *out, report_format f, const diag_warnings *design_w,
     if (f != REPORT_TEXT)
         return;
     for (size_t k = 0; k < notes->n; k++)
-        fprintf(out, "note: %s\n", notes->msg[k]);
+        text_line(out, "note", notes->msg[k]);
     if (notes->dropped)
         fprintf(out, "note: ... and %zu more (--format json has each row's)\n", notes->dropped);
     for (size_t k = 0; k < design_w->n; k++)
-        fprintf(out, "warning: %s\n", design_w->msg[k]);
+        text_line(out, "warning", design_w->msg[k]);
     if (design_w->dropped)
         fprintf(out, "warning: ... and %zu more (--format json has each row's)\n", design_w->dropped);
     for (size_t k = 0; k < runs_w->n; k++)
-        fprintf(out, "warning: %s\n", runs_w->msg[k]);
+        text_line(out, "warning", runs_w->msg[k]);
     if (runs_w->dropped)
         fprintf(out, "warning: ... and %zu more like these\n", runs_w->dropped);
 }

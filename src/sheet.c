@@ -981,7 +981,11 @@ void sheet_row_value_fit(const sheet *s, const sheet_row *row, int width, char *
     row_value(s, row, width, value, vlen);
     if (row_number(s, row, &v))
         return; /* a number is never cut: it has lost digits to fit */
-    /* text is cut in terminal cells, between characters: "FAULHABER 2232~" */
+    /* text from the design shows its control characters escaped (utf8.h),
+     * and is cut in terminal cells, between characters: "FAULHABER 2232~" */
+    char raw[512]; /* a design's text (DESIGN_TEXT_MAX), an outcome */
+    snprintf(raw, sizeof raw, "%s", value);
+    utf8_escape(raw, value, vlen);
     size_t len = strlen(value);
     if (width > 0 && utf8_cells(value, len) > width) {
         size_t keep = utf8_fit(value, len, width - 1, NULL);

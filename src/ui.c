@@ -221,8 +221,8 @@ static int put_line(const ui_line *l, int y, int x, int w)
 
 static void draw_title(ui_app *app, int w)
 {
-    char left[1200], right[64];
-    const char *name = app->sh.path[0] ? app->sh.path : "(new design)";
+    char left[UTF8_ESCAPED_MAX(sizeof app->sh.path) + 64], right[64], shown[UTF8_ESCAPED_MAX(sizeof app->sh.path)];
+    const char *name = app->sh.path[0] ? utf8_escape(app->sh.path, shown, sizeof shown) : "(new design)";
     snprintf(left, sizeof left, " deploysim  %s%s%s", name, app->sh.modified ? "  " : "",
              app->sh.modified ? G(app)->modified : "");
     snprintf(right, sizeof right, "? help  q quit ");
