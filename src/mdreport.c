@@ -16,6 +16,7 @@
 #include "svg.h"
 #include "tolerance.h"
 #include "units.h"
+#include "utf8.h"
 
 #define DEG (1.0 / UNITS_DEG)
 
@@ -226,14 +227,24 @@ ds_status mdreport_margin_svg(FILE *out, const design *d, diag *e)
 
 /* ---- the report ------------------------------------------------------------ */
 
-/* Markdown table cell text: '|' escaped, newlines dropped. */
+/* Text from the design (a name, a source, a path) or a message, as
+ * Markdown shows it literally, in a table cell or a list item: control
+ * characters escaped as on a terminal (utf8_escape: no raw ESC or BEL
+ * reaches a viewer), '<', '>' and '&' as HTML entities (no inline HTML),
+ * and the characters Markdown gives a meaning inline ('|' ends a cell)
+ * after a backslash. */
 static void md_cell(FILE *out, const char *s)
 {
-    for (; *s; s++) {
-        if (*s == '|')
-            fputs("\\|", out);
-        else if (*s == '\n' || *s == '\r')
-            fputc(' ', out);
+    char shown[UTF8_ESCAPED_MAX(1024)];
+    for (s = utf8_escape(s, shown, sizeof shown); *s; s++) {
+        if (*s == '<')
+            fputs("&lt;", out);
+        else if (*s == '>')
+            fputs("&gt;", out);
+        else if (*s == '&')
+            fputs("&amp;", out);
+        else if (strchr("\\`*_[]|~", *s))
+            fprintf(out, "\\%c", *s);
         else
             fputc(*s, out);
     }

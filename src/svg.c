@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "plot.h"
+#include "utf8.h"
 
 /* Layout, px */
 #define M_LEFT 78
@@ -23,17 +24,19 @@ static const char *const COLOURS[] = { "#0072B2", "#D55E00", "#009E73", "#CC79A7
 static const char *const DASHES[] = { "", "8 4", "2 3", "10 3 2 3", "5 5", "1 2", "12 4 4 4", "3 6" };
 #define NSTYLE 8
 
+/* S as XML character data (or an attribute's value): '&', '<', '>', '"' as
+ * entities; control characters and bytes that are not UTF-8, which XML
+ * does not allow, escaped as a terminal shows them (utf8_escape). */
 static void xml_text(FILE *out, const char *s)
 {
-    for (; s && *s; s++) {
+    char shown[UTF8_ESCAPED_MAX(1024)];
+    for (s = s ? utf8_escape(s, shown, sizeof shown) : ""; *s; s++) {
         switch (*s) {
         case '&': fputs("&amp;", out); break;
         case '<': fputs("&lt;", out); break;
         case '>': fputs("&gt;", out); break;
         case '"': fputs("&quot;", out); break;
-        default:
-            if ((unsigned char)*s >= 0x20 || *s == '\t')
-                fputc(*s, out);
+        default: fputc(*s, out);
         }
     }
 }
