@@ -10,4 +10,87 @@ C=$(pwd)/configs
 
 # (the sections, by item of issue 30, go here, each ending with a blank line)
 
+# item 3: hostile text (control characters, HTML, Markdown) from design files
+# and presets reaches no terminal or document raw; valid UTF-8 stays as it is
+HOSTILE='\x1b]0;pwned\x07\x1b[31mRED <script>alert(1)</script> *x* _y_ [l](u) | z'
+mkdir -p "$T/xdg/deploysim/motors"
+{ printf 'motor = {\n  name = "%s";\n  source = "src %s \\xc2\\x9b";\n' "$HOSTILE" "$HOSTILE"
+  grep -v -e '^motor = {' -e '^  name = ' -e '^  source = ' "$C/motors/faulhaber-2232u012sr.cfg"
+} >"$T/xdg/deploysim/motors/evil.cfg"
+printf '@include "%s/default.cfg"\nmotor = "evil";\n' "$C" >"$T/h.cfg"
+# a path with control characters and markup (the reports' and plots' titles)
+HP="$T/$(printf 'p\033[2J\007<i>&')"
+mkdir -p "$HP" && cp "$T/h.cfg" "$HP/h.cfg"
+# a design naming Japanese text: kept as it is everywhere
+printf '@include "%s/default.cfg"\nmotor = { name = "太陽モーター"; source = "データシート 第2版"; };\n' "$C" >"$T/jp.cfg"
+export XDG_CONFIG_HOME="$T/xdg"
+raw() { LC_ALL=C grep -q "$(printf '[\001-\010\013-\037\177]')" "$1" ||
+        python3 -c 'import sys; sys.exit(0 if b"\xc2\x9b" in open(sys.argv[1], "rb").read() else 1)' "$1"; }
+shows() { grep -qF -- "$2" "$1"; }   # FILE TEXT: TEXT in FILE as it is
+(cd "$T" && "$D" --batch "$HP/h.cfg" >text.out 2>text.err)
+if ! raw "$T/text.out" && ! raw "$T/text.err" && shows "$T/text.out" 'source: src \x1b]0;pwned\x07\x1b[31mRED' &&
+   shows "$T/text.out" '\u009b' && shows "$T/text.out" 'deploysim: '"$T"'/p\x1b[2J\x07<i>&/h.cfg'; then
+    ok "text_output_shows_control_characters_escaped"
+else no "text_output_shows_control_characters_escaped" "$(cat -v "$T/text.out" "$T/text.err" | grep -a -e note: -e deploysim: | head -3)"; fi
+"$D" --batch "$T/h.cfg" --format json >"$T/json.out" 2>&1
+if python3 - "$T/json.out" <<'PY'
+import json, sys
+want = "src \x1b]0;pwned\x07\x1b[31mRED <script>alert(1)</script> *x* _y_ [l](u) | z \x9b"
+rows = [json.loads(l) for l in open(sys.argv[1], encoding="utf-8")]
+sys.exit(0 if any(n == "motor: preset evil; source: " + want for n in rows[0]["notes"]) else 1)
+PY
+then ok "json_notes_carry_the_source_exactly_as_valid_json"
+else no "json_notes_carry_the_source_exactly_as_valid_json" "$(cat -v "$T/json.out" | head -c 600)"; fi
+"$D" --batch "$HP/h.cfg" --format csv >"$T/csv.out" 2>"$T/csv.err"
+if ! raw "$T/csv.out" && ! raw "$T/csv.err" && python3 -c '
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1], encoding="utf-8", newline="")))
+sys.exit(0 if len(rows) == 2 and len(rows[0]) == len(rows[1]) else 1)' "$T/csv.out"
+then ok "csv_output_is_quoted_without_raw_control_bytes"
+else no "csv_output_is_quoted_without_raw_control_bytes" "$(cat -v "$T/csv.out" "$T/csv.err" | head -c 600)"; fi
+rm -f "$T"/*.md "$T"/*.svg
+(cd "$T" && "$D" --batch "$HP/h.cfg" --report r.md --plot p.svg >/dev/null 2>&1)
+if [ -s "$T/r.md" ] && ! raw "$T/r.md" && ! grep -q '<script>\|<i>' "$T/r.md" &&
+   shows "$T/r.md" '| motor.name | \\x1b\]0;pwned\\x07\\x1b\[31mRED &lt;script&gt;alert(1)&lt;/script&gt; \*x\* \_y\_ \[l\](u) \| z |' &&
+   shows "$T/r.md" '# Design report: '"$T"'/p\\x1b\[2J\\x07&lt;i&gt;&amp;/h.cfg'; then
+    ok "report_escapes_control_characters_html_and_markdown_in_design_text"
+else no "report_escapes_control_characters_html_and_markdown_in_design_text" "$(grep -a -e motor.name -e '^# ' "$T/r.md" | cat -v)"; fi
+if python3 - "$T/p.svg" "$T/r-deployment.svg" <<'PY'
+import sys, xml.etree.ElementTree as ET
+for f in sys.argv[1:]:
+    raw = open(f, "rb").read()
+    if any(b < 0x20 and b not in b"\t\n\r" for b in raw):
+        sys.exit(1)
+    title = ET.parse(f).getroot().find("{http://www.w3.org/2000/svg}title")
+    if title is None or "/p\\x1b[2J\\x07<i>&/h.cfg" not in title.text:
+        sys.exit(1)
+PY
+then ok "svg_titles_are_xml_escaped_with_control_characters_shown"
+else no "svg_titles_are_xml_escaped_with_control_characters_shown" "$(grep -a -m2 '<title' "$T/p.svg" | cat -v)"; fi
+"$D" --list-presets motor >"$T/list.out" 2>&1
+if ! raw "$T/list.out" && shows "$T/list.out" 'evil                       motor     \x1b]0;pwned\x07\x1b[31mRED <scr ' &&
+   shows "$T/list.out" "source: src \\x1b]0;pwned\\x07\\x1b[31mRED <script>alert(1)</script> *x* _y_ [l](u) | z \\u009b"; then
+    ok "list_presets_text_shows_control_characters_escaped"
+else no "list_presets_text_shows_control_characters_escaped" "$(grep -a evil -A1 "$T/list.out" | cat -v)"; fi
+"$D" --list-presets motor --format json >"$T/list.json" 2>&1
+if python3 - "$T/list.json" <<'PY'
+import json, sys
+want = "\x1b]0;pwned\x07\x1b[31mRED <script>alert(1)</script> *x* _y_ [l](u) | z"
+rows = [json.loads(l) for l in open(sys.argv[1], encoding="utf-8")]
+evil = [r for r in rows if r["name"] == "evil"]
+sys.exit(0 if evil and evil[0]["title"] == want and evil[0]["source"] == "src " + want + " \x9b" else 1)
+PY
+then ok "list_presets_json_carries_the_text_exactly"
+else no "list_presets_json_carries_the_text_exactly" "$(grep -a evil "$T/list.json" | cat -v)"; fi
+# a message quoting a hostile value (an error on stderr)
+"$D" --batch "$T/h.cfg" --set "motor.terminal_resistance=$(printf '\033]0;pwned\007') ohm" >"$T/err.out" 2>&1
+if ! raw "$T/err.out" && shows "$T/err.out" '\x1b]0;pwned\x07'; then ok "messages_show_control_characters_escaped"
+else no "messages_show_control_characters_escaped" "$(cat -v "$T/err.out")"; fi
+rm -f "$T"/*.md "$T"/*.svg
+(cd "$T" && "$D" --batch jp.cfg --report r.md >jp.out 2>&1)
+if shows "$T/jp.out" 'source: データシート 第2版' && shows "$T/r.md" '| motor.name | 太陽モーター |'; then
+    ok "utf8_names_stay_as_they_are"
+else no "utf8_names_stay_as_they_are" "$(grep -a -e note -e motor.name "$T/jp.out" "$T/r.md")"; fi
+unset XDG_CONFIG_HOME
+
 exit 0
