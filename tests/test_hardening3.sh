@@ -91,6 +91,16 @@ rm -f "$T"/*.md "$T"/*.svg
 if shows "$T/jp.out" 'source: データシート 第2版' && shows "$T/r.md" '| motor.name | 太陽モーター |'; then
     ok "utf8_names_stay_as_they_are"
 else no "utf8_names_stay_as_they_are" "$(grep -a -e note -e motor.name "$T/jp.out" "$T/r.md")"; fi
+# the screen: the name escaped and cut inside its column (ncurses' own ^[ took
+# cells the cut did not count), the path in the title escaped
+S="hostile"
+. tests/tmux.sh
+tmux new-session -d -s "$S" -x 120 -y 30 \
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' XDG_CONFIG_HOME='$T/xdg' '$D' '$HP/h.cfg'; sleep 30"
+if wait_for '^  name ' && grep -qF '  name                          \x1b]0;pwned\x07\x1b~ ' "$T/screen" &&
+   grep -qF 'p\x1b[2J\x07<i>&/h.cfg' "$T/screen"; then ok "screen_shows_control_characters_escaped"
+else no "screen_shows_control_characters_escaped" "$(grep -e deploysim -e '^  name' "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
 unset XDG_CONFIG_HOME
 
 exit 0
