@@ -577,16 +577,22 @@ int batch_list_presets(const cli_options *o, FILE *out, FILE *err)
             report_json_string(out, p->title);
             fputs(",\"source\":", out);
             report_json_string(out, p->source);
-            if (p->kind == PRESET_MOTOR)
-                fprintf(out, ",\"terminal_resistance_ohm\":%.10g,\"torque_constant_n_m_a\":%.10g,"
-                        "\"inductance_h\":%.10g,\"rotor_inertia_kg_m2\":%.10g}\n",
-                        p->fig[0], p->fig[1], p->fig[2], p->fig[3]);
-            else if (p->kind == PRESET_GEARHEAD)
-                fprintf(out, ",\"ratio\":%.10g,\"efficiency\":%.10g,\"backdrive_efficiency\":%.10g}\n",
-                        p->fig[0], p->fig[1], p->fig[2]);
-            else
-                fprintf(out, ",\"inertia_kg_m2\":%.10g,\"mass_kg\":%.10g,\"hinge_friction_n_m_s_rad\":%.10g}\n",
-                        p->fig[0], p->fig[1], p->fig[2]);
+            /* the key figures; one the preset does not give is null (JSON
+             * has no NaN) */
+            static const char *const figs[][4] = {
+                [PRESET_MOTOR] = { "terminal_resistance_ohm", "torque_constant_n_m_a", "inductance_h",
+                                   "rotor_inertia_kg_m2" },
+                [PRESET_GEARHEAD] = { "ratio", "efficiency", "backdrive_efficiency", NULL },
+                [PRESET_PANEL] = { "inertia_kg_m2", "mass_kg", "hinge_friction_n_m_s_rad", NULL },
+            };
+            for (int j = 0; j < 4 && figs[p->kind][j]; j++) {
+                fprintf(out, ",\"%s\":", figs[p->kind][j]);
+                if (isfinite(p->fig[j]))
+                    fprintf(out, "%.10g", p->fig[j]);
+                else
+                    fputs("null", out);
+            }
+            fputs("}\n", out);
             continue;
         }
         /* the title and source as a terminal shows them (utf8.h): the title

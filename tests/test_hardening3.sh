@@ -103,4 +103,17 @@ else no "screen_shows_control_characters_escaped" "$(grep -e deploysim -e '^  na
 tmux kill-session -t "$S" 2>/dev/null
 unset XDG_CONFIG_HOME
 
+# (found beside item 3) a preset that leaves a key figure out lists it as
+# null, not nan: the listing stays JSON
+mkdir -p "$T/xdg-half/deploysim/motors"
+printf 'motor = { name = "half"; terminal_resistance = 4.0; };\n' >"$T/xdg-half/deploysim/motors/half.cfg"
+XDG_CONFIG_HOME="$T/xdg-half" "$D" --list-presets motor --format json >"$T/half.json" 2>&1
+if python3 -c '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+h = [r for r in rows if r["name"] == "half"][0]
+sys.exit(0 if h["torque_constant_n_m_a"] is None and h["terminal_resistance_ohm"] == 4 else 1)' "$T/half.json" 2>/dev/null
+then ok "a_preset_missing_a_figure_lists_it_as_null_in_json"
+else no "a_preset_missing_a_figure_lists_it_as_null_in_json" "$(grep half "$T/half.json")"; fi
+
 exit 0
