@@ -6,13 +6,16 @@
 #define DEPLOYSIM_DIAG_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef enum ds_status {
     DS_OK = 0,
     DS_ERR_SOLVER = 1, /* the solver failed (step limit, non-finite state)  */
     DS_ERR_INPUT = 2,  /* bad usage or bad input (file, key, value, unit)   */
     DS_ERR_IO = 3,     /* a file could not be read or written               */
-    DS_ERR_NOMEM = 4
+    DS_ERR_NOMEM = 4,
+    DS_ERR_PIPE = 5    /* the reader of the results went away (EPIPE): a
+                          filter stops quietly, as SIGPIPE would stop it     */
 } ds_status;
 
 typedef struct diag {
@@ -27,8 +30,20 @@ ds_status diag_fail(diag *d, ds_status status, const char *fmt, ...)
 #endif
     ;
 
-/* The process exit status for STATUS: 0, 1 (solver) or 2 (input, I/O). */
+/* The process exit status for STATUS: 0, 1 (solver) or 2 (input, I/O);
+ * DS_ERR_PIPE: 128 + SIGPIPE (141), the shell's status of a SIGPIPE death,
+ * which main then makes a real one. */
 int diag_exit_code(ds_status status);
+
+/* Writing WHAT ("the results") to FP failed with errno: DS_ERR_PIPE when
+ * its reader went away (EPIPE, or FP a pipe without a reader now), else
+ * DS_ERR_IO with "cannot write WHAT: why". */
+ds_status diag_write_failed(diag *d, FILE *fp, const char *what);
+
+/* For the front ends: show D's message for STATUS on ERR ("deploysim:
+ * ..."), except for DS_ERR_PIPE, which stops quietly; returns
+ * diag_exit_code(STATUS). */
+int diag_report(FILE *err, ds_status status, const diag *d);
 
 /* Warnings carried with a design or a result: physics checks that do not stop
  * a run but must stay visible in every summary. */

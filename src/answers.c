@@ -421,7 +421,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     /* the results first: no file is committed beside results that could
      * not be written */
     if (fflush(out) != 0 || ferror(out)) {
-        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        s = diag_write_failed(&e, out, "the results");
         goto fail;
     }
     if (o->report_path) {
@@ -451,8 +451,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
 fail:
     calib_result_free(&res);
     free(pts);
-    fprintf(err, "deploysim: %s\n", e.msg);
-    return diag_exit_code(s);
+    return diag_report(err, s, &e);
 }
 
 ds_status answers_figure_path(const char *report, const char *suffix, char *path, size_t len,

@@ -487,7 +487,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             else if (have_traj && ferror(traj.fp))
                 s = diag_fail(&e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
             else if (ferror(out))
-                s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+                s = diag_write_failed(&e, out, "the results");
             goto fail;
         }
     }
@@ -511,7 +511,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     /* the results first: no file (plot, report, export, trajectory) is
      * committed beside results that could not be written */
     if (fflush(out) != 0 || ferror(out)) {
-        s = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        s = diag_write_failed(&e, out, "the results");
         goto fail;
     }
     if ((s = answers_write_files(o, &d, &e)) != DS_OK)
@@ -534,8 +534,7 @@ fail:
         outfile_abort(&traj);
     if (have_exp)
         outfile_abort(&exp);
-    fprintf(err, "deploysim: %s\n", e.msg);
-    status = diag_exit_code(s);
+    status = diag_report(err, s, &e);
 cleanup:
     free(rc.acc_dw);
     free(rc.acc_notes);
@@ -596,9 +595,7 @@ int batch_list_presets(const cli_options *o, FILE *out, FILE *err)
     }
     free(list);
     /* a closed pipe or a full disk is an error, not a listing */
-    if (fflush(out) != 0 || ferror(out)) {
-        fprintf(err, "deploysim: cannot write the listing: %s\n", strerror(errno ? errno : EIO));
-        return 2;
-    }
+    if (fflush(out) != 0 || ferror(out))
+        return diag_report(err, diag_write_failed(&e, out, "the listing"), &e);
     return status;
 }

@@ -266,7 +266,7 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
      * that could not be written */
     print_summary(o, out, &sum, &reqs);
     if (fflush(out) != 0 || ferror(out)) {
-        st = diag_fail(e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
+        st = diag_write_failed(e, out, "the results");
         goto cleanup;
     }
     if (have_so) {
@@ -313,10 +313,6 @@ int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err)
 done:
     free(d);
     if (st == DS_OK && (fflush(out) != 0 || ferror(out)))
-        st = diag_fail(&e, DS_ERR_IO, "cannot write the results: %s", strerror(errno ? errno : EIO));
-    if (st != DS_OK) {
-        fprintf(err, "deploysim: %s\n", e.msg);
-        return diag_exit_code(st);
-    }
-    return 0;
+        st = diag_write_failed(&e, out, "the results");
+    return diag_report(err, st, &e);
 }

@@ -14,14 +14,16 @@
 
 static int dispatch(const cli_options *po);
 static int run_screen(const cli_options *o);
+static void die_of_sigpipe(void);
 
 int main(int argc, char **argv)
 {
     cli_options o;
     diag e = { "" };
     /* a closed pipe or the file size limit is a write error (EPIPE, EFBIG)
-     * that the normal error path reports, removing temporary files; not a
-     * signal that kills the program with them left behind */
+     * that the normal error path handles, removing temporary files; not a
+     * signal that kills the program with them left behind.  A closed pipe
+     * then ends the program by SIGPIPE after all (die_of_sigpipe) */
     signal(SIGPIPE, SIG_IGN);
     signal(SIGXFSZ, SIG_IGN);
     ds_status s = cli_parse(argc, argv, &o, &e);
@@ -36,11 +38,26 @@ int main(int argc, char **argv)
      * (a full disk, a closed pipe) is an error, as in GNU programs; the
      * modes that write results check and report their own */
     errno = 0;
-    if (rc == 0 && (fflush(stdout) != 0 || ferror(stdout))) {
-        fprintf(stderr, "deploysim: cannot write to standard output: %s\n", strerror(errno ? errno : EIO));
-        rc = diag_exit_code(DS_ERR_IO);
-    }
+    if (rc == 0 && (fflush(stdout) != 0 || ferror(stdout)))
+        rc = diag_report(stderr, diag_write_failed(&e, stdout, "to standard output"), &e);
+    if (rc == diag_exit_code(DS_ERR_PIPE))
+        die_of_sigpipe();
     return rc;
+}
+
+/* The reader of the results went away, and the writer stopped quietly
+ * with its temporary files removed: end as a filter that does not ignore
+ * SIGPIPE ends, killed by it (the shell's status 141; a parent's waitpid
+ * sees WIFSIGNALED and SIGPIPE, as for any Unix tool in a pipeline). */
+static void die_of_sigpipe(void)
+{
+    sigset_t set;
+    signal(SIGPIPE, SIG_DFL);
+    sigemptyset(&set);
+    sigaddset(&set, SIGPIPE);
+    sigprocmask(SIG_UNBLOCK, &set, NULL);
+    raise(SIGPIPE);
+    /* not reached; if it were, main returns 141 */
 }
 
 static int dispatch(const cli_options *po)

@@ -55,8 +55,8 @@ rm -f "$T/so.txt"
 R=$(seq -s, 0 2 126)
 { "$D" --batch --rext "$R" --format json --trajectory "$T/pipe.csv" 2>"$T/err"; echo $? >"$T/rc"; } | head -c 10 >/dev/null
 rc=$(cat "$T/rc"); rm -f "$T/rc"
-check "results_into_a_closed_pipe_are_exit_2_and_leave_no_temporary_file" \
-    sh -c "[ $rc -eq 2 ] && [ ! -e '$T/pipe.csv' ] && grep -q 'Broken pipe' '$T/err'"
+check "results_into_a_closed_pipe_stop_quietly_by_sigpipe_and_leave_no_temporary_file" \
+    sh -c "[ $rc -eq 141 ] && [ ! -e '$T/pipe.csv' ] && [ ! -s '$T/err' ]"
 check "a_closed_pipe_leaves_no_temporary_file" no_temp
 (ulimit -f 16; "$D" --batch --trajectory "$T/big.csv" --trajectory-dt 1e-5 >/dev/null 2>"$T/err"); rc=$?
 check "a_trajectory_past_the_file_size_limit_is_exit_2_and_leaves_nothing" \
