@@ -45,6 +45,13 @@ typedef struct study_range {
     size_t n;                /* number of values                            */
     double from, to, step;   /* SI                                          */
     double *list;            /* LIST: the n values (owned; study_range_free)*/
+    /* STEP in the decimals the user wrote (dec_on): value k is the decimal
+     * (dec_from + k dec_step) / 10^dec in the unit written, read into SI as
+     * units_parse reads it (u * unit_factor, or u + unit_offset for Celsius);
+     * without (dec_on 0: too many digits, mixed units): from + k step */
+    int dec_on, dec;
+    long long dec_from, dec_step;
+    double unit_factor, unit_offset;
 } study_range;
 
 /* Parse TEXT as a range of DIM.  A unit after the last number applies to
@@ -53,7 +60,9 @@ typedef struct study_range {
  * (angles need a unit).  Returns 0, or -1 with a one-line reason in ERR. */
 int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len);
 
-/* Value K (0 <= K < r->n), computed from the ends (no accumulated error). */
+/* Value K (0 <= K < r->n), computed from the ends (no accumulated error);
+ * of from:to:step, the decimal the user means (0.05:0.1:0.01 gives 0.06,
+ * the double nearest to it, as seq prints it, not 0.05 + 0.01). */
 double study_range_value(const study_range *r, size_t k);
 
 /* Check every value against setting ID's valid range: 0, or -1 + ERR. */

@@ -1361,7 +1361,7 @@ ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, mode
         double xs[40];
         for (size_t k = 0; k < srch.scan; k++)
             xs[k] = study_search_point(&srch, k);
-        study_range r = { STUDY_RANGE_LIST, srch.scan, xs[0], xs[srch.scan - 1], 0.0, xs };
+        study_range r = { .kind = STUDY_RANGE_LIST, .n = srch.scan, .from = xs[0], .to = xs[srch.scan - 1], .list = xs };
         study_axis ax = { S_CIRCUIT_REXT, &r };
         study_sweep_opts so = { 0.0, NULL, NULL, NULL, kind };
         window_end we = { xs, srch.scan, -1 };
@@ -1383,7 +1383,8 @@ ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, mode
     sw->to = hi;
     ds_status st = DS_OK;
     if (!run.stopped) {
-        study_range r = { STUDY_RANGE_STEP, SHEET_SWEEP_POINTS, 0.0, hi, hi / (SHEET_SWEEP_POINTS - 1), NULL };
+        study_range r = { .kind = STUDY_RANGE_STEP, .n = SHEET_SWEEP_POINTS, .from = 0.0, .to = hi,
+                           .step = hi / (SHEET_SWEEP_POINTS - 1) };
         study_axis ax = { S_CIRCUIT_REXT, &r };
         study_sweep_opts so = { 0.0, NULL, NULL, NULL, kind };
         sw->scans++;

@@ -79,6 +79,122 @@ static int parse_item(const char *item, const char *unit, units_dim dim, double 
     return 0;
 }
 
+/* ---- from:to:step in the decimals written ---------------------------------- */
+
+#define DEC_MAX 22                 /* 10^22: the largest power of ten a double holds */
+#define DEC_INT_MAX 9007199254740992LL /* 2^53: integers a double holds exactly */
+
+static const double pow10_exact[DEC_MAX + 1] = {
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
+};
+
+/* The number of NL characters at S (as number_len reads it) as M * 10^*EXP
+ * with an integer M below 2^53.  Returns 0, or -1 when it has more digits. */
+static int decimal_read(const char *s, size_t nl, long long *m, int *exp)
+{
+    size_t i = 0;
+    int neg = 0, frac = 0, seen_point = 0;
+    long long v = 0;
+    if (s[i] == '+' || s[i] == '-')
+        neg = s[i++] == '-';
+    for (; i < nl && ((s[i] >= '0' && s[i] <= '9') || s[i] == '.'); i++) {
+        if (s[i] == '.') {
+            seen_point = 1;
+            continue;
+        }
+        if (v > (DEC_INT_MAX - 9) / 10)
+            return -1;
+        v = v * 10 + (s[i] - '0');
+        frac += seen_point;
+    }
+    long e = 0;
+    if (i < nl && (s[i] == 'e' || s[i] == 'E')) {
+        char *end;
+        e = strtol(s + i + 1, &end, 10);
+        if (e > 400 || e < -400)
+            return -1;
+    }
+    *m = neg ? -v : v;
+    *exp = (int)e - frac;
+    return 0;
+}
+
+/* M * 10^P (P >= 0) into *N, below 2^53 in magnitude: 0, or -1. */
+static int decimal_scale(long long m, int p, long long *n)
+{
+    for (; p > 0; p--) {
+        if (m > DEC_INT_MAX / 10 || m < -DEC_INT_MAX / 10)
+            return -1;
+        m *= 10;
+    }
+    *n = m;
+    return 0;
+}
+
+/* The unit part P written in (its own, or the one after the last number),
+ * trimmed into BUF. */
+static void part_unit(const char *p, const char *unit, char *buf, size_t len)
+{
+    size_t nl = number_len(p);
+    snprintf(buf, len, "%s", p[nl] ? p + nl : unit);
+    char *t = trim(buf);
+    if (t != buf)
+        memmove(buf, t, strlen(t) + 1);
+}
+
+static double decimal_value(const study_range *r, long long n)
+{
+    double u = (double)n / pow10_exact[r->dec];
+    return r->unit_offset != 0 ? u + r->unit_offset : u * r->unit_factor;
+}
+
+/* R, from:to:step from the texts FROM and STEP (UNIT after the last
+ * number), in the decimals written when it can be: the values are then the
+ * decimals (from + k step, rounded to the decimals of FROM and STEP) as
+ * units_parse reads them in the unit written. */
+static void decimal_steps(study_range *r, const char *from, const char *step, const char *unit, units_dim dim)
+{
+    char uf[128], us[128], t[160], why[256];
+    long long mf, ms, nf, ns;
+    int ef, es;
+    double f0, f1;
+    r->dec_on = 0;
+    part_unit(from, unit, uf, sizeof uf);
+    part_unit(step, unit, us, sizeof us);
+    if (strcmp(uf, us) != 0 || decimal_read(from, number_len(from), &mf, &ef) != 0 ||
+        decimal_read(step, number_len(step), &ms, &es) != 0)
+        return;
+    int dec = ef < es ? -ef : -es;
+    if (dec < 0)
+        dec = 0;
+    if (dec > DEC_MAX || decimal_scale(mf, ef + dec, &nf) != 0 || decimal_scale(ms, es + dec, &ns) != 0 || ns == 0)
+        return;
+    /* every value's integer below 2^53: the two ends bound them */
+    long long k = (long long)r->n - 1;
+    long long room = DEC_INT_MAX - (nf < 0 ? -nf : nf);
+    if (k > 0 && (ns < 0 ? -ns : ns) > room / k)
+        return;
+    /* the unit's conversion, as units_parse does it: u * factor, or for
+     * Celsius u + 273.15 */
+    snprintf(t, sizeof t, "0 %s", uf);
+    if (units_parse(t, dim, &f0, why, sizeof why) != 0)
+        return;
+    snprintf(t, sizeof t, "1 %s", uf);
+    if (units_parse(t, dim, &f1, why, sizeof why) != 0)
+        return;
+    if (f0 != 0 && !(dim == DIM_TEMPERATURE && f1 == f0 + 1))
+        return;
+    r->dec = dec;
+    r->dec_from = nf;
+    r->dec_step = ns;
+    r->unit_factor = f0 != 0 ? 1.0 : f1;
+    r->unit_offset = f0;
+    /* the first value read back as FROM was: the replica of units_parse holds */
+    if (decimal_value(r, nf) + 0.0 == r->from)
+        r->dec_on = 1;
+}
+
 static int parse_range(char *buf, const char *text, units_dim dim, study_range *r, char *err, size_t len);
 
 int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len)
@@ -214,6 +330,7 @@ static int parse_range(char *buf, const char *text, units_dim dim, study_range *
             return -1;
         }
         r->n = (size_t)count;
+        decimal_steps(r, parts[0], parts[2], unit, dim);
         return 0;
     }
 
@@ -261,7 +378,8 @@ double study_range_value(const study_range *r, size_t k)
     case STUDY_RANGE_STEP: {
         if (r->n == 1)
             return r->from;
-        double v = r->from + (double)k * r->step;
+        double v = r->dec_on ? decimal_value(r, r->dec_from + (long long)k * r->dec_step)
+                             : r->from + (double)k * r->step;
         if (k + 1 == r->n && fabs(v - r->to) <= 1e-9 * fabs(r->step))
             v = r->to;
         return v + 0.0;

@@ -38,4 +38,19 @@ pipe_quiet "--rext with --trajectory" "head -n 2" --batch --rext 0:100:0.01 --fo
 pipe_quiet "--monte-carlo json" true --batch "$C/cases-example.cfg" --monte-carlo 2000 --seed 1 --threads 1 \
     --format json --samples-out "$T/mc.csv"
 
+# item 9: from:to:step gives the decimals the user wrote (the nearest double
+# to 0.06, not 0.060000000000000005), in runs and output, with a unit too
+# (the --rext ranges' values: tests/test_study.c, as the output rounds R_ext)
+inertia_sweep() {
+    got=$("$D" --batch --sweep "panel.inertia=$1" --rext 50 --format json 2>&1 |
+        sed -n 's/.*"panel.inertia":\([^,}]*\).*/\1/p' | tr '\n' ' ')
+    if [ "$got" = "0.05 0.06 0.07 0.08 0.09 0.1 " ]; then
+        ok "item 9: --sweep panel.inertia=$1 runs 0.05 .. 0.1 kg m^2 as written"
+    else
+        no "item 9: --sweep panel.inertia=$1 runs 0.05 .. 0.1 kg m^2 as written" "got: $got"
+    fi
+}
+inertia_sweep 0.05:0.1:0.01
+inertia_sweep '50:100:10 g*m^2'
+
 exit 0

@@ -127,7 +127,7 @@ static void step_range_includes_its_end_within_rounding(void **state)
     r = parse_ok("0:1:0.1", DIM_NONE);
     assert_int_equal(r.n, 11);
     assert_true(study_range_value(&r, 10) == 1.0);
-    assert_true(study_range_value(&r, 3) == 0.30000000000000004); /* 3 * 0.1, not summed */
+    assert_true(study_range_value(&r, 3) == 0.3); /* the decimal, not 3 * 0.1 */
     /* a step that does not divide the span stops before the end */
     r = parse_ok("0:1:0.3", DIM_NONE);
     assert_int_equal(r.n, 4);
@@ -136,6 +136,60 @@ static void step_range_includes_its_end_within_rounding(void **state)
     r = parse_ok("10:0:-2.5", DIM_RESISTANCE);
     assert_int_equal(r.n, 5);
     assert_true(study_range_value(&r, 4) == 0.0);
+}
+
+/* V is what units_parse reads from the decimal TEXT in DIM. */
+static void value_is(const study_range *r, size_t k, const char *text, units_dim dim)
+{
+    double want, got = study_range_value(r, k);
+    char err[256];
+    if (units_parse(text, dim, &want, err, sizeof err) != 0)
+        fail_msg("\"%s\": %s", text, err);
+    if (got != want)
+        fail_msg("value %zu is %.17g, not %.17g (\"%s\")", k, got, want, text);
+}
+
+static void step_range_gives_the_decimals_written(void **state)
+{
+    (void)state;
+    char t[64];
+    /* every value of --rext 0:100:0.01 is the double nearest its decimal */
+    study_range r = parse_ok("0:100:0.01", DIM_RESISTANCE);
+    assert_int_equal(r.n, 10001);
+    for (size_t k = 0; k < r.n; k++) {
+        snprintf(t, sizeof t, "%zu.%02zu", k / 100, k % 100);
+        value_is(&r, k, t, DIM_RESISTANCE);
+    }
+    r = parse_ok("0.05:0.1:0.01", DIM_INERTIA);
+    assert_int_equal(r.n, 6);
+    assert_true(study_range_value(&r, 1) == 0.06);
+    assert_true(study_range_value(&r, 5) == 0.1);
+    /* in the unit written, then as units_parse converts it */
+    r = parse_ok("10ohm:20ohm:0.1ohm", DIM_RESISTANCE);
+    assert_int_equal(r.n, 101);
+    assert_true(study_range_value(&r, 3) == 10.3 && study_range_value(&r, 7) == 10.7);
+    r = parse_ok("50:100:10 g*m^2", DIM_INERTIA);
+    value_is(&r, 1, "60 g*m^2", DIM_INERTIA);
+    assert_true(study_range_value(&r, 1) == 0.06);
+    r = parse_ok("10:11:0.1 deg", DIM_ANGLE);
+    assert_int_equal(r.n, 11);
+    for (size_t k = 0; k < r.n; k++) {
+        snprintf(t, sizeof t, "%zu.%zu deg", 10 + k / 10, k % 10);
+        value_is(&r, k, t, DIM_ANGLE);
+    }
+    r = parse_ok("20:21:0.1 C", DIM_TEMPERATURE);
+    assert_int_equal(r.n, 11);
+    value_is(&r, 3, "20.3 C", DIM_TEMPERATURE);
+    r = parse_ok("1e-3:2e-3:1e-4", DIM_TIME);
+    assert_int_equal(r.n, 11);
+    assert_true(study_range_value(&r, 3) == 1.3e-3);
+    r = parse_ok("-0.3:0.3:0.1", DIM_NONE);
+    assert_int_equal(r.n, 7);
+    assert_true(study_range_value(&r, 1) == -0.2 && study_range_value(&r, 3) == 0.0);
+    /* from and step in two units: from + k step, as before */
+    r = parse_ok("0.5 kohm:1000 ohm:100 ohm", DIM_RESISTANCE);
+    assert_int_equal(r.n, 6);
+    assert_rel(study_range_value(&r, 2), 700.0, 1e-15);
 }
 
 static void log_range_spaces_evenly_in_log_with_exact_ends(void **state)
@@ -458,6 +512,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(step_range_includes_its_end_within_rounding),
+        cmocka_unit_test(step_range_gives_the_decimals_written),
         cmocka_unit_test(log_range_spaces_evenly_in_log_with_exact_ends),
         cmocka_unit_test(a_unit_after_the_range_applies_to_every_bare_number),
         cmocka_unit_test(bad_ranges_are_refused_with_a_reason),
