@@ -115,5 +115,50 @@ h = [r for r in rows if r["name"] == "half"][0]
 sys.exit(0 if h["torque_constant_n_m_a"] is None and h["terminal_resistance_ohm"] == 4 else 1)' "$T/half.json" 2>/dev/null
 then ok "a_preset_missing_a_figure_lists_it_as_null_in_json"
 else no "a_preset_missing_a_figure_lists_it_as_null_in_json" "$(grep half "$T/half.json")"; fi
+# item 8: a reader that goes away stops deploysim quietly: no message, the
+# status of a SIGPIPE death (141), no temporary file left (text, JSON, CSV,
+# --sweep; --trajectory and --monte-carlo's --samples-out beside the pipe)
+# (READER: head -n 2, or true for a reader gone before the first write)
+# (in a folder of its own, P: what other sections wrote stays in $T)
+P=$T/pipe
+mkdir -p "$P"
+pipe_quiet() {
+    what=$1
+    reader=$2
+    shift 2
+    rm -f "$T/err" "$T/rc"
+    { "$D" "$@" 2>"$T/err"; echo $? >"$T/rc"; } | $reader >/dev/null
+    rc=$(cat "$T/rc")
+    left=$(ls -A "$P")
+    if [ "$rc" = 141 ] && [ ! -s "$T/err" ] && [ -z "$left" ]; then
+        ok "item 8: $what to a closed pipe: quiet, status 141, no file left"
+    else
+        no "item 8: $what to a closed pipe: quiet, status 141, no file left" \
+            "status $rc; stderr: $(head -c 300 "$T/err"); files left: $left"
+    fi
+}
+pipe_quiet "--rext text" "head -n 2" --batch --rext 0:100:0.01
+pipe_quiet "--rext json" "head -n 2" --batch --rext 0:100:0.01 --format json
+pipe_quiet "--rext csv" "head -n 2" --batch --rext 0:100:0.01 --format csv
+pipe_quiet "--sweep" "head -n 2" --batch --sweep panel.inertia=0.05:0.5:0.0001 --rext 50
+pipe_quiet "--rext with --trajectory" "head -n 2" --batch --rext 0:100:0.01 --format csv \
+    --trajectory "$P/tr.csv"
+pipe_quiet "--monte-carlo json" true --batch "$C/cases-example.cfg" --monte-carlo 2000 --seed 1 --threads 1 \
+    --format json --samples-out "$P/mc.csv"
+
+# item 9: from:to:step gives the decimals the user wrote (the nearest double
+# to 0.06, not 0.060000000000000005), in runs and output, with a unit too
+# (the --rext ranges' values: tests/test_study.c, as the output rounds R_ext)
+inertia_sweep() {
+    got=$("$D" --batch --sweep "panel.inertia=$1" --rext 50 --format json 2>&1 |
+        sed -n 's/.*"panel.inertia":\([^,}]*\).*/\1/p' | tr '\n' ' ')
+    if [ "$got" = "0.05 0.06 0.07 0.08 0.09 0.1 " ]; then
+        ok "item 9: --sweep panel.inertia=$1 runs 0.05 .. 0.1 kg m^2 as written"
+    else
+        no "item 9: --sweep panel.inertia=$1 runs 0.05 .. 0.1 kg m^2 as written" "got: $got"
+    fi
+}
+inertia_sweep 0.05:0.1:0.01
+inertia_sweep '50:100:10 g*m^2'
 
 exit 0
