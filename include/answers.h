@@ -25,6 +25,11 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err);
  * the design's R_ext): atomic files; nothing when neither was asked for. */
 ds_status answers_write_files(const cli_options *o, const design *d, diag *e);
 
+/* What answers_write_files would refuse of its files' names and places (a
+ * file there without --force, ...), the message naming the option: for a
+ * command to call before its first run. */
+ds_status answers_check_files(const cli_options *o, const design *d, diag *e);
+
 /* The report's figure PATH for report REPORT: REPORT without ".md", then
  * SUFFIX ("-deployment.svg"); LINK receives its name relative to the
  * report's folder. */

@@ -17,6 +17,8 @@
 
 #define CLI_MAX_SETS 64
 #define CLI_MAX_MEASURED 64
+/* the most --rext values of --calibrate, --plot or --report */
+#define CLI_MAX_FAMILY_REXT 64
 #define CLI_MAX_SWEEPS 2
 
 typedef struct cli_options {

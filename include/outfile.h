@@ -36,6 +36,11 @@ typedef struct outfile {
  * process's own standard output or error is refused even with FORCE. */
 ds_status outfile_open(outfile *o, const char *path, int force, diag *e);
 
+/* What outfile_open would refuse at PATH now (an existing file without
+ * FORCE, a name too long, ...), with its message, making nothing: for a
+ * command to refuse a file before its work, long before it opens it. */
+ds_status outfile_check(const char *path, int force, diag *e);
+
 /* Flush, fsync, close and move into place.  On failure (a write error, or a
  * new target that appeared meanwhile, or an existing one replaced by another
  * file) the temporary file is removed and the target is untouched. */

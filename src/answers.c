@@ -17,9 +17,6 @@
 #include "design_write.h"
 #include "fmtnum.h"
 
-/* The most R_ext values of a calibration's runs, a plot or a report. */
-#define ANSWERS_MAX_REXT 64
-
 /* The R_ext values of the family: --rext, else the design's. */
 static ds_status rext_list(const cli_options *o, const design *d, double *rexts, size_t *nr, diag *e)
 {
@@ -28,9 +25,8 @@ static ds_status rext_list(const cli_options *o, const design *d, double *rexts,
         rexts[(*nr)++] = design_get(d, S_CIRCUIT_REXT);
         return DS_OK;
     }
-    if (o->n_rext > ANSWERS_MAX_REXT)
-        return diag_fail(e, DS_ERR_INPUT, "--rext: at most %d values with --calibrate, --plot or "
-                         "--report (got %zu)", ANSWERS_MAX_REXT, o->n_rext);
+    if (o->n_rext > CLI_MAX_FAMILY_REXT) /* (cli_parse refuses them) */
+        return diag_fail(e, DS_ERR_INPUT, "--rext: too many values");
     for (size_t k = 0; k < o->n_rext; k++)
         rexts[(*nr)++] = study_range_value(&o->rext, k);
     return DS_OK;
@@ -338,7 +334,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     memset(&res, 0, sizeof res);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
-    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK)
+    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK || (s = answers_check_files(o, &d, &e)) != DS_OK)
         goto fail;
     double r_default = design_get(&d, S_CIRCUIT_REXT);
     if (o->n_measured && !(pts = calloc(2 * o->n_measured, sizeof *pts))) {
@@ -359,13 +355,13 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
 
     /* the runs of the fitted design: at --rext when given, else at each
      * measured R_ext once */
-    double rexts[ANSWERS_MAX_REXT];
+    double rexts[CLI_MAX_FAMILY_REXT];
     size_t nr = 0;
     if (o->n_rext > 0) {
         if ((s = rext_list(o, &fitted, rexts, &nr, &e)) != DS_OK)
             goto fail;
     } else {
-        for (size_t i = 0; i < n && nr < ANSWERS_MAX_REXT; i++) {
+        for (size_t i = 0; i < n && nr < CLI_MAX_FAMILY_REXT; i++) {
             size_t j = 0;
             while (j < nr && rexts[j] != pts[i].r_ext)
                 j++;
@@ -470,25 +466,20 @@ ds_status answers_figure_path(const char *report, const char *suffix, char *path
     return DS_OK;
 }
 
-static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
-                                size_t nr, const report_extras *x, diag *e)
+/* The report's figures' paths (FAM, MAR: 1024 bytes; "" without
+ * --report), whether design D has a margins figure, and the rules between
+ * the files' names. */
+static ds_status family_files(const cli_options *o, const design *d, char *fam, char *mar, const char **fam_link,
+                              const char **mar_link, int *margin_plot, diag *e)
 {
-    outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 };
-    outfile *open_files[4];
-    size_t nopen = 0;
-    model_case *cases = NULL;
-    char fam[1024], mar[1024];
-    const char *fam_link = NULL, *mar_link = NULL;
-    ds_status st = DS_OK;
+    ds_status st;
     margin_report m;
-
-    if (!o->plot_path && !o->report_path)
-        return DS_OK;
     margin_from_design(d, &m);
-    int margin_plot = isfinite(m.ecss.min) || isfinite(m.nasa.min);
+    *margin_plot = isfinite(m.ecss.min) || isfinite(m.nasa.min);
+    fam[0] = mar[0] = '\0';
     if (o->report_path) {
-        if ((st = answers_figure_path(o->report_path, "-deployment.svg", fam, sizeof fam, &fam_link, e)) != DS_OK
-            || (st = answers_figure_path(o->report_path, "-margins.svg", mar, sizeof mar, &mar_link, e)) != DS_OK)
+        if ((st = answers_figure_path(o->report_path, "-deployment.svg", fam, 1024, fam_link, e)) != DS_OK
+            || (st = answers_figure_path(o->report_path, "-margins.svg", mar, 1024, mar_link, e)) != DS_OK)
             return st;
         if (strcmp(fam, o->report_path) == 0 || strcmp(mar, o->report_path) == 0)
             return diag_fail(e, DS_ERR_INPUT, "--report %s: give a name ending in .md", o->report_path);
@@ -501,7 +492,48 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
         if ((o->plot_path && !strcmp(others[k], o->plot_path))
             || (o->report_path && !strcmp(others[k], o->report_path)))
             return diag_fail(e, DS_ERR_INPUT, "%s is named by two outputs", others[k]);
+    return DS_OK;
+}
 
+ds_status answers_check_files(const cli_options *o, const design *d, diag *e)
+{
+    char fam[1024], mar[1024];
+    const char *fam_link = NULL, *mar_link = NULL;
+    int margin_plot;
+    ds_status st;
+    if (!o->plot_path && !o->report_path)
+        return DS_OK;
+    if ((st = family_files(o, d, fam, mar, &fam_link, &mar_link, &margin_plot, e)) != DS_OK)
+        return st;
+    const char *opt[4] = { "--plot", "--report", "--report", "--report" };
+    const char *path[4] = { o->plot_path, o->report_path, o->report_path ? fam : NULL,
+                            o->report_path && margin_plot ? mar : NULL };
+    for (int k = 0; k < 4; k++) {
+        if (path[k] && (st = outfile_check(path[k], o->force, e)) != DS_OK) {
+            char why[sizeof e->msg];
+            snprintf(why, sizeof why, "%s", e->msg);
+            return diag_fail(e, st, "%s %.1000s", opt[k], why);
+        }
+    }
+    return DS_OK;
+}
+
+static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
+                                size_t nr, const report_extras *x, diag *e)
+{
+    outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 };
+    outfile *open_files[4];
+    size_t nopen = 0;
+    model_case *cases = NULL;
+    char fam[1024], mar[1024];
+    const char *fam_link = NULL, *mar_link = NULL;
+    ds_status st = DS_OK;
+    int margin_plot;
+
+    if (!o->plot_path && !o->report_path)
+        return DS_OK;
+    if ((st = family_files(o, d, fam, mar, &fam_link, &mar_link, &margin_plot, e)) != DS_OK)
+        return st;
     /* the family, with traces */
     if (!(cases = calloc(nr, sizeof *cases)))
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
@@ -576,7 +608,7 @@ cleanup:
 
 ds_status answers_write_files(const cli_options *o, const design *d, diag *e)
 {
-    double rexts[ANSWERS_MAX_REXT];
+    double rexts[CLI_MAX_FAMILY_REXT];
     size_t nr = 0;
     if (!o->plot_path && !o->report_path)
         return DS_OK;

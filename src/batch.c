@@ -303,6 +303,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
         rc.case_name = o->case_name;
     }
+    /* --plot's and --report's files are refused now, not after the runs */
+    if ((s = answers_check_files(o, &d, &e)) != DS_OK)
+        goto fail;
     /* the grid: each --sweep in order, then --rext (the fastest) */
     for (size_t k = 0; k < o->n_sweeps; k++) {
         axes[naxes++] = (study_axis){ o->sweep_key[k], &o->sweep[k] };

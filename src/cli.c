@@ -473,6 +473,9 @@ static ds_status check_answers(const cli_options *o, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "%s runs the design's own --rext family: not with --sweep, "
                          "--solve or --design-window",
                          o->calibrate ? "--calibrate" : o->plot_path ? "--plot" : "--report");
+    if ((o->calibrate || o->plot_path || o->report_path) && o->n_rext > CLI_MAX_FAMILY_REXT)
+        return diag_fail(e, DS_ERR_INPUT, "--rext: at most %d values with --calibrate, --plot or "
+                         "--report (got %zu)", CLI_MAX_FAMILY_REXT, o->n_rext);
     /* --case NAME: the data come from that case's test (calib_fit_case) */
     if (o->calibrate && (o->cases || o->worst_case || o->monte_carlo || o->n_summarize))
         return diag_fail(e, DS_ERR_INPUT, "--calibrate fits the design itself and runs it at its --rext "

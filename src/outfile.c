@@ -116,34 +116,57 @@ static int fd_is(int fd, const struct stat *st)
     return fstat(fd, &f) == 0 && f.st_dev == st->st_dev && f.st_ino == st->st_ino;
 }
 
-ds_status outfile_open(outfile *o, const char *path, int force, diag *e)
+/* What outfile_open refuses before it makes anything: *EXISTS and ST from
+ * stat(), *DANGLING and LST from lstat() for a link that leads nowhere. */
+static ds_status check_target(const char *path, int force, struct stat *st, int *exists, struct stat *lst,
+                              int *dangling, diag *e)
 {
-    struct stat st, lst;
-    memset(o, 0, sizeof *o);
+    *dangling = 0;
     if (!path[0])
         return diag_fail(e, DS_ERR_INPUT, "an empty file name");
-    if (strlen(path) >= sizeof o->path)
+    if (strlen(path) >= sizeof ((outfile *)0)->path)
         return diag_fail(e, DS_ERR_INPUT, "%.60s...: path too long", path);
-    snprintf(o->path, sizeof o->path, "%s", path);
-    int exists = stat(path, &st) == 0;
+    *exists = stat(path, st) == 0;
     int serr = errno;
-    if (!exists && lstat(path, &lst) == 0) {
+    if (!*exists && lstat(path, lst) == 0) {
         /* a symbolic link that leads nowhere: still a file that exists */
         const char *what = serr == ELOOP ? "a symbolic link loop" : "a symbolic link to a missing file";
         if (!force)
             return diag_fail(e, DS_ERR_IO, "%s: exists (%s); use --force to overwrite", path, what);
+        *dangling = 1;
+    }
+    if (*exists && !S_ISREG(st->st_mode))
+        return diag_fail(e, DS_ERR_IO, "%s: not a regular file; not replaced", path);
+    if (*exists && (fd_is(STDOUT_FILENO, st) || fd_is(STDERR_FILENO, st)))
+        return diag_fail(e, DS_ERR_IO, "%s: is this program's own standard %s; not replaced", path,
+                         fd_is(STDOUT_FILENO, st) ? "output" : "error");
+    if (*exists && !force)
+        return diag_fail(e, DS_ERR_IO, "%s: exists; use --force to overwrite", path);
+    return DS_OK;
+}
+
+ds_status outfile_check(const char *path, int force, diag *e)
+{
+    struct stat st, lst;
+    int exists, dangling;
+    return check_target(path, force, &st, &exists, &lst, &dangling, e);
+}
+
+ds_status outfile_open(outfile *o, const char *path, int force, diag *e)
+{
+    struct stat st, lst;
+    int exists, dangling;
+    memset(o, 0, sizeof *o);
+    ds_status cs = check_target(path, force, &st, &exists, &lst, &dangling, e);
+    if (cs != DS_OK)
+        return cs;
+    snprintf(o->path, sizeof o->path, "%s", path);
+    if (dangling) {
         /* with --force the link itself is replaced */
         o->replace = 1;
         o->dev = lst.st_dev;
         o->ino = lst.st_ino;
     }
-    if (exists && !S_ISREG(st.st_mode))
-        return diag_fail(e, DS_ERR_IO, "%s: not a regular file; not replaced", path);
-    if (exists && (fd_is(STDOUT_FILENO, &st) || fd_is(STDERR_FILENO, &st)))
-        return diag_fail(e, DS_ERR_IO, "%s: is this program's own standard %s; not replaced", path,
-                         fd_is(STDOUT_FILENO, &st) ? "output" : "error");
-    if (exists && !force)
-        return diag_fail(e, DS_ERR_IO, "%s: exists; use --force to overwrite", path);
     if (exists) {
         o->replace = 1;
         o->dev = st.st_dev;
