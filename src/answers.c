@@ -334,7 +334,9 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     memset(&res, 0, sizeof res);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
-    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK || (s = answers_check_files(o, &d, &e)) != DS_OK)
+    /* every file refused now, not after the fit and its runs */
+    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK || (s = answers_check_files(o, &d, &e)) != DS_OK
+        || (o->export_path && (s = outfile_check(o->export_path, o->force, &e)) != DS_OK))
         goto fail;
     double r_default = design_get(&d, S_CIRCUIT_REXT);
     if (o->n_measured && !(pts = calloc(2 * o->n_measured, sizeof *pts))) {

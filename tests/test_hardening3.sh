@@ -37,5 +37,13 @@ if [ $rc -eq 2 ] && [ ! -s "$T/4c.out" ] && grep -q -- "--rext: at most 64 value
 else
     no "item 4: 65 --rext values with --plot are refused before any run" "exit $rc; $(head -c 300 "$T/4c.out"; cat "$T/4c.err")"
 fi
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'deploy_time=10s' --export "$T/taken.svg" \
+    >"$T/4d.out" 2>"$T/4d.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$T/4d.out" ] && grep -q "taken.svg: exists" "$T/4d.err"; then
+    ok "item 4: --calibrate refuses an existing --export file before the fit"
+else
+    no "item 4: --calibrate refuses an existing --export file before the fit" "exit $rc; $(head -c 300 "$T/4d.out"; cat "$T/4d.err")"
+fi
 
 exit 0
