@@ -56,6 +56,7 @@ typedef struct cli_options {
     report_format format;          /* --format                               */
     const char *trajectory;        /* --trajectory FILE                      */
     double trajectory_dt;          /* --trajectory-dt SECONDS (0.01)         */
+    int has_trajectory_dt;         /* --trajectory-dt was given              */
     const char *export_path;       /* --export FILE                          */
     int force;                     /* --force                                */
     int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */

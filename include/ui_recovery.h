@@ -22,11 +22,14 @@ typedef struct ui_recovery {
     char dir[900];        /* the state folder ("" when HOME is not set)   */
     char path[1024];      /* this session's file                          */
     char design[1024];    /* the design file, absolute ("" for none)      */
+    char why[160];        /* why there is no path, when init gave -2      */
 } ui_recovery;
 
 /* Name this session's file for the design at DESIGN_PATH (NULL or "":
  * none), started at START by process PID.  -1 when there is no state
- * folder to name (neither XDG_STATE_HOME nor HOME): R->path is "". */
+ * folder to name (neither XDG_STATE_HOME nor HOME), -2 when the one named
+ * is too long for it (R->why says which; never a cut name, another
+ * folder): R->path is "" then. */
 int ui_recovery_init(ui_recovery *r, const char *design_path, time_t start, long pid);
 
 /* Write D to this session's file (the folder made 0700 if missing; one that

@@ -412,6 +412,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         if (!(o->trajectory_dt >= 1e-6 && o->trajectory_dt <= 1e3))
             return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: %g s is out of range [1e-6, 1000]",
                              o->trajectory_dt);
+        o->has_trajectory_dt = 1;
         break;
     }
     case OPT_TRAJECTORY: o->trajectory = v; break;
@@ -451,6 +452,9 @@ static ds_status check_modes(const cli_options *o, diag *e)
                          o->range_from, o->range_to, o->mc_samples);
     if ((o->monte_carlo || o->n_summarize) && o->n_rext > 1)
         return diag_fail(e, DS_ERR_INPUT, "--monte-carlo runs one R_ext: give a single --rext value");
+    if (o->has_trajectory_dt && !o->trajectory)
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt goes with --trajectory FILE (the samples' "
+                         "spacing there): give both, or neither");
     if ((o->worst_case || o->monte_carlo || o->n_summarize || o->cases) && (o->export_path || o->trajectory))
         return diag_fail(e, DS_ERR_INPUT, "--export and --trajectory go with plain runs, not with "
                          "--cases, --worst-case, --monte-carlo or --summarize");

@@ -7,6 +7,7 @@
  */
 #include "design.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,7 +72,10 @@ static int check_value(settings_id id, double v, char *why, size_t len)
         return -1;
     }
     int low_ok = (s->flags & SETF_MIN_OPEN) ? v > s->min : v >= s->min;
-    if (low_ok && v <= s->max)
+    /* an open bound at 0 takes no subnormal number: 1e-310 passes v > 0
+     * and then makes the state non-finite (1/eta) */
+    int subnormal = (s->flags & SETF_MIN_OPEN) && v > 0.0 && v < DBL_MIN;
+    if (low_ok && !subnormal && v <= s->max)
         return 0;
     snprintf(lo, sizeof lo, "%.6g", s->min / scale);
     snprintf(hi, sizeof hi, "%.6g", s->max / scale);
@@ -83,7 +87,8 @@ static int check_value(settings_id id, double v, char *why, size_t len)
         snprintf(num, sizeof num, "%.17g", v / scale);
     snprintf(why, len, "%s%s%s is out of range %c%s, %s]%s%s%s", num, sp, unit,
              (s->flags & SETF_MIN_OPEN) ? '(' : '[', lo, hi, sp, unit,
-             at_open_bound ? ": it must be above the bound" : "");
+             at_open_bound ? ": it must be above the bound"
+             : subnormal ? ": a subnormal number, below the smallest normal one (2.2e-308)" : "");
     return -1;
 }
 
@@ -553,11 +558,10 @@ void design_physics_warnings(const design *d, diag_warnings *w)
             hint = "a factor of 1000 points to a slipped milli prefix (mV, mNm)";
         else
             hint = "check both against the datasheet";
-        char rel[48];
-        if (r > 1.0)
-            snprintf(rel, sizeof rel, f < 100.0 ? "%.3g x" : "%.0f x", r);
-        else
-            snprintf(rel, sizeof rel, f < 100.0 ? "1/%.3g of" : "1/%.0f of", f);
+        /* whole numbers from 100 on, and beyond 1e9 %g's: never a number cut */
+        char num[32], rel[48];
+        snprintf(num, sizeof num, f < 100.0 || f >= 1e9 ? "%.3g" : "%.0f", f);
+        snprintf(rel, sizeof rel, r > 1.0 ? "%s x" : "1/%s of", num);
         diag_warn(w, "motor.back_emf_constant (%.4g V s/rad) is %s motor.torque_constant (%.4g N m/A); "
                   "in SI they are equal: %s", ke, rel, kt, hint);
     }

@@ -1306,6 +1306,12 @@ int ui_main(const design *d, const char *default_path, int ascii)
     if ((status = ui_need_terminal()) != 0)
         return status;
     memset(&app, 0, sizeof app);
+    /* this session's recovery file: a state folder too long to name is
+     * refused now, not found out when the changes could not be saved */
+    if (ui_recovery_init(&app.recovery, d->path, time(NULL), (long)getpid()) == -2) {
+        fprintf(stderr, "deploysim: %s\n", app.recovery.why);
+        return 2;
+    }
     if ((s = sheet_init(&app.sh, d, d->path, &e)) != DS_OK) {
         fprintf(stderr, "deploysim: %s\n", e.msg);
         return diag_exit_code(s);
@@ -1316,9 +1322,7 @@ int ui_main(const design *d, const char *default_path, int ascii)
     /* the Linux console's font has no braille: its plots are ASCII */
     const char *term = getenv("TERM");
     app.braille = app.utf8 && !(term && strncmp(term, "linux", 5) == 0);
-    /* this session's recovery file; a dropped session's of this design is
-     * offered once */
-    ui_recovery_init(&app.recovery, d->path, time(NULL), (long)getpid());
+    /* a dropped session's recovery file of this design is offered once */
     if (ui_recovery_find(&app.recovery, recov, sizeof recov)) {
         char where[1024];
         ui_recovery_mark_seen(recov, where, sizeof where);

@@ -14,16 +14,28 @@
 #include "design_write.h"
 #include "outfile.h"
 
-static int state_dir(char *buf, size_t len)
+/* The state folder into BUF: 0, -1 when neither variable is set, -2 (WHY
+ * saying so) when the one in use is too long for the folder's name. */
+static int state_dir(char *buf, size_t len, char *why, size_t wlen)
 {
     const char *state = getenv("XDG_STATE_HOME");
     const char *home = getenv("HOME");
-    if (state && state[0] == '/')
-        snprintf(buf, len, "%s/deploysim", state);
-    else if (home && home[0])
-        snprintf(buf, len, "%s/.local/state/deploysim", home);
-    else
+    const char *var = "XDG_STATE_HOME", *val = state, *tail = "/deploysim";
+    if (!(state && state[0] == '/')) {
+        var = "HOME";
+        val = home;
+        tail = "/.local/state/deploysim";
+    }
+    if (!val || !val[0])
         return -1;
+    /* never a cut name: that would be another folder */
+    int n = snprintf(buf, len, "%s%s", val, tail);
+    if (n < 0 || (size_t)n >= len) {
+        buf[0] = '\0';
+        snprintf(why, wlen, "%s: %zu characters, too long for the recovery file's folder (at most %zu); "
+                 "set a shorter one", var, strlen(val), len - 1 - strlen(tail));
+        return -2;
+    }
     return 0;
 }
 
@@ -49,9 +61,10 @@ int ui_recovery_init(ui_recovery *r, const char *design_path, time_t start, long
     }
     if (gmtime_r(&start, &tmv))
         strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tmv);
-    if (state_dir(r->dir, sizeof r->dir) != 0) {
+    int sd = state_dir(r->dir, sizeof r->dir, r->why, sizeof r->why);
+    if (sd != 0) {
         r->dir[0] = '\0';
-        return -1;
+        return sd;
     }
     snprintf(r->path, sizeof r->path, "%.900s/recovery-%s-%s-%ld.cfg", r->dir, base, stamp, pid);
     return 0;
@@ -90,7 +103,8 @@ ds_status ui_recovery_write(const ui_recovery *r, const design *d, diag *e)
     time_t now = time(NULL);
     struct tm tmv;
     if (!r->path[0])
-        return diag_fail(e, DS_ERR_IO, "no folder for a recovery file (neither XDG_STATE_HOME nor HOME is set)");
+        return diag_fail(e, DS_ERR_IO, "%s", r->why[0] ? r->why
+                         : "no folder for a recovery file (neither XDG_STATE_HOME nor HOME is set)");
     if ((st = make_dir(r->dir, e)) != DS_OK)
         return st;
     /* a new file only: a name already there (a symbolic link planted at

@@ -130,6 +130,17 @@ static void an_unwritable_place_says_why(void **state)
     ui_recovery_init(&r, NULL, 1000000000, 301);
     assert_int_not_equal(ui_recovery_write(&r, &d, &e), DS_OK);
     assert_non_null(strstr(e.msg, "blocked"));
+    /* an XDG_STATE_HOME too long for the folder's name: no name (never a
+     * cut one, another folder), and the write says which variable */
+    char longdir[896];
+    memset(longdir, 'a', sizeof longdir - 1);
+    longdir[0] = '/';
+    longdir[sizeof longdir - 1] = '\0';
+    setenv("XDG_STATE_HOME", longdir, 1);
+    assert_int_equal(ui_recovery_init(&r, NULL, 1000000000, 303), -2);
+    assert_string_equal(r.path, "");
+    assert_int_not_equal(ui_recovery_write(&r, &d, &e), DS_OK);
+    assert_non_null(strstr(e.msg, "XDG_STATE_HOME: 895 characters"));
     /* no HOME and no XDG_STATE_HOME: no name, and the write says so */
     char *home = getenv("HOME") ? strdup(getenv("HOME")) : NULL;
     unsetenv("XDG_STATE_HOME");
