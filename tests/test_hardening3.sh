@@ -160,5 +160,78 @@ inertia_sweep() {
 }
 inertia_sweep 0.05:0.1:0.01
 inertia_sweep '50:100:10 g*m^2'
+# item 4: --plot/--report refuse an existing file, and --rext beyond 64
+# values, before the first run: nothing on stdout, exit 2, the option named
+# (in a folder of its own, Q: other sections wrote r.md into $T)
+Q=$T/item4
+mkdir -p "$Q"
+L65=$(seq -s, 0 64)
+: >"$Q/taken.svg"
+"$D" --batch "$C/default.cfg" --rext 0,10,20 --plot "$Q/taken.svg" >"$Q/4a.out" 2>"$Q/4a.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$Q/4a.out" ] && grep -q -- "--plot $Q/taken.svg: exists" "$Q/4a.err"; then
+    ok "item 4: --plot on an existing file is refused before any run"
+else
+    no "item 4: --plot on an existing file is refused before any run" "exit $rc; $(head -c 300 "$Q/4a.out"; cat "$Q/4a.err")"
+fi
+: >"$Q/r-deployment.svg"
+"$D" --batch "$C/default.cfg" --report "$Q/r.md" >"$Q/4b.out" 2>"$Q/4b.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$Q/4b.out" ] && grep -q -- "--report .*r-deployment.svg: exists" "$Q/4b.err" \
+    && [ ! -e "$Q/r.md" ]; then
+    ok "item 4: --report with its figure's file taken is refused before any run"
+else
+    no "item 4: --report with its figure's file taken is refused before any run" "exit $rc; $(head -c 300 "$Q/4b.out"; cat "$Q/4b.err")"
+fi
+"$D" --batch "$C/default.cfg" --rext "$L65" --plot "$Q/new.svg" >"$Q/4c.out" 2>"$Q/4c.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$Q/4c.out" ] && grep -q -- "--rext: at most 64 values" "$Q/4c.err" && [ ! -e "$Q/new.svg" ]; then
+    ok "item 4: 65 --rext values with --plot are refused before any run"
+else
+    no "item 4: 65 --rext values with --plot are refused before any run" "exit $rc; $(head -c 300 "$Q/4c.out"; cat "$Q/4c.err")"
+fi
+"$D" --calibrate gearbox.backdrive_efficiency --measured 'deploy_time=10s' --export "$Q/taken.svg" \
+    >"$Q/4d.out" 2>"$Q/4d.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$Q/4d.out" ] && grep -q "taken.svg: exists" "$Q/4d.err"; then
+    ok "item 4: --calibrate refuses an existing --export file before the fit"
+else
+    no "item 4: --calibrate refuses an existing --export file before the fit" "exit $rc; $(head -c 300 "$Q/4d.out"; cat "$Q/4d.err")"
+fi
+
+# item 7: a subnormal efficiency refused at its key; --trajectory-dt alone
+# refused; a too-long XDG_STATE_HOME refused by the screen, naming it; the
+# k_e/k_t warning's ratio never cut
+sed 's/^  efficiency = 1; .*/  efficiency = 1e-310;/' "$C/paper-table1.cfg" >"$T/sub.cfg"
+line=$(grep -n '^  efficiency = 1e-310;' "$T/sub.cfg" | cut -d: -f1)
+"$D" --batch "$T/sub.cfg" >"$T/7a.out" 2>"$T/7a.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$T/7a.out" ] && grep -q "sub.cfg:$line: gearbox.efficiency: 1e-310 is out of range" "$T/7a.err"; then
+    ok "item 7: a subnormal efficiency is refused at its key"
+else
+    no "item 7: a subnormal efficiency is refused at its key" "exit $rc; $(cat "$T/7a.err")"
+fi
+"$D" --batch "$C/default.cfg" --trajectory-dt 0.1 >"$T/7b.out" 2>"$T/7b.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$T/7b.out" ] && grep -q -- "--trajectory-dt goes with --trajectory" "$T/7b.err"; then
+    ok "item 7: --trajectory-dt without --trajectory is refused"
+else
+    no "item 7: --trajectory-dt without --trajectory is refused" "exit $rc; $(cat "$T/7b.err")"
+fi
+long=$T/$(printf '%0*d' $((895 - ${#T} - 1)) 0)
+HOME=$T XDG_STATE_HOME=$long timeout 20 script -qec "'$D' '$C/default.cfg' 2>'$T/7c.err'; echo \$? >'$T/7c.rc'" /dev/null \
+    </dev/null >/dev/null 2>&1
+rc=$(cat "$T/7c.rc" 2>/dev/null)
+if [ ${#long} -eq 895 ] && [ "$rc" = 2 ] && grep -q "XDG_STATE_HOME: 895 characters" "$T/7c.err"; then
+    ok "item 7: an XDG_STATE_HOME too long for the recovery file is refused, naming it"
+else
+    no "item 7: an XDG_STATE_HOME too long for the recovery file is refused, naming it" "exit ${rc:-none (timeout)}; $(cat "$T/7c.err" 2>/dev/null)"
+fi
+"$D" --batch "$C/default.cfg" --set "motor.torque_constant=1e-290 N m/A" >"$T/7d.out" 2>&1
+if grep -q "back_emf_constant (0.01604 V s/rad) is 1.6e+288 x motor.torque_constant" "$T/7d.out"; then
+    ok "item 7: the k_e/k_t warning gives a huge ratio whole"
+else
+    no "item 7: the k_e/k_t warning gives a huge ratio whole" "$(grep back_emf "$T/7d.out" | cut -c1-200)"
+fi
 
 exit 0
