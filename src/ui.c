@@ -9,6 +9,7 @@
 #include <langinfo.h>
 #include <locale.h>
 #include <math.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -183,6 +184,28 @@ static void install_signals(void)
     sigaction(SIGHUP, &sa, NULL);
     sigaction(SIGQUIT, &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
+}
+
+/* The terminal has gone with no signal reaching us (a pane or connection
+ * closed while the hangup went elsewhere, a read that fails at once): the
+ * terminal says POLLHUP, or getch returns ERR at once instead of after its
+ * timeout, time after time.  Then the loop leaves as on SIGHUP instead of
+ * spinning on a dead terminal.  FAST counts the ERRs in a row that came
+ * back in under a millisecond. */
+static int terminal_gone(double waited_s, int *fast)
+{
+    struct pollfd pf = { STDIN_FILENO, POLLIN, 0 };
+    if (poll(&pf, 1, 0) > 0 && (pf.revents & (POLLHUP | POLLERR | POLLNVAL)))
+        return 1;
+    *fast = waited_s < 1e-3 ? *fast + 1 : 0;
+    return *fast >= 200;
+}
+
+static double mono_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* ---- drawing -------------------------------------------------------------- */
@@ -1367,6 +1390,7 @@ int ui_main(const design *d, const char *default_path, int ascii)
     app.color = g_color;
 
     unsigned flags = UI_RERUN;
+    int fast_errs = 0; /* getch's ERRs in a row at once (terminal_gone) */
     for (;;) {
         if ((flags & UI_RERUN) == UI_RERUN) {
             if ((s = sheet_rerun(&app.sh, &e)) != DS_OK)
@@ -1380,7 +1404,12 @@ int ui_main(const design *d, const char *default_path, int ascii)
             draw(&app);
         flags = UI_NONE;
         timeout(ui_job_running(&app) ? 20 : 250); /* wake up to notice signals, and jobs done */
+        double t_wait = mono_s();
         int ch = getch();
+        if (ch == ERR && !g_signal && terminal_gone(mono_s() - t_wait, &fast_errs))
+            g_signal = SIGHUP;
+        else if (ch != ERR)
+            fast_errs = 0;
         if (g_signal) {
             /* Ctrl-C, SIGTERM, SIGHUP: leave at once, restoring the
              * terminal; unsaved changes go to the recovery file first,

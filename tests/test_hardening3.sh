@@ -234,4 +234,12 @@ else
     no "item 7: the k_e/k_t warning gives a huge ratio whole" "$(grep back_emf "$T/7d.out" | cut -c1-200)"
 fi
 
+# (found beside issue 30) a terminal that hangs up while the screen's
+# program is not in its foreground group gets no SIGHUP: the program saw
+# getch fail at once, time after time, and spun at full CPU for ever (an
+# orphan of a CI run did, 12 minutes); it leaves as on SIGHUP
+out=$(python3 tests/hangup.py "$D" "$C/default.cfg" 2>&1)
+if [ "$out" = exited ]; then ok "the_screen_leaves_a_terminal_that_hung_up_without_a_sighup"
+else no "the_screen_leaves_a_terminal_that_hung_up_without_a_sighup" "$out"; fi
+
 exit 0
