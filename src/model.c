@@ -1357,15 +1357,15 @@ static int poly_stationary(const double *p, double smax, double *out)
     return n;
 }
 
-/* The largest value of SIGN F over the step, F affine in the state (a
+/* The least and largest values, *LO and *HI, of F over the step, F affine in the state (a
  * linear design's function within one mode and contact piece): F along the
  * interpolant is then a polynomial in s = (t - t0)/h of the interpolant's
- * degree (3 for RODAS4, 4 for DP45), whose maximum over [t0, t1] is at an
- * end or at one of its stationary points, all found (poly_stationary);
+ * degree (3 for RODAS4, 4 for DP45), whose extrema over [t0, t1] are at
+ * its ends or at its stationary points, all found (poly_stationary);
  * F itself is evaluated there, the polynomial only places them.  F's
  * coefficients are read off at 0 and the unit states. */
-static double step_affine_max(const ode_dense *d, const sys_ctx *c,
-                              double (*F)(const sys_ctx *, const double *), double sign)
+static void step_affine_range(const ode_dense *d, const sys_ctx *c,
+                              double (*F)(const sys_ctx *, const double *), double *lo, double *hi)
 {
     int n = c->full ? 3 : 2;
     double y[ODE_MAX_DIM] = { 0 }, cv[3], f0 = F(c, y);
@@ -1390,15 +1390,19 @@ static double step_affine_max(const ode_dense *d, const sys_ctx *c,
         for (int k = 1; k < 5; k++)
             p[k] += cv[j] * m[k];
     }
-    double st[3], best = sign * F(c, (ode_dense_eval(d, d->t0, y), y));
+    double st[3], v = F(c, (ode_dense_eval(d, d->t0, y), y));
+    *lo = *hi = v;
     ode_dense_eval(d, d->t1, y);
-    best = fmax(best, sign * F(c, y));
+    v = F(c, y);
+    *lo = fmin(*lo, v);
+    *hi = fmax(*hi, v);
     int ns = poly_stationary(p, (d->t1 - d->t0) / d->h, st);
     for (int k = 0; k < ns; k++) {
         ode_dense_eval(d, d->t0 + st[k] * d->h, y);
-        best = fmax(best, sign * F(c, y));
+        v = F(c, y);
+        *lo = fmin(*lo, v);
+        *hi = fmax(*hi, v);
     }
-    return best;
 }
 
 /* The latch's peaks over a step, with the system as it was in the step.
@@ -1413,13 +1417,20 @@ static void latch_step(run_ctx *rc, const ode_dense *d)
         return;
     double lt, gt;
     if (model_params_linear(c->p) && d->h > 0.0) {
-        lt = 0.0;
-        if (c->reg_stop == LR_2K || c->reg_stop == LR_KD)
-            lt = step_affine_max(d, c, stop_torque_at, 1.0);
-        if (c->armed && (c->reg_pawl == LR_2K || c->reg_pawl == LR_KD))
-            lt = fmax(lt, step_affine_max(d, c, pawl_torque_at, 1.0));
-        gt = c->dir == 0 ? 0.0
-           : fmax(step_affine_max(d, c, gear_signed_at, 1.0), step_affine_max(d, c, gear_signed_at, -1.0));
+        double lo, hi;
+        lt = gt = 0.0;
+        if (c->reg_stop == LR_2K || c->reg_stop == LR_KD) {
+            step_affine_range(d, c, stop_torque_at, &lo, &hi);
+            lt = hi;
+        }
+        if (c->armed && (c->reg_pawl == LR_2K || c->reg_pawl == LR_KD)) {
+            step_affine_range(d, c, pawl_torque_at, &lo, &hi);
+            lt = fmax(lt, hi);
+        }
+        if (c->dir != 0) {
+            step_affine_range(d, c, gear_signed_at, &lo, &hi);
+            gt = fmax(hi, -lo);
+        }
     } else {
         lt = step_fmax(d, c, latch_torque_at);
         gt = step_fmax(d, c, gear_torque_at);
