@@ -93,7 +93,7 @@ static double time_peer(gsl_odeiv2_driver *drv, gsl_odeiv2_system *sys, const mo
 /* us per sample of mc_run, wall time (2 threads) */
 static double time_mc(const design *d, unsigned long samples)
 {
-    mc_opts o = { samples, 0, samples, 1, 2, NULL, NULL, NULL };
+    mc_opts o = { samples, 0, samples, 1, 2, NULL, NULL, NULL, NULL };
     mc_record *recs;
     mc_reqs q;
     diag e = { "" };

@@ -14,8 +14,10 @@ typedef enum ds_status {
     DS_ERR_INPUT = 2,  /* bad usage or bad input (file, key, value, unit)   */
     DS_ERR_IO = 3,     /* a file could not be read or written               */
     DS_ERR_NOMEM = 4,
-    DS_ERR_PIPE = 5    /* the reader of the results went away (EPIPE): a
+    DS_ERR_PIPE = 5,   /* the reader of the results went away (EPIPE): a
                           filter stops quietly, as SIGPIPE would stop it     */
+    DS_ERR_INTERRUPTED = 6 /* the user asked the work to stop (Ctrl-C, SIGTERM,
+                          SIGHUP: progress.h); what was done is reported     */
 } ds_status;
 
 typedef struct diag {
@@ -32,7 +34,8 @@ ds_status diag_fail(diag *d, ds_status status, const char *fmt, ...)
 
 /* The process exit status for STATUS: 0, 1 (solver) or 2 (input, I/O);
  * DS_ERR_PIPE: 128 + SIGPIPE (141), the shell's status of a SIGPIPE death,
- * which main then makes a real one. */
+ * which main then makes a real one; DS_ERR_INTERRUPTED: 128 + SIGINT (130),
+ * which main makes 128 + the signal that asked (progress_exit_status). */
 int diag_exit_code(ds_status status);
 
 /* Writing WHAT ("the results") to FP failed with errno: DS_ERR_PIPE when

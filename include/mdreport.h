@@ -25,6 +25,11 @@ ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *case
  * angle, the line at 0 and a requirements.motorisation_margin_min. */
 ds_status mdreport_margin_svg(FILE *out, const design *d, diag *e);
 
+/* The report's long parts (the worst case, the Monte Carlo) call this
+ * now and then: PHASE ("worst case"), DONE of about TOTAL runs; != 0 stops
+ * the report (DS_ERR_INTERRUPTED, nothing committed). */
+typedef int (*mdreport_progress_fn)(const char *phase, size_t done, size_t total, void *user);
+
 typedef struct mdreport_input {
     const design *d;
     const model_case *cases;      /* the family, run                        */
@@ -34,6 +39,8 @@ typedef struct mdreport_input {
     const char *margin_svg;       /* link to the margin plot, or NULL       */
     const char *calibration;      /* the calibration's summary (text), when
                                      the design was fitted to test data    */
+    mdreport_progress_fn progress; /* NULL, or see above                    */
+    void *progress_user;
 } mdreport_input;
 
 /* The report's Monte Carlo summary, when the design has tolerances: a

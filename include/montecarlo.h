@@ -50,8 +50,10 @@ typedef struct mc_opts {
     uint64_t seed;
     unsigned threads;             /* 1 .. MC_THREADS_MAX                    */
     FILE *samples_out;            /* NULL, or per-sample rows (mc_write_*)  */
-    mc_progress_fn progress;      /* NULL, or called now and then (main thread) */
+    mc_progress_fn progress;      /* NULL, or called now and then (main thread);
+                                     != 0 stops: see mc_run                 */
     void *user;
+    uint64_t *done;               /* NULL, or receives the samples kept      */
 } mc_opts;
 
 /* The requirements the records' bits refer to (the design's, in order). */
@@ -62,7 +64,12 @@ typedef struct mc_reqs {
 
 /* Run samples [from, to) of design D (a case's design, at its own R_ext)
  * into *RECS (malloc'd, to - from of them, index order).  The error of a
- * sample the solver fails on names the sample and its values. */
+ * sample the solver fails on names the sample and its values.  When the
+ * progress hook stops it: DS_ERR_INTERRUPTED, and *RECS holds the longest
+ * run of finished samples from FROM on, [from, from + k) with k in *o->done
+ * (the threads finish samples out of order: the ones past the first gap are
+ * dropped), so that it is exactly the study of that slice; the samples file
+ * gets that slice (range=from:from+k). */
 ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e);
 
 /* The per-sample file: a header ("# deploysim monte-carlo samples=N

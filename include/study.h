@@ -124,12 +124,26 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
 
 /* ---- searches over one key: solve and design window ------------------- */
 
+/* What a search has done, for a progress line after each run. */
+typedef struct study_progress_info {
+    size_t runs;                /* runs so far, this one included            */
+    size_t grid_done, grid;     /* the base grid's points run, of how many
+                                   (equal once it is done: then refinement) */
+    const run_result *last;     /* the run just done; NULL: the solver failed */
+} study_progress_info;
+
+/* Return 0 to go on, anything else to stop the search: it returns
+ * DS_ERR_INTERRUPTED ("interrupted after N runs"). */
+typedef int (*study_progress_fn)(const study_progress_info *p, void *user);
+
 typedef struct study_search {
     settings_id key;            /* circuit.external_resistance by default   */
     double from, to;            /* SI, from < to                             */
     size_t scan;                /* points of the base grid (see below)       */
     double log_floor;           /* a log grid's first point after from:
                                    to x this (0: 1e-5)                       */
+    study_progress_fn progress; /* NULL, or called after every run           */
+    void *progress_user;
 } study_search;
 
 /* The default search of KEY for design D: R_ext from 0 to 10 kohm; another
@@ -138,8 +152,9 @@ typedef struct study_search {
  * cut further to where the design stays valid (a winding resistance that
  * stays positive).  The base grid: 4800 points, a log grid's first point
  * after from at 1e-6 of to (R_ext: 0.01 ohm, then 0.288 % a step); with a
- * compliant latch (latch.stiffness > 0, a run some milliseconds) 400
- * points from 1e-5 of to (0.1 ohm, then 2.93 %). */
+ * compliant latch (latch.stiffness > 0, or the search is over it: a run
+ * some milliseconds) 400 points from 1e-5 of to (0.1 ohm, then 2.93 %).
+ * No progress hook. */
 void study_search_default(const design *d, settings_id key, study_search *s);
 
 /* Whether the search's base grid is logarithmic: a key that is not an angle
@@ -244,6 +259,15 @@ ds_status study_design_window(const design *d, const study_search *s, study_wind
 /* "no circuit.external_resistance in 0 .. 10000 ohm meets every
  * requirement: deploy_time_max fails on 0 .. 3.2 ohm; ..." */
 void study_window_explain(const study_window *w, const study_search *s, char *buf, size_t len);
+
+/* Why quantity Q of design D cannot change with KEY, from the model's
+ * structure (not from runs), or NULL when it may: the motorisation margin
+ * is quasi-static (no R_ext in it); the deployment time, latch speed and
+ * latch energy are taken at the first arrival at the latch, before any
+ * contact, so the contact law's keys cannot reach them when the pawl sits
+ * at the stop (latch.free_play = 0); latch.impact_threshold only decides
+ * which contacts count in latch_impacts. */
+const char *study_quantity_independent(const design *d, study_quantity q, settings_id key);
 
 /* Run D with KEY at SI value X (R_ext or any numeric key) and judge it
  * (run_design): the building block of the searches, for callers that rerun

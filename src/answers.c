@@ -12,6 +12,7 @@
 #include "margin.h"
 #include "mdreport.h"
 #include "outfile.h"
+#include "progress.h"
 #include "study.h"
 #include "units.h"
 #include "design_write.h"
@@ -519,6 +520,16 @@ ds_status answers_check_files(const cli_options *o, const design *d, diag *e)
     return DS_OK;
 }
 
+/* The report's progress line, and the stop a signal asks for (progress.h;
+ * the face installed the handlers). */
+static int report_progress(const char *phase, size_t done, size_t total, void *user)
+{
+    (void)user;
+    if (progress_study_due())
+        progress_study("--report: %s, %zu of about %zu runs", phase, done, total > done ? total : done);
+    return progress_interrupted();
+}
+
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
                                 size_t nr, const report_extras *x, diag *e)
 {
@@ -577,7 +588,7 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
     }
     if (o->report_path) {
         mdreport_input in = { d, cases, nr, x ? x->warnings : NULL, fam_link,
-                              margin_plot ? mar_link : NULL, x ? x->calibration : NULL };
+                              margin_plot ? mar_link : NULL, x ? x->calibration : NULL, report_progress, NULL };
         outfile *f = &f_fam;
         if ((st = mdreport_family_svg(f_fam.fp, d, cases, nr, e)) == DS_OK && margin_plot) {
             f = &f_mar;
@@ -586,6 +597,13 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
         if (st == DS_OK) {
             f = &f_md;
             st = mdreport_write(f_md.fp, &in, e);
+        }
+        if (st == DS_ERR_INTERRUPTED) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "%s", e->msg);
+            diag_fail(e, st, "%s: --report stopped (%s); the report and its figures are not written%s",
+                      progress_signal_word(), msg, o->plot_path ? ", nor the plot" : "");
+            goto cleanup;
         }
         if (st != DS_OK) {
             st = outfile_failed(f, st, e);

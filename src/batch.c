@@ -95,6 +95,46 @@ typedef struct row_ctx {
     run_texts *acc_dw, *acc_notes;
 } row_ctx;
 
+/* A search's progress (--solve, --design-window): a line on the terminal,
+ * and once, wherever stderr goes, a note when the runs are so slow that
+ * the search will take minutes, with why (the solver, the model, the
+ * steps a run takes). */
+typedef struct search_progress {
+    const char *what;           /* "--solve"                                 */
+    FILE *err;
+    int noted;                  /* the note on a long search is out          */
+} search_progress;
+
+#define SEARCH_NOTE_AFTER_S 60.0 /* a base grid longer than this is said     */
+
+static int search_progress_fn(const study_progress_info *p, void *user)
+{
+    search_progress *sp = user;
+    double t = progress_elapsed();
+    if (!sp->noted && p->runs >= 2 && p->last && t >= 1.0 && p->grid_done < p->grid) {
+        double per = t / (double)p->runs, left = per * (double)(p->grid - p->grid_done);
+        sp->noted = 1;
+        if (left > SEARCH_NOTE_AFTER_S) {
+            const model_result *r = &p->last->model;
+            int stiff = r->solver == SOLVER_DP45 && r->used == MODEL_FULL;
+            progress_note(sp->err, "%s: a run takes %.3g s here (%s, the %s model, %zu steps): its base grid "
+                          "of %zu runs takes about %.0f min more, and the refinement after it up to twice "
+                          "that%s; Ctrl-C stops it", sp->what, per, model_solver_name(r->solver),
+                          model_kind_name(r->used), r->steps, p->grid, left / 60.0,
+                          stiff ? ". The full model is stiff (its electrical time constant is microseconds): "
+                                  "dp45 needs tiny steps, the exact and rodas4 solvers do not" : "");
+        }
+    }
+    if (progress_study_due()) {
+        if (p->grid_done < p->grid && p->grid_done > 0)
+            progress_study("%s: %zu runs, the base grid %zu of %zu, about %.0f s left for it", sp->what, p->runs,
+                           p->grid_done, p->grid, t / (double)p->runs * (double)(p->grid - p->grid_done));
+        else
+            progress_study("%s: %zu runs, refining the base grid of %zu", sp->what, p->runs, p->grid);
+    }
+    return progress_interrupted();
+}
+
 static int before_row(const study_point *pt, void *user)
 {
     row_ctx *c = user;
@@ -345,9 +385,14 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     }
     run_design_notes(&d, &dw, &notes);
 
+    /* the signals that stop work, and the progress line, from here on */
+    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
     /* --solve and --design-window search first; their answers are the rows */
+    search_progress sprog = { o->solve ? "--solve" : "--design-window", err, 0 };
     if (o->solve || o->design_window) {
         study_search_default(&d, o->for_key, &search);
+        search.progress = search_progress_fn;
+        search.progress_user = &sprog;
         if (o->has_within) {
             search.from = o->within_from;
             search.to = o->within_to;
@@ -366,7 +411,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
         }
         if ((s = study_solve(&d, &o->target, &search, sol, &e)) != DS_OK)
-            goto fail;
+            goto search_failed;
         if (sol->nroots == 0 && sol->n_defined == 0 && (size_t)sol->solver_failures >= sol->n_undefined) {
             s = all_failed(&d, &search, "--solve", &e);
             goto fail;
@@ -391,7 +436,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
         }
         if ((s = study_design_window(&d, &search, win, &e)) != DS_OK)
-            goto fail;
+            goto search_failed;
         if (win->nwindows == 0 && win->solver_failures >= (search.scan < 2 ? 2 : search.scan)) {
             s = all_failed(&d, &search, "--design-window", &e);
             goto fail;
@@ -449,7 +494,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         rc.runs *= o->cases ? case_last + 1 : 1;
         double dt = have_traj ? o->trajectory_dt : 0.0;
         study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
-        progress_begin(isatty(fileno(err)) ? err : NULL, rc.runs);
+        progress_runs(rc.runs);
         if (!o->cases) {
             s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
         } else {
@@ -464,13 +509,13 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             }
             free(dc);
         }
-        progress_end();
+        progress_run_end();
         if (progress_interrupted()) {
             /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
             rows_texts(&rc, &dw, &notes);
             report_end(out, o->format, &dw, &rw, &notes);
             fflush(out);
-            s = diag_fail(&e, DS_ERR_INPUT, "interrupted: %zu of %zu runs done%s", rc.done, rc.runs,
+            s = diag_fail(&e, DS_ERR_INPUT, "%s: %zu of %zu runs done%s", progress_signal_word(), rc.done, rc.runs,
                           have_traj ? "; the trajectory is not written" : have_exp ? "; the export is not written" : "");
             if (have_traj) {
                 have_traj = 0;
@@ -481,7 +526,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                 outfile_abort(&exp);
             }
             fprintf(err, "deploysim: %s\n", e.msg);
-            status = PROGRESS_EXIT_INTERRUPTED;
+            status = progress_exit_status();
             goto cleanup;
         }
         if (s != DS_OK) {
@@ -533,6 +578,16 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     }
     status = rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
     goto cleanup;
+search_failed:
+    if (s == DS_ERR_INTERRUPTED) {
+        /* a search stopped part way has no answer: a root or a window is
+           only said once the whole range has been scanned */
+        char msg[sizeof e.msg];
+        snprintf(msg, sizeof msg, "%s", e.msg);
+        diag_fail(&e, s, "%s: %s %s; no answer (%s is only given from the whole scan)%s", progress_signal_word(),
+                  sprog.what, msg,
+                  o->solve ? "a root" : "a window", have_exp ? "; the export is not written" : "");
+    }
 fail:
     if (have_traj)
         outfile_abort(&traj);
@@ -540,6 +595,7 @@ fail:
         outfile_abort(&exp);
     status = diag_report(err, s, &e);
 cleanup:
+    progress_end();
     free(rc.acc_dw);
     free(rc.acc_notes);
     study_range_free(&answers);

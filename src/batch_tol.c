@@ -14,6 +14,7 @@
 #include "cpus.h"
 #include "montecarlo.h"
 #include "outfile.h"
+#include "progress.h"
 #include "tolerance.h"
 
 /* The case range the options ask for: every case, or the one --case names. */
@@ -42,6 +43,25 @@ static ds_status worst_row_texts(const design *at, const tol_worst_one *one, des
     return st;
 }
 
+/* The worst-case search's progress line ("--worst-case: R_ext 2 of 5:
+ * 812 of about 4100 runs") and the stop a signal asks for. */
+typedef struct wc_progress_ctx {
+    const char *what;           /* "--worst-case", "the motorisation margin's worst case" */
+    size_t j, nr;               /* the --rext value being searched, of how many */
+} wc_progress_ctx;
+
+static int wc_progress(size_t done, size_t total, void *user)
+{
+    const wc_progress_ctx *c = user;
+    if (progress_study_due()) {
+        char at[64] = "";
+        if (c->nr > 1)
+            snprintf(at, sizeof at, " R_ext %zu of %zu:", c->j + 1, c->nr);
+        progress_study("%s:%s %zu of about %zu runs", c->what, at, done, total > done ? total : done);
+    }
+    return progress_interrupted();
+}
+
 /* Without motorisation_margin_min set (in the design or a case), the
  * standards' own bound, a margin not below 0 (ECSS-E-ST-33-01C 4.7.5.3,
  * NASA-STD-5017B eq. 4-1; margin.h), is still searched over the
@@ -61,8 +81,9 @@ static ds_status margin_below_zero(const design *d, size_t first, size_t last, t
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     *m = *d;
     ds_status st = design_set_value(m, S_REQ_MOTOR_MARGIN, 0.0, "--worst-case", e);
+    wc_progress_ctx pc = { "--worst-case: the motorisation margin's", 0, 1 };
     if (st == DS_OK)
-        st = tol_worst_case(m, first, last, w, e);
+        st = tol_worst_case_ex(m, first, last, wc_progress, &pc, w, e);
     const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
     double v = st == DS_OK && one->found
                    ? study_quantity_value(&one->result, &one->margins, STUDY_Q_MOTOR_MARGIN) : NAN;
@@ -120,8 +141,21 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
         if (o->n_rext > 1 && (st = design_set_value(at, S_CIRCUIT_REXT, study_range_value(&o->rext, j), "--rext",
                                                     e)) != DS_OK)
             goto cleanup;
-        if ((st = tol_worst_case(at, first, last, w, e)) != DS_OK)
+        wc_progress_ctx pc = { "--worst-case", j, nr };
+        if ((st = tol_worst_case_ex(at, first, last, wc_progress, &pc, w, e)) != DS_OK) {
+            if (st == DS_ERR_INTERRUPTED) {
+                /* the R_ext values searched are printed; this one has no answer */
+                char msg[sizeof e->msg];
+                snprintf(msg, sizeof msg, "%s", e->msg);
+                if (j > 0)
+                    report_end(out, o->format, &dw, &rw, &notes);
+                diag_fail(e, st, "%s: %s; no worst case for %s (a worst case needs every corner and the "
+                          "search inside the box)%s", progress_signal_word(), msg,
+                          nr > 1 ? "this R_ext" : "the design", j > 0 ? "; the rows above are the R_ext "
+                          "values done" : "");
+            }
             goto cleanup;
+        }
         /* the header after the first search: a band that leaves its key's
          * range (exit 2) prints nothing */
         if (j == 0)
@@ -182,8 +216,16 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 diag_warn(&rw, "%s", why);
         }
     }
-    if ((st = margin_below_zero(d, first, last, w, &rw, e)) != DS_OK)
+    if ((st = margin_below_zero(d, first, last, w, &rw, e)) != DS_OK) {
+        if (st == DS_ERR_INTERRUPTED) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "%s", e->msg);
+            report_end(out, o->format, &dw, &rw, &notes);
+            diag_fail(e, st, "%s: %s, the search for a motorisation margin below 0; the worst cases above are "
+                      "complete", progress_signal_word(), msg);
+        }
         goto cleanup;
+    }
     if (!w->exhaustive)
         fprintf(stderr, "deploysim: note: %zu toleranced keys (more than %d): the worst cases were searched from "
                 "the sensitivities' signs, not from every corner\n", w->ntol, TOL_EXHAUSTIVE_MAX);
@@ -212,13 +254,19 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
         mc_print_text(out, s, reqs);
 }
 
-/* Progress on stderr when it is a terminal. */
-static int progress(size_t done, size_t total, void *user)
+/* Progress on stderr when it is a terminal, and the stop a signal asks for. */
+static int mc_progress(size_t done, size_t total, void *user)
 {
     (void)user;
-    fprintf(stderr, "\rdeploysim: monte carlo: %zu of %zu samples", done, total);
-    fflush(stderr);
-    return 0;
+    if (progress_study_due()) {
+        double t = progress_elapsed();
+        if (done > 0 && done < total)
+            progress_study("--monte-carlo: %zu of %zu samples, about %.0f s left", done, total,
+                           t * (double)(total - done) / (double)done);
+        else
+            progress_study("--monte-carlo: %zu of %zu samples", done, total);
+    }
+    return progress_interrupted();
 }
 
 static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, diag *e)
@@ -252,15 +300,25 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
         have_so = 1;
         mo.samples_out = so.fp;
     }
-    int tty = isatty(STDERR_FILENO);
-    if (tty)
-        mo.progress = progress;
+    uint64_t kept = 0;
+    mo.progress = mc_progress;
+    mo.done = &kept;
     st = mc_run(dc, &mo, &recs, &reqs, e);
-    if (tty)
-        fputs("\r\033[K", stderr);
-    if (st != DS_OK)
+    size_t n = (size_t)(mo.to - mo.from);
+    int stopped = st == DS_ERR_INTERRUPTED;
+    if (stopped) {
+        /* the samples done in order are the Monte Carlo of that many (or of
+           that slice): summarised, and the samples file holds them */
+        n = (size_t)kept;
+        if (n == 0) {
+            diag_fail(e, st, "%s before the first sample was done: no summary%s", progress_signal_word(),
+                      have_so ? "; the samples file is not written" : "");
+            goto cleanup;
+        }
+    } else if (st != DS_OK) {
         goto cleanup;
-    if ((st = mc_summarize(recs, (size_t)(mo.to - mo.from), mo.seed, &reqs, &sum, e)) != DS_OK)
+    }
+    if ((st = mc_summarize(recs, n, mo.seed, &reqs, &sum, e)) != DS_OK)
         goto cleanup;
     /* the summary first: the samples are not committed beside a summary
      * that could not be written */
@@ -271,7 +329,21 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
     }
     if (have_so) {
         have_so = 0;
-        st = outfile_commit(&so, e);
+        if ((st = outfile_commit(&so, e)) != DS_OK)
+            goto cleanup;
+    }
+    if (stopped) {
+        char again[160] = "";
+        if (o->samples_out && mo.from + n < mo.to)
+            snprintf(again, sizeof again, "; %s holds them: --sample-range %llu:%llu runs the rest, --summarize "
+                     "joins the files", o->samples_out, (unsigned long long)(mo.from + n),
+                     (unsigned long long)mo.to);
+        st = diag_fail(e, DS_ERR_INTERRUPTED, "%s: %zu of %llu samples done; the summary is of samples "
+                       "%llu..%llu, exactly %s%s", progress_signal_word(), n,
+                       (unsigned long long)(mo.to - mo.from), (unsigned long long)mo.from,
+                       (unsigned long long)(mo.from + n - 1),
+                       mo.from == 0 ? "the Monte Carlo of that many samples with this seed"
+                                    : "that slice of this Monte Carlo", again);
     }
 cleanup:
     if (have_so)
@@ -309,7 +381,9 @@ int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err)
     }
     if ((st = cli_load_design(o, d, &e)) != DS_OK)
         goto done;
+    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
     st = o->worst_case ? worst_case(o, d, out, &e) : monte_carlo(o, d, out, &e);
+    progress_end();
 done:
     free(d);
     if (st == DS_OK && (fflush(out) != 0 || ferror(out)))

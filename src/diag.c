@@ -32,6 +32,7 @@ int diag_exit_code(ds_status status)
     case DS_OK: return 0;
     case DS_ERR_SOLVER: return 1;
     case DS_ERR_PIPE: return 128 + SIGPIPE;
+    case DS_ERR_INTERRUPTED: return 128 + SIGINT;
     default: return 2;
     }
 }

@@ -8,6 +8,7 @@
 #include "batch.h"
 #include "cli.h"
 #include "preset.h"
+#include "progress.h"
 #include "settings.h"
 #include "ui.h"
 #include "ui_keys.h"
@@ -42,6 +43,14 @@ int main(int argc, char **argv)
         rc = diag_report(stderr, diag_write_failed(&e, stdout, "to standard output"), &e);
     if (rc == diag_exit_code(DS_ERR_PIPE))
         die_of_sigpipe();
+    /* work stopped by SIGINT, SIGTERM or SIGHUP: 128 + that signal; one
+     * that came as the last run ended stops nothing, but is not lost */
+    if (rc == 0 && progress_signal()) {
+        fprintf(stderr, "deploysim: %s after the last run: the results are complete\n", progress_signal_word());
+        rc = progress_exit_status();
+    } else if (rc == diag_exit_code(DS_ERR_INTERRUPTED) && progress_signal()) {
+        rc = progress_exit_status();
+    }
     return rc;
 }
 

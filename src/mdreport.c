@@ -573,8 +573,22 @@ static ds_status test_orbit_table(FILE *out, const design *d, design *w, diag *e
     return DS_OK;
 }
 
-static ds_status worst_table(FILE *out, const design *d, run_texts *acc, diag *e)
+/* The report's progress hook for one phase, as the studies' hooks call it. */
+typedef struct phase_progress {
+    const mdreport_input *in;
+    const char *phase;
+} phase_progress;
+
+static int phase_progress_fn(size_t done, size_t total, void *user)
 {
+    const phase_progress *p = user;
+    return p->in->progress(p->phase, done, total, p->in->progress_user);
+}
+
+static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc, diag *e)
+{
+    const design *d = in->d;
+    phase_progress pp = { in, "the worst case" };
     tol_worst *w = malloc(sizeof *w);
     design *row = malloc(sizeof *row);
     if (!w || !row) {
@@ -582,7 +596,7 @@ static ds_status worst_table(FILE *out, const design *d, run_texts *acc, diag *e
         free(row);
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     }
-    ds_status st = tol_worst_case(d, 0, d->ncases, w, e);
+    ds_status st = tol_worst_case_ex(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, w, e);
     if (st != DS_OK)
         goto cleanup;
     char how[256];
@@ -661,8 +675,10 @@ static void stat_row(FILE *out, const char *name, const char *unit, const mc_sta
             s->median, s->mean, s->p99, s->max, s->n);
 }
 
-static ds_status mc_table(FILE *out, const design *d, diag *e)
+static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
 {
+    const design *d = in->d;
+    phase_progress pp = { in, "the Monte Carlo" };
     mc_record *recs = NULL;
     mc_reqs reqs;
     mc_summary s;
@@ -672,6 +688,10 @@ static ds_status mc_table(FILE *out, const design *d, diag *e)
     mo.to = MDREPORT_MC_SAMPLES;
     mo.seed = MDREPORT_MC_SEED;
     mo.threads = 1; /* the samples do not depend on the thread count */
+    if (in->progress) {
+        mo.progress = phase_progress_fn;
+        mo.user = &pp;
+    }
     ds_status st = mc_run(d, &mo, &recs, &reqs, e);
     if (st == DS_OK)
         st = mc_summarize(recs, (size_t)mo.samples, mo.seed, &reqs, &s, e);
@@ -727,8 +747,8 @@ static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *a
         fputs("The design has no tolerances (`tolerances`): no worst case or Monte Carlo.\n\n", out);
         return DS_OK;
     }
-    ds_status st = worst_table(out, d, acc, e);
-    return st == DS_OK ? mc_table(out, d, e) : st;
+    ds_status st = worst_table(out, in, acc, e);
+    return st == DS_OK ? mc_table(out, in, e) : st;
 }
 
 static void list(FILE *out, const char *head, const diag_warnings *w, size_t *count)

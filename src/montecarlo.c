@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -62,7 +63,7 @@ typedef struct pool {
     double *values;               /* (to - from) x ntol, or NULL           */
     pthread_mutex_t lock;
     uint64_t next, done;          /* next sample to claim, samples finished */
-    int stop;                     /* set on error or by the progress hook  */
+    atomic_int stop;              /* set on error or by the progress hook  */
     ds_status status;
     diag err;
 } pool;
@@ -83,7 +84,7 @@ static void *worker(void *arg)
     for (;;) {
         uint64_t a, b;
         pthread_mutex_lock(&pl->lock);
-        if (pl->stop || pl->next >= pl->o->to) {
+        if (atomic_load(&pl->stop) || pl->next >= pl->o->to) {
             pthread_mutex_unlock(&pl->lock);
             break;
         }
@@ -91,7 +92,8 @@ static void *worker(void *arg)
         b = a + CHUNK < pl->o->to ? a + CHUNK : pl->o->to;
         pl->next = b;
         pthread_mutex_unlock(&pl->lock);
-        for (uint64_t i = a; i < b; i++) {
+        uint64_t i = a;
+        for (; i < b && !atomic_load(&pl->stop); i++) {
             double u[DESIGN_TOL_MAX], v[DESIGN_TOL_MAX];
             run_result rr;
             const model_result *r = &rr.model;
@@ -124,7 +126,7 @@ static void *worker(void *arg)
                 memcpy(pl->values + (i - pl->o->from) * nt, v, nt * sizeof *v);
         }
         pthread_mutex_lock(&pl->lock);
-        pl->done += b - a;
+        pl->done += i - a;
         pthread_mutex_unlock(&pl->lock);
     }
 out:
@@ -134,7 +136,7 @@ out:
             pl->status = st;
             pl->err = e;
         }
-        pl->stop = 1;
+        atomic_store(&pl->stop, 1);
         pthread_mutex_unlock(&pl->lock);
     }
     free(w);
@@ -179,7 +181,16 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
         free(pl.values);
         return diag_fail(e, DS_ERR_NOMEM, "out of memory for %zu samples", n);
     }
+    for (size_t i = 0; i < n; i++)
+        pl.recs[i].index = UINT64_MAX; /* not run (yet) */
     pl.next = o->from;
+    atomic_init(&pl.stop, 0);
+    /* the hook's first call before any sample: the study shows that it has
+       begun however soon it ends, and a stop asked already is honoured */
+    if (o->progress && o->progress(0, n, o->user)) {
+        atomic_store(&pl.stop, 1);
+        pl.status = DS_ERR_INTERRUPTED;
+    }
     pthread_mutex_init(&pl.lock, NULL);
     unsigned want = o->threads < 1 ? 1 : o->threads > MC_THREADS_MAX ? MC_THREADS_MAX : o->threads;
     for (; nth < want; nth++)
@@ -191,18 +202,15 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
     while (o->progress && nth > 0) {
         pthread_mutex_lock(&pl.lock);
         uint64_t done = pl.done;
-        int over = pl.stop || done >= n;
+        int over = atomic_load(&pl.stop) || done >= n;
         pthread_mutex_unlock(&pl.lock);
         if (over)
             break;
         if (o->progress((size_t)done, n, o->user)) {
             pthread_mutex_lock(&pl.lock);
-            pl.stop = 1;
-            if (pl.status == DS_OK) {
-                pl.status = DS_ERR_INPUT;
-                diag_fail(&pl.err, DS_ERR_INPUT, "interrupted after %llu of %zu samples",
-                          (unsigned long long)done, n);
-            }
+            atomic_store(&pl.stop, 1);
+            if (pl.status == DS_OK)
+                pl.status = DS_ERR_INTERRUPTED;
             pthread_mutex_unlock(&pl.lock);
             break;
         }
@@ -212,6 +220,25 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
     for (unsigned k = 0; k < nth; k++)
         pthread_join(th[k], NULL);
     pthread_mutex_destroy(&pl.lock);
+    if (pl.status == DS_ERR_INTERRUPTED) {
+        /* the finished samples up to the first gap: the study of that slice */
+        size_t k = 0;
+        while (k < n && pl.recs[k].index != UINT64_MAX)
+            k++;
+        if (o->done)
+            *o->done = k;
+        diag_fail(e, DS_ERR_INTERRUPTED, "stopped: the first %zu of %zu samples are done", k, n);
+        if (o->samples_out) {
+            mc_opts part = *o;
+            part.to = o->from + k;
+            mc_write_header(o->samples_out, d, &part, reqs);
+            for (size_t i = 0; i < k; i++)
+                mc_write_record(o->samples_out, &pl.recs[i], pl.values + i * d->ntol, d->ntol);
+        }
+        free(pl.values);
+        *recs = pl.recs;
+        return DS_ERR_INTERRUPTED;
+    }
     if (pl.status != DS_OK) {
         *e = pl.err;
         free(pl.recs);

@@ -1,22 +1,27 @@
 /* SPDX-License-Identifier: MIT */
-/* progress: a progress line for long runs and Ctrl-C as a request to stop
- * (see include/progress.h). */
+/* progress: progress lines for long work and SIGINT/SIGTERM/SIGHUP as a
+ * request to stop (see include/progress.h). */
 #include "progress.h"
 
 #include <signal.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-static volatile sig_atomic_t g_interrupted;
-static struct sigaction g_old;           /* SIGINT's handler before ours   */
-static int g_installed;
+static const int g_signals[] = { SIGINT, SIGTERM, SIGHUP };
+#define NSIG_STOP (sizeof g_signals / sizeof g_signals[0])
+
+static volatile sig_atomic_t g_caught;       /* the first signal, or 0     */
+static struct sigaction g_old[NSIG_STOP];    /* the handlers before ours   */
+static int g_installed[NSIG_STOP];
 
 static struct {
     FILE *tty;
     size_t runs, k;
     double r_ext, max_time;
-    double run_start, last_draw;         /* monotonic seconds              */
+    double begin;                        /* monotonic seconds              */
+    double run_start, last_draw;
     double after;                        /* PROGRESS_AFTER_S or the env's  */
     int drawn;                           /* a line is on the terminal      */
 } g;
@@ -28,37 +33,49 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static void on_sigint(int sig)
+static void on_signal(int sig)
 {
-    if (!g_interrupted) {
-        g_interrupted = 1;
+    if (!g_caught) {
+        g_caught = sig;
         return;
     }
-    /* pressed again: what would have happened without us */
-    sigaction(sig, &g_old, NULL);
+    /* asked again: what would have happened without us */
+    for (size_t k = 0; k < NSIG_STOP; k++)
+        if (g_signals[k] == sig)
+            sigaction(sig, &g_old[k], NULL);
     raise(sig);
 }
 
 void progress_begin(FILE *tty, size_t runs)
 {
-    struct sigaction sa;
     memset(&g, 0, sizeof g);
     g.tty = tty;
     g.runs = runs;
     g.after = PROGRESS_AFTER_S;
+    g.begin = g.run_start = now();
     const char *env = getenv("DEPLOYSIM_PROGRESS_AFTER");
     char *end;
     double v = env ? strtod(env, &end) : -1.0;
     if (env && end != env && !*end && v >= 0.0 && v <= 1e6)
         g.after = v;
-    g_interrupted = 0;
-    g_installed = 0;
-    if (sigaction(SIGINT, NULL, &g_old) == 0 && g_old.sa_handler != SIG_IGN) {
+    g_caught = 0;
+    for (size_t k = 0; k < NSIG_STOP; k++) {
+        struct sigaction sa;
+        g_installed[k] = 0;
+        if (sigaction(g_signals[k], NULL, &g_old[k]) != 0 || g_old[k].sa_handler == SIG_IGN)
+            continue;
         memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_sigint;
+        sa.sa_handler = on_signal;
         sigemptyset(&sa.sa_mask);
-        g_installed = sigaction(SIGINT, &sa, NULL) == 0;
+        for (size_t j = 0; j < NSIG_STOP; j++)
+            sigaddset(&sa.sa_mask, g_signals[j]);
+        g_installed[k] = sigaction(g_signals[k], &sa, NULL) == 0;
     }
+}
+
+void progress_runs(size_t runs)
+{
+    g.runs = runs;
 }
 
 void progress_run(size_t k, double r_ext, double max_time)
@@ -72,7 +89,7 @@ void progress_run(size_t k, double r_ext, double max_time)
 
 int progress_tick(double t)
 {
-    if (g_interrupted)
+    if (g_caught)
         return 1;
     if (!g.tty)
         return 0;
@@ -94,17 +111,77 @@ void progress_run_end(void)
         fflush(g.tty);
     }
     g.drawn = 0;
+    g.last_draw = 0.0; /* the next line, a study's, is drawn when due */
+}
+
+int progress_study_due(void)
+{
+    if (!g.tty)
+        return 0;
+    double tn = now();
+    return tn - g.begin >= g.after && tn - g.last_draw >= PROGRESS_EVERY_S;
+}
+
+int progress_study(const char *fmt, ...)
+{
+    if (progress_study_due()) {
+        va_list ap;
+        double tn = now();
+        g.last_draw = tn;
+        fputs("\rdeploysim: ", g.tty);
+        va_start(ap, fmt);
+        vfprintf(g.tty, fmt, ap);
+        va_end(ap);
+        fprintf(g.tty, ", %.0f s so far; Ctrl-C stops\033[K", tn - g.begin);
+        fflush(g.tty);
+        g.drawn = 1;
+    }
+    return g_caught != 0;
+}
+
+void progress_note(FILE *err, const char *fmt, ...)
+{
+    va_list ap;
+    if (g.drawn && g.tty == err)
+        progress_run_end();
+    fputs("deploysim: note: ", err);
+    va_start(ap, fmt);
+    vfprintf(err, fmt, ap);
+    va_end(ap);
+    fputc('\n', err);
+    fflush(err);
+}
+
+double progress_elapsed(void)
+{
+    return now() - g.begin;
 }
 
 int progress_interrupted(void)
 {
-    return g_interrupted != 0;
+    return g_caught != 0;
+}
+
+int progress_signal(void)
+{
+    return (int)g_caught;
+}
+
+const char *progress_signal_word(void)
+{
+    return g_caught == SIGTERM ? "terminated" : g_caught == SIGHUP ? "hung up" : "interrupted";
 }
 
 void progress_end(void)
 {
     progress_run_end();
-    if (g_installed)
-        sigaction(SIGINT, &g_old, NULL);
-    g_installed = 0;
+    for (size_t k = 0; k < NSIG_STOP; k++)
+        if (g_installed[k])
+            sigaction(g_signals[k], &g_old[k], NULL);
+    memset(g_installed, 0, sizeof g_installed);
+}
+
+int progress_exit_status(void)
+{
+    return g_caught ? 128 + (int)g_caught : PROGRESS_EXIT_INTERRUPTED;
 }

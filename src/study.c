@@ -491,6 +491,19 @@ static ds_status ctx_run(evalctx *c, double x, run_result *r, diag *e)
     return run_design(c->work, r, e);
 }
 
+const char *study_quantity_independent(const design *d, study_quantity q, settings_id key)
+{
+    if (key == S_LATCH_IMPACT_FRAC)
+        return "it only decides which contacts count in latch_impacts";
+    if (q == STUDY_Q_MOTOR_MARGIN && key == S_CIRCUIT_REXT)
+        return "a quasi-static margin: the motor is not turning";
+    int at_arrival = q == STUDY_Q_DEPLOY_TIME || q == STUDY_Q_LATCH_SPEED || q == STUDY_Q_LATCH_ENERGY;
+    if (at_arrival && (key == S_LATCH_K || key == S_LATCH_D) && design_get(d, S_LATCH_FREE_PLAY) == 0.0)
+        return "it is taken at the first arrival at the latch, before any contact with the stop or the pawl, "
+               "which sits at the stop with latch.free_play = 0";
+    return NULL;
+}
+
 ds_status study_run_at(const design *d, settings_id key, double x, run_result *r, diag *e)
 {
     evalctx c;
@@ -694,9 +707,11 @@ void study_search_default(const design *d, settings_id key, study_search *s)
 {
     const settings_info *in = &settings_table[key];
     s->key = key;
+    s->progress = NULL;
+    s->progress_user = NULL;
     /* the exact solver's runs cost microseconds: a grid ten times finer
        than a compliant latch's costs less than its grid did on rodas4 */
-    int cheap = !(design_get(d, S_LATCH_K) > 0);
+    int cheap = !(design_get(d, S_LATCH_K) > 0) && key != S_LATCH_K;
     s->scan = cheap ? 4800 : 400;
     s->log_floor = cheap ? 1e-6 : 1e-5;
     if (key == S_CIRCUIT_REXT) {
@@ -877,6 +892,7 @@ typedef struct scanner {
     size_t n, cap;
     study_resolution res;
     size_t budget;               /* runs the refinement may still spend     */
+    size_t grid_done;            /* base grid points run (progress)         */
     ds_status hard;              /* an error that is not a failed point     */
     diag *e;
     int solver_failures;
@@ -919,13 +935,21 @@ static ds_status scan_eval(scanner *sc, double x, sample *p)
     for (size_t i = 0; i < STUDY_REQ_MAX; i++)
         p->m[i] = NAN;
     ds_status st = ctx_run(&sc->c, x, &rr, &ce);
+    if (st != DS_OK && st != DS_ERR_SOLVER) {
+        sc->hard = st;
+        return diag_fail(sc->e, st, "%s", ce.msg);
+    }
+    if (sc->s.progress) {
+        study_progress_info pi = { sc->c.runs, sc->grid_done, sc->s.scan, st == DS_OK ? &rr : NULL };
+        if (sc->s.progress(&pi, sc->s.progress_user)) {
+            sc->hard = DS_ERR_INTERRUPTED;
+            return diag_fail(sc->e, DS_ERR_INTERRUPTED, "stopped after %zu runs (the base grid: %zu of %zu)",
+                             sc->c.runs, sc->grid_done, sc->s.scan);
+        }
+    }
     if (st == DS_ERR_SOLVER) {
         sc->solver_failures++;
         return DS_OK;
-    }
-    if (st != DS_OK) {
-        sc->hard = st;
-        return diag_fail(sc->e, st, "%s", ce.msg);
     }
     p->ok = 1;
     p->outcome = (int)r->outcome;
@@ -1143,7 +1167,7 @@ static ds_status scan_cliffs(scanner *sc)
 static ds_status scan_grid(scanner *sc)
 {
     ds_status st;
-    for (size_t k = 0; k < sc->s.scan; k++)
+    for (size_t k = 0; k < sc->s.scan; k++, sc->grid_done = k)
         if ((st = scan_add(sc, study_search_point(&sc->s, k), NULL)) != DS_OK)
             return st;
     return DS_OK;
@@ -1266,10 +1290,12 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
     out->undef_from = out->undef_to = NAN;
     if ((st = check_search(srch, e)) != DS_OK)
         return st;
-    if (t->q == STUDY_Q_MOTOR_MARGIN && srch->key == S_CIRCUIT_REXT)
-        return diag_fail(e, DS_ERR_INPUT, "motorisation_margin does not depend on circuit.external_resistance "
-                         "(a quasi-static margin: the motor is not turning): solve it --for another key, "
-                         "e.g. --for spring.stiffness");
+    const char *why = study_quantity_independent(d, t->q, srch->key);
+    if (why)
+        return diag_fail(e, DS_ERR_INPUT, "%s does not depend on %s.%s (%s): solve it --for another key, "
+                         "e.g. --for %s", study_quantity_name(t->q), settings_table[srch->key].group,
+                         settings_table[srch->key].name, why,
+                         t->q == STUDY_Q_MOTOR_MARGIN ? "spring.stiffness" : "circuit.external_resistance");
     if (!isfinite(t->value))
         return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", study_quantity_name(t->q));
     if ((st = scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)

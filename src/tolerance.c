@@ -6,8 +6,10 @@
 #include <float.h>
 #include <math.h>
 #include <pthread.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cpus.h"
 
@@ -298,8 +300,8 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     s->out->runs++;
     if (st != DS_OK)
         return st;
-    if (s->progress && s->out->runs % 64 == 0 && s->progress(s->out->runs, s->planned, s->user))
-        return diag_fail(e, DS_ERR_INPUT, "worst case interrupted after %zu of %zu runs", s->out->runs,
+    if (s->progress && s->progress(s->out->runs, s->planned, s->user))
+        return diag_fail(e, DS_ERR_INTERRUPTED, "the worst-case search stopped after %zu of about %zu runs", s->out->runs,
                          s->planned);
     for (int g = 0; g < TOL_GOALS; g++) {
         tol_worst_one *o = &s->out->w[g];
@@ -341,9 +343,16 @@ static ds_status all_corners(search *s, diag *e)
  * earliest corner wins a tie and the answer is the sequential one. */
 #define CORNER_THREADS_MAX 8
 
+typedef struct corner_shared {
+    atomic_size_t done;           /* corners run by every thread          */
+    atomic_int stop;              /* the progress hook asked to stop      */
+    atomic_uint finished;         /* threads that have ended              */
+} corner_shared;
+
 typedef struct corner_job {
     const design *base;
     size_t case_index, from, to;  /* masks [from, to)                     */
+    corner_shared *shared;
     tol_worst local;
     ds_status st;
     diag e;
@@ -357,15 +366,18 @@ static void *corner_worker(void *arg)
     size_t k = j->base->ntol;
     if (!w) {
         j->st = diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+        atomic_fetch_add(&j->shared->finished, 1);
         return NULL;
     }
     *w = *j->base;
     search s = { j->base, w, j->case_index, &j->local, NULL, NULL, 0, 0.0, NULL, 0, 0 };
-    for (size_t m = j->from; m < j->to && j->st == DS_OK; m++) {
+    for (size_t m = j->from; m < j->to && j->st == DS_OK && !atomic_load(&j->shared->stop); m++) {
         for (size_t b = 0; b < k; b++)
             u[b] = (m >> b) & 1 ? 1.0 : -1.0;
         j->st = run_point(&s, u, NULL, &j->e);
+        atomic_fetch_add(&j->shared->done, 1);
     }
+    atomic_fetch_add(&j->shared->finished, 1);
     free(w);
     return NULL;
 }
@@ -376,10 +388,19 @@ static ds_status all_corners_threaded(search *s, unsigned nth, diag *e)
     pthread_t th[CORNER_THREADS_MAX];
     int started[CORNER_THREADS_MAX] = { 0 };
     corner_job *jobs = calloc(nth, sizeof *jobs);
+    corner_shared shared;
+    size_t before = s->out->runs;
     ds_status st = DS_OK;
     if (!jobs)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    atomic_init(&shared.done, 0);
+    atomic_init(&shared.stop, 0);
+    atomic_init(&shared.finished, 0);
+    /* the hook is called before any corner too: a stop asked already is honoured */
+    if (s->progress && s->progress(before, s->planned, s->user))
+        atomic_store(&shared.stop, 1);
     for (unsigned t = 0; t < nth; t++) {
+        jobs[t].shared = &shared;
         jobs[t].base = s->base;
         jobs[t].case_index = s->case_index;
         jobs[t].from = total * t / nth;
@@ -392,9 +413,28 @@ static ds_status all_corners_threaded(search *s, unsigned nth, diag *e)
         if (!started[t])
             corner_worker(&jobs[t]);
     }
+    /* progress from this thread while the workers run */
+    while (s->progress) {
+        size_t done = atomic_load(&shared.done);
+        if (done >= total || atomic_load(&shared.finished) >= nth)
+            break;
+        if (s->progress(before + done, s->planned, s->user)) {
+            atomic_store(&shared.stop, 1);
+            break;
+        }
+        struct timespec ts = { 0, 50 * 1000 * 1000 };
+        nanosleep(&ts, NULL);
+    }
     for (unsigned t = 0; t < nth; t++)
         if (started[t])
             pthread_join(th[t], NULL);
+    if (atomic_load(&shared.stop)) {
+        size_t done = atomic_load(&shared.done);
+        free(jobs);
+        s->out->runs = before + done;
+        return diag_fail(e, DS_ERR_INTERRUPTED, "the worst-case search stopped after %zu of about %zu runs", s->out->runs,
+                         s->planned);
+    }
     for (unsigned t = 0; t < nth && st == DS_OK; t++) {
         s->out->runs += jobs[t].local.runs;
         if (jobs[t].st != DS_OK) {
@@ -683,7 +723,7 @@ static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t
     unsigned nth = cpus_threads(CORNER_THREADS_MAX);
     if (!out->exhaustive)
         st = by_sensitivities(&s, e);
-    else if (progress || nth < 2 || ((size_t)1 << k) < 64)
+    else if (nth < 2 || ((size_t)1 << k) < 64)
         st = all_corners(&s, e);
     else
         st = all_corners_threaded(&s, nth, e);

@@ -61,8 +61,11 @@ sigcheck() { # NAME SIGNAL ARGS...
     name=$1; sig=$2; shift 2
     rm -rf "$T"/*
     res=$($SIGMID "$T" $sig -- "$D" --batch "$@" 2>&1)
+    # killed by it, or (SIGINT, SIGTERM, SIGHUP: progress.h) stopped cleanly
+    # with 128 + its number
+    case $sig in INT) st=130 ;; TERM) st=143 ;; HUP) st=129 ;; *) st=none ;; esac
     case $res in
-    "caught=1 signal=$sig left=" | "caught=1 status=130 left=") ok "$name" ;;
+    "caught=1 signal=$sig left=" | "caught=1 status=$st left=") ok "$name" ;;
     *) no "$name" "$res" ;;
     esac
 }

@@ -10,6 +10,101 @@ C=$(pwd)/configs
 
 # (the sections, by item of issue 30, go here, each ending with a blank line)
 
+# item 1: long work shows signs of life and says why it is long; a quantity
+# that cannot depend on the key is said at once
+STOP="python3 $(pwd)/tests/stopstudy.py"
+LATCH='--set latch.stiffness=1e6'
+mkdir -p "$T/i1"
+"$D" --batch --solve latch_speed=50deg/s --for latch.stiffness --within 0:1e9 >"$T/i1/out" 2>"$T/i1/err"; rc=$?
+"$D" --batch --format json --set latch.stiffness=0 >"$T/i1/k0.json" 2>/dev/null
+"$D" --batch --format json --set latch.stiffness=1e9 >"$T/i1/k9.json" 2>/dev/null
+if [ $rc -eq 2 ] && [ ! -s "$T/i1/out" ] && grep -q 'latch_speed does not depend on latch.stiffness' "$T/i1/err" &&
+   python3 - "$T/i1/k0.json" "$T/i1/k9.json" <<'PY'
+import json, sys
+a, b = (json.loads(open(f).readline()) for f in sys.argv[1:])
+# the claim, checked on the runs: the same arrival with a rigid and the stiffest latch
+assert a["latch_impacts"] is None and b["latch_impacts"] > 10, (a["latch_impacts"], b["latch_impacts"])
+for k in ("deploy_time_s", "latch_speed_deg_s", "latch_kinetic_energy_j"):
+    assert a[k] == b[k], (k, a[k], b[k])
+PY
+then ok "item 1: a solve of a quantity that cannot depend on the key is refused at once, and the runs agree"
+else no "item 1: a solve of a quantity that cannot depend on the key is refused at once, and the runs agree" \
+    "rc=$rc $(cat "$T/i1/err")"; fi
+# every study draws its progress line on a terminal (from its first run, with
+# DEPLOYSIM_PROGRESS_AFTER=0) and ends well
+for m in "--solve|--solve deploy_time=8s" "--design-window|$C/cases-example.cfg --design-window" \
+         "--worst-case|$C/cases-example.cfg --worst-case" "--monte-carlo|$C/cases-example.cfg --monte-carlo 2000" \
+         "--report|$C/cases-example.cfg --report r.md"; do
+    what=${m%%|*}; rm -rf "$T/i1/p"; mkdir -p "$T/i1/p"
+    res=$($STOP "$T/i1/p" "deploysim: $what: " none -- "$D" --batch ${m#*|})
+    if printf '%s' "$res" | python3 -c '
+import json, sys
+r = json.load(sys.stdin)
+assert r["status"] == 0 and r["seen"] and "Ctrl-C stops" in r["err"] and not r["left"], r' 2>"$T/i1/why"
+    then ok "item 1: $what shows its progress on a terminal"
+    else no "item 1: $what shows its progress on a terminal" "$(cat "$T/i1/why")"; fi
+done
+# a search whose runs are slow says so at once, with why (dp45 on the stiff
+# full model), and stops on Ctrl-C with what it did
+rm -rf "$T/i1/p"; mkdir -p "$T/i1/p"
+res=$($STOP "$T/i1/p" "note: --solve: a run takes" INT -- "$D" --batch --solve deploy_time=8s --solver dp45 \
+      --within 500:2000)
+if printf '%s' "$res" | python3 -c '
+import json, sys
+r = json.load(sys.stdin)
+e = r["err"]
+assert r["status"] == 130 and r["seen"], r
+assert "dp45, the full model" in e and "The full model is stiff" in e and "min more" in e, e
+assert "interrupted: --solve stopped after" in e and "no answer" in e, e' 2>"$T/i1/why"
+then ok "item 1: a search of slow runs says how long it takes and why"
+else no "item 1: a search of slow runs says how long it takes and why" "$(cat "$T/i1/why")"; fi
+
+# item 2: SIGINT, SIGTERM, SIGHUP in every study: what is done is said (a
+# Monte Carlo's finished samples are the exact Monte Carlo of that many), no
+# temporary file is left, the status is 128 + the signal
+mkdir -p "$T/i2"
+stopcheck() { # NAME MARKER SIGNAL STATUS PYTHON-ASSERTS ARGS...
+    name=$1 marker=$2 sig=$3 st=$4 py=$5; shift 5
+    rm -rf "$T/i2/p"; mkdir -p "$T/i2/p"
+    res=$($STOP "$T/i2/p" "$marker" "$sig" -- "$D" --batch "$@")
+    if printf '%s' "$res" | python3 -c "
+import json, os, sys
+r = json.load(sys.stdin)
+e, out = r['err'], open('$T/i2/p/stdout').read()
+assert r['seen'] and r['status'] == $st and not r['left'], r
+$py" 2>"$T/i2/why"
+    then ok "item 2: $name"
+    else no "item 2: $name" "$(cat "$T/i2/why")"; fi
+}
+stopcheck "ctrl_c_stops_a_worst_case_saying_how_far_it_came" "deploysim: --worst-case: " INT 130 '
+assert "interrupted: the worst-case search stopped after" in e and "no worst case" in e, e
+assert out == "", out' "$C/cases-example.cfg" $LATCH --worst-case --format json
+stopcheck "sigterm_stops_a_monte_carlo_with_the_samples_done_as_its_summary" " samples, about " TERM 143 '
+import re, subprocess
+k = int(re.search(r"terminated: (\d+) of 20000 samples done", e).group(1))
+assert 0 < k < 20000, e
+assert "exactly the Monte Carlo of that many samples" in e and "--sample-range %d:20000" % k in e, e
+# the summary of the k samples done is the Monte Carlo of k samples, run whole
+whole = subprocess.run(["'"$D"'", "--batch", "'"$C"'/cases-example.cfg", "--set", "latch.stiffness=1e6",
+                        "--monte-carlo", str(k)], capture_output=True, text=True, check=True).stdout
+assert out == whole, (out, whole)
+rows = open("'"$T"'/i2/p/s.csv").read().splitlines()
+assert rows[0].endswith(" range=0:%d" % k) or " range=0:%d " % k in rows[0], rows[0]
+assert [int(l.split(",")[0]) for l in rows[3:]] == list(range(k)), rows[3:5]' \
+    "$C/cases-example.cfg" $LATCH --monte-carlo 20000 --samples-out s.csv
+stopcheck "sighup_stops_a_solve_and_writes_no_export" "deploysim: --solve: " HUP 129 '
+assert "hung up: --solve stopped after" in e and "the export is not written" in e, e
+assert not os.path.exists("'"$T"'/i2/p/e.cfg") and out == "", os.listdir("'"$T"'/i2/p")' \
+    --solve deploy_time=8s --solver dp45 --export e.cfg
+stopcheck "ctrl_c_stops_a_design_window" "deploysim: --design-window: " INT 130 '
+assert "interrupted: --design-window stopped after" in e and "no answer" in e, e' \
+    "$C/cases-example.cfg" --design-window --solver dp45
+stopcheck "ctrl_c_stops_a_report_and_writes_none_of_its_files" "deploysim: --report: " INT 130 '
+assert "interrupted: --report stopped" in e and "not written" in e, e
+assert sorted(os.listdir("'"$T"'/i2/p")) == ["stdout"], os.listdir("'"$T"'/i2/p")' \
+    "$C/cases-example.cfg" $LATCH --report r.md --plot p.svg
+
+
 # item 3: hostile text (control characters, HTML, Markdown) from design files
 # and presets reaches no terminal or document raw; valid UTF-8 stays as it is
 HOSTILE='\x1b]0;pwned\x07\x1b[31mRED <script>alert(1)</script> *x* _y_ [l](u) | z'

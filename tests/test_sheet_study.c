@@ -453,7 +453,7 @@ static void a_stopped_monte_carlo_keeps_and_judges_the_samples_done(void **state
     mc_record *recs = NULL;
     mc_reqs reqs;
     mc_summary want;
-    mc_opts o = { k, 0, k, 1, 1, NULL, NULL, NULL };
+    mc_opts o = { k, 0, k, 1, 1, NULL, NULL, NULL, NULL };
     assert_int_equal(mc_run(&s.d, &o, &recs, &reqs, &e), DS_OK);
     assert_int_equal(mc_summarize(recs, k, 1, &reqs, &want, &e), DS_OK);
     free(recs);
