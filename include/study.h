@@ -178,12 +178,21 @@ double study_search_point(const study_search *s, size_t k);
 typedef struct study_resolution {
     double absolute;            /* SI, the key's unit                        */
     double relative;            /* of |x|; 0 on a linear grid                */
+    /* Where the panel latches on only a sliver of the range (fewer than a
+     * quarter of the base grid's points: a key searched over its whole
+     * valid range from 0), the base grid is laid again over the widest
+     * latching stretch, between its latching cliffs: there the guarantee is
+     * that grid's (fine_from < fine_to; both NaN when there is none). */
+    double fine_from, fine_to;  /* SI                                        */
+    double fine_absolute, fine_relative;
 } study_resolution;
 
 /* The resolution of search S's base grid. */
 study_resolution study_search_resolution(const study_search *s);
 
-/* "0.1 ohm, or 2.9 % of the value above it" */
+/* "0.1 ohm near 0, 2.9 % of the value above it", and when there is a
+ * latching stretch's grid "; within 0 .. 0.226 N m/rad, where it latches:
+ * 2.3e-07 N m/rad near 0, 0.288 % of the value above it" */
 void study_resolution_describe(const study_resolution *r, settings_id key, char *buf, size_t len);
 
 typedef struct study_target {

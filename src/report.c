@@ -512,6 +512,18 @@ static void json_extras(rowbuf *out, const report_columns *c, const report_extra
         rb_num(out, x->solved_res.absolute);
         rb_str(out, ",\"relative\":");
         rb_num(out, x->solved_res.relative);
+        if (x->solved_res.fine_to > x->solved_res.fine_from) {
+            /* the latching stretch's own grid (study.h) */
+            rb_str(out, ",\"latching\":{\"from\":");
+            rb_num(out, x->solved_res.fine_from);
+            rb_str(out, ",\"to\":");
+            rb_num(out, x->solved_res.fine_to);
+            rb_str(out, ",\"absolute\":");
+            rb_num(out, x->solved_res.fine_absolute);
+            rb_str(out, ",\"relative\":");
+            rb_num(out, x->solved_res.fine_relative);
+            rb_str(out, "}");
+        }
         rb_str(out, "}}");
     }
     if (c->cased) {
@@ -839,8 +851,11 @@ void report_window(FILE *out, report_format f, const study_window *w, const stud
         fprintf(out, ",\"recommended\":%s", a);
         fmtnum_json(w->min_margin_rel, 0, a);
         fprintf(out, ",\"min_margin_rel\":%s", a);
-        fprintf(out, ",\"resolution\":{\"absolute\":%.10g,\"relative\":%.10g},\"runs\":%zu", w->res.absolute,
-                w->res.relative, w->runs);
+        fprintf(out, ",\"resolution\":{\"absolute\":%.10g,\"relative\":%.10g", w->res.absolute, w->res.relative);
+        if (w->res.fine_to > w->res.fine_from) /* the latching stretch's own grid (study.h) */
+            fprintf(out, ",\"latching\":{\"from\":%.10g,\"to\":%.10g,\"absolute\":%.10g,\"relative\":%.10g}",
+                    w->res.fine_from, w->res.fine_to, w->res.fine_absolute, w->res.fine_relative);
+        fprintf(out, "},\"runs\":%zu", w->runs);
         if (w->nwindows == 0) {
             fputs(",\"excluded\":[", out);
             for (size_t i = 0; i < w->nreq; i++) {

@@ -776,7 +776,7 @@ double study_search_point(const study_search *s, size_t k)
 study_resolution study_search_resolution(const study_search *s)
 {
     size_t n = s->scan < 3 ? 3 : s->scan;
-    study_resolution r = { 0.0, 0.0 };
+    study_resolution r = { 0.0, 0.0, NAN, NAN, NAN, NAN };
     if (study_search_is_log(s)) {
         double lo = log_lo(s);
         size_t m = lo > s->from ? n - 1 : n;
@@ -788,17 +788,29 @@ study_resolution study_search_resolution(const study_search *s)
     return r;
 }
 
+static void describe_spacing(double absolute, double relative, double f, const char *u, char *buf, size_t len)
+{
+    if (relative > 0 && absolute > 0)
+        snprintf(buf, len, "%.3g%s%s near 0, %.3g %% of the value above it", absolute / f, u[0] ? " " : "", u,
+                 100.0 * relative);
+    else if (relative > 0)
+        snprintf(buf, len, "%.3g %% of the value", 100.0 * relative);
+    else
+        snprintf(buf, len, "%.3g%s%s", absolute / f, u[0] ? " " : "", u);
+}
+
 void study_resolution_describe(const study_resolution *r, settings_id key, char *buf, size_t len)
 {
     double f;
     const char *u = study_key_unit(key, &f);
-    if (r->relative > 0 && r->absolute > 0)
-        snprintf(buf, len, "%.3g%s%s near 0, %.3g %% of the value above it", r->absolute / f, u[0] ? " " : "", u,
-                 100.0 * r->relative);
-    else if (r->relative > 0)
-        snprintf(buf, len, "%.3g %% of the value", 100.0 * r->relative);
-    else
-        snprintf(buf, len, "%.3g%s%s", r->absolute / f, u[0] ? " " : "", u);
+    describe_spacing(r->absolute, r->relative, f, u, buf, len);
+    size_t n = strlen(buf);
+    if (r->fine_to > r->fine_from && n < len) {
+        char fine[160];
+        describe_spacing(r->fine_absolute, r->fine_relative, f, u, fine, sizeof fine);
+        snprintf(buf + n, len - n, "; within %.6g .. %.6g%s%s, where it latches: %s", r->fine_from / f,
+                 r->fine_to / f, u[0] ? " " : "", u, fine);
+    }
 }
 
 /* The spacing the guarantee allows at X. */
@@ -1164,12 +1176,68 @@ static ds_status scan_cliffs(scanner *sc)
     return DS_OK;
 }
 
+/* The base grid, then (scan_latched) the grid again over a sliver where
+ * it latches. */
+static ds_status scan_latched(scanner *sc);
+
 static ds_status scan_grid(scanner *sc)
 {
     ds_status st;
     for (size_t k = 0; k < sc->s.scan; k++, sc->grid_done = k)
         if ((st = scan_add(sc, study_search_point(&sc->s, k), NULL)) != DS_OK)
             return st;
+    return DS_OK;
+}
+
+static int latched(const sample *p)
+{
+    return p->ok && p->outcome == OUTCOME_LATCHED;
+}
+
+/* After the base grid and the cliffs' bisection: the widest stretch of
+ * latching runs, from the run before it to the run after it (both next to
+ * a refined cliff, or the range's ends).  When it holds fewer than a
+ * quarter of the base grid's points and is not the whole range, the base
+ * grid is laid again over it (the same count, the same log rule), and its
+ * spacing is the resolution stated there (sc->res.fine_*): a design that
+ * latches only below 0.23 N m/rad of a search over 0 .. 1e6 is searched
+ * where it can have an answer. */
+static ds_status scan_latched(scanner *sc)
+{
+    double a = NAN, b = NAN;
+    for (size_t k = 0; k < sc->n; k++) {
+        if (!latched(&sc->v[k]))
+            continue;
+        size_t j = k;
+        while (j + 1 < sc->n && latched(&sc->v[j + 1]))
+            j++;
+        double lo = k == 0 ? sc->v[0].x : sc->v[k - 1].x, hi = j + 1 == sc->n ? sc->v[j].x : sc->v[j + 1].x;
+        if (!(hi - lo <= b - a))
+            a = lo, b = hi;
+        k = j;
+    }
+    if (!(b > a) || (a <= sc->s.from && b >= sc->s.to))
+        return DS_OK;
+    size_t inside = 0;
+    for (size_t k = 0; k < sc->s.scan; k++) {
+        double x = study_search_point(&sc->s, k);
+        inside += x >= a && x <= b;
+    }
+    if (inside * 4 >= sc->s.scan)
+        return DS_OK;
+    study_search fine = sc->s;
+    fine.from = a;
+    fine.to = b;
+    study_resolution r = study_search_resolution(&fine);
+    sc->res.fine_from = a;
+    sc->res.fine_to = b;
+    sc->res.fine_absolute = r.absolute;
+    sc->res.fine_relative = r.relative;
+    for (size_t k = 0; k < fine.scan; k++) {
+        ds_status st = scan_add(sc, study_search_point(&fine, k), NULL);
+        if (st != DS_OK)
+            return st;
+    }
     return DS_OK;
 }
 
@@ -1300,8 +1368,8 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
         return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", study_quantity_name(t->q));
     if ((st = scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)
         return st;
-    out->res = sc.res;
-    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK ||
+    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
+        (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK ||
         (st = scan_turns(&sc, 0, 1.0, 8, -HUGE_VAL)) != DS_OK ||
         (st = scan_turns(&sc, 0, -1.0, 8, -HUGE_VAL)) != DS_OK)
         goto done;
@@ -1322,7 +1390,8 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
             out->x_at_max = x;
         }
     }
-    double tol = 1e-13 * (srch->to - srch->from), last = NAN;
+    double tol = 1e-13 * (sc.res.fine_to > sc.res.fine_from ? sc.res.fine_to - sc.res.fine_from
+                                                            : srch->to - srch->from), last = NAN;
     root_ctx rc = { &sc, t->value, -1 };
     for (size_t k = 0; k < sc.n; k++) {
         double fa = sc.v[k].q - t->value, x;
@@ -1366,6 +1435,7 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
     }
     st = DS_OK;
 done:
+    out->res = sc.res;
     out->runs = sc.c.runs;
     out->solver_failures = sc.solver_failures;
     scan_free(&sc);
@@ -1556,6 +1626,99 @@ static ds_status scan_fill(scanner *sc)
     return DS_OK;
 }
 
+/* The windows (stretches of passing runs, edges refined, the best run's
+ * value recommended) and, per requirement, where it fails, from the runs
+ * so far; OUT's earlier windows and exclusions are replaced. */
+static ds_status window_collect(scanner *sc, const design *d, size_t nreq, double tol, study_window *out)
+{
+    double best = -HUGE_VAL;
+    out->nwindows = 0;
+    out->recommended = out->min_margin_rel = NAN;
+    for (size_t k = 0; k < sc->n; k++) {
+        if (!passes(sc, &sc->v[k], -1))
+            continue;
+        size_t j = k;
+        while (j + 1 < sc->n && passes(sc, &sc->v[j + 1], -1))
+            j++;
+        if (out->nwindows < STUDY_MAX_WINDOWS) {
+            size_t w = out->nwindows++;
+            out->from[w] = k == 0 ? sc->v[0].x : scan_edge(sc, k - 1, k, -1, tol);
+            out->to[w] = j + 1 == sc->n ? sc->v[j].x : scan_edge(sc, j + 1, j, -1, tol);
+            for (size_t i = k; i <= j; i++)
+                if (sc->v[i].g > best) {
+                    best = sc->v[i].g;
+                    out->recommended = sc->v[i].x;
+                    out->min_margin_rel = sc->v[i].g;
+                }
+        }
+        if (sc->hard != DS_OK)
+            return sc->hard;
+        k = j;
+    }
+    /* what excludes what: where each requirement fails */
+    study_reqs q0;
+    study_requirements_list(d, &q0);
+    out->nreq = nreq;
+    for (size_t i = 0; i < nreq; i++) {
+        out->excl[i].name = q0.n > i ? q0.r[i].name : "?";
+        out->excl[i].nfail = 0;
+        for (size_t k = 0; k < sc->n; k++) {
+            if (passes(sc, &sc->v[k], (int)i))
+                continue;
+            size_t j = k;
+            while (j + 1 < sc->n && !passes(sc, &sc->v[j + 1], (int)i))
+                j++;
+            size_t m = out->excl[i].nfail;
+            if (m < STUDY_MAX_EXCL) {
+                out->excl[i].fail_from[m] = k == 0 ? sc->v[0].x : edge_between(sc, k - 1, k, (int)i, tol);
+                out->excl[i].fail_to[m] = j + 1 == sc->n ? sc->v[j].x : edge_between(sc, j + 1, j, (int)i, tol);
+                out->excl[i].nfail++;
+            }
+            k = j;
+        }
+    }
+    return sc->hard;
+}
+
+/* Where no requirement fails by the exclusions and no window lies: the
+ * gaps (at most MAX) in the union of the failing stretches within the
+ * search range, outside every window.  0 when they agree. */
+static size_t window_gaps(const scanner *sc, const study_window *w, double gap[][2], size_t max)
+{
+    /* the failing stretches and the windows, sorted by start: what is covered */
+    double iv[STUDY_REQ_MAX * STUDY_MAX_EXCL + STUDY_MAX_WINDOWS][2];
+    size_t n = 0, ng = 0;
+    for (size_t i = 0; i < w->nreq; i++)
+        for (size_t m = 0; m < w->excl[i].nfail && m < STUDY_MAX_EXCL; m++) {
+            iv[n][0] = w->excl[i].fail_from[m];
+            iv[n++][1] = w->excl[i].fail_to[m];
+        }
+    for (size_t k = 0; k < w->nwindows; k++) {
+        iv[n][0] = w->from[k];
+        iv[n++][1] = w->to[k];
+    }
+    for (size_t a = 1; a < n; a++) /* insertion sort: a few dozen at most */
+        for (size_t b = a; b > 0 && iv[b][0] < iv[b - 1][0]; b--) {
+            double t0 = iv[b][0], t1 = iv[b][1];
+            iv[b][0] = iv[b - 1][0], iv[b][1] = iv[b - 1][1];
+            iv[b - 1][0] = t0, iv[b - 1][1] = t1;
+        }
+    /* a gap narrower than the edges' accuracy is the edges meeting */
+    double reach = sc->s.from, slack = 1e-9 * (sc->s.to - sc->s.from);
+    if (sc->res.fine_to > sc->res.fine_from)
+        slack = 1e-9 * (sc->res.fine_to - sc->res.fine_from);
+    for (size_t k = 0; k <= n && ng < max; k++) {
+        double next = k < n ? iv[k][0] : sc->s.to;
+        if (next - reach > slack + 1e-12 * fabs(reach)) {
+            gap[ng][0] = reach;
+            gap[ng++][1] = next;
+        }
+        if (k < n && iv[k][1] > reach)
+            reach = iv[k][1];
+    }
+    return ng;
+}
+
 ds_status study_design_window(const design *d, const study_search *srch, study_window *out, diag *e)
 {
     scanner sc;
@@ -1570,8 +1733,8 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
         return st;
     if ((st = scan_init(&sc, d, srch, 0, STUDY_Q_DEPLOY_TIME, e)) != DS_OK)
         return st;
-    out->res = sc.res;
-    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK)
+    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
+        (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK)
         goto done;
     /* a margin's dip between runs that might reach 0 */
     for (size_t i = 0; i < nreq; i++)
@@ -1602,55 +1765,29 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
     }
     if ((st = scan_fill(&sc)) != DS_OK)
         goto done;
-    double tol = 1e-12 * (srch->to - srch->from);
-    /* windows: stretches of passing runs, edges refined */
-    double best = -HUGE_VAL;
-    for (size_t k = 0; k < sc.n; k++) {
-        if (!passes(&sc, &sc.v[k], -1))
-            continue;
-        size_t j = k;
-        while (j + 1 < sc.n && passes(&sc, &sc.v[j + 1], -1))
-            j++;
-        if (out->nwindows < STUDY_MAX_WINDOWS) {
-            size_t w = out->nwindows++;
-            out->from[w] = k == 0 ? sc.v[0].x : scan_edge(&sc, k - 1, k, -1, tol);
-            out->to[w] = j + 1 == sc.n ? sc.v[j].x : scan_edge(&sc, j + 1, j, -1, tol);
-            for (size_t i = k; i <= j; i++)
-                if (sc.v[i].g > best) {
-                    best = sc.v[i].g;
-                    out->recommended = sc.v[i].x;
-                    out->min_margin_rel = sc.v[i].g;
-                }
-        }
-        if (sc.hard != DS_OK) {
-            st = sc.hard;
+    /* edges to about 1e-12 of the range, or of the latching stretch where
+       the grid was laid again */
+    double tol = 1e-12 * (sc.res.fine_to > sc.res.fine_from ? sc.res.fine_to - sc.res.fine_from
+                                                            : srch->to - srch->from);
+    /* the windows and what excludes the rest, until they agree: where the
+       requirements' failing stretches leave a gap that no window covers
+       (each requirement passes there, but no run passing them all was
+       seen), runs inside the gap decide, and both are found again */
+    for (int round = 0; round < 8; round++) {
+        if ((st = window_collect(&sc, d, nreq, tol, out)) != DS_OK)
             goto done;
-        }
-        k = j;
-    }
-    /* what excludes what: where each requirement fails */
-    study_reqs q0;
-    study_requirements_list(d, &q0);
-    out->nreq = nreq;
-    for (size_t i = 0; i < nreq; i++) {
-        out->excl[i].name = q0.n > i ? q0.r[i].name : "?";
-        for (size_t k = 0; k < sc.n; k++) {
-            if (passes(&sc, &sc.v[k], (int)i))
-                continue;
-            size_t j = k;
-            while (j + 1 < sc.n && !passes(&sc, &sc.v[j + 1], (int)i))
-                j++;
-            size_t m = out->excl[i].nfail;
-            if (m < STUDY_MAX_EXCL) {
-                out->excl[i].fail_from[m] = k == 0 ? sc.v[0].x : edge_between(&sc, k - 1, k, (int)i, tol);
-                out->excl[i].fail_to[m] = j + 1 == sc.n ? sc.v[j].x : edge_between(&sc, j + 1, j, (int)i, tol);
-                out->excl[i].nfail++;
-            }
-            k = j;
-        }
+        double gap[STUDY_MAX_WINDOWS][2];
+        size_t ng = window_gaps(&sc, out, gap, STUDY_MAX_WINDOWS);
+        if (ng == 0)
+            break;
+        for (size_t g = 0; g < ng; g++)
+            for (int q = 1; q <= 3; q++)
+                if ((st = scan_add(&sc, gap[g][0] + (gap[g][1] - gap[g][0]) * q / 4.0, NULL)) != DS_OK)
+                    goto done;
     }
     st = sc.hard;
 done:
+    out->res = sc.res;
     out->runs = sc.c.runs;
     out->solver_failures = (size_t)sc.solver_failures;
     scan_free(&sc);

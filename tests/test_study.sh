@@ -305,5 +305,35 @@ lo=$(python3 -c 'import json,sys; print(json.loads(open(sys.argv[1]).readline())
 "$D" --batch $M --rext "$lo" >/dev/null 2>"$T/sf.err"; rc=$?
 check "a_window_edge_at_solver_failures_says_it_is_the_solver_s" sh -c "[ $rc -eq 1 ] && grep -q 'step limit' '$T/sf.err' &&
     grep -q 'failed in the solver' '$T/sf.txt' && grep -q '\"solver_failures\":[1-9]' '$T/sf.json'"
+# a key whose value is 0, searched over its whole valid range (harness
+# stiffness 0 .. 1e6 N m/rad; the panel latches only below ~0.23): the window
+# is found where it latches, its edges agree with a bisection written here on
+# plain runs, and the resolution is stated for the latching stretch too
+HW="--set requirements.deploy_time_min=1.60148747s --set requirements.deploy_time_max=1.614145001s"
+"$D" --batch $HW --design-window --for panel.harness_stiffness --format json 2>"$T/hw.err" | head -n 1 >"$T/hw.json"
+pycheck "a_window_in_a_sliver_of_a_whole_range_search_is_found_and_its_edges_agree_with_a_bisection" '
+import json, subprocess, sys
+w = json.loads(open(sys.argv[1]).readline())
+assert len(w["windows"]) == 1, w
+lo, hi = w["windows"][0]
+def t(k):
+    out = subprocess.run([sys.argv[2], "--batch", "--format", "json", "--set", "panel.harness_stiffness=%.17g" % k],
+                         capture_output=True, text=True, check=True).stdout
+    r = json.loads(out.splitlines()[0])
+    return r["deploy_time_s"]
+def cross(target, a, b):  # deploy time rises with the harness stiffness here
+    assert t(a) < target < t(b), (a, b, target)
+    for _ in range(60):
+        m = 0.5 * (a + b)
+        if t(m) < target: a = m
+        else: b = m
+        if b - a < 1e-12: break
+    return 0.5 * (a + b)
+true_lo, true_hi = cross(1.60148747, 0.0, 0.1), cross(1.614145001, 0.0, 0.1)
+assert abs(lo - true_lo) < 1e-9 and abs(hi - true_hi) < 1e-9, (lo, hi, true_lo, true_hi)
+fine = w["resolution"]
+assert fine["latching"]["from"] == 0 and 0.2 < fine["latching"]["to"] < 0.25, fine
+assert fine["latching"]["absolute"] < 1e-6, fine
+' "$T/hw.json" "$D"
 run_queue
 exit 0
