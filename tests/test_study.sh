@@ -335,5 +335,23 @@ fine = w["resolution"]
 assert fine["latching"]["from"] == 0 and 0.2 < fine["latching"]["to"] < 0.25, fine
 assert fine["latching"]["absolute"] < 1e-6, fine
 ' "$T/hw.json" "$D"
+# an empty window's exclusions cover the whole range (they never leave a gap
+# that no window fills), here and on the sliver search with limits no value meets
+"$D" --batch --set requirements.deploy_time_max=5s --set requirements.latch_speed_max=10deg/s --design-window \
+     --format json 2>/dev/null | head -n 1 >"$T/ex1.json"
+"$D" --batch --set requirements.deploy_time_min=1.61s --set requirements.deploy_time_max=1.605s \
+     --design-window --for panel.harness_stiffness --format json 2>/dev/null | head -n 1 >"$T/ex2.json"
+pycheck "an_empty_window_s_exclusions_cover_the_whole_range" '
+import json, sys
+for f, (a, b) in zip(sys.argv[1:], ((0, 1e4), (0, 1e6))):
+    w = json.loads(open(f).readline())
+    assert w["windows"] == [], w
+    iv = sorted(tuple(x) for e in w["excluded"] for x in e["fails"])
+    reach = a
+    for lo, hi in iv:
+        assert lo <= reach + 1e-9 * (b - a), (f, reach, lo, iv)
+        reach = max(reach, hi)
+    assert reach >= b, (f, reach, iv)
+' "$T/ex1.json" "$T/ex2.json"
 run_queue
 exit 0
