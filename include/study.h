@@ -240,11 +240,19 @@ void study_solution_explain(const study_solution *sol, const study_target *t,
 #define STUDY_MAX_WINDOWS 16
 #define STUDY_MAX_EXCL 8
 
+/* The recommended value keeps this fraction of its value from a window
+ * edge that is a latching cliff (the run just outside does not latch): a
+ * little less R_ext, a little more friction, and the panel would not latch.
+ * A window too narrow for the guard is recommended at its middle. */
+#define STUDY_CLIFF_GUARD 0.10
+
 typedef struct study_window {
     size_t nwindows;
     double from[STUDY_MAX_WINDOWS], to[STUDY_MAX_WINDOWS]; /* SI, refined   */
     double recommended;          /* NaN when there is no window             */
     double min_margin_rel;       /* smallest relative margin there          */
+    double cliff;                /* the latching cliff the recommendation is
+                                    kept from (STUDY_CLIFF_GUARD), or NaN   */
     /* per requirement, where it fails along the search (refined edges) */
     size_t nreq;
     struct {
@@ -261,7 +269,8 @@ typedef struct study_window {
  * refined scan (above): each window's edges by Brent's method on the margin
  * that crosses 0 (to about 1e-12 of the range), its interior checked at
  * runs no further apart than the resolution (a window is split where one
- * fails), and the value that maximises the smallest relative margin.  DS_ERR_INPUT when D sets no
+ * fails), and the value that maximises the smallest relative margin, kept
+ * STUDY_CLIFF_GUARD of its value from an edge that is a latching cliff.  DS_ERR_INPUT when D sets no
  * requirement; an empty window is DS_OK (nwindows 0). */
 ds_status study_design_window(const design *d, const study_search *s, study_window *w, diag *e);
 

@@ -851,6 +851,9 @@ void report_window(FILE *out, report_format f, const study_window *w, const stud
         fprintf(out, ",\"recommended\":%s", a);
         fmtnum_json(w->min_margin_rel, 0, a);
         fprintf(out, ",\"min_margin_rel\":%s", a);
+        /* the latching cliff the recommendation keeps STUDY_CLIFF_GUARD from */
+        fmtnum_json(w->cliff, 1, a);
+        fprintf(out, ",\"recommended_cliff\":%s", a);
         fprintf(out, ",\"resolution\":{\"absolute\":%.10g,\"relative\":%.10g", w->res.absolute, w->res.relative);
         if (w->res.fine_to > w->res.fine_from) /* the latching stretch's own grid (study.h) */
             fprintf(out, ",\"latching\":{\"from\":%.10g,\"to\":%.10g,\"absolute\":%.10g,\"relative\":%.10g}",

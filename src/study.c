@@ -1680,6 +1680,66 @@ static ds_status window_collect(scanner *sc, const design *d, size_t nreq, doubl
     return sc->hard;
 }
 
+/* Whether the run just outside window edge X (below it for SIDE -1, above
+ * for +1) exists and does not latch while the edge's inside does. */
+static int cliff_edge(const scanner *sc, double x, int side)
+{
+    size_t lo = 0, hi = sc->n;  /* the first sample >= x */
+    while (lo < hi) {
+        size_t mid = (lo + hi) / 2;
+        if (sc->v[mid].x < x) lo = mid + 1;
+        else hi = mid;
+    }
+    if (side < 0)
+        return lo > 0 && sc->v[lo - 1].ok && !latched(&sc->v[lo - 1]);
+    while (lo < sc->n && sc->v[lo].x <= x)
+        lo++;
+    return lo < sc->n && sc->v[lo].ok && !latched(&sc->v[lo]);
+}
+
+/* The recommendation: the passing run with the largest smallest margin,
+ * within each window less STUDY_CLIFF_GUARD of the value at an edge that is
+ * a latching cliff (the guard's end run too: a margin that grows towards
+ * the cliff is best there), or at the middle of a window narrower than
+ * that. */
+static ds_status window_recommend(scanner *sc, study_window *out)
+{
+    double lo[STUDY_MAX_WINDOWS], hi[STUDY_MAX_WINDOWS], cliff[STUDY_MAX_WINDOWS];
+    ds_status st;
+    for (size_t w = 0; w < out->nwindows; w++) {
+        double a = out->from[w], b = out->to[w];
+        cliff[w] = NAN;
+        lo[w] = a;
+        hi[w] = b;
+        if (cliff_edge(sc, a, -1)) {
+            lo[w] = a + STUDY_CLIFF_GUARD * fmax(fabs(a), sc->res.absolute);
+            cliff[w] = a;
+        }
+        if (cliff_edge(sc, b, +1)) {
+            hi[w] = b - STUDY_CLIFF_GUARD * fmax(fabs(b), sc->res.absolute);
+            cliff[w] = b;
+        }
+        if (lo[w] > hi[w])
+            lo[w] = hi[w] = 0.5 * (a + b);
+    }
+    for (size_t w = 0; w < out->nwindows; w++)
+        if (!isnan(cliff[w]) && ((st = scan_add(sc, lo[w], NULL)) != DS_OK || (st = scan_add(sc, hi[w], NULL)) != DS_OK))
+            return st;
+    double best = -HUGE_VAL;
+    out->recommended = out->min_margin_rel = out->cliff = NAN;
+    for (size_t w = 0; w < out->nwindows; w++)
+        for (size_t k = 0; k < sc->n; k++) {
+            const sample *p = &sc->v[k];
+            if (p->x < lo[w] || p->x > hi[w] || !passes(sc, p, -1) || !(p->g > best))
+                continue;
+            best = p->g;
+            out->recommended = p->x;
+            out->min_margin_rel = p->g;
+            out->cliff = cliff[w];
+        }
+    return sc->hard;
+}
+
 /* Where no requirement fails by the exclusions and no window lies: the
  * gaps (at most MAX) in the union of the failing stretches within the
  * search range, outside every window.  0 when they agree. */
@@ -1725,7 +1785,7 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
     ds_status st;
     size_t nreq = study_requirements_count(d);
     memset(out, 0, sizeof *out);
-    out->recommended = out->min_margin_rel = NAN;
+    out->recommended = out->min_margin_rel = out->cliff = NAN;
     if (nreq == 0)
         return diag_fail(e, DS_ERR_INPUT, "the design sets no requirement (set e.g. "
                          "requirements.deploy_time_max = \"20 s\", or --set requirements.deploy_time_max=20s)");
@@ -1785,6 +1845,8 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
                 if ((st = scan_add(&sc, gap[g][0] + (gap[g][1] - gap[g][0]) * q / 4.0, NULL)) != DS_OK)
                     goto done;
     }
+    if ((st = window_recommend(&sc, out)) != DS_OK)
+        goto done;
     st = sc.hard;
 done:
     out->res = sc.res;
@@ -1814,8 +1876,14 @@ void study_window_explain(const study_window *w, const study_search *s, char *bu
             char res[128];
             fmt_key(s->key, w->recommended, a, sizeof a);
             study_resolution_describe(&w->res, s->key, res, sizeof res);
-            n += (size_t)snprintf(buf + n, len - n, "; recommended %s (smallest relative margin %.3g); resolution %s",
-                                  a, w->min_margin_rel, res);
+            char kept[160] = "";
+            if (!isnan(w->cliff)) {
+                fmt_key(s->key, w->cliff, b, sizeof b);
+                snprintf(kept, sizeof kept, ", kept %.0f %% of the value from the latching cliff at %s",
+                         100.0 * STUDY_CLIFF_GUARD, b);
+            }
+            n += (size_t)snprintf(buf + n, len - n, "; recommended %s (smallest relative margin %.3g%s); resolution %s",
+                                  a, w->min_margin_rel, kept, res);
         }
         if (w->solver_failures && n < len)
             snprintf(buf + n, len - n, "; %zu run%s failed in the solver (raise simulation.max_steps or relax "

@@ -262,8 +262,9 @@ pycheck "design_window_json_is_one_object_then_the_run_at_the_recommended_value"
 import json, sys
 lines = open(sys.argv[1]).read().splitlines()
 w = json.loads(lines[0]); r = json.loads(lines[1])
-assert sorted(w) == ["case", "cases_not_covered", "key", "min_margin_rel", "recommended", "resolution", "runs",
-                     "solver_failures", "tolerances_not_covered", "windows"], sorted(w)
+assert sorted(w) == ["case", "cases_not_covered", "key", "min_margin_rel", "recommended", "recommended_cliff",
+                     "resolution", "runs", "solver_failures", "tolerances_not_covered", "windows"], sorted(w)
+assert w["recommended_cliff"] is None, w  # no cliff at the window edges
 assert w["solver_failures"] == 0, w
 assert w["case"] == "nominal" and w["cases_not_covered"] == [] and w["tolerances_not_covered"] == 0, w
 assert w["key"] == "circuit.external_resistance" and len(w["windows"]) == 1
@@ -353,5 +354,28 @@ for f, (a, b) in zip(sys.argv[1:], ((0, 1e4), (0, 1e6))):
         reach = max(reach, hi)
     assert reach >= b, (f, reach, iv)
 ' "$T/ex1.json" "$T/ex2.json"
+# a window whose lower edge is a latching cliff (the pawl's cam stops a slow
+# panel): the recommendation keeps 10 % of its value from the cliff, which a
+# bisection written here on plain runs locates
+CAM="--set latch.engage_torque=0.5N*m --set latch.engage_travel=5deg --set requirements.latch_speed_max=200deg/s"
+"$D" --batch $CAM --design-window --format json 2>/dev/null | head -n 1 >"$T/cam.json"
+pycheck "a_recommended_value_keeps_its_distance_from_a_latching_cliff" '
+import json, subprocess, sys
+w = json.loads(open(sys.argv[1]).readline())
+def latches(r):
+    out = subprocess.run([sys.argv[2], "--batch", "--format", "json", "--rext", "%.17g" % r] + sys.argv[3:],
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out.splitlines()[0])["outcome"] == "latched"
+a, b = 0.0, 100.0
+assert not latches(a) and latches(b)
+while b - a > 1e-9 * b:
+    m = 0.5 * (a + b)
+    if latches(m): b = m
+    else: a = m
+assert abs(w["windows"][0][0] - b) < 1e-6 * b, (w["windows"], b)
+assert abs(w["recommended_cliff"] - b) < 1e-6 * b, w
+assert w["recommended"] >= 1.1 * b * (1 - 1e-8), (w["recommended"], b)  # (b: to 1e-9)
+assert latches(w["recommended"])
+' "$T/cam.json" "$D" $CAM
 run_queue
 exit 0
