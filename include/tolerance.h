@@ -36,6 +36,14 @@
 #include "study.h"
 
 #define TOL_EXHAUSTIVE_MAX 12       /* up to 2^12 corners are all run       */
+/* After the corners, a grid over the box: the most values a key (3 ..
+ * TOL_GRID_LEVELS_MAX, the band's ends included) whose grid holds at most
+ * TOL_GRID_RUNS points (TOL_GRID_RUNS_COMPLIANT with a compliant latch);
+ * none when 3 values would hold more.  Then the compass search starts from
+ * each goal's worst point, grid included. */
+#define TOL_GRID_RUNS 1024
+#define TOL_GRID_RUNS_COMPLIANT 128
+#define TOL_GRID_LEVELS_MAX 33
 
 /* The case list: index 0 is the nominal design, 1..ncases its named cases.
  * tol_case_name(d, 0) is "nominal". */
@@ -131,6 +139,13 @@ typedef struct tol_worst {
     size_t ntol;                    /* toleranced keys (k)                   */
     size_t ncases;                  /* cases searched                         */
     int exhaustive;                 /* 1: all 2^k corners of every case run   */
+    size_t grid_levels;             /* the box grid's values a key, 0: none.
+                                       Guarantee: a region of the box where a
+                                       goal is worse than its worst case found,
+                                       that holds a cube of side 2/(levels-1)
+                                       of the bands (the grid's spacing) in
+                                       every key, holds a grid run, so it
+                                       cannot be missed; narrower peaks can */
     size_t runs;                    /* model runs spent                       */
     tol_worst_one w[TOL_GOALS];     /* each goal's worst over all the cases:
                                        the worst of each case's own search  */

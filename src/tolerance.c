@@ -24,10 +24,15 @@ void tol_worst_describe(const tol_worst *w, char *buf, size_t len)
 {
     const char *own = w->own_searched ? "; the cases set different requirements: each case's worst cases are "
                                         "judged against its own" : "";
+    char grid[200] = "";
+    if (w->grid_levels)
+        snprintf(grid, sizeof grid, ", a grid of %zu values a key over the box (1/%zu of each band apart), ",
+                 w->grid_levels, w->grid_levels - 1);
     if (w->exhaustive)
-        snprintf(buf, len, "all 2^%zu corners of %zu toleranced key%s in %zu case%s, checked against the nominal "
+        snprintf(buf, len, "all 2^%zu corners of %zu toleranced key%s in %zu case%s%schecked against the nominal "
                  "and a compass search inside the box down to 1/8 of each band (%zu runs)%s", w->ntol, w->ntol,
-                 w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", w->runs, own);
+                 w->ntol == 1 ? "" : "s", w->ncases, w->ncases == 1 ? "" : "s", grid[0] ? grid : ", ", w->runs,
+                 own);
     else
         snprintf(buf, len, "%zu toleranced keys are more than %d: searched from the sensitivities' signs, then "
                  "single flips until a whole pass improves nothing, then a compass search inside the box down to "
@@ -322,19 +327,66 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     return DS_OK;
 }
 
-/* Every corner: bit j of the counter set means u_j = +1. */
-static ds_status all_corners(search *s, diag *e)
+/* The points of a pass over the box: LEVELS 0, the 2^k corners (bit j of
+ * the counter set means u_j = +1); else the grid of LEVELS values per key,
+ * u_j = -1 + 2 d_j / (LEVELS - 1) with d the counter's digits in base
+ * LEVELS, its corners left out (the corners' pass has run them). */
+static size_t pass_count(size_t k, size_t levels)
 {
-    size_t k = s->base->ntol;
-    double u[DESIGN_TOL_MAX];
-    for (size_t m = 0; m < ((size_t)1 << k); m++) {
-        for (size_t j = 0; j < k; j++)
+    size_t n = 1;
+    for (size_t j = 0; j < k; j++)
+        n *= levels ? levels : 2;
+    return n;
+}
+
+/* Point M of the pass into U; 0 when it is not run (a corner of the grid). */
+static int pass_point(size_t m, size_t k, size_t levels, double *u)
+{
+    int inside = 0;
+    for (size_t j = 0; j < k; j++) {
+        if (!levels) {
             u[j] = (m >> j) & 1 ? 1.0 : -1.0;
+            continue;
+        }
+        size_t d = m % levels;
+        m /= levels;
+        u[j] = d == levels - 1 ? 1.0 : -1.0 + 2.0 * (double)d / (double)(levels - 1);
+        inside |= d != 0 && d != levels - 1;
+    }
+    return !levels || inside;
+}
+
+/* Every point of the pass (corners or grid), in counter order. */
+static ds_status all_corners(search *s, size_t levels, diag *e)
+{
+    size_t k = s->base->ntol, n = pass_count(k, levels);
+    double u[DESIGN_TOL_MAX];
+    for (size_t m = 0; m < n; m++) {
+        if (!pass_point(m, k, levels, u))
+            continue;
         ds_status st = run_point(s, u, NULL, e);
         if (st != DS_OK)
             return st;
     }
     return DS_OK;
+}
+
+/* The box grid's levels per key for K keys: the most, up to TOL_GRID_LEVELS_MAX,
+ * whose grid holds at most TOL_GRID_RUNS (TOL_GRID_RUNS_COMPLIANT when the
+ * latch is compliant: its runs cost milliseconds) points; 0 (no grid) when
+ * 3 levels would hold more. */
+static size_t grid_levels(const design *d, size_t k)
+{
+    size_t budget = design_get(d, S_LATCH_K) > 0 ? TOL_GRID_RUNS_COMPLIANT : TOL_GRID_RUNS, best = 0;
+    for (size_t m = 3; m <= TOL_GRID_LEVELS_MAX; m++) {
+        size_t n = 1, j = 0;
+        for (; j < k && n <= budget; j++)
+            n *= m;
+        if (n > budget)
+            break;
+        best = m;
+    }
+    return best;
 }
 
 /* Every corner on threads (no progress hook): the masks split into
@@ -351,7 +403,8 @@ typedef struct corner_shared {
 
 typedef struct corner_job {
     const design *base;
-    size_t case_index, from, to;  /* masks [from, to)                     */
+    size_t case_index, from, to;  /* pass points [from, to)               */
+    size_t levels;                /* the pass: 0 corners, else the grid's  */
     corner_shared *shared;
     tol_worst local;
     ds_status st;
@@ -372,8 +425,8 @@ static void *corner_worker(void *arg)
     *w = *j->base;
     search s = { j->base, w, j->case_index, &j->local, NULL, NULL, 0, 0.0, NULL, 0, 0 };
     for (size_t m = j->from; m < j->to && j->st == DS_OK && !atomic_load(&j->shared->stop); m++) {
-        for (size_t b = 0; b < k; b++)
-            u[b] = (m >> b) & 1 ? 1.0 : -1.0;
+        if (!pass_point(m, k, j->levels, u))
+            continue;
         j->st = run_point(&s, u, NULL, &j->e);
         atomic_fetch_add(&j->shared->done, 1);
     }
@@ -382,9 +435,10 @@ static void *corner_worker(void *arg)
     return NULL;
 }
 
-static ds_status all_corners_threaded(search *s, unsigned nth, diag *e)
+static ds_status all_corners_threaded(search *s, unsigned nth, size_t levels, diag *e)
 {
-    size_t total = (size_t)1 << s->base->ntol;
+    size_t n = pass_count(s->base->ntol, levels);
+    size_t total = levels ? n - ((size_t)1 << s->base->ntol) : n; /* the points run */
     pthread_t th[CORNER_THREADS_MAX];
     int started[CORNER_THREADS_MAX] = { 0 };
     corner_job *jobs = calloc(nth, sizeof *jobs);
@@ -403,8 +457,9 @@ static ds_status all_corners_threaded(search *s, unsigned nth, diag *e)
         jobs[t].shared = &shared;
         jobs[t].base = s->base;
         jobs[t].case_index = s->case_index;
-        jobs[t].from = total * t / nth;
-        jobs[t].to = total * (t + 1) / nth;
+        jobs[t].from = n * t / nth;
+        jobs[t].to = n * (t + 1) / nth;
+        jobs[t].levels = levels;
         for (int g = 0; g < TOL_GOALS; g++) {
             jobs[t].local.w[g].searched = s->out->w[g].searched;
             jobs[t].local.w[g].requirement = s->out->w[g].requirement;
@@ -724,9 +779,17 @@ static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t
     if (!out->exhaustive)
         st = by_sensitivities(&s, e);
     else if (nth < 2 || ((size_t)1 << k) < 64)
-        st = all_corners(&s, e);
+        st = all_corners(&s, 0, e);
     else
-        st = all_corners_threaded(&s, nth, e);
+        st = all_corners_threaded(&s, nth, 0, e);
+    /* then the grid over the box (a worse point between the corners: a
+       response with two peaks inside), before the local search */
+    out->grid_levels = out->exhaustive ? grid_levels(base, k) : 0;
+    if (st == DS_OK && out->grid_levels) {
+        size_t levels = out->grid_levels, pts = pass_count(k, levels) - ((size_t)1 << k);
+        s.planned += pts;
+        st = nth < 2 || pts < 64 ? all_corners(&s, levels, e) : all_corners_threaded(&s, nth, levels, e);
+    }
     if (st != DS_OK)
         goto cleanup;
     out->ncases = 1;
@@ -811,6 +874,7 @@ ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case
             goto cleanup;
         out->runs += one->runs;
         out->ncases++;
+        out->grid_levels = one->grid_levels;
         for (int g = 0; g < TOL_GOALS; g++) {
             tol_worst_one *o = &out->w[g];
             const tol_worst_one *n = &one->w[g];

@@ -158,4 +158,29 @@ check "a_sample_range_beyond_n_is_exit_2" [ $rc -eq 2 ]
 check "monte_carlo_without_tolerances_is_exit_2" sh -c "[ $rc -eq 2 ] && grep -q 'no tolerances' '$T/err'"
 "$D" --batch --set tolerances.gearbox.efficiency=0.5 --monte-carlo 10 >/dev/null 2>"$T/err"; rc=$?
 check "a_band_leaving_the_range_is_exit_2_naming_the_tolerance" sh -c "[ $rc -eq 2 ] && grep -q 'tolerances.gearbox.efficiency (--set)' '$T/err'"
+# the worst-case search's guarantee (a region worse than the answer that holds
+# a cube of the box grid's spacing cannot be missed), against a brute force
+# written here: gravity on a tilted hinge makes the latch speed peak inside the
+# down angle's band (corners at -130 and 250 deg: one does not latch)
+G="--set environment.gravity=9.81m/s^2 --set environment.hinge_tilt=5deg --set panel.cg_distance=0.3m"
+G="$G --set environment.down_angle=60deg"
+"$D" --batch $G --set tolerances.environment.down_angle=190deg --set tolerances.spring.stiffness=10% \
+     --worst-case --format json >"$T/gw.json" 2>/dev/null
+"$D" --batch $G --worst-case --set tolerances.environment.down_angle=190deg --set tolerances.spring.stiffness=10% \
+     2>/dev/null | grep '^worst case' >"$T/gw.txt"
+"$D" --batch $G --sweep "environment.down_angle=-130:250:2deg" --sweep "spring.stiffness=0.135:0.165*7N*m/rad" \
+     --format csv >"$T/gb.csv" 2>/dev/null
+pycheck "the_worst_case_is_no_better_than_a_brute_force_over_the_box_and_names_its_grid" '
+import csv, json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+w = {r["worst_case"]: r for r in rows if "worst_case" in r}
+bf = [r for r in csv.DictReader(open(sys.argv[2])) if r["outcome"] == "latched"]
+top = max(float(r["latch_speed_deg_s"]) for r in bf)
+low = min(float(r["deploy_time_s"]) for r in bf)
+assert w["highest_latch_speed"]["latch_speed_deg_s"] >= top * (1 - 1e-6), (w["highest_latch_speed"], top)
+assert w["highest_latch_speed"]["method"] == "corners+interior", w["highest_latch_speed"]["method"]
+assert w["shortest_deploy_time"]["deploy_time_s"] <= low * (1 + 1e-6), (w["shortest_deploy_time"], low)
+line = open(sys.argv[3]).read()
+assert "a grid of 32 values a key over the box (1/31 of each band apart)" in line, line
+' "$T/gw.json" "$T/gb.csv" "$T/gw.txt"
 exit 0
