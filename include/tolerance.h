@@ -199,6 +199,17 @@ typedef int (*tol_progress_fn)(size_t done, size_t total, void *user);
 ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
                             void *user, tol_worst *out, diag *e);
 
+/* Without requirements.motorisation_margin_min set (in D or a case), the
+ * standards' own bound, a margin not below 0 (ECSS-E-ST-33-01C 4.7.5.3,
+ * NASA-STD-5017B eq. 4-1; margin.h), is still searched over the tolerances
+ * of cases FIRST..LAST as that requirement at 0 would be: a corner (or
+ * point inside) below 0 is a warning in RW naming it.  W is scratch;
+ * PROGRESS as tol_worst_case_ex's.  Every face that searches a worst case
+ * adds it (--worst-case, --report). */
+ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_progress_fn progress, void *user,
+                                tol_worst *w, diag_warnings *rw, diag *e);
+
+
 /* One run of design W (a case's design with its tolerance values set) at
  * its circuit.external_resistance, judged against W's requirements:
  * run_design. */

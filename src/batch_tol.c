@@ -16,6 +16,7 @@
 #include "outfile.h"
 #include "progress.h"
 #include "tolerance.h"
+#include "utf8.h"
 
 /* The case range the options ask for: every case, or the one --case names. */
 static ds_status case_range(const cli_options *o, const design *d, size_t *first, size_t *last, diag *e)
@@ -60,50 +61,6 @@ static int wc_progress(size_t done, size_t total, void *user)
         progress_study("%s:%s %zu of about %zu runs", c->what, at, done, total > done ? total : done);
     }
     return progress_interrupted();
-}
-
-/* Without motorisation_margin_min set (in the design or a case), the
- * standards' own bound, a margin not below 0 (ECSS-E-ST-33-01C 4.7.5.3,
- * NASA-STD-5017B eq. 4-1; margin.h), is still searched over the
- * tolerances, as that requirement at 0 would be: a corner (or point
- * inside) below 0 is a warning naming it.  W is scratch. */
-static ds_status margin_below_zero(const design *d, size_t first, size_t last, tol_worst *w, diag_warnings *rw,
-                                   diag *e)
-{
-    int set = isfinite(d->num[S_REQ_MOTOR_MARGIN]);
-    for (size_t c = 0; c < d->ncases && !set; c++)
-        for (size_t k = 0; k < d->cases[c].n && !set; k++)
-            set = d->cases[c].o[k].key == S_REQ_MOTOR_MARGIN;
-    if (set)
-        return DS_OK;
-    design *m = malloc(sizeof *m);
-    if (!m)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    *m = *d;
-    ds_status st = design_set_value(m, S_REQ_MOTOR_MARGIN, 0.0, "--worst-case", e);
-    wc_progress_ctx pc = { "--worst-case: the motorisation margin's", 0, 1 };
-    if (st == DS_OK)
-        st = tol_worst_case_ex(m, first, last, wc_progress, &pc, w, e);
-    const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
-    double v = st == DS_OK && one->found
-                   ? study_quantity_value(&one->result, &one->margins, STUDY_Q_MOTOR_MARGIN) : NAN;
-    if (v < 0) {
-        char at[640];
-        size_t n = 0;
-        at[0] = '\0';
-        for (size_t k = 0; k < d->ntol && n < sizeof at; k++) {
-            double f;
-            const char *u = study_key_unit(d->tol[k].key, &f);
-            n += (size_t)snprintf(at + n, sizeof at - n, "%s%s.%s = %.6g%s%s", k ? ", " : "",
-                                  settings_table[d->tol[k].key].group, settings_table[d->tol[k].key].name,
-                                  one->values[k] / f, u[0] ? " " : "", u);
-        }
-        diag_warn(rw, "the motorisation margin falls to %.3g within the tolerances (case %s: %s), below 0; "
-                  "set requirements.motorisation_margin_min to judge it as a requirement", v,
-                  tol_case_name(d, one->case_index), at);
-    }
-    free(m);
-    return st;
 }
 
 static ds_status worst_case(const cli_options *o, const design *d, FILE *out, diag *e)
@@ -216,7 +173,8 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 diag_warn(&rw, "%s", why);
         }
     }
-    if ((st = margin_below_zero(d, first, last, w, &rw, e)) != DS_OK) {
+    wc_progress_ctx mpc = { "--worst-case: the motorisation margin's", 0, 1 };
+    if ((st = tol_margin_below_zero(d, first, last, wc_progress, &mpc, w, &rw, e)) != DS_OK) {
         if (st == DS_ERR_INTERRUPTED) {
             char msg[sizeof e->msg];
             snprintf(msg, sizeof msg, "%s", e->msg);
@@ -244,14 +202,27 @@ cleanup:
     return st;
 }
 
-static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs)
+/* The summary, then the design's warnings (D: NULL for
+ * --summarize, which has no design), as every face gives them: on stderr,
+ * so that the summary stays byte for byte what --summarize gives of the
+ * same samples (the scale-out's check) and a CSV stays one table. */
+static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs,
+                          const design *d)
 {
+    diag_warnings dw = { 0 }, notes = { 0 };
     if (o->format == REPORT_JSON)
         mc_print_json(out, s, reqs);
     else if (o->format == REPORT_CSV)
         mc_print_csv(out, s, reqs);
     else
         mc_print_text(out, s, reqs);
+    if (!d)
+        return;
+    run_design_notes(d, &dw, &notes);
+    for (size_t k = 0; k < dw.n; k++) {
+        char t[UTF8_ESCAPED_MAX(sizeof dw.msg[0])];
+        fprintf(stderr, "deploysim: warning: %s\n", utf8_escape(dw.msg[k], t, sizeof t));
+    }
 }
 
 /* Progress on stderr when it is a terminal, and the stop a signal asks for. */
@@ -322,7 +293,7 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
         goto cleanup;
     /* the summary first: the samples are not committed beside a summary
      * that could not be written */
-    print_summary(o, out, &sum, &reqs);
+    print_summary(o, out, &sum, &reqs, dc);
     if (fflush(out) != 0 || ferror(out)) {
         st = diag_write_failed(e, out, "the results");
         goto cleanup;
@@ -361,7 +332,7 @@ static ds_status summarize(const cli_options *o, FILE *out, diag *e)
     mc_summary sum;
     ds_status st = mc_read_files(o->summarize, o->n_summarize, &recs, &n, &seed, &reqs, e);
     if (st == DS_OK && (st = mc_summarize(recs, (size_t)n, seed, &reqs, &sum, e)) == DS_OK)
-        print_summary(o, out, &sum, &reqs);
+        print_summary(o, out, &sum, &reqs, NULL);
     free(recs);
     return st;
 }

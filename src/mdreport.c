@@ -9,6 +9,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cpus.h"
 #include "margin.h"
 #include "montecarlo.h"
 #include "report.h"
@@ -585,7 +586,10 @@ static int phase_progress_fn(size_t done, size_t total, void *user)
     return p->in->progress(p->phase, done, total, p->in->progress_user);
 }
 
-static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc, diag *e)
+/* SW receives the worst case's own warnings, as --worst-case gives them:
+ * each row's run's, each goal's "not monotone", a margin below 0 within
+ * the tolerances. */
+static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc, diag_warnings *sw, diag *e)
 {
     const design *d = in->d;
     phase_progress pp = { in, "the worst case" };
@@ -635,6 +639,11 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         if ((st = tol_worst_design(d, one, row, e)) != DS_OK)
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
+        diag_warnings one_w = { 0 };
+        run_warnings(&one->result, &one_w);
+        for (size_t k = 0; k < one_w.n; k++)
+            diag_warn(sw, "case %s, %s: %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g),
+                      one_w.msg[k]);
         fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
         md_cell(out, tol_case_name(d, one->case_index));
         if (i >= TOL_GOALS)
@@ -659,6 +668,13 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         fputs(fails ? "**\n" : "\n", out);
     }
     fputc('\n', out);
+    for (int g = 0; g < TOL_GOALS; g++) {
+        char why[1024];
+        tol_worst_warning(d, w, (tol_goal)g, why, sizeof why);
+        if (why[0])
+            diag_warn(sw, "%s", why);
+    }
+    st = tol_margin_below_zero(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, w, sw, e);
 cleanup:
     free(w);
     free(row);
@@ -687,7 +703,7 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
     mo.samples = MDREPORT_MC_SAMPLES;
     mo.to = MDREPORT_MC_SAMPLES;
     mo.seed = MDREPORT_MC_SEED;
-    mo.threads = 1; /* the samples do not depend on the thread count */
+    mo.threads = cpus_threads(MC_THREADS_MAX); /* the samples do not depend on it */
     if (in->progress) {
         mo.progress = phase_progress_fn;
         mo.user = &pp;
@@ -711,6 +727,11 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
     stat_row(out, "latch speed", "deg/s", &s.latch_speed_deg_s);
     stat_row(out, "latch kinetic energy", "J", &s.latch_kinetic_energy_j);
     stat_row(out, "peak current", "A", &s.peak_current_a);
+    /* the lock-up's, as --monte-carlo prints them: with a compliant latch */
+    if (s.latch_peak_torque_nm.n)
+        stat_row(out, "latch peak torque", "N m", &s.latch_peak_torque_nm);
+    if (s.gear_peak_torque_nm.n)
+        stat_row(out, "gear peak torque", "N m", &s.gear_peak_torque_nm);
     if (reqs.n) {
         fputs("\n| requirement | fails in [% of the samples] |\n|---|---|\n", out);
         for (size_t k = 0; k < reqs.n; k++)
@@ -723,7 +744,7 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
 
 /* The design file's named cases, the worst case over its tolerances and a
  * Monte Carlo summary (tolerance.h, montecarlo.h), as the design has them. */
-static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *acc, diag *e)
+static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *acc, diag_warnings *sw, diag *e)
 {
     const design *d = in->d;
     fputs("## Cases, worst case and Monte Carlo\n\n", out);
@@ -747,7 +768,7 @@ static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *a
         fputs("The design has no tolerances (`tolerances`): no worst case or Monte Carlo.\n\n", out);
         return DS_OK;
     }
-    ds_status st = worst_table(out, in, acc, e);
+    ds_status st = worst_table(out, in, acc, sw, e);
     return st == DS_OK ? mc_table(out, in, e) : st;
 }
 
@@ -765,7 +786,7 @@ static void list(FILE *out, const char *head, const diag_warnings *w, size_t *co
 
 /* ACC: the warnings of the designs the cases and worst cases ran (each
  * with its case), or none: the design's own. */
-static void section_warnings(FILE *out, const mdreport_input *in, const run_texts *acc)
+static void section_warnings(FILE *out, const mdreport_input *in, const run_texts *acc, const diag_warnings *sw)
 {
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     size_t count = 0;
@@ -793,6 +814,7 @@ static void section_warnings(FILE *out, const mdreport_input *in, const run_text
     fputs("## Warnings\n\n", out);
     list(out, "", &dw, &count);
     list(out, "", &rw, &count);
+    list(out, "", sw, &count);
     if (in->extra)
         list(out, "", in->extra, &count);
     if (count == 0)
@@ -833,12 +855,12 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     section_requirements(out, in);
     section_margins(out, in);
     run_texts *acc = calloc(1, sizeof *acc);
-    if (!acc)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    ds_status st = section_cases(out, in, acc, e);
+    diag_warnings *sw = calloc(1, sizeof *sw);
+    ds_status st = acc && sw ? section_cases(out, in, acc, sw, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
     if (st == DS_OK)
-        section_warnings(out, in, acc);
+        section_warnings(out, in, acc, sw);
     free(acc);
+    free(sw);
     if (st != DS_OK)
         return st;
     fputs("## Plots\n\n", out);

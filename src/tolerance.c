@@ -905,6 +905,49 @@ cleanup:
     return st;
 }
 
+/* Without motorisation_margin_min set (in the design or a case), the
+ * standards' own bound, a margin not below 0 (ECSS-E-ST-33-01C 4.7.5.3,
+ * NASA-STD-5017B eq. 4-1; margin.h), is still searched over the
+ * tolerances, as that requirement at 0 would be: a corner (or point
+ * inside) below 0 is a warning naming it.  W is scratch. */
+ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_progress_fn progress, void *user,
+                                tol_worst *w, diag_warnings *rw, diag *e)
+{
+    int set = isfinite(d->num[S_REQ_MOTOR_MARGIN]);
+    for (size_t c = 0; c < d->ncases && !set; c++)
+        for (size_t k = 0; k < d->cases[c].n && !set; k++)
+            set = d->cases[c].o[k].key == S_REQ_MOTOR_MARGIN;
+    if (set)
+        return DS_OK;
+    design *m = malloc(sizeof *m);
+    if (!m)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    *m = *d;
+    ds_status st = design_set_value(m, S_REQ_MOTOR_MARGIN, 0.0, "--worst-case", e);
+    if (st == DS_OK)
+        st = tol_worst_case_ex(m, first, last, progress, user, w, e);
+    const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
+    double v = st == DS_OK && one->found
+                   ? study_quantity_value(&one->result, &one->margins, STUDY_Q_MOTOR_MARGIN) : NAN;
+    if (v < 0) {
+        char at[640];
+        size_t n = 0;
+        at[0] = '\0';
+        for (size_t k = 0; k < d->ntol && n < sizeof at; k++) {
+            double f;
+            const char *u = study_key_unit(d->tol[k].key, &f);
+            n += (size_t)snprintf(at + n, sizeof at - n, "%s%s.%s = %.6g%s%s", k ? ", " : "",
+                                  settings_table[d->tol[k].key].group, settings_table[d->tol[k].key].name,
+                                  one->values[k] / f, u[0] ? " " : "", u);
+        }
+        diag_warn(rw, "the motorisation margin falls to %.3g within the tolerances (case %s: %s), below 0; "
+                  "set requirements.motorisation_margin_min to judge it as a requirement", v,
+                  tol_case_name(d, one->case_index), at);
+    }
+    free(m);
+    return st;
+}
+
 ds_status tol_worst_design(const design *d, const tol_worst_one *one, design *out, diag *e)
 {
     ds_status st = tol_case_design(d, one->case_index, out, e);

@@ -276,4 +276,28 @@ PY
 then ok "a_command_line_set_and_rext_reach_the_cases_that_set_the_key_and_say_so"
 else no "a_command_line_set_and_rext_reach_the_cases_that_set_the_key_and_say_so" "$(head -c 600 "$T/lw1.json"; tail -3 "$T/lw4.csv")"
 fi
+
+# the report lists every warning --worst-case prints for the same design (its
+# rows' runs, a margin below 0 within the tolerances), and its Monte Carlo
+# table has the lock-up rows --monte-carlo prints (issue 26, item 4)
+HW="panel.harness_torque=0.3 N m"
+mkdir -p "$T/rep"
+"$D" --batch --set "$HW" --set "tolerances.motor.terminal_resistance=5 %" --worst-case 2>&1 |
+    sed -n 's/^warning: //p' | sort -u >"$T/rep/want"
+(cd "$T/rep" && "$D" --batch --set "$HW" --set "tolerances.motor.terminal_resistance=5 %" --report r.md >/dev/null 2>&1)
+(cd "$T/rep" && "$D" --batch --set latch.stiffness=1e3 --set "tolerances.spring.stiffness=5 %" --report l.md \
+     >/dev/null 2>&1)
+if python3 - "$T/rep/want" "$T/rep/r.md" "$T/rep/l.md" <<'PY'
+import html, re, sys
+want = [l.rstrip("\n") for l in open(sys.argv[1]) if l.strip()]
+md = open(sys.argv[2]).read()
+sec = md[md.index("## Warnings"):md.index("## Notes")]
+have = {html.unescape(re.sub(r"\\([\\`*_\[\]|~])", r"\1", l[2:])) for l in sec.splitlines() if l.startswith("- ")}
+missing = [w for w in want if w not in have]
+assert len(want) >= 5 and not missing, (missing, have)
+lock = open(sys.argv[3]).read()
+assert "| latch peak torque [N m] |" in lock and "| gear peak torque [N m] |" in lock, lock[lock.find("### Monte"):][:900]
+PY
+then ok "the_report_lists_every_warning_the_worst_case_prints_and_the_lock_up_rows"
+else no "the_report_lists_every_warning_the_worst_case_prints_and_the_lock_up_rows"; fi
 exit 0

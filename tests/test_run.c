@@ -185,6 +185,8 @@ static void every_batch_face_carries_the_same_design_warnings(void **state)
          * design warnings are tests/test_row_texts.sh's) */
         " --set tolerances.motor.terminal_resistance='5 %' --worst-case",
         " --cases",
+        /* the Monte Carlo prints them after its summary (issue 26, item 4) */
+        " --set tolerances.motor.terminal_resistance='5 %' --monte-carlo 20", /* (on stderr: "deploysim: ") */
     };
     char cmd[2048];
     for (size_t f = 0; f < sizeof faces / sizeof faces[0]; f++) {
@@ -196,6 +198,11 @@ static void every_batch_face_carries_the_same_design_warnings(void **state)
             snprintf(line, sizeof line, "warning: %s\n", w.msg[k]);
             if (!strstr(out, line))
                 fail_msg("%s: no \"%s\" in:\n%s", cmd, w.msg[k], out);
+            if (strstr(faces[f], "--monte-carlo")) {
+                snprintf(line, sizeof line, "deploysim: warning: %s\n", w.msg[k]);
+                if (!strstr(out, line))
+                    fail_msg("%s: no \"%s\" on stderr:\n%s", cmd, w.msg[k], out);
+            }
         }
         free(out);
     }
