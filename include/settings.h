@@ -112,7 +112,7 @@ enum {
     X(PANEL_CD,          "panel", "drag_coefficient", SET_REAL, DIM_NONE, 1.28, 0, 10, 0, "", \
       "drag coefficient C_d of the plate; 1.28: flat plate normal to the flow (NASA Glenn, Shape Effects on Drag)") \
     X(PANEL_BEARING_MU,  "panel", "hinge_bearing_friction", SET_REAL, DIM_NONE, 0, 0, 2, 0, "", \
-      "friction coefficient mu of the hinge bearings: torque mu r_pin (m g + 2 m g r cos(tilt) / span)") \
+      "friction coefficient mu of the hinge bearings: torque mu r_pin m g (|cos tilt| (1 + 2 r / span) + sin tilt)") \
     X(PANEL_PIN_R,       "panel", "hinge_pin_radius", SET_REAL, DIM_LENGTH, 0, 0, 1, 0, "mm", \
       "radius r_pin of the hinge pin (bearing friction arm)") \
     X(PANEL_SPAN,        "panel", "hinge_span", SET_REAL, DIM_LENGTH, 0, 0, 100, 0, "m", \

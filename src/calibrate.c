@@ -963,6 +963,15 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
                     res->sigma[k] = f.s[k] * sqrt((all_sigma ? 1.0 : 2 * cost / (double)(m - p)) *
                                                   cov[k * p + k]);
     }
+    /* keys the data do not identify have no uncertainty worth printing: with
+       a correlation above CALIB_CORR_MAX, (J^T J)^-1's diagonal measures the
+       conditioning, not the data (a "+/- 0.1" beside "identifiable: NO") */
+    if (!res->identifiable) {
+        for (size_t k = 0; k < p; k++)
+            res->sigma[k] = NAN;
+        if (!res->sigma_why[0])
+            snprintf(res->sigma_why, sizeof res->sigma_why, "the data do not identify the keys (see identifiable)");
+    }
     set_keys(&f, x);
     *out = *f.work;
 cleanup:
