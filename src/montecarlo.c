@@ -293,9 +293,27 @@ static uint64_t design_fingerprint(const design *d)
 
 void mc_write_header(FILE *out, const design *d, const mc_opts *o, const mc_reqs *reqs)
 {
-    fprintf(out, MAGIC "%llu seed=%llu range=%llu:%llu design=%016llx\n# requirements:",
+    /* line 1 ends with each toleranced key's band (SI, round-trip), so that
+       a reader checks every sample's value against it (older readers stop
+       reading line 1 at the fingerprint) */
+    double lo[DESIGN_TOL_MAX], hi[DESIGN_TOL_MAX], u[DESIGN_TOL_MAX];
+    for (size_t k = 0; k < d->ntol; k++)
+        u[k] = -1.0;
+    tol_values(d, u, lo);
+    for (size_t k = 0; k < d->ntol; k++)
+        u[k] = 1.0;
+    tol_values(d, u, hi);
+    fprintf(out, MAGIC "%llu seed=%llu range=%llu:%llu design=%016llx bands=",
             (unsigned long long)o->samples, (unsigned long long)o->seed, (unsigned long long)o->from,
             (unsigned long long)o->to, (unsigned long long)design_fingerprint(d));
+    for (size_t k = 0; k < d->ntol; k++) {
+        char a[40], b[40];
+        units_format_roundtrip(fmin(lo[k], hi[k]), a, sizeof a);
+        units_format_roundtrip(fmax(lo[k], hi[k]), b, sizeof b);
+        fprintf(out, "%s%s.%s=%s:%s", k ? "," : "", settings_table[d->tol[k].key].group,
+                settings_table[d->tol[k].key].name, a, b);
+    }
+    fputs("\n# requirements:", out);
     for (size_t k = 0; k < reqs->n; k++)
         fprintf(out, "%s%s", k ? "," : " ", reqs->name[k]);
     fputs("\nindex,deployed,pass,fails,deploy_time_s,latch_speed_deg_s,latch_kinetic_energy_j,peak_current_a,"
@@ -412,6 +430,8 @@ static const char *record_inconsistent(const mc_record *r, uint64_t dep, uint64_
         return "not deployed, but with a deployment time or latch speed";
     if (r->latch_kinetic_energy_j < 0 || !(r->peak_current_a >= 0))
         return "a negative latch energy or peak current";
+    if (r->latch_speed_deg_s < 0)
+        return "a negative latch speed (the panel reaches the latch moving towards it)";
     return NULL;
 }
 
@@ -434,12 +454,121 @@ static int cmp_rec(const void *a, const void *b)
     return (x->r.index > y->r.index) - (x->r.index < y->r.index);
 }
 
+/* The columns of a sample file, read by name: the fixed ones (any order)
+ * and the toleranced keys' (group.name), with their bands when the file
+ * gives them. */
+enum { COL_INDEX, COL_DEPLOYED, COL_PASS, COL_FAILS, COL_T, COL_V, COL_E, COL_I, COL_LT, COL_GT, COL_FIXED };
+static const char *const col_names[COL_FIXED] = {
+    "index", "deployed", "pass", "fails", "deploy_time_s", "latch_speed_deg_s", "latch_kinetic_energy_j",
+    "peak_current_a", "latch_peak_torque_nm", "gear_peak_torque_nm",
+};
+#define MC_COLS_MAX (COL_FIXED + DESIGN_TOL_MAX)
+
+typedef struct cols_info {
+    size_t n;                        /* columns                              */
+    int kind[MC_COLS_MAX];           /* COL_*, or COL_FIXED + k: toleranced  */
+    int has_band[MC_COLS_MAX];
+    double lo[MC_COLS_MAX], hi[MC_COLS_MAX];
+    /* the bands as the "# bands:" line gives them, by key */
+    size_t nb;
+    char bname[DESIGN_TOL_MAX][80];
+    double blo[DESIGN_TOL_MAX], bhi[DESIGN_TOL_MAX];
+    char set[4096];                  /* the names, sorted, ','-joined: the
+                                        files must agree on it            */
+} cols_info;
+
+/* fgets, with a CRLF line end read as LF (a file that went through an
+ * editor or a Windows share). */
+static char *next_line(char *buf, size_t len, FILE *in)
+{
+    if (!fgets(buf, (int)len, in))
+        return NULL;
+    size_t n = strlen(buf);
+    if (n >= 2 && buf[n - 2] == '\r' && buf[n - 1] == '\n') {
+        buf[n - 2] = '\n';
+        buf[n - 1] = '\0';
+    }
+    return buf;
+}
+
+/* "spring.stiffness=0.135:0.165,panel.inertia=..." into CI's bands (S is
+ * changed). */
+static int parse_bands(char *s, cols_info *ci)
+{
+    for (char *tok = strtok(s, ", \n"); tok; tok = strtok(NULL, ", \n")) {
+        char *eq = strchr(tok, '='), *colon = eq ? strchr(eq, ':') : NULL, *end;
+        if (!eq || !colon || ci->nb >= DESIGN_TOL_MAX || (size_t)(eq - tok) >= sizeof ci->bname[0])
+            return -1;
+        memcpy(ci->bname[ci->nb], tok, (size_t)(eq - tok));
+        ci->bname[ci->nb][eq - tok] = '\0';
+        *colon = '\0';
+        ci->blo[ci->nb] = strtod(eq + 1, &end);
+        if (*end || !isfinite(ci->blo[ci->nb]))
+            return -1;
+        ci->bhi[ci->nb] = strtod(colon + 1, &end);
+        if (*end || !isfinite(ci->bhi[ci->nb]) || ci->bhi[ci->nb] < ci->blo[ci->nb])
+            return -1;
+        ci->nb++;
+    }
+    return 0;
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The column names LINE into CI (NULL), or why they are not a sample
+ * file's. */
+static const char *parse_columns(char *line, cols_info *ci)
+{
+    char *name[MC_COLS_MAX];
+    int seen[COL_FIXED] = { 0 };
+    size_t ntol = 0;
+    line[strcspn(line, "\n")] = '\0';
+    for (char *tok = strtok(line, ","); tok; tok = strtok(NULL, ",")) {
+        if (ci->n >= MC_COLS_MAX)
+            return "more columns than a sample file has";
+        size_t c = ci->n++;
+        name[c] = tok;
+        int kind = -1;
+        for (int k = 0; k < COL_FIXED; k++)
+            if (strcmp(tok, col_names[k]) == 0)
+                kind = k;
+        if (kind >= 0) {
+            if (seen[kind]++)
+                return "a column named twice";
+            ci->kind[c] = kind;
+            continue;
+        }
+        if (!strchr(tok, '.'))
+            return "a column that is neither a quantity nor a toleranced key (group.name)";
+        ci->kind[c] = COL_FIXED + (int)ntol++;
+        for (size_t b = 0; b < ci->nb; b++)
+            if (strcmp(ci->bname[b], tok) == 0) {
+                ci->has_band[c] = 1;
+                ci->lo[c] = ci->blo[b];
+                ci->hi[c] = ci->bhi[b];
+            }
+        if (ci->nb && !ci->has_band[c])
+            return "a toleranced key line 1's bands= does not give";
+    }
+    for (int k = 0; k < COL_FIXED; k++)
+        if (!seen[k])
+            return "expected the column names (index, deployed, pass, fails, the quantities, the keys)";
+    qsort(name, ci->n, sizeof *name, cmp_str);
+    size_t used = 0;
+    for (size_t c = 0; c < ci->n && used < sizeof ci->set; c++)
+        used += (size_t)snprintf(ci->set + used, sizeof ci->set - used, "%s%s", c ? "," : "", name[c]);
+    return NULL;
+}
+
 ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
                         uint64_t *seed, mc_reqs *reqs, diag *e)
 {
     rec_at *all = NULL;
     size_t have = 0, cap = 0, ncols = 0;
-    char line[8192], reqline[sizeof line] = "", colline[sizeof line] = "";
+    char line[8192], reqline[sizeof line] = "", bandline[sizeof line], colset[sizeof line] = "";
     ds_status st = DS_OK;
     unsigned long long fp0 = 0;
     *recs = NULL;
@@ -448,11 +577,18 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
         unsigned long long ns, sd, ra, rb, fp;
         if (!in)
             return free(all), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
-        if (!fgets(line, sizeof line, in) ||
+        if (!next_line(line, sizeof line, in) ||
             sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu design=%llx", &ns, &sd, &ra, &rb, &fp) != 5 ||
             ns > MC_SAMPLES_MAX || ns == 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", paths[f]);
             goto next;
+        }
+        /* the bands, at line 1's end (files since 0.2.0; older ones have none) */
+        cols_info ci;
+        memset(&ci, 0, sizeof ci);
+        {
+            const char *b = strstr(line, " bands=");
+            snprintf(bandline, sizeof bandline, "%s", b ? b + 7 : "");
         }
         if (f == 0) {
             /* (nothing is allocated for the count: records as rows arrive) */
@@ -469,7 +605,7 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
                            (unsigned long long)*samples, (unsigned long long)*seed);
             goto next;
         }
-        if (!fgets(line, sizeof line, in) || strncmp(line, "# requirements:", 15) != 0) {
+        if (!next_line(line, sizeof line, in) || strncmp(line, "# requirements:", 15) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:2: expected the \"# requirements:\" line", paths[f]);
             goto next;
         }
@@ -490,52 +626,85 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
             st = diag_fail(e, DS_ERR_INPUT, "%s:2: other requirements than %s's", paths[f], paths[0]);
             goto next;
         }
-        if (!fgets(line, sizeof line, in) || strncmp(line, "index,", 6) != 0) {
+        /* the column names */
+        unsigned long ln = 3;
+        if (!next_line(line, sizeof line, in)) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", paths[f]);
             goto next;
         }
-        if (f == 0) {
-            snprintf(colline, sizeof colline, "%s", line);
-            ncols = 1;
-            for (const char *c = line; *c; c++)
-                ncols += *c == ',';
-            if (ncols < 10) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", paths[f]);
-                goto next;
-            }
-        } else if (strcmp(colline, line) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:3: other toleranced keys than %s's: not one run's slices",
-                           paths[f], paths[0]);
+        if (parse_bands(bandline, &ci) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:1: malformed bands=", paths[f]);
             goto next;
         }
-        for (unsigned long ln = 4; fgets(line, sizeof line, in); ln++) {
-            char *p = line;
-            uint64_t idx, dep, pass, fails;
+        {
+            const char *why = parse_columns(line, &ci);
+            if (why) {
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: %s", paths[f], ln, why);
+                goto next;
+            }
+        }
+        if (f == 0) {
+            snprintf(colset, sizeof colset, "%s", ci.set);
+            ncols = ci.n;
+        } else if (strcmp(colset, ci.set) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: other toleranced keys than %s's: not one run's slices",
+                           paths[f], ln, paths[0]);
+            goto next;
+        }
+        for (ln++; fgets(line, sizeof line, in); ln++) {
+            uint64_t idx = 0, dep = 0, pass = 0, fails = 0;
             mc_record r;
-            size_t nf = 1;
             const char *why = NULL;
-            if (!strchr(line, '\n') && !feof(in)) {
+            char *nl = strchr(line, '\n');
+            if (!nl && !feof(in)) {
                 st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: a line longer than %zu characters", paths[f], ln,
                                sizeof line - 2);
                 goto next;
             }
-            for (const char *c = line; *c; c++)
-                nf += *c == ',';
+            if (!nl) {
+                /* every row ends with a line end: a row without one was cut
+                   (a file still being written, or truncated) */
+                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: the last row has no line end: the file is cut short "
+                               "(still being written, or truncated)", paths[f], ln);
+                goto next;
+            }
+            if (nl > line && nl[-1] == '\r')
+                nl--; /* CRLF */
+            *nl = '\0';
+            char *field[MC_COLS_MAX];
+            size_t nf = 0;
+            for (char *c = line;; c++) {
+                if (nf < MC_COLS_MAX)
+                    field[nf] = c;
+                nf++;
+                c = strchr(c, ',');
+                if (!c)
+                    break;
+                *c = '\0';
+            }
             if (nf != ncols) {
                 st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: a malformed sample row: %zu fields, the header has %zu",
                                paths[f], ln, nf, ncols);
                 goto next;
             }
-            if (field_u64(&p, &idx) || field_bool(&p, &dep) || field_bool(&p, &pass) ||
-                     field_u64(&p, &fails) || field_double(&p, &r.deploy_time_s) ||
-                     field_double(&p, &r.latch_speed_deg_s) || field_double(&p, &r.latch_kinetic_energy_j) ||
-                     field_double(&p, &r.peak_current_a) || field_double(&p, &r.latch_peak_torque_nm) ||
-                     field_double(&p, &r.gear_peak_torque_nm))
-                why = "a field that is not a finite number";
-            for (size_t k = 10; !why && k < ncols; k++) {
+            double *dst[] = { NULL, NULL, NULL, NULL, &r.deploy_time_s, &r.latch_speed_deg_s,
+                              &r.latch_kinetic_energy_j, &r.peak_current_a, &r.latch_peak_torque_nm,
+                              &r.gear_peak_torque_nm };
+            r.latch_peak_torque_nm = r.gear_peak_torque_nm = NAN;
+            for (size_t c = 0; !why && c < nf; c++) {
+                char *q = field[c];
+                int col = ci.kind[c];
                 double v;
-                if (field_double(&p, &v) || !isfinite(v))
+                if (col == COL_INDEX) why = field_u64(&q, &idx) ? "an index that is not a count" : NULL;
+                else if (col == COL_DEPLOYED) why = field_bool(&q, &dep) ? "deployed is not true or false" : NULL;
+                else if (col == COL_PASS) why = field_bool(&q, &pass) ? "pass is not true or false" : NULL;
+                else if (col == COL_FAILS) why = field_u64(&q, &fails) ? "fails is not a count" : NULL;
+                else if (col < COL_FIXED) why = field_double(&q, dst[col]) ? "a field that is not a finite number" : NULL;
+                else if (field_double(&q, &v) || !isfinite(v))
                     why = "a toleranced value that is not a finite number";
+                else if (ci.has_band[c] && !(v >= ci.lo[c] - 1e-12 * fabs(ci.lo[c]) &&
+                                             v <= ci.hi[c] + 1e-12 * fabs(ci.hi[c])))
+                    why = "a toleranced value outside its band (line 1's bands=)";
             }
             if (!why)
                 why = record_inconsistent(&r, dep, pass, fails, reqs->n);
@@ -636,15 +805,17 @@ static void stat_of(double *v, size_t n, mc_stat *s)
         return;
     }
     qsort(v, n, sizeof *v, cmp_double);
-    double sum = 0.0;
+    /* the mean about the middle value, so that a sum of large values cannot
+       overflow (equal values give themselves exactly) */
+    double mid = v[n / 2], sum = 0.0;
     for (size_t k = 0; k < n; k++)
-        sum += v[k];
+        sum += v[k] - mid;
     s->min = v[0];
     s->max = v[n - 1];
     s->p01 = percentile(v, n, 0.01);
     s->median = percentile(v, n, 0.5);
     s->p99 = percentile(v, n, 0.99);
-    s->mean = sum / (double)n;
+    s->mean = mid + sum / (double)n;
 }
 
 ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,
