@@ -628,7 +628,10 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
         last_word(d, S_CIRCUIT_REXT, "--rext");
     for (size_t k = 0; k < o->n_sweeps; k++)
         last_word(d, o->sweep_key[k], "--sweep");
-    if (o->solve || o->design_window)
+    /* (with --case NAME the case is the design: its value of the key is
+       where the default search range starts, and the search sets the key
+       in it anyway) */
+    if ((o->solve || o->design_window) && !o->case_name)
         last_word(d, o->for_key, "--for");
     return design_validate(d, e);
 }

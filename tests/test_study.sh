@@ -377,5 +377,12 @@ assert abs(w["recommended_cliff"] - b) < 1e-6 * b, w
 assert w["recommended"] >= 1.1 * b * (1 - 1e-8), (w["recommended"], b)  # (b: to 1e-9)
 assert latches(w["recommended"])
 ' "$T/cam.json" "$D" $CAM
+# with --case NAME the default search range of --for KEY starts from the
+# case's value of KEY (the ground case's gravity, 9.81 m/s^2: 1/1000 of it up
+# to the key's bound), not the nominal design's (0: the whole range)
+"$D" --batch configs/ground-vs-orbit.cfg --case ground --solve deploy_time=100s --for environment.gravity \
+     >/dev/null 2>"$T/cg.err"; rc=$?
+check "a_case_s_own_value_of_the_searched_key_sets_the_default_range" sh -c \
+    "[ $rc -eq 2 ] && grep -q 'over environment.gravity 0.00981 m/s^2 .. 100 m/s^2' '$T/cg.err'"
 run_queue
 exit 0
