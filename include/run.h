@@ -51,6 +51,12 @@ const char *study_quantity_unit(study_quantity q, double *si_per_unit);
 /* The quantity's SI value in run R of a design whose motorisation margins
  * are M (margin_from_design; they are the design's, not the run's: NULL
  * makes STUDY_Q_MOTOR_MARGIN NaN); NaN where it is undefined (see above). */
+/* Whether R's compliant latch was reached: a contact with the stop or the
+ * pawl (its peak torque above 0).  A compliant latch never reached (the
+ * panel rests first) has no peak torque, rebound, impacts or settle time:
+ * the outputs give null, not 0. */
+int run_latch_reached(const model_result *r);
+
 double study_quantity_value(const model_result *r, const margin_report *m, study_quantity q);
 
 /* ---- requirements --------------------------------------------------------- */

@@ -352,12 +352,16 @@ static void section_results(FILE *out, const mdreport_input *in)
         if (in->cases[k].status != DS_OK || !r->latch_compliant)
             continue;
         char a[32], b[32], c[32], t[32], e[32];
-        fmt(a, sizeof a, r->latch_peak_torque, "%.4g");
+        int hit = run_latch_reached(r); /* (never reached: no latch quantities) */
+        char n[32] = "-";
+        fmt(a, sizeof a, hit ? r->latch_peak_torque : NAN, "%.4g");
         fmt(b, sizeof b, r->gear_peak_torque, "%.4g");
-        fmt(c, sizeof c, r->latch_rebound * DEG, "%.4g");
-        fmt(t, sizeof t, r->latch_settle_time, "%.4g");
+        fmt(c, sizeof c, hit ? r->latch_rebound * DEG : NAN, "%.4g");
+        fmt(t, sizeof t, hit ? r->latch_settle_time : NAN, "%.4g");
         fmt(e, sizeof e, r->e_latch_damping, "%.4g");
-        fprintf(out, "| %g | %s | %s | %s | %zu | %s | %s |\n", in->cases[k].r_ext, a, b, c, r->latch_impacts, t, e);
+        if (hit)
+            snprintf(n, sizeof n, "%zu", r->latch_impacts);
+        fprintf(out, "| %g | %s | %s | %s | %s | %s | %s |\n", in->cases[k].r_ext, a, b, c, n, t, e);
     }
     fputc('\n', out);
 }

@@ -277,18 +277,20 @@ static void json_margins(rowbuf *rb, const margin_report *m)
 }
 
 /* The lock-up's fields (null with a rigid latch) and the latch's ledger. */
+/* (the latch's own quantities only when it was reached: run_latch_reached;
+   the gear's torque is over the whole run) */
 static void json_latch(rowbuf *rb, const model_result *r)
 {
-    int on = r->latch_compliant;
-    json_num(rb, "latch_peak_torque_nm", on ? r->latch_peak_torque : NAN);
+    int on = r->latch_compliant, hit = run_latch_reached(r);
+    json_num(rb, "latch_peak_torque_nm", hit ? r->latch_peak_torque : NAN);
     json_num(rb, "gear_peak_torque_nm", on ? r->gear_peak_torque : NAN);
-    json_num(rb, "latch_rebound_deg", on ? r->latch_rebound / UNITS_DEG : NAN);
+    json_num(rb, "latch_rebound_deg", hit ? r->latch_rebound / UNITS_DEG : NAN);
     rb_str(rb, ",\"latch_impacts\":");
-    if (on)
+    if (hit)
         rb_size(rb, r->latch_impacts);
     else
         rb_str(rb, "null");
-    json_num(rb, "latch_settle_time_s", on ? r->latch_settle_time : NAN);
+    json_num(rb, "latch_settle_time_s", hit ? r->latch_settle_time : NAN);
     json_num(rb, "energy_latch_elastic_j", r->e_latch_elastic);
     json_num(rb, "energy_latch_damping_j", r->e_latch_damping);
     json_num(rb, "energy_latch_cam_j", r->e_latch_cam);
@@ -296,14 +298,14 @@ static void json_latch(rowbuf *rb, const model_result *r)
 
 static void csv_latch(rowbuf *rb, const model_result *r)
 {
-    int on = r->latch_compliant;
-    csv_num(rb, on ? r->latch_peak_torque : NAN);
+    int on = r->latch_compliant, hit = run_latch_reached(r);
+    csv_num(rb, hit ? r->latch_peak_torque : NAN);
     csv_num(rb, on ? r->gear_peak_torque : NAN);
-    csv_num(rb, on ? r->latch_rebound / UNITS_DEG : NAN);
+    csv_num(rb, hit ? r->latch_rebound / UNITS_DEG : NAN);
     rb_chr(rb, ',');
-    if (on)
+    if (hit)
         rb_size(rb, r->latch_impacts);
-    csv_num(rb, on ? r->latch_settle_time : NAN);
+    csv_num(rb, hit ? r->latch_settle_time : NAN);
     csv_num(rb, r->e_latch_elastic);
     csv_num(rb, r->e_latch_damping);
     csv_num(rb, r->e_latch_cam);
@@ -653,10 +655,10 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
         text_margin(me, sizeof me, m, &m->ecss);
         text_margin(mn, sizeof mn, m, &m->nasa);
         char lt[32] = "-", gt[32] = "-";
-        if (r->latch_compliant) {
+        if (run_latch_reached(r))
             snprintf(lt, sizeof lt, "%.5g", r->latch_peak_torque);
+        if (r->latch_compliant)
             snprintf(gt, sizeof gt, "%.5g", r->gear_peak_torque);
-        }
         fprintf(out, "%8g  %-7s  %-6s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s  %9s  %9s",
                 r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
                 model_outcome_name(r->outcome), t, l,

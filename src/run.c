@@ -53,6 +53,11 @@ const char *study_quantity_unit(study_quantity q, double *si_per_unit)
     return q < STUDY_Q_COUNT ? QUANT[q].unit : "";
 }
 
+int run_latch_reached(const model_result *r)
+{
+    return r->latch_compliant && (r->latch_peak_torque > 0 || r->latch_impacts > 0);
+}
+
 double study_quantity_value(const model_result *r, const margin_report *m, study_quantity q)
 {
     switch (q) {

@@ -739,7 +739,7 @@ static void draw_summary(ui_app *app, int y, int w)
         num(a, sizeof a, r->peak_speed / UNITS_DEG);
         snprintf(f[n].text, sizeof f[n].text, "peak %s %s", a, gl->deg_s), f[n++].prio = 2;
         if (r->latch_compliant) { /* the lock-up (issue 18) */
-            num(a, sizeof a, r->latch_peak_torque);
+            num(a, sizeof a, run_latch_reached(r) ? r->latch_peak_torque : NAN);
             num(b, sizeof b, r->gear_peak_torque);
             snprintf(f[n].text, sizeof f[n].text, "latch T %s N m", a), f[n++].prio = 1;
             snprintf(f[n].text, sizeof f[n].text, "gear T %s N m", b), f[n++].prio = 2;

@@ -193,3 +193,20 @@ PY
 then ok "solve_next_to_a_compliant_latchs_cliff_agrees_with_a_bisection"
 else no "solve_next_to_a_compliant_latchs_cliff_agrees_with_a_bisection" "$(cat "$T/pyerr" "$T/cliff.err" | head -20)"
 fi
+# a compliant latch the panel never reaches (it rests first: a harness torque
+# above the spring's at the latch) has no peak torque, rebound, impacts or
+# settle time: null in JSON, empty in CSV, not 0 (issue 26, item 8)
+NR="--set latch.stiffness=1e5 --set panel.harness_torque=0.3N*m"
+"$D" --batch $NR --format json 2>/dev/null | head -n 1 >"$T/nr.json"
+"$D" --batch $NR --format csv 2>/dev/null >"$T/nr.csv"
+pycheck "a_compliant_latch_never_reached_reports_null_not_0" '
+import csv, json, sys
+r = json.loads(open(sys.argv[1]).readline())
+assert r["outcome"] == "rests", r["outcome"]
+for k in ("latch_peak_torque_nm", "latch_rebound_deg", "latch_impacts", "latch_settle_time_s"):
+    assert r[k] is None, (k, r[k])
+assert r["gear_peak_torque_nm"] > 0, r["gear_peak_torque_nm"]  # the gear turns all the same
+c = next(csv.DictReader(open(sys.argv[2])))
+assert c["latch_peak_torque_nm"] == "" and c["latch_impacts"] == "" and c["latch_rebound_deg"] == "", c
+' "$T/nr.json" "$T/nr.csv"
+exit 0
