@@ -71,11 +71,18 @@ typedef struct calib_point {
     char where[96];               /* "--measured 2", "traj.csv:14"            */
 } calib_point;
 
+/* Called before each iteration of the fit and after each run of a
+ * bracketing scan: RUNS so far, ITERATIONS of the current start; != 0
+ * stops the fit (DS_ERR_INTERRUPTED, no result). */
+typedef int (*calib_progress_fn)(size_t runs, size_t iterations, void *user);
+
 typedef struct calib_problem {
     settings_id keys[CALIB_MAX_KEYS];
     size_t n_keys;
     const calib_point *pts;
     size_t n_pts;
+    calib_progress_fn progress;   /* NULL, or see above                     */
+    void *progress_user;
 } calib_problem;
 
 typedef struct calib_result {

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "calibrate.h"
 #include "margin.h"
@@ -319,6 +320,15 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
     }
 }
 
+/* The fit's progress line, and the stop a signal asks for. */
+static int calib_progress(size_t runs, size_t iterations, void *user)
+{
+    (void)user;
+    if (progress_study_due())
+        progress_study("--calibrate: %zu runs%s", runs, iterations ? ", iterating" : "");
+    return progress_interrupted();
+}
+
 int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
 {
     design d, fitted, cased;    /* cased: the fitted design in --case's case */
@@ -352,8 +362,18 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
     pb.pts = pts;
     pb.n_pts = n;
-    if ((s = o->case_name ? calib_fit_case(&d, o->case_name, &pb, &res, &fitted, &e)
-                          : calib_fit(&d, &pb, &res, &fitted, &e)) != DS_OK)
+    pb.progress = calib_progress;
+    /* the signals that stop the fit, and its progress line */
+    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
+    s = o->case_name ? calib_fit_case(&d, o->case_name, &pb, &res, &fitted, &e)
+                     : calib_fit(&d, &pb, &res, &fitted, &e);
+    if (s == DS_ERR_INTERRUPTED) {
+        char msg[sizeof e.msg];
+        snprintf(msg, sizeof msg, "%s", e.msg);
+        diag_fail(&e, s, "%s: --calibrate: %s; no fit%s", progress_signal_word(), msg,
+                  o->export_path ? ", nothing exported" : "");
+    }
+    if (s != DS_OK)
         goto fail;
 
     /* the runs of the fitted design: at --rext when given, else at each
@@ -446,10 +466,12 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     calib_result_free(&res);
     free(pts);
+    progress_end();
     return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
 fail:
     calib_result_free(&res);
     free(pts);
+    progress_end();
     return diag_report(err, s, &e);
 }
 

@@ -495,6 +495,9 @@ static ds_status lm(fit *f, double *x, double *model, double *w, double *cost, d
     size_t it;
     ds_status st;
     for (it = 0; it < CALIB_MAX_ITER; it++) {
+        if (f->pb->progress && f->pb->progress(f->runs, it, f->pb->progress_user))
+            return diag_fail(e, DS_ERR_INTERRUPTED, "the fit stopped after %zu runs (%zu iterations from this "
+                             "start)", f->runs, it);
         if ((st = jacobian(f, x, w, J, e)) != DS_OK)
             return st;
         double A[CALIB_MAX_KEYS * CALIB_MAX_KEYS], g[CALIB_MAX_KEYS];
@@ -576,6 +579,17 @@ static ds_status lm(fit *f, double *x, double *model, double *w, double *cost, d
     return DS_OK;
 }
 
+/* The fit's progress hook during a bracketing scan. */
+typedef struct bracket_progress {
+    const fit *f;
+} bracket_progress;
+
+static int bracket_progress_fn(const study_progress_info *p, void *user)
+{
+    const bracket_progress *b = user;
+    return b->f->pb->progress(b->f->runs + p->runs, 0, b->f->pb->progress_user);
+}
+
 /* The refined scan of --solve (study_solve, the same scan and refinement)
  * for point I's quantity along the one key, at the point's R_ext and the
  * fit's solver tolerances, over --solve's default search of the key
@@ -600,6 +614,11 @@ static ds_status bracket(fit *f, const design *d, size_t i, double x, study_sear
         s->to = fmin(fmax(s->to, x), f->hi[0]);
     }
     study_target t = { pt->q == CALIB_DEPLOY_TIME ? STUDY_Q_DEPLOY_TIME : STUDY_Q_LATCH_SPEED, pt->value };
+    bracket_progress bp = { f };
+    if (f->pb->progress) {
+        s->progress = bracket_progress_fn;
+        s->progress_user = &bp;
+    }
     ds_status st = study_solve(w, &t, s, sol, e);
     f->runs += sol->runs;
     free(w);
@@ -631,7 +650,7 @@ static ds_status bracket_note(fit *f, const design *d, size_t i, double x, study
     study_search s;
     diag te = { "" };
     ds_status st = bracket(f, d, i, x, &s, sol, &te);
-    if (st == DS_ERR_NOMEM)
+    if (st == DS_ERR_NOMEM || st == DS_ERR_INTERRUPTED)
         return diag_fail(e, st, "%s", te.msg);
     if (br->n == CALIB_BRACKET_MAX)
         return st;
@@ -769,7 +788,7 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
                 continue;
             diag te = { "" };
             ds_status bs = bracket_note(&f, d, i, isfinite(cost_b) ? xb[0] : x[0], sol, br, e);
-            if (bs == DS_ERR_NOMEM) {
+            if (bs == DS_ERR_NOMEM || bs == DS_ERR_INTERRUPTED) {
                 st = bs;
                 free(sol);
                 goto cleanup;
@@ -866,7 +885,7 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
             }
             st = bracket_note(&f, d, i, x[0], sol, br, e);
             free(sol);
-            if (st == DS_ERR_NOMEM)
+            if (st == DS_ERR_NOMEM || st == DS_ERR_INTERRUPTED)
                 goto cleanup;
         }
         /* a fit stopped at the iteration limit shows nothing out of reach,

@@ -83,7 +83,7 @@ static calib_point time_point(double r_ext, double value)
 static void fit_ok(const design *d, settings_id *keys, size_t nk, calib_point *pts, size_t n,
                    calib_result *res, design *out)
 {
-    calib_problem pb = { { 0 }, nk, pts, n };
+    calib_problem pb = { { 0 }, nk, pts, n, NULL, NULL };
     diag e = { "" };
     memcpy(pb.keys, keys, nk * sizeof *keys);
     if (calib_fit(d, &pb, res, out, &e) != DS_OK)
@@ -322,7 +322,7 @@ static void assert_unreachable(settings_id key, double t, const char *name)
     load(&d);
     snprintf(d.text[S_SIM_MODEL], DESIGN_TEXT_MAX, "reduced");
     calib_point pt = time_point(50, t);
-    calib_problem pb = { { key }, 1, &pt, 1 };
+    calib_problem pb = { { key }, 1, &pt, 1, NULL, NULL };
     assert_int_equal(calib_fit(&d, &pb, &res, &fitted, &e), DS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "cannot be reached"));
     assert_non_null(strstr(e.msg, name));
@@ -497,7 +497,7 @@ static void a_time_just_beyond_the_cliff_is_an_input_error(void **state)
     double t_c = run_tf(&d, a, 1e-12).deploy_time;
     calib_point pt = time_point(50, t_c + 0.02);
     pt.sigma = 0.001;
-    calib_problem pb = { { S_PANEL_TF }, 1, &pt, 1 };
+    calib_problem pb = { { S_PANEL_TF }, 1, &pt, 1, NULL, NULL };
     assert_int_equal(calib_fit(&d, &pb, &res, &fitted, &e), DS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "cannot be reached"));
     const char *r = strstr(e.msg, "is not reachable: over panel.hinge_friction_torque");
@@ -531,7 +531,7 @@ static void two_keys_next_to_the_cliff_are_never_called_out_of_reach(void **stat
     pts[0].sigma = 0.001;
     pts[1].q = CALIB_LATCH_SPEED;
     pts[1].sigma = 0.001 * DEG;
-    calib_problem pb = { { S_PANEL_TF, S_GEAR_ETA_B }, 2, pts, 2 };
+    calib_problem pb = { { S_PANEL_TF, S_GEAR_ETA_B }, 2, pts, 2, NULL, NULL };
     ds_status st = calib_fit(&d, &pb, &res, &fitted, &e);
     assert_int_not_equal(st, DS_ERR_INPUT);
     if (st == DS_OK) {

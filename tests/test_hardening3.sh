@@ -34,7 +34,8 @@ else no "item 1: a solve of a quantity that cannot depend on the key is refused 
 # DEPLOYSIM_PROGRESS_AFTER=0) and ends well
 for m in "--solve|--solve deploy_time=8s" "--design-window|$C/cases-example.cfg --design-window" \
          "--worst-case|$C/cases-example.cfg --worst-case" "--monte-carlo|$C/cases-example.cfg --monte-carlo 2000" \
-         "--report|$C/cases-example.cfg --report r.md"; do
+         "--report|$C/cases-example.cfg --report r.md" \
+         "--calibrate|--calibrate gearbox.backdrive_efficiency --measured deploy_time=2s"; do
     what=${m%%|*}; rm -rf "$T/i1/p"; mkdir -p "$T/i1/p"
     res=$($STOP "$T/i1/p" "deploysim: $what: " none -- "$D" --batch ${m#*|})
     if printf '%s' "$res" | python3 -c '
@@ -99,6 +100,10 @@ assert not os.path.exists("'"$T"'/i2/p/e.cfg") and out == "", os.listdir("'"$T"'
 stopcheck "ctrl_c_stops_a_design_window" "deploysim: --design-window: " INT 130 '
 assert "interrupted: --design-window stopped after" in e and "no answer" in e, e' \
     "$C/cases-example.cfg" --design-window --solver dp45
+stopcheck "ctrl_c_stops_a_calibration_with_no_fit_and_no_export" "deploysim: --calibrate: " INT 130 '
+assert "interrupted: --calibrate: the fit stopped after" in e and "no fit, nothing exported" in e, e
+assert sorted(os.listdir("'"$T"'/i2/p")) == ["stdout"] and out == "", (os.listdir("'"$T"'/i2/p"), out)' \
+    --calibrate gearbox.backdrive_efficiency --measured deploy_time=2s --solver dp45 --export e.cfg
 stopcheck "ctrl_c_stops_a_report_and_writes_none_of_its_files" "deploysim: --report: " INT 130 '
 assert "interrupted: --report stopped" in e and "not written" in e, e
 assert sorted(os.listdir("'"$T"'/i2/p")) == ["stdout"], os.listdir("'"$T"'/i2/p")' \
