@@ -33,14 +33,21 @@ int main(int argc, char **argv)
         cli_free(&o);
         return diag_exit_code(s);
     }
+    errno = 0;
     int rc = dispatch(&o);
+    /* a write that failed during the output (a long --help) left its errno:
+       kept, so that the same error reads the same whatever the length */
+    int early = ferror(stdout) ? errno : 0;
     cli_free(&o);
     /* --help, --version, the man page's sections: a write error on stdout
      * (a full disk, a closed pipe) is an error, as in GNU programs; the
      * modes that write results check and report their own */
     errno = 0;
-    if (rc == 0 && (fflush(stdout) != 0 || ferror(stdout)))
+    if (rc == 0 && (fflush(stdout) != 0 || ferror(stdout))) {
+        if (early)
+            errno = early;
         rc = diag_report(stderr, diag_write_failed(&e, stdout, "to standard output"), &e);
+    }
     if (rc == diag_exit_code(DS_ERR_PIPE))
         die_of_sigpipe();
     /* work stopped by SIGINT, SIGTERM or SIGHUP: 128 + that signal; one

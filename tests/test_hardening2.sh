@@ -105,7 +105,12 @@ for a in --help --version --print-man-files --print-man-keys; do
     check "${a#--}_into_a_full_disk_is_exit_2" \
         sh -c "[ $rc -eq 2 ] && grep -q '^deploysim: cannot write to standard output: ' '$T/err'"
 done
-rm -f "$T/err"
+# the same write error reads the same, however long the output (--help's
+# failed while printing, --version's only at the end)
+for a in --help --version --print-man-files --print-man-keys; do "$D" $a >/dev/full 2>>"$T/errs"; done
+check "a_full_disk_reads_the_same_for_every_informational_option" sh -c \
+    "[ \$(sort -u '$T/errs' | wc -l) -eq 1 ] && grep -q 'No space left on device' '$T/errs'"
+rm -f "$T/err" "$T/errs"
 full() { # NAME ARGS...: run into /dev/full in $T; nothing is left there
     name=$1; shift
     (cd "$T" && "$D" --batch "$@" >/dev/full 2>../err.$$); rc=$?
