@@ -95,6 +95,9 @@ typedef struct lti_mode {
                                  fastest time constant                        */
     double Kc, Ks, Kg;        /* sup over s >= 0 of e^{alpha s} |cosh|,
                                  |sinh / gamma| and |gamma^2 sinh / gamma|    */
+    int have_phi0;            /* phi0, dphi0 set (lti_mode_init's last act)   */
+    double phi0[LTI_NPHI], dphi0[3]; /* lti_phi at t = +0, every piece's start
+                                 (lti_phi returns them, the same values)     */
 } lti_mode;
 
 /* A piece: a mode started from x0 at local time 0. */
@@ -130,6 +133,9 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3]);
 /* The state x(t) and, when DX is not NULL, x'(t). */
 void lti_state(const lti_piece *p, double t, double *x, double *dx);
 
+/* The same from lti_phi's values at t (PHI; DPHI, needed only for DX). */
+void lti_state_phi(const lti_piece *p, const double phi[LTI_NPHI], const double dphi[3], double *x, double *dx);
+
 /* The function c . x + d of the piece, G0 its value at the start (the
  * caller's own evaluation); and its time derivative.  lti_fn_eval takes
  * lti_phi's values. */
@@ -147,6 +153,14 @@ double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
 lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
                           double t_lo, double t_hi, double t_abs, int *which, double *t);
 
+/* The same, given lti_phi's values at t_lo (PHI_LO, DPHI_LO; both NULL:
+ * computed here), and returning them at *T in PHI_T, DPHI_T (each may be
+ * NULL): a caller that goes on from *T, or evaluates there, need not
+ * compute them again.  The same roots, to the bit. */
+lti_status lti_first_root_phi(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                              double t_lo, double t_hi, double t_abs, const double *phi_lo,
+                              const double *dphi_lo, int *which, double *t, double *phi_t, double *dphi_t);
+
 /* The sign of F just after t: its value's, else (or when AT_ZERO: F is
  * known to be 0 at t, its value only rounding) its first or second
  * derivative's; 0 when all vanish. */
@@ -159,6 +173,9 @@ typedef struct lti_ints {
 } lti_ints;
 
 void lti_gram(const lti_mode *m, double h, lti_ints *g);
+
+/* The same given lti_phi's values at h (PHI_H; NULL: computed here). */
+void lti_gram_phi(const lti_mode *m, double h, const double phi_h[LTI_NPHI], lti_ints *g);
 
 /* int_0^h of x^T Q x + l . x + c0 (Q symmetric n x n, row-major), given
  * lti_gram's integrals G over the same [0, h]. */

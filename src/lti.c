@@ -263,6 +263,8 @@ lti_status lti_mode_init(lti_mode *m, int n, const double *A, const double *b)
         nb[i] = -b[i];
     if (solve_small(n, (const double (*)[LTI_MAX])m->A, nb, m->x_eq) != 0)
         return LTI_UNSTABLE;
+    lti_phi(m, 0.0, m->phi0, m->dphi0);
+    m->have_phi0 = 1;
     return LTI_OK;
 }
 
@@ -352,6 +354,13 @@ static double expm1_u(double x)
 
 void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
 {
+    if (t == 0.0 && m->have_phi0 && !signbit(t)) {
+        /* a piece's start: lti_mode_init's own values */
+        memcpy(phi, m->phi0, sizeof m->phi0);
+        if (dphi)
+            memcpy(dphi, m->dphi0, sizeof m->dphi0);
+        return;
+    }
     /* the increments phi(t) - phi(0), each without cancellation:
      * e^{x} - 1 by expm1, e^{al t} cos(bt) - 1 = expm1(al t) cos(bt) -
      * 2 sin^2(bt / 2), e^{l1 t} (1 + em / 2) - 1 = expm1(l1 t) + e^{l1 t} em / 2;
@@ -414,9 +423,14 @@ static void basis(const lti_mode *m, double t, double out[3])
 
 void lti_state(const lti_piece *p, double t, double *x, double *dx)
 {
-    const lti_mode *m = p->m;
     double phi[LTI_NPHI], dphi[3];
-    lti_phi(m, t, phi, dphi);
+    lti_phi(p->m, t, phi, dx ? dphi : NULL);
+    lti_state_phi(p, phi, dphi, x, dx);
+}
+
+void lti_state_phi(const lti_piece *p, const double phi[LTI_NPHI], const double dphi[3], double *x, double *dx)
+{
+    const lti_mode *m = p->m;
     for (int i = 0; i < m->n; i++) {
         x[i] = p->x0[i] + (phi[0] * p->w[0][i] + phi[1] * p->w[1][i] + phi[2] * p->w[2][i]);
         if (dx)
@@ -539,25 +553,25 @@ static double time_tol(double t_abs, double t)
     return fmax(fmax(1e-14 * fabs(t_abs + t), 4.0 * DBL_EPSILON * fabs(t)), 1e-30);
 }
 
-/* S f and S f' at t in one evaluation. */
-static double value_slope(const lti_mode *m, const lti_fn *f, int S, double t, double *d)
-{
+/* lti_phi's values at one time. */
+typedef struct basis_at {
     double phi[LTI_NPHI], dphi[3];
-    lti_phi(m, t, phi, dphi);
-    *d = S * (f->k[0] * dphi[0] + f->k[1] * dphi[1] + f->k[2] * dphi[2]);
-    return S * lti_fn_eval(f, phi);
-}
+} basis_at;
 
-/* The root of F in [*ta, *tb], S f(ta) > 0 >= S f(tb): Newton from the end
- * with the smaller |f|, kept inside the bracket (bisection when it leaves
- * it, or every sixth step), one evaluation a step, until the bracket is
- * time_tol wide. */
-static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double *pb, const double *phi_a,
-                   const double *dphi_a, const double *phi_b, const double *dphi_b, double t_abs)
+/* The root of F in [*ta, *tb], S f(ta) > 0 >= S f(tb) (A, B: the basis at
+ * the two ends): Newton from the end with the smaller |f|, kept inside the
+ * bracket (bisection when it leaves it, or every sixth step), one
+ * evaluation a step, until the bracket is time_tol wide.  *OUT: the basis
+ * at the new *tb. */
+static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double *pb, const basis_at *A,
+                   const basis_at *B, double t_abs, basis_at *out)
 {
     double ta = *pa, tb = *pb;
-    double ga = S * lti_fn_eval(f, phi_a), da = S * (f->k[0] * dphi_a[0] + f->k[1] * dphi_a[1] + f->k[2] * dphi_a[2]);
-    double gb = S * lti_fn_eval(f, phi_b), db = S * (f->k[0] * dphi_b[0] + f->k[1] * dphi_b[1] + f->k[2] * dphi_b[2]);
+    double ga = S * lti_fn_eval(f, A->phi), da = S * (f->k[0] * A->dphi[0] + f->k[1] * A->dphi[1] + f->k[2] * A->dphi[2]);
+    double gb = S * lti_fn_eval(f, B->phi), db = S * (f->k[0] * B->dphi[0] + f->k[1] * B->dphi[1] + f->k[2] * B->dphi[2]);
+    basis_at bn[2];
+    const basis_at *at_b = B;
+    int k = 0;
     for (int it = 0; it < 200; it++) {
         double tol = time_tol(t_abs, tb);
         if (tb - ta <= tol)
@@ -575,7 +589,11 @@ static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double
             tn = 0.5 * (ta + tb);
         if (!(tn > ta && tn < tb))
             break;
-        double dn, gn = value_slope(m, f, S, tn, &dn);
+        /* S f and S f' at tn, into the buffer the bracket's end is not in */
+        basis_at *nb = &bn[k];
+        lti_phi(m, tn, nb->phi, nb->dphi);
+        double dn = S * (f->k[0] * nb->dphi[0] + f->k[1] * nb->dphi[1] + f->k[2] * nb->dphi[2]);
+        double gn = S * lti_fn_eval(f, nb->phi);
         if (gn > 0) {
             ta = tn;
             ga = gn;
@@ -584,43 +602,56 @@ static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double
             tb = tn;
             gb = gn;
             db = dn;
+            at_b = nb;
+            k ^= 1;
         }
     }
     *pa = ta;
     *pb = tb;
+    *out = *at_b;
 }
 
 /* Of the functions whose sign has changed at TN (none changed on [t, tn)
- * but possibly at tn itself), the earliest root; -1 if none.  PHI, DPHI:
- * the basis at t and at tn. */
+ * but possibly at tn itself), the earliest root; -1 if none.  BT, BN: the
+ * basis at t and at tn; *OUT the basis at the root. */
 static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size_t n, double t, double tn,
-                      const double *phi_t, const double *dphi_t, const double *phi_n, const double *dphi_n,
-                      double t_abs, double *t_out)
+                      const basis_at *bt, const basis_at *bnn, double t_abs, double *t_out, basis_at *out)
 {
     int best = -1;
     for (size_t j = 0; j < n; j++) {
-        if (!sign[j] || sign[j] * lti_fn_eval(&f[j], phi_n) > 0)
+        if (!sign[j] || sign[j] * lti_fn_eval(&f[j], bnn->phi) > 0)
             continue;
         double a = t, b = tn;
-        refine(p->m, &f[j], sign[j], &a, &b, phi_t, dphi_t, phi_n, dphi_n, t_abs);
+        basis_at bb;
+        refine(p->m, &f[j], sign[j], &a, &b, bt, bnn, t_abs, &bb);
         if (best < 0 || b < *t_out) {
             best = (int)j;
             *t_out = b;
+            *out = bb;
         }
     }
     return best;
 }
 
+/* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
+ * *t_out. */
 static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
-                             double t_lo, double t_hi, double t_abs, int *which, double *t_out)
+                             double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
+                             double *t_out, basis_at *out)
 {
     const lti_mode *m = p->m;
-    double phi[LTI_NPHI], dphi[3], phn[LTI_NPHI], dphn[3], t = t_lo, sj[64];
+    basis_at cur = *blo, nxt;
+    double t = t_lo, sj[64];
+    const double *phi = cur.phi, *dphi = cur.dphi;
     *which = -1;
     *t_out = t_hi;
-    if (!(t_hi > t_lo))
+    if (!(t_hi > t_lo)) {
+        if (t_hi == t_lo)
+            *out = *blo;
+        else
+            lti_phi(m, t_hi, out->phi, out->dphi);
         return LTI_OK;
-    lti_phi(m, t, phi, dphi);
+    }
     for (long it = 0; it < 1000000; it++) {
         double s_min = HUGE_VAL, sure = HUGE_VAL;
         int j_sure = -1;
@@ -657,10 +688,11 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
              * reach it are searched up to it. */
             double tp = t + sure * (1.0 + 1e-9) + floor_s;
             if (tp <= t_hi) {
-                lti_phi(m, tp, phn, dphn);
-                if (sign[j_sure] * lti_fn_eval(&f[j_sure], phn) <= 0) {
+                lti_phi(m, tp, nxt.phi, nxt.dphi);
+                if (sign[j_sure] * lti_fn_eval(&f[j_sure], nxt.phi) <= 0) {
                     double a = t, b = tp;
-                    refine(m, &f[j_sure], sign[j_sure], &a, &b, phi, dphi, phn, dphn, t_abs);
+                    basis_at bb;
+                    refine(m, &f[j_sure], sign[j_sure], &a, &b, &cur, &nxt, t_abs, &bb);
                     int sub[64], any = 0;
                     for (size_t j = 0; j < n; j++) {
                         sub[j] = (int)j != j_sure && sj[j] < b - t ? sign[j] : 0;
@@ -668,17 +700,20 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
                     }
                     int w2 = -1;
                     double t2 = b;
+                    basis_at b2;
                     if (any) {
-                        lti_status st = first_root(p, f, sub, n, t, b, t_abs, &w2, &t2);
+                        lti_status st = first_root(p, f, sub, n, t, b, t_abs, &cur, &w2, &t2, &b2);
                         if (st != LTI_OK)
                             return st;
                     }
                     if (w2 >= 0 && (t2 < b || w2 < j_sure)) {
                         *which = w2;
                         *t_out = t2;
+                        *out = b2;
                     } else {
                         *which = j_sure;
                         *t_out = b;
+                        *out = bb;
                     }
                     return LTI_OK;
                 }
@@ -689,18 +724,19 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
             return LTI_NO_PROGRESS;
         /* every function keeps its sign on [t, tn) by its bound; look at tn */
         double tb = tn;
-        lti_phi(m, tn, phn, dphn);
-        int best = crossed_at(p, f, sign, n, t, tn, phi, dphi, phn, dphn, t_abs, &tb);
+        lti_phi(m, tn, nxt.phi, nxt.dphi);
+        int best = crossed_at(p, f, sign, n, t, tn, &cur, &nxt, t_abs, &tb, out);
         if (best >= 0) {
             *which = best;
             *t_out = tb;
             return LTI_OK;
         }
-        if (tn >= t_hi)
+        if (tn >= t_hi) {
+            *out = nxt;
             return LTI_OK;
+        }
         t = tn;
-        memcpy(phi, phn, sizeof phi);
-        memcpy(dphi, dphn, sizeof dphi);
+        cur = nxt;
     }
     return LTI_NO_PROGRESS;
 }
@@ -712,13 +748,26 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
 lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
                           double t_lo, double t_hi, double t_abs, int *which, double *t_out)
 {
+    return lti_first_root_phi(p, f, sign, n, t_lo, t_hi, t_abs, NULL, NULL, which, t_out, NULL, NULL);
+}
+
+lti_status lti_first_root_phi(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                              double t_lo, double t_hi, double t_abs, const double *phi_lo,
+                              const double *dphi_lo, int *which, double *t_out, double *phi_t, double *dphi_t)
+{
     int s[64], armed[64];
-    double phi[LTI_NPHI], dphi[3];
+    basis_at at, root;
     if (n > 64)
         return LTI_BADARG;
     *which = -1;
     *t_out = t_hi;
-    lti_phi(p->m, t_lo, phi, dphi);
+    if (phi_lo && dphi_lo) {
+        memcpy(at.phi, phi_lo, sizeof at.phi);
+        memcpy(at.dphi, dphi_lo, sizeof at.dphi);
+    } else {
+        lti_phi(p->m, t_lo, at.phi, at.dphi);
+    }
+    const double *phi = at.phi, *dphi = at.dphi;
     for (size_t j = 0; j < n; j++) {
         s[j] = sign[j];
         armed[j] = 1;
@@ -736,24 +785,32 @@ lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, 
         } else {
             *which = (int)j;
             *t_out = t_lo;
-            return LTI_OK;
+            root = at;
+            goto found;
         }
     }
     for (;;) {
         int w;
         double t;
-        lti_status st = first_root(p, f, s, n, t_lo, t_hi, t_abs, &w, &t);
-        if (st != LTI_OK || w < 0)
+        lti_status st = first_root(p, f, s, n, t_lo, t_hi, t_abs, &at, &w, &t, &root);
+        if (st != LTI_OK)
             return st;
-        if (armed[w]) {
+        if (w < 0 || armed[w]) {
             *which = w;
             *t_out = t;
-            return LTI_OK;
+            goto found;
         }
         armed[w] = 1;
         s[w] = sign[w];
         t_lo = t;
+        at = root;
     }
+found:
+    if (phi_t)
+        memcpy(phi_t, root.phi, sizeof root.phi);
+    if (dphi_t)
+        memcpy(dphi_t, root.dphi, sizeof root.dphi);
+    return LTI_OK;
 }
 
 int lti_sign_after(const lti_piece *p, const lti_fn *f, double t, int at_zero)
@@ -832,6 +889,11 @@ static void gram_gl(const lti_mode *m, double h, double rh, double G[3][3], doub
 
 void lti_gram(const lti_mode *m, double h, lti_ints *g)
 {
+    lti_gram_phi(m, h, NULL, g);
+}
+
+void lti_gram_phi(const lti_mode *m, double h, const double phi_h[LTI_NPHI], lti_ints *g)
+{
     double inc[LTI_NPHI], (*G)[3] = g->G, *I = g->I;
     memset(g, 0, sizeof *g);
     if (m->eig) {
@@ -855,7 +917,10 @@ void lti_gram(const lti_mode *m, double h, lti_ints *g)
         }
         return;
     }
-    lti_phi(m, h, inc, NULL);
+    if (phi_h)
+        memcpy(inc, phi_h, sizeof inc);
+    else
+        lti_phi(m, h, inc, NULL);
     double ah1 = inc[1], ah = 1.0 + ah1, bh = inc[2];
     if (gl_pair) {
         double Gq[3][3], Iq[3];

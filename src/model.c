@@ -1859,12 +1859,14 @@ static const exact_mode *exact_mode_of(exact_cache *X, sys_ctx *c, const ode_eve
     return M;
 }
 
-/* The ledger's integrals over the piece [0, H], added to Y's quadratures. */
-static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact_piece *e, double h, double *y)
+/* The ledger's integrals over the piece [0, H], added to Y's quadratures
+ * (PHI_H: lti_phi's values at H). */
+static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact_piece *e, double h,
+                              const double *phi_h, double *y)
 {
     int n = e->n;
     lti_ints G;
-    lti_gram(&M->m, h, &G);
+    lti_gram_phi(&M->m, h, phi_h, &G);
     for (size_t k = (size_t)n; k < c->dim && k - (size_t)n < EXACT_NQ; k++) {
         size_t q = k - (size_t)n;
         y[k] += lti_quad_integral(&e->pc, M->Q[q], M->l[q], M->c0[q], h, &G);
@@ -1919,16 +1921,15 @@ static void stuck_at(const void *src, double t, double *y)
 static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lti_fn *d, int *sd, size_t nw,
                               double h, double *pk)
 {
-    double phi[LTI_NPHI], t = 0.0;
-    lti_phi(e->pc.m, 0.0, phi, NULL);
+    double phi[LTI_NPHI], dphi[3], t = 0.0;
+    lti_phi(e->pc.m, 0.0, phi, dphi);
     for (size_t k = 0; k < nw; k++)
         pk[k] = fabs(lti_fn_eval(&base[k], phi));
     for (;;) {
         int w;
-        lti_status s = lti_first_root(&e->pc, d, sd, nw, t, h, e->t0, &w, &t);
+        lti_status s = lti_first_root_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
         if (s != LTI_OK || w < 0)
             return s;
-        lti_phi(e->pc.m, t, phi, NULL);
         pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
         sd[w] = -sd[w];
     }
@@ -2047,18 +2048,22 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 swd[k] = sign[nev + k];
             }
             h = hmax;
+            /* lti_phi's values where each search ends (its root, or hmax),
+             * from which the next one starts: at the piece's end, those at h */
+            double phi_h[LTI_NPHI], dphi_h[3];
+            lti_phi(&M->m, tau, phi_h, dphi_h);
             for (;;) {
                 int w;
-                double tr, phi[LTI_NPHI];
-                if (lti_first_root(&e.pc, fn, sign, nev + nw, tau, hmax, t, &w, &tr) != LTI_OK)
+                double tr;
+                if (lti_first_root_phi(&e.pc, fn, sign, nev + nw, tau, hmax, t, phi_h, dphi_h, &w, &tr, phi_h,
+                                       dphi_h) != LTI_OK)
                     goto unsupported;
                 if (w < 0)
                     break;
                 if ((size_t)w >= nev) {
                     /* a peak of a watched function */
                     size_t k = (size_t)w - nev;
-                    lti_phi(&M->m, tr, phi, NULL);
-                    pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+                    pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi_h)));
                     sign[w] = -sign[w];
                     tau = tr;
                     continue;
@@ -2081,7 +2086,12 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
              * peaks are then taken again, up to the rest. */
             if (c->eq_valid) {
                 double a = 0.0, bb = h, ye[ODE_MAX_DIM];
-                exact_at(&e, t + bb, ye);
+                if ((t + bb) - e.t0 == h) {
+                    memcpy(ye, e.x0, sizeof e.x0);
+                    lti_state_phi(&e.pc, phi_h, NULL, ye, NULL);
+                } else {
+                    exact_at(&e, t + bb, ye);
+                }
                 if (rest_gap(c, ye) <= 0) {
                     for (int it = 0; it < 200 && bb - a > 1e-14 * (t + bb); it++) {
                         double mid = 0.5 * (a + bb);
@@ -2096,6 +2106,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                     if (which < 0 || bb < h) {
                         which = EV_REST;
                         h = bb;
+                        lti_phi(&M->m, h, phi_h, dphi_h);
                         /* the peaks again, up to the rest */
                         if (exact_peaks(&e, base, fn + nev, swd, nw, h, pk) != LTI_OK)
                             goto unsupported;
@@ -2103,10 +2114,8 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 }
             }
             {
-                double phi[LTI_NPHI];
-                lti_phi(&M->m, h, phi, NULL);
                 for (size_t k = 0; k < nw; k++) {
-                    double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+                    double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi_h)));
                     double *dst = wk[k] == W_SPEED     ? &r->peak_speed
                                   : wk[k] == W_CURRENT ? &r->peak_current
                                   : wk[k] == W_TAU_GEAR ? &r->gear_peak_torque
@@ -2115,12 +2124,12 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                         *dst = v;
                 }
             }
-            exact_quadratures(c, M, &e, h, y);
+            exact_quadratures(c, M, &e, h, phi_h, y);
             if (rc->sample && sample_until(rc, t + h, exact_at, &e)) {
                 status = ODE_ERR_CALLBACK;
                 goto done;
             }
-            lti_state(&e.pc, h, y, NULL);
+            lti_state_phi(&e.pc, phi_h, NULL, y, NULL);
             /* theta is monotone within a piece (w keeps its sign) */
             if (y[0] > r->max_angle)
                 r->max_angle = y[0];
