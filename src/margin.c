@@ -94,10 +94,16 @@ void margin_at(const margin_inputs *in, double th, double *ecss, double *nasa)
         *nasa = ratio_margin(spring, nasa_resist(in, th));
 }
 
+/* The grid's angle K of N (margin_curve's). */
+static double grid_angle(const margin_inputs *in, size_t k, size_t n)
+{
+    return k + 1 == n ? in->th_latch : in->th0 + (in->th_latch - in->th0) * (double)k / (double)(n - 1);
+}
+
 void margin_curve(const margin_inputs *in, size_t n, double *th, double *ecss, double *nasa)
 {
     for (size_t k = 0; k < n; k++) {
-        th[k] = k + 1 == n ? in->th_latch : in->th0 + (in->th_latch - in->th0) * (double)k / (double)(n - 1);
+        th[k] = grid_angle(in, k, n);
         margin_at(in, th[k], &ecss[k], &nasa[k]);
     }
 }
@@ -109,6 +115,36 @@ void margin_curve(const margin_inputs *in, size_t n, double *th, double *ecss, d
  * which are evaluated exactly; the travel is also scanned on a grid. */
 #define MARGIN_GRID 360
 
+/* The grid scan's minimum of one margin (ECSS: E, else NASA) when the
+ * resistive torque is the same at every angle of the travel: the margin at
+ * grid point k is then a monotone function of the spring torque there,
+ * computed by monotone operations (rounding is monotone) from angles that
+ * are monotone in k, so the values are monotone in k too, and the first
+ * grid point that attains the least one (the scan's, with ties to the
+ * first) is an end of the grid, or the start of the run of points equal
+ * to the value at the far end: found from that end inward, a point or two
+ * and not 361.  The same minimum and angle as the scan, to the bit. */
+static void monotone_min(const margin_inputs *in, size_t n, int dir, int e, margin_value *out)
+{
+    double v, th;
+    size_t k = dir > 0 ? n - 1 : 0;
+    th = grid_angle(in, k, n);
+    margin_at(in, th, e ? &v : NULL, e ? NULL : &v);
+    if (!(v < HUGE_VAL))
+        return;                 /* every point +inf: the scan keeps none */
+    if (dir > 0)
+        /* non-increasing: the least value's run ends the grid */
+        for (; k > 0; k--) {
+            double u, tu = grid_angle(in, k - 1, n);
+            margin_at(in, tu, e ? &u : NULL, e ? NULL : &u);
+            if (u != v)
+                break;
+            th = tu;
+        }
+    out->min = v;
+    out->angle = th;
+}
+
 void margin_compute(const margin_inputs *in, margin_report *out)
 {
     memset(out, 0, sizeof *out);
@@ -116,6 +152,30 @@ void margin_compute(const margin_inputs *in, margin_report *out)
     out->factors = in->factors;
     out->ecss.min = out->nasa.min = HUGE_VAL;
     out->ecss.angle = out->nasa.angle = in->th0;
+    {
+        /* the resistive torques are constant over the travel when the
+         * harness has no elastic part or its neutral angle is at or past
+         * the travel's top; the angles are monotone (the last, th_latch
+         * itself, checked); the spring's slope is not positive in k */
+        size_t n = MARGIN_GRID + 1;
+        double hi = fmax(in->th0, in->th_latch);
+        int finite = isfinite(in->k_s) && isfinite(in->th_pre) && isfinite(in->th0) && isfinite(in->th_latch)
+                     && isfinite(in->friction) && isfinite(in->harness) && isfinite(in->harness_k)
+                     && isfinite(in->harness_th);
+        int constant = !(in->harness_k > 0) || in->harness_th >= hi;
+        double before = grid_angle(in, n - 2, n);
+        int dir = in->th_latch > in->th0 ? (before <= in->th_latch ? 1 : 0)
+                  : in->th_latch < in->th0 ? (before >= in->th_latch ? -1 : 0) : -1;
+        if (finite && constant && dir != 0 && in->k_s >= 0) {
+            /* th rises with k: the spring torque falls (dir 1); th falls or
+             * stays: it rises or stays (dir -1, the first point least) */
+            monotone_min(in, n, dir, 1, &out->ecss);
+            monotone_min(in, n, dir, 0, &out->nasa);
+            out->ecss_tmin = ecss_tmin(in, out->ecss.angle);
+            out->nasa_resist = nasa_resist(in, out->nasa.angle);
+            return;
+        }
+    }
     double th[MARGIN_GRID + 2], me[MARGIN_GRID + 2], mn[MARGIN_GRID + 2];
     margin_curve(in, MARGIN_GRID + 1, th, me, mn);
     size_t n = MARGIN_GRID + 1;

@@ -202,6 +202,78 @@ static void an_unset_margin_requirement_warns_below_zero(void **state)
     assert_int_equal(w.n, 0); /* a given requirement is judged as one, not warned twice */
 }
 
+/* The scan margin_compute's minimum is defined by: margin_curve's 361
+ * points and the harness's kink inside the travel, the first least value
+ * of each margin kept (+inf kept by none). */
+static void grid_scan(const margin_inputs *in, margin_report *out)
+{
+    enum { N = 361 };
+    double th[N + 1], me[N + 1], mn[N + 1];
+    size_t n = N;
+    memset(out, 0, sizeof *out);
+    out->ecss.min = out->nasa.min = HUGE_VAL;
+    out->ecss.angle = out->nasa.angle = in->th0;
+    margin_curve(in, N, th, me, mn);
+    double lo = fmin(in->th0, in->th_latch), hi = fmax(in->th0, in->th_latch);
+    if (in->harness_k > 0 && in->harness_th > lo && in->harness_th < hi) {
+        th[n] = in->harness_th;
+        margin_at(in, th[n], &me[n], &mn[n]);
+        n++;
+    }
+    for (size_t k = 0; k < n; k++) {
+        if (me[k] < out->ecss.min) {
+            out->ecss.min = me[k];
+            out->ecss.angle = th[k];
+        }
+        if (mn[k] < out->nasa.min) {
+            out->nasa.min = mn[k];
+            out->nasa.angle = th[k];
+        }
+    }
+}
+
+/* margin_compute takes the minimum without the scan where the resistive
+ * torque is constant over the travel: the same minimum and angle, to the
+ * bit, as the scan, over spring slopes (0 too), travels either way (and
+ * none), preloads inside and outside the travel, no resistance, and a
+ * harness whose elastic part starts inside, at or beyond the travel. */
+static void the_minimum_is_the_scans_to_the_bit(void **state)
+{
+    (void)state;
+    const double ks[] = { 0.15, 0.0, 1e-300, 3.0 };
+    const double pre[] = { PI, 90 * DEG, 45 * DEG, 0.0, -10 * DEG, 90 * DEG + 1e-15 };
+    const double ends[][2] = { { 0.0, 90 * DEG }, { 90 * DEG, 0.0 }, { 10 * DEG, 10 * DEG },
+                               { -0.0, 1e-9 }, { 0.3, 0.3 + 1e-13 } };
+    const double fr[] = { 0.0, 0.012, 1e-30 };
+    const double hk[][2] = { { 0.0, 0.0 }, { 0.05, 45 * DEG }, { 0.05, 90 * DEG }, { 0.05, 200 * DEG },
+                             { 0.05, -1.0 } };
+    size_t cases = 0;
+    for (size_t a = 0; a < sizeof ks / sizeof ks[0]; a++)
+        for (size_t b = 0; b < sizeof pre / sizeof pre[0]; b++)
+            for (size_t c = 0; c < sizeof ends / sizeof ends[0]; c++)
+                for (size_t f = 0; f < sizeof fr / sizeof fr[0]; f++)
+                    for (size_t h = 0; h < sizeof hk / sizeof hk[0]; h++)
+                        for (int m = 0; m < 2; m++) {
+                            margin_inputs in = { ks[a], pre[b], ends[c][0], ends[c][1], fr[f],
+                                                 h ? 0.002 : 0.0, hk[h][0], hk[h][1],
+                                                 m ? MARGIN_MEASURED : MARGIN_THEORETICAL };
+                            margin_report got, want;
+                            margin_compute(&in, &got);
+                            grid_scan(&in, &want);
+                            if (memcmp(&got.ecss, &want.ecss, sizeof got.ecss) != 0
+                                || memcmp(&got.nasa, &want.nasa, sizeof got.nasa) != 0)
+                                fail_msg("k_s %g, th_pre %.17g, travel %.17g..%.17g, friction %g, harness %g "
+                                         "from %g: ECSS %.17g at %.17g (scan %.17g at %.17g), NASA %.17g at "
+                                         "%.17g (scan %.17g at %.17g)",
+                                         in.k_s, in.th_pre, in.th0, in.th_latch, in.friction, in.harness_k,
+                                         in.harness_th, got.ecss.min, got.ecss.angle, want.ecss.min,
+                                         want.ecss.angle, got.nasa.min, got.nasa.angle, want.nasa.min,
+                                         want.nasa.angle);
+                            cases++;
+                        }
+    assert_true(cases > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -214,6 +286,7 @@ int main(void)
         cmocka_unit_test(harness_torque_resists_in_the_dynamics),
         cmocka_unit_test(motorisation_margin_is_judged_as_a_requirement),
         cmocka_unit_test(an_unset_margin_requirement_warns_below_zero),
+        cmocka_unit_test(the_minimum_is_the_scans_to_the_bit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
