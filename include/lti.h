@@ -143,6 +143,14 @@ lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0);
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
 double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
 
+/* A bound on |f(t)| over every t >= 0 (the piece's whole future), from its
+ * equilibrium form ka + k . phi(t): |ka| plus each term's supremum (E <= 1;
+ * the pair's coordinates by Kc and Ks, or a complex pair's by its
+ * amplitude sqrt(k1^2 + (k2 / beta)^2) where smaller, eigenvector terms by
+ * 1).  Exact arithmetic's
+ * bound: a caller adds the rounding of f's own evaluation. */
+double lti_fn_bound(const lti_piece *p, const lti_fn *f);
+
 /* The first time t in (t_lo, t_hi] at which one of the N functions F with
  * SIGN[j] = +1 or -1 (the sign they have just after t_lo; 0: not watched)
  * reaches zero or the other sign.  Returns its index in *WHICH (-1: none in

@@ -497,6 +497,19 @@ double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI])
     return mr <= ma ? r : a;
 }
 
+double lti_fn_bound(const lti_piece *p, const lti_fn *f)
+{
+    const lti_mode *m = p->m;
+    double pair;
+    if (m->eig)
+        pair = fabs(f->k[1]) + fabs(f->k[2]);               /* e^{lam t} <= 1 */
+    else
+        pair = fabs(f->k[1]) * m->Kc + fabs(f->k[2]) * m->Ks;
+    if (!m->eig && m->gam2 < 0) /* e^{al t} (k1 cos + k2 / beta sin): its amplitude */
+        pair = fmin(pair, hypot(f->k[1], f->k[2] / m->gam));
+    return fabs(f->ka) + (m->has_mu ? fabs(f->k[0]) : 0.0) + pair;
+}
+
 /* The bound on |f''| over [t, oo) from phi(t) (lti.h): the real
  * eigenvalue's term decays; the pair's coordinates after s are the
  * propagator e^{N s} applied to (a, b), whose entries are bounded. */

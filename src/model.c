@@ -1718,6 +1718,22 @@ static double ev_current(double t, const double *y, void *params)
 
 static const ode_event_fn watch_fn[W_COUNT] = { ev_speed, ev_current, ev_tau_stop, ev_tau_pawl, ev_tau_gear };
 
+/* The result watched function K's peak goes to. */
+static double *peak_of(model_result *r, int k)
+{
+    return k == W_SPEED ? &r->peak_speed
+           : k == W_CURRENT ? &r->peak_current
+           : k == W_TAU_GEAR ? &r->gear_peak_torque
+                             : &r->latch_peak_torque;
+}
+
+/* Whether the run reports watched function K's peak: the current only in
+ * the full model, the torques only with a compliant latch. */
+static int watched(const sys_ctx *c, int k)
+{
+    return !((k == W_CURRENT && !c->full) || (k >= W_TAU_STOP && !c->compliant));
+}
+
 /* One mode as the closed form needs it, read off the right-hand side and
  * the event functions once (they are affine, the integrands quadratic, in
  * the state) and kept for the mode's next pieces. */
@@ -1803,7 +1819,8 @@ static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, 
         if (j != EV_REST)
             affine_of(events[j].g, c, n, M->ev_c[j], &M->ev_d[j]);
     for (int k = 0; k < W_COUNT; k++)
-        affine_of(watch_fn[k], c, n, M->w_c[k], &M->w_d[k]);
+        if (watched(c, k))
+            affine_of(watch_fn[k], c, n, M->w_c[k], &M->w_d[k]);
     /* x^T Q x + l . x + c0 from the values at 0, +-e_i and e_i + e_j */
     size_t nq = c->dim - (size_t)n;
     double f0[EXACT_NQ], fp[3][EXACT_NQ], fm[3][EXACT_NQ], fij[EXACT_NQ];
@@ -2031,12 +2048,23 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                     sign[j] = g0 > 0 ? 1 : -1;
             }
             for (int k = 0; k < W_COUNT; k++) {
-                if ((k == W_CURRENT && !c->full) || (k >= W_TAU_STOP && !c->compliant))
+                if (!watched(c, k))
                     continue;
                 const double *cv = M->w_c[k];
-                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && M->w_d[k] == 0.0)
+                double d = M->w_d[k];
+                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && d == 0.0)
                     continue;
-                base[nw] = lti_fn_affine(&e.pc, cv, M->w_d[k], watch_fn[k](t, y, c));
+                base[nw] = lti_fn_affine(&e.pc, cv, d, watch_fn[k](t, y, c));
+                /* a piece on which |f| cannot reach the run's peak so far
+                 * (its bound over the whole future, with room for the
+                 * rounding of f's evaluations) leaves the peak as it is:
+                 * its stationary points are not looked for */
+                double bound = lti_fn_bound(&e.pc, &base[nw]);
+                double slack = 1e-12 * (bound + base[nw].na + base[nw].n0)
+                               + 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
+                                                       + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
+                if (bound + slack < *peak_of(r, k))
+                    continue;
                 fn[nev + nw] = lti_fn_deriv(&e.pc, &base[nw]);
                 sign[nev + nw] = lti_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
                 wk[nw++] = k;
@@ -2116,10 +2144,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
             {
                 for (size_t k = 0; k < nw; k++) {
                     double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi_h)));
-                    double *dst = wk[k] == W_SPEED     ? &r->peak_speed
-                                  : wk[k] == W_CURRENT ? &r->peak_current
-                                  : wk[k] == W_TAU_GEAR ? &r->gear_peak_torque
-                                                        : &r->latch_peak_torque;
+                    double *dst = peak_of(r, wk[k]);
                     if (v > *dst)
                         *dst = v;
                 }

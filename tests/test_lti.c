@@ -202,6 +202,21 @@ static double truth_g(const lti_case *k, const double *c, double d, double t)
     return g;
 }
 
+/* Case K's mode in M and its piece from x0 in P. */
+static void start(const lti_case *k, lti_mode *m, lti_piece *p)
+{
+    assert_int_equal(lti_mode_init(m, k->n, k->A, k->b), LTI_OK);
+    lti_piece_init(p, m, k->x0);
+}
+
+/* A random c for an affine function c . x + d of case K's state. */
+static void random_c(const lti_case *k, double cv[3])
+{
+    cv[0] = cv[1] = cv[2] = 0.0;
+    for (int i = 0; i < k->n; i++)
+        cv[i] = (double)rand() / RAND_MAX - 0.5;
+}
+
 static void first_root_is_never_stepped_over(void **state)
 {
     (void)state;
@@ -210,13 +225,11 @@ static void first_root_is_never_stepped_over(void **state)
     for (size_t c = 0; c < NCASES; c++) {
         const lti_case *k = &cases[c];
         lti_mode m;
-        assert_int_equal(lti_mode_init(&m, k->n, k->A, k->b), LTI_OK);
         lti_piece p;
-        lti_piece_init(&p, &m, k->x0);
+        start(k, &m, &p);
         for (int trial = 0; trial < 12; trial++) {
-            double cv[3] = { 0 }, d;
-            for (int i = 0; i < k->n; i++)
-                cv[i] = (double)rand() / RAND_MAX - 0.5;
+            double cv[3], d;
+            random_c(k, cv);
             /* d so that g crosses somewhere: minus g at a random time,
              * nudged */
             double tr = k->T * (double)rand() / RAND_MAX;
@@ -281,6 +294,42 @@ static void first_root_is_never_stepped_over(void **state)
     assert_true(found > 40);
 }
 
+/* lti_fn_bound bounds |f| over the piece's whole future (a dense scan of
+ * the independent exponential, out to 40 time scales), and not loosely:
+ * within a factor 4 of the scan's largest |f - f_eq| plus |f_eq|. */
+static void a_functions_bound_holds_for_ever(void **state)
+{
+    (void)state;
+    srand(29);
+    for (size_t c = 0; c < NCASES; c++) {
+        const lti_case *k = &cases[c];
+        lti_mode m;
+        lti_piece p;
+        start(k, &m, &p);
+        for (int trial = 0; trial < 8; trial++) {
+            double cv[3], d = (double)rand() / RAND_MAX - 0.5;
+            random_c(k, cv);
+            lti_fn f = lti_fn_affine(&p, cv, d, truth_g(k, cv, d, 0.0));
+            double bound = lti_fn_bound(&p, &f), feq = d, most = 0.0, dev = 0.0;
+            for (int i = 0; i < k->n; i++)
+                feq += cv[i] * m.x_eq[i];
+            enum { N = 20000 };
+            for (int j = 0; j <= N; j++) {
+                /* fine near the start (the fast pole), then out to 40 T */
+                double u = (double)j / N, tj = 40.0 * k->T * u * u * u;
+                double g = truth_g(k, cv, d, tj);
+                most = fmax(most, fabs(g));
+                dev = fmax(dev, fabs(g - feq));
+            }
+            if (!(most <= bound * (1.0 + 1e-9) + 1e-12))
+                fail_msg("%s trial %d: |f| reaches %.17g above its bound %.17g", k->name, trial, most, bound);
+            if (!(bound <= 4.0 * (dev + fabs(feq)) + 1e-9 * bound))
+                fail_msg("%s trial %d: the bound %.17g is loose (|f_eq| %.3g, largest deviation %.3g)", k->name,
+                         trial, bound, fabs(feq), dev);
+        }
+    }
+}
+
 static void a_grazing_function_is_not_stepped_over(void **state)
 {
     (void)state;
@@ -330,6 +379,7 @@ int main(void)
         cmocka_unit_test(integrals_match_van_loan),
         cmocka_unit_test(first_root_is_never_stepped_over),
         cmocka_unit_test(a_grazing_function_is_not_stepped_over),
+        cmocka_unit_test(a_functions_bound_holds_for_ever),
         cmocka_unit_test(unstable_and_inseparable_modes_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
