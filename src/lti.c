@@ -352,6 +352,36 @@ static double expm1_u(double x)
     return x < -40.0 ? -1.0 + exp_u(x) : expm1(x);
 }
 
+/* The pair's coordinates a(t), b(t) (not in the eigenvector form) and,
+ * when INC is not NULL, a(t) - 1 without cancellation: cos bt = 1 - 2
+ * sin^2(bt/2), sin bt = 2 sin(bt/2) cos(bt/2) (one sine and cosine for
+ * all), e^{al t} cos(bt) - 1 = expm1(al t) cos(bt) - 2 sin^2(bt / 2);
+ * e^{l2 t} = e^{l1 t} e^{-2 gamma t} (no cancellation in b), e^{l1 t} (1 +
+ * em / 2) - 1 = expm1(l1 t) + e^{l1 t} em / 2. */
+static inline void pair_at(const lti_mode *m, double t, double *a, double *b, double *inc)
+{
+    if (m->gam2 < 0) {
+        double ea = exp_u(m->alpha * t), bt = m->gam * t, sh = sin(0.5 * bt), ch = cos(0.5 * bt);
+        double cb = 1.0 - 2.0 * sh * sh, sb = 2.0 * sh * ch;
+        *a = ea * cb;
+        *b = ea * sb / m->gam;
+        if (inc)
+            *inc = expm1_u(m->alpha * t) * cb - 2.0 * sh * sh;
+    } else if (m->gam2 > 0) {
+        double e1 = exp_u(m->lam1 * t), em = expm1_u(-2.0 * m->gam * t);
+        *a = e1 * (1.0 + 0.5 * em);
+        *b = -e1 * em / (2.0 * m->gam);
+        if (inc)
+            *inc = expm1_u(m->lam1 * t) + 0.5 * e1 * em;
+    } else {
+        double ea = exp_u(m->alpha * t);
+        *a = ea;
+        *b = t * ea;
+        if (inc)
+            *inc = expm1_u(m->alpha * t);
+    }
+}
+
 void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
 {
     if (t == 0.0 && m->have_phi0 && !signbit(t)) {
@@ -361,10 +391,9 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
             memcpy(dphi, m->dphi0, sizeof m->dphi0);
         return;
     }
-    /* the increments phi(t) - phi(0), each without cancellation:
-     * e^{x} - 1 by expm1, e^{al t} cos(bt) - 1 = expm1(al t) cos(bt) -
-     * 2 sin^2(bt / 2), e^{l1 t} (1 + em / 2) - 1 = expm1(l1 t) + e^{l1 t} em / 2;
-     * and phi(t) itself, which a decaying function needs to reach 0 */
+    /* the increments phi(t) - phi(0), each without cancellation (e^{x} -
+     * 1 by expm1, the pair's by pair_at), and phi(t) itself, which a
+     * decaying function needs to reach 0 */
     double E = m->has_mu ? exp_u(m->mu * t) : 0.0, a, b;
     phi[0] = m->has_mu ? expm1_u(m->mu * t) : 0.0;
     phi[3] = E;
@@ -381,26 +410,7 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
         }
         return;
     }
-    if (m->gam2 < 0) {
-        /* cos bt = 1 - 2 sin^2(bt/2), sin bt = 2 sin(bt/2) cos(bt/2): one
-         * sine and cosine for all three */
-        double ea = exp_u(m->alpha * t), bt = m->gam * t, sh = sin(0.5 * bt), ch = cos(0.5 * bt);
-        double cb = 1.0 - 2.0 * sh * sh, sb = 2.0 * sh * ch;
-        a = ea * cb;
-        b = ea * sb / m->gam;
-        phi[1] = expm1_u(m->alpha * t) * cb - 2.0 * sh * sh;
-    } else if (m->gam2 > 0) {
-        /* e^{l2 t} = e^{l1 t} e^{-2 gamma t}: no cancellation in b */
-        double e1 = exp_u(m->lam1 * t), em = expm1_u(-2.0 * m->gam * t);
-        a = e1 * (1.0 + 0.5 * em);
-        b = -e1 * em / (2.0 * m->gam);
-        phi[1] = expm1_u(m->lam1 * t) + 0.5 * e1 * em;
-    } else {
-        double ea = exp_u(m->alpha * t);
-        a = ea;
-        b = t * ea;
-        phi[1] = expm1_u(m->alpha * t);
-    }
+    pair_at(m, t, &a, &b, &phi[1]);
     phi[2] = b;
     phi[4] = a;
     phi[5] = b;
@@ -411,14 +421,21 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
     }
 }
 
-/* phi(t) itself. */
+/* phi(t) itself, lti_phi's PHI[3..5] (the same values) without the
+ * increments. */
 static void basis(const lti_mode *m, double t, double out[3])
 {
-    double phi[LTI_NPHI];
-    lti_phi(m, t, phi, NULL);
-    out[0] = phi[3];
-    out[1] = phi[4];
-    out[2] = phi[5];
+    if (t == 0.0 && m->have_phi0 && !signbit(t)) {
+        memcpy(out, m->phi0 + 3, 3 * sizeof *out);
+        return;
+    }
+    out[0] = m->has_mu ? exp_u(m->mu * t) : 0.0;
+    if (m->eig) {
+        out[1] = exp_u(m->lam1 * t);
+        out[2] = exp_u(m->lam2 * t);
+    } else {
+        pair_at(m, t, &out[1], &out[2], NULL);
+    }
 }
 
 void lti_state(const lti_piece *p, double t, double *x, double *dx)
