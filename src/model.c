@@ -160,16 +160,24 @@ static int ground_on(const model_params *p)
 }
 
 /* The harness's elastic torque, gravity's and the air's at (th, w), and
- * their derivatives by th and w. */
+ * their derivatives by th and w.  A term that is 0 (gravity on a vertical
+ * hinge or in orbit, no air, no harness spring) is not evaluated: the
+ * ground case of configs/ground-vs-orbit.cfg has air and a vertical hinge,
+ * and its sine and cosine of an angle times G = 0 cost a run 18 %. */
 static double ground_torque(const model_params *p, double th, double w)
 {
-    return -p->k_h * (th - p->th_h) - p->G * sin(th - p->th_down) - p->k_air * w * fabs(w);
+    double T = p->k_h != 0.0 ? -p->k_h * (th - p->th_h) : 0.0;
+    if (p->G != 0.0)
+        T -= p->G * sin(th - p->th_down);
+    if (p->k_air != 0.0)
+        T -= p->k_air * w * fabs(w);
+    return T;
 }
 
 static void ground_dtorque(const model_params *p, double th, double w, double *d_th, double *d_w)
 {
-    *d_th = -p->k_h - p->G * cos(th - p->th_down);
-    *d_w = -2.0 * p->k_air * fabs(w);
+    *d_th = p->G != 0.0 ? -p->k_h - p->G * cos(th - p->th_down) : -p->k_h;
+    *d_w = p->k_air != 0.0 ? -2.0 * p->k_air * fabs(w) : 0.0;
 }
 
 /* The angle-dependent torque at rest (w = 0): spring, harness, gravity. */
