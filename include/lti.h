@@ -190,4 +190,19 @@ void lti_gram_phi(const lti_mode *m, double h, const double phi_h[LTI_NPHI], lti
 double lti_quad_integral(const lti_piece *p, const double *Q, const double *l, double c0, double h,
                          const lti_ints *g);
 
+/* The same in three parts, for several integrands over one piece.  With
+ * y = x - x_eq = sum_k phi_k w_k the integral is
+ *   ceq h + L . int y + sum_ij Q_ij int y_i y_j,
+ *   ceq = x_eq^T Q x_eq + l . x_eq + c0,  L = 2 Q x_eq + l:
+ * lti_quad_prepare gives the mode's L and ceq for an integrand,
+ * lti_moments_of the piece's int y (m1) and int y y^T (m2) from G, and
+ * lti_quad_moments an integrand's integral from those. */
+typedef struct lti_moments {
+    double m1[LTI_MAX], m2[LTI_MAX][LTI_MAX];
+} lti_moments;
+
+void lti_quad_prepare(const lti_mode *m, const double *Q, const double *l, double c0, double *L, double *ceq);
+void lti_moments_of(const lti_piece *p, const lti_ints *g, lti_moments *mo);
+double lti_quad_moments(int n, const lti_moments *mo, const double *Q, const double *L, double ceq, double h);
+
 #endif

@@ -522,8 +522,14 @@ double lti_fn_bound(const lti_piece *p, const lti_fn *f)
         pair = fabs(f->k[1]) + fabs(f->k[2]);               /* e^{lam t} <= 1 */
     else
         pair = fabs(f->k[1]) * m->Kc + fabs(f->k[2]) * m->Ks;
-    if (!m->eig && m->gam2 < 0) /* e^{al t} (k1 cos + k2 / beta sin): its amplitude */
-        pair = fmin(pair, hypot(f->k[1], f->k[2] / m->gam));
+    if (!m->eig && m->gam2 < 0) {
+        /* e^{al t} (k1 cos + k2 / beta sin): its amplitude (by sqrt, not
+         * hypot's slower care: where the squares could underflow the
+         * bound above stays) */
+        double u = f->k[1], v = f->k[2] / m->gam, big = fmax(fabs(u), fabs(v));
+        if (big > 1e-150)
+            pair = fmin(pair, sqrt(u * u + v * v) * (1.0 + 4.0 * DBL_EPSILON));
+    }
     return fabs(f->ka) + (m->has_mu ? fabs(f->k[0]) : 0.0) + pair;
 }
 
@@ -992,42 +998,64 @@ void lti_gram_phi(const lti_mode *m, double h, const double phi_h[LTI_NPHI], lti
     }
 }
 
-double lti_quad_integral(const lti_piece *p, const double *Q, const double *l, double c0, double h,
-                         const lti_ints *g)
+void lti_quad_prepare(const lti_mode *m, const double *Q, const double *l, double c0, double *L, double *ceq)
 {
-    const double (*G)[3] = (const double (*)[3])g->G, *I = g->I;
-    const lti_mode *m = p->m;
     int n = m->n;
-    double Qx[LTI_MAX], Qw[3][LTI_MAX];
-    double ceq = c0, L[LTI_MAX];
+    double c = c0;
     for (int i = 0; i < n; i++) {
         double s = 0.0;
         for (int j = 0; j < n; j++)
             s += Q[i * n + j] * m->x_eq[j];
-        Qx[i] = s;
-        ceq += m->x_eq[i] * (s + l[i]);
+        c += m->x_eq[i] * (s + l[i]);
         L[i] = 2.0 * s + l[i];
     }
-    double tot = ceq * h;
-    int k0 = m->has_mu ? 0 : 1;
-    for (int k = k0; k < 3; k++) {
-        double lw = 0.0;
-        for (int i = 0; i < n; i++) {
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += Q[i * n + j] * p->w[k][j];
-            Qw[k][i] = s;
-            lw += L[i] * p->w[k][i];
-        }
-        tot += lw * I[k];
-    }
+    *ceq = c;
+}
+
+void lti_moments_of(const lti_piece *p, const lti_ints *g, lti_moments *mo)
+{
+    const lti_mode *m = p->m;
+    int n = m->n, k0 = m->has_mu ? 0 : 1;
+    double GW[3][LTI_MAX];
     for (int k = k0; k < 3; k++)
-        for (int l2 = k0; l2 < 3; l2++) {
+        for (int j = 0; j < n; j++) {
             double s = 0.0;
-            for (int i = 0; i < n; i++)
-                s += p->w[k][i] * Qw[l2][i];
-            tot += s * G[k][l2];
+            for (int l = k0; l < 3; l++)
+                s += g->G[k][l] * p->w[l][j];
+            GW[k][j] = s;
         }
-    (void)Qx;
+    for (int i = 0; i < n; i++) {
+        double s1 = 0.0;
+        for (int k = k0; k < 3; k++)
+            s1 += p->w[k][i] * g->I[k];
+        mo->m1[i] = s1;
+        for (int j = 0; j < n; j++) {
+            double s = 0.0;
+            for (int k = k0; k < 3; k++)
+                s += p->w[k][i] * GW[k][j];
+            mo->m2[i][j] = s;
+        }
+    }
+}
+
+double lti_quad_moments(int n, const lti_moments *mo, const double *Q, const double *L, double ceq, double h)
+{
+    double tot = ceq * h;
+    for (int i = 0; i < n; i++) {
+        double s = L[i] * mo->m1[i];
+        for (int j = 0; j < n; j++)
+            s += Q[i * n + j] * mo->m2[i][j];
+        tot += s;
+    }
     return tot;
+}
+
+double lti_quad_integral(const lti_piece *p, const double *Q, const double *l, double c0, double h,
+                         const lti_ints *g)
+{
+    double L[LTI_MAX], ceq;
+    lti_moments mo;
+    lti_quad_prepare(p->m, Q, l, c0, L, &ceq);
+    lti_moments_of(p, g, &mo);
+    return lti_quad_moments(p->m->n, &mo, Q, L, ceq, h);
 }

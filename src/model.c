@@ -1775,6 +1775,7 @@ typedef struct exact_mode {
     double w_c[W_COUNT][3], w_d[W_COUNT];   /* the peaks' functions        */
     double Q[EXACT_NQ][9], l[EXACT_NQ][3], c0[EXACT_NQ]; /* quadrature k's
                                      integrand x^T Q x + l . x + c0       */
+    double L[EXACT_NQ][3], ceq[EXACT_NQ]; /* and lti_quad_prepare's terms  */
 } exact_mode;
 
 typedef struct exact_cache {
@@ -1852,6 +1853,9 @@ static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, 
             for (size_t q = 0; q < nq; q++)
                 M->Q[q][i * n + j] = M->Q[q][j * n + i] = 0.5 * (fij[q] - fp[i][q] - fp[j][q] + f0[q]);
         }
+    if (M->st == LTI_OK)
+        for (size_t q = 0; q < nq; q++)
+            lti_quad_prepare(&M->m, M->Q[q], M->l[q], M->c0[q], M->L[q], &M->ceq[q]);
 }
 
 /* The mode of C from the cache, filled on first use. */
@@ -1891,10 +1895,12 @@ static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact
 {
     int n = e->n;
     lti_ints G;
+    lti_moments mo;
     lti_gram_phi(&M->m, h, phi_h, &G);
+    lti_moments_of(&e->pc, &G, &mo);
     for (size_t k = (size_t)n; k < c->dim && k - (size_t)n < EXACT_NQ; k++) {
         size_t q = k - (size_t)n;
-        y[k] += lti_quad_integral(&e->pc, M->Q[q], M->l[q], M->c0[q], h, &G);
+        y[k] += lti_quad_moments(n, &mo, M->Q[q], M->L[q], M->ceq[q], h);
     }
 }
 
@@ -2122,12 +2128,9 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
              * peaks are then taken again, up to the rest. */
             if (c->eq_valid) {
                 double a = 0.0, bb = h, ye[ODE_MAX_DIM];
-                if ((t + bb) - e.t0 == h) {
-                    memcpy(ye, e.x0, sizeof e.x0);
-                    lti_state_phi(&e.pc, phi_h, NULL, ye, NULL);
-                } else {
-                    exact_at(&e, t + bb, ye);
-                }
+                /* at the piece's end: the end state, from phi_h */
+                memcpy(ye, e.x0, sizeof e.x0);
+                lti_state_phi(&e.pc, phi_h, NULL, ye, NULL);
                 if (rest_gap(c, ye) <= 0) {
                     for (int it = 0; it < 200 && bb - a > 1e-14 * (t + bb); it++) {
                         double mid = 0.5 * (a + bb);
