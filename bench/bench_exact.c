@@ -11,7 +11,9 @@
  *   - a compliant-latch run (latch.stiffness 1e6 N m/rad, latch.damping
  *     1 N m s/rad) with exact and with rodas4;
  *   - `--worst-case` on configs/cases-example.cfg with that latch, through
- *     the command line in process, with exact and with rodas4 (wall time).
+ *     the command line in process, with exact and with rodas4 (wall time);
+ *   - the ground case of configs/ground-vs-orbit.cfg (a vertical hinge, so
+ *     gravity's torque is 0, and air: not linear, so rodas4), model_run.
  *
  * Each time is the median of REPEATS rounds; CPU time for single-threaded
  * runs (the machine may be shared), wall time for threaded ones.
@@ -28,6 +30,7 @@
 #include "design_read.h"
 #include "gsl_peer.h"
 #include "montecarlo.h"
+#include "tolerance.h"
 
 #define REPEATS 7
 
@@ -90,40 +93,46 @@ static double time_peer(gsl_odeiv2_driver *drv, gsl_odeiv2_system *sys, const mo
     return us;
 }
 
-/* us per sample of mc_run, wall time (2 threads) */
-static double time_mc(const design *d, unsigned long samples)
+/* us per sample of mc_run, wall time (2 threads); *CPU: CPU time per
+ * sample, both threads' */
+static double time_mc(const design *d, unsigned long samples, double *cpu)
 {
     mc_opts o = { samples, 0, samples, 1, 2, NULL, NULL, NULL };
     mc_record *recs;
     mc_reqs q;
     diag e = { "" };
-    double t0 = bench_wall_s();
+    double t0 = bench_wall_s(), c0 = bench_cpu_s();
     if (mc_run(d, &o, &recs, &q, &e) != DS_OK) {
         fprintf(stderr, "bench_exact: %s\n", e.msg);
         exit(2);
     }
     double us = (bench_wall_s() - t0) / (double)samples * 1e6;
+    *cpu = (bench_cpu_s() - c0) / (double)samples * 1e6;
     free(recs);
     return us;
 }
 
-/* `deploysim --batch CASES --worst-case` with the compliant latch and SOLVER, s */
-static double time_worst(const char *cases, const char *solver)
+/* `deploysim --batch CASES --worst-case` with the compliant latch and SOLVER, s
+ * (wall); *CPU: its CPU time, every thread's */
+static double time_worst(const char *cases, const char *solver, double *cpu)
 {
     char *argv[] = { "deploysim", "--batch", (char *)cases, "--worst-case", "--solver", (char *)solver,
                      "--set", "latch.stiffness=1e6 N m/rad", "--set", "latch.damping=1 N m s/rad", NULL };
     int argc = (int)(sizeof argv / sizeof argv[0]) - 1;
     /* exit 1: a requirement fails at a corner, a result */
-    return bench_batch(argc, argv, bench_wall_s, 3u, "bench_exact");
+    double c0 = bench_cpu_s(), wall = bench_batch(argc, argv, bench_wall_s, 3u, "bench_exact");
+    *cpu = bench_cpu_s() - c0;
+    return wall;
 }
 
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : "../configs";
-    char def[512], cases[512];
+    char def[512], cases[512], gvo[512];
     snprintf(def, sizeof def, "%s/default.cfg", dir);
     snprintf(cases, sizeof cases, "%s/cases-example.cfg", dir);
-    static design d, dl, dmc;
+    snprintf(gvo, sizeof gvo, "%s/ground-vs-orbit.cfg", dir);
+    static design d, dl, dmc, dg0, dg;
     load(&d, def);
     dl = d;
     set(&dl, "latch.stiffness=1e6 N m/rad");
@@ -140,6 +149,16 @@ int main(int argc, char **argv)
     model_params px = params(&d, MODEL_AUTO, SOLVER_EXACT), pr = params(&d, MODEL_AUTO, SOLVER_RODAS4);
     model_params pxr = params(&d, MODEL_REDUCED, SOLVER_EXACT);
     model_params lx = params(&dl, MODEL_AUTO, SOLVER_EXACT), lr = params(&dl, MODEL_AUTO, SOLVER_RODAS4);
+    /* the ground case (case 1 of ground-vs-orbit.cfg), as "auto" runs it */
+    {
+        diag e = { "" };
+        load(&dg0, gvo);
+        if (tol_case_design(&dg0, 1, &dg, &e) != DS_OK) {
+            fprintf(stderr, "bench_exact: %s\n", e.msg);
+            exit(2);
+        }
+    }
+    model_params pg = params(&dg, MODEL_AUTO, SOLVER_AUTO);
 
     /* Monte Carlo: bench_mc's design (reduced, rtol 1e-6) with exact and with dp45 */
     dmc = d;
@@ -157,13 +176,16 @@ int main(int argc, char **argv)
     dmd = dmc;
     set(&dmd, "simulation.solver=dp45");
 
-    enum { PEER, EXACT, RODAS, EXACT_RED, L_EXACT, L_RODAS, MC_EXACT, MC_DP45, WC_EXACT, WC_RODAS, NT };
+    enum { PEER, EXACT, RODAS, EXACT_RED, L_EXACT, L_RODAS, MC_EXACT, MC_DP45, WC_EXACT, WC_RODAS, GROUND,
+           MC_EXACT_CPU, WC_EXACT_CPU, NT };
     static const char *name[NT] = {
         "GSL rkf45 solve, reduced, rtol 1e-6 (peer)", "model_run exact, default design (full)",
         "model_run rodas4, default design (full)", "model_run exact, reduced model",
         "compliant latch 1e6 N m/rad: model_run exact", "compliant latch 1e6 N m/rad: model_run rodas4",
         "Monte Carlo per sample, exact, 2 threads", "Monte Carlo per sample, dp45, 2 threads",
         "--worst-case cases-example, latch, exact", "--worst-case cases-example, latch, rodas4",
+        "ground case of ground-vs-orbit (rodas4)",
+        "Monte Carlo per sample, exact: CPU time", "--worst-case ..., exact: CPU time (threads)",
     };
     double t[NT][REPEATS];
     model_result r[NT];
@@ -174,22 +196,27 @@ int main(int argc, char **argv)
         t[EXACT_RED][k] = time_run(&pxr, 20000, &r[EXACT_RED]);
         t[L_EXACT][k] = time_run(&lx, 20, &r[L_EXACT]);
         t[L_RODAS][k] = time_run(&lr, 1, &r[L_RODAS]);
-        t[MC_EXACT][k] = time_mc(&dmx, 20000);
-        t[MC_DP45][k] = time_mc(&dmd, 5000);
-        if (k < 3)
-            t[WC_EXACT][k] = time_worst(cases, "exact") * 1e6;
+        double cpu;
+        t[MC_EXACT][k] = time_mc(&dmx, 20000, &t[MC_EXACT_CPU][k]);
+        t[MC_DP45][k] = time_mc(&dmd, 5000, &cpu);
+        t[GROUND][k] = time_run(&pg, 500, &r[GROUND]);
+        if (k < 3) {
+            t[WC_EXACT][k] = time_worst(cases, "exact", &cpu) * 1e6;
+            t[WC_EXACT_CPU][k] = cpu * 1e6;
+        }
         if (k < 1) /* about two minutes */
-            t[WC_RODAS][k] = time_worst(cases, "rodas4") * 1e6;
+            t[WC_RODAS][k] = time_worst(cases, "rodas4", &cpu) * 1e6;
     }
     gsl_odeiv2_driver_free(drv);
     double med[NT];
     for (int i = 0; i < NT; i++)
-        med[i] = bench_median(t[i], i == WC_EXACT ? 3 : i == WC_RODAS ? 1 : REPEATS);
+        med[i] = bench_median(t[i], i == WC_EXACT || i == WC_EXACT_CPU ? 3 : i == WC_RODAS ? 1 : REPEATS);
     printf("bench_exact: %s, median of %d rounds (--worst-case: 3 with exact, 1 with rodas4), CPU time "
            "(threaded: wall)\n\n", def, REPEATS);
     printf("%-48s %12s %10s %10s\n", "", "us", "x rkf45", "x rodas4");
     for (int i = 0; i < NT; i++) {
-        double peer_rodas = i == L_EXACT || i == L_RODAS ? med[L_RODAS]
+        double peer_rodas = i == GROUND ? med[RODAS] : i == MC_EXACT_CPU ? NAN : i == WC_EXACT_CPU ? NAN
+                            : i == L_EXACT || i == L_RODAS ? med[L_RODAS]
                             : i >= WC_EXACT ? med[WC_RODAS] : i >= MC_EXACT ? med[MC_DP45] : med[RODAS];
         printf("%-48s %12.3f %10.3f %10.4f\n", name[i], med[i], med[i] / med[PEER], med[i] / peer_rodas);
     }
