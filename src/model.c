@@ -160,16 +160,24 @@ static int ground_on(const model_params *p)
 }
 
 /* The harness's elastic torque, gravity's and the air's at (th, w), and
- * their derivatives by th and w. */
+ * their derivatives by th and w.  A term that is 0 (gravity on a vertical
+ * hinge or in orbit, no air, no harness spring) is not evaluated: the
+ * ground case of configs/ground-vs-orbit.cfg has air and a vertical hinge,
+ * and its sine and cosine of an angle times G = 0 cost a run 18 %. */
 static double ground_torque(const model_params *p, double th, double w)
 {
-    return -p->k_h * (th - p->th_h) - p->G * sin(th - p->th_down) - p->k_air * w * fabs(w);
+    double T = p->k_h != 0.0 ? -p->k_h * (th - p->th_h) : 0.0;
+    if (p->G != 0.0)
+        T -= p->G * sin(th - p->th_down);
+    if (p->k_air != 0.0)
+        T -= p->k_air * w * fabs(w);
+    return T;
 }
 
 static void ground_dtorque(const model_params *p, double th, double w, double *d_th, double *d_w)
 {
-    *d_th = -p->k_h - p->G * cos(th - p->th_down);
-    *d_w = -2.0 * p->k_air * fabs(w);
+    *d_th = p->G != 0.0 ? -p->k_h - p->G * cos(th - p->th_down) : -p->k_h;
+    *d_w = p->k_air != 0.0 ? -2.0 * p->k_air * fabs(w) : 0.0;
 }
 
 /* The angle-dependent torque at rest (w = 0): spring, harness, gravity. */
@@ -1718,6 +1726,22 @@ static double ev_current(double t, const double *y, void *params)
 
 static const ode_event_fn watch_fn[W_COUNT] = { ev_speed, ev_current, ev_tau_stop, ev_tau_pawl, ev_tau_gear };
 
+/* The result watched function K's peak goes to. */
+static double *peak_of(model_result *r, int k)
+{
+    return k == W_SPEED ? &r->peak_speed
+           : k == W_CURRENT ? &r->peak_current
+           : k == W_TAU_GEAR ? &r->gear_peak_torque
+                             : &r->latch_peak_torque;
+}
+
+/* Whether the run reports watched function K's peak: the current only in
+ * the full model, the torques only with a compliant latch. */
+static int watched(const sys_ctx *c, int k)
+{
+    return !((k == W_CURRENT && !c->full) || (k >= W_TAU_STOP && !c->compliant));
+}
+
 /* One mode as the closed form needs it, read off the right-hand side and
  * the event functions once (they are affine, the integrands quadratic, in
  * the state) and kept for the mode's next pieces. */
@@ -1751,6 +1775,7 @@ typedef struct exact_mode {
     double w_c[W_COUNT][3], w_d[W_COUNT];   /* the peaks' functions        */
     double Q[EXACT_NQ][9], l[EXACT_NQ][3], c0[EXACT_NQ]; /* quadrature k's
                                      integrand x^T Q x + l . x + c0       */
+    double L[EXACT_NQ][3], ceq[EXACT_NQ]; /* and lti_quad_prepare's terms  */
 } exact_mode;
 
 typedef struct exact_cache {
@@ -1803,7 +1828,8 @@ static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, 
         if (j != EV_REST)
             affine_of(events[j].g, c, n, M->ev_c[j], &M->ev_d[j]);
     for (int k = 0; k < W_COUNT; k++)
-        affine_of(watch_fn[k], c, n, M->w_c[k], &M->w_d[k]);
+        if (watched(c, k))
+            affine_of(watch_fn[k], c, n, M->w_c[k], &M->w_d[k]);
     /* x^T Q x + l . x + c0 from the values at 0, +-e_i and e_i + e_j */
     size_t nq = c->dim - (size_t)n;
     double f0[EXACT_NQ], fp[3][EXACT_NQ], fm[3][EXACT_NQ], fij[EXACT_NQ];
@@ -1827,6 +1853,9 @@ static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, 
             for (size_t q = 0; q < nq; q++)
                 M->Q[q][i * n + j] = M->Q[q][j * n + i] = 0.5 * (fij[q] - fp[i][q] - fp[j][q] + f0[q]);
         }
+    if (M->st == LTI_OK)
+        for (size_t q = 0; q < nq; q++)
+            lti_quad_prepare(&M->m, M->Q[q], M->l[q], M->c0[q], M->L[q], &M->ceq[q]);
 }
 
 /* The mode of C from the cache, filled on first use. */
@@ -1859,15 +1888,19 @@ static const exact_mode *exact_mode_of(exact_cache *X, sys_ctx *c, const ode_eve
     return M;
 }
 
-/* The ledger's integrals over the piece [0, H], added to Y's quadratures. */
-static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact_piece *e, double h, double *y)
+/* The ledger's integrals over the piece [0, H], added to Y's quadratures
+ * (PHI_H: lti_phi's values at H). */
+static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact_piece *e, double h,
+                              const double *phi_h, double *y)
 {
     int n = e->n;
     lti_ints G;
-    lti_gram(&M->m, h, &G);
+    lti_moments mo;
+    lti_gram_phi(&M->m, h, phi_h, &G);
+    lti_moments_of(&e->pc, &G, &mo);
     for (size_t k = (size_t)n; k < c->dim && k - (size_t)n < EXACT_NQ; k++) {
         size_t q = k - (size_t)n;
-        y[k] += lti_quad_integral(&e->pc, M->Q[q], M->l[q], M->c0[q], h, &G);
+        y[k] += lti_quad_moments(n, &mo, M->Q[q], M->L[q], M->ceq[q], h);
     }
 }
 
@@ -1919,16 +1952,15 @@ static void stuck_at(const void *src, double t, double *y)
 static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lti_fn *d, int *sd, size_t nw,
                               double h, double *pk)
 {
-    double phi[LTI_NPHI], t = 0.0;
-    lti_phi(e->pc.m, 0.0, phi, NULL);
+    double phi[LTI_NPHI], dphi[3], t = 0.0;
+    lti_phi(e->pc.m, 0.0, phi, dphi);
     for (size_t k = 0; k < nw; k++)
         pk[k] = fabs(lti_fn_eval(&base[k], phi));
     for (;;) {
         int w;
-        lti_status s = lti_first_root(&e->pc, d, sd, nw, t, h, e->t0, &w, &t);
+        lti_status s = lti_first_root_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
         if (s != LTI_OK || w < 0)
             return s;
-        lti_phi(e->pc.m, t, phi, NULL);
         pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
         sd[w] = -sd[w];
     }
@@ -2030,12 +2062,23 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                     sign[j] = g0 > 0 ? 1 : -1;
             }
             for (int k = 0; k < W_COUNT; k++) {
-                if ((k == W_CURRENT && !c->full) || (k >= W_TAU_STOP && !c->compliant))
+                if (!watched(c, k))
                     continue;
                 const double *cv = M->w_c[k];
-                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && M->w_d[k] == 0.0)
+                double d = M->w_d[k];
+                if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && d == 0.0)
                     continue;
-                base[nw] = lti_fn_affine(&e.pc, cv, M->w_d[k], watch_fn[k](t, y, c));
+                base[nw] = lti_fn_affine(&e.pc, cv, d, watch_fn[k](t, y, c));
+                /* a piece on which |f| cannot reach the run's peak so far
+                 * (its bound over the whole future, with room for the
+                 * rounding of f's evaluations) leaves the peak as it is:
+                 * its stationary points are not looked for */
+                double bound = lti_fn_bound(&e.pc, &base[nw]);
+                double slack = 1e-12 * (bound + base[nw].na + base[nw].n0)
+                               + 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
+                                                       + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
+                if (bound + slack < *peak_of(r, k))
+                    continue;
                 fn[nev + nw] = lti_fn_deriv(&e.pc, &base[nw]);
                 sign[nev + nw] = lti_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
                 wk[nw++] = k;
@@ -2047,18 +2090,22 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 swd[k] = sign[nev + k];
             }
             h = hmax;
+            /* lti_phi's values where each search ends (its root, or hmax),
+             * from which the next one starts: at the piece's end, those at h */
+            double phi_h[LTI_NPHI], dphi_h[3];
+            lti_phi(&M->m, tau, phi_h, dphi_h);
             for (;;) {
                 int w;
-                double tr, phi[LTI_NPHI];
-                if (lti_first_root(&e.pc, fn, sign, nev + nw, tau, hmax, t, &w, &tr) != LTI_OK)
+                double tr;
+                if (lti_first_root_phi(&e.pc, fn, sign, nev + nw, tau, hmax, t, phi_h, dphi_h, &w, &tr, phi_h,
+                                       dphi_h) != LTI_OK)
                     goto unsupported;
                 if (w < 0)
                     break;
                 if ((size_t)w >= nev) {
                     /* a peak of a watched function */
                     size_t k = (size_t)w - nev;
-                    lti_phi(&M->m, tr, phi, NULL);
-                    pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+                    pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi_h)));
                     sign[w] = -sign[w];
                     tau = tr;
                     continue;
@@ -2081,7 +2128,9 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
              * peaks are then taken again, up to the rest. */
             if (c->eq_valid) {
                 double a = 0.0, bb = h, ye[ODE_MAX_DIM];
-                exact_at(&e, t + bb, ye);
+                /* at the piece's end: the end state, from phi_h */
+                memcpy(ye, e.x0, sizeof e.x0);
+                lti_state_phi(&e.pc, phi_h, NULL, ye, NULL);
                 if (rest_gap(c, ye) <= 0) {
                     for (int it = 0; it < 200 && bb - a > 1e-14 * (t + bb); it++) {
                         double mid = 0.5 * (a + bb);
@@ -2096,6 +2145,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                     if (which < 0 || bb < h) {
                         which = EV_REST;
                         h = bb;
+                        lti_phi(&M->m, h, phi_h, dphi_h);
                         /* the peaks again, up to the rest */
                         if (exact_peaks(&e, base, fn + nev, swd, nw, h, pk) != LTI_OK)
                             goto unsupported;
@@ -2103,24 +2153,19 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 }
             }
             {
-                double phi[LTI_NPHI];
-                lti_phi(&M->m, h, phi, NULL);
                 for (size_t k = 0; k < nw; k++) {
-                    double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
-                    double *dst = wk[k] == W_SPEED     ? &r->peak_speed
-                                  : wk[k] == W_CURRENT ? &r->peak_current
-                                  : wk[k] == W_TAU_GEAR ? &r->gear_peak_torque
-                                                        : &r->latch_peak_torque;
+                    double v = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi_h)));
+                    double *dst = peak_of(r, wk[k]);
                     if (v > *dst)
                         *dst = v;
                 }
             }
-            exact_quadratures(c, M, &e, h, y);
+            exact_quadratures(c, M, &e, h, phi_h, y);
             if (rc->sample && sample_until(rc, t + h, exact_at, &e)) {
                 status = ODE_ERR_CALLBACK;
                 goto done;
             }
-            lti_state(&e.pc, h, y, NULL);
+            lti_state_phi(&e.pc, phi_h, NULL, y, NULL);
             /* theta is monotone within a piece (w keeps its sign) */
             if (y[0] > r->max_angle)
                 r->max_angle = y[0];
