@@ -76,7 +76,7 @@ done
 for sig in QUIT TERM HUP; do
     sigcheck "sig${sig}_during_a_trajectory_leaves_no_temporary_file" $sig --rext 1:100*30 --trajectory t.csv
     sigcheck "sig${sig}_during_samples_out_leaves_no_temporary_file" $sig \
-        "$C/cases-example.cfg" --monte-carlo 400 --threads 2 --samples-out s.csv
+        "$C/cases-example.cfg" --monte-carlo 20000 --threads 2 --samples-out s.csv
 done
 # Ctrl-C during a batch run: progress.c's handler stops the runs cleanly (130)
 sigcheck "sigINT_during_a_trajectory_exits_130_and_leaves_no_temporary_file" INT --rext 1:100*30 --trajectory t.csv
