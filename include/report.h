@@ -18,6 +18,8 @@ void report_end(FILE *out, report_format f, const diag_warnings *design_w,
 /* What a table's rows carry besides a run (fixed for the whole table, so
  * that the CSV and text headers can name the columns): the requirements the
  * design sets, the swept keys, whether rows are a solve's answers. */
+#define REPORT_CAL_MAX 4                     /* CALIB_MAX_KEYS (calibrate.h) */
+
 typedef struct report_columns {
     size_t nreq;
     settings_id req_key[STUDY_REQ_MAX];
@@ -30,6 +32,11 @@ typedef struct report_columns {
                                             toleranced keys' "values"      */
     size_t nvalues;
     settings_id value_key[DESIGN_TOL_MAX];
+    /* CSV of a calibration: the fit on every row (one table): each fitted
+       key's value, its uncertainty and whether it is held at a bound, then
+       identifiable and the fit's rms */
+    size_t ncal;
+    settings_id cal_key[REPORT_CAL_MAX];
 } report_columns;
 
 /* The extras of one row (NULL members: none). */
@@ -48,6 +55,10 @@ typedef struct report_extra {
     const char *worst_method;            /* "corners", "corners+interior",
                                             "search" (worst; JSON "method") */
     double values[DESIGN_TOL_MAX];       /* SI, one per value_key (worst)  */
+    double cal_value[REPORT_CAL_MAX], cal_sigma[REPORT_CAL_MAX]; /* SI; NaN: none */
+    int cal_at_bound[REPORT_CAL_MAX];
+    int cal_identifiable;
+    double cal_rms;
 } report_extra;
 
 /* The columns for design D with the given swept keys. */

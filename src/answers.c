@@ -251,15 +251,8 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
                 r->max_corr, r->rms, r->iterations, r->runs);
         break;
     case REPORT_CSV:
-        fputs("key,value_si,uncertainty_si,at_bound,identifiable\n", out);
-        for (size_t k = 0; k < pb->n_keys; k++) {
-            fprintf(out, "%s.%s,%.10g,", settings_table[pb->keys[k]].group,
-                    settings_table[pb->keys[k]].name, r->value[k]);
-            if (isfinite(r->sigma[k]))
-                fprintf(out, "%.10g", r->sigma[k]);
-            fprintf(out, ",%s,%s\n", r->at_bound[k] ? "true" : "false", r->identifiable ? "true" : "false");
-        }
-        fputc('\n', out);
+        /* one table: the fit goes on every run row (the runs' columns
+           KEY, KEY_uncertainty, KEY_at_bound, identifiable, fit_rms) */
         break;
     case REPORT_TEXT: {
         fprintf(out, "calibration: %zu key%s to %zu measurement%s (%zu iterations, %zu runs)\n",
@@ -419,6 +412,10 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     }
     report_columns cols;
     report_columns_for(&cols, rd, NULL, 0);
+    if (o->format == REPORT_CSV) {
+        cols.ncal = pb.n_keys < REPORT_CAL_MAX ? pb.n_keys : REPORT_CAL_MAX;
+        memcpy(cols.cal_key, pb.keys, cols.ncal * sizeof *cols.cal_key);
+    }
     report_begin_cols(out, o->format, fitted.path, &cols);
     for (size_t k = 0; k < nr; k++) {
         run_result rr;
@@ -433,6 +430,13 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         report_extra x;
         memset(&x, 0, sizeof x);
         x.reqs = cols.nreq ? &rr.reqs : NULL;
+        for (size_t j = 0; j < cols.ncal; j++) {
+            x.cal_value[j] = res.value[j];
+            x.cal_sigma[j] = res.sigma[j];
+            x.cal_at_bound[j] = res.at_bound[j];
+        }
+        x.cal_identifiable = res.identifiable;
+        x.cal_rms = res.rms;
         report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
         run_warnings(&rr.model, &rw);
     }

@@ -458,6 +458,12 @@ void report_begin_cols(FILE *out, report_format f, const char *design_name, cons
                 fprintf(out, ",%s", name);
             }
         }
+        for (size_t k = 0; k < c->ncal; k++) {
+            key_name(c->cal_key[k], name, sizeof name);
+            fprintf(out, ",%s,%s_uncertainty,%s_at_bound", name, name, name);
+        }
+        if (c->ncal)
+            fputs(",identifiable,fit_rms", out);
         fputc('\n', out);
         break;
     case REPORT_JSON:
@@ -604,6 +610,18 @@ static void csv_extras(rowbuf *out, const report_columns *c, const report_extra 
             rb_chr(out, ',');
             rb_exact(out, x->values[k]);
         }
+    }
+    for (size_t k = 0; k < c->ncal; k++) {
+        rb_chr(out, ',');
+        rb_exact(out, x->cal_value[k]);
+        rb_chr(out, ',');
+        if (isfinite(x->cal_sigma[k]))
+            rb_exact(out, x->cal_sigma[k]);
+        rb_str(out, x->cal_at_bound[k] ? ",true" : ",false");
+    }
+    if (c->ncal) {
+        rb_str(out, x->cal_identifiable ? ",true," : ",false,");
+        rb_exact(out, x->cal_rms);
     }
 }
 

@@ -224,3 +224,22 @@ q = [json.loads(l) for l in open(sys.argv[1])][1]["requirements"][0]
 assert q["name"] == "deploy_time_max" and q["pass"] is True, q
 assert abs(q["margin"] - (20 - 10)) < 1e-6 and abs(q["margin_rel"] - 0.5) < 1e-6, q
 ' "$T/cr.json"
+
+# --calibrate --format csv is one table: every row as wide as the header, the
+# fit on each (its value the JSON's) (issue 33, item 2)
+CAL="--calibrate gearbox.backdrive_efficiency --measured deploy_time=2s --measured r_ext=20ohm,deploy_time=3s"
+"$D" --batch $CAL --format csv >"$T/cal.csv" 2>/dev/null
+"$D" --batch $CAL --format json 2>/dev/null | head -n 1 >"$T/cal.json"
+if python3 - "$T/cal.csv" "$T/cal.json" <<'PY'
+import csv, json, sys
+rows = list(csv.reader(open(sys.argv[1])))
+assert len(rows) == 3 and all(len(r) == len(rows[0]) for r in rows), [len(r) for r in rows]
+d = [dict(zip(rows[0], r)) for r in rows[1:]]
+fit = json.loads(open(sys.argv[2]).readline())
+v = fit["calibrated"]["gearbox.backdrive_efficiency"]
+assert all(abs(float(r["gearbox.backdrive_efficiency"]) - v) <= 1e-9 * v for r in d), (d, v)  # (JSON: 10 digits)
+assert sorted(float(r["r_ext_ohm"]) for r in d) == [20, 50] and all(r["identifiable"] == "true" for r in d)
+PY
+then ok "calibrate_csv_is_one_table_with_the_fit_on_every_row"
+else no "calibrate_csv_is_one_table_with_the_fit_on_every_row"; fi
+exit 0
