@@ -106,14 +106,54 @@ static double traj_theta(const traj *tr, double t)
     return h00 * tr->th[lo] + h10 * h * tr->w[lo] + h01 * tr->th[hi] + h11 * h * tr->w[hi];
 }
 
+/* ---- the distinct R_ext values of a fit --------------------------------- */
+
+/* Every evaluation of the fit runs the model once at each distinct R_ext of
+ * the measurements (a run of a trajectory samples it 8192 times), so the
+ * fit's time grows with their number: at most CALIB_MAX_REXT, as many as
+ * --measured can give and as --calibrate runs after the fit (--rext's 64).
+ * The reader refuses the sample that brings one more, naming its file and
+ * line; calib_fit the point that does. */
+#define CALIB_MAX_REXT 64
+
+typedef struct rext_set {
+    double v[CALIB_MAX_REXT];     /* ascending                                */
+    size_t g[CALIB_MAX_REXT];     /* v[k]'s group: the order of first sight   */
+    size_t n;
+} rext_set;
+
+/* R's group in S, added as group S->n when new: 0, or -1 when S is full. */
+static int rext_group(rext_set *s, double r, size_t *g)
+{
+    size_t lo = 0, hi = s->n;     /* the first v[k] >= r */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (s->v[mid] < r) lo = mid + 1;
+        else hi = mid;
+    }
+    if (lo < s->n && s->v[lo] == r) {
+        *g = s->g[lo];
+        return 0;
+    }
+    if (s->n == CALIB_MAX_REXT)
+        return -1;
+    memmove(s->v + lo + 1, s->v + lo, (s->n - lo) * sizeof *s->v);
+    memmove(s->g + lo + 1, s->g + lo, (s->n - lo) * sizeof *s->g);
+    s->v[lo] = r;
+    *g = s->g[lo] = s->n++;
+    return 0;
+}
+
 typedef struct fit {
     const calib_problem *pb;
     design *work;                 /* the design with the trial values         */
     double lo[CALIB_MAX_KEYS], hi[CALIB_MAX_KEYS], s[CALIB_MAX_KEYS];
     double *scale;                /* n_pts: residual scale                    */
-    double *rext;                 /* distinct R_ext values                    */
-    double *t_need;               /* per R_ext: last trajectory time, or -1   */
+    double rext[CALIB_MAX_REXT];  /* distinct R_ext values, in order of sight */
+    double t_need[CALIB_MAX_REXT]; /* per R_ext: last trajectory time, or -1  */
     size_t *group;                /* n_pts: index into rext                   */
+    size_t *order;                /* n_pts: the points, group by group        */
+    size_t first[CALIB_MAX_REXT + 1]; /* group g: order[first[g] .. first[g+1]) */
     size_t n_groups;
     traj tr;
     size_t runs;
@@ -155,9 +195,8 @@ static ds_status evaluate(fit *f, const double *x, double *model, diag *e)
         f->runs++;
         if (st != DS_OK)
             return st;
-        for (size_t i = 0; i < f->pb->n_pts; i++) {
-            if (f->group[i] != g)
-                continue;
+        for (size_t j = f->first[g]; j < f->first[g + 1]; j++) {
+            size_t i = f->order[j];
             const calib_point *pt = &f->pb->pts[i];
             switch (pt->q) {
             case CALIB_DEPLOY_TIME: model[i] = r.deployed ? r.deploy_time : NAN; break;
@@ -418,17 +457,19 @@ static ds_status setup(fit *f, const design *d, const calib_problem *pb, diag *e
 {
     size_t m = pb->n_pts;
     f->pb = pb;
+    rext_set rs = { .n = 0 };
     if (!(f->work = malloc(sizeof *f->work)) || !(f->scale = calloc(m, sizeof *f->scale))
-        || !(f->rext = calloc(m, sizeof *f->rext)) || !(f->t_need = calloc(m, sizeof *f->t_need))
-        || !(f->group = calloc(m, sizeof *f->group)))
+        || !(f->group = calloc(m, sizeof *f->group)) || !(f->order = calloc(m, sizeof *f->order)))
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     *f->work = *d;
     double travel = fabs(design_get(d, S_DEPLOY_LATCH) - design_get(d, S_DEPLOY_START));
     for (size_t i = 0; i < m; i++) {
         const calib_point *pt = &pb->pts[i];
-        size_t g = 0;
-        while (g < f->n_groups && f->rext[g] != pt->r_ext)
-            g++;
+        size_t g;
+        if (rext_group(&rs, pt->r_ext, &g) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "%s: R_ext %g ohm: more than %d distinct R_ext values to fit "
+                             "(the fit runs the model at each in every evaluation)", pt->where, pt->r_ext,
+                             CALIB_MAX_REXT);
         if (g == f->n_groups) {
             f->rext[g] = pt->r_ext;
             f->t_need[g] = -1;
@@ -444,6 +485,17 @@ static ds_status setup(fit *f, const design *d, const calib_problem *pb, diag *e
         if (pt->sigma > 0)
             f->scale[i] = pt->sigma;
     }
+    /* the points group by group, each group's in their order (a counting
+       sort): an evaluation visits each point once, not once a group */
+    memset(f->first, 0, sizeof f->first);
+    for (size_t i = 0; i < m; i++)
+        f->first[f->group[i] + 1]++;
+    for (size_t g = 0; g < f->n_groups; g++)
+        f->first[g + 1] += f->first[g];
+    size_t fill[CALIB_MAX_REXT];
+    memcpy(fill, f->first, sizeof fill);
+    for (size_t i = 0; i < m; i++)
+        f->order[fill[f->group[i]]++] = i;
     for (size_t k = 0; k < pb->n_keys; k++) {
         const settings_info *s = &settings_table[pb->keys[k]];
         char name[80];
@@ -981,9 +1033,8 @@ cleanup:
     free(f.wf);
     free(f.work);
     free(f.scale);
-    free(f.rext);
-    free(f.t_need);
     free(f.group);
+    free(f.order);
     free(f.tr.t);
     free(f.tr.th);
     free(f.tr.w);
@@ -1056,11 +1107,14 @@ ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_po
     char line[4096];
     char *field[64];
     int c_t = -1, c_th = -1, c_r = -1;
-    size_t lineno = 0, ncols = 0, start = *n, cap = *n;
+    size_t lineno = 0, ncols = 0, start = *n, cap = *n, g;
     ds_status st = DS_OK;
+    rext_set rs = { .n = 0 };     /* the R_ext values so far, this file's too */
     if (!fp)
         return diag_fail(e, DS_ERR_IO, "%s: cannot open the measured trajectory: %s", path,
                          strerror(errno));
+    for (size_t i = 0; i < start; i++)
+        (void)rext_group(&rs, (*pts)[i].r_ext, &g); /* (beyond the limit: calib_fit says so) */
     for (int got; (got = read_line(fp, line, sizeof line)) != 0;) {
         lineno++;
         if (got == -2) {
@@ -1118,6 +1172,14 @@ ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_po
         if (!(r >= si->min && r <= si->max)) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: r_ext_ohm %g is out of range [%g, %g]", path,
                            lineno, r, si->min, si->max);
+            goto cleanup;
+        }
+        if (rext_group(&rs, r + 0.0, &g) != 0) {
+            st = diag_fail(e, DS_ERR_INPUT, "%s:%zu: %s %g: more than %d distinct R_ext values%s: "
+                           "the fit runs the model at each in every evaluation, so its time grows with "
+                           "them: give at most %d", path, lineno,
+                           c_r >= 0 ? "r_ext_ohm" : "R_ext (the design's: no r_ext_ohm column)", r, CALIB_MAX_REXT,
+                           start > 0 ? " (with the measurements before this file)" : "", CALIB_MAX_REXT);
             goto cleanup;
         }
         if (*n - start >= CALIB_TRAJ_ROWS_MAX) {

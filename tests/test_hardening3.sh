@@ -199,6 +199,46 @@ else
     no "item 4: --calibrate refuses an existing --export file before the fit" "exit $rc; $(head -c 300 "$Q/4d.out"; cat "$Q/4d.err")"
 fi
 
+# item 5: --measured-trajectory with more distinct r_ext_ohm values than a
+# fit runs (64: each evaluation runs the model once at each) is refused at
+# the sample that brings the 65th, before the fit, naming the file, line,
+# column and limit; within the limit the samples are grouped per R_ext once:
+# data made by the model at a known gearbox.viscous_friction, 64 R_ext
+# values with their rows shuffled, fit back to that value
+# (in a folder of its own, M)
+M=$T/item5
+mkdir -p "$M"
+python3 -c '
+print("t_s,theta_deg,r_ext_ohm")
+for k in range(2000):
+    print("0.5,10,%g" % (20 + k / 100))' >"$M/2000.csv"
+"$D" --batch --calibrate gearbox.viscous_friction --measured-trajectory "$M/2000.csv" >"$M/5a.out" 2>"$M/5a.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$M/5a.out" ] &&
+   grep -q "^deploysim: $M/2000.csv:66: r_ext_ohm 20.64: more than 64 distinct R_ext values" "$M/5a.err"; then
+    ok "item 5: 2000 distinct r_ext_ohm values are refused at the 65th, before the fit"
+else
+    no "item 5: 2000 distinct r_ext_ohm values are refused at the 65th, before the fit" \
+        "exit $rc; $(head -c 300 "$M/5a.out"; cat "$M/5a.err")"
+fi
+(cd "$M" && "$D" --batch --rext 10:73:1 --set "gearbox.viscous_friction=0.02 N m s/rad" --trajectory tr.csv \
+    --trajectory-dt 0.05 >/dev/null 2>&1)
+python3 -c '
+import random, sys
+rows = open(sys.argv[1]).read().splitlines()
+body = rows[1:]
+random.Random(1).shuffle(body)
+print("\n".join(rows[:1] + body))' "$M/tr.csv" >"$M/64.csv"
+nr=$(cut -d, -f1 "$M/64.csv" | sed 1d | sort -u | wc -l)
+got=$("$D" --calibrate gearbox.viscous_friction --measured-trajectory "$M/64.csv" --format json 2>"$M/5b.err" |
+    sed -n 1p | sed -n 's/^{"calibrated":{"gearbox.viscous_friction":\([^}]*\)}.*/\1/p')
+if [ "$nr" -eq 64 ] && awk -v g="$got" 'BEGIN { exit !(g != "" && g / 0.02 - 1 < 1e-6 && 1 - g / 0.02 < 1e-6) }'; then
+    ok "item 5: 64 R_ext values, rows shuffled, fit back to the viscous friction that made them"
+else
+    no "item 5: 64 R_ext values, rows shuffled, fit back to the viscous friction that made them" \
+        "$nr R_ext values; fitted: $got; $(head -c 300 "$M/5b.err")"
+fi
+
 # item 7: a subnormal efficiency refused at its key; --trajectory-dt alone
 # refused; a too-long XDG_STATE_HOME refused by the screen, naming it; the
 # k_e/k_t warning's ratio never cut
