@@ -239,6 +239,73 @@ else
         "$nr R_ext values; fitted: $got; $(head -c 300 "$M/5b.err")"
 fi
 
+# item 6: a latch of 5e8 and 1e9 N m/rad with other keys at their range ends
+# (damping 1e6 N m s/rad, free play 30 deg, panel inertia 1e-9 and 1e6 kg m^2,
+# spring 1e6 N m/rad, max_time 1e6 s, air drag: rodas4) latches and settles
+# in a bounded number of steps (at most 1e5; they take 7 .. 24,129), at rest
+# within the 0.01 deg band of the statics, 90 deg + 90 deg k_s / (k_s + k):
+# the spring's preload (180 deg) against the stop (no free play, no
+# gravity: the pawl holds nothing).  The one slow kind left -- no latch
+# damping on a panel so heavy that the motor barely damps it, run for 1e6
+# s: it chatters across the stop (about 40 steps a simulated second) or
+# bounces between stop and pawl up to simulation.max_steps (5e6: 17-28 s
+# exact, 36-53 s dp45) -- stops at the limit and says so (docs/lock-up.md;
+# a closed form of the chatter is the solver's to do)
+# (in a folder of its own, L)
+L=$T/item6
+mkdir -p "$L"
+settles() {
+    k=$1; ks=$2; what=$3; shift 3
+    timeout 120 "$D" --batch --format csv --set "latch.stiffness=$k N m/rad" --set "spring.stiffness=$ks N m/rad" \
+        "$@" >"$L/6.csv" 2>"$L/6.err"
+    rc=$?
+    if why=$(python3 - "$L/6.csv" "$k" "$ks" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+k, ks = float(sys.argv[2]), float(sys.argv[3])
+if len(rows) != 1:
+    sys.exit("no row")
+r = rows[0]
+rest = 90 + 90 * ks / (ks + k)
+steps = int(r["steps"])
+bad = []
+if r["outcome"] != "latched" or r["latch_settle_time_s"] == "":
+    bad.append("outcome %s, settle time '%s'" % (r["outcome"], r["latch_settle_time_s"]))
+if steps > 100000:
+    bad.append("%d steps" % steps)
+if not abs(float(r["final_angle_deg"]) - rest) <= 0.01:
+    bad.append("at rest at %s deg, the statics %.9g deg" % (r["final_angle_deg"], rest))
+if bad:
+    sys.exit("; ".join(bad) + " (solver %s)" % r["solver"])
+PY
+    ) && [ $rc -eq 0 ]; then
+        ok "item 6: latch $k N m/rad, $what: settles in at most 1e5 steps, at rest at the statics"
+    else
+        no "item 6: latch $k N m/rad, $what: settles in at most 1e5 steps, at rest at the statics" \
+            "exit $rc; $why; $(head -c 300 "$L/6.err")"
+    fi
+}
+for k in 5e8 1e9; do
+    settles $k 0.15 "the default design"
+    settles $k 0.15 "damping 1e6" --set "latch.damping=1e6 N m s/rad"
+    settles $k 0.15 "free play 30 deg, max_time 1e6 s" --set "latch.free_play=30 deg" --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "panel inertia 1e-9, spring 1e6, max_time 1e6 s" --set "panel.inertia=1e-9 kg*m^2" \
+        --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "panel inertia 1e6, damping 1e6, spring 1e6, max_time 1e6 s" --set "panel.inertia=1e6 kg*m^2" \
+        --set "latch.damping=1e6 N m s/rad" --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "air drag (rodas4), panel inertia 1e-9, spring 1e6" --set "panel.inertia=1e-9 kg*m^2" \
+        --set "environment.air_density=2000 kg/m^3" --set "panel.width=1 m" --set "panel.length=1 m"
+done
+timeout 120 "$D" --batch --set "latch.stiffness=1e9 N m/rad" --set "panel.inertia=1e6 kg*m^2" \
+    --set "simulation.max_time=1e6 s" --set simulation.max_steps=100000 >"$L/6c.out" 2>"$L/6c.err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "step limit reached (100000 steps.*simulation.max_steps" "$L/6c.err"; then
+    ok "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so"
+else
+    no "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so" \
+        "exit $rc; $(head -c 300 "$L/6c.err")"
+fi
+
 # item 7: a subnormal efficiency refused at its key; --trajectory-dt alone
 # refused; a too-long XDG_STATE_HOME refused by the screen, naming it; the
 # k_e/k_t warning's ratio never cut
