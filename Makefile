@@ -7,7 +7,8 @@
 #   make check      build and run every test (the same about packages)
 #   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
 #   make bench      build and run the benchmarks (needs libgsl-dev, libsundials-dev)
-#   make fuzz       run each libFuzzer target FUZZ_SECONDS (60) s (needs clang)
+#   make fuzz       run each libFuzzer target FUZZ_SECONDS (60) s, then the mutation
+#                   test of the command line as long (needs clang)
 #   make install PREFIX=/usr/local DESTDIR=
 #   make dist       deploysim-VERSION.tar.gz from git (git archive HEAD)
 #   make docs-update  rewrite the outputs shown in README.md and docs/*.md
@@ -130,7 +131,14 @@ FUZZ_FLAGS    = -g -O1 -fno-omit-frame-pointer -fsanitize=address,undefined -fno
 FUZZ_OBJ      = $(CORE_SRC:src/%.c=$(FUZZ_BUILD)/%.o)
 FUZZ_HDRS     = tests/fuzz/fuzz.h $(wildcard include/*.h)
 FUZZ_DRIVERS  = $(FUZZ_TARGETS:%=$(BUILD)/fuzz/fuzz_%)
-.SECONDARY: $(FUZZ_OBJ)
+# the whole program under the same sanitizers, for the mutation test of the
+# command line (tests/fuzz/cmdline.py: FUZZ_SECONDS s too, a case at most
+# FUZZ_CMDLINE_LIMIT s of CPU; what it flags is kept in
+# tests/fuzz/regressions/cmdline, which make check replays)
+FUZZ_PROG_OBJ = $(FUZZ_OBJ) $(MAIN_SRC:src/%.c=$(FUZZ_BUILD)/%.o) $(UI_SRC:src/%.c=$(FUZZ_BUILD)/%.o)
+FUZZ_CMDLINE_LIMIT ?= 20
+FUZZ_CMDLINE_SEED  ?= 1
+.SECONDARY: $(FUZZ_PROG_OBJ)
 
 $(BUILD)/fuzz $(FUZZ_BUILD):
 	mkdir -p $@
@@ -150,6 +158,9 @@ $(FUZZ_BUILD)/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_common.c $(FUZZ_HDRS) 
 	$(FUZZ_CC) $(ALL_CPPFLAGS) -Itests/fuzz $(WARN) $(FUZZ_FLAGS) -fsanitize=fuzzer $(DEPS_CFLAGS) -o $@ $< \
 	    tests/fuzz/fuzz_common.c $(FUZZ_OBJ) $(LDLIBS)
 
+$(FUZZ_BUILD)/deploysim: $(FUZZ_PROG_OBJ) | $(FUZZ_BUILD)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link -pthread -o $@ $(FUZZ_PROG_OBJ) $(LDLIBS)
+
 # the dictionary: syntax and units, and every group and key of the table
 $(FUZZ_BUILD)/deploysim.dict: tests/fuzz/keys-syntax.dict include/settings.h | $(FUZZ_BUILD)
 	{ cat tests/fuzz/keys-syntax.dict; \
@@ -162,8 +173,15 @@ deps-fuzz-rt:
 	$(call need_pkgs,libclang-rt-$(CLANG_MAJOR)-dev)
 
 fuzz: deps-fuzz
-	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%) $(FUZZ_BUILD)/deploysim.dict
-	@sh tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	@$(MAKE) --no-print-directory $(FUZZ_TARGETS:%=$(FUZZ_BUILD)/fuzz_%) $(FUZZ_BUILD)/deploysim.dict \
+	    $(FUZZ_BUILD)/deploysim
+	@rc=0; sh tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS) || rc=1; \
+	echo "== cmdline (mutated command lines) for $(FUZZ_SECONDS) s"; \
+	/usr/bin/python3 tests/fuzz/cmdline.py --seconds $(FUZZ_SECONDS) --cases 1000000 \
+	    --seed $(FUZZ_CMDLINE_SEED) --limit $(FUZZ_CMDLINE_LIMIT) --quiet \
+	    --replay tests/fuzz/regressions/cmdline --keep tests/fuzz/regressions/cmdline \
+	    $(FUZZ_BUILD)/deploysim || rc=1; \
+	exit $$rc
 
 # the test programs link what they use of an archive of the objects (a
 # test of one module does not link the screen)
