@@ -341,6 +341,58 @@ else
     no "item 7: the k_e/k_t warning gives a huge ratio whole" "$(grep back_emf "$T/7d.out" | cut -c1-200)"
 fi
 
+# make fuzz's mutation test of the command line (tests/fuzz/cmdline.py): it
+# flags each kind of fault in a stand-in program that has it, and a
+# deterministic slice of it -- the corpus, the kept regressions and 100
+# mutated command lines of seed 1 -- finds nothing in deploysim
+# (in a folder of its own, F)
+F=$T/cmdline
+mkdir -p "$F"
+cat >"$F/fake" <<'SH'
+#!/bin/sh
+[ "$1" = --help ] && { echo "--batch --rext"; exit 0; }
+case $FAKE in
+segv) kill -SEGV $$ ;;
+exit3) echo "deploysim: three" >&2; exit 3 ;;
+nomsg) exit 2 ;;
+temp) : >out.cfg.a1B2c3; echo "deploysim: failed" >&2; exit 1 ;;
+left) : >out.cfg; echo "deploysim: refused" >&2; exit 2 ;;
+san) echo "==12==ERROR: AddressSanitizer: heap-buffer-overflow" >&2; exit 86 ;;
+spin) while :; do :; done ;;
+hang) sleep 1000 ;;
+esac
+exit 0
+SH
+chmod +x "$F/fake"
+flags() {
+    fake=$1; want=$2; shift 2
+    out=$(FAKE=$fake /usr/bin/python3 tests/fuzz/cmdline.py --no-corpus --cases 1 "$@" "$F/fake" 2>&1)
+    rc=$?
+    if [ $rc -eq 1 ] && printf '%s\n' "$out" | grep -q "^cmdline: case 0 (seed 1): $want"; then
+        ok "cmdline.py flags a stand-in program ($fake): $want"
+    else
+        no "cmdline.py flags a stand-in program ($fake): $want" "exit $rc; $out"
+    fi
+}
+flags segv "crash: killed by SIGSEGV"
+flags exit3 "exit status 3"
+flags nomsg "status 2 without a message"
+flags temp "a temporary file left: out.cfg.a1B2c3"
+flags left "refused (status 2) yet left out.cfg"
+flags san "sanitizer report"
+flags spin "over the CPU limit" --limit 1 --wall 600
+flags hang "over the wall guard" --wall 2
+out=$(/usr/bin/python3 tests/fuzz/cmdline.py --cases 100 --seed 1 --limit 20 --wall 600 \
+    --replay tests/fuzz/regressions/cmdline "$D" 2>&1)
+rc=$?
+lines=$(grep -c -v -e '^#' -e '^ *$' tests/fuzz/cmdline.corpus)
+kept=$(ls tests/fuzz/regressions/cmdline/*.json 2>/dev/null | wc -l)
+if [ $rc -eq 0 ] && printf '%s\n' "$out" | grep -q "^cmdline: $((lines + kept + 100)) cases (seed 1) .*nothing found\$"; then
+    ok "cmdline.py: the corpus and 100 mutated command lines (seed 1) find nothing"
+else
+    no "cmdline.py: the corpus and 100 mutated command lines (seed 1) find nothing" "exit $rc; $out"
+fi
+
 # (found beside issue 30) a terminal that hangs up while the screen's
 # program is not in its foreground group gets no SIGHUP: the program saw
 # getch fail at once, time after time, and spun at full CPU for ever (an
