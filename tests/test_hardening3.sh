@@ -299,6 +299,113 @@ else
     no "item 4: --calibrate refuses an existing --export file before the fit" "exit $rc; $(head -c 300 "$Q/4d.out"; cat "$Q/4d.err")"
 fi
 
+# item 5: --measured-trajectory with more distinct r_ext_ohm values than a
+# fit runs (64: each evaluation runs the model once at each) is refused at
+# the sample that brings the 65th, before the fit, naming the file, line,
+# column and limit; within the limit the samples are grouped per R_ext once:
+# data made by the model at a known gearbox.viscous_friction, 64 R_ext
+# values with their rows shuffled, fit back to that value
+# (in a folder of its own, M)
+M=$T/item5
+mkdir -p "$M"
+python3 -c '
+print("t_s,theta_deg,r_ext_ohm")
+for k in range(2000):
+    print("0.5,10,%g" % (20 + k / 100))' >"$M/2000.csv"
+"$D" --batch --calibrate gearbox.viscous_friction --measured-trajectory "$M/2000.csv" >"$M/5a.out" 2>"$M/5a.err"
+rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$M/5a.out" ] &&
+   grep -q "^deploysim: $M/2000.csv:66: r_ext_ohm 20.64: more than 64 distinct R_ext values" "$M/5a.err"; then
+    ok "item 5: 2000 distinct r_ext_ohm values are refused at the 65th, before the fit"
+else
+    no "item 5: 2000 distinct r_ext_ohm values are refused at the 65th, before the fit" \
+        "exit $rc; $(head -c 300 "$M/5a.out"; cat "$M/5a.err")"
+fi
+(cd "$M" && "$D" --batch --rext 10:73:1 --set "gearbox.viscous_friction=0.02 N m s/rad" --trajectory tr.csv \
+    --trajectory-dt 0.05 >/dev/null 2>&1)
+python3 -c '
+import random, sys
+rows = open(sys.argv[1]).read().splitlines()
+body = rows[1:]
+random.Random(1).shuffle(body)
+print("\n".join(rows[:1] + body))' "$M/tr.csv" >"$M/64.csv"
+nr=$(cut -d, -f1 "$M/64.csv" | sed 1d | sort -u | wc -l)
+got=$("$D" --calibrate gearbox.viscous_friction --measured-trajectory "$M/64.csv" --format json 2>"$M/5b.err" |
+    sed -n 1p | sed -n 's/^{"calibrated":{"gearbox.viscous_friction":\([^}]*\)}.*/\1/p')
+if [ "$nr" -eq 64 ] && awk -v g="$got" 'BEGIN { exit !(g != "" && g / 0.02 - 1 < 1e-6 && 1 - g / 0.02 < 1e-6) }'; then
+    ok "item 5: 64 R_ext values, rows shuffled, fit back to the viscous friction that made them"
+else
+    no "item 5: 64 R_ext values, rows shuffled, fit back to the viscous friction that made them" \
+        "$nr R_ext values; fitted: $got; $(head -c 300 "$M/5b.err")"
+fi
+
+# item 6: a latch of 5e8 and 1e9 N m/rad with other keys at their range ends
+# (damping 1e6 N m s/rad, free play 30 deg, panel inertia 1e-9 and 1e6 kg m^2,
+# spring 1e6 N m/rad, max_time 1e6 s, air drag: rodas4) latches and settles
+# in a bounded number of steps (at most 1e5; they take 7 .. 24,129), at rest
+# within the 0.01 deg band of the statics, 90 deg + 90 deg k_s / (k_s + k):
+# the spring's preload (180 deg) against the stop (no free play, no
+# gravity: the pawl holds nothing).  The one slow kind left -- no latch
+# damping on a panel so heavy that the motor barely damps it, run for 1e6
+# s: it chatters across the stop (about 40 steps a simulated second) or
+# bounces between stop and pawl up to simulation.max_steps (5e6: 17-28 s
+# exact, 36-53 s dp45) -- stops at the limit and says so (docs/lock-up.md;
+# a closed form of the chatter is the solver's to do)
+# (in a folder of its own, L)
+L=$T/item6
+mkdir -p "$L"
+settles() {
+    k=$1; ks=$2; what=$3; shift 3
+    timeout 120 "$D" --batch --format csv --set "latch.stiffness=$k N m/rad" --set "spring.stiffness=$ks N m/rad" \
+        "$@" >"$L/6.csv" 2>"$L/6.err"
+    rc=$?
+    if why=$(python3 - "$L/6.csv" "$k" "$ks" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+k, ks = float(sys.argv[2]), float(sys.argv[3])
+if len(rows) != 1:
+    sys.exit("no row")
+r = rows[0]
+rest = 90 + 90 * ks / (ks + k)
+steps = int(r["steps"])
+bad = []
+if r["outcome"] != "latched" or r["latch_settle_time_s"] == "":
+    bad.append("outcome %s, settle time '%s'" % (r["outcome"], r["latch_settle_time_s"]))
+if steps > 100000:
+    bad.append("%d steps" % steps)
+if not abs(float(r["final_angle_deg"]) - rest) <= 0.01:
+    bad.append("at rest at %s deg, the statics %.9g deg" % (r["final_angle_deg"], rest))
+if bad:
+    sys.exit("; ".join(bad) + " (solver %s)" % r["solver"])
+PY
+    ) && [ $rc -eq 0 ]; then
+        ok "item 6: latch $k N m/rad, $what: settles in at most 1e5 steps, at rest at the statics"
+    else
+        no "item 6: latch $k N m/rad, $what: settles in at most 1e5 steps, at rest at the statics" \
+            "exit $rc; $why; $(head -c 300 "$L/6.err")"
+    fi
+}
+for k in 5e8 1e9; do
+    settles $k 0.15 "the default design"
+    settles $k 0.15 "damping 1e6" --set "latch.damping=1e6 N m s/rad"
+    settles $k 0.15 "free play 30 deg, max_time 1e6 s" --set "latch.free_play=30 deg" --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "panel inertia 1e-9, spring 1e6, max_time 1e6 s" --set "panel.inertia=1e-9 kg*m^2" \
+        --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "panel inertia 1e6, damping 1e6, spring 1e6, max_time 1e6 s" --set "panel.inertia=1e6 kg*m^2" \
+        --set "latch.damping=1e6 N m s/rad" --set "simulation.max_time=1e6 s"
+    settles $k 1e6 "air drag (rodas4), panel inertia 1e-9, spring 1e6" --set "panel.inertia=1e-9 kg*m^2" \
+        --set "environment.air_density=2000 kg/m^3" --set "panel.width=1 m" --set "panel.length=1 m"
+done
+timeout 120 "$D" --batch --set "latch.stiffness=1e9 N m/rad" --set "panel.inertia=1e6 kg*m^2" \
+    --set "simulation.max_time=1e6 s" --set simulation.max_steps=100000 >"$L/6c.out" 2>"$L/6c.err"
+rc=$?
+if [ $rc -eq 1 ] && grep -q "step limit reached (100000 steps.*simulation.max_steps" "$L/6c.err"; then
+    ok "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so"
+else
+    no "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so" \
+        "exit $rc; $(head -c 300 "$L/6c.err")"
+fi
+
 # item 7: a subnormal efficiency refused at its key; --trajectory-dt alone
 # refused; a too-long XDG_STATE_HOME refused by the screen, naming it; the
 # k_e/k_t warning's ratio never cut
@@ -332,6 +439,58 @@ if grep -q "back_emf_constant (0.01604 V s/rad) is 1.6e+288 x motor.torque_const
     ok "item 7: the k_e/k_t warning gives a huge ratio whole"
 else
     no "item 7: the k_e/k_t warning gives a huge ratio whole" "$(grep back_emf "$T/7d.out" | cut -c1-200)"
+fi
+
+# make fuzz's mutation test of the command line (tests/fuzz/cmdline.py): it
+# flags each kind of fault in a stand-in program that has it, and a
+# deterministic slice of it -- the corpus, the kept regressions and 100
+# mutated command lines of seed 1 -- finds nothing in deploysim
+# (in a folder of its own, F)
+F=$T/cmdline
+mkdir -p "$F"
+cat >"$F/fake" <<'SH'
+#!/bin/sh
+[ "$1" = --help ] && { echo "--batch --rext"; exit 0; }
+case $FAKE in
+segv) kill -SEGV $$ ;;
+exit3) echo "deploysim: three" >&2; exit 3 ;;
+nomsg) exit 2 ;;
+temp) : >out.cfg.a1B2c3; echo "deploysim: failed" >&2; exit 1 ;;
+left) : >out.cfg; echo "deploysim: refused" >&2; exit 2 ;;
+san) echo "==12==ERROR: AddressSanitizer: heap-buffer-overflow" >&2; exit 86 ;;
+spin) while :; do :; done ;;
+hang) sleep 1000 ;;
+esac
+exit 0
+SH
+chmod +x "$F/fake"
+flags() {
+    fake=$1; want=$2; shift 2
+    out=$(FAKE=$fake /usr/bin/python3 tests/fuzz/cmdline.py --no-corpus --cases 1 "$@" "$F/fake" 2>&1)
+    rc=$?
+    if [ $rc -eq 1 ] && printf '%s\n' "$out" | grep -q "^cmdline: case 0 (seed 1): $want"; then
+        ok "cmdline.py flags a stand-in program ($fake): $want"
+    else
+        no "cmdline.py flags a stand-in program ($fake): $want" "exit $rc; $out"
+    fi
+}
+flags segv "crash: killed by SIGSEGV"
+flags exit3 "exit status 3"
+flags nomsg "status 2 without a message"
+flags temp "a temporary file left: out.cfg.a1B2c3"
+flags left "refused (status 2) yet left out.cfg"
+flags san "sanitizer report"
+flags spin "over the CPU limit" --limit 1 --wall 600
+flags hang "over the wall guard" --wall 2
+out=$(/usr/bin/python3 tests/fuzz/cmdline.py --cases 100 --seed 1 --limit 20 --wall 600 \
+    --replay tests/fuzz/regressions/cmdline "$D" 2>&1)
+rc=$?
+lines=$(grep -c -v -e '^#' -e '^ *$' tests/fuzz/cmdline.corpus)
+kept=$(ls tests/fuzz/regressions/cmdline/*.json 2>/dev/null | wc -l)
+if [ $rc -eq 0 ] && printf '%s\n' "$out" | grep -q "^cmdline: $((lines + kept + 100)) cases (seed 1) .*nothing found\$"; then
+    ok "cmdline.py: the corpus and 100 mutated command lines (seed 1) find nothing"
+else
+    no "cmdline.py: the corpus and 100 mutated command lines (seed 1) find nothing" "exit $rc; $out"
 fi
 
 # (found beside issue 30) a terminal that hangs up while the screen's
