@@ -77,7 +77,7 @@ MAIN_OBJ = $(MAIN_SRC:src/%.c=$(BUILD)/%.o)
 CTESTS   = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 SHTESTS  = $(notdir $(wildcard tests/test_*.sh))
 SLOW_TESTS = test_e2e_tolerance.sh test_install.sh test_latch test_exact test_hardening2.sh \
-             test_row_texts.sh test_e2e.sh test_man.sh
+             test_row_texts.sh test_e2e.sh test_man.sh test_hardening3.sh
 TESTS   ?= $(filter $(CTESTS) $(SHTESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(CTESTS) $(SHTESTS))
 TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
 

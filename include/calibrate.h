@@ -126,7 +126,9 @@ ds_status calib_fit_case(const design *d, const char *case_name, const calib_pro
  * points): CSV with a header naming t_s and theta_deg and optionally
  * r_ext_ohm (other columns are ignored, so deploysim's own --trajectory
  * output reads back); '#' lines are comments.  Without r_ext_ohm the
- * samples belong to R_EXT_DEFAULT.  Errors name the file and line. */
+ * samples belong to R_EXT_DEFAULT.  Errors name the file and line; so does
+ * the sample that brings a 65th distinct R_ext (with the points already in
+ * *PTS: a fit runs each R_ext at every evaluation). */
 ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_point **pts,
                                 size_t *n, diag *e);
 

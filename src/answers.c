@@ -355,6 +355,25 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
     pb.pts = pts;
     pb.n_pts = n;
+    /* a key that no measurement can depend on is said at once, as --solve
+       says it (study_quantity_independent), not after a fit's runs */
+    for (size_t k = 0; k < pb.n_keys; k++) {
+        const char *why = NULL;
+        size_t j = 0;
+        for (; j < n; j++) {
+            if (pts[j].q == CALIB_ANGLE)
+                break;
+            why = study_quantity_independent(&d, pts[j].q == CALIB_DEPLOY_TIME ? STUDY_Q_DEPLOY_TIME
+                                                                                : STUDY_Q_LATCH_SPEED, pb.keys[k]);
+            if (!why)
+                break;
+        }
+        if (n > 0 && j == n) {
+            s = diag_fail(&e, DS_ERR_INPUT, "--calibrate %s.%s: no measurement depends on it (%s): fit another key",
+                          settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, why);
+            goto fail;
+        }
+    }
     pb.progress = calib_progress;
     /* the signals that stop the fit, and its progress line */
     progress_begin(isatty(fileno(err)) ? err : NULL, 0);

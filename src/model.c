@@ -2314,6 +2314,15 @@ static ds_status run_once(const model_params *p, model_result *r, double dt,
                          ode_status_text(s),
                          st.steps, st.rejected,
                          s != ODE_ERR_MAX_STEPS ? ""
+                         /* the exact solver's steps are the model's pieces
+                            (contacts, reversals): no tolerance changes them */
+                         : r->solver == SOLVER_EXACT && rc.sys.compliant
+                             ? "; the exact solver steps from event to event, so the tolerances do not change "
+                               "the count: a latch that bounces without end needs latch.damping, a shorter "
+                               "simulation.max_time or a larger simulation.max_steps"
+                         : r->solver == SOLVER_EXACT
+                             ? "; the exact solver steps from event to event, so the tolerances do not change "
+                               "the count: raise simulation.max_steps or shorten simulation.max_time"
                          : r->solver == SOLVER_DP45 && p->used == MODEL_FULL
                              ? "; the full model is stiff: use the stiff solver (--solver rodas4), "
                                "or raise simulation.max_steps"

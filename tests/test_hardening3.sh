@@ -30,6 +30,11 @@ PY
 then ok "item 1: a solve of a quantity that cannot depend on the key is refused at once, and the runs agree"
 else no "item 1: a solve of a quantity that cannot depend on the key is refused at once, and the runs agree" \
     "rc=$rc $(cat "$T/i1/err")"; fi
+# so does a calibration of a key no measurement depends on (it ran 27 s)
+"$D" --batch --calibrate latch.stiffness --measured r_ext=50ohm,deploy_time=1.3618s >"$T/i1/cout" 2>"$T/i1/cerr"; rc=$?
+if [ $rc -eq 2 ] && [ ! -s "$T/i1/cout" ] && grep -q 'no measurement depends on it' "$T/i1/cerr"; then
+    ok "item 1: a calibration of a key no measurement depends on is refused at once"
+else no "item 1: a calibration of a key no measurement depends on is refused at once" "rc=$rc $(cat "$T/i1/cerr")"; fi
 # every study draws its progress line on a terminal (from its first run, with
 # DEPLOYSIM_PROGRESS_AFTER=0) and ends well
 for m in "--solve|--solve deploy_time=8s" "--design-window|$C/cases-example.cfg --design-window" \
