@@ -404,7 +404,10 @@ done
 timeout 120 "$D" --batch --set "latch.stiffness=1e9 N m/rad" --set "panel.inertia=1e6 kg*m^2" \
     --set "simulation.max_time=1e6 s" --set simulation.max_steps=100000 >"$L/6c.out" 2>"$L/6c.err"
 rc=$?
-if [ $rc -eq 1 ] && grep -q "step limit reached (100000 steps.*simulation.max_steps" "$L/6c.err"; then
+# (and why: the latch bounces without end; the tolerances, which the exact
+# solver's steps do not depend on, are not the advice)
+if [ $rc -eq 1 ] && grep -q "step limit reached (100000 steps.*simulation.max_steps" "$L/6c.err" &&
+   grep -q "needs latch.damping" "$L/6c.err" && ! grep -q "loosen simulation.rtol" "$L/6c.err"; then
     ok "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so"
 else
     no "item 6: a panel chattering on the stop for 1e6 s stops at simulation.max_steps, saying so" \
