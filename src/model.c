@@ -187,17 +187,71 @@ static double static_torque(const model_params *p, double th)
     return ground_on(p) ? A + ground_torque(p, th, 0.0) : A;
 }
 
+/* A torque at rest as a function of the angle, with its context. */
+typedef double (*rest_torque_fn)(const void *ctx, double th);
+
+/* The root of H in [LO, HI] nearest HINT: scanned for a sign change in
+ * steps of 0.01 rad outward from HINT, then bisected to the last bit (not
+ * found, from rounding at the ends: the middle of [LO, HI]).  (Missing a
+ * closer pair of roots within one step only leaves the rest band unused:
+ * rest_gap's band test keeps it from ending a run anywhere else.) */
+static double rest_root(rest_torque_fn h, const void *ctx, double lo, double hi, double hint, double th_c)
+{
+    double h0 = fmin(fmax(isfinite(hint) ? hint : th_c, lo), hi), step = 0.01;
+    double a = lo, b = hi;      /* the bracket found: h(a), h(b) of opposite signs */
+    double fa = h(ctx, a);
+    for (int j = 1;; j++) {
+        double r0 = h0 + (j - 1) * step, r1 = fmin(h0 + j * step, hi);
+        double l0 = h0 - (j - 1) * step, l1 = fmax(h0 - j * step, lo);
+        int more = 0;
+        if (r0 < hi) {
+            double f0 = h(ctx, r0), f1 = h(ctx, r1);
+            if ((f0 >= 0) != (f1 >= 0) || f0 == 0) { a = r0; b = r1; fa = f0; break; }
+            more = 1;
+        }
+        if (l0 > lo) {
+            double f0 = h(ctx, l1), f1 = h(ctx, l0);
+            if ((f0 >= 0) != (f1 >= 0) || f1 == 0) { a = l1; b = l0; fa = f0; break; }
+            more = 1;
+        }
+        if (!more)
+            break;              /* not found (rounding at the ends): [lo, hi] */
+    }
+    for (int it = 0; it < 200; it++) {
+        double m = 0.5 * (a + b);
+        if (!(m > a && m < b))
+            break;
+        if ((h(ctx, m) >= 0) == (fa >= 0))
+            a = m;
+        else
+            b = m;
+    }
+    return 0.5 * (a + b);
+}
+
+/* The least curvature K + G cos(th - th_down) of the springs' (K) and
+ * gravity's potential within BAND of TH (|cos a - cos b| <= |a - b|). */
+static double rest_stiffness(const model_params *p, double k, double th, double band)
+{
+    return p->G == 0.0 ? k : k + p->G * cos(th - p->th_down) - fabs(p->G) * band;
+}
+
+typedef struct static_rest { const model_params *p; int dir; double C; } static_rest;
+
+static double static_rest_torque(const void *ctx, double th)
+{
+    const static_rest *s = ctx;
+    return static_torque(s->p, th) - s->dir * s->C;
+}
+
 /* The rest angle of a motion in direction DIR with the Coulomb torque C
  * against it: a root of h(th) = static_torque(th) - dir C.  Without gravity
  * h is linear; with it every root lies in [th_c - G/k, th_c + G/k] (th_c the
  * root without gravity, k = k_s + k_h), where h changes sign, and gravity
  * stronger than the springs makes several: the one nearest HINT (the angle
- * the motion starts from) is taken, scanned for a sign change in steps of
- * 0.01 rad outward from HINT, then bisected to the last bit.  (Missing a
- * closer pair of roots within one step only leaves the rest band unused:
- * rest_gap's band test keeps it from ending a run anywhere else.)  *K_REST:
- * the least curvature k + G cos(th - th_down) of the potential within
- * MODEL_REST_BAND of it (|cos a - cos b| <= |a - b|), the band's stiffness. */
+ * the motion starts from) is taken (rest_root).  *K_REST: the least
+ * curvature of the potential within MODEL_REST_BAND of it, the band's
+ * stiffness. */
 static double ground_rest_angle(const model_params *p, int dir, double C, double hint, double *k_rest)
 {
     double k = p->k_s + p->k_h;
@@ -210,38 +264,10 @@ static double ground_rest_angle(const model_params *p, int dir, double C, double
         *k_rest = k;
         return th_c;
     }
-    double G = fabs(p->G), lo = th_c - G / k, hi = th_c + G / k;
-    double h0 = fmin(fmax(isfinite(hint) ? hint : th_c, lo), hi), step = 0.01;
-    double a = lo, b = hi;      /* the bracket found: h(a), h(b) of opposite signs */
-    double fa = static_torque(p, a) - dir * C;
-    for (int j = 1;; j++) {
-        double r0 = h0 + (j - 1) * step, r1 = fmin(h0 + j * step, hi);
-        double l0 = h0 - (j - 1) * step, l1 = fmax(h0 - j * step, lo);
-        int more = 0;
-        if (r0 < hi) {
-            double f0 = static_torque(p, r0) - dir * C, f1 = static_torque(p, r1) - dir * C;
-            if ((f0 >= 0) != (f1 >= 0) || f0 == 0) { a = r0; b = r1; fa = f0; break; }
-            more = 1;
-        }
-        if (l0 > lo) {
-            double f0 = static_torque(p, l1) - dir * C, f1 = static_torque(p, l0) - dir * C;
-            if ((f0 >= 0) != (f1 >= 0) || f1 == 0) { a = l1; b = l0; fa = f0; break; }
-            more = 1;
-        }
-        if (!more)
-            break;              /* not found (rounding at the ends): [lo, hi] */
-    }
-    for (int it = 0; it < 200; it++) {
-        double m = 0.5 * (a + b);
-        if (!(m > a && m < b))
-            break;
-        if ((static_torque(p, m) - dir * C >= 0) == (fa >= 0))
-            a = m;
-        else
-            b = m;
-    }
-    double th = 0.5 * (a + b);
-    *k_rest = k + p->G * cos(th - p->th_down) - G * MODEL_REST_BAND;
+    double G = fabs(p->G);
+    static_rest s = { p, dir, C };
+    double th = rest_root(static_rest_torque, &s, th_c - G / k, th_c + G / k, hint, th_c);
+    *k_rest = rest_stiffness(p, k, th, MODEL_REST_BAND);
     return th;
 }
 
