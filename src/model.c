@@ -569,30 +569,77 @@ static double latch_elastic(const sys_ctx *c, double th)
     return e;
 }
 
-/* The rest angle against the stop or pawl: the minimum of the convex
- *   U(th) = 1/2 k_s (th_pre - th)^2 + TC th + latch_elastic(th),
- * TC = dir times the Coulomb torques: U' = k_s (th - th_pre) + TC
- * + k (th - th_latch)+ - k (th_pawl - th)+ is increasing and piecewise
- * linear; its root is in the stop's, the pawl's or the free region. */
-static double latch_rest_angle(const sys_ctx *c, double TC)
+static double rest_torque(const sys_ctx *c, double th);
+
+typedef struct contact_rest { const sys_ctx *c; int dir; double C; } contact_rest;
+
+static double contact_rest_torque(const void *ctx, double th)
 {
-    const model_params *p = c->p;
-    double ks = p->k_s, k = p->latch_k;
-    double a = p->th_pre - TC / ks;
-    if (a > p->th_latch)
-        return (ks * p->th_pre - TC + k * p->th_latch) / (ks + k);
-    if (c->armed && a < c->th_pawl)
-        return (ks * p->th_pre - TC + k * c->th_pawl) / (ks + k);
-    return a;
+    const contact_rest *s = ctx;
+    return rest_torque(s->c, th) - s->dir * s->C;
 }
 
-/* U(th) - U(th_eq) (above), computed without forming U. */
+/* The rest angle against the stop or pawl of a motion in direction DIR
+ * with the Coulomb torque C against it, TC = dir C: a minimum of
+ *   U(th) = 1/2 k_s (th_pre - th)^2 + 1/2 k_h (th - th_h)^2 - G cos(th - d)
+ *           + TC th + latch_elastic(th).
+ * Without gravity U is convex: U' = K (th - th_s) + TC + k (th - th_latch)+
+ * - k (th_pawl - th)+, K = k_s + k_h, th_s = (k_s th_pre + k_h th_h) / K,
+ * is increasing and piecewise linear, its root th_c in the stop's, the
+ * pawl's or the free region.  Gravity adds G sin(th - d), so every root
+ * lies within G/K of th_c: the one nearest the angle the motion starts
+ * from (rest_root, as ground_rest_angle).  *K_REST: the band's stiffness,
+ * the least curvature of the springs' and gravity's potential within
+ * MODEL_LATCH_BAND of the rest, K + G cos(th_eq - d) - |G| band (k_s alone
+ * without harness and gravity: the energy of a 0.01 deg offset on the
+ * spring); where gravity leaves that <= 0, the stiffness of a contact that
+ * holds across the whole band counts too (it holds the panel against
+ * gravity), and <= 0 still: no band. */
+static double latch_rest_angle(const sys_ctx *c, int dir, double C, double *k_rest)
+{
+    const model_params *p = c->p;
+    double ks = p->k_s, pre = p->th_pre, k = p->latch_k, TC = dir * C;
+    if (p->k_h != 0.0) {
+        ks = p->k_s + p->k_h;
+        pre = (p->k_s * p->th_pre + p->k_h * p->th_h) / ks;
+    }
+    double a = pre - TC / ks, th;
+    if (a > p->th_latch)
+        th = (ks * pre - TC + k * p->th_latch) / (ks + k);
+    else if (c->armed && a < c->th_pawl)
+        th = (ks * pre - TC + k * c->th_pawl) / (ks + k);
+    else
+        th = a;
+    *k_rest = ks;
+    if (p->G == 0.0)
+        return th;
+    double G = fabs(p->G), band = MODEL_LATCH_BAND;
+    contact_rest s = { c, dir, C };
+    th = rest_root(contact_rest_torque, &s, th - G / ks, th + G / ks, c->th_hint, th);
+    *k_rest = rest_stiffness(p, ks, th, band);
+    if (!(*k_rest > 0)) {
+        if (th - band > p->th_latch)
+            *k_rest += k;
+        if (c->armed && th + band < c->th_pawl)
+            *k_rest += k;
+    }
+    return th;
+}
+
+/* U(th) - U(th_eq) (above), computed without forming U: each term's
+ * difference as a product with th - th_eq. */
 static double latch_potential_gap(const sys_ctx *c, double th, double TC)
 {
     const model_params *p = c->p;
     double e = c->th_eq;
-    return 0.5 * p->k_s * (e - th) * (2.0 * p->th_pre - th - e) + TC * (th - e)
-           + latch_elastic(c, th) - latch_elastic(c, e);
+    double dU = 0.5 * p->k_s * (e - th) * (2.0 * p->th_pre - th - e) + TC * (th - e)
+                + latch_elastic(c, th) - latch_elastic(c, e);
+    if (p->k_h != 0.0)
+        dU += 0.5 * p->k_h * (th - e) * (th + e - 2.0 * p->th_h);
+    if (p->G != 0.0)
+        /* -G (cos(th - d) - cos(e - d)) */
+        dU += 2.0 * p->G * sin(0.5 * (th + e) - p->th_down) * sin(0.5 * (th - e));
+    return dU;
 }
 
 /* The cam's torque now (0 outside its travel or once the stop is reached). */
@@ -626,9 +673,10 @@ static void set_mode(sys_ctx *c, int dir, int backdrive)
      * share th_eq). */
     c->th_eq = p->th_pre - dir * (c->T_out_now + c->f * p->n * p->T_r) / p->k_s;
     c->eq_valid = dir != 0 && (backdrive || p->T_r == 0.0);
-    if (c->compliant && c->contacted)
-        c->th_eq = latch_rest_angle(c, dir * (c->T_out_now + c->f * p->n * p->T_r));
-    else if (c->ground) {
+    if (c->compliant && c->contacted) {
+        c->th_eq = latch_rest_angle(c, dir, c->T_out_now + c->f * p->n * p->T_r, &c->k_rest);
+        c->eq_valid = c->eq_valid && c->k_rest > 0;
+    } else if (c->ground) {
         c->th_eq = ground_rest_angle(p, dir, c->T_out_now + c->f * p->n * p->T_r, c->th_hint, &c->k_rest);
         c->eq_valid = c->eq_valid && c->k_rest > 0;
     }
@@ -917,12 +965,16 @@ static double rest_gap(const sys_ctx *c, const double *y)
     double J = p->T_r == 0.0 ? p->J_out + p->n * p->n * p->J_r : c->J_f;
     double fl = p->T_r == 0.0 ? 1.0 : c->f;
     if (c->compliant && c->contacted) {
-        /* against the stop or pawl: U(th) - U(th_eq) for the quadratic */
+        /* against the stop or pawl: U(th) - U(th_eq) of the springs,
+         * gravity, the contact and the Coulomb torques */
         double TC = c->dir * (c->T_out_now + c->f * p->n * p->T_r);
         double V = 0.5 * J * w * w + latch_potential_gap(c, y[0], TC);
         if (c->full)
             V += 0.5 * fl * (p->k_t / p->k_e) * p->L * y[2] * y[2];
-        return V - 0.5 * p->k_s * MODEL_LATCH_BAND * MODEL_LATCH_BAND;
+        if (p->G != 0.0)
+            /* as below: gravity may have other wells */
+            return fmax(V - 0.5 * c->k_rest * MODEL_LATCH_BAND * MODEL_LATCH_BAND, fabs(x) - MODEL_LATCH_BAND);
+        return V - 0.5 * c->k_rest * MODEL_LATCH_BAND * MODEL_LATCH_BAND;
     }
     double V = 0.5 * J * w * w + (c->ground ? ground_potential(p, y[0], c->th_eq) : 0.5 * p->k_s * x * x);
     if (c->full)

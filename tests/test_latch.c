@@ -2,8 +2,10 @@
 /* test_latch: the lock-up (latch.*, include/model.h) against truth written
  * here: the undamped impact's energy balance in closed form, the linear
  * oscillator's restitution and a brute-force integration of the
- * ElastoBacklash law, the energy ledger through the impacts, the cam's
- * stopping angle, and a rigid latch changing nothing. */
+ * ElastoBacklash law, the energy ledger through the impacts, the settle
+ * time and angle with gravity and a harness against an RK4 of the model
+ * and the rule written here (and without them the same bits as before),
+ * the cam's stopping angle, and a rigid latch changing nothing. */
 #include "testutil.h"
 #include "paper.h"
 
@@ -13,6 +15,7 @@
 #include "design.h"
 #include "design_read.h"
 #include "model.h"
+#include "data/latch_golden_cases.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -117,18 +120,35 @@ static double eb_torque(double k, double d, double x, double v)
     return tc + td <= 0 ? 0.0 : tc + fmin(tc, td);
 }
 
+/* One classical RK4 step of x'' = ACC(x, x') from (*X, *V). */
+typedef double (*accel_fn)(const void *ctx, double x, double v);
+
+static void rk4_step(accel_fn acc, const void *ctx, double h, double *x, double *v)
+{
+    double x0 = *x, v0 = *v;
+    double k1x = v0, k1v = acc(ctx, x0, v0);
+    double k2x = v0 + 0.5 * h * k1v, k2v = acc(ctx, x0 + 0.5 * h * k1x, v0 + 0.5 * h * k1v);
+    double k3x = v0 + 0.5 * h * k2v, k3v = acc(ctx, x0 + 0.5 * h * k2x, v0 + 0.5 * h * k2v);
+    double k4x = v0 + h * k3v, k4v = acc(ctx, x0 + h * k3x, v0 + h * k3v);
+    *x = x0 + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
+    *v = v0 + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+}
+
+typedef struct { double J, k, d, ks; } face_law;
+
+static double face_acc(const void *ctx, double x, double v)
+{
+    const face_law *f = ctx;
+    return -(eb_torque(f->k, f->d, x, v) + f->ks * x) / f->J;
+}
+
 static double brute_restitution(double J, double k, double d, double ks, double v0)
 {
+    face_law f = { J, k, d, ks };
     double x = 0, v = v0, h = 2 * PI * sqrt(J / k) / 2e5;
     for (long it = 0; it < 10000000; it++) {
-#define ACC(X, V) (-(eb_torque(k, d, (X), (V)) + ks * (X)) / J)
-        double k1x = v, k1v = ACC(x, v);
-        double k2x = v + 0.5 * h * k1v, k2v = ACC(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
-        double k3x = v + 0.5 * h * k2v, k3v = ACC(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
-        double k4x = v + h * k3v, k4v = ACC(x + h * k3x, v + h * k3v);
-#undef ACC
-        double xn = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
-        double vn = v + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+        double xn = x, vn = v;
+        rk4_step(face_acc, &f, h, &xn, &vn);
         if (it > 0 && xn < 0) /* back at the face: v there, linearly */
             return -(v + (vn - v) * (x / (x - xn))) / v0;
         x = xn;
@@ -237,6 +257,210 @@ static void a_damped_latch_settles_within_a_hundredth_of_a_degree_of_its_rest(vo
         assert_rel(r.e_latch_elastic, 0.5 * k * (r.final_angle - p.th_latch) * (r.final_angle - p.th_latch),
                    1e-12);
         assert_true(r.gear_peak_torque > 0 && r.latch_peak_torque > r.gear_peak_torque);
+    }
+}
+
+/* ---- settling with gravity and a harness ---------------------------------
+ * The reference, written here from the physics: the reduced model with an
+ * ideal gear and no Coulomb friction,
+ *   J w' = k_s (th_pre - th) - k_h (th - th_h) - G sin(th - d) - c w
+ *          - tau(th - th_latch, w) + [armed] tau(th_pawl - th, -w),
+ * J = J_out + n^2 J_r, c = F_out + n^2 (F_r + k_t k_e / R_tot), tau the
+ * law (eb_torque above), the pawl at th_pawl = th_latch - free_play armed
+ * once the panel has passed it.  Its potential, contact included,
+ *   U = 1/2 k_s (th_pre - th)^2 + 1/2 k_h (th - th_h)^2 - G cos(th - d)
+ *       + 1/2 k (th - th_latch)+^2 + [armed] 1/2 k (th_pawl - th)+^2,
+ * has its rest th_eq (U' = 0, bisected here) near the stop, and the rule of
+ * include/model.h: after the first contact the run has settled once
+ *   V = 1/2 J w^2 + U(th) - U(th_eq) < 1/2 k_b band^2  and  |th - th_eq| < band,
+ * k_b = k_s + k_h + G cos(th_eq - d) - |G| band (the least curvature of the
+ * springs' and gravity's potential within the band), + k where that is <= 0
+ * and the stop holds the panel across the band.  RK4 at a fixed step
+ * to the first step where both hold; the time between the steps linearly
+ * in max(V - 1/2 k_b band^2, |th - th_eq| - band). */
+typedef struct settle_ref { double t_settle, th_settle, w_settle, th_eq, t_contact; } settle_ref;
+
+/* The springs' and gravity's torque on the panel. */
+static double ref_free_torque(const model_params *p, double th)
+{
+    return p->k_s * (p->th_pre - th) - p->k_h * (th - p->th_h) - p->G * sin(th - p->th_down);
+}
+
+/* U'(th), the stop's and (armed) the pawl's elastic parts included. */
+static double ref_dU(const model_params *p, double th, int armed)
+{
+    double th_pawl = p->th_latch - p->latch_free_play, u = -ref_free_torque(p, th);
+    if (th > p->th_latch)
+        u += p->latch_k * (th - p->th_latch);
+    if (armed && th < th_pawl)
+        u -= p->latch_k * (th_pawl - th);
+    return u;
+}
+
+static double ref_U(const model_params *p, double th, int armed)
+{
+    double th_pawl = p->th_latch - p->latch_free_play, xs = th - p->th_latch, xp = th_pawl - th;
+    double u = 0.5 * p->k_s * (p->th_pre - th) * (p->th_pre - th) + 0.5 * p->k_h * (th - p->th_h) * (th - p->th_h)
+               - p->G * cos(th - p->th_down);
+    if (xs > 0)
+        u += 0.5 * p->latch_k * xs * xs;
+    if (armed && xp > 0)
+        u += 0.5 * p->latch_k * xp * xp;
+    return u;
+}
+
+typedef struct { const model_params *p; int armed; } ref_ctx;
+
+static double ref_acc(const void *ctx, double th, double w)
+{
+    const ref_ctx *rc = ctx;
+    const model_params *p = rc->p;
+    double n = p->n, J = p->J_out + n * n * p->J_r;
+    double c = p->F_out + n * n * (p->F_r + p->k_t * p->k_e / p->R_tot);
+    double T = ref_free_torque(p, th) - c * w - eb_torque(p->latch_k, p->latch_d, th - p->th_latch, w);
+    if (rc->armed)
+        T += eb_torque(p->latch_k, p->latch_d, p->th_latch - p->latch_free_play - th, -w);
+    return T / J;
+}
+
+static settle_ref reference_settle(const model_params *p, double h)
+{
+    settle_ref s = { NAN, NAN, NAN, NAN, NAN };
+    double th_pawl = p->th_latch - p->latch_free_play, J = p->J_out + p->n * p->n * p->J_r;
+    /* the rest against the stop or the pawl (the pawl armed) */
+    double a = th_pawl - 0.2, b = p->th_latch + 0.2;
+    assert_true(ref_dU(p, a, 1) < 0 && ref_dU(p, b, 1) > 0);
+    for (int it = 0; it < 200; it++) {
+        double m = 0.5 * (a + b);
+        if (ref_dU(p, m, 1) < 0)
+            a = m;
+        else
+            b = m;
+    }
+    double e = s.th_eq = 0.5 * (a + b), band = MODEL_LATCH_BAND;
+    double kb = p->k_s + p->k_h + p->G * cos(e - p->th_down) - fabs(p->G) * band;
+    if (!(kb > 0) && e - band > p->th_latch)
+        kb += p->latch_k; /* gravity tips it over, the stop holds it across the band */
+    double thr = 0.5 * kb * band * band, Ue = ref_U(p, e, 1);
+    double th = p->th0, w = 0, t = 0, g_prev = HUGE_VAL;
+    int armed = 0, contacted = 0;
+    ref_ctx rc = { p, 0 };
+    for (long k = 0; t < p->max_time; k++) {
+        double thn = th, wn = w;
+        rk4_step(ref_acc, &rc, h, &thn, &wn);
+        double tn = (double)(k + 1) * h;
+        if (thn >= th_pawl)
+            rc.armed = armed = 1;
+        if (!contacted && thn >= p->th_latch) {
+            contacted = 1;
+            s.t_contact = t + h * (p->th_latch - th) / (thn - th);
+        }
+        if (contacted) {
+            double V = 0.5 * J * wn * wn + (ref_U(p, thn, armed) - Ue);
+            double g = fmax(V - thr, fabs(thn - e) - band);
+            if (g <= 0) {
+                double f = isfinite(g_prev) && g_prev > 0 ? g_prev / (g_prev - g) : 1.0;
+                s.t_settle = t + f * h;
+                s.th_settle = th + f * (thn - th);
+                s.w_settle = w + f * (wn - w);
+                return s;
+            }
+            g_prev = g;
+        }
+        th = thn;
+        w = wn;
+        t = tn;
+    }
+    return s;
+}
+
+/* The paper's panel at 50 ohm on a 1e4 N m/rad stop (1 N m s/rad, 0.2 deg
+ * of free play) with gravity G on a tilted hinge (down at D) and a harness
+ * k_h about th_h. */
+static model_params ground_latch(model_kind kind, model_solver solver, double G, double d, double kh, double thh)
+{
+    model_params p = paper_ledger(50, kind, solver);
+    compliant(&p, 1e4, 1.0, 0.2 * DEG);
+    p.G = G;
+    p.th_down = d;
+    p.k_h = kh;
+    p.th_h = thh;
+    p.max_time = 30;
+    return p;
+}
+
+/* The run settles when the reference does (1e-5 of the time: the reference
+ * and the solvers agree to about 2e-7 of it), where it does, within the
+ * band of the true rest. */
+static void settle_case(const char *what, model_params p)
+{
+    settle_ref ref = reference_settle(&p, 1e-5);
+    model_result r = run_ok(&p);
+    assert_true(isfinite(ref.t_settle));
+    assert_int_equal(r.outcome, OUTCOME_LATCHED);
+    assert_rel(r.deploy_time, ref.t_contact, 1e-6);
+    if (!(fabs(r.latch_settle_time - ref.t_settle) <= 1e-5 * ref.t_settle))
+        fail_msg("%s, %s/%s: settles at %.9g s, the reference at %.9g s", what, model_kind_name(p.used),
+                 model_solver_name(p.solver), r.latch_settle_time, ref.t_settle);
+    assert_abs(r.final_time, r.latch_settle_time, 0);
+    /* the angle there: to 1e-9 rad and what the speed makes of the times' difference */
+    double dt = fabs(r.latch_settle_time - ref.t_settle);
+    if (!(fabs(r.final_angle - ref.th_settle) <= 1e-9 + 2 * fabs(ref.w_settle) * dt))
+        fail_msg("%s, %s/%s: settles at %.12g rad, the reference at %.12g rad (%.3g s apart at %.3g rad/s)", what,
+                 model_kind_name(p.used), model_solver_name(p.solver), r.final_angle, ref.th_settle, dt,
+                 ref.w_settle);
+    assert_true(fabs(r.final_angle - ref.th_eq) < MODEL_LATCH_BAND);
+}
+
+static void with_gravity_or_a_harness_a_latch_settles_when_the_reference_does(void **state)
+{
+    (void)state;
+    const model_solver solvers[] = { SOLVER_DP45, SOLVER_RODAS4, SOLVER_EXACT };
+    model_params tipped;
+    for (size_t m = 0; m < 3; m++) {
+        model_solver sv = solvers[m];
+        if (sv != SOLVER_EXACT) { /* gravity is not linear: no exact solver */
+            /* into the stop, about 9 % early before; weakly; pulling back from it */
+            settle_case("gravity into the stop", ground_latch(MODEL_REDUCED, sv, 0.1, 120 * DEG, 0, 0));
+            settle_case("weak gravity", ground_latch(MODEL_REDUCED, sv, 0.005, 120 * DEG, 0, 0));
+            settle_case("gravity pulling back", ground_latch(MODEL_REDUCED, sv, 0.1, 30 * DEG, 0, 0));
+            settle_case("gravity and a harness", ground_latch(MODEL_REDUCED, sv, 0.1, 120 * DEG, 0.05, 0));
+            /* gravity 24 times the spring's stiffness tipping it over into
+             * the stop, which holds it (it never settled before) */
+            tipped = ground_latch(MODEL_REDUCED, sv, 5.1, 225 * DEG, 0, 0);
+            tipped.th0 = 60 * DEG;
+            settle_case("gravity tipping it into the stop", tipped);
+        }
+        settle_case("a harness", ground_latch(MODEL_REDUCED, sv, 0, 0, 0.05, 0));
+        settle_case("a weak harness", ground_latch(MODEL_REDUCED, sv, 0, 0, 0.002, 45 * DEG));
+        /* neither: the reference holds for the rule as it was */
+        settle_case("neither", ground_latch(MODEL_REDUCED, sv, 0, 0, 0, 0));
+    }
+}
+
+/* Without gravity or a harness the settle rule is the one it was: every
+ * design of tests/data/latch_golden_cases.h (a damped stop, friction with a
+ * lossy gear and the cam, no free play; dp45, rodas4 and exact, both
+ * models) gives the same bits as the program before gravity and the
+ * harness entered it (commit a1244c3, tests/data/latch_golden_gen.c). */
+static const double latch_golden[LG_NCASES][LG_NV] = {
+#include "data/latch_golden.h"
+};
+
+static void without_gravity_or_a_harness_the_settle_is_identical_bit_for_bit(void **state)
+{
+    (void)state;
+    for (int i = 0; i < LG_NCASES; i++) {
+        model_params p = latch_golden_case(i);
+        assert_true(p.G == 0 && p.k_h == 0);
+        model_result r = run_ok(&p);
+        assert_true(isfinite(r.latch_settle_time));
+        double v[LG_NV];
+        latch_golden_values(&r, v);
+        for (int k = 0; k < LG_NV; k++)
+            if (!(v[k] == latch_golden[i][k] || (isnan(v[k]) && isnan(latch_golden[i][k]))))
+                fail_msg("case %d (%s/%s): value %d is %a, before %a", i, model_kind_name(p.used),
+                         model_solver_name(p.solver), k, v[k], latch_golden[i][k]);
     }
 }
 
@@ -457,6 +681,8 @@ int main(void)
         cmocka_unit_test(light_damping_restitution_is_the_oscillators_within_the_laws_difference),
         cmocka_unit_test(energy_ledger_closes_through_the_impacts),
         cmocka_unit_test(a_damped_latch_settles_within_a_hundredth_of_a_degree_of_its_rest),
+        cmocka_unit_test(with_gravity_or_a_harness_a_latch_settles_when_the_reference_does),
+        cmocka_unit_test(without_gravity_or_a_harness_the_settle_is_identical_bit_for_bit),
         cmocka_unit_test(a_cam_too_strong_stops_the_panel_short_where_its_work_equals_the_spring_energy),
         cmocka_unit_test(a_rigid_latch_leaves_every_result_identical),
         cmocka_unit_test(impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory),

@@ -209,4 +209,34 @@ assert r["gear_peak_torque_nm"] > 0, r["gear_peak_torque_nm"]  # the gear turns 
 c = next(csv.DictReader(open(sys.argv[2])))
 assert c["latch_peak_torque_nm"] == "" and c["latch_impacts"] == "" and c["latch_rebound_deg"] == "", c
 ' "$T/nr.json" "$T/nr.csv"
+# the audit's design (issue 26, item 7): gravity of 42.4 N m pressing a 1e5 N m/rad
+# stop, no Coulomb friction.  The settle rule without gravity never met its
+# band and ran to max_time (600 s, reversals by the thousand at the rounding
+# level); it settles within seconds, within 0.01 deg of the rest where the
+# spring, gravity and the stop balance (bisected here: m 2 kg, r 0.3 m)
+AU="--set environment.gravity=100 --set environment.hinge_tilt=45deg --set panel.cg_distance=0.3
+ --set environment.down_angle=120deg --set latch.stiffness=1e5 --set latch.damping=0.1 --set latch.free_play=2deg"
+for m in "reduced dp45" "reduced rodas4" "full rodas4"; do
+    set -- $m
+    timeout 60 "$D" --batch $AU --model "$1" --solver "$2" --format json 2>/dev/null | head -n 1 >"$T/au-$1-$2.json"
+done
+pycheck "the_audits_gravity_design_settles_within_seconds_at_its_rest" '
+import json, math, sys
+m, g, r, tilt, d, ks, k = 2.0, 100.0, 0.3, math.radians(45), math.radians(120), 0.15, 1e5
+G = m * g * r * math.sin(tilt)
+f = lambda th: ks * (math.pi - th) - G * math.sin(th - d) - k * max(th - math.pi / 2, 0.0)
+a, b = math.pi / 2 - 0.1, math.pi / 2 + 0.1
+for _ in range(200):
+    c = 0.5 * (a + b)
+    if f(c) > 0: a = c
+    else: b = c
+rest = math.degrees(a)
+for p in sys.argv[1:]:
+    j = json.loads(open(p).readline())
+    assert j["outcome"] == "latched", (p, j["outcome"])
+    t = j["latch_settle_time_s"]
+    assert t is not None and 0 < t < 10 and j["final_time_s"] == t, (p, t)
+    assert abs(j["final_angle_deg"] - rest) < 0.01, (p, j["final_angle_deg"], rest)
+    assert j["reversals"] < 1000 and j["steps"] < 100000, (p, j["reversals"], j["steps"])
+' "$T/au-reduced-dp45.json" "$T/au-reduced-rodas4.json" "$T/au-full-rodas4.json"
 exit 0
