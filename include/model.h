@@ -76,7 +76,15 @@ const char *model_outcome_name(model_outcome o);
  * system's energy); with it the approach can end only back-driving, and
  * J = J_out + n^2 J_r / eta_b, g = 1/eta_b (the back-driven mode's).  This
  * is how an overdamped approach, which never reaches w = 0, ends; the time
- * it does so does not depend on the solver's tolerance. */
+ * it does so does not depend on the solver's tolerance.  With gravity or a
+ * harness (ground.h) U(th) - U(th_eq) takes their potentials, th_eq is a
+ * root of the whole static torque (the one nearest where the motion
+ * starts), and the band is on the local stiffness: V below 1/2 k_b
+ * MODEL_REST_BAND^2, k_b = k_s + k_h + G cos(th_eq - th_down) - |G|
+ * MODEL_REST_BAND (the potential's least curvature within the band; no
+ * band where k_b <= 0), and with gravity |th - th_eq| < MODEL_REST_BAND as
+ * well (it may have other wells).  A motion (a segment between events, or
+ * the run's start) that begins inside the band has come to rest there. */
 #define MODEL_REST_BAND (1e-3 * 3.14159265358979323846 / 180.0) /* rad: 0.001 deg */
 
 /* Lock-up.  With latch.stiffness k > 0 the stop at th_latch is compliant
@@ -94,11 +102,20 @@ const char *model_outcome_name(model_outcome o);
  * (latch.engage_torque over latch.engage_travel) acts like Coulomb
  * friction, opposing the motion, from th_latch - travel until the panel
  * first reaches the stop (then the pawl has dropped); it also acts with a
- * rigid latch.  The run ends when it has settled: the energy about its
- * rest against the stop or pawl, V = 1/2 J w^2 + U(th) - U(th_eq) with U
- * the (convex) spring, contact and Coulomb potential, falls below
- * 1/2 k_s MODEL_LATCH_BAND^2 (so |th - th_eq| stays below the band), or it
- * sticks for good, or at simulation.max_time. */
+ * rigid latch.  The run ends when it has settled, or it sticks for good,
+ * or at simulation.max_time.  Settled: the energy about its rest against
+ * the stop or pawl, V = 1/2 J w^2 + U(th) - U(th_eq) (+ the inductance's
+ * as above), with U the spring's, harness's, gravity's, contact's and
+ * Coulomb potential and th_eq its minimum (U' = 0; with gravity the root
+ * nearest where the motion starts), falls below 1/2 k_b MODEL_LATCH_BAND^2,
+ * so that |th - th_eq| stays below the band.  The band's stiffness k_b =
+ * k_s + k_h + G cos(th_eq - th_down) - |G| MODEL_LATCH_BAND is U's least
+ * curvature within the band without the contact (k_s without harness and
+ * gravity: the energy of a 0.01 deg offset on the spring); where gravity
+ * makes it <= 0 the k of a contact holding across the whole band is added
+ * (<= 0 still: no band).  With gravity |th - th_eq| < MODEL_LATCH_BAND as
+ * well.  As before contact, a segment that starts inside the band has
+ * settled at its start. */
 #define MODEL_LATCH_BAND (1e-2 * 3.14159265358979323846 / 180.0) /* rad: 0.01 deg */
 
 /* Every quantity the equations use, in SI, output side unless named _r. */
