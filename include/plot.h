@@ -250,4 +250,9 @@ const char *plot_series_glyph(int current, size_t family_index);
 /* A one-line description of a plot return code. */
 const char *plot_strerror(int code);
 
+/* Liang-Barsky: clip segment A-B to [xmin, xmax] x [ymin, ymax] in place;
+ * 0 if it misses the box (the renderer's lines, the SVG labels' placement). */
+int plot_clip_segment(double *ax, double *ay, double *bx, double *by,
+                      double xmin, double xmax, double ymin, double ymax);
+
 #endif

@@ -664,10 +664,8 @@ static void bresenham(render *r, size_t si, int x0, int y0, int x1, int y1, visi
     }
 }
 
-/* Liang-Barsky: clip the segment to [xmin, xmax] x [ymin, ymax]; 0 if it
- * misses the box. */
-static int clip_segment(double *ax, double *ay, double *bx, double *by,
-                        double xmin, double xmax, double ymin, double ymax)
+int plot_clip_segment(double *ax, double *ay, double *bx, double *by,
+                      double xmin, double xmax, double ymin, double ymax)
 {
     double t0 = 0.0, t1 = 1.0, dx = *bx - *ax, dy = *by - *ay;
     double p[4] = { -dx, dx, -dy, dy };
@@ -714,7 +712,7 @@ static void raster_series(render *r, size_t si, visit_fn fn)
         } else if (s->n > 1) {
             break; /* the last sample ended the previous segment */
         }
-        if (!clip_segment(&ax, &ay, &bx, &by, xmin, xmax, ymin, ymax))
+        if (!plot_clip_segment(&ax, &ay, &bx, &by, xmin, xmax, ymin, ymax))
             continue;
         bresenham(r, si, clamp_round(ax, r->ws), clamp_round(ay, r->hs),
                   clamp_round(bx, r->ws), clamp_round(by, r->hs), fn);

@@ -159,7 +159,51 @@ static void draw_series(FILE *out, const frame *f, const svg_series *s, size_t k
         fputs("\"/>\n", out);
 }
 
-static void draw_ref(FILE *out, const frame *f, const svg_ref *r)
+/* A reference label's box, px: the text at (x, y) (baseline, start), of
+ * LEN characters at most LABEL_CHAR_W wide and LABEL_H tall (12 px
+ * DejaVu Sans: about 0.6 em a character; the box errs wide). */
+#define LABEL_CHAR_W 7.5
+#define LABEL_H 13.0
+
+typedef struct box {
+    double x0, y0, x1, y1;
+} box;
+
+/* Whether segment A-B meets box R (plot.h's Liang-Barsky clip). */
+static int seg_hits_box(double ax, double ay, double bx, double by, const box *r)
+{
+    return plot_clip_segment(&ax, &ay, &bx, &by, r->x0, r->x1, r->y0, r->y1);
+}
+
+/* How many drawn segments of the panel's series (thinned as draw_series
+ * draws them) meet box R. */
+static size_t hits(const frame *f, const svg_panel *pn, const box *r)
+{
+    size_t n = 0;
+    for (size_t k = 0; k < pn->nseries; k++) {
+        const svg_series *s = &pn->series[k];
+        size_t stride = s->n > MAX_POINTS ? (s->n + MAX_POINTS - 1) / MAX_POINTS : 1;
+        int have = 0;
+        double lx = 0.0, ly = 0.0;
+        for (size_t i = 0; i < s->n; i++) {
+            if (i % stride != 0 && i != s->n - 1)
+                continue;
+            if (!(isfinite(s->x[i]) && isfinite(s->y[i]))) {
+                have = 0;
+                continue;
+            }
+            double x = px(f, s->x[i]), y = py(f, s->y[i]);
+            if (have && seg_hits_box(lx, ly, x, y, r))
+                n++;
+            lx = x;
+            ly = y;
+            have = 1;
+        }
+    }
+    return n;
+}
+
+static void draw_ref(FILE *out, const frame *f, const svg_panel *pn, const svg_ref *r)
 {
     double x1, y1, x2, y2;
     if (r->vertical) {
@@ -178,10 +222,37 @@ static void draw_ref(FILE *out, const frame *f, const svg_ref *r)
     fprintf(out, "<line class=\"ref\" x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"#888\" "
             "stroke-width=\"1.2\" stroke-dasharray=\"6 4\"/>\n", x1, y1, x2, y2);
     if (r->label) {
-        if (r->vertical)
-            fprintf(out, "<text class=\"ref-label\" x=\"%.2f\" y=\"%.2f\" fill=\"#555\">", x1 + 4, y1 + 14);
-        else
-            fprintf(out, "<text class=\"ref-label\" x=\"%.2f\" y=\"%.2f\" fill=\"#555\">", x1 + 4, y1 - 4);
+        /* where no curve passes: beside the line at either end, above or
+           below it (a vertical line: right or left of it, at the top or the
+           bottom), the first place that meets no drawn segment, else the
+           one that meets the fewest; inside the plot area */
+        double w = LABEL_CHAR_W * (double)strlen(r->label), bx = x1 + 4, by = y1 - 4, best = HUGE_VAL;
+        double cx[4], cy[4];
+        if (r->vertical) {
+            double top = f->y0 + 14, bot = f->y0 + f->h - 4;
+            double cand[4][2] = { { x1 + 4, top }, { x1 - 4 - w, top }, { x1 + 4, bot }, { x1 - 4 - w, bot } };
+            for (int k = 0; k < 4; k++) cx[k] = cand[k][0], cy[k] = cand[k][1];
+        } else {
+            double left = f->x0 + 4, right = f->x0 + f->w - 4 - w;
+            double cand[4][2] = { { left, y1 - 4 }, { right, y1 - 4 }, { left, y1 + 4 + LABEL_H - 3 },
+                                  { right, y1 + 4 + LABEL_H - 3 } };
+            for (int k = 0; k < 4; k++) cx[k] = cand[k][0], cy[k] = cand[k][1];
+        }
+        for (int k = 0; k < 4; k++) {
+            box b = { cx[k], cy[k] - LABEL_H + 3, cx[k] + w, cy[k] + 3 };
+            if (b.x0 < f->x0 || b.x1 > f->x0 + f->w || b.y0 < f->y0 || b.y1 > f->y0 + f->h)
+                continue; /* (out of the plot area) */
+            double n = (double)hits(f, pn, &b);
+            if (n < best) {
+                best = n;
+                bx = cx[k];
+                by = cy[k];
+            }
+            if (n == 0)
+                break;
+        }
+        fprintf(out, "<text class=\"ref-label\" x=\"%.2f\" y=\"%.2f\" fill=\"#555\" "
+                "data-box-width=\"%.2f\" data-box-height=\"%.2f\">", bx, by, w, LABEL_H);
         xml_text(out, r->label);
         fputs("</text>\n", out);
     }
@@ -249,7 +320,7 @@ ds_status svg_write(FILE *out, const char *title, const svg_panel *panels, size_
                 "data-px-height=\"%.2f\">\n", ax[p].lo, ax[p].hi, ay[p].lo, ay[p].hi, f.x0, f.y0, f.w, f.h);
         draw_axes(out, &f, &panels[p], 1);
         for (size_t r = 0; r < panels[p].nrefs; r++)
-            draw_ref(out, &f, &panels[p].refs[r]);
+            draw_ref(out, &f, &panels[p], &panels[p].refs[r]);
         for (size_t s = 0; s < panels[p].nseries; s++)
             draw_series(out, &f, &panels[p].series[s], s, (int)p);
         fputs("</g>\n", out);

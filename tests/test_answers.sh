@@ -242,4 +242,49 @@ assert sorted(float(r["r_ext_ohm"]) for r in d) == [20, 50] and all(r["identifia
 PY
 then ok "calibrate_csv_is_one_table_with_the_fit_on_every_row"
 else no "calibrate_csv_is_one_table_with_the_fit_on_every_row"; fi
+# the reference lines' labels sit where no curve passes (issue 33, item 6):
+# each label's box (its text at 7.2 px a character, 12 px tall, from the SVG)
+# meets no segment of its panel's polylines, in --plot and the report's figure
+mkdir -p "$T/lab"
+(cd "$T/lab" && "$D" --batch --rext 0,10,20,30,50 --set requirements.latch_speed_max=80deg/s \
+     --set requirements.deploy_time_max=10s --plot p.svg --report r.md >/dev/null 2>&1 &&
+ "$D" --batch --rext 0,10,20,30,50 --set requirements.latch_speed_max=30deg/s \
+     --set requirements.deploy_time_max=2s --plot q.svg >/dev/null 2>&1)
+if python3 - "$T/lab/p.svg" "$T/lab/r-deployment.svg" "$T/lab/q.svg" <<'PY'
+import sys, xml.etree.ElementTree as ET
+NS = "{http://www.w3.org/2000/svg}"
+def seg_box(a, b, r):  # Liang-Barsky: does segment a-b meet box r?
+    (ax, ay), (bx, by) = a, b
+    t0, t1, dx, dy = 0.0, 1.0, bx - ax, by - ay
+    for p, q in ((-dx, ax - r[0]), (dx, r[2] - ax), (-dy, ay - r[1]), (dy, r[3] - ay)):
+        if p == 0:
+            if q < 0: return False
+            continue
+        t = q / p
+        if p < 0:
+            if t > t1: return False
+            t0 = max(t0, t)
+        else:
+            if t < t0: return False
+            t1 = min(t1, t)
+    return True
+n = 0
+for f in sys.argv[1:]:
+    for g in ET.parse(f).getroot().iter(NS + "g"):
+        if g.get("class") != "panel": continue
+        segs = []
+        for pl in g.iter(NS + "polyline"):
+            pts = [tuple(map(float, p.split(","))) for p in pl.get("points").split()]
+            segs += list(zip(pts, pts[1:]))
+        for t in g.iter(NS + "text"):
+            if t.get("class") != "ref-label": continue
+            x, y, w = float(t.get("x")), float(t.get("y")), 7.2 * len(t.text)
+            box = (x, y - 9.5, x + w, y + 2.5)
+            bad = [s for s in segs if seg_box(s[0], s[1], box)]
+            assert not bad, (f, t.text, box, bad[:2])
+            n += 1
+assert n >= 6, n
+PY
+then ok "reference_labels_sit_where_no_curve_passes"
+else no "reference_labels_sit_where_no_curve_passes"; fi
 exit 0
