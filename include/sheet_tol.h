@@ -39,7 +39,8 @@ typedef struct sheet_tol {
 } sheet_tol;
 
 /* The worst case over the cases and corners of D, then SHEET_TOL_SAMPLES
- * Monte Carlo samples (PROGRESS may stop them; WC_PROGRESS, if not NULL,
+ * Monte Carlo samples (PROGRESS may stop them: it is asked from the worker
+ * threads, one call at a time, after each slice; WC_PROGRESS, if not NULL,
  * hooks the worst-case search) into T.  Touches nothing else: a worker
  * thread runs it on a copy of the design.  T->valid once the worst case is
  * done (a stopped or failed Monte Carlo keeps it); the samples run in

@@ -28,15 +28,23 @@ static void num(double v, char *buf, size_t len)
 
 /* The Monte Carlo in small slices over a few threads, so that a stop keeps
  * the samples done: sample i is drawn from (seed, i) alone, so the first k
- * samples are exactly a Monte Carlo of k samples. */
+ * samples are exactly a Monte Carlo of k samples.  A worker asks PROGRESS
+ * after each slice it adds, under the lock (one caller at a time, DONE never
+ * decreasing): a stop is seen before any further slice is claimed, whatever
+ * the machine's load.  No sample is claimed MC_AHEAD or more past the first
+ * not done (a worker waits), so a stop asked at DONE keeps fewer than DONE +
+ * MC_AHEAD + 32 samples, however the threads are scheduled. */
+#define MC_AHEAD 256
 typedef struct mc_pool {
     const design *d;
     mc_record *recs;
     unsigned char *ready;       /* per sample: its record is in recs      */
     pthread_mutex_t lock;
+    pthread_cond_t moved;       /* prefix advanced, or stop set           */
     size_t next, prefix, n;     /* next to claim; first not ready; total */
-    unsigned running;           /* workers not yet ended                  */
     int stop;                   /* asked to stop, or a sample failed      */
+    mc_progress_fn progress;    /* NULL, or asked after each slice        */
+    void *user;
     ds_status st;
     diag e;
     mc_reqs reqs;
@@ -55,6 +63,8 @@ static void *mc_slices(void *arg)
     size_t c = 1; /* samples per slice: doubled while a slice is quick */
     for (;;) {
         pthread_mutex_lock(&p->lock);
+        while (!p->stop && p->next < p->n && p->next >= p->prefix + MC_AHEAD)
+            pthread_cond_wait(&p->moved, &p->lock);
         if (p->stop || p->next >= p->n) {
             pthread_mutex_unlock(&p->lock);
             break;
@@ -81,7 +91,10 @@ static void *mc_slices(void *arg)
             while (p->prefix < p->n && p->ready[p->prefix])
                 p->prefix++;
             p->reqs = q;
+            if (p->progress && !p->stop && p->progress(p->prefix, p->n, p->user))
+                p->stop = 1;
         }
+        pthread_cond_broadcast(&p->moved);
         pthread_mutex_unlock(&p->lock);
         free(r);
         if (st != DS_OK)
@@ -89,9 +102,6 @@ static void *mc_slices(void *arg)
         if (mono_ms() - t0 < 10.0 && c < 32)
             c *= 2;
     }
-    pthread_mutex_lock(&p->lock);
-    p->running--;
-    pthread_mutex_unlock(&p->lock);
     return NULL;
 }
 
@@ -123,35 +133,20 @@ ds_status sheet_tol_run(sheet_tol *t, const design *d, tol_progress_fn wc_progre
         goto cleanup;
     }
     pthread_mutex_init(&p.lock, NULL);
+    pthread_cond_init(&p.moved, NULL);
+    p.progress = progress;
+    p.user = user;
+    if (progress && progress(0, p.n, user))
+        p.stop = 1; /* stopped before the first sample */
     unsigned want = cpus_threads(SHEET_TOL_THREADS_MAX), nth = 0;
-    p.running = want;
     for (; nth < want; nth++)
         if (pthread_create(&th[nth], NULL, mc_slices, &p) != 0)
             break;
-    pthread_mutex_lock(&p.lock);
-    p.running -= want - nth;
-    pthread_mutex_unlock(&p.lock);
-    if (nth == 0) {
-        p.running = 1;
-        mc_slices(&p); /* no thread could start: run here (no stop) */
-    }
-    for (;;) {
-        pthread_mutex_lock(&p.lock);
-        size_t done = p.prefix;
-        unsigned running = p.running;
-        pthread_mutex_unlock(&p.lock);
-        if (running == 0)
-            break;
-        if (progress && progress(done, p.n, user)) {
-            pthread_mutex_lock(&p.lock);
-            p.stop = 1;
-            pthread_mutex_unlock(&p.lock);
-        }
-        struct timespec ts = { 0, 10 * 1000 * 1000 };
-        nanosleep(&ts, NULL);
-    }
+    if (nth == 0)
+        mc_slices(&p); /* no thread could start: run here */
     for (unsigned k = 0; k < nth; k++)
         pthread_join(th[k], NULL);
+    pthread_cond_destroy(&p.moved);
     pthread_mutex_destroy(&p.lock);
     t->reqs = p.reqs;
     st = p.st;

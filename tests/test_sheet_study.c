@@ -448,6 +448,7 @@ static void a_stopped_monte_carlo_keeps_and_judges_the_samples_done(void **state
     assert_true(t.valid);
     size_t k = t.mc_done;
     assert_true(k >= stop_at && k < SHEET_TOL_SAMPLES);
+    assert_true(k < stop_at + 256 + 32); /* MC_AHEAD + a slice, whatever the load */
     assert_int_equal(t.mc_total, SHEET_TOL_SAMPLES);
     /* the independent truth: a Monte Carlo of k samples */
     mc_record *recs = NULL;
