@@ -60,6 +60,7 @@ typedef struct cli_options {
     const char *export_path;       /* --export FILE                          */
     int force;                     /* --force                                */
     int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */
+    int quiet;                     /* --quiet: no notes, no progress line    */
     int help, version;
     int man_files, man_keys;       /* --print-man-files/-keys (the build) */
     int list_presets;              /* --list-presets [KIND]                */

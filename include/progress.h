@@ -57,7 +57,8 @@ int progress_study(const char *fmt, ...)
     ;
 
 /* A line said once, whether or not stderr is a terminal ("deploysim: note:
- * the search takes about ..."): the progress line cleared first. */
+ * the search takes about ..."): the progress line cleared first.  ERR NULL:
+ * nothing (--quiet). */
 void progress_note(FILE *err, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))

@@ -12,7 +12,11 @@ typedef enum report_format { REPORT_TEXT = 0, REPORT_JSON, REPORT_CSV } report_f
 
 int report_format_parse(const char *s, report_format *f);
 
-void report_end(FILE *out, report_format f, const diag_warnings *design_w,
+/* After a text table on OUT: the notes (unless QUIET) and the warnings, one
+ * "deploysim: note: ..." / "deploysim: warning: ..." line each, on ERR, so
+ * that stdout holds the table alone.  JSON and CSV: nothing (their rows
+ * carry the warnings and notes in-band). */
+void report_end(FILE *out, FILE *err, report_format f, int quiet, const diag_warnings *design_w,
                 const diag_warnings *runs_w, const diag_warnings *notes);
 
 /* What a table's rows carry besides a run (fixed for the whole table, so

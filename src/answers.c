@@ -376,7 +376,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
     }
     pb.progress = calib_progress;
     /* the signals that stop the fit, and its progress line */
-    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
+    progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
     s = o->case_name ? calib_fit_case(&d, o->case_name, &pb, &res, &fitted, &e)
                      : calib_fit(&d, &pb, &res, &fitted, &e);
     if (s == DS_ERR_INTERRUPTED) {
@@ -459,7 +459,8 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
         run_warnings(&rr.model, &rw);
     }
-    report_end(out, o->format, &dw, &rw, &notes);
+    progress_run_end(); /* the diagnostics below go where the line was */
+    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
     /* the results first: no file is committed beside results that could
      * not be written */
     if (fflush(out) != 0 || ferror(out)) {

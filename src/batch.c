@@ -386,9 +386,9 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     run_design_notes(&d, &dw, &notes);
 
     /* the signals that stop work, and the progress line, from here on */
-    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
+    progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
     /* --solve and --design-window search first; their answers are the rows */
-    search_progress sprog = { o->solve ? "--solve" : "--design-window", err, 0 };
+    search_progress sprog = { o->solve ? "--solve" : "--design-window", o->quiet ? NULL : err, 0 };
     if (o->solve || o->design_window) {
         study_search_default(&d, o->for_key, &search);
         search.progress = search_progress_fn;
@@ -513,7 +513,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         if (progress_interrupted()) {
             /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
             rows_texts(&rc, &dw, &notes);
-            report_end(out, o->format, &dw, &rw, &notes);
+            report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
             fflush(out);
             s = diag_fail(&e, DS_ERR_INPUT, "%s: %zu of %zu runs done%s", progress_signal_word(), rc.done, rc.runs,
                           have_traj ? "; the trajectory is not written" : have_exp ? "; the export is not written" : "");
@@ -553,7 +553,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
                     qu[0] ? " " : "", qu, sol->residual[k] / qf, qu[0] ? " " : "", qu);
     }
     rows_texts(&rc, &dw, &notes);
-    report_end(out, o->format, &dw, &rw, &notes);
+    progress_run_end(); /* the diagnostics below go where the line was */
+    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
     if (rc.target && rc.worst_residual_rel > 1e-6)
         fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
                 "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));

@@ -104,8 +104,10 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 /* the R_ext values searched are printed; this one has no answer */
                 char msg[sizeof e->msg];
                 snprintf(msg, sizeof msg, "%s", e->msg);
-                if (j > 0)
-                    report_end(out, o->format, &dw, &rw, &notes);
+                if (j > 0) {
+                    progress_run_end();
+                    report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
+                }
                 diag_fail(e, st, "%s: %s; no worst case for %s (a worst case needs every corner and the "
                           "search inside the box)%s", progress_signal_word(), msg,
                           nr > 1 ? "this R_ext" : "the design", j > 0 ? "; the rows above are the R_ext "
@@ -178,13 +180,14 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
         if (st == DS_ERR_INTERRUPTED) {
             char msg[sizeof e->msg];
             snprintf(msg, sizeof msg, "%s", e->msg);
-            report_end(out, o->format, &dw, &rw, &notes);
+            progress_run_end(); /* the diagnostics below go where the line was */
+            report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
             diag_fail(e, st, "%s: %s, the search for a motorisation margin below 0; the worst cases above are "
                       "complete", progress_signal_word(), msg);
         }
         goto cleanup;
     }
-    if (!w->exhaustive)
+    if (!w->exhaustive && !o->quiet)
         fprintf(stderr, "deploysim: note: %zu toleranced keys (more than %d): the worst cases were searched from "
                 "the sensitivities' signs, not from every corner\n", w->ntol, TOL_EXHAUSTIVE_MAX);
     if (acc_dw->rows) { /* the rows' own texts, else the design's */
@@ -192,7 +195,8 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
         run_texts_list(acc_dw, &dw);
         run_texts_list(acc_notes, &notes);
     }
-    report_end(out, o->format, &dw, &rw, &notes);
+    progress_run_end(); /* the diagnostics below go where the line was */
+    report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
 cleanup:
     free(w);
     free(at);
@@ -352,7 +356,7 @@ int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err)
     }
     if ((st = cli_load_design(o, d, &e)) != DS_OK)
         goto done;
-    progress_begin(isatty(fileno(err)) ? err : NULL, 0);
+    progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
     st = o->worst_case ? worst_case(o, d, out, &e) : monte_carlo(o, d, out, &e);
     progress_end();
 done:

@@ -24,7 +24,7 @@ void cli_usage(FILE *out)
           "                 [--solve Q=VALUE | --design-window] [--for KEY] [--within FROM:TO]\n"
           "                 [--set KEY=VALUE]...\n"
           "                 [--model full|reduced|auto] [--solver auto|exact|dp45|rodas4]\n"
-          "                 [--format text|json|csv]\n"
+          "                 [--format text|json|csv] [--quiet]\n"
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "                 [--plot FILE.svg] [--report FILE.md]\n"
           "                 [--cases | --case NAME]\n"
@@ -73,7 +73,10 @@ void cli_usage(FILE *out)
           "                     hinge rodas4 for the full model, dp45 for the reduced),\n"
           "                     exact (closed form between events), dp45 (explicit RK45)\n"
           "                     or rodas4 (stiff)\n"
-          "  --format F         text (default), json (one object per line) or csv\n"
+          "  --format F         text (default), json (one object per line) or csv; in text\n"
+          "                     the table goes to stdout, notes and warnings to stderr\n"
+          "                     (JSON and CSV rows carry them)\n"
+          "  --quiet            no notes and no progress line on stderr (warnings stay)\n"
           "  --trajectory FILE  write r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a samples\n"
           "  --trajectory-dt S  sample interval of the trajectory, seconds (default 0.01)\n"
           "  --export FILE      write the effective design as a design file (atomic)\n"
@@ -224,7 +227,7 @@ void cli_free(cli_options *o)
  * the options.  The ones marked ONCE take one value: a second is an error,
  * not a silent replacement. */
 enum {
-    OPT_BATCH = 256, OPT_VERSION, OPT_LIST_PRESETS, OPT_MAN_FILES, OPT_MAN_KEYS, OPT_FORCE, OPT_ASCII,
+    OPT_BATCH = 256, OPT_VERSION, OPT_LIST_PRESETS, OPT_MAN_FILES, OPT_MAN_KEYS, OPT_FORCE, OPT_ASCII, OPT_QUIET,
     OPT_REXT, OPT_SWEEP, OPT_SOLVE, OPT_DESIGN_WINDOW, OPT_FOR, OPT_WITHIN, OPT_CASES, OPT_CASE,
     OPT_WORST_CASE, OPT_MONTE_CARLO, OPT_SEED, OPT_THREADS, OPT_SAMPLES_OUT, OPT_SAMPLE_RANGE,
     OPT_SUMMARIZE, OPT_SET, OPT_MODEL, OPT_SOLVER, OPT_FORMAT, OPT_TRAJECTORY_DT, OPT_TRAJECTORY,
@@ -240,6 +243,7 @@ static const struct option long_options[] = {
     { "print-man-keys", no_argument, NULL, OPT_MAN_KEYS },
     { "force", no_argument, NULL, OPT_FORCE },
     { "ascii", no_argument, NULL, OPT_ASCII },
+    { "quiet", no_argument, NULL, OPT_QUIET },
     { "rext", required_argument, NULL, OPT_REXT },
     { "sweep", required_argument, NULL, OPT_SWEEP },
     { "solve", required_argument, NULL, OPT_SOLVE },
@@ -324,6 +328,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_MAN_KEYS: o->man_keys = 1; break;
     case OPT_FORCE: o->force = 1; break;
     case OPT_ASCII: o->ascii = 1; break;
+    case OPT_QUIET: o->quiet = 1; break;
     case OPT_REXT: s = parse_rext(v, o, e); break;
     case OPT_SWEEP: s = parse_sweep(v, o, e); break;
     case OPT_SOLVE: {

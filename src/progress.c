@@ -142,6 +142,8 @@ int progress_study(const char *fmt, ...)
 void progress_note(FILE *err, const char *fmt, ...)
 {
     va_list ap;
+    if (!err)
+        return; /* --quiet */
     if (g.drawn && g.tty == err)
         progress_run_end();
     fputs("deploysim: note: ", err);

@@ -816,23 +816,26 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
     }
 }
 
-void report_end(FILE *out, report_format f, const diag_warnings *design_w,
+void report_end(FILE *out, FILE *err, report_format f, int quiet, const diag_warnings *design_w,
                 const diag_warnings *runs_w, const diag_warnings *notes)
 {
     if (f != REPORT_TEXT)
-        return;
-    for (size_t k = 0; k < notes->n; k++)
-        text_line(out, "note", notes->msg[k]);
-    if (notes->dropped)
-        fprintf(out, "note: ... and %zu more (--format json has each row's)\n", notes->dropped);
+        return; /* JSON and CSV rows carry them */
+    /* the table first, then the diagnostics: on one terminal they read in
+       that order, and a redirected stdout holds the table alone */
+    fflush(out);
+    for (size_t k = 0; k < notes->n && !quiet; k++)
+        text_line(err, "deploysim: note", notes->msg[k]);
+    if (notes->dropped && !quiet)
+        fprintf(err, "deploysim: note: ... and %zu more (--format json has each row's)\n", notes->dropped);
     for (size_t k = 0; k < design_w->n; k++)
-        text_line(out, "warning", design_w->msg[k]);
+        text_line(err, "deploysim: warning", design_w->msg[k]);
     if (design_w->dropped)
-        fprintf(out, "warning: ... and %zu more (--format json has each row's)\n", design_w->dropped);
+        fprintf(err, "deploysim: warning: ... and %zu more (--format json has each row's)\n", design_w->dropped);
     for (size_t k = 0; k < runs_w->n; k++)
-        text_line(out, "warning", runs_w->msg[k]);
+        text_line(err, "deploysim: warning", runs_w->msg[k]);
     if (runs_w->dropped)
-        fprintf(out, "warning: ... and %zu more like these\n", runs_w->dropped);
+        fprintf(err, "deploysim: warning: ... and %zu more like these\n", runs_w->dropped);
 }
 
 /* The named cases of D other than CASE_NAME, ", "-separated, quoted for

@@ -133,8 +133,8 @@ raw() { LC_ALL=C grep -q "$(printf '[\001-\010\013-\037\177]')" "$1" ||
         python3 -c 'import sys; sys.exit(0 if b"\xc2\x9b" in open(sys.argv[1], "rb").read() else 1)' "$1"; }
 shows() { grep -qF -- "$2" "$1"; }   # FILE TEXT: TEXT in FILE as it is
 (cd "$T" && "$D" --batch "$HP/h.cfg" >text.out 2>text.err)
-if ! raw "$T/text.out" && ! raw "$T/text.err" && shows "$T/text.out" 'source: src \x1b]0;pwned\x07\x1b[31mRED' &&
-   shows "$T/text.out" '\u009b' && shows "$T/text.out" 'deploysim: '"$T"'/p\x1b[2J\x07<i>&/h.cfg'; then
+if ! raw "$T/text.out" && ! raw "$T/text.err" && shows "$T/text.err" 'source: src \x1b]0;pwned\x07\x1b[31mRED' &&
+   shows "$T/text.err" '\u009b' && shows "$T/text.out" 'deploysim: '"$T"'/p\x1b[2J\x07<i>&/h.cfg'; then
     ok "text_output_shows_control_characters_escaped"
 else no "text_output_shows_control_characters_escaped" "$(cat -v "$T/text.out" "$T/text.err" | grep -a -e note: -e deploysim: | head -3)"; fi
 "$D" --batch "$T/h.cfg" --format json >"$T/json.out" 2>&1

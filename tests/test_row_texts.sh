@@ -46,11 +46,11 @@ fi
 
 # 2. the text format names the case a warning belongs to
 "$D" --batch "$C" --set "$COLD" --cases --rext 50 >"$T/cases.txt" 2>&1
-if grep -q "^warning: case cold: motorisation margin" "$T/cases.txt" &&
-   ! grep -q "^warning: motorisation margin" "$T/cases.txt"; then
+if grep -q "^deploysim: warning: case cold: motorisation margin" "$T/cases.txt" &&
+   ! grep -q "warning: motorisation margin" "$T/cases.txt"; then
     ok "cases_text_names_the_case_of_each_design_warning"
 else
-    no "cases_text_names_the_case_of_each_design_warning" "$(grep -E '^(warning|note)' "$T/cases.txt")"
+    no "cases_text_names_the_case_of_each_design_warning" "$(grep -E '^deploysim: (warning|note)' "$T/cases.txt")"
 fi
 
 # 3. --sweep of a key other than R_ext: each row as --set KEY=VALUE
@@ -283,7 +283,7 @@ fi
 HW="panel.harness_torque=0.3 N m"
 mkdir -p "$T/rep"
 "$D" --batch --set "$HW" --set "tolerances.motor.terminal_resistance=5 %" --worst-case 2>&1 |
-    sed -n 's/^warning: //p' | sort -u >"$T/rep/want"
+    sed -n 's/^deploysim: warning: //p' | sort -u >"$T/rep/want"
 (cd "$T/rep" && "$D" --batch --set "$HW" --set "tolerances.motor.terminal_resistance=5 %" --report r.md >/dev/null 2>&1)
 (cd "$T/rep" && "$D" --batch --set latch.stiffness=1e3 --set "tolerances.spring.stiffness=5 %" --report l.md \
      >/dev/null 2>&1)

@@ -173,7 +173,7 @@ else no "--for environment.temperature gives a window" "rc $rc $(cat "$T/e12")";
 #     while the nominal gives 6.97.  Brute force over the band at 0.005 ohm.
 A="--set motor.inductance=10H --set simulation.model=full --set circuit.external_resistance=1ohm"
 $D --batch $A --set tolerances.circuit.external_resistance=0.9ohm --worst-case --format json >"$T/wc.json" 2>"$T/e13"
-$D --batch $A --set tolerances.circuit.external_resistance=0.9ohm --worst-case >"$T/wc.txt" 2>>"$T/e13"
+$D --batch $A --set tolerances.circuit.external_resistance=0.9ohm --worst-case >"$T/wc.out" 2>"$T/wc.txt"
 $D --batch $A --rext 0.1:1.9:0.005 --format csv >"$T/s13.csv" 2>>"$T/e13"
 cat >"$T/check.py" <<'PY'
 import csv, json, sys
