@@ -252,10 +252,16 @@ const sheet_tol *sheet_tol_shown(const sheet *s);
 /* Take table T (run on the design at generation GEN) as s->tol. */
 void sheet_tol_adopt(sheet *s, const sheet_tol *t, unsigned long gen);
 
-/* The summary's verdict: FAIL when the run failed, did not latch, or a
- * requirement fails; PASS when requirements are set and all pass; NONE when
- * it latched and nothing is required. */
+/* The summary's verdict: FAIL when the run failed, did not latch, a
+ * requirement fails, or the worst case / Monte Carlo shown for this design
+ * (W) fails (sheet_verdict_study); PASS when requirements are set and all
+ * pass; NONE when it latched and nothing is required. */
 enum sheet_verdict sheet_verdict(const sheet *s);
+
+/* Whether the W table shown for the design fails (a worst case failing a
+ * requirement, the Monte Carlo's deployed or yield row below 100 %), and
+ * then what, into BUF (may be NULL): "4 of 5 worst cases FAIL". */
+int sheet_verdict_study(const sheet *s, char *buf, size_t len);
 
 /* Look at the design file for the units it writes (temperatures in C or
  * K); sheet_init and sheet_open call it. */

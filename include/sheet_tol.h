@@ -22,7 +22,11 @@ enum sheet_tol_row {
 #define TOLROW_ALL TOLROW_GOAL(TOL_GOALS)
 
 /* A row's verdict: no requirement judges it, it fails one, or it passes. */
-enum sheet_verdict { VERDICT_NONE = -1, VERDICT_FAIL = 0, VERDICT_PASS = 1 };
+/* A row's verdict.  VERDICT_ELSEWHERE: a worst case whose run fails a
+ * requirement on another quantity than the row's own (which has no limit,
+ * or meets it): the screen marks it '!' in the failing colour, not with a
+ * cross beside a value nothing limits. */
+enum sheet_verdict { VERDICT_NONE = -1, VERDICT_FAIL = 0, VERDICT_PASS = 1, VERDICT_ELSEWHERE = 2 };
 
 /* The worst case and a quick Monte Carlo of a design (the W key). */
 #define SHEET_TOL_SAMPLES 2000

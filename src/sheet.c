@@ -1129,10 +1129,37 @@ const study_req *sheet_requirement(const sheet *s, const sheet_row *row)
     return NULL;
 }
 
+int sheet_verdict_study(const sheet *s, char *buf, size_t len)
+{
+    const sheet_tol *t = sheet_tol_shown(s);
+    int fails = 0, judged = 0;
+    if (buf && len)
+        buf[0] = '\0';
+    if (!t->valid)
+        return 0;
+    tol_worst_verdict(NULL, &t->worst, &fails, &judged, NULL, 0);
+    if (fails > 0) {
+        if (buf)
+            snprintf(buf, len, "%d of %d worst cases FAIL", fails, judged);
+        return 1;
+    }
+    /* the Monte Carlo's rows marked failing (its deployed or yield row) */
+    if (sheet_tol_row_verdict(t, TOLROW_MC_DEPLOYED) == VERDICT_FAIL ||
+        sheet_tol_row_verdict(t, TOLROW_MC_YIELD) == VERDICT_FAIL) {
+        if (buf)
+            snprintf(buf, len, "Monte Carlo: %s below 100 %%",
+                     sheet_tol_row_verdict(t, TOLROW_MC_DEPLOYED) == VERDICT_FAIL ? "deployed" : "yield");
+        return 1;
+    }
+    return 0;
+}
+
 enum sheet_verdict sheet_verdict(const sheet *s)
 {
     if (s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].result.deployed)
         return VERDICT_FAIL;
+    if (sheet_verdict_study(s, NULL, 0))
+        return VERDICT_FAIL; /* a shown study that fails: never a pass */
     if (s->reqs.n == 0)
         return VERDICT_NONE;
     return s->reqs.all_pass ? VERDICT_PASS : VERDICT_FAIL;

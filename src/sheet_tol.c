@@ -244,7 +244,15 @@ enum sheet_verdict sheet_tol_row_verdict(const sheet_tol *t, int id)
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
         if (!w->found || w->reqs.n == 0)
             return VERDICT_NONE;
-        return w->reqs.all_pass ? VERDICT_PASS : VERDICT_FAIL;
+        if (w->reqs.all_pass)
+            return VERDICT_PASS;
+        /* a cross where the row's own quantity fails its limit; the run
+           failing only others is said apart (its info line names them) */
+        study_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
+        for (size_t k = 0; k < w->reqs.n; k++)
+            if (!w->reqs.r[k].pass && w->reqs.r[k].q == q)
+                return VERDICT_FAIL;
+        return VERDICT_ELSEWHERE;
     }
     if (!mc_ready(t))
         return VERDICT_NONE;

@@ -377,7 +377,7 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
                                    : row->kind == ROW_TOLERANCE ? sheet_tol_row_verdict(sheet_tol_shown(s), row->id)
                                                                 : VERDICT_NONE;
         if (verdict != VERDICT_NONE)
-            cr = verdict == VERDICT_PASS ? CR_PASS : CR_FAIL;
+            cr = verdict == VERDICT_PASS ? CR_PASS : CR_FAIL; /* ELSEWHERE too */
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
@@ -401,7 +401,8 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
             mvaddstr(row_y, 0, G(app)->warn);
         } else if (verdict != VERDICT_NONE) { /* the glyph says it without colour */
             attrset(role_attr(is_cursor ? CR_CURSOR : cr));
-            mvaddstr(row_y, 0, verdict == VERDICT_PASS ? G(app)->pass : G(app)->fail);
+            mvaddstr(row_y, 0, verdict == VERDICT_PASS ? G(app)->pass
+                               : verdict == VERDICT_ELSEWHERE ? G(app)->warn : G(app)->fail);
         } else if (derived) {
             mvaddstr(row_y, 0, "=");
         }
@@ -735,6 +736,9 @@ static void draw_summary(ui_app *app, int y, int w)
             snprintf(f[n].text, sizeof f[n].text, "%zu requirement%s pass", s->reqs.n, s->reqs.n == 1 ? "" : "s");
         f[n++].prio = 0;
     }
+    /* a shown study that fails is in the summary, beside the cross */
+    if (sheet_verdict_study(s, f[n].text, sizeof f[n].text))
+        f[n++].prio = 0;
     if (s->ncases > 0 && c->status == DS_OK) {
         num(a, sizeof a, r->peak_speed / UNITS_DEG);
         snprintf(f[n].text, sizeof f[n].text, "peak %s %s", a, gl->deg_s), f[n++].prio = 2;

@@ -27,6 +27,15 @@ if grep -q '✗ highest latch speed (hot) *86.86' "$T/screen" && grep -q '✓ lo
 else no "W_marks_each_worst_case_pass_or_FAIL_as_batch_does" "$(cat "$T/screen")"; fi
 if grep -q 'MC yield, nominal' "$T/screen"; then ok "the_yield_says_it_covers_the_nominal_case"
 else no "the_yield_says_it_covers_the_nominal_case" "$(cat "$T/screen")"; fi
+# a cross only where the row's own quantity fails its limit: the hot
+# corner of highest latch energy fails latch_speed_max, and nothing limits
+# the latch energy: the warning glyph there, ⚠ (! in ASCII) (issue 27, item 9); the summary line never
+# looks passed beside a failing study: a cross, and the count
+if grep -Eq '^(!|⚠) highest latch energy \(hot\)' "$T/screen" && grep -Eq '^(!|⚠) largest peak current \(nominal\)' "$T/screen" &&
+   ! grep -q '✗ highest latch energy' "$T/screen" &&
+   grep -Eq '^ ✗ R_ext 50 Ω .*4 of 5 worst cases FAIL' "$T/screen"; then
+    ok "W_crosses_only_a_failing_quantity_and_the_summary_says_the_study_fails"
+else no "W_crosses_only_a_failing_quantity_and_the_summary_says_the_study_fails" "$(cat "$T/screen")"; fi
 # batch agrees, row by row
 "$D" --batch configs/cases-example.cfg --worst-case 2>/dev/null >"$T/wc.txt"
 nf=$(grep -v '^verdict:' "$T/wc.txt" | grep -c 'FAIL')
@@ -47,13 +56,18 @@ S=colour
 tmux -f /dev/null new-session -d -s "$S" -x 120 -y 50 \
     "TERM=xterm-256color LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$(pwd)/configs/cases-example.cfg'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
+tmux capture-pane -e -p -t "$S" >"$T/colour0"
 tmux send-keys -t "$S" W
 wait_for 'worst cases FAIL' >/dev/null
+wait_for 'R_ext 50 Ω .*worst cases FAIL' >/dev/null
 tmux capture-pane -e -p -t "$S" >"$T/colour"
 if grep 'highest latch speed (hot)' "$T/colour" | grep -q '\[[0-9;]*31m'; then ok "a_failing_worst_case_is_red"
 else no "a_failing_worst_case_is_red" "$(grep 'highest latch' "$T/colour" | od -c | head -5)"; fi
-if grep 'R_ext 50' "$T/colour" | grep -q '\[[0-9;]*32m'; then ok "a_passing_summary_is_green"
-else no "a_passing_summary_is_green" "$(grep 'R_ext 50' "$T/colour" | od -c | head -5)"; fi
+if grep 'R_ext 50' "$T/colour0" | grep -q '\[[0-9;]*32m'; then ok "a_passing_summary_is_green"
+else no "a_passing_summary_is_green" "$(grep 'R_ext 50' "$T/colour0" | od -c | head -5)"; fi
+if grep 'R_ext 50' "$T/colour" | grep -q '\[[0-9;]*31m' && ! grep 'R_ext 50' "$T/colour" | grep -q '\[[0-9;]*32m'; then
+    ok "the_summary_turns_red_when_the_shown_worst_case_fails"
+else no "the_summary_turns_red_when_the_shown_worst_case_fails" "$(grep 'R_ext 50' "$T/colour" | od -c | head -5)"; fi
 tmux send-keys -t "$S" q
 tmux kill-session -t "$S" 2>/dev/null
 

@@ -231,8 +231,16 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
     for (int id = 0; id <= TOLROW_CURRENT; id++) {
         const tol_worst_one *w = &s.tol.worst.w[id];
         assert_true(w->found);
-        int breaks = !w->result.deployed || w->result.deploy_time > tmax || w->result.latch_speed > vmax;
-        assert_int_equal(sheet_tol_row_verdict(sheet_tol_shown(&s), id), breaks ? VERDICT_FAIL : VERDICT_PASS);
+        int breaks_t = !w->result.deployed || w->result.deploy_time > tmax;
+        int breaks_v = !w->result.deployed || w->result.latch_speed > vmax;
+        int breaks = breaks_t || breaks_v;
+        /* a cross where the row's own quantity breaks its limit; the run
+           breaking only the other one: VERDICT_ELSEWHERE (issue 27, item 9) */
+        tol_goal g = (tol_goal)id;
+        int own = tol_goal_quantity(g) == STUDY_Q_DEPLOY_TIME ? breaks_t
+                : tol_goal_quantity(g) == STUDY_Q_LATCH_SPEED ? breaks_v : 0;
+        assert_int_equal(sheet_tol_row_verdict(sheet_tol_shown(&s), id),
+                         !breaks ? VERDICT_PASS : own ? VERDICT_FAIL : VERDICT_ELSEWHERE);
         fails += breaks;
         char info[1024];
         sheet_tol_row_info(sheet_tol_shown(&s), &s.d, id, info, sizeof info);
