@@ -62,8 +62,10 @@ typedef struct cli_options {
     int ascii;                     /* --ascii: no UTF-8 glyphs on screen     */
     int help, version;
     int man_files, man_keys;       /* --print-man-files/-keys (the build) */
+    int man_quantities;            /* --print-man-quantities (the build)   */
     int list_presets;              /* --list-presets [KIND]                */
     int list_kind;                 /* a preset_kind, or -1 for all         */
+    int list_cases;                /* --list-cases: the design's case names */
     /* design answers (src/answers.c): calibration, plot, report */
     const char *calibrate;         /* --calibrate KEY[,KEY]                */
     const char *measured[CLI_MAX_MEASURED];   /* --measured SPEC, in order */
@@ -80,6 +82,11 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e);
 void cli_free(cli_options *o);
 
 void cli_usage(FILE *out);
+
+/* The man page's list of the --solve quantities (run.h's table), one a
+ * line as "\fBNAME\fP (UNIT or SI_UNIT)," (man/gen.sh puts it under
+ * --solve; completion/gen.sh reads the names and units from it). */
+void cli_write_man_quantities(FILE *out);
 
 /* Load the design the options name, apply --set and --model, validate. */
 ds_status cli_load_design(const cli_options *o, design *d, diag *e);

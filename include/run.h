@@ -41,7 +41,9 @@ typedef enum study_quantity {
     STUDY_Q_COUNT
 } study_quantity;
 
-/* "deploy_time", "latch_speed", "latch_energy", "peak_current", "peak_speed". */
+/* "deploy_time", "latch_speed", "latch_energy", "peak_current", "peak_speed",
+ * "motorisation_margin", "latch_torque", "gear_torque", "latch_rebound":
+ * what --solve takes (the man page and the completion list them from here). */
 const char *study_quantity_name(study_quantity q);
 int study_quantity_parse(const char *name, study_quantity *q);
 units_dim study_quantity_dim(study_quantity q);

@@ -668,3 +668,32 @@ int batch_list_presets(const cli_options *o, FILE *out, FILE *err)
         return diag_report(err, diag_write_failed(&e, out, "the listing"), &e);
     return status;
 }
+
+/* ---- --list-cases ------------------------------------------------------------ */
+
+int batch_list_cases(const cli_options *o, FILE *out, FILE *err)
+{
+    static design d; /* large: keep it off the stack */
+    diag e = { "" };
+    ds_status s = cli_load_design(o, &d, &e);
+    if (s != DS_OK)
+        return diag_report(err, s, &e);
+    for (size_t k = 0; k < d.ncases; k++) {
+        const design_case *c = &d.cases[k];
+        if (o->format != REPORT_JSON) {
+            fprintf(out, "%s\n", c->name);
+            continue;
+        }
+        fputs("{\"case\":", out);
+        report_json_string(out, c->name);
+        fputs(",\"sets\":{", out);
+        for (size_t j = 0; j < c->n; j++) {
+            char key[96];
+            fprintf(out, "%s\"%s\":%.10g", j ? "," : "", design_key_name(c->o[j].key, key), c->o[j].value);
+        }
+        fputs("}}\n", out);
+    }
+    if (fflush(out) != 0 || ferror(out))
+        return diag_report(err, diag_write_failed(&e, out, "the listing"), &e);
+    return 0;
+}

@@ -35,6 +35,7 @@ void cli_usage(FILE *out)
           "       deploysim --calibrate KEY[,KEY] --measured SPEC... [--measured-trajectory CSV]\n"
           "                 [--case NAME]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
+          "       deploysim --list-cases [DESIGN.cfg] [--set KEY=VALUE]... [--format text|json]\n"
           "       deploysim --help | --version\n"
           "\n"
           "Size a passive speed damper (a geared DC motor shorted through R_ext) for a\n"
@@ -87,11 +88,28 @@ void cli_usage(FILE *out)
           "  --ascii            draw the screen with ASCII only\n"
           "  --list-presets [K] list the vendor presets (motor, gearhead, panel) on the\n"
           "                     search path; a design names one as motor = \"NAME\";\n"
+          "  --list-cases       the design's case names, one a line (json: with what each sets)\n"
           "\n"
           "Exit status: 0 success (a panel that does not deploy is a result), 1 solver\n"
           "failure, 2 bad usage or bad input, 130 stopped by Ctrl-C.  See deploysim(1).\n"
           "\n"
           "Report bugs to: " DEPLOYSIM_BUG_REPORT "\n", out);
+}
+
+void cli_write_man_quantities(FILE *out)
+{
+    for (int q = 0; q < STUDY_Q_COUNT; q++) {
+        const char *unit = study_quantity_unit((study_quantity)q, NULL);
+        const char *si = units_si_name(study_quantity_dim((study_quantity)q));
+        fprintf(out, "\\fB%s\\fP (", study_quantity_name((study_quantity)q));
+        if (!unit[0])
+            fputs("no unit", out);
+        else if (strcmp(unit, si) == 0)
+            fprintf(out, "in %s", unit);
+        else
+            fprintf(out, "in %s or %s", unit, si);
+        fprintf(out, ")%s\n", q + 1 < STUDY_Q_COUNT ? "," : ".");
+    }
 }
 
 static ds_status parse_rext(const char *list, cli_options *o, diag *e)
@@ -119,6 +137,19 @@ static ds_status check_list_presets(const cli_options *o, diag *e)
                          "nor a design file", o->design_path);
     if (o->format == REPORT_CSV)
         return diag_fail(e, DS_ERR_INPUT, "--list-presets: --format csv is not supported (text or json)");
+    return DS_OK;
+}
+
+/* --list-cases [DESIGN] prints text or JSON, and is no run: one listing
+ * at a time. */
+static ds_status check_list_cases(const cli_options *o, diag *e)
+{
+    if (!o->list_cases)
+        return DS_OK;
+    if (o->list_presets)
+        return diag_fail(e, DS_ERR_INPUT, "--list-cases and --list-presets: one at a time");
+    if (o->format == REPORT_CSV)
+        return diag_fail(e, DS_ERR_INPUT, "--list-cases: --format csv is not supported (text or json)");
     return DS_OK;
 }
 
@@ -224,7 +255,8 @@ void cli_free(cli_options *o)
  * the options.  The ones marked ONCE take one value: a second is an error,
  * not a silent replacement. */
 enum {
-    OPT_BATCH = 256, OPT_VERSION, OPT_LIST_PRESETS, OPT_MAN_FILES, OPT_MAN_KEYS, OPT_FORCE, OPT_ASCII,
+    OPT_BATCH = 256, OPT_VERSION, OPT_LIST_PRESETS, OPT_LIST_CASES, OPT_MAN_FILES, OPT_MAN_KEYS,
+    OPT_MAN_QUANTITIES, OPT_FORCE, OPT_ASCII,
     OPT_REXT, OPT_SWEEP, OPT_SOLVE, OPT_DESIGN_WINDOW, OPT_FOR, OPT_WITHIN, OPT_CASES, OPT_CASE,
     OPT_WORST_CASE, OPT_MONTE_CARLO, OPT_SEED, OPT_THREADS, OPT_SAMPLES_OUT, OPT_SAMPLE_RANGE,
     OPT_SUMMARIZE, OPT_SET, OPT_MODEL, OPT_SOLVER, OPT_FORMAT, OPT_TRAJECTORY_DT, OPT_TRAJECTORY,
@@ -238,6 +270,8 @@ static const struct option long_options[] = {
     { "list-presets", no_argument, NULL, OPT_LIST_PRESETS },
     { "print-man-files", no_argument, NULL, OPT_MAN_FILES },
     { "print-man-keys", no_argument, NULL, OPT_MAN_KEYS },
+    { "print-man-quantities", no_argument, NULL, OPT_MAN_QUANTITIES },
+    { "list-cases", no_argument, NULL, OPT_LIST_CASES },
     { "force", no_argument, NULL, OPT_FORCE },
     { "ascii", no_argument, NULL, OPT_ASCII },
     { "rext", required_argument, NULL, OPT_REXT },
@@ -322,6 +356,8 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     }
     case OPT_MAN_FILES: o->man_files = 1; break;
     case OPT_MAN_KEYS: o->man_keys = 1; break;
+    case OPT_MAN_QUANTITIES: o->man_quantities = 1; break;
+    case OPT_LIST_CASES: o->list_cases = 1; break;
     case OPT_FORCE: o->force = 1; break;
     case OPT_ASCII: o->ascii = 1; break;
     case OPT_REXT: s = parse_rext(v, o, e); break;
@@ -561,7 +597,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     for (size_t k = 0; k < o->n_sweeps; k++)
         if (o->sweep_key[k] == S_CIRCUIT_REXT && o->n_rext > 0)
             return diag_fail(e, DS_ERR_INPUT, "--sweep circuit.external_resistance and --rext: give R_ext once");
-    if (check_list_presets(o, e) != DS_OK)
+    if (check_list_presets(o, e) != DS_OK || check_list_cases(o, e) != DS_OK)
         return DS_ERR_INPUT;
     ds_status as = check_answers(o, e);
     if (as)

@@ -101,8 +101,14 @@ static int dispatch(const cli_options *po)
         ui_keys_write_man(stdout);
         return 0;
     }
+    if (o.man_quantities) {
+        cli_write_man_quantities(stdout);
+        return 0;
+    }
     if (o.list_presets)
         return batch_list_presets(&o, stdout, stderr);
+    if (o.list_cases)
+        return batch_list_cases(&o, stdout, stderr);
     if (o.batch)
         return batch_main(&o, stdout, stderr);
     return run_screen(&o);

@@ -1931,8 +1931,11 @@ int study_target_parse(const char *text, study_target *t, char *err, size_t len)
     snprintf(name, sizeof name, "%.*s", (int)(eq - text), text);
     char *nm = trim(name);
     if (study_quantity_parse(nm, &t->q) != 0) {
-        snprintf(err, len, "\"%s\": unknown quantity \"%s\" (deploy_time, latch_speed, latch_energy, "
-                 "peak_current, peak_speed, motorisation_margin)", text, nm);
+        char names[256] = "";
+        for (int q = 0, n = 0; q < STUDY_Q_COUNT && n >= 0 && (size_t)n < sizeof names; q++)
+            n += snprintf(names + n, sizeof names - (size_t)n, "%s%s", q ? ", " : "",
+                          study_quantity_name((study_quantity)q));
+        snprintf(err, len, "\"%s\": unknown quantity \"%s\" (%s)", text, nm, names);
         return -1;
     }
     char why[256];

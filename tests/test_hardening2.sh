@@ -100,14 +100,14 @@ for mode in "" "--solve deploy_time=1s" "$C/cases-example.cfg --design-window" "
 done
 rm -rf "$T"/*
 # a failed write to stdout: non-zero, and no file is committed beside results not written
-for a in --help --version --print-man-files --print-man-keys; do
+for a in --help --version --print-man-files --print-man-keys --print-man-quantities; do
     "$D" $a >/dev/full 2>"$T/err"; rc=$?
     check "${a#--}_into_a_full_disk_is_exit_2" \
         sh -c "[ $rc -eq 2 ] && grep -q '^deploysim: cannot write to standard output: ' '$T/err'"
 done
 # the same write error reads the same, however long the output (--help's
 # failed while printing, --version's only at the end)
-for a in --help --version --print-man-files --print-man-keys; do "$D" $a >/dev/full 2>>"$T/errs"; done
+for a in --help --version --print-man-files --print-man-keys --print-man-quantities; do "$D" $a >/dev/full 2>>"$T/errs"; done
 check "a_full_disk_reads_the_same_for_every_informational_option" sh -c \
     "[ \$(sort -u '$T/errs' | wc -l) -eq 1 ] && grep -q 'No space left on device' '$T/errs'"
 rm -f "$T/err" "$T/errs"
