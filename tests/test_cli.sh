@@ -64,3 +64,23 @@ refused "calibrate_with_worst_case_is_refused_with_the_reason" "not with --worst
     --batch "$CFG" --calibrate spring.stiffness --measured "$M" --worst-case
 refused "report_with_monte_carlo_is_refused_with_the_reason" "--report draws the design's --rext family: not with --monte-carlo" \
     --batch "$CFG" --report "$T/r.md" --monte-carlo 10
+# --list-cases: the design's case names, one a line (after --set), running
+# nothing; JSON one object per case; csv, --list-presets and a design that
+# does not load refused naming the file
+out=$("$D" --list-cases configs/cases-example.cfg --set cases.windy.environment.air_density=1.2 2>"$T/err"); rc=$?
+if [ "$rc" -eq 0 ] && [ "$out" = "cold
+hot
+windy" ] && [ ! -s "$T/err" ]; then ok "list_cases_prints_the_case_names_one_a_line"
+else no "list_cases_prints_the_case_names_one_a_line" "rc=$rc $out $(cat "$T/err")"; fi
+out=$("$D" --list-cases configs/ground-vs-orbit.cfg --format json | sed -n 2p)
+if [ "$out" = '{"case":"orbit","sets":{"environment.gravity":0,"environment.air_density":0,"offloader.mass":0,"offloader.friction":0}}' ]
+then ok "list_cases_in_json_gives_each_case_with_the_values_it_sets"
+else no "list_cases_in_json_gives_each_case_with_the_values_it_sets" "$out"; fi
+out=$("$D" --list-cases "$CFG" 2>&1); rc=$?
+if [ "$rc" -eq 0 ] && [ -z "$out" ]; then ok "list_cases_prints_nothing_for_a_design_without_cases"
+else no "list_cases_prints_nothing_for_a_design_without_cases" "rc=$rc $out"; fi
+refused "list_cases_in_csv_is_refused" "--list-cases: --format csv is not supported" --list-cases --format csv
+refused "list_cases_with_list_presets_is_refused" "one at a time" --list-cases --list-presets
+printf 'cases = { cold = { spring = { stifness = 0.1; }; }; };\n' >"$T/badcase.cfg"
+refused "list_cases_of_a_bad_design_names_file_line_and_key" "badcase.cfg:1: cases.cold.spring.stifness: unknown key" \
+    --list-cases "$T/badcase.cfg"
