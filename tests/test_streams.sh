@@ -85,3 +85,34 @@ else no "quiet_drops_the_notes_and_keeps_every_warning" "$(cat "$T/q.err" "$T/qw
 if cmp -s "$T/q.out" "$T/nq.out" && cmp -s "$T/qj.json" "$T/p.json"; then
     ok "quiet_changes_neither_the_table_nor_the_json_rows"
 else no "quiet_changes_neither_the_table_nor_the_json_rows"; fi
+
+# 6. every CSV output is one table (issue 33, item 2): each row as wide as
+# the header, no blank line, nothing but rows (a diagnostic is on stderr);
+# the files too (--trajectory; --samples-out after its two '#' lines)
+fails=""
+for args in "$P" "$P --rext 10,20,30" "$P --sweep spring.stiffness=0.05:0.1:0.025" "$C --cases" \
+            "$C --worst-case" "$P --solve deploy_time=8s" "$C --design-window" \
+            "$C --monte-carlo 40 --threads 1" "$P --calibrate motor.terminal_resistance --measured r_ext=50ohm,deploy_time=1.6s+-0.1s" \
+            "$P --rext 10,50 --trajectory $T/traj.csv --force" \
+            "$C --monte-carlo 40 --threads 1 --samples-out $T/samples.csv --force"; do
+    # shellcheck disable=SC2086
+    "$D" --batch $args --format csv >"$T/csv" 2>/dev/null || { fails="$fails
+$args: exit $?"; continue; }
+    for f in "$T/csv" "$T/traj.csv" "$T/samples.csv"; do
+        [ -f "$f" ] || continue
+        if ! python3 - "$f" <<'PY'
+import csv, sys
+lines = [l for l in open(sys.argv[1], newline="") if not l.startswith("#")]
+rows = list(csv.reader(lines))
+assert rows and all(r for r in rows), "a blank line"
+assert len(rows) >= 2, "no data row"
+w = len(rows[0])
+assert all(len(r) == w for r in rows), [len(r) for r in rows][:10]
+PY
+        then fails="$fails
+$args: $f is not one table"; fi
+    done
+    rm -f "$T/traj.csv" "$T/samples.csv"
+done
+if [ -z "$fails" ]; then ok "every_csv_output_reads_as_one_table"
+else no "every_csv_output_reads_as_one_table" "$fails"; fi
