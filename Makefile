@@ -6,6 +6,7 @@
 #                   when some are missing, unless DEB_BUILD_OPTIONS is set)
 #   make check      build and run every test (the same about packages)
 #   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
+#   make check SAN=thread  the same under ThreadSanitizer (in build-tsan/)
 #   make bench      build and run the benchmarks (needs libgsl-dev, libsundials-dev)
 #   make fuzz       run each libFuzzer target FUZZ_SECONDS (60) s, then the mutation
 #                   test of the command line as long (needs clang)
@@ -46,6 +47,9 @@ SAN      ?=
 ifeq ($(SAN),1)
 BUILD    ?= build-san
 SAN_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
+else ifeq ($(SAN),thread)
+BUILD    ?= build-tsan
+SAN_FLAGS = -O1 -g -fno-omit-frame-pointer -fsanitize=thread
 else
 BUILD    ?= build
 SAN_FLAGS =
@@ -83,6 +87,8 @@ TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
 
 ifeq ($(SAN),1)
 PROG ?= deploysim-san
+else ifeq ($(SAN),thread)
+PROG ?= deploysim-tsan
 else
 PROG ?= deploysim
 endif
@@ -299,5 +305,5 @@ docs-update: $(PROG)
 	sh tests/test_docs.sh --update
 
 clean:
-	rm -rf build build-san build-fuzz deploysim deploysim-san deploysim-*.tar.gz
+	rm -rf build build-san build-tsan build-fuzz deploysim deploysim-san deploysim-tsan deploysim-*.tar.gz
 	-@$(MAKE) --no-print-directory -C bench clean 2>/dev/null || true

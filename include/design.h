@@ -5,6 +5,11 @@
  * single keys (--set, the sheet), derivation from datasheet figures,
  * validation and the physics warnings.  Reading it from files is
  * design_read.h's, writing it out design_write.h's.
+ *
+ * Threads: a design is plain data: many threads may read one at once; a
+ * thread that sets values works on a copy of its own (every study's
+ * worker does).  Values are set through the setters here (design_assign,
+ * design_assign_number, design_set_*), never by writing num[] or given[].
  */
 #ifndef DEPLOYSIM_DESIGN_H
 #define DEPLOYSIM_DESIGN_H
@@ -141,6 +146,11 @@ int design_value_from_number(settings_id id, double v, double *num, char *why, s
 /* Store a checked value of ID (NUM for a number, TXT for text) as given by
  * ORIGIN. */
 void design_assign(design *d, settings_id id, double num, const char *txt, const char *origin);
+
+/* Store a checked number NUM of numeric ID as given, its origin kept (a
+ * study's sample inside a checked band: the loops that set keys per run go
+ * through here, never through d->num[] and d->given[] themselves). */
+void design_assign_number(design *d, settings_id id, double num);
 
 /* The enum value of SET_CHOICE key ID: the index of its word among the
  * table's choices (SETTINGS_CHOICES: model_kind for simulation.model,

@@ -4,6 +4,11 @@
  * friction; builds the ODE system from a design, runs one deployment and
  * reports the results.  It knows nothing about curses or output formats.
  *
+ * Threads: every function here may run on many threads at once, each on
+ * its own params and result (the Monte Carlo's and the worst case's
+ * workers, the screen's jobs): no global state but the exact solver's
+ * per-thread cache of its modes (_Thread_local).
+ *
  *   L di/dt + (R + R_ext) i + k_e n w = 0                       (full model)
  *   i = -k_e n w / (R + R_ext)                                  (reduced, L -> 0)
  *   (J_out + f n^2 J_r) dw/dt = k_s (th_pre - th) - F_out w - s T_out

@@ -14,6 +14,11 @@
  * The summary is computed from the records of all N samples in index order
  * (sorted copies for the percentiles, sums in sorted order), so one run and
  * the union of split runs' sample files give byte-identical summaries.
+ *
+ * Threads: mc_run starts its own workers; they share the pool (the next
+ * sample, the records) under its lock only, and the progress hook is
+ * called from the thread that called mc_run.  The summaries are plain
+ * functions of their input.
  */
 #ifndef DEPLOYSIM_MONTECARLO_H
 #define DEPLOYSIM_MONTECARLO_H

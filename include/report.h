@@ -1,5 +1,9 @@
 /* SPDX-License-Identifier: MIT */
-/* report: batch results as an aligned text table, JSON lines or CSV. */
+/* report: batch results as an aligned text table, JSON lines or CSV.
+ *
+ * Threads: the writers may be called from any thread (their row buffers and
+ * the JSON notes' cache are per thread, _Thread_local); a stream is written
+ * by one thread at a time. */
 #ifndef DEPLOYSIM_REPORT_H
 #define DEPLOYSIM_REPORT_H
 

@@ -14,6 +14,10 @@
  *
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
+ *
+ * Threads: run_design, run_warnings and run_design_notes are reentrant:
+ * the Monte Carlo's and the worst case's workers and the screen's jobs call
+ * them at once, each on a design of its own.
  */
 #ifndef DEPLOYSIM_RUN_H
 #define DEPLOYSIM_RUN_H

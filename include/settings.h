@@ -2,6 +2,9 @@
 /* settings: the one typed table of every design value (key, dimension,
  * default, valid range, help).  It is the single source for the loader, the
  * --set option, export, the sheet's rows and the man page's FILES section.
+ *
+ * Threads: the table is constant; the unit factors are built once
+ * (pthread_once); settings_suggest's answer is per thread.
  */
 #ifndef DEPLOYSIM_SETTINGS_H
 #define DEPLOYSIM_SETTINGS_H

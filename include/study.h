@@ -17,6 +17,10 @@
  * latch has no deployment time, latch speed or latch energy: those
  * quantities are NaN and every time, speed and latch-energy requirement
  * fails.
+ *
+ * Threads: no global state: a search or sweep may run on a worker thread on
+ * a copy of the design (the screen's solve and sweep jobs); its progress
+ * hook is called from the thread running it.
  */
 #ifndef DEPLOYSIM_STUDY_H
 #define DEPLOYSIM_STUDY_H

@@ -25,6 +25,11 @@
  * A panel that does not latch has no deployment time: for the longest
  * deployment it counts as the worst of all (infinitely long); for the
  * shortest, the latch speed and the latch energy it does not count.
+ *
+ * Threads: each function may run on a worker on a design of its own (the
+ * screen's W job); tol_worst_case_ex starts worker threads of its own for
+ * the corners and the grid, and calls its progress hook from the thread
+ * that called it.  tol_set_values writes through design_assign_number.
  */
 #ifndef DEPLOYSIM_TOLERANCE_H
 #define DEPLOYSIM_TOLERANCE_H

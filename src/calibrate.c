@@ -166,9 +166,7 @@ static void set_keys(fit *f, const double *x)
 {
     for (size_t k = 0; k < f->pb->n_keys; k++) {
         settings_id id = f->pb->keys[k];
-        f->work->num[id] = x[k];
-        f->work->given[id] = 1;
-        snprintf(f->work->origin[id], DESIGN_ORIGIN_MAX, "--calibrate");
+        design_assign(f->work, id, x[k], "", "--calibrate");
     }
 }
 
@@ -655,11 +653,9 @@ static ds_status bracket(fit *f, const design *d, size_t i, double x, study_sear
     if (!w)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     *w = *d;
-    w->num[S_CIRCUIT_REXT] = pt->r_ext;
-    w->given[S_CIRCUIT_REXT] = 1;
-    w->num[S_SIM_RTOL] = fmin(design_get(d, S_SIM_RTOL), CALIB_RTOL);
-    w->num[S_SIM_ATOL] = fmin(design_get(d, S_SIM_ATOL), CALIB_ATOL);
-    w->given[S_SIM_RTOL] = w->given[S_SIM_ATOL] = 1;
+    design_assign_number(w, S_CIRCUIT_REXT, pt->r_ext);
+    design_assign_number(w, S_SIM_RTOL, fmin(design_get(d, S_SIM_RTOL), CALIB_RTOL));
+    design_assign_number(w, S_SIM_ATOL, fmin(design_get(d, S_SIM_ATOL), CALIB_ATOL));
     study_search_default(w, f->pb->keys[0], s);
     if (isfinite(x)) {
         s->from = fmax(fmin(s->from, x), f->lo[0]);
@@ -1274,9 +1270,7 @@ ds_status calib_fit_case(const design *d, const char *case_name, const calib_pro
         *w = *d;
         for (size_t k = 0; k < pb->n_keys; k++) {
             settings_id id = pb->keys[k];
-            w->num[id] = out->num[id];
-            w->given[id] = 1;
-            snprintf(w->origin[id], DESIGN_ORIGIN_MAX, "--calibrate");
+            design_assign(w, id, out->num[id], "", "--calibrate");
         }
         *out = *w;
     }

@@ -192,6 +192,12 @@ void design_assign(design *d, settings_id id, double num, const char *txt, const
     snprintf(d->origin[id], DESIGN_ORIGIN_MAX, "%s", origin);
 }
 
+void design_assign_number(design *d, settings_id id, double num)
+{
+    d->num[id] = num + 0.0; /* -0 becomes 0 */
+    d->given[id] = 1;
+}
+
 /* ---- init, get ----------------------------------------------------------- */
 
 void design_init(design *d)

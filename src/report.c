@@ -154,10 +154,11 @@ static void rb_json_list(rowbuf *rb, const diag_warnings *w)
  * text that cost a tenth of the row to escape again each time). */
 static void rb_json_notes(rowbuf *rb, const diag_warnings *notes)
 {
-    static diag_warnings last; /* the notes BYTES hold */
-    static char *bytes;
-    static size_t len;
-    static rowbuf tmp;
+    /* per thread: rows may be written from more than one */
+    static _Thread_local diag_warnings last; /* the notes BYTES hold */
+    static _Thread_local char *bytes;
+    static _Thread_local size_t len;
+    static _Thread_local rowbuf tmp;
     int same = bytes && last.n == notes->n;
     for (size_t k = 0; same && k < notes->n; k++)
         same = strcmp(last.msg[k], notes->msg[k]) == 0;
@@ -687,7 +688,7 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
         break;
     }
     case REPORT_JSON: {
-        static rowbuf rb; /* 8 KiB: not on the stack of every row */
+        static _Thread_local rowbuf rb; /* 8 KiB: not on the stack of every row; per thread */
         rb.out = out;
         rb.n = 0;
         rb_str(&rb, "{\"r_ext_ohm\":");
@@ -752,7 +753,7 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
         break;
     }
     case REPORT_CSV: {
-        static rowbuf rb;
+        static _Thread_local rowbuf rb;
         rb.out = out;
         rb.n = 0;
         rb_num(&rb, r->r_ext);

@@ -127,7 +127,7 @@ static size_t edit_distance(const char *a, const char *b)
 
 const char *settings_suggest(const char *group, const char *name)
 {
-    static char buf[96];
+    static _Thread_local char buf[96]; /* the answer, per thread */
     size_t best = (size_t)-1;
     const char *bg = NULL, *bn = NULL;
     for (int i = 0; i < S_COUNT; i++) {

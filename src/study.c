@@ -470,8 +470,7 @@ static ds_status set_key(design *w, settings_id key, double x, int validate, con
 {
     ds_status st;
     if (key == S_CIRCUIT_REXT && x >= 0 && x <= settings_table[key].max) {
-        w->num[key] = x + 0.0;  /* the sweep's hot path: no origin text */
-        w->given[key] = 1;
+        design_assign_number(w, key, x); /* the sweep's hot path: no origin text */
         return DS_OK;
     }
     if ((st = design_set_value(w, key, x, origin, e)) != DS_OK)

@@ -130,10 +130,8 @@ void tol_values(const design *d, const double *u, double *values)
 
 void tol_set_values(design *d, const double *values)
 {
-    for (size_t k = 0; k < d->ntol; k++) {
-        d->num[d->tol[k].key] = values[k];
-        d->given[d->tol[k].key] = 1;
-    }
+    for (size_t k = 0; k < d->ntol; k++)
+        design_assign_number(d, d->tol[k].key, values[k]); /* inside the checked band */
 }
 
 /* Each goal: its name, the quantity it is about, whether its worst is the

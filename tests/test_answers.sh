@@ -6,12 +6,7 @@
 # its curves span the data) and --report (every section).  Prints
 # "ok N - name" or "not ok N - name" per check (counted by tests/run.sh).
 D=${DEPLOYSIM:-./deploysim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+. tests/tap.sh
 py() { python3 -c "$@"; }
 
 # -- margins -------------------------------------------------------------------

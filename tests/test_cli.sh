@@ -7,11 +7,7 @@
 # Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
 D=${DEPLOYSIM:-./deploysim}
 case $D in /*) ;; *) D=$(pwd)/$D ;; esac
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh
 # refused NAME PATTERN ARGS...: exit 2, PATTERN in the message, no output
 refused() {
     name=$1; pat=$2; shift 2

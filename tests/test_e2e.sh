@@ -4,11 +4,8 @@
 # default design at 100x30, press +, compare the screen with batch mode,
 # write with w and load the file back, resize, quit with q.
 D=${DEPLOYSIM:-./deploysim}
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
-T=$(mktemp -d)
 S="deploysim-e2e-$$"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 summary() { grep -E 'R_ext [0-9.]+ (ohm|Ω)' "$T/screen" | tail -n 1; }

@@ -4,11 +4,8 @@
 # the requirements check rows, the sweep view (s), the solve key (=) with
 # its undo, and an unreachable target that changes nothing.
 D=${DEPLOYSIM:-./deploysim}
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
-T=$(mktemp -d)
 S="deploysim-e2e-study-$$"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 # at the motor's reference temperature (22 C): R and k as the sheet prints them

@@ -3,11 +3,8 @@
 # test_e2e_tolerance: the screen's cases overlay (C) and its worst case /
 # Monte Carlo table (W) in a real terminal (tmux).
 D=${DEPLOYSIM:-./deploysim}
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
-T=$(mktemp -d)
 S="deploysim-e2e-tol-$$"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 tmux -f /dev/null new-session -d -s "$S" -x 120 -y 50 \

@@ -6,12 +6,7 @@
 # report's side-by-side table, and bad input naming the key.
 D=${DEPLOYSIM:-./deploysim}
 C=configs/ground-vs-orbit.cfg
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+. tests/tap.sh
 py() { python3 -c "$@"; }
 
 # k_t = k_e in SI (the ledger closes only then) and a tight tolerance

@@ -6,12 +6,7 @@
 # goals; the impact figure; bad input.  Prints "ok N - name" / "not ok N -
 # name" per check (counted by tests/run.sh).
 D=${DEPLOYSIM:-./deploysim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+. tests/tap.sh
 pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
 K='latch.stiffness=1e4 N m/rad'
 DM='latch.damping=1 N m s/rad'

@@ -98,4 +98,16 @@ bad = [f for f in ("model.c", "model.h", "ode.c", "ode.h")
 report(not bad, "the_model_knows_no_margins", " ".join(bad))
 lines = src.get("design.c", "").count("\n")
 report(lines < 1000, "design_values_stay_under_1000_lines", "src/design.c: %d lines" % lines)
+# a design's values change through its setters (design.h): no room but
+# the design's own writes num[] or given[] (issue 32, item 8); the sheet's
+# clearing of an optional figure is the one exception, named here
+ALLOW = {"sheet.c"}
+bad = ["%s: %s" % (f, m.group(0).strip()) for f, t in sorted(src.items())
+       if not f.startswith("design") and f not in ALLOW
+       for m in re.finditer(r"[>.](num|given)\[(?:[^][]|\[[^]]*\])*\]\s*=[^=][^;]*;", t)]
+report(not bad, "only_the_design_room_writes_a_designs_values", "\n".join(bad))
+# every shell test shares tests/tap.sh's preamble (issue 32, item 7)
+bad = [f for f in sorted(glob.glob("tests/test_*.sh"))
+       if re.search(r"^(ok|no)\(\) \{", open(f, encoding="utf-8").read(), re.M)]
+report(not bad, "no_shell_test_copies_the_tap_preamble", " ".join(bad))
 PY

@@ -7,11 +7,7 @@
 # the coarse samples, and the "resolution" every answer prints.
 # Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
 D=${DEPLOYSIM:-./deploysim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh
 pycheck() { name=$1; shift; if python3 - "$@" <"$T/check.py" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
 
 # The judge: WINDOW.json (the answer's first line) against SWEEP.csv (the

@@ -5,12 +5,7 @@
 # meet the target), --design-window (edges where a margin crosses zero).
 # Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
 D=${DEPLOYSIM:-./deploysim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+. tests/tap.sh
 pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
 # Checks that need nothing from each other are queued and run at the end in
 # one Python process (each interpreter start costs more than the check).

@@ -6,12 +6,7 @@
 # three sample ranges and summarised, and bad input exit 2.
 # Prints "ok N - name" or "not ok N - name" per check (counted by run.sh).
 D=${DEPLOYSIM:-./deploysim}
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
-check() { name=$1; shift; if "$@"; then ok "$name"; else no "$name"; fi; }
+. tests/tap.sh
 pycheck() { name=$1; shift; if python3 -c "$@" 2>"$T/pyerr"; then ok "$name"; else no "$name" "$(cat "$T/pyerr")"; fi; }
 
 CASES='--set cases.cold.environment.temperature=-40C --set cases.hot.environment.temperature=+85C'
