@@ -3,9 +3,15 @@
  * `git config` edits one: everything the user wrote (comments, layout, units
  * as typed, preset names, @include lines) stays; only values that changed
  * are rewritten, each in the unit its line had, as the shortest decimal that
- * reads back to the value exactly; keys the file did not set are added in
- * their group (the group is added when missing).  A new file is written in
- * the generated form (design_export). */
+ * reads back to the value exactly (in another unit of the dimension when
+ * that one needs binary noise such as 0.00017999999999999998 H and another
+ * does not: 180 uH); keys the file did not set are added in their group
+ * (the group is added when missing).  The nested groups are edited the
+ * same way: a case's overrides (cases = { cold = { environment = { ... };
+ * requirements = { ... }; }; }) and the tolerance bands, each rewritten,
+ * added or taken out.  A value the design now derives or follows (a preset
+ * picked over a file that gave it) is taken out of the file, its line with
+ * it.  A new file is written in the generated form (design_export). */
 #ifndef DEPLOYSIM_DESIGN_EDIT_H
 #define DEPLOYSIM_DESIGN_EDIT_H
 
@@ -15,9 +21,9 @@
  * resolve @include), so that it loads to D's values.  On DS_OK *OUT is the
  * edited text (malloc'd; the caller frees it) and *NCHANGED (may be NULL)
  * the number of values rewritten or added.  Fails (DS_ERR_INPUT, nothing
- * returned) when TEXT is not a design file that loads, when its layout is
- * beyond this editor (then write to a new file), or when the edited text
- * would not load back to D. */
+ * returned) when TEXT is not a design file that loads, when a change cannot
+ * be made in this file (a value an @include gives, taken away), or when the
+ * edited text would not load back to D (then write to a new file). */
 ds_status design_edit_text(const design *d, const char *text, const char *name, char **out,
                            int *nchanged, diag *e);
 

@@ -3,12 +3,15 @@
  * (see include/design_edit.h).
  *
  * The file is scanned (libconfig's syntax: comments #, //, / * * /, strings
- * with escapes and concatenation, = or :, ; or ,) for its top-level entries
- * and each group's members, with the byte span of every value.  The changes
- * are then found by comparing D with what the file itself loads to; each is
- * a replacement of one value span or an insertion before a group's closing
- * brace, applied back to front.  The edited text is loaded again and must
- * give D's values exactly, or nothing is returned. */
+ * with escapes and concatenation, = or :, ; or ,) into a tree of its
+ * settings, groups within groups (lists and arrays kept whole), with the
+ * byte span of every value and statement.  The changes are then found by
+ * comparing D with what the file itself loads to; each is a replacement of
+ * one value span, a statement taken out, or an insertion before a group's
+ * closing brace, applied back to front.  Pass after pass (a group made in
+ * one pass takes the rest of its keys in the next) until nothing is left
+ * to change; the edited text must then load to D's values, cases and
+ * tolerances exactly, or nothing is returned. */
 #include "design_edit.h"
 
 #include <errno.h>
@@ -24,36 +27,37 @@
 #include "design_read.h"
 
 #define EDIT_FILE_MAX (16L << 20)
-#define MAX_TOP 64
-#define MAX_MEMBERS 96
+#define MAX_NODES 8192
+#define MAX_DEPTH 16
 #define MAX_EDITS (S_COUNT + 16)
+#define MAX_PASSES 12
 
 typedef struct span { size_t a, b; } span;   /* bytes [a, b) of the text */
 
-typedef struct member {
-    char name[64];
-    span value;
-} member;
+enum { NODE_SCALAR, NODE_GROUP, NODE_LIST };
 
-typedef struct entry {
+/* One setting of the file: a scalar, a group (name = { ... }) or a list or
+ * array (kept as it is); node 0 is the file itself, a group. */
+typedef struct node {
     char name[64];
-    int is_group;        /* name = { ... }                                  */
+    int kind;
     span value;          /* the value (a group: from '{' to after '}')      */
-    size_t close;        /* a group: offset of its '}'                      */
-    member m[MAX_MEMBERS];
-    int nm;
-} entry;
+    span stmt;           /* from the name to after its ';' or ','           */
+    size_t close;        /* a group: offset of its '}' (the file: its end)  */
+    int parent, child, last, next;
+} node;
 
 typedef struct scan {
     const char *t;
     size_t pos;
-    entry *ent;
-    int n;
+    node *n;             /* MAX_NODES of them                               */
+    int nn;
 } scan;
 
 typedef struct edit {
     size_t a, b;         /* replace [a, b) ...                              */
     char *text;          /* ... by this (malloc'd)                          */
+    int seq;             /* planned order (edits at one offset keep it)     */
 } edit;
 
 /* ---- scanning --------------------------------------------------------- */
@@ -129,86 +133,140 @@ static int read_scalar(scan *s, span *v)
     return v->b > v->a ? 0 : -1;
 }
 
+/* A list ( ... ) or array [ ... ], whatever it holds, as one span. */
+static int read_list(scan *s, span *v)
+{
+    const char *t = s->t;
+    int depth = 0;
+    v->a = s->pos;
+    for (;;) {
+        skip_blank(s);
+        char c = t[s->pos];
+        if (!c)
+            return -1;
+        if (c == '"') {
+            span str;
+            if (read_scalar(s, &str) != 0)
+                return -1;
+            continue;
+        }
+        if (c == '(' || c == '[' || c == '{') {
+            if (++depth > MAX_DEPTH)
+                return -1;
+        } else if (c == ')' || c == ']' || c == '}') {
+            if (--depth == 0) {
+                s->pos++;
+                v->b = s->pos;
+                return 0;
+            }
+        }
+        s->pos++;
+    }
+}
+
 static void end_statement(scan *s)
 {
+    size_t save = s->pos;
     skip_blank(s);
     if (s->t[s->pos] == ';' || s->t[s->pos] == ',')
         s->pos++;
+    else
+        s->pos = save;
 }
 
-/* Top-level entries and each group's members; -1 for a layout this editor
- * does not take apart (nested groups, lists). */
-static int scan_text(scan *s)
+static int new_node(scan *s, int parent)
+{
+    if (s->nn == MAX_NODES)
+        return -1;
+    int k = s->nn++;
+    memset(&s->n[k], 0, sizeof s->n[k]);
+    s->n[k].child = s->n[k].last = s->n[k].next = -1;
+    s->n[k].parent = parent;
+    if (parent >= 0) {
+        if (s->n[parent].last >= 0)
+            s->n[s->n[parent].last].next = k;
+        else
+            s->n[parent].child = k;
+        s->n[parent].last = k;
+    }
+    return k;
+}
+
+/* The members of group G, up to its '}' (the file: to its end). */
+static int scan_members(scan *s, int g, int depth)
 {
     const char *t = s->t;
-    s->n = 0;
+    if (depth > MAX_DEPTH)
+        return -1;
     for (;;) {
         skip_blank(s);
-        if (!t[s->pos])
+        if (g == 0 ? !t[s->pos] : t[s->pos] == '}') {
+            s->n[g].close = s->pos;
             return 0;
-        if (s->n == MAX_TOP)
+        }
+        if (!t[s->pos])
             return -1;
-        entry *en = &s->ent[s->n++];
-        memset(en, 0, sizeof *en);
-        if (read_name(s, en->name, sizeof en->name) != 0)
+        int k = new_node(s, g);
+        if (k < 0)
+            return -1;
+        node *m = &s->n[k];
+        m->stmt.a = s->pos;
+        if (read_name(s, m->name, sizeof m->name) != 0)
             return -1;
         skip_blank(s);
         if (t[s->pos] != '=' && t[s->pos] != ':')
             return -1;
         s->pos++;
         skip_blank(s);
-        if (t[s->pos] != '{') {
-            if (read_scalar(s, &en->value) != 0)
+        if (t[s->pos] == '{') {
+            s->n[k].kind = NODE_GROUP;
+            s->n[k].value.a = s->pos++;
+            if (scan_members(s, k, depth + 1) != 0)
                 return -1;
-            end_statement(s);
-            continue;
+            s->n[k].value.b = ++s->pos;
+        } else if (t[s->pos] == '(' || t[s->pos] == '[') {
+            s->n[k].kind = NODE_LIST;
+            if (read_list(s, &s->n[k].value) != 0)
+                return -1;
+        } else if (read_scalar(s, &s->n[k].value) != 0) {
+            return -1;
         }
-        en->is_group = 1;
-        en->value.a = s->pos++;
-        for (;;) {
-            skip_blank(s);
-            if (t[s->pos] == '}') {
-                en->close = s->pos++;
-                en->value.b = s->pos;
-                end_statement(s);
-                break;
-            }
-            if (en->nm == MAX_MEMBERS)
-                return -1;
-            member *m = &en->m[en->nm++];
-            if (read_name(s, m->name, sizeof m->name) != 0)
-                return -1;
-            skip_blank(s);
-            if (t[s->pos] != '=' && t[s->pos] != ':')
-                return -1;
-            s->pos++;
-            skip_blank(s);
-            if (read_scalar(s, &m->value) != 0)
-                return -1;
-            end_statement(s);
-        }
+        end_statement(s);
+        s->n[k].stmt.b = s->pos;
     }
 }
 
-static entry *find_entry(scan *s, const char *name)
+/* Every setting of the file; -1 when it is not libconfig's syntax. */
+static int scan_text(scan *s)
 {
-    for (int i = 0; i < s->n; i++)
-        if (strcmp(s->ent[i].name, name) == 0)
-            return &s->ent[i];
-    return NULL;
+    s->nn = 0;
+    s->pos = 0;
+    int root = new_node(s, -1);
+    s->n[root].kind = NODE_GROUP;
+    return scan_members(s, root, 0);
 }
 
-static member *find_member(entry *en, const char *name)
+/* The member NAME of group G (-1: none, or G is none or not a group). */
+static int child(const scan *s, int g, const char *name)
 {
-    if (!en || !en->is_group)
-        return NULL;
-    for (int i = 0; i < en->nm; i++)
-        if (strcmp(en->m[i].name, name) == 0)
-            return &en->m[i];
-    return NULL;
+    if (g < 0 || s->n[g].kind != NODE_GROUP)
+        return -1;
+    for (int k = s->n[g].child; k >= 0; k = s->n[k].next)
+        if (strcmp(s->n[k].name, name) == 0)
+            return k;
+    return -1;
+}
+
+static int find_entry(const scan *s, const char *name)
+{
+    return child(s, 0, name);
 }
 
 /* ---- values as text --------------------------------------------------- */
+
+/* Significant digits a decimal needs beyond which it is binary noise
+ * (0.00017999999999999998): every decimal of 15 digits reads back. */
+#define CLEAN_DIGITS 15
 
 static char *dup_printf(const char *fmt, const char *a, const char *b)
 {
@@ -242,8 +300,24 @@ static void quote(const char *s, char *buf, size_t len)
     buf[o] = '\0';
 }
 
+/* The significant digits of decimal NUM ("0.00018" 2, "180" 3). */
+static int sig_digits(const char *num)
+{
+    int n = 0, lead = 1;
+    for (const char *p = num; *p && *p != 'e' && *p != 'E'; p++) {
+        if (*p < '0' || *p > '9')
+            continue;
+        if (lead && *p == '0')
+            continue;
+        lead = 0;
+        n++;
+    }
+    return n ? n : 1;
+}
 
-void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len)
+/* design_edit_number_in_unit; DELTA: SI is a difference (a tolerance
+ * band), read by units_parse_delta (no zero of the temperature scale). */
+static void number_in(double si, units_dim dim, const char *unit, int delta, char *buf, size_t len)
 {
     char text[160], err[256], num[64];
     double back;
@@ -251,12 +325,15 @@ void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char
     double f = 1.0, zero = 0.0;
     if (unit[0]) {
         snprintf(text, sizeof text, "1 %s", unit);
-        if (units_parse(text, dim, &f, err, sizeof err) != 0 || !(f != 0))
+        if (units_parse_delta(text, dim, &f, err, sizeof err) != 0 || !(f != 0))
             return;
         /* an absolute temperature's unit has a zero too: "-40 C" */
-        if (dim == DIM_TEMPERATURE) {
+        if (dim == DIM_TEMPERATURE && !delta) {
             snprintf(text, sizeof text, "0 %s", unit);
             if (units_parse(text, dim, &zero, err, sizeof err) != 0)
+                return;
+            snprintf(text, sizeof text, "1 %s", unit);
+            if (units_parse(text, dim, &f, err, sizeof err) != 0)
                 return;
             f -= zero;
         }
@@ -270,12 +347,58 @@ void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char
             snprintf(text, sizeof text, "%s %s", num, unit);
         else
             snprintf(text, sizeof text, "%s", num);
-        if (units_parse(text, dim, &back, err, sizeof err) == 0 && memcmp(&back, &si, sizeof si) == 0) {
+        int rc = delta ? units_parse_delta(text, dim, &back, err, sizeof err)
+                       : units_parse(text, dim, &back, err, sizeof err);
+        if (rc == 0 && memcmp(&back, &si, sizeof si) == 0) {
             units_compact_exponent(num);
             snprintf(buf, len, "%s", num);
             return;
         }
     }
+}
+
+void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len)
+{
+    number_in(si, dim, unit, 0, buf, len);
+}
+
+/* SI in UNIT (the line's) into NUM, or, when that takes more than
+ * CLEAN_DIGITS digits (or none reads back), in the first other unit of the
+ * dimension that gives a clean decimal (the display unit, SI, and for
+ * angles and temperatures deg/rad and C/K): "180 uH", not
+ * "0.00017999999999999998 H".  UNIT is updated to the one used; -1 when no
+ * decimal reads back exactly. */
+static int clean_number(double si, units_dim dim, const char *display, int delta, char *unit, size_t ulen,
+                        char *num, size_t nlen)
+{
+    number_in(si, dim, unit, delta, num, nlen);
+    if (num[0] && sig_digits(num) <= CLEAN_DIGITS)
+        return 0;
+    const char *alt[] = { display, units_si_name(dim), dim == DIM_ANGLE ? "deg" : dim == DIM_TEMPERATURE ? "C" : "",
+                          dim == DIM_ANGLE ? "rad" : dim == DIM_TEMPERATURE ? "K" : "" };
+    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
+        char n2[64];
+        if (!alt[k][0] || strcmp(alt[k], unit) == 0)
+            continue;
+        number_in(si, dim, alt[k], delta, n2, sizeof n2);
+        if (n2[0] && sig_digits(n2) <= CLEAN_DIGITS) {
+            snprintf(unit, ulen, "%s", alt[k]);
+            snprintf(num, nlen, "%s", n2);
+            return 0;
+        }
+    }
+    if (num[0])
+        return 0;
+    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
+        if (!alt[k][0])
+            continue;
+        number_in(si, dim, alt[k], delta, num, nlen);
+        if (num[0]) {
+            snprintf(unit, ulen, "%s", alt[k]);
+            return 0;
+        }
+    }
+    return -1;
 }
 
 /* The unit part of a quoted value as typed: "4.09 ohm" -> "ohm", "30" ->
@@ -305,17 +428,13 @@ static void unit_of(const char *v, size_t n, char *unit, size_t len)
     snprintf(unit, len, "%.*s", (int)(e - i), v + i);
 }
 
-/* The new text of ID's value for a line whose value was OLD (NULL: a new
- * line): in OLD's unit when it had one, else as a bare number. */
-static int value_text(const design *d, settings_id id, const char *old, size_t oldn, char *buf, size_t len)
+/* The new text of numeric key ID's value V for a line whose value was OLD
+ * (NULL: a new line): in OLD's unit when it had one, else as a bare
+ * number. */
+static int number_text(settings_id id, double v, const char *old, size_t oldn, char *buf, size_t len)
 {
     const settings_info *in = &settings_table[id];
-    double v = design_get(d, id);
-    char num[64], unit[64] = "", q[300];
-    if (in->type == SET_TEXT || in->type == SET_CHOICE) {
-        quote(d->text[id], buf, len);
-        return 0;
-    }
+    char num[64], unit[64] = "";
     if (!isfinite(v))
         return -1;
     if (in->type == SET_COUNT) {
@@ -335,68 +454,201 @@ static int value_text(const design *d, settings_id id, const char *old, size_t o
         snprintf(unit, sizeof unit, "deg"); /* angles need a unit */
         quoted = 1;
     }
-    if (quoted) {
-        design_edit_number_in_unit(v, in->dim, unit, num, sizeof num);
-        if (!num[0] && unit[0]) { /* not exact in that unit: SI */
-            snprintf(unit, sizeof unit, "%s", in->dim == DIM_ANGLE ? "rad" : "");
-            design_edit_number_in_unit(v, in->dim, unit, num, sizeof num);
+    if (!quoted) {
+        /* a bare number: SI, as a float literal unless it was an integer
+         * that stays one; noise in SI and a clean decimal in the display
+         * unit: that, quoted */
+        units_format_roundtrip(v, num, sizeof num);
+        units_compact_exponent(num);
+        if (sig_digits(num) > CLEAN_DIGITS && in->display_unit[0]) {
+            char n2[64];
+            number_in(v, in->dim, in->display_unit, 0, n2, sizeof n2);
+            if (n2[0] && sig_digits(n2) <= CLEAN_DIGITS) {
+                snprintf(buf, len, "\"%s %s\"", n2, in->display_unit);
+                return 0;
+            }
         }
-        if (!num[0])
-            return -1;
-        snprintf(q, sizeof q, "%s%s%s", num, unit[0] ? " " : "", unit);
-        snprintf(buf, len, "\"%s\"", q);
+        int integral = !strpbrk(num, ".eEn");
+        int was_int = old && !memchr(old, '.', oldn) && !memchr(old, 'e', oldn) && !memchr(old, 'E', oldn);
+        if (integral && (!was_int || fabs(v) > 2147483647.0))
+            snprintf(buf, len, "%s.0", num);
+        else
+            snprintf(buf, len, "%s", num);
         return 0;
     }
-    /* a bare number: SI, as a float literal unless it was an integer that
-     * stays one */
-    units_format_roundtrip(v, num, sizeof num);
-    units_compact_exponent(num);
-    int integral = !strpbrk(num, ".eEn");
-    int was_int = old && !memchr(old, '.', oldn) && !memchr(old, 'e', oldn) && !memchr(old, 'E', oldn);
-    if (integral && (!was_int || fabs(v) > 2147483647.0))
-        snprintf(buf, len, "%s.0", num);
+    if (clean_number(v, in->dim, in->display_unit, 0, unit, sizeof unit, num, sizeof num) != 0)
+        return -1;
+    snprintf(buf, len, "\"%s%s%s\"", num, unit[0] ? " " : "", unit);
+    return 0;
+}
+
+/* The new text of ID's value in D (see number_text). */
+static int value_text(const design *d, settings_id id, const char *old, size_t oldn, char *buf, size_t len)
+{
+    const settings_info *in = &settings_table[id];
+    if (in->type == SET_TEXT || in->type == SET_CHOICE) {
+        quote(d->text[id], buf, len);
+        return 0;
+    }
+    return number_text(id, design_get(d, id), old, oldn, buf, len);
+}
+
+/* Tolerance T as the text of a value (design_tolerance_parse reads it back
+ * to T), in the unit and with the distribution word of OLD (NULL: a new
+ * line) where it had them. */
+static int tolerance_text(const design_tolerance *t, const char *old, size_t oldn, char *buf, size_t len)
+{
+    const settings_info *in = &settings_table[t->key];
+    char num[64], unit[64] = "", inner[128] = "";
+    const char *dist = "";
+    if (old && old[0] == '"' && oldn >= 2)
+        snprintf(inner, sizeof inner, "%.*s", (int)(oldn - 2), old + 1);
+    if (t->dist == DESIGN_DIST_NORMAL)
+        dist = strstr(inner, "gaussian") ? " gaussian" : " normal";
+    if (t->relative) {
+        units_format_roundtrip(t->amount, num, sizeof num);
+        units_compact_exponent(num);
+        snprintf(buf, len, "\"%s %%%s\"", num, dist);
+        return 0;
+    }
+    if (old && old[0] != '"' && in->dim == DIM_NONE && !dist[0]) {
+        units_format_roundtrip(t->amount, num, sizeof num);
+        units_compact_exponent(num);
+        snprintf(buf, len, "%s%s", num, strpbrk(num, ".eEn") ? "" : ".0");
+        return 0;
+    }
+    /* the old band's unit: what follows its number, less the word */
+    char *w = strstr(inner, "normal");
+    if (!w)
+        w = strstr(inner, "gaussian");
+    if (!w)
+        w = strstr(inner, "uniform");
+    if (w)
+        *w = '\0';
+    char *p = inner;
+    if (strncmp(p, "\xC2\xB1", 2) == 0)
+        p += 2;
+    else if (strncmp(p, "+/-", 3) == 0)
+        p += 3;
+    else if (strncmp(p, "+-", 2) == 0)
+        p += 2;
+    if (strchr(p, '%') || !old)
+        snprintf(unit, sizeof unit, "%s", in->display_unit);
     else
-        snprintf(buf, len, "%s", num);
+        unit_of(p, strlen(p), unit, sizeof unit);
+    if (in->dim == DIM_TEMPERATURE && !unit[0])
+        snprintf(unit, sizeof unit, "K");
+    if (clean_number(t->amount, in->dim, in->display_unit, 1, unit, sizeof unit, num, sizeof num) != 0)
+        return -1;
+    snprintf(buf, len, "\"%s%s%s%s\"", num, unit[0] ? " " : "", unit, dist);
     return 0;
 }
 
 /* ---- comparing -------------------------------------------------------- */
+
+static int same_bits(double x, double y)
+{
+    return (isnan(x) && isnan(y)) || memcmp(&x, &y, sizeof x) == 0;
+}
 
 static int same_value(const design *a, const design *b, settings_id id)
 {
     const settings_info *in = &settings_table[id];
     if (in->type == SET_TEXT || in->type == SET_CHOICE)
         return strcmp(a->text[id], b->text[id]) == 0;
-    double x = design_get(a, id), y = design_get(b, id);
-    if (isnan(x) && isnan(y))
-        return 1;
-    return memcmp(&x, &y, sizeof x) == 0;
+    return same_bits(design_get(a, id), design_get(b, id));
 }
 
-static const char *group_name(settings_id id)
+static const design_override *find_override(const design_case *c, settings_id key)
 {
-    return settings_table[id].group;
+    for (size_t k = 0; c && k < c->n; k++)
+        if (c->o[k].key == key)
+            return &c->o[k];
+    return NULL;
+}
+
+static const design_tolerance *find_tol(const design *d, settings_id key)
+{
+    for (size_t k = 0; k < d->ntol; k++)
+        if (d->tol[k].key == key)
+            return &d->tol[k];
+    return NULL;
+}
+
+static int same_tol(const design_tolerance *a, const design_tolerance *b)
+{
+    return a && b && a->relative == b->relative && same_bits(a->amount, b->amount) && a->dist == b->dist;
+}
+
+/* What of A does not read back the same in B, in words (NULL: nothing). */
+static const char *difference(const design *a, const design *b, char *buf, size_t len)
+{
+    char key[96];
+    for (int i = 0; i < S_COUNT; i++)
+        if (!same_value(a, b, (settings_id)i)) {
+            snprintf(buf, len, "%s", design_key_name((settings_id)i, key));
+            return buf;
+        }
+    for (size_t c = 0; c < a->ncases || c < b->ncases; c++) {
+        const design_case *ca = c < a->ncases ? &a->cases[c] : NULL;
+        const design_case *cb = ca ? design_find_case(b, ca->name) : &b->cases[c];
+        if (!ca || !cb || ca->n != cb->n) {
+            snprintf(buf, len, "case %s", ca ? ca->name : cb->name);
+            return buf;
+        }
+        for (size_t k = 0; k < ca->n; k++)
+            if (ca->o[k].key != cb->o[k].key || !same_bits(ca->o[k].value, cb->o[k].value)) {
+                snprintf(buf, len, "cases.%s.%s", ca->name, design_key_name(ca->o[k].key, key));
+                return buf;
+            }
+    }
+    if (a->ncases != b->ncases) {
+        snprintf(buf, len, "the cases");
+        return buf;
+    }
+    for (size_t k = 0; k < a->ntol || k < b->ntol; k++)
+        if (k >= a->ntol || k >= b->ntol || a->tol[k].key != b->tol[k].key || !same_tol(&a->tol[k], &b->tol[k])) {
+            snprintf(buf, len, "tolerances.%s",
+                     design_key_name(k < a->ntol ? a->tol[k].key : b->tol[k].key, key));
+            return buf;
+        }
+    return NULL;
 }
 
 /* ---- editing ---------------------------------------------------------- */
 
-static int add_edit(edit *ed, int *n, size_t a, size_t b, char *text)
+typedef struct planner {
+    const design *d, *old;
+    const scan *sc;
+    edit ed[MAX_EDITS];
+    int ned;
+    int changed;             /* values rewritten, added or taken out     */
+    int more;                /* a change waits for a container made in
+                                this pass: another pass                  */
+    char made[16][160];      /* containers made this pass ("cases.cold") */
+    int nmade;
+} planner;
+
+static int add_edit(planner *pl, size_t a, size_t b, char *text)
 {
-    if (!text || *n == MAX_EDITS) {
+    if (!text || pl->ned == MAX_EDITS) {
         free(text);
         return -1;
     }
-    ed[*n].a = a;
-    ed[*n].b = b;
-    ed[*n].text = text;
-    (*n)++;
+    pl->ed[pl->ned].a = a;
+    pl->ed[pl->ned].b = b;
+    pl->ed[pl->ned].text = text;
+    pl->ed[pl->ned].seq = pl->ned;
+    pl->ned++;
     return 0;
 }
 
 static int cmp_edit(const void *x, const void *y)
 {
     const edit *a = x, *b = y;
-    return a->a < b->a ? 1 : a->a > b->a ? -1 : 0; /* back to front */
+    if (a->a != b->a)
+        return a->a < b->a ? 1 : -1; /* back to front */
+    return a->seq < b->seq ? 1 : a->seq > b->seq ? -1 : 0;
 }
 
 static char *apply_edits(const char *t, edit *ed, int n)
@@ -429,144 +681,393 @@ static void indent_at(const char *t, size_t pos, char *buf, size_t len)
     snprintf(buf, len, "%.*s", (int)(e - b), t + b);
 }
 
-/* One pass: preset changes (PRESETS) or value changes.  Appends to ED. */
-static int plan(const design *d, const design *old, scan *sc, int presets, edit *ed, int *ned, int *nchanged)
+/* Whether container PATH (or one holding it) was made this pass; else
+ * note that it is being made now. */
+static int made_now(planner *pl, const char *path)
 {
-    const char *t = sc->t;
-    if (presets) {
-        for (int k = 0; k < 3; k++) {
-            const char *grp = preset_kind_group((preset_kind)k);
-            char q[200];
-            if (!d->preset[k][0] || strcmp(d->preset[k], old->preset[k]) == 0)
-                continue;
-            quote(d->preset[k], q, sizeof q);
-            entry *en = find_entry(sc, grp);
-            member *pm = find_member(en, "preset");
-            if (en && !en->is_group) {
-                if (add_edit(ed, ned, en->value.a, en->value.b, strdup(q)) != 0) return -1;
-            } else if (pm) {
-                if (add_edit(ed, ned, pm->value.a, pm->value.b, strdup(q)) != 0) return -1;
-            } else if (en) {
-                if (add_edit(ed, ned, en->value.a + 1, en->value.a + 1, dup_printf(" preset = %s;%s", q, ""))
-                    != 0) return -1;
-            } else {
-                size_t end = strlen(t);
-                char *txt = dup_printf("%s%s", end && t[end - 1] != '\n' ? "\n" : "", "");
-                char *full = txt ? malloc(strlen(txt) + strlen(grp) + strlen(q) + 8) : NULL;
-                if (full)
-                    sprintf(full, "%s%s = %s;\n", txt, grp, q);
-                free(txt);
-                if (add_edit(ed, ned, end, end, full) != 0) return -1;
-            }
-            (*nchanged)++;
+    for (int k = 0; k < pl->nmade; k++) {
+        size_t l = strlen(pl->made[k]);
+        if (strncmp(path, pl->made[k], l) == 0 && (path[l] == '\0' || path[l] == '.')) {
+            pl->more = 1;
+            return 1;
         }
-        return 0;
     }
-    /* values: replaced in place, or gathered per group to be added */
-    char *adds[16] = { 0 };
+    if (pl->nmade == 16) {
+        pl->more = 1;
+        return 1;
+    }
+    snprintf(pl->made[pl->nmade++], sizeof pl->made[0], "%s", path);
+    return 0;
+}
+
+/* Take out the setting K (and the group holding it when it holds nothing
+ * else, short of the file's top level): its whole line (with its comment)
+ * when it has the line to itself, else the setting alone. */
+static int delete_node(planner *pl, int k)
+{
+    const char *t = pl->sc->t;
+    const node *N = pl->sc->n;
+    while (N[k].parent > 0 && N[N[k].parent].child == k && N[k].next < 0)
+        k = N[k].parent;
+    const node *m = &N[k];
+    size_t a = m->stmt.a, b = m->stmt.b;
+    size_t ls = a;
+    while (ls > 0 && (t[ls - 1] == ' ' || t[ls - 1] == '\t'))
+        ls--;
+    size_t p = b;
+    while (t[p] == ' ' || t[p] == '\t')
+        p++;
+    size_t eol = p;
+    if (t[p] == '#' || (t[p] == '/' && t[p + 1] == '/'))
+        while (t[eol] && t[eol] != '\n')
+            eol++;
+    if ((ls == 0 || t[ls - 1] == '\n') && (t[eol] == '\n' || !t[eol])) {
+        a = ls;
+        b = t[eol] ? eol + 1 : eol;
+    } else {
+        b = p;
+    }
+    pl->changed++;
+    return add_edit(pl, a, b, strdup(""));
+}
+
+/* Add MEMBER ("key = value;") to group G, with COMMENT (may be NULL) when
+ * it gets a line of its own: before the closing brace, on a line of its
+ * own when the brace has one, inside a one-line group on that line. */
+static int insert_member(planner *pl, int g, const char *member, const char *comment)
+{
+    const char *t = pl->sc->t;
+    const node *G = &pl->sc->n[g];
+    char ind[64] = "    ", cm[300] = "";
+    size_t need = strlen(member) + sizeof cm + sizeof ind + 8;
+    char *txt = malloc(need);
+    if (!txt)
+        return -1;
+    if (comment)
+        snprintf(cm, sizeof cm, "  # %s", comment);
+    if (g == 0) {
+        size_t end = strlen(t);
+        snprintf(txt, need, "%s%s\n", end && t[end - 1] != '\n' ? "\n" : "", member);
+        return add_edit(pl, end, end, txt);
+    }
+    size_t at = G->close, ls = at;
+    while (ls > 0 && (t[ls - 1] == ' ' || t[ls - 1] == '\t'))
+        ls--;
+    int own_line = ls == 0 || t[ls - 1] == '\n';
+    int one_line = !memchr(t + G->value.a, '\n', at - G->value.a);
+    if (G->child >= 0 && !one_line) {
+        indent_at(t, pl->sc->n[G->child].stmt.a, ind, sizeof ind);
+    } else {
+        indent_at(t, G->value.a, ind, sizeof ind - 4);
+        strcat(ind, "  ");
+    }
+    if (own_line) {
+        snprintf(txt, need, "%s%s%s\n", ind, member, cm);
+        return add_edit(pl, ls, ls, txt);
+    }
+    if (one_line) {
+        snprintf(txt, need, "%s%s ", at > 0 && (t[at - 1] == ' ' || t[at - 1] == '\t') ? "" : " ", member);
+        return add_edit(pl, at, at, txt);
+    }
+    snprintf(txt, need, "\n%s%s%s\n", ind, member, cm);
+    return add_edit(pl, at, at, txt);
+}
+
+/* Add MEMBER to the group at path NAMES[0..N) (cases, cold, environment),
+ * making the groups missing: on the next pass when one of them was made in
+ * this one. */
+static int insert_path(planner *pl, const char *const *names, int n, const char *member)
+{
+    int g = 0, i = 0;
+    char path[160] = "";
+    for (; i < n; i++) {
+        int k = child(pl->sc, g, names[i]);
+        if (k < 0)
+            break;
+        if (pl->sc->n[k].kind != NODE_GROUP)
+            return -1;
+        g = k;
+        size_t l = strlen(path);
+        snprintf(path + l, sizeof path - l, "%s%s", l ? "." : "", names[i]);
+    }
+    if (i == n) {
+        pl->changed++;
+        return insert_member(pl, g, member, NULL);
+    }
+    size_t l = strlen(path);
+    snprintf(path + l, sizeof path - l, "%s%s", l ? "." : "", names[i]);
+    if (made_now(pl, path))
+        return 0;
+    /* names[i] = { names[i+1] = { ... member ... }; }; */
+    char inner[800], next[800];
+    if (snprintf(inner, sizeof inner, "%s", member) >= (int)sizeof inner)
+        return -1;
+    for (int j = n - 1; j > i; j--) {
+        if (snprintf(next, sizeof next, "%s = { %s };", names[j], inner) >= (int)sizeof next)
+            return -1;
+        memcpy(inner, next, sizeof inner);
+    }
+    int w = g == 0 ? snprintf(next, sizeof next, "\n%s = {\n  %s\n};", names[i], inner)
+                   : snprintf(next, sizeof next, "%s = { %s };", names[i], inner);
+    if (w >= (int)sizeof next)
+        return -1;
+    pl->changed++;
+    return insert_member(pl, g, next, NULL);
+}
+
+/* The preset names: replaced, or added first in their group.  Appends to
+ * the plan; a preset changes many values, so the values wait for the next
+ * pass. */
+static int plan_presets(planner *pl)
+{
+    const char *t = pl->sc->t;
+    for (int k = 0; k < 3; k++) {
+        const char *grp = preset_kind_group((preset_kind)k);
+        char q[200];
+        if (!pl->d->preset[k][0] || strcmp(pl->d->preset[k], pl->old->preset[k]) == 0)
+            continue;
+        quote(pl->d->preset[k], q, sizeof q);
+        int en = find_entry(pl->sc, grp);
+        int pm = child(pl->sc, en, "preset");
+        int rc;
+        if (en >= 0 && pl->sc->n[en].kind == NODE_SCALAR)
+            rc = add_edit(pl, pl->sc->n[en].value.a, pl->sc->n[en].value.b, strdup(q));
+        else if (pm >= 0)
+            rc = add_edit(pl, pl->sc->n[pm].value.a, pl->sc->n[pm].value.b, strdup(q));
+        else if (en >= 0 && pl->sc->n[en].kind == NODE_GROUP)
+            rc = add_edit(pl, pl->sc->n[en].value.a + 1, pl->sc->n[en].value.a + 1,
+                          dup_printf(" preset = %s;%s", q, ""));
+        else if (en >= 0)
+            return -1;
+        else {
+            size_t end = strlen(t);
+            char *full = malloc(strlen(grp) + strlen(q) + 8);
+            if (full)
+                sprintf(full, "%s%s = %s;\n", end && t[end - 1] != '\n' ? "\n" : "", grp, q);
+            rc = add_edit(pl, end, end, full);
+        }
+        if (rc != 0)
+            return -1;
+        pl->changed++;
+    }
+    return 0;
+}
+
+/* motor = "preset";  # note  ->  motor = {
+ *     preset = "preset";  # note
+ *     MEMBER  # COMMENT
+ * };                     (the line's comment stays with the name) */
+static int group_from_preset(planner *pl, int en, const char *member, const char *comment)
+{
+    const char *t = pl->sc->t;
+    const node *E = &pl->sc->n[en];
+    size_t p = E->value.b, eol;
+    while (t[p] == ' ' || t[p] == '\t')
+        p++;
+    if (t[p] == ';' || t[p] == ',')
+        p++;
+    size_t after = p;
+    while (t[p] == ' ' || t[p] == '\t')
+        p++;
+    int cmt = t[p] == '#' || (t[p] == '/' && t[p + 1] == '/');
+    eol = after;
+    if (cmt)
+        while (t[eol] && t[eol] != '\n')
+            eol++;
+    size_t pl_ = E->value.b - E->value.a, cl = eol - after;
+    size_t need = pl_ + cl + strlen(member) + strlen(comment) + 40;
+    char *txt = malloc(need);
+    if (!txt)
+        return -1;
+    snprintf(txt, need, "{\n    preset = %.*s;%.*s\n    %s  # %s\n};", (int)pl_, t + E->value.a, (int)cl,
+             t + after, member, comment);
+    pl->changed++;
+    return add_edit(pl, E->value.a, eol, txt);
+}
+
+/* The design's own values. */
+static int plan_values(planner *pl)
+{
+    const char *t = pl->sc->t;
+    const design *d = pl->d, *old = pl->old;
     for (int i = 0; i < S_COUNT; i++) {
         settings_id id = (settings_id)i;
+        const settings_info *in = &settings_table[i];
         if (same_value(d, old, id))
             continue;
-        /* a value that follows another key, or is derived from the
-         * datasheet figures, follows them in the file too */
-        if (!d->given[id] && ((settings_table[i].flags & SETF_DEFAULT_FROM) ||
-                              design_derivation(d, id, NULL, 0)))
-            continue;
-        char val[400];
-        entry *en = find_entry(sc, group_name(id));
-        member *m = find_member(en, settings_table[i].name);
-        if (m) {
-            if (value_text(d, id, t + m->value.a, m->value.b - m->value.a, val, sizeof val) != 0)
+        int en = find_entry(pl->sc, in->group);
+        int m = child(pl->sc, en, in->name);
+        if (m >= 0 && pl->sc->n[m].kind != NODE_SCALAR)
+            return -1;
+        if (!d->given[id]) {
+            /* a value that follows another key, or is derived from the
+             * datasheet figures, follows them in the file too: taken out
+             * of it where the file gives it */
+            if (!old->given[id])
+                continue;
+            if (m >= 0) {
+                if (delete_node(pl, m) != 0)
+                    return -1;
+                continue;
+            }
+            /* given by an @include or a preset: written out */
+        }
+        char val[400], member[600];
+        if (!isfinite(design_get(d, id)) && in->type != SET_TEXT && in->type != SET_CHOICE)
+            return -1; /* a value an included file gives, taken away: not by editing */
+        if (m >= 0) {
+            const node *M = &pl->sc->n[m];
+            if (value_text(d, id, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0)
                 return -1;
-            if (add_edit(ed, ned, m->value.a, m->value.b, strdup(val)) != 0)
+            if (add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
                 return -1;
-            (*nchanged)++;
+            pl->changed++;
             continue;
         }
-        if (!isfinite(design_get(d, id)) && settings_table[i].type != SET_TEXT &&
-            settings_table[i].type != SET_CHOICE)
-            return -1; /* a value the file gives, taken away: not by editing */
         if (value_text(d, id, NULL, 0, val, sizeof val) != 0)
             return -1;
-        int g = 0;
-        while (settings_groups[g] && strcmp(settings_groups[g], group_name(id)) != 0)
-            g++;
-        if (!settings_groups[g] || g >= 16)
-            return -1;
-        char ind[64] = "    ";
-        if (en && en->is_group && en->nm > 0)
-            indent_at(t, en->m[0].value.a, ind, sizeof ind);
-        size_t old_len = adds[g] ? strlen(adds[g]) : 0;
-        size_t need = old_len + strlen(ind) + strlen(settings_table[i].name) + strlen(val) +
-                      strlen(settings_table[i].help) + 16;
-        char *na = realloc(adds[g], need);
-        if (!na)
-            return -1;
-        if (!old_len)
-            na[0] = '\0';
-        snprintf(na + old_len, need - old_len, "%s%s = %s;  # %s\n", ind, settings_table[i].name, val,
-                 settings_table[i].help);
-        adds[g] = na;
-        (*nchanged)++;
-    }
-    int rc = 0;
-    for (int g = 0; g < 16 && settings_groups[g]; g++) {
-        if (!adds[g])
-            continue;
-        entry *en = find_entry(sc, settings_groups[g]);
-        char *txt = NULL;
-        if (en && en->is_group) {
-            /* before the closing brace: on its own line when it has one */
-            size_t at = en->close;
-            size_t ls = at;
-            while (ls > 0 && (t[ls - 1] == ' ' || t[ls - 1] == '\t'))
-                ls--;
-            if (ls == 0 || t[ls - 1] == '\n')
-                txt = dup_printf("%s%s", adds[g], ""), at = ls;
-            else
-                txt = dup_printf("\n%s%s", adds[g], "");
-            rc |= add_edit(ed, ned, at, at, txt);
-        } else if (en) {
-            /* motor = "preset";  # note  ->  motor = {
-             *     preset = "preset";  # note
-             *     ...
-             * };                     (the line's comment stays with the name) */
-            size_t p = en->value.b, eol;
-            while (t[p] == ' ' || t[p] == '\t')
-                p++;
-            if (t[p] == ';' || t[p] == ',')
-                p++;
-            size_t after = p;
-            while (t[p] == ' ' || t[p] == '\t')
-                p++;
-            int comment = t[p] == '#' || (t[p] == '/' && t[p + 1] == '/');
-            eol = after;
-            if (comment)
-                while (t[eol] && t[eol] != '\n')
-                    eol++;
-            size_t pl = en->value.b - en->value.a, cl = eol - after;
-            size_t need = pl + cl + strlen(adds[g]) + 32;
-            txt = malloc(need);
-            if (txt)
-                snprintf(txt, need, "{\n    preset = %.*s;%.*s\n%s};", (int)pl, t + en->value.a, (int)cl, t + after,
-                         adds[g]);
-            rc |= add_edit(ed, ned, en->value.a, eol, txt);
-        } else {
+        snprintf(member, sizeof member, "%s = %s;", in->name, val);
+        if (en >= 0 && pl->sc->n[en].kind == NODE_GROUP) {
+            pl->changed++;
+            if (insert_member(pl, en, member, in->help) != 0)
+                return -1;
+        } else if (en >= 0) {
+            if (!made_now(pl, in->group) && group_from_preset(pl, en, member, in->help) != 0)
+                return -1;
+        } else if (!made_now(pl, in->group)) {
             size_t end = strlen(t);
-            size_t need = strlen(adds[g]) + strlen(settings_groups[g]) + 16;
-            txt = malloc(need);
-            if (txt)
-                snprintf(txt, need, "%s\n%s = {\n%s};\n", end && t[end - 1] != '\n' ? "\n" : "",
-                         settings_groups[g], adds[g]);
-            rc |= add_edit(ed, ned, end, end, txt);
+            size_t need = strlen(member) + strlen(in->help) + strlen(in->group) + 32;
+            char *txt = malloc(need);
+            if (!txt)
+                return -1;
+            snprintf(txt, need, "%s\n%s = {\n    %s  # %s\n};\n", end && t[end - 1] != '\n' ? "\n" : "",
+                     in->group, member, in->help);
+            pl->changed++;
+            if (add_edit(pl, end, end, txt) != 0)
+                return -1;
         }
-        free(adds[g]);
-        adds[g] = NULL;
     }
-    for (int g = 0; g < 16; g++)
-        free(adds[g]);
-    return rc;
+    return 0;
+}
+
+/* The node at cases.CASE.GROUP.KEY or tolerances.GROUP.KEY (-1: none). */
+static int node_at(const scan *sc, const char *const *names, int n)
+{
+    int g = 0;
+    for (int i = 0; i < n && g >= 0; i++)
+        g = child(sc, g, names[i]);
+    return g;
+}
+
+/* The named cases: each override rewritten, added or taken out. */
+static int plan_cases(planner *pl)
+{
+    const char *t = pl->sc->t;
+    const design *d = pl->d, *old = pl->old;
+    char val[400], member[600];
+    for (size_t c = 0; c < d->ncases; c++) {
+        const design_case *dc = &d->cases[c], *oc = design_find_case(old, dc->name);
+        for (size_t k = 0; k < dc->n; k++) {
+            const design_override *o = &dc->o[k], *oo = find_override(oc, o->key);
+            const settings_info *in = &settings_table[o->key];
+            if (oo && same_bits(oo->value, o->value))
+                continue;
+            const char *path[4] = { "cases", dc->name, in->group, in->name };
+            int m = node_at(pl->sc, path, 4);
+            if (m >= 0) {
+                const node *M = &pl->sc->n[m];
+                if (M->kind != NODE_SCALAR ||
+                    number_text(o->key, o->value, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
+                    add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
+                    return -1;
+                pl->changed++;
+                continue;
+            }
+            if (number_text(o->key, o->value, NULL, 0, val, sizeof val) != 0)
+                return -1;
+            snprintf(member, sizeof member, "%s = %s;", in->name, val);
+            if (insert_path(pl, path, 3, member) != 0)
+                return -1;
+        }
+        for (size_t k = 0; oc && k < oc->n; k++) {
+            if (find_override(dc, oc->o[k].key))
+                continue;
+            const settings_info *in = &settings_table[oc->o[k].key];
+            const char *path[4] = { "cases", dc->name, in->group, in->name };
+            int m = node_at(pl->sc, path, 4);
+            if (m < 0 || delete_node(pl, m) != 0)
+                return -1; /* an included file's: not by editing this one */
+        }
+    }
+    for (size_t c = 0; c < old->ncases; c++) {
+        if (design_find_case(d, old->cases[c].name))
+            continue;
+        const char *path[2] = { "cases", old->cases[c].name };
+        int m = node_at(pl->sc, path, 2);
+        if (m < 0 || delete_node(pl, m) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* The tolerances: each band rewritten, added or taken out. */
+static int plan_tolerances(planner *pl)
+{
+    const char *t = pl->sc->t;
+    const design *d = pl->d, *old = pl->old;
+    char val[400], member[600];
+    for (size_t k = 0; k < d->ntol; k++) {
+        const design_tolerance *dt = &d->tol[k], *ot = find_tol(old, dt->key);
+        const settings_info *in = &settings_table[dt->key];
+        if (same_tol(dt, ot))
+            continue;
+        const char *path[3] = { "tolerances", in->group, in->name };
+        int m = node_at(pl->sc, path, 3);
+        if (m >= 0) {
+            const node *M = &pl->sc->n[m];
+            if (M->kind != NODE_SCALAR ||
+                tolerance_text(dt, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
+                add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
+                return -1;
+            pl->changed++;
+            continue;
+        }
+        if (tolerance_text(dt, NULL, 0, val, sizeof val) != 0)
+            return -1;
+        snprintf(member, sizeof member, "%s = %s;", in->name, val);
+        if (insert_path(pl, path, 2, member) != 0)
+            return -1;
+    }
+    for (size_t k = 0; k < old->ntol; k++) {
+        if (find_tol(d, old->tol[k].key))
+            continue;
+        const settings_info *in = &settings_table[old->tol[k].key];
+        const char *path[3] = { "tolerances", in->group, in->name };
+        int m = node_at(pl->sc, path, 3);
+        if (m >= 0) {
+            if (delete_node(pl, m) != 0)
+                return -1;
+            continue;
+        }
+        /* an included file's band: a band of 0 takes it away */
+        snprintf(member, sizeof member, "%s = \"0 %%\";", in->name);
+        if (insert_path(pl, path, 2, member) != 0)
+            return -1;
+    }
+    return 0;
+}
+
+/* One pass: the presets first (alone: they change many values), then the
+ * values, the cases and the tolerances. */
+static int plan(planner *pl)
+{
+    if (plan_presets(pl) != 0)
+        return -1;
+    if (pl->ned > 0)
+        return 0;
+    if (plan_values(pl) != 0 || plan_cases(pl) != 0 || plan_tolerances(pl) != 0)
+        return -1;
+    return 0;
 }
 
 ds_status design_edit_text(const design *d, const char *text, const char *name, char **out,
@@ -574,17 +1075,18 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
 {
     ds_status st = DS_OK;
     design *old = malloc(sizeof *old);
-    scan sc = { NULL, 0, calloc(MAX_TOP, sizeof(entry)), 0 };
-    edit ed[MAX_EDITS];
-    int ned = 0, changed = 0;
-    char *cur = strdup(text);
+    planner *pl = malloc(sizeof *pl);
+    scan sc = { NULL, 0, malloc(MAX_NODES * sizeof(node)), 0 };
+    int changed = 0;
+    char *cur = strdup(text), why[200];
     *out = NULL;
-    if (!old || !sc.ent || !cur) {
+    if (!old || !pl || !sc.n || !cur) {
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
     }
-    /* pass 0: the presets; pass 1: the values; then the check */
-    for (int pass = 0; pass < 3; pass++) {
+    /* pass after pass (a group made in one takes its other keys in the
+     * next) until nothing is left to change; then the check */
+    for (int pass = 0;; pass++) {
         design_init(old);
         if (design_load_string(old, cur, name, e) != DS_OK) {
             st = pass == 0 ? DS_ERR_INPUT
@@ -592,25 +1094,31 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
                                        "write to a new file", name);
             goto cleanup;
         }
-        if (pass == 2)
+        if (pass == MAX_PASSES)
             break;
         sc.t = cur;
-        sc.pos = 0;
         if (scan_text(&sc) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s: its layout is beyond the in-place editor (nested "
-                           "groups or lists); write to a new file", name);
+            st = diag_fail(e, DS_ERR_INPUT, "%s: its layout is beyond the in-place editor (more than %d "
+                           "settings or %d levels); write to a new file", name, MAX_NODES, MAX_DEPTH);
             goto cleanup;
         }
-        ned = 0;
-        if (plan(d, old, &sc, pass == 0, ed, &ned, &changed) != 0) {
-            for (int i = 0; i < ned; i++)
-                free(ed[i].text);
+        memset(pl, 0, sizeof *pl);
+        pl->d = d;
+        pl->old = old;
+        pl->sc = &sc;
+        int rc = plan(pl);
+        if (rc != 0) {
+            for (int i = 0; i < pl->ned; i++)
+                free(pl->ed[i].text);
             st = diag_fail(e, DS_ERR_INPUT, "%s: a change cannot be made in place; write to a new file", name);
             goto cleanup;
         }
-        char *next = apply_edits(cur, ed, ned);
-        for (int i = 0; i < ned; i++)
-            free(ed[i].text);
+        if (pl->ned == 0)
+            break;
+        changed += pl->changed;
+        char *next = apply_edits(cur, pl->ed, pl->ned);
+        for (int i = 0; i < pl->ned; i++)
+            free(pl->ed[i].text);
         if (!next) {
             st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
             goto cleanup;
@@ -618,12 +1126,10 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
         free(cur);
         cur = next;
     }
-    for (int i = 0; i < S_COUNT; i++) {
-        if (!same_value(d, old, (settings_id)i)) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s: %s.%s would not read back the same after editing in "
-                           "place; write to a new file", name, settings_table[i].group, settings_table[i].name);
-            goto cleanup;
-        }
+    if (difference(d, old, why, sizeof why)) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s: %s would not read back the same after editing in place; write to a "
+                       "new file", name, why);
+        goto cleanup;
     }
     *out = cur;
     cur = NULL;
@@ -632,7 +1138,8 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
 cleanup:
     free(cur);
     free(old);
-    free(sc.ent);
+    free(pl);
+    free(sc.n);
     return st;
 }
 
