@@ -54,6 +54,12 @@ void outfile_abort(outfile *o);
  * links, dangling ones included). */
 int outfile_same_target(const char *a, const char *b);
 
+/* A fingerprint of the bytes file PATH holds now (64-bit FNV-1a of its
+ * contents, its length mixed in) into *FP: whether it changed since it was
+ * read, by its contents rather than its time.  0, or -1 when it cannot be
+ * read. */
+int outfile_fingerprint(const char *path, unsigned long long *fp);
+
 /* One output of a command: the option that names it ("--report") and its
  * path; NOTE, when not NULL, names it in messages instead of the path
  * ("r.md's figure r-deployment.svg"). */

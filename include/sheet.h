@@ -133,6 +133,9 @@ typedef struct sheet {
     unsigned long gen;                 /* counts changes of d (undo included) */
     int temp_celsius;                  /* temperatures shown and edited in C
                                           (the file wrote one in C)          */
+    unsigned long long disk_print;     /* path's bytes when last read or
+                                          written (outfile_fingerprint)      */
+    int disk_known;                    /* disk_print is of path              */
 } sheet;
 
 /* Start with design D (valid) loaded from PATH (NULL/"" for none). */
@@ -147,6 +150,11 @@ ds_status sheet_open(sheet *s, const design *d, const char *path, diag *e);
 
 /* The design was written to PATH: it is the saved state now. */
 void sheet_mark_saved(sheet *s, const char *path);
+
+/* Whether the file the design was read from (or last written to) holds
+ * other bytes now than it did then: another session or an editor wrote
+ * it.  0 when it cannot be read (writing makes it anew). */
+int sheet_file_changed(const sheet *s);
 
 /* The setting under the cursor. */
 settings_id sheet_current(const sheet *s);
@@ -266,6 +274,12 @@ const char *sheet_unit(const sheet *s, settings_id id);
 /* The shortest number that, followed by sheet_unit(), reads back to the
  * value of setting ID exactly ("" when it is not given). */
 void sheet_value_number(const sheet *s, settings_id id, char *buf, size_t len);
+/* The same in sheet_unit() into NUM and UNIT, unless that number takes
+ * binary noise and another unit gives a clean one (design_edit.h's
+ * design_edit_clean_number: "0.00018 H", not "180.00000000000003 uH");
+ * NUM "" when the value is not given.  What the row's info line shows and
+ * the editor starts with. */
+void sheet_value_text(const sheet *s, settings_id id, char *num, size_t nlen, char *unit, size_t ulen);
 
 /* Texts of a row: label, value and unit (any may be NULL). */
 void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t llen,

@@ -35,7 +35,9 @@ typedef enum ui_mode {
 #define UI_LOG_LEN 1100
 
 typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY, PROMPT_SOLVE, PROMPT_SEARCH } ui_prompt_kind;
-typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN } ui_confirm_kind;
+/* CONFIRM_CHANGED: the design's own file changed on disk since it was read
+ * (another session wrote it): r reload, o overwrite, e write elsewhere. */
+typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN, CONFIRM_CHANGED } ui_confirm_kind;
 
 /* The line editor of MODE_EDIT and MODE_PROMPT. */
 typedef struct ui_line {

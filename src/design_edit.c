@@ -401,6 +401,12 @@ static int clean_number(double si, units_dim dim, const char *display, int delta
     return -1;
 }
 
+int design_edit_clean_number(double si, units_dim dim, const char *display, char *unit, size_t ulen, char *num,
+                             size_t nlen)
+{
+    return clean_number(si, dim, display, 0, unit, ulen, num, nlen);
+}
+
 /* The unit part of a quoted value as typed: "4.09 ohm" -> "ohm", "30" ->
  * "" (what follows the number: sign, digits, digit groups, decimal point or
  * comma, exponent). */

@@ -382,3 +382,24 @@ ds_status outfile_failed(const outfile *o, ds_status st, diag *e)
     diag_fail(e, st, "%s: %s", o->path, msg);
     return st;
 }
+
+int outfile_fingerprint(const char *path, unsigned long long *fp)
+{
+    FILE *f = fopen(path, "rb");
+    unsigned char buf[8192];
+    unsigned long long h = 14695981039346656037ULL, n = 0;
+    size_t got;
+    if (!f)
+        return -1;
+    while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
+        for (size_t k = 0; k < got; k++)
+            h = (h ^ buf[k]) * 1099511628211ULL;
+        n += got;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad)
+        return -1;
+    *fp = h ^ (n * 0x9E3779B97F4A7C15ULL);
+    return 0;
+}

@@ -9,6 +9,8 @@
 #include <string.h>
 #include <strings.h>
 
+#include "design_edit.h"
+#include "outfile.h"
 #include "units.h"
 #include "utf8.h"
 
@@ -92,6 +94,18 @@ static void update_modified(sheet *s)
     s->modified = !same_values(&s->d, s->saved);
 }
 
+/* Note what the file at s->path holds now (sheet_file_changed). */
+static void note_disk(sheet *s)
+{
+    s->disk_known = s->path[0] && outfile_fingerprint(s->path, &s->disk_print) == 0;
+}
+
+int sheet_file_changed(const sheet *s)
+{
+    unsigned long long now;
+    return s->disk_known && outfile_fingerprint(s->path, &now) == 0 && now != s->disk_print;
+}
+
 ds_status sheet_init(sheet *s, const design *d, const char *path, diag *e)
 {
     memset(s, 0, sizeof *s);
@@ -106,6 +120,7 @@ ds_status sheet_init(sheet *s, const design *d, const char *path, diag *e)
     s->d = *d;
     *s->saved = *d;
     snprintf(s->path, sizeof s->path, "%s", path ? path : "");
+    note_disk(s);
     sheet_detect_units(s);
     build_rows(s);
     s->cursor = 1; /* the first setting, under the first heading */
@@ -247,6 +262,7 @@ ds_status sheet_open(sheet *s, const design *d, const char *path, diag *e)
     s->undo_len = s->redo_len = 0;
     s->modified = 0;
     s->gen++;
+    note_disk(s);
     sheet_detect_units(s);
     return DS_OK;
 }
@@ -256,6 +272,7 @@ void sheet_mark_saved(sheet *s, const char *path)
     *s->saved = s->d;
     snprintf(s->path, sizeof s->path, "%s", path);
     s->modified = 0;
+    note_disk(s);
 }
 
 settings_id sheet_current(const sheet *s)
@@ -711,16 +728,25 @@ void sheet_format_number(double v, int width, char *buf, size_t len)
     }
 }
 
-/* The shortest decimal text of V that reads back to V exactly. */
-static void shortest(double v, char *buf, size_t len)
+/* The shortest decimal text of V of at most MAXP digits that reads back
+ * to V exactly, else the one of MAXP digits. */
+static void shortest_of(double v, int maxp, char *buf, size_t len)
 {
     int p0 = fabs(v) >= 1 && fabs(v) < 1e17 ? (int)floor(log10(fabs(v))) + 1 : 1;
-    for (int p = p0; p <= 17; p++) {
+    if (p0 > maxp)
+        p0 = maxp;
+    for (int p = p0; p <= maxp; p++) {
         snprintf(buf, len, "%.*g", p, v + 0.0);
         if (strtod(buf, NULL) == v)
             break;
     }
     units_compact_exponent(buf);
+}
+
+/* The shortest decimal text of V that reads back to V exactly. */
+static void shortest(double v, char *buf, size_t len)
+{
+    shortest_of(v, 17, buf, len);
 }
 
 void sheet_outcome_text(const model_result *r, char *buf, size_t len)
@@ -1001,6 +1027,26 @@ void sheet_value_number(const sheet *s, settings_id id, char *buf, size_t len)
     value_number(&s->d, s->temp_celsius, id, buf, len);
 }
 
+void sheet_value_text(const sheet *s, settings_id id, char *num, size_t nlen, char *unit, size_t ulen)
+{
+    const settings_info *in = &settings_table[id];
+    double x = design_get(&s->d, id);
+    snprintf(unit, ulen, "%s", sheet_unit(s, id));
+    num[0] = '\0';
+    if (!isfinite(x))
+        return;
+    if (design_edit_clean_number(x, in->dim, sheet_unit(s, id), unit, ulen, num, nlen) != 0)
+        sheet_value_number(s, id, num, nlen);
+}
+
+/* V as the shortest decimal of at most 15 digits that reads back, else
+ * with 15: a value shown beside its exact form, without binary noise
+ * ("233.15", not "233.14999999999998"). */
+static void shortest_clean(double v, char *buf, size_t len)
+{
+    shortest_of(v, 15, buf, len);
+}
+
 static const char *derived_formula(int id)
 {
     switch (id) {
@@ -1021,7 +1067,7 @@ void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len)
 {
     const char *unit;
     const char *label = row_label(s, row, &unit);
-    char val[64] = "", si[64] = "";
+    char val[64] = "", si[64] = "", vunit[64];
     double v;
     buf[0] = '\0';
     if (row->kind == ROW_GROUP)
@@ -1031,7 +1077,9 @@ void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len)
         return;
     }
     if (row->kind == ROW_SETTING && settings_table[row->id].type == SET_REAL && row_number(s, row, &v)) {
-        sheet_value_number(s, (settings_id)row->id, val, sizeof val);
+        /* exact, in the row's unit unless that takes binary noise */
+        sheet_value_text(s, (settings_id)row->id, val, sizeof val, vunit, sizeof vunit);
+        unit = vunit;
     } else if (row_number(s, row, &v)) {
         shortest(v, val, sizeof val);
     } else {
@@ -1044,10 +1092,10 @@ void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len)
         const settings_info *in = &settings_table[id];
         char how[240], src[400];
         double x = design_get(&s->d, id);
-        if (in->type == SET_REAL && isfinite(x) &&
+        if (in->type == SET_REAL && isfinite(x) && strcmp(unit, units_si_name(in->dim)) != 0 &&
             (settings_display_factor(id) != 1.0 || strcmp(unit, in->display_unit))) {
             char t[48];
-            shortest(x, t, sizeof t);
+            shortest_clean(x, t, sizeof t);
             snprintf(si, sizeof si, " = %s %s", t, units_si_name(in->dim));
         }
         if (design_derivation(&s->d, id, how, sizeof how))

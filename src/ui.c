@@ -899,6 +899,9 @@ static void draw_status(ui_app *app, int y, int w)
             snprintf(buf, sizeof buf, "%s exists: overwrite? (y/n)", app->pending_path);
         else if (app->confirm == CONFIRM_QUIT)
             snprintf(buf, sizeof buf, "unsaved changes: quit anyway? (y/n)");
+        else if (app->confirm == CONFIRM_CHANGED)
+            snprintf(buf, sizeof buf, "changed on disk since it was read: r reload, o overwrite, "
+                     "e write elsewhere, Esc cancel (%s)", app->pending_path);
         else
             snprintf(buf, sizeof buf, "unsaved changes: open %s anyway? (y/n)", app->pending_path);
         attrset(role_attr(CR_WARNING));

@@ -167,12 +167,13 @@ static unsigned key_edit(ui_app *app, int key)
         return read_only(app);
     settings_id id = sheet_current(&app->sh);
     const settings_info *in = &settings_table[id];
+    char unit[64];
+    snprintf(unit, sizeof unit, "%s", sheet_unit(&app->sh, id));
     if (in->type == SET_REAL)
-        sheet_value_number(&app->sh, id, value, sizeof value); /* reads back exactly */
+        sheet_value_text(&app->sh, id, value, sizeof value, unit, sizeof unit); /* reads back exactly */
     else
         design_format_value(&app->sh.d, id, value, sizeof value);
     /* edit "value unit" so that what is shown is what is parsed back */
-    const char *unit = sheet_unit(&app->sh, id);
     char keep[sizeof app->message]; /* why the editor opened, if it says */
     memcpy(keep, app->message, sizeof keep);
     if (in->type == SET_REAL && unit[0] && value[0] && strcmp(value, "-") != 0) {
@@ -726,8 +727,11 @@ static unsigned finish_line(ui_app *app)
             return UI_REDRAW;
         }
         if (file_exists(text)) {
+            /* the design's own file, written meanwhile by another session
+             * or an editor: writing over it would put back its old values */
+            int changed = same_file(text, app->sh.path) && sheet_file_changed(&app->sh);
             snprintf(app->pending_path, sizeof app->pending_path, "%s", text);
-            app->confirm = CONFIRM_OVERWRITE;
+            app->confirm = changed ? CONFIRM_CHANGED : CONFIRM_OVERWRITE;
             app->mode = MODE_CONFIRM;
             return UI_REDRAW;
         }
@@ -822,8 +826,54 @@ unsigned ui_line_key(ui_app *app, int key)
     }
 }
 
+/* The design's file as it is on disk now, as one undo step (u brings back
+ * the session's design). */
+static unsigned do_reload(ui_app *app, const char *path)
+{
+    design *d = malloc(sizeof *d);
+    diag e = { "" };
+    if (!d) {
+        ui_set_message(app, 1, "out of memory: nothing reloaded");
+        return UI_REDRAW;
+    }
+    design_init(d);
+    if (design_load(d, path, &e) != DS_OK || sheet_replace(&app->sh, d, &e) != DS_OK) {
+        free(d);
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    free(d);
+    sheet_mark_saved(&app->sh, path);
+    sheet_detect_units(&app->sh);
+    ui_set_message(app, 0, "reloaded %s as it is on disk now (u brings back this session's design)", path);
+    return UI_RERUN;
+}
+
+/* r, o or e after "changed on disk since it was read". */
+static unsigned confirm_changed(ui_app *app, int key)
+{
+    app->mode = MODE_NORMAL;
+    switch (key) {
+    case 'r': case 'R':
+        return do_reload(app, app->pending_path);
+    case 'o': case 'O':
+        return do_write(app, app->pending_path);
+    case 'e': case 'E':
+        line_start(app, app->pending_path);
+        app->prompt = PROMPT_WRITE;
+        app->mode = MODE_PROMPT;
+        ui_set_message(app, 0, "write elsewhere: give another file name");
+        return UI_REDRAW;
+    default:
+        ui_set_message(app, 0, "cancelled: %s is as the other writer left it", app->pending_path);
+        return UI_REDRAW;
+    }
+}
+
 unsigned ui_confirm_key(ui_app *app, int key)
 {
+    if (app->confirm == CONFIRM_CHANGED)
+        return confirm_changed(app, key);
     int yes = (key == 'y' || key == 'Y');
     app->mode = MODE_NORMAL;
     if (!yes) {
@@ -837,6 +887,8 @@ unsigned ui_confirm_key(ui_app *app, int key)
         return UI_QUIT;
     case CONFIRM_OPEN:
         return do_open(app, app->pending_path);
+    case CONFIRM_CHANGED:
+        break;
     }
     return UI_REDRAW;
 }

@@ -216,7 +216,7 @@ tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "LANG=C.UTF-8 XDG_STATE_HOME='$T/state3' '$D' '$T/home/cold.cfg'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" / e n v i r o n m e n t . t e m p Enter
-if wait_for '^ environment\.temperature = -40 C = 233\.14999999999998 K'; then ok "a_temperature_is_shown_in_the_files_unit"
+if wait_for '^ environment\.temperature = -40 C = 233\.15 K'; then ok "a_temperature_is_shown_in_the_files_unit"
 else no "a_temperature_is_shown_in_the_files_unit" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" Right
 wait_for '^ environment\.temperature = -39 C' >/dev/null
