@@ -37,12 +37,4 @@ ds_status design_edit_write(const design *d, const char *path, int *nchanged, di
  * UNIT "" means a bare SI number. */
 void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len);
 
-/* SI as the shortest decimal NUM that, followed by UNIT, reads back to SI
- * exactly; when that takes binary noise (more than 15 digits:
- * 0.00017999999999999998 H) and another unit of DIM gives a clean one
- * (DISPLAY, the SI unit, deg or rad, C or K: 180 uH), in that unit, and
- * UNIT (ULEN bytes) says which.  0, or -1 when no decimal reads back. */
-int design_edit_clean_number(double si, units_dim dim, const char *display, char *unit, size_t ulen, char *num,
-                             size_t nlen);
-
 #endif

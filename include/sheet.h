@@ -275,8 +275,8 @@ const char *sheet_unit(const sheet *s, settings_id id);
  * value of setting ID exactly ("" when it is not given). */
 void sheet_value_number(const sheet *s, settings_id id, char *buf, size_t len);
 /* The same in sheet_unit() into NUM and UNIT, unless that number takes
- * binary noise and another unit gives a clean one (design_edit.h's
- * design_edit_clean_number: "0.00018 H", not "180.00000000000003 uH");
+ * binary noise and another unit gives a clean one (units.h's
+ * units_clean_number: "0.00018 H", not "180.00000000000003 uH");
  * NUM "" when the value is not given.  What the row's info line shows and
  * the editor starts with. */
 void sheet_value_text(const sheet *s, settings_id id, char *num, size_t nlen, char *unit, size_t ulen);

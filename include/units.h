@@ -82,6 +82,27 @@ void units_format_roundtrip(double v, char *buf, size_t len);
  * "2e+06" -> "2e6" (the same value, read back by strtod). */
 void units_compact_exponent(char *t);
 
+/* Significant digits beyond which a decimal is binary noise
+ * (0.00017999999999999998): every decimal of 15 digits reads back. */
+#define UNITS_CLEAN_DIGITS 15
+
+/* The significant digits of decimal NUM ("0.00018" 2, "180" 3). */
+int units_sig_digits(const char *num);
+
+/* The shortest decimal text X (at most 17 digits, "180" rather than
+ * "1.8e+02") such that "X UNIT" reads (units_parse; with DELTA, a
+ * difference such as a tolerance band: units_parse_delta) as exactly SI in
+ * dimension DIM; "" when none does.  UNIT "" means a bare SI number. */
+void units_number_in(double si, units_dim dim, const char *unit, int delta, char *buf, size_t len);
+
+/* SI as units_number_in gives it in UNIT, or, when that takes binary noise
+ * (more than UNITS_CLEAN_DIGITS digits: 0.00017999999999999998 H) and
+ * another unit of DIM gives a clean decimal (DISPLAY, the SI unit, deg or
+ * rad, C or K: 180 uH), in that unit; UNIT (ULEN bytes) says which.  0, or
+ * -1 when no decimal reads back in any of them. */
+int units_clean_number(double si, units_dim dim, const char *display, int delta, char *unit, size_t ulen,
+                       char *num, size_t nlen);
+
 /* Conversions used by the display and export paths. */
 #define UNITS_PI 3.14159265358979323846
 #define UNITS_DEG (UNITS_PI / 180.0)          /* rad per degree        */

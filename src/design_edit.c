@@ -264,10 +264,6 @@ static int find_entry(const scan *s, const char *name)
 
 /* ---- values as text --------------------------------------------------- */
 
-/* Significant digits a decimal needs beyond which it is binary noise
- * (0.00017999999999999998): every decimal of 15 digits reads back. */
-#define CLEAN_DIGITS 15
-
 static char *dup_printf(const char *fmt, const char *a, const char *b)
 {
     size_t n = strlen(fmt) + strlen(a) + strlen(b) + 1;
@@ -300,111 +296,9 @@ static void quote(const char *s, char *buf, size_t len)
     buf[o] = '\0';
 }
 
-/* The significant digits of decimal NUM ("0.00018" 2, "180" 3). */
-static int sig_digits(const char *num)
-{
-    int n = 0, lead = 1;
-    for (const char *p = num; *p && *p != 'e' && *p != 'E'; p++) {
-        if (*p < '0' || *p > '9')
-            continue;
-        if (lead && *p == '0')
-            continue;
-        lead = 0;
-        n++;
-    }
-    return n ? n : 1;
-}
-
-/* design_edit_number_in_unit; DELTA: SI is a difference (a tolerance
- * band), read by units_parse_delta (no zero of the temperature scale). */
-static void number_in(double si, units_dim dim, const char *unit, int delta, char *buf, size_t len)
-{
-    char text[160], err[256], num[64];
-    double back;
-    buf[0] = '\0';
-    double f = 1.0, zero = 0.0;
-    if (unit[0]) {
-        snprintf(text, sizeof text, "1 %s", unit);
-        if (units_parse_delta(text, dim, &f, err, sizeof err) != 0 || !(f != 0))
-            return;
-        /* an absolute temperature's unit has a zero too: "-40 C" */
-        if (dim == DIM_TEMPERATURE && !delta) {
-            snprintf(text, sizeof text, "0 %s", unit);
-            if (units_parse(text, dim, &zero, err, sizeof err) != 0)
-                return;
-            snprintf(text, sizeof text, "1 %s", unit);
-            if (units_parse(text, dim, &f, err, sizeof err) != 0)
-                return;
-            f -= zero;
-        }
-    }
-    double x = (si - zero) / f;
-    /* from as many digits as the integer part has: "180", not "1.8e+02" */
-    int p0 = fabs(x) >= 1 && fabs(x) < 1e17 ? (int)floor(log10(fabs(x))) + 1 : 1;
-    for (int p = p0; p <= 17; p++) {
-        units_format_c(x, p, num, sizeof num);
-        if (unit[0])
-            snprintf(text, sizeof text, "%s %s", num, unit);
-        else
-            snprintf(text, sizeof text, "%s", num);
-        int rc = delta ? units_parse_delta(text, dim, &back, err, sizeof err)
-                       : units_parse(text, dim, &back, err, sizeof err);
-        if (rc == 0 && memcmp(&back, &si, sizeof si) == 0) {
-            units_compact_exponent(num);
-            snprintf(buf, len, "%s", num);
-            return;
-        }
-    }
-}
-
 void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len)
 {
-    number_in(si, dim, unit, 0, buf, len);
-}
-
-/* SI in UNIT (the line's) into NUM, or, when that takes more than
- * CLEAN_DIGITS digits (or none reads back), in the first other unit of the
- * dimension that gives a clean decimal (the display unit, SI, and for
- * angles and temperatures deg/rad and C/K): "180 uH", not
- * "0.00017999999999999998 H".  UNIT is updated to the one used; -1 when no
- * decimal reads back exactly. */
-static int clean_number(double si, units_dim dim, const char *display, int delta, char *unit, size_t ulen,
-                        char *num, size_t nlen)
-{
-    number_in(si, dim, unit, delta, num, nlen);
-    if (num[0] && sig_digits(num) <= CLEAN_DIGITS)
-        return 0;
-    const char *alt[] = { display, units_si_name(dim), dim == DIM_ANGLE ? "deg" : dim == DIM_TEMPERATURE ? "C" : "",
-                          dim == DIM_ANGLE ? "rad" : dim == DIM_TEMPERATURE ? "K" : "" };
-    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
-        char n2[64];
-        if (!alt[k][0] || strcmp(alt[k], unit) == 0)
-            continue;
-        number_in(si, dim, alt[k], delta, n2, sizeof n2);
-        if (n2[0] && sig_digits(n2) <= CLEAN_DIGITS) {
-            snprintf(unit, ulen, "%s", alt[k]);
-            snprintf(num, nlen, "%s", n2);
-            return 0;
-        }
-    }
-    if (num[0])
-        return 0;
-    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
-        if (!alt[k][0])
-            continue;
-        number_in(si, dim, alt[k], delta, num, nlen);
-        if (num[0]) {
-            snprintf(unit, ulen, "%s", alt[k]);
-            return 0;
-        }
-    }
-    return -1;
-}
-
-int design_edit_clean_number(double si, units_dim dim, const char *display, char *unit, size_t ulen, char *num,
-                             size_t nlen)
-{
-    return clean_number(si, dim, display, 0, unit, ulen, num, nlen);
+    units_number_in(si, dim, unit, 0, buf, len);
 }
 
 /* The unit part of a quoted value as typed: "4.09 ohm" -> "ohm", "30" ->
@@ -466,10 +360,10 @@ static int number_text(settings_id id, double v, const char *old, size_t oldn, c
          * unit: that, quoted */
         units_format_roundtrip(v, num, sizeof num);
         units_compact_exponent(num);
-        if (sig_digits(num) > CLEAN_DIGITS && in->display_unit[0]) {
+        if (units_sig_digits(num) > UNITS_CLEAN_DIGITS && in->display_unit[0]) {
             char n2[64];
-            number_in(v, in->dim, in->display_unit, 0, n2, sizeof n2);
-            if (n2[0] && sig_digits(n2) <= CLEAN_DIGITS) {
+            units_number_in(v, in->dim, in->display_unit, 0, n2, sizeof n2);
+            if (n2[0] && units_sig_digits(n2) <= UNITS_CLEAN_DIGITS) {
                 snprintf(buf, len, "\"%s %s\"", n2, in->display_unit);
                 return 0;
             }
@@ -482,7 +376,7 @@ static int number_text(settings_id id, double v, const char *old, size_t oldn, c
             snprintf(buf, len, "%s", num);
         return 0;
     }
-    if (clean_number(v, in->dim, in->display_unit, 0, unit, sizeof unit, num, sizeof num) != 0)
+    if (units_clean_number(v, in->dim, in->display_unit, 0, unit, sizeof unit, num, sizeof num) != 0)
         return -1;
     snprintf(buf, len, "\"%s%s%s\"", num, unit[0] ? " " : "", unit);
     return 0;
@@ -544,7 +438,7 @@ static int tolerance_text(const design_tolerance *t, const char *old, size_t old
         unit_of(p, strlen(p), unit, sizeof unit);
     if (in->dim == DIM_TEMPERATURE && !unit[0])
         snprintf(unit, sizeof unit, "K");
-    if (clean_number(t->amount, in->dim, in->display_unit, 1, unit, sizeof unit, num, sizeof num) != 0)
+    if (units_clean_number(t->amount, in->dim, in->display_unit, 1, unit, sizeof unit, num, sizeof num) != 0)
         return -1;
     snprintf(buf, len, "\"%s%s%s%s\"", num, unit[0] ? " " : "", unit, dist);
     return 0;

@@ -82,8 +82,18 @@ static void exact_value(settings_id id, double v, char *buf, size_t len)
         return;
     }
     /* A bare number; always a float literal for libconfig ("3.0", not "3",
-     * so that -0.0 and large values keep their type and sign). */
+     * so that -0.0 and large values keep their type and sign).  Binary
+     * noise in SI (0.00017999999999999998) and a clean decimal in the
+     * display unit: that, quoted ("180 uH"). */
     units_format_roundtrip(v, num, sizeof num);
+    if (units_sig_digits(num) > UNITS_CLEAN_DIGITS && s->display_unit[0] && s->dim != DIM_NONE) {
+        char unit[32], clean[40];
+        snprintf(unit, sizeof unit, "%s", s->display_unit);
+        if (units_clean_number(v, s->dim, s->display_unit, 0, unit, sizeof unit, clean, sizeof clean) == 0 &&
+            units_sig_digits(clean) <= UNITS_CLEAN_DIGITS &&
+            snprintf(buf, len, "\"%s %s\"", clean, unit) < (int)len)
+            return;
+    }
     if (!strpbrk(num, ".eEn"))
         snprintf(buf, len, "%s.0", num);
     else

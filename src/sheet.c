@@ -9,7 +9,6 @@
 #include <string.h>
 #include <strings.h>
 
-#include "design_edit.h"
 #include "outfile.h"
 #include "units.h"
 #include "utf8.h"
@@ -1035,7 +1034,7 @@ void sheet_value_text(const sheet *s, settings_id id, char *num, size_t nlen, ch
     num[0] = '\0';
     if (!isfinite(x))
         return;
-    if (design_edit_clean_number(x, in->dim, sheet_unit(s, id), unit, ulen, num, nlen) != 0)
+    if (units_clean_number(x, in->dim, sheet_unit(s, id), 0, unit, ulen, num, nlen) != 0)
         sheet_value_number(s, id, num, nlen);
 }
 

@@ -596,7 +596,7 @@ const ui_key ui_keys[] = {
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },
     { 'p', "p", "pick a panel preset", key_pick_panel },
-    { 'w', "w", "write the design (over a design file: only the changed values, the rest as written)", key_write },
+    { 'w', "w", "write the design (over a design file: only the changed values, the rest as written; asks first when another session wrote the file meanwhile)", key_write },
     { 'o', "o", "open another design file (Tab completes, ~ is home)", key_open },
     { 'z', "z", "zoom the plots to the current design (time and y) / the whole family", key_zoom },
     { '[', "[ / ]", "move the plots' read-out cursor (t, theta, omega) back / on", key_cursor },

@@ -910,3 +910,92 @@ void units_compact_exponent(char *t)
         p++;
     memmove(q, p, strlen(p) + 1);
 }
+
+/* ---- the shortest decimal in a unit ------------------------------------- */
+
+int units_sig_digits(const char *num)
+{
+    int n = 0, lead = 1;
+    for (const char *p = num; *p && *p != 'e' && *p != 'E'; p++) {
+        if (*p < '0' || *p > '9')
+            continue;
+        if (lead && *p == '0')
+            continue;
+        lead = 0;
+        n++;
+    }
+    return n ? n : 1;
+}
+
+void units_number_in(double si, units_dim dim, const char *unit, int delta, char *buf, size_t len)
+{
+    char text[160], err[256], num[64];
+    double back;
+    buf[0] = '\0';
+    double f = 1.0, zero = 0.0;
+    if (unit[0]) {
+        snprintf(text, sizeof text, "1 %s", unit);
+        if (units_parse_delta(text, dim, &f, err, sizeof err) != 0 || !(f != 0))
+            return;
+        /* an absolute temperature's unit has a zero too: "-40 C" */
+        if (dim == DIM_TEMPERATURE && !delta) {
+            snprintf(text, sizeof text, "0 %s", unit);
+            if (units_parse(text, dim, &zero, err, sizeof err) != 0)
+                return;
+            snprintf(text, sizeof text, "1 %s", unit);
+            if (units_parse(text, dim, &f, err, sizeof err) != 0)
+                return;
+            f -= zero;
+        }
+    }
+    double x = (si - zero) / f;
+    /* from as many digits as the integer part has: "180", not "1.8e+02" */
+    int p0 = fabs(x) >= 1 && fabs(x) < 1e17 ? (int)floor(log10(fabs(x))) + 1 : 1;
+    for (int p = p0; p <= 17; p++) {
+        units_format_c(x, p, num, sizeof num);
+        if (unit[0])
+            snprintf(text, sizeof text, "%s %s", num, unit);
+        else
+            snprintf(text, sizeof text, "%s", num);
+        int rc = delta ? units_parse_delta(text, dim, &back, err, sizeof err)
+                       : units_parse(text, dim, &back, err, sizeof err);
+        if (rc == 0 && memcmp(&back, &si, sizeof si) == 0) {
+            units_compact_exponent(num);
+            snprintf(buf, len, "%s", num);
+            return;
+        }
+    }
+}
+
+int units_clean_number(double si, units_dim dim, const char *display, int delta, char *unit, size_t ulen,
+                        char *num, size_t nlen)
+{
+    units_number_in(si, dim, unit, delta, num, nlen);
+    if (num[0] && units_sig_digits(num) <= UNITS_CLEAN_DIGITS)
+        return 0;
+    const char *alt[] = { display, units_si_name(dim), dim == DIM_ANGLE ? "deg" : dim == DIM_TEMPERATURE ? "C" : "",
+                          dim == DIM_ANGLE ? "rad" : dim == DIM_TEMPERATURE ? "K" : "" };
+    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
+        char n2[64];
+        if (!alt[k][0] || strcmp(alt[k], unit) == 0)
+            continue;
+        units_number_in(si, dim, alt[k], delta, n2, sizeof n2);
+        if (n2[0] && units_sig_digits(n2) <= UNITS_CLEAN_DIGITS) {
+            snprintf(unit, ulen, "%s", alt[k]);
+            snprintf(num, nlen, "%s", n2);
+            return 0;
+        }
+    }
+    if (num[0])
+        return 0;
+    for (size_t k = 0; k < sizeof alt / sizeof alt[0]; k++) {
+        if (!alt[k][0])
+            continue;
+        units_number_in(si, dim, alt[k], delta, num, nlen);
+        if (num[0]) {
+            snprintf(unit, ulen, "%s", alt[k]);
+            return 0;
+        }
+    }
+    return -1;
+}

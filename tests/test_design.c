@@ -981,7 +981,8 @@ static void design_write_loads_back_bit_for_bit(void **state)
     path = write_to(&d, "round2.cfg");
     text = slurp(path);
     assert_non_null(strstr(text, "    terminal_resistance = 4.09;  # ohm, terminal resistance"));
-    assert_non_null(strstr(text, "    inductance = 0.00017999999999999998;  # H (180 uH), "));
+    /* 180 uH is noise in H (0.00017999999999999998): in uH, exact */
+    assert_non_null(strstr(text, "    inductance = \"180 uH\";  # H (180 uH), "));
     assert_non_null(strstr(text, "    latch_angle = \"90 deg\";"));
     assert_non_null(strstr(text, "    preload_angle = \"180 deg\";"));
     assert_non_null(strstr(text, "    ratio = 66.0;"));

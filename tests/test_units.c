@@ -402,6 +402,47 @@ static void units_formats_values_that_read_back_bit_for_bit(void **state)
     assert_string_equal(buf, "0.30000000000000004");
 }
 
+/* Issue 27, item 10: a value is written in the unit it is clean in, never
+ * as binary noise, and always reads back bit for bit. */
+static void units_clean_number_avoids_binary_noise(void **state)
+{
+    (void)state;
+    char unit[32], num[64], err[128], text[128];
+    double l, back;
+    assert_int_equal(units_parse("180 uH", DIM_INDUCTANCE, &l, err, sizeof err), 0);
+    /* 180 * 1e-6 in H is 0.00017999999999999998: in uH it is 180 */
+    snprintf(unit, sizeof unit, "H");
+    assert_int_equal(units_clean_number(l, DIM_INDUCTANCE, "uH", 0, unit, sizeof unit, num, sizeof num), 0);
+    assert_string_equal(unit, "uH");
+    assert_string_equal(num, "180");
+    /* the literal 1.8e-4 is 180.00000000000003 uH: in H it is 0.00018 */
+    snprintf(unit, sizeof unit, "uH");
+    assert_int_equal(units_clean_number(18e-5, DIM_INDUCTANCE, "uH", 0, unit, sizeof unit, num, sizeof num), 0);
+    assert_string_equal(unit, "H");
+    assert_string_equal(num, "0.00018");
+    /* -40 C is 233.14999999999998 K: in C it is -40 */
+    double t;
+    assert_int_equal(units_parse("-40 C", DIM_TEMPERATURE, &t, err, sizeof err), 0);
+    snprintf(unit, sizeof unit, "K");
+    assert_int_equal(units_clean_number(t, DIM_TEMPERATURE, "K", 0, unit, sizeof unit, num, sizeof num), 0);
+    assert_string_equal(unit, "C");
+    assert_string_equal(num, "-40");
+    /* clean already: the unit asked for stays */
+    snprintf(unit, sizeof unit, "mH");
+    assert_int_equal(units_clean_number(l, DIM_INDUCTANCE, "uH", 0, unit, sizeof unit, num, sizeof num), 0);
+    assert_string_equal(unit, "mH");
+    snprintf(text, sizeof text, "%s %s", num, unit);
+    assert_int_equal(units_parse(text, DIM_INDUCTANCE, &back, err, sizeof err), 0);
+    assert_memory_equal(&back, &l, sizeof back);
+    /* noise in every unit (0.1 + 0.2): all its digits, in the unit asked */
+    snprintf(unit, sizeof unit, "ohm");
+    assert_int_equal(units_clean_number(0.1 + 0.2, DIM_RESISTANCE, "ohm", 0, unit, sizeof unit, num, sizeof num), 0);
+    assert_string_equal(unit, "ohm");
+    assert_string_equal(num, "0.30000000000000004");
+    assert_int_equal(units_sig_digits("0.00017999999999999998"), 17);
+    assert_int_equal(units_sig_digits("180"), 3);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -428,6 +469,7 @@ int main(void)
         cmocka_unit_test(units_rejects_a_unit_of_the_wrong_dimension),
         cmocka_unit_test(units_names_dimensions_and_their_si_units),
         cmocka_unit_test(units_formats_values_that_read_back_bit_for_bit),
+        cmocka_unit_test(units_clean_number_avoids_binary_noise),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
