@@ -29,7 +29,9 @@
 #define EDIT_FILE_MAX (16L << 20)
 #define MAX_NODES 8192
 #define MAX_DEPTH 16
-#define MAX_EDITS (S_COUNT + 16)
+/* every value, override and band changed at once, with room for the
+ * groups made around them */
+#define MAX_EDITS (S_COUNT + DESIGN_CASES_MAX * DESIGN_CASE_KEYS_MAX + 2 * DESIGN_TOL_MAX + 16)
 #define MAX_PASSES 12
 
 typedef struct span { size_t a, b; } span;   /* bytes [a, b) of the text */
@@ -523,9 +525,8 @@ typedef struct planner {
     edit ed[MAX_EDITS];
     int ned;
     int changed;             /* values rewritten, added or taken out     */
-    int more;                /* a change waits for a container made in
-                                this pass: another pass                  */
-    char made[16][160];      /* containers made this pass ("cases.cold") */
+    char made[16][160];      /* containers made this pass ("cases.cold"):
+                                what goes in them waits for the next     */
     int nmade;
 } planner;
 
@@ -581,21 +582,18 @@ static void indent_at(const char *t, size_t pos, char *buf, size_t len)
     snprintf(buf, len, "%.*s", (int)(e - b), t + b);
 }
 
-/* Whether container PATH (or one holding it) was made this pass; else
- * note that it is being made now. */
+/* Whether container PATH (or one holding it) was made this pass, or too
+ * many were (what goes in it then waits for the next pass); else note that
+ * it is being made now. */
 static int made_now(planner *pl, const char *path)
 {
     for (int k = 0; k < pl->nmade; k++) {
         size_t l = strlen(pl->made[k]);
-        if (strncmp(path, pl->made[k], l) == 0 && (path[l] == '\0' || path[l] == '.')) {
-            pl->more = 1;
+        if (strncmp(path, pl->made[k], l) == 0 && (path[l] == '\0' || path[l] == '.'))
             return 1;
-        }
     }
-    if (pl->nmade == 16) {
-        pl->more = 1;
+    if (pl->nmade == 16)
         return 1;
-    }
     snprintf(pl->made[pl->nmade++], sizeof pl->made[0], "%s", path);
     return 0;
 }
