@@ -145,6 +145,11 @@ void sheet_free(sheet *s);
 /* Replace the whole design (pick a preset) as one undo step. */
 ds_status sheet_replace(sheet *s, const design *d, diag *e);
 
+/* The design's file read again (D, as it is on disk now): it replaces the
+ * design as one undo step (u brings back the session's) and is the saved
+ * state. */
+ds_status sheet_reload(sheet *s, const design *d, diag *e);
+
 /* Open another design (no undo across files). */
 ds_status sheet_open(sheet *s, const design *d, const char *path, diag *e);
 

@@ -250,6 +250,21 @@ ds_status sheet_replace(sheet *s, const design *d, diag *e)
     return commit(s, d, e);
 }
 
+ds_status sheet_reload(sheet *s, const design *d, diag *e)
+{
+    ds_status st = design_validate(d, e);
+    if (st != DS_OK)
+        return st;
+    push_undo(s); /* even when the values are the same: cases may differ */
+    s->d = *d;
+    *s->saved = *d;
+    s->gen++;
+    s->modified = 0;
+    note_disk(s);
+    sheet_detect_units(s);
+    return DS_OK;
+}
+
 ds_status sheet_open(sheet *s, const design *d, const char *path, diag *e)
 {
     ds_status st = design_validate(d, e);

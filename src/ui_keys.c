@@ -837,14 +837,12 @@ static unsigned do_reload(ui_app *app, const char *path)
         return UI_REDRAW;
     }
     design_init(d);
-    if (design_load(d, path, &e) != DS_OK || sheet_replace(&app->sh, d, &e) != DS_OK) {
+    if (design_load(d, path, &e) != DS_OK || sheet_reload(&app->sh, d, &e) != DS_OK) {
         free(d);
         ui_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     free(d);
-    sheet_mark_saved(&app->sh, path);
-    sheet_detect_units(&app->sh);
     ui_set_message(app, 0, "reloaded %s as it is on disk now (u brings back this session's design)", path);
     return UI_RERUN;
 }

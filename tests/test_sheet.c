@@ -670,6 +670,47 @@ static void a_wide_character_text_value_is_cut_in_cells(void **state)
     sheet_free(s);
 }
 
+/* Issue 27, item 4: a file another writer changed is told by its bytes,
+ * and reading it again is one undo step that takes its cases too. */
+static void a_file_changed_on_disk_is_told_and_reloaded_as_one_undo_step(void **state)
+{
+    (void)state;
+    static sheet s;
+    design d, d2;
+    diag e = { "" };
+    char path[] = "/tmp/deploysim-test-sheet-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fputs(DESIGN, f);
+    fclose(f);
+    design_init(&d);
+    assert_int_equal(design_load(&d, path, &e), DS_OK);
+    assert_int_equal(sheet_init(&s, &d, path, &e), DS_OK);
+    assert_int_equal(sheet_file_changed(&s), 0);
+    /* another writer: 50 -> 53 ohm, and a case */
+    f = fopen(path, "w");
+    char *text = strdup(DESIGN), *at = strstr(text, "\"50 ohm\"");
+    at[2] = '3';
+    fputs(text, f);
+    fputs("cases = { cold = { environment = { temperature = \"-40 C\"; }; }; };\n", f);
+    fclose(f);
+    free(text);
+    assert_int_equal(sheet_file_changed(&s), 1);
+    design_init(&d2);
+    assert_int_equal(design_load(&d2, path, &e), DS_OK);
+    assert_int_equal(sheet_reload(&s, &d2, &e), DS_OK);
+    assert_int_equal(sheet_file_changed(&s), 0);
+    assert_int_equal(s.modified, 0);
+    assert_rel(design_get(&s.d, S_CIRCUIT_REXT), 53.0, 0);
+    assert_int_equal(s.d.ncases, 1);
+    assert_int_equal(sheet_undo(&s), 1);
+    assert_rel(design_get(&s.d, S_CIRCUIT_REXT), 50.0, 0);
+    assert_int_equal(s.d.ncases, 0);
+    sheet_free(&s);
+    remove(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -697,6 +738,7 @@ int main(void)
         cmocka_unit_test(results_rows_say_latched_or_where_it_rests),
         cmocka_unit_test(traces_stay_bounded_for_long_runs),
         cmocka_unit_test(margin_row_shows_both_standards_closed_forms),
+        cmocka_unit_test(a_file_changed_on_disk_is_told_and_reloaded_as_one_undo_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
