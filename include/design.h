@@ -152,6 +152,10 @@ void design_assign(design *d, settings_id id, double num, const char *txt, const
  * through here, never through d->num[] and d->given[] themselves). */
 void design_assign_number(design *d, settings_id id, double num);
 
+/* Clear optional numeric ID: not given, no value (NaN), no origin (the
+ * sheet's empty entry for a datasheet figure or a requirement). */
+void design_clear(design *d, settings_id id);
+
 /* The enum value of SET_CHOICE key ID: the index of its word among the
  * table's choices (SETTINGS_CHOICES: model_kind for simulation.model,
  * model_solver for simulation.solver, margin_factors for margins.factors);

@@ -198,6 +198,13 @@ void design_assign_number(design *d, settings_id id, double num)
     d->given[id] = 1;
 }
 
+void design_clear(design *d, settings_id id)
+{
+    d->num[id] = NAN;
+    d->given[id] = 0;
+    d->origin[id][0] = '\0';
+}
+
 /* ---- init, get ----------------------------------------------------------- */
 
 void design_init(design *d)

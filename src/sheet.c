@@ -365,9 +365,7 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e)
     /* an optional figure (a datasheet value, a requirement) is cleared by
        an empty entry or "-" */
     if ((in->flags & SETF_OPTIONAL) && (text[0] == '\0' || strcmp(text, "-") == 0)) {
-        next.num[id] = NAN;
-        next.given[id] = 0;
-        next.origin[id][0] = '\0';
+        design_clear(&next, id);
         return commit(s, &next, e);
     }
     char with_unit[320];

@@ -7,12 +7,9 @@
 # second w asks (reload, overwrite, write elsewhere) instead of putting back
 # its old values (item 4); values shown without binary noise (item 10).
 D=${DEPLOYSIM:-./deploysim}
-n=0
-ok() { n=$((n + 1)); echo "ok $n - $1"; }
-no() { n=$((n + 1)); echo "not ok $n - $1"; [ -n "$2" ] && printf '%s\n' "$2" | sed 's/^/#   /'; }
+. tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 case "$D" in /*) ;; *) D="$(pwd)/$D" ;; esac
-T=$(mktemp -d)
 S="keep-$$"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 H="$T/home"

@@ -99,9 +99,8 @@ report(not bad, "the_model_knows_no_margins", " ".join(bad))
 lines = src.get("design.c", "").count("\n")
 report(lines < 1000, "design_values_stay_under_1000_lines", "src/design.c: %d lines" % lines)
 # a design's values change through its setters (design.h): no room but
-# the design's own writes num[] or given[] (issue 32, item 8); the sheet's
-# clearing of an optional figure is the one exception, named here
-ALLOW = {"sheet.c"}
+# the design's own writes num[] or given[] (issue 32, item 8)
+ALLOW = set()
 bad = ["%s: %s" % (f, m.group(0).strip()) for f, t in sorted(src.items())
        if not f.startswith("design") and f not in ALLOW
        for m in re.finditer(r"[>.](num|given)\[(?:[^][]|\[[^]]*\])*\]\s*=[^=][^;]*;", t)]
