@@ -341,6 +341,26 @@ static ds_status positional(const char *a, cli_options *o, diag *e)
     return DS_OK;
 }
 
+/* The options the screen cannot honour (it runs one design at one R_ext:
+ * the studies are its keys, s = W C, and it writes no stream): given
+ * without --batch they are refused, never ignored.  What the screen has
+ * instead, or NULL. */
+static const char *batch_only(int id)
+{
+    switch (id) {
+    case OPT_SWEEP: return "s draws a sweep of R_ext";
+    case OPT_SOLVE: return "= solves for a target";
+    case OPT_DESIGN_WINDOW: case OPT_FOR: case OPT_WITHIN: return "s draws where every requirement passes";
+    case OPT_CASES: return "C overlays the cases";
+    case OPT_WORST_CASE: case OPT_MONTE_CARLO: case OPT_SEED: case OPT_THREADS: case OPT_SAMPLES_OUT:
+    case OPT_SAMPLE_RANGE: return "W runs the worst case and a Monte Carlo";
+    case OPT_SUMMARIZE: case OPT_FORMAT: case OPT_QUIET: case OPT_TRAJECTORY: case OPT_TRAJECTORY_DT:
+    case OPT_FORCE: return "";
+    case OPT_EXPORT: return "w writes the design";
+    default: return NULL;
+    }
+}
+
 /* One option ID with value V (NULL for a flag); ARGV and NEXT for the ones
  * that take the words after them (--list-presets KIND, --summarize). */
 static ds_status one_option(int id, const char *v, int argc, char **argv, int *next, cli_options *o,
@@ -540,6 +560,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
 {
     const char *within = NULL;
     unsigned char seen[OPT_END - OPT_BATCH] = { 0 };
+    int first_batch_only = 0; /* the first option only batch mode takes */
     memset(o, 0, sizeof *o);
     o->trajectory_dt = 0.01;
     o->list_kind = -1;
@@ -572,6 +593,8 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
                 return diag_fail(e, DS_ERR_INPUT, "--%s given twice: it takes one value", option_name(c));
             seen[c - OPT_BATCH] = 1;
         }
+        if (!first_batch_only && batch_only(c))
+            first_batch_only = c;
         int next = optind;
         ds_status s = one_option(c, v, argc, argv, &next, o, &within, e);
         if (s) return s;
@@ -612,6 +635,18 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     /* the design answers are batch runs */
     if (o->calibrate || o->plot_path || o->report_path)
         o->batch = 1;
+    /* the screen: what it would ignore is refused (issue 27, item 7) */
+    if (!o->batch && !o->help && !o->version && !o->list_presets && !o->list_cases && !o->man_files &&
+        !o->man_keys && !o->man_quantities) {
+        if (first_batch_only) {
+            const char *has = batch_only(first_batch_only);
+            return diag_fail(e, DS_ERR_INPUT, "--%s goes with --batch: the screen does not take it%s%s",
+                             option_name(first_batch_only), has[0] ? "; on the screen " : "", has);
+        }
+        if (o->n_rext > 1)
+            return diag_fail(e, DS_ERR_INPUT, "--rext: the screen opens on one R_ext (got %zu values; it draws "
+                             "the family of the design's own); give one, or --batch", o->n_rext);
+    }
     if (o->export_path && o->n_rext > 1 && !o->calibrate)
         return diag_fail(e, DS_ERR_INPUT,
                          "--export writes one design: give a single --rext value, not %zu",

@@ -80,3 +80,28 @@ refused "list_cases_with_list_presets_is_refused" "one at a time" --list-cases -
 printf 'cases = { cold = { spring = { stifness = 0.1; }; }; };\n' >"$T/badcase.cfg"
 refused "list_cases_of_a_bad_design_names_file_line_and_key" "badcase.cfg:1: cases.cold.spring.stifness: unknown key" \
     --list-cases "$T/badcase.cfg"
+
+# the screen refuses what it would ignore (issue 27, item 7): every option
+# only batch mode takes, given without --batch, is exit 2 naming it (and
+# what the screen has instead), before anything runs; what the screen
+# honours (--set, --ascii, --model, --solver, one --rext) still reaches it
+bad=""
+for args in "--sweep spring.stiffness=0.1:0.2:0.05" "--solve deploy_time=8s" "--design-window" "--cases" \
+            "--worst-case" "--monte-carlo 10" "--format json" "--quiet" "--trajectory $T/t.csv" \
+            "--export $T/e.cfg" "--rext 10,20"; do
+    opt=${args%% *}
+    # shellcheck disable=SC2086
+    out=$("$D" configs/cases-example.cfg $args </dev/null 2>&1); rc=$?
+    case "$out" in *"$opt"*"--batch"*|*"$opt:"*"screen"*) ;; *) bad="$bad
+$args: $out" ;; esac
+    [ "$rc" -eq 2 ] || bad="$bad
+$args: exit $rc"
+done
+[ ! -e "$T/t.csv" ] && [ ! -e "$T/e.cfg" ] || bad="$bad
+a file was written"
+if [ -z "$bad" ]; then ok "the_screen_refuses_every_batch_only_option_naming_it"
+else no "the_screen_refuses_every_batch_only_option_naming_it" "$bad"; fi
+out=$("$D" configs/cases-example.cfg --set spring.stiffness=0.1 --ascii --model full --solver exact --rext 30 \
+      </dev/null 2>&1)
+case "$out" in *"needs a terminal"*) ok "the_screen_takes_set_ascii_model_solver_and_one_rext" ;;
+*) no "the_screen_takes_set_ascii_model_solver_and_one_rext" "$out" ;; esac
