@@ -127,6 +127,10 @@ typedef struct sheet {
     int family_cases;                  /* overlay the named cases, not the
                                           R_ext family (the C key)           */
     char case_label[1 + SHEET_MAX_FAMILY][DESIGN_NAME_MAX]; /* per cases[k]  */
+    study_reqs case_reqs[1 + SHEET_MAX_FAMILY]; /* the requirements judged on
+                                          cases[k]: its case's design's (C),
+                                          else the design's at its R_ext;
+                                          n = 0 for a failed run            */
     sheet_tol tol;                     /* the W key's table                  */
     design *sweep_d;                   /* the design the sweep data are of   */
     char tol_heading[96];              /* the table's heading, with verdict  */

@@ -635,6 +635,12 @@ static ds_status rerun_finish(sheet *s, diag *e)
         for (size_t k = 1; k < s->ncases; k++)
             if (s->cases[k].status == DS_OK)
                 run_warnings(&s->cases[k].result, &s->family_warnings);
+        /* each R_ext's requirements, for the table (r) */
+        for (size_t k = 0; k < s->ncases; k++) {
+            s->case_reqs[k].n = 0;
+            if (s->cases[k].status == DS_OK)
+                study_requirements_eval(&s->d, &s->cases[k].result, &s->cases[k].margins, &s->case_reqs[k]);
+        }
     }
     memset(s->warned, 0, sizeof s->warned);
     for (size_t k = 0; k < s->warnings.n; k++) {
@@ -1516,6 +1522,9 @@ ds_status sheet_rerun_cases(sheet *s, diag *e)
         if ((st = tol_case_design(&s->d, k, dc, e)) != DS_OK)
             break;
         st = model_run_cases(dc, &s->cases[k], 1, s->dt, e);
+        s->case_reqs[k].n = 0;
+        if (st == DS_OK && s->cases[k].status == DS_OK) /* judged by its own design's limits */
+            study_requirements_eval(dc, &s->cases[k].result, &s->cases[k].margins, &s->case_reqs[k]);
         if (k == 0)
             continue;
         /* the case's own design warnings (a cold harness, a margin below 0

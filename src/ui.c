@@ -1037,60 +1037,123 @@ static void draw_log(ui_app *app, int h, int w)
         mvaddstr(2, 2, "(no messages yet)");
 }
 
-/* The results of the whole family, one row per R_ext. */
+/* The results of the whole family, one row per R_ext, or with the cases
+ * overlaid (C) one per case, named, in the design's order; a column per
+ * requirement (the union of the rows'): its signed margin in the limit's
+ * unit and ok/FAIL, judged by the row's own design (a case's limits). */
 static void draw_table(ui_app *app, int h, int w)
 {
     const sheet *s = &app->sh;
+    const int cased = s->family_cases;
     erase();
     attrset(role_attr(CR_TITLE));
     mvhline(0, 0, ' ', w);
-    put_clipped(0, 0, w, " results of the R_ext family (any key returns; L lists the warnings)");
+    put_clipped(0, 0, w, cased ? " results of the named cases (any key returns; L lists the warnings)"
+                               : " results of the R_ext family (any key returns; L lists the warnings)");
     attrset(A_NORMAL);
-    static const char *head[] = { "R_ext ohm", "outcome", "deploy s", "latch deg/s", "peak deg/s",
-                                  "peak I A", "latch KE J", "E(R_ext) J", "final deg", "warnings" };
-    enum { NCOL = 10 };
-    int cw[NCOL];
-    char cellv[1 + SHEET_MAX_FAMILY][NCOL][64];
+    /* the columns, in the order they are dropped from the right when the
+       terminal is narrow: the case, R_ext, outcome, the times and speeds,
+       the requirements, then the rest */
+    enum { FIXED_FIRST = 5, FIXED_REST = 5, MAXCOL = 1 + FIXED_FIRST + STUDY_REQ_MAX + FIXED_REST };
+    static const char *first[FIXED_FIRST] = { "R_ext ohm", "outcome", "deploy s", "latch deg/s", "peak deg/s" };
+    static const char *rest[FIXED_REST] = { "peak I A", "latch KE J", "E(R_ext) J", "final deg", "warnings" };
+    const char *head[MAXCOL];
+    char reqhead[STUDY_REQ_MAX][48];
+    const char *reqname[STUDY_REQ_MAX];
+    settings_id reqkey[STUDY_REQ_MAX];
+    int ncol = 0, nreq = 0, col_case = -1, col_req0;
+    static char cellv[1 + SHEET_MAX_FAMILY][MAXCOL][64]; /* large: off the stack */
+    int cw[MAXCOL], left[MAXCOL];
     size_t order[1 + SHEET_MAX_FAMILY];
     size_t n = s->ncases;
+    /* the requirements of any row, by name, in the order judged */
+    for (size_t k = 0; k < n; k++)
+        for (size_t j = 0; j < s->case_reqs[k].n; j++) {
+            const study_req *q = &s->case_reqs[k].r[j];
+            int seen = 0;
+            for (int i = 0; i < nreq && !seen; i++)
+                seen = strcmp(reqname[i], q->name) == 0;
+            if (!seen && nreq < STUDY_REQ_MAX) {
+                double f;
+                const char *u = study_key_unit(q->key, &f);
+                reqname[nreq] = q->name;
+                reqkey[nreq] = q->key;
+                snprintf(reqhead[nreq], sizeof reqhead[nreq], "%s%s%s", q->name, u[0] ? " " : "", u);
+                nreq++;
+            }
+        }
+    if (cased) {
+        col_case = ncol;
+        head[ncol++] = "case";
+    }
+    for (int i = 0; i < FIXED_FIRST; i++)
+        head[ncol++] = first[i];
+    col_req0 = ncol;
+    for (int i = 0; i < nreq; i++)
+        head[ncol++] = reqhead[i];
+    for (int i = 0; i < FIXED_REST; i++)
+        head[ncol++] = rest[i];
     for (size_t k = 0; k < n; k++)
         order[k] = k;
-    for (size_t a = 1; a < n; a++) /* by R_ext */
+    for (size_t a = 1; a < n && !cased; a++) /* by R_ext; the cases as the design gives them */
         for (size_t b = a; b > 0 && s->cases[order[b]].r_ext < s->cases[order[b - 1]].r_ext; b--) {
             size_t t = order[b]; order[b] = order[b - 1]; order[b - 1] = t;
         }
-    for (int c = 0; c < NCOL; c++)
+    for (int c = 0; c < ncol; c++) {
         cw[c] = (int)strlen(head[c]);
+        left[c] = c == col_case || c == col_case + 2 /* outcome */ || (c >= col_req0 && c < col_req0 + nreq);
+    }
     for (size_t k = 0; k < n; k++) {
         const model_case *c = &s->cases[order[k]];
         const model_result *r = &c->result;
-        int ok = c->status == DS_OK;
-        num(cellv[k][0], 64, c->r_ext);
-        snprintf(cellv[k][1], 64, "%s", ok ? model_outcome_name(r->outcome) : "solver failed");
-        num(cellv[k][2], 64, ok && r->deployed ? r->deploy_time : NAN);
-        num(cellv[k][3], 64, ok && r->deployed ? r->latch_speed / UNITS_DEG : NAN);
-        num(cellv[k][4], 64, ok ? r->peak_speed / UNITS_DEG : NAN);
-        num(cellv[k][5], 64, ok ? r->peak_current : NAN);
-        num(cellv[k][6], 64, ok && r->deployed ? r->latch_ke : NAN);
-        num(cellv[k][7], 64, ok ? r->e_external : NAN);
-        num(cellv[k][8], 64, ok ? r->final_angle / UNITS_DEG : NAN);
+        int ok = c->status == DS_OK, x = 0;
+        if (cased)
+            snprintf(cellv[k][x++], 64, "%s", s->case_label[order[k]]);
+        num(cellv[k][x++], 64, c->r_ext);
+        snprintf(cellv[k][x++], 64, "%s", ok ? model_outcome_name(r->outcome) : "solver failed");
+        num(cellv[k][x++], 64, ok && r->deployed ? r->deploy_time : NAN);
+        num(cellv[k][x++], 64, ok && r->deployed ? r->latch_speed / UNITS_DEG : NAN);
+        num(cellv[k][x++], 64, ok ? r->peak_speed / UNITS_DEG : NAN);
+        for (int i = 0; i < nreq; i++, x++) {
+            const study_req *q = NULL;
+            for (size_t j = 0; j < s->case_reqs[order[k]].n && !q; j++)
+                if (strcmp(s->case_reqs[order[k]].r[j].name, reqname[i]) == 0)
+                    q = &s->case_reqs[order[k]].r[j];
+            if (!q) {
+                snprintf(cellv[k][x], 64, "-");
+                continue;
+            }
+            double f;
+            char m[40];
+            study_key_unit(reqkey[i], &f);
+            if (isfinite(q->margin)) {
+                num(m, sizeof m, q->margin / f);
+                snprintf(cellv[k][x], 64, "%s%s %s", q->margin > 0 ? "+" : "", m, q->pass ? "ok" : "FAIL");
+            } else {
+                snprintf(cellv[k][x], 64, "%s", q->pass ? "ok" : "FAIL (no latch)");
+            }
+        }
+        num(cellv[k][x++], 64, ok ? r->peak_current : NAN);
+        num(cellv[k][x++], 64, ok && r->deployed ? r->latch_ke : NAN);
+        num(cellv[k][x++], 64, ok ? r->e_external : NAN);
+        num(cellv[k][x++], 64, ok ? r->final_angle / UNITS_DEG : NAN);
         /* the run's own warnings, as batch mode prints them for it */
         diag_warnings rw = { 0, 0, { "" } };
         if (ok)
             run_warnings(r, &rw);
-        snprintf(cellv[k][9], 64, "%zu", rw.n);
-        for (int col = 0; col < NCOL; col++)
+        snprintf(cellv[k][x++], 64, "%zu", rw.n);
+        for (int col = 0; col < ncol; col++)
             if ((int)strlen(cellv[k][col]) > cw[col])
                 cw[col] = (int)strlen(cellv[k][col]);
     }
     /* as many columns as fit, in this order */
-    int x = 1, ncol = 0;
-    for (int col = 0; col < NCOL && x + cw[col] <= w; col++, ncol++)
+    int x = 1, shown = 0;
+    for (int col = 0; col < ncol && x + cw[col] <= w; col++, shown++)
         x += cw[col] + 2;
     attrset(role_attr(CR_HEADING));
     x = 1;
-    for (int col = 0; col < ncol; col++) {
-        mvprintw(2, x, col == 1 ? "%-*s" : "%*s", cw[col], head[col]);
+    for (int col = 0; col < shown; col++) {
+        mvprintw(2, x, left[col] ? "%-*s" : "%*s", cw[col], head[col]);
         x += cw[col] + 2;
     }
     attrset(A_NORMAL);
@@ -1098,12 +1161,12 @@ static void draw_table(ui_app *app, int h, int w)
         int cur = order[k] == 0;
         attrset(role_attr(cur ? CR_RESULT : CR_NORMAL));
         x = 1;
-        for (int col = 0; col < ncol; col++) {
-            mvprintw(3 + (int)k, x, col == 1 ? "%-*s" : "%*s", cw[col], cellv[k][col]);
+        for (int col = 0; col < shown; col++) {
+            mvprintw(3 + (int)k, x, left[col] ? "%-*s" : "%*s", cw[col], cellv[k][col]);
             x += cw[col] + 2;
         }
         if (cur && x + 10 < w)
-            mvaddstr(3 + (int)k, x, "(this design)");
+            mvaddstr(3 + (int)k, x, cased ? "(the design)" : "(this design)");
     }
     attrset(A_NORMAL);
 }

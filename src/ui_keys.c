@@ -604,7 +604,7 @@ const ui_key ui_keys[] = {
     { '{', "{ / }", "move the read-out cursor in bigger steps", key_cursor },
     { '}', NULL, NULL, key_cursor },
     { KEY_ESC, "Esc", "stop the background work (W, =, the sweep view's runs), keeping what is done; else hide the read-out cursor", key_cursor_off },
-    { 'r', "r", "results table of the whole R_ext family", key_table },
+    { 'r', "r", "results table of the R_ext family (of the cases with C on), with each requirement's margin", key_table },
     { 'L', "L", "all messages and warnings of this session (scrollable)", key_log },
     { CTRL('l'), "Ctrl-L", "redraw the screen", key_refresh },
     { '?', "?/F1", "this help", key_help },

@@ -13,6 +13,30 @@ wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" C
 if wait_for 'nominal +o cold +\+ hot'; then ok "C_overlays_the_named_cases_with_the_legend"
 else no "C_overlays_the_named_cases_with_the_legend" "$(cat "$T/screen")"; fi
+# r with the cases overlaid: one named row per case and a column per
+# requirement, each judged as --cases judges it (issue 27, item 8)
+"$D" --batch configs/cases-example.cfg --cases --format json 2>/dev/null >"$T/cases.json"
+key_wait 'grep -q "results of the named cases" "$T/screen"' r
+if python3 - "$T/screen" "$T/cases.json" <<'PY'
+import json, re, sys
+scr = open(sys.argv[1]).read().splitlines()
+head = [l for l in scr if l.lstrip().startswith("case ")]
+assert head and "deploy_time_max s" in head[0] and "latch_speed_max deg/s" in head[0], head
+for l in open(sys.argv[2]):
+    row = json.loads(l)
+    line = [x for x in scr if x.split()[:1] == [row["case"]]]
+    assert line, row["case"]
+    cells = re.findall(r"([+-][0-9.e+-]+) (ok|FAIL)", line[0])
+    want = [(q["margin"], q["pass"]) for q in row["requirements"]]
+    assert len(cells) == len(want) == 2, (cells, want)
+    scale = {"deploy_time_max": 1.0, "latch_speed_max": 3.141592653589793 / 180}
+    for (m, v), q in zip(cells, row["requirements"]):
+        assert (v == "ok") == q["pass"], (row["case"], q)
+        assert abs(float(m) * scale[q["name"]] - q["margin"]) <= 1e-4 * abs(q["margin"]), (m, q)
+PY
+then ok "r_with_the_cases_names_each_row_and_judges_each_requirement"
+else no "r_with_the_cases_names_each_row_and_judges_each_requirement" "$(cat "$T/screen")"; fi
+key_wait '! grep -q "results of the named cases" "$T/screen"' Escape
 tmux send-keys -t "$S" W
 if wait_for 'longest deployment \(cold\) +1\.96' && grep -q 'MC deployed  *100 %' "$T/screen"; then
     ok "W_fills_the_worst_case_and_monte_carlo_table"
