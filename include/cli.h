@@ -73,6 +73,9 @@ typedef struct cli_options {
     size_t n_measured_traj;
     const char *plot_path;         /* --plot FILE.svg                      */
     const char *report_path;       /* --report FILE.md                     */
+    int sensitivity;               /* --sensitivity (or --sensitivity-all)  */
+    int sensitivity_all;           /* --sensitivity-all X%: every numeric key */
+    double sens_fraction;          /* its X / 100                           */
 } cli_options;
 
 /* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message.

@@ -72,6 +72,12 @@ typedef struct mc_reqs {
  * gets that slice (range=from:from+k). */
 ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e);
 
+/* The same, with the toleranced keys' SI values of every sample kept in
+ * *VALUES (malloc'd, (to - from) x d->ntol, sample i's row at i - from; as
+ * the samples file writes them): for the ranking (mcrank.h). */
+ds_status mc_run_values(const design *d, const mc_opts *o, mc_record **recs, double **values, mc_reqs *reqs,
+                        diag *e);
+
 /* The per-sample file: a header ("# deploysim monte-carlo samples=N
  * seed=S", the requirements and the keys), then one CSV row per sample with
  * the values at round-trip precision. */
@@ -83,6 +89,13 @@ void mc_write_record(FILE *out, const mc_record *r, const double *values, size_t
  * index 0 .. samples-1 exactly once.  *RECS (malloc'd) in index order. */
 ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
                         uint64_t *seed, mc_reqs *reqs, diag *e);
+
+/* The same, with the toleranced keys' values too: their names (the first
+ * file's column order) into KEYS[0..*NKEYS) and their SI values into
+ * *VALUES (malloc'd, samples x *NKEYS, in index order). */
+ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **recs, double **values,
+                               char (*keys)[80], size_t *nkeys, uint64_t *samples, uint64_t *seed,
+                               mc_reqs *reqs, diag *e);
 
 typedef struct mc_stat {
     size_t n;                     /* defined values                          */

@@ -45,4 +45,9 @@ typedef struct svg_panel {
 ds_status svg_write(FILE *out, const char *title, const svg_panel *panels, size_t npanels,
                     int share_x, diag *e);
 
+/* S as XML character data or an attribute's value (entities for & < > ",
+ * what XML does not allow escaped as a terminal shows it): for the other
+ * figures' writers (tornado.h). */
+void svg_xml_text(FILE *out, const char *s);
+
 #endif

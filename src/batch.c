@@ -325,7 +325,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if (o->calibrate)
         return answers_calibrate_main(o, out, err);
     memset(&rc, 0, sizeof rc);
-    if (o->worst_case || o->monte_carlo || o->n_summarize)
+    if (o->worst_case || o->monte_carlo || o->n_summarize || o->sensitivity)
         return batch_tolerance_main(o, out, err);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;

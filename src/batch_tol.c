@@ -12,10 +12,14 @@
 #include <unistd.h>
 
 #include "cpus.h"
+#include "mcrank.h"
 #include "montecarlo.h"
 #include "outfile.h"
 #include "progress.h"
+#include "sensitivity.h"
+#include "sensreport.h"
 #include "tolerance.h"
+#include "tornado.h"
 #include "utf8.h"
 
 /* The case range the options ask for: every case, or the one --case names. */
@@ -211,15 +215,18 @@ cleanup:
  * so that the summary stays byte for byte what --summarize gives of the
  * same samples (the scale-out's check) and a CSV stays one table. */
 static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs,
-                          const design *d)
+                          const mcrank *rank, const design *d)
 {
     diag_warnings dw = { 0 }, notes = { 0 };
+    /* with --sensitivity the ranking follows (CSV: it is the table) */
     if (o->format == REPORT_JSON)
         mc_print_json(out, s, reqs);
-    else if (o->format == REPORT_CSV)
+    else if (o->format == REPORT_CSV && !rank)
         mc_print_csv(out, s, reqs);
-    else
+    else if (o->format == REPORT_TEXT)
         mc_print_text(out, s, reqs);
+    if (rank)
+        sensreport_rank_print(out, o->format, rank);
     if (!d)
         return;
     run_design_notes(d, &dw, &notes);
@@ -248,6 +255,8 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
 {
     design *dc = malloc(sizeof *dc);
     mc_record *recs = NULL;
+    double *values = NULL;
+    mcrank *rank = NULL;
     mc_reqs reqs;
     mc_summary sum;
     outfile so = { 0 };
@@ -278,7 +287,7 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
     uint64_t kept = 0;
     mo.progress = mc_progress;
     mo.done = &kept;
-    st = mc_run(dc, &mo, &recs, &reqs, e);
+    st = mc_run_values(dc, &mo, &recs, o->sensitivity ? &values : NULL, &reqs, e);
     size_t n = (size_t)(mo.to - mo.from);
     int stopped = st == DS_ERR_INTERRUPTED;
     if (stopped) {
@@ -295,9 +304,20 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
     }
     if ((st = mc_summarize(recs, n, mo.seed, &reqs, &sum, e)) != DS_OK)
         goto cleanup;
+    if (o->sensitivity) {
+        char keys[DESIGN_TOL_MAX][80], name[96];
+        for (size_t k = 0; k < dc->ntol; k++)
+            snprintf(keys[k], sizeof keys[k], "%s", design_key_name(dc->tol[k].key, name));
+        if (!(rank = malloc(sizeof *rank))) {
+            st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+            goto cleanup;
+        }
+        if ((st = mcrank_compute(recs, values, n, (const char (*)[80])keys, dc->ntol, &reqs, rank, e)) != DS_OK)
+            goto cleanup;
+    }
     /* the summary first: the samples are not committed beside a summary
      * that could not be written */
-    print_summary(o, out, &sum, &reqs, dc);
+    print_summary(o, out, &sum, &reqs, rank, dc);
     if (fflush(out) != 0 || ferror(out)) {
         st = diag_write_failed(e, out, "the results");
         goto cleanup;
@@ -324,6 +344,8 @@ cleanup:
     if (have_so)
         outfile_abort(&so);
     free(recs);
+    free(values);
+    free(rank);
     free(dc);
     return st;
 }
@@ -331,13 +353,107 @@ cleanup:
 static ds_status summarize(const cli_options *o, FILE *out, diag *e)
 {
     mc_record *recs = NULL;
+    double *values = NULL;
+    mcrank *rank = NULL;
+    char keys[DESIGN_TOL_MAX][80];
+    size_t nkeys = 0;
     uint64_t n = 0, seed = 0;
     mc_reqs reqs;
     mc_summary sum;
-    ds_status st = mc_read_files(o->summarize, o->n_summarize, &recs, &n, &seed, &reqs, e);
+    ds_status st = mc_read_files_values(o->summarize, o->n_summarize, &recs, o->sensitivity ? &values : NULL, keys,
+                                        &nkeys, &n, &seed, &reqs, e);
+    if (st == DS_OK && o->sensitivity) {
+        if (!(rank = malloc(sizeof *rank)))
+            st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        else
+            st = mcrank_compute(recs, values, (size_t)n, (const char (*)[80])keys, nkeys, &reqs, rank, e);
+    }
     if (st == DS_OK && (st = mc_summarize(recs, (size_t)n, seed, &reqs, &sum, e)) == DS_OK)
-        print_summary(o, out, &sum, &reqs, NULL);
+        print_summary(o, out, &sum, &reqs, rank, NULL);
     free(recs);
+    free(values);
+    free(rank);
+    return st;
+}
+
+/* --sensitivity's progress line and the stop a signal asks for. */
+static int sens_progress(size_t done, size_t total, void *user)
+{
+    (void)user;
+    if (progress_study_due())
+        progress_study("--sensitivity: %zu of %zu keys", done, total);
+    return progress_interrupted();
+}
+
+/* --sensitivity, --sensitivity-all: the table, the tornado chart with
+ * --plot, the design's warnings and the study's notes. */
+static ds_status sensitivity(const cli_options *o, const design *d, FILE *out, diag *e)
+{
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    design *dc = malloc(sizeof *dc);
+    sens_result *s = malloc(sizeof *s);
+    outfile pf = { 0 };
+    int have_pf = 0;
+    size_t first, last;
+    ds_status st = dc && s ? case_range(o, d, &first, &last, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    if (st != DS_OK)
+        goto cleanup;
+    if ((st = tol_case_design(d, o->case_name ? first : 0, dc, e)) != DS_OK)
+        goto cleanup;
+    if (o->plot_path) {
+        if ((st = outfile_open(&pf, o->plot_path, o->force, e)) != DS_OK)
+            goto cleanup;
+        have_pf = 1;
+    }
+    if ((st = sens_run(dc, o->sensitivity_all, o->sens_fraction, sens_progress, NULL, s, e)) != DS_OK) {
+        if (st == DS_ERR_INTERRUPTED) {
+            char msg[sizeof e->msg];
+            snprintf(msg, sizeof msg, "%s", e->msg);
+            diag_fail(e, st, "%s: %s; no table (every key's ends are needed to sort them)",
+                      progress_signal_word(), msg);
+        }
+        goto cleanup;
+    }
+    progress_run_end();
+    sensreport_print(out, o->format, dc, o->case_name ? o->case_name : "nominal", s);
+    if (have_pf) {
+        if ((st = tornado_svg(pf.fp, dc, s, SENS_Q_DEPLOY_TIME, o->case_name, e)) != DS_OK)
+            goto cleanup;
+        have_pf = 0;
+        if ((st = outfile_commit(&pf, e)) != DS_OK)
+            goto cleanup;
+    }
+    run_design_notes(dc, &dw, &notes);
+    for (size_t k = 0; k < s->nkeys; k++) {
+        char name[96];
+        if (s->k[k].clipped)
+            diag_warn(&notes, "--sensitivity-all: %s is held at the end of its valid range (its key_low "
+                      "and key_high say where)", design_key_name(s->k[k].key, name));
+        if (s->k[k].one_sided)
+            diag_warn(&notes, "--sensitivity: %s's elasticity is a one-sided difference (the other side "
+                      "leaves the key's range or the design's rules)", design_key_name(s->k[k].key, name));
+    }
+    if (s->nzero)
+        diag_warn(&notes, "--sensitivity-all: %zu numeric keys at 0 are not moved (a fraction of 0 is 0; "
+                  "give them a tolerance in SI to vary them)", s->nzero);
+    for (size_t k = 0; k < s->nskipped; k++) {
+        char name[96];
+        diag_warn(&rw, "--sensitivity-all: %s is left out: %s", design_key_name(s->skipped[k], name),
+                  s->skipped_why[k]);
+    }
+    if (o->format == REPORT_TEXT) {
+        report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
+    } else {
+        for (size_t k = 0; k < dw.n; k++)
+            fprintf(stderr, "deploysim: warning: %s\n", dw.msg[k]);
+        for (size_t k = 0; k < rw.n; k++)
+            fprintf(stderr, "deploysim: warning: %s\n", rw.msg[k]);
+    }
+cleanup:
+    if (have_pf)
+        outfile_abort(&pf);
+    free(dc);
+    free(s);
     return st;
 }
 
@@ -357,7 +473,8 @@ int batch_tolerance_main(const cli_options *o, FILE *out, FILE *err)
     if ((st = cli_load_design(o, d, &e)) != DS_OK)
         goto done;
     progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
-    st = o->worst_case ? worst_case(o, d, out, &e) : monte_carlo(o, d, out, &e);
+    st = o->worst_case ? worst_case(o, d, out, &e)
+         : o->monte_carlo ? monte_carlo(o, d, out, &e) : sensitivity(o, d, out, &e);
     progress_end();
 done:
     free(d);

@@ -5,6 +5,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <limits.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -32,6 +33,8 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] --monte-carlo N [--seed S] [--threads T]\n"
           "                 [--sample-range FROM:TO] [--samples-out FILE] [--case NAME]\n"
           "       deploysim --batch --summarize FILE... [--format text|json|csv]\n"
+          "       deploysim --batch [DESIGN.cfg] --sensitivity | --sensitivity-all X%% [--case NAME]\n"
+          "                 [--plot FILE.svg]\n"
           "       deploysim --calibrate KEY[,KEY] --measured SPEC... [--measured-trajectory CSV]\n"
           "                 [--case NAME]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
@@ -66,6 +69,11 @@ void cli_usage(FILE *out)
           "  --sample-range A:B run samples A..B-1 of the N only (split the work)\n"
           "  --samples-out FILE write one row per sample (for --summarize)\n"
           "  --summarize FILE.. the summary of the samples in the files of one N, seed\n"
+          "  --sensitivity      what matters most: each toleranced key at the ends of its band,\n"
+          "                     the others nominal: each quantity's low, high, swing and the\n"
+          "                     elasticity d ln y/d ln x, sorted by swing; with --monte-carlo or\n"
+          "                     --summarize: Spearman's rank correlations from the samples\n"
+          "  --sensitivity-all X%%  the same for every numeric key of the design at +-X %%\n"
           "  --set KEY=VALUE    override a design value, with a unit as in files, e.g.\n"
           "                     --set spring.stiffness=\"0.075 N m/rad\" (repeatable)\n"
           "  --model M          auto (default), full (with L) or reduced (L -> 0)\n"
@@ -85,7 +93,8 @@ void cli_usage(FILE *out)
           "  --measured SPEC    e.g. 'r_ext=50ohm,deploy_time=10s+-0.2s' (or latch_speed=...;\n"
           "                     +-SIGMA or ±SIGMA: the measurement's uncertainty, optional)\n"
           "  --measured-trajectory FILE  CSV with t_s,theta_deg[,r_ext_ohm] and a header\n"
-          "  --plot FILE.svg    draw theta(t) and omega(t) of the family as SVG\n"
+          "  --plot FILE.svg    draw theta(t) and omega(t) of the family as SVG (with\n"
+          "                     --sensitivity: the tornado chart of the deployment time)\n"
           "  --report FILE.md   write a Markdown design report with its plots beside it\n"
           "  --ascii            draw the screen with ASCII only\n"
           "  --list-presets [K] list the vendor presets (motor, gearhead, panel) on the\n"
@@ -231,7 +240,8 @@ enum {
     OPT_REXT, OPT_SWEEP, OPT_SOLVE, OPT_DESIGN_WINDOW, OPT_FOR, OPT_WITHIN, OPT_CASES, OPT_CASE,
     OPT_WORST_CASE, OPT_MONTE_CARLO, OPT_SEED, OPT_THREADS, OPT_SAMPLES_OUT, OPT_SAMPLE_RANGE,
     OPT_SUMMARIZE, OPT_SET, OPT_MODEL, OPT_SOLVER, OPT_FORMAT, OPT_TRAJECTORY_DT, OPT_TRAJECTORY,
-    OPT_EXPORT, OPT_CALIBRATE, OPT_MEASURED, OPT_MEASURED_TRAJ, OPT_PLOT, OPT_REPORT, OPT_END
+    OPT_EXPORT, OPT_CALIBRATE, OPT_MEASURED, OPT_MEASURED_TRAJ, OPT_PLOT, OPT_REPORT, OPT_SENSITIVITY,
+    OPT_SENSITIVITY_ALL, OPT_END
 };
 
 static const struct option long_options[] = {
@@ -271,6 +281,8 @@ static const struct option long_options[] = {
     { "measured-trajectory", required_argument, NULL, OPT_MEASURED_TRAJ },
     { "plot", required_argument, NULL, OPT_PLOT },
     { "report", required_argument, NULL, OPT_REPORT },
+    { "sensitivity", no_argument, NULL, OPT_SENSITIVITY },
+    { "sensitivity-all", required_argument, NULL, OPT_SENSITIVITY_ALL },
     { NULL, 0, NULL, 0 }
 };
 
@@ -435,6 +447,21 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         break;
     case OPT_PLOT: o->plot_path = v; break;
     case OPT_REPORT: o->report_path = v; break;
+    case OPT_SENSITIVITY: o->sensitivity = 1; break;
+    case OPT_SENSITIVITY_ALL: {
+        /* "10%", "10 %", "2.5%": a percentage, the % sign required */
+        char *end;
+        double pct = strtod(v, &end);
+        while (*end == ' ')
+            end++;
+        if (end == v || strcmp(end, "%") != 0 || !isfinite(pct))
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: expected a percentage, e.g. 10%%", v);
+        if (!(pct > 0 && pct < 100))
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: the move must be above 0 and below 100 %%", v);
+        o->sensitivity = o->sensitivity_all = 1;
+        o->sens_fraction = pct / 100.0;
+        break;
+    }
     default: break;
     }
     return s;
@@ -448,6 +475,24 @@ static ds_status check_modes(const cli_options *o, diag *e)
     if (modes > 1)
         return diag_fail(e, DS_ERR_INPUT, "--cases, --worst-case, --monte-carlo, --summarize, --solve, "
                          "--design-window and --sweep: one at a time");
+    if (o->sensitivity) {
+        if (o->cases || o->worst_case || o->solve || o->design_window || o->n_sweeps > 0)
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity: not with --cases, --worst-case, --solve, "
+                             "--design-window or --sweep (one study at a time; --case NAME runs one case)");
+        if (o->sensitivity_all && (o->monte_carlo || o->n_summarize))
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all moves every key one at a time: not with "
+                             "--monte-carlo or --summarize (their ranking is --sensitivity's, of the "
+                             "toleranced keys)");
+        if (o->n_rext > 1)
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity runs one R_ext: give a single --rext value");
+        if (o->export_path || o->trajectory || o->report_path || o->calibrate)
+            return diag_fail(e, DS_ERR_INPUT, "--sensitivity: not with --export, --trajectory, --report or "
+                             "--calibrate (--report draws the tornado chart itself when the design has "
+                             "tolerances)");
+        if (o->plot_path && (o->monte_carlo || o->n_summarize))
+            return diag_fail(e, DS_ERR_INPUT, "--plot with --sensitivity draws the one-at-a-time tornado "
+                             "chart: not with --monte-carlo or --summarize");
+    }
     if (o->cases && o->case_name)
         return diag_fail(e, DS_ERR_INPUT, "--cases runs every case; --case NAME one: not both");
     if ((o->has_range || o->samples_out || o->threads) && !o->monte_carlo)

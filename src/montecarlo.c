@@ -154,11 +154,19 @@ static void reqs_of(const design *d, mc_reqs *reqs)
 
 ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e)
 {
+    return mc_run_values(d, o, recs, NULL, reqs, e);
+}
+
+ds_status mc_run_values(const design *d, const mc_opts *o, mc_record **recs, double **values, mc_reqs *reqs,
+                        diag *e)
+{
     pool pl;
     pthread_t th[MC_THREADS_MAX];
     unsigned nth = 0;
     ds_status st;
     *recs = NULL;
+    if (values)
+        *values = NULL;
     if (!(o->from <= o->to && o->to <= o->samples && o->samples <= MC_SAMPLES_MAX))
         return diag_fail(e, DS_ERR_INPUT, "--sample-range %llu:%llu is not within 0:%llu",
                          (unsigned long long)o->from, (unsigned long long)o->to,
@@ -174,9 +182,9 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
     pl.o = o;
     size_t n = (size_t)(o->to - o->from);
     pl.recs = calloc(n ? n : 1, sizeof *pl.recs);
-    if (o->samples_out)
+    if (o->samples_out || values)
         pl.values = calloc(n ? n * d->ntol : 1, sizeof *pl.values);
-    if (!pl.recs || (o->samples_out && !pl.values)) {
+    if (!pl.recs || ((o->samples_out || values) && !pl.values)) {
         free(pl.recs);
         free(pl.values);
         return diag_fail(e, DS_ERR_NOMEM, "out of memory for %zu samples", n);
@@ -235,7 +243,10 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
             for (size_t i = 0; i < k; i++)
                 mc_write_record(o->samples_out, &pl.recs[i], pl.values + i * d->ntol, d->ntol);
         }
-        free(pl.values);
+        if (values)
+            *values = pl.values;
+        else
+            free(pl.values);
         *recs = pl.recs;
         return DS_ERR_INTERRUPTED;
     }
@@ -250,7 +261,10 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
         for (size_t i = 0; i < n; i++)
             mc_write_record(o->samples_out, &pl.recs[i], pl.values + i * d->ntol, d->ntol);
     }
-    free(pl.values);
+    if (values)
+        *values = pl.values;
+    else
+        free(pl.values);
     *recs = pl.recs;
     return DS_OK;
 }
@@ -446,6 +460,7 @@ typedef struct rec_at {
     mc_record r;
     unsigned file;
     unsigned long line;
+    size_t row;                      /* its keys' values: row of the values read */
 } rec_at;
 
 static int cmp_rec(const void *a, const void *b)
@@ -475,6 +490,8 @@ typedef struct cols_info {
     double blo[DESIGN_TOL_MAX], bhi[DESIGN_TOL_MAX];
     char set[4096];                  /* the names, sorted, ','-joined: the
                                         files must agree on it            */
+    size_t nkey;                     /* the toleranced keys' columns, in order */
+    char kname[DESIGN_TOL_MAX][80];
 } cols_info;
 
 /* fgets, with a CRLF line end read as LF (a file that went through an
@@ -543,7 +560,10 @@ static const char *parse_columns(char *line, cols_info *ci)
         }
         if (!strchr(tok, '.'))
             return "a column that is neither a quantity nor a toleranced key (group.name)";
+        if (ntol < DESIGN_TOL_MAX)
+            snprintf(ci->kname[ntol], sizeof ci->kname[0], "%.79s", tok);
         ci->kind[c] = COL_FIXED + (int)ntol++;
+        ci->nkey = ntol;
         for (size_t b = 0; b < ci->nb; b++)
             if (strcmp(ci->bname[b], tok) == 0) {
                 ci->has_band[c] = 1;
@@ -566,17 +586,28 @@ static const char *parse_columns(char *line, cols_info *ci)
 ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
                         uint64_t *seed, mc_reqs *reqs, diag *e)
 {
+    return mc_read_files_values(paths, n, recs, NULL, NULL, NULL, samples, seed, reqs, e);
+}
+
+ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **recs, double **values,
+                               char (*keys)[80], size_t *nkeys, uint64_t *samples, uint64_t *seed,
+                               mc_reqs *reqs, diag *e)
+{
     rec_at *all = NULL;
+    double *vals = NULL;             /* with VALUES: nk a row, in reading order */
+    size_t nk = 0, kmap[DESIGN_TOL_MAX];
     size_t have = 0, cap = 0, ncols = 0;
     char line[8192], reqline[sizeof line] = "", bandline[sizeof line], colset[sizeof line] = "";
     ds_status st = DS_OK;
     unsigned long long fp0 = 0;
     *recs = NULL;
+    if (values)
+        *values = NULL;
     for (size_t f = 0; f < n; f++) {
         FILE *in = fopen(paths[f], "r");
         unsigned long long ns, sd, ra, rb, fp;
         if (!in)
-            return free(all), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
+            return free(all), free(vals), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
         if (!next_line(line, sizeof line, in) ||
             sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu design=%llx", &ns, &sd, &ra, &rb, &fp) != 5 ||
             ns > MC_SAMPLES_MAX || ns == 0) {
@@ -646,13 +677,28 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
         if (f == 0) {
             snprintf(colset, sizeof colset, "%s", ci.set);
             ncols = ci.n;
+            nk = ci.nkey < DESIGN_TOL_MAX ? ci.nkey : DESIGN_TOL_MAX;
+            for (size_t k = 0; k < nk; k++) {
+                kmap[k] = k;
+                if (keys)
+                    snprintf(keys[k], 80, "%s", ci.kname[k]);
+            }
+            if (nkeys)
+                *nkeys = nk;
         } else if (strcmp(colset, ci.set) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: other toleranced keys than %s's: not one run's slices",
                            paths[f], ln, paths[0]);
             goto next;
+        } else {
+            /* the same keys, perhaps in another order: by name */
+            for (size_t k = 0; k < nk && k < ci.nkey; k++)
+                for (size_t j = 0; j < nk; j++)
+                    if (keys && strcmp(ci.kname[k], keys[j]) == 0)
+                        kmap[k] = j;
         }
         for (ln++; fgets(line, sizeof line, in); ln++) {
             uint64_t idx = 0, dep = 0, pass = 0, fails = 0;
+            double kv[DESIGN_TOL_MAX] = { 0 };
             mc_record r;
             const char *why = NULL;
             char *nl = strchr(line, '\n');
@@ -702,6 +748,8 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
                 else if (col < COL_FIXED) why = field_double(&q, dst[col]) ? "a field that is not a finite number" : NULL;
                 else if (field_double(&q, &v) || !isfinite(v))
                     why = "a toleranced value that is not a finite number";
+                else if ((size_t)(col - COL_FIXED) < nk)
+                    kv[kmap[col - COL_FIXED]] = v;
                 else if (ci.has_band[c] && !(v >= ci.lo[c] - 1e-12 * fabs(ci.lo[c]) &&
                                              v <= ci.hi[c] + 1e-12 * fabs(ci.hi[c])))
                     why = "a toleranced value outside its band (line 1's bands=)";
@@ -725,6 +773,14 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
                     goto next;
                 }
                 all = na;
+                if (values) {
+                    double *nv = realloc(vals, (nc * nk + 1) * sizeof *nv);
+                    if (!nv) {
+                        st = diag_fail(e, DS_ERR_NOMEM, "%s:%lu: out of memory", paths[f], ln);
+                        goto next;
+                    }
+                    vals = nv;
+                }
                 cap = nc;
             }
             r.index = idx;
@@ -734,6 +790,9 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
             all[have].r = r;
             all[have].file = (unsigned)f;
             all[have].line = ln;
+            all[have].row = have;
+            if (values && nk)
+                memcpy(vals + have * nk, kv, nk * sizeof *kv);
             have++;
         }
         if (ferror(in))
@@ -742,6 +801,7 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
         fclose(in);
         if (st != DS_OK) {
             free(all);
+            free(vals);
             return st;
         }
     }
@@ -753,6 +813,7 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
             st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu appears twice (overlapping ranges?)",
                            paths[all[k].file], all[k].line, (unsigned long long)all[k].r.index);
             free(all);
+            free(vals);
             return st;
         }
     if (n == 0 || have != *samples) {
@@ -763,16 +824,26 @@ ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, ui
                        (unsigned long long)have, (unsigned long long)(n ? *samples : 0),
                        (unsigned long long)first);
         free(all);
+        free(vals);
         return st;
     }
     mc_record *out = malloc(have * sizeof *out);
-    if (!out) {
+    double *ov = values ? malloc((have * nk + 1) * sizeof *ov) : NULL;
+    if (!out || (values && !ov)) {
         free(all);
+        free(vals);
+        free(out);
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     }
-    for (size_t k = 0; k < have; k++)
+    for (size_t k = 0; k < have; k++) {
         out[k] = all[k].r;
+        if (ov && nk)
+            memcpy(ov + k * nk, vals + all[k].row * nk, nk * sizeof *ov);
+    }
     free(all);
+    free(vals);
+    if (values)
+        *values = ov;
     *recs = out;
     return DS_OK;
 }

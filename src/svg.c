@@ -41,6 +41,11 @@ static void xml_text(FILE *out, const char *s)
     }
 }
 
+void svg_xml_text(FILE *out, const char *s)
+{
+    xml_text(out, s);
+}
+
 typedef struct axis {
     double lo, hi;                /* the drawn range (outer nice ticks)     */
     double ticks[MAX_TICKS + 2];

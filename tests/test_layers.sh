@@ -16,8 +16,8 @@ LAYERS = [
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
-    ("study", "study tolerance montecarlo calibrate"),
-    ("output", "report svg mdreport"),
+    ("study", "study tolerance montecarlo mcrank sensitivity calibrate"),
+    ("output", "report svg tornado sensreport mdreport"),
     ("faces", "sheet_tol sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol answers batch main"),
 ]
 rank = {}
