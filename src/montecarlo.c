@@ -596,6 +596,7 @@ ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **r
     rec_at *all = NULL;
     double *vals = NULL;             /* with VALUES: nk a row, in reading order */
     size_t nk = 0, kmap[DESIGN_TOL_MAX];
+    char names0[DESIGN_TOL_MAX][80];  /* the first file's keys, in its order */
     size_t have = 0, cap = 0, ncols = 0;
     char line[8192], reqline[sizeof line] = "", bandline[sizeof line], colset[sizeof line] = "";
     ds_status st = DS_OK;
@@ -680,6 +681,7 @@ ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **r
             nk = ci.nkey < DESIGN_TOL_MAX ? ci.nkey : DESIGN_TOL_MAX;
             for (size_t k = 0; k < nk; k++) {
                 kmap[k] = k;
+                snprintf(names0[k], sizeof names0[k], "%s", ci.kname[k]);
                 if (keys)
                     snprintf(keys[k], 80, "%s", ci.kname[k]);
             }
@@ -693,7 +695,7 @@ ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **r
             /* the same keys, perhaps in another order: by name */
             for (size_t k = 0; k < nk && k < ci.nkey; k++)
                 for (size_t j = 0; j < nk; j++)
-                    if (keys && strcmp(ci.kname[k], keys[j]) == 0)
+                    if (strcmp(ci.kname[k], names0[j]) == 0)
                         kmap[k] = j;
         }
         for (ln++; fgets(line, sizeof line, in); ln++) {
@@ -748,11 +750,11 @@ ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **r
                 else if (col < COL_FIXED) why = field_double(&q, dst[col]) ? "a field that is not a finite number" : NULL;
                 else if (field_double(&q, &v) || !isfinite(v))
                     why = "a toleranced value that is not a finite number";
-                else if ((size_t)(col - COL_FIXED) < nk)
-                    kv[kmap[col - COL_FIXED]] = v;
                 else if (ci.has_band[c] && !(v >= ci.lo[c] - 1e-12 * fabs(ci.lo[c]) &&
                                              v <= ci.hi[c] + 1e-12 * fabs(ci.hi[c])))
                     why = "a toleranced value outside its band (line 1's bands=)";
+                else if ((size_t)(col - COL_FIXED) < nk)
+                    kv[kmap[col - COL_FIXED]] = v;
             }
             if (!why)
                 why = record_inconsistent(&r, dep, pass, fails, reqs->n);

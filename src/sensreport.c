@@ -113,12 +113,14 @@ void sensreport_print(FILE *out, report_format f, const design *d, const char *c
                         j ? "" : cell(y0, c[0], sizeof c[0]), name, cell(k->low.x / fac, c[1], sizeof c[1]),
                         cell(k->high.x / fac, c[2], sizeof c[2]), u, cell(k->low.y[q], c[3], sizeof c[3]),
                         cell(k->high.y[q], c[4], sizeof c[4]));
-                if (changes)
+                if (changes && isnan(el))
                     fprintf(out, "%12s %10s  %s", "-", "-", why);
+                else if (changes)
+                    fprintf(out, "%12s %+10.4g  %s", "-", el, why);
                 else if (isnan(el))
                     fprintf(out, "%12s %10s", cell(sw, c[5], sizeof c[5]), "-");
                 else
-                    fprintf(out, "%12s %+10.4f", cell(sw, c[5], sizeof c[5]), el);
+                    fprintf(out, "%12s %+10.4g", cell(sw, c[5], sizeof c[5]), el);
                 fputc('\n', out);
             }
         }
