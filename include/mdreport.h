@@ -3,8 +3,9 @@
  * design review -- the design table with each value's source (file, preset
  * and its datasheet, derived, typed, default), the family's results, the
  * requirements with their margins, the motorisation margins (margin.h),
- * the named cases, worst case and a Monte Carlo summary (tolerance.h,
- * montecarlo.h) when the design has them, every warning and note, links to the plots -- and the report's figures as
+ * the named cases, worst case, a Monte Carlo summary and the
+ * sensitivities (tolerance.h, montecarlo.h, sensitivity.h) when the design
+ * has them, every warning and note, links to the plots -- and the report's figures as
  * SVG (svg.h): theta(t) and omega(t) of the family as the paper's Fig. 5
  * and 6, and the motorisation margins over the travel. */
 #ifndef DEPLOYSIM_MDREPORT_H
@@ -14,6 +15,7 @@
 #include "design.h"
 #include "diag.h"
 #include "run.h"
+#include "sensitivity.h"
 
 /* theta(t) and omega(t) of the family CASES (run, with traces), the latch
  * angle and the requirement limits as reference lines, a legend with the
@@ -41,6 +43,9 @@ typedef struct mdreport_input {
                                      the design was fitted to test data    */
     mdreport_progress_fn progress; /* NULL, or see above                    */
     void *progress_user;
+    const sens_result *sens;      /* the design's sensitivities to its
+                                     tolerances (sens_run), or NULL        */
+    const char *tornado_svg;      /* link to their tornado chart, or NULL  */
 } mdreport_input;
 
 /* The report's Monte Carlo summary, when the design has tolerances: a

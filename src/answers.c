@@ -14,7 +14,9 @@
 #include "mdreport.h"
 #include "outfile.h"
 #include "progress.h"
+#include "sensitivity.h"
 #include "study.h"
+#include "tornado.h"
 #include "units.h"
 #include "design_write.h"
 #include "fmtnum.h"
@@ -517,22 +519,25 @@ ds_status answers_figure_path(const char *report, const char *suffix, char *path
 /* The report's figures' paths (FAM, MAR: 1024 bytes; "" without
  * --report), whether design D has a margins figure, and the rules between
  * the files' names. */
-static ds_status family_files(const cli_options *o, const design *d, char *fam, char *mar, const char **fam_link,
-                              const char **mar_link, int *margin_plot, diag *e)
+static ds_status family_files(const cli_options *o, const design *d, char *fam, char *mar, char *tor,
+                              const char **fam_link, const char **mar_link, const char **tor_link,
+                              int *margin_plot, diag *e)
 {
     ds_status st;
     margin_report m;
     margin_from_design(d, &m);
     *margin_plot = isfinite(m.ecss.min) || isfinite(m.nasa.min);
-    fam[0] = mar[0] = '\0';
+    fam[0] = mar[0] = tor[0] = '\0';
     if (o->report_path) {
         if ((st = answers_figure_path(o->report_path, "-deployment.svg", fam, 1024, fam_link, e)) != DS_OK
-            || (st = answers_figure_path(o->report_path, "-margins.svg", mar, 1024, mar_link, e)) != DS_OK)
+            || (st = answers_figure_path(o->report_path, "-margins.svg", mar, 1024, mar_link, e)) != DS_OK
+            || (d->ntol && (st = answers_figure_path(o->report_path, "-tornado.svg", tor, 1024, tor_link, e))
+                != DS_OK))
             return st;
         if (strcmp(fam, o->report_path) == 0 || strcmp(mar, o->report_path) == 0)
             return diag_fail(e, DS_ERR_INPUT, "--report %s: give a name ending in .md", o->report_path);
         if (o->plot_path && (!strcmp(o->plot_path, fam) || !strcmp(o->plot_path, mar)
-                             || !strcmp(o->plot_path, o->report_path)))
+                             || !strcmp(o->plot_path, tor) || !strcmp(o->plot_path, o->report_path)))
             return diag_fail(e, DS_ERR_INPUT, "--plot %s: the report writes that file", o->plot_path);
     }
     const char *others[3] = { o->export_path, o->trajectory, NULL };
@@ -545,18 +550,18 @@ static ds_status family_files(const cli_options *o, const design *d, char *fam, 
 
 ds_status answers_check_files(const cli_options *o, const design *d, diag *e)
 {
-    char fam[1024], mar[1024];
-    const char *fam_link = NULL, *mar_link = NULL;
+    char fam[1024], mar[1024], tor[1024];
+    const char *fam_link = NULL, *mar_link = NULL, *tor_link = NULL;
     int margin_plot;
     ds_status st;
     if (!o->plot_path && !o->report_path)
         return DS_OK;
-    if ((st = family_files(o, d, fam, mar, &fam_link, &mar_link, &margin_plot, e)) != DS_OK)
+    if ((st = family_files(o, d, fam, mar, tor, &fam_link, &mar_link, &tor_link, &margin_plot, e)) != DS_OK)
         return st;
-    const char *opt[4] = { "--plot", "--report", "--report", "--report" };
-    const char *path[4] = { o->plot_path, o->report_path, o->report_path ? fam : NULL,
-                            o->report_path && margin_plot ? mar : NULL };
-    for (int k = 0; k < 4; k++) {
+    const char *opt[5] = { "--plot", "--report", "--report", "--report", "--report" };
+    const char *path[5] = { o->plot_path, o->report_path, o->report_path ? fam : NULL,
+                            o->report_path && margin_plot ? mar : NULL, tor[0] ? tor : NULL };
+    for (int k = 0; k < 5; k++) {
         if (path[k] && (st = outfile_check(path[k], o->force, e)) != DS_OK) {
             char why[sizeof e->msg];
             snprintf(why, sizeof why, "%s", e->msg);
@@ -579,19 +584,29 @@ static int report_progress(const char *phase, size_t done, size_t total, void *u
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
                                 size_t nr, const report_extras *x, diag *e)
 {
-    outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 };
-    outfile *open_files[4];
+    outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 }, f_tor = { 0 };
+    outfile *open_files[5];
     size_t nopen = 0;
     model_case *cases = NULL;
-    char fam[1024], mar[1024];
-    const char *fam_link = NULL, *mar_link = NULL;
+    sens_result *sens = NULL;
+    char fam[1024], mar[1024], tor[1024];
+    const char *fam_link = NULL, *mar_link = NULL, *tor_link = NULL;
     ds_status st = DS_OK;
     int margin_plot;
 
     if (!o->plot_path && !o->report_path)
         return DS_OK;
-    if ((st = family_files(o, d, fam, mar, &fam_link, &mar_link, &margin_plot, e)) != DS_OK)
+    if ((st = family_files(o, d, fam, mar, tor, &fam_link, &mar_link, &tor_link, &margin_plot, e)) != DS_OK)
         return st;
+    /* the report's sensitivities: the design's tolerances, one at a time */
+    if (tor[0]) {
+        if (!(sens = malloc(sizeof *sens)))
+            return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        if ((st = sens_run(d, 0, 0.0, NULL, NULL, sens, e)) != DS_OK) {
+            free(sens);
+            return st;
+        }
+    }
     /* the family, with traces */
     if (!(cases = calloc(nr, sizeof *cases)))
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
@@ -626,6 +641,11 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
                 goto cleanup;
             open_files[nopen++] = &f_mar;
         }
+        if (sens) {
+            if ((st = outfile_open(&f_tor, tor, o->force, e)) != DS_OK)
+                goto cleanup;
+            open_files[nopen++] = &f_tor;
+        }
     }
     /* a write error names the file (outfile_failed) */
     if (o->plot_path && (st = mdreport_family_svg(f_plot.fp, d, cases, nr, e)) != DS_OK) {
@@ -634,11 +654,16 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
     }
     if (o->report_path) {
         mdreport_input in = { d, cases, nr, x ? x->warnings : NULL, fam_link,
-                              margin_plot ? mar_link : NULL, x ? x->calibration : NULL, report_progress, NULL };
+                              margin_plot ? mar_link : NULL, x ? x->calibration : NULL, report_progress, NULL,
+                              sens, sens ? tor_link : NULL };
         outfile *f = &f_fam;
         if ((st = mdreport_family_svg(f_fam.fp, d, cases, nr, e)) == DS_OK && margin_plot) {
             f = &f_mar;
             st = mdreport_margin_svg(f_mar.fp, d, e);
+        }
+        if (st == DS_OK && sens) {
+            f = &f_tor;
+            st = tornado_svg(f_tor.fp, d, sens, SENS_Q_DEPLOY_TIME, NULL, e);
         }
         if (st == DS_OK) {
             f = &f_md;
@@ -668,6 +693,7 @@ cleanup:
     for (size_t k = 0; cases && k < nr; k++)
         model_trace_free(&cases[k].trace);
     free(cases);
+    free(sens);
     return st;
 }
 

@@ -746,6 +746,52 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
     return DS_OK;
 }
 
+/* What matters most (its own section, after the cases): each toleranced
+ * key at its band's ends, the others nominal (sensitivity.h): the
+ * deployment time's and the latch speed's rankings, as --sensitivity
+ * prints them. */
+static void sens_table(FILE *out, const sens_result *s)
+{
+    static const sens_qty qs[2] = { SENS_Q_DEPLOY_TIME, SENS_Q_LATCH_SPEED };
+    size_t idx[SENS_KEYS_MAX];
+    char name[96], why[128];
+    fprintf(out, "## Sensitivities\n\nEach toleranced key at the ends of its band, the others nominal "
+            "(`--sensitivity` gives every quantity; %zu runs), largest swing first; the elasticity "
+            "d ln y / d ln x at the nominal design by a central difference at +-%.3g %% of the key. "
+            "The tornado chart of the deployment time is under [Plots](#plots).\n\n", s->runs, 100.0 * SENS_STEP);
+    for (int j = 0; j < 2; j++) {
+        sens_qty q = qs[j];
+        fprintf(out, "| %s (nominal %.6g %s): key | key_low | key_high | low | high | swing | elasticity |\n"
+                "|---|---|---|---|---|---|---|\n", sens_qty_name(q), s->nominal.y[q], sens_qty_unit(q));
+        sens_order(s, q, idx);
+        for (size_t i = 0; i < s->nkeys; i++) {
+            const sens_key *k = &s->k[idx[i]];
+            double fac;
+            const char *u = study_key_unit(k->key, &fac);
+            fprintf(out, "| %s | %.6g%s%s | %.6g%s%s | ", design_key_name(k->key, name), k->low.x / fac,
+                    u[0] ? " " : "", u, k->high.x / fac, u[0] ? " " : "", u);
+            for (int end = 0; end < 2; end++) {
+                double v = end ? k->high.y[q] : k->low.y[q];
+                if (isfinite(v))
+                    fprintf(out, "%.6g | ", v);
+                else
+                    fputs("- | ", out);
+            }
+            if (sens_qty_at_latch(q) && sens_outcome_changes(k, why, sizeof why))
+                fprintf(out, "%s | ", why);
+            else if (isfinite(sens_swing(k, q)))
+                fprintf(out, "%.6g | ", sens_swing(k, q));
+            else
+                fputs("- | ", out);
+            if (isfinite(k->elasticity[q]))
+                fprintf(out, "%+.4g |\n", k->elasticity[q]);
+            else
+                fputs("- |\n", out);
+        }
+        fputc('\n', out);
+    }
+}
+
 /* The design file's named cases, the worst case over its tolerances and a
  * Monte Carlo summary (tolerance.h, montecarlo.h), as the design has them. */
 static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *acc, diag_warnings *sw, diag *e)
@@ -845,9 +891,10 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
             "unless shown.\n\n", DEPLOYSIM_VERSION, when);
     fprintf(out, "Sections: %s[Design](#design), [Results for the family](#results-for-the-family), "
           "[Requirements](#requirements), [Motorisation margins](#motorisation-margins), "
-          "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), "
+          "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), %s"
           "[Warnings](#warnings), [Plots](#plots).\n\n",
-            in->calibration ? "[Calibration to test data](#calibration-to-test-data), " : "");
+            in->calibration ? "[Calibration to test data](#calibration-to-test-data), " : "",
+            in->sens ? "[Sensitivities](#sensitivities), " : "");
     if (in->calibration) {
         fputs("## Calibration to test data\n\nThe design's values marked \"calibrated\" were fitted "
               "to these measurements (deploysim --calibrate):\n\n```\n", out);
@@ -861,6 +908,8 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     run_texts *acc = calloc(1, sizeof *acc);
     diag_warnings *sw = calloc(1, sizeof *sw);
     ds_status st = acc && sw ? section_cases(out, in, acc, sw, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    if (st == DS_OK && in->sens)
+        sens_table(out, in->sens);
     if (st == DS_OK)
         section_warnings(out, in, acc, sw);
     free(acc);
@@ -872,6 +921,9 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
         fprintf(out, "![Panel angle and speed of the family](%s)\n\n", in->family_svg);
     if (in->margin_svg)
         fprintf(out, "![Motorisation margins](%s)\n\n", in->margin_svg);
+    if (in->tornado_svg)
+        fprintf(out, "![Tornado chart: what moves the deployment time, one toleranced key at a time](%s)\n\n",
+                in->tornado_svg);
     if (ferror(out))
         return diag_fail(e, DS_ERR_IO, "cannot write the report: %s", strerror(errno ? errno : EIO));
     return DS_OK;

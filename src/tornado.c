@@ -14,7 +14,7 @@
 #define T_LEFT 300          /* the keys' names and ranges                   */
 #define T_RIGHT 70          /* room for the high end's value                 */
 #define T_PAD 70            /* room for the low end's value, left of the plot */
-#define T_TOP 78
+#define T_TOP 96
 #define T_ROW 36
 #define T_AXIS 48
 
@@ -68,12 +68,12 @@ ds_status tornado_svg(FILE *out, const design *d, const sens_result *s, sens_qty
     svg_xml_text(out, buf);
     fputs("</text>\n", out);
     /* the legend: the two patterns in words */
-    fprintf(out, "<g class=\"legend\"><rect x=\"%d\" y=\"34\" width=\"22\" height=\"12\" fill=\"url(#hatch)\" "
-            "stroke=\"black\"/><text x=\"%d\" y=\"44\">key at its low end (key_low)</text>"
-            "<rect x=\"%d\" y=\"34\" width=\"22\" height=\"12\" fill=\"#999999\" stroke=\"black\"/>"
-            "<text x=\"%d\" y=\"44\">key at its high end (key_high)</text></g>\n",
+    fprintf(out, "<g class=\"legend\"><rect x=\"%d\" y=\"48\" width=\"22\" height=\"12\" fill=\"url(#hatch)\" "
+            "stroke=\"black\"/><text x=\"%d\" y=\"58\">key at its low end (key_low)</text>"
+            "<rect x=\"%d\" y=\"48\" width=\"22\" height=\"12\" fill=\"#999999\" stroke=\"black\"/>"
+            "<text x=\"%d\" y=\"58\">key at its high end (key_high)</text></g>\n",
             T_LEFT, T_LEFT + 28, T_LEFT + 240, T_LEFT + 268);
-    fputs("<text x=\"10\" y=\"44\" font-size=\"11\">", out);
+    fprintf(out, "<text x=\"%d\" y=\"38\" text-anchor=\"middle\" font-size=\"11\">", T_WIDTH / 2);
     snprintf(buf, sizeof buf, "%.200s: %s keys, the others nominal", d->path[0] ? d->path : "the design",
              s->all ? "numeric" : "toleranced");
     svg_xml_text(out, buf);

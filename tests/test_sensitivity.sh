@@ -332,3 +332,16 @@ EOF
 "$D" --batch "$T/lin.cfg" --sensitivity-all 10% >/dev/null 2>"$T/all.err"
 grep -q 'numeric keys at 0 are not moved' "$T/all.err" || r="$r no note of the keys at 0: $(cat "$T/all.err")"
 [ -z "$r" ] && ok case_name_and_keys_at_zero || no case_name_and_keys_at_zero "$r"
+
+# 14. --report: the tornado chart beside the report when the design has
+# tolerances (linked under Plots, its table under Sensitivities); none without
+"$D" --batch --quiet "$T/lin.cfg" --report "$T/r.md" >/dev/null 2>"$T/r.err"
+"$D" --batch --quiet configs/default.cfg --report "$T/plain.md" >/dev/null 2>&1
+if [ -s "$T/r-tornado.svg" ] && grep -q '^!\[Tornado chart.*\](r-tornado.svg)$' "$T/r.md" &&
+   grep -q "^## Sensitivities" "$T/r.md" && grep -q '^| panel.hinge_friction | 1.9476 N m s/rad | 2.3804 N m s/rad | 9.0303 ' "$T/r.md" &&
+   grep -q 'data-key="spring.stiffness"' "$T/r-tornado.svg" &&
+   [ ! -e "$T/plain-tornado.svg" ] && ! grep -q 'Sensitivities\|tornado' "$T/plain.md"; then
+    ok report_has_the_tornado_chart_when_the_design_has_tolerances
+else
+    no report_has_the_tornado_chart_when_the_design_has_tolerances "$(ls "$T"; cat "$T/r.err"; grep -A4 Sensitivities "$T/r.md")"
+fi
