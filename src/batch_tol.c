@@ -210,6 +210,16 @@ cleanup:
     return st;
 }
 
+/* Warnings W on stderr, one "deploysim: warning: ..." line each (the
+ * formats whose output must stay one table or one summary). */
+static void warnings_to_stderr(const diag_warnings *w)
+{
+    for (size_t k = 0; k < w->n; k++) {
+        char t[UTF8_ESCAPED_MAX(sizeof w->msg[0])];
+        fprintf(stderr, "deploysim: warning: %s\n", utf8_escape(w->msg[k], t, sizeof t));
+    }
+}
+
 /* The summary, then the design's warnings (D: NULL for
  * --summarize, which has no design), as every face gives them: on stderr,
  * so that the summary stays byte for byte what --summarize gives of the
@@ -230,10 +240,7 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
     if (!d)
         return;
     run_design_notes(d, &dw, &notes);
-    for (size_t k = 0; k < dw.n; k++) {
-        char t[UTF8_ESCAPED_MAX(sizeof dw.msg[0])];
-        fprintf(stderr, "deploysim: warning: %s\n", utf8_escape(dw.msg[k], t, sizeof t));
-    }
+    warnings_to_stderr(&dw);
 }
 
 /* Progress on stderr when it is a terminal, and the stop a signal asks for. */
@@ -444,10 +451,8 @@ static ds_status sensitivity(const cli_options *o, const design *d, FILE *out, d
     if (o->format == REPORT_TEXT) {
         report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
     } else {
-        for (size_t k = 0; k < dw.n; k++)
-            fprintf(stderr, "deploysim: warning: %s\n", dw.msg[k]);
-        for (size_t k = 0; k < rw.n; k++)
-            fprintf(stderr, "deploysim: warning: %s\n", rw.msg[k]);
+        warnings_to_stderr(&dw);
+        warnings_to_stderr(&rw);
     }
 cleanup:
     if (have_pf)

@@ -345,3 +345,35 @@ if [ -s "$T/r-tornado.svg" ] && grep -q '^!\[Tornado chart.*\](r-tornado.svg)$' 
 else
     no report_has_the_tornado_chart_when_the_design_has_tolerances "$(ls "$T"; cat "$T/r.err"; grep -A4 Sensitivities "$T/r.md")"
 fi
+
+# 15. a compliant latch and a harness: the lock-up's torques and both
+# margins are ranked too, and their ends are plain runs as well
+L='--set latch.stiffness=1e4N*m/rad --set latch.damping=1N*m*s/rad --set latch.free_play=0.2deg --set panel.harness_torque=0.01N*m'
+# shellcheck disable=SC2086
+"$D" --batch --quiet configs/cases-example.cfg $L --sensitivity --format json >"$T/lock.json" 2>/dev/null
+row=$(rows "$T/lock.json" gear_peak_torque_nm | head -1)
+x=$(printf '%s\n' "$row" | python3 -c "import json,sys; o=json.loads(sys.stdin.read()); print(o['key']+'='+repr(o['key_high']))")
+# shellcheck disable=SC2086
+"$D" --batch --quiet configs/cases-example.cfg $L --set "$x" --format json >"$T/lockrun.json" 2>/dev/null
+r=$(python3 - "$T/lock.json" "$T/lockrun.json" <<'EOF2'
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+qs = []
+for o in rows:
+    if o["quantity"] not in qs:
+        qs.append(o["quantity"])
+run = json.loads(open(sys.argv[2]).readline())
+g = [o for o in rows if o["quantity"] == "gear_peak_torque_nm"][0]
+bad = []
+if qs != ["deploy_time_s", "latch_speed_deg_s", "peak_current_a", "latch_kinetic_energy_j", "latch_peak_torque_nm",
+          "gear_peak_torque_nm", "margin_ecss_min", "margin_nasa_min"]:
+    bad.append("quantities %r" % qs)
+if g["high"] != run["gear_peak_torque_nm"]:
+    bad.append("gear torque at %s's high end %r, plain run %r" % (g["key"], g["high"], run["gear_peak_torque_nm"]))
+m = [o for o in rows if o["quantity"] == "margin_ecss_min"][0]
+if m["nominal"] is None or m["key"] != "spring.stiffness":
+    bad.append("margin row %r" % m)
+print("\n".join(bad))
+EOF2
+)
+[ -z "$r" ] && ok a_compliant_latch_ranks_the_torques_and_the_margins || no a_compliant_latch_ranks_the_torques_and_the_margins "$r"
