@@ -17,6 +17,10 @@
 #include "diag.h"
 #include "sensitivity.h"
 
+/* The quantity a chart of S shows: the deployment time, or where the
+ * nominal design does not latch (it has none) the peak current. */
+sens_qty tornado_quantity(const sens_result *s);
+
 /* The chart of quantity Q of S (design D, case CASE_NAME or NULL for the
  * nominal design).  DS_ERR_IO on a write error; DS_ERR_INPUT when Q is not
  * reported or no key has a swing. */

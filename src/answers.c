@@ -663,7 +663,7 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
         }
         if (st == DS_OK && sens) {
             f = &f_tor;
-            st = tornado_svg(f_tor.fp, d, sens, SENS_Q_DEPLOY_TIME, NULL, e);
+            st = tornado_svg(f_tor.fp, d, sens, tornado_quantity(sens), NULL, e);
         }
         if (st == DS_OK) {
             f = &f_md;

@@ -424,7 +424,7 @@ static ds_status sensitivity(const cli_options *o, const design *d, FILE *out, d
     progress_run_end();
     sensreport_print(out, o->format, dc, o->case_name ? o->case_name : "nominal", s);
     if (have_pf) {
-        if ((st = tornado_svg(pf.fp, dc, s, SENS_Q_DEPLOY_TIME, o->case_name, e)) != DS_OK)
+        if ((st = tornado_svg(pf.fp, dc, s, tornado_quantity(s), o->case_name, e)) != DS_OK)
             goto cleanup;
         have_pf = 0;
         if ((st = outfile_commit(&pf, e)) != DS_OK)

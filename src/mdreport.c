@@ -16,6 +16,7 @@
 #include "study.h"
 #include "svg.h"
 #include "tolerance.h"
+#include "tornado.h"
 #include "units.h"
 #include "utf8.h"
 
@@ -748,21 +749,28 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
 
 /* What matters most (its own section, after the cases): each toleranced
  * key at its band's ends, the others nominal (sensitivity.h): the
- * deployment time's and the latch speed's rankings, as --sensitivity
- * prints them. */
+ * deployment time's and the latch speed's (the peak current's where the
+ * nominal design does not latch) rankings, as --sensitivity prints them. */
 static void sens_table(FILE *out, const sens_result *s)
 {
-    static const sens_qty qs[2] = { SENS_Q_DEPLOY_TIME, SENS_Q_LATCH_SPEED };
+    /* where the nominal design does not latch, the peak current for the latch speed */
+    const sens_qty qs[2] = { SENS_Q_DEPLOY_TIME, tornado_quantity(s) == SENS_Q_DEPLOY_TIME ? SENS_Q_LATCH_SPEED
+                                                                                          : SENS_Q_PEAK_CURRENT };
     size_t idx[SENS_KEYS_MAX];
     char name[96], why[128];
     fprintf(out, "## Sensitivities\n\nEach toleranced key at the ends of its band, the others nominal "
             "(`--sensitivity` gives every quantity; %zu runs), largest swing first; the elasticity "
             "d ln y / d ln x at the nominal design by a central difference at +-%.3g %% of the key. "
-            "The tornado chart of the deployment time is under [Plots](#plots).\n\n", s->runs, 100.0 * SENS_STEP);
+            "The tornado chart of the deployment time (the peak current where the nominal design does not latch) is under [Plots](#plots).\n\n", s->runs, 100.0 * SENS_STEP);
     for (int j = 0; j < 2; j++) {
         sens_qty q = qs[j];
-        fprintf(out, "| %s (nominal %.6g %s): key | key_low | key_high | low | high | swing | elasticity |\n"
-                "|---|---|---|---|---|---|---|\n", sens_qty_name(q), s->nominal.y[q], sens_qty_unit(q));
+        char nom[64];
+        if (isfinite(s->nominal.y[q]))
+            snprintf(nom, sizeof nom, "nominal %.6g %s", s->nominal.y[q], sens_qty_unit(q));
+        else
+            snprintf(nom, sizeof nom, "none at the nominal design: it does not latch");
+        fprintf(out, "| %s (%s): key | key_low | key_high | low | high | swing | elasticity |\n"
+                "|---|---|---|---|---|---|---|\n", sens_qty_name(q), nom);
         sens_order(s, q, idx);
         for (size_t i = 0; i < s->nkeys; i++) {
             const sens_key *k = &s->k[idx[i]];
@@ -922,7 +930,9 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     if (in->margin_svg)
         fprintf(out, "![Motorisation margins](%s)\n\n", in->margin_svg);
     if (in->tornado_svg)
-        fprintf(out, "![Tornado chart: what moves the deployment time, one toleranced key at a time](%s)\n\n",
+        fprintf(out, "![Tornado chart: what moves %s, one toleranced key at a time](%s)\n\n",
+                in->sens && tornado_quantity(in->sens) == SENS_Q_PEAK_CURRENT
+                    ? "the peak current (the nominal design does not latch)" : "the deployment time",
                 in->tornado_svg);
     if (ferror(out))
         return diag_fail(e, DS_ERR_IO, "cannot write the report: %s", strerror(errno ? errno : EIO));

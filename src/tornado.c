@@ -23,6 +23,11 @@ static double px(double v, double lo, double hi, double x0, double w)
     return x0 + (v - lo) / (hi - lo) * w;
 }
 
+sens_qty tornado_quantity(const sens_result *s)
+{
+    return isfinite(s->nominal.y[SENS_Q_DEPLOY_TIME]) ? SENS_Q_DEPLOY_TIME : SENS_Q_PEAK_CURRENT;
+}
+
 ds_status tornado_svg(FILE *out, const design *d, const sens_result *s, sens_qty q, const char *case_name,
                       diag *e)
 {

@@ -377,3 +377,16 @@ print("\n".join(bad))
 EOF2
 )
 [ -z "$r" ] && ok a_compliant_latch_ranks_the_torques_and_the_margins || no a_compliant_latch_ranks_the_torques_and_the_margins "$r"
+
+# 16. a nominal design that does not latch: the report and --plot chart the
+# peak current instead (no deployment time to chart), and do not fail
+H='panel.harness_torque=0.3 N m'
+"$D" --batch --quiet --set "$H" --set "tolerances.motor.terminal_resistance=5 %" --report "$T/nl.md" >/dev/null 2>&1; rc1=$?
+"$D" --batch --quiet --set "$H" --set "tolerances.motor.terminal_resistance=5 %" --sensitivity --plot "$T/nl.svg" \
+    >/dev/null 2>&1; rc2=$?
+if [ $rc1 -eq 0 ] && [ $rc2 -eq 0 ] && grep -q 'What moves peak_current_a' "$T/nl-tornado.svg" "$T/nl.svg" &&
+   grep -q '^| peak_current_a (nominal ' "$T/nl.md"; then
+    ok a_design_that_does_not_latch_charts_the_peak_current
+else
+    no a_design_that_does_not_latch_charts_the_peak_current "rc $rc1 $rc2; $(grep -A3 '^## Sens' "$T/nl.md")"
+fi
