@@ -88,7 +88,7 @@ refused "list_cases_of_a_bad_design_names_file_line_and_key" "badcase.cfg:1: cas
 bad=""
 for args in "--sweep spring.stiffness=0.1:0.2:0.05" "--solve deploy_time=8s" "--design-window" "--cases" \
             "--worst-case" "--monte-carlo 10" "--format json" "--quiet" "--trajectory $T/t.csv" \
-            "--export $T/e.cfg" "--rext 10,20"; do
+            "--export $T/e.cfg" "--rext 10,20" "--sensitivity" "--sensitivity-all 10%"; do
     opt=${args%% *}
     # shellcheck disable=SC2086
     out=$("$D" configs/cases-example.cfg $args </dev/null 2>&1); rc=$?

@@ -35,7 +35,8 @@ PY
 fails=""
 for args in "$P" "$P --rext 10,20,30" "$P --sweep spring.stiffness=0.05:0.1:0.025" "$C --cases" \
             "$C --case cold" "$C --worst-case" "$P --solve deploy_time=8s" "$C --design-window" \
-            "$C --monte-carlo 40 --threads 1" "$P --calibrate motor.terminal_resistance --measured r_ext=50ohm,deploy_time=1.6s+-0.1s"; do
+            "$C --monte-carlo 40 --threads 1" "$P --calibrate motor.terminal_resistance --measured r_ext=50ohm,deploy_time=1.6s+-0.1s" \
+            "$C --sensitivity" "$P --sensitivity-all 10%"; do
     # shellcheck disable=SC2086
     "$D" --batch $args >"$T/out" 2>"$T/err"
     rc=$?
@@ -94,7 +95,8 @@ for args in "$P" "$P --rext 10,20,30" "$P --sweep spring.stiffness=0.05:0.1:0.02
             "$C --worst-case" "$P --solve deploy_time=8s" "$C --design-window" \
             "$C --monte-carlo 40 --threads 1" "$P --calibrate motor.terminal_resistance --measured r_ext=50ohm,deploy_time=1.6s+-0.1s" \
             "$P --rext 10,50 --trajectory $T/traj.csv --force" \
-            "$C --monte-carlo 40 --threads 1 --samples-out $T/samples.csv --force"; do
+            "$C --monte-carlo 40 --threads 1 --samples-out $T/samples.csv --force" \
+            "$C --sensitivity" "$C --monte-carlo 40 --threads 1 --sensitivity"; do
     # shellcheck disable=SC2086
     "$D" --batch $args --format csv >"$T/csv" 2>/dev/null || { fails="$fails
 $args: exit $?"; continue; }
