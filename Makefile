@@ -6,7 +6,8 @@
 #                   when some are missing, unless DEB_BUILD_OPTIONS is set)
 #   make check      build and run every test (the same about packages)
 #   make check SAN=1  the same under AddressSanitizer + UBSan (in build-san/)
-#   make check SAN=thread  the same under ThreadSanitizer (in build-tsan/)
+#   make check SAN=thread  the same under ThreadSanitizer (in build-tsan/);
+#                   make check-threads: the tests that start threads, so
 #   make bench      build and run the benchmarks (needs libgsl-dev, libsundials-dev)
 #   make fuzz       run each libFuzzer target FUZZ_SECONDS (60) s, then the mutation
 #                   test of the command line as long (needs clang)
@@ -84,6 +85,13 @@ SLOW_TESTS = test_e2e_tolerance.sh test_install.sh test_latch test_exact test_ha
              test_row_texts.sh test_e2e.sh test_man.sh test_hardening3.sh
 TESTS   ?= $(filter $(CTESTS) $(SHTESTS),$(SLOW_TESTS)) $(filter-out $(SLOW_TESTS),$(CTESTS) $(SHTESTS))
 TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
+# The tests whose code starts threads (the Monte Carlo, the worst case's
+# corners and grid, the screen's jobs and W, the studies stopped mid-way):
+# make check-threads runs them under ThreadSanitizer (CI does).  The rest
+# of the suite runs no second thread; and ThreadSanitizer's runtime cannot
+# live under the ulimit -f and -v some checks set (they say SKIP there).
+THREAD_TESTS = test_sheet_study test_tolerance test_worst_goals test_mcrank test_tolerance.sh \
+               test_scaleout.sh test_sensitivity.sh test_e2e_tolerance.sh test_e2e_study.sh test_hardening3.sh
 
 ifeq ($(SAN),1)
 PROG ?= deploysim-san
@@ -103,7 +111,7 @@ PKGS_FUZZ  = $(PKGS_BUILD) clang
 CLANG_MAJOR = $(shell clang --version 2>/dev/null | sed -n 's/.*clang version \([0-9]*\).*/\1/p' | head -n 1)
 
 SHELL = /bin/sh
-.PHONY: FORCE all run check test-bin deps deps-build deps-check deps-bench deps-fuzz deps-fuzz-rt install uninstall clean bench man fuzz completion dist docs-update
+.PHONY: FORCE all run check check-threads test-bin deps deps-build deps-check deps-bench deps-fuzz deps-fuzz-rt install uninstall clean bench man fuzz completion dist docs-update
 
 all: $(PROG)
 
@@ -250,6 +258,9 @@ $(BUILD)/check/test_fuzz.sh.res: $(FUZZ_DRIVERS)
 # a name that is no test: its run says so (and the summary counts it failed)
 $(BUILD)/check/%.res: FORCE
 	@sh tests/run.sh one $(BUILD) $(PROG) $*
+
+check-threads:
+	@TSAN_OPTIONS="halt_on_error=1 $${TSAN_OPTIONS:-}" $(MAKE) --no-print-directory check SAN=thread TESTS="$(THREAD_TESTS)"
 
 test-bin: $(PROG) $(TEST_BIN) $(FUZZ_DRIVERS)
 

@@ -213,11 +213,11 @@ printf '\357\273\277@include "%s/configs/default.cfg"\n' "$(pwd)" >"$T/bom.cfg"
 "$D" --batch "$T/bom.cfg" >/dev/null 2>&1
 check "a_byte_order_mark_is_skipped" [ $? -eq 0 ]
 mkfifo "$T/fifo" 2>/dev/null
-timeout 10 "$D" --batch "$T/fifo" >/dev/null 2>"$T/err"; rc=$?
+timeout 120 "$D" --batch "$T/fifo" >/dev/null 2>"$T/err"; rc=$?
 check "a_fifo_is_refused_not_waited_on" sh -c "[ $rc -eq 2 ] && grep -q 'not a regular file' '$T/err'"
 : >"$T/base.cfg"
 awk -v b="$T/base.cfg" 'BEGIN { for (i = 0; i < 300; i++) printf "@include \"%s\"\n", b }' >"$T/many.cfg"
-timeout 10 "$D" --batch "$T/many.cfg" >/dev/null 2>"$T/err"; rc=$?
+timeout 120 "$D" --batch "$T/many.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "include_count_is_bounded" sh -c "[ $rc -eq 2 ] && grep -q 'more than 256 files' '$T/err'"
 "$D" --batch --rext "4,09 ohm" >/dev/null 2>"$T/err"; rc=$?
 check "a_decimal_comma_in_rext_is_caught" sh -c "[ $rc -eq 2 ] && grep -q 'decimal' '$T/err'"

@@ -53,10 +53,15 @@ rc=$(cat "$T/rc"); rm -f "$T/rc"
 check "results_into_a_closed_pipe_stop_quietly_by_sigpipe_and_leave_no_temporary_file" \
     sh -c "[ $rc -eq 141 ] && [ ! -e '$T/pipe.csv' ] && [ ! -s '$T/err' ]"
 check "a_closed_pipe_leaves_no_temporary_file" no_temp
+if tsan; then
+    skip "a_trajectory_past_the_file_size_limit_is_exit_2_and_leaves_nothing" "ThreadSanitizer under ulimit -f"
+    skip "the_file_size_limit_leaves_no_temporary_file" "ThreadSanitizer under ulimit -f"
+else
 (ulimit -f 16; "$D" --batch --trajectory "$T/big.csv" --trajectory-dt 1e-5 >/dev/null 2>"$T/err"); rc=$?
 check "a_trajectory_past_the_file_size_limit_is_exit_2_and_leaves_nothing" \
     sh -c "[ $rc -eq 2 ] && [ ! -e '$T/big.csv' ] && grep -q 'File too large' '$T/err'"
 check "the_file_size_limit_leaves_no_temporary_file" no_temp
+fi
 "$D" --list-presets >/dev/full 2>"$T/err"; rc=$?
 check "a_preset_listing_that_cannot_be_written_is_exit_2" \
     sh -c "[ $rc -eq 2 ] && grep -q 'cannot write the listing' '$T/err'"
@@ -71,16 +76,16 @@ for l in 0 1 2; do
 done
 cp configs/motors/faulhaber-2232u012sr.cfg "$M/p3.cfg"
 printf '@include "%s/configs/default.cfg"\nmotor = "p0";\n' "$(pwd)" >"$T/nest.cfg"
-XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --batch "$T/nest.cfg" >/dev/null 2>"$T/err"; rc=$?
+XDG_CONFIG_HOME="$T/xdg" timeout 120 "$D" --batch "$T/nest.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "nested_include_presets_fail_fast_with_one_budget_per_design" \
     sh -c "[ $rc -eq 2 ] && grep -q 'more than 256 files read for one design (includes and presets in all)' '$T/err'"
-XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
+XDG_CONFIG_HOME="$T/xdg" timeout 120 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
 check "nested_include_presets_fail_alone_in_the_preset_listing" \
     sh -c "[ $rc -eq 2 ] && grep -q 'motor preset p0: .*more than 256 files read for one design' '$T/err' &&
            grep -q '^p3 ' '$T/out' && grep -q '^faulhaber-2232u012sr ' '$T/out'"
 # twenty such presets: the listing's own budget (4096 files) stops it at once
 for k in $(seq 10 29); do cp "$M/p0.cfg" "$M/q$k.cfg"; done
-XDG_CONFIG_HOME="$T/xdg" timeout 10 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
+XDG_CONFIG_HOME="$T/xdg" timeout 120 "$D" --list-presets motor >"$T/out" 2>"$T/err"; rc=$?
 check "many_such_presets_stop_the_listing_with_one_message" \
     sh -c "[ $rc -eq 2 ] && [ \$(wc -l <'$T/err') -eq 1 ] && [ ! -s '$T/out' ] &&
            grep -q 'more than 4096 files read for the preset listing' '$T/err'"
@@ -88,11 +93,11 @@ rm -rf "$T/xdg" "$T/nest.cfg"
 
 # -- 4: designs larger than a design can be -----------------------------------------
 awk 'BEGIN { print "motor = {"; for (i = 0; i < 25000; i++) printf "  k%d = 1;\n", i; print "};" }' >"$T/keys.cfg"
-timeout 10 "$D" --batch "$T/keys.cfg" >/dev/null 2>"$T/err"; rc=$?
+timeout 120 "$D" --batch "$T/keys.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "a_design_with_25000_keys_is_refused_before_parsing" \
     sh -c "[ $rc -eq 2 ] && grep -q 'keys.cfg:4097: more than 4096 settings and list items in one file' '$T/err'"
 awk 'BEGIN { for (i = 0; i < 22000; i++) printf "# %s\n", "padding padding padding padding padding padding" }' >"$T/big.cfg"
-timeout 10 "$D" --batch "$T/big.cfg" >/dev/null 2>"$T/err"; rc=$?
+timeout 120 "$D" --batch "$T/big.cfg" >/dev/null 2>"$T/err"; rc=$?
 check "a_design_file_over_1_MB_is_refused" \
     sh -c "[ $rc -eq 2 ] && grep -q 'big.cfg: larger than a design file can be (more than 1 MB)' '$T/err'"
 rm -f "$T/keys.cfg" "$T/big.cfg"

@@ -121,9 +121,11 @@ full "a_calibration_into_a_full_disk_commits_no_export_or_plot" \
     --calibrate gearbox.backdrive_efficiency --measured deploy_time=9s --export e.cfg --plot p.svg
 
 # -- 8: messages ------------------------------------------------------------------------
+if tsan; then skip "an_svg_that_cannot_be_written_is_named" "ThreadSanitizer under ulimit -f"; else
 (cd "$T" && ulimit -f 8 && "$D" --batch --plot p.svg >/dev/null 2>err); rc=$?
 check "an_svg_that_cannot_be_written_is_named" \
     sh -c "[ $rc -eq 2 ] && grep -q '^deploysim: p.svg: cannot write the SVG: File too large' '$T/err' && [ \"\$(ls '$T')\" = err ]"
+fi
 rm -rf "$T"/*
 printf 't_s,theta_deg\n0,0\n0.5,1\0002\n' >"$T/nul.csv"
 "$D" --batch --calibrate gearbox.backdrive_efficiency --measured-trajectory "$T/nul.csv" >"$T/out" 2>"$T/err"; rc=$?

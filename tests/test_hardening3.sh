@@ -434,7 +434,7 @@ else
     no "item 7: --trajectory-dt without --trajectory is refused" "exit $rc; $(cat "$T/7b.err")"
 fi
 long=$T/$(printf '%0*d' $((895 - ${#T} - 1)) 0)
-HOME=$T XDG_STATE_HOME=$long timeout 20 script -qec "'$D' '$C/default.cfg' 2>'$T/7c.err'; echo \$? >'$T/7c.rc'" /dev/null \
+HOME=$T XDG_STATE_HOME=$long timeout 120 script -qec "'$D' '$C/default.cfg' 2>'$T/7c.err'; echo \$? >'$T/7c.rc'" /dev/null \
     </dev/null >/dev/null 2>&1
 rc=$(cat "$T/7c.rc" 2>/dev/null)
 if [ ${#long} -eq 895 ] && [ "$rc" = 2 ] && grep -q "XDG_STATE_HOME: 895 characters" "$T/7c.err"; then

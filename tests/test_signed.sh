@@ -254,7 +254,7 @@ tamper "pass disagreeing with fails is refused" 17 's/^\([0-9]*\),true,true,0,/\
 tamper "a requirement name with an escape sequence is refused" 2 "s/deploy_time_max/deploy$(printf '\033')[2J/" 2
 printf '# deploysim monte-carlo samples=100000000 seed=1 range=0:100000000 design=0000000000000001\n# requirements:\nindex,deployed,pass,fails,deploy_time_s,latch_speed_deg_s,latch_kinetic_energy_j,peak_current_a,latch_peak_torque_nm,gear_peak_torque_nm\n' >"$T/big.csv"
 # (the sanitizer build reserves terabytes of address space: no ulimit -v there)
-case "$D" in *-san) lim=unlimited ;; *) lim=400000 ;; esac
+case "$D" in *-san|*-tsan) lim=unlimited ;; *) lim=400000 ;; esac
 (ulimit -v $lim; $D --batch --summarize "$T/big.csv" >/dev/null 2>"$T/big.err"); rc=$?
 if [ $rc -eq 2 ] && grep -q "0 of 100000000 samples" "$T/big.err"; then ok "a header's samples= count allocates nothing before rows arrive"
 else no "a header's samples= count allocates nothing before rows arrive" "rc $rc $(cat "$T/big.err")"; fi
