@@ -1563,18 +1563,36 @@ static double scan_edge(scanner *sc, size_t kf, size_t kp, int which, double tol
     int ok;
     double x = brent_zero(window_g, &rc, f->x, p->x, ga, gb, tol, &ok);
     /* the edge itself must pass: step to the passing side within tol */
-    double step = (p->x > f->x ? 1 : -1) * tol;
+    double step = (p->x > f->x ? 1 : -1) * tol, bad = f->x;
     for (int i = 0; i < 6; i++) {
         sample s;
         if (scan_eval(sc, x, &s) != DS_OK)
             return p->x;
         if (passes(sc, &s, which))
             return x;
+        bad = x;
         x += step;
         if ((step > 0 && x >= p->x) || (step < 0 && x <= p->x))
             break;
     }
-    return p->x;
+    /* Still failing there (a margin that does not decide alone where the
+     * runs pass, or one that varies by the solver's noise): bisect on
+     * passing itself between the last failing run and P, so that the edge
+     * is a passing run within tol of a failing one rather than P, which
+     * may lie a sixteenth of the resolution or more inside (issue 26,
+     * item 3). */
+    double good = p->x;
+    while (fabs(good - bad) > tol) {
+        double m = 0.5 * (good + bad);
+        sample s;
+        if (m == good || m == bad || scan_eval(sc, m, &s) != DS_OK)
+            break;
+        if (passes(sc, &s, which))
+            good = m;
+        else
+            bad = m;
+    }
+    return good;
 }
 
 /* Where margin WHICH crosses 0 between samples KA and KB (Brent). */

@@ -275,3 +275,51 @@ c = list(csv.DictReader(open(sys.argv[2])))[0]
 assert c["latch_kinetic_energy_j"] == "" and c["latch_kinetic_energy_panel_j"] == "", c
 PY
 pycheck "no latch: latch_kinetic_energy_j and _panel_j are null (empty in CSV)" "$T/nl.json" "$T/nl.csv"
+
+# Issue 26, item 3: a --design-window --for latch.free_play edge against
+# the truth found here by bisecting plain runs (--set latch.free_play=X):
+# the edge passes, and the first failing run past it lies within 1e-11 of
+# the range (the README promises about 1e-12, on the passing side).  Only
+# the rebound depends on the free play (the arrival and the first impact's
+# torques come before the pawl does anything), so the edges are rebound
+# edges: a stiff and a soft stop, damped and not, a harness and a cam.
+cat >"$T/check.py" <<'PY'
+import json, subprocess, sys
+D, span = sys.argv[1], 0.5235987755982988
+cases = [
+    ["--set", "latch.stiffness=1e5", "--set", "latch.damping=0.1", "--set", "requirements.latch_rebound_max=2deg"],
+    ["--set", "latch.stiffness=1e3", "--set", "latch.damping=0", "--set", "requirements.latch_rebound_max=19.5deg",
+     "--set", "panel.harness_stiffness=0.01"],
+    ["--set", "latch.stiffness=1e7", "--set", "latch.damping=10", "--set", "requirements.latch_rebound_max=0.5deg",
+     "--set", "latch.engage_torque=0.01", "--set", "latch.engage_travel=3deg"],
+]
+def run(args):
+    p = subprocess.run([D, "--batch"] + args + ["--format", "json"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout.splitlines()[0])
+def passes(x, c):
+    return all(q["pass"] for q in run(c + ["--set", "latch.free_play=%.17grad" % x])["requirements"])
+bad = []
+for c in cases:
+    w = run(c + ["--design-window", "--for", "latch.free_play"])
+    assert len(w["windows"]) == 1 and w["windows"][0][0] == 0, w
+    e = w["windows"][0][1]
+    assert 0 < e < span, w
+    if not passes(e, c):
+        bad.append("%s: the edge %.17g fails" % (c, e)); continue
+    # the first failing run past the edge, then bisection to 1e-13 of the range
+    lo, hi = e, None
+    for rel in (1e-12, 1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2):
+        if not passes(e + rel * span, c):
+            hi = e + rel * span; break
+        lo = e + rel * span
+    assert hi is not None, (c, e)
+    while hi - lo > 1e-13 * span:
+        m = 0.5 * (lo + hi)
+        if passes(m, c): lo = m
+        else: hi = m
+    if lo - e > 1e-11 * span:
+        bad.append("%s: edge %.17g, truth %.17g: short by %.3g of the range" % (c, e, lo, (lo - e) / span))
+assert not bad, "; ".join(bad)
+PY
+pycheck "free-play window edges match a bisection of plain runs to 1e-11 of the range" "$D"
