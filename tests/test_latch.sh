@@ -239,4 +239,35 @@ for p in sys.argv[1:]:
     assert abs(j["final_angle_deg"] - rest) < 0.01, (p, j["final_angle_deg"], rest)
     assert j["reversals"] < 1000 and j["steps"] < 100000, (p, j["reversals"], j["steps"])
 ' "$T/au-reduced-dp45.json" "$T/au-reduced-rodas4.json" "$T/au-full-rodas4.json"
+# Issue 26, item 8: the energy ledger's closure with a compliant latch, as
+# docs/lock-up.md states it, over a corpus generated here: k 1e3 .. 1e7
+# N m/rad (5, log), d 0, 0.1, 1, 10 N m s/rad, free play 0, 0.5, 3 deg,
+# R_ext 10 and 50 ohm (120 designs a solver and model), k_e = k_t so that
+# it can close.  The truth is the ledger's own sum: |energy_imbalance| of
+# the spring energy, at the default tolerances (rtol 1e-8, atol 1e-10).
+cat >"$T/ledger.py" <<'PY'
+import json, subprocess, sys
+D = sys.argv[1]
+BOUND = {("exact", "full"): 1e-11, ("exact", "reduced"): 1e-11, ("rodas4", "full"): 1.5e-7,
+         ("rodas4", "reduced"): 1.5e-7, ("dp45", "reduced"): 4e-7}
+bad = []
+for (solver, model), bound in BOUND.items():
+    rows = []
+    for fp in ("0deg", "0.5deg", "3deg"):
+        p = subprocess.run([D, "--batch", "--set", "motor.back_emf_constant=0.016 V s/rad", "--solver", solver,
+                            "--model", model, "--sweep", "latch.stiffness=1e3:1e7*5N*m/rad",
+                            "--sweep", "latch.damping=0,0.1,1,10N*m*s/rad", "--rext", "10,50",
+                            "--set", "latch.free_play=" + fp, "--format", "json"], capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr
+        rows += [json.loads(l) for l in p.stdout.splitlines() if l.startswith('{"r_ext')]
+    assert len(rows) == 120, (solver, model, len(rows))
+    assert all(r["outcome"] == "latched" and r["latch_impacts"] >= 1 for r in rows), (solver, model)
+    worst = max(rows, key=lambda r: abs(r["energy_imbalance"]))
+    if not abs(worst["energy_imbalance"]) <= bound:
+        bad.append("%s/%s: %.3g > %.3g at %s" % (solver, model, worst["energy_imbalance"], bound, worst["sweep"]))
+assert not bad, "; ".join(bad)
+PY
+if python3 "$T/ledger.py" "$D" 2>"$T/pyerr"; then ok "the_ledger_closes_within_the_stated_bound_per_solver_over_a_corpus"
+else no "the_ledger_closes_within_the_stated_bound_per_solver_over_a_corpus" "$(cat "$T/pyerr")"; fi
+
 exit 0
