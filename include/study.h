@@ -267,7 +267,9 @@ typedef struct study_window {
 
 /* The intervals of S->key where every requirement of D passes, from the
  * refined scan (above): each window's edges by Brent's method on the margin
- * that crosses 0 (to about 1e-12 of the range), its interior checked at
+ * that crosses 0 (to about 1e-12 of the range; where that point still fails,
+ * by bisection on passing itself: an edge is a passing run within that of a
+ * failing one), its interior checked at
  * runs no further apart than the resolution (a window is split where one
  * fails), and the value that maximises the smallest relative margin, kept
  * STUDY_CLIFF_GUARD of its value from an edge that is a latching cliff.  DS_ERR_INPUT when D sets no
