@@ -25,7 +25,7 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
+all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_exact_quick
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
@@ -39,8 +39,12 @@ bench_mc: bench_mc.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcar
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_mc.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm -pthread
 
-bench_exact: bench_exact.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcard ../include/*.h)
+bench_exact: bench_exact.c gsl_peer.h bench_time.h bench_batch.h bench_run.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_exact.c $(CORE_SRC) \
+	    $(DEPS_LIBS) -lm -pthread
+
+bench_exact_quick: bench_exact_quick.c gsl_peer.h bench_time.h bench_run.h $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -g -pthread $(DEPS_CFLAGS) -o $@ bench_exact_quick.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm -pthread
 
 bench_window: bench_window.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
@@ -63,4 +67,4 @@ run: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
 	    ./bench_keys ../deploysim $$d 100 -- --set simulation.model=full || exit 1; done
 
 clean:
-	rm -f bench_solvers bench_keys bench_sweep bench_mc bench_exact
+	rm -f bench_solvers bench_keys bench_sweep bench_mc bench_exact bench_exact_quick

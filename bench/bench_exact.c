@@ -25,73 +25,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#define BENCH_NAME "bench_exact"
 #include "bench_batch.h"
-#include "bench_time.h"
-#include "design_read.h"
-#include "gsl_peer.h"
+#include "bench_run.h"
 #include "montecarlo.h"
 #include "tolerance.h"
 
 #define REPEATS 7
-
-static void set(design *d, const char *a)
-{
-    diag e = { "" };
-    if (design_set_assignment(d, a, &e) != DS_OK) {
-        fprintf(stderr, "bench_exact: %s\n", e.msg);
-        exit(2);
-    }
-}
-
-static void load(design *d, const char *path)
-{
-    diag e = { "" };
-    design_init(d);
-    if (design_load(d, path, &e) != DS_OK) {
-        fprintf(stderr, "bench_exact: %s\n", e.msg);
-        exit(2);
-    }
-}
-
-static model_params params(const design *d, model_kind kind, model_solver solver)
-{
-    model_params p;
-    diag e = { "" };
-    if (model_params_from_design(d, design_get(d, S_CIRCUIT_REXT), kind, &p, &e) != DS_OK) {
-        fprintf(stderr, "bench_exact: %s\n", e.msg);
-        exit(2);
-    }
-    p.solver_requested = solver;
-    model_params_pick_solver(&p);
-    return p;
-}
-
-/* us per model_run of P over N runs, CPU time; the run's result in R */
-static double time_run(const model_params *p, int n, model_result *r)
-{
-    diag e = { "" };
-    double t0 = bench_cpu_s();
-    for (int k = 0; k < n; k++)
-        if (model_run(p, r, 0.0, NULL, NULL, &e) != DS_OK) {
-            fprintf(stderr, "bench_exact: %s\n", e.msg);
-            exit(2);
-        }
-    return (bench_cpu_s() - t0) / n * 1e6;
-}
-
-/* N runs of the peer, us each (CPU time) */
-static double time_peer(gsl_odeiv2_driver *drv, gsl_odeiv2_system *sys, const model_params *p, int n)
-{
-    double check = 0, t0 = bench_cpu_s();
-    for (int k = 0; k < n; k++)
-        check += peer_solve(drv, sys, p);
-    double us = (bench_cpu_s() - t0) / n * 1e6;
-    if (!isfinite(check)) {
-        fprintf(stderr, "bench_exact: the peer did not latch\n");
-        exit(2);
-    }
-    return us;
-}
 
 /* us per sample of mc_run, wall time (2 threads); *CPU: CPU time per
  * sample, both threads' */
@@ -133,48 +73,37 @@ int main(int argc, char **argv)
     snprintf(cases, sizeof cases, "%s/cases-example.cfg", dir);
     snprintf(gvo, sizeof gvo, "%s/ground-vs-orbit.cfg", dir);
     static design d, dl, dmc, dg0, dg;
-    load(&d, def);
+    bench_load(&d, def);
     dl = d;
-    set(&dl, "latch.stiffness=1e6 N m/rad");
-    set(&dl, "latch.damping=1 N m s/rad");
+    bench_set(&dl, "latch.stiffness=1e6 N m/rad");
+    bench_set(&dl, "latch.damping=1 N m s/rad");
 
     /* the peer: GSL rkf45 on the reduced model, bench_mc's tolerances */
-    model_params pp = params(&d, MODEL_REDUCED, SOLVER_DP45);
-    pp.rtol = 1e-6;
-    pp.atol = 1e-9;
-    gsl_set_error_handler_off();
-    gsl_odeiv2_system sys = { peer_rhs, NULL, 2, &pp };
-    gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_standard_new(&sys, gsl_odeiv2_step_rkf45, 1e-3, pp.atol,
-                                                                  pp.rtol, 1.0, 0.0);
-    model_params px = params(&d, MODEL_AUTO, SOLVER_EXACT), pr = params(&d, MODEL_AUTO, SOLVER_RODAS4);
-    model_params pxr = params(&d, MODEL_REDUCED, SOLVER_EXACT);
-    model_params lx = params(&dl, MODEL_AUTO, SOLVER_EXACT), lr = params(&dl, MODEL_AUTO, SOLVER_RODAS4);
+    model_params pp;
+    gsl_odeiv2_system sys;
+    gsl_odeiv2_driver *drv = bench_peer_new(&d, &pp, &sys);
+    model_params px = bench_params(&d, MODEL_AUTO, SOLVER_EXACT), pr = bench_params(&d, MODEL_AUTO, SOLVER_RODAS4);
+    model_params pxr = bench_params(&d, MODEL_REDUCED, SOLVER_EXACT);
+    model_params lx = bench_params(&dl, MODEL_AUTO, SOLVER_EXACT), lr = bench_params(&dl, MODEL_AUTO, SOLVER_RODAS4);
     /* the ground case (case 1 of ground-vs-orbit.cfg), as "auto" runs it */
     {
         diag e = { "" };
-        load(&dg0, gvo);
+        bench_load(&dg0, gvo);
         if (tol_case_design(&dg0, 1, &dg, &e) != DS_OK) {
             fprintf(stderr, "bench_exact: %s\n", e.msg);
             exit(2);
         }
     }
-    model_params pg = params(&dg, MODEL_AUTO, SOLVER_AUTO);
+    model_params pg = bench_params(&dg, MODEL_AUTO, SOLVER_AUTO);
 
     /* Monte Carlo: bench_mc's design (reduced, rtol 1e-6) with exact and with dp45 */
     dmc = d;
-    set(&dmc, "simulation.rtol=1e-6");
-    set(&dmc, "simulation.atol=1e-9");
-    set(&dmc, "simulation.model=reduced");
-    set(&dmc, "circuit.external_resistance=10 ohm");
-    set(&dmc, "tolerances.spring.stiffness=10 %");
-    set(&dmc, "tolerances.panel.inertia=5 %");
-    set(&dmc, "tolerances.motor.terminal_resistance=8 %");
-    set(&dmc, "tolerances.gearbox.backdrive_efficiency=0.05");
+    bench_mc_design(&dmc);
     static design dmx, dmd;
     dmx = dmc;
-    set(&dmx, "simulation.solver=exact");
+    bench_set(&dmx, "simulation.solver=exact");
     dmd = dmc;
-    set(&dmd, "simulation.solver=dp45");
+    bench_set(&dmd, "simulation.solver=dp45");
 
     enum { PEER, EXACT, RODAS, EXACT_RED, L_EXACT, L_RODAS, MC_EXACT, MC_DP45, WC_EXACT, WC_RODAS, GROUND,
            MC_EXACT_CPU, WC_EXACT_CPU, NT };
@@ -190,16 +119,16 @@ int main(int argc, char **argv)
     double t[NT][REPEATS];
     model_result r[NT];
     for (int k = 0; k < REPEATS; k++) {
-        t[PEER][k] = time_peer(drv, &sys, &pp, 2000);
-        t[EXACT][k] = time_run(&px, 20000, &r[EXACT]);
-        t[RODAS][k] = time_run(&pr, 500, &r[RODAS]);
-        t[EXACT_RED][k] = time_run(&pxr, 20000, &r[EXACT_RED]);
-        t[L_EXACT][k] = time_run(&lx, 20, &r[L_EXACT]);
-        t[L_RODAS][k] = time_run(&lr, 1, &r[L_RODAS]);
+        t[PEER][k] = bench_time_peer(drv, &sys, &pp, 2000);
+        t[EXACT][k] = bench_time_run(&px, 20000, &r[EXACT]);
+        t[RODAS][k] = bench_time_run(&pr, 500, &r[RODAS]);
+        t[EXACT_RED][k] = bench_time_run(&pxr, 20000, &r[EXACT_RED]);
+        t[L_EXACT][k] = bench_time_run(&lx, 20, &r[L_EXACT]);
+        t[L_RODAS][k] = bench_time_run(&lr, 1, &r[L_RODAS]);
         double cpu;
         t[MC_EXACT][k] = time_mc(&dmx, 20000, &t[MC_EXACT_CPU][k]);
         t[MC_DP45][k] = time_mc(&dmd, 5000, &cpu);
-        t[GROUND][k] = time_run(&pg, 500, &r[GROUND]);
+        t[GROUND][k] = bench_time_run(&pg, 500, &r[GROUND]);
         if (k < 3) {
             t[WC_EXACT][k] = time_worst(cases, "exact", &cpu) * 1e6;
             t[WC_EXACT_CPU][k] = cpu * 1e6;
