@@ -647,21 +647,54 @@ static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double
     *out = *at_b;
 }
 
-/* Of the functions whose sign has changed at TN (none changed on [t, tn)
- * but possibly at tn itself), the earliest root; -1 if none.  BT, BN: the
- * basis at t and at tn; *OUT the basis at the root. */
+/* Of the functions whose sign has changed at TN (each with one root in
+ * [t, tn]: none changed on [t, tn) by step_search's bound, or each is
+ * monotone there by break_search's), the earliest root; -1 if none.  BT,
+ * BN: the basis at t and at tn; *OUT the basis at the root.  The
+ * candidates are refined in the order of their secant estimates; once one
+ * root b is known, a candidate still on its side at b has its root after b
+ * (its only one in [t, tn]) and is not refined, another is refined on
+ * [t, b] alone.  Ties go to the lowest index. */
 static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size_t n, double t, double tn,
                       const basis_at *bt, const basis_at *bnn, double t_abs, double *t_out, basis_at *out)
 {
-    int best = -1;
+    int best = -1, cand[64];
+    double est[64];
+    size_t nc = 0;
     for (size_t j = 0; j < n; j++) {
-        if (!sign[j] || sign[j] * lti_fn_eval(&f[j], bnn->phi) > 0)
+        if (!sign[j])
             continue;
+        double gb = sign[j] * lti_fn_eval(&f[j], bnn->phi);
+        if (gb > 0)
+            continue;
+        double ga = sign[j] * lti_fn_eval(&f[j], bt->phi), e = t + (tn - t) * (ga / (ga - gb));
+        if (!(e >= t && e <= tn))
+            e = tn;
+        /* insertion by (estimate, index) */
+        size_t i = nc++;
+        while (i > 0 && est[i - 1] > e) {
+            est[i] = est[i - 1];
+            cand[i] = cand[i - 1];
+            i--;
+        }
+        est[i] = e;
+        cand[i] = (int)j;
+    }
+    for (size_t c = 0; c < nc; c++) {
+        int j = cand[c];
         double a = t, b = tn;
         basis_at bb;
-        refine(p->m, &f[j], sign[j], &a, &b, bt, bnn, t_abs, &bb);
-        if (best < 0 || b < *t_out) {
-            best = (int)j;
+        if (best >= 0) {
+            if (sign[j] * lti_fn_eval(&f[j], out->phi) > 0)
+                continue; /* its root is after the best one's */
+            b = *t_out;
+            basis_at at_best = *out;
+            refine(p->m, &f[j], sign[j], &a, &b, bt, &at_best, t_abs, &bb);
+        } else {
+            refine(p->m, &f[j], sign[j], &a, &b, bt, bnn, t_abs, &bb);
+        }
+        if (best < 0 || b < *t_out || (b == *t_out && j < best)) {
+            best = j;
             *t_out = b;
             *out = bb;
         }
@@ -669,11 +702,12 @@ static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size
     return best;
 }
 
-/* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
- * *t_out. */
-static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
-                             double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
-                             double *t_out, basis_at *out)
+/* The search by steps from t_lo (BLO: the basis there) to t_hi, each step
+ * one over which no function can change sign by its second-derivative
+ * bound (lti.h); *OUT: the basis at *t_out. */
+static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                              double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
+                              double *t_out, basis_at *out)
 {
     const lti_mode *m = p->m;
     basis_at cur = *blo, nxt;
@@ -738,7 +772,7 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
                     double t2 = b;
                     basis_at b2;
                     if (any) {
-                        lti_status st = first_root(p, f, sub, n, t, b, t_abs, &cur, &w2, &t2, &b2);
+                        lti_status st = step_search(p, f, sub, n, t, b, t_abs, &cur, &w2, &t2, &b2);
                         if (st != LTI_OK)
                             return st;
                     }
@@ -775,6 +809,153 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
         cur = nxt;
     }
     return LTI_NO_PROGRESS;
+}
+
+/* The next zero after T of the pair part of f', g1 p1(t) + g2 p2(t) (p1,
+ * p2: phi's second and third entries), in closed form; HUGE_VAL when there
+ * is none.  Between two such zeros the pair part of f is monotone.
+ *   - real roots, the eigenvector form: g1 e^{l1 t} + g2 e^{l2 t} = 0 at
+ *     e^{(l1 - l2) t} = -g2 / g1 (one zero at most);
+ *   - a complex pair: e^{al t} (g1 cos bt + (g2 / b) sin bt) = e^{al t} R
+ *     cos(bt - th), th = atan2(g2 / b, g1), zero at bt = th + pi/2 + k pi
+ *     (one every pi / b);
+ *   - close real roots: e^{al t} (g1 cosh gt + g2 sinh(gt) / g) = 0 at
+ *     tanh(gt) = -g g1 / g2, t = atanh(-g g1 / g2) / g (one at most; it
+ *     tends to -g1 / g2 as g -> 0);
+ *   - a repeated root: e^{al t} (g1 + g2 t) = 0 at t = -g1 / g2. */
+static double next_break(const lti_mode *m, double g1, double g2, double t)
+{
+    double z = HUGE_VAL;
+    if (m->eig) {
+        double r = g1 != 0.0 ? -g2 / g1 : 0.0;
+        if (r > 0)
+            z = log(r) / (m->lam1 - m->lam2);
+    } else if (m->gam2 < 0) {
+        if (g1 == 0.0 && g2 == 0.0)
+            return HUGE_VAL;
+        const double pi = 3.14159265358979323846;
+        double beta = m->gam, th = atan2(g2 / beta, g1) + 0.5 * pi;
+        double k = floor((beta * t - th) / pi) + 1.0;
+        z = (th + k * pi) / beta;
+        if (!(z > t))
+            z = (th + (k + 1.0) * pi) / beta;
+    } else if (m->gam2 > 0) {
+        double x = g2 != 0.0 ? -m->gam * g1 / g2 : 2.0;
+        if (fabs(x) < 1.0)
+            z = atanh(x) / m->gam;
+    } else if (g2 != 0.0) {
+        z = -g1 / g2;
+    }
+    return z > t ? z : HUGE_VAL;
+}
+
+/* The search by the functions' structure from t_lo (BLO: the basis there)
+ * to t_hi, where no function has an E term (none in the mode, or it has
+ * underflowed to 0: the functions as evaluated are those of the pair
+ * alone).  Each function f is then monotone between consecutive zeros of
+ * its derivative, which next_break gives in closed form; so is every
+ * function between consecutive points of the union of those zeros.  The
+ * search visits those points (and t_hi) in order: a function whose sign
+ * has changed at one has exactly one root since the last, which refine
+ * brackets and narrows; one whose sign has not has none there.  No root is
+ * sampled over: every one is found. */
+static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *sign, size_t n, double t_lo,
+                               double t_hi, double t_abs, const basis_at *blo, int *which, double *t_out,
+                               basis_at *out)
+{
+    const lti_mode *m = p->m;
+    double g1[64], g2[64], z[64], t = t_lo;
+    double half_period = m->gam > 0 ? 3.14159265358979323846 / m->gam : HUGE_VAL;
+    basis_at cur = *blo, nxt;
+    *which = -1;
+    *t_out = t_hi;
+    for (size_t j = 0; j < n; j++) {
+        z[j] = HUGE_VAL;
+        if (!sign[j])
+            continue;
+        /* the pair part of f' (lti_fn_deriv) */
+        const double *k = f[j].k;
+        if (m->eig) {
+            g1[j] = m->lam1 * k[1];
+            g2[j] = m->lam2 * k[2];
+        } else {
+            g1[j] = m->alpha * k[1] + k[2];
+            g2[j] = m->gam2 * k[1] + m->alpha * k[2];
+        }
+        z[j] = next_break(m, g1[j], g2[j], t);
+    }
+    for (long it = 0; it < 1000000; it++) {
+        double tn = t_hi;
+        for (size_t j = 0; j < n; j++)
+            if (z[j] < tn)
+                tn = z[j];
+        if (!(tn > t)) {
+            if (tn == t && t == t_hi) {
+                *out = cur;
+                return LTI_OK;
+            }
+            return LTI_NO_PROGRESS;
+        }
+        lti_phi(m, tn, nxt.phi, nxt.dphi);
+        double tb = tn;
+        int best = crossed_at(p, f, sign, n, t, tn, &cur, &nxt, t_abs, &tb, out);
+        if (best >= 0) {
+            *which = best;
+            *t_out = tb;
+            return LTI_OK;
+        }
+        if (tn >= t_hi) {
+            *out = nxt;
+            return LTI_OK;
+        }
+        /* the passed zeros' successors: a complex pair's are pi / beta
+         * apart (no inverse tangent again) */
+        for (size_t j = 0; j < n; j++)
+            if (sign[j] && z[j] <= tn) {
+                if (!m->eig && m->gam2 < 0)
+                    while (z[j] <= tn)
+                        z[j] += half_period;
+                else
+                    z[j] = next_break(m, g1[j], g2[j], tn);
+            }
+        t = tn;
+        cur = nxt;
+    }
+    return LTI_NO_PROGRESS;
+}
+
+/* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
+ * *t_out.  While a watched function's E term (the mode's separate real
+ * eigenvalue) is on, by steps (step_search); from where e^{mu t} has
+ * underflowed to 0 (mu t < -745, exp_u; e^{mu t} - 1 is then -1 exactly),
+ * or from t_lo when no function has one, by the pair's structure
+ * (break_search). */
+static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                             double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
+                             double *t_out, basis_at *out)
+{
+    const lti_mode *m = p->m;
+    double t_u = t_lo;
+    if (m->has_mu)
+        for (size_t j = 0; j < n; j++)
+            if (sign[j] && f[j].k[0] != 0.0) {
+                t_u = fmax(t_lo, 746.0 / -m->mu);
+                break;
+            }
+    if (!(t_hi > t_lo))
+        return step_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
+    if (t_u >= t_hi)
+        return step_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
+    if (t_u > t_lo) {
+        basis_at bu;
+        lti_status st = step_search(p, f, sign, n, t_lo, t_u, t_abs, blo, which, t_out, &bu);
+        if (st != LTI_OK || *which >= 0) {
+            *out = bu;
+            return st;
+        }
+        return break_search(p, f, sign, n, t_u, t_hi, t_abs, &bu, which, t_out, out);
+    }
+    return break_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
 }
 
 /* The search proper (first_root) needs each function strictly on its side
