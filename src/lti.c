@@ -352,6 +352,16 @@ static double expm1_u(double x)
     return x < -40.0 ? -1.0 + exp_u(x) : expm1(x);
 }
 
+/* e^x - 1 given E = exp_u(x): E - 1 where E <= 1/2 (x < -ln 2), which
+ * does not cancel: E's rounding, at most half an ulp of E <= 1/2, is at
+ * most a quarter ulp of E - 1 in (-1, -1/2], and the subtraction adds at
+ * most half an ulp (within an ulp, as expm1 itself, and one libm call
+ * fewer); expm1 nearer 0, where E - 1 would. */
+static double expm1_of(double x, double e)
+{
+    return x < -0.6931471805599453 ? e - 1.0 : expm1(x);
+}
+
 /* The pair's coordinates a(t), b(t) (not in the eigenvector form) and,
  * when INC is not NULL, a(t) - 1 without cancellation: cos bt = 1 - 2
  * sin^2(bt/2), sin bt = 2 sin(bt/2) cos(bt/2) (one sine and cosine for
@@ -366,19 +376,19 @@ static inline void pair_at(const lti_mode *m, double t, double *a, double *b, do
         *a = ea * cb;
         *b = ea * sb / m->gam;
         if (inc)
-            *inc = expm1_u(m->alpha * t) * cb - 2.0 * sh * sh;
+            *inc = expm1_of(m->alpha * t, ea) * cb - 2.0 * sh * sh;
     } else if (m->gam2 > 0) {
         double e1 = exp_u(m->lam1 * t), em = expm1_u(-2.0 * m->gam * t);
         *a = e1 * (1.0 + 0.5 * em);
         *b = -e1 * em / (2.0 * m->gam);
         if (inc)
-            *inc = expm1_u(m->lam1 * t) + 0.5 * e1 * em;
+            *inc = expm1_of(m->lam1 * t, e1) + 0.5 * e1 * em;
     } else {
         double ea = exp_u(m->alpha * t);
         *a = ea;
         *b = t * ea;
         if (inc)
-            *inc = expm1_u(m->alpha * t);
+            *inc = expm1_of(m->alpha * t, ea);
     }
 }
 
@@ -392,15 +402,15 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
         return;
     }
     /* the increments phi(t) - phi(0), each without cancellation (e^{x} -
-     * 1 by expm1, the pair's by pair_at), and phi(t) itself, which a
+     * 1 by expm1 or expm1_of, the pair's by pair_at), and phi(t) itself, which a
      * decaying function needs to reach 0 */
     double E = m->has_mu ? exp_u(m->mu * t) : 0.0, a, b;
-    phi[0] = m->has_mu ? expm1_u(m->mu * t) : 0.0;
+    phi[0] = m->has_mu ? expm1_of(m->mu * t, E) : 0.0;
     phi[3] = E;
     if (m->eig) {
         double e1 = exp_u(m->lam1 * t), e2 = exp_u(m->lam2 * t);
-        phi[1] = expm1_u(m->lam1 * t);
-        phi[2] = expm1_u(m->lam2 * t);
+        phi[1] = expm1_of(m->lam1 * t, e1);
+        phi[2] = expm1_of(m->lam2 * t, e2);
         phi[4] = e1;
         phi[5] = e2;
         if (dphi) {
