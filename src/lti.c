@@ -821,9 +821,9 @@ static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *si
     return LTI_NO_PROGRESS;
 }
 
-/* The next zero after T of the pair part of f', g1 p1(t) + g2 p2(t) (p1,
- * p2: phi's second and third entries), in closed form; HUGE_VAL when there
- * is none.  Between two such zeros the pair part of f is monotone.
+/* The zeros of the pair part of f', g1 p1(t) + g2 p2(t) (p1, p2: phi's
+ * second and third entries), in closed form.  Between two such zeros the
+ * pair part of f is monotone.
  *   - real roots, the eigenvector form: g1 e^{l1 t} + g2 e^{l2 t} = 0 at
  *     e^{(l1 - l2) t} = -g2 / g1 (one zero at most);
  *   - a complex pair: e^{al t} (g1 cos bt + (g2 / b) sin bt) = e^{al t} R
@@ -832,38 +832,68 @@ static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *si
  *   - close real roots: e^{al t} (g1 cosh gt + g2 sinh(gt) / g) = 0 at
  *     tanh(gt) = -g g1 / g2, t = atanh(-g g1 / g2) / g (one at most; it
  *     tends to -g1 / g2 as g -> 0);
- *   - a repeated root: e^{al t} (g1 + g2 t) = 0 at t = -g1 / g2. */
-static double next_break(const lti_mode *m, double g1, double g2, double t)
+ *   - a repeated root: e^{al t} (g1 + g2 t) = 0 at t = -g1 / g2.
+ * They are kept as one number (break_raw): the zero itself
+ * (-HUGE_VAL: none), or for a complex pair the phase th + pi/2 of the
+ * zeros (NaN: none); the first one after T from it (break_next).  The
+ * value depends on g1, g2 and the mode's roots alone, so it is kept, for
+ * each of the search's function slots, until they change: the searches
+ * of one piece (one for each root on the way) compute each once. */
+typedef struct break_memo {
+    double g1, g2, r1, r2, v;
+    int kind;
+} break_memo;
+
+static _Thread_local break_memo memo[64];
+
+static double break_raw(const lti_mode *m, double g1, double g2, size_t slot)
 {
-    double z = HUGE_VAL;
-    if (m->eig) {
+    int kind = m->eig ? 1 : m->gam2 < 0 ? 2 : m->gam2 > 0 ? 3 : 4;
+    double r1 = m->eig ? m->lam1 : m->gam, r2 = m->eig ? m->lam2 : 0.0, v = -HUGE_VAL;
+    break_memo *c = &memo[slot];
+    if (c->kind == kind && c->g1 == g1 && c->g2 == g2 && c->r1 == r1 && c->r2 == r2)
+        return c->v;
+    if (kind == 1) {
         double r = g1 != 0.0 ? -g2 / g1 : 0.0;
         if (r > 0)
-            z = log(r) / (m->lam1 - m->lam2);
-    } else if (m->gam2 < 0) {
-        if (g1 == 0.0 && g2 == 0.0)
-            return HUGE_VAL;
-        const double pi = 3.14159265358979323846;
-        double beta = m->gam, th = atan2(g2 / beta, g1) + 0.5 * pi;
-        double k = floor((beta * t - th) / pi) + 1.0;
-        z = (th + k * pi) / beta;
-        if (!(z > t))
-            z = (th + (k + 1.0) * pi) / beta;
-    } else if (m->gam2 > 0) {
+            v = log(r) / (m->lam1 - m->lam2);
+    } else if (kind == 2) {
+        v = g1 == 0.0 && g2 == 0.0 ? NAN : atan2(g2 / m->gam, g1) + 0.5 * 3.14159265358979323846;
+    } else if (kind == 3) {
         double x = g2 != 0.0 ? -m->gam * g1 / g2 : 2.0;
         if (fabs(x) < 1.0)
-            z = atanh(x) / m->gam;
+            v = atanh(x) / m->gam;
     } else if (g2 != 0.0) {
-        z = -g1 / g2;
+        v = -g1 / g2;
     }
-    return z > t ? z : HUGE_VAL;
+    c->kind = kind;
+    c->g1 = g1;
+    c->g2 = g2;
+    c->r1 = r1;
+    c->r2 = r2;
+    c->v = v;
+    return v;
+}
+
+static double break_next(const lti_mode *m, double v, double t)
+{
+    if (!m->eig && m->gam2 < 0) {
+        if (isnan(v))
+            return HUGE_VAL;
+        const double pi = 3.14159265358979323846;
+        double beta = m->gam, k = floor((beta * t - v) / pi) + 1.0, z = (v + k * pi) / beta;
+        if (!(z > t))
+            z = (v + (k + 1.0) * pi) / beta;
+        return z;
+    }
+    return v > t ? v : HUGE_VAL;
 }
 
 /* The search by the functions' structure from t_lo (BLO: the basis there)
  * to t_hi, where no function has an E term (none in the mode, or it has
  * underflowed to 0: the functions as evaluated are those of the pair
  * alone).  Each function f is then monotone between consecutive zeros of
- * its derivative, which next_break gives in closed form; so is every
+ * its derivative, which break_raw and break_next give in closed form; so is every
  * function between consecutive points of the union of those zeros.  The
  * search visits those points (and t_hi) in order: a function whose sign
  * has changed at one has exactly one root since the last, which refine
@@ -874,7 +904,7 @@ static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *s
                                basis_at *out)
 {
     const lti_mode *m = p->m;
-    double g1[64], g2[64], z[64], t = t_lo;
+    double g1[64], g2[64], z[64], raw[64], t = t_lo;
     double half_period = m->gam > 0 ? 3.14159265358979323846 / m->gam : HUGE_VAL;
     basis_at cur = *blo, nxt;
     *which = -1;
@@ -892,7 +922,8 @@ static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *s
             g1[j] = m->alpha * k[1] + k[2];
             g2[j] = m->gam2 * k[1] + m->alpha * k[2];
         }
-        z[j] = next_break(m, g1[j], g2[j], t);
+        raw[j] = break_raw(m, g1[j], g2[j], j);
+        z[j] = break_next(m, raw[j], t);
     }
     for (long it = 0; it < 1000000; it++) {
         double tn = t_hi;
@@ -926,7 +957,7 @@ static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *s
                     while (z[j] <= tn)
                         z[j] += half_period;
                 else
-                    z[j] = next_break(m, g1[j], g2[j], tn);
+                    z[j] = break_next(m, raw[j], tn);
             }
         t = tn;
         cur = nxt;
