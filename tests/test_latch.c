@@ -442,7 +442,9 @@ static void with_gravity_or_a_harness_a_latch_settles_when_the_reference_does(vo
  * design of tests/data/latch_golden_cases.h (a damped stop, friction with a
  * lossy gear and the cam, no free play; dp45, rodas4 and exact, both
  * models) gives the same bits as the program before gravity and the
- * harness entered it (commit a1244c3, tests/data/latch_golden_gen.c). */
+ * harness entered it (commit a1244c3, tests/data/latch_golden_gen.c; the
+ * exact rows with today's src/lti.c, whose root search moves them by
+ * rounding). */
 static const double latch_golden[LG_NCASES][LG_NV] = {
 #include "data/latch_golden.h"
 };

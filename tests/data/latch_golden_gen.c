@@ -3,9 +3,13 @@
  * program before the settle rule after contact took in gravity and the
  * harness (commit a1244c3) for the designs of latch_golden_cases.h, which
  * test_latch's "without gravity or a harness identical bit for bit"
- * compares with.  Not built by make: it is compiled against that commit's
- * library, e.g.
- *   git archive a1244c3 | tar -x -C /tmp/base && make -C /tmp/base build/libdeploysim.a
+ * compares with.  The exact solver's rows (cases 3, 4, 8, 9, 13, 14) are
+ * that commit's model with today's src/lti.c (the closed form and its root
+ * search, which the settle rule does not touch, move the exact results by
+ * rounding), the others that commit's alone.  Not built by make: it is
+ * compiled against that commit's library, e.g.
+ *   git archive a1244c3 | tar -x -C /tmp/base && cp src/lti.c /tmp/base/src/ \
+ *       && make -C /tmp/base build/libdeploysim.a
  *   cc -std=c11 -O2 -iquote /tmp/base/include -Itests -D_POSIX_C_SOURCE=200809L -o gen \
  *       tests/data/latch_golden_gen.c /tmp/base/build/libdeploysim.a -lconfig -lm -pthread
  *   ./gen > tests/data/latch_golden.h */
