@@ -352,6 +352,16 @@ static double expm1_u(double x)
     return x < -40.0 ? -1.0 + exp_u(x) : expm1(x);
 }
 
+/* e^x - 1 given E = exp_u(x): E - 1 where E <= 1/2 (x < -ln 2), which
+ * does not cancel: E's rounding, at most half an ulp of E <= 1/2, is at
+ * most a quarter ulp of E - 1 in (-1, -1/2], and the subtraction adds at
+ * most half an ulp (within an ulp, as expm1 itself, and one libm call
+ * fewer); expm1 nearer 0, where E - 1 would. */
+static double expm1_of(double x, double e)
+{
+    return x < -0.6931471805599453 ? e - 1.0 : expm1(x);
+}
+
 /* The pair's coordinates a(t), b(t) (not in the eigenvector form) and,
  * when INC is not NULL, a(t) - 1 without cancellation: cos bt = 1 - 2
  * sin^2(bt/2), sin bt = 2 sin(bt/2) cos(bt/2) (one sine and cosine for
@@ -366,19 +376,19 @@ static inline void pair_at(const lti_mode *m, double t, double *a, double *b, do
         *a = ea * cb;
         *b = ea * sb / m->gam;
         if (inc)
-            *inc = expm1_u(m->alpha * t) * cb - 2.0 * sh * sh;
+            *inc = expm1_of(m->alpha * t, ea) * cb - 2.0 * sh * sh;
     } else if (m->gam2 > 0) {
         double e1 = exp_u(m->lam1 * t), em = expm1_u(-2.0 * m->gam * t);
         *a = e1 * (1.0 + 0.5 * em);
         *b = -e1 * em / (2.0 * m->gam);
         if (inc)
-            *inc = expm1_u(m->lam1 * t) + 0.5 * e1 * em;
+            *inc = expm1_of(m->lam1 * t, e1) + 0.5 * e1 * em;
     } else {
         double ea = exp_u(m->alpha * t);
         *a = ea;
         *b = t * ea;
         if (inc)
-            *inc = expm1_u(m->alpha * t);
+            *inc = expm1_of(m->alpha * t, ea);
     }
 }
 
@@ -392,15 +402,15 @@ void lti_phi(const lti_mode *m, double t, double phi[LTI_NPHI], double dphi[3])
         return;
     }
     /* the increments phi(t) - phi(0), each without cancellation (e^{x} -
-     * 1 by expm1, the pair's by pair_at), and phi(t) itself, which a
+     * 1 by expm1 or expm1_of, the pair's by pair_at), and phi(t) itself, which a
      * decaying function needs to reach 0 */
     double E = m->has_mu ? exp_u(m->mu * t) : 0.0, a, b;
-    phi[0] = m->has_mu ? expm1_u(m->mu * t) : 0.0;
+    phi[0] = m->has_mu ? expm1_of(m->mu * t, E) : 0.0;
     phi[3] = E;
     if (m->eig) {
         double e1 = exp_u(m->lam1 * t), e2 = exp_u(m->lam2 * t);
-        phi[1] = expm1_u(m->lam1 * t);
-        phi[2] = expm1_u(m->lam2 * t);
+        phi[1] = expm1_of(m->lam1 * t, e1);
+        phi[2] = expm1_of(m->lam2 * t, e2);
         phi[4] = e1;
         phi[5] = e2;
         if (dphi) {
@@ -647,21 +657,54 @@ static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double
     *out = *at_b;
 }
 
-/* Of the functions whose sign has changed at TN (none changed on [t, tn)
- * but possibly at tn itself), the earliest root; -1 if none.  BT, BN: the
- * basis at t and at tn; *OUT the basis at the root. */
+/* Of the functions whose sign has changed at TN (each with one root in
+ * [t, tn]: none changed on [t, tn) by step_search's bound, or each is
+ * monotone there by break_search's), the earliest root; -1 if none.  BT,
+ * BN: the basis at t and at tn; *OUT the basis at the root.  The
+ * candidates are refined in the order of their secant estimates; once one
+ * root b is known, a candidate still on its side at b has its root after b
+ * (its only one in [t, tn]) and is not refined, another is refined on
+ * [t, b] alone.  Ties go to the lowest index. */
 static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size_t n, double t, double tn,
                       const basis_at *bt, const basis_at *bnn, double t_abs, double *t_out, basis_at *out)
 {
-    int best = -1;
+    int best = -1, cand[64];
+    double est[64];
+    size_t nc = 0;
     for (size_t j = 0; j < n; j++) {
-        if (!sign[j] || sign[j] * lti_fn_eval(&f[j], bnn->phi) > 0)
+        if (!sign[j])
             continue;
+        double gb = sign[j] * lti_fn_eval(&f[j], bnn->phi);
+        if (gb > 0)
+            continue;
+        double ga = sign[j] * lti_fn_eval(&f[j], bt->phi), e = t + (tn - t) * (ga / (ga - gb));
+        if (!(e >= t && e <= tn))
+            e = tn;
+        /* insertion by (estimate, index) */
+        size_t i = nc++;
+        while (i > 0 && est[i - 1] > e) {
+            est[i] = est[i - 1];
+            cand[i] = cand[i - 1];
+            i--;
+        }
+        est[i] = e;
+        cand[i] = (int)j;
+    }
+    for (size_t c = 0; c < nc; c++) {
+        int j = cand[c];
         double a = t, b = tn;
         basis_at bb;
-        refine(p->m, &f[j], sign[j], &a, &b, bt, bnn, t_abs, &bb);
-        if (best < 0 || b < *t_out) {
-            best = (int)j;
+        if (best >= 0) {
+            if (sign[j] * lti_fn_eval(&f[j], out->phi) > 0)
+                continue; /* its root is after the best one's */
+            b = *t_out;
+            basis_at at_best = *out;
+            refine(p->m, &f[j], sign[j], &a, &b, bt, &at_best, t_abs, &bb);
+        } else {
+            refine(p->m, &f[j], sign[j], &a, &b, bt, bnn, t_abs, &bb);
+        }
+        if (best < 0 || b < *t_out || (b == *t_out && j < best)) {
+            best = j;
             *t_out = b;
             *out = bb;
         }
@@ -669,11 +712,12 @@ static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size
     return best;
 }
 
-/* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
- * *t_out. */
-static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
-                             double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
-                             double *t_out, basis_at *out)
+/* The search by steps from t_lo (BLO: the basis there) to t_hi, each step
+ * one over which no function can change sign by its second-derivative
+ * bound (lti.h); *OUT: the basis at *t_out. */
+static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                              double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
+                              double *t_out, basis_at *out)
 {
     const lti_mode *m = p->m;
     basis_at cur = *blo, nxt;
@@ -738,7 +782,7 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
                     double t2 = b;
                     basis_at b2;
                     if (any) {
-                        lti_status st = first_root(p, f, sub, n, t, b, t_abs, &cur, &w2, &t2, &b2);
+                        lti_status st = step_search(p, f, sub, n, t, b, t_abs, &cur, &w2, &t2, &b2);
                         if (st != LTI_OK)
                             return st;
                     }
@@ -775,6 +819,184 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
         cur = nxt;
     }
     return LTI_NO_PROGRESS;
+}
+
+/* The zeros of the pair part of f', g1 p1(t) + g2 p2(t) (p1, p2: phi's
+ * second and third entries), in closed form.  Between two such zeros the
+ * pair part of f is monotone.
+ *   - real roots, the eigenvector form: g1 e^{l1 t} + g2 e^{l2 t} = 0 at
+ *     e^{(l1 - l2) t} = -g2 / g1 (one zero at most);
+ *   - a complex pair: e^{al t} (g1 cos bt + (g2 / b) sin bt) = e^{al t} R
+ *     cos(bt - th), th = atan2(g2 / b, g1), zero at bt = th + pi/2 + k pi
+ *     (one every pi / b);
+ *   - close real roots: e^{al t} (g1 cosh gt + g2 sinh(gt) / g) = 0 at
+ *     tanh(gt) = -g g1 / g2, t = atanh(-g g1 / g2) / g (one at most; it
+ *     tends to -g1 / g2 as g -> 0);
+ *   - a repeated root: e^{al t} (g1 + g2 t) = 0 at t = -g1 / g2.
+ * They are kept as one number (break_raw): the zero itself
+ * (-HUGE_VAL: none), or for a complex pair the phase th + pi/2 of the
+ * zeros (NaN: none); the first one after T from it (break_next).  The
+ * value depends on g1, g2 and the mode's roots alone, so it is kept, for
+ * each of the search's function slots, until they change: the searches
+ * of one piece (one for each root on the way) compute each once. */
+typedef struct break_memo {
+    double g1, g2, r1, r2, v;
+    int kind;
+} break_memo;
+
+static _Thread_local break_memo memo[64];
+
+static double break_raw(const lti_mode *m, double g1, double g2, size_t slot)
+{
+    int kind = m->eig ? 1 : m->gam2 < 0 ? 2 : m->gam2 > 0 ? 3 : 4;
+    double r1 = m->eig ? m->lam1 : m->gam, r2 = m->eig ? m->lam2 : 0.0, v = -HUGE_VAL;
+    break_memo *c = &memo[slot];
+    if (c->kind == kind && c->g1 == g1 && c->g2 == g2 && c->r1 == r1 && c->r2 == r2)
+        return c->v;
+    if (kind == 1) {
+        double r = g1 != 0.0 ? -g2 / g1 : 0.0;
+        if (r > 0)
+            v = log(r) / (m->lam1 - m->lam2);
+    } else if (kind == 2) {
+        v = g1 == 0.0 && g2 == 0.0 ? NAN : atan2(g2 / m->gam, g1) + 0.5 * 3.14159265358979323846;
+    } else if (kind == 3) {
+        double x = g2 != 0.0 ? -m->gam * g1 / g2 : 2.0;
+        if (fabs(x) < 1.0)
+            v = atanh(x) / m->gam;
+    } else if (g2 != 0.0) {
+        v = -g1 / g2;
+    }
+    c->kind = kind;
+    c->g1 = g1;
+    c->g2 = g2;
+    c->r1 = r1;
+    c->r2 = r2;
+    c->v = v;
+    return v;
+}
+
+static double break_next(const lti_mode *m, double v, double t)
+{
+    if (!m->eig && m->gam2 < 0) {
+        if (isnan(v))
+            return HUGE_VAL;
+        const double pi = 3.14159265358979323846;
+        double beta = m->gam, k = floor((beta * t - v) / pi) + 1.0, z = (v + k * pi) / beta;
+        if (!(z > t))
+            z = (v + (k + 1.0) * pi) / beta;
+        return z;
+    }
+    return v > t ? v : HUGE_VAL;
+}
+
+/* The search by the functions' structure from t_lo (BLO: the basis there)
+ * to t_hi, where no function has an E term (none in the mode, or it has
+ * underflowed to 0: the functions as evaluated are those of the pair
+ * alone).  Each function f is then monotone between consecutive zeros of
+ * its derivative, which break_raw and break_next give in closed form; so is every
+ * function between consecutive points of the union of those zeros.  The
+ * search visits those points (and t_hi) in order: a function whose sign
+ * has changed at one has exactly one root since the last, which refine
+ * brackets and narrows; one whose sign has not has none there.  No root is
+ * sampled over: every one is found. */
+static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *sign, size_t n, double t_lo,
+                               double t_hi, double t_abs, const basis_at *blo, int *which, double *t_out,
+                               basis_at *out)
+{
+    const lti_mode *m = p->m;
+    double g1[64], g2[64], z[64], raw[64], t = t_lo;
+    double half_period = m->gam > 0 ? 3.14159265358979323846 / m->gam : HUGE_VAL;
+    basis_at cur = *blo, nxt;
+    *which = -1;
+    *t_out = t_hi;
+    for (size_t j = 0; j < n; j++) {
+        z[j] = HUGE_VAL;
+        if (!sign[j])
+            continue;
+        /* the pair part of f' (lti_fn_deriv) */
+        const double *k = f[j].k;
+        if (m->eig) {
+            g1[j] = m->lam1 * k[1];
+            g2[j] = m->lam2 * k[2];
+        } else {
+            g1[j] = m->alpha * k[1] + k[2];
+            g2[j] = m->gam2 * k[1] + m->alpha * k[2];
+        }
+        raw[j] = break_raw(m, g1[j], g2[j], j);
+        z[j] = break_next(m, raw[j], t);
+    }
+    for (long it = 0; it < 1000000; it++) {
+        double tn = t_hi;
+        for (size_t j = 0; j < n; j++)
+            if (z[j] < tn)
+                tn = z[j];
+        if (!(tn > t)) {
+            if (tn == t && t == t_hi) {
+                *out = cur;
+                return LTI_OK;
+            }
+            return LTI_NO_PROGRESS;
+        }
+        lti_phi(m, tn, nxt.phi, nxt.dphi);
+        double tb = tn;
+        int best = crossed_at(p, f, sign, n, t, tn, &cur, &nxt, t_abs, &tb, out);
+        if (best >= 0) {
+            *which = best;
+            *t_out = tb;
+            return LTI_OK;
+        }
+        if (tn >= t_hi) {
+            *out = nxt;
+            return LTI_OK;
+        }
+        /* the passed zeros' successors: a complex pair's are pi / beta
+         * apart (no inverse tangent again) */
+        for (size_t j = 0; j < n; j++)
+            if (sign[j] && z[j] <= tn) {
+                if (!m->eig && m->gam2 < 0)
+                    while (z[j] <= tn)
+                        z[j] += half_period;
+                else
+                    z[j] = break_next(m, raw[j], tn);
+            }
+        t = tn;
+        cur = nxt;
+    }
+    return LTI_NO_PROGRESS;
+}
+
+/* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
+ * *t_out.  While a watched function's E term (the mode's separate real
+ * eigenvalue) is on, by steps (step_search); from where e^{mu t} has
+ * underflowed to 0 (mu t < -745, exp_u; e^{mu t} - 1 is then -1 exactly),
+ * or from t_lo when no function has one, by the pair's structure
+ * (break_search). */
+static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
+                             double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
+                             double *t_out, basis_at *out)
+{
+    const lti_mode *m = p->m;
+    double t_u = t_lo;
+    if (m->has_mu)
+        for (size_t j = 0; j < n; j++)
+            if (sign[j] && f[j].k[0] != 0.0) {
+                t_u = fmax(t_lo, 746.0 / -m->mu);
+                break;
+            }
+    if (!(t_hi > t_lo))
+        return step_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
+    if (t_u >= t_hi)
+        return step_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
+    if (t_u > t_lo) {
+        basis_at bu;
+        lti_status st = step_search(p, f, sign, n, t_lo, t_u, t_abs, blo, which, t_out, &bu);
+        if (st != LTI_OK || *which >= 0) {
+            *out = bu;
+            return st;
+        }
+        return break_search(p, f, sign, n, t_u, t_hi, t_abs, &bu, which, t_out, out);
+    }
+    return break_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
 }
 
 /* The search proper (first_root) needs each function strictly on its side
