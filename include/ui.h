@@ -13,7 +13,9 @@ int ui_need_terminal(void);
 
 /* Run the screen on design D (loaded by the caller); DEFAULT_PATH is the
  * shipped default design's path ("" or NULL: none), ASCII asks for ASCII
- * glyphs only.  Returns the process exit status. */
-int ui_main(const design *d, const char *default_path, int ascii);
+ * glyphs only; ORIGIN (NULL: none) says where a design without a path
+ * comes from, for the title while it has none ("case ground of
+ * configs/ground-vs-orbit.cfg").  Returns the process exit status. */
+int ui_main(const design *d, const char *default_path, int ascii, const char *origin);
 
 #endif

@@ -75,6 +75,8 @@ typedef struct ui_app {
                                 over the travel instead (margin.h)      */
     size_t top;              /* first sheet row shown                   */
     char default_path[1024]; /* the shipped default design's path       */
+    char origin[1200];       /* where a design without a path comes from
+                                ("case ground of FILE"), or ""          */
     ui_picker picker;
     char log[UI_LOG_MAX][UI_LOG_LEN]; /* every message of the session     */
     size_t log_n;            /* entries in log (a ring once full)        */

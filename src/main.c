@@ -10,6 +10,7 @@
 #include "preset.h"
 #include "progress.h"
 #include "settings.h"
+#include "tolerance.h"
 #include "ui.h"
 #include "ui_keys.h"
 
@@ -120,9 +121,8 @@ static int run_screen(const cli_options *o)
     static design d; /* large: keep it off the stack */
     char default_path[1024];
     diag e = { "" };
-    int rc = ui_need_terminal();
-    if (rc != 0)
-        return rc;
+    /* the design and the case first: bad input is said as such, terminal
+       or not (ui_main asks for the terminal) */
     ds_status s = cli_load_design(o, &d, &e);
     if (s != DS_OK) {
         fprintf(stderr, "deploysim: %s\n", e.msg);
@@ -130,5 +130,26 @@ static int run_screen(const cli_options *o)
     }
     if (preset_default_design(default_path, sizeof default_path, &e) != DS_OK)
         default_path[0] = '\0';
-    return ui_main(&d, default_path, o->ascii);
+    if (!o->case_name)
+        return ui_main(&d, default_path, o->ascii, NULL);
+    /* --case NAME: the case as a design of its own, without the file's
+       path, so that w asks where to write it and never writes the case's
+       values over the nominal ones (the file stays as it is) */
+    static design dc;
+    char origin[1200];
+    const design_case *c = design_find_case(&d, o->case_name);
+    if (!c) {
+        fprintf(stderr, "deploysim: --case %s: %s has no such case (its cases: ", o->case_name, d.path);
+        for (size_t k = 0; k < d.ncases; k++)
+            fprintf(stderr, "%s%s", k ? ", " : "", d.cases[k].name);
+        fprintf(stderr, "%s)\n", d.ncases ? "" : "none");
+        return 2;
+    }
+    if ((s = tol_case_design(&d, (size_t)(c - d.cases) + 1, &dc, &e)) != DS_OK) {
+        fprintf(stderr, "deploysim: %s\n", e.msg);
+        return diag_exit_code(s);
+    }
+    snprintf(origin, sizeof origin, "case %s of %s", o->case_name, d.path);
+    dc.path[0] = '\0';
+    return ui_main(&dc, default_path, o->ascii, origin);
 }

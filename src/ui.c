@@ -245,7 +245,10 @@ static int put_line(const ui_line *l, int y, int x, int w)
 static void draw_title(ui_app *app, int w)
 {
     char left[UTF8_ESCAPED_MAX(sizeof app->sh.path) + 64], right[64], shown[UTF8_ESCAPED_MAX(sizeof app->sh.path)];
-    const char *name = app->sh.path[0] ? utf8_escape(app->sh.path, shown, sizeof shown) : "(new design)";
+    char from[sizeof app->origin + 32];
+    snprintf(from, sizeof from, "(new design: %s)", app->origin);
+    const char *name = app->sh.path[0] ? utf8_escape(app->sh.path, shown, sizeof shown)
+                     : app->origin[0] ? utf8_escape(from, shown, sizeof shown) : "(new design)";
     snprintf(left, sizeof left, " deploysim  %s%s%s", name, app->sh.modified ? "  " : "",
              app->sh.modified ? G(app)->modified : "");
     snprintf(right, sizeof right, "? help  q quit ");
@@ -1385,7 +1388,7 @@ int ui_need_terminal(void)
     return 0;
 }
 
-int ui_main(const design *d, const char *default_path, int ascii)
+int ui_main(const design *d, const char *default_path, int ascii, const char *origin)
 {
     static ui_app app; /* large: keep it off the stack */
     diag e = { "" };
@@ -1411,6 +1414,7 @@ int ui_main(const design *d, const char *default_path, int ascii)
     }
     app.sh.sweep.by_caller = 1; /* its runs go to the worker (ui_job.h) */
     snprintf(app.default_path, sizeof app.default_path, "%s", default_path ? default_path : "");
+    snprintf(app.origin, sizeof app.origin, "%s", origin ? origin : "");
     app.utf8 = !ascii && locale_is_utf8();
     /* the Linux console's font has no braille: its plots are ASCII */
     const char *term = getenv("TERM");

@@ -165,4 +165,28 @@ wait_for 'changed on disk since it was read' >/dev/null
 tmux send-keys -t a o
 if wait_for 'wrote ' && grep -q 'external_resistance = "55 ohm"' "$H/two.cfg"; then ok "o_overwrites_when_asked"
 else no "o_overwrites_when_asked" "$(tail -n 3 "$T/screen"; grep external "$H/two.cfg")"; fi
+# ---- item 7: --case NAME opens the screen on that case ------------------
+# the ground case of ground-vs-orbit, as --batch --case ground runs it; the
+# title says so, and w asks where to write it (never over the nominal file)
+want=$("$D" --batch "$H/ground-vs-orbit.cfg" --case ground --format csv 2>/dev/null | sed -n 2p | cut -d, -f5)
+want=$(printf '%.5g' "$want")
+cp "$H/ground-vs-orbit.cfg" "$T/gvo.cfg"
+tmux new-session -d -s gcase -x 110 -y 40 \
+    "HOME='$H' LANG=C.UTF-8 NO_COLOR=1 XDG_STATE_HOME='$T/state-gcase' '$D' '$H/ground-vs-orbit.cfg' --case ground; sleep 60"
+S=gcase
+if wait_for "deploy $want s" && grep -q "new design: case ground of $H/ground-vs-orbit.cfg" "$T/screen"; then
+    ok "case_NAME_opens_the_screen_on_that_case_and_the_title_says_so"
+else no "case_NAME_opens_the_screen_on_that_case_and_the_title_says_so" "want deploy $want s; $(head -n 2 "$T/screen"; tail -n 3 "$T/screen")"; fi
+tmux send-keys -t gcase w
+if wait_for 'write to:' && ! grep -q "write to: $H/ground-vs-orbit.cfg" "$T/screen"; then
+    tmux send-keys -t gcase Escape
+    ok "w_on_a_case_asks_where_and_offers_not_the_nominal_file"
+else no "w_on_a_case_asks_where_and_offers_not_the_nominal_file" "$(tail -n 3 "$T/screen")"; fi
+tmux send-keys -t gcase q
+if cmp -s "$T/gvo.cfg" "$H/ground-vs-orbit.cfg"; then ok "the_case_leaves_the_design_file_as_it_was"
+else no "the_case_leaves_the_design_file_as_it_was"; fi
+out=$("$D" "$H/ground-vs-orbit.cfg" --case nonesuch </dev/null 2>&1); rc=$?
+case "$out" in *"--case nonesuch"*"no such case"*"ground, orbit"*) [ "$rc" -eq 2 ] && ok "an_unknown_case_on_the_screen_is_exit_2_naming_the_cases" ||
+    no "an_unknown_case_on_the_screen_is_exit_2_naming_the_cases" "rc $rc" ;;
+*) no "an_unknown_case_on_the_screen_is_exit_2_naming_the_cases" "$out" ;; esac
 echo "1..$n"
