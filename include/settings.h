@@ -70,6 +70,8 @@ enum {
       "temperature coefficient alpha of R: R(T) = R (1 + alpha (T - T_ref)); copper 0.00393 /K") \
     X(MOTOR_BETA,        "motor", "magnet_tempco", SET_REAL, DIM_TEMPCO, 0, -0.1, 0.1, 0, "1/K", \
       "temperature coefficient beta of k_e and k_t: k(T) = k (1 + beta (T - T_ref))") \
+    X(MOTOR_MASS,        "motor", "mass", SET_REAL, DIM_MASS, 0, 0, 1e3, SETF_OPTIONAL | SETF_MIN_OPEN, "g", \
+      "datasheet: the motor's mass (the hardware trade, --select, adds it to the gearhead's; not used by the model)") \
     X(MOTOR_TAU_M,       "motor", "mechanical_time_constant", SET_REAL, DIM_TIME, 0, 0, 1e3, SETF_OPTIONAL | SETF_MIN_OPEN, "ms", \
       "datasheet: mechanical time constant tau_m (checked against R J / (k_e k_t))") \
     X(GEAR_NAME,         "gearbox", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
@@ -92,6 +94,10 @@ enum {
       "datasheet: the gearhead's rated (continuous) output torque; a run whose gear_peak_torque_nm exceeds it is warned about") \
     X(GEAR_PEAK_T,       "gearbox", "peak_torque", SET_REAL, DIM_TORQUE, 0, 0, 1e6, SETF_OPTIONAL | SETF_MIN_OPEN, "N m", \
       "datasheet: the gearhead's peak (intermittent) output torque; a run whose gear_peak_torque_nm exceeds it is warned about") \
+    X(GEAR_MASS,         "gearbox", "mass", SET_REAL, DIM_MASS, 0, 0, 1e3, SETF_OPTIONAL | SETF_MIN_OPEN, "g", \
+      "datasheet: the gearhead's mass without the motor (the hardware trade, --select; not used by the model)") \
+    X(GEAR_BACKLASH,     "gearbox", "backlash", SET_REAL, DIM_ANGLE, 0, 0, 6.283185307179586, SETF_OPTIONAL | SETF_MIN_OPEN, "deg", \
+      "datasheet: the gearhead's backlash at no load (reported by --select; not used by the model)") \
     X(PANEL_NAME,        "panel", "name", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \
       "the panel's name") \
     X(PANEL_SOURCE,      "panel", "source", SET_TEXT, DIM_NONE, 0, 0, 0, 0, "", \

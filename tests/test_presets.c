@@ -226,8 +226,10 @@ static void derived_values_are_noted_with_how(void **state)
     design d;
     diag e = { "" };
     design_init(&d);
-    assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
-    assert_int_equal(design_set_assignment(&d, "motor=faulhaber-2224u012sr", &e), DS_OK);
+    /* every shipped motor now gives k_e (or k_n): a motor group without it */
+    assert_int_equal(design_load_string(&d, "motor = { name = \"2224 without k_e\"; terminal_resistance = "
+                                        "\"8.77 ohm\"; torque_constant = \"0.0146 N m/A\"; };\n",
+                                        "configs/no-ke.cfg", &e), DS_OK);
     diag_warnings notes = { 0 };
     design_notes(&d, &notes);
     int found = 0;
