@@ -73,6 +73,10 @@ typedef struct cli_options {
     size_t n_measured;
     const char *measured_traj[CLI_MAX_MEASURED]; /* --measured-trajectory  */
     size_t n_measured_traj;
+    int select;                    /* --select: the hardware trade         */
+    const char *motors, *gearheads;/* --motors GLOB, --gearheads GLOB      */
+    const char *rank;              /* --rank window|margin|gear_torque|mass */
+    unsigned long long pick;       /* --pick N (1..), 0 without            */
     const char *plot_path;         /* --plot FILE.svg                      */
     const char *report_path;       /* --report FILE.md                     */
 } cli_options;

@@ -12,6 +12,7 @@
 
 #include "answers.h"
 #include "batch_tol.h"
+#include "batch_select.h"
 #include "outfile.h"
 #include "preset.h"
 #include "progress.h"
@@ -324,6 +325,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     }
     if (o->calibrate)
         return answers_calibrate_main(o, out, err);
+    if (o->select)
+        return batch_select_main(o, out, err);
     memset(&rc, 0, sizeof rc);
     if (o->worst_case || o->monte_carlo || o->n_summarize)
         return batch_tolerance_main(o, out, err);

@@ -12,6 +12,7 @@
 #include "preset.h"
 #include "units.h"
 #include "design_read.h"
+#include "select.h"
 
 #ifndef DEPLOYSIM_BUG_REPORT
 #define DEPLOYSIM_BUG_REPORT "the deploysim issue tracker"
@@ -32,6 +33,8 @@ void cli_usage(FILE *out)
           "       deploysim --batch [DESIGN.cfg] --monte-carlo N [--seed S] [--threads T]\n"
           "                 [--sample-range FROM:TO] [--samples-out FILE] [--case NAME]\n"
           "       deploysim --batch --summarize FILE... [--format text|json|csv]\n"
+          "       deploysim --batch [DESIGN.cfg] --select [--motors GLOB] [--gearheads GLOB]\n"
+          "                 [--rank window|margin|gear_torque|mass] [--pick N --export FILE]\n"
           "       deploysim --calibrate KEY[,KEY] --measured SPEC... [--measured-trajectory CSV]\n"
           "                 [--case NAME]\n"
           "       deploysim --list-presets [motor|gearhead|panel] [--format text|json]\n"
@@ -57,6 +60,16 @@ void cli_usage(FILE *out)
           "  --within FROM:TO   the range they search (default 0:10000 ohm for R_ext)\n"
           "                     Both print their \"resolution\": a feature (a failing band, a\n"
           "                     window, a root pair) narrower than it can be missed, nothing wider\n"
+          , out);
+    fputs("  --select           the hardware trade: every motor preset x gearhead preset (x ratio\n"
+          "                     of its family) judged for the design's requirements: c0 = n^2 k_t\n"
+          "                     k_e / R, unreachable at R_ext = 0, or the window over R_ext in\n"
+          "                     every case, R_ext, worst case, lock-up gear torque, a verdict\n"
+          "  --motors GLOB      only the motor presets whose names match (--select)\n"
+          "  --gearheads GLOB   only the gearhead presets whose names match (--select)\n"
+          "  --rank window|margin|gear_torque|mass\n"
+          "                     order of --select's rows after the verdict (default window)\n"
+          "  --pick N           with --select --export FILE: write row N's design\n"
           , out);
     fputs("  --cases            run the nominal design and every named case (rows carry \"case\")\n"
           "  --case NAME        run the named case only\n"
@@ -265,7 +278,8 @@ enum {
     OPT_REXT, OPT_SWEEP, OPT_SOLVE, OPT_DESIGN_WINDOW, OPT_FOR, OPT_WITHIN, OPT_CASES, OPT_CASE,
     OPT_WORST_CASE, OPT_MONTE_CARLO, OPT_SEED, OPT_THREADS, OPT_SAMPLES_OUT, OPT_SAMPLE_RANGE,
     OPT_SUMMARIZE, OPT_SET, OPT_MODEL, OPT_SOLVER, OPT_FORMAT, OPT_TRAJECTORY_DT, OPT_TRAJECTORY,
-    OPT_EXPORT, OPT_CALIBRATE, OPT_MEASURED, OPT_MEASURED_TRAJ, OPT_PLOT, OPT_REPORT, OPT_END
+    OPT_EXPORT, OPT_CALIBRATE, OPT_MEASURED, OPT_MEASURED_TRAJ, OPT_PLOT, OPT_REPORT,
+    OPT_SELECT, OPT_MOTORS, OPT_GEARHEADS, OPT_RANK, OPT_PICK, OPT_END
 };
 
 static const struct option long_options[] = {
@@ -307,6 +321,11 @@ static const struct option long_options[] = {
     { "measured-trajectory", required_argument, NULL, OPT_MEASURED_TRAJ },
     { "plot", required_argument, NULL, OPT_PLOT },
     { "report", required_argument, NULL, OPT_REPORT },
+    { "select", no_argument, NULL, OPT_SELECT },
+    { "motors", required_argument, NULL, OPT_MOTORS },
+    { "gearheads", required_argument, NULL, OPT_GEARHEADS },
+    { "rank", required_argument, NULL, OPT_RANK },
+    { "pick", required_argument, NULL, OPT_PICK },
     { NULL, 0, NULL, 0 }
 };
 
@@ -357,6 +376,7 @@ static const char *batch_only(int id)
     case OPT_SUMMARIZE: case OPT_FORMAT: case OPT_QUIET: case OPT_TRAJECTORY: case OPT_TRAJECTORY_DT:
     case OPT_FORCE: return "";
     case OPT_EXPORT: return "w writes the design";
+    case OPT_SELECT: case OPT_MOTORS: case OPT_GEARHEADS: case OPT_RANK: case OPT_PICK: return "";
     default: return NULL;
     }
 }
@@ -397,6 +417,20 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         break;
     }
     case OPT_DESIGN_WINDOW: o->design_window = 1; break;
+    case OPT_SELECT: o->select = 1; break;
+    case OPT_MOTORS: o->motors = v; break;
+    case OPT_GEARHEADS: o->gearheads = v; break;
+    case OPT_RANK: {
+        sel_rank r;
+        if (sel_rank_parse(v, &r) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", v);
+        o->rank = v;
+        break;
+    }
+    case OPT_PICK:
+        if (parse_count("--pick", v, 1, 1000000ull, &o->pick, e) != DS_OK)
+            return DS_ERR_INPUT;
+        break;
     case OPT_FOR:
         if ((s = numeric_key("--for", v, &o->for_key, e)) == DS_OK)
             o->has_for = 1;
@@ -613,6 +647,25 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
         ds_status s = parse_within(within, o->for_key, o, e);
         if (s) return s;
     }
+    if ((o->motors || o->gearheads || o->rank || o->pick) && !o->select)
+        return diag_fail(e, DS_ERR_INPUT, "--%s goes with --select",
+                         o->motors ? "motors" : o->gearheads ? "gearheads" : o->rank ? "rank" : "pick");
+    if (o->select) {
+        const char *other = o->solve ? "--solve" : o->design_window ? "--design-window" : o->n_sweeps ? "--sweep"
+                            : o->n_rext ? "--rext" : o->cases ? "--cases" : o->case_name ? "--case"
+                            : o->worst_case ? "--worst-case" : o->monte_carlo ? "--monte-carlo"
+                            : o->n_summarize ? "--summarize" : o->calibrate ? "--calibrate"
+                            : o->plot_path ? "--plot" : o->report_path ? "--report"
+                            : o->trajectory ? "--trajectory" : o->list_presets ? "--list-presets"
+                            : o->list_cases ? "--list-cases" : o->has_for ? "--for" : o->has_within ? "--within" : NULL;
+        if (other)
+            return diag_fail(e, DS_ERR_INPUT, "--select runs its own window, cases and worst case over every "
+                             "combination: not with %s (rerun a row's printed command for that)", other);
+        if (o->export_path && !o->pick)
+            return diag_fail(e, DS_ERR_INPUT, "--select --export writes one row's design: give --pick N");
+        if (o->pick && !o->export_path)
+            return diag_fail(e, DS_ERR_INPUT, "--pick N goes with --export FILE (row N's design is written)");
+    }
     if ((o->has_for || o->has_within) && !o->solve && !o->design_window)
         return diag_fail(e, DS_ERR_INPUT, "--for and --within go with --solve or --design-window");
     if (o->solve && o->design_window)
@@ -621,7 +674,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "%s searches %s itself: drop --sweep and the --rext list",
                          o->solve ? "--solve" : "--design-window",
                          o->has_for ? "its key" : "R_ext");
-    if (o->export_path && (o->n_sweeps > 0 || o->design_window))
+    if (o->export_path && !o->select && (o->n_sweeps > 0 || o->design_window))
         return diag_fail(e, DS_ERR_INPUT, "--export writes one design: not with --sweep or --design-window "
                          "(with --solve it writes the solved design)");
     for (size_t k = 0; k < o->n_sweeps; k++)

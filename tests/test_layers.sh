@@ -16,9 +16,9 @@ LAYERS = [
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
-    ("study", "study tolerance montecarlo calibrate"),
-    ("output", "report svg mdreport"),
-    ("faces", "sheet_tol sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol answers batch main"),
+    ("study", "study tolerance montecarlo calibrate select"),
+    ("output", "report svg mdreport selreport"),
+    ("faces", "sheet_tol sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):

@@ -1,0 +1,24 @@
+/* SPDX-License-Identifier: MIT */
+/* selreport: the hardware trade's table (--select, include/select.h) as
+ * text, JSON (one object per combination) or CSV, each row with the plain
+ * command that checks it.  An output room: it writes to the stream it is
+ * given, nothing else.
+ */
+#ifndef DEPLOYSIM_SELREPORT_H
+#define DEPLOYSIM_SELREPORT_H
+
+#include <stdio.h>
+#include "report.h"
+#include "select.h"
+
+/* The command that reruns ROW's window (WORST: its worst case at the row's
+ * R_ext) as a user types it: "deploysim --batch WORDS... --set motor=...
+ * --set gearbox=... --design-window", WORDS (N) the user's own (the design
+ * file, --set, --model, --solver); words are quoted for a POSIX shell where
+ * they need it. */
+void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len);
+
+/* The table T in format F; WORDS as for selreport_command. */
+void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords);
+
+#endif

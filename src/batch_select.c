@@ -1,0 +1,100 @@
+/* SPDX-License-Identifier: MIT */
+/* batch_select: --select in batch mode (include/batch_select.h). */
+#include "batch_select.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cpus.h"
+#include "design_write.h"
+#include "outfile.h"
+#include "report.h"
+#include "run.h"
+#include "select.h"
+#include "selreport.h"
+
+int batch_select_main(const cli_options *o, FILE *out, FILE *err)
+{
+    static design d, w; /* large: off the stack */
+    diag e = { "" };
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    sel_table t = { 0 };
+    outfile exp = { 0 };
+    int have_exp = 0;
+    ds_status s;
+    const char *words[2 * CLI_MAX_SETS + 8];
+    size_t nw = 0;
+
+    if ((s = cli_load_design(o, &d, &e)) != DS_OK)
+        goto fail;
+    sel_opts so = { o->motors, o->gearheads, SEL_RANK_WINDOW, o->threads ? o->threads : cpus_threads(64) };
+    if (o->rank && sel_rank_parse(o->rank, &so.rank) != 0) {
+        s = diag_fail(&e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", o->rank);
+        goto fail;
+    }
+    if (o->export_path) {
+        if ((s = outfile_open(&exp, o->export_path, o->force, &e)) != DS_OK)
+            goto fail;
+        have_exp = 1;
+    }
+    if ((s = sel_run(&d, &so, &t, &e)) != DS_OK)
+        goto fail;
+    if (o->pick && o->pick > t.n) {
+        s = diag_fail(&e, DS_ERR_INPUT, "--pick %llu: the table has %zu row%s", o->pick, t.n, t.n == 1 ? "" : "s");
+        goto fail;
+    }
+    /* the user's own words, for the rows' commands */
+    if (o->design_path)
+        words[nw++] = o->design_path;
+    for (size_t k = 0; k < o->n_sets; k++) {
+        words[nw++] = "--set";
+        words[nw++] = o->sets[k];
+    }
+    if (o->model) {
+        words[nw++] = "--model";
+        words[nw++] = o->model;
+    }
+    if (o->solver) {
+        words[nw++] = "--solver";
+        words[nw++] = o->solver;
+    }
+    selreport_table(out, o->format, &t, words, nw);
+
+    /* the notes: what was not judged, what a rigid latch cannot say */
+    size_t np = 0, nf = 0, nu = 0;
+    for (size_t k = 0; k < t.n; k++) {
+        np += t.rows[k].verdict == SEL_PASSES;
+        nf += t.rows[k].verdict == SEL_FAILS;
+        nu += t.rows[k].verdict == SEL_UNREACHABLE;
+    }
+    diag_warn(&notes, "--select: %zu combination%s: %zu pass%s, %zu fail, %zu unreachable at R_ext = 0 (%zu runs)",
+              t.n, t.n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t.runs);
+    if (t.n > 0 && t.rows[0].rigid)
+        diag_warn(&notes, "--select: the latch is rigid (latch.stiffness = 0): a rigid latch has no lock-up figure, "
+                  "so no row is judged against the gearhead's rated_torque or peak_torque");
+    for (size_t k = 0; k < t.nskip; k++)
+        diag_warn(&dw, "--select: gearhead or motor preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
+    if (o->pick) {
+        const sel_row *row = &t.rows[o->pick - 1];
+        if ((s = sel_row_design(&d, row, &w, &e)) != DS_OK || (s = design_write(&w, exp.fp, &e)) != DS_OK)
+            goto fail;
+    }
+    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
+    if (fflush(out) != 0 || ferror(out)) {
+        s = diag_write_failed(&e, out, "the results");
+        goto fail;
+    }
+    if (have_exp) {
+        have_exp = 0;
+        if ((s = outfile_commit(&exp, &e)) != DS_OK)
+            goto fail;
+    }
+    sel_free(&t);
+    return 0;
+fail:
+    if (have_exp)
+        outfile_abort(&exp);
+    sel_free(&t);
+    return diag_report(err, s, &e);
+}

@@ -1,0 +1,205 @@
+/* SPDX-License-Identifier: MIT */
+/* selreport: the hardware trade's table (include/selreport.h). */
+#include "selreport.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Append WORD to BUF, in single quotes when a shell would split or expand it. */
+static void word(char *buf, size_t len, const char *w)
+{
+    size_t n = strlen(buf);
+    int plain = w[0] != '\0';
+    for (const char *p = w; *p; p++)
+        if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=,:+", *p))
+            plain = 0;
+    if (n + 2 >= len)
+        return;
+    buf[n++] = ' ';
+    buf[n] = '\0';
+    if (plain) {
+        snprintf(buf + n, len - n, "%s", w);
+        return;
+    }
+    buf[n++] = '\'';
+    for (const char *p = w; *p && n + 5 < len; p++) {
+        if (*p == '\'') {
+            memcpy(buf + n, "'\\''", 4);
+            n += 4;
+        } else {
+            buf[n++] = *p;
+        }
+    }
+    buf[n++] = '\'';
+    buf[n] = '\0';
+}
+
+void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len)
+{
+    snprintf(buf, len, "deploysim --batch");
+    for (size_t k = 0; k < n; k++)
+        word(buf, len, words[k]);
+    for (size_t k = 0; k < row->nsets; k++) {
+        word(buf, len, "--set");
+        word(buf, len, row->set[k]);
+    }
+    if (worst) {
+        char r[64];
+        snprintf(r, sizeof r, "%.10g", row->r_ext);
+        word(buf, len, "--worst-case");
+        word(buf, len, "--rext");
+        word(buf, len, r);
+    } else {
+        word(buf, len, "--design-window");
+    }
+}
+
+static void num(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, "%.10g", x);
+    else
+        fputs("null", out);
+}
+
+static void csvnum(FILE *out, double x)
+{
+    if (isfinite(x))
+        fprintf(out, "%.10g", x);
+}
+
+static void csvstr(FILE *out, const char *s)
+{
+    fputc('"', out);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', out);
+        fputc(*s, out);
+    }
+    fputc('"', out);
+}
+
+/* "0.123" or "-" */
+static const char *cell(char *buf, size_t len, const char *fmt, double x)
+{
+    if (isfinite(x))
+        snprintf(buf, len, fmt, x);
+    else
+        snprintf(buf, len, "-");
+    return buf;
+}
+
+void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords)
+{
+    char cmd[4096], cmd2[4096];
+    if (f == REPORT_CSV)
+        fputs("rank,motor,gearhead,ratio,stages,short_circuit_damping_nms_rad,verdict,fails,window_from_ohm,"
+              "window_to_ohm,window_rel,r_ext_ohm,min_margin_rel,resolution_rel,gear_torque_nm,"
+              "rated_torque_nm,peak_torque_nm,gear_torque_margin,motorisation_margin_ecss,"
+              "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command\n", out);
+    if (f == REPORT_TEXT)
+        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "#", "verdict", "motor",
+                "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
+    if (f == REPORT_TEXT)
+        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "", "", "", "", "",
+                "[Nms/rad]", "[ohm]", "[ohm]", "", "[N m]", "[N m]", "[g]");
+    for (size_t k = 0; k < t->n; k++) {
+        const sel_row *r = &t->rows[k];
+        selreport_command(r, words, nwords, 0, cmd, sizeof cmd);
+        cmd2[0] = '\0';
+        if (r->worst_judged)
+            selreport_command(r, words, nwords, 1, cmd2, sizeof cmd2);
+        /* the numbers after "fails" and "window", in JSON's and CSV's order */
+        const struct { const char *name; double v; } nums[] = {
+            { "window_rel", r->window_rel }, { "r_ext_ohm", r->r_ext }, { "min_margin_rel", r->min_margin_rel },
+            { "resolution_rel", r->resolution_rel }, { "gear_torque_nm", r->gear_torque },
+            { "rated_torque_nm", r->rated_torque }, { "peak_torque_nm", r->peak_torque },
+            { "gear_torque_margin", r->gear_torque_margin }, { "motorisation_margin_ecss", r->margin_ecss },
+            { "motorisation_margin_nasa", r->margin_nasa }, { "mass_kg", r->mass },
+        };
+        size_t nn = sizeof nums / sizeof nums[0];
+        if (f == REPORT_JSON) {
+            fprintf(out, "{\"rank\":%zu,\"motor\":", k + 1);
+            report_json_string(out, r->motor);
+            fputs(",\"gearhead\":", out);
+            report_json_string(out, r->gearhead);
+            fputs(",\"ratio\":", out);
+            num(out, r->ratio);
+            fputs(",\"stages\":", out);
+            num(out, r->stages ? (double)r->stages : NAN);
+            fputs(",\"short_circuit_damping_nms_rad\":", out);
+            num(out, r->c0);
+            fprintf(out, ",\"verdict\":\"%s\",\"fails\":", sel_verdict_name(r->verdict));
+            report_json_string(out, r->fails);
+            fputs(",\"window\":", out);
+            if (isfinite(r->win_from))
+                fprintf(out, "[%.10g,%.10g]", r->win_from, r->win_to);
+            else
+                fputs("null", out);
+            for (size_t j = 0; j < nn; j++) {
+                fprintf(out, ",\"%s\":", nums[j].name);
+                num(out, nums[j].v);
+            }
+            fprintf(out, ",\"rigid_latch\":%s,\"runs\":%zu,\"worst_case\":", r->rigid ? "true" : "false", r->runs);
+            if (r->worst_judged)
+                report_json_string(out, r->worst);
+            else
+                fputs("null", out);
+            fputs(",\"command\":", out);
+            report_json_string(out, cmd);
+            fputs(",\"worst_case_command\":", out);
+            if (cmd2[0])
+                report_json_string(out, cmd2);
+            else
+                fputs("null", out);
+            fputs("}\n", out);
+            continue;
+        }
+        if (f == REPORT_CSV) {
+            fprintf(out, "%zu,", k + 1);
+            csvstr(out, r->motor);
+            fputc(',', out);
+            csvstr(out, r->gearhead);
+            fputc(',', out);
+            csvnum(out, r->ratio);
+            fputc(',', out);
+            csvnum(out, r->stages ? (double)r->stages : NAN);
+            fputc(',', out);
+            csvnum(out, r->c0);
+            fprintf(out, ",%s,", sel_verdict_name(r->verdict));
+            csvstr(out, r->fails);
+            fputc(',', out);
+            csvnum(out, r->win_from);
+            fputc(',', out);
+            csvnum(out, r->win_to);
+            for (size_t j = 0; j < nn; j++) {
+                fputc(',', out);
+                csvnum(out, nums[j].v);
+            }
+            fprintf(out, ",%s,%zu,", r->rigid ? "true" : "false", r->runs);
+            csvstr(out, r->worst_judged ? r->worst : "");
+            fputc(',', out);
+            csvstr(out, cmd);
+            fputc('\n', out);
+            continue;
+        }
+        char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], win[48], rp[80];
+        if (isfinite(r->win_from))
+            snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
+        else
+            snprintf(win, sizeof win, "-");
+        snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
+                 cell(h, sizeof h, "%.3g", r->peak_torque));
+        fprintf(out, "%4zu  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", k + 1,
+                sel_verdict_name(r->verdict), r->motor, r->gearhead, cell(a, sizeof a, "%.6g", r->ratio),
+                cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
+                cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
+                r->rigid ? "rigid" : cell(m, sizeof m, "%.3g", r->gear_torque), rp,
+                cell(h, sizeof h, "%.4g", r->mass * 1e3));
+        if (r->fails[0])
+            fprintf(out, "      %s: %s\n", r->verdict == SEL_UNREACHABLE ? "why" : "fails", r->fails);
+        fprintf(out, "      check: %s\n", cmd);
+        if (cmd2[0])
+            fprintf(out, "      check: %s\n", cmd2);
+    }
+}
