@@ -542,8 +542,10 @@ static ds_status check_modes(const cli_options *o, diag *e)
                          "--design-window and --sweep: one at a time");
     if (o->cases && o->case_name)
         return diag_fail(e, DS_ERR_INPUT, "--cases runs every case; --case NAME one: not both");
-    if ((o->has_range || o->samples_out || o->threads) && !o->monte_carlo)
-        return diag_fail(e, DS_ERR_INPUT, "--sample-range, --samples-out and --threads go with --monte-carlo");
+    if ((o->has_range || o->samples_out) && !o->monte_carlo)
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range and --samples-out go with --monte-carlo");
+    if (o->threads && !o->monte_carlo && !o->select)
+        return diag_fail(e, DS_ERR_INPUT, "--threads goes with --monte-carlo or --select");
     if (o->has_range && o->range_to > o->mc_samples)
         return diag_fail(e, DS_ERR_INPUT, "--sample-range %llu:%llu is beyond the %llu samples",
                          o->range_from, o->range_to, o->mc_samples);
