@@ -25,7 +25,7 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
+all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_select
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
@@ -34,6 +34,10 @@ bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 bench_sweep: bench_sweep.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_sweep.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm
+
+bench_select: bench_select.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(CONFIG_CFLAGS) -o $@ bench_select.c $(CORE_SRC) \
+	    $(CONFIG_LIBS) -lm -pthread
 
 bench_mc: bench_mc.c gsl_peer.h bench_time.h bench_batch.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(DEPS_CFLAGS) -o $@ bench_mc.c $(CORE_SRC) \
@@ -50,12 +54,13 @@ bench_window: bench_window.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
 bench_keys: bench_keys.c
 	$(CC) $(WARN) $(OPT) -o $@ bench_keys.c -lutil
 
-run: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact
+run: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_select
 	./bench_exact ../configs
 	./bench_solvers
 	./bench_window ../configs/default.cfg
 	./bench_sweep ../configs/default.cfg
 	./bench_mc ../configs/default.cfg
+	./bench_select ../configs/default.cfg
 	$(MAKE) -C .. all
 	./bench_keys ../deploysim ../configs/default.cfg 200
 	./bench_keys -k s ../deploysim ../configs/default.cfg 200
