@@ -61,6 +61,8 @@ typedef struct sel_row {
                                        peak rating); NaN: no figure          */
     double margin_ecss, margin_nasa;/* motorisation margins (independent of R_ext) */
     double mass;                    /* kg, motor + gearhead; NaN unless both */
+    int eta_given;                  /* 0: the gearhead gives no efficiency:
+                                       judged lossless (the default 1)      */
     size_t runs;
 } sel_row;
 

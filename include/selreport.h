@@ -18,7 +18,11 @@
  * they need it. */
 void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len);
 
-/* The table T in format F; WORDS as for selreport_command. */
-void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords);
+/* The table T in format F; WORDS as for selreport_command.  A design with
+ * cases (CASES, N: their names) gets a window command per case too
+ * ("--case NAME --design-window"; JSON "case_commands"): the row's window
+ * is the cases' windows intersected. */
+void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords,
+                     const char *const *cases, size_t ncases);
 
 #endif

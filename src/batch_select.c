@@ -59,7 +59,10 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         words[nw++] = "--solver";
         words[nw++] = o->solver;
     }
-    selreport_table(out, o->format, &t, words, nw);
+    const char *cases[DESIGN_CASES_MAX];
+    for (size_t k = 0; k < d.ncases; k++)
+        cases[k] = d.cases[k].name;
+    selreport_table(out, o->format, &t, words, nw, cases, d.ncases);
 
     /* the notes: what was not judged, what a rigid latch cannot say */
     size_t np = 0, nf = 0, nu = 0;
@@ -73,6 +76,22 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
     if (t.n > 0 && t.rows[0].rigid)
         diag_warn(&notes, "--select: the latch is rigid (latch.stiffness = 0): a rigid latch has no lock-up figure, "
                   "so no row is judged against the gearhead's rated_torque or peak_torque");
+    /* a gearhead (member) without an efficiency is judged lossless */
+    {
+        char names[256] = "";
+        size_t nl = 0;
+        for (size_t k = 0; k < t.n; k++) {
+            const sel_row *r = &t.rows[k];
+            if (r->eta_given || strstr(names, r->gearhead))
+                continue;
+            size_t len = strlen(names);
+            snprintf(names + len, sizeof names - len, "%s%s", nl++ ? ", " : "", r->gearhead);
+        }
+        if (nl)
+            diag_warn(&notes, "--select: %s give%s no efficiency for some or all of %s ratios: those rows "
+                      "are judged lossless (gearbox.efficiency 1), the most damping the gear could give",
+                      names, nl == 1 ? "s" : "", nl == 1 ? "its" : "their");
+    }
     for (size_t k = 0; k < t.nskip; k++)
         diag_warn(&dw, "--select: gearhead or motor preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
     if (o->pick) {

@@ -202,6 +202,7 @@ static ds_status judge(const design *d, sel_row *row, design *w, design *dc, stu
     double mm = design_get(w, S_MOTOR_MASS), gm = design_get(w, S_GEAR_MASS);
     row->mass = isfinite(mm) && isfinite(gm) ? mm + gm : NAN;
     row->rigid = !(design_get(w, S_LATCH_K) > 0);
+    row->eta_given = w->given[S_GEAR_ETA];
 
     /* unreachable: a requirement more damping cannot help fails at R_ext = 0 */
     for (size_t ci = 0; ci <= w->ncases; ci++) {

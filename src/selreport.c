@@ -34,7 +34,9 @@ static void word(char *buf, size_t len, const char *w)
     buf[n] = '\0';
 }
 
-void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len)
+/* selreport_command, with "--case CASE" before the window when CASE is not NULL */
+static void command(const sel_row *row, const char *const *words, size_t n, int worst, const char *c, char *buf,
+                    size_t len)
 {
     snprintf(buf, len, "deploysim --batch");
     for (size_t k = 0; k < n; k++)
@@ -42,6 +44,10 @@ void selreport_command(const sel_row *row, const char *const *words, size_t n, i
     for (size_t k = 0; k < row->nsets; k++) {
         word(buf, len, "--set");
         word(buf, len, row->set[k]);
+    }
+    if (c) {
+        word(buf, len, "--case");
+        word(buf, len, c);
     }
     if (worst) {
         char r[64];
@@ -52,6 +58,11 @@ void selreport_command(const sel_row *row, const char *const *words, size_t n, i
     } else {
         word(buf, len, "--design-window");
     }
+}
+
+void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len)
+{
+    command(row, words, n, worst, NULL, buf, len);
 }
 
 static void num(FILE *out, double x)
@@ -89,7 +100,8 @@ static const char *cell(char *buf, size_t len, const char *fmt, double x)
     return buf;
 }
 
-void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords)
+void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords,
+                     const char *const *cases, size_t ncases)
 {
     char cmd[4096], cmd2[4096];
     if (f == REPORT_CSV)
@@ -152,7 +164,14 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
                 report_json_string(out, cmd2);
             else
                 fputs("null", out);
-            fputs("}\n", out);
+            fprintf(out, ",\"efficiency_given\":%s,\"case_commands\":[", r->eta_given ? "true" : "false");
+            for (size_t ci = 0; ci < ncases; ci++) {
+                command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
+                if (ci)
+                    fputc(',', out);
+                report_json_string(out, cmd);
+            }
+            fputs("]}\n", out);
             continue;
         }
         if (f == REPORT_CSV) {
@@ -199,6 +218,10 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
         if (r->fails[0])
             fprintf(out, "      %s: %s\n", r->verdict == SEL_UNREACHABLE ? "why" : "fails", r->fails);
         fprintf(out, "      check: %s\n", cmd);
+        for (size_t ci = 0; ci < ncases; ci++) {
+            command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
+            fprintf(out, "      check: %s\n", cmd);
+        }
         if (cmd2[0])
             fprintf(out, "      check: %s\n", cmd2);
     }

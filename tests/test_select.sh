@@ -196,6 +196,28 @@ seen = {r["verdict"] for r in rows}
 assert "fails" in seen, seen
 ' "$T/tol.json" "$D"
 
+# -- cases: the row's window lies in every case's own ---------------------------------------------------
+"$D" --batch configs/cases-example.cfg --select --motors 'faulhaber-2232*' --gearheads 'faulhaber-2*' --format json >"$T/cases.json" 2>"$T/cases.err"; rc=$?
+check "select_with_cases_exits_0" [ $rc -eq 0 ]
+pycheck "a_rows_window_lies_in_each_cases_window_by_its_case_command" '
+import json, shlex, subprocess, sys
+D = sys.argv[2]
+rows = [json.loads(l) for l in open(sys.argv[1])]
+withwin = [r for r in rows if r["window"]]
+assert withwin
+for r in withwin:
+    assert len(r["case_commands"]) == 2, r["case_commands"]
+    for c in [r["command"]] + r["case_commands"]:
+        out = subprocess.run([D] + shlex.split(c)[1:] + ["--format", "json", "--quiet"], capture_output=True, text=True, check=True).stdout
+        win = json.loads(out.splitlines()[0])["windows"]
+        assert any(a <= r["window"][0] * (1 + 1e-9) and r["window"][1] <= b * (1 + 1e-9) for a, b in win), (c, win, r["window"])
+' "$T/cases.json" "$D"
+"$D" --batch configs/cases-example.cfg --select --motors 'faulhaber-2232*' --gearheads 'faulhaber-2*' >"$T/cases.txt" 2>"$T/cases.err"
+check "a_gearhead_without_efficiency_is_noted_as_judged_lossless" grep -q 'faulhaber-22e give.*no efficiency.*lossless' "$T/cases.err"
+check "text_notes_go_to_stderr_not_the_table" sh -c "! grep -q 'note:' '$T/cases.txt'"
+"$D" --batch configs/cases-example.cfg --select --motors 'faulhaber-2232*' --gearheads 'faulhaber-2*' --quiet >/dev/null 2>"$T/q.err"
+check "quiet_drops_the_notes" sh -c "! grep -q 'note:' '$T/q.err'"
+
 # -- --pick N --export -----------------------------------------------------------------------------------
 "$D" --batch --select $REQ --motors 'faulhaber-2232u012sr' --gearheads 'faulhaber-22-7*' --pick 1 --export "$T/pick.cfg" --quiet >/dev/null 2>"$T/err"; rc=$?
 check "pick_exports_exit_0" [ $rc -eq 0 ]
