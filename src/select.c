@@ -360,7 +360,7 @@ static void *worker(void *arg)
             pthread_mutex_lock(&c->lock);
             if (c->status == DS_OK) {
                 c->status = s;
-                snprintf(c->e.msg, sizeof c->e.msg, "%s + %s (ratio %g): %s", c->rows[k].motor,
+                snprintf(c->e.msg, sizeof c->e.msg, "%.63s + %.63s (ratio %g): %.800s", c->rows[k].motor,
                          c->rows[k].gearhead, c->rows[k].ratio, e.msg);
             }
             pthread_mutex_unlock(&c->lock);

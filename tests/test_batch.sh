@@ -197,7 +197,7 @@ assert all(r["source"] for r in rows)
 ' "$T/presets" 2>"$T/pyerr"; then ok "list_presets_gives_name_kind_source_and_figures"
 else no "list_presets_gives_name_kind_source_and_figures" "$(cat "$T/err" "$T/pyerr")"; fi
 "$D" --list-presets gearhead >"$T/out" 2>&1
-check "list_presets_filters_by_kind" sh -c "grep -q faulhaber-22-7-159 '$T/out' && ! grep -q maxon '$T/out'"
+check "list_presets_filters_by_kind" sh -c "grep -q faulhaber-22-7-159 '$T/out' && ! grep -q 'faulhaber-2232u012sr\|  motor  ' '$T/out'"
 "$D" --batch --format json --set motor=maxon-re25-118752 >"$T/out" 2>&1; rc=$?
 check "set_selects_a_motor_preset" sh -c "[ $rc -eq 0 ] && grep -q 'preset maxon-re25-118752' '$T/out'"
 "$D" --batch --set motor=no-such-motor >/dev/null 2>"$T/err"; rc=$?
