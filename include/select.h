@@ -84,6 +84,14 @@ typedef struct sel_table {
                                        ratio, a file that does not load)     */
     sel_skip skip[32];
     size_t runs;
+    /* The damping the design's requirements need, whatever the motor: the
+     * design window over gearbox.viscous_friction (output side) of the
+     * user's design with the motor open-circuited (R_ext 1e9 ohm): its
+     * interval nearest 0 (NaN: none, need_why says why).  A combination
+     * whose c0 (plus the friction the design has) is below need_from
+     * cannot reach it. */
+    double need_from, need_to;
+    char need_why[512];
 } sel_table;
 
 /* The rows of the trade for design D (loaded from D->path, whose folder

@@ -73,6 +73,12 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
     }
     diag_warn(&notes, "--select: %zu combination%s: %zu pass%s, %zu fail, %zu unreachable at R_ext = 0 (%zu runs)",
               t.n, t.n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t.runs);
+    if (isfinite(t.need_from))
+        diag_warn(&notes, "--select: the requirements need a damping of %.4g .. %.4g N m s/rad at the gear output "
+                  "(the design window over gearbox.viscous_friction with the motor open-circuited): a combination "
+                  "whose c0 is well below %.4g cannot reach them", t.need_from, t.need_to, t.need_from);
+    else
+        diag_warn(&notes, "--select: no damping at the gear output alone meets the requirements (%.300s)", t.need_why);
     if (t.n > 0 && t.rows[0].rigid)
         diag_warn(&notes, "--select: the latch is rigid (latch.stiffness = 0): a rigid latch has no lock-up figure, "
                   "so no row is judged against the gearhead's rated_torque or peak_torque");

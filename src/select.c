@@ -456,6 +456,32 @@ ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e)
     if (study_requirements_count(d) == 0)
         return diag_fail(e, DS_ERR_INPUT, "--select: the design sets no requirement (requirements.deploy_time_max, "
                          "...): nothing to judge the hardware by");
+    t->need_from = t->need_to = NAN;
+    {
+        design *w = malloc(sizeof *w);
+        study_window *win = malloc(sizeof *win);
+        study_search srch;
+        s = w && win ? DS_OK : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        if (s == DS_OK) {
+            *w = *d;
+            design_assign_number(w, S_CIRCUIT_REXT, settings_table[S_CIRCUIT_REXT].max);
+            study_search_default(w, S_GEAR_F, &srch);
+            s = study_design_window(w, &srch, win, e);
+        }
+        if (s == DS_OK) {
+            t->runs += win->runs;
+            if (win->nwindows > 0) {
+                t->need_from = win->from[0];
+                t->need_to = win->to[0];
+            } else {
+                study_window_explain(win, &srch, t->need_why, sizeof t->need_why);
+            }
+        }
+        free(w);
+        free(win);
+        if (s != DS_OK)
+            return s;
+    }
     const char *near = d->path;
     if ((s = preset_list(PRESET_MOTOR, near, &mot, &nm, e)) != DS_OK)
         return s;

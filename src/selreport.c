@@ -152,6 +152,11 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
                 fprintf(out, ",\"%s\":", nums[j].name);
                 num(out, nums[j].v);
             }
+            fputs(",\"damping_needed_nms_rad\":", out);
+            if (isfinite(t->need_from))
+                fprintf(out, "[%.10g,%.10g]", t->need_from, t->need_to);
+            else
+                fputs("null", out);
             fprintf(out, ",\"rigid_latch\":%s,\"runs\":%zu,\"worst_case\":", r->rigid ? "true" : "false", r->runs);
             if (r->worst_judged)
                 report_json_string(out, r->worst);

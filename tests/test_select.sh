@@ -166,6 +166,11 @@ assert rows[159]["verdict"] == "unreachable", rows[159]
 r249 = rows[249]
 assert r249["verdict"] == "passes", r249
 Jr = 3.8e-7                       # the motor preset: the rotor, n^2 J_rotor at the output
+# the damping the requirement needs (the program: at the gear output, the motor open-circuited,
+# beside the hinge friction and the rotor friction the 159:1 design has)
+J = 0.18 + 159**2 * Jr
+need = rows[159]["damping_needed_nms_rad"][0] + FH + 159**2 * F
+assert abs(need - c_for(10)) < 0.005 * need, (need, c_for(10))
 J = 0.18 + 249**2 * Jr
 need = c_for(10) - 249**2 * F - FH  # the electrical damping 10 s needs
 edge = 249**2 * kt * ke / need - R
