@@ -98,8 +98,14 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
                       "are judged lossless (gearbox.efficiency 1), the most damping the gear could give",
                       names, nl == 1 ? "s" : "", nl == 1 ? "its" : "their");
     }
-    for (size_t k = 0; k < t.nskip; k++)
-        diag_warn(&dw, "--select: gearhead or motor preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
+    /* a preset left out is said in every format: JSON and CSV rows cannot carry it */
+    for (size_t k = 0; k < t.nskip; k++) {
+        if (o->format == REPORT_TEXT)
+            diag_warn(&dw, "--select: preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
+        else
+            fprintf(err, "deploysim: warning: --select: preset %s is not judged: %s\n", t.skip[k].name,
+                    t.skip[k].why);
+    }
     if (o->pick) {
         const sel_row *row = &t.rows[o->pick - 1];
         if ((s = sel_row_design(&d, row, &w, &e)) != DS_OK || (s = design_write(&w, exp.fp, &e)) != DS_OK)

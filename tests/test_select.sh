@@ -179,6 +179,10 @@ assert abs(edge - 3.2) < 0.25, edge
 assert r249["window"][0] == 0 and abs(r249["window"][1] - edge) < 0.01 * edge, (r249["window"], edge)
 ' "$T/paper.json"
 
+printf 'gearbox = { name = "no ratio"; source = "test"; rated_torque = "1 N m"; };\n' >"$T/d/gearheads/test-noratio.cfg"
+"$D" --batch "$T/d/paper.cfg" --select --motors faulhaber-2232u012sr --gearheads 'test-*' --format json >"$T/nr.json" 2>"$T/nr.err"; rc=$?
+check "a_gearhead_without_a_ratio_is_warned_about_and_not_judged" sh -c "[ $rc -eq 0 ] && grep -q 'preset test-noratio is not judged: the preset gives no ratio' '$T/nr.err' && [ \$(wc -l <'$T/nr.json') -eq 2 ]"
+
 # -- tolerances: the worst case at the row's R_ext ---------------------------------------------------
 TOL='--set tolerances.spring.stiffness=10% --set tolerances.motor.terminal_resistance=8%'
 "$D" --batch --select $REQ $TOL --motors 'faulhaber-2232*' --gearheads 'faulhaber-22-7*' --format json --quiet >"$T/tol.json" 2>"$T/err"; rc=$?
