@@ -7,7 +7,8 @@
  * Threads: every function here may run on many threads at once, each on
  * its own params and result (the Monte Carlo's and the worst case's
  * workers, the screen's jobs): no global state but the exact solver's
- * per-thread cache of its modes (_Thread_local).
+ * per-thread cache of its modes and the stop hook (model_stop_set), each
+ * _Thread_local.
  *
  *   L di/dt + (R + R_ext) i + k_e n w = 0                       (full model)
  *   i = -k_e n w / (R + R_ext)                                  (reduced, L -> 0)
@@ -292,6 +293,22 @@ typedef int (*model_sample_fn)(double t, double theta, double omega, double curr
  * a sample at t = 0, so a sampler that keeps samples drops them there. */
 ds_status model_run(const model_params *p, model_result *r, double dt,
                     model_sample_fn sample, void *user, diag *e);
+
+/* A stop from outside a run (the screen's worker threads, whose studies
+ * run the model without a sampler of their own): while a stop hook is set
+ * on a thread, every run on that thread calls FN(T, USER) every few steps
+ * with the simulated time T reached (a cheap call: a progress read-out may
+ * keep T) and, once it returns non-zero, ends with DS_ERR_INTERRUPTED
+ * ("stopped at t = ... s").  A study that starts threads of its own hands
+ * them the hook of the thread that starts them (model_stop_get, then
+ * model_stop_set in the new thread).  FN NULL: none (the default). */
+typedef int (*model_stop_fn)(double t, void *user);
+typedef struct model_stop {
+    model_stop_fn fn;
+    void *user;
+} model_stop;
+void model_stop_set(model_stop hook);
+model_stop model_stop_get(void);
 
 /* The latch's contact torque at (TH, W) by the law above (the stop's
  * torque, positive, minus the pawl's once the panel has passed it,

@@ -203,7 +203,9 @@ typedef struct model_case {
 /* Run design D once per case (the interactive screen's rerun: the current
  * design and its family in one call), each with its motorisation margins.
  * A solver failure is recorded in the case, not returned; the return is
- * DS_ERR_INPUT/NOMEM for a design that cannot run at all. */
+ * DS_ERR_INPUT/NOMEM for a design that cannot run at all, and
+ * DS_ERR_INTERRUPTED for a run the thread's stop hook stopped
+ * (model_stop_set): the cases after it are not run. */
 ds_status model_run_cases(const design *d, model_case *cases, size_t n, double dt, diag *e);
 
 #endif

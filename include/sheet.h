@@ -119,7 +119,7 @@ typedef struct sheet {
                                           run's, as "case NAME: ..." (as
                                           --cases gives them)               */
     diag_warnings case_design_warnings; /* C: those design warnings, kept by
-                                          sheet_rerun_cases                 */
+                                          the rerun                         */
     unsigned char warned[SHEET_MAX_ROWS]; /* rows a warning is about        */
     double dt;                         /* trajectory sample interval, s      */
     study_reqs reqs;                   /* requirements judged on cases[0]    */
@@ -136,7 +136,27 @@ typedef struct sheet {
     unsigned long long disk_print;     /* path's bytes when last read or
                                           written (outfile_fingerprint)      */
     int disk_known;                    /* disk_print is of path              */
+    int runs_pending;                  /* the design changed and its runs are
+                                          still being made (sheet_runs): the
+                                          results shown are of the design
+                                          before                            */
 } sheet;
+
+/* The runs of a rerun, apart from the sheet: the design and its family
+ * (or, while family_cases, its named cases, at most SHEET_MAX_FAMILY, at the
+ * present R_ext), with their results. */
+typedef struct sheet_runs {
+    design d;                          /* in: the design                     */
+    double dt;                         /* in: the sample interval; out: the
+                                          one the traces have               */
+    int family_cases;                  /* in: the named cases (C)            */
+    diag_warnings notes;               /* in: the design's own warnings      */
+    model_case cases[1 + SHEET_MAX_FAMILY]; /* r_ext in; results out        */
+    size_t ncases;
+    int case_slot[1 + SHEET_MAX_FAMILY];
+    char case_label[1 + SHEET_MAX_FAMILY][DESIGN_NAME_MAX];
+    diag_warnings case_design_warnings; /* out: the cases' own (C)          */
+} sheet_runs;
 
 /* Start with design D (valid) loaded from PATH (NULL/"" for none). */
 ds_status sheet_init(sheet *s, const design *d, const char *path, diag *e);
@@ -205,8 +225,23 @@ int sheet_redo(sheet *s);
 ds_status sheet_set_family(sheet *s, const char *list, diag *e);
 void sheet_format_family(const sheet *s, char *buf, size_t len);
 
-/* Recompute derived rows and rerun the design and its family. */
+/* Recompute derived rows and rerun the design and its family (or its
+ * named cases, while family_cases): the three steps below in one. */
 ds_status sheet_rerun(sheet *s, diag *e);
+
+/* The rerun in three steps, for a caller that makes the runs elsewhere
+ * (the screen's worker thread, so that a run of minutes never freezes it):
+ * sheet_rerun_prepare, on the sheet and quick: the derived rows, the
+ * design's own warnings and the runs to make, into R (runs_pending set);
+ * sheet_runs_compute, on R alone (any thread; the thread's stop hook,
+ * model.h, stops it mid-run: DS_ERR_INTERRUPTED, the cases not run say
+ * so); sheet_rerun_adopt, on the sheet: R's results become the sheet's
+ * (the cases swap, each keeping its trace's buffers: free R with
+ * sheet_runs_free), the run's warnings and requirements with them. */
+ds_status sheet_rerun_prepare(sheet *s, sheet_runs *r, diag *e);
+ds_status sheet_runs_compute(sheet_runs *r, diag *e);
+ds_status sheet_rerun_adopt(sheet *s, sheet_runs *r, diag *e);
+void sheet_runs_free(sheet_runs *r);
 
 /* Set numeric key ID to SI value SI as one undo step (the solve key). */
 ds_status sheet_set_value(sheet *s, settings_id id, double si, diag *e);
@@ -249,11 +284,6 @@ int sheet_sweep_fresh(const sheet *s);
 /* Whether the sweep data are of the present design, R_ext aside (complete,
  * or stopped with the points done): else they must not be shown as its. */
 int sheet_sweep_current(const sheet *s);
-
-/* Run the design and, instead of the R_ext family, its named cases (at
- * most SHEET_MAX_FAMILY) at the present R_ext into cases[k], case_label[k]
- * (sheet_rerun calls it while family_cases). */
-ds_status sheet_rerun_cases(sheet *s, diag *e);
 
 /* The table's rows (worst case and Monte Carlo, include/sheet_tol.h):
  * appended by the row builder. */

@@ -1083,7 +1083,32 @@ typedef struct run_ctx {
     double t_stop_contact;        /* when the stop's and the pawl's last   */
     double t_pawl_contact;        /* contacts began (a face crossed once may
                                      be seen by two events: counted once)   */
+    unsigned stop_k;   /* steps since the stop hook was last asked        */
+    int stopped;       /* the stop hook stopped the run                   */
 } run_ctx;
+
+/* The thread's stop hook (model_stop_set). */
+static _Thread_local model_stop g_stop;
+
+void model_stop_set(model_stop hook)
+{
+    g_stop = hook;
+}
+
+model_stop model_stop_get(void)
+{
+    return g_stop;
+}
+
+/* Whether the stop hook asks the run to stop at T (asked every 16 steps). */
+static int stop_asked(run_ctx *rc, double t)
+{
+    if (!g_stop.fn || (++rc->stop_k & 15u) != 0)
+        return 0;
+    if (g_stop.fn(t, g_stop.user) != 0)
+        rc->stopped = 1;
+    return rc->stopped;
+}
 
 /* Start moving in direction DIR from rest: the gear's mode follows the sign
  * of the power through it, dir tau_m (tau_m's sign at w = 0 is that of
@@ -1583,6 +1608,9 @@ static int on_step(const ode_dense *d, void *user)
     model_result *r = rc->r;
     const sys_ctx *c = &rc->sys;
 
+    if (stop_asked(rc, d->t1))
+        return 1;
+
     if (rc->sys.latch) {
         latch_step(rc, d);
         rc->step_sys = rc->sys;
@@ -2078,6 +2106,10 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
             status = ODE_ERR_MAX_STEPS;
             goto done;
         }
+        if (stop_asked(rc, t)) {
+            status = ODE_ERR_CALLBACK;
+            goto done;
+        }
         st->t = t;
         if (!(t < t_end))
             goto done;
@@ -2382,6 +2414,8 @@ static ds_status run_once(const model_params *p, model_result *r, double dt,
     r->steps = st.steps;
     r->rejected = st.rejected;
     r->rhs_evals = st.rhs_evals;
+    if (rc.stopped)
+        return diag_fail(e, DS_ERR_INTERRUPTED, "R_ext %g ohm: the run was stopped at t = %.6g s", p->R_ext, st.t);
     if (rc.sample_failed)
         return diag_fail(e, DS_ERR_NOMEM, "the trajectory could not be stored (out of memory or a write error)");
     if (s != ODE_OK && s != ODE_STOPPED)

@@ -66,11 +66,13 @@ typedef struct pool {
     atomic_int stop;              /* set on error or by the progress hook  */
     ds_status status;
     diag err;
+    model_stop hook;              /* the starting thread's stop hook       */
 } pool;
 
 static void *worker(void *arg)
 {
     pool *pl = arg;
+    model_stop_set(pl->hook);
     const design *d = pl->d;
     size_t nt = d->ntol;
     design *w = malloc(sizeof *w);
@@ -184,6 +186,7 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
     for (size_t i = 0; i < n; i++)
         pl.recs[i].index = UINT64_MAX; /* not run (yet) */
     pl.next = o->from;
+    pl.hook = model_stop_get();
     atomic_init(&pl.stop, 0);
     /* the hook's first call before any sample: the study shows that it has
        begun however soon it ends, and a stop asked already is honoured */

@@ -340,8 +340,15 @@ ds_status model_run_cases(const design *d, model_case *cases, size_t n, double d
         c->error[0] = '\0';
         c->status = model_run(&p, &c->result, dt, trace_push, &c->trace, &ce);
         margin_from_design(d, &c->margins);
-        if (c->status == DS_ERR_NOMEM)
-            return diag_fail(e, DS_ERR_NOMEM, "%s", ce.msg);
+        if (c->status == DS_ERR_NOMEM || c->status == DS_ERR_INTERRUPTED) {
+            snprintf(c->error, sizeof c->error, "%.255s", ce.msg);
+            for (size_t j = k + 1; j < n; j++) {
+                cases[j].status = c->status;
+                cases[j].trace.n = 0;
+                snprintf(cases[j].error, sizeof cases[j].error, "not run: %.240s", ce.msg);
+            }
+            return diag_fail(e, c->status, "%s", ce.msg);
+        }
         if (c->status != DS_OK)
             snprintf(c->error, sizeof c->error, "%.255s", ce.msg);
     }

@@ -661,7 +661,7 @@ static ds_status rerun_finish(sheet *s, diag *e)
     return DS_OK;
 }
 
-ds_status sheet_rerun(sheet *s, diag *e)
+ds_status sheet_rerun_prepare(sheet *s, sheet_runs *r, diag *e)
 {
     /* stale after a change: its verdict goes */
     sheet_tol_heading(sheet_tol_shown(s), s->tol_heading, sizeof s->tol_heading);
@@ -676,45 +676,130 @@ ds_status sheet_rerun(sheet *s, diag *e)
     s->warnings.dropped = 0;
     run_design_notes(&s->d, &s->warnings, NULL);
     s->n_design_warnings = s->warnings.n;
+    r->d = s->d;
+    r->dt = s->dt;
+    r->family_cases = s->family_cases;
+    r->notes = s->warnings;
+    r->case_design_warnings.n = r->case_design_warnings.dropped = 0;
     if (s->family_cases) {
         /* the named cases overlaid instead of the R_ext family */
-        if ((st = sheet_rerun_cases(s, e)) != DS_OK)
-            return st;
-        for (size_t k = 0; k < s->ncases; k++)
-            s->case_slot[k] = (int)k - 1;
-        if ((st = rerun_finish(s, e)) != DS_OK)
-            return st;
-        return sheet_after_rerun(s, e);
-    }
-    s->cases[0].r_ext = r_ext;
-    s->case_slot[0] = -1;
-    s->ncases = 1;
-    for (size_t k = 0; k < s->nfamily; k++)
-        if (s->family[k] != r_ext) { /* the current design is drawn already */
-            s->case_slot[s->ncases] = (int)k;
-            s->cases[s->ncases++].r_ext = s->family[k];
+        r->ncases = 1 + (s->d.ncases < SHEET_MAX_FAMILY ? s->d.ncases : SHEET_MAX_FAMILY);
+        for (size_t k = 0; k < r->ncases; k++) {
+            snprintf(r->case_label[k], sizeof r->case_label[k], "%s", tol_case_name(&s->d, k));
+            r->cases[k].r_ext = r_ext;
+            r->case_slot[k] = (int)k - 1;
         }
-    st = model_run_cases(&s->d, s->cases, s->ncases, s->dt, e);
-    if (st == DS_OK)
-        st = rerun_finish(s, e);
+    } else {
+        r->cases[0].r_ext = r_ext;
+        r->case_slot[0] = -1;
+        r->case_label[0][0] = '\0';
+        r->ncases = 1;
+        for (size_t k = 0; k < s->nfamily; k++)
+            if (s->family[k] != r_ext) { /* the current design is drawn already */
+                r->case_slot[r->ncases] = (int)k;
+                r->case_label[r->ncases][0] = '\0';
+                r->cases[r->ncases++].r_ext = s->family[k];
+            }
+    }
+    s->runs_pending = 1;
+    return DS_OK;
+}
+
+/* The named cases' runs (R->family_cases), each on its own design. */
+static ds_status runs_of_cases(sheet_runs *r, diag *e)
+{
+    design *dc = malloc(sizeof *dc);
+    ds_status st = DS_OK;
+    if (!dc)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    size_t k = 0;
+    for (; k < r->ncases && st == DS_OK; k++) {
+        if ((st = tol_case_design(&r->d, k, dc, e)) != DS_OK)
+            break;
+        if ((st = model_run_cases(dc, &r->cases[k], 1, r->dt, e)) != DS_OK)
+            break;
+        if (k == 0)
+            continue;
+        /* the case's own design warnings (a cold harness, a margin below 0
+           in one case only), after its name, as --cases gives them */
+        diag_warnings cw = { 0 };
+        run_design_notes(dc, &cw, NULL);
+        for (size_t j = 0; j < cw.n; j++) {
+            int nominal = 0;
+            for (size_t i = 0; i < r->notes.n && !nominal; i++)
+                nominal = strcmp(r->notes.msg[i], cw.msg[j]) == 0;
+            if (!nominal)
+                diag_warn(&r->case_design_warnings, "case %s: %s", r->case_label[k], cw.msg[j]);
+        }
+    }
+    for (k++; st == DS_ERR_INTERRUPTED && k < r->ncases; k++) {
+        r->cases[k].status = st; /* stopped before it: not run */
+        r->cases[k].trace.n = 0;
+        snprintf(r->cases[k].error, sizeof r->cases[k].error, "not run: %.240s", e->msg);
+    }
+    free(dc);
+    return st;
+}
+
+ds_status sheet_runs_compute(sheet_runs *r, diag *e)
+{
+    if (r->family_cases)
+        return runs_of_cases(r, e);
+    ds_status st = model_run_cases(&r->d, r->cases, r->ncases, r->dt, e);
     if (st != DS_OK)
         return st;
     /* sample finely enough for the plot's resolution next time: about
      * 2000 samples over the longest run */
     double t_max = 0;
-    for (size_t k = 0; k < s->ncases; k++)
-        if (s->cases[k].status == DS_OK && s->cases[k].result.final_time > t_max)
-            t_max = s->cases[k].result.final_time;
+    for (size_t k = 0; k < r->ncases; k++)
+        if (r->cases[k].status == DS_OK && r->cases[k].result.final_time > t_max)
+            t_max = r->cases[k].result.final_time;
     double want = t_max > 0 ? t_max / 2000.0 : 0.01;
     if (want < 1e-4) want = 1e-4;
-    if (want < s->dt * 0.5 || want > s->dt * 2) {
-        s->dt = want;
-        if ((st = model_run_cases(&s->d, s->cases, s->ncases, s->dt, e)) != DS_OK)
-            return st;
-        if ((st = rerun_finish(s, e)) != DS_OK)
-            return st;
+    if (want < r->dt * 0.5 || want > r->dt * 2) {
+        r->dt = want;
+        st = model_run_cases(&r->d, r->cases, r->ncases, r->dt, e);
     }
-    return sheet_after_rerun(s, e);
+    return st;
+}
+
+ds_status sheet_rerun_adopt(sheet *s, sheet_runs *r, diag *e)
+{
+    /* the cases swap, each keeping its trace's buffers */
+    for (size_t k = 0; k < 1 + SHEET_MAX_FAMILY; k++) {
+        model_case c = s->cases[k];
+        s->cases[k] = r->cases[k];
+        r->cases[k] = c;
+    }
+    s->ncases = r->ncases;
+    memcpy(s->case_slot, r->case_slot, sizeof s->case_slot);
+    memcpy(s->case_label, r->case_label, sizeof s->case_label);
+    s->case_design_warnings = r->case_design_warnings;
+    s->dt = r->dt;
+    s->runs_pending = 0;
+    ds_status st = rerun_finish(s, e);
+    return st == DS_OK ? sheet_after_rerun(s, e) : st;
+}
+
+void sheet_runs_free(sheet_runs *r)
+{
+    for (size_t k = 0; k < 1 + SHEET_MAX_FAMILY; k++)
+        model_trace_free(&r->cases[k].trace);
+}
+
+ds_status sheet_rerun(sheet *s, diag *e)
+{
+    sheet_runs *r = calloc(1, sizeof *r);
+    if (!r)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    ds_status st = sheet_rerun_prepare(s, r, e);
+    if (st == DS_OK)
+        st = sheet_runs_compute(r, e);
+    if (st == DS_OK)
+        st = sheet_rerun_adopt(s, r, e);
+    sheet_runs_free(r);
+    free(r);
+    return st;
 }
 
 static void put(char *buf, size_t len, const char *text)
@@ -1500,39 +1585,6 @@ ds_status sheet_sweep_update(sheet *s, diag *e)
 }
 
 /* ---- the named cases and the W table's rows ---------------------------- */
-
-ds_status sheet_rerun_cases(sheet *s, diag *e)
-{
-    design *dc = malloc(sizeof *dc);
-    ds_status st = DS_OK;
-    if (!dc)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    size_t n = 1 + (s->d.ncases < SHEET_MAX_FAMILY ? s->d.ncases : SHEET_MAX_FAMILY);
-    s->ncases = n;
-    s->case_design_warnings.n = s->case_design_warnings.dropped = 0;
-    for (size_t k = 0; k < n && st == DS_OK; k++) {
-        snprintf(s->case_label[k], sizeof s->case_label[k], "%s", tol_case_name(&s->d, k));
-        s->cases[k].r_ext = design_get(&s->d, S_CIRCUIT_REXT);
-        if ((st = tol_case_design(&s->d, k, dc, e)) != DS_OK)
-            break;
-        st = model_run_cases(dc, &s->cases[k], 1, s->dt, e);
-        if (k == 0)
-            continue;
-        /* the case's own design warnings (a cold harness, a margin below 0
-           in one case only), after its name, as --cases gives them */
-        diag_warnings cw = { 0 };
-        run_design_notes(dc, &cw, NULL);
-        for (size_t j = 0; j < cw.n; j++) {
-            int nominal = 0;
-            for (size_t i = 0; i < s->n_design_warnings && !nominal; i++)
-                nominal = strcmp(s->warnings.msg[i], cw.msg[j]) == 0;
-            if (!nominal)
-                diag_warn(&s->case_design_warnings, "case %s: %s", s->case_label[k], cw.msg[j]);
-        }
-    }
-    free(dc);
-    return st;
-}
 
 void sheet_tol_append_rows(sheet *s)
 {

@@ -48,6 +48,7 @@ typedef struct mc_pool {
     ds_status st;
     diag e;
     mc_reqs reqs;
+    model_stop hook;            /* the starting thread's stop hook        */
 } mc_pool;
 
 static double mono_ms(void)
@@ -60,6 +61,7 @@ static double mono_ms(void)
 static void *mc_slices(void *arg)
 {
     mc_pool *p = arg;
+    model_stop_set(p->hook);
     size_t c = 1; /* samples per slice: doubled while a slice is quick */
     for (;;) {
         pthread_mutex_lock(&p->lock);
@@ -136,6 +138,7 @@ ds_status sheet_tol_run(sheet_tol *t, const design *d, tol_progress_fn wc_progre
     pthread_cond_init(&p.moved, NULL);
     p.progress = progress;
     p.user = user;
+    p.hook = model_stop_get();
     if (progress && progress(0, p.n, user))
         p.stop = 1; /* stopped before the first sample */
     unsigned want = cpus_threads(SHEET_TOL_THREADS_MAX), nth = 0;

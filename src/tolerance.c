@@ -407,11 +407,13 @@ typedef struct corner_job {
     tol_worst local;
     ds_status st;
     diag e;
+    model_stop stop;              /* the starting thread's stop hook        */
 } corner_job;
 
 static void *corner_worker(void *arg)
 {
     corner_job *j = arg;
+    model_stop_set(j->stop);
     design *w = malloc(sizeof *w);
     double u[DESIGN_TOL_MAX];
     size_t k = j->base->ntol;
@@ -458,6 +460,7 @@ static ds_status all_corners_threaded(search *s, unsigned nth, size_t levels, di
         jobs[t].from = n * t / nth;
         jobs[t].to = n * (t + 1) / nth;
         jobs[t].levels = levels;
+        jobs[t].stop = model_stop_get();
         for (int g = 0; g < TOL_GOALS; g++) {
             jobs[t].local.w[g].searched = s->out->w[g].searched;
             jobs[t].local.w[g].requirement = s->out->w[g].requirement;
