@@ -295,7 +295,8 @@ const sheet_tol *sheet_tol_shown(const sheet *s);
 /* Take table T (run on the design at generation GEN) as s->tol. */
 void sheet_tol_adopt(sheet *s, const sheet_tol *t, unsigned long gen);
 
-/* The summary's verdict: FAIL when the run failed, did not latch, a
+/* The summary's verdict: NONE while the design's runs are being made
+ * (runs_pending); FAIL when the run failed, did not latch, a
  * requirement fails, or the worst case / Monte Carlo shown for this design
  * (W) fails (sheet_verdict_study); PASS when requirements are set and all
  * pass; NONE when it latched and nothing is required. */

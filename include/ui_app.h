@@ -93,6 +93,9 @@ typedef struct ui_app {
     int page;                /* rows PgUp/PgDn move: the sheet's height  */
     struct ui_job *job;      /* the background W or solve, or NULL       */
     struct ui_job *sweep_job;/* the sweep view's runs, or NULL           */
+    struct ui_job *rerun_job;/* the design's own runs, or NULL           */
+    int rerun_again;         /* the design changed while they ran: run it
+                                again when they have stopped           */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */

@@ -1,11 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /* ui_job: the screen's background work, each on a thread of its own while
- * the loop keeps handling keys, resizes and signals: W (worst case and a
+ * the loop keeps handling keys, resizes and signals: the design's own runs
+ * (every rerun: a design whose run takes minutes never freezes the
+ * screen), W (worst case and a
  * quick Monte Carlo), the solve key's search (=) and the sweep view's runs
  * (s, and after a change of the design).  A job works on a copy of the
  * design; its results are taken on the main thread when it is done, and
  * only as the results of the design it started from.  The W or solve job
- * and the sweep job may run together. */
+ * and the sweep job may run together, beside the design's runs.  Every
+ * run a job makes is stopped mid-way by a stop (model.h's stop hook), so
+ * that Esc, q and the signals take effect at once. */
 #ifndef DEPLOYSIM_UI_JOB_H
 #define DEPLOYSIM_UI_JOB_H
 
@@ -13,6 +17,12 @@
 
 #include "ui_app.h"
 
+/* The design's runs and its family's (after a change, and at the start):
+ * the derived rows now, the runs on the worker; while they run, the
+ * results shown are of the design before (sheet.runs_pending).  A change
+ * meanwhile stops them (their results are dropped) and starts them again
+ * when they have ended. */
+unsigned ui_rerun_start(ui_app *app);
 /* Whether any background work runs. */
 int ui_job_running(const ui_app *app);
 /* The status line while it runs: "W: worst case runs 32 of 48 ..." and/or

@@ -711,8 +711,19 @@ static void draw_summary(ui_app *app, int y, int w)
     snprintf(f[n].text, sizeof f[n].text, "%s%sR_ext %s %s", verdict == VERDICT_PASS ? gl->pass
              : verdict == VERDICT_FAIL ? gl->fail : "", verdict == VERDICT_NONE ? "" : " ", a, gl->ohm),
         f[n++].prio = 0;
+    if (s->runs_pending) {
+        /* nothing of the design before is shown as this one's */
+        snprintf(f[n].text, sizeof f[n].text, "running the design ..."), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s model", model_kind_name(s->used)), f[n++].prio = 3;
+        attrset(role_attr(CR_SUMMARY));
+        mvhline(y, 0, ' ', w);
+        put_fields(y, w, f, n, gl->sep);
+        attrset(A_NORMAL);
+        return;
+    }
     if (s->ncases == 0 || c->status != DS_OK) {
-        snprintf(f[n].text, sizeof f[n].text, "solver failed"), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s", c->status == DS_ERR_INTERRUPTED ? "stopped: no result"
+                 : "solver failed"), f[n++].prio = 0;
     } else if (r->deployed) {
         num(a, sizeof a, r->deploy_time);
         snprintf(f[n].text, sizeof f[n].text, "deploy %s s", a), f[n++].prio = 0;
@@ -1400,10 +1411,9 @@ int ui_main(const design *d, const char *default_path, int ascii)
     int fast_errs = 0; /* getch's ERRs in a row at once (terminal_gone) */
     for (;;) {
         if ((flags & UI_RERUN) == UI_RERUN) {
-            if ((s = sheet_rerun(&app.sh, &e)) != DS_OK)
-                ui_set_message(&app, 1, "%s", e.msg);
-            else if (app.sh.ncases > 0 && app.sh.cases[0].status != DS_OK)
-                ui_set_message(&app, 1, "%s", app.sh.cases[0].error);
+            /* the design's runs go to the worker: however long they take,
+               the loop goes on handling keys and signals */
+            flags |= ui_rerun_start(&app);
             ui_log_new_warnings(&app);
             ui_sweep_follow(&app); /* the sweep's runs, when the view needs them */
         }
@@ -1428,7 +1438,6 @@ int ui_main(const design *d, const char *default_path, int ascii)
                 else
                     snprintf(recov_err, sizeof recov_err, "%s", e.msg);
             }
-            ui_job_stop(&app, 150);
             status = 128 + caught;
             break;
         }
@@ -1445,8 +1454,11 @@ int ui_main(const design *d, const char *default_path, int ascii)
         if (flags & UI_QUIT)
             break;
     }
-    ui_job_stop(&app, 2000);
+    /* the terminal first, then the work: every run stops within a few
+       steps (the jobs' stop hook), and one that does not is not waited
+       for long (the process ends with it) */
     endwin();
+    ui_job_stop(&app, 150);
     delscreen(scr);
     if (app.mode == MODE_PICKER)
         ui_picker_close(&app);

@@ -1,25 +1,34 @@
 /* SPDX-License-Identifier: MIT */
-/* ui_job: the screen's background work (see include/ui_job.h): W, the
- * solve's search and the sweep view's runs, each on a thread of its own,
- * on a copy of the design; the main thread takes the results. */
+/* ui_job: the screen's background work (see include/ui_job.h): the
+ * design's own runs, W, the solve's search and the sweep view's runs, each
+ * on a thread of its own, on a copy of the design; the main thread takes
+ * the results.  Every run a job makes asks the job's stop flag every few
+ * steps (model.h's stop hook), so that a stop ends it mid-run. */
 #include "ui_job.h"
 
 #include <pthread.h>
+#include <stdarg.h>
 #include <stdatomic.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP };
+enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP, JOB_RERUN };
 enum { STOP_NO, STOP_USER, STOP_STALE }; /* why a job was asked to stop */
 
 typedef struct ui_job {
-    int kind;                   /* JOB_TOL (W), JOB_SOLVE (=), JOB_SWEEP  */
+    int kind;                   /* JOB_TOL (W), JOB_SOLVE (=), JOB_SWEEP,
+                                   JOB_RERUN (the design and its family)   */
     pthread_t thread;
     atomic_int stop;            /* main -> worker: STOP_USER or STOP_STALE */
     atomic_int finished;        /* worker -> main: the results are written */
     atomic_int phase;           /* JOB_TOL: 0 corners, 1 samples            */
     atomic_size_t done, total;
+    atomic_llong t_us;          /* the simulated time a run has reached, us */
+    double max_time;            /* the design's simulation.max_time, s      */
+    sheet_runs *runs;           /* JOB_RERUN: the runs (kept: the traces'
+                                   buffers are reused)                      */
     unsigned long gen;          /* the design generation it runs for        */
     design d;                   /* its own copy of the design               */
     sheet_tol out;              /* JOB_TOL: the table                       */
@@ -33,10 +42,14 @@ typedef struct ui_job {
     diag e;
 } ui_job;
 
-/* [0]: W or the solve (app->job), [1]: the sweep (app->sweep_job); large:
- * off the stack */
-static ui_job g_jobs[2];
+/* [0]: W or the solve (app->job), [1]: the sweep (app->sweep_job), [2]:
+ * the design's runs (app->rerun_job); large: off the stack */
+static ui_job g_jobs[3];
+/* The sheet's side of a rerun asked while one is still under way (its runs
+ * are made when that one has ended) */
+static sheet_runs g_next;
 static double g_last_progress_draw;
+static int g_quitting; /* ui_job_stop takes the jobs: start nothing new */
 
 static double now_ms(void)
 {
@@ -63,10 +76,23 @@ static int wc_progress(size_t done, size_t total, void *user)
     return progress(user, 0, done, total);
 }
 
+/* The model's stop hook on a job's threads: the time reached, and the
+ * stop asked. */
+static int job_stop_hook(double t, void *user)
+{
+    ui_job *j = user;
+    atomic_store(&j->t_us, (long long)(t * 1e6));
+    return atomic_load(&j->stop) != STOP_NO;
+}
+
 static void *job_main(void *arg)
 {
     ui_job *j = arg;
-    if (j->kind == JOB_SOLVE)
+    model_stop hook = { job_stop_hook, j };
+    model_stop_set(hook);
+    if (j->kind == JOB_RERUN)
+        j->st = sheet_runs_compute(j->runs, &j->e);
+    else if (j->kind == JOB_SOLVE)
         j->st = sheet_solve_on(&j->d, j->used, j->target, &j->x, j->msg, sizeof j->msg, &j->e);
     else if (j->kind == JOB_SWEEP)
         j->st = sheet_sweep_compute(&j->sw, &j->sw_d, &j->d, j->used, wc_progress, j, &j->e);
@@ -78,7 +104,13 @@ static void *job_main(void *arg)
 
 int ui_job_running(const ui_app *app)
 {
-    return app->job != NULL || app->sweep_job != NULL;
+    return app->job != NULL || app->sweep_job != NULL || app->rerun_job != NULL;
+}
+
+/* Simulated seconds job J's present run has reached. */
+static double job_t(const ui_job *j)
+{
+    return (double)atomic_load(&j->t_us) / 1e6;
 }
 
 void ui_sweep_progress(const ui_app *app, char *buf, size_t len)
@@ -91,32 +123,59 @@ void ui_sweep_progress(const ui_app *app, char *buf, size_t len)
         snprintf(buf, len, "%zu of %zu runs", atomic_load(&j->done), atomic_load(&j->total));
 }
 
+/* Append printf FMT to BUF (of LEN, *USED taken), after "; " when not
+ * the first. */
+static void add(char *buf, size_t len, size_t *used, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+static void add(char *buf, size_t len, size_t *used, const char *fmt, ...)
+{
+    va_list ap;
+    if (*used && *used < len)
+        *used += (size_t)snprintf(buf + *used, len - *used, "; ");
+    if (*used >= len)
+        return;
+    va_start(ap, fmt);
+    *used += (size_t)vsnprintf(buf + *used, len - *used, fmt, ap);
+    va_end(ap);
+}
+
 void ui_job_status(const ui_app *app, char *buf, size_t len)
 {
-    const ui_job *j = app->job;
+    const ui_job *j = app->rerun_job;
     size_t n = 0;
     buf[0] = '\0';
+    if (j && atomic_load(&j->stop) != STOP_STALE)
+        add(buf, len, &n, "running the design: t = %.4g s of at most %.4g s simulated ...%s", job_t(j),
+            j->max_time, atomic_load(&j->stop) ? " stopping" : " (Esc stops)");
+    else if (j)
+        add(buf, len, &n, "running the design again for the change ...");
+    j = app->job;
     if (j) {
         size_t done = atomic_load(&j->done), total = atomic_load(&j->total);
         int stopping = atomic_load(&j->stop) != STOP_NO;
         if (j->kind == JOB_SOLVE)
-            n = (size_t)snprintf(buf, len, "=: solving %s ...%s", j->target,
-                                 stopping ? " stopping" : " (Esc drops the answer)");
+            add(buf, len, &n, "=: solving %s ...%s", j->target, stopping ? " stopping" : " (Esc drops the answer)");
+        else if (atomic_load(&j->phase) == 0 && total == 0) /* the total is known after them */
+            add(buf, len, &n, "W: worst case: the nominal runs first, t = %.4g s ...%s", job_t(j),
+                stopping ? " stopping" : " (Esc stops; the screen stays live)");
         else if (atomic_load(&j->phase) == 0)
-            n = (size_t)snprintf(buf, len, "W: worst case runs %zu of %zu ...%s", done, total,
-                                 stopping ? " stopping" : " (Esc stops; the screen stays live)");
+            add(buf, len, &n, "W: worst case runs %zu of %zu ...%s", done, total,
+                stopping ? " stopping" : " (Esc stops; the screen stays live)");
         else
-            n = (size_t)snprintf(buf, len, "W: worst case done; Monte Carlo samples %zu of %zu ...%s", done,
-                                 total, stopping ? " stopping" : " (Esc stops, keeping what is done)");
+            add(buf, len, &n, "W: worst case done; Monte Carlo samples %zu of %zu ...%s", done, total,
+                stopping ? " stopping" : " (Esc stops, keeping what is done)");
     }
     j = app->sweep_job;
-    if (j && n < len) {
+    if (j) {
         int stop = atomic_load(&j->stop);
         if (stop == STOP_STALE)
-            snprintf(buf + n, len - n, "%ssweep: restarting for the change ...", n ? "; " : "");
+            add(buf, len, &n, "sweep: restarting for the change ...");
         else
-            snprintf(buf + n, len - n, "%ssweep: %zu of %zu runs ...%s", n ? "; " : "", atomic_load(&j->done),
-                     atomic_load(&j->total), stop ? " stopping" : " (Esc stops, keeping what is done)");
+            add(buf, len, &n, "sweep: %zu of %zu runs ...%s", atomic_load(&j->done), atomic_load(&j->total),
+                stop ? " stopping" : " (Esc stops, keeping what is done)");
     }
 }
 
@@ -214,6 +273,79 @@ static unsigned sweep_done(ui_app *app, ui_job *j, int why)
     return UI_REDRAW;
 }
 
+/* Start the design's runs (sheet_rerun_prepare on the sheet, then
+ * sheet_runs_compute on the worker). */
+static unsigned rerun_launch(ui_app *app)
+{
+    ui_job *j = &g_jobs[2];
+    sheet_runs *runs = j->runs;
+    diag e = { "" };
+    if (!runs && !(runs = calloc(1, sizeof *runs))) {
+        ui_set_message(app, 1, "cannot run the design: out of memory");
+        return UI_REDRAW;
+    }
+    memset(j, 0, sizeof *j);
+    j->runs = runs;
+    j->kind = JOB_RERUN;
+    j->gen = app->sh.gen;
+    j->st = DS_OK;
+    j->max_time = design_get(&app->sh.d, S_SIM_MAX_TIME);
+    if (sheet_rerun_prepare(&app->sh, runs, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    if (pthread_create(&j->thread, NULL, job_main, j) != 0) {
+        app->sh.runs_pending = 0;
+        ui_set_message(app, 1, "cannot run the design: no thread");
+        return UI_REDRAW;
+    }
+    app->rerun_job = j;
+    return UI_REDRAW;
+}
+
+unsigned ui_rerun_start(ui_app *app)
+{
+    diag e = { "" };
+    if (!app->rerun_job)
+        return rerun_launch(app);
+    /* the runs under way are of the design before: they stop, are
+       dropped, and these start when they have ended */
+    atomic_store(&app->rerun_job->stop, STOP_STALE);
+    app->rerun_again = 1;
+    if (sheet_rerun_prepare(&app->sh, &g_next, &e) != DS_OK) /* the derived rows now */
+        ui_set_message(app, 1, "%s", e.msg);
+    return UI_REDRAW;
+}
+
+static unsigned rerun_done(ui_app *app, ui_job *j, int why)
+{
+    diag e = { "" };
+    if (app->rerun_again && !g_quitting) {
+        app->rerun_again = 0;
+        return rerun_launch(app);
+    }
+    if (why == STOP_STALE) {
+        ui_set_message(app, 0, "stopped: the design's runs were stopped before their end (the plots and "
+                       "results are of the design before; a change runs it again)");
+        return UI_REDRAW;
+    }
+    if (j->st == DS_OK || j->st == DS_ERR_INTERRUPTED) {
+        ds_status st = sheet_rerun_adopt(&app->sh, j->runs, &e);
+        if (j->st == DS_ERR_INTERRUPTED)
+            ui_set_message(app, 0, "stopped: the design's run was stopped at t = %.4g s, before its end: no "
+                           "results (a change runs it again)", job_t(j));
+        else if (st != DS_OK)
+            ui_set_message(app, 1, "%s", e.msg);
+        else if (app->sh.ncases > 0 && app->sh.cases[0].status != DS_OK)
+            ui_set_message(app, 1, "%s", app->sh.cases[0].error);
+    } else {
+        app->sh.runs_pending = 0;
+        ui_set_message(app, 1, "%s", j->e.msg);
+    }
+    ui_log_new_warnings(app);
+    return UI_REDRAW | (g_quitting ? UI_NONE : ui_sweep_follow(app));
+}
+
 /* Take job J (in slot *SLOT) if it is done. */
 static unsigned take(ui_app *app, ui_job **slot)
 {
@@ -223,6 +355,8 @@ static unsigned take(ui_app *app, ui_job **slot)
     pthread_join(j->thread, NULL);
     *slot = NULL;
     int why = atomic_load(&j->stop);
+    if (j->kind == JOB_RERUN)
+        return rerun_done(app, j, why);
     if (j->kind == JOB_SOLVE)
         return solve_done(app, j, why != STOP_NO);
     if (j->kind == JOB_SWEEP)
@@ -275,7 +409,8 @@ unsigned ui_sweep_follow(ui_app *app)
 
 unsigned ui_job_poll(ui_app *app)
 {
-    unsigned flags = take(app, &app->job);
+    unsigned flags = take(app, &app->rerun_job);
+    flags |= take(app, &app->job);
     unsigned sweep = take(app, &app->sweep_job);
     flags |= sweep;
     if (sweep != UI_NONE || !app->sweep_job)
@@ -289,18 +424,27 @@ unsigned ui_job_poll(ui_app *app)
 
 void ui_job_stop(ui_app *app, int wait_ms)
 {
-    ui_job *js[2] = { app->job, app->sweep_job };
-    for (int k = 0; k < 2; k++)
-        if (js[k])
+    ui_job *js[3] = { app->job, app->sweep_job, app->rerun_job };
+    /* a rerun already asked to give way to a newer one stays so: its runs
+       are of the design before, never shown */
+    app->rerun_again = 0;
+    for (int k = 0; k < 3; k++)
+        if (js[k] && atomic_load(&js[k]->stop) == STOP_NO)
             atomic_store(&js[k]->stop, STOP_USER);
-    for (int t = 0; t < wait_ms; t += 10) {
-        if ((!js[0] || atomic_load(&js[0]->finished)) && (!js[1] || atomic_load(&js[1]->finished)))
+    for (int t = 0; t < wait_ms; t += 5) {
+        int left = 0;
+        for (int k = 0; k < 3; k++)
+            left |= js[k] && !atomic_load(&js[k]->finished);
+        if (!left)
             break;
-        struct timespec ts = { 0, 10 * 1000 * 1000 };
+        struct timespec ts = { 0, 5 * 1000 * 1000 };
         nanosleep(&ts, NULL);
     }
+    g_quitting = 1;
+    take(app, &app->rerun_job);
     take(app, &app->job);
     take(app, &app->sweep_job);
+    g_quitting = 0;
 }
 
 static int refuse_busy(ui_app *app)
