@@ -84,6 +84,8 @@ typedef struct ui_app {
     diag_warnings logged;    /* the warnings last put in the log          */
     diag_warnings logged_family; /* the family runs' ones                 */
     char recovery_file[1024];/* the recovery notice's file (o offers it)  */
+    char recovered_from[1024];/* the recovery file whose changes are on
+                                 the sheet: removed once written back     */
     int zoom;                /* plots' time axis: the current design only */
     int cursor_on;           /* the plots' read-out cursor is shown       */
     double cursor_t;         /* its time, s                              */

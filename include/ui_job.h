@@ -35,6 +35,10 @@ unsigned ui_job_poll(ui_app *app);
 /* Ask every job to stop (Esc, a signal; a stopped job keeps what it has
  * done); wait up to WAIT_MS in all for them (then take what is done). */
 void ui_job_stop(ui_app *app, int wait_ms);
+/* Esc: stop W, the solve and the sweep's runs when any of them runs, else
+ * the design's own runs (no wait: the loop takes them when they end);
+ * what it stops, in words ("W and the sweep", "the design's run"). */
+const char *ui_job_escape(ui_app *app);
 /* W: the worst case and the Monte Carlo of the present design. */
 unsigned ui_tol_start(ui_app *app);
 /* The solve key's search (=) for TARGET: R_ext is set to the answer when it

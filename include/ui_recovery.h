@@ -5,8 +5,10 @@
  * deploysim, made 0700) /recovery-<design name>-<start time>-<pid>.cfg --
  * whose first lines name the design file and the time; it is written like
  * every output (src/outfile.c: a new file only, never through a symbolic
- * link, temporary file + rename).  The next screen on the same design
- * offers the newest such file once (it is renamed *.seen.cfg then). */
+ * link, temporary file + rename).  Every later screen on the same design
+ * lists every such file (newest first) until it is written back: opening
+ * one puts its changes on the sheet of the design it names, and writing
+ * them into that design removes the file. */
 #ifndef DEPLOYSIM_UI_RECOVERY_H
 #define DEPLOYSIM_UI_RECOVERY_H
 
@@ -38,12 +40,20 @@ int ui_recovery_init(ui_recovery *r, const char *design_path, time_t start, long
  * says why, naming the file. */
 ds_status ui_recovery_write(const ui_recovery *r, const design *d, diag *e);
 
-/* The newest recovery file of another session of the same design, not yet
- * offered: 1 with its path in BUF, else 0. */
-int ui_recovery_find(const ui_recovery *r, char *buf, size_t len);
+/* Every recovery file of other sessions of the same design, newest first,
+ * at most MAX (and UI_RECOVERY_LIST_MAX) of them into NAMES: how many. */
+#define UI_RECOVERY_LIST_MAX 16
+typedef struct ui_recovery_name {
+    char path[1024];
+} ui_recovery_name;
+size_t ui_recovery_list(const ui_recovery *r, ui_recovery_name *names, size_t max);
 
-/* Mark the file at PATH offered (renamed *.seen.cfg); its new name goes to
- * BUF (PATH itself when it cannot be renamed). */
-void ui_recovery_mark_seen(const char *path, char *buf, size_t len);
+/* Whether the file at PATH is a recovery file: 1 with the design it is of
+ * (its header's absolute path, or "(a new design)") in BUF, else 0. */
+int ui_recovery_design_of(const char *path, char *buf, size_t len);
+
+/* Remove the recovery file at PATH (its changes were written back): 0, or
+ * -1 when it is not one or cannot be removed. */
+int ui_recovery_remove(const char *path);
 
 #endif

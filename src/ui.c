@@ -1287,9 +1287,8 @@ static unsigned handle_key(ui_app *app, int ch)
     if (ch == KEY_RESIZE)
         return UI_REDRAW;
     if (app->mode == MODE_NORMAL && ui_job_running(app) && ch == 27) {
-        ui_job_stop(app, 0); /* the loop takes what is done when it ends */
-        ui_set_message(app, 0, "stopping %s ...", app->job && app->sweep_job ? "W and the sweep"
-                       : app->sweep_job ? "the sweep" : "W");
+        /* the loop takes what is done when it ends */
+        ui_set_message(app, 0, "stopping %s ...", ui_job_escape(app));
         return UI_REDRAW;
     }
     if (app->mode == MODE_NORMAL)
@@ -1363,13 +1362,24 @@ int ui_main(const design *d, const char *default_path, int ascii)
     /* the Linux console's font has no braille: its plots are ASCII */
     const char *term = getenv("TERM");
     app.braille = app.utf8 && !(term && strncmp(term, "linux", 5) == 0);
-    /* a dropped session's recovery file of this design is offered once */
-    if (ui_recovery_find(&app.recovery, recov, sizeof recov)) {
-        char where[1024];
-        ui_recovery_mark_seen(recov, where, sizeof where);
-        snprintf(app.recovery_file, sizeof app.recovery_file, "%.1000s", where);
-        ui_set_message(&app, 0, "a dropped session's unsaved changes to this design were saved to %s (o opens it)",
-                       where);
+    /* every dropped session's recovery file of this design, until it is
+       written back (o offers the newest; the log, L, has each) */
+    static ui_recovery_name found[UI_RECOVERY_LIST_MAX];
+    size_t nfound = ui_recovery_list(&app.recovery, found, UI_RECOVERY_LIST_MAX);
+    if (nfound > 0) {
+        size_t used = 0;
+        recov[0] = '\0';
+        for (size_t k = 0; k < nfound && used < sizeof recov; k++) {
+            ui_set_message(&app, 0, "recovery file of this design: %s", found[k].path);
+            used += (size_t)snprintf(recov + used, sizeof recov - used, "%s%s", k ? ", " : "", found[k].path);
+        }
+        snprintf(app.recovery_file, sizeof app.recovery_file, "%s", found[0].path);
+        if (nfound == 1)
+            ui_set_message(&app, 0, "a dropped session's unsaved changes to this design were saved to %s "
+                           "(o opens it)", recov);
+        else
+            ui_set_message(&app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
+                           "(o opens the newest; L lists them)", nfound, recov);
     }
 
     scr = newterm(NULL, stdout, stdin);

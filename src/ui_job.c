@@ -147,7 +147,9 @@ void ui_job_status(const ui_app *app, char *buf, size_t len)
     const ui_job *j = app->rerun_job;
     size_t n = 0;
     buf[0] = '\0';
-    if (j && atomic_load(&j->stop) != STOP_STALE)
+    if (j && atomic_load(&j->stop) != STOP_STALE && (app->job || app->sweep_job))
+        add(buf, len, &n, "run: t = %.4g s of %.4g s", job_t(j), j->max_time); /* short: Esc stops the others */
+    else if (j && atomic_load(&j->stop) != STOP_STALE)
         add(buf, len, &n, "running the design: t = %.4g s of at most %.4g s simulated ...%s", job_t(j),
             j->max_time, atomic_load(&j->stop) ? " stopping" : " (Esc stops)");
     else if (j)
@@ -445,6 +447,21 @@ void ui_job_stop(ui_app *app, int wait_ms)
     take(app, &app->job);
     take(app, &app->sweep_job);
     g_quitting = 0;
+}
+
+const char *ui_job_escape(ui_app *app)
+{
+    ui_job *js[2] = { app->job, app->sweep_job };
+    if (!js[0] && !js[1]) {
+        if (app->rerun_job && atomic_load(&app->rerun_job->stop) == STOP_NO)
+            atomic_store(&app->rerun_job->stop, STOP_USER);
+        return "the design's run";
+    }
+    for (int k = 0; k < 2; k++)
+        if (js[k] && atomic_load(&js[k]->stop) == STOP_NO)
+            atomic_store(&js[k]->stop, STOP_USER);
+    return js[0] && js[1] ? (js[0]->kind == JOB_SOLVE ? "the solve and the sweep" : "W and the sweep")
+           : js[1] ? "the sweep" : js[0]->kind == JOB_SOLVE ? "the solve" : "W";
 }
 
 static int refuse_busy(ui_app *app)

@@ -651,6 +651,22 @@ static int is_directory(const char *path)
     return stat(path, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+/* After a write to PATH: a recovery file whose changes are now in their
+ * design (PATH is the one it names) is removed; what the status says. */
+static const char *written_back(ui_app *app, const char *path)
+{
+    char of[1024];
+    char *real = realpath(path, NULL);
+    int back = app->recovered_from[0] && real && ui_recovery_design_of(app->recovered_from, of, sizeof of) &&
+               strcmp(of, real) == 0;
+    free(real);
+    if (!back)
+        return "";
+    int gone = ui_recovery_remove(app->recovered_from) == 0;
+    app->recovered_from[0] = '\0';
+    return gone ? "; the recovery file is removed (its changes are in the design now)" : "";
+}
+
 /* Write the design to PATH: over an existing design file by editing it in
  * place (what the user wrote stays), else in the generated form. */
 static unsigned do_write(ui_app *app, const char *path)
@@ -663,8 +679,8 @@ static unsigned do_write(ui_app *app, const char *path)
             return UI_REDRAW;
         }
         sheet_mark_saved(&app->sh, path);
-        ui_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was", path, nchanged,
-                       nchanged == 1 ? "" : "s");
+        ui_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was%s", path, nchanged,
+                       nchanged == 1 ? "" : "s", written_back(app, path));
         return UI_REDRAW;
     }
     if (design_export(&app->sh.d, path, 0, &e) != DS_OK) {
@@ -672,21 +688,61 @@ static unsigned do_write(ui_app *app, const char *path)
         return UI_REDRAW;
     }
     sheet_mark_saved(&app->sh, path);
-    ui_set_message(app, 0, "wrote %s", path);
+    ui_set_message(app, 0, "wrote %s%s", path, written_back(app, path));
     return UI_REDRAW;
+}
+
+/* Open recovery file PATH (RECOVERED, loaded) of the design at OF: the
+ * design as its file is now, then the recovered changes over it as one
+ * undo step, so that w writes them back into OF (not into the state
+ * folder) and u shows the file as it is. */
+static unsigned open_recovery(ui_app *app, const char *path, const design *recovered, const char *of)
+{
+    static design orig; /* large: off the stack */
+    diag e = { "" };
+    design_init(&orig);
+    if (design_load(&orig, of, &e) != DS_OK) {
+        /* the design is gone or unreadable: the changes alone, to write elsewhere */
+        char why[sizeof e.msg];
+        snprintf(why, sizeof why, "%s", e.msg);
+        if (sheet_open(&app->sh, recovered, "", &e) != DS_OK) {
+            ui_set_message(app, 1, "%s", e.msg);
+            return UI_REDRAW;
+        }
+        app->sh.modified = 1;
+        ui_set_message(app, 1, "opened the recovery file %s, but its design %s cannot be read (%s): w writes "
+                       "it to a file you name", path, of, why);
+    } else if (sheet_open(&app->sh, &orig, of, &e) != DS_OK || sheet_replace(&app->sh, recovered, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_RERUN;
+    } else {
+        ui_set_message(app, 0, "opened the recovery of %s (%s): its unsaved changes are on the sheet; w writes "
+                       "them into %s (u shows the file as it is)", of, path, of);
+    }
+    snprintf(app->recovered_from, sizeof app->recovered_from, "%s", path);
+    app->recovery_file[0] = '\0';
+    return UI_RERUN;
 }
 
 static unsigned do_open(ui_app *app, const char *path)
 {
-    design d;
+    static design d; /* large: off the stack */
     diag e = { "" };
+    char of[1024];
     design_init(&d);
-    if (design_load(&d, path, &e) != DS_OK || sheet_open(&app->sh, &d, path, &e) != DS_OK) {
+    if (design_load(&d, path, &e) != DS_OK) {
+        ui_set_message(app, 1, "%s", e.msg);
+        return UI_REDRAW;
+    }
+    if (ui_recovery_design_of(path, of, sizeof of))
+        return open_recovery(app, path, &d, of);
+    if (sheet_open(&app->sh, &d, path, &e) != DS_OK) {
         ui_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     ui_set_message(app, 0, "opened %s", path);
     app->recovery_file[0] = '\0';
+    app->recovered_from[0] = '\0';
     return UI_RERUN;
 }
 

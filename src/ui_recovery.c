@@ -122,8 +122,7 @@ ds_status ui_recovery_write(const ui_recovery *r, const design *d, diag *e)
     return outfile_commit(&o, e);
 }
 
-/* The design a recovery file is of (its first line), into BUF. */
-static int design_of(const char *path, char *buf, size_t len)
+int ui_recovery_design_of(const char *path, char *buf, size_t len)
 {
     FILE *f = fopen(path, "r");
     char line[1200];
@@ -146,45 +145,55 @@ static int ends_with(const char *s, const char *tail)
     return n >= t && strcmp(s + n - t, tail) == 0;
 }
 
-int ui_recovery_find(const ui_recovery *r, char *buf, size_t len)
+size_t ui_recovery_list(const ui_recovery *r, ui_recovery_name *names, size_t max)
 {
     DIR *dir = r->dir[0] ? opendir(r->dir) : NULL;
     struct dirent *de;
-    time_t best = 0;
-    int found = 0;
+    time_t when[UI_RECOVERY_LIST_MAX];
+    size_t n = 0;
     const char *want = r->design[0] ? r->design : "(a new design)";
     if (!dir)
         return 0;
+    if (max > UI_RECOVERY_LIST_MAX)
+        max = UI_RECOVERY_LIST_MAX;
     while ((de = readdir(dir)) != NULL) {
         char p[1300], of[1200];
         struct stat st;
-        if (strncmp(de->d_name, "recovery-", 9) != 0 || !ends_with(de->d_name, ".cfg") ||
-            ends_with(de->d_name, ".seen.cfg"))
+        /* (a *.seen.cfg is one an earlier version renamed once offered) */
+        if (strncmp(de->d_name, "recovery-", 9) != 0 || !ends_with(de->d_name, ".cfg"))
             continue;
-        snprintf(p, sizeof p, "%s/%s", r->dir, de->d_name);
-        if (strcmp(p, r->path) == 0 || lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
+        int w = snprintf(p, sizeof p, "%s/%s", r->dir, de->d_name);
+        if (w < 0 || (size_t)w >= sizeof names[0].path || strcmp(p, r->path) == 0 || lstat(p, &st) != 0 ||
+            !S_ISREG(st.st_mode))
             continue;
-        if (!design_of(p, of, sizeof of) || strcmp(of, want) != 0)
+        if (!ui_recovery_design_of(p, of, sizeof of) || strcmp(of, want) != 0)
             continue;
-        if (!found || st.st_mtime > best) {
-            best = st.st_mtime;
-            snprintf(buf, len, "%s", p);
-            found = 1;
+        /* newest first (insertion; the oldest dropped past MAX) */
+        size_t at = n;
+        while (at > 0 && (when[at - 1] < st.st_mtime ||
+                          (when[at - 1] == st.st_mtime && strcmp(names[at - 1].path, p) < 0)))
+            at--;
+        if (at >= max)
+            continue;
+        size_t last = n < max ? n : max - 1;
+        for (size_t k = last; k > at; k--) {
+            names[k] = names[k - 1];
+            when[k] = when[k - 1];
         }
+        memcpy(names[at].path, p, (size_t)w + 1);
+        when[at] = st.st_mtime;
+        if (n < max)
+            n++;
     }
     closedir(dir);
-    return found;
+    return n;
 }
 
-void ui_recovery_mark_seen(const char *path, char *buf, size_t len)
+int ui_recovery_remove(const char *path)
 {
-    char seen[1300];
-    size_t n = strlen(path);
-    snprintf(buf, len, "%s", path);
-    if (n < 4 || n + 6 >= sizeof seen)
-        return;
-    snprintf(seen, sizeof seen, "%.*s.seen.cfg", (int)(n - 4), path);
+    char of[1200];
     struct stat st;
-    if (lstat(seen, &st) != 0 && rename(path, seen) == 0)
-        snprintf(buf, len, "%s", seen);
+    if (lstat(path, &st) != 0 || !S_ISREG(st.st_mode) || !ui_recovery_design_of(path, of, sizeof of))
+        return -1;
+    return unlink(path) == 0 ? 0 : -1;
 }

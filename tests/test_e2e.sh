@@ -312,11 +312,13 @@ tmux -f /dev/null new-session -d -s "$S" -x 100 -y 30 \
     "XDG_STATE_HOME='$T/state' '$D' '$OLDPWD/configs/default.cfg'; sleep 30"
 # the notice is wrapped over lines, in full, with the file's name
 joined() { tr -s ' \n' '  ' <"$T/screen"; }
-wait_until 'joined | grep -Eq "saved to .*recovery-default-[0-9TZ-]+\.seen\.cfg \(o opens it\)"'
-if joined | grep -Eq 'saved to .*recovery-default-[0-9TZ-]+\.seen\.cfg \(o opens it\)'; then ok "the_next_start_says_where_the_recovery_file_is"
+# (both files: issue 27 item 5)
+pat='2 dropped sessions.* were saved: .*recovery-default-[0-9TZ-]+\.cfg, .*recovery-default-[0-9TZ-]+\.cfg \(o opens the newest'
+wait_until 'joined | grep -Eq "$pat"'
+if joined | grep -Eq "$pat"; then ok "the_next_start_says_where_the_recovery_files_are"
 else no "the_next_start_says_where_the_recovery_file_is" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" o
-if wait_for 'open: .*recovery-default-[0-9TZ-]+\.seen\.cfg'; then ok "o_after_the_recovery_notice_offers_that_file"
+if wait_for 'open: .*recovery-default-[0-9TZ-]+\.cfg'; then ok "o_after_the_recovery_notice_offers_that_file"
 else no "o_after_the_recovery_notice_offers_that_file" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S" 2>/dev/null
 # another design is not offered this design's file

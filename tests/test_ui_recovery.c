@@ -70,23 +70,31 @@ static void two_sessions_get_two_files_each_naming_its_design(void **state)
     struct stat st;
     assert_int_equal(stat(a.dir, &st), 0);
     assert_int_equal(st.st_mode & 0777, 0700);
-    /* a later session of the same design is offered one of them; another
-       design none */
+    /* a later session of the same design lists both, every time, and
+       not its own; another design none */
+    static ui_recovery_name names[UI_RECOVERY_LIST_MAX];
     ui_recovery c, other;
     ui_recovery_init(&c, "configs/default.cfg", 1000000100, 103);
-    assert_int_equal(ui_recovery_find(&c, buf, sizeof buf), 1);
-    assert_true(strcmp(buf, a.path) == 0 || strcmp(buf, b.path) == 0);
+    for (int again = 0; again < 2; again++) {
+        assert_int_equal(ui_recovery_list(&c, names, UI_RECOVERY_LIST_MAX), 2);
+        assert_true(strcmp(names[0].path, a.path) == 0 || strcmp(names[0].path, b.path) == 0);
+        assert_true(strcmp(names[1].path, a.path) == 0 || strcmp(names[1].path, b.path) == 0);
+        assert_string_not_equal(names[0].path, names[1].path);
+    }
+    assert_int_equal(ui_recovery_list(&a, names, UI_RECOVERY_LIST_MAX), 1);
+    assert_string_equal(names[0].path, b.path);
     ui_recovery_init(&other, "configs/paper-table1.cfg", 1000000100, 104);
-    assert_int_equal(ui_recovery_find(&other, buf, sizeof buf), 0);
-    /* offered once: marked seen, then the other one, then none */
-    ui_recovery_find(&c, buf, sizeof buf);
-    char seen[1200];
-    ui_recovery_mark_seen(buf, seen, sizeof seen);
-    assert_non_null(strstr(seen, ".seen.cfg"));
-    assert_int_equal(access(seen, R_OK), 0);
-    assert_int_equal(ui_recovery_find(&c, buf, sizeof buf), 1);
-    ui_recovery_mark_seen(buf, seen, sizeof seen);
-    assert_int_equal(ui_recovery_find(&c, buf, sizeof buf), 0);
+    assert_int_equal(ui_recovery_list(&other, names, UI_RECOVERY_LIST_MAX), 0);
+    /* the design each names; written back, one is removed and the other
+       still listed; a file that is not a recovery file is never removed */
+    assert_int_equal(ui_recovery_design_of(a.path, buf, sizeof buf), 1);
+    assert_string_equal(buf, real);
+    assert_int_equal(ui_recovery_design_of("configs/default.cfg", buf, sizeof buf), 0);
+    assert_int_equal(ui_recovery_remove("configs/default.cfg"), -1);
+    assert_int_equal(access("configs/default.cfg", R_OK), 0);
+    assert_int_equal(ui_recovery_remove(a.path), 0);
+    assert_int_equal(ui_recovery_list(&c, names, UI_RECOVERY_LIST_MAX), 1);
+    assert_string_equal(names[0].path, b.path);
     free(real);
 }
 
