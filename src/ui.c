@@ -1468,6 +1468,9 @@ int ui_main(const design *d, const char *default_path, int ascii)
        steps (the jobs' stop hook), and one that does not is not waited
        for long (the process ends with it) */
     endwin();
+    char unfinished[1024] = ""; /* the work under way, said on the way out */
+    if (ui_job_running(&app))
+        ui_job_status(&app, unfinished, sizeof unfinished);
     ui_job_stop(&app, 150);
     delscreen(scr);
     if (app.mode == MODE_PICKER)
@@ -1481,5 +1484,14 @@ int ui_main(const design *d, const char *default_path, int ascii)
         fprintf(stderr, "deploysim: %s: unsaved changes could NOT be saved: %s\n", strsignal(caught), recov_err);
     else if (caught)
         fprintf(stderr, "deploysim: %s: no unsaved changes\n", strsignal(caught));
+    if (unfinished[0]) {
+        /* without the key hints: nothing is left to stop */
+        for (char *hint = strstr(unfinished, " ... (Esc"); hint; hint = strstr(hint + 4, " ... (Esc")) {
+            char *end = strchr(hint, ')');
+            const char *rest = end ? end + 1 : hint + strlen(hint);
+            memmove(hint + 4, rest, strlen(rest) + 1);
+        }
+        fprintf(stderr, "deploysim: stopped unfinished: %s\n", unfinished);
+    }
     return status;
 }
