@@ -18,11 +18,9 @@ D=${DEPLOYSIM:-./deploysim}
 . tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 case "$D" in /*) ;; *) D="$(pwd)/$D" ;; esac
-S="live-$$"
+S="live-$$" H="$T/home"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
-H="$T/home"
-mkdir -p "$H"
-cp configs/default.cfg "$H/d.cfg"
+mkdir -p "$H" && cp configs/default.cfg "$H/d.cfg"
 # the slow design: a pendulum (gravity on a horizontal hinge, the centre of
 # mass off the axis) with nothing to damp it, latch out of reach, on dp45
 # to 1e6 s: tens of millions of steps, minutes of work on any machine
@@ -63,13 +61,18 @@ if ended run 0 "$UNFINISHED"; then ok "q_ends_the_screen_while_the_run_is_under_
 else no "q_ends_the_screen_while_the_run_is_under_way" "$(said run)"; fi
 tmux kill-session -t "$S" 2>/dev/null
 
+# signal_ends SESSION SIGNAL STATUS NAME [PATTERN]: SIGNAL to the screen
+# of SESSION ends it with STATUS, its stderr naming the unfinished work
+# (and matching PATTERN)
+signal_ends() {
+    p=$(pid_of "$1"); [ -n "$p" ] && kill "-$2" "$p"
+    if ended "$1" "$3" "$UNFINISHED" && grep -q "${5:-}" "$T/$1.err"; then ok "$4"
+    else no "$4" "$(said "$1")"; fi
+    tmux kill-session -t "$1" 2>/dev/null
+}
 start term "$H/slow.cfg"
 wait_for "$RUN" >/dev/null
-p=$(pid_of term); [ -n "$p" ] && kill -TERM "$p"
-if ended term 143 "$UNFINISHED" && grep -q 'Terminated: no unsaved changes' "$T/term.err"; then
-    ok "sigterm_ends_the_screen_while_the_run_is_under_way"
-else no "sigterm_ends_the_screen_while_the_run_is_under_way" "$(said term)"; fi
-tmux kill-session -t "$S" 2>/dev/null
+signal_ends term TERM 143 sigterm_ends_the_screen_while_the_run_is_under_way 'Terminated: no unsaved changes'
 
 start hup "$H/slow.cfg"
 wait_for "$RUN" >/dev/null
@@ -80,11 +83,8 @@ wait_for '^ environment\.hinge_tilt = ' >/dev/null
 tmux send-keys -t "$S" Left
 wait_for '● modified' >/dev/null
 wait_for "$RUN" >/dev/null
-p=$(pid_of hup); [ -n "$p" ] && kill -HUP "$p"
-if ended hup 129 "$UNFINISHED" && grep -q 'unsaved changes were written to .*recovery-slow-' "$T/hup.err"; then
-    ok "sighup_saves_the_change_and_ends_while_the_run_is_under_way"
-else no "sighup_saves_the_change_and_ends_while_the_run_is_under_way" "$(said hup)"; fi
-tmux kill-session -t "$S" 2>/dev/null
+signal_ends hup HUP 129 sighup_saves_the_change_and_ends_while_the_run_is_under_way \
+    'unsaved changes were written to .*recovery-slow-'
 rm -f "$T"/state/deploysim/recovery-slow-*
 
 # ---- item 6: a long W -------------------------------------------------------------
