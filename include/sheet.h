@@ -296,7 +296,7 @@ const sheet_tol *sheet_tol_shown(const sheet *s);
 void sheet_tol_adopt(sheet *s, const sheet_tol *t, unsigned long gen);
 
 /* The summary's verdict: NONE while the design's runs are being made
- * (runs_pending); FAIL when the run failed, did not latch, a
+ * (runs_pending) or when its run was stopped; FAIL when the run failed, did not latch, a
  * requirement fails, or the worst case / Monte Carlo shown for this design
  * (W) fails (sheet_verdict_study); PASS when requirements are set and all
  * pass; NONE when it latched and nothing is required. */

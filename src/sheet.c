@@ -1301,8 +1301,8 @@ int sheet_verdict_study(const sheet *s, char *buf, size_t len)
 
 enum sheet_verdict sheet_verdict(const sheet *s)
 {
-    if (s->runs_pending)
-        return VERDICT_NONE; /* the results shown are of the design before */
+    if (s->runs_pending || (s->ncases > 0 && s->cases[0].status == DS_ERR_INTERRUPTED))
+        return VERDICT_NONE; /* the results shown are of the design before, or none (stopped) */
     if (s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].result.deployed)
         return VERDICT_FAIL;
     if (sheet_verdict_study(s, NULL, 0))

@@ -305,11 +305,21 @@ static unsigned rerun_launch(ui_app *app)
     return UI_REDRAW;
 }
 
+static unsigned take(ui_app *app, ui_job **slot);
+
 unsigned ui_rerun_start(ui_app *app)
 {
     diag e = { "" };
-    if (!app->rerun_job)
-        return rerun_launch(app);
+    if (!app->rerun_job) {
+        unsigned flags = rerun_launch(app);
+        /* most designs run in milliseconds: their results are drawn with
+           the change, not a frame later (a long run is left to the worker) */
+        for (int t = 0; t < 30 && app->rerun_job && !atomic_load(&app->rerun_job->finished); t++) {
+            struct timespec ts = { 0, 1000 * 1000 };
+            nanosleep(&ts, NULL);
+        }
+        return flags | take(app, &app->rerun_job);
+    }
     /* the runs under way are of the design before: they stop, are
        dropped, and these start when they have ended */
     atomic_store(&app->rerun_job->stop, STOP_STALE);
