@@ -271,8 +271,9 @@ ds_status sheet_sweep_update(sheet *s, diag *e);
 /* The same on design D (its model in use USED) alone, touching no sheet (a
  * worker thread runs it on copies): SW holds the data of design *OF on
  * entry and of D on return (*OF then is D).  PROGRESS (NULL: none) may stop
- * it: then DS_OK with SW->stopped, the points done kept (SW->n of them, in
- * order; none when it stopped in the coarse scan). */
+ * it, and so may the thread's stop hook (model.h) mid-run: then DS_OK with
+ * SW->stopped, the points done kept (SW->n of them, in order; none when it
+ * stopped in the coarse scan). */
 ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, model_kind used,
                               sheet_progress_fn progress, void *user, diag *e);
 /* Whether designs A and B run alike at every R_ext: every value but R_ext

@@ -1546,8 +1546,10 @@ ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, mode
         diag ce = { "" };
         run.we = &we;
         sw->scan_hi = NAN;
-        if (study_sweep(d, &ax, 1, &so, sweep_step, &run, &ce) == DS_OK && we.last >= 0 &&
-            (size_t)we.last + 1 < srch.scan)
+        ds_status sst = study_sweep(d, &ax, 1, &so, sweep_step, &run, &ce);
+        if (sst == DS_ERR_INTERRUPTED)
+            run.stopped = 1; /* a run stopped mid-way (the thread's stop hook) */
+        else if (sst == DS_OK && we.last >= 0 && (size_t)we.last + 1 < srch.scan)
             sw->scan_hi = 2.0 * xs[we.last + 1];
         run.we = NULL;
     }
@@ -1567,6 +1569,8 @@ ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, mode
         study_sweep_opts so = { 0.0, NULL, NULL, NULL, kind };
         sw->scans++;
         st = study_sweep(d, &ax, 1, &so, sweep_step, &run, e);
+        if (st == DS_ERR_INTERRUPTED)
+            run.stopped = 1; /* a run stopped mid-way (the thread's stop hook) */
     }
     if (run.stopped) {
         /* stopped: the points done are kept, as the partial data of D */
