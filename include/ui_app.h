@@ -86,6 +86,8 @@ typedef struct ui_app {
     diag_warnings logged;    /* the warnings last put in the log          */
     diag_warnings logged_family; /* the family runs' ones                 */
     char recovery_file[1024];/* the recovery notice's file (o offers it)  */
+    char recovered_from[1024];/* the recovery file whose changes are on
+                                 the sheet: removed once written back     */
     int zoom;                /* plots' time axis: the current design only */
     int cursor_on;           /* the plots' read-out cursor is shown       */
     double cursor_t;         /* its time, s                              */
@@ -95,6 +97,9 @@ typedef struct ui_app {
     int page;                /* rows PgUp/PgDn move: the sheet's height  */
     struct ui_job *job;      /* the background W or solve, or NULL       */
     struct ui_job *sweep_job;/* the sweep view's runs, or NULL           */
+    struct ui_job *rerun_job;/* the design's own runs, or NULL           */
+    int rerun_again;         /* the design changed while they ran: run it
+                                again when they have stopped           */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */

@@ -714,8 +714,19 @@ static void draw_summary(ui_app *app, int y, int w)
     snprintf(f[n].text, sizeof f[n].text, "%s%sR_ext %s %s", verdict == VERDICT_PASS ? gl->pass
              : verdict == VERDICT_FAIL ? gl->fail : "", verdict == VERDICT_NONE ? "" : " ", a, gl->ohm),
         f[n++].prio = 0;
+    if (s->runs_pending) {
+        /* nothing of the design before is shown as this one's */
+        snprintf(f[n].text, sizeof f[n].text, "running the design ..."), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s model", model_kind_name(s->used)), f[n++].prio = 3;
+        attrset(role_attr(CR_SUMMARY));
+        mvhline(y, 0, ' ', w);
+        put_fields(y, w, f, n, gl->sep);
+        attrset(A_NORMAL);
+        return;
+    }
     if (s->ncases == 0 || c->status != DS_OK) {
-        snprintf(f[n].text, sizeof f[n].text, "solver failed"), f[n++].prio = 0;
+        snprintf(f[n].text, sizeof f[n].text, "%s", c->status == DS_ERR_INTERRUPTED ? "stopped: no result"
+                 : "solver failed"), f[n++].prio = 0;
     } else if (r->deployed) {
         num(a, sizeof a, r->deploy_time);
         snprintf(f[n].text, sizeof f[n].text, "deploy %s s", a), f[n++].prio = 0;
@@ -1342,9 +1353,8 @@ static unsigned handle_key(ui_app *app, int ch)
     if (ch == KEY_RESIZE)
         return UI_REDRAW;
     if (app->mode == MODE_NORMAL && ui_job_running(app) && ch == 27) {
-        ui_job_stop(app, 0); /* the loop takes what is done when it ends */
-        ui_set_message(app, 0, "stopping %s ...", app->job && app->sweep_job ? "W and the sweep"
-                       : app->sweep_job ? "the sweep" : "W");
+        /* the loop takes what is done when it ends */
+        ui_set_message(app, 0, "stopping %s ...", ui_job_escape(app));
         return UI_REDRAW;
     }
     if (app->mode == MODE_NORMAL)
@@ -1419,13 +1429,24 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     /* the Linux console's font has no braille: its plots are ASCII */
     const char *term = getenv("TERM");
     app.braille = app.utf8 && !(term && strncmp(term, "linux", 5) == 0);
-    /* a dropped session's recovery file of this design is offered once */
-    if (ui_recovery_find(&app.recovery, recov, sizeof recov)) {
-        char where[1024];
-        ui_recovery_mark_seen(recov, where, sizeof where);
-        snprintf(app.recovery_file, sizeof app.recovery_file, "%.1000s", where);
-        ui_set_message(&app, 0, "a dropped session's unsaved changes to this design were saved to %s (o opens it)",
-                       where);
+    /* every dropped session's recovery file of this design, until it is
+       written back (o offers the newest; the log, L, has each) */
+    static ui_recovery_name found[UI_RECOVERY_LIST_MAX];
+    size_t nfound = ui_recovery_list(&app.recovery, found, UI_RECOVERY_LIST_MAX);
+    if (nfound > 0) {
+        size_t used = 0;
+        recov[0] = '\0';
+        for (size_t k = 0; k < nfound && used < sizeof recov; k++) {
+            ui_set_message(&app, 0, "recovery file of this design: %s", found[k].path);
+            used += (size_t)snprintf(recov + used, sizeof recov - used, "%s%s", k ? ", " : "", found[k].path);
+        }
+        snprintf(app.recovery_file, sizeof app.recovery_file, "%s", found[0].path);
+        if (nfound == 1)
+            ui_set_message(&app, 0, "a dropped session's unsaved changes to this design were saved to %s "
+                           "(o opens it)", recov);
+        else
+            ui_set_message(&app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
+                           "(o opens the newest; L lists them)", nfound, recov);
     }
 
     scr = newterm(NULL, stdout, stdin);
@@ -1467,10 +1488,9 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     int fast_errs = 0; /* getch's ERRs in a row at once (terminal_gone) */
     for (;;) {
         if ((flags & UI_RERUN) == UI_RERUN) {
-            if ((s = sheet_rerun(&app.sh, &e)) != DS_OK)
-                ui_set_message(&app, 1, "%s", e.msg);
-            else if (app.sh.ncases > 0 && app.sh.cases[0].status != DS_OK)
-                ui_set_message(&app, 1, "%s", app.sh.cases[0].error);
+            /* the design's runs go to the worker: however long they take,
+               the loop goes on handling keys and signals */
+            flags |= ui_rerun_start(&app);
             ui_log_new_warnings(&app);
             ui_sweep_follow(&app); /* the sweep's runs, when the view needs them */
         }
@@ -1495,7 +1515,6 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
                 else
                     snprintf(recov_err, sizeof recov_err, "%s", e.msg);
             }
-            ui_job_stop(&app, 150);
             status = 128 + caught;
             break;
         }
@@ -1512,8 +1531,14 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
         if (flags & UI_QUIT)
             break;
     }
-    ui_job_stop(&app, 2000);
+    /* the terminal first, then the work: every run stops within a few
+       steps (the jobs' stop hook), and one that does not is not waited
+       for long (the process ends with it) */
     endwin();
+    char unfinished[1024] = ""; /* the work under way, said on the way out */
+    if (ui_job_running(&app))
+        ui_job_status(&app, unfinished, sizeof unfinished);
+    ui_job_stop(&app, 150);
     delscreen(scr);
     if (app.mode == MODE_PICKER)
         ui_picker_close(&app);
@@ -1526,5 +1551,14 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
         fprintf(stderr, "deploysim: %s: unsaved changes could NOT be saved: %s\n", strsignal(caught), recov_err);
     else if (caught)
         fprintf(stderr, "deploysim: %s: no unsaved changes\n", strsignal(caught));
+    if (unfinished[0]) {
+        /* without the key hints: nothing is left to stop */
+        for (char *hint = strstr(unfinished, " ... (Esc"); hint; hint = strstr(hint + 4, " ... (Esc")) {
+            char *end = strchr(hint, ')');
+            const char *rest = end ? end + 1 : hint + strlen(hint);
+            memmove(hint + 4, rest, strlen(rest) + 1);
+        }
+        fprintf(stderr, "deploysim: stopped unfinished: %s\n", unfinished);
+    }
     return status;
 }
