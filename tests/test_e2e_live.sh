@@ -157,9 +157,11 @@ if wait_for 'messages of this session' && wait_for 'recovery file of this design
 else no "the_log_lists_each_recovery_file" "$(cat "$T/screen")"; fi
 tmux send-keys -t "$S" Escape
 wait_for 'deploy [0-9]' >/dev/null
-newest=$(ls -t "$T"/state/deploysim/recovery-d-*.cfg | head -n 1)
 tmux send-keys -t "$S" o
 wait_for 'open: .*recovery-d-' >/dev/null
+# the file o offers (the newest by the program's own order: two written in
+# one second are told apart by it, not by ls -t)
+newest="$T/state/deploysim/$(grep 'open: ' "$T/screen" | grep -o 'recovery-d-[0-9A-Z]*-[0-9]*\.cfg' | head -n 1)"
 tmux send-keys -t "$S" Enter
 if wait_until 'joined | grep -q "opened the recovery of $H/d.cfg"' && wait_for '\* (49|51) Ω' &&
    grep -q '● modified' "$T/screen"; then ok "o_opens_the_recovery_over_its_design"
