@@ -227,6 +227,21 @@ static int put_clipped(int y, int x, int w, const char *s)
     return used;
 }
 
+/* A label S in at most W cells from (Y, X), as put_clipped, but a label
+ * that does not fit ends in '~' (so that two cut names never read alike);
+ * returns the cells drawn. */
+static int put_cut(int y, int x, int w, const char *s)
+{
+    size_t len = strlen(s);
+    if (w < 1 || utf8_cells(s, len) <= w)
+        return put_clipped(y, x, w, s);
+    int used;
+    size_t n = utf8_fit(s, len, w - 1, &used);
+    mvaddnstr(y, x, s, (int)n);
+    mvaddstr(y, x + used, "~");
+    return used + 1;
+}
+
 /* Draw the line editor's text in W cells at (Y, X), scrolled so that the
  * cursor shows; returns the cursor's column. */
 static int put_line(const ui_line *l, int y, int x, int w)
@@ -358,7 +373,7 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         sheet_row_text(s, row, label, sizeof label, NULL, 0, unit, sizeof unit);
         if (row->kind == ROW_GROUP) {
             attrset(role_attr(CR_HEADING));
-            put_clipped(row_y, 0, w, label);
+            put_cut(row_y, 0, w, label);
             attrset(A_NORMAL);
             continue;
         }
@@ -384,7 +399,7 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
-        put_clipped(row_y, 2, label_w, label);
+        put_cut(row_y, 2, label_w, label);
         if (is_cursor && app->mode == MODE_EDIT) {
             cursor_y = row_y;
             cursor_x = put_line(&app->line, row_y, vx, w - vx);
@@ -970,6 +985,19 @@ static void draw_help(ui_app *app, int h, int w)
     /* one column, each key's help wrapped in full; scrolled by help_top */
     int rows = h - 3, line = 0, y = 2;
     int hw = w - 14;
+    /* more below (the keys from the first one shown do not all fit): its
+     * mark has the last row to itself, never over a key's text */
+    int rest = 0, seen = 0;
+    for (size_t k = 0; k < ui_nkeys; k++) {
+        if (!ui_keys[k].help)
+            continue;
+        int need = textwrap_count(ui_keys[k].help, hw);
+        if (seen + need > (int)app->help_top)
+            rest += need;
+        seen += need;
+    }
+    int more = rest > rows;
+    int text_rows = more ? rows - 1 : rows;
     for (size_t k = 0; k < ui_nkeys; k++) {
         if (!ui_keys[k].help)
             continue;
@@ -978,7 +1006,7 @@ static void draw_help(ui_app *app, int h, int w)
             line += need;
             continue;
         }
-        if (y + need > 2 + rows)
+        if (y + need > 2 + text_rows)
             break;
         attrset(role_attr(CR_HEADING));
         put_clipped(y, 1, 11, ui_keys[k].name);
@@ -986,11 +1014,7 @@ static void draw_help(ui_app *app, int h, int w)
         y += put_wrapped(y, 13, hw, need, "", ui_keys[k].help);
         line += need;
     }
-    int total = 0;
-    for (size_t k = 0; k < ui_nkeys; k++)
-        if (ui_keys[k].help)
-            total += textwrap_count(ui_keys[k].help, hw);
-    if ((int)app->help_top + rows < total) {
+    if (more) {
         attrset(role_attr(CR_HEADING));
         mvaddstr(2 + rows - 1, w - 12, app->utf8 ? " \xe2\x96\xbcmore" : " vmore");
         attrset(A_NORMAL);
