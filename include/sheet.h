@@ -140,6 +140,8 @@ typedef struct sheet {
     unsigned long long disk_print;     /* path's bytes when last read or
                                           written (outfile_fingerprint)      */
     int disk_known;                    /* disk_print is of path              */
+    const char *deg;                   /* the degree text of the outcome row
+                                          (the screen's glyph; NULL: "deg") */
     int runs_pending;                  /* the design changed and its runs are
                                           still being made (sheet_runs): the
                                           results shown are of the design
@@ -355,8 +357,10 @@ void sheet_format_number(double v, int width, char *buf, size_t len);
 double sheet_time_axis_end(const sheet *s, size_t ncases);
 
 /* A run's outcome for the screen: the outcome's word, and for a panel that
- * did not latch where it ended ("latched", "stalled at 77.2 deg"). */
-void sheet_outcome_text(const model_result *r, char *buf, size_t len);
+ * did not latch where it ended ("latched", "rests at 70.434 °"), in
+ * sheet_format_number's digits and the degree text DEG (the screen's
+ * glyph; NULL: "deg").  Batch mode's text (model_outcome_short) is apart. */
+void sheet_outcome_text(const model_result *r, const char *deg, char *buf, size_t len);
 
 /* Derived: the oscillation of the linearised system J s^2 + c s + k_s. */
 int sheet_underdamped(const sheet *s, double *period, double *decay_time);

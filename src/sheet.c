@@ -857,10 +857,32 @@ static void shortest(double v, char *buf, size_t len)
     shortest_of(v, 17, buf, len);
 }
 
-void sheet_outcome_text(const model_result *r, char *buf, size_t len)
+void sheet_outcome_text(const model_result *r, const char *deg, char *buf, size_t len)
 {
-    /* the outcome's word and where it ended: the model's one formatter */
-    model_outcome_short(r, buf, len);
+    /* the outcome's word and where it ended, as model_outcome_short says
+     * it, but in the screen's number format and degree text */
+    const char *w = model_outcome_name(r->outcome);
+    char a[32];
+    if (!deg)
+        deg = "deg";
+    switch (r->outcome) {
+    case OUTCOME_RESTS:
+    case OUTCOME_TURNED_BACK_RESTS:
+        sheet_format_number(r->rest_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s at %s %s", w, a, deg);
+        break;
+    case OUTCOME_TURNED_BACK_OSCILLATES:
+        sheet_format_number(r->max_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s (max %s %s)", w, a, deg);
+        break;
+    case OUTCOME_TIMEOUT:
+        sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s at %s %s", w, a, deg);
+        break;
+    default:
+        model_outcome_short(r, buf, len);
+        break;
+    }
 }
 
 /* SI value X of setting ID in the unit the sheet shows it in. */
@@ -1085,7 +1107,7 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
         if (!ok)
             put(value, vlen, "solver failed");
         else
-            sheet_outcome_text(r, value, vlen);
+            sheet_outcome_text(r, s->deg, value, vlen);
         return;
     }
     if (row->id == RES_MARGIN && ok && c->margins.valid) {

@@ -748,7 +748,7 @@ static void draw_summary(ui_app *app, int y, int w)
         num(a, sizeof a, r->latch_speed / UNITS_DEG);
         snprintf(f[n].text, sizeof f[n].text, "latch %s %s", a, gl->deg_s), f[n++].prio = 1;
     } else {
-        sheet_outcome_text(r, f[n].text, sizeof f[n].text), f[n++].prio = 0;
+        sheet_outcome_text(r, gl->deg, f[n].text, sizeof f[n].text), f[n++].prio = 0;
         num(b, sizeof b, r->final_time);
         snprintf(f[n].text, sizeof f[n].text, "t %s s", b), f[n++].prio = 2;
     }
@@ -1453,6 +1453,7 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     /* the Linux console's font has no braille: its plots are ASCII */
     const char *term = getenv("TERM");
     app.braille = app.utf8 && !(term && strncmp(term, "linux", 5) == 0);
+    app.sh.deg = G(&app)->deg; /* the outcome row says ° as the plots do */
     /* every dropped session's recovery file of this design, until it is
        written back (o offers the newest; the log, L, has each) */
     static ui_recovery_name found[UI_RECOVERY_LIST_MAX];

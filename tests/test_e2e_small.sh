@@ -3,18 +3,21 @@
 # test_e2e_small: the screen on a small terminal and the last details of
 # issue 27 (item 11), in a real terminal (tmux): at 60x20 a cut label ends
 # in '~' (the sheet's rows and the worst-case rows); the help's "more" mark
-# never covers help text.
+# never covers help text; the outcome says ° (deg in ASCII) in the screen's
+# 5 digits, batch mode's text as it was.
 D=${DEPLOYSIM:-./deploysim}
 . tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
 case "$D" in /*) ;; *) D="$(pwd)/$D" ;; esac
 S="small-$$"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
-# start SESSION W H [ENV] FILE: the screen on FILE in a session of its own
+# start SESSION W H ENV FILE [ARG...]: the screen on FILE in a session of
+# its own
 start() {
-    tmux new-session -d -s "$1" -x "$2" -y "$3" \
-        "LANG=C.UTF-8 NO_COLOR=1 XDG_STATE_HOME='$T/state-$1' $4 '$D' '$5'; sleep 60"
-    S=$1
+    ses=$1 sw=$2 sh=$3 env=$4; shift 4
+    tmux new-session -d -s "$ses" -x "$sw" -y "$sh" \
+        "LANG=C.UTF-8 NO_COLOR=1 XDG_STATE_HOME='$T/state-$ses' $env '$D' $*; sleep 60"
+    S=$ses
     wait_for 'deploy [0-9]' >/dev/null
 }
 # no_label_cut_bare: no label is cut without its '~' (a label column of 13
@@ -46,4 +49,24 @@ if LC_ALL=C.UTF-8 grep -Eq '^ *▼more$' "$T/screen"; then
     ok "the_help_more_mark_covers_no_help_text_when_scrolled"
 else no "the_help_more_mark_covers_no_help_text_when_scrolled" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S"
+# ---- (c) the outcome in the screen's degree text and digits ----------------
+# 0.3 N m of hinge friction: the panel rests short of the latch, at
+# 70.43263 deg (batch mode's text, unchanged)
+start rests 100 30 "" configs/default.cfg --set panel.hinge_friction_torque=0.3Nm
+if LC_ALL=C.UTF-8 grep -q '│ rests at 70\.433 ° │' "$T/screen" && ! grep -q 'rests at 70\.43 deg' "$T/screen"; then
+    ok "the_summary_says_rests_at_in_degrees_and_5_digits"
+else no "the_summary_says_rests_at_in_degrees_and_5_digits" "$(cat "$T/screen")"; fi
+key_wait 'grep -q "^ outcome = " "$T/screen"' / outcome Enter
+if LC_ALL=C.UTF-8 grep -q '^ outcome = rests at 70\.433 °' "$T/screen"; then
+    ok "the_outcome_row_says_rests_at_in_degrees_and_5_digits"
+else no "the_outcome_row_says_rests_at_in_degrees_and_5_digits" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S"
+start rests_ascii 100 30 "" configs/default.cfg --ascii --set panel.hinge_friction_torque=0.3Nm
+if grep -q '| rests at 70\.433 deg |' "$T/screen"; then
+    ok "the_summary_says_deg_in_ascii"
+else no "the_summary_says_deg_in_ascii" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S"
+out=$("$D" --batch configs/default.cfg --set panel.hinge_friction_torque=0.3Nm 2>&1)
+case "$out" in *"rests at 70.43263 deg after"*) ok "batch_mode_keeps_its_outcome_text" ;;
+*) no "batch_mode_keeps_its_outcome_text" "$out" ;; esac
 echo "1..$n"

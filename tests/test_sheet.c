@@ -582,7 +582,13 @@ static void results_rows_say_latched_or_where_it_rests(void **state)
             assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
             sheet_rerun(s, &e);
             sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
-            assert_string_equal(value, "rests at 77.2 deg"); /* overshoots th_eq = 65.41 deg, sticks */
+            /* overshoots th_eq = 65.41 deg, sticks: in the screen's 5
+             * digits and its degree text (batch mode's is apart) */
+            assert_string_equal(value, "rests at 77.205 deg");
+            s->deg = "\xc2\xb0";
+            sheet_row_text(s, &s->rows[r], label, sizeof label, value, sizeof value, NULL, 0);
+            assert_string_equal(value, "rests at 77.205 \xc2\xb0");
+            s->deg = NULL;
         }
     sheet_free(s);
 }
