@@ -217,8 +217,9 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
 /* The next row (DIR >= 0; else the previous one) after the cursor, wrapping
- * round, whose label or key ("motor.inductance") contains TEXT in any case:
- * 1 with its index in *FOUND, 0 when none does. */
+ * round, whose label or key ("motor.inductance") contains TEXT in any case,
+ * or the first row under a section heading ("requirements check") that
+ * does: 1 with its index in *FOUND, 0 when none does. */
 int sheet_find(const sheet *s, const char *text, int dir, size_t *found);
 
 int sheet_undo(sheet *s);   /* 1 if something was undone */

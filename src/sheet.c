@@ -332,9 +332,19 @@ int sheet_find(const sheet *s, const char *text, int dir, size_t *found)
         size_t r = dir >= 0 ? (s->cursor + k) % s->nrows : (s->cursor + s->nrows - k % s->nrows) % s->nrows;
         const sheet_row *row = &s->rows[r];
         char label[160], key[160] = "";
-        if (row->kind == ROW_GROUP)
-            continue;
         sheet_row_text(s, row, label, sizeof label, NULL, 0, NULL, 0);
+        if (row->kind == ROW_GROUP) {
+            /* a section heading is found too: at its first row (the
+             * cursor is never on a heading; the heading shows above it) */
+            if (!contains_nocase(label, text))
+                continue;
+            for (size_t f = r + 1; f < s->nrows; f++)
+                if (s->rows[f].kind != ROW_GROUP) {
+                    *found = f;
+                    return 1;
+                }
+            continue;
+        }
         if (row->kind == ROW_SETTING || row->kind == ROW_REQUIREMENT)
             snprintf(key, sizeof key, "%s.%s", settings_table[row->id].group, settings_table[row->id].name);
         if (contains_nocase(label, text) || contains_nocase(key, text)) {

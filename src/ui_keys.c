@@ -569,7 +569,7 @@ const ui_key ui_keys[] = {
     { KEY_END, NULL, NULL, key_page_top },
     { KEY_PPAGE, "PgUp/PgDn", "a page of rows up / down", key_page },
     { KEY_NPAGE, NULL, NULL, key_page },
-    { '/', "/", "search the rows by key or label (\"induct\", \"motor.\", \"latch\")", key_search },
+    { '/', "/", "search the rows by key, label or section heading (\"induct\", \"motor.\", \"latch\", \"results\")", key_search },
     { 'n', "n / N", "the next / previous row matching the last search", key_search_next },
     { 'N', NULL, NULL, key_search_next },
     { KEY_LEFT, "Left/h", "nudge the value down (1 %, 1 deg, 1 ohm; from 0 by 0.01 of its unit, at most 1 % of related values)", key_left },

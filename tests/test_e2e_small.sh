@@ -4,7 +4,7 @@
 # issue 27 (item 11), in a real terminal (tmux): at 60x20 a cut label ends
 # in '~' (the sheet's rows and the worst-case rows); the help's "more" mark
 # never covers help text; the outcome says ° (deg in ASCII) in the screen's
-# 5 digits, batch mode's text as it was.
+# 5 digits, batch mode's text as it was; / finds section headings.
 D=${DEPLOYSIM:-./deploysim}
 . tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
@@ -69,4 +69,11 @@ tmux kill-session -t "$S"
 out=$("$D" --batch configs/default.cfg --set panel.hinge_friction_torque=0.3Nm 2>&1)
 case "$out" in *"rests at 70.43263 deg after"*) ok "batch_mode_keeps_its_outcome_text" ;;
 *) no "batch_mode_keeps_its_outcome_text" "$out" ;; esac
+# ---- (d) / finds a section heading: at its first row ------------------------
+start find 100 30 "" configs/default.cfg
+key_wait 'grep -q "^ requirements\\.\\|search\\|no row" "$T/screen"' / 'requirements ch' Enter
+if grep -q '^ requirements\.deploy_time_min: ' "$T/screen"; then
+    ok "slash_finds_a_section_heading_at_its_first_row"
+else no "slash_finds_a_section_heading_at_its_first_row" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S"
 echo "1..$n"
