@@ -18,7 +18,7 @@ start() {
     tmux new-session -d -s "$ses" -x "$sw" -y "$sh" \
         "LANG=C.UTF-8 NO_COLOR=1 XDG_STATE_HOME='$T/state-$ses' $env '$D' $*; sleep 60"
     S=$ses
-    wait_for 'deploy [0-9]' >/dev/null
+    wait_for 'R_ext [0-9.]+ (Ω|ohm) ' >/dev/null # the summary line: a run that rests has no "deploy"
 }
 # no_label_cut_bare: no label is cut without its '~' (a label column of 13
 # cells at 60 columns: "terminal_resi", "highest latch" were the bare cuts)
