@@ -332,9 +332,19 @@ int sheet_find(const sheet *s, const char *text, int dir, size_t *found)
         size_t r = dir >= 0 ? (s->cursor + k) % s->nrows : (s->cursor + s->nrows - k % s->nrows) % s->nrows;
         const sheet_row *row = &s->rows[r];
         char label[160], key[160] = "";
-        if (row->kind == ROW_GROUP)
-            continue;
         sheet_row_text(s, row, label, sizeof label, NULL, 0, NULL, 0);
+        if (row->kind == ROW_GROUP) {
+            /* a section heading is found too: at its first row (the
+             * cursor is never on a heading; the heading shows above it) */
+            if (!contains_nocase(label, text))
+                continue;
+            for (size_t f = r + 1; f < s->nrows; f++)
+                if (s->rows[f].kind != ROW_GROUP) {
+                    *found = f;
+                    return 1;
+                }
+            continue;
+        }
         if (row->kind == ROW_SETTING || row->kind == ROW_REQUIREMENT)
             snprintf(key, sizeof key, "%s.%s", settings_table[row->id].group, settings_table[row->id].name);
         if (contains_nocase(label, text) || contains_nocase(key, text)) {
@@ -857,10 +867,32 @@ static void shortest(double v, char *buf, size_t len)
     shortest_of(v, 17, buf, len);
 }
 
-void sheet_outcome_text(const model_result *r, char *buf, size_t len)
+void sheet_outcome_text(const model_result *r, const char *deg, char *buf, size_t len)
 {
-    /* the outcome's word and where it ended: the model's one formatter */
-    model_outcome_short(r, buf, len);
+    /* the outcome's word and where it ended, as model_outcome_short says
+     * it, but in the screen's number format and degree text */
+    const char *w = model_outcome_name(r->outcome);
+    char a[32];
+    if (!deg)
+        deg = "deg";
+    switch (r->outcome) {
+    case OUTCOME_RESTS:
+    case OUTCOME_TURNED_BACK_RESTS:
+        sheet_format_number(r->rest_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s at %s %s", w, a, deg);
+        break;
+    case OUTCOME_TURNED_BACK_OSCILLATES:
+        sheet_format_number(r->max_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s (max %s %s)", w, a, deg);
+        break;
+    case OUTCOME_TIMEOUT:
+        sheet_format_number(r->final_angle / UNITS_DEG, 0, a, sizeof a);
+        snprintf(buf, len, "%s at %s %s", w, a, deg);
+        break;
+    default:
+        model_outcome_short(r, buf, len);
+        break;
+    }
 }
 
 /* SI value X of setting ID in the unit the sheet shows it in. */
@@ -1085,7 +1117,7 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
         if (!ok)
             put(value, vlen, "solver failed");
         else
-            sheet_outcome_text(r, value, vlen);
+            sheet_outcome_text(r, s->deg, value, vlen);
         return;
     }
     if (row->id == RES_MARGIN && ok && c->margins.valid) {
