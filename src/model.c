@@ -2270,12 +2270,17 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                         *dst = v;
                 }
             }
-            exact_quadratures(c, M, &e, h, phi_h, y);
+            /* an event at the piece's start (a second face or switch at
+             * the instant of the last event) leaves the state and the
+             * ledger as they are: nothing to integrate or move */
+            if (h > 0.0)
+                exact_quadratures(c, M, &e, h, phi_h, y);
             if (rc->sample && sample_until(rc, t + h, exact_at, &e)) {
                 status = ODE_ERR_CALLBACK;
                 goto done;
             }
-            lti_state_phi(&e.pc, phi_h, NULL, y, NULL);
+            if (h > 0.0)
+                lti_state_phi(&e.pc, phi_h, NULL, y, NULL);
             /* theta is monotone within a piece (w keeps its sign) */
             if (y[0] > r->max_angle)
                 r->max_angle = y[0];
