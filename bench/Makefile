@@ -25,7 +25,7 @@ CORE_SRC  = $(filter-out ../src/main.c $(wildcard ../src/ui*.c),$(wildcard ../sr
 
 .PHONY: all run clean
 
-all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_exact_quick bench_select
+all: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_exact_quick bench_select bench_worst
 
 bench_solvers: bench_solvers.c $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) $(DEPS_CFLAGS) -o $@ bench_solvers.c $(CORE_SRC) \
@@ -51,6 +51,10 @@ bench_exact_quick: bench_exact_quick.c gsl_peer.h bench_time.h bench_run.h $(COR
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -g -pthread $(DEPS_CFLAGS) -o $@ bench_exact_quick.c $(CORE_SRC) \
 	    $(DEPS_LIBS) -lm -pthread
 
+bench_worst: bench_worst.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
+	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(CONFIG_CFLAGS) -o $@ bench_worst.c $(CORE_SRC) \
+	    $(CONFIG_LIBS) -lm -pthread
+
 bench_window: bench_window.c bench_time.h $(CORE_SRC) $(wildcard ../include/*.h)
 	$(CC) $(BENCH_CPPFLAGS) $(WARN) $(OPT) -pthread $(CONFIG_CFLAGS) -o $@ bench_window.c $(CORE_SRC) \
 	    $(CONFIG_LIBS) -lm -pthread
@@ -72,4 +76,4 @@ run: bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact benc
 	    ./bench_keys ../deploysim $$d 100 -- --set simulation.model=full || exit 1; done
 
 clean:
-	rm -f bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_exact_quick bench_select
+	rm -f bench_solvers bench_keys bench_sweep bench_mc bench_window bench_exact bench_exact_quick bench_select bench_worst

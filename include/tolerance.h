@@ -27,9 +27,12 @@
  * shortest, the latch speed and the latch energy it does not count.
  *
  * Threads: each function may run on a worker on a design of its own (the
- * screen's W job); tol_worst_case_ex starts worker threads of its own for
- * the corners and the grid, and calls its progress hook from the thread
- * that called it.  tol_set_values writes through design_assign_number.
+ * screen's W job); tol_worst_case_ex starts worker threads of its own (the
+ * cases, each on a thread of its own, when there are several; else the
+ * corners and the grid of the one case), at most tol_threads_get() of
+ * them, and calls its progress hook from the thread that called it.  The
+ * answer is the one-thread answer whatever the thread count.
+ * tol_set_values writes through design_assign_number.
  */
 #ifndef DEPLOYSIM_TOLERANCE_H
 #define DEPLOYSIM_TOLERANCE_H
@@ -201,18 +204,39 @@ ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
  * (NULL: never); a nonzero return stops the search (DS_ERR_INPUT,
  * "interrupted"). */
 typedef int (*tol_progress_fn)(size_t done, size_t total, void *user);
+
+/* The worst-case search's thread count: N (1 .. 8; 0 restores the default,
+ * every CPU up to 8).  Set it before a search starts (--threads). */
+void tol_threads_set(unsigned n);
+unsigned tol_threads_get(void);
+
 ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
                             void *user, tol_worst *out, diag *e);
+
+/* A memo of a search's model runs, by case and point, for a second search
+ * of a design that differs from the first only in its requirements (whose
+ * keys no run reads): tol_margin_below_zero after tol_worst_case_ex.  A
+ * point found there is judged again (margins, requirements) without a
+ * run; the answer is the one without the memo.  The caller owns it: one
+ * memo for one design (a new one for another R_ext, case set or
+ * tolerance). */
+typedef struct tol_memo tol_memo;
+tol_memo *tol_memo_new(void);    /* NULL: out of memory (then pass NULL)  */
+void tol_memo_free(tol_memo *m);
+size_t tol_memo_hits(tol_memo *m); /* the points judged from it so far   */
+ds_status tol_worst_case_memo(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
+                              void *user, tol_memo *memo, tol_worst *out, diag *e);
 
 /* Without requirements.motorisation_margin_min set (in D or a case), the
  * standards' own bound, a margin not below 0 (ECSS-E-ST-33-01C 4.7.5.3,
  * NASA-STD-5017B eq. 4-1; margin.h), is still searched over the tolerances
  * of cases FIRST..LAST as that requirement at 0 would be: a corner (or
  * point inside) below 0 is a warning in RW naming it.  W is scratch;
- * PROGRESS as tol_worst_case_ex's.  Every face that searches a worst case
- * adds it (--worst-case, --report). */
+ * PROGRESS as tol_worst_case_ex's; MEMO (NULL: none) the first search's,
+ * when it was of D itself.  Every face that searches a worst case adds it
+ * (--worst-case, --report). */
 ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_progress_fn progress, void *user,
-                                tol_worst *w, diag_warnings *rw, diag *e);
+                                tol_memo *memo, tol_worst *w, diag_warnings *rw, diag *e);
 
 
 /* One run of design W (a case's design with its tolerance values set) at

@@ -75,6 +75,8 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
     ds_status st = case_range(o, d, &first, &last, e);
     tol_worst *w = malloc(sizeof *w);
     design *at = malloc(sizeof *at), *row = malloc(sizeof *row);
+    tol_memo *memo = tol_memo_new(); /* NULL: none, every run again */
+    tol_threads_set(o->threads); /* 0: every CPU */
     run_texts *acc_dw = calloc(1, sizeof *acc_dw), *acc_notes = calloc(1, sizeof *acc_notes);
     if (!w || !at || !row || !acc_dw || !acc_notes) {
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
@@ -103,7 +105,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                                                     e)) != DS_OK)
             goto cleanup;
         wc_progress_ctx pc = { "--worst-case", j, nr };
-        if ((st = tol_worst_case_ex(at, first, last, wc_progress, &pc, w, e)) != DS_OK) {
+        if ((st = tol_worst_case_memo(at, first, last, wc_progress, &pc, nr == 1 ? memo : NULL, w, e)) != DS_OK) {
             if (st == DS_ERR_INTERRUPTED) {
                 /* the R_ext values searched are printed; this one has no answer */
                 char msg[sizeof e->msg];
@@ -180,7 +182,9 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
         }
     }
     wc_progress_ctx mpc = { "--worst-case: the motorisation margin's", 0, 1 };
-    if ((st = tol_margin_below_zero(d, first, last, wc_progress, &mpc, w, &rw, e)) != DS_OK) {
+    /* (the memo holds the runs of the search above when it was of D itself:
+       one R_ext, the design's) */
+    if ((st = tol_margin_below_zero(d, first, last, wc_progress, &mpc, memo, w, &rw, e)) != DS_OK) {
         if (st == DS_ERR_INTERRUPTED) {
             char msg[sizeof e->msg];
             snprintf(msg, sizeof msg, "%s", e->msg);
@@ -202,6 +206,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
     progress_run_end(); /* the diagnostics below go where the line was */
     report_end(out, stderr, o->format, o->quiet, &dw, &rw, &notes);
 cleanup:
+    tol_memo_free(memo);
     free(w);
     free(at);
     free(row);

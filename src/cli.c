@@ -30,7 +30,7 @@ void cli_usage(FILE *out)
           "                 [--trajectory FILE [--trajectory-dt S]] [--export FILE [--force]]\n"
           "                 [--plot FILE.svg] [--report FILE.md]\n"
           "                 [--cases | --case NAME]\n"
-          "       deploysim --batch [DESIGN.cfg] --worst-case [--case NAME] [--rext R]\n"
+          "       deploysim --batch [DESIGN.cfg] --worst-case [--case NAME] [--rext R] [--threads T]\n"
           "       deploysim --batch [DESIGN.cfg] --monte-carlo N [--seed S] [--threads T]\n"
           "                 [--sample-range FROM:TO] [--samples-out FILE] [--case NAME]\n"
           "       deploysim --batch --summarize FILE... [--format text|json|csv]\n"
@@ -589,8 +589,8 @@ static ds_status check_modes(const cli_options *o, diag *e)
         return diag_fail(e, DS_ERR_INPUT, "--cases runs every case; --case NAME one: not both");
     if ((o->has_range || o->samples_out) && !o->monte_carlo)
         return diag_fail(e, DS_ERR_INPUT, "--sample-range and --samples-out go with --monte-carlo");
-    if (o->threads && !o->monte_carlo && !o->select)
-        return diag_fail(e, DS_ERR_INPUT, "--threads goes with --monte-carlo or --select");
+    if (o->threads && !o->monte_carlo && !o->select && !o->worst_case)
+        return diag_fail(e, DS_ERR_INPUT, "--threads goes with --monte-carlo, --worst-case or --select");
     if (o->has_range && o->range_to > o->mc_samples)
         return diag_fail(e, DS_ERR_INPUT, "--sample-range %llu:%llu is beyond the %llu samples",
                          o->range_from, o->range_to, o->mc_samples);

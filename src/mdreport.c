@@ -605,7 +605,8 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         free(row);
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     }
-    ds_status st = tol_worst_case_ex(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, w, e);
+    tol_memo *memo = tol_memo_new(); /* the two searches' runs (NULL: none) */
+    ds_status st = tol_worst_case_memo(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, memo, w, e);
     if (st != DS_OK)
         goto cleanup;
     char how[256];
@@ -679,8 +680,9 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         if (why[0])
             diag_warn(sw, "%s", why);
     }
-    st = tol_margin_below_zero(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, w, sw, e);
+    st = tol_margin_below_zero(d, 0, d->ncases, in->progress ? phase_progress_fn : NULL, &pp, memo, w, sw, e);
 cleanup:
+    tol_memo_free(memo);
     free(w);
     free(row);
     return st;

@@ -7,6 +7,8 @@
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -284,6 +286,8 @@ typedef struct search {
                                    more than the solver's noise)          */
     struct seen *seen;          /* the points the search inside has run   */
     size_t nseen, capseen;
+    tol_memo *memo;             /* the runs of an earlier search of the
+                                   design (NULL: none; tol_memo)          */
 } search;
 
 typedef struct seen {
@@ -293,13 +297,98 @@ typedef struct seen {
 
 /* Run corner U and keep it for every goal it is worse for.  *OBJ (may be
  * NULL) receives the objectives. */
+/* The memo: each point's model result, by case and point, under a lock
+ * (a case's corners may run on several threads). */
+typedef struct memo_entry {
+    size_t case_index;
+    double u[DESIGN_TOL_MAX];
+    model_result model;
+} memo_entry;
+
+struct tol_memo {
+    pthread_mutex_t lock;
+    memo_entry *e;
+    size_t n, cap;
+    size_t hits;                  /* points judged from the memo          */
+};
+
+size_t tol_memo_hits(tol_memo *m)
+{
+    pthread_mutex_lock(&m->lock);
+    size_t h = m->hits;
+    pthread_mutex_unlock(&m->lock);
+    return h;
+}
+
+tol_memo *tol_memo_new(void)
+{
+    tol_memo *m = calloc(1, sizeof *m);
+    if (m)
+        pthread_mutex_init(&m->lock, NULL);
+    return m;
+}
+
+void tol_memo_free(tol_memo *m)
+{
+    if (!m)
+        return;
+    pthread_mutex_destroy(&m->lock);
+    free(m->e);
+    free(m);
+}
+
+static int memo_get(tol_memo *m, size_t c, const double *u, size_t k, model_result *out)
+{
+    int hit = 0;
+    pthread_mutex_lock(&m->lock);
+    for (size_t i = m->n; i-- > 0 && !hit;)
+        if (m->e[i].case_index == c && memcmp(m->e[i].u, u, k * sizeof *u) == 0) {
+            *out = m->e[i].model;
+            hit = 1;
+            m->hits++;
+        }
+    pthread_mutex_unlock(&m->lock);
+    return hit;
+}
+
+static void memo_put(tol_memo *m, size_t c, const double *u, size_t k, const model_result *r)
+{
+    pthread_mutex_lock(&m->lock);
+    if (m->n == m->cap) {
+        size_t cap = m->cap ? 2 * m->cap : 512;
+        memo_entry *n = realloc(m->e, cap * sizeof *n);
+        if (!n)
+            goto done; /* not kept: only run again */
+        m->e = n;
+        m->cap = cap;
+    }
+    memo_entry *x = &m->e[m->n++];
+    memset(x, 0, sizeof *x);
+    x->case_index = c;
+    memcpy(x->u, u, k * sizeof *u);
+    x->model = *r;
+done:
+    pthread_mutex_unlock(&m->lock);
+}
+
 static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], diag *e)
 {
     double values[DESIGN_TOL_MAX];
     run_result r;
+    size_t k = s->base->ntol;
+    ds_status st = DS_OK;
     tol_values(s->base, u, values);
     tol_set_values(s->w, values);
-    ds_status st = tol_run(s->w, &r, e);
+    if (s->memo && memo_get(s->memo, s->case_index, u, k, &r.model)) {
+        /* run before on the same design but for its requirements: judged
+         * again, with the margins, as run_design judges a run */
+        margin_from_design(s->w, &r.margins);
+        study_requirements_eval(s->w, &r.model, &r.margins, &r.reqs);
+    } else {
+        st = tol_run(s->w, &r, e);
+        if (st == DS_OK && s->memo)
+            memo_put(s->memo, s->case_index, u, k, &r.model);
+    }
     s->out->runs++;
     if (st != DS_OK)
         return st;
@@ -408,7 +497,21 @@ typedef struct corner_job {
     ds_status st;
     diag e;
     model_stop stop;              /* the starting thread's stop hook        */
+    tol_memo *memo;               /* the search's (NULL: none)              */
 } corner_job;
+
+static atomic_uint tol_threads_wanted; /* 0: every CPU (cpus_threads) */
+
+void tol_threads_set(unsigned n)
+{
+    atomic_store(&tol_threads_wanted, n > CORNER_THREADS_MAX ? CORNER_THREADS_MAX : n);
+}
+
+unsigned tol_threads_get(void)
+{
+    unsigned n = atomic_load(&tol_threads_wanted);
+    return n ? n : cpus_threads(CORNER_THREADS_MAX);
+}
 
 static void *corner_worker(void *arg)
 {
@@ -423,7 +526,7 @@ static void *corner_worker(void *arg)
         return NULL;
     }
     *w = *j->base;
-    search s = { j->base, w, j->case_index, &j->local, NULL, NULL, 0, 0.0, NULL, 0, 0 };
+    search s = { j->base, w, j->case_index, &j->local, NULL, NULL, 0, 0.0, NULL, 0, 0, j->memo };
     for (size_t m = j->from; m < j->to && j->st == DS_OK && !atomic_load(&j->shared->stop); m++) {
         if (!pass_point(m, k, j->levels, u))
             continue;
@@ -461,6 +564,7 @@ static ds_status all_corners_threaded(search *s, unsigned nth, size_t levels, di
         jobs[t].to = n * (t + 1) / nth;
         jobs[t].levels = levels;
         jobs[t].stop = model_stop_get();
+        jobs[t].memo = s->memo;
         for (int g = 0; g < TOL_GOALS; g++) {
             jobs[t].local.w[g].searched = s->out->w[g].searched;
             jobs[t].local.w[g].requirement = s->out->w[g].requirement;
@@ -753,8 +857,8 @@ ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
 /* One case C's search: its corners (or the sensitivities' search), then
  * inside its box from its own worst corners, for the goals that the cases
  * ASK_FIRST..ASK_LAST ask for (ask_goals). */
-static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t ask_last,
-                             tol_progress_fn progress, void *user, tol_worst *out, diag *e)
+static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t ask_last, unsigned nth,
+                             tol_memo *memo, tol_progress_fn progress, void *user, tol_worst *out, diag *e)
 {
     design *base = malloc(sizeof *base), *w = malloc(sizeof *w);
     ds_status st = DS_OK;
@@ -775,8 +879,7 @@ static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t
     *w = *base;
     size_t k = d->ntol, per = out->exhaustive ? (size_t)1 << k : 1 + 2 * k + ngoals * (1 + 2 * k);
     per += 2 * ngoals * (1 + COMPASS_STEPS * 2 * k); /* the search inside, about */
-    search s = { base, w, c, out, progress, user, per, 0.0, NULL, 0, 0 };
-    unsigned nth = cpus_threads(CORNER_THREADS_MAX);
+    search s = { base, w, c, out, progress, user, per, 0.0, NULL, 0, 0, memo };
     if (!out->exhaustive)
         st = by_sensitivities(&s, e);
     else if (nth < 2 || ((size_t)1 << k) < 64)
@@ -798,7 +901,7 @@ static ds_status search_case(const design *d, size_t c, size_t ask_first, size_t
     for (int g = 0; g < TOL_GOALS; g++)
         out->w[g].corner_objective = out->w[g].objective;
     *w = *base;
-    search in = { base, w, c, out, progress, user, per > out->runs ? per : out->runs + 1, 0.0, NULL, 0, 0 };
+    search in = { base, w, c, out, progress, user, per > out->runs ? per : out->runs + 1, 0.0, NULL, 0, 0, memo };
     if ((st = interior(&in, e)) != DS_OK)
         goto cleanup;
     for (int g = 0; g < TOL_GOALS; g++) {
@@ -847,17 +950,184 @@ static int fails_key(const tol_worst_one *one, settings_id key)
     return 0;
 }
 
+/* The cases on threads: each worker takes the next case not taken and
+ * searches it alone (its own passes on one thread), into ONES[c - FIRST];
+ * the caller merges them in case order, as the sequential loop does, so
+ * the answer and the run count are the sequential ones.  The progress
+ * hook is called from this thread only, with the runs of every case so
+ * far against the planned runs of the cases begun (an estimate for the
+ * others from them); a stop it asks for reaches every worker at its next
+ * run. */
+typedef struct cases_shared {
+    pthread_mutex_t mu;
+    pthread_cond_t cv;            /* a worker has ended                     */
+    const design *d;
+    size_t first, last, next;     /* the cases; the next one to take (mu)  */
+    unsigned running;             /* workers not ended (mu)                 */
+    atomic_int stop;              /* the progress hook asked to stop        */
+    model_stop model_hook;        /* the starting thread's stop hook        */
+    tol_memo *memo;
+    tol_worst *ones;
+    struct case_slot *slot;
+} cases_shared;
+
+typedef struct case_slot {
+    cases_shared *sh;
+    atomic_size_t done, planned;  /* this case's runs and planned runs      */
+    ds_status st;
+    diag e;
+} case_slot;
+
+static int case_slot_progress(size_t done, size_t total, void *user)
+{
+    case_slot *c = user;
+    atomic_store(&c->done, done);
+    atomic_store(&c->planned, total);
+    return atomic_load(&c->sh->stop);
+}
+
+static void *case_worker(void *arg)
+{
+    cases_shared *sh = arg;
+    model_stop_set(sh->model_hook);
+    for (;;) {
+        pthread_mutex_lock(&sh->mu);
+        size_t c = sh->next <= sh->last && !atomic_load(&sh->stop) ? sh->next++ : SIZE_MAX;
+        pthread_mutex_unlock(&sh->mu);
+        if (c == SIZE_MAX)
+            break;
+        case_slot *sl = &sh->slot[c - sh->first];
+        sl->st = search_case(sh->d, c, sh->first, sh->last, 1, sh->memo, case_slot_progress, sl,
+                             &sh->ones[c - sh->first], &sl->e);
+        if (sl->st != DS_OK)
+            atomic_store(&sh->stop, 1); /* an error ends the search: the others stop too */
+    }
+    pthread_mutex_lock(&sh->mu);
+    sh->running--;
+    pthread_cond_signal(&sh->cv);
+    pthread_mutex_unlock(&sh->mu);
+    return NULL;
+}
+
+static ds_status cases_threaded(const design *d, size_t first, size_t last, unsigned nth, tol_memo *memo,
+                                tol_progress_fn progress, void *user, tol_worst *ones, diag *e)
+{
+    size_t nc = last - first + 1;
+    pthread_t th[CORNER_THREADS_MAX];
+    int started[CORNER_THREADS_MAX] = { 0 };
+    cases_shared sh;
+    ds_status st = DS_OK;
+    if (nth > nc)
+        nth = (unsigned)nc;
+    memset(&sh, 0, sizeof sh);
+    sh.slot = calloc(nc, sizeof *sh.slot);
+    if (!sh.slot)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    pthread_mutex_init(&sh.mu, NULL);
+    pthread_cond_init(&sh.cv, NULL);
+    sh.d = d;
+    sh.first = sh.next = first;
+    sh.last = last;
+    sh.ones = ones;
+    sh.memo = memo;
+    sh.model_hook = model_stop_get();
+    atomic_init(&sh.stop, 0);
+    for (size_t c = 0; c < nc; c++) {
+        sh.slot[c].sh = &sh;
+        sh.slot[c].st = DS_ERR_INTERRUPTED; /* not searched (a stop came first) */
+        atomic_init(&sh.slot[c].done, 0);
+        atomic_init(&sh.slot[c].planned, 0);
+    }
+    /* the hook is called before any run too, so that a stop asked already
+     * is honoured (with the runs planned about: the cases' corners, grid
+     * and search inside, until the cases say theirs) */
+    size_t k = d->ntol, est = k <= TOL_EXHAUSTIVE_MAX ? ((size_t)1 << k) : 1 + 2 * k;
+    est = nc * (est + 2 * (1 + COMPASS_STEPS * 2 * k));
+    if (progress && progress(0, est, user))
+        atomic_store(&sh.stop, 1);
+    for (unsigned t = 0; t < nth; t++) {
+        pthread_mutex_lock(&sh.mu);
+        sh.running++;
+        pthread_mutex_unlock(&sh.mu);
+        started[t] = pthread_create(&th[t], NULL, case_worker, &sh) == 0;
+        if (!started[t])
+            case_worker(&sh);
+    }
+    pthread_mutex_lock(&sh.mu);
+    while (sh.running > 0) {
+        if (progress) {
+            size_t done = 0, planned = 0, begun = 0;
+            for (size_t c = 0; c < nc; c++) {
+                size_t p = atomic_load(&sh.slot[c].planned);
+                done += atomic_load(&sh.slot[c].done);
+                planned += p;
+                begun += p > 0;
+            }
+            if (begun) {
+                /* (the hook is called once a case has planned its runs) */
+                planned += planned / begun * (nc - begun);
+                pthread_mutex_unlock(&sh.mu);
+                int stop = progress(done, planned > done ? planned : done, user);
+                pthread_mutex_lock(&sh.mu);
+                if (stop)
+                    atomic_store(&sh.stop, 1);
+            }
+        }
+        if (sh.running == 0)
+            break;
+        struct timespec ts;
+        clock_gettime(CLOCK_REALTIME, &ts);
+        ts.tv_nsec += 20 * 1000 * 1000;
+        if (ts.tv_nsec >= 1000000000L) {
+            ts.tv_sec++;
+            ts.tv_nsec -= 1000000000L;
+        }
+        pthread_cond_timedwait(&sh.cv, &sh.mu, &ts);
+    }
+    pthread_mutex_unlock(&sh.mu);
+    for (unsigned t = 0; t < nth; t++)
+        if (started[t])
+            pthread_join(th[t], NULL);
+    /* the first case (in order) that failed, as the sequential loop would
+     * report it (the cases after it stopped by it); else a stop */
+    size_t runs = 0, planned = 0;
+    for (size_t c = 0; c < nc; c++) {
+        runs += atomic_load(&sh.slot[c].done);
+        planned += atomic_load(&sh.slot[c].planned);
+    }
+    for (size_t c = 0; c < nc && st == DS_OK; c++)
+        if (sh.slot[c].st != DS_OK && sh.slot[c].st != DS_ERR_INTERRUPTED) {
+            st = sh.slot[c].st;
+            *e = sh.slot[c].e;
+        }
+    for (size_t c = 0; c < nc && st == DS_OK; c++)
+        if (sh.slot[c].st != DS_OK)
+            st = diag_fail(e, DS_ERR_INTERRUPTED, "the worst-case search stopped after %zu of about %zu runs", runs,
+                           planned > runs ? planned : est > runs ? est : runs);
+    pthread_cond_destroy(&sh.cv);
+    pthread_mutex_destroy(&sh.mu);
+    free(sh.slot);
+    return st;
+}
+
 ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
                             void *user, tol_worst *out, diag *e)
+{
+    return tol_worst_case_memo(d, first_case, last_case, progress, user, NULL, out, e);
+}
+
+ds_status tol_worst_case_memo(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
+                              void *user, tol_memo *memo, tol_worst *out, diag *e)
 {
     if (last_case > d->ncases)
         last_case = d->ncases;
     if (first_case >= last_case)
-        return search_case(d, first_case, first_case, first_case, progress, user, out, e);
+        return search_case(d, first_case, first_case, first_case, tol_threads_get(), memo, progress, user,
+                           out, e);
     /* each case on its own, each goal's worst over them; the cases' own
        failures kept as candidates for the own rows */
     size_t ncand = 0, nc = last_case - first_case + 1;
-    tol_worst *one = malloc(sizeof *one);
+    tol_worst *one = malloc(sizeof *one), *ones = NULL, *one_buf = one;
     tol_worst_one *cand = malloc(nc * TOL_GOALS * sizeof *cand);
     design *scratch = malloc(sizeof *scratch);
     ds_status st = DS_OK;
@@ -868,11 +1138,25 @@ ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
     }
-    for (size_t c = first_case; c <= last_case; c++) {
-        case_progress cp = { progress, user, out->runs, last_case - c + 1 };
-        st = search_case(d, c, first_case, last_case, progress ? case_progress_fn : NULL, &cp, one, e);
-        if (st != DS_OK)
+    unsigned nth = tol_threads_get();
+    if (nth >= 2) {
+        ones = malloc(nc * sizeof *ones);
+        if (!ones) {
+            st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
             goto cleanup;
+        }
+        if ((st = cases_threaded(d, first_case, last_case, nth, memo, progress, user, ones, e)) != DS_OK)
+            goto cleanup;
+    }
+    for (size_t c = first_case; c <= last_case; c++) {
+        if (ones) {
+            one = &ones[c - first_case];
+        } else {
+            case_progress cp = { progress, user, out->runs, last_case - c + 1 };
+            st = search_case(d, c, first_case, last_case, 1, memo, progress ? case_progress_fn : NULL, &cp, one, e);
+            if (st != DS_OK)
+                goto cleanup;
+        }
         out->runs += one->runs;
         out->ncases++;
         out->grid_levels = one->grid_levels;
@@ -900,7 +1184,8 @@ ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case
             out->own_dropped++;
     }
 cleanup:
-    free(one);
+    free(one_buf);
+    free(ones);
     free(cand);
     free(scratch);
     return st;
@@ -912,7 +1197,7 @@ cleanup:
  * tolerances, as that requirement at 0 would be: a corner (or point
  * inside) below 0 is a warning naming it.  W is scratch. */
 ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_progress_fn progress, void *user,
-                                tol_worst *w, diag_warnings *rw, diag *e)
+                                tol_memo *memo, tol_worst *w, diag_warnings *rw, diag *e)
 {
     int set = isfinite(d->num[S_REQ_MOTOR_MARGIN]);
     for (size_t c = 0; c < d->ncases && !set; c++)
@@ -926,7 +1211,7 @@ ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_
     *m = *d;
     ds_status st = design_set_value(m, S_REQ_MOTOR_MARGIN, 0.0, "--worst-case", e);
     if (st == DS_OK)
-        st = tol_worst_case_ex(m, first, last, progress, user, w, e);
+        st = tol_worst_case_memo(m, first, last, progress, user, memo, w, e);
     const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
     double v = st == DS_OK && one->found
                    ? study_quantity_value(&one->result, &one->margins, STUDY_Q_MOTOR_MARGIN) : NAN;

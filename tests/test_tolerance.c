@@ -265,6 +265,100 @@ static void the_threaded_corner_search_gives_the_sequential_answer(void **state)
     free(b);
 }
 
+static int always_stop(size_t done, size_t total, void *user)
+{
+    (void)done;
+    (void)total;
+    (void)user;
+    return 1;
+}
+
+static void assert_same_worst(const tol_worst *a, const tol_worst *b, size_t ntol)
+{
+    assert_int_equal(b->runs, a->runs);
+    assert_int_equal(b->ncases, a->ncases);
+    assert_int_equal(b->nown, a->nown);
+    for (int g = 0; g < TOL_GOALS; g++) {
+        assert_int_equal(a->w[g].found, b->w[g].found);
+        assert_int_equal(a->w[g].case_index, b->w[g].case_index);
+        assert_memory_equal(a->w[g].u, b->w[g].u, ntol * sizeof(double));
+        assert_memory_equal(&a->w[g].objective, &b->w[g].objective, sizeof(double));
+        assert_memory_equal(&a->w[g].result.deploy_time, &b->w[g].result.deploy_time, sizeof(double));
+        assert_int_equal(a->w[g].reqs.n, b->w[g].reqs.n);
+        for (size_t k = 0; k < a->w[g].reqs.n; k++)
+            assert_int_equal(a->w[g].reqs.r[k].pass, b->w[g].reqs.r[k].pass);
+    }
+}
+
+/* Three cases searched each on a thread of its own give the answer of one
+ * thread searching them in turn: every goal's point, value, case and the
+ * run count; and a stop asked before any run is a stop, on both. */
+static void cases_on_threads_give_the_one_thread_answer(void **state)
+{
+    (void)state;
+    design d = load_default("cases = { hot = { environment = { temperature = \"+85 C\"; }; };\n"
+                            "  cold = { environment = { temperature = \"-40 C\"; }; gearbox = { efficiency = \"50 %\"; }; }; };\n"
+                            "tolerances = { spring = { stiffness = \"10 %\"; }; panel = { inertia = \"5 %\"; };\n"
+                            "  motor = { terminal_resistance = \"8 %\"; }; gearbox = { backdrive_efficiency = \"0.05\"; }; };\n"
+                            "requirements = { deploy_time_max = \"2 s\"; latch_speed_max = \"85 deg/s\"; };\n");
+    tol_worst *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    diag e = { "" };
+    assert_true(a && b);
+    tol_threads_set(1);
+    assert_int_equal(tol_threads_get(), 1);
+    assert_int_equal(tol_worst_case_ex(&d, 0, d.ncases, never_stop, NULL, a, &e), DS_OK);
+    tol_threads_set(3);
+    assert_int_equal(tol_threads_get(), 3);
+    assert_int_equal(tol_worst_case_ex(&d, 0, d.ncases, never_stop, NULL, b, &e), DS_OK);
+    assert_int_equal(a->ncases, 3);
+    assert_true(a->runs > 3 * 100);
+    assert_same_worst(a, b, d.ntol);
+    /* (and without a progress hook) */
+    assert_int_equal(tol_worst_case(&d, 0, d.ncases, b, &e), DS_OK);
+    assert_same_worst(a, b, d.ntol);
+    /* a hook that asks to stop stops it, on one thread and on three */
+    for (unsigned t = 1; t <= 3; t += 2) {
+        tol_threads_set(t);
+        e.msg[0] = '\0';
+        assert_int_equal(tol_worst_case_ex(&d, 0, d.ncases, always_stop, NULL, b, &e), DS_ERR_INTERRUPTED);
+        assert_non_null(strstr(e.msg, "stopped after"));
+    }
+    tol_threads_set(0);
+    free(a);
+    free(b);
+}
+
+/* The margin's search reuses the worst case's runs (tol_memo): the same
+ * warning and the same answer as without the memo, with a harness that
+ * makes the margin negative at a corner. */
+static void the_margin_search_on_the_memo_gives_the_answer_without_it(void **state)
+{
+    (void)state;
+    design d = load_default("panel = { harness_torque = \"0.04 N m\"; };\n"
+                            "cases = { hot = { environment = { temperature = \"+85 C\"; }; }; };\n"
+                            "tolerances = { spring = { stiffness = \"10 %\"; }; panel = { inertia = \"5 %\"; }; };\n");
+    tol_worst *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+    diag_warnings wa = { 0 }, wb = { 0 };
+    diag e = { "" };
+    assert_true(a && b);
+    tol_memo *m = tol_memo_new();
+    assert_non_null(m);
+    assert_int_equal(tol_worst_case_memo(&d, 0, d.ncases, NULL, NULL, m, a, &e), DS_OK);
+    size_t runs = a->runs, h0 = tol_memo_hits(m); /* (the search's own returns to a point) */
+    assert_int_equal(tol_margin_below_zero(&d, 0, d.ncases, NULL, NULL, m, a, &wa, &e), DS_OK);
+    /* the corners and the grid of the first search, at least, were judged from it */
+    assert_true(tol_memo_hits(m) - h0 >= runs / 2);
+    assert_int_equal(tol_margin_below_zero(&d, 0, d.ncases, NULL, NULL, NULL, b, &wb, &e), DS_OK);
+    tol_memo_free(m);
+    assert_same_worst(a, b, d.ntol);
+    assert_int_equal(wa.n, 1);
+    assert_int_equal(wb.n, 1);
+    assert_string_equal(wa.msg[0], wb.msg[0]);
+    assert_non_null(strstr(wa.msg[0], "falls to -"));
+    free(a);
+    free(b);
+}
+
 static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds(void **state)
 {
     (void)state;
@@ -446,6 +540,8 @@ int main(void)
         cmocka_unit_test(cases_and_tolerances_export_and_load_back_identically),
         cmocka_unit_test(worst_case_corners_bound_every_monte_carlo_sample),
         cmocka_unit_test(the_threaded_corner_search_gives_the_sequential_answer),
+        cmocka_unit_test(cases_on_threads_give_the_one_thread_answer),
+        cmocka_unit_test(the_margin_search_on_the_memo_gives_the_answer_without_it),
         cmocka_unit_test(beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enumeration_finds),
         cmocka_unit_test(same_seed_gives_the_same_samples_for_any_thread_count_and_split),
         cmocka_unit_test(draws_are_uniform_or_truncated_normal_within_the_band),

@@ -178,4 +178,16 @@ assert w["shortest_deploy_time"]["deploy_time_s"] <= low * (1 + 1e-6), (w["short
 line = open(sys.argv[3]).read()
 assert "a grid of 32 values a key over the box (1/31 of each band apart)" in line, line
 ' "$T/gw.json" "$T/gb.csv" "$T/gw.txt"
+# --threads goes with --worst-case: one thread and two give the same bytes
+# (the cases on threads of their own, the margin's search on the memo)
+for t in 1 2; do
+    "$D" --batch configs/cases-example.cfg --worst-case --threads $t --format json >"$T/wt$t.json" 2>"$T/wt$t.err"
+    echo "rc $?" >>"$T/wt$t.json"
+done
+if cmp -s "$T/wt1.json" "$T/wt2.json" && grep -q '"worst_case":"longest_deploy_time"' "$T/wt1.json" \
+   && grep -q '^rc 0$' "$T/wt1.json"; then
+    ok "worst_case_on_one_thread_and_on_two_prints_the_same_bytes"
+else
+    no "worst_case_on_one_thread_and_on_two_prints_the_same_bytes" "$(diff "$T/wt1.json" "$T/wt2.json" | head -5)"
+fi
 exit 0
