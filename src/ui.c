@@ -1369,6 +1369,23 @@ static void draw(ui_app *app)
     refresh();
 }
 
+/* Leave curses.  A terminal without an alternate screen (TERM=vt100 has no
+ * smcup/rmcup) keeps whatever was last drawn after endwin, the shell's
+ * prompt printed over the sheet: it is cleared first, so the prompt comes
+ * back on a clean screen, on its bottom line (where endwin leaves the
+ * cursor).  A terminal with one gets back what it showed before. */
+static void leave_screen(void)
+{
+    const char *rmcup = tigetstr("rmcup");
+    if (!rmcup || rmcup == (char *)-1 || !rmcup[0]) {
+        attrset(A_NORMAL);
+        curs_set(1);
+        clear();
+        refresh();
+    }
+    endwin();
+}
+
 /* ---- the loop ------------------------------------------------------------ */
 
 /* One key, in whatever mode the screen is in; returns the handler's flags. */
@@ -1559,7 +1576,7 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     /* the terminal first, then the work: every run stops within a few
        steps (the jobs' stop hook), and one that does not is not waited
        for long (the process ends with it) */
-    endwin();
+    leave_screen();
     char unfinished[1024] = ""; /* the work under way, said on the way out */
     if (ui_job_running(&app))
         ui_job_status(&app, unfinished, sizeof unfinished);

@@ -4,7 +4,8 @@
 # issue 27 (item 11), in a real terminal (tmux): at 60x20 a cut label ends
 # in '~' (the sheet's rows and the worst-case rows); the help's "more" mark
 # never covers help text; the outcome says ° (deg in ASCII) in the screen's
-# 5 digits, batch mode's text as it was; / finds section headings.
+# 5 digits, batch mode's text as it was; / finds section headings; on a
+# terminal without an alternate screen (TERM=vt100) q leaves it clean.
 D=${DEPLOYSIM:-./deploysim}
 . tests/tap.sh   # T, ok, no, check
 if ! command -v tmux >/dev/null 2>&1; then no "tmux_is_installed"; exit 0; fi
@@ -75,5 +76,22 @@ key_wait 'grep -q "^ requirements\\.\\|search\\|no row" "$T/screen"' / 'requirem
 if grep -q '^ requirements\.deploy_time_min: ' "$T/screen"; then
     ok "slash_finds_a_section_heading_at_its_first_row"
 else no "slash_finds_a_section_heading_at_its_first_row" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S"
+# ---- (e) a terminal without an alternate screen is left clean ---------------
+# TERM=vt100 has no smcup/rmcup: what the screen drew stays after endwin
+# unless it clears it; the shell's next words then come on a clean screen,
+# at its bottom (where the cursor is left)
+tmux new-session -d -s vt100 -x 80 -y 24 \
+    "TERM=vt100 LANG=C.UTF-8 NO_COLOR=1 XDG_STATE_HOME='$T/state-vt100' '$D' configs/default.cfg; echo AFTER-QUIT; sleep 60"
+S=vt100
+wait_for 'R_ext [0-9.]+ (Ω|ohm) ' >/dev/null
+tmux send-keys -t "$S" q
+wait_for '^AFTER-QUIT' >/dev/null
+# the screen's rows are gone, and the words after it are on the last rows
+# (nothing else left on the screen)
+if ! grep -Eq 'terminal_resistance|R_ext|theta|Enter edit' "$T/screen" &&
+   [ "$(grep -c . "$T/screen")" -eq 1 ] && grep -n '^AFTER-QUIT' "$T/screen" | grep -Eq '^2[34]:'; then
+    ok "quit_on_vt100_leaves_a_clean_screen_with_the_prompt_at_the_bottom"
+else no "quit_on_vt100_leaves_a_clean_screen_with_the_prompt_at_the_bottom" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S"
 echo "1..$n"
