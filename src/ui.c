@@ -37,6 +37,7 @@
 enum color_role {
     CR_NORMAL, CR_TITLE, CR_HEADING, CR_CURSOR, CR_DERIVED, CR_RESULT, CR_WARNING,
     CR_ERROR, CR_AXIS, CR_TICK, CR_REFLINE, CR_LEGEND, CR_CURRENT, CR_MARK, CR_PCURSOR, CR_PASS, CR_FAIL, CR_SUMMARY,
+    CR_STALE, /* the results of the design before, while it runs again */
     CR_SERIES0,
     CR_COUNT = CR_SERIES0 + PLOT_FAMILY_GLYPHS
 };
@@ -67,6 +68,7 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_PASS] = { COLOR_GREEN, -1, A_NORMAL },
         [CR_FAIL] = { COLOR_RED, -1, A_BOLD },
         [CR_SUMMARY] = { -1, -1, A_BOLD },
+        [CR_STALE] = { COLOR_WHITE, -1, A_DIM },
         [CR_SERIES0 + 0] = { COLOR_CYAN, -1, A_NORMAL },
         [CR_SERIES0 + 1] = { COLOR_MAGENTA, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { COLOR_GREEN, -1, A_NORMAL },
@@ -95,6 +97,7 @@ static const scheme_entry schemes[2][CR_COUNT] = {
         [CR_PASS] = { -1, -1, A_NORMAL },
         [CR_FAIL] = { -1, -1, A_BOLD },
         [CR_SUMMARY] = { -1, -1, A_BOLD },
+        [CR_STALE] = { -1, -1, A_DIM }, /* the words say it too */
         [CR_SERIES0 + 0] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 1] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 2] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 3] = { -1, -1, A_NORMAL },
         [CR_SERIES0 + 4] = { -1, -1, A_NORMAL }, [CR_SERIES0 + 5] = { -1, -1, A_NORMAL },
@@ -161,6 +164,18 @@ static const ui_glyphs glyph_rows[2] = {
 static const ui_glyphs *G(const ui_app *app)
 {
     return &glyph_rows[app->utf8 ? 1 : 0];
+}
+
+/* The words beside what is still of the design before while it runs again
+ * (the results heading, the plot's title, the r table, the info line):
+ * drawn in CR_STALE, they say it without colour too. */
+#define STALE_TAG "previous design, rerunning"
+
+/* Whether the results shown are of the design before: its change runs on
+ * the worker and they have not been adopted yet (none yet: nothing). */
+static int stale(const ui_app *app)
+{
+    return app->sh.runs_pending && app->sh.ncases > 0;
 }
 
 /* ---- signals: flags only; the loop acts on them ------------------------ */
@@ -367,13 +382,18 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
     }
     int cursor_y = -1, cursor_x = 0;
     int row_y = y0;
+    const int is_stale = stale(app); /* the results, the verdicts: of the design before */
     for (size_t r = app->top; r < s->nrows && row_y < y0 + h; r++, row_y++) {
         const sheet_row *row = &s->rows[r];
         char label[96], value[160], unit[32];
         sheet_row_text(s, row, label, sizeof label, NULL, 0, unit, sizeof unit);
         if (row->kind == ROW_GROUP) {
             attrset(role_attr(CR_HEADING));
-            put_cut(row_y, 0, w, label);
+            int lw = put_cut(row_y, 0, w, label);
+            if (is_stale && r + 1 < s->nrows && s->rows[r + 1].kind == ROW_RESULT && lw + 2 < w) {
+                attrset(role_attr(CR_STALE));
+                put_cut(row_y, lw + 1, w - lw - 1, "(" STALE_TAG ")");
+            }
             attrset(A_NORMAL);
             continue;
         }
@@ -394,8 +414,12 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         enum sheet_verdict verdict = req ? (req->pass ? VERDICT_PASS : VERDICT_FAIL)
                                    : row->kind == ROW_TOLERANCE ? sheet_tol_row_verdict(sheet_tol_shown(s), row->id)
                                                                 : VERDICT_NONE;
+        if (is_stale && row->kind == ROW_REQUIREMENT)
+            verdict = VERDICT_NONE; /* the limit is this design's; a verdict would be the one before's */
         if (verdict != VERDICT_NONE)
             cr = verdict == VERDICT_PASS ? CR_PASS : CR_FAIL; /* ELSEWHERE too */
+        if (is_stale && row->kind == ROW_RESULT)
+            cr = CR_STALE;
         int is_cursor = (r == s->cursor);
         attrset(role_attr(is_cursor ? CR_CURSOR : cr));
         mvhline(row_y, 0, ' ', w);
@@ -455,15 +479,16 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
     }
 }
 
-/* Copy a plot grid to the screen at (y0, x0). */
-static void blit(const plot_grid *g, int y0, int x0)
+/* Copy a plot grid to the screen at (y0, x0); STALE: all of it in
+ * CR_STALE (the runs of the design before). */
+static void blit(const plot_grid *g, int y0, int x0, int is_stale)
 {
     for (int y = 0; y < g->height; y++) {
         for (int x = 0; x < g->width; x++) {
             const plot_cell *c = plot_grid_cell(g, x, y);
             if (c->role == PLOT_ROLE_EMPTY && c->glyph[0] == ' ')
                 continue;
-            attrset(role_attr(plot_color(c->role)));
+            attrset(role_attr(is_stale ? CR_STALE : plot_color(c->role)));
             mvaddstr(y0 + y, x0 + x, c->glyph);
         }
     }
@@ -527,7 +552,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
         ui_sweep_progress(app, busy, sizeof busy);
         if (plot_grid_init(&sg, w, h) == PLOT_OK &&
             ui_sweep_render(&app->sh, app->utf8, app->braille, busy, &sg) == PLOT_OK)
-            blit(&sg, y0, x0);
+            blit(&sg, y0, x0, 0);
         plot_grid_free(&sg);
         return;
     }
@@ -588,10 +613,11 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
         for (int pk = 0; pk < nplots; pk++) {
             int py = pk * h / nplots, ph = (pk + 1) * h / nplots - py;
             plot_spec sp = plot_spec_default();
-            char yt[48], ref[48];
+            char yt[96], ref[48];
             if (pk == PLOT_THETA) {
-                snprintf(yt, sizeof yt, "theta [%s]%s", G(app)->deg,
-                         impact ? "  (the impact: z)" : app->zoom ? "  (zoom: z)" : "");
+                snprintf(yt, sizeof yt, "theta [%s]%s%s", G(app)->deg,
+                         impact ? "  (the impact: z)" : app->zoom ? "  (zoom: z)" : "",
+                         stale(app) ? "  (" STALE_TAG ")" : "");
                 sp.has_ref = 1;
                 sp.ref_y = design_get(&s->d, S_DEPLOY_LATCH) / UNITS_DEG;
                 char lv[32];
@@ -627,7 +653,7 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
                 label_w = lay.label_w;
         }
     }
-    blit(&g, y0, x0);
+    blit(&g, y0, x0, stale(app));
     for (int pk = 0; pk < 3; pk++)
         for (size_t k = 0; k < n; k++)
             free(ybuf[pk][k]);
@@ -675,7 +701,7 @@ static void draw_margin_plot(ui_app *app, int y0, int x0, int h, int w)
     sp.legend = 1;
     plot_layout lay;
     plot_render(&g, 0, 0, w, h, &sp, ser, 2, app->braille ? PLOT_GLYPHS_BRAILLE : PLOT_GLYPHS_ASCII, &lay);
-    blit(&g, y0, x0);
+    blit(&g, y0, x0, 0); /* of the design itself: never stale */
     plot_grid_free(&g);
 }
 
@@ -797,7 +823,9 @@ static void draw_results(ui_app *app, int y, int w)
     const model_case *c = &s->cases[0];
     const model_result *r = &c->result;
     const ui_glyphs *gl = G(app);
-    int ok = s->ncases > 0 && c->status == DS_OK;
+    /* while the design runs again, its run's figures are not shown (as in
+       the summary): ζ and the period follow the change at once */
+    int ok = s->ncases > 0 && c->status == DS_OK && !stale(app);
     field f[8];
     size_t n = 0;
     char a[32], b[32];
@@ -873,28 +901,32 @@ static void draw_info(ui_app *app, int y, int w)
     if (app->cursor_on && s->ncases > 0 && s->cases[0].status == DS_OK) {
         double th, om, cur;
         char t[32], a[32], b[32], c[32];
+        const char *was = stale(app) ? STALE_TAG ": " : ""; /* the trace is the design before's */
         num(t, sizeof t, app->cursor_t);
         if (trace_at(&s->cases[0].trace, app->cursor_t, &th, &om, &cur)) {
             num(a, sizeof a, th / UNITS_DEG);
             num(b, sizeof b, om / UNITS_DEG);
             num(c, sizeof c, cur);
-            snprintf(buf, sizeof buf, " cursor t %s s%s%s %s%s%s%s %s %s%si %s A   ([ ] move, Esc hides)", t,
+            snprintf(buf, sizeof buf, " %scursor t %s s%s%s %s%s%s%s %s %s%si %s A   ([ ] move, Esc hides)", was, t,
                      G(app)->sep, app->utf8 ? "\xce\xb8" : "theta", a, G(app)->deg, G(app)->sep,
                      app->utf8 ? "\xcf\x89" : "omega", b, G(app)->deg_s, G(app)->sep, c);
         } else {
-            snprintf(buf, sizeof buf, " cursor t %s s: after the run ended   ([ ] move, Esc hides)", t);
+            snprintf(buf, sizeof buf, " %scursor t %s s: after the run ended   ([ ] move, Esc hides)", was, t);
         }
-        attrset(role_attr(CR_HEADING));
+        attrset(role_attr(stale(app) ? CR_STALE : CR_HEADING));
         put_clipped(y, 0, w, buf);
         attrset(A_NORMAL);
         return;
     }
     buf[0] = ' ';
+    /* a result's line while the design runs again: the one before's */
+    int old = app->mode != MODE_EDIT && stale(app) && s->rows[s->cursor].kind == ROW_RESULT;
+    size_t at = old ? (size_t)snprintf(buf, sizeof buf, " " STALE_TAG ": ") - 1 : 0;
     if (app->mode == MODE_EDIT)
         edit_hint(app, buf + 1, sizeof buf - 1);
     else
-        sheet_row_info(s, &s->rows[s->cursor], buf + 1, sizeof buf - 1);
-    attrset(role_attr(app->mode == MODE_EDIT ? CR_HEADING : CR_DERIVED));
+        sheet_row_info(s, &s->rows[s->cursor], buf + 1 + at, sizeof buf - 1 - at);
+    attrset(role_attr(app->mode == MODE_EDIT ? CR_HEADING : old ? CR_STALE : CR_DERIVED));
     put_clipped(y, 0, w, buf);
     attrset(A_NORMAL);
 }
@@ -1086,8 +1118,11 @@ static void draw_table(ui_app *app, int h, int w)
     erase();
     attrset(role_attr(CR_TITLE));
     mvhline(0, 0, ' ', w);
-    put_clipped(0, 0, w, cased ? " results of the named cases (any key returns; L lists the warnings)"
-                               : " results of the R_ext family (any key returns; L lists the warnings)");
+    const int is_stale = stale(app);
+    char title[160];
+    snprintf(title, sizeof title, " results of the %s%s (any key returns; L lists the warnings)",
+             cased ? "named cases" : "R_ext family", is_stale ? ", " STALE_TAG : "");
+    put_clipped(0, 0, w, title);
     attrset(A_NORMAL);
     /* the columns, in the order they are dropped from the right when the
        terminal is narrow: the case, R_ext, outcome, the times and speeds,
@@ -1197,14 +1232,14 @@ static void draw_table(ui_app *app, int h, int w)
     attrset(A_NORMAL);
     for (size_t k = 0; k < n && 3 + (int)k < h; k++) {
         int cur = order[k] == 0;
-        attrset(role_attr(cur ? CR_RESULT : CR_NORMAL));
+        attrset(role_attr(is_stale ? CR_STALE : cur ? CR_RESULT : CR_NORMAL));
         x = 1;
         for (int col = 0; col < shown; col++) {
             mvprintw(3 + (int)k, x, left[col] ? "%-*s" : "%*s", cw[col], cellv[k][col]);
             x += cw[col] + 2;
         }
         if (cur && x + 10 < w)
-            mvaddstr(3 + (int)k, x, cased ? "(the design)" : "(this design)");
+            mvaddstr(3 + (int)k, x, is_stale ? "(the design before)" : cased ? "(the design)" : "(this design)");
     }
     attrset(A_NORMAL);
 }

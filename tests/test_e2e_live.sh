@@ -9,6 +9,7 @@
 # and Esc, Ctrl-C, q and SIGHUP stop it mid-run.  Item 5: every recovery
 # file of the design is listed at every start; opening one puts its
 # changes on the design it names, w writes them there and removes it.
+# Item 11: while a change runs, what is shown of the design before says so.
 #
 # No wall-clock time is asserted: "at once" is shown by the process ending
 # (its exit status) while the run is provably unfinished -- the screen's
@@ -183,5 +184,44 @@ start again3 "$H/d.cfg"
 if wait_until 'joined | grep -Eq "a dropped session.s unsaved changes to this design were saved to [^ ]*/recovery-d-"'; then
     ok "the_other_recovery_file_is_still_listed"
 else no "the_other_recovery_file_is_still_listed" "$(cat "$T/screen")"; fi
+tmux kill-session -t "$S" 2>/dev/null
+
+# ---- item 11: what is still the design before's, marked while it runs again -------
+# slow1.cfg runs 1 s of simulated time (fast); its max_time made 1e6 s runs
+# for minutes: meanwhile the plot, the results, the info line and r say they
+# are the design before's; undone, the new results are taken and the marks go
+sed 's/^    max_time = 1000000\.0;/    max_time = 1.0;/' "$H/slow.cfg" >"$H/slow1.cfg"
+STALE='previous design, rerunning'
+start stale "$H/slow1.cfg"
+wait_for '│ timeout at [0-9.]+ ° │' >/dev/null
+check "nothing_is_marked_before_a_change" sh -c "! grep -q '$STALE' '$T/screen'"
+tmux send-keys -t "$S" / max_time Enter
+wait_for '^ simulation\.max_time = ' >/dev/null
+key_wait true Enter
+tmux send-keys -t "$S" C-u '1e6 s' Enter
+wait_for "$RUN" >/dev/null
+if LC_ALL=C.UTF-8 grep -q "theta \[°\]  ($STALE)" "$T/screen"; then ok "the_plot_title_says_it_is_the_design_before"
+else no "the_plot_title_says_it_is_the_design_before" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" / results Enter
+wait_for '^ .*outcome = ' >/dev/null
+if grep -q "^results ($STALE)" "$T/screen" && grep -q "^ $STALE: outcome = timeout at" "$T/screen"; then
+    ok "the_results_heading_and_info_line_say_they_are_the_design_before"
+else no "the_results_heading_and_info_line_say_they_are_the_design_before" "$(cat "$T/screen")"; fi
+# the results line shows no figure of the run before, as the summary
+if ! grep -Eq 'latch KE|peak I ' "$T/screen"; then ok "the_results_line_shows_no_figure_of_the_design_before"
+else no "the_results_line_shows_no_figure_of_the_design_before" "$(cat "$T/screen")"; fi
+# drawn dim (CR_STALE; NO_COLOR too), the words saying it without
+if tmux capture-pane -e -p -t "$S" | grep 'outcome  ' | grep -q "$(printf '\033')\[2m"; then
+    ok "the_results_of_the_design_before_are_dim"
+else no "the_results_of_the_design_before_are_dim" "$(tmux capture-pane -e -p -t "$S" | grep 'outcome' | od -c | head)"; fi
+tmux send-keys -t "$S" r
+wait_for 'results of the R_ext family' >/dev/null
+if grep -q "results of the R_ext family, $STALE (" "$T/screen" && ! grep -q '(this design)' "$T/screen"; then ok "the_r_table_says_it_is_the_design_before"
+else no "the_r_table_says_it_is_the_design_before" "$(cat "$T/screen")"; fi
+tmux send-keys -t "$S" Space
+wait_for '^results' >/dev/null
+tmux send-keys -t "$S" u
+if wait_for '│ timeout at [0-9.]+ ° │' && ! grep -q "$STALE" "$T/screen" && grep -q 'latch KE' "$T/screen"; then ok "the_marks_go_when_the_new_results_are_taken"
+else no "the_marks_go_when_the_new_results_are_taken" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S" 2>/dev/null
 echo "1..$n"
