@@ -11,7 +11,14 @@
  * requirements = { ... }; }; }) and the tolerance bands, each rewritten,
  * added or taken out.  A value the design now derives or follows (a preset
  * picked over a file that gave it) is taken out of the file, its line with
- * it.  A new file is written in the generated form (design_export). */
+ * it.  After a preset change no comment written for the part before is
+ * left as if it were about the new values: a changed value's comment reads
+ * "# from preset NAME (was OLD: what it said)" ("set over preset NAME" for
+ * a value set after the pick), the preset line's comment names the new
+ * preset, and a block of comments naming the part before gets a line after
+ * it, "# (deploysim: the motor is now preset NAME, ...)"; a later change
+ * updates these marks.  A new file is written in the generated form
+ * (design_export). */
 #ifndef DEPLOYSIM_DESIGN_EDIT_H
 #define DEPLOYSIM_DESIGN_EDIT_H
 

@@ -521,6 +521,7 @@ static const char *difference(const design *a, const design *b, char *buf, size_
 
 typedef struct planner {
     const design *d, *old;
+    const design *orig;      /* the file as it was (before this write)  */
     const scan *sc;
     edit ed[MAX_EDITS];
     int ned;
@@ -713,6 +714,267 @@ static int insert_path(planner *pl, const char *const *names, int n, const char 
     return insert_member(pl, g, next, NULL);
 }
 
+/* ---- comments written for the part a preset replaced ------------------ */
+
+/* The comment on the line after offset FROM (a statement's end): its span,
+ * '#' or '//' to the end of the line less trailing blanks; 0: none. */
+static int line_comment(const char *t, size_t from, span *c)
+{
+    size_t p = from;
+    while (t[p] == ' ' || t[p] == '\t')
+        p++;
+    if (!(t[p] == '#' || (t[p] == '/' && t[p + 1] == '/')))
+        return 0;
+    c->a = p;
+    while (t[p] && t[p] != '\n')
+        p++;
+    while (p > c->a && (t[p - 1] == ' ' || t[p - 1] == '\t' || t[p - 1] == '\r'))
+        p--;
+    c->b = p;
+    return 1;
+}
+
+/* The new text of comment C of T, on a line whose value OLDV (N bytes) a
+ * preset change changed: "# HEAD (was OLDV: what it said)".  One made so
+ * before (it begins with KEEP or KEEP2 and holds " (was ") keeps what it
+ * says from there: what the file said before any preset.  NULL: an empty
+ * comment (it says nothing), or out of memory. */
+static char *was_comment(const char *t, span c, const char *head, const char *keep, const char *keep2,
+                         const char *oldv, size_t n)
+{
+    const char *mark = t[c.a] == '#' ? "#" : "//";
+    size_t b = c.a + strlen(mark);
+    while (b < c.b && (t[b] == ' ' || t[b] == '\t' || t[b] == '#' || t[b] == '/'))
+        b++;
+    if (b >= c.b)
+        return NULL;
+    char *said = malloc(c.b - b + 1);
+    if (!said)
+        return NULL;
+    memcpy(said, t + b, c.b - b);
+    said[c.b - b] = '\0';
+    int ours = (keep[0] && strncmp(said, keep, strlen(keep)) == 0) ||
+               (keep2[0] && strncmp(said, keep2, strlen(keep2)) == 0);
+    const char *rest = ours ? strstr(said, " (was ") : NULL;
+    size_t need = strlen(head) + strlen(said) + n + 32;
+    char *txt = malloc(need);
+    if (txt && rest && said[strlen(said) - 1] == ')')
+        snprintf(txt, need, "%s %s%s", mark, head, rest);
+    else if (txt)
+        snprintf(txt, need, "%s %s (was %.*s: %s)", mark, head, (int)n, oldv, said);
+    free(said);
+    return txt;
+}
+
+/* S (N bytes) lower-cased, its letters and digits only, into a new string:
+ * "FAULHABER 2232U012SR" and "faulhaber-2232u012sr" alike. */
+static char *squeeze(const char *s, size_t n)
+{
+    char *q = malloc(n + 1), *o = q;
+    for (size_t i = 0; q && i < n && s[i]; i++) {
+        char c = s[i];
+        if (c >= 'A' && c <= 'Z')
+            *o++ = (char)(c - 'A' + 'a');
+        else if ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'))
+            *o++ = c;
+    }
+    if (q)
+        *o = '\0';
+    return q;
+}
+
+/* The next comment of T from *POS on (strings and @include lines skipped):
+ * '#' or '//' to the end of its line, or a block comment; 0: no more. */
+static int next_comment(const char *t, size_t *pos, span *c)
+{
+    size_t p = *pos;
+    while (t[p]) {
+        if (t[p] == '"') {
+            for (p++; t[p] && t[p] != '"'; p++)
+                if (t[p] == '\\' && t[p + 1])
+                    p++;
+            if (t[p])
+                p++;
+            continue;
+        }
+        if (t[p] == '@') {
+            while (t[p] && t[p] != '\n')
+                p++;
+            continue;
+        }
+        if (t[p] == '#' || (t[p] == '/' && t[p + 1] == '/')) {
+            c->a = p;
+            while (t[p] && t[p] != '\n')
+                p++;
+            c->b = *pos = p;
+            return 1;
+        }
+        if (t[p] == '/' && t[p + 1] == '*') {
+            const char *e = strstr(t + p + 2, "*/");
+            c->a = p;
+            p = e ? (size_t)(e - t) + 2 : strlen(t);
+            c->b = *pos = p;
+            return 1;
+        }
+        p++;
+    }
+    *pos = p;
+    return 0;
+}
+
+/* Whether the comment at A follows something else on its line. */
+static int trailing(const char *t, size_t a)
+{
+    while (a > 0 && t[a - 1] != '\n') {
+        a--;
+        if (t[a] != ' ' && t[a] != '\t')
+            return 1;
+    }
+    return 0;
+}
+
+/* Whether only blanks and at most one line break lie in [A, B) of T. */
+static int adjoining(const char *t, size_t a, size_t b)
+{
+    int lines = 0;
+    for (size_t p = a; p < b; p++) {
+        if (t[p] == '\n')
+            lines++;
+        else if (t[p] != ' ' && t[p] != '\t' && t[p] != '\r')
+            return 0;
+    }
+    return lines <= 1;
+}
+
+typedef struct mark_block {
+    span last;       /* its last comment                                  */
+    int hit;         /* it names the part before                          */
+    int marked;      /* it has a mark already (rewritten for the new part)  */
+} mark_block;
+
+/* After block B's last line: MARK, indented as that line. */
+static int put_mark(planner *pl, const mark_block *b, const char *mark)
+{
+    const char *t = pl->sc->t;
+    char ind[64];
+    size_t p = b->last.b;
+    if (!b->hit || b->marked)
+        return 0;
+    while (t[p] && t[p] != '\n')
+        p++;
+    indent_at(t, b->last.a, ind, sizeof ind);
+    size_t need = strlen(ind) + strlen(mark) + 4;
+    char *txt = malloc(need);
+    if (txt)
+        snprintf(txt, need, "%s%s%s%s", t[p] ? "" : "\n", ind, mark, t[p] ? "\n" : "");
+    return add_edit(pl, t[p] ? p + 1 : p, t[p] ? p + 1 : p, txt);
+}
+
+/* A preset changed the part of kind K: every block of comments (lines of
+ * comments one after another, or one after a statement) that names the
+ * part before -- its preset's name, its own name, that name less a
+ * "(...)" -- gets a line after it saying so, "# (deploysim: the motor is
+ * now preset NAME, "TITLE"; the lines above were written for the motor
+ * before it)"; such a line written before says the new part.
+ * The lines of the part's own group (from ZONE.a to ZONE.b) are left to the
+ * values: each comment there on a line a preset changes is rewritten. */
+static int plan_marks(planner *pl, int k, span zone)
+{
+    const char *t = pl->sc->t, *grp = preset_kind_group((preset_kind)k);
+    int nid = settings_find(grp, "name");
+    const char *title = nid >= 0 && pl->d->text[nid][0] ? pl->d->text[nid] : pl->d->preset[k];
+    const char *oldname = nid >= 0 ? pl->old->text[nid] : "";
+    char mark[400], head[96], *ids[3] = { NULL, NULL, NULL };
+    int rc = 0;
+    snprintf(head, sizeof head, "# (deploysim: the %s is now preset ", grp);
+    snprintf(mark, sizeof mark, "%s%s, \"%.120s\"; the lines above were written for the %s before it)",
+             head, pl->d->preset[k], title, grp);
+    const char *paren = strstr(oldname, " (");
+    ids[0] = squeeze(pl->old->preset[k], strlen(pl->old->preset[k]));
+    ids[1] = squeeze(oldname, strlen(oldname));
+    ids[2] = squeeze(oldname, paren ? (size_t)(paren - oldname) : 0);
+    mark_block b = { { 0, 0 }, 0, 0 };
+    int open = 0;
+    size_t pos = 0;
+    span c;
+    while (rc == 0 && next_comment(t, &pos, &c)) {
+        int tr = trailing(t, c.a);
+        if (tr && c.a >= zone.a && c.a < zone.b)
+            continue;
+        if (!open || tr || !adjoining(t, b.last.b, c.a)) {
+            if (open)
+                rc = put_mark(pl, &b, mark);
+            memset(&b, 0, sizeof b);
+            open = 1;
+        }
+        b.last = c;
+        if (c.b - c.a >= strlen(head) && strncmp(t + c.a, head, strlen(head)) == 0) {
+            b.marked = 1; /* the mark of the part before: of this one now */
+            rc = add_edit(pl, c.a, c.b, strdup(mark));
+            continue;
+        }
+        if (strncmp(t + c.a, "# (deploysim: ", 14) == 0)
+            continue; /* another part's mark */
+        char *said = squeeze(t + c.a, c.b - c.a);
+        for (int i = 0; said && i < 3; i++)
+            if (ids[i] && strlen(ids[i]) >= 6 && strstr(said, ids[i]))
+                b.hit = 1;
+        rc = said ? rc : -1;
+        free(said);
+    }
+    if (rc == 0 && open)
+        rc = put_mark(pl, &b, mark);
+    for (int i = 0; i < 3; i++) {
+        if (!ids[i])
+            rc = -1;
+        free(ids[i]);
+    }
+    return rc;
+}
+
+/* Comment C after statement M, whose value's new text is NEWN bytes long,
+ * replaced by TXT (malloc'd; taken): in the column it had, where the new
+ * value leaves room for it. */
+static int put_comment(planner *pl, const node *M, span c, char *txt, size_t newn)
+{
+    const char *t = pl->sc->t;
+    size_t gap = c.a - M->stmt.b, oldn = M->value.b - M->value.a;
+    size_t pad = gap + oldn > newn + 1 ? gap + oldn - newn : 1;
+    if (t[M->stmt.b] != ' ' || pad > 200)
+        return add_edit(pl, c.a, c.b, txt); /* tabs, or far off: as it was */
+    size_t need = pad + strlen(txt) + 1;
+    char *padded = malloc(need);
+    if (padded)
+        snprintf(padded, need, "%*s%s", (int)pad, "", txt);
+    free(txt);
+    return add_edit(pl, M->stmt.b, c.b, padded);
+}
+
+/* The end of the line that holds offset P of T. */
+static size_t line_end(const char *t, size_t p)
+{
+    while (t[p] && t[p] != '\n')
+        p++;
+    return p;
+}
+
+/* A preset's name changed to Q (its text) in the statement of node K: the
+ * comment after it described the preset before; it says the new one's
+ * title now, and what the line was and said. */
+static int plan_preset_comment(planner *pl, int k, int kind, const char *q)
+{
+    const char *t = pl->sc->t, *grp = preset_kind_group((preset_kind)kind);
+    const node *N = &pl->sc->n[k];
+    int nid = settings_find(grp, "name");
+    const char *title = nid >= 0 && pl->d->text[nid][0] ? pl->d->text[nid] : pl->d->preset[kind];
+    const char *before = nid >= 0 && pl->old->text[nid][0] ? pl->old->text[nid] : pl->old->preset[kind];
+    span c;
+    if (!line_comment(t, N->stmt.b, &c))
+        return 0;
+    char *txt = was_comment(t, c, title, before, "", t + N->value.a, N->value.b - N->value.a);
+    return txt ? put_comment(pl, N, c, txt, strlen(q)) : 0;
+}
+
 /* The preset names: replaced, or added first in their group.  Appends to
  * the plan; a preset changes many values, so the values wait for the next
  * pass. */
@@ -728,10 +990,17 @@ static int plan_presets(planner *pl)
         int en = find_entry(pl->sc, grp);
         int pm = child(pl->sc, en, "preset");
         int rc;
+        span zone = { 0, 0 }; /* the part's own statement, to its line's end */
+        if (en >= 0)
+            zone = (span){ pl->sc->n[en].stmt.a, line_end(t, pl->sc->n[en].stmt.b) };
+        if (plan_marks(pl, k, zone) != 0)
+            return -1;
         if (en >= 0 && pl->sc->n[en].kind == NODE_SCALAR)
-            rc = add_edit(pl, pl->sc->n[en].value.a, pl->sc->n[en].value.b, strdup(q));
+            rc = plan_preset_comment(pl, en, k, q) != 0 ? -1
+               : add_edit(pl, pl->sc->n[en].value.a, pl->sc->n[en].value.b, strdup(q));
         else if (pm >= 0)
-            rc = add_edit(pl, pl->sc->n[pm].value.a, pl->sc->n[pm].value.b, strdup(q));
+            rc = plan_preset_comment(pl, pm, k, q) != 0 ? -1
+               : add_edit(pl, pl->sc->n[pm].value.a, pl->sc->n[pm].value.b, strdup(q));
         else if (en >= 0 && pl->sc->n[en].kind == NODE_GROUP)
             rc = add_edit(pl, pl->sc->n[en].value.a + 1, pl->sc->n[en].value.a + 1,
                           dup_printf(" preset = %s;%s", q, ""));
@@ -783,6 +1052,28 @@ static int group_from_preset(planner *pl, int en, const char *member, const char
     return add_edit(pl, E->value.a, eol, txt);
 }
 
+/* Value ID of line M (its new text NEWV) changed in a group whose preset
+ * is new in this write: the comment after it was written for the part
+ * before; "# from preset NAME (was VALUE: what it said)" now, or "# set over
+ * preset NAME (...)" for a value typed after picking it, in the column it
+ * had where the new value leaves room. */
+static int plan_value_comment(planner *pl, settings_id id, const node *M, const char *newv)
+{
+    const char *t = pl->sc->t;
+    int k = preset_kind_of_group(settings_table[id].group);
+    char head[96];
+    span c;
+    if (k < 0 || strcmp(pl->orig->preset[k], pl->d->preset[k]) == 0 || !pl->d->preset[k][0] ||
+        !line_comment(t, M->stmt.b, &c))
+        return 0;
+    snprintf(head, sizeof head, "preset %s (", pl->d->preset[k]);
+    int from = strncmp(pl->d->origin[id], head, strlen(head)) == 0;
+    snprintf(head, sizeof head, "%s preset %s", from ? "from" : "set over", pl->d->preset[k]);
+    char *txt = was_comment(t, c, head, "from preset ", "set over preset ", t + M->value.a,
+                            M->value.b - M->value.a);
+    return txt ? put_comment(pl, M, c, txt, strlen(newv)) : 0;
+}
+
 /* The design's own values. */
 static int plan_values(planner *pl)
 {
@@ -820,6 +1111,8 @@ static int plan_values(planner *pl)
             if (add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
                 return -1;
             pl->changed++;
+            if (plan_value_comment(pl, id, M, val) != 0)
+                return -1;
             continue;
         }
         if (value_text(d, id, NULL, 0, val, sizeof val) != 0)
@@ -972,13 +1265,13 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
                            int *nchanged, diag *e)
 {
     ds_status st = DS_OK;
-    design *old = malloc(sizeof *old);
+    design *old = malloc(sizeof *old), *orig = malloc(sizeof *orig);
     planner *pl = malloc(sizeof *pl);
     scan sc = { NULL, 0, malloc(MAX_NODES * sizeof(node)), 0 };
     int changed = 0;
     char *cur = strdup(text), why[200];
     *out = NULL;
-    if (!old || !pl || !sc.n || !cur) {
+    if (!old || !orig || !pl || !sc.n || !cur) {
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
     }
@@ -994,6 +1287,8 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
         }
         if (pass == MAX_PASSES)
             break;
+        if (pass == 0)
+            *orig = *old;
         sc.t = cur;
         if (scan_text(&sc) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s: its layout is beyond the in-place editor (more than %d "
@@ -1003,6 +1298,7 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
         memset(pl, 0, sizeof *pl);
         pl->d = d;
         pl->old = old;
+        pl->orig = orig;
         pl->sc = &sc;
         int rc = plan(pl);
         if (rc != 0) {
@@ -1036,6 +1332,7 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
 cleanup:
     free(cur);
     free(old);
+    free(orig);
     free(pl);
     free(sc.n);
     return st;

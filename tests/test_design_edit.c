@@ -205,7 +205,7 @@ static void a_picked_preset_replaces_the_name(void **state)
                      DS_OK);
     assert_int_equal(design_edit_text(&d, text, "configs/default.cfg", &out, &n, &e), DS_OK);
     assert_non_null(strstr(out, "motor = \"maxon-re25-118752\";"));
-    assert_null(strstr(out, "faulhaber-2232u012sr\""));
+    assert_null(strstr(out, "= \"faulhaber-2232u012sr\""));
     load(&back, out, "configs/default.cfg");
     all_values_equal(&d, &back);
     free(out);
@@ -668,10 +668,130 @@ static void a_picked_preset_takes_out_a_value_it_derives(void **state)
     assert_non_null(strstr(out, "motor = { preset = \"maxon-re25-118752\";"));
     assert_null(strstr(out, "viscous_friction = \"3.77e-7 N m s/rad\""));
     assert_non_null(strstr(out, "  viscous_friction = \"0 N m s/rad\";     # Table I: not reported"));
-    assert_non_null(strstr(out, "terminal_resistance = \"2.32 ohm\";     # Table I: R = 4.09 ohm"));
+    assert_non_null(strstr(out, "terminal_resistance = \"2.32 ohm\";     # from preset maxon-re25-118752 "
+                               "(was \"4.09 ohm\": Table I: R = 4.09 ohm)"));
     check_reads_back(&d, out, name);
     free(out);
     free(text);
+}
+
+/* How many times NEEDLE occurs in HAY. */
+static int count_of(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (const char *p = hay; (p = strstr(p, needle)) != NULL; p += strlen(needle))
+        n++;
+    return n;
+}
+
+/* The line of TEXT that starts with PREFIX (after its indentation), into
+ * BUF; 0: none. */
+static int line_starting(const char *text, const char *prefix, char *buf, size_t len)
+{
+    for (const char *p = text; *p;) {
+        const char *nl = strchr(p, '\n'), *q = p;
+        size_t n = nl ? (size_t)(nl - p) : strlen(p);
+        while (*q == ' ')
+            q++;
+        if (strncmp(q, prefix, strlen(prefix)) == 0) {
+            snprintf(buf, len, "%.*s", (int)(p + n - q), q);
+            return 1;
+        }
+        p += n + (nl ? 1 : 0);
+    }
+    return 0;
+}
+
+/* Issue 27, item 11: after a preset change no comment lies about the value
+ * beside it.  A changed value's comment becomes "# from preset NAME (was
+ * OLD: what it said)" ("set over preset" for a value typed after the
+ * pick), in its column; the preset line's own comment names the new
+ * preset's title, then what it was and said; a block of comments that
+ * names the part before (the file's heading) gets a line after it saying
+ * that the part is now the preset.  Unchanged lines and other groups keep
+ * their comments; a second change updates the marks, never adds to them. */
+static void a_preset_change_marks_the_comments_written_for_the_part_before(void **state)
+{
+    (void)state;
+    const char *name = "configs/paper-table1.cfg";
+    char *text = slurp(name), *out = NULL, *out2 = NULL, *out3 = NULL, line[400];
+    design *d = malloc(sizeof *d);
+    diag e = { "" };
+    int n = 0;
+    static const char *mark1 = "# (deploysim: the motor is now preset maxon-re25-118752, \"maxon RE 25 118752\"; "
+                               "the lines above were written for the motor before it)\n";
+    load(d, text, name);
+    assert_int_equal(design_use_preset(d, "motor", "maxon-re25-118752", name, "the picker", &e), DS_OK);
+    /* a value typed after the pick: the user's own, over the preset */
+    assert_int_equal(design_set_text(d, S_MOTOR_KT, "23 mNm/A", "the sheet", &e), DS_OK);
+    if (design_edit_text(d, text, name, &out, &n, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    check_reads_back(d, out, name);
+    /* the heading names the paper's FAULHABER 2232U012SR: kept as written,
+       the mark after it */
+    const char *head_end = strstr(text, "design work.\n") + strlen("design work.\n");
+    assert_memory_equal(out, text, (size_t)(head_end - text));
+    assert_true(strncmp(out + (head_end - text), mark1, strlen(mark1)) == 0);
+    assert_int_equal(count_of(out, "# (deploysim:"), 1);
+    /* each changed value's comment, in its column */
+    assert_true(line_starting(out, "terminal_resistance = ", line, sizeof line));
+    assert_string_equal(line, "terminal_resistance = \"2.32 ohm\";     # from preset maxon-re25-118752 "
+                              "(was \"4.09 ohm\": Table I: R = 4.09 ohm)");
+    assert_true(line_starting(out, "inductance = ", line, sizeof line));
+    assert_string_equal(line, "inductance = \"238 uH\";                # from preset maxon-re25-118752 "
+                              "(was \"18e-5 H\": Table I: L = 18 x 10^-5 H)");
+    assert_true(line_starting(out, "torque_constant = ", line, sizeof line));
+    assert_string_equal(line, "torque_constant = \"0.023 N m/A\";      # set over preset maxon-re25-118752 "
+                              "(was \"16e-3 N m/A\": Table I: k_t = 16 x 10^-3 Nm/A)");
+    /* no comment of the motor's Table I values is left bare */
+    assert_int_equal(count_of(out, "# Table I: R ="), 0);
+    assert_int_equal(count_of(out, "# Table I: J ="), 0);
+    /* an unchanged line, and the other groups, as they were */
+    assert_non_null(strstr(out, "  friction_torque = \"0 N m\";            # not in the paper's model\n};"));
+    const char *gear = strstr(text, "gearbox = {");
+    assert_non_null(strstr(out, gear));
+
+    /* a second change: the marks say the new preset; nothing says the one
+       in between, and what the file said first stays after "was" */
+    load(d, out, name);
+    assert_int_equal(design_use_preset(d, "motor", "maxon-re25-339152", name, "the picker", &e), DS_OK);
+    if (design_edit_text(d, out, name, &out2, &n, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    check_reads_back(d, out2, name);
+    assert_int_equal(count_of(out2, "# (deploysim:"), 1);
+    assert_non_null(strstr(out2, "# (deploysim: the motor is now preset maxon-re25-339152, \"maxon RE 25 339152\";"));
+    assert_null(strstr(out2, "118752"));
+    assert_non_null(strstr(out2, "# from preset maxon-re25-339152 (was \"4.09 ohm\": Table I: R = 4.09 ohm)"));
+    /* nothing changed: nothing is marked again, byte for byte */
+    load(d, out2, name);
+    if (design_edit_text(d, out2, name, &out3, &n, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    assert_string_equal(out3, out2);
+    free(out);
+    free(out2);
+    free(out3);
+    free(text);
+
+    /* a file naming presets: the preset line's comment and the heading */
+    name = "configs/default.cfg";
+    text = slurp(name);
+    out = NULL;
+    load(d, text, name);
+    assert_int_equal(design_use_preset(d, "motor", "maxon-re25-118752", name, "the picker", &e), DS_OK);
+    if (design_edit_text(d, text, name, &out, &n, &e) != DS_OK)
+        fail_msg("%s", e.msg);
+    check_reads_back(d, out, name);
+    assert_true(line_starting(out, "motor = ", line, sizeof line));
+    assert_string_equal(line, "motor = \"maxon-re25-118752\";        # maxon RE 25 118752 (was \"faulhaber-2232u012sr\": "
+                              "R 4.09 ohm, k_e 1.68 mV/rpm, k_t 16 mNm/A, L 180 uH, J 3.8 gcm^2)");
+    head_end = strstr(text, "section VI-B.\n") + strlen("section VI-B.\n");
+    assert_memory_equal(out, text, (size_t)(head_end - text));
+    assert_true(strncmp(out + (head_end - text), mark1, strlen(mark1)) == 0);
+    assert_int_equal(count_of(out, "# (deploysim:"), 1);
+    assert_non_null(strstr(out, "gearbox = \"faulhaber-22-7-159\";     # 159:1, 60 %"));
+    free(out);
+    free(text);
+    free(d);
 }
 
 /* Issue 27, item 10: what is written is the shortest decimal that reads
@@ -807,6 +927,7 @@ int main(void)
         cmocka_unit_test(overrides_are_added_taken_out_and_changed_inside_nested_groups),
         cmocka_unit_test(a_file_with_a_list_is_refused_by_the_loader),
         cmocka_unit_test(a_picked_preset_takes_out_a_value_it_derives),
+        cmocka_unit_test(a_preset_change_marks_the_comments_written_for_the_part_before),
         cmocka_unit_test(written_values_are_the_shortest_that_read_back_in_the_lines_unit),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

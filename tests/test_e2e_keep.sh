@@ -3,7 +3,8 @@
 # test_e2e_keep: the screen keeps the user's work (issue 27), in a real
 # terminal (tmux): w saves a change to a design with cases and tolerances,
 # changing that line alone (item 1); w after picking a preset over a file
-# that gives the motor's values (item 3); two sessions on one file: the
+# that gives the motor's values (item 3), the comments written for the motor
+# before marked (item 11); two sessions on one file: the
 # second w asks (reload, overwrite, write elsewhere) instead of putting back
 # its old values (item 4); values shown without binary noise (item 10).
 D=${DEPLOYSIM:-./deploysim}
@@ -94,6 +95,15 @@ if wait_for 'wrote |write failed' && grep -q 'wrote ' "$T/screen" &&
    "$D" --batch "$H/paper-table1.cfg" --format json 2>/dev/null | grep -q '"maxon RE 25 118752"\|deploy_time_s'; then
     ok "w_after_picking_a_preset_writes_what_the_preset_derives"
 else no "w_after_picking_a_preset_writes_what_the_preset_derives" "$(tail -n 4 "$T/screen"; diff configs/paper-table1.cfg "$H/paper-table1.cfg")"; fi
+# item 11: no comment written for the paper's motor is left beside the
+# preset's values: each says the preset and what the line was and said; the
+# heading, which names the paper's motor, gets a line saying it is replaced
+if grep -q '^  terminal_resistance = "2.32 ohm";     # from preset maxon-re25-118752 (was "4.09 ohm": Table I: R = 4.09 ohm)$' "$H/paper-table1.cfg" &&
+   grep -q '^# (deploysim: the motor is now preset maxon-re25-118752, "maxon RE 25 118752"; the lines above were written for the motor before it)$' "$H/paper-table1.cfg" &&
+   ! grep -Eq ';  *# Table I: (R|L|k_e|k_t|J) = ' "$H/paper-table1.cfg" &&
+   grep -q '^  ratio = 159;                          # Table I: n = 159:1$' "$H/paper-table1.cfg"; then
+    ok "w_after_picking_a_preset_marks_the_comments_of_the_part_before"
+else no "w_after_picking_a_preset_marks_the_comments_of_the_part_before" "$(diff configs/paper-table1.cfg "$H/paper-table1.cfg")"; fi
 tmux kill-session -t "$S"
 
 # ---- item 4: two sessions on one file ---------------------------------------
