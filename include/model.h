@@ -145,6 +145,10 @@ typedef struct model_params {
                                      (model_run takes AUTO as
                                      model_params_pick_solver)               */
     int fell_back;                /* set by model_params_fall_back            */
+    int ground_path;              /* 1: the ground terms' code path even when
+                                     every ground term is 0 (a test's lever:
+                                     test_ground compares it with the plain
+                                     path); 0 from model_params_from_design */
     /* The latch (see "Lock-up" below): latch.*, SI */
     double latch_k, latch_d;      /* contact stiffness, damping               */
     double latch_free_play;       /* rad: the pawl at th_latch - free_play    */

@@ -156,7 +156,7 @@ static void ground_params(const ground_terms *t, model_params *p)
 /* Any ground torque beyond the Coulomb ones and the rig's inertia. */
 static int ground_on(const model_params *p)
 {
-    return p->G != 0.0 || p->k_h != 0.0 || p->k_air != 0.0;
+    return p->G != 0.0 || p->k_h != 0.0 || p->k_air != 0.0 || p->ground_path;
 }
 
 /* The harness's elastic torque, gravity's and the air's at (th, w), and

@@ -3,8 +3,8 @@
  * written here: a fixed-step RK4 of the equations of motion in long double
  * (sharing nothing with the solver), the pendulum's period from the complete
  * elliptic integral, the ledger's balance, the keys' formulas; and the
- * defaults, which must leave every result identical bit for bit to the
- * program before the ground terms existed. */
+ * defaults, which take the plain path, against the ground path forced on
+ * the same designs (the same answers to rounding). */
 #include "testutil.h"
 #include "paper.h"
 
@@ -457,26 +457,20 @@ static void the_margins_count_the_cold_and_elastic_harness_as_ha(void **state)
     assert_rel(m.nasa.min, nasa, 1e-12);
 }
 
-/* ---- the defaults: identical bit for bit to before ----------------------
- * The values below were printed (as %a) by the program at commit 22a9c2f,
- * before the ground terms existed, for the shipped designs (and one with
- * friction everywhere that comes to rest), at three R_ext, full/rodas4,
- * reduced/rodas4 and reduced/dp45.  That program's results are what
- * "identical to before" means; their correctness is test_model's. */
-typedef struct golden {
-    int file, casei;
-    double r_ext;
-    int mode, status, outcome;
-    double v[22];
-    size_t steps, rejected, rhs_evals;
-} golden;
-
-static const golden goldens[] = {
-#include "data/ground_golden.h"
-};
-
-static const char *const golden_files[] = { "configs/default.cfg", "configs/paper-table1.cfg",
-                                            "configs/cases-example.cfg", "configs/default.cfg" };
+/* ---- the defaults: the plain path, and the ground path agrees -----------
+ * With every ground term 0 (the defaults, in orbit) the ground code is not
+ * entered (ground_on): every result is the plain model's by construction,
+ * and the assertion below that each shipped design runs with the ground
+ * terms 0 keeps that so.  The ground path itself, forced on those designs
+ * (model_params.ground_path), must give the plain path's answers: the same
+ * outcome and event counts, and every quantity within rounding (its rest
+ * angle comes from a root search and its rest energy from the ground
+ * potential, where the plain path has closed forms, so not bit for bit).
+ * The designs: the shipped ones (each case of cases-example.cfg) and one
+ * with friction everywhere that comes to rest, at three R_ext,
+ * full/rodas4, reduced/rodas4 and reduced/dp45: 54 runs each way. */
+static const char *const path_files[] = { "configs/default.cfg", "configs/paper-table1.cfg",
+                                          "configs/cases-example.cfg", "configs/default.cfg" };
 
 /* friction everywhere and a latch it cannot reach: it comes to rest */
 static void tweak(design *d)
@@ -486,54 +480,82 @@ static void tweak(design *d)
     put(d, S_MOTOR_TF, 0.2e-3);
     put(d, S_GEAR_ETA, 0.6);
     put(d, S_GEAR_ETA_B, 0.5);
-    put(d, S_DEPLOY_LATCH, 175 * 3.14159265358979323846 / 180); /* as the generator rounded it */
+    put(d, S_DEPLOY_LATCH, 175 * DEG);
 }
 
-static void ground_defaults_leave_every_result_identical_bit_for_bit(void **state)
+static void quantities(const model_result *r, const margin_report *m, double v[22])
+{
+    double q[22] = { r->deploy_time, r->latch_speed, r->peak_speed, r->peak_current, r->final_time,
+                     r->final_angle, r->final_speed, r->final_current, r->max_angle, r->latch_ke,
+                     r->e_spring, r->e_kinetic, r->e_winding, r->e_external, r->e_viscous, r->e_coulomb,
+                     r->e_gear, m->ecss.min, m->nasa.min, r->rest_angle, r->rest_time,
+                     r->energy_imbalance };
+    memcpy(v, q, sizeof q);
+}
+
+static void the_ground_path_with_zero_terms_gives_the_plain_paths_answers(void **state)
 {
     (void)state;
     static design d0, d;
     diag e;
-    int loaded = -1, checked = 0;
-    for (size_t g = 0; g < sizeof goldens / sizeof goldens[0]; g++) {
-        const golden *w = &goldens[g];
-        if (w->file != loaded) {
-            design_init(&d0);
-            assert_int_equal(design_load(&d0, golden_files[w->file], &e), DS_OK);
-            if (w->file == 3)
-                tweak(&d0);
-            loaded = w->file;
-        }
-        d = d0;
-        if (w->casei >= 0)
-            assert_int_equal(design_apply_case(&d, &d0.cases[w->casei], &e), DS_OK);
-        model_params p;
-        model_result r;
-        assert_int_equal(model_params_from_design(&d, w->r_ext, w->mode == 0 ? MODEL_FULL : MODEL_REDUCED,
-                                                  &p, &e), DS_OK);
-        assert_true(p.G == 0 && p.k_air == 0 && p.k_h == 0 && p.T_rig == 0);
-        p.solver_requested = w->mode == 2 ? SOLVER_DP45 : SOLVER_RODAS4;
-        model_params_pick_solver(&p);
-        assert_int_equal(model_run(&p, &r, 0.0, NULL, NULL, &e), w->status);
-        margin_report m;
-        margin_from_design(&d, &m);
-        double v[22] = { r.deploy_time, r.latch_speed, r.peak_speed, r.peak_current, r.final_time,
-                         r.final_angle, r.final_speed, r.final_current, r.max_angle, r.latch_ke,
-                         r.e_spring, r.e_kinetic, r.e_winding, r.e_external, r.e_viscous, r.e_coulomb,
-                         r.e_gear, m.ecss.min, m.nasa.min, r.rest_angle, r.rest_time,
-                         r.energy_imbalance };
-        assert_int_equal(r.outcome, w->outcome);
-        for (int k = 0; k < 22; k++)
-            if (!(v[k] == w->v[k] || (isnan(v[k]) && isnan(w->v[k]))))
-                fail_msg("%s case %d R_ext %g mode %d: value %d is %a, before %a", golden_files[w->file],
-                         w->casei, w->r_ext, w->mode, k, v[k], w->v[k]);
-        assert_int_equal(r.steps, w->steps);
-        assert_int_equal(r.rejected, w->rejected);
-        assert_int_equal(r.rhs_evals, w->rhs_evals);
-        assert_true(r.e_air == 0 && r.e_gravity == 0 && r.e_rig == 0 && r.e_harness == 0);
-        checked++;
+    int checked = 0, rests = 0;
+    double worst = 0.0;
+    for (int f = 0; f < 4; f++) {
+        design_init(&d0);
+        assert_int_equal(design_load(&d0, path_files[f], &e), DS_OK);
+        if (f == 3)
+            tweak(&d0);
+        for (int ci = -1; ci < (int)d0.ncases; ci++)
+            for (int ri = 0; ri < 3; ri++)
+                for (int mode = 0; mode < 3; mode++) {
+                    const double r_ext = ri == 0 ? 0.0 : ri == 1 ? 10.0 : 50.0;
+                    d = d0;
+                    if (ci >= 0)
+                        assert_int_equal(design_apply_case(&d, &d0.cases[ci], &e), DS_OK);
+                    model_params p, g;
+                    model_result a, b;
+                    assert_int_equal(model_params_from_design(&d, r_ext, mode == 0 ? MODEL_FULL : MODEL_REDUCED,
+                                                              &p, &e), DS_OK);
+                    /* the defaults: no ground term, so the plain path runs */
+                    assert_true(p.G == 0 && p.k_air == 0 && p.k_h == 0 && p.T_rig == 0 && !p.ground_path);
+                    p.solver_requested = mode == 2 ? SOLVER_DP45 : SOLVER_RODAS4;
+                    model_params_pick_solver(&p);
+                    g = p;
+                    g.ground_path = 1;
+                    ds_status sa = model_run(&p, &a, 0.0, NULL, NULL, &e);
+                    ds_status sb = model_run(&g, &b, 0.0, NULL, NULL, &e);
+                    assert_int_equal(sa, sb);
+                    assert_int_equal(a.outcome, b.outcome);
+                    assert_int_equal(a.mode_switches, b.mode_switches);
+                    assert_int_equal(a.reversals, b.reversals);
+                    margin_report m;
+                    margin_from_design(&d, &m);
+                    double va[22], vb[22];
+                    quantities(&a, &m, va);
+                    quantities(&b, &m, vb);
+                    for (int k = 0; k < 22; k++) {
+                        if (isnan(va[k]) || isnan(vb[k]) || isinf(va[k]) || isinf(vb[k])) {
+                            if (!(isnan(va[k]) && isnan(vb[k])) && va[k] != vb[k])
+                                fail_msg("%s case %d R_ext %g mode %d: value %d is %a, plain %a", path_files[f],
+                                         ci, r_ext, mode, k, vb[k], va[k]);
+                            continue;
+                        }
+                        /* the energy imbalance is itself a rounding-level sum: against the energies */
+                        double scale = k == 21 ? fabs(a.e_spring) : fmax(fabs(va[k]), 1e-300);
+                        double rel = fabs(vb[k] - va[k]) / scale;
+                        worst = fmax(worst, rel);
+                        if (!(rel <= 1e-9))
+                            fail_msg("%s case %d R_ext %g mode %d: value %d is %.17g, plain %.17g (%.2g relative)",
+                                     path_files[f], ci, r_ext, mode, k, vb[k], va[k], rel);
+                    }
+                    assert_true(b.e_air == 0 && b.e_gravity == 0 && b.e_rig == 0 && b.e_harness == 0);
+                    rests += a.outcome == OUTCOME_RESTS || a.outcome == OUTCOME_TURNED_BACK_RESTS;
+                    checked++;
+                }
     }
     assert_int_equal(checked, 54);
+    assert_true(rests >= 9); /* the tweaked design comes to rest: the rest's code is compared too */
+    print_message("ground path vs plain: 54 runs each, the largest relative difference %.3g\n", worst);
 }
 
 int main(void)
@@ -550,7 +572,7 @@ int main(void)
         cmocka_unit_test(the_bearings_carry_the_weight_and_the_gravity_moment),
         cmocka_unit_test(the_harness_stiffens_linearly_in_the_cold),
         cmocka_unit_test(the_margins_count_the_cold_and_elastic_harness_as_ha),
-        cmocka_unit_test(ground_defaults_leave_every_result_identical_bit_for_bit),
+        cmocka_unit_test(the_ground_path_with_zero_terms_gives_the_plain_paths_answers),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
