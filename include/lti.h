@@ -140,6 +140,12 @@ void lti_state_phi(const lti_piece *p, const double phi[LTI_NPHI], const double 
  * caller's own evaluation); and its time derivative.  lti_fn_eval takes
  * lti_phi's values. */
 lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0);
+
+/* The same with the mode's part given: KA = c . x_eq + d and NA = |d| +
+ * sum |c_i x_eq_i| (lti_fn_eq, once for the mode and every piece of it;
+ * the same bits as lti_fn_affine's). */
+void lti_fn_eq(const lti_mode *m, const double *c, double d, double *ka, double *na);
+lti_fn lti_fn_affine_eq(const lti_piece *p, const double *c, double ka, double na, double g0);
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
 double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
 

@@ -465,23 +465,40 @@ void lti_state_phi(const lti_piece *p, const double phi[LTI_NPHI], const double 
     }
 }
 
-lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0)
+void lti_fn_eq(const lti_mode *m, const double *c, double d, double *ka, double *na)
+{
+    double geq = d, mag = fabs(d);
+    for (int i = 0; i < m->n; i++) {
+        geq += c[i] * m->x_eq[i];
+        mag += fabs(c[i] * m->x_eq[i]);
+    }
+    *ka = geq;
+    *na = mag;
+}
+
+lti_fn lti_fn_affine_eq(const lti_piece *p, const double *c, double ka, double na, double g0)
 {
     lti_fn f;
-    double geq = d, mag = fabs(d);
-    for (int k = 0; k < 3; k++)
-        f.k[k] = 0.0;
-    for (int i = 0; i < p->m->n; i++) {
-        geq += c[i] * p->m->x_eq[i];
-        mag += fabs(c[i] * p->m->x_eq[i]);
+    const double (*w)[LTI_MAX] = (const double (*)[LTI_MAX])p->w;
+    if (p->m->n == 3) {
         for (int k = 0; k < 3; k++)
-            f.k[k] += c[i] * p->w[k][i];
+            f.k[k] = 0.0 + c[0] * w[k][0] + c[1] * w[k][1] + c[2] * w[k][2];
+    } else {
+        for (int k = 0; k < 3; k++)
+            f.k[k] = 0.0 + c[0] * w[k][0] + c[1] * w[k][1];
     }
     f.k0 = g0;
     f.n0 = fabs(g0);
-    f.ka = geq;
-    f.na = mag;
+    f.ka = ka;
+    f.na = na;
     return f;
+}
+
+lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0)
+{
+    double ka, na;
+    lti_fn_eq(p->m, c, d, &ka, &na);
+    return lti_fn_affine_eq(p, c, ka, na, g0);
 }
 
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f)

@@ -1878,7 +1878,9 @@ typedef struct exact_mode {
     lti_status st;                /* LTI_OK, or why the closed form cannot  */
     lti_mode m;
     double ev_c[EV_ALL][3], ev_d[EV_ALL];   /* event j: ev_c . x + ev_d    */
+    double ev_ka[EV_ALL], ev_na[EV_ALL];    /* and its mode part (lti_fn_eq) */
     double w_c[W_COUNT][3], w_d[W_COUNT];   /* the peaks' functions        */
+    double w_ka[W_COUNT], w_na[W_COUNT];
     double Q[EXACT_NQ][9], l[EXACT_NQ][3], c0[EXACT_NQ]; /* quadrature k's
                                      integrand x^T Q x + l . x + c0       */
     double L[EXACT_NQ][3], ceq[EXACT_NQ]; /* and lti_quad_prepare's terms  */
@@ -1959,9 +1961,16 @@ static void exact_mode_fill(exact_mode *M, sys_ctx *c, const ode_event *events, 
             for (size_t q = 0; q < nq; q++)
                 M->Q[q][i * n + j] = M->Q[q][j * n + i] = 0.5 * (fij[q] - fp[i][q] - fp[j][q] + f0[q]);
         }
-    if (M->st == LTI_OK)
-        for (size_t q = 0; q < nq; q++)
-            lti_quad_prepare(&M->m, M->Q[q], M->l[q], M->c0[q], M->L[q], &M->ceq[q]);
+    if (M->st != LTI_OK)
+        return;
+    for (size_t q = 0; q < nq; q++)
+        lti_quad_prepare(&M->m, M->Q[q], M->l[q], M->c0[q], M->L[q], &M->ceq[q]);
+    for (size_t j = 0; j < nev; j++)
+        if (j != EV_REST)
+            lti_fn_eq(&M->m, M->ev_c[j], M->ev_d[j], &M->ev_ka[j], &M->ev_na[j]);
+    for (int k = 0; k < W_COUNT; k++)
+        if (watched(c, k))
+            lti_fn_eq(&M->m, M->w_c[k], M->w_d[k], &M->w_ka[k], &M->w_na[k]);
 }
 
 /* The mode of C from the cache, filled on first use. */
@@ -2161,7 +2170,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0)
                     continue; /* constant in this mode: cannot cross */
                 double g0 = events[j].g(t, y, c);
-                fn[j] = lti_fn_affine(&e.pc, cv, d, g0);
+                fn[j] = lti_fn_affine_eq(&e.pc, cv, M->ev_ka[j], M->ev_na[j], g0);
                 double noise = 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
                                                      + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
                 if (same)
@@ -2178,7 +2187,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 double d = M->w_d[k];
                 if (cv[0] == 0.0 && cv[1] == 0.0 && cv[2] == 0.0 && d == 0.0)
                     continue;
-                base[nw] = lti_fn_affine(&e.pc, cv, d, watch_fn[k](t, y, c));
+                base[nw] = lti_fn_affine_eq(&e.pc, cv, M->w_ka[k], M->w_na[k], watch_fn[k](t, y, c));
                 /* a piece on which |f| cannot reach the run's peak so far
                  * (its bound over the whole future, with room for the
                  * rounding of f's evaluations) leaves the peak as it is:
