@@ -3,8 +3,9 @@
  * and for a profile: GSL rkf45's solve of the reduced default design (the
  * peer, gsl_peer.h), model_run with exact on the default design (full
  * model, its own tolerances) and on the reduced model, and Monte Carlo per
- * sample (bench_exact's tolerances) on 1 thread; CPU time, median of 9
- * rounds, interleaved.
+ * sample (bench_exact's tolerances) on 1 thread; and bench_exact's
+ * compliant latch (1e6 N m/rad, 1 N m s/rad) on exact against the same on
+ * rodas4 (its peer); CPU time, median of 9 rounds, interleaved.
  *
  *   usage: bench_exact_quick [CONFIGS_DIR [ROUNDS_SCALE]]
  *   perf:  perf record ./bench_exact_quick ../configs 5
@@ -52,10 +53,16 @@ int main(int argc, char **argv)
     dmc = d;
     bench_mc_design(&dmc);
     bench_set(&dmc, "simulation.solver=exact");
-    enum { PEER, EXACT, EXACT_RED, MC, NT };
+    static design dl;
+    dl = d;
+    bench_set(&dl, "latch.stiffness=1e6 N m/rad");
+    bench_set(&dl, "latch.damping=1 N m s/rad");
+    model_params pl = bench_params(&dl, MODEL_AUTO, SOLVER_EXACT), plr = bench_params(&dl, MODEL_AUTO, SOLVER_RODAS4);
+    enum { PEER, EXACT, EXACT_RED, MC, LATCH, LATCH_RODAS4, NT };
     static const char *name[NT] = { "GSL rkf45 solve, reduced, rtol 1e-6 (peer)",
                                      "model_run exact, default design (full)", "model_run exact, reduced model",
-                                     "Monte Carlo per sample, exact, 1 thread" };
+                                     "Monte Carlo per sample, exact, 1 thread",
+                                     "compliant latch, exact", "compliant latch, rodas4 (its peer)" };
     double t[NT][ROUNDS];
     model_result r[NT];
     for (int k = 0; k < ROUNDS; k++) {
@@ -63,6 +70,8 @@ int main(int argc, char **argv)
         t[EXACT][k] = bench_time_run(&px, 20000 * scale, &r[EXACT]);
         t[EXACT_RED][k] = bench_time_run(&pxr, 20000 * scale, &r[EXACT_RED]);
         t[MC][k] = time_mc(&dmc, 10000ul * (unsigned long)scale);
+        t[LATCH][k] = bench_time_run(&pl, 40 * scale, &r[LATCH]);
+        t[LATCH_RODAS4][k] = bench_time_run(&plr, 4 * scale, &r[LATCH_RODAS4]);
     }
     gsl_odeiv2_driver_free(drv);
     printf("bench_exact_quick: %s, median of %d rounds, CPU time\n\n", def, ROUNDS);
@@ -74,5 +83,9 @@ int main(int argc, char **argv)
     }
     printf("\nlatch time: exact %.15g s (full), %.15g s (reduced); %zu and %zu pieces\n", r[EXACT].deploy_time,
            r[EXACT_RED].deploy_time, r[EXACT].steps, r[EXACT_RED].steps);
+    double lr = bench_median(t[LATCH_RODAS4], ROUNDS);
+    printf("compliant latch: exact %.1f us, %zu pieces, %zu impacts; rodas4 %.1f us, %zu steps; "
+           "exact / rodas4 = %.4f\n", bench_median(t[LATCH], ROUNDS), r[LATCH].steps, r[LATCH].latch_impacts, lr,
+           r[LATCH_RODAS4].steps, bench_median(t[LATCH], ROUNDS) / lr);
     return 0;
 }
