@@ -3,8 +3,9 @@
  * the loop keeps handling keys, resizes and signals: the design's own runs
  * (every rerun: a design whose run takes minutes never freezes the
  * screen), W (worst case and a
- * quick Monte Carlo), the solve key's search (=) and the sweep view's runs
- * (s, and after a change of the design).  A job works on a copy of the
+ * quick Monte Carlo), the solve key's search (=), the sweep view's runs
+ * (s, and after a change of the design) and the tornado view's (T, the
+ * same).  A job works on a copy of the
  * design; its results are taken on the main thread when it is done, and
  * only as the results of the design it started from.  The W or solve job
  * and the sweep job may run together, beside the design's runs.  Every
@@ -52,5 +53,18 @@ unsigned ui_sweep_follow(ui_app *app);
 /* The sweep's progress for its title ("37 of 190 runs"), "" when no sweep
  * runs. */
 void ui_sweep_progress(const ui_app *app, char *buf, size_t len);
+
+/* The tornado view's data (T): while the view is shown and its data are
+ * not of the present design (nor stopped or failed on it), start its runs
+ * on the worker; stop runs that are for a design since changed or for a
+ * view no longer shown.  UI_REDRAW when the view changed. */
+unsigned ui_tornado_follow(ui_app *app);
+/* Whether app->sens is of the present design (done, stopped or failed). */
+int ui_tornado_current(const ui_app *app);
+/* The tornado's progress ("2 of 4 keys"), "" when none runs. */
+void ui_tornado_progress(const ui_app *app, char *buf, size_t len);
+/* Esc in the view: stop the tornado's runs, keeping the keys done; 0 when
+ * none runs. */
+int ui_tornado_escape(ui_app *app);
 
 #endif

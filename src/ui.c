@@ -25,6 +25,7 @@
 #include "ui_job.h"
 #include "ui_keys.h"
 #include "ui_sweep.h"
+#include "ui_tornado.h"
 #include "units.h"
 #include "design_read.h"
 #include "design_write.h"
@@ -1318,6 +1319,35 @@ static void draw_picker(ui_app *app, int h, int w)
     }
 }
 
+/* The tornado view (T): its grid between the title and the status line. */
+static void draw_tornado(ui_app *app, int h, int w)
+{
+    char busy[96];
+    plot_grid g = { 0, 0, NULL };
+    ui_tornado_progress(app, busy, sizeof busy);
+    ui_tornado_state st = { ui_tornado_current(app), busy, app->utf8, 0 };
+    attrset(role_attr(CR_TITLE));
+    mvhline(0, 0, ' ', w);
+    put_clipped(0, 0, w, " deploysim  tornado  (Tab quantity, +/- R_ext, u undo, Up/Down scroll, Esc/q back)");
+    attrset(A_NORMAL);
+    if (plot_grid_init(&g, w, h - 2) == PLOT_OK) {
+        size_t rows = ui_tornado_rows(&g), n = app->sens.r.nkeys;
+        if (app->sens_top + rows > n) /* scrolled no further than the last key */
+            app->sens_top = n > rows ? n - rows : 0;
+        st.top = app->sens_top;
+        ui_tornado_render(&app->sens, sheet_sens_quantity(&app->sens.r, (sens_qty)app->sens_q), &st, &g);
+        blit(&g, 1, 0);
+    }
+    plot_grid_free(&g);
+    if (app->message[0] || ui_job_running(app)) {
+        draw_status(app, h - 1, w);
+        return;
+    }
+    attrset(role_attr(CR_NORMAL));
+    put_clipped(h - 1, 0, w, " Tab/Shift-Tab quantity  +/- R_ext  u undo  Up/Down scroll  Esc/q back to the sheet");
+    attrset(A_NORMAL);
+}
+
 static void draw(ui_app *app)
 {
     int h, w;
@@ -1345,6 +1375,11 @@ static void draw(ui_app *app)
     }
     if (app->mode == MODE_TABLE) {
         draw_table(app, h, w);
+        refresh();
+        return;
+    }
+    if (app->mode == MODE_TORNADO) {
+        draw_tornado(app, h, w);
         refresh();
         return;
     }
@@ -1381,7 +1416,7 @@ static unsigned handle_key(ui_app *app, int ch)
         ui_set_message(app, 0, "stopping %s ...", ui_job_escape(app));
         return UI_REDRAW;
     }
-    if (app->mode == MODE_NORMAL)
+    if (app->mode == MODE_NORMAL || app->mode == MODE_TORNADO)
         app->message[0] = '\0';
     switch (app->mode) {
     case MODE_NORMAL: return ui_dispatch(app, ch);
@@ -1390,6 +1425,7 @@ static unsigned handle_key(ui_app *app, int ch)
     case MODE_CONFIRM: return ui_confirm_key(app, ch);
     case MODE_PICKER: return ui_picker_key(app, ch);
     case MODE_LOG: return ui_log_key(app, ch);
+    case MODE_TORNADO: return ui_tornado_key(app, ch);
     case MODE_HELP:
         if (ch == KEY_DOWN || ch == 'j' || ch == KEY_NPAGE || ch == ' ') {
             app->help_top += ch == KEY_NPAGE || ch == ' ' ? 10 : 1;
@@ -1518,6 +1554,7 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
             flags |= ui_rerun_start(&app);
             ui_log_new_warnings(&app);
             ui_sweep_follow(&app); /* the sweep's runs, when the view needs them */
+            ui_tornado_follow(&app); /* the tornado's, the same */
         }
         if (flags & UI_REDRAW)
             draw(&app);

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* ui_job: the screen's background work (see include/ui_job.h): the
- * design's own runs, W, the solve's search and the sweep view's runs, each
- * on a thread of its own, on a copy of the design; the main thread takes
- * the results.  Every run a job makes asks the job's stop flag every few
+ * design's own runs, W, the solve's search, the sweep view's and the
+ * tornado view's runs, each on a thread of its own, on a copy of the
+ * design; the main thread takes the results.  Every run a job makes asks the job's stop flag every few
  * steps (model.h's stop hook), so that a stop ends it mid-run. */
 #include "ui_job.h"
 
@@ -14,7 +14,7 @@
 #include <string.h>
 #include <time.h>
 
-enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP, JOB_RERUN };
+enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP, JOB_RERUN, JOB_SENS };
 enum { STOP_NO, STOP_USER, STOP_STALE }; /* why a job was asked to stop */
 
 typedef struct ui_job {
@@ -38,13 +38,15 @@ typedef struct ui_job {
     char msg[512];
     sheet_sweep sw;             /* JOB_SWEEP: the data (in: the old ones)     */
     design sw_d;                /* JOB_SWEEP: the design sw's data are of     */
+    sheet_sens sens;            /* JOB_SENS: the tornado's data               */
     ds_status st;
     diag e;
 } ui_job;
 
 /* [0]: W or the solve (app->job), [1]: the sweep (app->sweep_job), [2]:
- * the design's runs (app->rerun_job); large: off the stack */
-static ui_job g_jobs[3];
+ * the design's runs (app->rerun_job), [3]: the tornado's (app->sens_job);
+ * large: off the stack */
+static ui_job g_jobs[4];
 /* The sheet's side of a rerun asked while one is still under way (its runs
  * are made when that one has ended) */
 static sheet_runs g_next;
@@ -94,6 +96,8 @@ static void *job_main(void *arg)
         j->st = sheet_runs_compute(j->runs, &j->e);
     else if (j->kind == JOB_SOLVE)
         j->st = sheet_solve_on(&j->d, j->used, j->target, &j->x, j->msg, sizeof j->msg, &j->e);
+    else if (j->kind == JOB_SENS)
+        j->st = sheet_sens_run(&j->sens, &j->d, wc_progress, j, &j->e);
     else if (j->kind == JOB_SWEEP)
         j->st = sheet_sweep_compute(&j->sw, &j->sw_d, &j->d, j->used, wc_progress, j, &j->e);
     else
@@ -104,7 +108,7 @@ static void *job_main(void *arg)
 
 int ui_job_running(const ui_app *app)
 {
-    return app->job != NULL || app->sweep_job != NULL || app->rerun_job != NULL;
+    return app->job != NULL || app->sweep_job != NULL || app->rerun_job != NULL || app->sens_job != NULL;
 }
 
 /* Simulated seconds job J's present run has reached. */
@@ -147,7 +151,7 @@ void ui_job_status(const ui_app *app, char *buf, size_t len)
     const ui_job *j = app->rerun_job;
     size_t n = 0;
     buf[0] = '\0';
-    if (j && atomic_load(&j->stop) != STOP_STALE && (app->job || app->sweep_job))
+    if (j && atomic_load(&j->stop) != STOP_STALE && (app->job || app->sweep_job || app->sens_job))
         add(buf, len, &n, "run: t = %.4g s of %.4g s", job_t(j), j->max_time); /* short: Esc stops the others */
     else if (j && atomic_load(&j->stop) != STOP_STALE)
         add(buf, len, &n, "running the design: t = %.4g s of at most %.4g s simulated ...%s", job_t(j),
@@ -178,6 +182,13 @@ void ui_job_status(const ui_app *app, char *buf, size_t len)
         else
             add(buf, len, &n, "sweep: %zu of %zu runs ...%s", atomic_load(&j->done), atomic_load(&j->total),
                 stop ? " stopping" : " (Esc stops, keeping what is done)");
+    }
+    j = app->sens_job;
+    if (j) {
+        char what[64];
+        ui_tornado_progress(app, what, sizeof what);
+        add(buf, len, &n, "tornado: %s ...%s", what, atomic_load(&j->stop) == STOP_STALE ? ""
+            : atomic_load(&j->stop) ? " stopping" : " (Esc stops, keeping what is done)");
     }
 }
 
@@ -306,6 +317,7 @@ static unsigned rerun_launch(ui_app *app)
 }
 
 static unsigned take(ui_app *app, ui_job **slot);
+static unsigned sens_done(ui_app *app, ui_job *j, int why);
 
 unsigned ui_rerun_start(ui_app *app)
 {
@@ -373,12 +385,14 @@ static unsigned take(ui_app *app, ui_job **slot)
         return solve_done(app, j, why != STOP_NO);
     if (j->kind == JOB_SWEEP)
         return sweep_done(app, j, why);
+    if (j->kind == JOB_SENS)
+        return sens_done(app, j, why);
     return tol_done(app, j, why != STOP_NO);
 }
 
 static unsigned start(ui_app *app, int kind, const char *target)
 {
-    ui_job *j = &g_jobs[kind == JOB_SWEEP];
+    ui_job *j = &g_jobs[kind == JOB_SWEEP ? 1 : kind == JOB_SENS ? 3 : 0];
     memset(j, 0, sizeof *j);
     j->kind = kind;
     j->d = app->sh.d;
@@ -393,11 +407,14 @@ static unsigned start(ui_app *app, int kind, const char *target)
         snprintf(j->target, sizeof j->target, "%s", target);
     if (pthread_create(&j->thread, NULL, job_main, j) != 0) {
         ui_set_message(app, 1, "cannot start %s: no thread", kind == JOB_SOLVE ? "the solve"
-                       : kind == JOB_SWEEP ? "the sweep view's runs" : "the worst case");
+                       : kind == JOB_SWEEP ? "the sweep view's runs" : kind == JOB_SENS ? "the tornado's runs"
+                       : "the worst case");
         return UI_REDRAW;
     }
     if (kind == JOB_SWEEP)
         app->sweep_job = j;
+    else if (kind == JOB_SENS)
+        app->sens_job = j;
     else
         app->job = j;
     return UI_REDRAW;
@@ -419,6 +436,67 @@ unsigned ui_sweep_follow(ui_app *app)
     return start(app, JOB_SWEEP, NULL);
 }
 
+/* The tornado's runs are taken as the data of the design they were made
+ * for (a stale stop drops them: the view starts again for the present
+ * one). */
+static unsigned sens_done(ui_app *app, ui_job *j, int why)
+{
+    if (why == STOP_STALE)
+        return UI_REDRAW;
+    app->sens = j->sens;
+    app->sens.gen = j->gen;
+    if (j->sens.stopped && why == STOP_USER && j->sens.r.nkeys == 0)
+        ui_set_message(app, 0, "stopped: the tornado stopped before its first key was done (T runs it again)");
+    else if (j->sens.stopped && why == STOP_USER)
+        ui_set_message(app, 0, "stopped: the tornado keeps its first %zu of %zu keys (T runs it again)",
+                       j->sens.r.nkeys, j->sens.total);
+    else if (j->sens.failed)
+        ui_set_message(app, 1, "tornado: %s", j->sens.error);
+    return UI_REDRAW;
+}
+
+void ui_tornado_progress(const ui_app *app, char *buf, size_t len)
+{
+    const ui_job *j = app->sens_job;
+    buf[0] = '\0';
+    if (!j)
+        return;
+    if (atomic_load(&j->stop) == STOP_STALE)
+        snprintf(buf, len, "restarting for the change");
+    else if (atomic_load(&j->total) == 0)
+        snprintf(buf, len, "the nominal runs first, t = %.4g s", job_t(j));
+    else
+        snprintf(buf, len, "%zu of %zu keys", atomic_load(&j->done), atomic_load(&j->total));
+}
+
+int ui_tornado_current(const ui_app *app)
+{
+    return app->sens.gen == app->sh.gen && (app->sens.valid || app->sens.failed || app->sens.stopped);
+}
+
+unsigned ui_tornado_follow(ui_app *app)
+{
+    ui_job *j = app->sens_job;
+    int shown = app->mode == MODE_TORNADO;
+    if (j && (!shown || j->gen != app->sh.gen)) {
+        if (atomic_load(&j->stop) == STOP_NO)
+            atomic_store(&j->stop, STOP_STALE); /* taken, and dropped, when it ends */
+        return UI_REDRAW;
+    }
+    if (j || !shown || g_quitting || ui_tornado_current(app))
+        return UI_NONE; /* a stopped or failed study stays so until a change or T */
+    return start(app, JOB_SENS, NULL);
+}
+
+int ui_tornado_escape(ui_app *app)
+{
+    ui_job *j = app->sens_job;
+    if (!j || atomic_load(&j->stop) != STOP_NO)
+        return j != NULL;
+    atomic_store(&j->stop, STOP_USER);
+    return 1;
+}
+
 unsigned ui_job_poll(ui_app *app)
 {
     unsigned flags = take(app, &app->rerun_job);
@@ -427,6 +505,8 @@ unsigned ui_job_poll(ui_app *app)
     flags |= sweep;
     if (sweep != UI_NONE || !app->sweep_job)
         flags |= ui_sweep_follow(app); /* a new design, or R_ext moved on meanwhile */
+    flags |= take(app, &app->sens_job);
+    flags |= ui_tornado_follow(app);
     if (ui_job_running(app) && now_ms() - g_last_progress_draw >= 100.0)
         flags |= UI_REDRAW; /* the progress moved */
     if (flags & UI_REDRAW)
@@ -436,16 +516,16 @@ unsigned ui_job_poll(ui_app *app)
 
 void ui_job_stop(ui_app *app, int wait_ms)
 {
-    ui_job *js[3] = { app->job, app->sweep_job, app->rerun_job };
+    ui_job *js[4] = { app->job, app->sweep_job, app->rerun_job, app->sens_job };
     /* a rerun already asked to give way to a newer one stays so: its runs
        are of the design before, never shown */
     app->rerun_again = 0;
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 4; k++)
         if (js[k] && atomic_load(&js[k]->stop) == STOP_NO)
             atomic_store(&js[k]->stop, STOP_USER);
     for (int t = 0; t < wait_ms; t += 5) {
         int left = 0;
-        for (int k = 0; k < 3; k++)
+        for (int k = 0; k < 4; k++)
             left |= js[k] && !atomic_load(&js[k]->finished);
         if (!left)
             break;
@@ -456,12 +536,17 @@ void ui_job_stop(ui_app *app, int wait_ms)
     take(app, &app->rerun_job);
     take(app, &app->job);
     take(app, &app->sweep_job);
+    take(app, &app->sens_job);
     g_quitting = 0;
 }
 
 const char *ui_job_escape(ui_app *app)
 {
     ui_job *js[2] = { app->job, app->sweep_job };
+    if (!js[0] && !js[1] && !app->rerun_job && app->sens_job) {
+        ui_tornado_escape(app);
+        return "the tornado";
+    }
     if (!js[0] && !js[1]) {
         if (app->rerun_job && atomic_load(&app->rerun_job->stop) == STOP_NO)
             atomic_store(&app->rerun_job->stop, STOP_USER);

@@ -336,6 +336,56 @@ static unsigned key_table(ui_app *app, int key)
     return UI_REDRAW;
 }
 
+/* T: the tornado view of the sensitivities, kept current on the worker
+ * (ui_job.h); T again, after a stop or a failure, runs it again. */
+static unsigned key_tornado(ui_app *app, int key)
+{
+    (void)key;
+    if (app->sens.gen == app->sh.gen && (app->sens.stopped || app->sens.failed))
+        app->sens.gen = (unsigned long)-1; /* not current: computed again */
+    app->mode = MODE_TORNADO;
+    return UI_REDRAW | ui_tornado_follow(app);
+}
+
+/* The keys inside the tornado view: the quantity, scrolling, R_ext and
+ * undo (the view follows the change), Esc stops its runs or leaves, q
+ * leaves. */
+unsigned ui_tornado_key(ui_app *app, int key)
+{
+    const sens_result *r = &app->sens.r;
+    sens_qty q = sheet_sens_quantity(r, (sens_qty)app->sens_q);
+    switch (key) {
+    case '\t': case KEY_RIGHT: case ' ': case 'l':
+        app->sens_q = (int)sheet_sens_next_quantity(r, q, +1);
+        app->sens_top = 0;
+        return UI_REDRAW;
+    case KEY_BTAB: case KEY_LEFT: case 'h':
+        app->sens_q = (int)sheet_sens_next_quantity(r, q, -1);
+        app->sens_top = 0;
+        return UI_REDRAW;
+    case KEY_DOWN: case 'j': app->sens_top++; return UI_REDRAW;
+    case KEY_UP: case 'k': if (app->sens_top > 0) app->sens_top--; return UI_REDRAW;
+    case KEY_NPAGE: app->sens_top += 10; return UI_REDRAW;
+    case KEY_PPAGE: app->sens_top = app->sens_top > 10 ? app->sens_top - 10 : 0; return UI_REDRAW;
+    case '+': case '-': case '>': case '<': case 'u': case CTRL('r'): case 'T': case CTRL('l'):
+        return ui_dispatch(app, key);
+    case KEY_ESC:
+        if (ui_tornado_escape(app)) {
+            ui_set_message(app, 0, "stopping the tornado's runs ...");
+            return UI_REDRAW;
+        }
+        break;
+    case 'q':
+        break;
+    default:
+        ui_set_message(app, 0, "in the tornado: Tab / Shift-Tab the quantity, +/- R_ext, u undo, Up/Down scroll, "
+                       "Esc or q back to the sheet");
+        return UI_REDRAW;
+    }
+    app->mode = MODE_NORMAL;
+    return UI_REDRAW | ui_tornado_follow(app); /* its runs under way stop */
+}
+
 static unsigned key_zoom(ui_app *app, int key)
 {
     (void)key;
@@ -592,6 +642,7 @@ const ui_key ui_keys[] = {
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
     { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_key_cases_overlay },
     { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops, keeping what is done", ui_key_tolerance },
+    { 'T', "T", "tornado: each toleranced key's swing of deploy time (Tab: latch speed, peak current, latch energy, margins, ...) with its end values, sorted; without tolerances every numeric key at +-10 %; kept current in the background as the design changes (+/- and u work in it; Esc stops, q back)", key_tornado },
     { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },

@@ -21,16 +21,8 @@ case "$D" in /*) ;; *) D="$(pwd)/$D" ;; esac
 S="live-$$" H="$T/home"
 . "$(dirname "$0")/tmux.sh"   # a private tmux server; waits for changes
 mkdir -p "$H" && cp configs/default.cfg "$H/d.cfg"
-# the slow design: a pendulum (gravity on a horizontal hinge, the centre of
-# mass off the axis) with nothing to damp it, latch out of reach, on dp45
-# to 1e6 s: tens of millions of steps, minutes of work on any machine
-"$D" --batch configs/default.cfg --set environment.gravity=9.81 --set environment.hinge_tilt=90deg \
-    --set panel.cg_distance=0.3 --set environment.down_angle=60deg --set panel.hinge_friction=0 \
-    --set motor.viscous_friction=0 --set circuit.external_resistance=1e9 --set spring.stiffness=1e-6 \
-    --set deployment.latch_angle=150deg --set gearbox.efficiency=1 --set simulation.max_steps=1e8 \
-    --set simulation.max_time=1s --set simulation.solver=dp45 --set 'tolerances.spring.stiffness=10 %' \
-    --export "$H/slow.cfg" >/dev/null 2>&1
-sed -i 's/^    max_time = 1\.0;/    max_time = 1000000.0;/' "$H/slow.cfg"
+# the slow design (tests/tmux.sh): minutes of work on any machine
+slow_design "$H/slow.cfg"
 check "the_slow_design_is_made" grep -q '^    max_time = 1000000.0;' "$H/slow.cfg"
 
 pid_of() { pgrep -P "$(tmux display-message -p -t "$1" '#{pane_pid}')" 2>/dev/null | head -n 1; }

@@ -45,5 +45,18 @@ key_wait() {
     tmux send-keys -t "$S" "$@"
     wait_until '! cmp -s "$T/screen" "$T/before" && { eval "$check"; }'
 }
+# slow_design FILE: the design whose runs take minutes on any machine (a
+# pendulum: gravity on a horizontal hinge, the centre of mass off the axis,
+# nothing to damp it, the latch out of reach, on dp45 to 1e6 s: tens of
+# millions of steps), with a tolerance band, written to FILE
+slow_design() {
+    "$D" --batch configs/default.cfg --set environment.gravity=9.81 --set environment.hinge_tilt=90deg \
+        --set panel.cg_distance=0.3 --set environment.down_angle=60deg --set panel.hinge_friction=0 \
+        --set motor.viscous_friction=0 --set circuit.external_resistance=1e9 --set spring.stiffness=1e-6 \
+        --set deployment.latch_angle=150deg --set gearbox.efficiency=1 --set simulation.max_steps=1e8 \
+        --set simulation.max_time=1s --set simulation.solver=dp45 --set 'tolerances.spring.stiffness=10 %' \
+        --export "$1" >/dev/null 2>&1
+    sed -i 's/^    max_time = 1\.0;/    max_time = 1000000.0;/' "$1"
+}
 # wait_file F: until the file F exists and is not empty
 wait_file() { wait_f=$1; wait_until '[ -s "$wait_f" ]'; }
