@@ -125,7 +125,7 @@ tmux send-keys -t "$S" Escape
 if wait_for 'stopped: the tornado stopped before its first key' && grep -q 'tornado of\|computing the sensitivities\|stopped before the first key' "$T/screen"; then
     ok "esc_in_the_view_stops_the_tornado_and_stays"
 else no "esc_in_the_view_stops_the_tornado_and_stays" "$(cat "$T/screen")"; fi
-if key_wait 'grep -q "theta \[\|running the design" "$T/screen" && ! grep -q "stopped before the first key" "$T/screen"' Escape; then
+if key_wait 'grep -q "deploysim  tornado" "$T/before" && ! grep -q "deploysim  tornado" "$T/screen" && grep -q "running the design" "$T/screen"' Escape; then
     ok "esc_again_goes_back_to_the_sheet"
 else no "esc_again_goes_back_to_the_sheet" "$(cat "$T/screen")"; fi
 tmux kill-session -t "$S" 2>/dev/null
