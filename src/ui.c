@@ -1371,7 +1371,7 @@ static void draw_tornado(ui_app *app, int h, int w)
             app->sens_top = n > rows ? n - rows : 0;
         st.top = app->sens_top;
         ui_tornado_render(&app->sens, sheet_sens_quantity(&app->sens.r, (sens_qty)app->sens_q), &st, &g);
-        blit(&g, 1, 0);
+        blit(&g, 1, 0, !ui_tornado_current(app));
     }
     plot_grid_free(&g);
     if (app->message[0] || ui_job_running(app)) {
