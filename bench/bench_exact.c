@@ -37,7 +37,7 @@
  * sample, both threads' */
 static double time_mc(const design *d, unsigned long samples, double *cpu)
 {
-    mc_opts o = { samples, 0, samples, 1, 2, NULL, NULL, NULL, NULL };
+    mc_opts o = { samples, 0, samples, 1, 2, NULL, NULL, NULL };
     mc_record *recs;
     mc_reqs q;
     diag e = { "" };

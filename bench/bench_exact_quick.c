@@ -24,7 +24,7 @@
 /* CPU time per sample of mc_run on 1 thread */
 static double time_mc(const design *d, unsigned long samples)
 {
-    mc_opts o = { samples, 0, samples, 1, 1, NULL, NULL, NULL, NULL };
+    mc_opts o = { samples, 0, samples, 1, 1, NULL, NULL, NULL };
     mc_record *recs;
     mc_reqs q;
     diag e = { "" };

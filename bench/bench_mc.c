@@ -124,7 +124,7 @@ int main(int argc, char **argv)
     printf("%-44s %10.2f %12.0f %8.2f\n", "GSL rkf45 solve, 1 thread (peer)", gsl_us, 1e6 / gsl_us, 1.0);
 
     for (unsigned th = 1; th <= 2; th++) {
-        mc_opts o = { samples, 0, samples, 1, th, NULL, NULL, NULL, NULL };
+        mc_opts o = { samples, 0, samples, 1, th, NULL, NULL, NULL };
         for (int r = 0; r < REPEATS; r++) {
             mc_record *recs;
             mc_reqs q;

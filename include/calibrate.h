@@ -113,6 +113,23 @@ void calib_result_free(calib_result *r);
 ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res, design *out,
                     diag *e);
 
+/* Every evaluation of the fit runs the model once at each distinct R_ext of
+ * the measurements (a run of a trajectory samples it 8192 times), so the
+ * fit's time grows with their number: at most CALIB_MAX_REXT, as many as
+ * --measured can give and as --calibrate runs after the fit (--rext's 64).
+ * The reader (calib_read.h) refuses the sample that brings one more, naming
+ * its file and line; calib_fit the point that does. */
+#define CALIB_MAX_REXT 64
+
+typedef struct calib_rext_set {
+    double v[CALIB_MAX_REXT];     /* ascending                                */
+    size_t g[CALIB_MAX_REXT];     /* v[k]'s group: the order of first sight   */
+    size_t n;
+} calib_rext_set;
+
+/* R's group in S, added as group S->n when new: 0, or -1 when S is full. */
+int calib_rext_group(calib_rext_set *s, double r, size_t *g);
+
 /* calib_fit to test data taken in design D's named case CASE_NAME (the
  * ground test of configs/ground-vs-orbit.cfg): the model runs with the
  * case's overrides, and OUT receives D itself -- its own values, cases and
@@ -121,15 +138,5 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
  * sets a fitted key itself (its value would hide the fitted one). */
 ds_status calib_fit_case(const design *d, const char *case_name, const calib_problem *pb,
                          calib_result *res, design *out, diag *e);
-
-/* Append the samples of a measured trajectory PATH to *PTS (realloc'd, *N
- * points): CSV with a header naming t_s and theta_deg and optionally
- * r_ext_ohm (other columns are ignored, so deploysim's own --trajectory
- * output reads back); '#' lines are comments.  Without r_ext_ohm the
- * samples belong to R_EXT_DEFAULT.  Errors name the file and line; so does
- * the sample that brings a 65th distinct R_ext (with the points already in
- * *PTS: a fit runs each R_ext at every evaluation). */
-ds_status calib_read_trajectory(const char *path, double r_ext_default, calib_point **pts,
-                                size_t *n, diag *e);
 
 #endif

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* montecarlo: samples of a design within its tolerances, on POSIX threads,
  * and their summary; above the model (via tolerance.h), below batch mode
- * and the screen.
+ * and the screen.  It writes to no stream: the samples file is mc_file.h's,
+ * the summary's printers mc_print.h's.
  *
  * Sample i draws key k's deviation from its own counter-based stream:
  * u = hash(seed, i, k, j) (SplitMix64's finaliser applied to the counter,
@@ -25,7 +26,6 @@
 
 #include <stddef.h>
 #include <stdint.h>
-#include <stdio.h>
 #include "design.h"
 #include "diag.h"
 #include "study.h"
@@ -54,7 +54,6 @@ typedef struct mc_opts {
     uint64_t from, to;            /* the slice run: [from, to), to <= N     */
     uint64_t seed;
     unsigned threads;             /* 1 .. MC_THREADS_MAX                    */
-    FILE *samples_out;            /* NULL, or per-sample rows (mc_write_*)  */
     mc_progress_fn progress;      /* NULL, or called now and then (main thread);
                                      != 0 stops: see mc_run                 */
     void *user;
@@ -73,8 +72,8 @@ typedef struct mc_reqs {
  * progress hook stops it: DS_ERR_INTERRUPTED, and *RECS holds the longest
  * run of finished samples from FROM on, [from, from + k) with k in *o->done
  * (the threads finish samples out of order: the ones past the first gap are
- * dropped), so that it is exactly the study of that slice; the samples file
- * gets that slice (range=from:from+k). */
+ * dropped), so that it is exactly the study of that slice (the samples file,
+ * mc_file.h, is then of that slice: range=from:from+k). */
 ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *reqs, diag *e);
 
 /* The same, with the toleranced keys' SI values of every sample kept in
@@ -82,25 +81,6 @@ ds_status mc_run(const design *d, const mc_opts *o, mc_record **recs, mc_reqs *r
  * the samples file writes them): for the ranking (mcrank.h). */
 ds_status mc_run_values(const design *d, const mc_opts *o, mc_record **recs, double **values, mc_reqs *reqs,
                         diag *e);
-
-/* The per-sample file: a header ("# deploysim monte-carlo samples=N
- * seed=S", the requirements and the keys), then one CSV row per sample with
- * the values at round-trip precision. */
-void mc_write_header(FILE *out, const design *d, const mc_opts *o, const mc_reqs *reqs);
-void mc_write_record(FILE *out, const mc_record *r, const double *values, size_t nvalues);
-
-/* Read sample files PATHS (N of them) back: every file must name the same
- * samples count, seed and requirements, and together they must hold every
- * index 0 .. samples-1 exactly once.  *RECS (malloc'd) in index order. */
-ds_status mc_read_files(const char *const *paths, size_t n, mc_record **recs, uint64_t *samples,
-                        uint64_t *seed, mc_reqs *reqs, diag *e);
-
-/* The same, with the toleranced keys' values too: their names (the first
- * file's column order) into KEYS[0..*NKEYS) and their SI values into
- * *VALUES (malloc'd, samples x *NKEYS, in index order). */
-ds_status mc_read_files_values(const char *const *paths, size_t n, mc_record **recs, double **values,
-                               char (*keys)[80], size_t *nkeys, uint64_t *samples, uint64_t *seed,
-                               mc_reqs *reqs, diag *e);
 
 typedef struct mc_stat {
     size_t n;                     /* defined values                          */
@@ -122,11 +102,5 @@ typedef struct mc_summary {
 /* The summary of N records (all samples, index order). */
 ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,
                        mc_summary *s, diag *e);
-
-/* {"monte_carlo": {...}} on one line, a text table, or CSV (one row per
- * quantity, the scalars repeated). */
-void mc_print_json(FILE *out, const mc_summary *s, const mc_reqs *reqs);
-void mc_print_csv(FILE *out, const mc_summary *s, const mc_reqs *reqs);
-void mc_print_text(FILE *out, const mc_summary *s, const mc_reqs *reqs);
 
 #endif

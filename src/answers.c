@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "calib_read.h"
 #include "calibrate.h"
 #include "margin.h"
 #include "mdreport.h"
@@ -202,6 +203,14 @@ static void json_num_or_null(FILE *out, double v)
     fputs(t, out);
 }
 
+static void json_g6_or_null(FILE *out, double v)
+{
+    if (isfinite(v))
+        fprintf(out, "%.6g", v);
+    else
+        fputs("null", out);
+}
+
 static void print_calibration(FILE *out, report_format f, const calib_problem *pb,
                               const calib_result *r, const design *fitted)
 {
@@ -212,7 +221,8 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
         for (size_t k = 0; k < pb->n_keys; k++) {
             snprintf(key, sizeof key, "%s.%s", settings_table[pb->keys[k]].group,
                      settings_table[pb->keys[k]].name);
-            fprintf(out, "%s\"%s\":%.10g", k ? "," : "", key, r->value[k]);
+            fprintf(out, "%s\"%s\":", k ? "," : "", key);
+            json_num_or_null(out, r->value[k]);
         }
         fputs("},\"uncertainty\":{", out);
         for (size_t k = 0; k < pb->n_keys; k++) {
@@ -230,11 +240,15 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
         fputs(",\"residuals\":[", out);
         for (size_t i = 0; i < pb->n_pts; i++) {
             const calib_point *pt = &pb->pts[i];
-            fprintf(out, "%s{\"quantity\":\"%s\",\"r_ext_ohm\":%.10g,", i ? "," : "",
-                    calib_quantity_name(pt->q), pt->r_ext);
-            if (pt->q == CALIB_ANGLE)
-                fprintf(out, "\"t_s\":%.10g,", pt->t);
-            fprintf(out, "\"unit\":\"%s\",\"measured\":%.10g,\"sigma\":", si_unit(pt->q), pt->value);
+            fprintf(out, "%s{\"quantity\":\"%s\",\"r_ext_ohm\":", i ? "," : "", calib_quantity_name(pt->q));
+            json_num_or_null(out, pt->r_ext);
+            if (pt->q == CALIB_ANGLE) {
+                fputs(",\"t_s\":", out);
+                json_num_or_null(out, pt->t);
+            }
+            fprintf(out, ",\"unit\":\"%s\",\"measured\":", si_unit(pt->q));
+            json_num_or_null(out, pt->value);
+            fputs(",\"sigma\":", out);
             json_num_or_null(out, pt->sigma > 0 ? pt->sigma : NAN);
             fputs(",\"model\":", out);
             json_num_or_null(out, r->model[i]);
@@ -249,8 +263,12 @@ static void print_calibration(FILE *out, report_format f, const calib_problem *p
         report_json_string(out, r->why);
         fputs(",\"condition_number\":", out);
         json_num_or_null(out, r->condition);
-        fprintf(out, ",\"max_correlation\":%.6g,\"rms_relative\":%.6g,\"iterations\":%zu,\"runs\":%zu}\n",
-                r->max_corr, r->rms, r->iterations, r->runs);
+        /* (%.6g as before; a value that is not finite is null, never nan) */
+        fputs(",\"max_correlation\":", out);
+        json_g6_or_null(out, r->max_corr);
+        fputs(",\"rms_relative\":", out);
+        json_g6_or_null(out, r->rms);
+        fprintf(out, ",\"iterations\":%zu,\"runs\":%zu}\n", r->iterations, r->runs);
         break;
     case REPORT_CSV:
         /* one table: the fit goes on every run row (the runs' columns

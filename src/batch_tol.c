@@ -13,6 +13,8 @@
 
 #include "cpus.h"
 #include "mcrank.h"
+#include "mc_file.h"
+#include "mc_print.h"
 #include "montecarlo.h"
 #include "outfile.h"
 #include "progress.h"
@@ -294,12 +296,11 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
         if ((st = outfile_open(&so, o->samples_out, o->force, e)) != DS_OK)
             goto cleanup;
         have_so = 1;
-        mo.samples_out = so.fp;
     }
     uint64_t kept = 0;
     mo.progress = mc_progress;
     mo.done = &kept;
-    st = mc_run_values(dc, &mo, &recs, o->sensitivity ? &values : NULL, &reqs, e);
+    st = mc_run_values(dc, &mo, &recs, o->sensitivity || have_so ? &values : NULL, &reqs, e);
     size_t n = (size_t)(mo.to - mo.from);
     int stopped = st == DS_ERR_INTERRUPTED;
     if (stopped) {
@@ -313,6 +314,14 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
         }
     } else if (st != DS_OK) {
         goto cleanup;
+    }
+    if (have_so) {
+        /* the samples file: of the samples done (a stop: that slice) */
+        mc_opts part = mo;
+        part.to = mo.from + n;
+        mc_file_write_header(so.fp, dc, &part, &reqs);
+        for (size_t i = 0; i < n; i++)
+            mc_file_write_record(so.fp, &recs[i], values + i * dc->ntol, dc->ntol);
     }
     if ((st = mc_summarize(recs, n, mo.seed, &reqs, &sum, e)) != DS_OK)
         goto cleanup;
@@ -372,7 +381,7 @@ static ds_status summarize(const cli_options *o, FILE *out, diag *e)
     uint64_t n = 0, seed = 0;
     mc_reqs reqs;
     mc_summary sum;
-    ds_status st = mc_read_files_values(o->summarize, o->n_summarize, &recs, o->sensitivity ? &values : NULL, keys,
+    ds_status st = mc_file_read_values(o->summarize, o->n_summarize, &recs, o->sensitivity ? &values : NULL, keys,
                                         &nkeys, &n, &seed, &reqs, e);
     if (st == DS_OK && o->sensitivity) {
         if (!(rank = malloc(sizeof *rank)))

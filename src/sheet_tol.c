@@ -75,7 +75,7 @@ static void *mc_slices(void *arg)
         p->next = b;
         pthread_mutex_unlock(&p->lock);
         double t0 = mono_ms();
-        mc_opts o = { p->n, a, b, 1, 1, NULL, NULL, NULL, NULL };
+        mc_opts o = { p->n, a, b, 1, 1, NULL, NULL, NULL };
         mc_record *r = NULL;
         mc_reqs q;
         diag e = { "" };

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "calib_read.h"
 #include "calibrate.h"
 #include "model.h"
 #include "design_read.h"

@@ -17,7 +17,7 @@ LAYERS = [
     ("model", "model"),
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
-    ("output", "report svg tornado sensreport mdreport selreport"),
+    ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
     ("faces", "sheet_tol sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
 rank = {}
@@ -109,4 +109,21 @@ report(not bad, "only_the_design_room_writes_a_designs_values", "\n".join(bad))
 bad = [f for f in sorted(glob.glob("tests/test_*.sh"))
        if re.search(r"^(ok|no)\(\) \{", open(f, encoding="utf-8").read(), re.M)]
 report(not bad, "no_shell_test_copies_the_tap_preamble", " ".join(bad))
+# the study layer and the judged run write and read no stream: no FILE *,
+# no stdout or stderr, no fopen or printf (formatting into a buffer,
+# snprintf, is theirs); the samples file, the summaries' printers and the
+# measured trajectory's reader are output rooms (issue 32, item 4)
+STUDY = [m for m in LAYERS[rank["study"]][1].split()] + ["run"]
+stream = re.compile(r"\bFILE\b|\bstd(out|err|in)\b|\bf(open|close|printf|puts|putc|write|read|gets|flush)\b"
+                    r"|\bv?printf\s*\(|\b(puts|putchar|getc|fgetc|getchar|perror)\s*\(")
+bad = []
+for m in STUDY:
+    for f in ("src/%s.c" % m, "include/%s.h" % m):
+        if not os.path.exists(f):
+            continue
+        for k, line in enumerate(open(f, encoding="utf-8", errors="replace"), 1):
+            code = re.sub(r'/\*.*?\*/|//.*$|"(?:[^"\\]|\\.)*"', "", line)
+            if stream.search(code) and not code.lstrip().startswith("*"):
+                bad.append("%s:%d: %s" % (f, k, line.strip()))
+report(not bad, "the_study_layer_writes_and_reads_no_stream", "\n".join(bad))
 PY

@@ -462,7 +462,7 @@ static void a_stopped_monte_carlo_keeps_and_judges_the_samples_done(void **state
     mc_record *recs = NULL;
     mc_reqs reqs;
     mc_summary want;
-    mc_opts o = { k, 0, k, 1, 1, NULL, NULL, NULL, NULL };
+    mc_opts o = { k, 0, k, 1, 1, NULL, NULL, NULL };
     assert_int_equal(mc_run(&s.d, &o, &recs, &reqs, &e), DS_OK);
     assert_int_equal(mc_summarize(recs, k, 1, &reqs, &want, &e), DS_OK);
     free(recs);
@@ -496,7 +496,7 @@ static void a_stopped_monte_carlo_keeps_and_judges_the_samples_done(void **state
     /* run to the end in slices: the same as one Monte Carlo of 2000 */
     assert_int_equal(sheet_tol_run(&t, &s.d, NULL, NULL, NULL, &e), DS_OK);
     assert_int_equal(t.mc_done, SHEET_TOL_SAMPLES);
-    o = (mc_opts){ SHEET_TOL_SAMPLES, 0, SHEET_TOL_SAMPLES, 1, 1, NULL, NULL, NULL, NULL };
+    o = (mc_opts){ SHEET_TOL_SAMPLES, 0, SHEET_TOL_SAMPLES, 1, 1, NULL, NULL, NULL };
     assert_int_equal(mc_run(&s.d, &o, &recs, &reqs, &e), DS_OK);
     assert_int_equal(mc_summarize(recs, SHEET_TOL_SAMPLES, 1, &reqs, &want, &e), DS_OK);
     free(recs);

@@ -206,7 +206,7 @@ static void worst_case_corners_bound_every_monte_carlo_sample(void **state)
     /* the corners: a stiffer spring, a lighter panel deploy faster */
     assert_true(w.w[TOL_SHORTEST_TIME].u[3] == 1.0 && w.w[TOL_SHORTEST_TIME].u[2] == -1.0);
     assert_true(tmax > tmin);
-    mc_opts o = { 600, 0, 600, 7, 2, NULL, NULL, NULL, NULL };
+    mc_opts o = { 600, 0, 600, 7, 2, NULL, NULL, NULL };
     mc_record *r;
     mc_reqs q;
     assert_int_equal(mc_run(&d, &o, &r, &q, &e), DS_OK);
@@ -417,7 +417,7 @@ static void same_seed_gives_the_same_samples_for_any_thread_count_and_split(void
     diag e = { "" };
     mc_record *one, *two, *part;
     mc_reqs q;
-    mc_opts o = { 300, 0, 300, 42, 1, NULL, NULL, NULL, NULL };
+    mc_opts o = { 300, 0, 300, 42, 1, NULL, NULL, NULL };
     assert_int_equal(mc_run(&d, &o, &one, &q, &e), DS_OK);
     o.threads = 2;
     assert_int_equal(mc_run(&d, &o, &two, &q, &e), DS_OK);

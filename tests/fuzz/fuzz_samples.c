@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* fuzz_samples: a sample file for --summarize (mc_read_files).  Oracles:
+/* fuzz_samples: a sample file for --summarize (mc_file_read).  Oracles:
  * the file is refused, or its summary equals the summary of the same rows
  * split into two shards (each with the header), read in either order; a
  * file is refused as one exactly when it is refused as its shards; an
@@ -11,9 +11,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mc_file.h"
+#include "mc_print.h"
 #include "montecarlo.h"
 
-/* A header claiming more samples is skipped: mc_read_files allocates them
+/* A header claiming more samples is skipped: mc_file_read allocates them
  * all before reading a row (issue 21 item 5, issue 16's to fix); with the
  * allocation as rows arrive this cap can go. */
 #define FUZZ_SAMPLES_MAX 10000
@@ -26,7 +28,7 @@ static ds_status summary_of(const char *const *paths, size_t n, char **text, dia
     mc_summary sum;
     size_t len = 0;
     *text = NULL;
-    ds_status st = mc_read_files(paths, n, &recs, &ns, &seed, &reqs, e);
+    ds_status st = mc_file_read(paths, n, &recs, &ns, &seed, &reqs, e);
     if (st == DS_OK && (st = mc_summarize(recs, (size_t)ns, seed, &reqs, &sum, e)) == DS_OK) {
         FILE *f = open_memstream(text, &len);
         if (!f)

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "calib_read.h"
 #include "calibrate.h"
 #include "units.h"
 
