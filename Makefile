@@ -92,7 +92,7 @@ TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
 # live under the ulimit -f and -v some checks set (they say SKIP there).
 THREAD_TESTS = test_sheet_study test_tolerance test_worst_goals test_mcrank test_tolerance.sh \
                test_scaleout.sh test_sensitivity.sh test_e2e_tolerance.sh test_e2e_study.sh test_e2e_live.sh \
-               test_hardening3.sh test_select.sh
+               test_hardening3.sh test_select.sh test_select_files.sh
 
 ifeq ($(SAN),1)
 PROG ?= deploysim-san

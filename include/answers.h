@@ -25,6 +25,10 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err);
  * the design's R_ext): atomic files; nothing when neither was asked for. */
 ds_status answers_write_files(const cli_options *o, const design *d, diag *e);
 
+/* answers_write_files with the report's "Hardware trade" section TRADE
+ * (Markdown, selreport_markdown; --report with --select). */
+ds_status answers_write_files_trade(const cli_options *o, const design *d, const char *trade, diag *e);
+
 /* What answers_write_files would refuse of its files' names and places (a
  * file there without --force, ...), the message naming the option: for a
  * command to call before its first run. */

@@ -5,7 +5,8 @@
  * requirements with their margins, the motorisation margins (margin.h),
  * the named cases, worst case, a Monte Carlo summary and the
  * sensitivities (tolerance.h, montecarlo.h, sensitivity.h) when the design
- * has them, every warning and note, links to the plots -- and the report's figures as
+ * has them, the hardware trade (--select, its section written by
+ * selreport_markdown) when asked, every warning and note, links to the plots -- and the report's figures as
  * SVG (svg.h): theta(t) and omega(t) of the family as the paper's Fig. 5
  * and 6, and the motorisation margins over the travel. */
 #ifndef DEPLOYSIM_MDREPORT_H
@@ -46,12 +47,19 @@ typedef struct mdreport_input {
     const sens_result *sens;      /* the design's sensitivities to its
                                      tolerances (sens_run), or NULL        */
     const char *tornado_svg;      /* link to their tornado chart, or NULL  */
+    const char *trade;            /* the "Hardware trade" section's body
+                                     (Markdown, selreport_markdown), or NULL */
 } mdreport_input;
 
 /* The report's Monte Carlo summary, when the design has tolerances: a
  * fixed, modest sample count and seed (the report says them). */
 #define MDREPORT_MC_SAMPLES 2000u
 #define MDREPORT_MC_SEED 1u
+
+/* Text S (a name, a path, a message) as Markdown shows it literally in a
+ * table cell or a list item: control characters escaped, no inline HTML,
+ * Markdown's inline characters after a backslash. */
+void mdreport_cell(FILE *out, const char *s);
 
 /* Write the report.  DS_ERR_IO on a write error. */
 ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e);

@@ -33,6 +33,7 @@ const char *sel_verdict_name(sel_verdict v);   /* "passes", "fails", "unreachabl
 typedef enum sel_rank { SEL_RANK_WINDOW = 0, SEL_RANK_MARGIN, SEL_RANK_GEAR_TORQUE, SEL_RANK_MASS } sel_rank;
 /* "window", "margin", "gear_torque", "mass": 0, or -1 */
 int sel_rank_parse(const char *s, sel_rank *r);
+const char *sel_rank_name(sel_rank r);         /* the inverse: "window", ... */
 
 #define SEL_SETS_MAX (PRESET_MEMBER_SETS + 3)
 

@@ -8,6 +8,7 @@
 #define DEPLOYSIM_SELREPORT_H
 
 #include <stdio.h>
+#include "diag.h"
 #include "report.h"
 #include "select.h"
 
@@ -24,5 +25,14 @@ void selreport_command(const sel_row *row, const char *const *words, size_t n, i
  * is the cases' windows intersected. */
 void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords,
                      const char *const *cases, size_t ncases);
+
+/* The design report's "Hardware trade" section body (Markdown, for
+ * mdreport_input.trade): what was judged (O: the globs and the rank), the
+ * ranked table with each row's verdict, c0, window, recommended R_ext,
+ * lock-up gear torque against the gearhead's ratings, margin and mass; what
+ * fails and why; NOTES (the trade's notes and warnings, NULL: none); and
+ * the command that checks each row (WORDS, CASES as for selreport_table). */
+void selreport_markdown(FILE *out, const sel_table *t, const sel_opts *o, const char *const *words,
+                        size_t nwords, const char *const *cases, size_t ncases, const diag_warnings *notes);
 
 #endif

@@ -40,6 +40,7 @@ static ds_status rext_list(const cli_options *o, const design *d, double *rexts,
 typedef struct report_extras {
     const char *calibration;
     const diag_warnings *warnings;
+    const char *trade;
 } report_extras;
 
 static ds_status write_files_at(const cli_options *o, const design *d, const double *rexts,
@@ -480,7 +481,7 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         }
         print_calibration(mem, REPORT_TEXT, &pb, &res, &fitted);
         fclose(mem);
-        report_extras x = { text, &cw };
+        report_extras x = { text, &cw, NULL };
         s = write_files_at(o, &fitted, rexts, nr, &x, &e);
         free(text);
     } else {
@@ -655,7 +656,7 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
     if (o->report_path) {
         mdreport_input in = { d, cases, nr, x ? x->warnings : NULL, fam_link,
                               margin_plot ? mar_link : NULL, x ? x->calibration : NULL, report_progress, NULL,
-                              sens, sens ? tor_link : NULL };
+                              sens, sens ? tor_link : NULL, x ? x->trade : NULL };
         outfile *f = &f_fam;
         if ((st = mdreport_family_svg(f_fam.fp, d, cases, nr, e)) == DS_OK && margin_plot) {
             f = &f_mar;
@@ -699,12 +700,18 @@ cleanup:
 
 ds_status answers_write_files(const cli_options *o, const design *d, diag *e)
 {
+    return answers_write_files_trade(o, d, NULL, e);
+}
+
+ds_status answers_write_files_trade(const cli_options *o, const design *d, const char *trade, diag *e)
+{
     double rexts[CLI_MAX_FAMILY_REXT];
     size_t nr = 0;
+    report_extras x = { NULL, NULL, trade };
     if (!o->plot_path && !o->report_path)
         return DS_OK;
     ds_status s = rext_list(o, d, rexts, &nr, e);
     if (s != DS_OK)
         return s;
-    return write_files_at(o, d, rexts, nr, NULL, e);
+    return write_files_at(o, d, rexts, nr, &x, e);
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "answers.h"
 #include "cpus.h"
 #include "design_write.h"
 #include "outfile.h"
@@ -33,6 +34,9 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         s = diag_fail(&e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", o->rank);
         goto fail;
     }
+    /* --report's files are refused before the trade's runs, not after them */
+    if ((s = answers_check_files(o, &d, &e)) != DS_OK)
+        goto fail;
     if (o->export_path) {
         if ((s = outfile_open(&exp, o->export_path, o->force, &e)) != DS_OK)
             goto fail;
@@ -111,10 +115,34 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         if ((s = sel_row_design(&d, row, &w, &e)) != DS_OK || (s = design_write(&w, exp.fp, &e)) != DS_OK)
             goto fail;
     }
+    /* the report's section carries the notes and the presets left out */
+    static diag_warnings all;
+    all = notes;
+    for (size_t k = 0; k < t.nskip; k++)
+        diag_warn(&all, "--select: preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
     report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
     if (fflush(out) != 0 || ferror(out)) {
         s = diag_write_failed(&e, out, "the results");
         goto fail;
+    }
+    if (o->report_path) {
+        char *md = NULL;
+        size_t mdlen = 0;
+        FILE *mem = open_memstream(&md, &mdlen);
+        if (!mem) {
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+        selreport_markdown(mem, &t, &so, words, nw, cases, d.ncases, &all);
+        if (fclose(mem) != 0) {
+            free(md);
+            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
+            goto fail;
+        }
+        s = answers_write_files_trade(o, &d, md, &e);
+        free(md);
+        if (s != DS_OK)
+            goto fail;
     }
     if (have_exp) {
         have_exp = 0;

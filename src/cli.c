@@ -67,7 +67,8 @@ void cli_usage(FILE *out)
     fputs("  --select           the hardware trade: every motor preset x gearhead preset (x ratio\n"
           "                     of its family) judged for the design's requirements: c0 = n^2 k_t\n"
           "                     k_e / R, unreachable at R_ext = 0, or the window over R_ext in\n"
-          "                     every case, R_ext, worst case, lock-up gear torque, a verdict\n"
+          "                     every case, R_ext, worst case, lock-up gear torque, a verdict;\n"
+          "                     with --report FILE.md the report gets a Hardware trade section\n"
           "  --motors GLOB      only the motor presets whose names match (--select)\n"
           "  --gearheads GLOB   only the gearhead presets whose names match (--select)\n"
           "  --rank window|margin|gear_torque|mass\n"
@@ -702,7 +703,7 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
                             : o->n_rext ? "--rext" : o->cases ? "--cases" : o->case_name ? "--case"
                             : o->worst_case ? "--worst-case" : o->monte_carlo ? "--monte-carlo"
                             : o->n_summarize ? "--summarize" : o->calibrate ? "--calibrate"
-                            : o->plot_path ? "--plot" : o->report_path ? "--report"
+                            : o->plot_path ? "--plot"
                             : o->trajectory ? "--trajectory" : o->list_presets ? "--list-presets"
                             : o->list_cases ? "--list-cases" : o->has_for ? "--for" : o->has_within ? "--within" : NULL;
         if (other)

@@ -252,6 +252,11 @@ static void md_cell(FILE *out, const char *s)
     }
 }
 
+void mdreport_cell(FILE *out, const char *s)
+{
+    md_cell(out, s);
+}
+
 /* Where value ID comes from, in words. */
 static void source_of(const design *d, settings_id id, char *buf, size_t len)
 {
@@ -899,9 +904,10 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
             "unless shown.\n\n", DEPLOYSIM_VERSION, when);
     fprintf(out, "Sections: %s[Design](#design), [Results for the family](#results-for-the-family), "
           "[Requirements](#requirements), [Motorisation margins](#motorisation-margins), "
-          "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), %s"
+          "[Cases, worst case and Monte Carlo](#cases-worst-case-and-monte-carlo), %s%s"
           "[Warnings](#warnings), [Plots](#plots).\n\n",
             in->calibration ? "[Calibration to test data](#calibration-to-test-data), " : "",
+            in->trade ? "[Hardware trade](#hardware-trade), " : "",
             in->sens ? "[Sensitivities](#sensitivities), " : "");
     if (in->calibration) {
         fputs("## Calibration to test data\n\nThe design's values marked \"calibrated\" were fitted "
@@ -916,6 +922,10 @@ ds_status mdreport_write(FILE *out, const mdreport_input *in, diag *e)
     run_texts *acc = calloc(1, sizeof *acc);
     diag_warnings *sw = calloc(1, sizeof *sw);
     ds_status st = acc && sw ? section_cases(out, in, acc, sw, e) : diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    if (st == DS_OK && in->trade) {
+        fputs("## Hardware trade\n\n", out);
+        fputs(in->trade, out);
+    }
     if (st == DS_OK && in->sens)
         sens_table(out, in->sens);
     if (st == DS_OK)

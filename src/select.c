@@ -22,9 +22,16 @@ const char *sel_verdict_name(sel_verdict v)
     return (unsigned)v < 3 ? names[v] : "?";
 }
 
+static const char *const rank_names[] = { "window", "margin", "gear_torque", "mass" };
+
+const char *sel_rank_name(sel_rank r)
+{
+    return (unsigned)r < 4 ? rank_names[r] : "?";
+}
+
 int sel_rank_parse(const char *s, sel_rank *r)
 {
-    static const char *const names[] = { "window", "margin", "gear_torque", "mass" };
+    const char *const *names = rank_names;
     for (int k = 0; k < 4; k++)
         if (strcmp(s, names[k]) == 0) {
             *r = (sel_rank)k;

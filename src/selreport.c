@@ -5,6 +5,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "mdreport.h"
+#include "utf8.h"
+
 /* Append WORD to BUF, in single quotes when a shell would split or expand it. */
 static void word(char *buf, size_t len, const char *w)
 {
@@ -230,4 +233,108 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
         if (cmd2[0])
             fprintf(out, "      check: %s\n", cmd2);
     }
+}
+
+/* A Markdown table cell: "**FAIL**"-style bold for what fails. */
+static const char *md_verdict(sel_verdict v)
+{
+    return v == SEL_PASSES ? "passes" : v == SEL_FAILS ? "**fails**" : "unreachable";
+}
+
+void selreport_markdown(FILE *out, const sel_table *t, const sel_opts *o, const char *const *words,
+                        size_t nwords, const char *const *cases, size_t ncases, const diag_warnings *notes)
+{
+    char cmd[4096], shown[UTF8_ESCAPED_MAX(4096)];
+    size_t np = 0, nf = 0, nu = 0;
+    for (size_t k = 0; k < t->n; k++) {
+        np += t->rows[k].verdict == SEL_PASSES;
+        nf += t->rows[k].verdict == SEL_FAILS;
+        nu += t->rows[k].verdict == SEL_UNREACHABLE;
+    }
+    fputs("Every motor preset with every gearhead preset (and each ratio of its family) on the search path", out);
+    if (o->motors || o->gearheads) {
+        fputs(" whose names match", out);
+        if (o->motors) {
+            fputs(" `--motors` ", out);
+            mdreport_cell(out, o->motors);
+        }
+        if (o->gearheads) {
+            fputs(o->motors ? " and `--gearheads` " : " `--gearheads` ", out);
+            mdreport_cell(out, o->gearheads);
+        }
+    }
+    fprintf(out, ", judged against this design's requirements (deploysim --select): the short-circuit damping "
+            "c0 = n^2 k_t k_e / R at the gear output; \"unreachable\" when a requirement more damping cannot "
+            "help fails already at R_ext = 0; else the design window over R_ext in the nominal design%s, the "
+            "recommended R_ext, %sthe lock-up gear torque against the gearhead's rated and peak torque, the "
+            "smallest relative requirement margin and the mass. %zu combination%s: %zu pass%s, %zu fail, "
+            "%zu unreachable (%zu runs); ranked by %s, passing rows first.\n\n",
+            ncases ? " and every case" : "", t->n && t->rows[0].worst_judged ? "its worst case, " : "",
+            t->n, t->n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t->runs, sel_rank_name(o->rank));
+    fputs("| # | verdict | motor | gearhead | ratio | c0 [N m s/rad] | window [ohm] | R_ext [ohm] | "
+          "smallest margin | gear torque [N m] | rated / peak [N m] | gear torque margin | mass [g] |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", out);
+    for (size_t k = 0; k < t->n; k++) {
+        const sel_row *r = &t->rows[k];
+        char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], gm[32], ms[32], win[64];
+        if (isfinite(r->win_from))
+            snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
+        else
+            snprintf(win, sizeof win, "-");
+        fprintf(out, "| %zu | %s | ", k + 1, md_verdict(r->verdict));
+        mdreport_cell(out, r->motor);
+        fputs(" | ", out);
+        mdreport_cell(out, r->gearhead);
+        fprintf(out, " | %s | %s | %s | %s | %s | %s | %s / %s | %s | %s |\n", cell(a, sizeof a, "%.6g", r->ratio),
+                cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
+                cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
+                r->rigid ? "rigid latch" : cell(m, sizeof m, "%.4g", r->gear_torque),
+                cell(g, sizeof g, "%.3g", r->rated_torque), cell(h, sizeof h, "%.3g", r->peak_torque),
+                cell(gm, sizeof gm, "%.3g", r->gear_torque_margin), cell(ms, sizeof ms, "%.4g", r->mass * 1e3));
+    }
+    fputc('\n', out);
+    if (nf + nu > 0) {
+        fputs("What fails, and why a row is unreachable:\n\n", out);
+        for (size_t k = 0; k < t->n; k++) {
+            const sel_row *r = &t->rows[k];
+            if (!r->fails[0])
+                continue;
+            fprintf(out, "- %zu, ", k + 1);
+            mdreport_cell(out, r->motor);
+            fputs(" + ", out);
+            mdreport_cell(out, r->gearhead);
+            fprintf(out, " (%g:1): ", r->ratio);
+            mdreport_cell(out, r->fails);
+            fputc('\n', out);
+        }
+        fputc('\n', out);
+    }
+    if (notes && notes->n > 0) {
+        fputs("Notes of the trade:\n\n", out);
+        for (size_t k = 0; k < notes->n; k++) {
+            fputs("- ", out);
+            mdreport_cell(out, notes->msg[k]);
+            fputc('\n', out);
+        }
+        fputc('\n', out);
+    }
+    fputs("The command that checks each row (its window; each case's; its worst case at its R_ext):\n\n```sh\n",
+          out);
+    for (size_t k = 0; k < t->n; k++) {
+        const sel_row *r = &t->rows[k];
+        snprintf(cmd, sizeof cmd, "# %zu %s: %s + %s (%g:1)", k + 1, sel_verdict_name(r->verdict), r->motor,
+                 r->gearhead, r->ratio);
+        fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        selreport_command(r, words, nwords, 0, cmd, sizeof cmd);
+        fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        for (size_t ci = 0; ci < ncases; ci++) {
+            command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
+            fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        }
+        if (r->worst_judged) {
+            selreport_command(r, words, nwords, 1, cmd, sizeof cmd);
+            fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        }
+    }
+    fputs("```\n\n", out);
 }
