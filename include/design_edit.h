@@ -32,6 +32,13 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
  * rename).  PATH is untouched on any failure. */
 ds_status design_edit_write(const design *d, const char *path, int *nchanged, diag *e);
 
+/* The same edit of design file FROM for a copy of it at TO (its @include
+ * lines and preset names resolved from TO's folder, as the copy will load
+ * them): the edited text is written to FP (the caller's temporary file,
+ * outfile.h) only on DS_OK; on DS_ERR_INPUT the file cannot be edited into
+ * D there (write the generated form instead). */
+ds_status design_edit_copy(const design *d, const char *from, const char *to, FILE *fp, int *nchanged, diag *e);
+
 /* The shortest decimal text X such that "X UNIT" reads (units_parse) as
  * exactly SI in dimension DIM; "" when no text of at most 17 digits does.
  * UNIT "" means a bare SI number. */

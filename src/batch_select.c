@@ -8,6 +8,7 @@
 
 #include "answers.h"
 #include "cpus.h"
+#include "design_edit.h"
 #include "design_write.h"
 #include "outfile.h"
 #include "report.h"
@@ -15,9 +16,39 @@
 #include "select.h"
 #include "selreport.h"
 
+/* --pick N --export FILE: row ROW's design written as an edit of the
+ * user's design file (only the changed lines rewritten, comments, units
+ * and @include lines kept, as the screen's w keeps them), or in the
+ * generated form when there is no file or it cannot be edited into the
+ * row's design at FILE (a warning says why). */
+static ds_status export_row(const design *d, const sel_row *row, const cli_options *o, outfile *exp,
+                            diag_warnings *notes, diag_warnings *dw, diag *e)
+{
+    static design w; /* large: off the stack */
+    ds_status s;
+    int nch = 0;
+    diag ee = { "" };
+    if ((s = sel_row_design(d, row, &w, e)) != DS_OK)
+        return s;
+    if (d->path[0]) {
+        s = design_edit_copy(&w, d->path, o->export_path, exp->fp, &nch, &ee);
+        if (s == DS_OK) {
+            diag_warn(notes, "--export %s: row %llu's design (%s + %s, %g:1, R_ext %.6g ohm) as an edit of %s: "
+                      "%d value%s changed, its comments, units and @include lines kept", o->export_path, o->pick,
+                      row->motor, row->gearhead, row->ratio, row->r_ext, d->path, nch, nch == 1 ? "" : "s");
+            return DS_OK;
+        }
+        if (s != DS_ERR_INPUT && s != DS_ERR_IO)
+            return diag_fail(e, s, "%s", ee.msg);
+        diag_warn(dw, "--export %s: written in the generated form, %s's comments not kept: %s", o->export_path,
+                  d->path, ee.msg);
+    }
+    return design_write(&w, exp->fp, e);
+}
+
 int batch_select_main(const cli_options *o, FILE *out, FILE *err)
 {
-    static design d, w; /* large: off the stack */
+    static design d; /* large: off the stack */
     diag e = { "" };
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     sel_table t = { 0 };
@@ -110,11 +141,8 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
             fprintf(err, "deploysim: warning: --select: preset %s is not judged: %s\n", t.skip[k].name,
                     t.skip[k].why);
     }
-    if (o->pick) {
-        const sel_row *row = &t.rows[o->pick - 1];
-        if ((s = sel_row_design(&d, row, &w, &e)) != DS_OK || (s = design_write(&w, exp.fp, &e)) != DS_OK)
-            goto fail;
-    }
+    if (o->pick && (s = export_row(&d, &t.rows[o->pick - 1], o, &exp, &notes, &dw, &e)) != DS_OK)
+        goto fail;
     /* the report's section carries the notes and the presets left out */
     static diag_warnings all;
     all = notes;

@@ -1073,22 +1073,32 @@ static ds_status read_text(const char *path, char **text, diag *e)
 
 ds_status design_edit_write(const design *d, const char *path, int *nchanged, diag *e)
 {
-    char *text = NULL, *edited = NULL;
     outfile o;
     ds_status st = design_validate(d, e);
     if (st != DS_OK)
         return st;
-    if ((st = read_text(path, &text, e)) != DS_OK)
+    if ((st = outfile_open(&o, path, 1, e)) != DS_OK)
         return st;
-    st = design_edit_text(d, text, path, &edited, nchanged, e);
+    if ((st = design_edit_copy(d, path, path, o.fp, nchanged, e)) != DS_OK) {
+        outfile_abort(&o);
+        return st;
+    }
+    return outfile_commit(&o, e);
+}
+
+ds_status design_edit_copy(const design *d, const char *from, const char *to, FILE *fp, int *nchanged, diag *e)
+{
+    char *text = NULL, *edited = NULL;
+    ds_status st = design_validate(d, e);
+    if (st != DS_OK)
+        return st;
+    if ((st = read_text(from, &text, e)) != DS_OK)
+        return st;
+    st = design_edit_text(d, text, to, &edited, nchanged, e);
     free(text);
     if (st != DS_OK)
         return st;
-    if ((st = outfile_open(&o, path, 1, e)) != DS_OK) {
-        free(edited);
-        return st;
-    }
-    fputs(edited, o.fp);
+    fputs(edited, fp);
     free(edited);
-    return outfile_commit(&o, e);
+    return DS_OK;
 }

@@ -57,3 +57,65 @@ assert strip(a) == strip(b), [x[:60] for x in strip(a)]
 : >"$T/taken.md"
 sel --quiet --report "$T/taken.md" >"$T/out" 2>"$T/err"; rc=$?
 check "an_existing_report_is_refused_before_the_trade_runs" sh -c "[ $rc -eq 2 ] && [ ! -s '$T/out' ] && grep -q -- '--report.*exists' '$T/err' && [ ! -s '$T/taken.md' ]"
+
+# -- --pick N --export FILE: the user's file edited, as w edits it -----------------------------------
+mkdir -p "$T/e/sub"
+printf '# the panel we always use\npanel = "paper-honeycomb-60x60";\n' >"$T/e/common.cfg"
+cat >"$T/e/my.cfg" <<'CFG'
+# my deployment: the paper's hinge
+@include "common.cfg"
+motor = "faulhaber-2232u012sr";   # the motor we have now
+gearbox = "faulhaber-22-7-159";
+spring = {
+  stiffness = "150 mN m/rad";  # measured 2026-11
+  preload_angle = "180 deg";
+};
+circuit = { external_resistance = "50 ohm"; };  # to be chosen
+requirements = {
+  deploy_time_max = "8 s";
+  latch_speed_max = "10 deg/s";   # the latch's rating
+};
+CFG
+for g in 'faulhaber-22-7*' 'maxon-gp16*'; do
+    k=$((k + 1))
+    "$D" --batch "$T/e/my.cfg" --select --motors 'faulhaber-2232*' --gearheads "$g" --pick 1 --export "$T/e/out$k.cfg" \
+        --format json >"$T/e/sel$k.json" 2>"$T/e/err$k"; rc=$?
+    # the exported design runs as the row's own command at its R_ext
+    python3 -c '
+import json, shlex, sys
+r = json.loads(open(sys.argv[1]).readline())
+print(" ".join(shlex.quote(w) for w in shlex.split(r["command"])[1:-1] + ["--rext", "%.17g" % r["r_ext_ohm"]]))
+' "$T/e/sel$k.json" >"$T/e/words$k"
+    eval "\"\$D\" $(cat "$T/e/words$k") --format json --quiet" 2>/dev/null | head -n 1 >"$T/e/row$k.json"
+    "$D" --batch "$T/e/out$k.cfg" --format json --quiet 2>/dev/null | head -n 1 >"$T/e/exp$k.json"
+    pycheck "the_export_${k}_keeps_every_comment_the_include_and_unchanged_line_and_runs_as_the_rows_command" '
+import json, sys
+assert sys.argv[5] == "0", "exit status " + sys.argv[5]
+old = open(sys.argv[1]).read().splitlines(); new = open(sys.argv[2]).read().splitlines()
+for l in old:
+    if l.lstrip().startswith("#") or l.startswith("@include"):
+        assert l in new, l
+    if "#" in l:
+        assert l.split("#", 1)[1] in "\n".join(new), l   # a rewritten line keeps its comment
+changed = [l for l in old if l not in new]
+assert all(("motor" in l or "gearbox" in l or "external_resistance" in l) for l in changed), changed
+assert len(changed) <= 3, changed
+assert any("150 mN m/rad" in l for l in new) and any("\"10 deg/s\"" in l for l in new)   # units as typed
+# the row JSON gives R_ext to 10 digits: the runs agree to about that
+def same(a, b, at):
+    if isinstance(a, float) or isinstance(b, float):
+        assert abs(a - b) <= 1e-7 * max(abs(a), abs(b)) + 1e-9, (at, a, b)
+    elif isinstance(a, dict):
+        assert a.keys() == b.keys(), at
+        for k in a: same(a[k], b[k], at + "." + k)
+    elif isinstance(a, list):
+        assert len(a) == len(b), at
+        for i, (x, y) in enumerate(zip(a, b)): same(x, y, "%s[%d]" % (at, i))
+    else:
+        assert a == b, (at, a, b)
+same(json.loads(open(sys.argv[3]).read()), json.loads(open(sys.argv[4]).read()), "run")
+' "$T/e/my.cfg" "$T/e/out$k.cfg" "$T/e/row$k.json" "$T/e/exp$k.json" $rc
+done
+"$D" --batch "$T/e/my.cfg" --select --motors 'faulhaber-2232*' --gearheads 'faulhaber-22-7*' --pick 2 --export "$T/e/sub/out.cfg" \
+    >/dev/null 2>"$T/e/err"; rc=$?
+check "an_export_where_the_include_does_not_resolve_is_the_generated_form_with_a_warning" sh -c "[ $rc -eq 0 ] && grep -q 'warning: --export .*generated form.*common.cfg' '$T/e/err' && '$D' --batch '$T/e/sub/out.cfg' --quiet >/dev/null 2>&1"
