@@ -33,7 +33,7 @@ int main(int argc, char **argv)
         return 2;
     }
     sel_table t1 = { 0 }, t2 = { 0 };
-    sel_opts o = { NULL, NULL, SEL_RANK_WINDOW, 1 };
+    sel_opts o = { NULL, NULL, SEL_RANK_WINDOW, 1, NULL, NULL };
     double w0 = bench_wall_s(), c0 = bench_cpu_s();
     if (sel_run(&d, &o, &t1, &e) != DS_OK) {
         fprintf(stderr, "bench_select: %s\n", e.msg);

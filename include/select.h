@@ -36,6 +36,7 @@ int sel_rank_parse(const char *s, sel_rank *r);
 const char *sel_rank_name(sel_rank r);         /* the inverse: "window", ... */
 
 #define SEL_SETS_MAX (PRESET_MEMBER_SETS + 3)
+#define SEL_WARNINGS_MAX 4          /* a row's design warnings kept         */
 
 typedef struct sel_row {
     char motor[64], gearhead[64];   /* preset names                          */
@@ -65,12 +66,22 @@ typedef struct sel_row {
     int eta_given;                  /* 0: the gearhead gives no efficiency:
                                        judged lossless (the default 1)      */
     size_t runs;
+    size_t nwarnings;               /* the row's design's own warnings at   */
+    char warnings[SEL_WARNINGS_MAX][320]; /* r_ext (run_design_notes)       */
+    int done;                       /* 1: judged (a stop leaves rows undone) */
 } sel_row;
+
+/* After each row judged: DONE of TOTAL rows, RUNS so far.  Called from
+ * the worker threads, one call at a time; nonzero stops the trade (no row
+ * is started after it). */
+typedef int (*sel_progress_fn)(size_t done, size_t total, size_t runs, void *user);
 
 typedef struct sel_opts {
     const char *motors, *gearheads; /* fnmatch globs on preset names; NULL: all */
     sel_rank rank;
     unsigned threads;               /* workers, at least 1                   */
+    sel_progress_fn progress;       /* NULL, or see above                    */
+    void *progress_user;
 } sel_opts;
 
 typedef struct sel_skip {
@@ -85,6 +96,7 @@ typedef struct sel_table {
                                        ratio, a file that does not load)     */
     sel_skip skip[32];
     size_t runs;
+    size_t total;                   /* rows planned: n < total after a stop  */
     /* The damping the design's requirements need, whatever the motor: the
      * design window over gearbox.viscous_friction (output side) of the
      * user's design with the motor open-circuited (R_ext 1e9 ohm): its
@@ -97,7 +109,10 @@ typedef struct sel_table {
 
 /* The rows of the trade for design D (loaded from D->path, whose folder
  * is searched first), ranked.  DS_ERR_INPUT when no motor or no gearhead
- * matches, naming the glob. */
+ * matches, naming the glob.  A stop (O->progress, or a run stopped by the
+ * calling thread's model stop hook, which the workers are handed) returns
+ * DS_ERR_INTERRUPTED with T holding the rows judged before it, ranked
+ * (T->n of T->total), E saying so. */
 ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e);
 void sel_free(sel_table *t);
 

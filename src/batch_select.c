@@ -3,6 +3,7 @@
 #include "batch_select.h"
 
 #include <math.h>
+#include <unistd.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,11 +11,31 @@
 #include "cpus.h"
 #include "design_edit.h"
 #include "design_write.h"
+#include "model.h"
 #include "outfile.h"
+#include "progress.h"
 #include "report.h"
 #include "run.h"
 #include "select.h"
 #include "selreport.h"
+
+/* The progress line (a terminal only, not with --quiet) and the stop a
+ * signal asks for: after each row, and inside a run (the model's stop hook,
+ * handed to the trade's workers). */
+static int sel_progress(size_t done, size_t total, size_t runs, void *user)
+{
+    (void)user;
+    if (progress_study_due())
+        progress_study("--select: %zu of %zu combinations judged, %zu runs", done, total, runs);
+    return progress_interrupted();
+}
+
+static int sel_stop(double t, void *user)
+{
+    (void)t;
+    (void)user;
+    return progress_interrupted();
+}
 
 /* --pick N --export FILE: row ROW's design written as an edit of the
  * user's design file (only the changed lines rewritten, comments, units
@@ -53,14 +74,16 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     sel_table t = { 0 };
     outfile exp = { 0 };
-    int have_exp = 0;
+    int have_exp = 0, stopped = 0;
+    char stop_msg[sizeof e.msg];
     ds_status s;
     const char *words[2 * CLI_MAX_SETS + 8];
     size_t nw = 0;
 
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
-    sel_opts so = { o->motors, o->gearheads, SEL_RANK_WINDOW, o->threads ? o->threads : cpus_threads(64) };
+    sel_opts so = { o->motors, o->gearheads, SEL_RANK_WINDOW, o->threads ? o->threads : cpus_threads(64),
+                    sel_progress, NULL };
     if (o->rank && sel_rank_parse(o->rank, &so.rank) != 0) {
         s = diag_fail(&e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", o->rank);
         goto fail;
@@ -73,9 +96,18 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
         have_exp = 1;
     }
-    if ((s = sel_run(&d, &so, &t, &e)) != DS_OK)
+    progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
+    model_stop_set((model_stop){ sel_stop, NULL });
+    s = sel_run(&d, &so, &t, &e);
+    model_stop_set((model_stop){ NULL, NULL });
+    progress_run_end(); /* what follows goes where the line was */
+    if (s == DS_ERR_INTERRUPTED) {
+        stopped = 1;
+        snprintf(stop_msg, sizeof stop_msg, "%s", e.msg);
+    } else if (s != DS_OK) {
         goto fail;
-    if (o->pick && o->pick > t.n) {
+    }
+    if (!stopped && o->pick && o->pick > t.n) {
         s = diag_fail(&e, DS_ERR_INPUT, "--pick %llu: the table has %zu row%s", o->pick, t.n, t.n == 1 ? "" : "s");
         goto fail;
     }
@@ -99,6 +131,15 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         cases[k] = d.cases[k].name;
     selreport_table(out, o->format, &t, words, nw, cases, d.ncases);
 
+    if (stopped) {
+        /* the rows judged are printed; nothing is written beside them */
+        fflush(out);
+        s = diag_fail(&e, DS_ERR_INTERRUPTED, "%s: %s%s; the table above holds those, ranked among themselves"
+                      "%s%s", progress_signal_word(), stop_msg, t.n ? "" : " (none)",
+                      o->export_path ? "; the export is not written" : "",
+                      o->report_path ? "; the report is not written" : "");
+        goto fail;
+    }
     /* the notes: what was not judged, what a rigid latch cannot say */
     size_t np = 0, nf = 0, nu = 0;
     for (size_t k = 0; k < t.n; k++) {
@@ -178,10 +219,12 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
             goto fail;
     }
     sel_free(&t);
+    progress_end();
     return 0;
 fail:
     if (have_exp)
         outfile_abort(&exp);
     sel_free(&t);
+    progress_end();
     return diag_report(err, s, &e);
 }

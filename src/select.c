@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "model.h"
 #include "run.h"
 #include "settings.h"
 #include "study.h"
@@ -183,13 +184,15 @@ static size_t intersect(double *af, double *at, size_t n, const double *bf, cons
 typedef struct worker_ctx {
     const design *d;
     sel_row *rows;
-    size_t n, next;
+    size_t n, next, done, runs;
     pthread_mutex_t lock;
     ds_status status;
     diag e;
+    const sel_opts *o;
+    model_stop hook;                /* the starting thread's stop hook       */
 } worker_ctx;
 
-static ds_status judge(const design *d, sel_row *row, design *w, design *dc, study_window *win, tol_worst *tw,
+static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc, study_window *win, tol_worst *tw,
                        diag *e)
 {
     ds_status s;
@@ -346,9 +349,27 @@ static ds_status judge(const design *d, sel_row *row, design *w, design *dc, stu
     return DS_OK;
 }
 
+/* judge_row, then the design warnings of the row's design as it left it
+ * (at the recommended R_ext when there is one) */
+static ds_status judge(const design *d, sel_row *row, design *w, design *dc, study_window *win, tol_worst *tw,
+                       diag *e)
+{
+    ds_status s = judge_row(d, row, w, dc, win, tw, e);
+    if (s != DS_OK)
+        return s;
+    diag_warnings dw = { 0 };
+    run_design_notes(w, &dw, NULL);
+    row->nwarnings = 0;
+    for (size_t k = 0; k < dw.n && row->nwarnings < SEL_WARNINGS_MAX; k++)
+        snprintf(row->warnings[row->nwarnings++], sizeof row->warnings[0], "%s", dw.msg[k]);
+    row->done = 1;
+    return DS_OK;
+}
+
 static void *worker(void *arg)
 {
     worker_ctx *c = arg;
+    model_stop_set(c->hook);
     design *w = malloc(sizeof *w), *dc = malloc(sizeof *dc);
     study_window *win = malloc(sizeof *win);
     tol_worst *tw = malloc(sizeof *tw);
@@ -363,15 +384,22 @@ static void *worker(void *arg)
             break;
         diag e = { "" };
         ds_status s = judge(c->d, &c->rows[k], w, dc, win, tw, &e);
-        if (s != DS_OK) {
-            pthread_mutex_lock(&c->lock);
-            if (c->status == DS_OK) {
-                c->status = s;
-                snprintf(c->e.msg, sizeof c->e.msg, "%.63s + %.63s (ratio %g): %.800s", c->rows[k].motor,
-                         c->rows[k].gearhead, c->rows[k].ratio, e.msg);
-            }
-            pthread_mutex_unlock(&c->lock);
+        pthread_mutex_lock(&c->lock);
+        if (s != DS_OK && c->status == DS_OK) {
+            c->status = s;
+            snprintf(c->e.msg, sizeof c->e.msg, "%.63s + %.63s (ratio %g): %.800s", c->rows[k].motor,
+                     c->rows[k].gearhead, c->rows[k].ratio, e.msg);
         }
+        if (s == DS_OK) {
+            c->done++;
+            c->runs += c->rows[k].runs;
+            if (c->o->progress && c->status == DS_OK &&
+                c->o->progress(c->done, c->n, c->runs, c->o->progress_user) != 0) {
+                c->status = DS_ERR_INTERRUPTED;
+                snprintf(c->e.msg, sizeof c->e.msg, "stopped");
+            }
+        }
+        pthread_mutex_unlock(&c->lock);
     }
     free(w);
     free(dc);
@@ -540,8 +568,10 @@ ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e)
                 add_set(r->set, &r->nsets, "%s", mem[j].set[i], 0);
         }
     }
+    t->total = t->n;
     {
-        worker_ctx c = { d, t->rows, t->n, 0, PTHREAD_MUTEX_INITIALIZER, DS_OK, { "" } };
+        worker_ctx c = { d, t->rows, t->n, 0, 0, t->runs, PTHREAD_MUTEX_INITIALIZER, DS_OK, { "" }, o,
+                         model_stop_get() };
         unsigned nt = o->threads ? o->threads : 1;
         if (nt > 64)
             nt = 64;
@@ -558,16 +588,30 @@ ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e)
         for (unsigned k = 1; k <= started; k++)
             pthread_join(th[k], NULL);
         pthread_mutex_destroy(&c.lock);
-        if (c.status != DS_OK) {
+        if (c.status != DS_OK && c.status != DS_ERR_INTERRUPTED) {
             s = diag_fail(e, c.status, "--select: %s", c.e.msg);
             goto done;
         }
+        s = c.status;
     }
+    /* the rows judged, in their order (a stop leaves some undone) */
+    size_t nd = 0;
     for (size_t k = 0; k < t->n; k++)
-        t->runs += t->rows[k].runs;
-    s = rank_rows(t->rows, t->n, o->rank, e);
+        if (t->rows[k].done) {
+            t->runs += t->rows[k].runs;
+            t->rows[nd++] = t->rows[k];
+        }
+    t->n = nd;
+    {
+        ds_status rs = rank_rows(t->rows, t->n, o->rank, e);
+        if (rs != DS_OK)
+            s = rs;
+        else if (s == DS_ERR_INTERRUPTED)
+            diag_fail(e, s, "--select stopped: %zu of %zu combinations judged", t->n, t->total);
+    }
 done:
-    if (s != DS_OK)
+    /* a stop keeps the rows judged */
+    if (s != DS_OK && s != DS_ERR_INTERRUPTED)
         sel_free(t);
     free(mot);
     free(gear);

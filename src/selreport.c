@@ -93,6 +93,16 @@ static void csvstr(FILE *out, const char *s)
     fputc('"', out);
 }
 
+/* ROW's design warnings as one text, "; " between them */
+static void warnings_joined(const sel_row *row, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (size_t j = 0; j < row->nwarnings; j++) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", j ? "; " : "", row->warnings[j]);
+    }
+}
+
 /* "0.123" or "-" */
 static const char *cell(char *buf, size_t len, const char *fmt, double x)
 {
@@ -111,7 +121,7 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
         fputs("rank,motor,gearhead,ratio,stages,short_circuit_damping_nms_rad,verdict,fails,window_from_ohm,"
               "window_to_ohm,window_rel,r_ext_ohm,min_margin_rel,resolution_rel,gear_torque_nm,"
               "rated_torque_nm,peak_torque_nm,gear_torque_margin,motorisation_margin_ecss,"
-              "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command\n", out);
+              "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command,warnings\n", out);
     if (f == REPORT_TEXT)
         fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "#", "verdict", "motor",
                 "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
@@ -172,7 +182,13 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
                 report_json_string(out, cmd2);
             else
                 fputs("null", out);
-            fprintf(out, ",\"efficiency_given\":%s,\"case_commands\":[", r->eta_given ? "true" : "false");
+            fputs(",\"warnings\":[", out);
+            for (size_t j = 0; j < r->nwarnings; j++) {
+                if (j)
+                    fputc(',', out);
+                report_json_string(out, r->warnings[j]);
+            }
+            fprintf(out, "],\"efficiency_given\":%s,\"case_commands\":[", r->eta_given ? "true" : "false");
             for (size_t ci = 0; ci < ncases; ci++) {
                 command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
                 if (ci)
@@ -207,6 +223,9 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
             csvstr(out, r->worst_judged ? r->worst : "");
             fputc(',', out);
             csvstr(out, cmd);
+            fputc(',', out);
+            warnings_joined(r, cmd, sizeof cmd);
+            csvstr(out, cmd);
             fputc('\n', out);
             continue;
         }
@@ -217,7 +236,8 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
             snprintf(win, sizeof win, "-");
         snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
                  cell(h, sizeof h, "%.3g", r->peak_torque));
-        fprintf(out, "%4zu  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", k + 1,
+        fprintf(out, "%4zu%c %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", k + 1,
+                r->nwarnings ? '!' : ' ',
                 sel_verdict_name(r->verdict), r->motor, r->gearhead, cell(a, sizeof a, "%.6g", r->ratio),
                 cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
                 cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
@@ -225,6 +245,8 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
                 cell(h, sizeof h, "%.4g", r->mass * 1e3));
         if (r->fails[0])
             fprintf(out, "      %s: %s\n", r->verdict == SEL_UNREACHABLE ? "why" : "fails", r->fails);
+        for (size_t j = 0; j < r->nwarnings; j++)
+            fprintf(out, "      ! warning: %s\n", r->warnings[j]);
         fprintf(out, "      check: %s\n", cmd);
         for (size_t ci = 0; ci < ncases; ci++) {
             command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
@@ -281,7 +303,7 @@ void selreport_markdown(FILE *out, const sel_table *t, const sel_opts *o, const 
             snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
         else
             snprintf(win, sizeof win, "-");
-        fprintf(out, "| %zu | %s | ", k + 1, md_verdict(r->verdict));
+        fprintf(out, "| %zu%s | %s | ", k + 1, r->nwarnings ? " !" : "", md_verdict(r->verdict));
         mdreport_cell(out, r->motor);
         fputs(" | ", out);
         mdreport_cell(out, r->gearhead);
@@ -307,6 +329,19 @@ void selreport_markdown(FILE *out, const sel_table *t, const sel_opts *o, const 
             mdreport_cell(out, r->fails);
             fputc('\n', out);
         }
+        fputc('\n', out);
+    }
+    size_t nwarned = 0;
+    for (size_t k = 0; k < t->n; k++)
+        nwarned += t->rows[k].nwarnings > 0;
+    if (nwarned > 0) {
+        fputs("The design warnings of the rows marked !:\n\n", out);
+        for (size_t k = 0; k < t->n; k++)
+            for (size_t j = 0; j < t->rows[k].nwarnings; j++) {
+                fprintf(out, "- %zu: ", k + 1);
+                mdreport_cell(out, t->rows[k].warnings[j]);
+                fputc('\n', out);
+            }
         fputc('\n', out);
     }
     if (notes && notes->n > 0) {

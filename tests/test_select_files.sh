@@ -23,12 +23,14 @@ md = open(sys.argv[1], encoding="utf-8").read()
 assert "[Hardware trade](#hardware-trade)" in md
 sec = md.split("\n## Hardware trade\n", 1)[1].split("\n## ", 1)[0]
 rows = [json.loads(l) for l in open(sys.argv[2])]
-cells = [[c.strip() for c in l.strip().strip("|").split("|")] for l in sec.splitlines() if re.match(r"^\| [0-9]+ \|", l)]
+cells = [[c.strip() for c in l.strip().strip("|").split("|")] for l in sec.splitlines() if re.match(r"^\| [0-9]+( !)? \|", l)]
 assert len(cells) == len(rows) == 3, (len(cells), len(rows))
 unesc = lambda s: s.replace("\\", "")
 g = lambda x: "-" if x is None else "%.4g" % x
 for c, r in zip(cells, rows):
-    assert int(c[0]) == r["rank"]
+    assert int(c[0].rstrip(" !")) == r["rank"] and c[0].endswith("!") == bool(r["warnings"]), (c[0], r["warnings"])
+    for w in r["warnings"]:
+        assert unesc(w) in unesc(sec), w
     assert c[1].strip("*") in (r["verdict"],) or (c[1] == "**fails**" and r["verdict"] == "fails"), (c, r)
     assert unesc(c[2]) == r["motor"] and unesc(c[3]) == r["gearhead"], c
     assert float(c[4]) == r["ratio"]
@@ -119,3 +121,55 @@ done
 "$D" --batch "$T/e/my.cfg" --select --motors 'faulhaber-2232*' --gearheads 'faulhaber-22-7*' --pick 2 --export "$T/e/sub/out.cfg" \
     >/dev/null 2>"$T/e/err"; rc=$?
 check "an_export_where_the_include_does_not_resolve_is_the_generated_form_with_a_warning" sh -c "[ $rc -eq 0 ] && grep -q 'warning: --export .*generated form.*common.cfg' '$T/e/err' && '$D' --batch '$T/e/sub/out.cfg' --quiet >/dev/null 2>&1"
+
+# -- the progress line, --quiet, and Ctrl-C --------------------------------------------------------------
+STOP="python3 $(pwd)/tests/stopstudy.py"
+case $D in /*) DA=$D ;; *) DA=$(pwd)/$D ;; esac
+mkdir -p "$T/p1" "$T/p2"
+$STOP "$T/p1" "deploysim: --select: " none -- "$DA" --batch $REQ --select --motors 'faulhaber-22*' >"$T/p1.json"
+$STOP "$T/p2" "deploysim: --select: " none -- "$DA" --batch $REQ --select --motors 'faulhaber-22*' --quiet >"$T/p2.json"
+pycheck "the_progress_line_is_on_the_terminal_and_quiet_drops_it" '
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["status"] == 0 and a["seen"] and "combinations judged" in a["err"] and "Ctrl-C stops" in a["err"], a
+assert b["status"] == 0 and not b["seen"] and "--select:" not in b["err"], b
+' "$T/p1.json" "$T/p2.json"
+for sig in INT:130 TERM:143; do
+    d="$T/s${sig%%:*}"; mkdir -p "$d"
+    $STOP "$d" "deploysim: --select: " "${sig%%:*}" -- "$DA" --batch $REQ --select --pick 1 --export x.cfg --report r.md >"$d.json"
+    pycheck "${sig%%:*}_stops_the_trade_with_${sig#*:}_naming_what_was_done_and_writes_no_file" '
+import json, os, re, sys
+r = json.load(open(sys.argv[1])); d = sys.argv[2]; st = int(sys.argv[3])
+assert r["seen"] and r["sent"] and r["status"] == st, r
+m = re.search(r"--select stopped: ([0-9]+) of ([0-9]+) combinations judged; the table above holds those", r["err"])
+assert m and int(m.group(1)) < int(m.group(2)), r["err"]
+assert "the export is not written" in r["err"] and "the report is not written" in r["err"], r["err"]
+rows = [l for l in open(os.path.join(d, "stdout")) if re.match(r"^ +[0-9]+[! ] ", l)]
+assert len(rows) == int(m.group(1)), (len(rows), m.group(1))
+assert sorted(os.listdir(d)) == ["stdout"], os.listdir(d)   # no export, report, figure or temporary file
+' "$d.json" "$d" "${sig#*:}"
+done
+
+# -- each row carries its design warnings ------------------------------------------------------------------
+for f in json csv text; do
+    "$D" --batch --quiet $REQ --select --motors 'faulhaber-22*' --gearheads 'faulhaber-22-7*' --format $f >"$T/w.$f" 2>/dev/null
+done
+pycheck "each_row_carries_its_designs_warnings_in_json_csv_and_a_mark_in_text" '
+import csv, json, re, shlex, subprocess, sys
+D = sys.argv[4]
+js = [json.loads(l) for l in open(sys.argv[1])]
+cs = list(csv.DictReader(open(sys.argv[2])))
+tx = [l for l in open(sys.argv[3]) if re.match(r"^ +[0-9]+[! ] ", l)]
+assert len(js) == len(cs) == len(tx) == 3
+assert any(r["warnings"] for r in js) and not all(r["warnings"] for r in js), [r["warnings"] for r in js]
+for r, c, t in zip(js, cs, tx):
+    assert c["warnings"] == "; ".join(r["warnings"]), (c["warnings"], r["warnings"])
+    assert (t.split()[0].endswith("!")) == bool(r["warnings"]), (t, r["warnings"])
+    words = shlex.split(r["command"])[1:-1]
+    if r["r_ext_ohm"] is not None:
+        words += ["--rext", "%.17g" % r["r_ext_ohm"]]
+    err = subprocess.run([D] + words, capture_output=True, text=True).stderr
+    said = [l[len("deploysim: warning: "):] for l in err.splitlines() if l.startswith("deploysim: warning: ")]
+    for w in r["warnings"]:
+        assert w in said, (w, said)
+' "$T/w.json" "$T/w.csv" "$T/w.text" "$D"
