@@ -101,6 +101,8 @@ optcase=$(awk '{
     if ($2 == "words") act = "words " a
     else if ($2 == "optwords") act = "optwords " a
     else if ($1 == "--case") act = "cases"
+    else if ($1 == "--motors") act = "presets motor"
+    else if ($1 == "--gearheads") act = "presets gearhead"
     else if (a ~ /^Q=VALUE/) act = "solve"
     else if (a ~ /^KEY=VALUE/) act = "set"
     else if (a ~ /^KEY=RANGE/) act = "sweep"
@@ -312,6 +314,8 @@ _deploysim_cands() {
     value) ;;
     cases)
         cands=($(compgen -W "$(_deploysim_case_names "$prog" "$(_deploysim_design)")" -- "$word")) ;;
+    presets\ *)    # --motors, --gearheads: a glob, or one preset's name
+        cands=($(compgen -W "$(_deploysim_presets "$prog" "${act#* }")" -- "$word")) ;;
     solve)
         if [[ $word == *=* ]]; then
             key=${word%%=*}; val=${word#*=}
@@ -388,6 +392,10 @@ _deploysim_zsh() {
         cands=(${(s:|:)${act#* }}); compadd -a cands
         [[ ${act%% *} == optwords ]] || return ;;
     files) _files; return ;;
+    presets\ *)
+        cands=(${(f)"$(_deploysim_presets "$prog" "${act#* }")"})
+        (( ${#cands} )) && compadd -a cands
+        return ;;
     cases)
         cands=(${(f)"$(_deploysim_case_names "$prog" "$(_deploysim_zdesign)")"})
         (( ${#cands} )) && compadd -a cands

@@ -149,6 +149,11 @@ printf '#!/bin/sh\nif [ "$1" = --help ]; then "%s" --help; echo "  --rank window
 sh completion/gen.sh "$T/fake" bash >"$T/fake.bash"
 check "bash_offers_words_with_underscores" \
     "$(cd "$T/cwd" && bash "$T/run.bash" "$T/fake.bash" "$T/fake --rank g" | tr '\n' ' ' | sed 's/ $//')" "gear_torque"
+# --select's --motors and --gearheads: the preset names of their kind
+check "bash_offers_the_motor_presets_after_motors" "$(comp "--batch --select --motors faulhaber-2232")" \
+    "faulhaber-2232u012sr faulhaber-2232u024sr"
+check "bash_offers_the_gearhead_presets_after_gearheads" "$(comp "--select --gearheads=maxon-gpx")" \
+    "maxon-gpx10a maxon-gpx16c"
 # every key of the table, with its unit where it has one
 keys=$("$D" --print-man-files | sed -n 's/^\.B //p' | sort)
 got=$(comp "--set " | tr ' ' '\n' | sed 's/=$//' | grep '\.' | grep -v '^\(cases\|tolerances\)\.$' | sort)
@@ -176,6 +181,7 @@ EOF
         "MESSAGE a number, in mV/rpm or V s/rad V*s/rad mV/rpm"
     check "zsh_offers_the_gearhead_presets" "$(zcomp "--set gearbox=")" "$want"
     check "zsh_completes_files_for_a_design" "$(zcomp "des")" "FILES"
+    check "zsh_offers_the_gearhead_presets_after_gearheads" "$(zcomp "--select --gearheads ")" "$want"
     cfg=$PWD/configs/ground-vs-orbit.cfg
     check "zsh_offers_the_design_cases_after_case" "$(zcomp "$cfg --case ")" "$(cases_of "$cfg")"
     check "zsh_offers_the_solve_quantities" "$(zcomp "--solve ")" "$quants"
