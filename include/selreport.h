@@ -19,6 +19,12 @@
  * they need it. */
 void selreport_command(const sel_row *row, const char *const *words, size_t n, int worst, char *buf, size_t len);
 
+/* The text table's heading LINE (0: the names, 1: the units) and ROW's
+ * line (its RANK from 1), without a newline: the screen's H view shows the
+ * same. */
+void selreport_text_head(int line, char *buf, size_t len);
+void selreport_text_row(const sel_row *row, size_t rank, char *buf, size_t len);
+
 /* The table T in format F; WORDS as for selreport_command.  A design with
  * cases (CASES, N: their names) gets a window command per case too
  * ("--case NAME --design-window"; JSON "case_commands"): the row's window

@@ -10,6 +10,7 @@
 #include "design_read.h"
 #include "preset.h"
 #include "sheet.h"
+#include "sheet_select.h"
 #include "ui_recovery.h"
 
 /* What a key handler asks of the main loop (only the loop draws). */
@@ -28,7 +29,8 @@ typedef enum ui_mode {
     MODE_HELP,      /* the key table                                    */
     MODE_PICKER,    /* a preset list with type-to-filter                */
     MODE_LOG,       /* the session's messages, scrollable               */
-    MODE_TABLE      /* the results of the whole family                  */
+    MODE_TABLE,     /* the results of the whole family                  */
+    MODE_TRADE      /* the hardware trade's ranked table (H)            */
 } ui_mode;
 
 #define UI_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
@@ -100,6 +102,7 @@ typedef struct ui_app {
     struct ui_job *rerun_job;/* the design's own runs, or NULL           */
     int rerun_again;         /* the design changed while they ran: run it
                                 again when they have stopped           */
+    sheet_trade trade;       /* H: the hardware trade's table            */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */

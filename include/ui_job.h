@@ -44,6 +44,14 @@ unsigned ui_tol_start(ui_app *app);
 /* The solve key's search (=) for TARGET: R_ext is set to the answer when it
  * is done, if the design has not changed meanwhile. */
 unsigned ui_solve_start(ui_app *app, const char *target);
+/* H: the hardware trade of the present design (sheet_select.h), its
+ * table taken into app->trade when it ends; a stop (Esc) keeps the rows
+ * judged.  Refused (a message) while W or a solve runs, or when the design
+ * sets no requirement. */
+unsigned ui_trade_start(ui_app *app);
+/* Whether the trade runs; ask it to stop (it keeps what it judged). */
+int ui_trade_running(const ui_app *app);
+void ui_trade_stop(ui_app *app);
 /* The sweep view's data: start its runs on the worker when the view is
  * shown and the data do not serve the present design (sheet_sweep_fresh),
  * stop a run that is for a design since changed; the caller rerun the

@@ -41,6 +41,8 @@ unsigned ui_line_key(ui_app *app, int key);
 unsigned ui_confirm_key(ui_app *app, int key);
 unsigned ui_picker_key(ui_app *app, int key);
 unsigned ui_log_key(ui_app *app, int key);
+/* MODE_TRADE (H's table): move, Enter loads the row, Esc stops the trade. */
+unsigned ui_trade_key(ui_app *app, int key);
 void ui_picker_close(ui_app *app);
 
 

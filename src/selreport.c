@@ -113,6 +113,33 @@ static const char *cell(char *buf, size_t len, const char *fmt, double x)
     return buf;
 }
 
+void selreport_text_head(int line, char *buf, size_t len)
+{
+    if (line == 0)
+        snprintf(buf, len, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", "#", "verdict", "motor",
+                 "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
+    else
+        snprintf(buf, len, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", "", "", "", "", "",
+                 "[Nms/rad]", "[ohm]", "[ohm]", "", "[N m]", "[N m]", "[g]");
+}
+
+void selreport_text_row(const sel_row *r, size_t rank, char *buf, size_t len)
+{
+    char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], win[48], rp[80];
+    if (isfinite(r->win_from))
+        snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
+    else
+        snprintf(win, sizeof win, "-");
+    snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
+             cell(h, sizeof h, "%.3g", r->peak_torque));
+    snprintf(buf, len, "%4zu%c %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", rank,
+             r->nwarnings ? '!' : ' ', sel_verdict_name(r->verdict), r->motor, r->gearhead,
+             cell(a, sizeof a, "%.6g", r->ratio), cell(b, sizeof b, "%.4g", r->c0), win,
+             cell(c, sizeof c, "%.4g", r->r_ext), cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
+             r->rigid ? "rigid" : cell(m, sizeof m, "%.3g", r->gear_torque), rp,
+             cell(h, sizeof h, "%.4g", r->mass * 1e3));
+}
+
 void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords,
                      const char *const *cases, size_t ncases)
 {
@@ -122,12 +149,11 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
               "window_to_ohm,window_rel,r_ext_ohm,min_margin_rel,resolution_rel,gear_torque_nm,"
               "rated_torque_nm,peak_torque_nm,gear_torque_margin,motorisation_margin_ecss,"
               "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command,warnings\n", out);
-    if (f == REPORT_TEXT)
-        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "#", "verdict", "motor",
-                "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
-    if (f == REPORT_TEXT)
-        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "", "", "", "", "",
-                "[Nms/rad]", "[ohm]", "[ohm]", "", "[N m]", "[N m]", "[g]");
+    char line[512];
+    for (int h = 0; h < 2 && f == REPORT_TEXT; h++) {
+        selreport_text_head(h, line, sizeof line);
+        fprintf(out, "%s\n", line);
+    }
     for (size_t k = 0; k < t->n; k++) {
         const sel_row *r = &t->rows[k];
         selreport_command(r, words, nwords, 0, cmd, sizeof cmd);
@@ -229,20 +255,8 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
             fputc('\n', out);
             continue;
         }
-        char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], win[48], rp[80];
-        if (isfinite(r->win_from))
-            snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
-        else
-            snprintf(win, sizeof win, "-");
-        snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
-                 cell(h, sizeof h, "%.3g", r->peak_torque));
-        fprintf(out, "%4zu%c %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", k + 1,
-                r->nwarnings ? '!' : ' ',
-                sel_verdict_name(r->verdict), r->motor, r->gearhead, cell(a, sizeof a, "%.6g", r->ratio),
-                cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
-                cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
-                r->rigid ? "rigid" : cell(m, sizeof m, "%.3g", r->gear_torque), rp,
-                cell(h, sizeof h, "%.4g", r->mass * 1e3));
+        selreport_text_row(r, k + 1, line, sizeof line);
+        fprintf(out, "%s\n", line);
         if (r->fails[0])
             fprintf(out, "      %s: %s\n", r->verdict == SEL_UNREACHABLE ? "why" : "fails", r->fails);
         for (size_t j = 0; j < r->nwarnings; j++)

@@ -20,6 +20,7 @@
 
 #include "margin.h"
 #include "plot.h"
+#include "selreport.h"
 #include "textwrap.h"
 #include "utf8.h"
 #include "ui_job.h"
@@ -1075,6 +1076,78 @@ static void draw_log(ui_app *app, int h, int w)
         mvaddstr(2, 2, "(no messages yet)");
 }
 
+/* H: the hardware trade's ranked table, each row as --batch --select
+ * prints it after a verdict mark (the pass and fail glyphs say it without
+ * colour; unreachable is '-'), the chosen row's info below it, and the
+ * trade's progress while it runs. */
+static void draw_trade(ui_app *app, int h, int w)
+{
+    sheet_trade *t = &app->trade;
+    char line[512], info[2048];
+    erase();
+    attrset(role_attr(CR_TITLE));
+    mvhline(0, 0, ' ', w);
+    put_clipped(0, 0, w, " hardware trade (H), ranked as --batch --select: Up/Down choose, Enter loads the row "
+                "(u undoes), Esc stops it / returns");
+    attrset(A_NORMAL);
+    int running = ui_trade_running(app), rows = h - 6;
+    if (running) {
+        ui_job_status(app, info, sizeof info);
+        attrset(role_attr(CR_WARNING));
+        put_clipped(h - 1, 0, w, info);
+        attrset(A_NORMAL);
+    } else if (app->message[0]) {
+        attrset(role_attr(app->message_is_error ? CR_ERROR : CR_NORMAL));
+        put_clipped(h - 1, 0, w, app->message);
+        attrset(A_NORMAL);
+    }
+    if (!t->valid) {
+        put_clipped(2, 2, w - 2, running ? "the trade runs: its table shows when it is done (or stopped)"
+                                         : "no trade yet (H runs it)");
+        return;
+    }
+    attrset(role_attr(CR_HEADING));
+    for (int k = 0; k < 2; k++) {
+        selreport_text_head(k, line, sizeof line);
+        put_clipped(1 + k, 2, w - 2, line);
+    }
+    attrset(A_NORMAL);
+    if (t->sel >= t->t.n)
+        t->sel = t->t.n ? t->t.n - 1 : 0;
+    if (t->sel < t->top)
+        t->top = t->sel;
+    if (rows > 0 && t->sel >= t->top + (size_t)rows)
+        t->top = t->sel - (size_t)rows + 1;
+    for (int y = 0; y < rows && t->top + (size_t)y < t->t.n; y++) {
+        size_t k = t->top + (size_t)y;
+        const sel_row *r = &t->t.rows[k];
+        enum color_role cr = r->verdict == SEL_PASSES ? CR_PASS : r->verdict == SEL_FAILS ? CR_FAIL : CR_DERIVED;
+        attrset(role_attr(cr));
+        mvaddstr(3 + y, 0, r->verdict == SEL_PASSES ? G(app)->pass : r->verdict == SEL_FAILS ? G(app)->fail : "-");
+        selreport_text_row(r, k + 1, line, sizeof line);
+        attrset(role_attr(k == t->sel ? CR_CURSOR : cr));
+        put_clipped(3 + y, 2, w - 2, line);
+        attrset(A_NORMAL);
+    }
+    size_t np = 0, nf = 0, nu = 0;
+    for (size_t k = 0; k < t->t.n; k++) {
+        np += t->t.rows[k].verdict == SEL_PASSES;
+        nf += t->t.rows[k].verdict == SEL_FAILS;
+        nu += t->t.rows[k].verdict == SEL_UNREACHABLE;
+    }
+    int n = snprintf(info, sizeof info, "%zu combinations: %zu pass, %zu fail, %zu unreachable", t->t.n, np, nf,
+                     nu);
+    if (t->stopped && n > 0 && (size_t)n < sizeof info)
+        n += snprintf(info + n, sizeof info - (size_t)n, " (stopped: %zu of %zu judged)", t->t.n, t->t.total);
+    if (t->gen != app->sh.gen && n > 0 && (size_t)n < sizeof info)
+        snprintf(info + n, sizeof info - (size_t)n, "; of the design before your last change (H runs it again)");
+    attrset(role_attr(CR_SUMMARY));
+    put_clipped(h - 3, 0, w, info);
+    attrset(A_NORMAL);
+    sheet_trade_row_info(t, &app->sh.d, t->sel, info, sizeof info);
+    put_clipped(h - 2, 0, w, info);
+}
+
 /* The results of the whole family, one row per R_ext, or with the cases
  * overlaid (C) one per case, named, in the design's order; a column per
  * requirement (the union of the rows'): its signed margin in the limit's
@@ -1348,6 +1421,11 @@ static void draw(ui_app *app)
         refresh();
         return;
     }
+    if (app->mode == MODE_TRADE) {
+        draw_trade(app, h, w);
+        refresh();
+        return;
+    }
     int sw = sheet_width(app, w); /* the sheet; the plots get the rest */
     int body = h - 5;
     app->page = body;
@@ -1402,6 +1480,7 @@ static unsigned handle_key(ui_app *app, int ch)
         }
         break;
     case MODE_TABLE: break;
+    case MODE_TRADE: return ui_trade_key(app, ch);
     }
     app->mode = MODE_NORMAL;
     return UI_REDRAW;
@@ -1568,6 +1647,7 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     if (app.mode == MODE_PICKER)
         ui_picker_close(&app);
     sheet_free(&app.sh);
+    sheet_trade_free(&app.trade);
     /* never a silent exit: say what became of the changes */
     if (caught && saved_recovery)
         fprintf(stderr, "deploysim: %s: unsaved changes were written to %s\n", strsignal(caught),

@@ -14,7 +14,7 @@
 #include <string.h>
 #include <time.h>
 
-enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP, JOB_RERUN };
+enum { JOB_TOL, JOB_SOLVE, JOB_SWEEP, JOB_RERUN, JOB_TRADE };
 enum { STOP_NO, STOP_USER, STOP_STALE }; /* why a job was asked to stop */
 
 typedef struct ui_job {
@@ -38,6 +38,8 @@ typedef struct ui_job {
     char msg[512];
     sheet_sweep sw;             /* JOB_SWEEP: the data (in: the old ones)     */
     design sw_d;                /* JOB_SWEEP: the design sw's data are of     */
+    sheet_trade trade;          /* JOB_TRADE: the table (moved to the app)    */
+    atomic_size_t trade_runs;   /* JOB_TRADE: runs so far                     */
     ds_status st;
     diag e;
 } ui_job;
@@ -76,6 +78,13 @@ static int wc_progress(size_t done, size_t total, void *user)
     return progress(user, 0, done, total);
 }
 
+static int trade_progress(size_t done, size_t total, size_t runs, void *user)
+{
+    ui_job *j = user;
+    atomic_store(&j->trade_runs, runs);
+    return progress(j, 0, done, total);
+}
+
 /* The model's stop hook on a job's threads: the time reached, and the
  * stop asked. */
 static int job_stop_hook(double t, void *user)
@@ -96,6 +105,8 @@ static void *job_main(void *arg)
         j->st = sheet_solve_on(&j->d, j->used, j->target, &j->x, j->msg, sizeof j->msg, &j->e);
     else if (j->kind == JOB_SWEEP)
         j->st = sheet_sweep_compute(&j->sw, &j->sw_d, &j->d, j->used, wc_progress, j, &j->e);
+    else if (j->kind == JOB_TRADE)
+        j->st = sheet_trade_run(&j->trade, &j->d, trade_progress, j, &j->e);
     else
         j->st = sheet_tol_run(&j->out, &j->d, wc_progress, mc_progress, j, &j->e);
     atomic_store(&j->finished, 1);
@@ -160,6 +171,9 @@ void ui_job_status(const ui_app *app, char *buf, size_t len)
         int stopping = atomic_load(&j->stop) != STOP_NO;
         if (j->kind == JOB_SOLVE)
             add(buf, len, &n, "=: solving %s ...%s", j->target, stopping ? " stopping" : " (Esc drops the answer)");
+        else if (j->kind == JOB_TRADE)
+            add(buf, len, &n, "H: the hardware trade: %zu of %zu combinations judged, %zu runs ...%s", done,
+                total, (size_t)atomic_load(&j->trade_runs), stopping ? " stopping" : " (Esc stops, keeping what is done)");
         else if (atomic_load(&j->phase) == 0 && total == 0) /* the total is known after them */
             add(buf, len, &n, "W: worst case: the nominal runs first, t = %.4g s ...%s", job_t(j),
                 stopping ? " stopping" : " (Esc stops; the screen stays live)");
@@ -204,6 +218,34 @@ static unsigned solve_done(ui_app *app, ui_job *j, int stopped)
     }
     ui_set_message(app, 0, "%s (u undoes)", j->msg);
     return UI_RERUN;
+}
+
+/* The trade's table goes to the app, stopped or whole; a failure says why. */
+static unsigned trade_done(ui_app *app, ui_job *j)
+{
+    sheet_trade *t = &j->trade;
+    if (j->st != DS_OK) {
+        sheet_trade_free(t);
+        if (app->mode == MODE_TRADE)
+            app->mode = MODE_NORMAL;
+        ui_set_message(app, 1, "H: %s", j->e.msg);
+        return UI_REDRAW;
+    }
+    sheet_trade_free(&app->trade);
+    app->trade = *t;
+    app->trade.gen = j->gen;
+    memset(t, 0, sizeof *t); /* the rows are the app's now */
+    size_t np = 0;
+    for (size_t k = 0; k < app->trade.t.n; k++)
+        np += app->trade.t.rows[k].verdict == SEL_PASSES;
+    const char *before = j->gen != app->sh.gen ? " (of the design before your last change: H runs it again)" : "";
+    if (app->trade.stopped)
+        ui_set_message(app, 0, "stopped: the trade judged %zu of %zu combinations (%zu pass): they are in the "
+                       "table, ranked among themselves%s", app->trade.t.n, app->trade.t.total, np, before);
+    else
+        ui_set_message(app, 0, "H: %zu combinations judged, %zu pass, %zu runs: Enter loads the chosen row%s",
+                       app->trade.t.n, np, app->trade.t.runs, before);
+    return UI_REDRAW;
 }
 
 static unsigned tol_done(ui_app *app, ui_job *j, int stopped)
@@ -373,6 +415,8 @@ static unsigned take(ui_app *app, ui_job **slot)
         return solve_done(app, j, why != STOP_NO);
     if (j->kind == JOB_SWEEP)
         return sweep_done(app, j, why);
+    if (j->kind == JOB_TRADE)
+        return trade_done(app, j);
     return tol_done(app, j, why != STOP_NO);
 }
 
@@ -393,7 +437,8 @@ static unsigned start(ui_app *app, int kind, const char *target)
         snprintf(j->target, sizeof j->target, "%s", target);
     if (pthread_create(&j->thread, NULL, job_main, j) != 0) {
         ui_set_message(app, 1, "cannot start %s: no thread", kind == JOB_SOLVE ? "the solve"
-                       : kind == JOB_SWEEP ? "the sweep view's runs" : "the worst case");
+                       : kind == JOB_SWEEP ? "the sweep view's runs"
+                       : kind == JOB_TRADE ? "the trade" : "the worst case");
         return UI_REDRAW;
     }
     if (kind == JOB_SWEEP)
@@ -470,15 +515,19 @@ const char *ui_job_escape(ui_app *app)
     for (int k = 0; k < 2; k++)
         if (js[k] && atomic_load(&js[k]->stop) == STOP_NO)
             atomic_store(&js[k]->stop, STOP_USER);
-    return js[0] && js[1] ? (js[0]->kind == JOB_SOLVE ? "the solve and the sweep" : "W and the sweep")
-           : js[1] ? "the sweep" : js[0]->kind == JOB_SOLVE ? "the solve" : "W";
+    const char *first = js[0] ? (js[0]->kind == JOB_SOLVE ? "the solve" : js[0]->kind == JOB_TRADE ? "the trade"
+                                 : "W") : NULL;
+    return first && js[1] ? (js[0]->kind == JOB_SOLVE ? "the solve and the sweep" : js[0]->kind == JOB_TRADE
+                             ? "the trade and the sweep" : "W and the sweep")
+           : js[1] ? "the sweep" : first;
 }
 
 static int refuse_busy(ui_app *app)
 {
     if (!app->job)
         return 0;
-    ui_set_message(app, 0, "%s is running (Esc stops it)", app->job->kind == JOB_SOLVE ? "a solve" : "W");
+    ui_set_message(app, 0, "%s is running (Esc stops it)", app->job->kind == JOB_SOLVE ? "a solve"
+                   : app->job->kind == JOB_TRADE ? "the trade (H)" : "W");
     return 1;
 }
 
@@ -499,4 +548,27 @@ unsigned ui_solve_start(ui_app *app, const char *target)
     if (refuse_busy(app))
         return UI_REDRAW;
     return start(app, JOB_SOLVE, target);
+}
+
+int ui_trade_running(const ui_app *app)
+{
+    return app->job && app->job->kind == JOB_TRADE;
+}
+
+unsigned ui_trade_start(ui_app *app)
+{
+    if (refuse_busy(app))
+        return UI_REDRAW;
+    if (study_requirements_count(&app->sh.d) == 0) {
+        ui_set_message(app, 1, "H judges the hardware by the design's requirements, and it sets none "
+                       "(requirements.deploy_time_max, ...: set one first)");
+        return UI_REDRAW;
+    }
+    return start(app, JOB_TRADE, NULL);
+}
+
+void ui_trade_stop(ui_app *app)
+{
+    if (ui_trade_running(app) && atomic_load(&app->job->stop) == STOP_NO)
+        atomic_store(&app->job->stop, STOP_USER);
 }

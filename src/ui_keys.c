@@ -552,6 +552,70 @@ unsigned ui_picker_key(ui_app *app, int key)
     }
 }
 
+/* H: the hardware trade's table; the trade runs (in the background) when
+ * there is none of the present design. */
+static unsigned key_trade(ui_app *app, int key)
+{
+    (void)key;
+    const sheet_trade *t = &app->trade;
+    if (ui_trade_running(app) || (t->valid && !t->stopped && t->gen == app->sh.gen)) {
+        app->mode = MODE_TRADE;
+        return UI_REDRAW;
+    }
+    unsigned flags = ui_trade_start(app);
+    if (ui_trade_running(app)) {
+        app->mode = MODE_TRADE;
+        ui_set_message(app, 0, "H: the hardware trade runs in the background (Esc stops it, keeping what is "
+                       "done; q returns to the sheet while it runs)");
+    }
+    return flags;
+}
+
+unsigned ui_trade_key(ui_app *app, int key)
+{
+    sheet_trade *t = &app->trade;
+    size_t n = t->valid ? t->t.n : 0;
+    switch (key) {
+    case KEY_UP: case 'k': if (t->sel > 0) t->sel--; return UI_REDRAW;
+    case KEY_DOWN: case 'j': if (t->sel + 1 < n) t->sel++; return UI_REDRAW;
+    case KEY_PPAGE: t->sel = t->sel > 10 ? t->sel - 10 : 0; return UI_REDRAW;
+    case KEY_NPAGE: case ' ': t->sel = t->sel + 10 < n ? t->sel + 10 : n ? n - 1 : 0; return UI_REDRAW;
+    case KEY_HOME: t->sel = 0; return UI_REDRAW;
+    case KEY_END: t->sel = n ? n - 1 : 0; return UI_REDRAW;
+    case KEY_ESC:
+        if (ui_trade_running(app)) {
+            ui_trade_stop(app);
+            ui_set_message(app, 0, "stopping the trade ... (the rows judged stay)");
+            return UI_REDRAW;
+        }
+        break;
+    case 'H':
+        if (!ui_trade_running(app) && (!t->valid || t->stopped || t->gen != app->sh.gen))
+            return key_trade(app, key); /* again, for the present design */
+        break;
+    case '\n': case '\r': case KEY_ENTER: {
+        diag e = { "" };
+        if (ui_trade_running(app) || n == 0)
+            return UI_REDRAW;
+        const sel_row *r = &t->t.rows[t->sel];
+        if (sheet_trade_load(&app->sh, t, t->sel, &e) != DS_OK) {
+            ui_set_message(app, 1, "%s", e.msg);
+            return UI_REDRAW;
+        }
+        /* the table is of the design before the load now; it stays to look at */
+        t->gen = app->sh.gen;
+        app->mode = MODE_NORMAL;
+        ui_set_message(app, 0, "row %zu loaded: motor %s, gearbox %s (%g:1), R_ext %.5g ohm (u undoes)", t->sel + 1,
+                       r->motor, r->gearhead, r->ratio, design_get(&app->sh.d, S_CIRCUIT_REXT));
+        return UI_RERUN;
+    }
+    default: break;
+    }
+    app->mode = MODE_NORMAL;
+    app->message[0] = '\0'; /* the status line shows the trade's progress while it runs */
+    return UI_REDRAW;
+}
+
 static unsigned key_refresh(ui_app *app, int key)
 {
     (void)app;
@@ -592,6 +656,7 @@ const ui_key ui_keys[] = {
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
     { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_key_cases_overlay },
     { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops, keeping what is done", ui_key_tolerance },
+    { 'H', "H", "hardware trade: every motor and gearhead preset (and ratio) judged by the requirements, ranked as --batch --select (in the background; Esc stops, keeping what is done); Enter loads the chosen row (u undoes)", key_trade },
     { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
     { 'm', "m", "pick a motor preset (type to filter, Enter takes it)", key_pick_motor },
     { 'g', "g", "pick a gearhead preset", key_pick_gearhead },

@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport"),
-    ("faces", "sheet_tol sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
+    ("faces", "sheet_tol sheet_select sheet ui_sweep ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):

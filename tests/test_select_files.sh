@@ -144,7 +144,7 @@ assert r["seen"] and r["sent"] and r["status"] == st, r
 m = re.search(r"--select stopped: ([0-9]+) of ([0-9]+) combinations judged; the table above holds those", r["err"])
 assert m and int(m.group(1)) < int(m.group(2)), r["err"]
 assert "the export is not written" in r["err"] and "the report is not written" in r["err"], r["err"]
-rows = [l for l in open(os.path.join(d, "stdout")) if re.match(r"^ +[0-9]+[! ] ", l)]
+rows = [l for l in open(os.path.join(d, "stdout")) if re.match(r"^ *[0-9]+[! ] ", l)]
 assert len(rows) == int(m.group(1)), (len(rows), m.group(1))
 assert sorted(os.listdir(d)) == ["stdout"], os.listdir(d)   # no export, report, figure or temporary file
 ' "$d.json" "$d" "${sig#*:}"
