@@ -134,8 +134,8 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
     if (stopped) {
         /* the rows judged are printed; nothing is written beside them */
         fflush(out);
-        s = diag_fail(&e, DS_ERR_INTERRUPTED, "%s: %s%s; the table above holds those, ranked among themselves"
-                      "%s%s", progress_signal_word(), stop_msg, t.n ? "" : " (none)",
+        s = diag_fail(&e, DS_ERR_INTERRUPTED, "%s: %s; %s%s%s", progress_signal_word(), stop_msg,
+                      t.n ? "the table above holds those, ranked among themselves" : "no row was judged",
                       o->export_path ? "; the export is not written" : "",
                       o->report_path ? "; the report is not written" : "");
         goto fail;

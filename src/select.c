@@ -514,6 +514,9 @@ ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e)
         }
         free(w);
         free(win);
+        if (s == DS_ERR_INTERRUPTED)
+            return diag_fail(e, s, "--select stopped before its first combination (in the search for the "
+                             "damping the requirements need)");
         if (s != DS_OK)
             return s;
     }
