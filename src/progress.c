@@ -5,6 +5,7 @@
 
 #include <signal.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -12,7 +13,13 @@
 static const int g_signals[] = { SIGINT, SIGTERM, SIGHUP };
 #define NSIG_STOP (sizeof g_signals / sizeof g_signals[0])
 
-static volatile sig_atomic_t g_caught;       /* the first signal, or 0     */
+/* The first signal, or 0: written by the handler, read by any thread (a
+ * study's workers ask progress_interrupted), so a lock-free atomic, which
+ * C11 lets a signal handler use. */
+#if ATOMIC_INT_LOCK_FREE != 2
+#error "progress.c needs a lock-free atomic int for its signal flag"
+#endif
+static atomic_int g_caught;
 static struct sigaction g_old[NSIG_STOP];    /* the handlers before ours   */
 static int g_installed[NSIG_STOP];
 
