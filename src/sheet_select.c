@@ -55,7 +55,10 @@ void sheet_trade_row_info(const sheet_trade *tr, const design *d, size_t k, char
     const char *words[1] = { d->path };
     char cmd[2048];
     size_t n = 0;
-    if (r->fails[0])
+    /* first what a narrow screen cuts off the row: R_ext and its window */
+    if (isfinite(r->r_ext))
+        n += (size_t)snprintf(buf, len, "R_ext %.4g ohm in %.4g .. %.4g ohm; ", r->r_ext, r->win_from, r->win_to);
+    if (n < len && r->fails[0])
         n += (size_t)snprintf(buf + n, len - n, "%s: %s; ", r->verdict == SEL_UNREACHABLE ? "why" : "fails",
                               r->fails);
     for (size_t j = 0; j < r->nwarnings && n < len; j++)
