@@ -65,6 +65,6 @@ void sheet_trade_row_info(const sheet_trade *tr, const design *d, size_t k, char
         n += (size_t)snprintf(buf + n, len - n, "warning: %s; ", r->warnings[j]);
     if (n < len) {
         selreport_command(r, words, d->path[0] ? 1 : 0, 0, cmd, sizeof cmd);
-        snprintf(buf + n, len - n, "check: %s", cmd);
+        snprintf(buf + n, len - n, "check (on the file as written, without the sheet's own changes): %s", cmd);
     }
 }
