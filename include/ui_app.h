@@ -11,6 +11,7 @@
 #include "preset.h"
 #include "sheet.h"
 #include "sheet_sens.h"
+#include "sheet_select.h"
 #include "ui_recovery.h"
 
 /* What a key handler asks of the main loop (only the loop draws). */
@@ -30,7 +31,8 @@ typedef enum ui_mode {
     MODE_PICKER,    /* a preset list with type-to-filter                */
     MODE_LOG,       /* the session's messages, scrollable               */
     MODE_TABLE,     /* the results of the whole family                  */
-    MODE_TORNADO    /* the sensitivities' tornado (T), kept current     */
+    MODE_TORNADO,   /* the sensitivities' tornado (T), kept current     */
+    MODE_TRADE      /* the hardware trade's ranked table (H)            */
 } ui_mode;
 
 #define UI_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
@@ -106,6 +108,7 @@ typedef struct ui_app {
     sheet_sens sens;         /* the tornado's data (sheet_sens.h)        */
     int sens_q;              /* the quantity it shows (a sens_qty)       */
     size_t sens_top;         /* its first key shown                      */
+    sheet_trade trade;       /* H: the hardware trade's table            */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */

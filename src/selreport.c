@@ -5,6 +5,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "mdreport.h"
+#include "utf8.h"
+
 /* Append WORD to BUF, in single quotes when a shell would split or expand it. */
 static void word(char *buf, size_t len, const char *w)
 {
@@ -90,6 +93,16 @@ static void csvstr(FILE *out, const char *s)
     fputc('"', out);
 }
 
+/* ROW's design warnings as one text, "; " between them */
+static void warnings_joined(const sel_row *row, char *buf, size_t len)
+{
+    buf[0] = '\0';
+    for (size_t j = 0; j < row->nwarnings; j++) {
+        size_t n = strlen(buf);
+        snprintf(buf + n, len - n, "%s%s", j ? "; " : "", row->warnings[j]);
+    }
+}
+
 /* "0.123" or "-" */
 static const char *cell(char *buf, size_t len, const char *fmt, double x)
 {
@@ -100,6 +113,33 @@ static const char *cell(char *buf, size_t len, const char *fmt, double x)
     return buf;
 }
 
+void selreport_text_head(int line, char *buf, size_t len)
+{
+    if (line == 0)
+        snprintf(buf, len, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", "#", "verdict", "motor",
+                 "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
+    else
+        snprintf(buf, len, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", "", "", "", "", "",
+                 "[Nms/rad]", "[ohm]", "[ohm]", "", "[N m]", "[N m]", "[g]");
+}
+
+void selreport_text_row(const sel_row *r, size_t rank, char *buf, size_t len)
+{
+    char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], win[48], rp[80];
+    if (isfinite(r->win_from))
+        snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
+    else
+        snprintf(win, sizeof win, "-");
+    snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
+             cell(h, sizeof h, "%.3g", r->peak_torque));
+    snprintf(buf, len, "%4zu%c %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s", rank,
+             r->nwarnings ? '!' : ' ', sel_verdict_name(r->verdict), r->motor, r->gearhead,
+             cell(a, sizeof a, "%.6g", r->ratio), cell(b, sizeof b, "%.4g", r->c0), win,
+             cell(c, sizeof c, "%.4g", r->r_ext), cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
+             r->rigid ? "rigid" : cell(m, sizeof m, "%.3g", r->gear_torque), rp,
+             cell(h, sizeof h, "%.4g", r->mass * 1e3));
+}
+
 void selreport_table(FILE *out, report_format f, const sel_table *t, const char *const *words, size_t nwords,
                      const char *const *cases, size_t ncases)
 {
@@ -108,13 +148,12 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
         fputs("rank,motor,gearhead,ratio,stages,short_circuit_damping_nms_rad,verdict,fails,window_from_ohm,"
               "window_to_ohm,window_rel,r_ext_ohm,min_margin_rel,resolution_rel,gear_torque_nm,"
               "rated_torque_nm,peak_torque_nm,gear_torque_margin,motorisation_margin_ecss,"
-              "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command\n", out);
-    if (f == REPORT_TEXT)
-        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "#", "verdict", "motor",
-                "gearhead", "ratio", "c0", "window", "R_ext", "margin", "gear T", "rated/peak", "mass");
-    if (f == REPORT_TEXT)
-        fprintf(out, "%4s  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", "", "", "", "", "",
-                "[Nms/rad]", "[ohm]", "[ohm]", "", "[N m]", "[N m]", "[g]");
+              "motorisation_margin_nasa,mass_kg,rigid_latch,runs,worst_case,command,warnings\n", out);
+    char line[512];
+    for (int h = 0; h < 2 && f == REPORT_TEXT; h++) {
+        selreport_text_head(h, line, sizeof line);
+        fprintf(out, "%s\n", line);
+    }
     for (size_t k = 0; k < t->n; k++) {
         const sel_row *r = &t->rows[k];
         selreport_command(r, words, nwords, 0, cmd, sizeof cmd);
@@ -169,7 +208,13 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
                 report_json_string(out, cmd2);
             else
                 fputs("null", out);
-            fprintf(out, ",\"efficiency_given\":%s,\"case_commands\":[", r->eta_given ? "true" : "false");
+            fputs(",\"warnings\":[", out);
+            for (size_t j = 0; j < r->nwarnings; j++) {
+                if (j)
+                    fputc(',', out);
+                report_json_string(out, r->warnings[j]);
+            }
+            fprintf(out, "],\"efficiency_given\":%s,\"case_commands\":[", r->eta_given ? "true" : "false");
             for (size_t ci = 0; ci < ncases; ci++) {
                 command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
                 if (ci)
@@ -204,24 +249,18 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
             csvstr(out, r->worst_judged ? r->worst : "");
             fputc(',', out);
             csvstr(out, cmd);
+            fputc(',', out);
+            warnings_joined(r, cmd, sizeof cmd);
+            csvstr(out, cmd);
             fputc('\n', out);
             continue;
         }
-        char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], win[48], rp[80];
-        if (isfinite(r->win_from))
-            snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
-        else
-            snprintf(win, sizeof win, "-");
-        snprintf(rp, sizeof rp, "%s/%s", cell(g, sizeof g, "%.3g", r->rated_torque),
-                 cell(h, sizeof h, "%.3g", r->peak_torque));
-        fprintf(out, "%4zu  %-11s %-22s %-16s %7s %9s %23s %9s %8s %9s %13s %7s\n", k + 1,
-                sel_verdict_name(r->verdict), r->motor, r->gearhead, cell(a, sizeof a, "%.6g", r->ratio),
-                cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
-                cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
-                r->rigid ? "rigid" : cell(m, sizeof m, "%.3g", r->gear_torque), rp,
-                cell(h, sizeof h, "%.4g", r->mass * 1e3));
+        selreport_text_row(r, k + 1, line, sizeof line);
+        fprintf(out, "%s\n", line);
         if (r->fails[0])
             fprintf(out, "      %s: %s\n", r->verdict == SEL_UNREACHABLE ? "why" : "fails", r->fails);
+        for (size_t j = 0; j < r->nwarnings; j++)
+            fprintf(out, "      ! warning: %s\n", r->warnings[j]);
         fprintf(out, "      check: %s\n", cmd);
         for (size_t ci = 0; ci < ncases; ci++) {
             command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
@@ -230,4 +269,121 @@ void selreport_table(FILE *out, report_format f, const sel_table *t, const char 
         if (cmd2[0])
             fprintf(out, "      check: %s\n", cmd2);
     }
+}
+
+/* A Markdown table cell: "**FAIL**"-style bold for what fails. */
+static const char *md_verdict(sel_verdict v)
+{
+    return v == SEL_PASSES ? "passes" : v == SEL_FAILS ? "**fails**" : "unreachable";
+}
+
+void selreport_markdown(FILE *out, const sel_table *t, const sel_opts *o, const char *const *words,
+                        size_t nwords, const char *const *cases, size_t ncases, const diag_warnings *notes)
+{
+    char cmd[4096], shown[UTF8_ESCAPED_MAX(4096)];
+    size_t np = 0, nf = 0, nu = 0;
+    for (size_t k = 0; k < t->n; k++) {
+        np += t->rows[k].verdict == SEL_PASSES;
+        nf += t->rows[k].verdict == SEL_FAILS;
+        nu += t->rows[k].verdict == SEL_UNREACHABLE;
+    }
+    fputs("Every motor preset with every gearhead preset (and each ratio of its family) on the search path", out);
+    if (o->motors || o->gearheads) {
+        fputs(" whose names match", out);
+        if (o->motors) {
+            fputs(" `--motors` ", out);
+            mdreport_cell(out, o->motors);
+        }
+        if (o->gearheads) {
+            fputs(o->motors ? " and `--gearheads` " : " `--gearheads` ", out);
+            mdreport_cell(out, o->gearheads);
+        }
+    }
+    fprintf(out, ", judged against this design's requirements (deploysim --select): the short-circuit damping "
+            "c0 = n^2 k_t k_e / R at the gear output; \"unreachable\" when a requirement more damping cannot "
+            "help fails already at R_ext = 0; else the design window over R_ext in the nominal design%s, the "
+            "recommended R_ext, %sthe lock-up gear torque against the gearhead's rated and peak torque, the "
+            "smallest relative requirement margin and the mass. %zu combination%s: %zu pass%s, %zu fail, "
+            "%zu unreachable (%zu runs); ranked by %s, passing rows first.\n\n",
+            ncases ? " and every case" : "", t->n && t->rows[0].worst_judged ? "its worst case, " : "",
+            t->n, t->n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t->runs, sel_rank_name(o->rank));
+    fputs("| # | verdict | motor | gearhead | ratio | c0 [N m s/rad] | window [ohm] | R_ext [ohm] | "
+          "smallest margin | gear torque [N m] | rated / peak [N m] | gear torque margin | mass [g] |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n", out);
+    for (size_t k = 0; k < t->n; k++) {
+        const sel_row *r = &t->rows[k];
+        char a[32], b[32], c[32], dd[32], g[32], h[32], m[32], gm[32], ms[32], win[64];
+        if (isfinite(r->win_from))
+            snprintf(win, sizeof win, "%.4g .. %.4g", r->win_from, r->win_to);
+        else
+            snprintf(win, sizeof win, "-");
+        fprintf(out, "| %zu%s | %s | ", k + 1, r->nwarnings ? " !" : "", md_verdict(r->verdict));
+        mdreport_cell(out, r->motor);
+        fputs(" | ", out);
+        mdreport_cell(out, r->gearhead);
+        fprintf(out, " | %s | %s | %s | %s | %s | %s | %s / %s | %s | %s |\n", cell(a, sizeof a, "%.6g", r->ratio),
+                cell(b, sizeof b, "%.4g", r->c0), win, cell(c, sizeof c, "%.4g", r->r_ext),
+                cell(dd, sizeof dd, "%.3g", r->min_margin_rel),
+                r->rigid ? "rigid latch" : cell(m, sizeof m, "%.4g", r->gear_torque),
+                cell(g, sizeof g, "%.3g", r->rated_torque), cell(h, sizeof h, "%.3g", r->peak_torque),
+                cell(gm, sizeof gm, "%.3g", r->gear_torque_margin), cell(ms, sizeof ms, "%.4g", r->mass * 1e3));
+    }
+    fputc('\n', out);
+    if (nf + nu > 0) {
+        fputs("What fails, and why a row is unreachable:\n\n", out);
+        for (size_t k = 0; k < t->n; k++) {
+            const sel_row *r = &t->rows[k];
+            if (!r->fails[0])
+                continue;
+            fprintf(out, "- %zu, ", k + 1);
+            mdreport_cell(out, r->motor);
+            fputs(" + ", out);
+            mdreport_cell(out, r->gearhead);
+            fprintf(out, " (%g:1): ", r->ratio);
+            mdreport_cell(out, r->fails);
+            fputc('\n', out);
+        }
+        fputc('\n', out);
+    }
+    size_t nwarned = 0;
+    for (size_t k = 0; k < t->n; k++)
+        nwarned += t->rows[k].nwarnings > 0;
+    if (nwarned > 0) {
+        fputs("The design warnings of the rows marked !:\n\n", out);
+        for (size_t k = 0; k < t->n; k++)
+            for (size_t j = 0; j < t->rows[k].nwarnings; j++) {
+                fprintf(out, "- %zu: ", k + 1);
+                mdreport_cell(out, t->rows[k].warnings[j]);
+                fputc('\n', out);
+            }
+        fputc('\n', out);
+    }
+    if (notes && notes->n > 0) {
+        fputs("Notes of the trade:\n\n", out);
+        for (size_t k = 0; k < notes->n; k++) {
+            fputs("- ", out);
+            mdreport_cell(out, notes->msg[k]);
+            fputc('\n', out);
+        }
+        fputc('\n', out);
+    }
+    fputs("The command that checks each row (its window; each case's; its worst case at its R_ext):\n\n```sh\n",
+          out);
+    for (size_t k = 0; k < t->n; k++) {
+        const sel_row *r = &t->rows[k];
+        snprintf(cmd, sizeof cmd, "# %zu %s: %s + %s (%g:1)", k + 1, sel_verdict_name(r->verdict), r->motor,
+                 r->gearhead, r->ratio);
+        fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        selreport_command(r, words, nwords, 0, cmd, sizeof cmd);
+        fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        for (size_t ci = 0; ci < ncases; ci++) {
+            command(r, words, nwords, 0, cases[ci], cmd, sizeof cmd);
+            fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        }
+        if (r->worst_judged) {
+            selreport_command(r, words, nwords, 1, cmd, sizeof cmd);
+            fprintf(out, "%s\n", utf8_escape(cmd, shown, sizeof shown));
+        }
+    }
+    fputs("```\n\n", out);
 }
