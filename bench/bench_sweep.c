@@ -155,7 +155,7 @@ int main(int argc, char **argv)
     /* whole operations */
     study_search srch;
     study_search_default(&d, S_CIRCUIT_REXT, &srch);
-    study_target tg = { STUDY_Q_DEPLOY_TIME, 10.0 };
+    study_target tg = { RUN_Q_DEPLOY_TIME, 10.0 };
     study_solution *sol = malloc(sizeof *sol);
     for (int r = 0; r < REPEATS; r++) {
         double t0 = now_s();

@@ -58,7 +58,7 @@ int main(int argc, char **argv)
     study_solution *sol = malloc(sizeof *sol);
     if (!w || !sol)
         return 1;
-    study_target tg = { STUDY_Q_DEPLOY_TIME, 10.0 };
+    study_target tg = { RUN_Q_DEPLOY_TIME, 10.0 };
     for (int r = 0; r < REPEATS; r++) {
         double t0 = bench_cpu_s();
         for (size_t k = 0; k < old.scan; k++) {

@@ -24,7 +24,7 @@
 #include "diag.h"
 #include "montecarlo.h"
 
-#define MCRANK_QTY_MAX (6 + STUDY_REQ_MAX)
+#define MCRANK_QTY_MAX (6 + RUN_REQ_MAX)
 
 typedef struct mcrank_cell {
     size_t n;                     /* samples where the quantity is defined  */

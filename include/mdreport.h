@@ -21,7 +21,7 @@
 /* theta(t) and omega(t) of the family CASES (run, with traces), the latch
  * angle and the requirement limits as reference lines, a legend with the
  * R_ext values. */
-ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *cases, size_t n,
+ds_status mdreport_family_svg(FILE *out, const design *d, const run_case *cases, size_t n,
                               diag *e);
 
 /* Both motorisation margins over the travel from the start to the latch
@@ -35,7 +35,7 @@ typedef int (*mdreport_progress_fn)(const char *phase, size_t done, size_t total
 
 typedef struct mdreport_input {
     const design *d;
-    const model_case *cases;      /* the family, run                        */
+    const run_case *cases;      /* the family, run                        */
     size_t ncases;
     const diag_warnings *extra;   /* more warnings (calibration), or NULL   */
     const char *family_svg;       /* link to the family plot, or NULL       */

@@ -63,7 +63,7 @@ typedef struct mc_opts {
 /* The requirements the records' bits refer to (the design's, in order). */
 typedef struct mc_reqs {
     size_t n;
-    char name[STUDY_REQ_MAX][32];
+    char name[RUN_REQ_MAX][32];
 } mc_reqs;
 
 /* Run samples [from, to) of design D (a case's design, at its own R_ext)
@@ -95,7 +95,7 @@ typedef struct mc_summary {
     mc_stat latch_peak_torque_nm, gear_peak_torque_nm; /* printed when defined (a
                                      compliant latch): the highest is the max */
     size_t nreq;
-    double fail_fraction[STUDY_REQ_MAX];
+    double fail_fraction[RUN_REQ_MAX];
     int most_failed;              /* index of the requirement failing most, -1 none */
 } mc_summary;
 

@@ -30,7 +30,7 @@ void report_end(FILE *out, FILE *err, report_format f, int quiet, const diag_war
 
 typedef struct report_columns {
     size_t nreq;
-    settings_id req_key[STUDY_REQ_MAX];
+    settings_id req_key[RUN_REQ_MAX];
     size_t nsweep;
     settings_id sweep_key[STUDY_MAX_AXES];
     int solved;
@@ -49,7 +49,7 @@ typedef struct report_columns {
 
 /* The extras of one row (NULL members: none). */
 typedef struct report_extra {
-    const study_reqs *reqs;              /* requirements judged on the run */
+    const run_reqs *reqs;              /* requirements judged on the run */
     double sweep_value[STUDY_MAX_AXES];  /* SI, one per report_columns key */
     /* solved: "solved": {"key", "value", "target", "residual",
        "resolution": {"absolute", "relative"}} (what the search can miss) */

@@ -10,7 +10,7 @@
  *     the design's motorisation margins (margin.h) and its requirements;
  *   - the warnings of a run and the design's warnings and notes, assembled
  *     once (run_design_notes), so that every face shows the same ones;
- *   - the family with traces for the screen (model_run_cases).
+ *   - the family with traces for the screen (run_family).
  *
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
@@ -31,39 +31,39 @@
 
 /* ---- quantities of a run ------------------------------------------------- */
 
-typedef enum study_quantity {
-    STUDY_Q_DEPLOY_TIME,   /* s, deploy_time_s                                */
-    STUDY_Q_LATCH_SPEED,   /* rad/s, latch_speed_deg_s                        */
-    STUDY_Q_LATCH_ENERGY,  /* J, latch_kinetic_energy_j                       */
-    STUDY_Q_PEAK_CURRENT,  /* A, peak_current_a                               */
-    STUDY_Q_PEAK_SPEED,    /* rad/s, peak_speed_deg_s                         */
-    STUDY_Q_MOTOR_MARGIN,  /* 1, the smaller of the two motorisation margins
+typedef enum run_quantity {
+    RUN_Q_DEPLOY_TIME,   /* s, deploy_time_s                                */
+    RUN_Q_LATCH_SPEED,   /* rad/s, latch_speed_deg_s                        */
+    RUN_Q_LATCH_ENERGY,  /* J, latch_kinetic_energy_j                       */
+    RUN_Q_PEAK_CURRENT,  /* A, peak_current_a                               */
+    RUN_Q_PEAK_SPEED,    /* rad/s, peak_speed_deg_s                         */
+    RUN_Q_MOTOR_MARGIN,  /* 1, the smaller of the two motorisation margins
                               (margin.h: ECSS-E-ST-33-01C, NASA-STD-5017B)  */
-    STUDY_Q_LATCH_TORQUE,  /* N m, latch_peak_torque_nm (compliant latch)     */
-    STUDY_Q_GEAR_TORQUE,   /* N m, gear_peak_torque_nm (compliant latch)      */
-    STUDY_Q_LATCH_REBOUND, /* rad, latch_rebound_deg (compliant latch)        */
-    STUDY_Q_COUNT
-} study_quantity;
+    RUN_Q_LATCH_TORQUE,  /* N m, latch_peak_torque_nm (compliant latch)     */
+    RUN_Q_GEAR_TORQUE,   /* N m, gear_peak_torque_nm (compliant latch)      */
+    RUN_Q_LATCH_REBOUND, /* rad, latch_rebound_deg (compliant latch)        */
+    RUN_Q_COUNT
+} run_quantity;
 
 /* "deploy_time", "latch_speed", "latch_energy", "peak_current", "peak_speed",
  * "motorisation_margin", "latch_torque", "gear_torque", "latch_rebound":
  * what --solve takes (the man page and the completion list them from here). */
-const char *study_quantity_name(study_quantity q);
-int study_quantity_parse(const char *name, study_quantity *q);
-units_dim study_quantity_dim(study_quantity q);
+const char *run_quantity_name(run_quantity q);
+int run_quantity_parse(const char *name, run_quantity *q);
+units_dim run_quantity_dim(run_quantity q);
 /* The unit people read it in ("s", "deg/s", "mJ", "A") and its SI factor. */
-const char *study_quantity_unit(study_quantity q, double *si_per_unit);
+const char *run_quantity_unit(run_quantity q, double *si_per_unit);
 
 /* The quantity's SI value in run R of a design whose motorisation margins
  * are M (margin_from_design; they are the design's, not the run's: NULL
- * makes STUDY_Q_MOTOR_MARGIN NaN); NaN where it is undefined (see above). */
+ * makes RUN_Q_MOTOR_MARGIN NaN); NaN where it is undefined (see above). */
 /* Whether R's compliant latch was reached: a contact with the stop or the
  * pawl (its peak torque above 0).  A compliant latch never reached (the
  * panel rests first) has no peak torque, rebound, impacts or settle time:
  * the outputs give null, not 0. */
 int run_latch_reached(const model_result *r);
 
-double study_quantity_value(const model_result *r, const margin_report *m, study_quantity q);
+double run_quantity_value(const model_result *r, const margin_report *m, run_quantity q);
 
 /* ---- requirements --------------------------------------------------------- */
 
@@ -72,43 +72,43 @@ double study_quantity_value(const model_result *r, const margin_report *m, study
  * minimum; margin_rel = margin / |limit| (margin itself when the limit is
  * 0).  pass: margin >= 0.  A value that is undefined (no latch) gives NaN
  * margins and a fail. */
-typedef struct study_req {
+typedef struct run_req {
     const char *name;       /* "deploy_time_max" (the settings key's name)  */
     settings_id key;        /* S_REQ_TIME_MAX                               */
-    study_quantity q;
+    run_quantity q;
     int is_min;             /* 1: a lower bound (deploy_time_min)            */
     double limit, value, margin, margin_rel;
     int pass;
-} study_req;
+} run_req;
 
-#define STUDY_REQ_MAX 12
+#define RUN_REQ_MAX 12
 
-typedef struct study_reqs {
+typedef struct run_reqs {
     size_t n;                    /* requirements set in the design          */
-    study_req r[STUDY_REQ_MAX];
+    run_req r[RUN_REQ_MAX];
     int all_pass;                /* 1 when n == 0                            */
     double min_margin;           /* smallest margin_rel, a failure without a
                                     margin counting as -1; +inf when n == 0  */
-} study_reqs;
+} run_reqs;
 
 /* How many requirements D sets. */
-size_t study_requirements_count(const design *d);
+size_t run_requirements_count(const design *d);
 
-/* The place of requirement KEY in the order study_requirements_eval judges
+/* The place of requirement KEY in the order run_requirements_eval judges
  * them (the settings table's), or -1 when KEY is no requirement. */
-int study_requirement_rank(settings_id key);
+int run_requirement_rank(settings_id key);
 
-/* The quantity requirement KEY bounds (deploy_time_max: STUDY_Q_DEPLOY_TIME),
- * or STUDY_Q_COUNT when KEY is no requirement. */
-study_quantity study_requirement_quantity(settings_id key);
+/* The quantity requirement KEY bounds (deploy_time_max: RUN_Q_DEPLOY_TIME),
+ * or RUN_Q_COUNT when KEY is no requirement. */
+run_quantity run_requirement_quantity(settings_id key);
 
 /* The requirements D sets, in judging order (name, key, limit), judged on
  * no run: their values are NaN and they fail. */
-void study_requirements_list(const design *d, study_reqs *out);
+void run_requirements_list(const design *d, run_reqs *out);
 
 /* Judge run R of design D, whose motorisation margins are M (NULL: none,
  * and a motorisation_margin_min fails), against D's requirements. */
-void study_requirements_eval(const design *d, const model_result *r, const margin_report *m, study_reqs *out);
+void run_requirements_eval(const design *d, const model_result *r, const margin_report *m, run_reqs *out);
 
 /* ---- one judged run ---------------------------------------------------------- */
 
@@ -117,7 +117,7 @@ void study_requirements_eval(const design *d, const model_result *r, const margi
 typedef struct run_result {
     model_result model;
     margin_report margins;
-    study_reqs reqs;
+    run_reqs reqs;
 } run_result;
 
 /* Run design D at R_EXT with model KIND (MODEL_AUTO: simulation.model),
@@ -180,25 +180,25 @@ void run_texts_list(const run_texts *acc, diag_warnings *out);
 
 /* ---- the family with traces (the screen's rerun) ------------------------------- */
 
-/* A sampled trajectory, SI units, n samples; model_run_cases keeps at most
- * MODEL_TRACE_MAX of them, thinning the grid as a run grows longer. */
-#define MODEL_TRACE_MAX 4096
-typedef struct model_trace {
+/* A sampled trajectory, SI units, n samples; run_family keeps at most
+ * RUN_TRACE_MAX of them, thinning the grid as a run grows longer. */
+#define RUN_TRACE_MAX 4096
+typedef struct run_trace {
     double *t, *theta, *omega, *current;
     size_t n, cap;
-} model_trace;
+} run_trace;
 
-void model_trace_free(model_trace *tr);
+void run_trace_free(run_trace *tr);
 
 /* One run of a family: the design at one R_ext. */
-typedef struct model_case {
+typedef struct run_case {
     double r_ext;                 /* in: ohm                                  */
     ds_status status;             /* out: DS_OK or DS_ERR_SOLVER              */
     char error[256];              /* out: the solver's message when failed    */
     model_result result;          /* out                                      */
     margin_report margins;        /* out: the design's motorisation margins   */
-    model_trace trace;            /* out: samples every dt (reused buffers)   */
-} model_case;
+    run_trace trace;            /* out: samples every dt (reused buffers)   */
+} run_case;
 
 /* Run design D once per case (the interactive screen's rerun: the current
  * design and its family in one call), each with its motorisation margins.
@@ -206,6 +206,6 @@ typedef struct model_case {
  * DS_ERR_INPUT/NOMEM for a design that cannot run at all, and
  * DS_ERR_INTERRUPTED for a run the thread's stop hook stopped
  * (model_stop_set): the cases after it are not run. */
-ds_status model_run_cases(const design *d, model_case *cases, size_t n, double dt, diag *e);
+ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e);
 
 #endif

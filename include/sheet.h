@@ -43,7 +43,7 @@ typedef struct sheet_row {
     const char *title;  /* group or section name for ROW_GROUP             */
 } sheet_row;
 
-#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + STUDY_REQ_MAX + TOLROW_COUNT + TOL_GOALS + 32)
+#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + RUN_REQ_MAX + TOLROW_COUNT + TOL_GOALS + 32)
 /* Significant digits of every number on the screen (sheet rows, summary,
  * results pane, family table): one precision, so that the same quantity
  * reads the same wherever it is shown. */
@@ -101,7 +101,7 @@ typedef struct sheet {
     design *saved;                     /* the state last loaded or written   */
     double family[SHEET_MAX_FAMILY];   /* the other R_ext values, ohm        */
     size_t nfamily;
-    model_case cases[1 + SHEET_MAX_FAMILY]; /* [0] the design itself        */
+    run_case cases[1 + SHEET_MAX_FAMILY]; /* [0] the design itself        */
     size_t ncases;
     int case_slot[1 + SHEET_MAX_FAMILY]; /* family index of each case (-1 for
                                             [0]): its glyph and colour, kept
@@ -122,12 +122,12 @@ typedef struct sheet {
                                           the rerun                         */
     unsigned char warned[SHEET_MAX_ROWS]; /* rows a warning is about        */
     double dt;                         /* trajectory sample interval, s      */
-    study_reqs reqs;                   /* requirements judged on cases[0]    */
+    run_reqs reqs;                   /* requirements judged on cases[0]    */
     sheet_sweep sweep;                 /* the sweep view's data              */
     int family_cases;                  /* overlay the named cases, not the
                                           R_ext family (the C key)           */
     char case_label[1 + SHEET_MAX_FAMILY][DESIGN_NAME_MAX]; /* per cases[k]  */
-    study_reqs case_reqs[1 + SHEET_MAX_FAMILY]; /* the requirements judged on
+    run_reqs case_reqs[1 + SHEET_MAX_FAMILY]; /* the requirements judged on
                                           cases[k]: its case's design's (C),
                                           else the design's at its R_ext;
                                           n = 0 for a failed run            */
@@ -157,12 +157,12 @@ typedef struct sheet_runs {
                                           one the traces have               */
     int family_cases;                  /* in: the named cases (C)            */
     diag_warnings notes;               /* in: the design's own warnings      */
-    model_case cases[1 + SHEET_MAX_FAMILY]; /* r_ext in; results out        */
+    run_case cases[1 + SHEET_MAX_FAMILY]; /* r_ext in; results out        */
     size_t ncases;
     int case_slot[1 + SHEET_MAX_FAMILY];
     char case_label[1 + SHEET_MAX_FAMILY][DESIGN_NAME_MAX];
     diag_warnings case_design_warnings; /* out: the cases' own (C)          */
-    study_reqs case_reqs[1 + SHEET_MAX_FAMILY]; /* out (C): each case's
+    run_reqs case_reqs[1 + SHEET_MAX_FAMILY]; /* out (C): each case's
                                           requirements by its own limits    */
 } sheet_runs;
 
@@ -269,7 +269,7 @@ ds_status sheet_solve_on(const design *d, model_kind used, const char *target, d
 
 /* The requirement of row ROW (a ROW_REQUIREMENT), or NULL when the design
  * does not set it or the run failed. */
-const study_req *sheet_requirement(const sheet *s, const sheet_row *row);
+const run_req *sheet_requirement(const sheet *s, const sheet_row *row);
 
 /* Recompute the sweep view's data (done by sheet_rerun while enabled).  The
  * points do not depend on the present R_ext, only on the rest of the design

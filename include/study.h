@@ -95,7 +95,7 @@ typedef struct study_point {
     const model_result *result;      /* NULL before the run (see before)      */
     const margin_report *margins;    /* the point's design's motorisation
                                         margins (they do not depend on R_ext) */
-    const study_reqs *reqs;          /* NULL before the run                   */
+    const run_reqs *reqs;          /* NULL before the run                   */
     const design *design;            /* the design the point runs: the base
                                         with each axis' value set            */
 } study_point;
@@ -200,7 +200,7 @@ study_resolution study_search_resolution(const study_search *s);
 void study_resolution_describe(const study_resolution *r, settings_id key, char *buf, size_t len);
 
 typedef struct study_target {
-    study_quantity q;
+    run_quantity q;
     double value;               /* SI                                        */
 } study_target;
 
@@ -263,7 +263,7 @@ typedef struct study_window {
         const char *name;
         size_t nfail;
         double fail_from[STUDY_MAX_EXCL], fail_to[STUDY_MAX_EXCL];
-    } excl[STUDY_REQ_MAX];
+    } excl[RUN_REQ_MAX];
     size_t runs;
     study_resolution res;        /* what the scan can miss (above)          */
     size_t solver_failures;      /* scan points where the solver failed     */
@@ -291,7 +291,7 @@ void study_window_explain(const study_window *w, const study_search *s, char *bu
  * contact, so the contact law's keys cannot reach them when the pawl sits
  * at the stop (latch.free_play = 0); latch.impact_threshold only decides
  * which contacts count in latch_impacts. */
-const char *study_quantity_independent(const design *d, study_quantity q, settings_id key);
+const char *study_quantity_independent(const design *d, run_quantity q, settings_id key);
 
 /* Run D with KEY at SI value X (R_ext or any numeric key) and judge it
  * (run_design): the building block of the searches, for callers that rerun

@@ -103,14 +103,14 @@ const char *tol_goal_name(tol_goal g);
 
 /* The quantity goal G is about, and whether its worst is the lowest value
  * (1) or the highest (0). */
-study_quantity tol_goal_quantity(tol_goal g);
+run_quantity tol_goal_quantity(tol_goal g);
 int tol_goal_lowest(tol_goal g);
 
 /* The goal that looks for the failure of a requirement on quantity Q (a
  * minimum when IS_MIN: the lowest value; a maximum: the highest), or
  * TOL_GOALS when there is none (tests/test_worst_goals.c checks that every
  * requirement of the settings table has one). */
-tol_goal tol_goal_for(study_quantity q, int is_min);
+tol_goal tol_goal_for(run_quantity q, int is_min);
 
 /* The goal's objective of run R, larger is worse; -inf when R does not
  * count for the goal (see above).  ASKED: a requirement asks for the goal
@@ -131,7 +131,7 @@ typedef struct tol_worst_one {
     double objective;
     model_result result;
     margin_report margins;          /* that design's motorisation margins    */
-    study_reqs reqs;
+    run_reqs reqs;
     const char *method;             /* "corners": the worst of every corner;
                                        "corners+interior": a point inside the
                                        box is worse than every corner;
@@ -237,12 +237,6 @@ ds_status tol_worst_case_memo(const design *d, size_t first_case, size_t last_ca
  * (--worst-case, --report). */
 ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_progress_fn progress, void *user,
                                 tol_memo *memo, tol_worst *w, diag_warnings *rw, diag *e);
-
-
-/* One run of design W (a case's design with its tolerance values set) at
- * its circuit.external_resistance, judged against W's requirements:
- * run_design. */
-ds_status tol_run(const design *w, run_result *r, diag *e);
 
 /* The design worst case ONE of D ran: its case's design with each
  * toleranced key at the corner's (or interior point's) value, into OUT;

@@ -384,8 +384,8 @@ int answers_calibrate_main(const cli_options *o, FILE *out, FILE *err)
         for (; j < n; j++) {
             if (pts[j].q == CALIB_ANGLE)
                 break;
-            why = study_quantity_independent(&d, pts[j].q == CALIB_DEPLOY_TIME ? STUDY_Q_DEPLOY_TIME
-                                                                                : STUDY_Q_LATCH_SPEED, pb.keys[k]);
+            why = study_quantity_independent(&d, pts[j].q == CALIB_DEPLOY_TIME ? RUN_Q_DEPLOY_TIME
+                                                                                : RUN_Q_LATCH_SPEED, pb.keys[k]);
             if (!why)
                 break;
         }
@@ -606,7 +606,7 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
     outfile f_plot = { 0 }, f_md = { 0 }, f_fam = { 0 }, f_mar = { 0 }, f_tor = { 0 };
     outfile *open_files[5];
     size_t nopen = 0;
-    model_case *cases = NULL;
+    run_case *cases = NULL;
     sens_result *sens = NULL;
     char fam[1024], mar[1024], tor[1024];
     const char *fam_link = NULL, *mar_link = NULL, *tor_link = NULL;
@@ -631,7 +631,7 @@ static ds_status write_files_at(const cli_options *o, const design *d, const dou
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < nr; k++)
         cases[k].r_ext = rexts[k];
-    if ((st = model_run_cases(d, cases, nr, 0.005, e)) != DS_OK)
+    if ((st = run_family(d, cases, nr, 0.005, e)) != DS_OK)
         goto cleanup;
     size_t failed = 0;
     for (size_t k = 0; k < nr; k++)
@@ -710,7 +710,7 @@ cleanup:
     for (size_t k = 0; k < nopen; k++)
         outfile_abort(open_files[k]);
     for (size_t k = 0; cases && k < nr; k++)
-        model_trace_free(&cases[k].trace);
+        run_trace_free(&cases[k].trace);
     free(cases);
     free(sens);
     return st;

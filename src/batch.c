@@ -188,7 +188,7 @@ static int emit_row(const study_point *pt, void *user)
         x.solved_value = pt->values[0];
         x.solved_target = c->target->value;
         x.solved_res = c->solved_res;
-        x.solved_residual = study_quantity_value(pt->result, pt->margins, c->target->q) - c->target->value;
+        x.solved_residual = run_quantity_value(pt->result, pt->margins, c->target->q) - c->target->value;
         double rel = fabs(x.solved_residual) / fmax(fabs(c->target->value), DBL_MIN);
         if (!(rel <= c->worst_residual_rel))
             c->worst_residual_rel = rel;
@@ -548,11 +548,11 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if (sol && o->format == REPORT_TEXT) {
         double kf, qf;
         const char *ku = study_key_unit(o->for_key, &kf);
-        const char *qu = study_quantity_unit(o->target.q, &qf);
+        const char *qu = run_quantity_unit(o->target.q, &qf);
         for (size_t k = 0; k < sol->nroots; k++)
             fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g%s%s (residual %.3g%s%s)\n",
                     settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
-                    ku[0] ? " " : "", ku, study_quantity_name(o->target.q), o->target.value / qf,
+                    ku[0] ? " " : "", ku, run_quantity_name(o->target.q), o->target.value / qf,
                     qu[0] ? " " : "", qu, sol->residual[k] / qf, qu[0] ? " " : "", qu);
     }
     rows_texts(&rc, &dw, &notes);

@@ -646,7 +646,7 @@ static ds_status bracket(fit *f, const design *d, size_t i, double x, study_sear
         s->from = fmax(fmin(s->from, x), f->lo[0]);
         s->to = fmin(fmax(s->to, x), f->hi[0]);
     }
-    study_target t = { pt->q == CALIB_DEPLOY_TIME ? STUDY_Q_DEPLOY_TIME : STUDY_Q_LATCH_SPEED, pt->value };
+    study_target t = { pt->q == CALIB_DEPLOY_TIME ? RUN_Q_DEPLOY_TIME : RUN_Q_LATCH_SPEED, pt->value };
     bracket_progress bp = { f };
     if (f->pb->progress) {
         s->progress = bracket_progress_fn;
@@ -695,7 +695,7 @@ static ds_status bracket_note(fit *f, const design *d, size_t i, double x, study
     br->why[k][0] = '\0';
     if (st == DS_OK && sol->nroots == 0) {
         const calib_point *pt = &f->pb->pts[i];
-        study_target t = { pt->q == CALIB_DEPLOY_TIME ? STUDY_Q_DEPLOY_TIME : STUDY_Q_LATCH_SPEED, pt->value };
+        study_target t = { pt->q == CALIB_DEPLOY_TIME ? RUN_Q_DEPLOY_TIME : RUN_Q_LATCH_SPEED, pt->value };
         study_solution_explain(sol, &t, &s, br->why[k], sizeof br->why[k]);
     }
     return st;

@@ -126,17 +126,17 @@ void cli_usage(FILE *out)
 
 void cli_write_man_quantities(FILE *out)
 {
-    for (int q = 0; q < STUDY_Q_COUNT; q++) {
-        const char *unit = study_quantity_unit((study_quantity)q, NULL);
-        const char *si = units_si_name(study_quantity_dim((study_quantity)q));
-        fprintf(out, "\\fB%s\\fP (", study_quantity_name((study_quantity)q));
+    for (int q = 0; q < RUN_Q_COUNT; q++) {
+        const char *unit = run_quantity_unit((run_quantity)q, NULL);
+        const char *si = units_si_name(run_quantity_dim((run_quantity)q));
+        fprintf(out, "\\fB%s\\fP (", run_quantity_name((run_quantity)q));
         if (!unit[0])
             fputs("no unit", out);
         else if (strcmp(unit, si) == 0)
             fprintf(out, "in %s", unit);
         else
             fprintf(out, "in %s or %s", unit, si);
-        fprintf(out, ")%s\n", q + 1 < STUDY_Q_COUNT ? "," : ".");
+        fprintf(out, ")%s\n", q + 1 < RUN_Q_COUNT ? "," : ".");
     }
 }
 

@@ -388,8 +388,8 @@ ds_status mc_file_read_values(const char *const *paths, size_t n, mc_record **re
             reqs->n = 0;
             for (char *tok = strtok(line + 15, ", \n"); tok; tok = strtok(NULL, ", \n")) {
                 /* the names go into JSON and to the terminal: plain only */
-                if (!plain_name(tok) || reqs->n >= STUDY_REQ_MAX) {
-                    st = diag_fail(e, DS_ERR_INPUT, "%s:2: %s", paths[f], reqs->n >= STUDY_REQ_MAX
+                if (!plain_name(tok) || reqs->n >= RUN_REQ_MAX) {
+                    st = diag_fail(e, DS_ERR_INPUT, "%s:2: %s", paths[f], reqs->n >= RUN_REQ_MAX
                                    ? "more requirements than a design has"
                                    : "a requirement name that is not a key's name ([a-z0-9_])");
                     goto next;

@@ -92,7 +92,7 @@ static int impact_run(const design *d, impact *m, double *t0, double *t1)
     return k > 1;
 }
 
-ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *cases, size_t n,
+ds_status mdreport_family_svg(FILE *out, const design *d, const run_case *cases, size_t n,
                               diag *e)
 {
     svg_series *th = calloc(n ? n : 1, sizeof *th), *om = calloc(n ? n : 1, sizeof *om);
@@ -110,7 +110,7 @@ ds_status mdreport_family_svg(FILE *out, const design *d, const model_case *case
         goto cleanup;
     }
     for (size_t k = 0; k < n; k++) {
-        const model_trace *tr = &cases[k].trace;
+        const run_trace *tr = &cases[k].trace;
         if (cases[k].status != DS_OK || tr->n == 0)
             continue;
         double *a = malloc(tr->n * sizeof *a), *b = malloc(tr->n * sizeof *b);
@@ -326,7 +326,7 @@ static void section_results(FILE *out, const mdreport_input *in)
           "peak speed [deg/s] | peak current [A] | latch kinetic energy [J] | energy in R_ext [J] |\n"
           "|---|---|---|---|---|---|---|---|---|\n", out);
     for (size_t k = 0; k < in->ncases; k++) {
-        const model_case *c = &in->cases[k];
+        const run_case *c = &in->cases[k];
         const model_result *r = &c->result;
         if (c->status != DS_OK) {
             fprintf(out, "| %g | - | solver failed: ", c->r_ext);
@@ -375,7 +375,7 @@ static void section_results(FILE *out, const mdreport_input *in)
 static void section_requirements(FILE *out, const mdreport_input *in)
 {
     fputs("## Requirements\n\n", out);
-    if (study_requirements_count(in->d) == 0) {
+    if (run_requirements_count(in->d) == 0) {
         fputs("The design sets no requirements (the `requirements` group of the design file). "
               "The motorisation margins are still checked against 0, as the standards say "
               "(see below).\n\n", out);
@@ -389,22 +389,22 @@ static void section_requirements(FILE *out, const mdreport_input *in)
     for (size_t k = 0; k < in->ncases; k++)
         fputs("---|", out);
     fputc('\n', out);
-    study_reqs q0;
-    study_requirements_list(in->d, &q0);
+    run_reqs q0;
+    run_requirements_list(in->d, &q0);
     for (size_t j = 0; j < q0.n; j++) {
         double f;
-        const char *u = study_quantity_unit(q0.r[j].q, &f);
+        const char *u = run_quantity_unit(q0.r[j].q, &f);
         fprintf(out, "| %s | %s %.6g %s |", q0.r[j].name, q0.r[j].is_min ? ">=" : "<=",
                 q0.r[j].limit / f, u);
         for (size_t k = 0; k < in->ncases; k++) {
-            const model_case *c = &in->cases[k];
+            const run_case *c = &in->cases[k];
             if (c->status != DS_OK) {
                 fputs(" solver failed |", out);
                 continue;
             }
-            study_reqs q;
-            study_requirements_eval(in->d, &c->result, &c->margins, &q);
-            const study_req *r = &q.r[j];
+            run_reqs q;
+            run_requirements_eval(in->d, &c->result, &c->margins, &q);
+            const run_req *r = &q.r[j];
             if (isfinite(r->value))
                 fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
             else if (isinf(r->value))
@@ -460,10 +460,10 @@ static void section_margins(FILE *out, const mdreport_input *in)
 /* One cell per requirement of D: pass or **FAIL** in run Q. */
 /* A row's cell for each requirement column of C: its requirement of that
  * key, "-" where the row's design does not set it. */
-static void req_cells(FILE *out, const report_columns *c, const study_reqs *q)
+static void req_cells(FILE *out, const report_columns *c, const run_reqs *q)
 {
     for (size_t j = 0; j < c->nreq; j++) {
-        const study_req *r = NULL;
+        const run_req *r = NULL;
         for (size_t k = 0; k < q->n && !r; k++)
             if (q->r[k].key == c->req_key[j])
                 r = &q->r[k];
@@ -509,7 +509,7 @@ static ds_status cases_table(FILE *out, const design *d, design *w, run_texts *a
         const model_result *r = &rr.model;
         ds_status st = tol_case_design(d, c, w, e);
         if (st == DS_OK)
-            st = tol_run(w, &rr, e);
+            st = run_design(w, &rr, e);
         if (st != DS_OK) {
             char why[sizeof e->msg];
             snprintf(why, sizeof why, "%s", e->msg);
@@ -548,7 +548,7 @@ static ds_status test_orbit_table(FILE *out, const design *d, design *w, diag *e
         run_result rr;
         ds_status st = tol_case_design(d, idx[k], w, e);
         if (st == DS_OK)
-            st = tol_run(w, &rr, e);
+            st = run_design(w, &rr, e);
         if (st != DS_OK) {
             char why[sizeof e->msg];
             snprintf(why, sizeof why, "%s", e->msg);
@@ -644,9 +644,9 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         if (!one->found)
             continue;
         double f;
-        study_quantity q = tol_goal_quantity((tol_goal)g);
-        const char *u = study_quantity_unit(q, &f);
-        double v = study_quantity_value(&one->result, &one->margins, q);
+        run_quantity q = tol_goal_quantity((tol_goal)g);
+        const char *u = run_quantity_unit(q, &f);
+        double v = run_quantity_value(&one->result, &one->margins, q);
         if ((st = tol_worst_design(d, one, row, e)) != DS_OK)
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));

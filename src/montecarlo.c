@@ -99,12 +99,12 @@ static void *worker(void *arg)
             double u[DESIGN_TOL_MAX], v[DESIGN_TOL_MAX];
             run_result rr;
             const model_result *r = &rr.model;
-            const study_reqs *q = &rr.reqs;
+            const run_reqs *q = &rr.reqs;
             for (size_t k = 0; k < nt; k++)
                 u[k] = mc_draw(pl->o->seed, i, (unsigned)k, d->tol[k].dist);
             tol_values(d, u, v);
             tol_set_values(w, v);
-            if ((st = tol_run(w, &rr, &e)) != DS_OK) {
+            if ((st = run_design(w, &rr, &e)) != DS_OK) {
                 char msg[sizeof e.msg];
                 snprintf(msg, sizeof msg, "%s", e.msg);
                 diag_fail(&e, st, "sample %llu: %s", (unsigned long long)i, msg);
@@ -118,12 +118,12 @@ static void *worker(void *arg)
             for (size_t k = 0; k < q->n; k++)
                 if (!q->r[k].pass)
                     rec->fails |= 1u << k;
-            rec->deploy_time_s = study_quantity_value(r, &rr.margins, STUDY_Q_DEPLOY_TIME);
-            rec->latch_speed_deg_s = study_quantity_value(r, &rr.margins, STUDY_Q_LATCH_SPEED) / UNITS_DEG;
-            rec->latch_kinetic_energy_j = study_quantity_value(r, &rr.margins, STUDY_Q_LATCH_ENERGY);
-            rec->peak_current_a = study_quantity_value(r, &rr.margins, STUDY_Q_PEAK_CURRENT);
-            rec->latch_peak_torque_nm = study_quantity_value(r, &rr.margins, STUDY_Q_LATCH_TORQUE);
-            rec->gear_peak_torque_nm = study_quantity_value(r, &rr.margins, STUDY_Q_GEAR_TORQUE);
+            rec->deploy_time_s = run_quantity_value(r, &rr.margins, RUN_Q_DEPLOY_TIME);
+            rec->latch_speed_deg_s = run_quantity_value(r, &rr.margins, RUN_Q_LATCH_SPEED) / UNITS_DEG;
+            rec->latch_kinetic_energy_j = run_quantity_value(r, &rr.margins, RUN_Q_LATCH_ENERGY);
+            rec->peak_current_a = run_quantity_value(r, &rr.margins, RUN_Q_PEAK_CURRENT);
+            rec->latch_peak_torque_nm = run_quantity_value(r, &rr.margins, RUN_Q_LATCH_TORQUE);
+            rec->gear_peak_torque_nm = run_quantity_value(r, &rr.margins, RUN_Q_GEAR_TORQUE);
             if (pl->values)
                 memcpy(pl->values + (i - pl->o->from) * nt, v, nt * sizeof *v);
         }
@@ -147,8 +147,8 @@ out:
 
 static void reqs_of(const design *d, mc_reqs *reqs)
 {
-    study_reqs q;
-    study_requirements_list(d, &q);
+    run_reqs q;
+    run_requirements_list(d, &q);
     reqs->n = q.n;
     for (size_t k = 0; k < q.n; k++)
         snprintf(reqs->name[k], sizeof reqs->name[k], "%s", q.r[k].name);
@@ -305,7 +305,7 @@ ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_
                        mc_summary *s, diag *e)
 {
     double *v = malloc((n ? n : 1) * sizeof *v);
-    size_t m, deployed = 0, passed = 0, fails[STUDY_REQ_MAX] = { 0 };
+    size_t m, deployed = 0, passed = 0, fails[RUN_REQ_MAX] = { 0 };
     if (!v)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     memset(s, 0, sizeof *s);

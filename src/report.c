@@ -222,28 +222,28 @@ static void csv_num(rowbuf *r, double v)
 /* A requirement's limit, value and margin in CSV are in the unit of its
  * quantity's own column above (latch_speed_max in deg/s as
  * latch_speed_deg_s, latch_energy_max in J as latch_kinetic_energy_j): the
- * column names end in that column's unit.  JSON keeps SI (study_req, run.h). */
+ * column names end in that column's unit.  JSON keeps SI (run_req, run.h). */
 static const struct {
     const char *suffix; /* of the quantity's column: "_deg_s"         */
     double si;          /* SI per that unit                            */
-} CSV_QUNIT[STUDY_Q_COUNT] = {
-    [STUDY_Q_DEPLOY_TIME] = { "_s", 1.0 },           /* deploy_time_s          */
-    [STUDY_Q_LATCH_SPEED] = { "_deg_s", UNITS_DEG },  /* latch_speed_deg_s      */
-    [STUDY_Q_LATCH_ENERGY] = { "_j", 1.0 },          /* latch_kinetic_energy_j */
-    [STUDY_Q_PEAK_CURRENT] = { "_a", 1.0 },          /* peak_current_a         */
-    [STUDY_Q_PEAK_SPEED] = { "_deg_s", UNITS_DEG },   /* peak_speed_deg_s       */
-    [STUDY_Q_MOTOR_MARGIN] = { "", 1.0 },            /* margin_ecss_min        */
-    [STUDY_Q_LATCH_TORQUE] = { "_nm", 1.0 },         /* latch_peak_torque_nm   */
-    [STUDY_Q_GEAR_TORQUE] = { "_nm", 1.0 },          /* gear_peak_torque_nm    */
-    [STUDY_Q_LATCH_REBOUND] = { "_deg", UNITS_DEG },  /* latch_rebound_deg      */
+} CSV_QUNIT[RUN_Q_COUNT] = {
+    [RUN_Q_DEPLOY_TIME] = { "_s", 1.0 },           /* deploy_time_s          */
+    [RUN_Q_LATCH_SPEED] = { "_deg_s", UNITS_DEG },  /* latch_speed_deg_s      */
+    [RUN_Q_LATCH_ENERGY] = { "_j", 1.0 },          /* latch_kinetic_energy_j */
+    [RUN_Q_PEAK_CURRENT] = { "_a", 1.0 },          /* peak_current_a         */
+    [RUN_Q_PEAK_SPEED] = { "_deg_s", UNITS_DEG },   /* peak_speed_deg_s       */
+    [RUN_Q_MOTOR_MARGIN] = { "", 1.0 },            /* margin_ecss_min        */
+    [RUN_Q_LATCH_TORQUE] = { "_nm", 1.0 },         /* latch_peak_torque_nm   */
+    [RUN_Q_GEAR_TORQUE] = { "_nm", 1.0 },          /* gear_peak_torque_nm    */
+    [RUN_Q_LATCH_REBOUND] = { "_deg", UNITS_DEG },  /* latch_rebound_deg      */
 };
 
 /* Requirement KEY's CSV unit: the column suffix and SI per unit. */
 static const char *csv_req_unit(settings_id key, double *si)
 {
-    study_quantity q = study_requirement_quantity(key);
-    *si = q < STUDY_Q_COUNT ? CSV_QUNIT[q].si : 1.0;
-    return q < STUDY_Q_COUNT ? CSV_QUNIT[q].suffix : "";
+    run_quantity q = run_requirement_quantity(key);
+    *si = q < RUN_Q_COUNT ? CSV_QUNIT[q].si : 1.0;
+    return q < RUN_Q_COUNT ? CSV_QUNIT[q].suffix : "";
 }
 
 /* The "margins" object of a JSON row (margin.h): edition, clause and factor
@@ -337,8 +337,8 @@ static void text_margin(char *buf, size_t len, const margin_report *m, const mar
 void report_columns_for(report_columns *c, const design *d, const settings_id *sweep, size_t nsweep)
 {
     memset(c, 0, sizeof *c);
-    study_reqs q;
-    study_requirements_list(d, &q);
+    run_reqs q;
+    run_requirements_list(d, &q);
     c->nreq = q.n;
     for (size_t k = 0; k < q.n; k++)
         c->req_key[k] = q.r[k].key;
@@ -349,14 +349,14 @@ void report_columns_for(report_columns *c, const design *d, const settings_id *s
 
 void report_columns_add_reqs(report_columns *c, const design *d)
 {
-    study_reqs q;
-    study_requirements_list(d, &q);
-    for (size_t k = 0; k < q.n && c->nreq < STUDY_REQ_MAX; k++) {
+    run_reqs q;
+    run_requirements_list(d, &q);
+    for (size_t k = 0; k < q.n && c->nreq < RUN_REQ_MAX; k++) {
         size_t at = 0;
-        int rank = study_requirement_rank(q.r[k].key), have = 0;
+        int rank = run_requirement_rank(q.r[k].key), have = 0;
         for (size_t j = 0; j < c->nreq; j++) {
             have |= c->req_key[j] == q.r[k].key;
-            if (study_requirement_rank(c->req_key[j]) < rank)
+            if (run_requirement_rank(c->req_key[j]) < rank)
                 at = j + 1;
         }
         if (have)
@@ -389,7 +389,7 @@ ds_status report_columns_add_cases(report_columns *c, const design *d, size_t fi
 }
 
 /* Row X's requirement of KEY, or NULL when its design does not set it. */
-static const study_req *row_req(const report_extra *x, settings_id key)
+static const run_req *row_req(const report_extra *x, settings_id key)
 {
     for (size_t k = 0; x->reqs && k < x->reqs->n; k++)
         if (x->reqs->r[k].key == key)
@@ -486,7 +486,7 @@ static void json_extras(rowbuf *out, const report_columns *c, const report_extra
     if (x->reqs) {
         rb_str(out, ",\"requirements\":[");
         for (size_t k = 0; k < x->reqs->n; k++) {
-            const study_req *q = &x->reqs->r[k];
+            const run_req *q = &x->reqs->r[k];
             rb_str(out, k ? ",{\"name\":\"" : "{\"name\":\"");
             rb_str(out, q->name);
             rb_chr(out, '"');
@@ -566,7 +566,7 @@ static void csv_extras(rowbuf *out, const report_columns *c, const report_extra 
         rb_exact(out, x->sweep_value[k]);
     }
     for (size_t k = 0; k < c->nreq; k++) {
-        const study_req *q = row_req(x, c->req_key[k]);
+        const run_req *q = row_req(x, c->req_key[k]);
         if (!q) {
             rb_str(out, ",,,,,");
             continue;
@@ -631,7 +631,7 @@ static void text_extras(FILE *out, const report_columns *c, const report_extra *
     for (size_t k = 0; k < c->nsweep; k++)
         fprintf(out, "  %14.6g", req_shown(c->sweep_key[k], x->sweep_value[k]));
     for (size_t k = 0; k < c->nreq; k++) {
-        const study_req *q = row_req(x, c->req_key[k]);
+        const run_req *q = row_req(x, c->req_key[k]);
         char cell[48];
         if (!q)
             snprintf(cell, sizeof cell, "-");

@@ -14,43 +14,43 @@ static const struct {
     units_dim dim;
     const char *unit;     /* display unit                         */
     double factor;        /* SI per display unit                  */
-} QUANT[STUDY_Q_COUNT] = {
-    [STUDY_Q_DEPLOY_TIME] = { "deploy_time", DIM_TIME, "s", 1.0 },
-    [STUDY_Q_LATCH_SPEED] = { "latch_speed", DIM_SPEED, "deg/s", UNITS_DEG },
-    [STUDY_Q_LATCH_ENERGY] = { "latch_energy", DIM_ENERGY, "mJ", 1e-3 },
-    [STUDY_Q_PEAK_CURRENT] = { "peak_current", DIM_CURRENT, "A", 1.0 },
-    [STUDY_Q_PEAK_SPEED] = { "peak_speed", DIM_SPEED, "deg/s", UNITS_DEG },
-    [STUDY_Q_MOTOR_MARGIN] = { "motorisation_margin", DIM_NONE, "", 1.0 },
-    [STUDY_Q_LATCH_TORQUE] = { "latch_torque", DIM_TORQUE, "N m", 1.0 },
-    [STUDY_Q_GEAR_TORQUE] = { "gear_torque", DIM_TORQUE, "N m", 1.0 },
-    [STUDY_Q_LATCH_REBOUND] = { "latch_rebound", DIM_ANGLE, "deg", UNITS_DEG },
+} QUANT[RUN_Q_COUNT] = {
+    [RUN_Q_DEPLOY_TIME] = { "deploy_time", DIM_TIME, "s", 1.0 },
+    [RUN_Q_LATCH_SPEED] = { "latch_speed", DIM_SPEED, "deg/s", UNITS_DEG },
+    [RUN_Q_LATCH_ENERGY] = { "latch_energy", DIM_ENERGY, "mJ", 1e-3 },
+    [RUN_Q_PEAK_CURRENT] = { "peak_current", DIM_CURRENT, "A", 1.0 },
+    [RUN_Q_PEAK_SPEED] = { "peak_speed", DIM_SPEED, "deg/s", UNITS_DEG },
+    [RUN_Q_MOTOR_MARGIN] = { "motorisation_margin", DIM_NONE, "", 1.0 },
+    [RUN_Q_LATCH_TORQUE] = { "latch_torque", DIM_TORQUE, "N m", 1.0 },
+    [RUN_Q_GEAR_TORQUE] = { "gear_torque", DIM_TORQUE, "N m", 1.0 },
+    [RUN_Q_LATCH_REBOUND] = { "latch_rebound", DIM_ANGLE, "deg", UNITS_DEG },
 };
 
-const char *study_quantity_name(study_quantity q)
+const char *run_quantity_name(run_quantity q)
 {
-    return q < STUDY_Q_COUNT ? QUANT[q].name : "?";
+    return q < RUN_Q_COUNT ? QUANT[q].name : "?";
 }
 
-int study_quantity_parse(const char *name, study_quantity *q)
+int run_quantity_parse(const char *name, run_quantity *q)
 {
-    for (int i = 0; i < STUDY_Q_COUNT; i++)
+    for (int i = 0; i < RUN_Q_COUNT; i++)
         if (strcmp(name, QUANT[i].name) == 0) {
-            *q = (study_quantity)i;
+            *q = (run_quantity)i;
             return 0;
         }
     return -1;
 }
 
-units_dim study_quantity_dim(study_quantity q)
+units_dim run_quantity_dim(run_quantity q)
 {
-    return q < STUDY_Q_COUNT ? QUANT[q].dim : DIM_NONE;
+    return q < RUN_Q_COUNT ? QUANT[q].dim : DIM_NONE;
 }
 
-const char *study_quantity_unit(study_quantity q, double *si_per_unit)
+const char *run_quantity_unit(run_quantity q, double *si_per_unit)
 {
     if (si_per_unit)
-        *si_per_unit = q < STUDY_Q_COUNT ? QUANT[q].factor : 1.0;
-    return q < STUDY_Q_COUNT ? QUANT[q].unit : "";
+        *si_per_unit = q < RUN_Q_COUNT ? QUANT[q].factor : 1.0;
+    return q < RUN_Q_COUNT ? QUANT[q].unit : "";
 }
 
 int run_latch_reached(const model_result *r)
@@ -58,20 +58,20 @@ int run_latch_reached(const model_result *r)
     return r->latch_compliant && (r->latch_peak_torque > 0 || r->latch_impacts > 0);
 }
 
-double study_quantity_value(const model_result *r, const margin_report *m, study_quantity q)
+double run_quantity_value(const model_result *r, const margin_report *m, run_quantity q)
 {
     switch (q) {
-    case STUDY_Q_DEPLOY_TIME: return r->deployed ? r->deploy_time : NAN;
-    case STUDY_Q_LATCH_SPEED: return r->deployed ? r->latch_speed : NAN;
-    case STUDY_Q_LATCH_ENERGY: return r->deployed ? r->latch_ke : NAN;
-    case STUDY_Q_PEAK_CURRENT: return r->peak_current;
-    case STUDY_Q_PEAK_SPEED: return r->peak_speed;
-    case STUDY_Q_MOTOR_MARGIN:
+    case RUN_Q_DEPLOY_TIME: return r->deployed ? r->deploy_time : NAN;
+    case RUN_Q_LATCH_SPEED: return r->deployed ? r->latch_speed : NAN;
+    case RUN_Q_LATCH_ENERGY: return r->deployed ? r->latch_ke : NAN;
+    case RUN_Q_PEAK_CURRENT: return r->peak_current;
+    case RUN_Q_PEAK_SPEED: return r->peak_speed;
+    case RUN_Q_MOTOR_MARGIN:
         return m && m->valid ? fmin(m->ecss.min, m->nasa.min) : NAN;
     /* the lock-up: only a compliant latch has it (a rigid one: NaN) */
-    case STUDY_Q_LATCH_TORQUE: return r->latch_compliant && r->deployed ? r->latch_peak_torque : NAN;
-    case STUDY_Q_GEAR_TORQUE: return r->latch_compliant ? r->gear_peak_torque : NAN;
-    case STUDY_Q_LATCH_REBOUND: return r->latch_compliant && r->deployed ? r->latch_rebound : NAN;
+    case RUN_Q_LATCH_TORQUE: return r->latch_compliant && r->deployed ? r->latch_peak_torque : NAN;
+    case RUN_Q_GEAR_TORQUE: return r->latch_compliant ? r->gear_peak_torque : NAN;
+    case RUN_Q_LATCH_REBOUND: return r->latch_compliant && r->deployed ? r->latch_rebound : NAN;
     default: return NAN;
     }
 }
@@ -82,27 +82,27 @@ double study_quantity_value(const model_result *r, const margin_report *m, study
  * requirements (and the latch energy) fail when the panel does not latch. */
 static const struct {
     settings_id key;
-    study_quantity q;
+    run_quantity q;
     int is_min;
     int needs_latch;
 } REQS[] = {
-    { S_REQ_TIME_MIN, STUDY_Q_DEPLOY_TIME, 1, 1 },
-    { S_REQ_TIME_MAX, STUDY_Q_DEPLOY_TIME, 0, 1 },
-    { S_REQ_LATCH_SPEED, STUDY_Q_LATCH_SPEED, 0, 1 },
-    { S_REQ_LATCH_ENERGY, STUDY_Q_LATCH_ENERGY, 0, 1 },
-    { S_REQ_PEAK_CURRENT, STUDY_Q_PEAK_CURRENT, 0, 0 },
-    { S_REQ_PEAK_SPEED, STUDY_Q_PEAK_SPEED, 0, 1 },
-    { S_REQ_MOTOR_MARGIN, STUDY_Q_MOTOR_MARGIN, 1, 0 },
+    { S_REQ_TIME_MIN, RUN_Q_DEPLOY_TIME, 1, 1 },
+    { S_REQ_TIME_MAX, RUN_Q_DEPLOY_TIME, 0, 1 },
+    { S_REQ_LATCH_SPEED, RUN_Q_LATCH_SPEED, 0, 1 },
+    { S_REQ_LATCH_ENERGY, RUN_Q_LATCH_ENERGY, 0, 1 },
+    { S_REQ_PEAK_CURRENT, RUN_Q_PEAK_CURRENT, 0, 0 },
+    { S_REQ_PEAK_SPEED, RUN_Q_PEAK_SPEED, 0, 1 },
+    { S_REQ_MOTOR_MARGIN, RUN_Q_MOTOR_MARGIN, 1, 0 },
     /* the capture side and the lock-up's shock (issue 18) */
-    { S_REQ_LATCH_SPEED_MIN, STUDY_Q_LATCH_SPEED, 1, 1 },
-    { S_REQ_LATCH_ENERGY_MIN, STUDY_Q_LATCH_ENERGY, 1, 1 },
-    { S_REQ_LATCH_TORQUE, STUDY_Q_LATCH_TORQUE, 0, 1 },
-    { S_REQ_GEAR_TORQUE, STUDY_Q_GEAR_TORQUE, 0, 0 },
-    { S_REQ_LATCH_REBOUND, STUDY_Q_LATCH_REBOUND, 0, 1 },
+    { S_REQ_LATCH_SPEED_MIN, RUN_Q_LATCH_SPEED, 1, 1 },
+    { S_REQ_LATCH_ENERGY_MIN, RUN_Q_LATCH_ENERGY, 1, 1 },
+    { S_REQ_LATCH_TORQUE, RUN_Q_LATCH_TORQUE, 0, 1 },
+    { S_REQ_GEAR_TORQUE, RUN_Q_GEAR_TORQUE, 0, 0 },
+    { S_REQ_LATCH_REBOUND, RUN_Q_LATCH_REBOUND, 0, 1 },
 };
 #define NREQS (sizeof REQS / sizeof REQS[0])
 
-size_t study_requirements_count(const design *d)
+size_t run_requirements_count(const design *d)
 {
     size_t n = 0;
     for (size_t k = 0; k < NREQS; k++)
@@ -110,14 +110,14 @@ size_t study_requirements_count(const design *d)
     return n;
 }
 
-void study_requirements_list(const design *d, study_reqs *out)
+void run_requirements_list(const design *d, run_reqs *out)
 {
     model_result none;
     memset(&none, 0, sizeof none);
-    study_requirements_eval(d, &none, NULL, out);
+    run_requirements_eval(d, &none, NULL, out);
 }
 
-int study_requirement_rank(settings_id key)
+int run_requirement_rank(settings_id key)
 {
     for (size_t k = 0; k < NREQS; k++)
         if (REQS[k].key == key)
@@ -125,28 +125,28 @@ int study_requirement_rank(settings_id key)
     return -1;
 }
 
-study_quantity study_requirement_quantity(settings_id key)
+run_quantity run_requirement_quantity(settings_id key)
 {
-    int k = study_requirement_rank(key);
-    return k < 0 ? STUDY_Q_COUNT : REQS[k].q;
+    int k = run_requirement_rank(key);
+    return k < 0 ? RUN_Q_COUNT : REQS[k].q;
 }
 
-void study_requirements_eval(const design *d, const model_result *r, const margin_report *m, study_reqs *out)
+void run_requirements_eval(const design *d, const model_result *r, const margin_report *m, run_reqs *out)
 {
     out->n = 0;
     out->all_pass = 1;
     out->min_margin = HUGE_VAL;
-    for (size_t k = 0; k < NREQS && out->n < STUDY_REQ_MAX; k++) {
+    for (size_t k = 0; k < NREQS && out->n < RUN_REQ_MAX; k++) {
         double limit = d->num[REQS[k].key];
         if (!isfinite(limit))
             continue;
-        study_req *q = &out->r[out->n++];
+        run_req *q = &out->r[out->n++];
         q->name = settings_table[REQS[k].key].name;
         q->key = REQS[k].key;
         q->q = REQS[k].q;
         q->is_min = REQS[k].is_min;
         q->limit = limit;
-        q->value = study_quantity_value(r, m, REQS[k].q);
+        q->value = run_quantity_value(r, m, REQS[k].q);
         /* (a motorisation margin is +inf when nothing resists: a pass) */
         if (isnan(q->value) || (REQS[k].needs_latch && !r->deployed)) {
             q->margin = q->margin_rel = NAN;
@@ -180,7 +180,7 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
         out->margins = *margins;
     else
         margin_from_design(d, &out->margins);
-    study_requirements_eval(d, &out->model, &out->margins, &out->reqs);
+    run_requirements_eval(d, &out->model, &out->margins, &out->reqs);
     return DS_OK;
 }
 
@@ -275,7 +275,7 @@ void run_texts_list(const run_texts *acc, diag_warnings *out)
 
 /* ---- the family with traces (the screen's rerun) ------------------------- */
 
-void model_trace_free(model_trace *tr)
+void run_trace_free(run_trace *tr)
 {
     free(tr->t);
     free(tr->theta);
@@ -284,16 +284,16 @@ void model_trace_free(model_trace *tr)
     memset(tr, 0, sizeof *tr);
 }
 
-/* Append a sample; at MODEL_TRACE_MAX keep every other one and ask for a
+/* Append a sample; at RUN_TRACE_MAX keep every other one and ask for a
  * grid twice as coarse, so that memory and time stay bounded however long
  * the run (the final sample is always appended). */
 static int trace_push(double t, double th, double w, double i, void *user)
 {
-    model_trace *tr = user;
+    run_trace *tr = user;
     int coarser = 0;
     if (t == 0.0)
         tr->n = 0; /* a run (or "auto"'s rerun, model_run) starts */
-    if (tr->n == MODEL_TRACE_MAX) {
+    if (tr->n == RUN_TRACE_MAX) {
         size_t k = 0;
         for (size_t j = 0; j < tr->n; j += 2, k++) {
             tr->t[k] = tr->t[j];
@@ -306,8 +306,8 @@ static int trace_push(double t, double th, double w, double i, void *user)
     }
     if (tr->n == tr->cap) {
         size_t cap = tr->cap ? 2 * tr->cap : 1024;
-        if (cap > MODEL_TRACE_MAX + 1)
-            cap = MODEL_TRACE_MAX + 1;
+        if (cap > RUN_TRACE_MAX + 1)
+            cap = RUN_TRACE_MAX + 1;
         double *a = realloc(tr->t, cap * sizeof *a);
         if (!a) return 1;
         tr->t = a;
@@ -327,10 +327,10 @@ static int trace_push(double t, double th, double w, double i, void *user)
     return coarser ? MODEL_SAMPLE_COARSER : 0;
 }
 
-ds_status model_run_cases(const design *d, model_case *cases, size_t n, double dt, diag *e)
+ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e)
 {
     for (size_t k = 0; k < n; k++) {
-        model_case *c = &cases[k];
+        run_case *c = &cases[k];
         model_params p;
         diag ce = { "" };
         ds_status s = model_params_from_design(d, c->r_ext, MODEL_AUTO, &p, e);

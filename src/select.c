@@ -228,16 +228,16 @@ static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc,
         if (!isfinite(rr.model.deploy_time))
             continue;
         for (size_t k = 0; k < rr.reqs.n; k++) {
-            const study_req *q = &rr.reqs.r[k];
+            const run_req *q = &rr.reqs.r[k];
             if (q->pass || !isfinite(q->value) || !more_damping_helps_not(q->key))
                 continue;
             double f;
-            const char *u = study_quantity_unit(q->q, &f);
+            const char *u = run_quantity_unit(q->q, &f);
             if (row->verdict != SEL_UNREACHABLE)
                 snprintf(row->fails, sizeof row->fails, "even at R_ext = 0: ");
             else
                 appendf(row->fails, sizeof row->fails, "; ");
-            appendf(row->fails, sizeof row->fails, "%s %.4g %s %s %s %.4g %s (%s)", study_quantity_name(q->q),
+            appendf(row->fails, sizeof row->fails, "%s %.4g %s %s %s %.4g %s (%s)", run_quantity_name(q->q),
                     q->value / f, u, q->is_min ? "<" : ">", q->name, q->limit / f, u, tol_case_name(w, ci));
             row->verdict = SEL_UNREACHABLE;
         }
@@ -488,7 +488,7 @@ ds_status sel_run(const design *d, const sel_opts *o, sel_table *t, diag *e)
     member *mem = NULL;
     ds_status s;
     memset(t, 0, sizeof *t);
-    if (study_requirements_count(d) == 0)
+    if (run_requirements_count(d) == 0)
         return diag_fail(e, DS_ERR_INPUT, "--select: the design sets no requirement (requirements.deploy_time_max, "
                          "...): nothing to judge the hardware by");
     t->need_from = t->need_to = NAN;

@@ -44,12 +44,12 @@ double sens_qty_value(const run_result *r, sens_qty q)
 {
     const model_result *m = &r->model;
     switch (q) {
-    case SENS_Q_DEPLOY_TIME: return study_quantity_value(m, &r->margins, STUDY_Q_DEPLOY_TIME);
-    case SENS_Q_LATCH_SPEED: return study_quantity_value(m, &r->margins, STUDY_Q_LATCH_SPEED) / UNITS_DEG;
-    case SENS_Q_PEAK_CURRENT: return study_quantity_value(m, &r->margins, STUDY_Q_PEAK_CURRENT);
-    case SENS_Q_LATCH_ENERGY: return study_quantity_value(m, &r->margins, STUDY_Q_LATCH_ENERGY);
-    case SENS_Q_LATCH_TORQUE: return study_quantity_value(m, &r->margins, STUDY_Q_LATCH_TORQUE);
-    case SENS_Q_GEAR_TORQUE: return study_quantity_value(m, &r->margins, STUDY_Q_GEAR_TORQUE);
+    case SENS_Q_DEPLOY_TIME: return run_quantity_value(m, &r->margins, RUN_Q_DEPLOY_TIME);
+    case SENS_Q_LATCH_SPEED: return run_quantity_value(m, &r->margins, RUN_Q_LATCH_SPEED) / UNITS_DEG;
+    case SENS_Q_PEAK_CURRENT: return run_quantity_value(m, &r->margins, RUN_Q_PEAK_CURRENT);
+    case SENS_Q_LATCH_ENERGY: return run_quantity_value(m, &r->margins, RUN_Q_LATCH_ENERGY);
+    case SENS_Q_LATCH_TORQUE: return run_quantity_value(m, &r->margins, RUN_Q_LATCH_TORQUE);
+    case SENS_Q_GEAR_TORQUE: return run_quantity_value(m, &r->margins, RUN_Q_GEAR_TORQUE);
     case SENS_Q_MARGIN_ECSS: return r->margins.valid ? r->margins.ecss.min : NAN;
     case SENS_Q_MARGIN_NASA: return r->margins.valid ? r->margins.nasa.min : NAN;
     default: return NAN;

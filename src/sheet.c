@@ -133,7 +133,7 @@ ds_status sheet_init(sheet *s, const design *d, const char *path, diag *e)
 void sheet_free(sheet *s)
 {
     for (size_t k = 0; k < 1 + SHEET_MAX_FAMILY; k++)
-        model_trace_free(&s->cases[k].trace);
+        run_trace_free(&s->cases[k].trace);
     free(s->undo);
     free(s->redo);
     free(s->saved);
@@ -649,7 +649,7 @@ static ds_status rerun_finish(sheet *s, diag *e)
         for (size_t k = 0; k < s->ncases; k++) {
             s->case_reqs[k].n = 0;
             if (s->cases[k].status == DS_OK)
-                study_requirements_eval(&s->d, &s->cases[k].result, &s->cases[k].margins, &s->case_reqs[k]);
+                run_requirements_eval(&s->d, &s->cases[k].result, &s->cases[k].margins, &s->case_reqs[k]);
         }
     }
     memset(s->warned, 0, sizeof s->warned);
@@ -732,11 +732,11 @@ static ds_status runs_of_cases(sheet_runs *r, diag *e)
     for (; k < r->ncases && st == DS_OK; k++) {
         if ((st = tol_case_design(&r->d, k, dc, e)) != DS_OK)
             break;
-        if ((st = model_run_cases(dc, &r->cases[k], 1, r->dt, e)) != DS_OK)
+        if ((st = run_family(dc, &r->cases[k], 1, r->dt, e)) != DS_OK)
             break;
         r->case_reqs[k].n = 0;
         if (r->cases[k].status == DS_OK) /* judged by its own design's limits */
-            study_requirements_eval(dc, &r->cases[k].result, &r->cases[k].margins, &r->case_reqs[k]);
+            run_requirements_eval(dc, &r->cases[k].result, &r->cases[k].margins, &r->case_reqs[k]);
         if (k == 0)
             continue;
         /* the case's own design warnings (a cold harness, a margin below 0
@@ -764,7 +764,7 @@ ds_status sheet_runs_compute(sheet_runs *r, diag *e)
 {
     if (r->family_cases)
         return runs_of_cases(r, e);
-    ds_status st = model_run_cases(&r->d, r->cases, r->ncases, r->dt, e);
+    ds_status st = run_family(&r->d, r->cases, r->ncases, r->dt, e);
     if (st != DS_OK)
         return st;
     /* sample finely enough for the plot's resolution next time: about
@@ -777,7 +777,7 @@ ds_status sheet_runs_compute(sheet_runs *r, diag *e)
     if (want < 1e-4) want = 1e-4;
     if (want < r->dt * 0.5 || want > r->dt * 2) {
         r->dt = want;
-        st = model_run_cases(&r->d, r->cases, r->ncases, r->dt, e);
+        st = run_family(&r->d, r->cases, r->ncases, r->dt, e);
     }
     return st;
 }
@@ -786,7 +786,7 @@ ds_status sheet_rerun_adopt(sheet *s, sheet_runs *r, diag *e)
 {
     /* the cases swap, each keeping its trace's buffers */
     for (size_t k = 0; k < 1 + SHEET_MAX_FAMILY; k++) {
-        model_case c = s->cases[k];
+        run_case c = s->cases[k];
         s->cases[k] = r->cases[k];
         r->cases[k] = c;
     }
@@ -805,7 +805,7 @@ ds_status sheet_rerun_adopt(sheet *s, sheet_runs *r, diag *e)
 void sheet_runs_free(sheet_runs *r)
 {
     for (size_t k = 0; k < 1 + SHEET_MAX_FAMILY; k++)
-        model_trace_free(&r->cases[k].trace);
+        run_trace_free(&r->cases[k].trace);
 }
 
 ds_status sheet_rerun(sheet *s, diag *e)
@@ -948,7 +948,7 @@ int sheet_underdamped(const sheet *s, double *period, double *decay_time)
 static int row_number(const sheet *s, const sheet_row *row, double *v)
 {
     const model_derived *d = &s->derived;
-    const model_case *c = &s->cases[0];
+    const run_case *c = &s->cases[0];
     const model_result *r = &c->result;
     int ok = s->ncases > 0 && c->status == DS_OK;
     double per = NAN, decay = NAN;
@@ -1061,7 +1061,7 @@ static const char *row_label(const sheet *s, const sheet_row *row, const char **
 static void row_value(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen)
 {
     double v;
-    const model_case *c = &s->cases[0];
+    const run_case *c = &s->cases[0];
     const model_result *r = &c->result;
     if (!value)
         return;
@@ -1098,7 +1098,7 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
     }
     if (row->kind == ROW_REQUIREMENT) {
         /* the margin of the current run, signed, in the key's unit */
-        const study_req *q = sheet_requirement(s, row);
+        const run_req *q = sheet_requirement(s, row);
         if (!q) {
             put(value, vlen, "-");
         } else if (!isfinite(q->margin)) {
@@ -1276,8 +1276,8 @@ double sheet_time_axis_end(const sheet *s, size_t ncases)
     if (ncases > s->ncases)
         ncases = s->ncases;
     for (size_t k = 0; k < ncases; k++) {
-        const model_case *c = &s->cases[k];
-        const model_trace *tr = &c->trace;
+        const run_case *c = &s->cases[k];
+        const run_trace *tr = &c->trace;
         if (c->status != DS_OK || tr->n == 0)
             continue;
         double t = c->result.final_time;
@@ -1307,7 +1307,7 @@ static void append_requirement_rows(sheet *s)
             s->rows[s->nrows++] = (sheet_row){ ROW_REQUIREMENT, i, NULL };
 }
 
-const study_req *sheet_requirement(const sheet *s, const sheet_row *row)
+const run_req *sheet_requirement(const sheet *s, const sheet_row *row)
 {
     if (row->kind != ROW_REQUIREMENT || s->ncases == 0 || s->cases[0].status != DS_OK)
         return NULL;
@@ -1358,7 +1358,7 @@ enum sheet_verdict sheet_verdict(const sheet *s)
 static ds_status sheet_after_rerun(sheet *s, diag *e)
 {
     if (s->ncases > 0 && s->cases[0].status == DS_OK)
-        study_requirements_eval(&s->d, &s->cases[0].result, &s->cases[0].margins, &s->reqs);
+        run_requirements_eval(&s->d, &s->cases[0].result, &s->cases[0].margins, &s->reqs);
     else
         s->reqs.n = 0;
     /* the screen computes the sweep on its worker thread instead */
@@ -1420,11 +1420,11 @@ ds_status sheet_solve_on(const design *d, model_kind used, const char *target, d
         if (fabs(sol->x[k] - now) < fabs(sol->x[best] - now))
             best = k;
     double f;
-    const char *u = study_quantity_unit(t.q, &f);
+    const char *u = run_quantity_unit(t.q, &f);
     size_t nroots = sol->nroots;
     *x = sol->x[best];
     free(sol);
-    snprintf(msg, len, "R_ext %.6g ohm gives %s = %.6g %s%s%s", *x, study_quantity_name(t.q), t.value / f, u,
+    snprintf(msg, len, "R_ext %.6g ohm gives %s = %.6g %s%s%s", *x, run_quantity_name(t.q), t.value / f, u,
              reduced ? " in the reduced model" : "",
              nroots > 1 ? " (the root nearest the old R_ext; there are others)" : "");
     return DS_OK;
@@ -1451,8 +1451,8 @@ static int sweep_point(const study_point *pt, void *user)
         sw->pass[k] = 0;
         sw->failed++;
     } else {
-        sw->deploy_time[k] = study_quantity_value(pt->result, pt->margins, STUDY_Q_DEPLOY_TIME);
-        sw->latch_speed[k] = study_quantity_value(pt->result, pt->margins, STUDY_Q_LATCH_SPEED);
+        sw->deploy_time[k] = run_quantity_value(pt->result, pt->margins, RUN_Q_DEPLOY_TIME);
+        sw->latch_speed[k] = run_quantity_value(pt->result, pt->margins, RUN_Q_LATCH_SPEED);
         sw->pass[k] = (unsigned char)pt->reqs->all_pass;
     }
     sw->n = k + 1;
@@ -1569,7 +1569,7 @@ ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, mode
     }
     int same = sw->cached && sheet_same_but_rext(of, d);
     model_kind kind = sweep_model(d, used);
-    sw->nreq = study_requirements_count(d);
+    sw->nreq = run_requirements_count(d);
     int scan = sw->nreq > 0 && !same;
     sweep_run run = { sw, NULL, progress, user, 0, (scan ? 40 : 0) + SHEET_SWEEP_POINTS, 0 };
     sw->stopped = 0;

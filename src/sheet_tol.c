@@ -231,7 +231,7 @@ static const char *row_unit(int id)
     int g = goal_of(id);
     if (id >= 0 && id < TOLROW_COUNT)
         return tol_units[id];
-    return g < 0 ? "" : study_quantity_unit(tol_goal_quantity((tol_goal)g), NULL);
+    return g < 0 ? "" : run_quantity_unit(tol_goal_quantity((tol_goal)g), NULL);
 }
 
 static int mc_ready(const sheet_tol *t)
@@ -251,7 +251,7 @@ enum sheet_verdict sheet_tol_row_verdict(const sheet_tol *t, int id)
             return VERDICT_PASS;
         /* a cross where the row's own quantity fails its limit; the run
            failing only others is said apart (its info line names them) */
-        study_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
+        run_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
         for (size_t k = 0; k < w->reqs.n; k++)
             if (!w->reqs.r[k].pass && w->reqs.r[k].q == q)
                 return VERDICT_FAIL;
@@ -290,7 +290,7 @@ void sheet_tol_row_info(const sheet_tol *t, const design *d, int id, char *buf, 
         if (w->reqs.n == 0 && n < len)
             snprintf(buf + n, len - n, " no requirements set");
         for (size_t k = 0; k < w->reqs.n && n < len; k++) {
-            const study_req *q = &w->reqs.r[k];
+            const run_req *q = &w->reqs.r[k];
             double f;
             const char *u = study_key_unit(q->key, &f);
             char m[48];
@@ -336,9 +336,9 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
     if (current && goal_of(id) > TOLROW_CURRENT) {
         /* the other goals: the value of the goal's quantity */
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
-        study_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
-        double f, x = study_quantity_value(&w->result, &w->margins, q);
-        study_quantity_unit(q, &f);
+        run_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
+        double f, x = run_quantity_value(&w->result, &w->margins, q);
+        run_quantity_unit(q, &f);
         if (w->found) {
             snprintf(l, sizeof l, "%s (%s)", lb, tol_case_name(d, w->case_index));
             if (isnan(x))

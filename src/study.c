@@ -490,13 +490,13 @@ static ds_status ctx_run(evalctx *c, double x, run_result *r, diag *e)
     return run_design(c->work, r, e);
 }
 
-const char *study_quantity_independent(const design *d, study_quantity q, settings_id key)
+const char *study_quantity_independent(const design *d, run_quantity q, settings_id key)
 {
     if (key == S_LATCH_IMPACT_FRAC)
         return "it only decides which contacts count in latch_impacts";
-    if (q == STUDY_Q_MOTOR_MARGIN && key == S_CIRCUIT_REXT)
+    if (q == RUN_Q_MOTOR_MARGIN && key == S_CIRCUIT_REXT)
         return "a quasi-static margin: the motor is not turning";
-    int at_arrival = q == STUDY_Q_DEPLOY_TIME || q == STUDY_Q_LATCH_SPEED || q == STUDY_Q_LATCH_ENERGY;
+    int at_arrival = q == RUN_Q_DEPLOY_TIME || q == RUN_Q_LATCH_SPEED || q == RUN_Q_LATCH_ENERGY;
     if (at_arrival && (key == S_LATCH_K || key == S_LATCH_D) && design_get(d, S_LATCH_FREE_PLAY) == 0.0)
         return "it is taken at the first arrival at the latch, before any contact with the stop or the pawl, "
                "which sits at the stop with latch.free_play = 0";
@@ -890,14 +890,14 @@ typedef struct sample {
     unsigned pass;               /* bit i: requirement i passes             */
     double q;                    /* the tracked quantity, SI; NaN: undefined */
     double g;                    /* smallest relative margin, -1: none      */
-    double m[STUDY_REQ_MAX];     /* each requirement's; NaN: undefined      */
+    double m[RUN_REQ_MAX];     /* each requirement's; NaN: undefined      */
 } sample;
 
 typedef struct scanner {
     evalctx c;
     study_search s;
     int track_q;                 /* 1: T's quantity (solve); 0: margins     */
-    study_quantity q;
+    run_quantity q;
     size_t nreq;
     sample *v;
     size_t n, cap;
@@ -910,7 +910,7 @@ typedef struct scanner {
 } scanner;
 
 static ds_status scan_init(scanner *sc, const design *d, const study_search *s, int track_q,
-                           study_quantity q, diag *e)
+                           run_quantity q, diag *e)
 {
     memset(sc, 0, sizeof *sc);
     sc->s = *s;
@@ -918,7 +918,7 @@ static ds_status scan_init(scanner *sc, const design *d, const study_search *s, 
         sc->s.scan = 3;
     sc->track_q = track_q;
     sc->q = q;
-    sc->nreq = study_requirements_count(d);
+    sc->nreq = run_requirements_count(d);
     sc->res = study_search_resolution(&sc->s);
     sc->budget = 2 * sc->s.scan;
     sc->e = e;
@@ -937,13 +937,13 @@ static ds_status scan_eval(scanner *sc, double x, sample *p)
 {
     run_result rr;
     const model_result *r = &rr.model;
-    const study_reqs *q = &rr.reqs;
+    const run_reqs *q = &rr.reqs;
     diag ce = { "" };
     memset(p, 0, sizeof *p);
     p->x = x;
     p->q = NAN;
     p->g = -1.0;
-    for (size_t i = 0; i < STUDY_REQ_MAX; i++)
+    for (size_t i = 0; i < RUN_REQ_MAX; i++)
         p->m[i] = NAN;
     ds_status st = ctx_run(&sc->c, x, &rr, &ce);
     if (st != DS_OK && st != DS_ERR_SOLVER) {
@@ -967,9 +967,9 @@ static ds_status scan_eval(scanner *sc, double x, sample *p)
     p->reversals = r->reversals;
     p->sticks = r->sticks;
     p->switches = r->mode_switches;
-    p->q = sc->track_q ? study_quantity_value(r, &rr.margins, sc->q) : NAN;
+    p->q = sc->track_q ? run_quantity_value(r, &rr.margins, sc->q) : NAN;
     p->g = q->n ? q->min_margin : 1.0;
-    for (size_t i = 0; i < q->n && i < STUDY_REQ_MAX; i++) {
+    for (size_t i = 0; i < q->n && i < RUN_REQ_MAX; i++) {
         p->m[i] = q->r[i].margin_rel;
         if (q->r[i].pass)
             p->pass |= 1u << i;
@@ -1046,7 +1046,7 @@ static double ix(const scanner *sc, double x)
 static void mark_splits(const scanner *sc, unsigned char *mark)
 {
     size_t nc = ncurves(sc);
-    double spread[STUDY_REQ_MAX + 1];
+    double spread[RUN_REQ_MAX + 1];
     for (size_t c = 0; c < nc; c++) {
         double lo = HUGE_VAL, hi = -HUGE_VAL;
         for (size_t k = 0; k < sc->n; k++) {
@@ -1360,11 +1360,11 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
     const char *why = study_quantity_independent(d, t->q, srch->key);
     if (why)
         return diag_fail(e, DS_ERR_INPUT, "%s does not depend on %s.%s (%s): solve it --for another key, "
-                         "e.g. --for %s", study_quantity_name(t->q), settings_table[srch->key].group,
+                         "e.g. --for %s", run_quantity_name(t->q), settings_table[srch->key].group,
                          settings_table[srch->key].name, why,
-                         t->q == STUDY_Q_MOTOR_MARGIN ? "spring.stiffness" : "circuit.external_resistance");
+                         t->q == RUN_Q_MOTOR_MARGIN ? "spring.stiffness" : "circuit.external_resistance");
     if (!isfinite(t->value))
-        return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", study_quantity_name(t->q));
+        return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", run_quantity_name(t->q));
     if ((st = scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)
         return st;
     if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
@@ -1429,7 +1429,7 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
         }
         out->x[i] = x;
         out->result[i] = rr.model;
-        out->residual[i] = study_quantity_value(&rr.model, &rr.margins, t->q) - t->value;
+        out->residual[i] = run_quantity_value(&rr.model, &rr.margins, t->q) - t->value;
         out->nroots++;
     }
     st = DS_OK;
@@ -1442,11 +1442,11 @@ done:
 }
 
 /* "12.3 s" in the quantity's display unit */
-static void fmt_q(study_quantity q, double v, char *buf, size_t len)
+static void fmt_q(run_quantity q, double v, char *buf, size_t len)
 {
     double f;
-    const char *u = study_quantity_unit(q, &f);
-    if (isinf(v) && q == STUDY_Q_MOTOR_MARGIN)
+    const char *u = run_quantity_unit(q, &f);
+    if (isinf(v) && q == RUN_Q_MOTOR_MARGIN)
         snprintf(buf, len, "inf (nothing resists the spring)");
     else
         snprintf(buf, len, "%.6g%s%s", v / f, u[0] ? " " : "", u);
@@ -1474,18 +1474,18 @@ void study_solution_explain(const study_solution *sol, const study_target *t,
     fmt_key(s->key, s->to, to, sizeof to);
     if (sol->nroots > 0) {
         snprintf(buf, len, "%zu value%s of %s.%s give%s %s = %s", sol->nroots, sol->nroots > 1 ? "s" : "",
-                 in->group, in->name, sol->nroots > 1 ? "" : "s", study_quantity_name(t->q), tv);
+                 in->group, in->name, sol->nroots > 1 ? "" : "s", run_quantity_name(t->q), tv);
         return;
     }
     if (sol->n_defined == 0) {
         snprintf(buf, len, "%s = %s is not reachable: the panel does not latch anywhere over %s.%s "
-                 "%s .. %s", study_quantity_name(t->q), tv, in->group, in->name, from, to);
+                 "%s .. %s", run_quantity_name(t->q), tv, in->group, in->name, from, to);
         return;
     }
     fmt_q(t->q, sol->q_min, lo, sizeof lo);
     fmt_q(t->q, sol->q_max, hi, sizeof hi);
     if (sol->q_min == sol->q_max && sol->n_undefined == 0) {
-        snprintf(buf, len, "%s = %s is not reachable: over %s.%s %s .. %s it is %s everywhere", study_quantity_name(t->q),
+        snprintf(buf, len, "%s = %s is not reachable: over %s.%s %s .. %s it is %s everywhere", run_quantity_name(t->q),
                  tv, in->group, in->name, from, to, lo);
         return;
     }
@@ -1493,7 +1493,7 @@ void study_solution_explain(const study_solution *sol, const study_target *t,
     fmt_key_digits(s->key, sol->x_at_min, 10, xa, sizeof xa);
     fmt_key_digits(s->key, sol->x_at_max, 10, xb, sizeof xb);
     size_t n = (size_t)snprintf(buf, len, "%s = %s is not reachable: over %s.%s %s .. %s it ranges "
-                                "from %s (at %s) to %s (at %s)", study_quantity_name(t->q), tv,
+                                "from %s (at %s) to %s (at %s)", run_quantity_name(t->q), tv,
                                 in->group, in->name, from, to, lo, xa, hi, xb);
     if (sol->n_undefined > 0 && n < len) {
         fmt_key(s->key, sol->undef_from, xa, sizeof xa);
@@ -1673,8 +1673,8 @@ static ds_status window_collect(scanner *sc, const design *d, size_t nreq, doubl
         k = j;
     }
     /* what excludes what: where each requirement fails */
-    study_reqs q0;
-    study_requirements_list(d, &q0);
+    run_reqs q0;
+    run_requirements_list(d, &q0);
     out->nreq = nreq;
     for (size_t i = 0; i < nreq; i++) {
         out->excl[i].name = q0.n > i ? q0.r[i].name : "?";
@@ -1763,7 +1763,7 @@ static ds_status window_recommend(scanner *sc, study_window *out)
 static size_t window_gaps(const scanner *sc, const study_window *w, double gap[][2], size_t max)
 {
     /* the failing stretches and the windows, sorted by start: what is covered */
-    double iv[STUDY_REQ_MAX * STUDY_MAX_EXCL + STUDY_MAX_WINDOWS][2];
+    double iv[RUN_REQ_MAX * STUDY_MAX_EXCL + STUDY_MAX_WINDOWS][2];
     size_t n = 0, ng = 0;
     for (size_t i = 0; i < w->nreq; i++)
         for (size_t m = 0; m < w->excl[i].nfail && m < STUDY_MAX_EXCL; m++) {
@@ -1800,7 +1800,7 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
 {
     scanner sc;
     ds_status st;
-    size_t nreq = study_requirements_count(d);
+    size_t nreq = run_requirements_count(d);
     memset(out, 0, sizeof *out);
     out->recommended = out->min_margin_rel = out->cliff = NAN;
     if (nreq == 0)
@@ -1808,7 +1808,7 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
                          "requirements.deploy_time_max = \"20 s\", or --set requirements.deploy_time_max=20s)");
     if ((st = check_search(srch, e)) != DS_OK)
         return st;
-    if ((st = scan_init(&sc, d, srch, 0, STUDY_Q_DEPLOY_TIME, e)) != DS_OK)
+    if ((st = scan_init(&sc, d, srch, 0, RUN_Q_DEPLOY_TIME, e)) != DS_OK)
         return st;
     if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
         (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK)
@@ -1947,16 +1947,16 @@ int study_target_parse(const char *text, study_target *t, char *err, size_t len)
     }
     snprintf(name, sizeof name, "%.*s", (int)(eq - text), text);
     char *nm = trim(name);
-    if (study_quantity_parse(nm, &t->q) != 0) {
+    if (run_quantity_parse(nm, &t->q) != 0) {
         char names[256] = "";
-        for (int q = 0, n = 0; q < STUDY_Q_COUNT && n >= 0 && (size_t)n < sizeof names; q++)
+        for (int q = 0, n = 0; q < RUN_Q_COUNT && n >= 0 && (size_t)n < sizeof names; q++)
             n += snprintf(names + n, sizeof names - (size_t)n, "%s%s", q ? ", " : "",
-                          study_quantity_name((study_quantity)q));
+                          run_quantity_name((run_quantity)q));
         snprintf(err, len, "\"%s\": unknown quantity \"%s\" (%s)", text, nm, names);
         return -1;
     }
     char why[256];
-    if (units_parse(eq + 1, study_quantity_dim(t->q), &t->value, why, sizeof why) != 0) {
+    if (units_parse(eq + 1, run_quantity_dim(t->q), &t->value, why, sizeof why) != 0) {
         snprintf(err, len, "\"%s\": %s", text, why);
         return -1;
     }

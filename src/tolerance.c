@@ -140,22 +140,22 @@ void tol_set_values(design *d, const double *values)
  * lowest value, and whether it is searched without a requirement asking. */
 static const struct {
     const char *name;
-    study_quantity q;
+    run_quantity q;
     int lowest;
     int always;
 } GOALS[TOL_GOALS] = {
-    [TOL_LONGEST_TIME] = { "longest_deploy_time", STUDY_Q_DEPLOY_TIME, 0, 1 },
-    [TOL_SHORTEST_TIME] = { "shortest_deploy_time", STUDY_Q_DEPLOY_TIME, 1, 1 },
-    [TOL_MAX_LATCH_SPEED] = { "highest_latch_speed", STUDY_Q_LATCH_SPEED, 0, 1 },
-    [TOL_MAX_LATCH_ENERGY] = { "highest_latch_energy", STUDY_Q_LATCH_ENERGY, 0, 1 },
-    [TOL_MAX_PEAK_CURRENT] = { "largest_peak_current", STUDY_Q_PEAK_CURRENT, 0, 1 },
-    [TOL_MAX_LATCH_TORQUE] = { "highest_latch_torque", STUDY_Q_LATCH_TORQUE, 0, 1 },
-    [TOL_MAX_GEAR_TORQUE] = { "highest_gear_torque", STUDY_Q_GEAR_TORQUE, 0, 1 },
-    [TOL_MIN_LATCH_ENERGY] = { "lowest_latch_energy", STUDY_Q_LATCH_ENERGY, 1, 1 },
-    [TOL_MIN_LATCH_SPEED] = { "lowest_latch_speed", STUDY_Q_LATCH_SPEED, 1, 0 },
-    [TOL_MAX_PEAK_SPEED] = { "highest_peak_speed", STUDY_Q_PEAK_SPEED, 0, 0 },
-    [TOL_MIN_MOTOR_MARGIN] = { "lowest_motorisation_margin", STUDY_Q_MOTOR_MARGIN, 1, 0 },
-    [TOL_MAX_LATCH_REBOUND] = { "largest_latch_rebound", STUDY_Q_LATCH_REBOUND, 0, 0 },
+    [TOL_LONGEST_TIME] = { "longest_deploy_time", RUN_Q_DEPLOY_TIME, 0, 1 },
+    [TOL_SHORTEST_TIME] = { "shortest_deploy_time", RUN_Q_DEPLOY_TIME, 1, 1 },
+    [TOL_MAX_LATCH_SPEED] = { "highest_latch_speed", RUN_Q_LATCH_SPEED, 0, 1 },
+    [TOL_MAX_LATCH_ENERGY] = { "highest_latch_energy", RUN_Q_LATCH_ENERGY, 0, 1 },
+    [TOL_MAX_PEAK_CURRENT] = { "largest_peak_current", RUN_Q_PEAK_CURRENT, 0, 1 },
+    [TOL_MAX_LATCH_TORQUE] = { "highest_latch_torque", RUN_Q_LATCH_TORQUE, 0, 1 },
+    [TOL_MAX_GEAR_TORQUE] = { "highest_gear_torque", RUN_Q_GEAR_TORQUE, 0, 1 },
+    [TOL_MIN_LATCH_ENERGY] = { "lowest_latch_energy", RUN_Q_LATCH_ENERGY, 1, 1 },
+    [TOL_MIN_LATCH_SPEED] = { "lowest_latch_speed", RUN_Q_LATCH_SPEED, 1, 0 },
+    [TOL_MAX_PEAK_SPEED] = { "highest_peak_speed", RUN_Q_PEAK_SPEED, 0, 0 },
+    [TOL_MIN_MOTOR_MARGIN] = { "lowest_motorisation_margin", RUN_Q_MOTOR_MARGIN, 1, 0 },
+    [TOL_MAX_LATCH_REBOUND] = { "largest_latch_rebound", RUN_Q_LATCH_REBOUND, 0, 0 },
 };
 
 const char *tol_goal_name(tol_goal g)
@@ -163,9 +163,9 @@ const char *tol_goal_name(tol_goal g)
     return (unsigned)g < TOL_GOALS ? GOALS[g].name : "?";
 }
 
-study_quantity tol_goal_quantity(tol_goal g)
+run_quantity tol_goal_quantity(tol_goal g)
 {
-    return (unsigned)g < TOL_GOALS ? GOALS[g].q : STUDY_Q_COUNT;
+    return (unsigned)g < TOL_GOALS ? GOALS[g].q : RUN_Q_COUNT;
 }
 
 int tol_goal_lowest(tol_goal g)
@@ -173,7 +173,7 @@ int tol_goal_lowest(tol_goal g)
     return (unsigned)g < TOL_GOALS && GOALS[g].lowest;
 }
 
-tol_goal tol_goal_for(study_quantity q, int is_min)
+tol_goal tol_goal_for(run_quantity q, int is_min)
 {
     for (int g = 0; g < TOL_GOALS; g++)
         if (GOALS[g].q == q && GOALS[g].lowest == (is_min != 0))
@@ -205,10 +205,10 @@ double tol_goal_value_asked(tol_goal g, const run_result *rr, int asked)
     case TOL_MIN_MOTOR_MARGIN:
         /* +inf (nothing resists) is the best there is, but it counts; a
            margin that cannot be computed is the worst */
-        v = study_quantity_value(r, &rr->margins, STUDY_Q_MOTOR_MARGIN);
+        v = run_quantity_value(r, &rr->margins, RUN_Q_MOTOR_MARGIN);
         return isnan(v) ? HUGE_VAL : v == HUGE_VAL ? -DBL_MAX : -v;
     case TOL_MAX_LATCH_REBOUND:
-        v = study_quantity_value(r, &rr->margins, STUDY_Q_LATCH_REBOUND);
+        v = run_quantity_value(r, &rr->margins, RUN_Q_LATCH_REBOUND);
         return isnan(v) ? -HUGE_VAL : v;
     case TOL_GOALS: break;
     }
@@ -264,11 +264,6 @@ void tol_worst_verdict(const design *d, const tol_worst *w, int *fails, int *jud
     if (w->own_dropped && n < len)
         snprintf(buf + n, len - n, "; and %zu more of the cases' own worst cases (--worst-case --case NAME shows "
                  "each case's)", w->own_dropped);
-}
-
-ds_status tol_run(const design *w, run_result *r, diag *e)
-{
-    return run_design(w, r, e);
 }
 
 /* The search's state: the case's nominal design (base), a scratch copy (w)
@@ -383,9 +378,9 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
         /* run before on the same design but for its requirements: judged
          * again, with the margins, as run_design judges a run */
         margin_from_design(s->w, &r.margins);
-        study_requirements_eval(s->w, &r.model, &r.margins, &r.reqs);
+        run_requirements_eval(s->w, &r.model, &r.margins, &r.reqs);
     } else {
-        st = tol_run(s->w, &r, e);
+        st = run_design(s->w, &r, e);
         if (st == DS_OK && s->memo)
             memo_put(s->memo, s->case_index, u, k, &r.model);
     }
@@ -806,14 +801,14 @@ static ds_status interior(search *s, diag *e)
 static ds_status ask_goals(const design *d, size_t first_case, size_t last_case, design *base, tol_worst *out,
                            diag *e)
 {
-    study_reqs q;
+    run_reqs q;
     for (int g = 0; g < TOL_GOALS; g++)
         out->w[g].searched = GOALS[g].always;
     for (size_t c = first_case; c <= last_case; c++) {
         ds_status st = tol_case_design(d, c, base, e);
         if (st != DS_OK)
             return st;
-        study_requirements_list(base, &q);
+        run_requirements_list(base, &q);
         for (size_t k = 0; k < q.n; k++) {
             tol_goal g = tol_goal_for(q.r[k].q, q.r[k].is_min);
             if (g == TOL_GOALS)
@@ -831,12 +826,12 @@ static ds_status ask_goals(const design *d, size_t first_case, size_t last_case,
  * or their limits).  BASE is scratch. */
 static int reqs_differ(const design *d, size_t first, size_t last, design *base)
 {
-    study_reqs q0, q;
+    run_reqs q0, q;
     for (size_t c = first; c <= last; c++) {
         diag e = { "" };
         if (tol_case_design(d, c, base, &e) != DS_OK)
             return 1;
-        study_requirements_list(base, c == first ? &q0 : &q);
+        run_requirements_list(base, c == first ? &q0 : &q);
         if (c == first)
             continue;
         if (q.n != q0.n)
@@ -931,10 +926,10 @@ static int case_progress_fn(size_t done, size_t total, void *user)
 
 /* The requirement of ONE's case that asks for ONE's goal, when it fails
  * there (NULL: none, or it passes). */
-static const study_req *goal_failure(const tol_worst_one *one)
+static const run_req *goal_failure(const tol_worst_one *one)
 {
     for (size_t k = 0; one->found && k < one->reqs.n; k++) {
-        const study_req *r = &one->reqs.r[k];
+        const run_req *r = &one->reqs.r[k];
         if (tol_goal_for(r->q, r->is_min) == one->goal && !r->pass)
             return r;
     }
@@ -1175,7 +1170,7 @@ ds_status tol_worst_case_memo(const design *d, size_t first_case, size_t last_ca
     out->own_searched = reqs_differ(d, first_case, last_case, scratch);
     for (size_t i = 0; i < ncand; i++) {
         const tol_worst_one *row = &out->w[cand[i].goal];
-        const study_req *r = goal_failure(&cand[i]);
+        const run_req *r = goal_failure(&cand[i]);
         if (cand[i].case_index == row->case_index || fails_key(row, r->key))
             continue; /* the row is that run, or fails that requirement too */
         if (out->nown < TOL_OWN_MAX)
@@ -1214,7 +1209,7 @@ ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_
         st = tol_worst_case_memo(m, first, last, progress, user, memo, w, e);
     const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
     double v = st == DS_OK && one->found
-                   ? study_quantity_value(&one->result, &one->margins, STUDY_Q_MOTOR_MARGIN) : NAN;
+                   ? run_quantity_value(&one->result, &one->margins, RUN_Q_MOTOR_MARGIN) : NAN;
     if (v < 0) {
         char at[640];
         size_t n = 0;

@@ -411,7 +411,7 @@ static void draw_sheet(ui_app *app, int y0, int h, int w)
         int derived = row->kind == ROW_DERIVED ||
                       (row->kind == ROW_SETTING && design_derivation(&s->d, (settings_id)row->id, NULL, 0));
         enum color_role cr = derived ? CR_DERIVED : row->kind == ROW_RESULT ? CR_RESULT : CR_NORMAL;
-        const study_req *req = row->kind == ROW_REQUIREMENT ? sheet_requirement(s, row) : NULL;
+        const run_req *req = row->kind == ROW_REQUIREMENT ? sheet_requirement(s, row) : NULL;
         /* a verdict: a requirement's, or a worst case's / Monte Carlo's */
         enum sheet_verdict verdict = req ? (req->pass ? VERDICT_PASS : VERDICT_FAIL)
                                    : row->kind == ROW_TOLERANCE ? sheet_tol_row_verdict(sheet_tol_shown(s), row->id)
@@ -526,7 +526,7 @@ static int impact_window(const ui_app *app, double *t0, double *t1)
 }
 
 /* The current design's state at time T, interpolated in its trace. */
-static int trace_at(const model_trace *tr, double t, double *th, double *om, double *cur)
+static int trace_at(const run_trace *tr, double t, double *th, double *om, double *cur)
 {
     if (tr->n == 0)
         return 0;
@@ -582,12 +582,12 @@ static void draw_plots(ui_app *app, int y0, int x0, int h, int w)
         else
             snprintf(labels[k], sizeof labels[k], "%s %s", r, G(app)->ohm);
         slots[k] = s->case_slot[k];
-        const model_case *c = &s->cases[k];
+        const run_case *c = &s->cases[k];
         marks[k] = c->status == DS_OK && c->result.deployed ? c->result.deploy_time : NAN;
     }
     for (int pk = 0; pk < nplots; pk++) {
         for (size_t k = 0; k < n; k++) {
-            const model_case *c = &s->cases[k];
+            const run_case *c = &s->cases[k];
             size_t m = c->status == DS_OK ? c->trace.n : 0;
             size_t shown = 0, first = 0;
             while (impact && first + 1 < m && c->trace.t[first + 1] < t_start)
@@ -744,7 +744,7 @@ static void num(char *buf, size_t len, double v)
 static void draw_summary(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
-    const model_case *c = &s->cases[0];
+    const run_case *c = &s->cases[0];
     const model_result *r = &c->result;
     const ui_glyphs *gl = G(app);
     field f[10];
@@ -822,7 +822,7 @@ static void draw_summary(ui_app *app, int y, int w)
 static void draw_results(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
-    const model_case *c = &s->cases[0];
+    const run_case *c = &s->cases[0];
     const model_result *r = &c->result;
     const ui_glyphs *gl = G(app);
     /* while the design runs again, its run's figures are not shown (as in
@@ -1201,13 +1201,13 @@ static void draw_table(ui_app *app, int h, int w)
     /* the columns, in the order they are dropped from the right when the
        terminal is narrow: the case, R_ext, outcome, the times and speeds,
        the requirements, then the rest */
-    enum { FIXED_FIRST = 5, FIXED_REST = 5, MAXCOL = 1 + FIXED_FIRST + STUDY_REQ_MAX + FIXED_REST };
+    enum { FIXED_FIRST = 5, FIXED_REST = 5, MAXCOL = 1 + FIXED_FIRST + RUN_REQ_MAX + FIXED_REST };
     static const char *first[FIXED_FIRST] = { "R_ext ohm", "outcome", "deploy s", "latch deg/s", "peak deg/s" };
     static const char *rest[FIXED_REST] = { "peak I A", "latch KE J", "E(R_ext) J", "final deg", "warnings" };
     const char *head[MAXCOL];
-    char reqhead[STUDY_REQ_MAX][48];
-    const char *reqname[STUDY_REQ_MAX];
-    settings_id reqkey[STUDY_REQ_MAX];
+    char reqhead[RUN_REQ_MAX][48];
+    const char *reqname[RUN_REQ_MAX];
+    settings_id reqkey[RUN_REQ_MAX];
     int ncol = 0, nreq = 0, col_case = -1, col_req0;
     static char cellv[1 + SHEET_MAX_FAMILY][MAXCOL][64]; /* large: off the stack */
     int cw[MAXCOL], left[MAXCOL];
@@ -1216,11 +1216,11 @@ static void draw_table(ui_app *app, int h, int w)
     /* the requirements of any row, by name, in the order judged */
     for (size_t k = 0; k < n; k++)
         for (size_t j = 0; j < s->case_reqs[k].n; j++) {
-            const study_req *q = &s->case_reqs[k].r[j];
+            const run_req *q = &s->case_reqs[k].r[j];
             int seen = 0;
             for (int i = 0; i < nreq && !seen; i++)
                 seen = strcmp(reqname[i], q->name) == 0;
-            if (!seen && nreq < STUDY_REQ_MAX) {
+            if (!seen && nreq < RUN_REQ_MAX) {
                 double f;
                 const char *u = study_key_unit(q->key, &f);
                 reqname[nreq] = q->name;
@@ -1251,7 +1251,7 @@ static void draw_table(ui_app *app, int h, int w)
         left[c] = c == col_case || c == col_case + 2 /* outcome */ || (c >= col_req0 && c < col_req0 + nreq);
     }
     for (size_t k = 0; k < n; k++) {
-        const model_case *c = &s->cases[order[k]];
+        const run_case *c = &s->cases[order[k]];
         const model_result *r = &c->result;
         int ok = c->status == DS_OK, x = 0;
         if (cased)
@@ -1262,7 +1262,7 @@ static void draw_table(ui_app *app, int h, int w)
         num(cellv[k][x++], 64, ok && r->deployed ? r->latch_speed / UNITS_DEG : NAN);
         num(cellv[k][x++], 64, ok ? r->peak_speed / UNITS_DEG : NAN);
         for (int i = 0; i < nreq; i++, x++) {
-            const study_req *q = NULL;
+            const run_req *q = NULL;
             for (size_t j = 0; j < s->case_reqs[order[k]].n && !q; j++)
                 if (strcmp(s->case_reqs[order[k]].r[j].name, reqname[i]) == 0)
                     q = &s->case_reqs[order[k]].r[j];

@@ -643,7 +643,7 @@ unsigned ui_trade_start(ui_app *app)
 {
     if (refuse_busy(app))
         return UI_REDRAW;
-    if (study_requirements_count(&app->sh.d) == 0) {
+    if (run_requirements_count(&app->sh.d) == 0) {
         ui_set_message(app, 1, "H judges the hardware by the design's requirements, and it sets none "
                        "(requirements.deploy_time_max, ...: set one first)");
         return UI_REDRAW;

@@ -102,7 +102,7 @@ check "bash_completes_design_files" "$(comp "--batch des")" "design.cfg"
 check "bash_completes_a_samples_file" "$(comp "--summarize sam")" "samples.csv"
 check "bash_offers_nothing_for_a_number" "$(comp "--rext ")" ""
 # the solve quantities, from the program's own table (src/run.c)
-quants=$(sed -n 's/^ *\[STUDY_Q_[A-Z_]*\] = { "\([a-z_]*\)".*/\1/p' src/run.c | sort | tr '\n' ' ' | sed 's/ $//')
+quants=$(sed -n 's/^ *\[RUN_Q_[A-Z_]*\] = { "\([a-z_]*\)".*/\1/p' src/run.c | sort | tr '\n' ' ' | sed 's/ $//')
 check "bash_offers_every_solve_quantity" "$(comp "--batch --solve " | sed 's/=//g')" "$quants"
 check "bash_completes_a_solve_quantity" "$(comp "--batch --solve dep")" "deploy_time="
 check "bash_completes_a_solve_quantity_after_an_equals_sign" "$(comp "--solve=latch_s")" "latch_speed="

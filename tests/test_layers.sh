@@ -126,4 +126,15 @@ for m in STUDY:
             if stream.search(code) and not code.lstrip().startswith("*"):
                 bad.append("%s:%d: %s" % (f, k, line.strip()))
 report(not bad, "the_study_layer_writes_and_reads_no_stream", "\n".join(bad))
+# a room's exported names carry its prefix: run.h's functions, types and
+# constants are run_* / RUN_* (a reader who greps run_requirements_eval
+# opens run.c) and tolerance.h has no alias of run_design (issue 32, item 3)
+text = open("include/run.h", encoding="utf-8").read()
+code = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+names = re.findall(r"^[A-Za-z_][\w \t\*]*?\b([A-Za-z_]\w*)\s*\(", code, re.M)
+names += re.findall(r"^typedef\s+(?:struct|enum)\s+(\w+)", code, re.M)
+names += re.findall(r"^#define\s+(\w+)", code, re.M)
+bad = [n for n in names if not re.match(r"(run_|RUN_|DEPLOYSIM_RUN_H$)", n)]
+bad += ["tolerance.h: tol_run"] if re.search(r"\btol_run\s*\(", open("include/tolerance.h").read()) else []
+report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 PY

@@ -160,13 +160,13 @@ static void motorisation_margin_is_judged_as_a_requirement(void **state)
     design d;
     model_result r;
     margin_report m;
-    study_reqs q;
+    run_reqs q;
     /* NASA 0.2356 / 0.09 - 1 = 1.618, ECSS 0.8 x 0.2356 / 0.18 - 1 = 0.0472:
      * the smaller is judged */
     load(&d, "panel.hinge_friction_torque=0.03|requirements.motorisation_margin_min=0.5");
     memset(&r, 0, sizeof r);
     margin_from_design(&d, &m);
-    study_requirements_eval(&d, &r, &m, &q);
+    run_requirements_eval(&d, &r, &m, &q);
     assert_int_equal(q.n, 1);
     assert_string_equal(q.r[0].name, "motorisation_margin_min");
     assert_rel(q.r[0].value, 0.8 * 0.15 * (PI / 2) / 0.18 - 1.0, 1e-13);
@@ -175,15 +175,15 @@ static void motorisation_margin_is_judged_as_a_requirement(void **state)
     load(&d, "panel.hinge_friction_torque=0.03|requirements.motorisation_margin_min=0.04");
     memset(&r, 0, sizeof r);
     margin_from_design(&d, &m);
-    study_requirements_eval(&d, &r, &m, &q);
+    run_requirements_eval(&d, &r, &m, &q);
     assert_true(q.r[0].pass);
-    study_requirements_eval(&d, &r, NULL, &q);
+    run_requirements_eval(&d, &r, NULL, &q);
     assert_false(q.r[0].pass);
     assert_true(isnan(q.r[0].value));
     /* nothing resists: +inf passes */
     load(&d, "requirements.motorisation_margin_min=0");
     margin_from_design(&d, &m);
-    study_requirements_eval(&d, &r, &m, &q);
+    run_requirements_eval(&d, &r, &m, &q);
     assert_true(isinf(q.r[0].value));
     assert_true(q.r[0].pass);
 }

@@ -629,10 +629,10 @@ static void traces_stay_bounded_for_long_runs(void **state)
     s->dt = 1e-4;
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
     for (size_t k = 0; k < s->ncases; k++) {
-        const model_trace *tr = &s->cases[k].trace;
+        const run_trace *tr = &s->cases[k].trace;
         assert_int_equal(s->cases[k].status, DS_OK);
-        assert_true(tr->n >= 2 && tr->n <= MODEL_TRACE_MAX + 1);
-        assert_true(tr->cap <= MODEL_TRACE_MAX + 1);
+        assert_true(tr->n >= 2 && tr->n <= RUN_TRACE_MAX + 1);
+        assert_true(tr->cap <= RUN_TRACE_MAX + 1);
         for (size_t j = 1; j < tr->n; j++)
             assert_true(tr->t[j] > tr->t[j - 1]);
         assert_abs(tr->t[tr->n - 1], s->cases[k].result.final_time, 0);

@@ -52,8 +52,8 @@ static void requirement_rows_show_the_margin_of_the_current_run(void **state)
 {
     (void)state;
     sheet *s = make();
-    const study_req *t = sheet_requirement(s, req_row(s, S_REQ_TIME_MAX));
-    const study_req *v = sheet_requirement(s, req_row(s, S_REQ_LATCH_SPEED));
+    const run_req *t = sheet_requirement(s, req_row(s, S_REQ_TIME_MAX));
+    const run_req *v = sheet_requirement(s, req_row(s, S_REQ_LATCH_SPEED));
     assert_non_null(t);
     assert_non_null(v);
     const model_result *r = &s->cases[0].result;
@@ -237,8 +237,8 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
         /* a cross where the row's own quantity breaks its limit; the run
            breaking only the other one: VERDICT_ELSEWHERE (issue 27, item 9) */
         tol_goal g = (tol_goal)id;
-        int own = tol_goal_quantity(g) == STUDY_Q_DEPLOY_TIME ? breaks_t
-                : tol_goal_quantity(g) == STUDY_Q_LATCH_SPEED ? breaks_v : 0;
+        int own = tol_goal_quantity(g) == RUN_Q_DEPLOY_TIME ? breaks_t
+                : tol_goal_quantity(g) == RUN_Q_LATCH_SPEED ? breaks_v : 0;
         assert_int_equal(sheet_tol_row_verdict(sheet_tol_shown(&s), id),
                          !breaks ? VERDICT_PASS : own ? VERDICT_FAIL : VERDICT_ELSEWHERE);
         fails += breaks;

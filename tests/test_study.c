@@ -273,10 +273,10 @@ static void requirement_margins_are_signed_in_the_limits_unit(void **state)
     r.deploy_time = 12.3;
     r.latch_speed = 12 * DEG;
     r.peak_current = 0.1;
-    study_reqs q;
-    study_requirements_eval(&d, &r, NULL, &q);
+    run_reqs q;
+    run_requirements_eval(&d, &r, NULL, &q);
     assert_int_equal(q.n, 4);
-    assert_int_equal(study_requirements_count(&d), 4);
+    assert_int_equal(run_requirements_count(&d), 4);
     /* table order: deploy_time_min, deploy_time_max, latch_speed_max, peak_current_max */
     assert_string_equal(q.r[0].name, "deploy_time_min");
     assert_rel(q.r[0].margin, 12.3 - 15, 1e-15);
@@ -304,8 +304,8 @@ static void a_panel_that_does_not_latch_fails_time_and_speed_requirements(void *
     r.deploy_time = r.latch_speed = NAN;
     r.peak_speed = 5 * DEG;
     r.peak_current = 0.1;
-    study_reqs q;
-    study_requirements_eval(&d, &r, NULL, &q);
+    run_reqs q;
+    run_requirements_eval(&d, &r, NULL, &q);
     assert_int_equal(q.n, 3);
     assert_false(q.r[0].pass);
     assert_true(isnan(q.r[0].margin));
@@ -350,7 +350,7 @@ static void an_unreachable_target_names_the_reachable_range(void **state)
     design d = load_linear(NULL);
     study_search s;
     study_search_default(&d, S_CIRCUIT_REXT, &s);
-    study_target t = { STUDY_Q_DEPLOY_TIME, 100.0 };
+    study_target t = { RUN_Q_DEPLOY_TIME, 100.0 };
     study_solution sol;
     diag e = { "" };
     char msg[1024];
@@ -373,7 +373,7 @@ static void solving_for_another_key_uses_its_range(void **state)
     study_search_default(&d, S_SPRING_K, &s);
     assert_rel(s.from, 0.15e-3, 1e-12);
     assert_rel(s.to, 150, 1e-12);
-    study_target t = { STUDY_Q_DEPLOY_TIME, 3.0 };
+    study_target t = { RUN_Q_DEPLOY_TIME, 3.0 };
     study_solution sol;
     diag e = { "" };
     assert_int_equal(study_solve(&d, &t, &s, &sol, &e), DS_OK);
@@ -498,7 +498,7 @@ static void target_parsing_takes_units_and_names_the_quantities(void **state)
     study_target t;
     char err[256];
     assert_int_equal(study_target_parse("latch_energy=2mJ", &t, err, sizeof err), 0);
-    assert_true(t.q == STUDY_Q_LATCH_ENERGY && fabs(t.value - 2e-3) < 1e-18);
+    assert_true(t.q == RUN_Q_LATCH_ENERGY && fabs(t.value - 2e-3) < 1e-18);
     assert_int_equal(study_target_parse("peak_current=0.1A", &t, err, sizeof err), 0);
     assert_int_equal(study_target_parse("deploy_time=8", &t, err, sizeof err), 0);
     assert_true(t.value == 8.0);

@@ -69,7 +69,7 @@ static model_result run_as_given(const design *d)
 {
     run_result r;
     diag e = { "" };
-    if (tol_run(d, &r, &e) != DS_OK)
+    if (run_design(d, &r, &e) != DS_OK)
         fail_msg("%s", e.msg);
     return r.model;
 }
@@ -387,7 +387,7 @@ static void beyond_12_keys_the_sensitivity_search_finds_the_corners_a_full_enume
             u[j] = (m >> j) & 1 ? 1.0 : -1.0;
         tol_values(&d, u, v);
         tol_set_values(&x, v);
-        if (tol_run(&x, &r, &e) != DS_OK)
+        if (run_design(&x, &r, &e) != DS_OK)
             fail_msg("%s", e.msg);
         for (int g = 0; g < TOL_GOALS; g++)
             if (tol_goal_value((tol_goal)g, &r) > best[g])

@@ -38,7 +38,7 @@ static design *load(const char *file, const char *const *sets)
 
 /* The requirement KEY's margin (SI) in run judgement Q; -inf when it fails
  * without a value (no latch); +inf when the design does not set it. */
-static double margin_of(const study_reqs *q, settings_id key)
+static double margin_of(const run_reqs *q, settings_id key)
 {
     for (size_t k = 0; k < q->n; k++)
         if (q->r[k].key == key)
@@ -110,15 +110,15 @@ static void brute_case(const design *d, size_t ci, size_t grid, double bykey[S_C
 }
 
 /* The brute force over every case: the smallest margin of each requirement
- * of D (in the order study_requirements_eval gives them) into WORST[]. */
-static void brute_min_margins(const design *d, size_t grid, double worst[STUDY_REQ_MAX])
+ * of D (in the order run_requirements_eval gives them) into WORST[]. */
+static void brute_min_margins(const design *d, size_t grid, double worst[RUN_REQ_MAX])
 {
     double bykey[S_COUNT];
     model_result none;
-    study_reqs q;
+    run_reqs q;
     memset(&none, 0, sizeof none);
-    study_requirements_eval(d, &none, NULL, &q);
-    for (size_t j = 0; j < STUDY_REQ_MAX; j++)
+    run_requirements_eval(d, &none, NULL, &q);
+    for (size_t j = 0; j < RUN_REQ_MAX; j++)
         worst[j] = HUGE_VAL;
     for (size_t ci = 0; ci <= d->ncases; ci++) {
         brute_case(d, ci, grid, bykey);
@@ -131,11 +131,11 @@ static void brute_min_margins(const design *d, size_t grid, double worst[STUDY_R
 /* The brute force's smallest margin of requirement KEY of D. */
 static double brute_min_margin(const design *d, settings_id key, size_t grid)
 {
-    double worst[STUDY_REQ_MAX];
+    double worst[RUN_REQ_MAX];
     model_result none;
-    study_reqs q;
+    run_reqs q;
     memset(&none, 0, sizeof none);
-    study_requirements_eval(d, &none, NULL, &q);
+    run_requirements_eval(d, &none, NULL, &q);
     brute_min_margins(d, grid, worst);
     for (size_t j = 0; j < q.n; j++)
         if (q.r[j].key == key)
@@ -149,10 +149,10 @@ static double brute_min_margin(const design *d, settings_id key, size_t grid)
 static void check_requirement(const design *d, const tol_worst *w, settings_id key, double brute)
 {
     model_result none;
-    study_reqs q;
+    run_reqs q;
     memset(&none, 0, sizeof none);
-    study_requirements_eval(d, &none, NULL, &q);
-    const study_req *req = NULL;
+    run_requirements_eval(d, &none, NULL, &q);
+    const run_req *req = NULL;
     for (size_t k = 0; k < q.n; k++)
         if (q.r[k].key == key)
             req = &q.r[k];
@@ -198,7 +198,7 @@ static void every_requirement_of_the_settings_table_has_a_goal_of_its_failing_di
         design *d = load("configs/default.cfg", sets[kind]);
         diag e = { "" };
         size_t nkeys = 0;
-        double brute[STUDY_REQ_MAX];
+        double brute[RUN_REQ_MAX];
         /* every requirement the settings table has, set at once */
         for (int s = 0; s < S_COUNT; s++)
             if (strcmp(settings_table[s].group, "requirements") == 0) {
@@ -207,9 +207,9 @@ static void every_requirement_of_the_settings_table_has_a_goal_of_its_failing_di
             }
         assert_true(nkeys >= 12);
         model_result none;
-        study_reqs q;
+        run_reqs q;
         memset(&none, 0, sizeof none);
-        study_requirements_eval(d, &none, NULL, &q);
+        run_requirements_eval(d, &none, NULL, &q);
         assert_int_equal(q.n, nkeys); /* each is judged */
         tol_worst *w = malloc(sizeof *w);
         assert_non_null(w);
