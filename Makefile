@@ -90,7 +90,7 @@ TEST_BIN = $(CTESTS:%=$(BUILD)/tests/%)
 # make check-threads runs them under ThreadSanitizer (CI does).  The rest
 # of the suite runs no second thread; and ThreadSanitizer's runtime cannot
 # live under the ulimit -f and -v some checks set (they say SKIP there).
-THREAD_TESTS = test_sheet_study test_tolerance test_worst_goals test_mcrank test_tolerance.sh \
+THREAD_TESTS = test_run test_sheet_study test_tolerance test_worst_goals test_mcrank test_tolerance.sh \
                test_scaleout.sh test_sensitivity.sh test_e2e_tolerance.sh test_e2e_study.sh test_e2e_live.sh \
                test_hardening3.sh test_select.sh test_e2e_tornado.sh test_select_files.sh
 
@@ -256,6 +256,8 @@ $(CTESTS:%=$(BUILD)/check/%.res): $(BUILD)/check/%.res: $(BUILD)/tests/% FORCE
 $(SHTESTS:%=$(BUILD)/check/%.res): $(BUILD)/check/%.res: $(PROG) FORCE
 	@sh tests/run.sh one $(BUILD) $(PROG) $*
 $(BUILD)/check/test_fuzz.sh.res: $(FUZZ_DRIVERS)
+# C tests that run the program too (its batch faces) wait for it as well
+$(BUILD)/check/test_run.res: $(PROG)
 # a name that is no test: its run says so (and the summary counts it failed)
 $(BUILD)/check/%.res: FORCE
 	@sh tests/run.sh one $(BUILD) $(PROG) $*

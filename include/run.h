@@ -17,7 +17,9 @@
  *
  * Threads: run_design, run_warnings and run_design_notes are reentrant:
  * the Monte Carlo's and the worst case's workers and the screen's jobs call
- * them at once, each on a design of its own.
+ * them at once, each on a design of its own.  run_family runs its cases on
+ * threads of its own (up to 4, one of them the caller's, each with the
+ * caller's stop hook); its answer is the one-thread loop's.
  */
 #ifndef DEPLOYSIM_RUN_H
 #define DEPLOYSIM_RUN_H
@@ -205,7 +207,8 @@ typedef struct run_case {
  * A solver failure is recorded in the case, not returned; the return is
  * DS_ERR_INPUT/NOMEM for a design that cannot run at all, and
  * DS_ERR_INTERRUPTED for a run the thread's stop hook stopped
- * (model_stop_set): the cases after it are not run. */
+ * (model_stop_set): the cases after it are not run.  The cases run on
+ * threads (at most 4, the CPUs'), each case's result the same as on one. */
 ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e);
 
 #endif

@@ -3,9 +3,12 @@
 #include "run.h"
 
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "cpus.h"
 
 /* ---- quantities ------------------------------------------------------------ */
 
@@ -327,30 +330,109 @@ static int trace_push(double t, double th, double w, double i, void *user)
     return coarser ? MODEL_SAMPLE_COARSER : 0;
 }
 
-ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e)
+/* The family on threads: the parameters of every case first, in order (a
+ * case that cannot run is the error it was before any run), then the runs,
+ * each worker taking the next case not taken (the calling thread one of
+ * them), each with the caller's stop hook.  A run the hook stops, or out of
+ * memory, stops the taking; then every case after the first such one (in
+ * case order) reads "not run", whatever a worker did there, as the one-
+ * thread loop left them. */
+#define FAMILY_THREADS_MAX 4
+
+typedef struct family_job {
+    const design *d;
+    run_case *cases;
+    const model_params *p;        /* each case's                            */
+    diag *ce;                     /* each case's message                    */
+    size_t n;
+    double dt;
+    pthread_mutex_t lock;
+    size_t next;                  /* the next case to take (lock)           */
+    int stop;                     /* a run stopped or out of memory (lock)  */
+    model_stop hook;              /* the calling thread's                   */
+} family_job;
+
+static void *family_worker(void *arg)
 {
-    for (size_t k = 0; k < n; k++) {
-        run_case *c = &cases[k];
-        model_params p;
-        diag ce = { "" };
-        ds_status s = model_params_from_design(d, c->r_ext, MODEL_AUTO, &p, e);
-        if (s != DS_OK)
-            return s;
+    family_job *f = arg;
+    model_stop_set(f->hook);
+    for (;;) {
+        pthread_mutex_lock(&f->lock);
+        size_t k = f->stop ? f->n : f->next++;
+        pthread_mutex_unlock(&f->lock);
+        if (k >= f->n)
+            break;
+        run_case *c = &f->cases[k];
         c->trace.n = 0;
         c->error[0] = '\0';
-        c->status = model_run(&p, &c->result, dt, trace_push, &c->trace, &ce);
-        margin_from_design(d, &c->margins);
+        f->ce[k].msg[0] = '\0';
+        c->status = model_run(&f->p[k], &c->result, f->dt, trace_push, &c->trace, &f->ce[k]);
+        margin_from_design(f->d, &c->margins);
         if (c->status == DS_ERR_NOMEM || c->status == DS_ERR_INTERRUPTED) {
-            snprintf(c->error, sizeof c->error, "%.255s", ce.msg);
-            for (size_t j = k + 1; j < n; j++) {
-                cases[j].status = c->status;
-                cases[j].trace.n = 0;
-                snprintf(cases[j].error, sizeof cases[j].error, "not run: %.240s", ce.msg);
-            }
-            return diag_fail(e, c->status, "%s", ce.msg);
+            pthread_mutex_lock(&f->lock);
+            f->stop = 1;
+            pthread_mutex_unlock(&f->lock);
         }
         if (c->status != DS_OK)
-            snprintf(c->error, sizeof c->error, "%.255s", ce.msg);
+            snprintf(c->error, sizeof c->error, "%.255s", f->ce[k].msg);
     }
-    return DS_OK;
+    return NULL;
+}
+
+ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e)
+{
+    model_params *p = malloc((n ? n : 1) * sizeof *p);
+    diag *ce = calloc(n ? n : 1, sizeof *ce);
+    pthread_t th[FAMILY_THREADS_MAX];
+    unsigned nth = 0, want = n < 2 ? 1u : cpus_threads(n < FAMILY_THREADS_MAX ? (unsigned)n : FAMILY_THREADS_MAX);
+    ds_status st = DS_OK, pst = DS_OK;
+    diag pe = { "" };
+    family_job f;
+    if (!p || !ce) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
+    }
+    for (size_t k = 0; k < n; k++)
+        if ((pst = model_params_from_design(d, cases[k].r_ext, MODEL_AUTO, &p[k], &pe)) != DS_OK) {
+            /* the cases before it run, as the one-thread loop ran them */
+            n = k;
+            break;
+        }
+    memset(&f, 0, sizeof f);
+    f.d = d;
+    f.cases = cases;
+    f.p = p;
+    f.ce = ce;
+    f.n = n;
+    f.dt = dt;
+    f.hook = model_stop_get();
+    pthread_mutex_init(&f.lock, NULL);
+    for (; nth + 1 < want; nth++)
+        if (pthread_create(&th[nth], NULL, family_worker, &f) != 0)
+            break;
+    family_worker(&f); /* this thread too */
+    for (unsigned t = 0; t < nth; t++)
+        pthread_join(th[t], NULL);
+    pthread_mutex_destroy(&f.lock);
+    model_stop_set(f.hook);
+    for (size_t k = 0; k < n && st == DS_OK; k++) {
+        run_case *c = &cases[k];
+        if (c->status != DS_ERR_NOMEM && c->status != DS_ERR_INTERRUPTED)
+            continue;
+        for (size_t j = k + 1; j < n; j++) {
+            cases[j].status = c->status;
+            cases[j].trace.n = 0;
+            snprintf(cases[j].error, sizeof cases[j].error, "not run: %.240s", ce[k].msg);
+        }
+        st = diag_fail(e, c->status, "%s", ce[k].msg);
+    }
+    if (st == DS_OK && pst != DS_OK) {
+        st = pst;
+        if (e)
+            *e = pe;
+    }
+cleanup:
+    free(p);
+    free(ce);
+    return st;
 }

@@ -225,6 +225,75 @@ static void every_batch_face_carries_the_same_design_warnings(void **state)
     assert_int_equal(system(cmd), 0);
 }
 
+/* The family on threads gives, case by case, what one case at a time
+ * gives: the result, the margins and every sample of the trace, bit for
+ * bit (with a compliant latch too, whose runs are the longest). */
+static int always_stop(double t, void *user)
+{
+    (void)t;
+    (void)user;
+    return 1;
+}
+
+static void the_family_on_threads_gives_each_case_the_one_case_answer(void **state)
+{
+    (void)state;
+    static design d;
+    diag e = { "" };
+    load(&d);
+    for (int latch = 0; latch < 2; latch++) {
+        if (latch) {
+            assert_int_equal(design_set_assignment(&d, "latch.stiffness=1e6 N m/rad", &e), DS_OK);
+            assert_int_equal(design_set_assignment(&d, "latch.damping=1 N m s/rad", &e), DS_OK);
+        }
+        enum { N = 5 };
+        static run_case fam[N], one[N];
+        const double r[N] = { 10, 30, 50, 70, 200 };
+        for (int k = 0; k < N; k++) {
+            fam[k].r_ext = one[k].r_ext = r[k];
+            fam[k].trace.n = one[k].trace.n = 0;
+        }
+        assert_int_equal(run_family(&d, fam, N, 0.005, &e), DS_OK);
+        for (int k = 0; k < N; k++)
+            assert_int_equal(run_family(&d, &one[k], 1, 0.005, &e), DS_OK);
+        for (int k = 0; k < N; k++) {
+            assert_int_equal(fam[k].status, DS_OK);
+            assert_int_equal(one[k].status, DS_OK);
+            assert_memory_equal(&fam[k].result, &one[k].result, sizeof fam[k].result);
+            assert_memory_equal(&fam[k].margins, &one[k].margins, sizeof fam[k].margins);
+            assert_int_equal(fam[k].trace.n, one[k].trace.n);
+            assert_true(fam[k].trace.n > 10);
+            assert_memory_equal(fam[k].trace.t, one[k].trace.t, fam[k].trace.n * sizeof(double));
+            assert_memory_equal(fam[k].trace.theta, one[k].trace.theta, fam[k].trace.n * sizeof(double));
+            assert_memory_equal(fam[k].trace.omega, one[k].trace.omega, fam[k].trace.n * sizeof(double));
+            assert_memory_equal(fam[k].trace.current, one[k].trace.current, fam[k].trace.n * sizeof(double));
+        }
+        if (latch)
+            assert_true(fam[0].result.latch_impacts > 10);
+        /* a stop hook that stops every run (it is asked every 16 pieces:
+           the compliant latch's runs have hundreds): the first case is
+           stopped, every case after it reads "not run", as one thread
+           leaves them */
+        if (latch) {
+            model_stop keep = model_stop_get(), stop = { always_stop, NULL };
+            model_stop_set(stop);
+            e.msg[0] = '\0';
+            assert_int_equal(run_family(&d, fam, N, 0.005, &e), DS_ERR_INTERRUPTED);
+            model_stop_set(keep);
+            assert_int_equal(fam[0].status, DS_ERR_INTERRUPTED);
+            assert_null(strstr(fam[0].error, "not run"));
+            for (int k = 1; k < N; k++) {
+                assert_int_equal(fam[k].status, DS_ERR_INTERRUPTED);
+                assert_non_null(strstr(fam[k].error, "not run: "));
+            }
+        }
+        for (int k = 0; k < N; k++) {
+            run_trace_free(&fam[k].trace);
+            run_trace_free(&one[k].trace);
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -232,6 +301,7 @@ int main(void)
         cmocka_unit_test(the_screen_shows_the_design_warnings_batch_mode_prints),
         cmocka_unit_test(every_batch_face_carries_the_same_design_warnings),
         cmocka_unit_test(the_cases_overlay_lists_each_cases_own_design_warnings),
+        cmocka_unit_test(the_family_on_threads_gives_each_case_the_one_case_answer),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
