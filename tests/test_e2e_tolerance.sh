@@ -92,12 +92,15 @@ else no "the_summary_turns_red_when_the_shown_worst_case_fails" "$(grep 'R_ext 5
 tmux send-keys -t "$S" q
 tmux kill-session -t "$S" 2>/dev/null
 
-# W on a design of 2^12 corners in 4 cases (16384 corners, about 19500 runs
-# with the grid and the search inside; a compliant latch makes each run
-# some 0.6 ms on exact, so W takes seconds: rigid on rodas4 it took under a
-# second on two threads, the cases each on its own, and could end before
-# the Esc below arrived): the screen stays live -- resize, keys, Esc -- and
-# a hangup writes the recovery file at once
+# W on a design of 2^12 corners in 4 cases (16384 corners, about 21000 runs
+# with the grid and the search inside), long enough for the keys below to
+# land while it runs and short enough for it to end within the waits: a
+# compliant latch makes each run some 0.6 ms on exact, so W takes seconds
+# (rigid on rodas4 it took under a second on two threads, the cases each on
+# its own, and could end before the Esc below arrived); under
+# ThreadSanitizer, ten times slower, rigid on rodas4 takes about as long.
+# The screen stays live -- resize, keys, Esc -- and a hangup writes the
+# recovery file at once
 cat >"$T/long.cfg" <<EOF
 @include "$(pwd)/configs/default.cfg"
 requirements = { deploy_time_max = "2 s"; latch_speed_max = "85 deg/s"; };
@@ -114,10 +117,12 @@ tolerances = {
   gearbox = { backdrive_efficiency = "0.05"; ratio = "1 %"; efficiency = "0.05"; };
 };
 EOF
+if tsan; then slow="--set simulation.solver=rodas4"
+else slow="--set 'latch.stiffness=1e4 N m/rad' --set 'latch.damping=1 N m s/rad'"; fi
 S=long
 rm -f "$T/exit"
 tmux -f /dev/null new-session -d -s "$S" -x 110 -y 34 \
-    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$T/long.cfg' --set 'latch.stiffness=1e4 N m/rad' --set 'latch.damping=1 N m s/rad' 2>'$T/long.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
+    "NO_COLOR=1 LANG=C.UTF-8 XDG_STATE_HOME='$T/state' '$D' '$T/long.cfg' $slow 2>'$T/long.err'; echo \"EXIT=\$?\" >'$T/exit'; sleep 30"
 wait_for 'deploy [0-9]' >/dev/null
 tmux send-keys -t "$S" W
 if wait_for 'W: worst case runs [0-9]+ of [0-9]+'; then ok "W_shows_its_progress_on_the_status_line"
