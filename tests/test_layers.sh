@@ -137,4 +137,77 @@ names += re.findall(r"^#define\s+(\w+)", code, re.M)
 bad = [n for n in names if not re.match(r"(run_|RUN_|DEPLOYSIM_RUN_H$)", n)]
 bad += ["tolerance.h: tol_run"] if re.search(r"\btol_run\s*\(", open("include/tolerance.h").read()) else []
 report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
+# no room over 1,000 lines and no function over 150 (issue 32, item 5);
+# a data table (a top-level initialiser "... = {" to "};") does not count
+# towards its room.  The rooms and functions not yet split are named here,
+# each on its own line, and leave the list when they are split.
+ROOM_EXCEPT = {
+    "calibrate.c", "design_edit.c", "design_read.c", "lti.c", "model.c",
+    "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
+}
+FUNC_EXCEPT = {
+    "answers.c:answers_calibrate_main",
+    "batch.c:batch_main",
+    "batch_select.c:batch_select_main",
+    "calibrate.c:calib_fit",
+    "cli.c:one_option",
+    "mc_file.c:mc_file_read_values",
+    "model.c:exact_solve",
+    "model.c:run_once",
+    "ode.c:ode_solve",
+    "plot.c:plot_render",
+    "report.c:report_run_ex",
+    "select.c:judge_row",
+    "study.c:parse_range",
+    "ui.c:ui_main",
+    "ui_tornado.c:ui_tornado_render",
+}
+def code_lines(lines):
+    n, table = 0, False
+    for line in lines:
+        if not table and re.match(r"^[A-Za-z_].*=\s*\{\s*$", line):
+            table = True
+        if not table:
+            n += 1
+        if table and re.match(r"^\};", line):
+            table = False
+    return n
+def functions(lines):
+    """(name, length) of each top-level function: its head to its closing brace"""
+    out = []
+    for i, line in enumerate(lines):
+        if not (line.startswith("{") or re.match(r"^[A-Za-z_].*\)\s*\{\s*$", line)):
+            continue
+        k, name = i, None
+        while k >= max(0, i - 6):
+            m = re.findall(r"^[\w\s\*]*?\b(\w+)\s*\(", lines[k])
+            if m and not lines[k][:1].isspace():
+                name = m[0]
+                break
+            k -= 1
+        j = i + 1
+        while j < len(lines) and not lines[j].startswith("}"):
+            j += 1
+        if name:
+            out.append((name, j - k + 1))
+    return out
+big, long_fn, stale = [], [], []
+for f, t in sorted(src.items()):
+    lines = t.split("\n")
+    size = code_lines(lines)
+    if size > 1000 and f not in ROOM_EXCEPT:
+        big.append("src/%s: %d lines" % (f, size))
+    if size <= 1000 and f in ROOM_EXCEPT:
+        stale.append("%s is %d lines: take it off ROOM_EXCEPT" % (f, size))
+    for name, length in functions(lines):
+        key = "%s:%s" % (f, name)
+        if length > 150 and key not in FUNC_EXCEPT:
+            long_fn.append("%s: %d lines" % (key, length))
+for key in sorted(FUNC_EXCEPT):
+    f, name = key.split(":")
+    if not any(nm == name and ln > 150 for nm, ln in functions(src.get(f, "").split("\n"))):
+        stale.append("%s is short now (or gone): take it off FUNC_EXCEPT" % key)
+report(not big, "no_room_is_over_1000_lines_but_the_named_exceptions", "\n".join(big))
+report(not long_fn, "no_function_is_over_150_lines_but_the_named_exceptions", "\n".join(long_fn))
+report(not stale, "every_named_exception_is_still_one", "\n".join(stale))
 PY
