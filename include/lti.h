@@ -57,6 +57,7 @@
 #ifndef DEPLOYSIM_LTI_H
 #define DEPLOYSIM_LTI_H
 
+#include <math.h>
 #include <stddef.h>
 
 #define LTI_MAX 3
@@ -147,7 +148,27 @@ lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0);
 void lti_fn_eq(const lti_mode *m, const double *c, double d, double *ka, double *na);
 lti_fn lti_fn_affine_eq(const lti_piece *p, const double *c, double ka, double na, double g0);
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
-double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
+/* lti_fn_eval: F's value from lti_phi's values (inline: the root search
+ * calls it at every point it visits). */
+static inline double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI])
+{
+    /* both forms, k0 + k . (phi - phi(0)) and ka + k . phi; the one whose
+     * terms are smaller carries less rounding (near the start the first,
+     * once the motion has decayed to its equilibrium the second) */
+    double r = f->k0, mr = f->n0, a = f->ka, ma = f->na;
+    for (int k = 0; k < 3; k++) {
+        double tr = f->k[k] * phi[k], ta = f->k[k] * phi[3 + k];
+        r += tr;
+        mr += fabs(tr);
+        a += ta;
+        ma += fabs(ta);
+    }
+    return mr <= ma ? r : a;
+}
+
+/* PHI[3..5] of lti_phi alone: phi(t), without the increments (the same
+ * values). */
+void lti_basis(const lti_mode *m, double t, double out[3]);
 
 /* A bound on |f(t)| over every t >= 0 (the piece's whole future), from its
  * equilibrium form ka + k . phi(t): |ka| plus each term's supremum (E <= 1;
@@ -156,59 +177,5 @@ double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI]);
  * 1).  Exact arithmetic's
  * bound: a caller adds the rounding of f's own evaluation. */
 double lti_fn_bound(const lti_piece *p, const lti_fn *f);
-
-/* The first time t in (t_lo, t_hi] at which one of the N functions F with
- * SIGN[j] = +1 or -1 (the sign they have just after t_lo; 0: not watched)
- * reaches zero or the other sign.  Returns its index in *WHICH (-1: none in
- * the interval) and the time in *T, the far end of a bracket at most
- * 1e-14 (T_ABS + t) wide (T_ABS: the piece's start in absolute time, for
- * the tolerance), so that the sign has changed at *T.  Ties go to the
- * lowest index. */
-lti_status lti_first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
-                          double t_lo, double t_hi, double t_abs, int *which, double *t);
-
-/* The same, given lti_phi's values at t_lo (PHI_LO, DPHI_LO; both NULL:
- * computed here), and returning them at *T in PHI_T, DPHI_T (each may be
- * NULL): a caller that goes on from *T, or evaluates there, need not
- * compute them again.  The same roots, to the bit. */
-lti_status lti_first_root_phi(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
-                              double t_lo, double t_hi, double t_abs, const double *phi_lo,
-                              const double *dphi_lo, int *which, double *t, double *phi_t, double *dphi_t);
-
-/* The sign of F just after t: its value's, else (or when AT_ZERO: F is
- * known to be 0 at t, its value only rounding) its first or second
- * derivative's; 0 when all vanish. */
-int lti_sign_after(const lti_piece *p, const lti_fn *f, double t, int at_zero);
-
-/* The integrals of phi over [0, h]. */
-typedef struct lti_ints {
-    double G[3][3];           /* int phi phi^T dt (symmetric)                 */
-    double I[3];              /* int phi dt                                   */
-} lti_ints;
-
-void lti_gram(const lti_mode *m, double h, lti_ints *g);
-
-/* The same given lti_phi's values at h (PHI_H; NULL: computed here). */
-void lti_gram_phi(const lti_mode *m, double h, const double phi_h[LTI_NPHI], lti_ints *g);
-
-/* int_0^h of x^T Q x + l . x + c0 (Q symmetric n x n, row-major), given
- * lti_gram's integrals G over the same [0, h]. */
-double lti_quad_integral(const lti_piece *p, const double *Q, const double *l, double c0, double h,
-                         const lti_ints *g);
-
-/* The same in three parts, for several integrands over one piece.  With
- * y = x - x_eq = sum_k phi_k w_k the integral is
- *   ceq h + L . int y + sum_ij Q_ij int y_i y_j,
- *   ceq = x_eq^T Q x_eq + l . x_eq + c0,  L = 2 Q x_eq + l:
- * lti_quad_prepare gives the mode's L and ceq for an integrand,
- * lti_moments_of the piece's int y (m1) and int y y^T (m2) from G, and
- * lti_quad_moments an integrand's integral from those. */
-typedef struct lti_moments {
-    double m1[LTI_MAX], m2[LTI_MAX][LTI_MAX];
-} lti_moments;
-
-void lti_quad_prepare(const lti_mode *m, const double *Q, const double *l, double c0, double *L, double *ceq);
-void lti_moments_of(const lti_piece *p, const lti_ints *g, lti_moments *mo);
-double lti_quad_moments(int n, const lti_moments *mo, const double *Q, const double *L, double ceq, double h);
 
 #endif

@@ -12,6 +12,8 @@
 
 #include "ground.h"
 #include "lti.h"
+#include "lti_quad.h"
+#include "lti_root.h"
 #include "ode.h"
 
 /* The words are the settings table's (SETTINGS_CHOICES), in enum order. */
@@ -2009,13 +2011,13 @@ static void exact_quadratures(const sys_ctx *c, const exact_mode *M, const exact
                               const double *phi_h, double *y)
 {
     int n = e->n;
-    lti_ints G;
-    lti_moments mo;
-    lti_gram_phi(&M->m, h, phi_h, &G);
-    lti_moments_of(&e->pc, &G, &mo);
+    lti_quad_ints G;
+    lti_quad_moments mo;
+    lti_quad_gram_phi(&M->m, h, phi_h, &G);
+    lti_quad_moments_of(&e->pc, &G, &mo);
     for (size_t k = (size_t)n; k < c->dim && k - (size_t)n < EXACT_NQ; k++) {
         size_t q = k - (size_t)n;
-        y[k] += lti_quad_moments(n, &mo, M->Q[q], M->L[q], M->ceq[q], h);
+        y[k] += lti_quad_from_moments(n, &mo, M->Q[q], M->L[q], M->ceq[q], h);
     }
 }
 
@@ -2073,7 +2075,7 @@ static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lt
         pk[k] = fabs(lti_fn_eval(&base[k], phi));
     for (;;) {
         int w;
-        lti_status s = lti_first_root_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
+        lti_status s = lti_root_first_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
         if (s != LTI_OK || w < 0)
             return s;
         pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
@@ -2176,7 +2178,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 if (same)
                     sign[j] = prev_sign[j];
                 else if ((int)j == fired || fabs(g0) <= noise)
-                    sign[j] = lti_sign_after(&e.pc, &fn[j], 0.0, 1);
+                    sign[j] = lti_root_sign_after(&e.pc, &fn[j], 0.0, 1);
                 else
                     sign[j] = g0 > 0 ? 1 : -1;
             }
@@ -2199,7 +2201,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
                 if (bound + slack < *peak_of(r, k))
                     continue;
                 fn[nev + nw] = lti_fn_deriv(&e.pc, &base[nw]);
-                sign[nev + nw] = lti_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
+                sign[nev + nw] = lti_root_sign_after(&e.pc, &fn[nev + nw], 0.0, 0);
                 wk[nw++] = k;
             }
             double tau = 0.0, hmax = t_end - t, pk[W_COUNT];
@@ -2216,7 +2218,7 @@ static ode_status exact_solve(run_ctx *rc, double *y, double t_end, const ode_ev
             for (;;) {
                 int w;
                 double tr;
-                if (lti_first_root_phi(&e.pc, fn, sign, nev + nw, tau, hmax, t, phi_h, dphi_h, &w, &tr, phi_h,
+                if (lti_root_first_phi(&e.pc, fn, sign, nev + nw, tau, hmax, t, phi_h, dphi_h, &w, &tr, phi_h,
                                        dphi_h) != LTI_OK)
                     goto unsupported;
                 if (w < 0)

@@ -13,7 +13,7 @@ import glob, os, re, sys
 LAYERS = [
     ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus"),
     ("design", "preset design design_read design_write design_edit ground margin"),
-    ("ode", "ode lti"),
+    ("ode", "ode lti lti_root lti_quad"),
     ("model", "model"),
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
@@ -142,7 +142,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "calibrate.c", "design_edit.c", "design_read.c", "lti.c", "model.c",
+    "calibrate.c", "design_edit.c", "design_read.c", "model.c",
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {

@@ -9,6 +9,8 @@
 #include <string.h>
 
 #include "lti.h"
+#include "lti_quad.h"
+#include "lti_root.h"
 #include "expm.h"
 
 /* Gauss-Legendre nodes and weights on [-1, 1], NG points: Newton on the
@@ -169,8 +171,8 @@ static void integrals_match_van_loan(void **state)
             W[n * m1 + n] = c0;
             double hs[3] = { k->T * 1e-4, k->T * 0.3, k->T };
             for (int q = 0; q < 3; q++) {
-                lti_ints G;
-                lti_gram(&m, hs[q], &G);
+                lti_quad_ints G;
+                lti_quad_gram(&m, hs[q], &G);
                 double got = lti_quad_integral(&p, Q, l, c0, hs[q], &G);
                 double want = truth_quad(n, k->A, k->b, k->x0, W, hs[q]);
                 /* the scale: the same integral of |terms| */
@@ -240,7 +242,7 @@ static void first_root_is_never_stepped_over(void **state)
                 continue;
             int sg = g0 > 0 ? 1 : -1, which;
             double t;
-            assert_int_equal(lti_first_root(&p, &f, &sg, 1, 0.0, k->T, 0.0, &which, &t), LTI_OK);
+            assert_int_equal(lti_root_first(&p, &f, &sg, 1, 0.0, k->T, 0.0, &which, &t), LTI_OK);
             /* the truth: a dense scan, then bisection */
             enum { N = 4000 };
             double tt = -1, prev = g0, a = 0;
@@ -344,7 +346,7 @@ static void a_grazing_function_is_not_stepped_over(void **state)
     /* the speed's first zero: the peak of th */
     lti_fn w = lti_fn_affine(&p, c, 0.0, k->x0[1]);
     int sg = 1, which;
-        assert_int_equal(lti_first_root(&p, &w, &sg, 1, 1e-9, 100.0, 0.0, &which, &tmax), LTI_OK);
+        assert_int_equal(lti_root_first(&p, &w, &sg, 1, 1e-9, 100.0, 0.0, &which, &tmax), LTI_OK);
     assert_int_equal(which, 0);
     double x[2];
     lti_state(&p, tmax, x, NULL);
@@ -353,7 +355,7 @@ static void a_grazing_function_is_not_stepped_over(void **state)
         lti_fn f = lti_fn_affine(&p, cth, -(x[0] - pow(10.0, -e)), k->x0[0] - (x[0] - pow(10.0, -e)));
         int s2 = -1, w2;
         double t;
-        assert_int_equal(lti_first_root(&p, &f, &s2, 1, 0.0, 100.0, 0.0, &w2, &t), LTI_OK);
+        assert_int_equal(lti_root_first(&p, &f, &s2, 1, 0.0, 100.0, 0.0, &w2, &t), LTI_OK);
         if (w2 != 0 || !(t < tmax))
             fail_msg("threshold 1e-%d below the peak: root %d at %.17g (peak at %.17g)", e, w2, t, tmax);
     }
