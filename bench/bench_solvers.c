@@ -299,7 +299,7 @@ static double exact_latch(const linsys *s, int use_roots, ld thresh)
 }
 
 /* ---- the plain right-hand side for GSL (and ode_solve) --------------------
- * Exactly src/model.c's rhs with f = 1/eta_b and no Coulomb friction, without
+ * Exactly src/model_sys.c's rhs (model_sys_rhs) with f = 1/eta_b and no Coulomb friction, without
  * the energy quadratures.  Counts its evaluations. */
 typedef struct gctx {
     const model_params *p;

@@ -37,7 +37,7 @@ static model_params paper_ledger(double r_ext, model_kind kind, model_solver sol
  *                          - k_air w|w| - (F_out + n^2 F_r) w - (T_out + n T_r)
  *                          + n k_t i
  *   L i' = -R_tot i - k_e n w      (full)    i = -k_e n w / R_tot (reduced)
- * written from the physics, not from src/model.c. */
+ * written from the physics, not from src/model_sys.c. */
 typedef struct ref_state { ld th, w, i; } ref_state;
 
 static void ref_deriv(const model_params *p, const ref_state *s, ref_state *d)

@@ -14,7 +14,7 @@ LAYERS = [
     ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus"),
     ("design", "preset design design_read design_write design_edit ground margin"),
     ("ode", "ode lti lti_root lti_quad"),
-    ("model", "model"),
+    ("model", "model_params model_sys model_event model_ode model_exact model"),
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
@@ -86,14 +86,23 @@ bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "ba
        if y in deps.get(m, ())]
 report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".join(bad))
 src = {os.path.basename(f): open(f, encoding="utf-8", errors="replace").read() for f in glob.glob("src/*.c")}
-bad = [f for f, t in sorted(src.items()) if f != "model.c" and re.search(r"\bmodel_params_fall_back\s*\(", t)]
+# (model_params.c defines it, model.c's model_run calls it: no other room
+# names it)
+bad = [f for f, t in sorted(src.items()) if f not in ("model.c", "model_params.c")
+       and re.search(r"\bmodel_params_fall_back\s*\(", t)]
+bad += ["model_params.c calls it"] if re.search(r"[^\n]\bmodel_params_fall_back\s*\((?!model_params \*)",
+                                               src.get("model_params.c", "")) else []
 report(not bad, "the_auto_fall_back_is_applied_only_inside_the_model", " ".join(bad))
 # the margins are the run layer's (run_result): the model's result has none
 # and the model's files name neither margin.h nor its types
 room = dict(src)
-for h in ("model.h", "ode.h"):
+for h in ("ode.h",):
     room[h] = open("include/" + h, encoding="utf-8", errors="replace").read()
-bad = [f for f in ("model.c", "model.h", "ode.c", "ode.h")
+MODEL = LAYERS[rank["model"]][1].split()
+for m in MODEL:
+    if os.path.exists("include/%s.h" % m):
+        room[m + ".h"] = open("include/%s.h" % m, encoding="utf-8", errors="replace").read()
+bad = [f for f in [m + x for m in MODEL for x in (".c", ".h")] + ["ode.c", "ode.h"]
        if re.search(r'#\s*include\s+"margin\.h"|\bmargin_\w+', room.get(f, ""))]
 report(not bad, "the_model_knows_no_margins", " ".join(bad))
 lines = src.get("design.c", "").count("\n")
@@ -142,7 +151,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "calibrate.c", "design_edit.c", "design_read.c", "model.c",
+    "calibrate.c", "design_edit.c", "design_read.c",
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
@@ -152,8 +161,6 @@ FUNC_EXCEPT = {
     "calibrate.c:calib_fit",
     "cli.c:one_option",
     "mc_file.c:mc_file_read_values",
-    "model.c:exact_solve",
-    "model.c:run_once",
     "ode.c:ode_solve",
     "plot.c:plot_render",
     "report.c:report_run_ex",
