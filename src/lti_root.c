@@ -72,8 +72,8 @@ typedef struct basis_at {
 /* The root of F in [*ta, *tb], S f(ta) > 0 >= S f(tb) (A, B: the basis at
  * the two ends): Newton from the end with the smaller |f|, kept inside the
  * bracket (bisection when it leaves it, or every sixth step), one
- * evaluation a step, until the bracket is time_tol wide.  *OUT: the basis
- * at the new *tb. */
+ * evaluation a step, until the bracket is time_tol wide (or t_floor, the
+ * search's least step, where wider).  *OUT: the basis at the new *tb. */
 static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double *pb, const basis_at *A,
                    const basis_at *B, double t_abs, basis_at *out)
 {
@@ -84,7 +84,12 @@ static void refine(const lti_mode *m, const lti_fn *f, int S, double *pa, double
     const basis_at *at_b = B;
     int k = 0;
     for (int it = 0; it < 200; it++) {
-        double tol = time_tol(t_abs, tb);
+        /* nor narrower than the search's least step, 1e-15 of the
+         * fastest time constant: below it a root is rounding (a function
+         * at zero by a residue of its terms, as the current's derivative
+         * at a start from rest, crosses at ~1e-22 s) and narrowing it to
+         * time_tol's 1e-30 s floor took 200 steps for nothing */
+        double tol = fmax(time_tol(t_abs, tb), m->t_floor);
         if (tb - ta <= tol)
             break;
         /* Newton from the nearer end, at least half the tolerance inward:
