@@ -4,8 +4,8 @@
  *
  *   - (the quantities of a run and the design's requirements judged on it
  *     are the run layer's: include/run.h);
- *   - value ranges as users type them: "0:100:0.5", "1:1000*40", "0,10,20",
- *     each with an optional unit for the whole range;
+ *   - (value ranges as users type them, "0:100:0.5", "1:1000*40",
+ *     "0,10,20", are include/study_range.h's: this header includes it);
  *   - sweeps over one or more keys (a grid, the last axis fastest), streamed
  *     point by point to a callback: memory does not grow with the count;
  *   - solving a key for a target ("deploy_time=8s"): bracket by a scan over
@@ -30,49 +30,8 @@
 #include "diag.h"
 #include "model.h"
 #include "run.h"
+#include "study_range.h"
 #include "units.h"
-
-/* ---- ranges ---------------------------------------------------------------- */
-
-typedef enum study_range_kind {
-    STUDY_RANGE_LIST,   /* "0,10,20,30" [unit]                              */
-    STUDY_RANGE_STEP,   /* "from:to:step" [unit]: from, from + step, ... up
-                           to to, inclusive within rounding                   */
-    STUDY_RANGE_LOG     /* "from:to*count" [unit]: count values spaced
-                           evenly in log, both ends included (from, to > 0) */
-} study_range_kind;
-
-#define STUDY_RANGE_MAX 100000000u  /* most values one range may hold       */
-
-typedef struct study_range {
-    study_range_kind kind;
-    size_t n;                /* number of values                            */
-    double from, to, step;   /* SI                                          */
-    double *list;            /* LIST: the n values (owned; study_range_free)*/
-    /* STEP in the decimals the user wrote (dec_on): value k is the decimal
-     * (dec_from + k dec_step) / 10^dec in the unit written, read into SI as
-     * units_parse reads it (u * unit_factor, or u + unit_offset for Celsius);
-     * without (dec_on 0: too many digits, mixed units): from + k step */
-    int dec_on, dec;
-    long long dec_from, dec_step;
-    double unit_factor, unit_offset;
-} study_range;
-
-/* Parse TEXT as a range of DIM.  A unit after the last number applies to
- * every number without its own ("0.05:0.3:0.01 N*m/rad", "0,10,20 ohm");
- * each number may also carry one ("1 ohm:1 kohm*40"); a bare number is SI
- * (angles need a unit).  Returns 0, or -1 with a one-line reason in ERR. */
-int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len);
-
-/* Value K (0 <= K < r->n), computed from the ends (no accumulated error);
- * of from:to:step, the decimal the user means (0.05:0.1:0.01 gives 0.06,
- * the double nearest to it, as seq prints it, not 0.05 + 0.01). */
-double study_range_value(const study_range *r, size_t k);
-
-/* Check every value against setting ID's valid range: 0, or -1 + ERR. */
-int study_range_check(const study_range *r, settings_id id, char *err, size_t len);
-
-void study_range_free(study_range *r);
 
 /* ---- sweeps --------------------------------------------------------------- */
 

@@ -16,7 +16,7 @@ LAYERS = [
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
-    ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
+    ("study", "study_range study tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
     ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
@@ -158,7 +158,6 @@ FUNC_EXCEPT = {
     "plot.c:plot_render",
     "report.c:report_run_ex",
     "select.c:judge_row",
-    "study.c:parse_range",
     "ui.c:ui_main",
     "ui_tornado.c:ui_tornado_render",
 }
