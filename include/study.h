@@ -31,6 +31,7 @@
 #include "model.h"
 #include "run.h"
 #include "study_range.h"
+#include "study_search.h"
 #include "units.h"
 
 /* ---- sweeps --------------------------------------------------------------- */
@@ -87,71 +88,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
 
 /* ---- searches over one key: solve and design window ------------------- */
 
-/* What a search has done, for a progress line after each run. */
-typedef struct study_progress_info {
-    size_t runs;                /* runs so far, this one included            */
-    size_t grid_done, grid;     /* the base grid's points run, of how many
-                                   (equal once it is done: then refinement) */
-    const run_result *last;     /* the run just done; NULL: the solver failed */
-} study_progress_info;
-
-/* Return 0 to go on, anything else to stop the search: it returns
- * DS_ERR_INTERRUPTED ("interrupted after N runs"). */
-typedef int (*study_progress_fn)(const study_progress_info *p, void *user);
-
-typedef struct study_search {
-    settings_id key;            /* circuit.external_resistance by default   */
-    double from, to;            /* SI, from < to                             */
-    size_t scan;                /* points of the base grid (see below)       */
-    double log_floor;           /* a log grid's first point after from:
-                                   to x this (0: 1e-5)                       */
-    study_progress_fn progress; /* NULL, or called after every run           */
-    void *progress_user;
-} study_search;
-
-/* The default search of KEY for design D: R_ext from 0 to 10 kohm; another
- * key over its valid range cut to 1/1000 .. 1000 times its present value
- * (when that is not 0), a temperature to its present value +- 200 K, each
- * cut further to where the design stays valid (a winding resistance that
- * stays positive).  The base grid: 4800 points, a log grid's first point
- * after from at 1e-6 of to (R_ext: 0.01 ohm, then 0.288 % a step); with a
- * compliant latch (latch.stiffness > 0, or the search is over it: a run
- * some milliseconds) 400 points from 1e-5 of to (0.1 ohm, then 2.93 %).
- * No progress hook. */
-void study_search_default(const design *d, settings_id key, study_search *s);
-
-/* Whether the search's base grid is logarithmic: a key that is not an angle
- * or a temperature, over from >= 0 .. to spanning more than two decades. */
-int study_search_is_log(const study_search *s);
-
-/* The base grid's point K of N (N = s->scan, at least 2): evenly spaced,
- * or, when study_search_is_log, FROM (when it is 0) and then evenly in log
- * from max(from, to * 1e-5) to TO. */
-double study_search_point(const study_search *s, size_t k);
-
-/* What the searches guarantee.  Every value where the answer could change
- * lies within max(absolute, relative * |x|) of a run that was judged: a
- * feature (a failing band, a window, a root pair, a peak) narrower than that
- * can be missed; anything wider cannot.  Besides the base grid, the scan is
- * refined adaptively between neighbours whose runs differ (outcome,
- * reversals, sticks, gear-mode switches, a requirement's pass flag), where
- * the tracked quantity is not monotone, and where the middle of three runs
- * departs from the line through its neighbours; that can find narrower
- * features, but does not promise to. */
-typedef struct study_resolution {
-    double absolute;            /* SI, the key's unit                        */
-    double relative;            /* of |x|; 0 on a linear grid                */
-    /* Where the panel latches on only a sliver of the range (fewer than a
-     * quarter of the base grid's points: a key searched over its whole
-     * valid range from 0), the base grid is laid again over the widest
-     * latching stretch, between its latching cliffs: there the guarantee is
-     * that grid's (fine_from < fine_to; both NaN when there is none). */
-    double fine_from, fine_to;  /* SI                                        */
-    double fine_absolute, fine_relative;
-} study_resolution;
-
-/* The resolution of search S's base grid. */
-study_resolution study_search_resolution(const study_search *s);
+/* (the search, its base grid and resolution are include/study_search.h's) */
 
 /* "0.1 ohm near 0, 2.9 % of the value above it", and when there is a
  * latching stretch's grid "; within 0 .. 0.226 N m/rad, where it latches:
@@ -182,11 +119,11 @@ typedef struct study_solution {
     size_t runs;                          /* model runs spent                  */
     int solver_failures;                  /* scan points where the solver failed */
     size_t nfound;                        /* roots found (> nroots: not kept)   */
-    study_resolution res;                 /* what the scan can miss (above)     */
+    study_resolution res;                 /* what the scan can miss (study_search.h)     */
 } study_solution;
 
 /* Find every value of S->key in [from, to] where T's quantity equals its
- * value: the refined scan (above) brackets sign changes, its local maxima
+ * value: the refined scan (study_search.h) brackets sign changes, its local maxima
  * and minima are searched (golden section) so that a target reached only
  * between two runs is bracketed too, and Brent's method refines each root
  * to about 1e-13 of the range.  The reachable range (q_min .. q_max) comes
@@ -224,12 +161,12 @@ typedef struct study_window {
         double fail_from[STUDY_MAX_EXCL], fail_to[STUDY_MAX_EXCL];
     } excl[RUN_REQ_MAX];
     size_t runs;
-    study_resolution res;        /* what the scan can miss (above)          */
+    study_resolution res;        /* what the scan can miss (study_search.h)          */
     size_t solver_failures;      /* scan points where the solver failed     */
 } study_window;
 
 /* The intervals of S->key where every requirement of D passes, from the
- * refined scan (above): each window's edges by Brent's method on the margin
+ * refined scan (study_search.h): each window's edges by Brent's method on the margin
  * that crosses 0 (to about 1e-12 of the range; where that point still fails,
  * by bisection on passing itself: an edge is a passing run within that of a
  * failing one), its interior checked at
