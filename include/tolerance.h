@@ -42,6 +42,9 @@
 #include "diag.h"
 #include "model.h"
 #include "study.h"
+#include "tol_goal.h"
+#include "tol_memo.h"
+#include "tol_threads.h"
 
 #define TOL_EXHAUSTIVE_MAX 12       /* up to 2^12 corners are all run       */
 /* After the corners, a grid over the box: the most values a key (3 ..
@@ -75,48 +78,7 @@ void tol_values(const design *d, const double *u, double *values);
  * the fast path of a sample (no copy of the design). */
 void tol_set_values(design *d, const double *values);
 
-typedef enum tol_goal {
-    TOL_LONGEST_TIME = 0,   /* "longest_deploy_time"                        */
-    TOL_SHORTEST_TIME,      /* "shortest_deploy_time"                       */
-    TOL_MAX_LATCH_SPEED,    /* "highest_latch_speed"                        */
-    TOL_MAX_LATCH_ENERGY,   /* "highest_latch_energy"                       */
-    TOL_MAX_PEAK_CURRENT,   /* "largest_peak_current"                       */
-    /* the lock-up: only runs with a compliant latch count (a rigid latch
-       leaves the search and its output as they were) */
-    TOL_MAX_LATCH_TORQUE,   /* "highest_latch_torque"                       */
-    TOL_MAX_GEAR_TORQUE,    /* "highest_gear_torque"                        */
-    TOL_MIN_LATCH_ENERGY,   /* "lowest_latch_energy": the capture side; a
-                               panel that does not latch is the worst (with
-                               latch_energy_min set, a rigid latch too)     */
-    /* searched only when a requirement asks for them (a design without the
-       requirement prints what it printed before) */
-    TOL_MIN_LATCH_SPEED,    /* "lowest_latch_speed": latch_speed_min; a panel
-                               that does not latch is the worst             */
-    TOL_MAX_PEAK_SPEED,     /* "highest_peak_speed": peak_speed_max          */
-    TOL_MIN_MOTOR_MARGIN,   /* "lowest_motorisation_margin":
-                               motorisation_margin_min                      */
-    TOL_MAX_LATCH_REBOUND,  /* "largest_latch_rebound": latch_rebound_max    */
-    TOL_GOALS
-} tol_goal;
-
-const char *tol_goal_name(tol_goal g);
-
-/* The quantity goal G is about, and whether its worst is the lowest value
- * (1) or the highest (0). */
-run_quantity tol_goal_quantity(tol_goal g);
-int tol_goal_lowest(tol_goal g);
-
-/* The goal that looks for the failure of a requirement on quantity Q (a
- * minimum when IS_MIN: the lowest value; a maximum: the highest), or
- * TOL_GOALS when there is none (tests/test_worst_goals.c checks that every
- * requirement of the settings table has one). */
-tol_goal tol_goal_for(run_quantity q, int is_min);
-
-/* The goal's objective of run R, larger is worse; -inf when R does not
- * count for the goal (see above).  ASKED: a requirement asks for the goal
- * (then a rigid latch counts for lowest_latch_energy). */
-double tol_goal_value(tol_goal g, const run_result *r);
-double tol_goal_value_asked(tol_goal g, const run_result *r, int asked);
+/* (the goals, tol_goal and tol_goal_*: tol_goal.h) */
 
 typedef struct tol_worst_one {
     int searched;                   /* 1: the goal was searched (the fixed
@@ -205,10 +167,7 @@ ds_status tol_worst_case(const design *d, size_t first_case, size_t last_case,
  * "interrupted"). */
 typedef int (*tol_progress_fn)(size_t done, size_t total, void *user);
 
-/* The worst-case search's thread count: N (1 .. 8; 0 restores the default,
- * every CPU up to 8).  Set it before a search starts (--threads). */
-void tol_threads_set(unsigned n);
-unsigned tol_threads_get(void);
+/* (the thread count, tol_threads_set and tol_threads_get: tol_threads.h) */
 
 ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
                             void *user, tol_worst *out, diag *e);
@@ -219,11 +178,7 @@ ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case
  * point found there is judged again (margins, requirements) without a
  * run; the answer is the one without the memo.  The caller owns it: one
  * memo for one design (a new one for another R_ext, case set or
- * tolerance). */
-typedef struct tol_memo tol_memo;
-tol_memo *tol_memo_new(void);    /* NULL: out of memory (then pass NULL)  */
-void tol_memo_free(tol_memo *m);
-size_t tol_memo_hits(tol_memo *m); /* the points judged from it so far   */
+ * tolerance).  (tol_memo_new, tol_memo_free, tol_memo_hits: tol_memo.h.) */
 ds_status tol_worst_case_memo(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,
                               void *user, tol_memo *memo, tol_worst *out, diag *e);
 

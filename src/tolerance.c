@@ -1,19 +1,20 @@
 /* SPDX-License-Identifier: MIT */
-/* tolerance: cases, tolerance points and the worst-case search (see
- * include/tolerance.h). */
+/* tolerance: cases, tolerance points and the worst-case search: the
+ * corners and the grid of a case's box (on threads too), the search
+ * inside it, each case's search and their merge (see include/tolerance.h;
+ * the goals are tol_goal.c's, the memo tol_memo.c's, the thread count and
+ * the cases on threads tol_threads.c's).  Threads: any function may run on
+ * a worker on a design of its own; the corners' workers run run_point. */
 #include "tolerance.h"
 
-#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
-#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
-#include "cpus.h"
 
 const char *tol_case_name(const design *d, size_t index)
 {
@@ -136,85 +137,6 @@ void tol_set_values(design *d, const double *values)
         design_assign_number(d, d->tol[k].key, values[k]); /* inside the checked band */
 }
 
-/* Each goal: its name, the quantity it is about, whether its worst is the
- * lowest value, and whether it is searched without a requirement asking. */
-static const struct {
-    const char *name;
-    run_quantity q;
-    int lowest;
-    int always;
-} GOALS[TOL_GOALS] = {
-    [TOL_LONGEST_TIME] = { "longest_deploy_time", RUN_Q_DEPLOY_TIME, 0, 1 },
-    [TOL_SHORTEST_TIME] = { "shortest_deploy_time", RUN_Q_DEPLOY_TIME, 1, 1 },
-    [TOL_MAX_LATCH_SPEED] = { "highest_latch_speed", RUN_Q_LATCH_SPEED, 0, 1 },
-    [TOL_MAX_LATCH_ENERGY] = { "highest_latch_energy", RUN_Q_LATCH_ENERGY, 0, 1 },
-    [TOL_MAX_PEAK_CURRENT] = { "largest_peak_current", RUN_Q_PEAK_CURRENT, 0, 1 },
-    [TOL_MAX_LATCH_TORQUE] = { "highest_latch_torque", RUN_Q_LATCH_TORQUE, 0, 1 },
-    [TOL_MAX_GEAR_TORQUE] = { "highest_gear_torque", RUN_Q_GEAR_TORQUE, 0, 1 },
-    [TOL_MIN_LATCH_ENERGY] = { "lowest_latch_energy", RUN_Q_LATCH_ENERGY, 1, 1 },
-    [TOL_MIN_LATCH_SPEED] = { "lowest_latch_speed", RUN_Q_LATCH_SPEED, 1, 0 },
-    [TOL_MAX_PEAK_SPEED] = { "highest_peak_speed", RUN_Q_PEAK_SPEED, 0, 0 },
-    [TOL_MIN_MOTOR_MARGIN] = { "lowest_motorisation_margin", RUN_Q_MOTOR_MARGIN, 1, 0 },
-    [TOL_MAX_LATCH_REBOUND] = { "largest_latch_rebound", RUN_Q_LATCH_REBOUND, 0, 0 },
-};
-
-const char *tol_goal_name(tol_goal g)
-{
-    return (unsigned)g < TOL_GOALS ? GOALS[g].name : "?";
-}
-
-run_quantity tol_goal_quantity(tol_goal g)
-{
-    return (unsigned)g < TOL_GOALS ? GOALS[g].q : RUN_Q_COUNT;
-}
-
-int tol_goal_lowest(tol_goal g)
-{
-    return (unsigned)g < TOL_GOALS && GOALS[g].lowest;
-}
-
-tol_goal tol_goal_for(run_quantity q, int is_min)
-{
-    for (int g = 0; g < TOL_GOALS; g++)
-        if (GOALS[g].q == q && GOALS[g].lowest == (is_min != 0))
-            return (tol_goal)g;
-    return TOL_GOALS;
-}
-
-double tol_goal_value(tol_goal g, const run_result *r)
-{
-    return tol_goal_value_asked(g, r, 0);
-}
-
-double tol_goal_value_asked(tol_goal g, const run_result *rr, int asked)
-{
-    const model_result *r = &rr->model;
-    double v;
-    switch (g) {
-    case TOL_LONGEST_TIME: return r->deployed ? r->deploy_time : HUGE_VAL;
-    case TOL_SHORTEST_TIME: return r->deployed ? -r->deploy_time : -HUGE_VAL;
-    case TOL_MAX_LATCH_SPEED: return r->deployed ? fabs(r->latch_speed) : -HUGE_VAL;
-    case TOL_MAX_LATCH_ENERGY: return r->deployed ? r->latch_ke : -HUGE_VAL;
-    case TOL_MAX_PEAK_CURRENT: return r->peak_current;
-    case TOL_MAX_LATCH_TORQUE: return r->latch_compliant && r->deployed ? r->latch_peak_torque : -HUGE_VAL;
-    case TOL_MAX_GEAR_TORQUE: return r->latch_compliant ? r->gear_peak_torque : -HUGE_VAL;
-    case TOL_MIN_LATCH_ENERGY:
-        return !r->latch_compliant && !asked ? -HUGE_VAL : r->deployed ? -r->latch_ke : HUGE_VAL;
-    case TOL_MIN_LATCH_SPEED: return r->deployed ? -fabs(r->latch_speed) : HUGE_VAL;
-    case TOL_MAX_PEAK_SPEED: return r->peak_speed;
-    case TOL_MIN_MOTOR_MARGIN:
-        /* +inf (nothing resists) is the best there is, but it counts; a
-           margin that cannot be computed is the worst */
-        v = run_quantity_value(r, &rr->margins, RUN_Q_MOTOR_MARGIN);
-        return isnan(v) ? HUGE_VAL : v == HUGE_VAL ? -DBL_MAX : -v;
-    case TOL_MAX_LATCH_REBOUND:
-        v = run_quantity_value(r, &rr->margins, RUN_Q_LATCH_REBOUND);
-        return isnan(v) ? -HUGE_VAL : v;
-    case TOL_GOALS: break;
-    }
-    return -HUGE_VAL;
-}
-
 size_t tol_worst_rows(const tol_worst *w)
 {
     return TOL_GOALS + w->nown;
@@ -254,7 +176,7 @@ void tol_worst_verdict(const design *d, const tol_worst *w, int *fails, int *jud
         const tol_worst_one *o = tol_worst_row(w, i);
         if (!o->found || o->reqs.n == 0 || o->reqs.all_pass)
             continue;
-        n += (size_t)snprintf(buf + n, len - n, "%s %s (%s%s) fails", first ? "" : ";", GOALS[o->goal].name,
+        n += (size_t)snprintf(buf + n, len - n, "%s %s (%s%s) fails", first ? "" : ";", tol_goal_name(o->goal),
                               tol_case_name(d, o->case_index), i >= TOL_GOALS ? ", its own requirements" : "");
         first = 0;
         for (size_t k = 0, named = 0; k < o->reqs.n && n < len; k++)
@@ -292,80 +214,6 @@ typedef struct seen {
 
 /* Run corner U and keep it for every goal it is worse for.  *OBJ (may be
  * NULL) receives the objectives. */
-/* The memo: each point's model result, by case and point, under a lock
- * (a case's corners may run on several threads). */
-typedef struct memo_entry {
-    size_t case_index;
-    double u[DESIGN_TOL_MAX];
-    model_result model;
-} memo_entry;
-
-struct tol_memo {
-    pthread_mutex_t lock;
-    memo_entry *e;
-    size_t n, cap;
-    size_t hits;                  /* points judged from the memo          */
-};
-
-size_t tol_memo_hits(tol_memo *m)
-{
-    pthread_mutex_lock(&m->lock);
-    size_t h = m->hits;
-    pthread_mutex_unlock(&m->lock);
-    return h;
-}
-
-tol_memo *tol_memo_new(void)
-{
-    tol_memo *m = calloc(1, sizeof *m);
-    if (m)
-        pthread_mutex_init(&m->lock, NULL);
-    return m;
-}
-
-void tol_memo_free(tol_memo *m)
-{
-    if (!m)
-        return;
-    pthread_mutex_destroy(&m->lock);
-    free(m->e);
-    free(m);
-}
-
-static int memo_get(tol_memo *m, size_t c, const double *u, size_t k, model_result *out)
-{
-    int hit = 0;
-    pthread_mutex_lock(&m->lock);
-    for (size_t i = m->n; i-- > 0 && !hit;)
-        if (m->e[i].case_index == c && memcmp(m->e[i].u, u, k * sizeof *u) == 0) {
-            *out = m->e[i].model;
-            hit = 1;
-            m->hits++;
-        }
-    pthread_mutex_unlock(&m->lock);
-    return hit;
-}
-
-static void memo_put(tol_memo *m, size_t c, const double *u, size_t k, const model_result *r)
-{
-    pthread_mutex_lock(&m->lock);
-    if (m->n == m->cap) {
-        size_t cap = m->cap ? 2 * m->cap : 512;
-        memo_entry *n = realloc(m->e, cap * sizeof *n);
-        if (!n)
-            goto done; /* not kept: only run again */
-        m->e = n;
-        m->cap = cap;
-    }
-    memo_entry *x = &m->e[m->n++];
-    memset(x, 0, sizeof *x);
-    x->case_index = c;
-    memcpy(x->u, u, k * sizeof *u);
-    x->model = *r;
-done:
-    pthread_mutex_unlock(&m->lock);
-}
-
 static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], diag *e)
 {
     double values[DESIGN_TOL_MAX];
@@ -374,7 +222,7 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     ds_status st = DS_OK;
     tol_values(s->base, u, values);
     tol_set_values(s->w, values);
-    if (s->memo && memo_get(s->memo, s->case_index, u, k, &r.model)) {
+    if (s->memo && tol_memo_get(s->memo, s->case_index, u, k, &r.model)) {
         /* run before on the same design but for its requirements: judged
          * again, with the margins, as run_design judges a run */
         margin_from_design(s->w, &r.margins);
@@ -382,7 +230,7 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     } else {
         st = run_design(s->w, &r, e);
         if (st == DS_OK && s->memo)
-            memo_put(s->memo, s->case_index, u, k, &r.model);
+            tol_memo_put(s->memo, s->case_index, u, k, &r.model);
     }
     s->out->runs++;
     if (st != DS_OK)
@@ -475,7 +323,7 @@ static size_t grid_levels(const design *d, size_t k)
  * contiguous blocks, one per thread, each keeping its own worst; merged in
  * block order with the same strict ">" the sequential loop uses, so the
  * earliest corner wins a tie and the answer is the sequential one. */
-#define CORNER_THREADS_MAX 8
+#define CORNER_THREADS_MAX TOL_THREADS_MAX
 
 typedef struct corner_shared {
     atomic_size_t done;           /* corners run by every thread          */
@@ -494,19 +342,6 @@ typedef struct corner_job {
     model_stop stop;              /* the starting thread's stop hook        */
     tol_memo *memo;               /* the search's (NULL: none)              */
 } corner_job;
-
-static atomic_uint tol_threads_wanted; /* 0: every CPU (cpus_threads) */
-
-void tol_threads_set(unsigned n)
-{
-    atomic_store(&tol_threads_wanted, n > CORNER_THREADS_MAX ? CORNER_THREADS_MAX : n);
-}
-
-unsigned tol_threads_get(void)
-{
-    unsigned n = atomic_load(&tol_threads_wanted);
-    return n ? n : cpus_threads(CORNER_THREADS_MAX);
-}
 
 static void *corner_worker(void *arg)
 {
@@ -803,7 +638,7 @@ static ds_status ask_goals(const design *d, size_t first_case, size_t last_case,
 {
     run_reqs q;
     for (int g = 0; g < TOL_GOALS; g++)
-        out->w[g].searched = GOALS[g].always;
+        out->w[g].searched = tol_goal_always((tol_goal)g);
     for (size_t c = first_case; c <= last_case; c++) {
         ds_status st = tol_case_design(d, c, base, e);
         if (st != DS_OK)
@@ -945,164 +780,30 @@ static int fails_key(const tol_worst_one *one, settings_id key)
     return 0;
 }
 
-/* The cases on threads: each worker takes the next case not taken and
- * searches it alone (its own passes on one thread), into ONES[c - FIRST];
- * the caller merges them in case order, as the sequential loop does, so
- * the answer and the run count are the sequential ones.  The progress
- * hook is called from this thread only, with the runs of every case so
- * far against the planned runs of the cases begun (an estimate for the
- * others from them); a stop it asks for reaches every worker at its next
- * run. */
-typedef struct cases_shared {
-    pthread_mutex_t mu;
-    pthread_cond_t cv;            /* a worker has ended                     */
+/* The cases on threads (tol_threads_cases): each case's search alone, on
+ * one thread, into ONES[c - FIRST]. */
+typedef struct cases_job {
     const design *d;
-    size_t first, last, next;     /* the cases; the next one to take (mu)  */
-    unsigned running;             /* workers not ended (mu)                 */
-    atomic_int stop;              /* the progress hook asked to stop        */
-    model_stop model_hook;        /* the starting thread's stop hook        */
+    size_t first, last;
     tol_memo *memo;
     tol_worst *ones;
-    struct case_slot *slot;
-} cases_shared;
+} cases_job;
 
-typedef struct case_slot {
-    cases_shared *sh;
-    atomic_size_t done, planned;  /* this case's runs and planned runs      */
-    ds_status st;
-    diag e;
-} case_slot;
-
-static int case_slot_progress(size_t done, size_t total, void *user)
+static ds_status case_job(size_t c, tol_threads_progress_fn progress, void *puser, void *user, diag *e)
 {
-    case_slot *c = user;
-    atomic_store(&c->done, done);
-    atomic_store(&c->planned, total);
-    return atomic_load(&c->sh->stop);
-}
-
-static void *case_worker(void *arg)
-{
-    cases_shared *sh = arg;
-    model_stop_set(sh->model_hook);
-    for (;;) {
-        pthread_mutex_lock(&sh->mu);
-        size_t c = sh->next <= sh->last && !atomic_load(&sh->stop) ? sh->next++ : SIZE_MAX;
-        pthread_mutex_unlock(&sh->mu);
-        if (c == SIZE_MAX)
-            break;
-        case_slot *sl = &sh->slot[c - sh->first];
-        sl->st = search_case(sh->d, c, sh->first, sh->last, 1, sh->memo, case_slot_progress, sl,
-                             &sh->ones[c - sh->first], &sl->e);
-        if (sl->st != DS_OK)
-            atomic_store(&sh->stop, 1); /* an error ends the search: the others stop too */
-    }
-    pthread_mutex_lock(&sh->mu);
-    sh->running--;
-    pthread_cond_signal(&sh->cv);
-    pthread_mutex_unlock(&sh->mu);
-    return NULL;
+    const cases_job *j = user;
+    return search_case(j->d, c, j->first, j->last, 1, j->memo, progress, puser, &j->ones[c - j->first], e);
 }
 
 static ds_status cases_threaded(const design *d, size_t first, size_t last, unsigned nth, tol_memo *memo,
                                 tol_progress_fn progress, void *user, tol_worst *ones, diag *e)
 {
-    size_t nc = last - first + 1;
-    pthread_t th[CORNER_THREADS_MAX];
-    int started[CORNER_THREADS_MAX] = { 0 };
-    cases_shared sh;
-    ds_status st = DS_OK;
-    if (nth > nc)
-        nth = (unsigned)nc;
-    memset(&sh, 0, sizeof sh);
-    sh.slot = calloc(nc, sizeof *sh.slot);
-    if (!sh.slot)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    pthread_mutex_init(&sh.mu, NULL);
-    pthread_cond_init(&sh.cv, NULL);
-    sh.d = d;
-    sh.first = sh.next = first;
-    sh.last = last;
-    sh.ones = ones;
-    sh.memo = memo;
-    sh.model_hook = model_stop_get();
-    atomic_init(&sh.stop, 0);
-    for (size_t c = 0; c < nc; c++) {
-        sh.slot[c].sh = &sh;
-        sh.slot[c].st = DS_ERR_INTERRUPTED; /* not searched (a stop came first) */
-        atomic_init(&sh.slot[c].done, 0);
-        atomic_init(&sh.slot[c].planned, 0);
-    }
-    /* the hook is called before any run too, so that a stop asked already
-     * is honoured (with the runs planned about: the cases' corners, grid
-     * and search inside, until the cases say theirs) */
-    size_t k = d->ntol, est = k <= TOL_EXHAUSTIVE_MAX ? ((size_t)1 << k) : 1 + 2 * k;
+    /* the runs planned about, until the cases say theirs: the cases'
+     * corners, grid and search inside */
+    size_t nc = last - first + 1, k = d->ntol, est = k <= TOL_EXHAUSTIVE_MAX ? ((size_t)1 << k) : 1 + 2 * k;
     est = nc * (est + 2 * (1 + COMPASS_STEPS * 2 * k));
-    if (progress && progress(0, est, user))
-        atomic_store(&sh.stop, 1);
-    for (unsigned t = 0; t < nth; t++) {
-        pthread_mutex_lock(&sh.mu);
-        sh.running++;
-        pthread_mutex_unlock(&sh.mu);
-        started[t] = pthread_create(&th[t], NULL, case_worker, &sh) == 0;
-        if (!started[t])
-            case_worker(&sh);
-    }
-    pthread_mutex_lock(&sh.mu);
-    while (sh.running > 0) {
-        if (progress) {
-            size_t done = 0, planned = 0, begun = 0;
-            for (size_t c = 0; c < nc; c++) {
-                size_t p = atomic_load(&sh.slot[c].planned);
-                done += atomic_load(&sh.slot[c].done);
-                planned += p;
-                begun += p > 0;
-            }
-            if (begun) {
-                /* (the hook is called once a case has planned its runs) */
-                planned += planned / begun * (nc - begun);
-                pthread_mutex_unlock(&sh.mu);
-                int stop = progress(done, planned > done ? planned : done, user);
-                pthread_mutex_lock(&sh.mu);
-                if (stop)
-                    atomic_store(&sh.stop, 1);
-            }
-        }
-        if (sh.running == 0)
-            break;
-        struct timespec ts;
-        clock_gettime(CLOCK_REALTIME, &ts);
-        ts.tv_nsec += 20 * 1000 * 1000;
-        if (ts.tv_nsec >= 1000000000L) {
-            ts.tv_sec++;
-            ts.tv_nsec -= 1000000000L;
-        }
-        pthread_cond_timedwait(&sh.cv, &sh.mu, &ts);
-    }
-    pthread_mutex_unlock(&sh.mu);
-    for (unsigned t = 0; t < nth; t++)
-        if (started[t])
-            pthread_join(th[t], NULL);
-    /* the first case (in order) that failed, as the sequential loop would
-     * report it (the cases after it stopped by it); else a stop */
-    size_t runs = 0, planned = 0;
-    for (size_t c = 0; c < nc; c++) {
-        runs += atomic_load(&sh.slot[c].done);
-        planned += atomic_load(&sh.slot[c].planned);
-    }
-    for (size_t c = 0; c < nc && st == DS_OK; c++)
-        if (sh.slot[c].st != DS_OK && sh.slot[c].st != DS_ERR_INTERRUPTED) {
-            st = sh.slot[c].st;
-            *e = sh.slot[c].e;
-        }
-    for (size_t c = 0; c < nc && st == DS_OK; c++)
-        if (sh.slot[c].st != DS_OK)
-            st = diag_fail(e, DS_ERR_INTERRUPTED, "the worst-case search stopped after %zu of about %zu runs", runs,
-                           planned > runs ? planned : est > runs ? est : runs);
-    pthread_cond_destroy(&sh.cv);
-    pthread_mutex_destroy(&sh.mu);
-    free(sh.slot);
-    return st;
+    cases_job j = { d, first, last, memo, ones };
+    return tol_threads_cases(first, last, nth, est, case_job, &j, progress, user, e);
 }
 
 ds_status tol_worst_case_ex(const design *d, size_t first_case, size_t last_case, tol_progress_fn progress,

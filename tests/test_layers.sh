@@ -16,7 +16,7 @@ LAYERS = [
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
-    ("study", "study_range study_search study tolerance montecarlo mcrank sensitivity calibrate select"),
+    ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
     ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
@@ -143,7 +143,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
     "calibrate.c", "design_edit.c", "design_read.c", "lti.c", "model.c",
-    "plot.c", "sheet.c", "tolerance.c", "ui.c", "ui_keys.c",
+    "plot.c", "sheet.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
     "answers.c:answers_calibrate_main",
