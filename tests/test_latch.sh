@@ -162,8 +162,8 @@ check "export_writes_the_latch_group" sh -c "grep -q 'stiffness = \"10000 N m/ra
 # test's own bisection on "latches" over R_ext, and a latch speed just
 # above 0 is reached there (it was "not reachable": the refinement's budget
 # went to the other changes).  --design-window shares the scan and its
-# cliff bisection (src/study.c scan_cliffs); a 1e3 N m/rad latch keeps the
-# runs short
+# cliff bisection (src/study_search.c, study_search_scan_cliffs); a 1e3
+# N m/rad latch keeps the runs short
 LC="--set latch.stiffness=1e3N*m/rad --set latch.damping=1N*m*s/rad --set latch.free_play=0.2deg --set latch.engage_torque=0.26N*m --set latch.engage_travel=5deg"
 "$D" --batch $LC --solve latch_speed=0.001deg/s --format json >"$T/cliff.json" 2>"$T/cliff.err"
 if python3 - "$D" "$T/cliff.json" "$LC" <<'PY' 2>"$T/pyerr"
