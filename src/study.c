@@ -1,433 +1,17 @@
 /* SPDX-License-Identifier: MIT */
-/* study: requirements, ranges, sweeps, solving for a key and the design
- * window (see include/study.h). */
+/* study: sweeps, solving for a key and the design window, and the
+ * sentences that explain their answers (see include/study.h; the ranges
+ * are study_range.c's, the search's grid and its refined scan
+ * study_search.c's).  Threads: no global state; a worker thread may call
+ * any of it on its own design. */
 #include "study.h"
 
 #include "margin.h"
 
-#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* ---- ranges ----------------------------------------------------------------- */
-
-static void fail(char *err, size_t len, const char *fmt, const char *a, const char *b)
-{
-    snprintf(err, len, fmt, a, b);
-}
-
-/* Length of the number at the start of S (sign, digits, point, exponent),
- * 0 if there is none. */
-static size_t number_len(const char *s)
-{
-    size_t i = 0, digits = 0;
-    if (s[i] == '+' || s[i] == '-')
-        i++;
-    while (s[i] >= '0' && s[i] <= '9')
-        i++, digits++;
-    if (s[i] == '.') {
-        i++;
-        while (s[i] >= '0' && s[i] <= '9')
-            i++, digits++;
-    }
-    if (!digits)
-        return 0;
-    if ((s[i] == 'e' || s[i] == 'E')) {
-        size_t j = i + 1;
-        if (s[j] == '+' || s[j] == '-')
-            j++;
-        if (s[j] >= '0' && s[j] <= '9') {
-            while (s[j] >= '0' && s[j] <= '9')
-                j++;
-            i = j;
-        }
-    }
-    return i;
-}
-
-static char *trim(char *s)
-{
-    while (*s == ' ' || *s == '\t')
-        s++;
-    size_t n = strlen(s);
-    while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\t'))
-        s[--n] = '\0';
-    return s;
-}
-
-/* Parse ITEM as a value of DIM; a bare number takes UNIT (may be ""). */
-static int parse_item(const char *item, const char *unit, units_dim dim, double *v,
-                      const char *whole, char *err, size_t len)
-{
-    char buf[256], why[256];
-    size_t nl = number_len(item);
-    if (nl == 0) {
-        snprintf(err, len, "\"%s\": \"%s\" is not a number", whole, item);
-        return -1;
-    }
-    if (item[nl] == '\0' && unit[0])
-        snprintf(buf, sizeof buf, "%s %s", item, unit);
-    else
-        snprintf(buf, sizeof buf, "%s", item);
-    if (units_parse(buf, dim, v, why, sizeof why) != 0) {
-        snprintf(err, len, "\"%s\": %s", whole, why);
-        return -1;
-    }
-    *v += 0.0; /* -0 is 0 */
-    return 0;
-}
-
-/* ---- from:to:step in the decimals written ---------------------------------- */
-
-#define DEC_MAX 22                 /* 10^22: the largest power of ten a double holds */
-#define DEC_INT_MAX 9007199254740992LL /* 2^53: integers a double holds exactly */
-
-static const double pow10_exact[DEC_MAX + 1] = {
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
-    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
-};
-
-/* The number of NL characters at S (as number_len reads it) as M * 10^*EXP
- * with an integer M below 2^53.  Returns 0, or -1 when it has more digits. */
-static int decimal_read(const char *s, size_t nl, long long *m, int *exp)
-{
-    size_t i = 0;
-    int neg = 0, frac = 0, seen_point = 0;
-    long long v = 0;
-    if (s[i] == '+' || s[i] == '-')
-        neg = s[i++] == '-';
-    for (; i < nl && ((s[i] >= '0' && s[i] <= '9') || s[i] == '.'); i++) {
-        if (s[i] == '.') {
-            seen_point = 1;
-            continue;
-        }
-        if (v > (DEC_INT_MAX - 9) / 10)
-            return -1;
-        v = v * 10 + (s[i] - '0');
-        frac += seen_point;
-    }
-    long e = 0;
-    if (i < nl && (s[i] == 'e' || s[i] == 'E')) {
-        char *end;
-        e = strtol(s + i + 1, &end, 10);
-        if (e > 400 || e < -400)
-            return -1;
-    }
-    *m = neg ? -v : v;
-    *exp = (int)e - frac;
-    return 0;
-}
-
-/* M * 10^P (P >= 0) into *N, below 2^53 in magnitude: 0, or -1. */
-static int decimal_scale(long long m, int p, long long *n)
-{
-    for (; p > 0; p--) {
-        if (m > DEC_INT_MAX / 10 || m < -DEC_INT_MAX / 10)
-            return -1;
-        m *= 10;
-    }
-    *n = m;
-    return 0;
-}
-
-/* The unit part P written in (its own, or the one after the last number),
- * trimmed into BUF. */
-static void part_unit(const char *p, const char *unit, char *buf, size_t len)
-{
-    size_t nl = number_len(p);
-    snprintf(buf, len, "%s", p[nl] ? p + nl : unit);
-    char *t = trim(buf);
-    if (t != buf)
-        memmove(buf, t, strlen(t) + 1);
-}
-
-static double decimal_value(const study_range *r, long long n)
-{
-    double u = (double)n / pow10_exact[r->dec];
-    return r->unit_offset != 0 ? u + r->unit_offset : u * r->unit_factor;
-}
-
-/* R, from:to:step from the texts FROM and STEP (UNIT after the last
- * number), in the decimals written when it can be: the values are then the
- * decimals (from + k step, rounded to the decimals of FROM and STEP) as
- * units_parse reads them in the unit written. */
-static void decimal_steps(study_range *r, const char *from, const char *step, const char *unit, units_dim dim)
-{
-    char uf[128], us[128], t[160], why[256];
-    long long mf, ms, nf, ns;
-    int ef, es;
-    double f0, f1;
-    r->dec_on = 0;
-    part_unit(from, unit, uf, sizeof uf);
-    part_unit(step, unit, us, sizeof us);
-    if (strcmp(uf, us) != 0 || decimal_read(from, number_len(from), &mf, &ef) != 0 ||
-        decimal_read(step, number_len(step), &ms, &es) != 0)
-        return;
-    int dec = ef < es ? -ef : -es;
-    if (dec < 0)
-        dec = 0;
-    if (dec > DEC_MAX || decimal_scale(mf, ef + dec, &nf) != 0 || decimal_scale(ms, es + dec, &ns) != 0 || ns == 0)
-        return;
-    /* every value's integer below 2^53: the two ends bound them */
-    long long k = (long long)r->n - 1;
-    long long room = DEC_INT_MAX - (nf < 0 ? -nf : nf);
-    if (k > 0 && (ns < 0 ? -ns : ns) > room / k)
-        return;
-    /* the unit's conversion, as units_parse does it: u * factor, or for
-     * Celsius u + 273.15 */
-    snprintf(t, sizeof t, "0 %s", uf);
-    if (units_parse(t, dim, &f0, why, sizeof why) != 0)
-        return;
-    snprintf(t, sizeof t, "1 %s", uf);
-    if (units_parse(t, dim, &f1, why, sizeof why) != 0)
-        return;
-    if (f0 != 0 && !(dim == DIM_TEMPERATURE && f1 == f0 + 1))
-        return;
-    r->dec = dec;
-    r->dec_from = nf;
-    r->dec_step = ns;
-    r->unit_factor = f0 != 0 ? 1.0 : f1;
-    r->unit_offset = f0;
-    /* the first value read back as FROM was: the replica of units_parse holds */
-    if (decimal_value(r, nf) + 0.0 == r->from)
-        r->dec_on = 1;
-}
-
-static int parse_range(char *buf, const char *text, units_dim dim, study_range *r, char *err, size_t len);
-
-int study_range_parse(const char *text, units_dim dim, study_range *r, char *err, size_t len)
-{
-    memset(r, 0, sizeof *r);
-    char *buf = malloc(strlen(text) + 1);
-    if (!buf) {
-        snprintf(err, len, "out of memory");
-        return -1;
-    }
-    strcpy(buf, text);
-    int rc = parse_range(buf, text, dim, r, err, len);
-    free(buf);
-    return rc;
-}
-
-/* study_range_parse on BUF, a copy of TEXT that it may cut up. */
-static int parse_range(char *buf, const char *text, units_dim dim, study_range *r, char *err, size_t len)
-{
-    char *s = trim(buf);
-    if (!s[0]) {
-        snprintf(err, len, "an empty range (give e.g. 0,10,20 or 0:100:0.5 or 1:1000*40)");
-        return -1;
-    }
-    int has_colon = strchr(s, ':') != NULL, has_comma = strchr(s, ',') != NULL;
-    if (has_colon && has_comma) {
-        fail(err, len, "\"%s\": a range is a list (0,10,20) or from:to:step or from:to*count, not both%s",
-             text, "");
-        return -1;
-    }
-    /* the unit after the last number applies to every bare number */
-    char *last = strrchr(s, has_colon ? ':' : ',');
-    last = last ? last + 1 : s;
-    while (*last == ' ')
-        last++;
-    size_t nl = number_len(last);
-    char unit[128] = "";
-    int log_count = -1;
-    char *star = has_colon ? strchr(last, '*') : NULL;
-    while (star && !(star[1] >= '0' && star[1] <= '9'))
-        star = strchr(star + 1, '*');
-    if (has_colon && nl > 0 && star) {
-        /* from:to*count: the count, then the unit */
-        char *c = star + 1;
-        size_t cl = 0;
-        while (c[cl] >= '0' && c[cl] <= '9')
-            cl++;
-        if (cl == 0 || cl > 9) {
-            fail(err, len, "\"%s\": after '*' give the number of values (1:1000*40)%s", text, "");
-            return -1;
-        }
-        char cnt[16];
-        snprintf(cnt, sizeof cnt, "%.*s", (int)cl, c);
-        log_count = atoi(cnt);
-        snprintf(unit, sizeof unit, "%s", c + cl);
-        *star = '\0';
-    } else if (nl > 0) {
-        snprintf(unit, sizeof unit, "%s", last + nl);
-        last[nl] = '\0';
-    }
-    char *u = trim(unit);
-    if (u != unit)
-        memmove(unit, u, strlen(u) + 1);
-
-    if (has_colon) {
-        char *parts[3];
-        int np = 0;
-        char *save = NULL;
-        /* strtok would merge "1::2"; count the colons first */
-        int colons = 0;
-        for (const char *p = s; *p; p++)
-            colons += *p == ':';
-        if (colons > 2 || (colons == 2 && log_count >= 0) || (colons == 1 && log_count < 0)) {
-            fail(err, len, "\"%s\": write from:to:step (0:100:0.5) or from:to*count (1:1000*40)%s", text, "");
-            return -1;
-        }
-        for (char *tok = strtok_r(s, ":", &save); tok && np < 3; tok = strtok_r(NULL, ":", &save))
-            parts[np++] = trim(tok);
-        if (np != colons + 1) {
-            fail(err, len, "\"%s\": an empty part (write e.g. 0:100:0.5)%s", text, "");
-            return -1;
-        }
-        double v[3];
-        for (int k = 0; k < np; k++)
-            if (parse_item(parts[k], unit, dim, &v[k], text, err, len) != 0)
-                return -1;
-        if (np == 3 && dim == DIM_TEMPERATURE) {
-            /* a temperature step is a difference: no Celsius offset */
-            char b[256], why[256];
-            if (parts[2][number_len(parts[2])] == '\0' && unit[0])
-                snprintf(b, sizeof b, "%s %s", parts[2], unit);
-            else
-                snprintf(b, sizeof b, "%s", parts[2]);
-            if (units_parse_delta(b, dim, &v[2], why, sizeof why) != 0) {
-                fail(err, len, "\"%s\": %s", text, why);
-                return -1;
-            }
-        }
-        r->from = v[0];
-        r->to = v[1];
-        if (log_count >= 0) {
-            r->kind = STUDY_RANGE_LOG;
-            if (!(v[0] > 0 && v[1] > 0)) {
-                fail(err, len, "\"%s\": a log-spaced range needs from and to above 0%s", text, "");
-                return -1;
-            }
-            if (log_count < 1 || (log_count == 1 && v[0] != v[1])) {
-                fail(err, len, "\"%s\": a log-spaced range needs at least 2 values%s", text, "");
-                return -1;
-            }
-            if ((unsigned)log_count > STUDY_RANGE_MAX) {
-                fail(err, len, "\"%s\": more values than a range may hold%s", text, "");
-                return -1;
-            }
-            r->n = (size_t)log_count;
-            return 0;
-        }
-        r->kind = STUDY_RANGE_STEP;
-        r->step = v[2];
-        if (v[0] == v[1]) {
-            r->n = 1;
-            return 0;
-        }
-        if (!(r->step != 0) || (r->step > 0) != (v[1] > v[0])) {
-            fail(err, len, "\"%s\": the step must be non-zero and lead from 'from' to 'to'%s", text, "");
-            return -1;
-        }
-        /* inclusive of 'to' within rounding: a billionth of a step */
-        double count = floor((v[1] - v[0]) / r->step + 1e-9) + 1.0;
-        if (!(count >= 1 && count <= (double)STUDY_RANGE_MAX)) {
-            snprintf(err, len, "\"%s\": %.3g values; a range holds at most %u", text, count,
-                     STUDY_RANGE_MAX);
-            return -1;
-        }
-        r->n = (size_t)count;
-        decimal_steps(r, parts[0], parts[2], unit, dim);
-        return 0;
-    }
-
-    /* a list; an item like "09" after the first is a decimal comma that split
-       a value ("4,09") */
-    r->kind = STUDY_RANGE_LIST;
-    size_t sl = strlen(s);
-    if (s[0] == ',' || s[sl - 1] == ',' || strstr(s, ",,")) {
-        fail(err, len, "\"%s\": an empty item (give e.g. 0,10,20,30,50)%s", text, "");
-        return -1;
-    }
-    size_t n = 1;
-    for (const char *p = s; *p; p++)
-        n += *p == ',';
-    r->list = malloc(n * sizeof *r->list);
-    if (!r->list) {
-        snprintf(err, len, "out of memory");
-        return -1;
-    }
-    char *save = NULL;
-    for (char *tok = strtok_r(s, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        char *t = trim(tok);
-        if (r->n > 0 && t[0] == '0' && t[1] >= '0' && t[1] <= '9') {
-            snprintf(err, len, "\"%s\": \"%s\": commas separate the values; for a decimal write a "
-                     "point (4.09)", text, t);
-            study_range_free(r);
-            return -1;
-        }
-        if (parse_item(t, unit, dim, &r->list[r->n], text, err, len) != 0) {
-            study_range_free(r);
-            return -1;
-        }
-        r->n++;
-    }
-    r->from = r->list[0];
-    r->to = r->list[r->n - 1];
-    return 0;
-}
-
-double study_range_value(const study_range *r, size_t k)
-{
-    switch (r->kind) {
-    case STUDY_RANGE_LIST:
-        return r->list[k];
-    case STUDY_RANGE_STEP: {
-        if (r->n == 1)
-            return r->from;
-        double v = r->dec_on ? decimal_value(r, r->dec_from + (long long)k * r->dec_step)
-                             : r->from + (double)k * r->step;
-        if (k + 1 == r->n && fabs(v - r->to) <= 1e-9 * fabs(r->step))
-            v = r->to;
-        return v + 0.0;
-    }
-    case STUDY_RANGE_LOG:
-        if (k == 0)
-            return r->from;
-        if (k + 1 == r->n)
-            return r->to;
-    {
-        double t = (double)k / (double)(r->n - 1), ratio = r->to / r->from;
-        if (isfinite(ratio) && ratio > 0)
-            return r->from * exp(log(ratio) * t);
-        /* ends whose ratio overflows (1e-310:1): in logs, never inf */
-        return exp(log(r->from) + (log(r->to) - log(r->from)) * t);
-    }
-    }
-    return NAN;
-}
-
-int study_range_check(const study_range *r, settings_id id, char *err, size_t len)
-{
-    char why[512];
-    /* every value as the runs will take it, before the first run: finite,
-     * valid, and (from:to:step, from:to*count) ordered from FROM to TO */
-    double prev = NAN, dir = r->kind == STUDY_RANGE_LIST ? 0.0 : r->to >= r->from ? 1.0 : -1.0;
-    for (size_t k = 0; k < r->n; k++) {
-        double v = study_range_value(r, k);
-        if (design_check_value(id, v, why, sizeof why) != 0) {
-            snprintf(err, len, "%s.%s: value %zu of %zu: %s", settings_table[id].group, settings_table[id].name,
-                     k + 1, r->n, why);
-            return -1;
-        }
-        if (k > 0 && dir * (v - prev) < 0) {
-            snprintf(err, len, "%s.%s: value %zu of %zu (%.17g) is out of order", settings_table[id].group,
-                     settings_table[id].name, k + 1, r->n, v);
-            return -1;
-        }
-        prev = v;
-    }
-    return 0;
-}
-
-void study_range_free(study_range *r)
-{
-    free(r->list);
-    r->list = NULL;
-}
 
 /* ---- running the design at a value ------------------------------------- */
 
@@ -440,55 +24,6 @@ const char *study_key_unit(settings_id key, double *si_per_unit)
     return unit;
 }
 
-/* One copy of the design, changed at one key per run. */
-typedef struct evalctx {
-    design *work;
-    settings_id key;
-    int validate;            /* the key takes part in cross-key rules       */
-    size_t runs;
-} evalctx;
-
-static ds_status ctx_init(evalctx *c, const design *d, settings_id key, diag *e)
-{
-    c->key = key;
-    c->validate = key != S_CIRCUIT_REXT;
-    c->runs = 0;
-    c->work = malloc(sizeof *c->work);
-    if (!c->work)
-        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    *c->work = *d;
-    return DS_OK;
-}
-
-static void ctx_free(evalctx *c)
-{
-    free(c->work);
-    c->work = NULL;
-}
-
-static ds_status set_key(design *w, settings_id key, double x, int validate, const char *origin, diag *e)
-{
-    ds_status st;
-    if (key == S_CIRCUIT_REXT && x >= 0 && x <= settings_table[key].max) {
-        design_assign_number(w, key, x); /* the sweep's hot path: no origin text */
-        return DS_OK;
-    }
-    if ((st = design_set_value(w, key, x, origin, e)) != DS_OK)
-        return st;
-    if (validate && (st = design_validate(w, e)) != DS_OK)
-        return st;
-    return DS_OK;
-}
-
-/* Run at X; DS_ERR_SOLVER is a failed point (message in E). */
-static ds_status ctx_run(evalctx *c, double x, run_result *r, diag *e)
-{
-    ds_status st = set_key(c->work, c->key, x, c->validate, "the search", e);
-    if (st != DS_OK)
-        return st;
-    c->runs++;
-    return run_design(c->work, r, e);
-}
 
 const char *study_quantity_independent(const design *d, run_quantity q, settings_id key)
 {
@@ -505,13 +40,19 @@ const char *study_quantity_independent(const design *d, run_quantity q, settings
 
 ds_status study_run_at(const design *d, settings_id key, double x, run_result *r, diag *e)
 {
-    evalctx c;
-    ds_status st = ctx_init(&c, d, key, e);
+    study_search_ctx c;
+    ds_status st = study_search_ctx_init(&c, d, key, e);
     if (st != DS_OK)
         return st;
-    st = ctx_run(&c, x, r, e);
-    ctx_free(&c);
+    st = study_search_ctx_run(&c, x, r, e);
+    study_search_ctx_free(&c);
     return st;
+}
+
+/* The sweeps set a key as the searches' runs do. */
+static ds_status set_key(design *w, settings_id key, double x, int validate, const char *origin, diag *e)
+{
+    return study_search_set_key(w, key, x, validate, origin, e);
 }
 
 /* ---- sweeps ----------------------------------------------------------------- */
@@ -674,118 +215,6 @@ done:
 
 /* ---- searches ------------------------------------------------------------- */
 
-/* Whether the design is valid (and runs) with KEY at X; W is scratch. */
-static int valid_at(design *w, const design *d, settings_id key, double x)
-{
-    diag e = { "" };
-    model_params p;
-    *w = *d;
-    if (set_key(w, key, x, key != S_CIRCUIT_REXT, "the search", &e) != DS_OK)
-        return 0;
-    return model_params_from_design(w, design_get(w, S_CIRCUIT_REXT), MODEL_AUTO, &p, &e) == DS_OK;
-}
-
-/* END, or where the design stops being valid between the valid V and END
- * (bisected), a thousandth of the way back towards V. */
-static double valid_end(design *w, const design *d, settings_id key, double end, double v)
-{
-    if (valid_at(w, d, key, end))
-        return end;
-    double good = v, bad = end;
-    for (int i = 0; i < 60; i++) {
-        double m = 0.5 * (good + bad);
-        if (valid_at(w, d, key, m))
-            good = m;
-        else
-            bad = m;
-    }
-    return good + (v - good) * 1e-3;
-}
-
-void study_search_default(const design *d, settings_id key, study_search *s)
-{
-    const settings_info *in = &settings_table[key];
-    s->key = key;
-    s->progress = NULL;
-    s->progress_user = NULL;
-    /* the exact solver's runs cost microseconds: a grid ten times finer
-       than a compliant latch's costs less than its grid did on rodas4 */
-    int cheap = !(design_get(d, S_LATCH_K) > 0) && key != S_LATCH_K;
-    s->scan = cheap ? 4800 : 400;
-    s->log_floor = cheap ? 1e-6 : 1e-5;
-    if (key == S_CIRCUIT_REXT) {
-        s->from = 0.0;
-        s->to = 1e4;
-        return;
-    }
-    double v = design_get(d, key), lo = in->min, hi = in->max;
-    if (in->dim == DIM_TEMPERATURE && isfinite(v)) {
-        lo = fmax(lo, v - 200.0);
-        hi = fmin(hi, v + 200.0);
-    } else if (isfinite(v) && v > 0) {
-        lo = fmax(lo, v / 1000.0);
-        hi = fmin(hi, v * 1000.0);
-    } else if (isfinite(v) && v < 0) {
-        lo = fmax(lo, v * 1000.0);
-        hi = fmin(hi, v / 1000.0);
-    }
-    if ((in->flags & SETF_MIN_OPEN) && lo <= in->min)
-        lo = in->min + (hi - in->min) * 1e-9;
-    /* where the design stops being valid (a winding resistance that turns
-       negative at a low temperature), the search stops too */
-    design *w = isfinite(v) ? malloc(sizeof *w) : NULL;
-    if (w && valid_at(w, d, key, v)) {
-        lo = valid_end(w, d, key, lo, v);
-        hi = valid_end(w, d, key, hi, v);
-    }
-    free(w);
-    s->from = lo;
-    s->to = hi;
-}
-
-int study_search_is_log(const study_search *s)
-{
-    units_dim dim = settings_table[s->key].dim;
-    return dim != DIM_ANGLE && dim != DIM_TEMPERATURE && s->from >= 0 && s->to > 0 &&
-           (s->from == 0 || s->to / s->from > 100.0);
-}
-
-/* The first point of a log grid's logarithmic part. */
-static double log_lo(const study_search *s)
-{
-    return fmax(s->from, s->to * (s->log_floor > 0 ? s->log_floor : 1e-5));
-}
-
-double study_search_point(const study_search *s, size_t k)
-{
-    size_t n = s->scan < 3 ? 3 : s->scan;
-    if (k + 1 >= n)
-        return s->to;
-    if (k == 0)
-        return s->from;
-    if (study_search_is_log(s)) {
-        double lo = log_lo(s);
-        if (lo > s->from) /* from, then n - 1 points evenly in log lo .. to */
-            return lo * exp(log(s->to / lo) * (double)(k - 1) / (double)(n - 2));
-        return lo * exp(log(s->to / lo) * (double)k / (double)(n - 1));
-    }
-    return s->from + (s->to - s->from) * (double)k / (double)(n - 1);
-}
-
-study_resolution study_search_resolution(const study_search *s)
-{
-    size_t n = s->scan < 3 ? 3 : s->scan;
-    study_resolution r = { 0.0, 0.0, NAN, NAN, NAN, NAN };
-    if (study_search_is_log(s)) {
-        double lo = log_lo(s);
-        size_t m = lo > s->from ? n - 1 : n;
-        r.absolute = lo - s->from;
-        r.relative = expm1(log(s->to / lo) / (double)(m - 1));
-    } else {
-        r.absolute = (s->to - s->from) / (double)(n - 1);
-    }
-    return r;
-}
 
 static void describe_spacing(double absolute, double relative, double f, const char *u, char *buf, size_t len)
 {
@@ -812,508 +241,10 @@ void study_resolution_describe(const study_resolution *r, settings_id key, char 
     }
 }
 
-/* The spacing the guarantee allows at X. */
-static double res_at(const study_resolution *r, double x)
-{
-    return fmax(r->absolute, r->relative * fabs(x));
-}
 
-/* Brent's root finder (R. P. Brent, Algorithms for Minimization without
- * Derivatives, 1973, ch. 4, "zero"): inverse quadratic interpolation or the
- * secant where it stays inside the bracket [b, c] and shrinks it fast
- * enough, else bisection.  F(a) and F(b) have opposite signs.  Returns the
- * end of the final bracket (width <= 4 eps |b| + tol) where |F| is least;
- * *OK is 0 when F returned NaN inside the bracket. */
-typedef double (*root_fn)(double x, void *user);
-
-static double brent_zero(root_fn f, void *u, double a, double b, double fa, double fb, double tol,
-                         int *ok)
-{
-    double c = a, fc = fa, d = b - a, e = d;
-    *ok = 1;
-    for (int it = 0; it < 300; it++) {
-        if (fabs(fc) < fabs(fb)) {
-            a = b; b = c; c = a;
-            fa = fb; fb = fc; fc = fa;
-        }
-        double tol1 = 2.0 * DBL_EPSILON * fabs(b) + 0.5 * tol;
-        double xm = 0.5 * (c - b);
-        if (fabs(xm) <= tol1 || fb == 0.0)
-            return b;
-        if (fabs(e) >= tol1 && fabs(fa) > fabs(fb)) {
-            double s = fb / fa, p, q;
-            if (a == c) {
-                p = 2.0 * xm * s;         /* secant */
-                q = 1.0 - s;
-            } else {                       /* inverse quadratic */
-                double qq = fa / fc, r = fb / fc;
-                p = s * (2.0 * xm * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if (p > 0) q = -q; else p = -p;
-            if (2.0 * p < fmin(3.0 * xm * q - fabs(tol1 * q), fabs(e * q))) {
-                e = d;
-                d = p / q;
-            } else {
-                d = xm;
-                e = d;
-            }
-        } else {
-            d = xm;
-            e = d;
-        }
-        a = b;
-        fa = fb;
-        b += fabs(d) > tol1 ? d : (xm > 0 ? tol1 : -tol1);
-        fb = f(b, u);
-        if (isnan(fb)) {
-            *ok = 0;
-            return fabs(fa) < fabs(fc) ? a : c;
-        }
-        if ((fb > 0 && fc > 0) || (fb <= 0 && fc <= 0)) {
-            c = a;
-            fc = fa;
-            d = e = b - a;
-        }
-    }
-    return b;
-}
-
-/* ---- the refined scan (solve and design window) -------------------------- */
-
-/* One judged run of the scan. */
-typedef struct sample {
-    double x;
-    int ok;                      /* the run finished (else: solver failure) */
-    int outcome;
-    size_t reversals, sticks, switches;
-    unsigned pass;               /* bit i: requirement i passes             */
-    double q;                    /* the tracked quantity, SI; NaN: undefined */
-    double g;                    /* smallest relative margin, -1: none      */
-    double m[RUN_REQ_MAX];     /* each requirement's; NaN: undefined      */
-} sample;
-
-typedef struct scanner {
-    evalctx c;
-    study_search s;
-    int track_q;                 /* 1: T's quantity (solve); 0: margins     */
-    run_quantity q;
-    size_t nreq;
-    sample *v;
-    size_t n, cap;
-    study_resolution res;
-    size_t budget;               /* runs the refinement may still spend     */
-    size_t grid_done;            /* base grid points run (progress)         */
-    ds_status hard;              /* an error that is not a failed point     */
-    diag *e;
-    int solver_failures;
-} scanner;
-
-static ds_status scan_init(scanner *sc, const design *d, const study_search *s, int track_q,
-                           run_quantity q, diag *e)
-{
-    memset(sc, 0, sizeof *sc);
-    sc->s = *s;
-    if (sc->s.scan < 3)
-        sc->s.scan = 3;
-    sc->track_q = track_q;
-    sc->q = q;
-    sc->nreq = run_requirements_count(d);
-    sc->res = study_search_resolution(&sc->s);
-    sc->budget = 2 * sc->s.scan;
-    sc->e = e;
-    return ctx_init(&sc->c, d, s->key, e);
-}
-
-static void scan_free(scanner *sc)
-{
-    ctx_free(&sc->c);
-    free(sc->v);
-    sc->v = NULL;
-}
-
-/* Run at X into *P; a failed solver is a sample too (ok = 0). */
-static ds_status scan_eval(scanner *sc, double x, sample *p)
-{
-    run_result rr;
-    const model_result *r = &rr.model;
-    const run_reqs *q = &rr.reqs;
-    diag ce = { "" };
-    memset(p, 0, sizeof *p);
-    p->x = x;
-    p->q = NAN;
-    p->g = -1.0;
-    for (size_t i = 0; i < RUN_REQ_MAX; i++)
-        p->m[i] = NAN;
-    ds_status st = ctx_run(&sc->c, x, &rr, &ce);
-    if (st != DS_OK && st != DS_ERR_SOLVER) {
-        sc->hard = st;
-        return diag_fail(sc->e, st, "%s", ce.msg);
-    }
-    if (sc->s.progress) {
-        study_progress_info pi = { sc->c.runs, sc->grid_done, sc->s.scan, st == DS_OK ? &rr : NULL };
-        if (sc->s.progress(&pi, sc->s.progress_user)) {
-            sc->hard = DS_ERR_INTERRUPTED;
-            return diag_fail(sc->e, DS_ERR_INTERRUPTED, "stopped after %zu runs (the base grid: %zu of %zu)",
-                             sc->c.runs, sc->grid_done, sc->s.scan);
-        }
-    }
-    if (st == DS_ERR_SOLVER) {
-        sc->solver_failures++;
-        return DS_OK;
-    }
-    p->ok = 1;
-    p->outcome = (int)r->outcome;
-    p->reversals = r->reversals;
-    p->sticks = r->sticks;
-    p->switches = r->mode_switches;
-    p->q = sc->track_q ? run_quantity_value(r, &rr.margins, sc->q) : NAN;
-    p->g = q->n ? q->min_margin : 1.0;
-    for (size_t i = 0; i < q->n && i < RUN_REQ_MAX; i++) {
-        p->m[i] = q->r[i].margin_rel;
-        if (q->r[i].pass)
-            p->pass |= 1u << i;
-    }
-    return DS_OK;
-}
-
-/* Judge X and insert it in order (nothing when it is there already).
- * Returns the hard error, if any. */
-static ds_status scan_add(scanner *sc, double x, sample *out)
-{
-    size_t lo = 0, hi = sc->n;
-    while (lo < hi) {
-        size_t mid = (lo + hi) / 2;
-        if (sc->v[mid].x < x)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    if (lo < sc->n && sc->v[lo].x == x) {
-        if (out)
-            *out = sc->v[lo];
-        return DS_OK;
-    }
-    if (sc->n == sc->cap) {
-        size_t cap = sc->cap ? 2 * sc->cap : 512;
-        sample *nv = realloc(sc->v, cap * sizeof *nv);
-        if (!nv)
-            return sc->hard = diag_fail(sc->e, DS_ERR_NOMEM, "out of memory");
-        sc->v = nv;
-        sc->cap = cap;
-    }
-    sample p;
-    ds_status st = scan_eval(sc, x, &p);
-    if (st != DS_OK)
-        return st;
-    memmove(&sc->v[lo + 1], &sc->v[lo], (sc->n - lo) * sizeof *sc->v);
-    sc->v[lo] = p;
-    if (out)
-        *out = p;
-    sc->n++;
-    return DS_OK;
-}
-
-/* Whether two runs differ in kind: outcome, reversals, sticks, gear-mode
- * switches, a failed solver. */
-static int differ(const sample *a, const sample *b)
-{
-    return a->ok != b->ok || a->outcome != b->outcome || a->reversals != b->reversals ||
-           a->sticks != b->sticks || a->switches != b->switches;
-}
-
-/* The curves the refinement follows: the quantity (solve) or each margin. */
-static size_t ncurves(const scanner *sc)
-{
-    return sc->track_q ? 1 : sc->nreq;
-}
-
-/* (curve nreq, past the margins, is the smallest margin) */
-static double curve(const scanner *sc, const sample *p, size_t c)
-{
-    return sc->track_q ? p->q : c < sc->nreq ? p->m[c] : p->g;
-}
-
-/* x for interpolation: log x on a log grid (away from 0) */
-static double ix(const scanner *sc, double x)
-{
-    return sc->res.relative > 0 && x > 0 ? log(x) : x;
-}
-
-/* Mark intervals (i, i + 1) to split: 1 down to the fine width (a change
- * of kind), 2 down to a sixteenth of the resolution (a pass flag, a bend, a
- * turn of the curve). */
-static void mark_splits(const scanner *sc, unsigned char *mark)
-{
-    size_t nc = ncurves(sc);
-    double spread[RUN_REQ_MAX + 1];
-    for (size_t c = 0; c < nc; c++) {
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
-        for (size_t k = 0; k < sc->n; k++) {
-            double y = curve(sc, &sc->v[k], c);
-            if (isfinite(y)) {
-                lo = fmin(lo, y);
-                hi = fmax(hi, y);
-            }
-        }
-        spread[c] = hi > lo ? hi - lo : 0.0;
-    }
-    memset(mark, 0, sc->n);
-    for (size_t k = 0; k + 1 < sc->n; k++) {
-        const sample *a = &sc->v[k], *b = &sc->v[k + 1];
-        if (differ(a, b))
-            mark[k] = 1;
-        else if (a->pass != b->pass)
-            mark[k] = 2;
-    }
-    for (size_t k = 1; k + 1 < sc->n; k++) {
-        const sample *a = &sc->v[k - 1], *b = &sc->v[k], *c3 = &sc->v[k + 1];
-        for (size_t c = 0; c < nc; c++) {
-            double ya = curve(sc, a, c), yb = curve(sc, b, c), yc = curve(sc, c3, c);
-            if (!isfinite(ya) || !isfinite(yb) || !isfinite(yc) || spread[c] == 0)
-                continue;
-            double noise = 1e-6 * (spread[c] + fabs(yb));
-            int turns = (yb - ya > noise && yb - yc > noise) || (ya - yb > noise && yc - yb > noise);
-            double xa = ix(sc, a->x), xb = ix(sc, b->x), xc = ix(sc, c3->x);
-            double lin = ya + (yc - ya) * (xb - xa) / (xc - xa);
-            if (turns || fabs(yb - lin) > 1e-2 * spread[c]) {
-                if (!mark[k - 1])
-                    mark[k - 1] = 2;
-                if (!mark[k])
-                    mark[k] = 2;
-            }
-        }
-    }
-}
-
-/* Refine: split marked intervals at their middle (in log on a log grid)
- * until none is marked or the budget is spent. */
-static ds_status scan_refine(scanner *sc)
-{
-    unsigned char *mark = NULL;
-    double *mids = NULL;
-    ds_status st = DS_OK;
-    for (int pass = 0; pass < 64 && sc->budget > 0; pass++) {
-        unsigned char *nm = realloc(mark, sc->n);
-        double *nd = realloc(mids, sc->n * sizeof *nd);
-        if (!nm || !nd) {
-            free(nm ? nm : mark);
-            free(nd ? nd : mids);
-            return sc->hard = diag_fail(sc->e, DS_ERR_NOMEM, "out of memory");
-        }
-        mark = nm;
-        mids = nd;
-        mark_splits(sc, mark);
-        size_t nmid = 0;
-        for (size_t k = 0; k + 1 < sc->n; k++) {
-            if (!mark[k])
-                continue;
-            double a = sc->v[k].x, b = sc->v[k + 1].x;
-            double scale = fmax(fmax(fabs(a), fabs(b)), sc->res.absolute);
-            double floor_w = mark[k] == 1 ? 1e-9 * scale : res_at(&sc->res, a) / 16.0;
-            if (b - a <= floor_w)
-                continue;
-            double m = a > 0 && sc->res.relative > 0 && b / a < 1e6 ? sqrt(a) * sqrt(b) : 0.5 * (a + b);
-            if (m > a && m < b)
-                mids[nmid++] = m;
-        }
-        if (nmid == 0)
-            break;
-        for (size_t j = 0; j < nmid && sc->budget > 0; j++, sc->budget--)
-            if ((st = scan_add(sc, mids[j], NULL)) != DS_OK)
-                goto done;
-    }
-done:
-    free(mark);
-    free(mids);
-    return st;
-}
-
-/* The latching cliffs first: between neighbours where one run latches and
- * the other does not, bisect on "latches" down to 1e-9 of the value (at
- * most SCAN_CLIFFS_MAX of them), whatever else changes in between.  The
- * general refinement marks every change of kind, and with a compliant
- * latch (impacts, rebounds, sticks) there are many near a cliff: its budget
- * could be spent before the cliff itself was found, and a target just
- * below the cliff's steep rise called "not reachable". */
-#define SCAN_CLIFFS_MAX 32
-static ds_status scan_cliffs(scanner *sc)
-{
-    double lo[SCAN_CLIFFS_MAX], hi[SCAN_CLIFFS_MAX];
-    size_t n = 0;
-    for (size_t k = 0; k + 1 < sc->n && n < SCAN_CLIFFS_MAX; k++) {
-        const sample *a = &sc->v[k], *b = &sc->v[k + 1];
-        if (a->ok && b->ok && (a->outcome == OUTCOME_LATCHED) != (b->outcome == OUTCOME_LATCHED)) {
-            lo[n] = a->x;
-            hi[n++] = b->x;
-        }
-    }
-    for (size_t j = 0; j < n; j++) {
-        sample pa, pm;
-        ds_status st = scan_add(sc, lo[j], &pa);
-        if (st != DS_OK)
-            return st;
-        double a = lo[j], b = hi[j];
-        int latched_a = pa.outcome == OUTCOME_LATCHED;
-        for (int it = 0; it < 64; it++) {
-            double scale = fmax(fmax(fabs(a), fabs(b)), sc->res.absolute);
-            if (b - a <= 1e-9 * scale)
-                break;
-            double m = a > 0 && sc->res.relative > 0 && b / a < 1e6 ? sqrt(a) * sqrt(b) : 0.5 * (a + b);
-            if (!(m > a && m < b))
-                break;
-            if ((st = scan_add(sc, m, &pm)) != DS_OK)
-                return st;
-            if (!pm.ok)
-                break; /* a solver failure: the general refinement takes it */
-            if ((pm.outcome == OUTCOME_LATCHED) == latched_a)
-                a = m;
-            else
-                b = m;
-        }
-    }
-    return DS_OK;
-}
-
-/* The base grid, then (scan_latched) the grid again over a sliver where
- * it latches. */
-static ds_status scan_latched(scanner *sc);
-
-static ds_status scan_grid(scanner *sc)
-{
-    ds_status st;
-    for (size_t k = 0; k < sc->s.scan; k++, sc->grid_done = k)
-        if ((st = scan_add(sc, study_search_point(&sc->s, k), NULL)) != DS_OK)
-            return st;
-    return DS_OK;
-}
-
-static int latched(const sample *p)
-{
-    return p->ok && p->outcome == OUTCOME_LATCHED;
-}
-
-/* After the base grid and the cliffs' bisection: the widest stretch of
- * latching runs, from the run before it to the run after it (both next to
- * a refined cliff, or the range's ends).  When it holds fewer than a
- * quarter of the base grid's points and is not the whole range, the base
- * grid is laid again over it (the same count, the same log rule), and its
- * spacing is the resolution stated there (sc->res.fine_*): a design that
- * latches only below 0.23 N m/rad of a search over 0 .. 1e6 is searched
- * where it can have an answer. */
-static ds_status scan_latched(scanner *sc)
-{
-    double a = NAN, b = NAN;
-    for (size_t k = 0; k < sc->n; k++) {
-        if (!latched(&sc->v[k]))
-            continue;
-        size_t j = k;
-        while (j + 1 < sc->n && latched(&sc->v[j + 1]))
-            j++;
-        double lo = k == 0 ? sc->v[0].x : sc->v[k - 1].x, hi = j + 1 == sc->n ? sc->v[j].x : sc->v[j + 1].x;
-        if (!(hi - lo <= b - a))
-            a = lo, b = hi;
-        k = j;
-    }
-    if (!(b > a) || (a <= sc->s.from && b >= sc->s.to))
-        return DS_OK;
-    size_t inside = 0;
-    for (size_t k = 0; k < sc->s.scan; k++) {
-        double x = study_search_point(&sc->s, k);
-        inside += x >= a && x <= b;
-    }
-    if (inside * 4 >= sc->s.scan)
-        return DS_OK;
-    study_search fine = sc->s;
-    fine.from = a;
-    fine.to = b;
-    study_resolution r = study_search_resolution(&fine);
-    sc->res.fine_from = a;
-    sc->res.fine_to = b;
-    sc->res.fine_absolute = r.absolute;
-    sc->res.fine_relative = r.relative;
-    for (size_t k = 0; k < fine.scan; k++) {
-        ds_status st = scan_add(sc, study_search_point(&fine, k), NULL);
-        if (st != DS_OK)
-            return st;
-    }
-    return DS_OK;
-}
-
-/* Curve C (times SIGN) at X, judged and kept as a sample. */
-static ds_status scan_at(scanner *sc, double x, size_t c, double sign, double *f)
-{
-    sample p;
-    ds_status st = scan_add(sc, x, &p);
-    *f = sign * curve(sc, &p, c);
-    return st;
-}
-
-/* Golden-section search on [A, B] for the extreme of curve C (SIGN +1: the
- * largest, -1: the smallest), to width TOL; every run becomes a sample. */
-static ds_status scan_golden(scanner *sc, size_t c, double sign, double a, double b, double tol)
-{
-    const double r = 0.6180339887498949;
-    ds_status st;
-    double x1 = b - r * (b - a), x2 = a + r * (b - a), f1, f2;
-    if ((st = scan_at(sc, x1, c, sign, &f1)) != DS_OK || (st = scan_at(sc, x2, c, sign, &f2)) != DS_OK)
-        return st;
-    for (int it = 0; it < 80 && b - a > tol && isfinite(f1) && isfinite(f2); it++) {
-        if (f1 >= f2) {
-            b = x2; x2 = x1; f2 = f1;
-            x1 = b - r * (b - a);
-            st = scan_at(sc, x1, c, sign, &f1);
-        } else {
-            a = x1; x1 = x2; f1 = f2;
-            x2 = a + r * (b - a);
-            st = scan_at(sc, x2, c, sign, &f2);
-        }
-        if (st != DS_OK)
-            return st;
-    }
-    return DS_OK;
-}
-
-/* Search every interior turn of curve C among the samples (a local
- * maximum for SIGN +1, minimum for -1) with golden sections: at most MAX
- * of them, those with the most extreme values first, and only those whose
- * value (times SIGN) is above ABOVE (a margin's dip that might reach 0). */
-static ds_status scan_turns(scanner *sc, size_t c, double sign, size_t max, double above)
-{
-    double xs[16][2];
-    double fs[16];
-    size_t nt = 0;
-    if (max > 16)
-        max = 16;
-    for (size_t k = 1; k + 1 < sc->n; k++) {
-        double ya = sign * curve(sc, &sc->v[k - 1], c), yb = sign * curve(sc, &sc->v[k], c),
-               yc = sign * curve(sc, &sc->v[k + 1], c);
-        if (!isfinite(ya) || !isfinite(yb) || !isfinite(yc) || !(yb >= ya && yb >= yc) || !(yb > ya || yb > yc))
-            continue;
-        if (!(yb > above))
-            continue;
-        size_t at = nt < max ? nt++ : max;
-        if (at == max) {   /* full: replace the least extreme */
-            size_t w = 0;
-            for (size_t j = 1; j < nt; j++)
-                if (fs[j] < fs[w])
-                    w = j;
-            if (!(yb > fs[w]))
-                continue;
-            at = w;
-        }
-        xs[at][0] = sc->v[k - 1].x;
-        xs[at][1] = sc->v[k + 1].x;
-        fs[at] = yb;
-    }
-    for (size_t j = 0; j < nt; j++) {
-        double a = xs[j][0], b = xs[j][1];
-        ds_status st = scan_golden(sc, c, sign, a, b, 1e-10 * fmax(fmax(fabs(a), fabs(b)), sc->res.absolute));
-        if (st != DS_OK)
-            return st;
-    }
-    return DS_OK;
-}
+/* The refined scan and its runs (study_search.h), by their short names. */
+typedef study_search_scan scanner;
+typedef study_search_sample sample;
 
 /* ---- solve ---------------------------------------------------------------- */
 
@@ -1328,7 +259,7 @@ static double solve_f(double x, void *user)
 {
     root_ctx *r = user;
     sample p;
-    if (r->sc->hard != DS_OK || scan_eval(r->sc, x, &p) != DS_OK)
+    if (r->sc->hard != DS_OK || study_search_scan_eval(r->sc, x, &p) != DS_OK)
         return NAN;
     return p.q - r->target;
 }
@@ -1365,12 +296,12 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
                          t->q == RUN_Q_MOTOR_MARGIN ? "spring.stiffness" : "circuit.external_resistance");
     if (!isfinite(t->value))
         return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", run_quantity_name(t->q));
-    if ((st = scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)
+    if ((st = study_search_scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)
         return st;
-    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
-        (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK ||
-        (st = scan_turns(&sc, 0, 1.0, 8, -HUGE_VAL)) != DS_OK ||
-        (st = scan_turns(&sc, 0, -1.0, 8, -HUGE_VAL)) != DS_OK)
+    if ((st = study_search_scan_grid(&sc)) != DS_OK || (st = study_search_scan_cliffs(&sc)) != DS_OK ||
+        (st = study_search_scan_latched(&sc)) != DS_OK || (st = study_search_scan_cliffs(&sc)) != DS_OK || (st = study_search_scan_refine(&sc)) != DS_OK ||
+        (st = study_search_scan_turns(&sc, 0, 1.0, 8, -HUGE_VAL)) != DS_OK ||
+        (st = study_search_scan_turns(&sc, 0, -1.0, 8, -HUGE_VAL)) != DS_OK)
         goto done;
     for (size_t k = 0; k < sc.n; k++) {
         double x = sc.v[k].x, q = sc.v[k].q;
@@ -1401,7 +332,7 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
             int ok;
             /* to the last bits of x (Brent's 2 eps |x|): a run costs
                microseconds; TOL only tells one root from another */
-            x = brent_zero(solve_f, &rc, sc.v[k].x, sc.v[k + 1].x, fa, sc.v[k + 1].q - t->value, 0.0, &ok);
+            x = study_search_brent(solve_f, &rc, sc.v[k].x, sc.v[k + 1].x, fa, sc.v[k + 1].q - t->value, 0.0, &ok);
             if (sc.hard != DS_OK) {
                 st = sc.hard;
                 goto done;
@@ -1418,7 +349,7 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
         size_t i = out->nroots;
         diag ce = { "" };
         run_result rr;
-        st = ctx_run(&sc.c, x, &rr, &ce);
+        st = study_search_ctx_run(&sc.c, x, &rr, &ce);
         if (st == DS_ERR_SOLVER) {
             sc.solver_failures++;
             continue;
@@ -1437,7 +368,7 @@ done:
     out->res = sc.res;
     out->runs = sc.c.runs;
     out->solver_failures = sc.solver_failures;
-    scan_free(&sc);
+    study_search_scan_free(&sc);
     return st;
 }
 
@@ -1523,7 +454,7 @@ static double window_g(double x, void *user)
 {
     root_ctx *r = user;
     sample p;
-    if (r->sc->hard != DS_OK || scan_eval(r->sc, x, &p) != DS_OK)
+    if (r->sc->hard != DS_OK || study_search_scan_eval(r->sc, x, &p) != DS_OK)
         return -1.0;
     return margin_of(&p, r->which);
 }
@@ -1560,12 +491,12 @@ static double scan_edge(scanner *sc, size_t kf, size_t kp, int which, double tol
     }
     root_ctx rc = { sc, 0.0, by };
     int ok;
-    double x = brent_zero(window_g, &rc, f->x, p->x, ga, gb, tol, &ok);
+    double x = study_search_brent(window_g, &rc, f->x, p->x, ga, gb, tol, &ok);
     /* the edge itself must pass: step to the passing side within tol */
     double step = (p->x > f->x ? 1 : -1) * tol, bad = f->x;
     for (int i = 0; i < 6; i++) {
         sample s;
-        if (scan_eval(sc, x, &s) != DS_OK)
+        if (study_search_scan_eval(sc, x, &s) != DS_OK)
             return p->x;
         if (passes(sc, &s, which))
             return x;
@@ -1584,7 +515,7 @@ static double scan_edge(scanner *sc, size_t kf, size_t kp, int which, double tol
     while (fabs(good - bad) > tol) {
         double m = 0.5 * (good + bad);
         sample s;
-        if (m == good || m == bad || scan_eval(sc, m, &s) != DS_OK)
+        if (m == good || m == bad || study_search_scan_eval(sc, m, &s) != DS_OK)
             break;
         if (passes(sc, &s, which))
             good = m;
@@ -1602,7 +533,7 @@ static double edge_between(scanner *sc, size_t ka, size_t kb, int which, double 
     int ok;
     if ((ga < 0) == (gb < 0))
         return 0.5 * (sc->v[ka].x + sc->v[kb].x);
-    return brent_zero(window_g, &rc, sc->v[ka].x, sc->v[kb].x, ga, gb, tol, &ok);
+    return study_search_brent(window_g, &rc, sc->v[ka].x, sc->v[kb].x, ga, gb, tol, &ok);
 }
 
 /* Inside every run of samples that pass all requirements, add runs until
@@ -1614,7 +545,8 @@ static ds_status scan_fill(scanner *sc)
         size_t need = 0;
         for (size_t k = 0; k + 1 < sc->n; k++)
             if (passes(sc, &sc->v[k], -1) && passes(sc, &sc->v[k + 1], -1)) {
-                double gap = sc->v[k + 1].x - sc->v[k].x, allow = res_at(&sc->res, sc->v[k].x) * (1 + 1e-9);
+                double gap = sc->v[k + 1].x - sc->v[k].x;
+                double allow = study_search_res_at(&sc->res, sc->v[k].x) * (1 + 1e-9);
                 if (gap > allow)
                     need += (size_t)ceil(gap / allow);
             }
@@ -1626,7 +558,7 @@ static ds_status scan_fill(scanner *sc)
             return sc->hard = diag_fail(sc->e, DS_ERR_NOMEM, "out of memory");
         for (size_t k = 0; k + 1 < sc->n; k++)
             if (passes(sc, &sc->v[k], -1) && passes(sc, &sc->v[k + 1], -1)) {
-                double a = sc->v[k].x, gap = sc->v[k + 1].x - a, allow = res_at(&sc->res, a) * (1 + 1e-9);
+                double a = sc->v[k].x, gap = sc->v[k + 1].x - a, allow = study_search_res_at(&sc->res, a) * (1 + 1e-9);
                 if (gap <= allow)
                     continue;
                 size_t parts = (size_t)ceil(gap / allow);
@@ -1635,7 +567,7 @@ static ds_status scan_fill(scanner *sc)
             }
         ds_status st = DS_OK;
         for (size_t j = 0; j < nx && st == DS_OK; j++)
-            st = scan_add(sc, xs[j], NULL);
+            st = study_search_scan_add(sc, xs[j], NULL);
         free(xs);
         if (st != DS_OK)
             return st;
@@ -1708,10 +640,10 @@ static int cliff_edge(const scanner *sc, double x, int side)
         else hi = mid;
     }
     if (side < 0)
-        return lo > 0 && sc->v[lo - 1].ok && !latched(&sc->v[lo - 1]);
+        return lo > 0 && sc->v[lo - 1].ok && !study_search_latched(&sc->v[lo - 1]);
     while (lo < sc->n && sc->v[lo].x <= x)
         lo++;
-    return lo < sc->n && sc->v[lo].ok && !latched(&sc->v[lo]);
+    return lo < sc->n && sc->v[lo].ok && !study_search_latched(&sc->v[lo]);
 }
 
 /* The recommendation: the passing run with the largest smallest margin,
@@ -1740,7 +672,8 @@ static ds_status window_recommend(scanner *sc, study_window *out)
             lo[w] = hi[w] = 0.5 * (a + b);
     }
     for (size_t w = 0; w < out->nwindows; w++)
-        if (!isnan(cliff[w]) && ((st = scan_add(sc, lo[w], NULL)) != DS_OK || (st = scan_add(sc, hi[w], NULL)) != DS_OK))
+        if (!isnan(cliff[w]) && ((st = study_search_scan_add(sc, lo[w], NULL)) != DS_OK ||
+                                 (st = study_search_scan_add(sc, hi[w], NULL)) != DS_OK))
             return st;
     double best = -HUGE_VAL;
     out->recommended = out->min_margin_rel = out->cliff = NAN;
@@ -1808,14 +741,14 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
                          "requirements.deploy_time_max = \"20 s\", or --set requirements.deploy_time_max=20s)");
     if ((st = check_search(srch, e)) != DS_OK)
         return st;
-    if ((st = scan_init(&sc, d, srch, 0, RUN_Q_DEPLOY_TIME, e)) != DS_OK)
+    if ((st = study_search_scan_init(&sc, d, srch, 0, RUN_Q_DEPLOY_TIME, e)) != DS_OK)
         return st;
-    if ((st = scan_grid(&sc)) != DS_OK || (st = scan_cliffs(&sc)) != DS_OK || (st = scan_latched(&sc)) != DS_OK ||
-        (st = scan_cliffs(&sc)) != DS_OK || (st = scan_refine(&sc)) != DS_OK)
+    if ((st = study_search_scan_grid(&sc)) != DS_OK || (st = study_search_scan_cliffs(&sc)) != DS_OK ||
+        (st = study_search_scan_latched(&sc)) != DS_OK || (st = study_search_scan_cliffs(&sc)) != DS_OK || (st = study_search_scan_refine(&sc)) != DS_OK)
         goto done;
     /* a margin's dip between runs that might reach 0 */
     for (size_t i = 0; i < nreq; i++)
-        if ((st = scan_turns(&sc, i, -1.0, 8, -0.25)) != DS_OK)
+        if ((st = study_search_scan_turns(&sc, i, -1.0, 8, -0.25)) != DS_OK)
             goto done;
     /* the largest smallest margin, around the best run of each stretch that
        passes (before the check below, which sees its runs too) */
@@ -1836,7 +769,7 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
         }
         for (size_t j = 0; j < na; j++)
             if (around[j][1] > around[j][0] &&
-                (st = scan_golden(&sc, nreq, 1.0, around[j][0], around[j][1],
+                (st = study_search_scan_golden(&sc, nreq, 1.0, around[j][0], around[j][1],
                                   1e-12 * (srch->to - srch->from))) != DS_OK)
                 goto done;
     }
@@ -1859,7 +792,7 @@ ds_status study_design_window(const design *d, const study_search *srch, study_w
             break;
         for (size_t g = 0; g < ng; g++)
             for (int q = 1; q <= 3; q++)
-                if ((st = scan_add(&sc, gap[g][0] + (gap[g][1] - gap[g][0]) * q / 4.0, NULL)) != DS_OK)
+                if ((st = study_search_scan_add(&sc, gap[g][0] + (gap[g][1] - gap[g][0]) * q / 4.0, NULL)) != DS_OK)
                     goto done;
     }
     if ((st = window_recommend(&sc, out)) != DS_OK)
@@ -1869,7 +802,7 @@ done:
     out->res = sc.res;
     out->runs = sc.c.runs;
     out->solver_failures = (size_t)sc.solver_failures;
-    scan_free(&sc);
+    study_search_scan_free(&sc);
     return st;
 }
 
@@ -1945,8 +878,13 @@ int study_target_parse(const char *text, study_target *t, char *err, size_t len)
                  "latch_energy=2mJ, peak_current=0.1A", text);
         return -1;
     }
-    snprintf(name, sizeof name, "%.*s", (int)(eq - text), text);
-    char *nm = trim(name);
+    /* the quantity's name without the blanks around it */
+    const char *from = text + strspn(text, " \t");
+    size_t nl = (size_t)(eq - from);
+    while (nl > 0 && (from[nl - 1] == ' ' || from[nl - 1] == '\t'))
+        nl--;
+    snprintf(name, sizeof name, "%.*s", (int)nl, from);
+    char *nm = name;
     if (run_quantity_parse(nm, &t->q) != 0) {
         char names[256] = "";
         for (int q = 0, n = 0; q < RUN_Q_COUNT && n >= 0 && (size_t)n < sizeof names; q++)
