@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* calibrate: bounded least-squares fit of design keys to test data (see
- * include/calibrate.h for the residuals, the scaling and the statistics). */
+ * include/calibrate.h for the residuals, the scaling and the statistics):
+ * the model runs of an evaluation, the Jacobian by differences, the
+ * projected Levenberg-Marquardt search, the bracketed starts of one key
+ * and the verdict on data out of reach; the linear algebra and the
+ * statistics at the fit are calib_stats's. */
 #include "calibrate.h"
 
 #include <errno.h>
@@ -9,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "calib_stats.h"
 #include "model.h"
 #include "study.h"
 #include "units.h"
@@ -24,6 +29,11 @@
 #define CALIB_SCAN 13             /* log-spaced start values over the range   */
 #define CALIB_MISS_SIGMA 3.0      /* at a bound: beyond 3 sigma is a miss     */
 #define CALIB_MISS_REL 0.05       /* ... or beyond 5 % without a sigma        */
+
+_Static_assert(CALIB_MAX_KEYS <= CALIB_STATS_MAX, "calib_stats works on at most CALIB_STATS_MAX keys");
+_Static_assert(sizeof ((calib_result *)0)->why == sizeof ((calib_stats *)0)->why
+               && sizeof ((calib_result *)0)->sigma_why == sizeof ((calib_stats *)0)->sigma_why,
+               "calib_stats's messages are calib_result's");
 
 const char *calib_quantity_name(calib_quantity q)
 {
@@ -200,84 +210,6 @@ static double cost_of(const fit *f, const double *model, double *w)
         c += 0.5 * w[i] * w[i];
     }
     return isfinite(c) ? c : HUGE_VAL;
-}
-
-/* ---- small dense linear algebra (p <= CALIB_MAX_KEYS) ------------------- */
-
-/* Solve A x = b (n x n, row-major, copied) by Gaussian elimination with
- * partial pivoting; returns -1 when A is singular. */
-static int solve(size_t n, const double *A_in, const double *b_in, double *x)
-{
-    double A[CALIB_MAX_KEYS][CALIB_MAX_KEYS + 1];
-    for (size_t i = 0; i < n; i++) {
-        for (size_t j = 0; j < n; j++)
-            A[i][j] = A_in[i * n + j];
-        A[i][n] = b_in[i];
-    }
-    for (size_t c = 0; c < n; c++) {
-        size_t piv = c;
-        for (size_t r = c + 1; r < n; r++)
-            if (fabs(A[r][c]) > fabs(A[piv][c]))
-                piv = r;
-        if (!(fabs(A[piv][c]) > 0))
-            return -1;
-        if (piv != c)
-            for (size_t j = 0; j <= n; j++) {
-                double t = A[c][j];
-                A[c][j] = A[piv][j];
-                A[piv][j] = t;
-            }
-        for (size_t r = c + 1; r < n; r++) {
-            double m = A[r][c] / A[c][c];
-            for (size_t j = c; j <= n; j++)
-                A[r][j] -= m * A[c][j];
-        }
-    }
-    for (size_t i = n; i-- > 0;) {
-        double s = A[i][n];
-        for (size_t j = i + 1; j < n; j++)
-            s -= A[i][j] * x[j];
-        x[i] = s / A[i][i];
-    }
-    return 0;
-}
-
-/* Eigenvalues of the symmetric n x n matrix S by cyclic Jacobi rotations. */
-static void sym_eigen(size_t n, const double *S, double *ev)
-{
-    double a[CALIB_MAX_KEYS][CALIB_MAX_KEYS];
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = 0; j < n; j++)
-            a[i][j] = S[i * n + j];
-    for (int sweep = 0; sweep < 60; sweep++) {
-        double off = 0;
-        for (size_t i = 0; i < n; i++)
-            for (size_t j = i + 1; j < n; j++)
-                off += a[i][j] * a[i][j];
-        if (off < 1e-300)
-            break;
-        for (size_t pi = 0; pi < n; pi++)
-            for (size_t q = pi + 1; q < n; q++) {
-                if (a[pi][q] == 0)
-                    continue;
-                /* the rotation that zeroes a[pi][q] (Golub & Van Loan 8.4) */
-                double th = (a[q][q] - a[pi][pi]) / (2 * a[pi][q]);
-                double t = (th >= 0 ? 1.0 : -1.0) / (fabs(th) + sqrt(th * th + 1));
-                double c = 1 / sqrt(t * t + 1), s = t * c;
-                for (size_t k = 0; k < n; k++) {
-                    double akp = a[k][pi], akq = a[k][q];
-                    a[k][pi] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                }
-                for (size_t k = 0; k < n; k++) {
-                    double apk = a[pi][k], aqk = a[q][k];
-                    a[pi][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
-            }
-    }
-    for (size_t i = 0; i < n; i++)
-        ev[i] = a[i][i];
 }
 
 /* ---- the fit ------------------------------------------------------------- */
@@ -536,17 +468,7 @@ static ds_status lm(fit *f, double *x, double *model, double *w, double *cost, d
         if ((st = jacobian(f, x, w, J, e)) != DS_OK)
             return st;
         double A[CALIB_MAX_KEYS * CALIB_MAX_KEYS], g[CALIB_MAX_KEYS];
-        for (size_t a = 0; a < p; a++) {
-            g[a] = 0;
-            for (size_t i = 0; i < m; i++)
-                g[a] += J[i * p + a] * w[i];
-            for (size_t b = 0; b < p; b++) {
-                double s = 0;
-                for (size_t i = 0; i < m; i++)
-                    s += J[i * p + a] * J[i * p + b];
-                A[a * p + b] = s;
-            }
-        }
+        calib_stats_normal(m, p, J, w, A, g);
         /* the active set: at a bound with the descent direction outward;
            a key without a derivative here stays where it is */
         size_t fr[CALIB_MAX_KEYS], nf = 0;
@@ -568,7 +490,7 @@ static ds_status lm(fit *f, double *x, double *model, double *w, double *cost, d
                 double dg = A[fr[a] * p + fr[a]];
                 Af[a * nf + a] += lambda * (dg > 0 ? dg : 1.0);
             }
-            if (solve(nf, Af, gf, du) != 0) {
+            if (calib_stats_solve(nf, Af, gf, du) != 0) {
                 lambda *= 10;
                 continue;
             }
@@ -721,17 +643,272 @@ static size_t worst_point(const fit *f, const double *w)
     return worst;
 }
 
+/* ---- calib_fit's steps --------------------------------------------------- */
+
+/* The fit's working arrays and its best fit so far. */
+typedef struct fit_bufs {
+    double x[CALIB_MAX_KEYS];     /* the keys' current values, SI             */
+    double *model, *w;            /* n_pts: model values, weighted residuals at x */
+    double *mt, *wt;              /* n_pts: lm's trial step's                 */
+    double *J;                    /* n_pts x n_keys: the Jacobian, row-major  */
+    double xb[CALIB_MAX_KEYS];    /* the best fit so far: its keys,           */
+    double *mb, *wb;              /* ... its model values and residuals,      */
+    double cost_b;                /* ... its cost (HUGE_VAL: none yet),       */
+    size_t it_b;                  /* ... its iterations                       */
+    int conv_b;                   /* ... and whether it converged             */
+    brackets *br;                 /* the bracketing scans' answers            */
+} fit_bufs;
+
+/* U's arrays, F's Jacobian scratch and RES's per-point arrays. */
+static ds_status bufs_alloc(fit *f, fit_bufs *u, calib_result *res, diag *e)
+{
+    size_t m = f->pb->n_pts, p = f->pb->n_keys;
+    u->model = calloc(m, sizeof *u->model);
+    u->mt = calloc(m, sizeof *u->mt);
+    u->w = calloc(m, sizeof *u->w);
+    u->wt = calloc(m, sizeof *u->wt);
+    u->mb = calloc(m, sizeof *u->mb);
+    u->wb = calloc(m, sizeof *u->wb);
+    u->J = calloc(m * p, sizeof *u->J);
+    f->mt = calloc(m, sizeof *f->mt);
+    f->wp = calloc(m, sizeof *f->wp);
+    f->wm = calloc(m, sizeof *f->wm);
+    f->wf = calloc(m, sizeof *f->wf);
+    u->br = calloc(1, sizeof *u->br);
+    res->model = calloc(m, sizeof *res->model);
+    res->residual = calloc(m, sizeof *res->residual);
+    u->cost_b = HUGE_VAL;
+    if (!u->model || !u->mt || !u->w || !u->wt || !u->mb || !u->wb || !u->J || !f->mt || !f->wp || !f->wm
+        || !f->wf || !u->br || !res->model || !res->residual)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    return DS_OK;
+}
+
+/* Everything bufs_alloc and setup allocated (any of it may be NULL). */
+static void bufs_free(fit *f, fit_bufs *u)
+{
+    free(u->model);
+    free(u->mt);
+    free(u->w);
+    free(u->wt);
+    free(u->mb);
+    free(u->wb);
+    free(u->br);
+    free(u->J);
+    free(f->mt);
+    free(f->wp);
+    free(f->wm);
+    free(f->wf);
+    free(f->work);
+    free(f->scale);
+    free(f->group);
+    free(f->order);
+    free(f->tr.t);
+    free(f->tr.th);
+    free(f->tr.w);
+}
+
+/* U's current fit (x, model, w) of COST, ITERS and CONVERGED as the best. */
+static void keep_best(const fit *f, fit_bufs *u, double cost, size_t iters, int converged)
+{
+    size_t m = f->pb->n_pts, p = f->pb->n_keys;
+    u->cost_b = cost;
+    u->it_b = iters;
+    u->conv_b = converged;
+    memcpy(u->xb, u->x, p * sizeof *u->x);
+    memcpy(u->mb, u->model, m * sizeof *u->model);
+    memcpy(u->wb, u->w, m * sizeof *u->w);
+}
+
+/* Start values into U->x: the design's, scanned over the range when that
+ * is 0 or gives no cost (a measured time the start value cannot produce);
+ * and the scales f->s of the keys from them. */
+static ds_status start_values(fit *f, const design *d, fit_bufs *u, diag *e)
+{
+    size_t p = f->pb->n_keys;
+    ds_status st;
+    for (size_t k = 0; k < p; k++)
+        u->x[k] = clampd(design_get(d, f->pb->keys[k]), f->lo[k], f->hi[k]);
+    for (size_t k = 0; k < p; k++) {
+        diag te = { "" };
+        ds_status es = evaluate(f, u->x, u->model, &te);
+        if (es == DS_ERR_NOMEM)
+            return diag_fail(e, es, "%s", te.msg);
+        if (!(u->x[k] > 0) || es != DS_OK || !isfinite(cost_of(f, u->model, u->w)))
+            if ((st = scan_start(f, u->x, k, u->model, u->w, e)) != DS_OK)
+                return st;
+    }
+    for (size_t k = 0; k < p; k++)
+        f->s[k] = fabs(u->x[k]) > 0 ? fabs(u->x[k]) : fmax(f->hi[k] * 1e-12, 1e-300);
+    return DS_OK;
+}
+
+/* The fit from the start values, kept as the best.  *START_ST and
+ * START_ERR: the run at the start (a solver's failure there is no error
+ * yet with one key: the bracketed starts may do better). */
+static ds_status fit_from_start(fit *f, fit_bufs *u, ds_status *start_st, diag *start_err, diag *e)
+{
+    double cost = HUGE_VAL;
+    size_t iters = 0;
+    int converged = 0;
+    ds_status st;
+    *start_st = evaluate(f, u->x, u->model, start_err);
+    if (*start_st != DS_OK && (*start_st != DS_ERR_SOLVER || f->pb->n_keys > 1))
+        return diag_fail(e, *start_st, "%s", start_err->msg);
+    if (*start_st == DS_OK)
+        cost = cost_of(f, u->model, u->w);
+    if (isfinite(cost)) {
+        if ((st = lm(f, u->x, u->model, u->w, &cost, u->J, u->mt, u->wt, &iters, &converged, e)) != DS_OK)
+            return st;
+        keep_best(f, u, cost, iters, converged);
+    } else if (f->pb->n_keys > 1) {
+        int held[CALIB_MAX_KEYS] = { 0 };
+        return unreachable(f, u->x, u->model, u->w, held, NULL, 0, e);
+    }
+    return DS_OK;
+}
+
+/* The fit from the one key's value X0, kept when it is the best so far. */
+static ds_status fit_from_root(fit *f, fit_bufs *u, double x0, diag *e)
+{
+    size_t iters = 0;
+    int converged = 0;
+    double cost = HUGE_VAL;
+    diag te = { "" };
+    u->x[0] = x0;
+    ds_status es = evaluate(f, u->x, u->model, &te);
+    if (es == DS_ERR_NOMEM)
+        return diag_fail(e, es, "%s", te.msg);
+    if (es != DS_OK || !isfinite(cost = cost_of(f, u->model, u->w)))
+        return DS_OK;
+    ds_status st = lm(f, u->x, u->model, u->w, &cost, u->J, u->mt, u->wt, &iters, &converged, e);
+    if (st == DS_OK && cost < u->cost_b)
+        keep_best(f, u, cost, iters, converged);
+    return st;
+}
+
+/* One key, and the fit from the design's value is in doubt -- there is
+ * none, it stopped at the iteration limit, it misses a measurement, or
+ * (more measurements than keys: a least-squares minimum, which may be a
+ * local one) it met a run that does not latch: every root of each scalar
+ * measurement along the key, from the refined scan --solve uses, is a
+ * start too, and the fit with the smallest cost wins. */
+static ds_status fit_from_roots(fit *f, const design *d, fit_bufs *u, diag *e)
+{
+    double tried[CALIB_BRACKET_MAX * STUDY_MAX_ROOTS];
+    size_t ntried = 0;
+    ds_status st = DS_OK;
+    study_solution *sol = malloc(sizeof *sol);
+    if (!sol)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < f->pb->n_pts && u->br->n < CALIB_BRACKET_MAX && st == DS_OK; i++) {
+        if (f->pb->pts[i].q == CALIB_ANGLE)
+            continue;
+        ds_status bs = bracket_note(f, d, i, isfinite(u->cost_b) ? u->xb[0] : u->x[0], sol, u->br, e);
+        if (bs == DS_ERR_NOMEM || bs == DS_ERR_INTERRUPTED) {
+            st = bs;
+            break;
+        }
+        for (size_t r = 0; bs == DS_OK && st == DS_OK && r < sol->nroots; r++) {
+            double x0 = clampd(sol->x[r], f->lo[0], f->hi[0]);
+            int seen = 0;
+            for (size_t j = 0; j < ntried; j++)
+                seen |= fabs(tried[j] - x0) <= 1e-12 * fmax(fabs(x0), f->s[0]);
+            if (seen)
+                continue;
+            tried[ntried++] = x0;
+            st = fit_from_root(f, u, x0, e);
+        }
+    }
+    free(sol);
+    return st;
+}
+
+/* At the fit U->x: the keys held at a bound (HELD, RES->at_bound) and
+ * whether every measurement gives its sigma (*ALL_SIGMA).  Not reachable:
+ * the best fit sits at a bound, or there are no more measurements than
+ * keys (they should be met exactly: the quantity has a limit inside the
+ * range, e.g. the longest deployment time friction can give before the
+ * panel stalls), and it misses a measurement by more than 3 sigma (5 %
+ * without a sigma).  Within that, a fit at a bound is a result
+ * (at_bound): DS_OK. */
+static ds_status check_reach(fit *f, const design *d, fit_bufs *u, int *held, int *all_sigma,
+                             calib_result *res, diag *e)
+{
+    const calib_problem *pb = f->pb;
+    size_t m = pb->n_pts, p = pb->n_keys;
+    double g[CALIB_MAX_KEYS];
+    ds_status st;
+    calib_stats_normal(m, p, u->J, u->w, NULL, g);
+    int any_held = 0, miss = 0;
+    for (size_t k = 0; k < p; k++) {
+        held[k] = (u->x[k] <= f->lo[k] && g[k] > 0) || (u->x[k] >= f->hi[k] && g[k] < 0);
+        res->at_bound[k] = held[k];
+        any_held |= held[k];
+    }
+    *all_sigma = 1;
+    for (size_t i = 0; i < m; i++) {
+        int has = pb->pts[i].sigma > 0;
+        *all_sigma &= has;
+        miss |= !(fabs(u->w[i]) <= (has ? CALIB_MISS_SIGMA : CALIB_MISS_REL));
+    }
+    if (!((any_held || m <= p) && miss))
+        return DS_OK;
+    /* one key: what the refined scan says the key's range can give (the
+       fits from every root it brackets missed as well) */
+    size_t i = worst_point(f, u->w), k = 0;
+    while (k < u->br->n && u->br->pt[k] != i)
+        k++;
+    if (k == u->br->n && u->br->n < CALIB_BRACKET_MAX && p == 1 && pb->pts[i].q != CALIB_ANGLE) {
+        study_solution *sol = malloc(sizeof *sol);
+        if (!sol)
+            return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        st = bracket_note(f, d, i, u->x[0], sol, u->br, e);
+        free(sol);
+        if (st == DS_ERR_NOMEM || st == DS_ERR_INTERRUPTED)
+            return st;
+    }
+    /* a fit stopped at the iteration limit shows nothing out of reach,
+       unless the scan (one key) does */
+    const char *why = bracket_why(u->br, i);
+    return unreachable(f, u->x, u->model, u->w, held, why, !res->converged && !why, e);
+}
+
+/* RES's values, residuals and statistics at the fit U->x of COST
+ * (calib_stats_at_fit). */
+static void fill_result(const fit *f, const fit_bufs *u, const int *held, int all_sigma, double cost,
+                        calib_result *res)
+{
+    const calib_problem *pb = f->pb;
+    size_t m = pb->n_pts, p = pb->n_keys;
+    char names[CALIB_MAX_KEYS][80];
+    for (size_t i = 0; i < m; i++) {
+        res->model[i] = u->model[i];
+        res->residual[i] = u->model[i] - pb->pts[i].value;
+    }
+    memcpy(res->value, u->x, p * sizeof *u->x);
+    calib_stats_in in = { .m = m, .p = p, .J = u->J, .cost = cost, .s = f->s, .held = held,
+                          .no_deriv = f->no_deriv, .all_sigma = all_sigma, .corr_max = CALIB_CORR_MAX };
+    for (size_t k = 0; k < p; k++)
+        in.names[k] = key_name(pb->keys[k], names[k], sizeof names[k]);
+    calib_stats s;
+    calib_stats_at_fit(&in, &s);
+    memcpy(res->sigma, s.sigma, p * sizeof *s.sigma);
+    res->identifiable = s.identifiable;
+    res->condition = s.condition;
+    res->max_corr = s.max_corr;
+    memcpy(res->why, s.why, sizeof res->why);
+    memcpy(res->sigma_why, s.sigma_why, sizeof res->sigma_why);
+}
+
 ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res, design *out,
                     diag *e)
 {
     fit f;
+    fit_bufs u = { .model = NULL };
     size_t m = pb->n_pts, p = pb->n_keys;
-    double x[CALIB_MAX_KEYS], xb[CALIB_MAX_KEYS];
-    double *model = NULL, *w = NULL, *wt = NULL, *mt = NULL, *J = NULL, *mb = NULL, *wb = NULL;
-    brackets *br = NULL;
-    int held[CALIB_MAX_KEYS] = { 0 };
+    int held[CALIB_MAX_KEYS] = { 0 }, all_sigma = 1;
     ds_status st = DS_OK;
-    char name[80];
 
     memset(&f, 0, sizeof f);
     memset(res, 0, sizeof *res);
@@ -740,313 +917,46 @@ ds_status calib_fit(const design *d, const calib_problem *pb, calib_result *res,
     if (m == 0)
         return diag_fail(e, DS_ERR_INPUT, "--calibrate needs measurements (--measured or "
                          "--measured-trajectory)");
-    if ((st = setup(&f, d, pb, e)) != DS_OK)
+    if ((st = setup(&f, d, pb, e)) != DS_OK || (st = bufs_alloc(&f, &u, res, e)) != DS_OK
+        || (st = start_values(&f, d, &u, e)) != DS_OK)
         goto cleanup;
-    model = calloc(m, sizeof *model);
-    mt = calloc(m, sizeof *mt);
-    w = calloc(m, sizeof *w);
-    wt = calloc(m, sizeof *wt);
-    mb = calloc(m, sizeof *mb);
-    wb = calloc(m, sizeof *wb);
-    J = calloc(m * p, sizeof *J);
-    f.mt = calloc(m, sizeof *f.mt);
-    f.wp = calloc(m, sizeof *f.wp);
-    f.wm = calloc(m, sizeof *f.wm);
-    f.wf = calloc(m, sizeof *f.wf);
-    br = calloc(1, sizeof *br);
-    res->model = calloc(m, sizeof *res->model);
-    res->residual = calloc(m, sizeof *res->residual);
-    if (!model || !mt || !w || !wt || !mb || !wb || !J || !f.mt || !f.wp || !f.wm || !f.wf || !br
-        || !res->model || !res->residual) {
-        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
-        goto cleanup;
-    }
-
-    /* start values: the design's, scanned over the range when that is 0 or
-     * gives no cost (a measured time the start value cannot produce) */
-    for (size_t k = 0; k < p; k++)
-        x[k] = clampd(design_get(d, pb->keys[k]), f.lo[k], f.hi[k]);
-    for (size_t k = 0; k < p; k++) {
-        diag te = { "" };
-        ds_status es = evaluate(&f, x, model, &te);
-        if (es == DS_ERR_NOMEM) {
-            st = diag_fail(e, es, "%s", te.msg);
-            goto cleanup;
-        }
-        if (!(x[k] > 0) || es != DS_OK || !isfinite(cost_of(&f, model, w)))
-            if ((st = scan_start(&f, x, k, model, w, e)) != DS_OK)
-                goto cleanup;
-    }
-    for (size_t k = 0; k < p; k++)
-        f.s[k] = fabs(x[k]) > 0 ? fabs(x[k]) : fmax(f.hi[k] * 1e-12, 1e-300);
-    double cost = HUGE_VAL, cost_b = HUGE_VAL;
-    size_t it_b = 0;
-    int conv_b = 0;
     diag start_err = { "" };      /* the solver's failure at the start value */
-    ds_status start_st = evaluate(&f, x, model, &start_err);
-    if (start_st != DS_OK && (start_st != DS_ERR_SOLVER || p > 1)) {
-        st = diag_fail(e, start_st, "%s", start_err.msg);
+    ds_status start_st;
+    if ((st = fit_from_start(&f, &u, &start_st, &start_err, e)) != DS_OK)
         goto cleanup;
-    }
-    if (start_st == DS_OK)
-        cost = cost_of(&f, model, w);
-    if (isfinite(cost)) {
-        if ((st = lm(&f, x, model, w, &cost, J, mt, wt, &it_b, &conv_b, e)) != DS_OK)
-            goto cleanup;
-        cost_b = cost;
-        memcpy(xb, x, p * sizeof *x);
-        memcpy(mb, model, m * sizeof *model);
-        memcpy(wb, w, m * sizeof *w);
-    } else if (p > 1) {
-        st = unreachable(&f, x, model, w, held, NULL, 0, e);
+    /* (a fit that meets the data is kept as it is) */
+    if (p == 1 && (!isfinite(u.cost_b) || !u.conv_b || misses(&f, u.wb) || (f.cliff && m > p))
+        && (st = fit_from_roots(&f, d, &u, e)) != DS_OK)
         goto cleanup;
-    }
-    /* One key, and the fit from the design's value is in doubt -- there is
-     * none, it stopped at the iteration limit, it misses a measurement, or
-     * (more measurements than keys: a least-squares minimum, which may be a
-     * local one) it met a run that does not latch: every root of each
-     * scalar measurement along the key, from the refined scan --solve uses,
-     * is a start too, and the fit with the smallest cost wins.  (A fit that
-     * meets the data is kept as it is.) */
-    if (p == 1 && (!isfinite(cost_b) || !conv_b || misses(&f, wb) || (f.cliff && m > p))) {
-        double tried[CALIB_BRACKET_MAX * STUDY_MAX_ROOTS];
-        size_t ntried = 0;
-        study_solution *sol = malloc(sizeof *sol);
-        if (!sol) {
-            st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
-            goto cleanup;
-        }
-        for (size_t i = 0; i < m && br->n < CALIB_BRACKET_MAX; i++) {
-            if (pb->pts[i].q == CALIB_ANGLE)
-                continue;
-            diag te = { "" };
-            ds_status bs = bracket_note(&f, d, i, isfinite(cost_b) ? xb[0] : x[0], sol, br, e);
-            if (bs == DS_ERR_NOMEM || bs == DS_ERR_INTERRUPTED) {
-                st = bs;
-                free(sol);
-                goto cleanup;
-            }
-            for (size_t r = 0; bs == DS_OK && r < sol->nroots; r++) {
-                double x0 = clampd(sol->x[r], f.lo[0], f.hi[0]);
-                int seen = 0;
-                for (size_t j = 0; j < ntried; j++)
-                    seen |= fabs(tried[j] - x0) <= 1e-12 * fmax(fabs(x0), f.s[0]);
-                if (seen)
-                    continue;
-                tried[ntried++] = x0;
-                size_t it1 = 0;
-                int conv1 = 0;
-                double c1 = HUGE_VAL;
-                x[0] = x0;
-                ds_status es = evaluate(&f, x, model, &te);
-                if (es == DS_ERR_NOMEM) {
-                    st = diag_fail(e, es, "%s", te.msg);
-                    free(sol);
-                    goto cleanup;
-                }
-                if (es != DS_OK || !isfinite(c1 = cost_of(&f, model, w)))
-                    continue;
-                if ((st = lm(&f, x, model, w, &c1, J, mt, wt, &it1, &conv1, e)) != DS_OK) {
-                    free(sol);
-                    goto cleanup;
-                }
-                if (c1 < cost_b) {
-                    cost_b = c1;
-                    it_b = it1;
-                    conv_b = conv1;
-                    memcpy(xb, x, p * sizeof *x);
-                    memcpy(mb, model, m * sizeof *model);
-                    memcpy(wb, w, m * sizeof *w);
-                }
-            }
-        }
-        free(sol);
-    }
-    if (!isfinite(cost_b)) {
+    if (!isfinite(u.cost_b)) {
         /* no run gave the quantities: the solver's failure, when no run of
            the scans gave them either, else data out of reach */
-        if (start_st != DS_OK && br->n_defined == 0)
+        if (start_st != DS_OK && u.br->n_defined == 0)
             st = diag_fail(e, start_st, "%s", start_err.msg);
         else
-            st = unreachable(&f, x, model, w, held, bracket_why(br, worst_point(&f, w)), 0, e);
+            st = unreachable(&f, u.x, u.model, u.w, held, bracket_why(u.br, worst_point(&f, u.w)), 0, e);
         goto cleanup;
     }
-    memcpy(x, xb, p * sizeof *x);
-    memcpy(model, mb, m * sizeof *model);
-    memcpy(w, wb, m * sizeof *w);
-    res->iterations = it_b;
-    res->converged = conv_b;
+    memcpy(u.x, u.xb, p * sizeof *u.x);
+    memcpy(u.model, u.mb, m * sizeof *u.model);
+    memcpy(u.w, u.wb, m * sizeof *u.w);
+    res->iterations = u.it_b;
+    res->converged = u.conv_b;
 
     /* the statistics at the fit, from derivatives on the side of any
        discontinuity where the runs latch (jacobian) */
-    if ((st = evaluate(&f, x, model, e)) != DS_OK || (st = jacobian(&f, x, w, J, e)) != DS_OK)
+    if ((st = evaluate(&f, u.x, u.model, e)) != DS_OK || (st = jacobian(&f, u.x, u.w, u.J, e)) != DS_OK)
         goto cleanup;
-    cost = cost_of(&f, model, w);
+    double cost = cost_of(&f, u.model, u.w);
     res->rms = sqrt(2 * cost / (double)m);
-    for (size_t k = 0; k < p; k++) {
-        double g = 0;
-        for (size_t i = 0; i < m; i++)
-            g += J[i * p + k] * w[i];
-        held[k] = (x[k] <= f.lo[k] && g > 0) || (x[k] >= f.hi[k] && g < 0);
-        res->at_bound[k] = held[k];
-    }
-    /* Not reachable: the best fit sits at a bound, or there are no more
-     * measurements than keys (they should be met exactly: the quantity has
-     * a limit inside the range, e.g. the longest deployment time friction
-     * can give before the panel stalls), and it misses a measurement by more
-     * than 3 sigma (5 % without a sigma).  Within that, a fit at a bound is
-     * a result (at_bound). */
-    int any_held = 0, all_sigma = 1, miss = 0;
-    for (size_t k = 0; k < p; k++)
-        any_held |= held[k];
-    for (size_t i = 0; i < m; i++) {
-        int has = pb->pts[i].sigma > 0;
-        all_sigma &= has;
-        miss |= !(fabs(w[i]) <= (has ? CALIB_MISS_SIGMA : CALIB_MISS_REL));
-    }
-    if ((any_held || m <= p) && miss) {
-        /* one key: what the refined scan says the key's range can give
-           (the fits from every root it brackets missed as well) */
-        size_t i = worst_point(&f, w), k = 0;
-        while (k < br->n && br->pt[k] != i)
-            k++;
-        if (k == br->n && br->n < CALIB_BRACKET_MAX && p == 1 && pb->pts[i].q != CALIB_ANGLE) {
-            study_solution *sol = malloc(sizeof *sol);
-            if (!sol) {
-                st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
-                goto cleanup;
-            }
-            st = bracket_note(&f, d, i, x[0], sol, br, e);
-            free(sol);
-            if (st == DS_ERR_NOMEM || st == DS_ERR_INTERRUPTED)
-                goto cleanup;
-        }
-        /* a fit stopped at the iteration limit shows nothing out of reach,
-           unless the scan (one key) does */
-        st = unreachable(&f, x, model, w, held, bracket_why(br, i), !res->converged && !bracket_why(br, i), e);
+    if ((st = check_reach(&f, d, &u, held, &all_sigma, res, e)) != DS_OK)
         goto cleanup;
-    }
-    for (size_t i = 0; i < m; i++) {
-        res->model[i] = model[i];
-        res->residual[i] = model[i] - pb->pts[i].value;
-    }
-    memcpy(res->value, x, p * sizeof *x);
-
-    double A[CALIB_MAX_KEYS * CALIB_MAX_KEYS], N[CALIB_MAX_KEYS * CALIB_MAX_KEYS];
-    double cov[CALIB_MAX_KEYS * CALIB_MAX_KEYS], norm[CALIB_MAX_KEYS];
-    for (size_t a = 0; a < p; a++)
-        for (size_t b = 0; b < p; b++) {
-            double s = 0;
-            for (size_t i = 0; i < m; i++)
-                s += J[i * p + a] * J[i * p + b];
-            A[a * p + b] = s;
-        }
-    res->identifiable = 1;
-    res->why[0] = '\0';
-    for (size_t k = 0; k < p; k++) {
-        norm[k] = sqrt(A[k * p + k]);
-        res->sigma[k] = NAN;
-        if (f.no_deriv & (1u << k)) {
-            res->identifiable = 0;
-            snprintf(res->why, sizeof res->why, "no derivative in %s at the fit: the runs on both sides "
-                     "of it do not latch (or the solver fails there)", key_name(pb->keys[k], name, sizeof name));
-            norm[k] = 0;
-        } else if (!(norm[k] > 1e-9)) {
-            res->identifiable = 0;
-            snprintf(res->why, sizeof res->why, "%s does not change the measured quantities",
-                     key_name(pb->keys[k], name, sizeof name));
-        }
-    }
-    for (size_t a = 0; a < p; a++)
-        for (size_t b = 0; b < p; b++)
-            N[a * p + b] = norm[a] > 0 && norm[b] > 0 ? A[a * p + b] / (norm[a] * norm[b]) : 0;
-    double ev[CALIB_MAX_KEYS], emin = HUGE_VAL, emax = 0;
-    sym_eigen(p, N, ev);
-    for (size_t k = 0; k < p; k++) {
-        emin = fmin(emin, ev[k]);
-        emax = fmax(emax, ev[k]);
-    }
-    res->condition = emin > 0 ? sqrt(emax / emin) : HUGE_VAL;
-    /* (J^T J)^-1, column by column */
-    int inv_ok = 1;
-    for (size_t c = 0; c < p && inv_ok; c++) {
-        double ecol[CALIB_MAX_KEYS] = { 0 }, col[CALIB_MAX_KEYS];
-        ecol[c] = 1;
-        if (solve(p, A, ecol, col) != 0)
-            inv_ok = 0;
-        for (size_t r = 0; r < p && inv_ok; r++)
-            cov[r * p + c] = col[r];
-    }
-    res->sigma_why[0] = '\0';
-    if (m < p) {
-        res->identifiable = 0;
-        snprintf(res->why, sizeof res->why, "%zu measurement%s for %zu keys: the keys trade off",
-                 m, m == 1 ? "" : "s", p);
-    } else if (!inv_ok || !isfinite(res->condition)) {
-        res->identifiable = 0;
-        if (!res->why[0])
-            snprintf(res->why, sizeof res->why, "the Jacobian is singular: the keys trade off");
-    }
-    if (!inv_ok || !isfinite(res->condition))
-        snprintf(res->sigma_why, sizeof res->sigma_why, "J^T J is singular: %.300s", res->why);
-    else if (m <= p && !all_sigma)
-        snprintf(res->sigma_why, sizeof res->sigma_why, "%zu measurement%s for %zu key%s, and not every "
-                 "measurement gives its uncertainty (write e.g. deploy_time=10s+-0.2s)", m, m == 1 ? "" : "s",
-                 p, p == 1 ? "" : "s");
-    if (inv_ok) {
-        for (size_t a = 0; a < p; a++)
-            for (size_t b = a + 1; b < p; b++) {
-                double rho = cov[a * p + b] / sqrt(cov[a * p + a] * cov[b * p + b]);
-                if (fabs(rho) > res->max_corr)
-                    res->max_corr = fabs(rho);
-                if (fabs(rho) > CALIB_CORR_MAX && res->identifiable) {
-                    char n2[80];
-                    res->identifiable = 0;
-                    snprintf(res->why, sizeof res->why, "%s and %s trade off (correlation %.6f): "
-                             "measure at more R_ext values",
-                             key_name(pb->keys[a], name, sizeof name),
-                             key_name(pb->keys[b], n2, sizeof n2), rho);
-                }
-            }
-        /* known sigmas: the covariance itself; else scaled by the residuals */
-        if (all_sigma || m > p)
-            for (size_t k = 0; k < p; k++)
-                if (!held[k] && cov[k * p + k] >= 0 && isfinite(res->condition))
-                    res->sigma[k] = f.s[k] * sqrt((all_sigma ? 1.0 : 2 * cost / (double)(m - p)) *
-                                                  cov[k * p + k]);
-    }
-    /* keys the data do not identify have no uncertainty worth printing: with
-       a correlation above CALIB_CORR_MAX, (J^T J)^-1's diagonal measures the
-       conditioning, not the data (a "+/- 0.1" beside "identifiable: NO") */
-    if (!res->identifiable) {
-        for (size_t k = 0; k < p; k++)
-            res->sigma[k] = NAN;
-        if (!res->sigma_why[0])
-            snprintf(res->sigma_why, sizeof res->sigma_why, "the data do not identify the keys (see identifiable)");
-    }
-    set_keys(&f, x);
+    fill_result(&f, &u, held, all_sigma, cost, res);
+    set_keys(&f, u.x);
     *out = *f.work;
 cleanup:
     res->runs = f.runs;
-    free(model);
-    free(mt);
-    free(w);
-    free(wt);
-    free(mb);
-    free(wb);
-    free(br);
-    free(J);
-    free(f.mt);
-    free(f.wp);
-    free(f.wm);
-    free(f.wf);
-    free(f.work);
-    free(f.scale);
-    free(f.group);
-    free(f.order);
-    free(f.tr.t);
-    free(f.tr.th);
-    free(f.tr.w);
+    bufs_free(&f, &u);
     if (st != DS_OK)
         calib_result_free(res);
     return st;

@@ -16,7 +16,7 @@ LAYERS = [
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
-    ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
+    ("study", "study tolerance montecarlo mcrank sensitivity calibrate calib_stats select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
     ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
@@ -142,14 +142,13 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "calibrate.c", "design_edit.c", "design_read.c", "lti.c", "model.c",
+    "design_edit.c", "design_read.c", "lti.c", "model.c",
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
     "answers.c:answers_calibrate_main",
     "batch.c:batch_main",
     "batch_select.c:batch_select_main",
-    "calibrate.c:calib_fit",
     "cli.c:one_option",
     "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
