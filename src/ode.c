@@ -452,6 +452,10 @@ double ode_control_factor_pred(ode_control *c, double err, double h, int accepte
 }
 
 /* ---- driver ------------------------------------------------------------- */
+/* The initial step, the events' location, and the driver itself: a trial
+ * step (trial_step), the events of an accepted step (step_events,
+ * earliest_event), a restart after one (restart), and the step loop
+ * around them (ode_solve). */
 
 void ode_options_default(ode_options *o)
 {
@@ -578,24 +582,191 @@ static void restep(const ode_system *s, int rodas, double t, const double *y, do
     memcpy(k[6], k6, n * sizeof *k6);
 }
 
+/* The driver's state through one ode_solve: the system, the events, the
+ * stages of the step in hand and the step control. */
+typedef struct drive {
+    ode_system s;                 /* the caller's, err_dim resolved to en     */
+    const ode_options *opt;
+    const ode_event *events;
+    size_t nevents;
+    ode_event_handler handler;    /* NULL: every event stops                  */
+    void *user;                   /* the handler's and step callback's        */
+    ode_stats *stats;
+    size_t n, en;                 /* states; error-controlled states          */
+    int rodas;                    /* Rodas4 (else DP45)                       */
+    int fresh;                    /* Rodas4: 1 take f and the Jacobian at
+                                     (t, y); 2 the same, with f(t, y) already
+                                     in k[0]; 0 both are current              */
+    double k[7][ODE_MAX_DIM];     /* DP45's stages: k[0] = f(t, y), k[6] FSAL */
+    double y_new[ODE_MAX_DIM];    /* the step's end state ...                 */
+    double y_err[ODE_MAX_DIM];    /* ... and its error estimate               */
+    double g_prev[ODE_MAX_DIM];   /* the event functions at the step's start  */
+    double g_new[ODE_MAX_DIM];    /* ... and at its end                       */
+    ode_rodas4_work rw;           /* Rodas4 only                              */
+    ode_control ctl;
+    ode_dense dense;              /* the accepted step's interpolant          */
+} drive;
+
+/* One trial step of H from (T, Y) into y_new and y_err (Rodas4 first takes
+ * f and the Jacobian when they are not current); *ERR its error norm,
+ * HUGE_VAL when the result is not finite.  ODE_OK, or the failure that
+ * ends the solve. */
+static ode_status trial_step(drive *d, double t, const double *y, double h, double *err)
+{
+    size_t n = d->n;
+    int rc;
+    if (d->rodas) {
+        if (d->fresh) {
+            /* f(t, y) is k[0] (the first step, or after a restart) or
+             * is evaluated here */
+            rc = ode_rodas4_prepare(&d->s, t, y, d->fresh == 2 ? d->k[0] : NULL, &d->rw);
+            d->stats->rhs_evals += d->fresh == 2 ? 0 : 1;
+            d->stats->jac_evals++;
+            if (rc != 0)
+                return ODE_ERR_CALLBACK;
+            if (!all_finite(n, d->rw.f0) || !all_finite(n * n, d->rw.jac) || !all_finite(n, d->rw.dfdt))
+                return ODE_ERR_NONFINITE;
+            d->fresh = 0;
+        }
+        rc = ode_rodas4_step(&d->s, t, y, h, &d->rw, d->y_new, d->y_err);
+        d->stats->rhs_evals += 5;
+    } else {
+        rc = ode_dp45_step(&d->s, t, y, h, d->k, d->y_new, d->y_err);
+        d->stats->rhs_evals += 6;
+    }
+    if (rc != 0)
+        return ODE_ERR_CALLBACK;
+    *err = all_finite(n, d->y_new) && (d->rodas || all_finite(n, d->k[6])) && all_finite(d->en, d->y_err)
+               ? ode_error_norm(&d->ctl, d->en, y, d->y_new, d->y_err)
+               : HUGE_VAL;
+    return ODE_OK;
+}
+
+/* The earliest event that crosses in the accepted step from T (signs
+ * g_prev) to T_STEP_END (g_new) no later than T_FIRE, or -1; *TB_OUT its
+ * time. */
+static int earliest_event(const drive *d, double t, double t_step_end, double t_fire, double *tb_out)
+{
+    const ode_event *events = d->events;
+    int best = -1;
+    double tb = t_fire;
+    for (size_t j = 0; j < d->nevents; j++) {
+        if (!crosses(events[j].direction, d->g_prev[j], d->g_new[j]))
+            continue;
+        double te = locate(&events[j], &d->dense, d->s.params, t, d->g_prev[j], t_step_end, d->g_new[j],
+                           d->opt->event_tol);
+        if (te <= tb && (best < 0 || te < tb)) {
+            best = (int)j;
+            tb = te;
+        }
+    }
+    if (best < 0)
+        return -1;
+    /* An event that crossed and crossed back inside the step shows at
+     * neither end: look again at each event's sign at tb (the panel that
+     * passes the latch, turns and stalls in one step), until none is
+     * earlier. */
+    for (size_t pass = 0; pass < d->nevents; pass++) {
+        double yb[ODE_MAX_DIM];
+        int earlier = -1;
+        double te_min = tb;
+        ode_dense_eval(&d->dense, tb, yb);
+        for (size_t j = 0; j < d->nevents; j++) {
+            if ((int)j == best)
+                continue;
+            double gb = events[j].g(tb, yb, d->s.params);
+            if (!crosses(events[j].direction, d->g_prev[j], gb))
+                continue;
+            double te = locate(&events[j], &d->dense, d->s.params, t, d->g_prev[j], tb, gb, d->opt->event_tol);
+            if (te < te_min) {
+                earlier = (int)j;
+                te_min = te;
+            }
+        }
+        if (earlier < 0)
+            break;
+        best = earlier;
+        tb = te_min;
+    }
+    *tb_out = tb;
+    return best;
+}
+
+/* The events of the step accepted from (T, Y) to T_STEP_END, earliest
+ * first, each to the handler: the first that stops or restarts ends the
+ * step at its time *T_FIRE, with y_new the state there and *STATUS
+ * ODE_STOPPED or ODE_OK (a restart).  Events before it that the handler
+ * lets continue are marked done by moving g_prev past them.  Returns the
+ * event that ended the step, -1 for none, -2 when the handler failed
+ * (*STATUS ODE_ERR_CALLBACK). */
+static int step_events(drive *d, double t, const double *y, double t_step_end, double *t_fire,
+                       ode_status *status)
+{
+    size_t n = d->n;
+    *t_fire = t_step_end;
+    for (size_t j = 0; j < d->nevents; j++)
+        d->g_new[j] = d->events[j].g(t_step_end, d->y_new, d->s.params);
+    for (;;) {
+        double tb, ye[ODE_MAX_DIM];
+        int best = earliest_event(d, t, t_step_end, *t_fire, &tb);
+        if (best < 0)
+            return -1;
+        /* process the earliest one */
+        ode_dense_eval(&d->dense, tb, ye);
+        if (d->opt->event_restep && tb > t && tb < t_step_end)
+            restep(&d->s, d->rodas, t, y, tb - t, d->k, &d->rw, &d->ctl, d->en, &d->events[best],
+                   d->g_prev[best], ye, d->stats);
+        d->stats->events++;
+        int act = d->handler ? d->handler(best, tb, ye, d->user) : ODE_EVENT_STOP;
+        if (act < 0) {
+            *status = ODE_ERR_CALLBACK;
+            return -2;
+        }
+        if (act == ODE_EVENT_CONTINUE) {
+            d->g_prev[best] = 0.0; /* already reported in this step */
+            continue;
+        }
+        *t_fire = tb;
+        memcpy(d->y_new, ye, n * sizeof *ye);
+        if (act == ODE_EVENT_STOP) {
+            d->stats->stop_event = best;
+            *status = ODE_STOPPED;
+        } else {
+            *status = ODE_OK; /* restart */
+        }
+        return best;
+    }
+}
+
+/* After event FIRED restarted at (T, Y) -- the handler changed the system:
+ * a new first stage, fresh error memory, the event signs taken anew at this
+ * point (FIRED's as 0: it has happened) and, for Rodas4, a new Jacobian.
+ * ODE_OK, or the failure that ends the solve. */
+static ode_status restart(drive *d, double t, const double *y, int fired)
+{
+    if (d->s.rhs(t, y, d->k[0], d->s.params) != 0)
+        return ODE_ERR_CALLBACK;
+    d->stats->rhs_evals++;
+    if (!all_finite(d->n, d->k[0]))
+        return ODE_ERR_NONFINITE;
+    for (size_t j = 0; j < d->nevents; j++)
+        d->g_prev[j] = ((int)j == fired) ? 0.0 : d->events[j].g(t, y, d->s.params);
+    ode_control_reset(&d->ctl);
+    d->fresh = 2; /* Rodas4: f(t, y) is k[0]; a new Jacobian */
+    return ODE_OK;
+}
+
 ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
                      const ode_options *opt, const ode_event *events, size_t nevents,
                      ode_event_handler handler, ode_step_callback step_cb, void *user,
                      ode_stats *stats)
 {
-    double k[7][ODE_MAX_DIM], y_new[ODE_MAX_DIM], y_err[ODE_MAX_DIM];
-    double g_prev[ODE_MAX_DIM], g_new[ODE_MAX_DIM];
-    ode_rodas4_work rw; /* Rodas4 only */
-    ode_control ctl;
-    ode_dense dense;
+    drive d;
     ode_status status = ODE_OK;
     size_t n = sys ? sys->dim : 0;
-    size_t en;
     double t = t0, h;
     int last = 0;
     const int rodas = opt->method == ODE_RODAS4;
-    int fresh = 2; /* Rodas4: 1 take f and the Jacobian at (t, y); 2 the same,
-                      with f(t, y) already in k[0]; 0 both are current */
 
     memset(stats, 0, sizeof *stats);
     stats->t = t0;
@@ -604,21 +775,30 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
         !(opt->rtol > 0) || !(opt->atol > 0) || nevents > ODE_MAX_DIM || opt->max_steps == 0 ||
         (opt->method != ODE_DP45 && opt->method != ODE_RODAS4) || (rodas && !sys->jac))
         return ODE_ERR_BADARG;
-    en = (sys->err_dim == 0 || sys->err_dim > n) ? n : sys->err_dim;
-    ode_system s = *sys;
-    s.err_dim = en;
-    ode_control_init(&ctl, opt->rtol, opt->atol);
+    d.n = n;
+    d.en = (sys->err_dim == 0 || sys->err_dim > n) ? n : sys->err_dim;
+    d.s = *sys;
+    d.s.err_dim = d.en;
+    d.opt = opt;
+    d.events = events;
+    d.nevents = nevents;
+    d.handler = handler;
+    d.user = user;
+    d.stats = stats;
+    d.rodas = rodas;
+    d.fresh = 2;
+    ode_control_init(&d.ctl, opt->rtol, opt->atol);
     if (rodas)
-        ctl.fac_max = 6.0; /* RODAS's bounds: 0.2 <= h_new / h <= 6 */
+        d.ctl.fac_max = 6.0; /* RODAS's bounds: 0.2 <= h_new / h <= 6 */
 
-    if (s.rhs(t, y, k[0], s.params) != 0) return ODE_ERR_CALLBACK;
+    if (d.s.rhs(t, y, d.k[0], d.s.params) != 0) return ODE_ERR_CALLBACK;
     stats->rhs_evals++;
-    if (!all_finite(n, y) || !all_finite(n, k[0])) return ODE_ERR_NONFINITE;
+    if (!all_finite(n, y) || !all_finite(n, d.k[0])) return ODE_ERR_NONFINITE;
     for (size_t j = 0; j < nevents; j++)
-        g_prev[j] = events[j].g(t, y, s.params);
+        d.g_prev[j] = events[j].g(t, y, d.s.params);
 
     h = opt->h0 > 0 ? opt->h0
-                    : initial_step(&s, &ctl, t, y, k[0], t_end - t0, opt->hmax,
+                    : initial_step(&d.s, &d.ctl, t, y, d.k[0], t_end - t0, opt->hmax,
                                    rodas ? 4.0 : 5.0, &stats->rhs_evals);
     if (opt->hmax > 0 && h > opt->hmax) h = opt->hmax;
 
@@ -628,7 +808,7 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             break;
         }
         if (opt->hmax_fn) {
-            double hm = opt->hmax_fn(t, y, s.params);
+            double hm = opt->hmax_fn(t, y, d.s.params);
             if (hm > 0 && h > hm)
                 h = hm;
         }
@@ -641,159 +821,48 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             status = ODE_ERR_STEP_SIZE;
             break;
         }
-        int rc;
-        if (rodas) {
-            if (fresh) {
-                /* f(t, y) is k[0] (the first step, or after a restart) or
-                 * is evaluated here */
-                rc = ode_rodas4_prepare(&s, t, y, fresh == 2 ? k[0] : NULL, &rw);
-                stats->rhs_evals += fresh == 2 ? 0 : 1;
-                stats->jac_evals++;
-                if (rc != 0) {
-                    status = ODE_ERR_CALLBACK;
-                    break;
-                }
-                if (!all_finite(n, rw.f0) || !all_finite(n * n, rw.jac) || !all_finite(n, rw.dfdt)) {
-                    status = ODE_ERR_NONFINITE;
-                    break;
-                }
-                fresh = 0;
-            }
-            rc = ode_rodas4_step(&s, t, y, h, &rw, y_new, y_err);
-            stats->rhs_evals += 5;
-        } else {
-            rc = ode_dp45_step(&s, t, y, h, k, y_new, y_err);
-            stats->rhs_evals += 6;
-        }
-        if (rc != 0) {
-            status = ODE_ERR_CALLBACK;
+        double err;
+        if ((status = trial_step(&d, t, y, h, &err)) != ODE_OK)
             break;
-        }
-        double err = all_finite(n, y_new) && (rodas || all_finite(n, k[6])) && all_finite(en, y_err)
-                         ? ode_error_norm(&ctl, en, y, y_new, y_err)
-                         : HUGE_VAL;
         if (!(err <= 1.0)) {
             /* rejected: y, k[0] and the Jacobian are untouched; shrink and
              * retry */
             stats->rejected++;
             if (!isfinite(err))
-                h *= ctl.fac_min;
+                h *= d.ctl.fac_min;
             else
-                h *= rodas ? ode_control_factor_pred(&ctl, err, h, 0) : ode_control_factor(&ctl, err, 0);
+                h *= rodas ? ode_control_factor_pred(&d.ctl, err, h, 0) : ode_control_factor(&d.ctl, err, 0);
             continue;
         }
 
         /* accepted */
         if (rodas)
-            ode_rodas4_dense_build(&dense, n, t, h, y, y_new, &rw);
+            ode_rodas4_dense_build(&d.dense, n, t, h, y, d.y_new, &d.rw);
         else
-            ode_dense_build(&dense, n, t, h, y, y_new, k);
-        double t_step_end = last ? t_end : t + h;
+            ode_dense_build(&d.dense, n, t, h, y, d.y_new, d.k);
+        double t_step_end = last ? t_end : t + h, t_fire;
 
         /* events: the earliest crossing that stops or restarts ends the step */
-        int fired = -1;
-        double t_fire = t_step_end;
-        for (size_t j = 0; j < nevents; j++)
-            g_new[j] = events[j].g(t_step_end, y_new, s.params);
-        for (;;) {
-            int best = -1;
-            double tb = t_fire;
-            for (size_t j = 0; j < nevents; j++) {
-                if (!crosses(events[j].direction, g_prev[j], g_new[j]))
-                    continue;
-                double te = locate(&events[j], &dense, s.params, t, g_prev[j], t_step_end,
-                                   g_new[j], opt->event_tol);
-                if (te <= tb && (best < 0 || te < tb)) {
-                    best = (int)j;
-                    tb = te;
-                }
-            }
-            if (best < 0)
-                break;
-            /* An event that crossed and crossed back inside the step shows
-             * at neither end: look again at each event's sign at tb (the
-             * panel that passes the latch, turns and stalls in one step),
-             * until none is earlier. */
-            for (size_t pass = 0; pass < nevents; pass++) {
-                double yb[ODE_MAX_DIM];
-                int earlier = -1;
-                double te_min = tb;
-                ode_dense_eval(&dense, tb, yb);
-                for (size_t j = 0; j < nevents; j++) {
-                    if ((int)j == best)
-                        continue;
-                    double gb = events[j].g(tb, yb, s.params);
-                    if (!crosses(events[j].direction, g_prev[j], gb))
-                        continue;
-                    double te = locate(&events[j], &dense, s.params, t, g_prev[j], tb, gb,
-                                       opt->event_tol);
-                    if (te < te_min) {
-                        earlier = (int)j;
-                        te_min = te;
-                    }
-                }
-                if (earlier < 0)
-                    break;
-                best = earlier;
-                tb = te_min;
-            }
-            /* Process the earliest one.  Events before it that the handler
-             * lets continue are marked done by moving g_prev past them. */
-            double ye[ODE_MAX_DIM];
-            ode_dense_eval(&dense, tb, ye);
-            if (opt->event_restep && tb > t && tb < t_step_end)
-                restep(&s, rodas, t, y, tb - t, k, &rw, &ctl, en, &events[best], g_prev[best], ye, stats);
-            stats->events++;
-            int act = handler ? handler(best, tb, ye, user) : ODE_EVENT_STOP;
-            if (act < 0) {
-                status = ODE_ERR_CALLBACK;
-                goto done;
-            }
-            if (act == ODE_EVENT_CONTINUE) {
-                g_prev[best] = 0.0; /* already reported in this step */
-                continue;
-            }
-            fired = best;
-            t_fire = tb;
-            memcpy(y_new, ye, n * sizeof *ye);
-            if (act == ODE_EVENT_STOP) {
-                stats->stop_event = best;
-                status = ODE_STOPPED;
-            } else {
-                status = ODE_OK; /* restart */
-            }
-            break;
-        }
+        int fired = step_events(&d, t, y, t_step_end, &t_fire, &status);
+        if (fired == -2)
+            goto done;
 
-        dense.t1 = t_fire;
+        d.dense.t1 = t_fire;
         stats->steps++;
-        if (step_cb && step_cb(&dense, user) != 0) {
+        if (step_cb && step_cb(&d.dense, user) != 0) {
             status = ODE_ERR_CALLBACK;
             break;
         }
-        double fac = rodas ? ode_control_factor_pred(&ctl, err, h, 1) : ode_control_factor(&ctl, err, 1);
+        double fac = rodas ? ode_control_factor_pred(&d.ctl, err, h, 1) : ode_control_factor(&d.ctl, err, 1);
         t = t_fire;
-        memcpy(y, y_new, n * sizeof *y);
+        memcpy(y, d.y_new, n * sizeof *y);
         stats->t = t;
 
         if (fired >= 0 && status == ODE_STOPPED)
             break;
         if (fired >= 0) {
-            /* restart: the handler changed the system; new first stage,
-             * fresh error memory, event signs taken anew at this point */
-            if (s.rhs(t, y, k[0], s.params) != 0) {
-                status = ODE_ERR_CALLBACK;
+            if ((status = restart(&d, t, y, fired)) != ODE_OK)
                 break;
-            }
-            stats->rhs_evals++;
-            if (!all_finite(n, k[0])) {
-                status = ODE_ERR_NONFINITE;
-                break;
-            }
-            for (size_t j = 0; j < nevents; j++)
-                g_prev[j] = ((int)j == fired) ? 0.0 : events[j].g(t, y, s.params);
-            ode_control_reset(&ctl);
-            fresh = 2; /* Rodas4: f(t, y) is k[0]; a new Jacobian */
             if (t >= t_end) {
                 status = ODE_OK;
                 break;
@@ -801,12 +870,12 @@ ode_status ode_solve(const ode_system *sys, double t0, double *y, double t_end,
             continue;
         }
         if (rodas)
-            fresh = 1;
+            d.fresh = 1;
         else
-            memcpy(k[0], k[6], n * sizeof k[0][0]); /* FSAL */
+            memcpy(d.k[0], d.k[6], n * sizeof d.k[0][0]); /* FSAL */
         for (size_t j = 0; j < nevents; j++)
-            if (g_new[j] != 0.0 || g_prev[j] != 0.0)
-                g_prev[j] = g_new[j];
+            if (d.g_new[j] != 0.0 || d.g_prev[j] != 0.0)
+                d.g_prev[j] = d.g_new[j];
         if (last) {
             status = ODE_OK;
             break;

@@ -153,7 +153,6 @@ FUNC_EXCEPT = {
     "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
     "model.c:run_once",
-    "ode.c:ode_solve",
     "plot.c:plot_render",
     "report.c:report_run_ex",
     "select.c:judge_row",
