@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: MIT */
-/* plot: line plots drawn into a character grid (see include/plot.h). */
+/* plot: line plots drawn into a character grid (see include/plot.h): the
+ * grid, the layout of a plot's area (ranges, rows, axes, columns) and the
+ * drawing of its parts; an axis's tick values and labels are plot_tick's. */
 #include "plot.h"
+#include "plot_tick.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -46,29 +49,6 @@ static const unsigned char BRAILLE_BIT[4][2] = {
 };
 
 /* ---- small helpers ----------------------------------------------------- */
-
-static double pow10i(int n)
-{
-    double p = 1.0;
-    for (int i = 0; i < n && i < 400; i++)
-        p *= 10.0;
-    return p;
-}
-
-/* Widen a flat range: +-10 % of the value, or -1 .. 1 around zero. */
-static void widen_flat(double *lo, double *hi)
-{
-    if (*lo != *hi)
-        return;
-    if (*lo == 0.0) {
-        *lo = -1.0;
-        *hi = 1.0;
-    } else {
-        double d = fabs(*lo) * 0.1;
-        *lo -= d;
-        *hi += d;
-    }
-}
 
 /* Length in bytes of the UTF-8 character at S, or 0 if S is not a valid
  * lead byte followed by its continuation bytes. */
@@ -266,123 +246,16 @@ size_t plot_grid_to_text(const plot_grid *g, char *buf, size_t len)
     return need;
 }
 
-/* ---- ticks and labels -------------------------------------------------- */
+/* ---- ticks and labels: plot_tick's, under the names plot.h gives them -- */
 
-int plot_nice_ticks(double lo, double hi, int max_ticks, double *ticks,
-                    int *nticks, double *step)
+int plot_nice_ticks(double lo, double hi, int max_ticks, double *ticks, int *nticks, double *step)
 {
-    static const int mant10[4] = { 10, 20, 25, 50 }; /* 1, 2, 2.5, 5 x 10 */
-    if (!ticks || !nticks || max_ticks < 2 || !isfinite(lo) || !isfinite(hi) || lo > hi)
-        return -1;
-    widen_flat(&lo, &hi);
-    double span = hi - lo;
-    if (!isfinite(span) || !(span > 0.0))
-        return -1;
-    double raw = span / (max_ticks - 1);
-    int e = (int)floor(log10(raw));
-    /* step = mant10[k] x 10^(p - 1); 10^(e-1) is always too fine, 50 x
-     * 10^(e+2) always coarse enough. */
-    for (int p = e - 1; p <= e + 3; p++) {
-        for (int k = 0; k < 4; k++) {
-            int q = p - 1;
-            double scale = q >= 0 ? pow10i(q) : pow10i(-q);
-            double d = q >= 0 ? mant10[k] * scale : mant10[k] / scale;
-            if (!(d > 0.0) || !isfinite(d) || !isfinite(scale))
-                continue;
-            if (fabs(lo) / d > 1e14 || fabs(hi) / d > 1e14)
-                continue; /* too fine for the magnitude of lo, hi */
-            double a = floor(lo / d + 1e-9), b = ceil(hi / d - 1e-9);
-            if (b < a + 1.0)
-                b = a + 1.0;
-            if (b - a + 1.0 > (double)max_ticks)
-                continue;
-            int n = (int)(b - a) + 1;
-            for (int i = 0; i < n; i++) {
-                double m = (a + i) * mant10[k]; /* exact integer */
-                ticks[i] = q >= 0 ? m * scale : m / scale;
-                if (ticks[i] == 0.0)
-                    ticks[i] = 0.0; /* no -0 */
-            }
-            *nticks = n;
-            if (step)
-                *step = d;
-            return 0;
-        }
-    }
-    return -1;
-}
-
-/* Exponent of STEP's last significant decimal digit: 0.25 -> -2, 20 -> 1. */
-static int last_digit_exponent(double step)
-{
-    int e = (int)floor(log10(step)) + 1;
-    for (int k = e; k > e - 18; k--) {
-        double r = k >= 0 ? step / pow10i(k) : step * pow10i(-k);
-        double rr = round(r);
-        if (rr >= 1.0 && fabs(r - rr) <= 1e-9 * r)
-            return k;
-    }
-    return e - 18;
-}
-
-static void strip_zeros(char *s)
-{
-    if (!strchr(s, '.'))
-        return;
-    size_t n = strlen(s);
-    while (n > 0 && s[n - 1] == '0')
-        s[--n] = '\0';
-    if (n > 0 && s[n - 1] == '.')
-        s[--n] = '\0';
+    return plot_tick_nice(lo, hi, max_ticks, ticks, nticks, step);
 }
 
 int plot_format_tick(double v, double step, char *buf, size_t len)
 {
-    char tmp[64];
-    if (!buf || len == 0)
-        return 0;
-    if (!isfinite(v) || !isfinite(step) || !(step > 0.0)) {
-        snprintf(tmp, sizeof tmp, "%g", v);
-    } else {
-        if (fabs(v) < step * 1e-6)
-            v = 0.0;
-        int es = last_digit_exponent(step);
-        int exp_form = step < 1e-3 * (1 - 1e-9) || step >= 1e6 * (1 - 1e-9);
-        if (v == 0.0) {
-            strcpy(tmp, "0");
-        } else if (!exp_form) {
-            int dec = es < 0 ? -es : 0;
-            if (dec > 17)
-                dec = 17;
-            snprintf(tmp, sizeof tmp, "%.*f", dec, v);
-            strip_zeros(tmp);
-        } else {
-            int ev = (int)floor(log10(fabs(v)));
-            int prec = ev - es;
-            if (prec < 0)
-                prec = 0;
-            if (prec > 17)
-                prec = 17;
-            char m[48];
-            snprintf(m, sizeof m, "%.*e", prec, v);
-            char *ep = strchr(m, 'e');
-            long ex = 0;
-            if (ep) {
-                ex = strtol(ep + 1, NULL, 10);
-                *ep = '\0';
-            }
-            strip_zeros(m);
-            snprintf(tmp, sizeof tmp, "%se%ld", m, ex);
-        }
-        if (strcmp(tmp, "-0") == 0)
-            strcpy(tmp, "0");
-    }
-    size_t n = strlen(tmp);
-    if (n > len - 1)
-        n = len - 1;
-    memcpy(buf, tmp, n);
-    buf[n] = '\0';
-    return (int)n;
+    return plot_tick_format(v, step, buf, len);
 }
 
 /* ---- rendering --------------------------------------------------------- */
@@ -494,7 +367,7 @@ static void make_axis(axis *a, double lo, double hi, int autorange, int max_tick
     if (max_ticks < 2)
         max_ticks = 2;
     if (autorange)
-        widen_flat(&lo, &hi);
+        plot_tick_widen(&lo, &hi);
     a->lo = lo;
     a->hi = hi;
     a->n = 0;
@@ -816,9 +689,9 @@ static void draw_ref_line(render *r, int label)
     put_text(r->g, nl < nr ? left : right, row, lw, sp->ref_label, PLOT_ROLE_REFLINE);
 }
 
-int plot_render(plot_grid *g, int x0, int y0, int w, int h,
-                const plot_spec *spec, const plot_series *series,
-                size_t nseries, plot_glyphs mode, plot_layout *layout)
+/* The arguments plot_render refuses: PLOT_ERR_ARG, else PLOT_OK. */
+static int check_args(const plot_grid *g, int x0, int y0, int w, int h, const plot_spec *spec,
+                      const plot_series *series, size_t nseries, plot_glyphs mode)
 {
     if (!g || !g->cells || !spec || (nseries > 0 && !series) ||
         (int)mode < 0 || mode >= PLOT_GLYPHS_COUNT)
@@ -836,35 +709,28 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
     for (size_t i = 0; i < nseries; i++)
         if (series[i].n > 0 && (!series[i].x || !series[i].y))
             return PLOT_ERR_ARG;
+    return PLOT_OK;
+}
 
-    render r;
-    memset(&r, 0, sizeof r);
-    r.g = g;
-    r.x0 = x0;
-    r.y0 = y0;
-    r.w = w;
-    r.h = h;
-    r.spec = spec;
-    r.s = series;
-    r.ns = nseries;
-    r.gt = &GLYPHS[mode];
-    r.braille = (mode == PLOT_GLYPHS_BRAILLE);
-    r.sub_w = r.gt->sub_w;
-    r.sub_h = r.gt->sub_h;
-    clear_rect(g, x0, y0, w, h);
-
-    /* Data extent; NaN and Inf are refused. */
+/* The ranges to plot: the data's extent (the reference line's value with
+ * it; y only of the current series with y_from_current), or the spec's
+ * fixed range; flat ranges widened.  NaN and Inf are refused
+ * (PLOT_ERR_NONFINITE, with a message in the area); so is a range too
+ * wide to scale (PLOT_ERR_ARG). */
+static int data_range(render *r, double *xlo_out, double *xhi_out, double *ylo_out, double *yhi_out)
+{
+    const plot_spec *spec = r->spec;
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-    for (size_t i = 0; i < nseries; i++) {
-        for (size_t k = 0; k < series[i].n; k++) {
-            double x = series[i].x[k], y = series[i].y[k];
+    for (size_t i = 0; i < r->ns; i++) {
+        for (size_t k = 0; k < r->s[i].n; k++) {
+            double x = r->s[i].x[k], y = r->s[i].y[k];
             if (!isfinite(x) || !isfinite(y)) {
-                draw_message(&r, "non-finite data");
+                draw_message(r, "non-finite data");
                 return PLOT_ERR_NONFINITE;
             }
             xlo = fmin(xlo, x);
             xhi = fmax(xhi, x);
-            if (spec->y_from_current && !series[i].current)
+            if (spec->y_from_current && !r->s[i].current)
                 continue;
             ylo = fmin(ylo, y);
             yhi = fmax(yhi, y);
@@ -891,26 +757,35 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
         yhi = spec->y_max;
     }
     if (spec->auto_x)
-        widen_flat(&xlo, &xhi);
+        plot_tick_widen(&xlo, &xhi);
     if (spec->auto_y)
-        widen_flat(&ylo, &yhi);
+        plot_tick_widen(&ylo, &yhi);
     if (!isfinite(xlo) || !isfinite(xhi) || !isfinite(ylo) || !isfinite(yhi) ||
         !isfinite(xhi - xlo) || !isfinite(yhi - ylo))
         return PLOT_ERR_ARG; /* range too wide to scale */
+    *xlo_out = xlo;
+    *xhi_out = xhi;
+    *ylo_out = ylo;
+    *yhi_out = yhi;
+    return PLOT_OK;
+}
 
-    if (w < PLOT_MIN_W || h < PLOT_MIN_H) {
-        draw_message(&r, "too small");
-        return PLOT_ERR_TOO_SMALL;
-    }
-
-    /* Rows. */
+/* The rows of the area, top to bottom: the header, the legend, the data,
+ * the x axis, its labels and its title.  While the data would get fewer
+ * than PLOT_MIN_DATA_H rows, the legend shrinks, then the x title, the
+ * legend and the header go.  Sets *HEADER, *LEG (legend lines) and *XT
+ * (x title shown) and r's data rows; PLOT_ERR_TOO_SMALL when even that
+ * does not leave the data enough. */
+static int layout_rows(render *r, int *header_out, int *leg_out, int *xt_out)
+{
+    const plot_spec *spec = r->spec;
     int header = text_cells(spec->title) > 0 || text_cells(spec->y_title) > 0;
-    int leg = (spec->legend && nseries > 0) ? legend_lines(&r, 0, 0, 0) : 0;
+    int leg = (spec->legend && r->ns > 0) ? legend_lines(r, 0, 0, 0) : 0;
     int xl = spec->show_x_labels != 0;
     int xt = text_cells(spec->x_title) > 0;
     int data_h;
     for (;;) {
-        data_h = h - header - leg - 1 - xl - xt;
+        data_h = r->h - header - leg - 1 - xl - xt;
         if (data_h >= PLOT_MIN_DATA_H)
             break;
         if (leg > 1)
@@ -925,32 +800,41 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
             break;
     }
     if (data_h < PLOT_MIN_DATA_H) {
-        draw_message(&r, "too small");
+        draw_message(r, "too small");
         return PLOT_ERR_TOO_SMALL;
     }
-    r.data_h = data_h;
-    r.data_y = y0 + header + leg;
-    r.hs = data_h * r.sub_h;
+    r->data_h = data_h;
+    r->data_y = r->y0 + header + leg;
+    r->hs = data_h * r->sub_h;
+    *header_out = header;
+    *leg_out = leg;
+    *xt_out = xt;
+    return PLOT_OK;
+}
 
-    /* Columns: y labels depend on data_h only; x ticks on data_w. */
-    /* ticks at least two rows apart, but 3 allowed (-d, 0, d need them) */
+/* The y axis over [YLO, YHI] on r's data rows (the y labels depend on
+ * those only): ticks at least two rows apart, but 3 allowed (-d, 0, d
+ * need them). */
+static void layout_y_axis(render *r, double ylo, double yhi)
+{
+    int data_h = r->data_h;
     int max_y = (data_h - 1) / 2 + 1;
     if (max_y < 3)
         max_y = 3;
-    if (spec->auto_y) {
+    if (r->spec->auto_y) {
         /* of the tick counts allowed, the most ticks that leave at most a
          * sixth of the rows blank above the top tick; else the fewest
          * blank rows */
         int best = max_y, best_left = data_h, best_n = 0, fine = -1;
         int slack = (data_h - 1) / 6 > 1 ? (data_h - 1) / 6 : 1;
         for (int m = max_y; m >= 2; m--) {
-            make_axis(&r.ay, ylo, yhi, 1, m);
-            if (r.ay.n < 2)
+            make_axis(&r->ay, ylo, yhi, 1, m);
+            if (r->ay.n < 2)
                 continue;
-            int k = (data_h - 1) / (r.ay.n - 1);
-            int left = k >= 1 ? (data_h - 1) - k * (r.ay.n - 1) : data_h;
-            if (left <= slack && r.ay.n > best_n) {
-                best_n = r.ay.n;
+            int k = (data_h - 1) / (r->ay.n - 1);
+            int left = k >= 1 ? (data_h - 1) - k * (r->ay.n - 1) : data_h;
+            if (left <= slack && r->ay.n > best_n) {
+                best_n = r->ay.n;
                 fine = m;
             }
             if (left < best_left) {
@@ -960,84 +844,142 @@ int plot_render(plot_grid *g, int x0, int y0, int w, int h,
         }
         max_y = fine > 0 ? fine : best;
     }
-    make_axis(&r.ay, ylo, yhi, spec->auto_y, max_y);
-    if (spec->auto_y && r.ay.n >= 2) {
+    make_axis(&r->ay, ylo, yhi, r->spec->auto_y, max_y);
+    if (r->spec->auto_y && r->ay.n >= 2) {
         /* ticks a whole number K of rows apart: each lands on its own row,
          * the rows between them evenly; the range runs to the top row */
-        int k = (data_h - 1) / (r.ay.n - 1);
+        int k = (data_h - 1) / (r->ay.n - 1);
         if (k >= 1) {
-            double step = (r.ay.tick[r.ay.n - 1] - r.ay.tick[0]) / (r.ay.n - 1);
-            r.ay.hi = r.ay.lo + (double)(r.hs - 1) * step / ((double)k * r.sub_h);
+            double step = (r->ay.tick[r->ay.n - 1] - r->ay.tick[0]) / (r->ay.n - 1);
+            r->ay.hi = r->ay.lo + (double)(r->hs - 1) * step / ((double)k * r->sub_h);
         }
     }
-    int label_w = r.ay.label_w;
-    if (spec->y_label_width > label_w)
-        label_w = spec->y_label_width;
-    if (label_w > w)
-        label_w = w;
-    r.data_x = x0 + label_w + 1;
-    r.data_w = w - label_w - 1;
-    if (r.data_w < PLOT_MIN_DATA_W) {
-        draw_message(&r, "too small");
+}
+
+/* The columns: the y labels' width (*LABEL_W), the data columns after
+ * them, and the x axis over [XLO, XHI] with the most ticks whose labels
+ * keep a blank cell between them.  PLOT_ERR_TOO_SMALL when the data would
+ * get fewer than PLOT_MIN_DATA_W columns. */
+static int layout_columns(render *r, double xlo, double xhi, int *label_w_out)
+{
+    int label_w = r->ay.label_w;
+    if (r->spec->y_label_width > label_w)
+        label_w = r->spec->y_label_width;
+    if (label_w > r->w)
+        label_w = r->w;
+    r->data_x = r->x0 + label_w + 1;
+    r->data_w = r->w - label_w - 1;
+    if (r->data_w < PLOT_MIN_DATA_W) {
+        draw_message(r, "too small");
         return PLOT_ERR_TOO_SMALL;
     }
-    r.ws = r.data_w * r.sub_w;
-    /* The most x ticks whose labels keep a blank cell between them. */
-    int m0 = r.data_w / 2 + 1;
+    r->ws = r->data_w * r->sub_w;
+    int m0 = r->data_w / 2 + 1;
     if (m0 > MAX_TICKS)
         m0 = MAX_TICKS;
     for (int m = m0; m >= 2; m--) {
-        make_axis(&r.ax, xlo, xhi, spec->auto_x, m);
-        int ok = r.ax.n > 0;
-        for (int i = 1; i < r.ax.n && ok; i++)
-            ok = col_of_x(&r, r.ax.tick[i]) - col_of_x(&r, r.ax.tick[i - 1]) >= r.ax.label_w + 1;
+        make_axis(&r->ax, xlo, xhi, r->spec->auto_x, m);
+        int ok = r->ax.n > 0;
+        for (int i = 1; i < r->ax.n && ok; i++)
+            ok = col_of_x(r, r->ax.tick[i]) - col_of_x(r, r->ax.tick[i - 1]) >= r->ax.label_w + 1;
         if (ok)
             break;
     }
-    if (r.ax.n == 0) /* lo < 0 < hi needs 3 ticks; labels may then be skipped */
-        make_axis(&r.ax, xlo, xhi, spec->auto_x, 3);
+    if (r->ax.n == 0) /* lo < 0 < hi needs 3 ticks; labels may then be skipped */
+        make_axis(&r->ax, xlo, xhi, r->spec->auto_x, 3);
+    *label_w_out = label_w;
+    return PLOT_OK;
+}
 
-    size_t ncells = (size_t)r.data_w * (size_t)r.data_h;
-    r.bits = malloc(ncells);
-    r.owner = malloc(ncells * sizeof *r.owner);
-    r.mark = malloc((size_t)r.data_w * sizeof *r.mark);
-    if (!r.bits || !r.owner || !r.mark) {
-        free(r.bits);
-        free(r.owner);
-        free(r.mark);
-        return PLOT_ERR_NOMEM;
+/* Everything into the laid-out area, back to front: the header, the
+ * legend, the axes and the x title, the reference line under the series,
+ * the mark, the series, the reference line's label, the series' marks on
+ * the x axis and the cursor on top.  PLOT_ERR_NOMEM when the series'
+ * rasters cannot be had. */
+static int draw_all(render *r, int header, int leg, int xt)
+{
+    const plot_spec *spec = r->spec;
+    plot_grid *g = r->g;
+    size_t ncells = (size_t)r->data_w * (size_t)r->data_h;
+    int rc = PLOT_OK;
+    r->bits = malloc(ncells);
+    r->owner = malloc(ncells * sizeof *r->owner);
+    r->mark = malloc((size_t)r->data_w * sizeof *r->mark);
+    if (!r->bits || !r->owner || !r->mark) {
+        rc = PLOT_ERR_NOMEM;
+        goto cleanup;
     }
-
     if (header)
-        draw_header(&r);
+        draw_header(r);
     if (leg)
-        legend_lines(&r, 1, y0 + header, leg);
-    draw_axes(&r);
+        legend_lines(r, 1, r->y0 + header, leg);
+    draw_axes(r);
     if (xt) {
         int tw = text_cells(spec->x_title);
-        int x = r.data_x + (r.data_w - tw) / 2;
-        if (x < x0)
-            x = x0;
-        put_text(g, x, r.data_y + data_h + 1 + xl, x0 + w - x, spec->x_title, PLOT_ROLE_TITLE);
+        int x = r->data_x + (r->data_w - tw) / 2;
+        if (x < r->x0)
+            x = r->x0;
+        put_text(g, x, r->data_y + r->data_h + 1 + (spec->show_x_labels != 0), r->x0 + r->w - x, spec->x_title,
+                 PLOT_ROLE_TITLE);
     }
-    draw_ref_line(&r, 0);
+    draw_ref_line(r, 0);
     if (spec->has_mark)
-        draw_vline(&r, spec->mark_x, r.braille ? "\xe2\x94\x8a" : ":", 1, PLOT_ROLE_MARK); /* ┊ */
-    draw_series(&r);
-    draw_ref_line(&r, 1);
+        draw_vline(r, spec->mark_x, r->braille ? "\xe2\x94\x8a" : ":", 1, PLOT_ROLE_MARK); /* ┊ */
+    draw_series(r);
+    draw_ref_line(r, 1);
     if (spec->axis_marks)
-        for (size_t i = 0; i < nseries; i++) {
+        for (size_t i = 0; i < r->ns; i++) {
             double mx = spec->axis_marks[i];
-            double eps = (r.ax.hi - r.ax.lo) * 1e-9;
-            if (isfinite(mx) && mx >= r.ax.lo - eps && mx <= r.ax.hi + eps)
-                put_cell(g, col_of_x(&r, mx), r.data_y + r.data_h, series_glyph(&r, i), series_role(&r, i));
+            double eps = (r->ax.hi - r->ax.lo) * 1e-9;
+            if (isfinite(mx) && mx >= r->ax.lo - eps && mx <= r->ax.hi + eps)
+                put_cell(g, col_of_x(r, mx), r->data_y + r->data_h, series_glyph(r, i), series_role(r, i));
         }
     if (spec->has_cursor)
-        draw_vline(&r, spec->cursor_x, r.braille ? "\xe2\x94\x83" : "|", 0, PLOT_ROLE_CURSOR); /* ┃ */
+        draw_vline(r, spec->cursor_x, r->braille ? "\xe2\x94\x83" : "|", 0, PLOT_ROLE_CURSOR); /* ┃ */
+cleanup:
+    free(r->bits);
+    free(r->owner);
+    free(r->mark);
+    return rc;
+}
 
-    free(r.bits);
-    free(r.owner);
-    free(r.mark);
+int plot_render(plot_grid *g, int x0, int y0, int w, int h,
+                const plot_spec *spec, const plot_series *series,
+                size_t nseries, plot_glyphs mode, plot_layout *layout)
+{
+    int rc = check_args(g, x0, y0, w, h, spec, series, nseries, mode);
+    if (rc != PLOT_OK)
+        return rc;
+
+    render r;
+    memset(&r, 0, sizeof r);
+    r.g = g;
+    r.x0 = x0;
+    r.y0 = y0;
+    r.w = w;
+    r.h = h;
+    r.spec = spec;
+    r.s = series;
+    r.ns = nseries;
+    r.gt = &GLYPHS[mode];
+    r.braille = (mode == PLOT_GLYPHS_BRAILLE);
+    r.sub_w = r.gt->sub_w;
+    r.sub_h = r.gt->sub_h;
+    clear_rect(g, x0, y0, w, h);
+
+    double xlo, xhi, ylo, yhi;
+    int header, leg, xt, label_w;
+    if ((rc = data_range(&r, &xlo, &xhi, &ylo, &yhi)) != PLOT_OK)
+        return rc;
+    if (w < PLOT_MIN_W || h < PLOT_MIN_H) {
+        draw_message(&r, "too small");
+        return PLOT_ERR_TOO_SMALL;
+    }
+    if ((rc = layout_rows(&r, &header, &leg, &xt)) != PLOT_OK)
+        return rc;
+    layout_y_axis(&r, ylo, yhi);
+    if ((rc = layout_columns(&r, xlo, xhi, &label_w)) != PLOT_OK || (rc = draw_all(&r, header, leg, xt)) != PLOT_OK)
+        return rc;
 
     if (layout) {
         layout->data_x = r.data_x;

@@ -11,7 +11,7 @@ import glob, os, re, sys
 
 # The layers, lowest first (the README's "Layout" lists the same).
 LAYERS = [
-    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus"),
+    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot_tick plot settings cpus"),
     ("design", "preset design design_read design_write design_edit ground margin"),
     ("ode", "ode lti"),
     ("model", "model"),
@@ -143,7 +143,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
     "design_edit.c", "design_read.c", "lti.c", "model.c",
-    "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
+    "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
     "answers.c:answers_calibrate_main",
@@ -153,7 +153,6 @@ FUNC_EXCEPT = {
     "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
     "model.c:run_once",
-    "plot.c:plot_render",
     "report.c:report_run_ex",
     "select.c:judge_row",
     "study.c:parse_range",
