@@ -331,264 +331,335 @@ ds_status mc_file_read(const char *const *paths, size_t n, mc_record **recs, uin
     return mc_file_read_values(paths, n, recs, NULL, NULL, NULL, samples, seed, reqs, e);
 }
 
+/* The reading of sample files: the rows read so far, and what every file
+ * must agree on with the first. */
+typedef struct reader {
+    rec_at *all;                     /* the rows read, in reading order      */
+    size_t have, cap;                /* ... their count and room             */
+    double *vals;                    /* with values: nk a row, reading order */
+    int values;                      /* the keys' values are wanted          */
+    size_t nk;                       /* the toleranced keys (the first file's) */
+    size_t kmap[DESIGN_TOL_MAX];     /* this file's key k is the first's kmap[k] */
+    char names0[DESIGN_TOL_MAX][80]; /* the first file's keys, in its order  */
+    size_t ncols;                    /* the first file's columns             */
+    char reqline[8192];              /* the first file's "# requirements:"   */
+    char colset[8192];               /* the first file's sorted column names */
+    unsigned long long fp0;          /* the first file's design fingerprint  */
+    uint64_t *samples, *seed;        /* the first file's, the caller's       */
+    mc_reqs *reqs;                   /* the caller's: the requirements read  */
+    char (*keys)[80];                /* NULL, or the caller's: the key names */
+    size_t *nkeys;                   /* NULL, or the caller's: their count   */
+} reader;
+
+/* Line 1 of file F (PATH) in LINE: the magic with samples, seed, range and
+ * the design's fingerprint, as the first file's; its bands into BANDLINE
+ * (files since 0.2.0; older ones have none). */
+static ds_status read_line1(reader *rd, size_t f, const char *path, const char *first, const char *line,
+                            char *bandline, size_t len, diag *e)
+{
+    unsigned long long ns, sd, ra, rb, fp;
+    if (sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu design=%llx", &ns, &sd, &ra, &rb, &fp) != 5 ||
+        ns > MC_SAMPLES_MAX || ns == 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", path);
+    const char *b = strstr(line, " bands=");
+    snprintf(bandline, len, "%s", b ? b + 7 : "");
+    if (f == 0) {
+        /* (nothing is allocated for the count: records as rows arrive) */
+        *rd->samples = ns;
+        *rd->seed = sd;
+        rd->fp0 = fp;
+    } else if (fp != rd->fp0) {
+        return diag_fail(e, DS_ERR_INPUT, "%s:1: the samples of another design than %s's (design=%016llx, "
+                         "not %016llx): not one run's slices", path, first, fp, rd->fp0);
+    } else if (ns != *rd->samples || sd != *rd->seed) {
+        return diag_fail(e, DS_ERR_INPUT, "%s:1: samples=%llu seed=%llu, but %s has samples=%llu seed=%llu: "
+                         "not one run's slices", path, ns, sd, first,
+                         (unsigned long long)*rd->samples, (unsigned long long)*rd->seed);
+    }
+    return DS_OK;
+}
+
+/* Line 2 of file F (PATH) in LINE (changed): the requirements, read from
+ * the first file and the same in every other. */
+static ds_status read_requirements(reader *rd, size_t f, const char *path, const char *first, char *line,
+                                   diag *e)
+{
+    mc_reqs *reqs = rd->reqs;
+    if (strncmp(line, "# requirements:", 15) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s:2: expected the \"# requirements:\" line", path);
+    if (f != 0) {
+        if (strcmp(rd->reqline, line) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "%s:2: other requirements than %s's", path, first);
+        return DS_OK;
+    }
+    snprintf(rd->reqline, sizeof rd->reqline, "%s", line);
+    reqs->n = 0;
+    for (char *tok = strtok(line + 15, ", \n"); tok; tok = strtok(NULL, ", \n")) {
+        /* the names go into JSON and to the terminal: plain only */
+        if (!plain_name(tok) || reqs->n >= RUN_REQ_MAX)
+            return diag_fail(e, DS_ERR_INPUT, "%s:2: %s", path, reqs->n >= RUN_REQ_MAX
+                             ? "more requirements than a design has"
+                             : "a requirement name that is not a key's name ([a-z0-9_])");
+        snprintf(reqs->name[reqs->n++], sizeof reqs->name[0], "%s", tok);
+    }
+    return DS_OK;
+}
+
+/* Line 3 of file F (PATH) in LINE (changed): the column names into CI,
+ * with the bands of line 1 (BANDLINE, changed); the first file's keys are
+ * the keys, every other file's the same, perhaps in another order (kmap). */
+static ds_status read_columns(reader *rd, size_t f, const char *path, const char *first, char *line,
+                              char *bandline, cols_info *ci, diag *e)
+{
+    if (parse_bands(bandline, ci) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "%s:1: malformed bands=", path);
+    const char *why = parse_columns(line, ci);
+    if (why)
+        return diag_fail(e, DS_ERR_INPUT, "%s:3: %s", path, why);
+    if (f == 0) {
+        snprintf(rd->colset, sizeof rd->colset, "%s", ci->set);
+        rd->ncols = ci->n;
+        rd->nk = ci->nkey < DESIGN_TOL_MAX ? ci->nkey : DESIGN_TOL_MAX;
+        for (size_t k = 0; k < rd->nk; k++) {
+            rd->kmap[k] = k;
+            snprintf(rd->names0[k], sizeof rd->names0[k], "%s", ci->kname[k]);
+            if (rd->keys)
+                snprintf(rd->keys[k], 80, "%s", ci->kname[k]);
+        }
+        if (rd->nkeys)
+            *rd->nkeys = rd->nk;
+    } else if (strcmp(rd->colset, ci->set) != 0) {
+        return diag_fail(e, DS_ERR_INPUT, "%s:3: other toleranced keys than %s's: not one run's slices",
+                         path, first);
+    } else {
+        /* the same keys, perhaps in another order: by name */
+        for (size_t k = 0; k < rd->nk && k < ci->nkey; k++)
+            for (size_t j = 0; j < rd->nk; j++)
+                if (strcmp(ci->kname[k], rd->names0[j]) == 0)
+                    rd->kmap[k] = j;
+    }
+    return DS_OK;
+}
+
+/* The fields of a sample row LINE (its line end cut off; changed) by CI's
+ * columns into *R, *IDX, *DEP, *PASS, *FAILS and the keys' values KV (the
+ * first file's order), or why they are not a sample's. */
+static const char *parse_row(const reader *rd, char *line, const cols_info *ci, mc_record *r, uint64_t *idx,
+                             uint64_t *dep, uint64_t *pass, uint64_t *fails, double *kv, char *why_nf,
+                             size_t why_len)
+{
+    char *field[MC_COLS_MAX];
+    size_t nf = 0;
+    const char *why = NULL;
+    for (char *c = line;; c++) {
+        if (nf < MC_COLS_MAX)
+            field[nf] = c;
+        nf++;
+        c = strchr(c, ',');
+        if (!c)
+            break;
+        *c = '\0';
+    }
+    if (nf != rd->ncols) {
+        snprintf(why_nf, why_len, "%zu fields, the header has %zu", nf, rd->ncols);
+        return why_nf;
+    }
+    double *dst[] = { NULL, NULL, NULL, NULL, &r->deploy_time_s, &r->latch_speed_deg_s,
+                      &r->latch_kinetic_energy_j, &r->peak_current_a, &r->latch_peak_torque_nm,
+                      &r->gear_peak_torque_nm };
+    r->latch_peak_torque_nm = r->gear_peak_torque_nm = NAN;
+    for (size_t c = 0; !why && c < nf; c++) {
+        char *q = field[c];
+        int col = ci->kind[c];
+        double v;
+        if (col == COL_INDEX) why = field_u64(&q, idx) ? "an index that is not a count" : NULL;
+        else if (col == COL_DEPLOYED) why = field_bool(&q, dep) ? "deployed is not true or false" : NULL;
+        else if (col == COL_PASS) why = field_bool(&q, pass) ? "pass is not true or false" : NULL;
+        else if (col == COL_FAILS) why = field_u64(&q, fails) ? "fails is not a count" : NULL;
+        else if (col < COL_FIXED) why = field_double(&q, dst[col]) ? "a field that is not a finite number" : NULL;
+        else if (field_double(&q, &v) || !isfinite(v))
+            why = "a toleranced value that is not a finite number";
+        else if (ci->has_band[c] && !(v >= ci->lo[c] - 1e-12 * fabs(ci->lo[c]) &&
+                                      v <= ci->hi[c] + 1e-12 * fabs(ci->hi[c])))
+            why = "a toleranced value outside its band (line 1's bands=)";
+        else if ((size_t)(col - COL_FIXED) < rd->nk)
+            kv[rd->kmap[col - COL_FIXED]] = v;
+    }
+    return why ? why : record_inconsistent(r, *dep, *pass, *fails, rd->reqs->n);
+}
+
+/* Row R (file F, line LN) and its keys' values KV kept in RD.  DS_ERR_NOMEM
+ * (named by PATH:LN) when there is no room. */
+static ds_status keep_row(reader *rd, const mc_record *r, const double *kv, size_t f, const char *path,
+                          unsigned long ln, diag *e)
+{
+    if (rd->have == rd->cap) {
+        size_t nc = rd->cap ? 2 * rd->cap : 1024;
+        rec_at *na = realloc(rd->all, nc * sizeof *na);
+        if (!na)
+            return diag_fail(e, DS_ERR_NOMEM, "%s:%lu: out of memory", path, ln);
+        rd->all = na;
+        if (rd->values) {
+            double *nv = realloc(rd->vals, (nc * rd->nk + 1) * sizeof *nv);
+            if (!nv)
+                return diag_fail(e, DS_ERR_NOMEM, "%s:%lu: out of memory", path, ln);
+            rd->vals = nv;
+        }
+        rd->cap = nc;
+    }
+    rec_at *a = &rd->all[rd->have];
+    a->r = *r;
+    a->file = (unsigned)f;
+    a->line = ln;
+    a->row = rd->have;
+    if (rd->values && rd->nk)
+        memcpy(rd->vals + rd->have * rd->nk, kv, rd->nk * sizeof *kv);
+    rd->have++;
+    return DS_OK;
+}
+
+/* The sample rows of file F (PATH) from IN, line 4 on, into RD. */
+static ds_status read_rows(reader *rd, size_t f, const char *path, FILE *in, char *line, size_t len,
+                           const cols_info *ci, diag *e)
+{
+    ds_status st;
+    for (unsigned long ln = 4; fgets(line, (int)len, in); ln++) {
+        uint64_t idx = 0, dep = 0, pass = 0, fails = 0;
+        double kv[DESIGN_TOL_MAX] = { 0 };
+        mc_record r;
+        char why_nf[80];
+        char *nl = strchr(line, '\n');
+        if (!nl && !feof(in))
+            return diag_fail(e, DS_ERR_INPUT, "%s:%lu: a line longer than %zu characters", path, ln, len - 2);
+        if (!nl) {
+            /* every row ends with a line end: a row without one was cut
+               (a file still being written, or truncated) */
+            return diag_fail(e, DS_ERR_INPUT, "%s:%lu: the last row has no line end: the file is cut short "
+                             "(still being written, or truncated)", path, ln);
+        }
+        if (nl > line && nl[-1] == '\r')
+            nl--; /* CRLF */
+        *nl = '\0';
+        const char *why = parse_row(rd, line, ci, &r, &idx, &dep, &pass, &fails, kv, why_nf, sizeof why_nf);
+        if (why)
+            return diag_fail(e, DS_ERR_INPUT, "%s:%lu: a malformed sample row: %s", path, ln, why);
+        if (idx >= *rd->samples)
+            return diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu beyond samples=%llu", path, ln,
+                             (unsigned long long)idx, (unsigned long long)*rd->samples);
+        r.index = idx;
+        r.deployed = dep != 0;
+        r.pass = pass != 0;
+        r.fails = (unsigned)fails;
+        if ((st = keep_row(rd, &r, kv, f, path, ln, e)) != DS_OK)
+            return st;
+    }
+    return DS_OK;
+}
+
+/* File F of PATHS into RD: its three header lines, then its rows. */
+static ds_status read_file(reader *rd, const char *const *paths, size_t f, diag *e)
+{
+    const char *path = paths[f];
+    char line[8192], bandline[sizeof line];
+    cols_info ci;
+    ds_status st;
+    FILE *in = fopen(path, "r");
+    if (!in)
+        return diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(errno));
+    memset(&ci, 0, sizeof ci);
+    if (!next_line(line, sizeof line, in)) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", path);
+        goto cleanup;
+    }
+    if ((st = read_line1(rd, f, path, paths[0], line, bandline, sizeof bandline, e)) != DS_OK)
+        goto cleanup;
+    if (!next_line(line, sizeof line, in)) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:2: expected the \"# requirements:\" line", path);
+        goto cleanup;
+    }
+    if ((st = read_requirements(rd, f, path, paths[0], line, e)) != DS_OK)
+        goto cleanup;
+    if (!next_line(line, sizeof line, in)) {
+        st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", path);
+        goto cleanup;
+    }
+    if ((st = read_columns(rd, f, path, paths[0], line, bandline, &ci, e)) != DS_OK
+        || (st = read_rows(rd, f, path, in, line, sizeof line, &ci, e)) != DS_OK)
+        goto cleanup;
+    if (ferror(in))
+        st = diag_fail(e, DS_ERR_IO, "%s: %s", path, strerror(errno ? errno : EIO));
+cleanup:
+    fclose(in);
+    return st;
+}
+
+/* RD's rows in index order: each index once, none missing. */
+static ds_status in_index_order(reader *rd, const char *const *paths, size_t n, diag *e)
+{
+    rec_at *all = rd->all;
+    size_t have = rd->have;
+    if (have > 1)
+        qsort(all, have, sizeof *all, cmp_rec);
+    for (size_t k = 1; k < have; k++)
+        if (all[k].r.index == all[k - 1].r.index)
+            return diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu appears twice (overlapping ranges?)",
+                             paths[all[k].file], all[k].line, (unsigned long long)all[k].r.index);
+    if (n == 0 || have != *rd->samples) {
+        uint64_t first = 0;
+        while (first < have && all[first].r.index == first)
+            first++;
+        return diag_fail(e, DS_ERR_INPUT, "the files hold %llu of %llu samples (sample %llu is missing)",
+                         (unsigned long long)have, (unsigned long long)(n ? *rd->samples : 0),
+                         (unsigned long long)first);
+    }
+    return DS_OK;
+}
+
 ds_status mc_file_read_values(const char *const *paths, size_t n, mc_record **recs, double **values,
                                char (*keys)[80], size_t *nkeys, uint64_t *samples, uint64_t *seed,
                                mc_reqs *reqs, diag *e)
 {
-    rec_at *all = NULL;
-    double *vals = NULL;             /* with VALUES: nk a row, in reading order */
-    size_t nk = 0, kmap[DESIGN_TOL_MAX];
-    char names0[DESIGN_TOL_MAX][80];  /* the first file's keys, in its order */
-    size_t have = 0, cap = 0, ncols = 0;
-    char line[8192], reqline[sizeof line] = "", bandline[sizeof line], colset[sizeof line] = "";
+    reader *rd = calloc(1, sizeof *rd);
+    mc_record *out = NULL;
+    double *ov = NULL;
     ds_status st = DS_OK;
-    unsigned long long fp0 = 0;
     *recs = NULL;
     if (values)
         *values = NULL;
-    for (size_t f = 0; f < n; f++) {
-        FILE *in = fopen(paths[f], "r");
-        unsigned long long ns, sd, ra, rb, fp;
-        if (!in)
-            return free(all), free(vals), diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno));
-        if (!next_line(line, sizeof line, in) ||
-            sscanf(line, MAGIC "%llu seed=%llu range=%llu:%llu design=%llx", &ns, &sd, &ra, &rb, &fp) != 5 ||
-            ns > MC_SAMPLES_MAX || ns == 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:1: not a deploysim --samples-out file", paths[f]);
-            goto next;
-        }
-        /* the bands, at line 1's end (files since 0.2.0; older ones have none) */
-        cols_info ci;
-        memset(&ci, 0, sizeof ci);
-        {
-            const char *b = strstr(line, " bands=");
-            snprintf(bandline, sizeof bandline, "%s", b ? b + 7 : "");
-        }
-        if (f == 0) {
-            /* (nothing is allocated for the count: records as rows arrive) */
-            *samples = ns;
-            *seed = sd;
-            fp0 = fp;
-        } else if (fp != fp0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:1: the samples of another design than %s's (design=%016llx, "
-                           "not %016llx): not one run's slices", paths[f], paths[0], fp, fp0);
-            goto next;
-        } else if (ns != *samples || sd != *seed) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:1: samples=%llu seed=%llu, but %s has samples=%llu seed=%llu: "
-                           "not one run's slices", paths[f], ns, sd, paths[0],
-                           (unsigned long long)*samples, (unsigned long long)*seed);
-            goto next;
-        }
-        if (!next_line(line, sizeof line, in) || strncmp(line, "# requirements:", 15) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:2: expected the \"# requirements:\" line", paths[f]);
-            goto next;
-        }
-        if (f == 0) {
-            snprintf(reqline, sizeof reqline, "%s", line);
-            reqs->n = 0;
-            for (char *tok = strtok(line + 15, ", \n"); tok; tok = strtok(NULL, ", \n")) {
-                /* the names go into JSON and to the terminal: plain only */
-                if (!plain_name(tok) || reqs->n >= RUN_REQ_MAX) {
-                    st = diag_fail(e, DS_ERR_INPUT, "%s:2: %s", paths[f], reqs->n >= RUN_REQ_MAX
-                                   ? "more requirements than a design has"
-                                   : "a requirement name that is not a key's name ([a-z0-9_])");
-                    goto next;
-                }
-                snprintf(reqs->name[reqs->n++], sizeof reqs->name[0], "%s", tok);
-            }
-        } else if (strcmp(reqline, line) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:2: other requirements than %s's", paths[f], paths[0]);
-            goto next;
-        }
-        /* the column names */
-        unsigned long ln = 3;
-        if (!next_line(line, sizeof line, in)) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:3: expected the column names", paths[f]);
-            goto next;
-        }
-        if (parse_bands(bandline, &ci) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:1: malformed bands=", paths[f]);
-            goto next;
-        }
-        {
-            const char *why = parse_columns(line, &ci);
-            if (why) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: %s", paths[f], ln, why);
-                goto next;
-            }
-        }
-        if (f == 0) {
-            snprintf(colset, sizeof colset, "%s", ci.set);
-            ncols = ci.n;
-            nk = ci.nkey < DESIGN_TOL_MAX ? ci.nkey : DESIGN_TOL_MAX;
-            for (size_t k = 0; k < nk; k++) {
-                kmap[k] = k;
-                snprintf(names0[k], sizeof names0[k], "%s", ci.kname[k]);
-                if (keys)
-                    snprintf(keys[k], 80, "%s", ci.kname[k]);
-            }
-            if (nkeys)
-                *nkeys = nk;
-        } else if (strcmp(colset, ci.set) != 0) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: other toleranced keys than %s's: not one run's slices",
-                           paths[f], ln, paths[0]);
-            goto next;
-        } else {
-            /* the same keys, perhaps in another order: by name */
-            for (size_t k = 0; k < nk && k < ci.nkey; k++)
-                for (size_t j = 0; j < nk; j++)
-                    if (strcmp(ci.kname[k], names0[j]) == 0)
-                        kmap[k] = j;
-        }
-        for (ln++; fgets(line, sizeof line, in); ln++) {
-            uint64_t idx = 0, dep = 0, pass = 0, fails = 0;
-            double kv[DESIGN_TOL_MAX] = { 0 };
-            mc_record r;
-            const char *why = NULL;
-            char *nl = strchr(line, '\n');
-            if (!nl && !feof(in)) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: a line longer than %zu characters", paths[f], ln,
-                               sizeof line - 2);
-                goto next;
-            }
-            if (!nl) {
-                /* every row ends with a line end: a row without one was cut
-                   (a file still being written, or truncated) */
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: the last row has no line end: the file is cut short "
-                               "(still being written, or truncated)", paths[f], ln);
-                goto next;
-            }
-            if (nl > line && nl[-1] == '\r')
-                nl--; /* CRLF */
-            *nl = '\0';
-            char *field[MC_COLS_MAX];
-            size_t nf = 0;
-            for (char *c = line;; c++) {
-                if (nf < MC_COLS_MAX)
-                    field[nf] = c;
-                nf++;
-                c = strchr(c, ',');
-                if (!c)
-                    break;
-                *c = '\0';
-            }
-            if (nf != ncols) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: a malformed sample row: %zu fields, the header has %zu",
-                               paths[f], ln, nf, ncols);
-                goto next;
-            }
-            double *dst[] = { NULL, NULL, NULL, NULL, &r.deploy_time_s, &r.latch_speed_deg_s,
-                              &r.latch_kinetic_energy_j, &r.peak_current_a, &r.latch_peak_torque_nm,
-                              &r.gear_peak_torque_nm };
-            r.latch_peak_torque_nm = r.gear_peak_torque_nm = NAN;
-            for (size_t c = 0; !why && c < nf; c++) {
-                char *q = field[c];
-                int col = ci.kind[c];
-                double v;
-                if (col == COL_INDEX) why = field_u64(&q, &idx) ? "an index that is not a count" : NULL;
-                else if (col == COL_DEPLOYED) why = field_bool(&q, &dep) ? "deployed is not true or false" : NULL;
-                else if (col == COL_PASS) why = field_bool(&q, &pass) ? "pass is not true or false" : NULL;
-                else if (col == COL_FAILS) why = field_u64(&q, &fails) ? "fails is not a count" : NULL;
-                else if (col < COL_FIXED) why = field_double(&q, dst[col]) ? "a field that is not a finite number" : NULL;
-                else if (field_double(&q, &v) || !isfinite(v))
-                    why = "a toleranced value that is not a finite number";
-                else if (ci.has_band[c] && !(v >= ci.lo[c] - 1e-12 * fabs(ci.lo[c]) &&
-                                             v <= ci.hi[c] + 1e-12 * fabs(ci.hi[c])))
-                    why = "a toleranced value outside its band (line 1's bands=)";
-                else if ((size_t)(col - COL_FIXED) < nk)
-                    kv[kmap[col - COL_FIXED]] = v;
-            }
-            if (!why)
-                why = record_inconsistent(&r, dep, pass, fails, reqs->n);
-            if (why) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: a malformed sample row: %s", paths[f], ln, why);
-                goto next;
-            }
-            if (idx >= *samples) {
-                st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu beyond samples=%llu", paths[f], ln,
-                               (unsigned long long)idx, (unsigned long long)*samples);
-                goto next;
-            }
-            if (have == cap) {
-                size_t nc = cap ? 2 * cap : 1024;
-                rec_at *na = realloc(all, nc * sizeof *na);
-                if (!na) {
-                    st = diag_fail(e, DS_ERR_NOMEM, "%s:%lu: out of memory", paths[f], ln);
-                    goto next;
-                }
-                all = na;
-                if (values) {
-                    double *nv = realloc(vals, (nc * nk + 1) * sizeof *nv);
-                    if (!nv) {
-                        st = diag_fail(e, DS_ERR_NOMEM, "%s:%lu: out of memory", paths[f], ln);
-                        goto next;
-                    }
-                    vals = nv;
-                }
-                cap = nc;
-            }
-            r.index = idx;
-            r.deployed = dep != 0;
-            r.pass = pass != 0;
-            r.fails = (unsigned)fails;
-            all[have].r = r;
-            all[have].file = (unsigned)f;
-            all[have].line = ln;
-            all[have].row = have;
-            if (values && nk)
-                memcpy(vals + have * nk, kv, nk * sizeof *kv);
-            have++;
-        }
-        if (ferror(in))
-            st = diag_fail(e, DS_ERR_IO, "%s: %s", paths[f], strerror(errno ? errno : EIO));
-    next:
-        fclose(in);
-        if (st != DS_OK) {
-            free(all);
-            free(vals);
-            return st;
-        }
-    }
-    /* in index order: each index once, none missing */
-    if (have > 1)
-        qsort(all, have, sizeof *all, cmp_rec);
-    for (size_t k = 1; k < have; k++)
-        if (all[k].r.index == all[k - 1].r.index) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s:%lu: sample %llu appears twice (overlapping ranges?)",
-                           paths[all[k].file], all[k].line, (unsigned long long)all[k].r.index);
-            free(all);
-            free(vals);
-            return st;
-        }
-    if (n == 0 || have != *samples) {
-        uint64_t first = 0;
-        while (first < have && all[first].r.index == first)
-            first++;
-        st = diag_fail(e, DS_ERR_INPUT, "the files hold %llu of %llu samples (sample %llu is missing)",
-                       (unsigned long long)have, (unsigned long long)(n ? *samples : 0),
-                       (unsigned long long)first);
-        free(all);
-        free(vals);
-        return st;
-    }
-    mc_record *out = malloc(have * sizeof *out);
-    double *ov = values ? malloc((have * nk + 1) * sizeof *ov) : NULL;
-    if (!out || (values && !ov)) {
-        free(all);
-        free(vals);
-        free(out);
+    if (!rd)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    rd->values = values != NULL;
+    rd->samples = samples;
+    rd->seed = seed;
+    rd->reqs = reqs;
+    rd->keys = keys;
+    rd->nkeys = nkeys;
+    for (size_t f = 0; f < n && st == DS_OK; f++)
+        st = read_file(rd, paths, f, e);
+    if (st != DS_OK || (st = in_index_order(rd, paths, n, e)) != DS_OK)
+        goto cleanup;
+    size_t have = rd->have, nk = rd->nk;
+    out = malloc(have * sizeof *out);
+    ov = values ? malloc((have * nk + 1) * sizeof *ov) : NULL;
+    if (!out || (values && !ov)) {
+        st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        goto cleanup;
     }
     for (size_t k = 0; k < have; k++) {
-        out[k] = all[k].r;
+        out[k] = rd->all[k].r;
         if (ov && nk)
-            memcpy(ov + k * nk, vals + all[k].row * nk, nk * sizeof *ov);
+            memcpy(ov + k * nk, rd->vals + rd->all[k].row * nk, nk * sizeof *ov);
     }
-    free(all);
-    free(vals);
     if (values)
         *values = ov;
     *recs = out;
-    return DS_OK;
+    out = NULL;
+    ov = NULL;
+cleanup:
+    free(out);
+    free(ov);
+    free(rd->all);
+    free(rd->vals);
+    free(rd);
+    return st;
 }
-

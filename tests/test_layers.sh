@@ -150,7 +150,6 @@ FUNC_EXCEPT = {
     "batch.c:batch_main",
     "batch_select.c:batch_select_main",
     "cli.c:one_option",
-    "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
     "model.c:run_once",
     "report.c:report_run_ex",
