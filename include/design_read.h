@@ -7,7 +7,9 @@
 #define DEPLOYSIM_DESIGN_READ_H
 
 #include "design.h"
+#include "design_cases.h"     /* design_tolerance_parse, for design_read.h's users */
 #include "preset.h"
+#include "preset_family.h"    /* preset_family_read, for design_read.h's users */
 
 /* Load PATH onto D (keys not in the file keep their current values).
  * "@include "other.cfg"" lines are resolved relative to the including file;
@@ -48,38 +50,6 @@ ds_status design_use_preset(design *d, const char *group, const char *name,
  * only its group (motor = { ... }; for a motor preset). */
 ds_status design_load_preset_file(design *d, const char *group, const char *path,
                                   const char *name, const char *origin, diag *e);
-
-/* Parse a tolerance as files and --set give it: "10 %", "+-10 %",
- * "0.05", "5 mNm", "10 % normal", "2 K uniform" for key ID.  Fills T
- * (not its origin).  0, or -1 with WHY. */
-int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len);
-
-/* A gearhead preset's family: the ratios it is sold in, grouped as its
- * sheet groups them, each group with the values that differ from the
- * preset's own (efficiency, ratings, backlash, mass ... per stage count):
- *
- *   gearbox = { name = "..."; ratio = 246; ...;      # one member, as a design names it
- *     family = ( { stages = 4; ratios = [246.0, 295.0]; efficiency = "60 %";
- *                  rated_torque = "6 N m"; peak_torque = "7.5 N m"; }, ... ); };
- *
- * A design loading the preset takes its own keys and skips the family; a
- * member is the preset with "gearbox.ratio=R" and the group's sets applied
- * (design_set_assignment), which is what --select runs and prints. */
-#define PRESET_FAMILY_MAX 16     /* groups                                  */
-#define PRESET_RATIOS_MAX 32     /* ratios of one group                     */
-#define PRESET_MEMBER_SETS 10    /* keys a group sets                       */
-
-typedef struct preset_group {
-    int stages;                          /* 0: the sheet does not say       */
-    size_t nratios;
-    double ratio[PRESET_RATIOS_MAX];
-    size_t nsets;
-    char set[PRESET_MEMBER_SETS][96];    /* "gearbox.efficiency=60 %"       */
-} preset_group;
-
-/* Read the family of the gearhead preset file PATH into OUT (at most MAX
- * groups): *N is 0 when it has none.  Errors name the file, line and key. */
-ds_status preset_family_read(const char *path, preset_group *out, size_t max, size_t *n, diag *e);
 
 /* One listed preset and its key figures (SI). */
 typedef struct preset_info {

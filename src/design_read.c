@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* design_read: reading designs (see include/design_read.h): the libconfig
- * files with "@include", the load budget, the cases and tolerances groups,
- * --set assignments, presets and their listing.
+ * files with "@include" (their text is design_file's), the load budget,
+ * the design's groups (the cases and tolerances are design_cases's), --set
+ * assignments, presets and their listing (a gearhead's family is
+ * preset_family's).
  */
 #ifndef _XOPEN_SOURCE
 #define _XOPEN_SOURCE 700 /* realpath(); the ncursesw flags may already set it */
@@ -19,10 +21,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <fcntl.h>
-#include <unistd.h>
 
+#include "design_cases.h"
+#include "design_file.h"
 #include "preset.h"
 #include "units.h"
 #include "utf8.h"
@@ -62,14 +63,11 @@ const char *__lsan_default_options(void)
 #endif
 
 #define INCLUDE_DEPTH_MAX 16          /* nested @include levels            */
-#define DESIGN_FILE_MAX (1L << 20)    /* bytes of one file; a design is a
-                                         few kB                            */
 #define DESIGN_ENTRIES_MAX 4096       /* settings and list items of one
                                          file; a design has about 60.
                                          libconfig 1.5's duplicate check is
                                          quadratic in a group's size       */
 #define WHY_MAX 512
-#define PATH_TEXT_MAX 1024            /* = sizeof ((design *)0)->path      */
 
 /* What one preset listing may read in all (see load_budget). */
 #define PRESET_LIST_FILES_MAX 4096
@@ -87,7 +85,7 @@ static const settings_info *info(settings_id id)
  * REAL is the realpath(), SHOWN the name messages use. */
 typedef struct inc_frame {
     char *real;
-    char shown[PATH_TEXT_MAX];
+    char shown[DESIGN_FILE_PATH_MAX];
 } inc_frame;
 
 struct load_budget;
@@ -159,304 +157,8 @@ static ds_status budget_charge(load_budget *b, long files, long bytes, long entr
     return DS_OK;
 }
 
-/* If P starts a string or a comment, the last character of it (the NUL
- * when it is not closed), counting its newlines in *LINE; else NULL. */
-static const char *skip_text(const char *p, int *line)
-{
-    const char *q;
-    if (*p == '"') {
-        for (q = p + 1; *q && *q != '"'; q++) {
-            if (*q == '\\' && q[1]) q++;
-            else if (*q == '\n') ++*line;
-        }
-        return q;
-    }
-    if (*p == '#' || (*p == '/' && p[1] == '/')) {
-        for (q = p; q[1] && q[1] != '\n'; q++)
-            ;
-        return q;
-    }
-    if (*p == '/' && p[1] == '*') {
-        for (q = p + 2; *q && !(*q == '*' && q[1] == '/'); q++)
-            if (*q == '\n') ++*line;
-        return *q ? q + 1 : q;
-    }
-    return NULL;
-}
-
-/* Settings and list items of TEXT (outside strings and comments): its '=',
- * ':' and ','.  *LINE receives the line where it passes MAX. */
-static long count_entries(const char *t, long max, int *at_line)
-{
-    long n = 0;
-    int line = 1;
-    const char *end;
-    *at_line = 0;
-    for (const char *p = t; *p; p++) {
-        if (*p == '\n') {
-            line++;
-        } else if ((end = skip_text(p, &line)) != NULL) {
-            if (!*end) break;
-            p = end;
-        } else if ((*p == '=' || *p == ':' || *p == ',') && ++n > max && !*at_line) {
-            *at_line = line;
-        }
-    }
-    return n;
-}
-
-/* One "@include" line of a file. */
-typedef struct include_line {
-    int line;
-    char path[PATH_TEXT_MAX];
-} include_line;
-
 static ds_status load_file(design *d, const char *path, const char *from, int from_line,
                            const char *written, load_ctx *c, diag *e);
-
-/* Read PATH whole into *TEXT (NUL-terminated).  Returns 0 or an errno. */
-static int read_all(const char *path, char **text)
-{
-    char *buf = NULL;
-    size_t n = 0, cap = 0;
-    int err = 0;
-    struct stat sb;
-    FILE *f = NULL;
-    *text = NULL;
-    /* O_NONBLOCK: opening a FIFO with no writer must not block; a FIFO, a
-     * terminal or a device is refused before anything is read */
-    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0)
-        return errno;
-    if (fstat(fd, &sb) != 0) {
-        err = errno;
-        close(fd);
-        return err;
-    }
-    if (!S_ISREG(sb.st_mode)) {
-        close(fd);
-        return S_ISDIR(sb.st_mode) ? EISDIR : EINVAL;
-    }
-    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-    if (!(f = fdopen(fd, "rb"))) {
-        err = errno;
-        close(fd);
-        return err;
-    }
-    for (;;) {
-        if (cap - n < 4096) {
-            size_t ncap = cap ? 2 * cap : 8192;
-            if (ncap > (size_t)DESIGN_FILE_MAX + 8192) {
-                err = EFBIG;
-                goto cleanup;
-            }
-            char *nb = realloc(buf, ncap);
-            if (!nb) {
-                err = ENOMEM;
-                goto cleanup;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        /* room is kept for a final newline and the NUL */
-        size_t got = fread(buf + n, 1, cap - n - 2, f);
-        n += got;
-        if (n > (size_t)DESIGN_FILE_MAX) {
-            err = EFBIG;
-            goto cleanup;
-        }
-        if (got == 0) {
-            if (ferror(f))
-                err = errno ? errno : EIO;
-            break;
-        }
-    }
-    if (!buf && !(buf = malloc(2))) {
-        err = ENOMEM;
-        goto cleanup;
-    }
-    if (memchr(buf, '\0', n)) {
-        err = EILSEQ; /* a NUL byte: not a text file */
-        goto cleanup;
-    }
-    /* libconfig 1.5 wants a newline after a final comment */
-    if (n == 0 || buf[n - 1] != '\n')
-        buf[n++] = '\n';
-    buf[n] = '\0';
-    /* a UTF-8 byte order mark is not part of the text */
-    if (n >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0)
-        memmove(buf, buf + 3, n - 2);
-cleanup:
-    fclose(f);
-    if (err)
-        free(buf);
-    else
-        *text = buf;
-    return err;
-}
-
-/* Whether the digits [P, Q) (leading zeros skipped) exceed the decimal
- * or hexadecimal number MAX of the same base, given as digits. */
-static int digits_exceed(const char *p, const char *q, const char *max)
-{
-    while (p < q - 1 && *p == '0')
-        p++;
-    size_t nd = (size_t)(q - p), nm = strlen(max);
-    if (nd != nm)
-        return nd > nm;
-    for (size_t k = 0; k < nd; k++) {
-        int a = tolower((unsigned char)p[k]), b = max[k];
-        if (a != b)
-            return a > b; /* '0'-'9' < 'a'-'f' in ASCII */
-    }
-    return 0;
-}
-
-/* libconfig 1.5 silently wraps integer literals beyond 32 bits
- * (5000000000 becomes 705032704, 0x100000005 becomes 5, 0xFFFFFFFF -1)
- * and those with an L suffix beyond 64 bits: find one outside strings and
- * comments.  (It has no octal literals: 010 is ten.)  Returns its line, or
- * 0; *HEX says whether it was written in hexadecimal. */
-static int find_wide_integer(const char *t, char *tok, size_t len, int *hex)
-{
-    int line = 1;
-    const char *end;
-    for (const char *p = t; *p; p++) {
-        if (*p == '\n') {
-            line++;
-        } else if ((end = skip_text(p, &line)) != NULL) {
-            if (!*end) break;
-            p = end;
-        } else if (*p >= '0' && *p <= '9' && (p == t || !(isalnum((unsigned char)p[-1]) || p[-1] == '.' || p[-1] == '_'))) {
-            const char *q = p, *dg = p;
-            *hex = p[0] == '0' && (p[1] == 'x' || p[1] == 'X') && isxdigit((unsigned char)p[2]);
-            if (*hex) {
-                dg = q = p + 2;
-                while (isxdigit((unsigned char)*q)) q++;
-            } else {
-                while (*q >= '0' && *q <= '9') q++;
-            }
-            int wide = *q == 'L';  /* a 64-bit literal */
-            int integer = *hex || !(*q == '.' || *q == 'e' || *q == 'E');
-            const char *max = *hex ? (wide ? "7fffffffffffffff" : "7fffffff")
-                                   : (wide ? "9223372036854775807" : "2147483647");
-            if (integer && digits_exceed(dg, q, max)) {
-                size_t nd = (size_t)(q - p);
-                snprintf(tok, len, "%.*s", (int)(nd < 40 ? nd : 40), p);
-                return line;
-            }
-            p = q - 1;
-        }
-    }
-    return 0;
-}
-
-/* Find the lines whose first non-blank text is @include "path", blank them
- * (keeping the newline so that libconfig's line numbers stay right) and
- * return them in *INCS (*N of them).  Block comments are not tracked: an
- * @include line inside one is still taken. */
-static ds_status scan_includes(char *text, const char *name, include_line **incs, size_t *n, diag *e)
-{
-    size_t cap = 0;
-    int line = 1;
-    *incs = NULL;
-    *n = 0;
-    for (char *ls = text; *ls; line++) {
-        char *le = strchr(ls, '\n');
-        if (!le)
-            le = ls + strlen(ls);
-        char *p = ls;
-        while (p < le && (*p == ' ' || *p == '\t'))
-            p++;
-        if ((size_t)(le - p) >= 8 && strncmp(p, "@include", 8) == 0) {
-            char *q = p + 8, *open, *close;
-            while (q < le && (*q == ' ' || *q == '\t'))
-                q++;
-            open = q;
-            close = (open < le && *open == '"') ? memchr(open + 1, '"', (size_t)(le - open - 1)) : NULL;
-            if (close) {
-                q = close + 1;
-                while (q < le && (*q == ' ' || *q == '\t' || *q == '\r' || *q == ';'))
-                    q++;
-            }
-            if (!close || close == open + 1 ||
-                (q < le && *q != '#' && !(q + 1 < le && q[0] == '/' && q[1] == '/'))) {
-                free(*incs);
-                *incs = NULL;
-                return diag_fail(e, DS_ERR_INPUT, "%s:%d: malformed @include (expected @include \"file.cfg\")",
-                                 name, line);
-            }
-            size_t plen = (size_t)(close - open - 1);
-            if (plen >= sizeof (*incs)[0].path) {
-                free(*incs);
-                *incs = NULL;
-                return diag_fail(e, DS_ERR_INPUT, "%s:%d: @include path too long", name, line);
-            }
-            if (*n == cap) {
-                size_t ncap = cap ? 2 * cap : 4;
-                include_line *ni = realloc(*incs, ncap * sizeof *ni);
-                if (!ni) {
-                    free(*incs);
-                    *incs = NULL;
-                    return diag_fail(e, DS_ERR_NOMEM, "%s: out of memory", name);
-                }
-                *incs = ni;
-                cap = ncap;
-            }
-            (*incs)[*n].line = line;
-            memcpy((*incs)[*n].path, open + 1, plen);
-            (*incs)[*n].path[plen] = '\0';
-            (*n)++;
-            memset(ls, ' ', (size_t)(le - ls));
-        }
-        ls = *le ? le + 1 : le;
-    }
-    return DS_OK;
-}
-
-/* PATH as written in an @include of FROM: relative to FROM's folder.
- * Returns 0, or -1 if it does not fit in LEN. */
-static int resolve_include(const char *from, const char *path, char *out, size_t len)
-{
-    const char *slash = strrchr(from, '/');
-    int n;
-    if (path[0] == '/' || !slash)
-        n = snprintf(out, len, "%s", path);
-    else
-        n = snprintf(out, len, "%.*s/%s", (int)(slash - from), from, path);
-    return n >= 0 && (size_t)n < len ? 0 : -1;
-}
-
-/* The value of key ID that the libconfig setting S holds: 0, or -1 + WHY. */
-static int parse_config_value(settings_id id, const config_setting_t *s, double *num,
-                              char txt[DESIGN_TEXT_MAX], char *why, size_t len)
-{
-    int rc;
-    switch (config_setting_type(s)) {
-    case CONFIG_TYPE_INT:
-        rc = design_value_from_number(id, (double)config_setting_get_int(s), num, why, len);
-        break;
-    case CONFIG_TYPE_INT64:
-        rc = design_value_from_number(id, (double)config_setting_get_int64(s), num, why, len);
-        break;
-    case CONFIG_TYPE_FLOAT:
-        rc = design_value_from_number(id, config_setting_get_float(s), num, why, len);
-        break;
-    case CONFIG_TYPE_STRING:
-        rc = design_value_from_text(id, config_setting_get_string(s), num, txt, why, len);
-        break;
-    case CONFIG_TYPE_BOOL:
-        snprintf(why, len, "expected %s, not true/false",
-                 info(id)->type == SET_TEXT ? "a quoted text" : "a number or a quoted value with its unit");
-        rc = -1;
-        break;
-    default:
-        snprintf(why, len, "expected a single value, not a group or list");
-        rc = -1;
-        break;
-    }
-    return rc;
-}
 
 /* Apply one setting S of group member ID, found in file NAME. */
 static ds_status apply_setting(design *d, settings_id id, const config_setting_t *s, const char *name,
@@ -468,311 +170,12 @@ static ds_status apply_setting(design *d, settings_id id, const config_setting_t
     unsigned line = config_setting_source_line(s);
 
     design_key_name(id, key);
-    rc = parse_config_value(id, s, &num, txt, why, sizeof why);
+    rc = design_cases_value(id, s, &num, txt, why, sizeof why);
     if (rc != 0)
         return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: %s", name, line, key, why);
     snprintf(origin, sizeof origin, "%s:%u", name, line);
     design_assign(d, id, num, txt, origin);
     return DS_OK;
-}
-
-static int known_group(const char *g);
-static const char *key_elsewhere(const char *group, const char *name, char buf[96]);
-
-/* ---- cases and tolerances -------------------------------------------------- */
-
-/* A case's name: letters, digits, '_' and '-', starting with a letter (as
- * libconfig names are), shorter than DESIGN_NAME_MAX; not "nominal". */
-static int valid_case_name(const char *n, char *why, size_t len)
-{
-    size_t l = strlen(n);
-    if (l == 0 || l >= DESIGN_NAME_MAX) {
-        snprintf(why, len, "a case's name has 1 to %d characters", DESIGN_NAME_MAX - 1);
-        return -1;
-    }
-    if (!isalpha((unsigned char)n[0])) {
-        snprintf(why, len, "a case's name starts with a letter");
-        return -1;
-    }
-    for (const char *p = n; *p; p++)
-        if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') {
-            snprintf(why, len, "a case's name holds only letters, digits, '_' and '-'");
-            return -1;
-        }
-    if (strcmp(n, "nominal") == 0) {
-        snprintf(why, len, "\"nominal\" names the design without a case");
-        return -1;
-    }
-    return 0;
-}
-
-/* The case CNAME, added (empty) when new; NULL + WHY when full. */
-static design_case *case_add(design *d, const char *cname, char *why, size_t len)
-{
-    design_case *c = (design_case *)design_find_case(d, cname);
-    if (!c) {
-        if (d->ncases >= DESIGN_CASES_MAX) {
-            snprintf(why, len, "at most %d cases", DESIGN_CASES_MAX);
-            return NULL;
-        }
-        c = &d->cases[d->ncases++];
-        memset(c, 0, sizeof *c);
-        snprintf(c->name, sizeof c->name, "%s", cname);
-    }
-    return c;
-}
-
-/* Set override ID = V in case CNAME (created if new); overrides are kept in
- * key order, so that a written design loads back identically. */
-static int case_set(design *d, const char *cname, settings_id id, double v, const char *origin,
-                    char *why, size_t len)
-{
-    design_case *c = case_add(d, cname, why, len);
-    if (!c)
-        return -1;
-    size_t k = 0;
-    while (k < c->n && c->o[k].key < id)
-        k++;
-    if (k == c->n || c->o[k].key != id) {
-        if (c->n >= DESIGN_CASE_KEYS_MAX) {
-            snprintf(why, len, "at most %d keys in one case", DESIGN_CASE_KEYS_MAX);
-            return -1;
-        }
-        memmove(&c->o[k + 1], &c->o[k], (c->n - k) * sizeof c->o[0]);
-        c->n++;
-    }
-    c->o[k].key = id;
-    c->o[k].value = v + 0.0;
-    snprintf(c->o[k].origin, sizeof c->o[k].origin, "%s", origin);
-    return 0;
-}
-
-/* Set (or, with amount 0, remove) the tolerance of T->key; key order. */
-static int tol_set(design *d, const design_tolerance *t, char *why, size_t len)
-{
-    size_t k = 0;
-    while (k < d->ntol && d->tol[k].key < t->key)
-        k++;
-    int found = k < d->ntol && d->tol[k].key == t->key;
-    if (t->amount == 0.0) {
-        if (found) {
-            memmove(&d->tol[k], &d->tol[k + 1], (d->ntol - k - 1) * sizeof d->tol[0]);
-            d->ntol--;
-        }
-        return 0;
-    }
-    if (!found) {
-        if (d->ntol >= DESIGN_TOL_MAX) {
-            snprintf(why, len, "at most %d toleranced keys", DESIGN_TOL_MAX);
-            return -1;
-        }
-        memmove(&d->tol[k + 1], &d->tol[k], (d->ntol - k) * sizeof d->tol[0]);
-        d->ntol++;
-    }
-    d->tol[k] = *t;
-    return 0;
-}
-
-int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len)
-{
-    char buf[128], err[256];
-    if ((int)id < 0 || id >= S_COUNT || info(id)->type != SET_REAL) {
-        snprintf(why, len, "only a numeric key has a tolerance");
-        return -1;
-    }
-    if (strlen(text) >= sizeof buf) {
-        snprintf(why, len, "too long a tolerance");
-        return -1;
-    }
-    snprintf(buf, sizeof buf, "%s", text);
-    char *p = buf;
-    size_t n = strlen(p);
-    while (n > 0 && isspace((unsigned char)p[n - 1]))
-        p[--n] = '\0';
-    memset(t, 0, sizeof *t);
-    t->key = id;
-    t->dist = DESIGN_DIST_UNIFORM;
-    static const struct { const char *w; design_dist d; } words[] = {
-        { "normal", DESIGN_DIST_NORMAL }, { "gaussian", DESIGN_DIST_NORMAL }, { "uniform", DESIGN_DIST_UNIFORM },
-    };
-    for (size_t k = 0; k < sizeof words / sizeof words[0]; k++) {
-        size_t wl = strlen(words[k].w);
-        if (n > wl && strcmp(p + n - wl, words[k].w) == 0 && !isalpha((unsigned char)p[n - wl - 1])) {
-            t->dist = words[k].d;
-            n -= wl;
-            p[n] = '\0';
-            while (n > 0 && isspace((unsigned char)p[n - 1]))
-                p[--n] = '\0';
-            break;
-        }
-    }
-    while (isspace((unsigned char)*p))
-        p++;
-    if (strncmp(p, "\xC2\xB1", 2) == 0)          /* U+00B1 plus-minus sign */
-        p += 2;
-    else if (strncmp(p, "+/-", 3) == 0)
-        p += 3;
-    else if (strncmp(p, "+-", 2) == 0)
-        p += 2;
-    n = strlen(p);
-    double v;
-    if (n > 0 && p[n - 1] == '%') {
-        p[n - 1] = '\0';
-        if (units_parse(p, DIM_NONE, &v, err, sizeof err) != 0) {
-            snprintf(why, len, "%s (expected a band such as \"10 %%\" or \"0.05\", and optionally normal)", err);
-            return -1;
-        }
-        if (!(v >= 0.0 && v < 100.0)) {
-            snprintf(why, len, "%.6g %% is not a band in [0, 100) %%", v);
-            return -1;
-        }
-        t->relative = 1;
-    } else {
-        if (units_parse_delta(p, info(id)->dim, &v, err, sizeof err) != 0) {
-            snprintf(why, len, "%s (expected a band such as \"10 %%\" or one in the key's unit, and "
-                     "optionally normal)", err);
-            return -1;
-        }
-        if (!(v >= 0.0)) {
-            snprintf(why, len, "a band is not negative (it is symmetric: +- the value)");
-            return -1;
-        }
-    }
-    t->amount = v + 0.0;
-    return 0;
-}
-
-/* An unknown GROUP.KNAME inside a case or the tolerances, as a message. */
-static void unknown_key_why(const char *gname, const char *kname, char *why, size_t len)
-{
-    char buf[96];
-    const char *sug = key_elsewhere(gname, kname, buf);
-    if (!sug)
-        sug = settings_suggest(gname, kname);
-    if (sug)
-        snprintf(why, len, "unknown key (did you mean %s?)", sug);
-    else
-        snprintf(why, len, "unknown key");
-}
-
-/* cases = { NAME = { GROUP = { KEY = VALUE; ... }; ... }; ... }; of file NAME. */
-static ds_status apply_cases(design *d, const config_setting_t *g, const char *name, diag *e)
-{
-    char why[WHY_MAX], origin[DESIGN_WHERE_MAX], txt[DESIGN_TEXT_MAX];
-    if (!config_setting_is_group(g))
-        return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases: expected a group of cases, e.g. cases = { cold = { "
-                         "environment = { temperature = \"-40 C\"; }; }; };", name, config_setting_source_line(g));
-    for (int i = 0; i < config_setting_length(g); i++) {
-        const config_setting_t *c = config_setting_get_elem(g, (unsigned)i);
-        const char *cname = config_setting_name(c);
-        unsigned cl = config_setting_source_line(c);
-        if (valid_case_name(cname, why, sizeof why) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: %s", name, cl, cname, why);
-        if (!config_setting_is_group(c))
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: a case is a group of the design's groups, "
-                             "e.g. %s = { environment = { temperature = \"-40 C\"; }; };", name, cl, cname, cname);
-        if (!case_add(d, cname, why, sizeof why))
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s: %s", name, cl, cname, why);
-        for (int j = 0; j < config_setting_length(c); j++) {
-            const config_setting_t *gr = config_setting_get_elem(c, (unsigned)j);
-            const char *gname = config_setting_name(gr);
-            unsigned gl = config_setting_source_line(gr);
-            if (!config_setting_is_group(gr))
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s: expected a group such as "
-                                 "gearbox = { efficiency = \"50 %%\"; };", name, gl, cname, gname);
-            if (!known_group(gname))
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s: unknown group", name, gl, cname, gname);
-            for (int k = 0; k < config_setting_length(gr); k++) {
-                const config_setting_t *s = config_setting_get_elem(gr, (unsigned)k);
-                const char *kname = config_setting_name(s);
-                unsigned kl = config_setting_source_line(s);
-                int id = settings_find(gname, kname);
-                double num = 0.0;
-                if (id == SETTINGS_NONE) {
-                    unknown_key_why(gname, kname, why, sizeof why);
-                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
-                }
-                if (info((settings_id)id)->type != SET_REAL && info((settings_id)id)->type != SET_COUNT)
-                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: a case overrides numeric keys only",
-                                     name, kl, cname, gname, kname);
-                if (parse_config_value((settings_id)id, s, &num, txt, why, sizeof why) != 0)
-                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
-                snprintf(origin, sizeof origin, "%.48s:%u", name, kl);
-                if (case_set(d, cname, (settings_id)id, num, origin, why, sizeof why) != 0)
-                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: cases.%s.%s.%s: %s", name, kl, cname, gname, kname, why);
-            }
-        }
-    }
-    return DS_OK;
-}
-
-/* tolerances = { GROUP = { KEY = "10 %"; ... }; ... }; of file NAME. */
-static ds_status apply_tolerances(design *d, const config_setting_t *g, const char *name, diag *e)
-{
-    char why[WHY_MAX];
-    if (!config_setting_is_group(g))
-        return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances: expected a group, e.g. tolerances = { spring = { "
-                         "stiffness = \"10 %%\"; }; };", name, config_setting_source_line(g));
-    for (int j = 0; j < config_setting_length(g); j++) {
-        const config_setting_t *gr = config_setting_get_elem(g, (unsigned)j);
-        const char *gname = config_setting_name(gr);
-        unsigned gl = config_setting_source_line(gr);
-        if (!config_setting_is_group(gr) || !known_group(gname))
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s: %s", name, gl, gname,
-                             config_setting_is_group(gr) ? "unknown group"
-                             : "expected a group such as spring = { stiffness = \"10 %\"; };");
-        for (int k = 0; k < config_setting_length(gr); k++) {
-            const config_setting_t *s = config_setting_get_elem(gr, (unsigned)k);
-            const char *kname = config_setting_name(s);
-            unsigned kl = config_setting_source_line(s);
-            int id = settings_find(gname, kname);
-            design_tolerance t;
-            int rc;
-            if (id == SETTINGS_NONE) {
-                unknown_key_why(gname, kname, why, sizeof why);
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s.%s: %s", name, kl, gname, kname, why);
-            }
-            int ct = config_setting_type(s);
-            if (ct == CONFIG_TYPE_STRING) {
-                rc = design_tolerance_parse((settings_id)id, config_setting_get_string(s), &t, why, sizeof why);
-            } else if (ct == CONFIG_TYPE_INT || ct == CONFIG_TYPE_INT64 || ct == CONFIG_TYPE_FLOAT) {
-                double v = ct == CONFIG_TYPE_FLOAT ? config_setting_get_float(s)
-                         : (double)config_setting_get_int64(s);
-                char txt[64];
-                units_format_roundtrip(v, txt, sizeof txt);
-                rc = design_tolerance_parse((settings_id)id, txt, &t, why, sizeof why);
-                if (rc == 0 && info((settings_id)id)->dim == DIM_TEMPERATURE)
-                    rc = -1, snprintf(why, sizeof why, "a temperature band needs a unit: K or C");
-            } else {
-                snprintf(why, sizeof why, "expected a band such as \"10 %%\" or \"0.05\"");
-                rc = -1;
-            }
-            if (rc == 0) {
-                snprintf(t.origin, sizeof t.origin, "%.48s:%u", name, kl);
-                rc = tol_set(d, &t, why, sizeof why);
-            }
-            if (rc != 0)
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: tolerances.%s.%s: %s", name, kl, gname, kname, why);
-        }
-    }
-    return DS_OK;
-}
-
-/* The key of that name in another group, if there is exactly one. */
-static const char *key_elsewhere(const char *group, const char *name, char buf[96])
-{
-    for (int i = 0; i < S_COUNT; i++)
-        if (strcmp(settings_table[i].name, name) == 0 && strcmp(settings_table[i].group, group) != 0)
-            return design_key_name((settings_id)i, buf);
-    return NULL;
-}
-
-static int known_group(const char *g)
-{
-    for (int i = 0; settings_groups[i]; i++)
-        if (strcmp(settings_groups[i], g) == 0)
-            return 1;
-    return 0;
 }
 
 /* Apply every group of a parsed file NAME. */
@@ -798,26 +201,26 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
             continue;
         }
         if (strcmp(gname, "cases") == 0) {
-            ds_status st = apply_cases(d, g, name, e);
+            ds_status st = design_cases_read(d, g, name, e);
             if (st != DS_OK)
                 return st;
             continue;
         }
         if (strcmp(gname, "tolerances") == 0) {
-            ds_status st = apply_tolerances(d, g, name, e);
+            ds_status st = design_cases_read_tolerances(d, g, name, e);
             if (st != DS_OK)
                 return st;
             continue;
         }
         if (!config_setting_is_group(g)) {
-            const char *home = key_elsewhere("", gname, buf);
+            const char *home = design_cases_key_elsewhere("", gname, buf);
             if (home)
                 return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: a key outside its group (did you mean %s?)", name,
                                  line, gname, home);
             return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: not a group; the top level holds only groups "
                              "such as motor = { ... };", name, line, gname);
         }
-        if (!known_group(gname)) {
+        if (!design_cases_known_group(gname)) {
             const char *sug = settings_suggest(NULL, gname);
             if (sug)
                 return diag_fail(e, DS_ERR_INPUT, "%s:%u: %s: unknown group (did you mean %s?)", name, line,
@@ -854,7 +257,7 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
             }
             int id = settings_find(gname, kname);
             if (id == SETTINGS_NONE) {
-                const char *sug = key_elsewhere(gname, kname, buf);
+                const char *sug = design_cases_key_elsewhere(gname, kname, buf);
                 if (!sug)
                     sug = settings_suggest(gname, kname);
                 unsigned kl = config_setting_source_line(s);
@@ -875,18 +278,18 @@ static ds_status apply_root(design *d, const config_setting_t *root, const char 
  * its includes first, in order, then its own keys. */
 static ds_status load_text(design *d, char *text, const char *name, load_ctx *c, diag *e)
 {
-    include_line *incs = NULL;
+    design_file_include *incs = NULL;
     size_t n = 0;
     config_t cfg;
     ds_status st;
 
     config_init(&cfg);
-    st = scan_includes(text, name, &incs, &n, e);
+    st = design_file_includes(text, name, &incs, &n, e);
     if (st != DS_OK)
         goto cleanup;
     for (size_t i = 0; i < n; i++) {
-        char resolved[PATH_TEXT_MAX];
-        if (resolve_include(name, incs[i].path, resolved, sizeof resolved) != 0) {
+        char resolved[DESIGN_FILE_PATH_MAX];
+        if (design_file_resolve_include(name, incs[i].path, resolved, sizeof resolved) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s:%d: @include path too long", name, incs[i].line);
             goto cleanup;
         }
@@ -896,7 +299,7 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
     }
     char wide[48];
     int hex = 0;
-    int wl = find_wide_integer(text, wide, sizeof wide, &hex);
+    int wl = design_file_wide_integer(text, wide, sizeof wide, &hex);
     if (wl && hex) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s: too large for a whole number in this file format "
                        "(it would wrap); write it in decimal with a point or an exponent (%.17g)", name, wl,
@@ -909,7 +312,7 @@ static ds_status load_text(design *d, char *text, const char *name, load_ctx *c,
         goto cleanup;
     }
     int el;
-    long ne = count_entries(text, DESIGN_ENTRIES_MAX, &el);
+    long ne = design_file_count_entries(text, DESIGN_ENTRIES_MAX, &el);
     if (el) {
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: more than %d settings and list items in one file; a "
                        "design has about 60", name, el, DESIGN_ENTRIES_MAX);
@@ -961,7 +364,7 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
         st = diag_fail(e, DS_ERR_INPUT, "%s:%d: include loop: %s", from, from_line, chain);
         goto cleanup;
     }
-    char at[PATH_TEXT_MAX + 16];
+    char at[DESIGN_FILE_PATH_MAX + 16];
     if (from)
         snprintf(at, sizeof at, "%s:%d", from, from_line);
     else
@@ -973,7 +376,7 @@ static ds_status load_file(design *d, const char *path, const char *from, int fr
                        INCLUDE_DEPTH_MAX);
         goto cleanup;
     }
-    err = read_all(path, &text);
+    err = design_file_read(path, &text);
     if (err)
         goto open_failed;
     if ((st = budget_charge(c->budget, 0, (long)strlen(text), 0, at, e)) != DS_OK)
@@ -1132,41 +535,8 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
     }
     /* --set cases.cold.environment.temperature="-40 C",
      * --set tolerances.spring.stiffness="10 %" */
-    if (strncmp(key, "cases.", 6) == 0 || strncmp(key, "tolerances.", 11) == 0) {
-        int is_case = key[0] == 'c';
-        char cname[DESIGN_NAME_MAX * 4] = "";
-        const char *dotted = key + (is_case ? 6 : 11);
-        if (is_case) {
-            const char *dot = strchr(dotted, '.');
-            if (!dot || (size_t)(dot - dotted) >= sizeof cname)
-                return diag_fail(e, DS_ERR_INPUT, "--set %s: expected cases.NAME.group.key=value", assignment);
-            snprintf(cname, sizeof cname, "%.*s", (int)(dot - dotted), dotted);
-            if (valid_case_name(cname, why, sizeof why) != 0)
-                return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
-            dotted = dot + 1;
-        }
-        int cid = settings_find_dotted(dotted);
-        if (cid == SETTINGS_NONE) {
-            const char *sug = settings_suggest(NULL, dotted);
-            return diag_fail(e, DS_ERR_INPUT, "--set %s: unknown key %s%s%s%s", assignment, dotted,
-                             sug ? " (did you mean " : "", sug ? sug : "", sug ? "?)" : "");
-        }
-        if (is_case) {
-            if (info((settings_id)cid)->type != SET_REAL && info((settings_id)cid)->type != SET_COUNT)
-                return diag_fail(e, DS_ERR_INPUT, "--set %s: a case overrides numeric keys only", assignment);
-            if (design_value_from_text((settings_id)cid, value, &num, txt, why, sizeof why) != 0 ||
-                case_set(d, cname, (settings_id)cid, num, "--set", why, sizeof why) != 0)
-                return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
-            return DS_OK;
-        }
-        design_tolerance t;
-        if (design_tolerance_parse((settings_id)cid, value, &t, why, sizeof why) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
-        snprintf(t.origin, sizeof t.origin, "--set");
-        if (tol_set(d, &t, why, sizeof why) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
-        return DS_OK;
-    }
+    if (strncmp(key, "cases.", 6) == 0 || strncmp(key, "tolerances.", 11) == 0)
+        return design_cases_assign(d, key, value, assignment, e);
     /* --set motor=NAME or --set motor.preset=NAME selects a preset */
     char grp[32];
     size_t kl = strlen(key);
@@ -1187,8 +557,8 @@ ds_status design_set_assignment(design *d, const char *assignment, diag *e)
         if (dot && (size_t)(dot - key) < sizeof group) {
             memcpy(group, key, (size_t)(dot - key));
             group[dot - key] = '\0';
-            if (known_group(group)) {
-                sug = key_elsewhere(group, dot + 1, other);
+            if (design_cases_known_group(group)) {
+                sug = design_cases_key_elsewhere(group, dot + 1, other);
                 if (!sug)
                     sug = settings_suggest(group, dot + 1);
             }
@@ -1287,103 +657,6 @@ ds_status design_use_preset(design *d, const char *group, const char *name,
     load_budget b;
     budget_default(&b, NULL);
     return use_preset(d, group, name, near_file, origin, &b, e);
-}
-
-/* ---- a gearhead's family ---------------------------------------------------- */
-
-/* Group K of FAM (a list member) into G. */
-static ds_status family_group(const config_setting_t *m, const char *path, preset_group *g, diag *e)
-{
-    unsigned line = config_setting_source_line(m);
-    memset(g, 0, sizeof *g);
-    if (!config_setting_is_group(m))
-        return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family: each member is a group { ratios = [...]; ... }",
-                         path, line);
-    for (int j = 0; j < config_setting_length(m); j++) {
-        const config_setting_t *s = config_setting_get_elem(m, (unsigned)j);
-        const char *k = config_setting_name(s);
-        unsigned kl = config_setting_source_line(s);
-        if (strcmp(k, "stages") == 0) {
-            if (config_setting_type(s) != CONFIG_TYPE_INT || config_setting_get_int(s) < 1 ||
-                config_setting_get_int(s) > 20)
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.stages: expected a whole number 1 .. 20",
-                                 path, kl);
-            g->stages = config_setting_get_int(s);
-            continue;
-        }
-        if (strcmp(k, "ratios") == 0) {
-            int n = config_setting_length(s);
-            if (!config_setting_is_array(s) || n < 1 || n > PRESET_RATIOS_MAX)
-                return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.ratios: expected [r1, r2, ...], 1 .. %d "
-                                 "numbers", path, kl, PRESET_RATIOS_MAX);
-            for (int i = 0; i < n; i++) {
-                const config_setting_t *r = config_setting_get_elem(s, (unsigned)i);
-                double v = config_setting_type(r) == CONFIG_TYPE_INT ? (double)config_setting_get_int(r)
-                           : config_setting_type(r) == CONFIG_TYPE_FLOAT ? config_setting_get_float(r) : NAN;
-                if (!(v > 0 && v <= settings_table[S_GEAR_N].max))
-                    return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.ratios: item %d: expected a ratio in "
-                                     "(0, %g]", path, kl, i + 1, settings_table[S_GEAR_N].max);
-                g->ratio[g->nratios++] = v;
-            }
-            continue;
-        }
-        int id = settings_find("gearbox", k);
-        if (id == SETTINGS_NONE || id == S_GEAR_N || id == S_GEAR_NAME || id == S_GEAR_SOURCE)
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.%s: not a key a family member sets (stages, "
-                             "ratios and the gearbox keys but name, source, ratio)", path, kl, k);
-        if (g->nsets >= PRESET_MEMBER_SETS)
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family: at most %d keys a member", path, kl,
-                             PRESET_MEMBER_SETS);
-        char *out = g->set[g->nsets++];
-        size_t cap = sizeof g->set[0];
-        int w;
-        if (config_setting_type(s) == CONFIG_TYPE_STRING)
-            w = snprintf(out, cap, "gearbox.%s=%s", k, config_setting_get_string(s));
-        else if (config_setting_type(s) == CONFIG_TYPE_FLOAT)
-            w = snprintf(out, cap, "gearbox.%s=%.17g", k, config_setting_get_float(s));
-        else if (config_setting_type(s) == CONFIG_TYPE_INT)
-            w = snprintf(out, cap, "gearbox.%s=%d", k, config_setting_get_int(s));
-        else
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.%s: expected a value", path, kl, k);
-        if (w < 0 || (size_t)w >= cap)
-            return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.%s: value too long", path, kl, k);
-    }
-    if (g->nratios == 0)
-        return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family: a member without ratios", path, line);
-    return DS_OK;
-}
-
-ds_status preset_family_read(const char *path, preset_group *out, size_t max, size_t *n, diag *e)
-{
-    config_t cfg;
-    ds_status st = DS_OK;
-    *n = 0;
-    config_init(&cfg);
-    if (!config_read_file(&cfg, path)) {
-        st = diag_fail(e, DS_ERR_INPUT, "%s:%d: %s", path, config_error_line(&cfg),
-                       config_error_text(&cfg) ? config_error_text(&cfg) : "cannot be read");
-        goto done;
-    }
-    const config_setting_t *fam = config_lookup(&cfg, "gearbox.family");
-    if (!fam)
-        goto done;
-    if (!config_setting_is_list(fam)) {
-        st = diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family: expected a list ( { ... }, ... )", path,
-                       config_setting_source_line(fam));
-        goto done;
-    }
-    for (int k = 0; k < config_setting_length(fam) && st == DS_OK; k++) {
-        if (*n >= max) {
-            st = diag_fail(e, DS_ERR_INPUT, "%s: gearbox.family: at most %zu members", path, max);
-            break;
-        }
-        st = family_group(config_setting_get_elem(fam, (unsigned)k), path, &out[*n], e);
-        if (st == DS_OK)
-            ++*n;
-    }
-done:
-    config_destroy(&cfg);
-    return st;
 }
 
 /* ---- the preset listing ------------------------------------------------------ */
