@@ -2,16 +2,18 @@
 /* design_edit: edit a design file in place, keeping what the user wrote
  * (see include/design_edit.h).
  *
- * The file is scanned (libconfig's syntax: comments #, //, / * * /, strings
- * with escapes and concatenation, = or :, ; or ,) into a tree of its
- * settings, groups within groups (lists and arrays kept whole), with the
- * byte span of every value and statement.  The changes are then found by
- * comparing D with what the file itself loads to; each is a replacement of
+ * The file is scanned (design_scan) into a tree of its settings, groups
+ * within groups (lists and arrays kept whole), with the byte span of every
+ * value and statement.  The changes are then found by comparing D with
+ * what the file itself loads to (design_diff), each value written in the
+ * form the file's had (design_value_text); each is a replacement of
  * one value span, a statement taken out, or an insertion before a group's
  * closing brace, applied back to front.  Pass after pass (a group made in
  * one pass takes the rest of its keys in the next) until nothing is left
  * to change; the edited text must then load to D's values, cases and
- * tolerances exactly, or nothing is returned. */
+ * tolerances exactly, or nothing is returned.  This file plans the edits
+ * (values, presets and the comments they leave, cases, tolerances) and
+ * applies them. */
 #include "design_edit.h"
 
 #include <errno.h>
@@ -25,36 +27,20 @@
 #include "preset.h"
 #include "units.h"
 #include "design_read.h"
+#include "design_diff.h"
+#include "design_scan.h"
+#include "design_value_text.h"
 
 #define EDIT_FILE_MAX (16L << 20)
-#define MAX_NODES 8192
-#define MAX_DEPTH 16
 /* every value, override and band changed at once, with room for the
  * groups made around them */
 #define MAX_EDITS (S_COUNT + DESIGN_CASES_MAX * DESIGN_CASE_KEYS_MAX + 2 * DESIGN_TOL_MAX + 16)
 #define MAX_PASSES 12
 
-typedef struct span { size_t a, b; } span;   /* bytes [a, b) of the text */
-
-enum { NODE_SCALAR, NODE_GROUP, NODE_LIST };
-
-/* One setting of the file: a scalar, a group (name = { ... }) or a list or
- * array (kept as it is); node 0 is the file itself, a group. */
-typedef struct node {
-    char name[64];
-    int kind;
-    span value;          /* the value (a group: from '{' to after '}')      */
-    span stmt;           /* from the name to after its ';' or ','           */
-    size_t close;        /* a group: offset of its '}' (the file: its end)  */
-    int parent, child, last, next;
-} node;
-
-typedef struct scan {
-    const char *t;
-    size_t pos;
-    node *n;             /* MAX_NODES of them                               */
-    int nn;
-} scan;
+/* the scanned file (design_scan.h) */
+typedef design_scan_span span;
+typedef design_scan_node node;
+typedef design_scan scan;
 
 typedef struct edit {
     size_t a, b;         /* replace [a, b) ...                              */
@@ -62,209 +48,7 @@ typedef struct edit {
     int seq;             /* planned order (edits at one offset keep it)     */
 } edit;
 
-/* ---- scanning --------------------------------------------------------- */
-
-static void skip_blank(scan *s)
-{
-    const char *t = s->t;
-    for (;;) {
-        char c = t[s->pos];
-        if (c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v') {
-            s->pos++;
-        } else if (c == '#' || (c == '/' && t[s->pos + 1] == '/') || c == '@') {
-            while (t[s->pos] && t[s->pos] != '\n')
-                s->pos++; /* comments; @include lines are the loader's */
-        } else if (c == '/' && t[s->pos + 1] == '*') {
-            const char *end = strstr(t + s->pos + 2, "*/");
-            s->pos = end ? (size_t)(end - t) + 2 : strlen(t);
-        } else {
-            return;
-        }
-    }
-}
-
-static int name_char(char c, int first)
-{
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || c == '*' ||
-           (!first && ((c >= '0' && c <= '9') || c == '_' || c == '-'));
-}
-
-static int read_name(scan *s, char *buf, size_t len)
-{
-    size_t start = s->pos;
-    if (!name_char(s->t[s->pos], 1))
-        return -1;
-    while (name_char(s->t[s->pos], 0))
-        s->pos++;
-    size_t n = s->pos - start;
-    if (n >= len)
-        return -1;
-    memcpy(buf, s->t + start, n);
-    buf[n] = '\0';
-    return 0;
-}
-
-/* A scalar value: strings (adjacent ones concatenate) or a bare token. */
-static int read_scalar(scan *s, span *v)
-{
-    const char *t = s->t;
-    v->a = s->pos;
-    if (t[s->pos] == '"') {
-        for (;;) {
-            s->pos++;
-            while (t[s->pos] && t[s->pos] != '"') {
-                if (t[s->pos] == '\\' && t[s->pos + 1])
-                    s->pos++;
-                s->pos++;
-            }
-            if (t[s->pos] != '"')
-                return -1;
-            s->pos++;
-            v->b = s->pos;
-            size_t save = s->pos;
-            skip_blank(s);
-            if (t[s->pos] != '"') {
-                s->pos = save;
-                return 0;
-            }
-        }
-    }
-    while (t[s->pos] && !strchr(" \t\r\n;,}{#/()[]\"", t[s->pos]))
-        s->pos++;
-    v->b = s->pos;
-    return v->b > v->a ? 0 : -1;
-}
-
-/* A list ( ... ) or array [ ... ], whatever it holds, as one span. */
-static int read_list(scan *s, span *v)
-{
-    const char *t = s->t;
-    int depth = 0;
-    v->a = s->pos;
-    for (;;) {
-        skip_blank(s);
-        char c = t[s->pos];
-        if (!c)
-            return -1;
-        if (c == '"') {
-            span str;
-            if (read_scalar(s, &str) != 0)
-                return -1;
-            continue;
-        }
-        if (c == '(' || c == '[' || c == '{') {
-            if (++depth > MAX_DEPTH)
-                return -1;
-        } else if (c == ')' || c == ']' || c == '}') {
-            if (--depth == 0) {
-                s->pos++;
-                v->b = s->pos;
-                return 0;
-            }
-        }
-        s->pos++;
-    }
-}
-
-static void end_statement(scan *s)
-{
-    size_t save = s->pos;
-    skip_blank(s);
-    if (s->t[s->pos] == ';' || s->t[s->pos] == ',')
-        s->pos++;
-    else
-        s->pos = save;
-}
-
-static int new_node(scan *s, int parent)
-{
-    if (s->nn == MAX_NODES)
-        return -1;
-    int k = s->nn++;
-    memset(&s->n[k], 0, sizeof s->n[k]);
-    s->n[k].child = s->n[k].last = s->n[k].next = -1;
-    s->n[k].parent = parent;
-    if (parent >= 0) {
-        if (s->n[parent].last >= 0)
-            s->n[s->n[parent].last].next = k;
-        else
-            s->n[parent].child = k;
-        s->n[parent].last = k;
-    }
-    return k;
-}
-
-/* The members of group G, up to its '}' (the file: to its end). */
-static int scan_members(scan *s, int g, int depth)
-{
-    const char *t = s->t;
-    if (depth > MAX_DEPTH)
-        return -1;
-    for (;;) {
-        skip_blank(s);
-        if (g == 0 ? !t[s->pos] : t[s->pos] == '}') {
-            s->n[g].close = s->pos;
-            return 0;
-        }
-        if (!t[s->pos])
-            return -1;
-        int k = new_node(s, g);
-        if (k < 0)
-            return -1;
-        node *m = &s->n[k];
-        m->stmt.a = s->pos;
-        if (read_name(s, m->name, sizeof m->name) != 0)
-            return -1;
-        skip_blank(s);
-        if (t[s->pos] != '=' && t[s->pos] != ':')
-            return -1;
-        s->pos++;
-        skip_blank(s);
-        if (t[s->pos] == '{') {
-            s->n[k].kind = NODE_GROUP;
-            s->n[k].value.a = s->pos++;
-            if (scan_members(s, k, depth + 1) != 0)
-                return -1;
-            s->n[k].value.b = ++s->pos;
-        } else if (t[s->pos] == '(' || t[s->pos] == '[') {
-            s->n[k].kind = NODE_LIST;
-            if (read_list(s, &s->n[k].value) != 0)
-                return -1;
-        } else if (read_scalar(s, &s->n[k].value) != 0) {
-            return -1;
-        }
-        end_statement(s);
-        s->n[k].stmt.b = s->pos;
-    }
-}
-
-/* Every setting of the file; -1 when it is not libconfig's syntax. */
-static int scan_text(scan *s)
-{
-    s->nn = 0;
-    s->pos = 0;
-    int root = new_node(s, -1);
-    s->n[root].kind = NODE_GROUP;
-    return scan_members(s, root, 0);
-}
-
-/* The member NAME of group G (-1: none, or G is none or not a group). */
-static int child(const scan *s, int g, const char *name)
-{
-    if (g < 0 || s->n[g].kind != NODE_GROUP)
-        return -1;
-    for (int k = s->n[g].child; k >= 0; k = s->n[k].next)
-        if (strcmp(s->n[k].name, name) == 0)
-            return k;
-    return -1;
-}
-
-static int find_entry(const scan *s, const char *name)
-{
-    return child(s, 0, name);
-}
-
-/* ---- values as text --------------------------------------------------- */
+/* ---- values as text (design_value_text's, and these) ------------------ */
 
 static char *dup_printf(const char *fmt, const char *a, const char *b)
 {
@@ -275,246 +59,9 @@ static char *dup_printf(const char *fmt, const char *a, const char *b)
     return p;
 }
 
-/* S as a libconfig string literal into BUF. */
-static void quote(const char *s, char *buf, size_t len)
-{
-    size_t o = 0;
-    if (len < 3) {
-        buf[0] = '\0';
-        return;
-    }
-    buf[o++] = '"';
-    for (const unsigned char *p = (const unsigned char *)s; *p && o + 6 < len; p++) {
-        if (*p == '"' || *p == '\\') {
-            buf[o++] = '\\';
-            buf[o++] = (char)*p;
-        } else if (*p < 0x20 || *p == 0x7f) {
-            o += (size_t)snprintf(buf + o, len - o, "\\x%02X", *p);
-        } else {
-            buf[o++] = (char)*p;
-        }
-    }
-    buf[o++] = '"';
-    buf[o] = '\0';
-}
-
 void design_edit_number_in_unit(double si, units_dim dim, const char *unit, char *buf, size_t len)
 {
     units_number_in(si, dim, unit, 0, buf, len);
-}
-
-/* The unit part of a quoted value as typed: "4.09 ohm" -> "ohm", "30" ->
- * "" (what follows the number: sign, digits, digit groups, decimal point or
- * comma, exponent). */
-static void unit_of(const char *v, size_t n, char *unit, size_t len)
-{
-    size_t i = 0;
-    while (i < n && v[i] == ' ')
-        i++;
-    if (i < n && (v[i] == '-' || v[i] == '+'))
-        i++;
-    while (i < n && ((v[i] >= '0' && v[i] <= '9') || v[i] == '.' || v[i] == ',' ||
-                     (v[i] == ' ' && i + 1 < n && v[i + 1] >= '0' && v[i + 1] <= '9')))
-        i++;
-    if (i < n && (v[i] == 'e' || v[i] == 'E') && i + 1 < n &&
-        ((v[i + 1] >= '0' && v[i + 1] <= '9') || ((v[i + 1] == '-' || v[i + 1] == '+') && i + 2 < n))) {
-        i += 2;
-        while (i < n && v[i] >= '0' && v[i] <= '9')
-            i++;
-    }
-    while (i < n && v[i] == ' ')
-        i++;
-    size_t e = n;
-    while (e > i && v[e - 1] == ' ')
-        e--;
-    snprintf(unit, len, "%.*s", (int)(e - i), v + i);
-}
-
-/* The new text of numeric key ID's value V for a line whose value was OLD
- * (NULL: a new line): in OLD's unit when it had one, else as a bare
- * number. */
-static int number_text(settings_id id, double v, const char *old, size_t oldn, char *buf, size_t len)
-{
-    const settings_info *in = &settings_table[id];
-    char num[64], unit[64] = "";
-    if (!isfinite(v))
-        return -1;
-    if (in->type == SET_COUNT) {
-        snprintf(num, sizeof num, "%.0f", v);
-        if (old && old[0] == '"')
-            snprintf(buf, len, "\"%s\"", num);
-        else
-            snprintf(buf, len, "%s", num);
-        return 0;
-    }
-    int quoted = old ? old[0] == '"' : in->display_unit[0] != '\0';
-    if (old && quoted && oldn >= 2)
-        unit_of(old + 1, oldn - 2, unit, sizeof unit);
-    else if (!old)
-        snprintf(unit, sizeof unit, "%s", in->display_unit);
-    if (in->dim == DIM_ANGLE && !unit[0]) {
-        snprintf(unit, sizeof unit, "deg"); /* angles need a unit */
-        quoted = 1;
-    }
-    if (!quoted) {
-        /* a bare number: SI, as a float literal unless it was an integer
-         * that stays one; noise in SI and a clean decimal in the display
-         * unit: that, quoted */
-        units_format_roundtrip(v, num, sizeof num);
-        units_compact_exponent(num);
-        if (units_sig_digits(num) > UNITS_CLEAN_DIGITS && in->display_unit[0]) {
-            char n2[64];
-            units_number_in(v, in->dim, in->display_unit, 0, n2, sizeof n2);
-            if (n2[0] && units_sig_digits(n2) <= UNITS_CLEAN_DIGITS) {
-                snprintf(buf, len, "\"%s %s\"", n2, in->display_unit);
-                return 0;
-            }
-        }
-        int integral = !strpbrk(num, ".eEn");
-        int was_int = old && !memchr(old, '.', oldn) && !memchr(old, 'e', oldn) && !memchr(old, 'E', oldn);
-        if (integral && (!was_int || fabs(v) > 2147483647.0))
-            snprintf(buf, len, "%s.0", num);
-        else
-            snprintf(buf, len, "%s", num);
-        return 0;
-    }
-    if (units_clean_number(v, in->dim, in->display_unit, 0, unit, sizeof unit, num, sizeof num) != 0)
-        return -1;
-    snprintf(buf, len, "\"%s%s%s\"", num, unit[0] ? " " : "", unit);
-    return 0;
-}
-
-/* The new text of ID's value in D (see number_text). */
-static int value_text(const design *d, settings_id id, const char *old, size_t oldn, char *buf, size_t len)
-{
-    const settings_info *in = &settings_table[id];
-    if (in->type == SET_TEXT || in->type == SET_CHOICE) {
-        quote(d->text[id], buf, len);
-        return 0;
-    }
-    return number_text(id, design_get(d, id), old, oldn, buf, len);
-}
-
-/* Tolerance T as the text of a value (design_tolerance_parse reads it back
- * to T), in the unit and with the distribution word of OLD (NULL: a new
- * line) where it had them. */
-static int tolerance_text(const design_tolerance *t, const char *old, size_t oldn, char *buf, size_t len)
-{
-    const settings_info *in = &settings_table[t->key];
-    char num[64], unit[64] = "", inner[128] = "";
-    const char *dist = "";
-    if (old && old[0] == '"' && oldn >= 2)
-        snprintf(inner, sizeof inner, "%.*s", (int)(oldn - 2), old + 1);
-    if (t->dist == DESIGN_DIST_NORMAL)
-        dist = strstr(inner, "gaussian") ? " gaussian" : " normal";
-    if (t->relative) {
-        units_format_roundtrip(t->amount, num, sizeof num);
-        units_compact_exponent(num);
-        snprintf(buf, len, "\"%s %%%s\"", num, dist);
-        return 0;
-    }
-    if (old && old[0] != '"' && in->dim == DIM_NONE && !dist[0]) {
-        units_format_roundtrip(t->amount, num, sizeof num);
-        units_compact_exponent(num);
-        snprintf(buf, len, "%s%s", num, strpbrk(num, ".eEn") ? "" : ".0");
-        return 0;
-    }
-    /* the old band's unit: what follows its number, less the word */
-    char *w = strstr(inner, "normal");
-    if (!w)
-        w = strstr(inner, "gaussian");
-    if (!w)
-        w = strstr(inner, "uniform");
-    if (w)
-        *w = '\0';
-    char *p = inner;
-    if (strncmp(p, "\xC2\xB1", 2) == 0)
-        p += 2;
-    else if (strncmp(p, "+/-", 3) == 0)
-        p += 3;
-    else if (strncmp(p, "+-", 2) == 0)
-        p += 2;
-    if (strchr(p, '%') || !old)
-        snprintf(unit, sizeof unit, "%s", in->display_unit);
-    else
-        unit_of(p, strlen(p), unit, sizeof unit);
-    if (in->dim == DIM_TEMPERATURE && !unit[0])
-        snprintf(unit, sizeof unit, "K");
-    if (units_clean_number(t->amount, in->dim, in->display_unit, 1, unit, sizeof unit, num, sizeof num) != 0)
-        return -1;
-    snprintf(buf, len, "\"%s%s%s%s\"", num, unit[0] ? " " : "", unit, dist);
-    return 0;
-}
-
-/* ---- comparing -------------------------------------------------------- */
-
-static int same_bits(double x, double y)
-{
-    return (isnan(x) && isnan(y)) || memcmp(&x, &y, sizeof x) == 0;
-}
-
-static int same_value(const design *a, const design *b, settings_id id)
-{
-    const settings_info *in = &settings_table[id];
-    if (in->type == SET_TEXT || in->type == SET_CHOICE)
-        return strcmp(a->text[id], b->text[id]) == 0;
-    return same_bits(design_get(a, id), design_get(b, id));
-}
-
-static const design_override *find_override(const design_case *c, settings_id key)
-{
-    for (size_t k = 0; c && k < c->n; k++)
-        if (c->o[k].key == key)
-            return &c->o[k];
-    return NULL;
-}
-
-static const design_tolerance *find_tol(const design *d, settings_id key)
-{
-    for (size_t k = 0; k < d->ntol; k++)
-        if (d->tol[k].key == key)
-            return &d->tol[k];
-    return NULL;
-}
-
-static int same_tol(const design_tolerance *a, const design_tolerance *b)
-{
-    return a && b && a->relative == b->relative && same_bits(a->amount, b->amount) && a->dist == b->dist;
-}
-
-/* What of A does not read back the same in B, in words (NULL: nothing). */
-static const char *difference(const design *a, const design *b, char *buf, size_t len)
-{
-    char key[96];
-    for (int i = 0; i < S_COUNT; i++)
-        if (!same_value(a, b, (settings_id)i)) {
-            snprintf(buf, len, "%s", design_key_name((settings_id)i, key));
-            return buf;
-        }
-    for (size_t c = 0; c < a->ncases || c < b->ncases; c++) {
-        const design_case *ca = c < a->ncases ? &a->cases[c] : NULL;
-        const design_case *cb = ca ? design_find_case(b, ca->name) : &b->cases[c];
-        if (!ca || !cb || ca->n != cb->n) {
-            snprintf(buf, len, "case %s", ca ? ca->name : cb->name);
-            return buf;
-        }
-        for (size_t k = 0; k < ca->n; k++)
-            if (ca->o[k].key != cb->o[k].key || !same_bits(ca->o[k].value, cb->o[k].value)) {
-                snprintf(buf, len, "cases.%s.%s", ca->name, design_key_name(ca->o[k].key, key));
-                return buf;
-            }
-    }
-    if (a->ncases != b->ncases) {
-        snprintf(buf, len, "the cases");
-        return buf;
-    }
-    for (size_t k = 0; k < a->ntol || k < b->ntol; k++)
-        if (k >= a->ntol || k >= b->ntol || a->tol[k].key != b->tol[k].key || !same_tol(&a->tol[k], &b->tol[k])) {
-            snprintf(buf, len, "tolerances.%s",
-                     design_key_name(k < a->ntol ? a->tol[k].key : b->tol[k].key, key));
-            return buf;
-        }
-    return NULL;
 }
 
 /* ---- editing ---------------------------------------------------------- */
@@ -680,10 +227,10 @@ static int insert_path(planner *pl, const char *const *names, int n, const char 
     int g = 0, i = 0;
     char path[160] = "";
     for (; i < n; i++) {
-        int k = child(pl->sc, g, names[i]);
+        int k = design_scan_child(pl->sc, g, names[i]);
         if (k < 0)
             break;
-        if (pl->sc->n[k].kind != NODE_GROUP)
+        if (pl->sc->n[k].kind != DESIGN_SCAN_GROUP)
             return -1;
         g = k;
         size_t l = strlen(path);
@@ -986,22 +533,22 @@ static int plan_presets(planner *pl)
         char q[200];
         if (!pl->d->preset[k][0] || strcmp(pl->d->preset[k], pl->old->preset[k]) == 0)
             continue;
-        quote(pl->d->preset[k], q, sizeof q);
-        int en = find_entry(pl->sc, grp);
-        int pm = child(pl->sc, en, "preset");
+        design_value_text_quote(pl->d->preset[k], q, sizeof q);
+        int en = design_scan_entry(pl->sc, grp);
+        int pm = design_scan_child(pl->sc, en, "preset");
         int rc;
         span zone = { 0, 0 }; /* the part's own statement, to its line's end */
         if (en >= 0)
             zone = (span){ pl->sc->n[en].stmt.a, line_end(t, pl->sc->n[en].stmt.b) };
         if (plan_marks(pl, k, zone) != 0)
             return -1;
-        if (en >= 0 && pl->sc->n[en].kind == NODE_SCALAR)
+        if (en >= 0 && pl->sc->n[en].kind == DESIGN_SCAN_SCALAR)
             rc = plan_preset_comment(pl, en, k, q) != 0 ? -1
                : add_edit(pl, pl->sc->n[en].value.a, pl->sc->n[en].value.b, strdup(q));
         else if (pm >= 0)
             rc = plan_preset_comment(pl, pm, k, q) != 0 ? -1
                : add_edit(pl, pl->sc->n[pm].value.a, pl->sc->n[pm].value.b, strdup(q));
-        else if (en >= 0 && pl->sc->n[en].kind == NODE_GROUP)
+        else if (en >= 0 && pl->sc->n[en].kind == DESIGN_SCAN_GROUP)
             rc = add_edit(pl, pl->sc->n[en].value.a + 1, pl->sc->n[en].value.a + 1,
                           dup_printf(" preset = %s;%s", q, ""));
         else if (en >= 0)
@@ -1082,11 +629,11 @@ static int plan_values(planner *pl)
     for (int i = 0; i < S_COUNT; i++) {
         settings_id id = (settings_id)i;
         const settings_info *in = &settings_table[i];
-        if (same_value(d, old, id))
+        if (design_diff_same_value(d, old, id))
             continue;
-        int en = find_entry(pl->sc, in->group);
-        int m = child(pl->sc, en, in->name);
-        if (m >= 0 && pl->sc->n[m].kind != NODE_SCALAR)
+        int en = design_scan_entry(pl->sc, in->group);
+        int m = design_scan_child(pl->sc, en, in->name);
+        if (m >= 0 && pl->sc->n[m].kind != DESIGN_SCAN_SCALAR)
             return -1;
         if (!d->given[id]) {
             /* a value that follows another key, or is derived from the
@@ -1106,7 +653,7 @@ static int plan_values(planner *pl)
             return -1; /* a value an included file gives, taken away: not by editing */
         if (m >= 0) {
             const node *M = &pl->sc->n[m];
-            if (value_text(d, id, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0)
+            if (design_value_text_of(d, id, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0)
                 return -1;
             if (add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
                 return -1;
@@ -1115,10 +662,10 @@ static int plan_values(planner *pl)
                 return -1;
             continue;
         }
-        if (value_text(d, id, NULL, 0, val, sizeof val) != 0)
+        if (design_value_text_of(d, id, NULL, 0, val, sizeof val) != 0)
             return -1;
         snprintf(member, sizeof member, "%s = %s;", in->name, val);
-        if (en >= 0 && pl->sc->n[en].kind == NODE_GROUP) {
+        if (en >= 0 && pl->sc->n[en].kind == DESIGN_SCAN_GROUP) {
             pl->changed++;
             if (insert_member(pl, en, member, in->help) != 0)
                 return -1;
@@ -1146,7 +693,7 @@ static int node_at(const scan *sc, const char *const *names, int n)
 {
     int g = 0;
     for (int i = 0; i < n && g >= 0; i++)
-        g = child(sc, g, names[i]);
+        g = design_scan_child(sc, g, names[i]);
     return g;
 }
 
@@ -1159,29 +706,29 @@ static int plan_cases(planner *pl)
     for (size_t c = 0; c < d->ncases; c++) {
         const design_case *dc = &d->cases[c], *oc = design_find_case(old, dc->name);
         for (size_t k = 0; k < dc->n; k++) {
-            const design_override *o = &dc->o[k], *oo = find_override(oc, o->key);
+            const design_override *o = &dc->o[k], *oo = design_diff_override(oc, o->key);
             const settings_info *in = &settings_table[o->key];
-            if (oo && same_bits(oo->value, o->value))
+            if (oo && design_diff_same_bits(oo->value, o->value))
                 continue;
             const char *path[4] = { "cases", dc->name, in->group, in->name };
             int m = node_at(pl->sc, path, 4);
             if (m >= 0) {
                 const node *M = &pl->sc->n[m];
-                if (M->kind != NODE_SCALAR ||
-                    number_text(o->key, o->value, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
+                if (M->kind != DESIGN_SCAN_SCALAR ||
+                    design_value_text_number(o->key, o->value, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
                     add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
                     return -1;
                 pl->changed++;
                 continue;
             }
-            if (number_text(o->key, o->value, NULL, 0, val, sizeof val) != 0)
+            if (design_value_text_number(o->key, o->value, NULL, 0, val, sizeof val) != 0)
                 return -1;
             snprintf(member, sizeof member, "%s = %s;", in->name, val);
             if (insert_path(pl, path, 3, member) != 0)
                 return -1;
         }
         for (size_t k = 0; oc && k < oc->n; k++) {
-            if (find_override(dc, oc->o[k].key))
+            if (design_diff_override(dc, oc->o[k].key))
                 continue;
             const settings_info *in = &settings_table[oc->o[k].key];
             const char *path[4] = { "cases", dc->name, in->group, in->name };
@@ -1208,29 +755,29 @@ static int plan_tolerances(planner *pl)
     const design *d = pl->d, *old = pl->old;
     char val[400], member[600];
     for (size_t k = 0; k < d->ntol; k++) {
-        const design_tolerance *dt = &d->tol[k], *ot = find_tol(old, dt->key);
+        const design_tolerance *dt = &d->tol[k], *ot = design_diff_tolerance(old, dt->key);
         const settings_info *in = &settings_table[dt->key];
-        if (same_tol(dt, ot))
+        if (design_diff_same_tolerance(dt, ot))
             continue;
         const char *path[3] = { "tolerances", in->group, in->name };
         int m = node_at(pl->sc, path, 3);
         if (m >= 0) {
             const node *M = &pl->sc->n[m];
-            if (M->kind != NODE_SCALAR ||
-                tolerance_text(dt, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
+            if (M->kind != DESIGN_SCAN_SCALAR ||
+                design_value_text_tolerance(dt, t + M->value.a, M->value.b - M->value.a, val, sizeof val) != 0 ||
                 add_edit(pl, M->value.a, M->value.b, strdup(val)) != 0)
                 return -1;
             pl->changed++;
             continue;
         }
-        if (tolerance_text(dt, NULL, 0, val, sizeof val) != 0)
+        if (design_value_text_tolerance(dt, NULL, 0, val, sizeof val) != 0)
             return -1;
         snprintf(member, sizeof member, "%s = %s;", in->name, val);
         if (insert_path(pl, path, 2, member) != 0)
             return -1;
     }
     for (size_t k = 0; k < old->ntol; k++) {
-        if (find_tol(d, old->tol[k].key))
+        if (design_diff_tolerance(d, old->tol[k].key))
             continue;
         const settings_info *in = &settings_table[old->tol[k].key];
         const char *path[3] = { "tolerances", in->group, in->name };
@@ -1267,7 +814,7 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
     ds_status st = DS_OK;
     design *old = malloc(sizeof *old), *orig = malloc(sizeof *orig);
     planner *pl = malloc(sizeof *pl);
-    scan sc = { NULL, 0, malloc(MAX_NODES * sizeof(node)), 0 };
+    scan sc = { NULL, 0, malloc(DESIGN_SCAN_NODES_MAX * sizeof(node)), 0 };
     int changed = 0;
     char *cur = strdup(text), why[200];
     *out = NULL;
@@ -1290,9 +837,9 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
         if (pass == 0)
             *orig = *old;
         sc.t = cur;
-        if (scan_text(&sc) != 0) {
+        if (design_scan_text(&sc) != 0) {
             st = diag_fail(e, DS_ERR_INPUT, "%s: its layout is beyond the in-place editor (more than %d "
-                           "settings or %d levels); write to a new file", name, MAX_NODES, MAX_DEPTH);
+                           "settings or %d levels); write to a new file", name, DESIGN_SCAN_NODES_MAX, DESIGN_SCAN_DEPTH_MAX);
             goto cleanup;
         }
         memset(pl, 0, sizeof *pl);
@@ -1320,7 +867,7 @@ ds_status design_edit_text(const design *d, const char *text, const char *name, 
         free(cur);
         cur = next;
     }
-    if (difference(d, old, why, sizeof why)) {
+    if (design_diff_first(d, old, why, sizeof why)) {
         st = diag_fail(e, DS_ERR_INPUT, "%s: %s would not read back the same after editing in place; write to a "
                        "new file", name, why);
         goto cleanup;

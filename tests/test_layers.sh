@@ -12,7 +12,7 @@ import glob, os, re, sys
 # The layers, lowest first (the README's "Layout" lists the same).
 LAYERS = [
     ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot_tick plot settings cpus"),
-    ("design", "preset preset_family design design_file design_cases design_read design_write design_edit ground margin"),
+    ("design", "preset preset_family design design_file design_cases design_read design_write design_scan design_value_text design_diff design_edit ground margin"),
     ("ode", "ode lti"),
     ("model", "model"),
     ("run", "run"),
@@ -142,7 +142,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "design_edit.c", "lti.c", "model.c",
+    "lti.c", "model.c",
     "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
