@@ -11,12 +11,12 @@ import glob, os, re, sys
 
 # The layers, lowest first (the README's "Layout" lists the same).
 LAYERS = [
-    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot settings cpus"),
-    ("design", "preset design design_read design_write design_edit ground margin"),
+    ("base", "diag utf8 units fmtnum textwrap outfile progress fileprompt plot_tick plot settings cpus"),
+    ("design", "preset preset_family design design_file design_cases design_read design_write design_scan design_value_text design_diff design_edit ground margin"),
     ("ode", "ode lti lti_root lti_quad"),
     ("model", "model_params model_sys model_event model_ode model_exact model"),
     ("run", "run"),
-    ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate select"),
+    ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate calib_stats select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
     ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
 ]
@@ -151,18 +151,13 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "calibrate.c", "design_edit.c", "design_read.c",
-    "plot.c", "sheet.c", "ui.c", "ui_keys.c",
+    "sheet.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
     "answers.c:answers_calibrate_main",
     "batch.c:batch_main",
     "batch_select.c:batch_select_main",
-    "calibrate.c:calib_fit",
     "cli.c:one_option",
-    "mc_file.c:mc_file_read_values",
-    "ode.c:ode_solve",
-    "plot.c:plot_render",
     "report.c:report_run_ex",
     "select.c:judge_row",
     "ui.c:ui_main",
