@@ -15,7 +15,7 @@
 /* The run from (0, Y) to T_END by the closed form.  *UNSUPPORTED: a mode
  * that lti does not take (close roots, no progress): the caller runs again
  * with Rodas4. */
-ode_status model_exact_solve(model_run_ctx *rc, double *y, double t_end, const ode_event *events, size_t nev,
+ode_status model_exact_solve(model_event_run *rc, double *y, double t_end, const ode_event *events, size_t nev,
                               ode_stats *st, int *unsupported);
 
 #endif

@@ -60,7 +60,7 @@ double model_jacobian_check(const model_params *p, const double *y0, int dir)
 
 /* The latch's part of the system: its quadratures after the others, the
  * pawl's and the cam's places, whether the panel starts inside the cam. */
-static void latch_setup(model_run_ctx *rc, size_t *dim)
+static void latch_setup(model_event_run *rc, size_t *dim)
 {
     model_sys_ctx *c = &rc->sys;
     const model_params *p = c->p;
@@ -137,7 +137,7 @@ static ds_status solver_failed(const model_params *p, const model_result *r, con
 static ds_status run_once(const model_params *p, model_result *r, double dt,
                           model_sample_fn sample, void *user, diag *e)
 {
-    model_run_ctx rc;
+    model_event_run rc;
     double y[ODE_MAX_DIM] = { 0 };
     ode_event events[EV_ALL];
 

@@ -10,7 +10,7 @@
 #include <string.h>
 
 /* Whether the stop hook asks the run to stop at T (asked every 16 steps). */
-int model_event_stop_asked(model_run_ctx *rc, double t)
+int model_event_stop_asked(model_event_run *rc, double t)
 {
     if (!rc->stop.fn || (++rc->stop_k & 15u) != 0)
         return 0;
@@ -22,7 +22,7 @@ int model_event_stop_asked(model_run_ctx *rc, double t)
 /* Start moving in direction DIR from rest: the gear's mode follows the sign
  * of the power through it, dir tau_m (tau_m's sign at w = 0 is that of
  * model_sys_gear_torque, which does not depend on the mode). */
-void model_event_start_moving(model_run_ctx *rc, int dir, const double *y)
+void model_event_start_moving(model_event_run *rc, int dir, const double *y)
 {
     model_sys_ctx *c = &rc->sys;
     c->th_hint = y[0];
@@ -38,7 +38,7 @@ void model_event_start_moving(model_run_ctx *rc, int dir, const double *y)
 
 /* The panel is at rest at Y (w = 0): move off, or stick (for good or while
  * a current decays).  Returns the driver's action. */
-static int come_to_rest(model_run_ctx *rc, double t, double *y)
+static int come_to_rest(model_event_run *rc, double t, double *y)
 {
     y[1] = 0.0; /* the event's own zero */
     int dir = model_sys_rest_decision(&rc->sys, y);
@@ -59,7 +59,7 @@ static int come_to_rest(model_run_ctx *rc, double t, double *y)
 }
 
 /* The run ends at rest in the band about th_eq. */
-static int settle(model_run_ctx *rc, double t)
+static int settle(model_event_run *rc, double t)
 {
     rc->at_rest = 1;
     rc->r->rest_time = t;
@@ -70,7 +70,7 @@ static int settle(model_run_ctx *rc, double t)
 /* The Coulomb torque changed (the cam starts or ends): new constants, and
  * the gear's mode anew from the sign of the power through it (the jump of
  * the torque may reverse it). */
-static void latch_remode(model_run_ctx *rc, const double *y)
+static void latch_remode(model_event_run *rc, const double *y)
 {
     model_sys_ctx *c = &rc->sys;
     c->T_out_now = c->p->T_out + model_sys_latch_cam_now(c);
@@ -92,14 +92,14 @@ static void latch_remode(model_run_ctx *rc, const double *y)
  * counting every contact does not converge.  Above a fixed fraction of the
  * latch speed the count is the physics' (a bounce at 1 % of the latch speed
  * carries 1e-4 of its energy). */
-static int is_impact(const model_run_ctx *rc, double v)
+static int is_impact(const model_event_run *rc, double v)
 {
     return v > 0 && v >= rc->sys.p->latch_impact_frac * rc->r->latch_speed;
 }
 
 /* The panel crosses the stop's face: the first contact latches it (the
  * deployment's time and speed), the pawl has dropped, the cam is done. */
-static int latch_stop_event(model_run_ctx *rc, double t, const double *y)
+static int latch_stop_event(model_event_run *rc, double t, const double *y)
 {
     model_sys_ctx *c = &rc->sys;
     const model_params *p = c->p;
@@ -124,7 +124,7 @@ static int latch_stop_event(model_run_ctx *rc, double t, const double *y)
     return ODE_EVENT_RESTART;
 }
 
-static int latch_event(model_run_ctx *rc, int index, double t, const double *y)
+static int latch_event(model_event_run *rc, int index, double t, const double *y)
 {
     model_sys_ctx *c = &rc->sys;
     /* an event at the stop's face (the pawl's, without free play) may be
@@ -151,7 +151,7 @@ static int latch_event(model_run_ctx *rc, int index, double t, const double *y)
 
 int model_event_handle(int index, double t, double *y, void *user)
 {
-    model_run_ctx *rc = user;
+    model_event_run *rc = user;
     int act;
     rc->sys.th_hint = y[0];
     switch (index) {
@@ -205,7 +205,7 @@ int model_event_handle(int index, double t, double *y, void *user)
  * t, y).  Returns 0, or 1 when the sampler failed. */
 
 /* One sample at TS; 0, MODEL_SAMPLE_COARSER, or 1 when the sampler failed. */
-static int sample_one(model_run_ctx *rc, double ts, model_state_at_fn at, const void *src)
+static int sample_one(model_event_run *rc, double ts, model_event_state_fn at, const void *src)
 {
     double y[ODE_MAX_DIM];
     at(src, ts, y);
@@ -218,7 +218,7 @@ static int sample_one(model_run_ctx *rc, double ts, model_state_at_fn at, const 
     return sr;
 }
 
-int model_event_sample_until(model_run_ctx *rc, double t1, model_state_at_fn at, const void *src)
+int model_event_sample_until(model_event_run *rc, double t1, model_event_state_fn at, const void *src)
 {
     while (rc->dt > 0 && rc->next_sample <= t1) {
         double ts = rc->next_sample;

@@ -287,7 +287,7 @@ static void exact_quadratures(const model_sys_ctx *c, const exact_mode *M, const
  * The break-away functions are monotone in i, so in t: each crosses at
  * most once, bracketed by its value at t_hi.  Returns the event (-1: none)
  * and its time after T in *TE. */
-static int exact_stuck(model_run_ctx *rc, double t, double *y, double t_hi, double *te)
+static int exact_stuck(model_event_run *rc, double t, double *y, double t_hi, double *te)
 {
     model_sys_ctx *c = &rc->sys;
     const model_params *p = c->p;
@@ -509,7 +509,7 @@ static int piece_rest(model_sys_ctx *c, const exact_mode *M, const exact_piece *
 /* Stuck in the full model from (T, Y): the current's decay to its first
  * break-away (*WHICH, -1 none) within T_END, in *H; the sampler's calls on
  * the way.  -1: the sampler failed. */
-static int stuck_piece(model_run_ctx *rc, double t, double *y, double t_end, int *which, double *h)
+static int stuck_piece(model_event_run *rc, double t, double *y, double t_end, int *which, double *h)
 {
     const model_params *p = rc->sys.p;
     double s[2 + ODE_MAX_DIM];
@@ -527,7 +527,7 @@ static int stuck_piece(model_run_ctx *rc, double t, double *y, double t_end, int
  * none) or T_END, at *H: its peaks, integrals, samples and end state.
  * Returns 0, 1 for a mode the closed form does not take, -1 when the
  * sampler failed. */
-static int moving_piece(model_run_ctx *rc, const exact_mode *M, const ode_event *events, size_t nev, double t,
+static int moving_piece(model_event_run *rc, const exact_mode *M, const ode_event *events, size_t nev, double t,
                         double *y, double t_end, int fired, exact_prev *pv, int *which, double *h)
 {
     model_sys_ctx *c = &rc->sys;
@@ -581,7 +581,7 @@ static int moving_piece(model_run_ctx *rc, const exact_mode *M, const ode_event 
 /* The run from (0, Y) to T_END by the closed form.  *UNSUPPORTED: a mode
  * that lti does not take (close roots, no progress): the caller runs again
  * with Rodas4. */
-ode_status model_exact_solve(model_run_ctx *rc, double *y, double t_end, const ode_event *events, size_t nev,
+ode_status model_exact_solve(model_event_run *rc, double *y, double t_end, const ode_event *events, size_t nev,
                              ode_stats *st, int *unsupported)
 {
     model_sys_ctx *c = &rc->sys;

@@ -238,7 +238,7 @@ static void step_affine_range(const ode_dense *d, const model_sys_ctx *c,
  * A linear design's are the affine functions' maxima on the interpolant
  * (a contact whose piece carries no torque is skipped); a nonlinear one's
  * (air drag, gravity on a tilted hinge) the sampled search of step_fmax. */
-static void latch_step(model_run_ctx *rc, const ode_dense *d)
+static void latch_step(model_event_run *rc, const ode_dense *d)
 {
     const model_sys_ctx *c = &rc->step_sys;
     model_result *r = rc->r;
@@ -282,7 +282,7 @@ static void dense_at(const void *src, double t, double *y)
 
 int model_ode_on_step(const ode_dense *d, void *user)
 {
-    model_run_ctx *rc = user;
+    model_event_run *rc = user;
     model_result *r = rc->r;
     const model_sys_ctx *c = &rc->sys;
 
