@@ -67,7 +67,7 @@ typedef struct cli_options {
     int list_presets;              /* --list-presets [KIND]                */
     int list_kind;                 /* a preset_kind, or -1 for all         */
     int list_cases;                /* --list-cases: the design's case names */
-    /* design answers (src/answers.c): calibration, plot, report */
+    /* calibration (src/batch_calib.c), --plot, --report (src/batch_files.c) */
     const char *calibrate;         /* --calibrate KEY[,KEY]                */
     const char *measured[CLI_MAX_MEASURED];   /* --measured SPEC, in order */
     size_t n_measured;

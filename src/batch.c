@@ -10,7 +10,8 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "answers.h"
+#include "batch_calib.h"
+#include "batch_files.h"
 #include "batch_tol.h"
 #include "batch_select.h"
 #include "outfile.h"
@@ -291,7 +292,7 @@ static ds_status check_outputs(const cli_options *o, diag *e)
         { "--report", NULL, NULL },
     };
     for (int k = 0; o->report_path && k < 2; k++) {
-        ds_status s = answers_figure_path(o->report_path, suffix[k], fig[k], sizeof fig[k], &link, e);
+        ds_status s = batch_files_figure_path(o->report_path, suffix[k], fig[k], sizeof fig[k], &link, e);
         if (s != DS_OK)
             return s;
         snprintf(note[k], sizeof note[k], "%s's figure %s", o->report_path, fig[k]);
@@ -324,7 +325,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         return diag_exit_code(s);
     }
     if (o->calibrate)
-        return answers_calibrate_main(o, out, err);
+        return batch_calib_main(o, out, err);
     if (o->select)
         return batch_select_main(o, out, err);
     memset(&rc, 0, sizeof rc);
@@ -348,7 +349,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         rc.case_name = o->case_name;
     }
     /* --plot's and --report's files are refused now, not after the runs */
-    if ((s = answers_check_files(o, &d, &e)) != DS_OK)
+    if ((s = batch_files_check(o, &d, &e)) != DS_OK)
         goto fail;
     /* the grid: each --sweep in order, then --rext (the fastest) */
     for (size_t k = 0; k < o->n_sweeps; k++) {
@@ -567,7 +568,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         s = diag_write_failed(&e, out, "the results");
         goto fail;
     }
-    if ((s = answers_write_files(o, &d, &e)) != DS_OK)
+    if ((s = batch_files_write(o, &d, &e)) != DS_OK)
         goto fail;
     if (have_exp) {
         have_exp = 0;

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "answers.h"
+#include "batch_files.h"
 #include "cpus.h"
 #include "design_edit.h"
 #include "design_write.h"
@@ -89,7 +89,7 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     }
     /* --report's files are refused before the trade's runs, not after them */
-    if ((s = answers_check_files(o, &d, &e)) != DS_OK)
+    if ((s = batch_files_check(o, &d, &e)) != DS_OK)
         goto fail;
     if (o->export_path) {
         if ((s = outfile_open(&exp, o->export_path, o->force, &e)) != DS_OK)
@@ -208,7 +208,7 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
             s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
             goto fail;
         }
-        s = answers_write_files_trade(o, &d, md, &e);
+        s = batch_files_write_trade(o, &d, md, &e);
         free(md);
         if (s != DS_OK)
             goto fail;

@@ -20,7 +20,7 @@ else no "bash_completion_is_generated_and_parses" "$(cat "$T/err")"; exit 0; fi
 # every option the parser source names ("--x" literals, getopt_long rows)
 # is in --help, and so in the completion; every option --help shows is one
 # the parser takes (not "unknown option")
-src=$( { grep -oh '"--[a-z][a-z-]*"' src/cli.c src/answers.c 2>/dev/null | tr -d '"';
+src=$( { grep -oh '"--[a-z][a-z-]*"' src/cli.c src/batch_calib.c src/batch_files.c 2>/dev/null | tr -d '"';
          grep -oh '{ *"[a-z][a-z-]*", *\(no\|required\|optional\)_argument' src/*.c 2>/dev/null |
              sed 's/{ *"\([a-z-]*\)".*/--\1/'; } | grep -v '^--print-' | sort -u)
 help=$("$D" --help | grep -o -- '--[a-z][a-z-]*' | sort -u)

@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
-    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
+    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select batch_calib batch_files batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):
@@ -82,7 +82,7 @@ report(not up, "no_room_includes_a_header_of_a_layer_above_its_own", "\n".join(u
 
 # the rules the rooms keep (README "Layout")
 screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_sweep"]
-bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "answers", "report")
+bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "batch_select", "batch_calib", "batch_files", "report")
        if y in deps.get(m, ())]
 report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".join(bad))
 src = {os.path.basename(f): open(f, encoding="utf-8", errors="replace").read() for f in glob.glob("src/*.c")}
@@ -146,8 +146,8 @@ ROOM_EXCEPT = {
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
-    "answers.c:answers_calibrate_main",
     "batch.c:batch_main",
+    "batch_calib.c:batch_calib_main",
     "batch_select.c:batch_select_main",
     "calibrate.c:calib_fit",
     "cli.c:one_option",

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* fuzz_measured: a --measured spec ('r_ext=50ohm,deploy_time=10s,
- * latch_speed=40 deg/s'; answers_parse_measured).  Oracles: a refused spec
+ * latch_speed=40 deg/s'; batch_calib_parse_measured).  Oracles: a refused spec
  * has a message quoting it; an accepted one gives one or two points, a
  * deploy time and/or a latch speed, each finite and above 0, at an R_ext in
  * its valid range; written back with bare SI numbers they parse to the
@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "answers.h"
+#include "batch_calib.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -24,7 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     diag e = { "" };
     const settings_info *rx = &settings_table[S_CIRCUIT_REXT];
     memset(pts, 0, sizeof pts);
-    if (answers_parse_measured(s, 0, 50.0, pts, &n, &e) != DS_OK) {
+    if (batch_calib_parse_measured(s, 0, 50.0, pts, &n, &e) != DS_OK) {
         if (strncmp(e.msg, "--measured", 10) != 0)
             fuzz_fail("\"%s\" refused without naming --measured: %s", s, e.msg);
         goto done;
@@ -41,7 +41,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         w += snprintf(spec + w, sizeof spec - (size_t)w, ",%s=%.17g",
                       p->q == CALIB_DEPLOY_TIME ? "deploy_time" : "latch_speed", p->value);
     }
-    if (answers_parse_measured(spec, 0, 50.0, back, &nb, &e) != DS_OK)
+    if (batch_calib_parse_measured(spec, 0, 50.0, back, &nb, &e) != DS_OK)
         fuzz_fail("\"%s\" parsed; written back as \"%s\" it is refused: %s", s, spec, e.msg);
     if (nb != n)
         fuzz_fail("\"%s\": %zu points, \"%s\" %zu", s, n, spec, nb);
