@@ -1,17 +1,17 @@
 /* SPDX-License-Identifier: MIT */
-/* batch: the batch faces -- plain runs, sweeps, --solve, --design-window
- * and --cases (src/batch.c), the tolerance studies (--worst-case,
- * --monte-carlo, --summarize: src/batch_tol.c, include/batch_tol.h) and
- * --list-presets and --list-cases.  Each returns the process exit status; results go to
- * OUT, messages to ERR. */
+/* batch: the batch face of plain runs, sweeps, --solve, --design-window
+ * and --cases, and --list-presets and --list-cases (the other batch faces:
+ * batch_tol.h, batch_calib.h, batch_select.h).  Each returns the process
+ * exit status; results go to OUT, messages to ERR. */
 #ifndef DEPLOYSIM_BATCH_H
 #define DEPLOYSIM_BATCH_H
 
 #include <stdio.h>
 #include "cli.h"
 
-/* Batch mode (--calibrate and the tolerance studies are dispatched from
- * here too). */
+/* Batch mode's runs: plain runs, sweeps, --solve, --design-window, --case
+ * and --cases (main hands --calibrate, --select and the tolerance studies
+ * to their own faces). */
 int batch_main(const cli_options *o, FILE *out, FILE *err);
 
 /* --list-presets: name, kind, source and key figures; 2 when a preset file

@@ -40,6 +40,12 @@ ds_status batch_files_write_at(const cli_options *o, const design *d, const doub
  * command to call before its first run. */
 ds_status batch_files_check(const cli_options *o, const design *d, diag *e);
 
+/* Every output the options name (--export, --trajectory, --samples-out,
+ * --plot, --report and the report's figures), checked against each other
+ * by file before anything is written (outfile_check_distinct): for every
+ * batch face, before it starts. */
+ds_status batch_files_check_distinct(const cli_options *o, diag *e);
+
 /* The report's figure PATH for report REPORT: REPORT without ".md", then
  * SUFFIX ("-deployment.svg"); LINK receives its name relative to the
  * report's folder. */

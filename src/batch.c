@@ -10,10 +10,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "batch_calib.h"
 #include "batch_files.h"
-#include "batch_tol.h"
-#include "batch_select.h"
 #include "outfile.h"
 #include "preset.h"
 #include "progress.h"
@@ -278,29 +275,6 @@ static ds_status all_failed(const design *d, const study_search *search, const c
                      st == DS_ERR_SOLVER ? "; the first: " : "", st == DS_ERR_SOLVER ? ce.msg : "");
 }
 
-/* Every output of the command, checked against each other by file before
- * anything is written (outfile_check_distinct).  A report's margins figure
- * counts even where the design sets no margin and it is not written. */
-static ds_status check_outputs(const cli_options *o, diag *e)
-{
-    char fig[2][1024], note[2][2100];
-    const char *link, *suffix[2] = { "-deployment.svg", "-margins.svg" };
-    outfile_name out[7] = {
-        { "--export", o->export_path, NULL },      { "--trajectory", o->trajectory, NULL },
-        { "--samples-out", o->samples_out, NULL }, { "--plot", o->plot_path, NULL },
-        { "--report", o->report_path, NULL },      { "--report", NULL, NULL },
-        { "--report", NULL, NULL },
-    };
-    for (int k = 0; o->report_path && k < 2; k++) {
-        ds_status s = batch_files_figure_path(o->report_path, suffix[k], fig[k], sizeof fig[k], &link, e);
-        if (s != DS_OK)
-            return s;
-        snprintf(note[k], sizeof note[k], "%s's figure %s", o->report_path, fig[k]);
-        out[5 + k] = (outfile_name){ "--report", fig[k], note[k] };
-    }
-    return outfile_check_distinct(out, 7, e);
-}
-
 int batch_main(const cli_options *o, FILE *out, FILE *err)
 {
     design d;
@@ -320,17 +294,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     row_ctx rc;
     traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
 
-    if ((s = check_outputs(o, &e)) != DS_OK) {
-        fprintf(err, "deploysim: %s\n", e.msg);
-        return diag_exit_code(s);
-    }
-    if (o->calibrate)
-        return batch_calib_main(o, out, err);
-    if (o->select)
-        return batch_select_main(o, out, err);
     memset(&rc, 0, sizeof rc);
-    if (o->worst_case || o->monte_carlo || o->n_summarize || o->sensitivity)
-        return batch_tolerance_main(o, out, err);
     if ((s = cli_load_design(o, &d, &e)) != DS_OK)
         goto fail;
     /* --case NAME: the case is the design; --cases: each in turn below */

@@ -45,6 +45,28 @@ ds_status batch_files_figure_path(const char *report, const char *suffix, char *
     return DS_OK;
 }
 
+/* (A report's margins figure counts even where the design sets no margin
+ * and it is not written.) */
+ds_status batch_files_check_distinct(const cli_options *o, diag *e)
+{
+    char fig[2][1024], note[2][2100];
+    const char *link, *suffix[2] = { "-deployment.svg", "-margins.svg" };
+    outfile_name out[7] = {
+        { "--export", o->export_path, NULL },      { "--trajectory", o->trajectory, NULL },
+        { "--samples-out", o->samples_out, NULL }, { "--plot", o->plot_path, NULL },
+        { "--report", o->report_path, NULL },      { "--report", NULL, NULL },
+        { "--report", NULL, NULL },
+    };
+    for (int k = 0; o->report_path && k < 2; k++) {
+        ds_status s = batch_files_figure_path(o->report_path, suffix[k], fig[k], sizeof fig[k], &link, e);
+        if (s != DS_OK)
+            return s;
+        snprintf(note[k], sizeof note[k], "%s's figure %s", o->report_path, fig[k]);
+        out[5 + k] = (outfile_name){ "--report", fig[k], note[k] };
+    }
+    return outfile_check_distinct(out, 7, e);
+}
+
 /* The report's figures' paths (FAM, MAR: 1024 bytes; "" without
  * --report), whether design D has a margins figure, and the rules between
  * the files' names. */

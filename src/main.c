@@ -1,11 +1,17 @@
 /* SPDX-License-Identifier: MIT */
-/* main: dispatch between --help/--version, batch mode and the screen. */
+/* main: parses the options (cli), loads the design and hands it to a face:
+ * --help/--version and the man page's tables, the listings, the batch faces
+ * (batch, batch_tol, batch_calib, batch_select) and the screen (ui). */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "batch.h"
+#include "batch_calib.h"
+#include "batch_files.h"
+#include "batch_select.h"
+#include "batch_tol.h"
 #include "cli.h"
 #include "preset.h"
 #include "progress.h"
@@ -15,6 +21,7 @@
 #include "ui_keys.h"
 
 static int dispatch(const cli_options *po);
+static int run_batch(const cli_options *o);
 static int run_screen(const cli_options *o);
 static void die_of_sigpipe(void);
 
@@ -111,8 +118,26 @@ static int dispatch(const cli_options *po)
     if (o.list_cases)
         return batch_list_cases(&o, stdout, stderr);
     if (o.batch)
-        return batch_main(&o, stdout, stderr);
+        return run_batch(&o);
     return run_screen(&o);
+}
+
+/* The batch faces, each after the one check of every output's name. */
+static int run_batch(const cli_options *o)
+{
+    diag e = { "" };
+    ds_status s = batch_files_check_distinct(o, &e);
+    if (s != DS_OK) {
+        fprintf(stderr, "deploysim: %s\n", e.msg);
+        return diag_exit_code(s);
+    }
+    if (o->calibrate)
+        return batch_calib_main(o, stdout, stderr);
+    if (o->select)
+        return batch_select_main(o, stdout, stderr);
+    if (o->worst_case || o->monte_carlo || o->n_summarize || o->sensitivity)
+        return batch_tolerance_main(o, stdout, stderr);
+    return batch_main(o, stdout, stderr);
 }
 
 /* The screen runs on a design loaded here, as batch mode's is. */

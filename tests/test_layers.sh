@@ -85,6 +85,11 @@ screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_sweep
 bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "batch_select", "batch_calib", "batch_files", "report")
        if y in deps.get(m, ())]
 report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".join(bad))
+# main hands the options to each face: no face dispatches to another
+# (issue 32, item 3)
+FACES = ("batch", "batch_tol", "batch_calib", "batch_select")
+bad = ["%s includes %s.h" % (m, y) for m in FACES for y in FACES if y != m and y in deps.get(m, ())]
+report(not bad, "main_hands_the_options_to_each_batch_face", "\n".join(bad))
 src = {os.path.basename(f): open(f, encoding="utf-8", errors="replace").read() for f in glob.glob("src/*.c")}
 bad = [f for f, t in sorted(src.items()) if f != "model.c" and re.search(r"\bmodel_params_fall_back\s*\(", t)]
 report(not bad, "the_auto_fall_back_is_applied_only_inside_the_model", " ".join(bad))
