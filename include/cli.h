@@ -11,9 +11,11 @@
 #include <stdio.h>
 #include "design.h"
 #include "diag.h"
-#include "model.h"
-#include "report.h"
-#include "study.h"
+
+/* the option values of the study's types (study.h), held by cli_parse's
+ * allocations (cli_free) */
+struct study_range;
+struct study_target;
 
 #define CLI_MAX_SETS 64
 #define CLI_MAX_MEASURED 64
@@ -25,13 +27,13 @@ typedef struct cli_options {
     int batch;                     /* --batch, or implied by --calibrate,
                                       --plot and --report                    */
     const char *design_path;       /* DESIGN.cfg, or NULL for the default    */
-    study_range rext;              /* --rext LIST|RANGE, ohm                 */
-    size_t n_rext;                 /* rext.n, 0 without --rext               */
-    study_range sweep[CLI_MAX_SWEEPS]; /* --sweep KEY=RANGE, in order        */
+    struct study_range *rext;      /* --rext LIST|RANGE, ohm                 */
+    size_t n_rext;                 /* rext->n, 0 without --rext              */
+    struct study_range *sweep;     /* [CLI_MAX_SWEEPS]: --sweep KEY=RANGE, in order */
     settings_id sweep_key[CLI_MAX_SWEEPS];
     size_t n_sweeps;
     int solve;                     /* --solve TARGET                         */
-    study_target target;
+    struct study_target *target;
     int design_window;             /* --design-window                        */
     int has_for;                   /* --for KEY (default R_ext)              */
     settings_id for_key;
@@ -53,7 +55,7 @@ typedef struct cli_options {
     size_t n_sets;
     const char *model;             /* --model auto|full|reduced, or NULL     */
     const char *solver;            /* --solver auto|exact|dp45|rodas4, or NULL */
-    report_format format;          /* --format                               */
+    int format;                    /* --format: a report_format (report.h)   */
     const char *trajectory;        /* --trajectory FILE                      */
     double trajectory_dt;          /* --trajectory-dt SECONDS (0.01)         */
     int has_trajectory_dt;         /* --trajectory-dt was given              */
@@ -85,7 +87,8 @@ typedef struct cli_options {
 } cli_options;
 
 /* Parse ARGV.  Errors are usage errors (DS_ERR_INPUT) with a message.
- * cli_free releases the ranges (also after a failed parse). */
+ * cli_free releases the ranges and the target (also after a failed
+ * parse). */
 ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e);
 void cli_free(cli_options *o);
 

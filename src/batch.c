@@ -14,6 +14,8 @@
 #include "outfile.h"
 #include "preset.h"
 #include "progress.h"
+#include "report.h"
+#include "study.h"
 #include "tolerance.h"
 #include "units.h"
 #include "utf8.h"
@@ -321,7 +323,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         swept[nswept++] = o->sweep_key[k];
     }
     if (o->n_rext > 1 || (o->n_rext == 1 && o->n_sweeps > 0)) {
-        axes[naxes++] = (study_axis){ S_CIRCUIT_REXT, &o->rext };
+        axes[naxes++] = (study_axis){ S_CIRCUIT_REXT, o->rext };
         if (o->n_sweeps > 0)
             swept[nswept++] = S_CIRCUIT_REXT;
     }
@@ -378,14 +380,14 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
             s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
             goto fail;
         }
-        if ((s = study_solve(&d, &o->target, &search, sol, &e)) != DS_OK)
+        if ((s = study_solve(&d, o->target, &search, sol, &e)) != DS_OK)
             goto search_failed;
         if (sol->nroots == 0 && sol->n_defined == 0 && (size_t)sol->solver_failures >= sol->n_undefined) {
             s = all_failed(&d, &search, "--solve", &e);
             goto fail;
         }
         if (sol->nroots == 0) {
-            study_solution_explain(sol, &o->target, &search, why, sizeof why);
+            study_solution_explain(sol, o->target, &search, why, sizeof why);
             s = diag_fail(&e, DS_ERR_INPUT, "%s", why);
             goto fail;
         }
@@ -394,7 +396,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
         if (o->export_path && (s = export_solved(&d, o, sol, exp.fp, &e)) != DS_OK)
             goto fail;
         axes[naxes++] = (study_axis){ o->for_key, &answers };
-        rc.target = &o->target;
+        rc.target = o->target;
         rc.solved_key = o->for_key;
         rc.solved_res = sol->res;
         rc.cols.solved = 1;
@@ -513,11 +515,11 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if (sol && o->format == REPORT_TEXT) {
         double kf, qf;
         const char *ku = study_key_unit(o->for_key, &kf);
-        const char *qu = run_quantity_unit(o->target.q, &qf);
+        const char *qu = run_quantity_unit(o->target->q, &qf);
         for (size_t k = 0; k < sol->nroots; k++)
             fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g%s%s (residual %.3g%s%s)\n",
                     settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
-                    ku[0] ? " " : "", ku, run_quantity_name(o->target.q), o->target.value / qf,
+                    ku[0] ? " " : "", ku, run_quantity_name(o->target->q), o->target->value / qf,
                     qu[0] ? " " : "", qu, sol->residual[k] / qf, qu[0] ? " " : "", qu);
     }
     rows_texts(&rc, &dw, &notes);

@@ -26,7 +26,7 @@ ds_status batch_files_rexts(const cli_options *o, const design *d, double *rexts
     if (o->n_rext > CLI_MAX_FAMILY_REXT) /* (cli_parse refuses them) */
         return diag_fail(e, DS_ERR_INPUT, "--rext: too many values");
     for (size_t k = 0; k < o->n_rext; k++)
-        rexts[(*nr)++] = study_range_value(&o->rext, k);
+        rexts[(*nr)++] = study_range_value(o->rext, k);
     return DS_OK;
 }
 

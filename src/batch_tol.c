@@ -103,7 +103,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
     size_t nr = o->n_rext > 1 ? o->n_rext : 1;
     for (size_t j = 0; j < nr; j++) {
         *at = *d;
-        if (o->n_rext > 1 && (st = design_set_value(at, S_CIRCUIT_REXT, study_range_value(&o->rext, j), "--rext",
+        if (o->n_rext > 1 && (st = design_set_value(at, S_CIRCUIT_REXT, study_range_value(o->rext, j), "--rext",
                                                     e)) != DS_OK)
             goto cleanup;
         wc_progress_ctx pc = { "--worst-case", j, nr };

@@ -10,7 +10,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "model.h"
 #include "preset.h"
+#include "report.h"
+#include "study.h"
 #include "units.h"
 #include "design_read.h"
 #include "select.h"
@@ -143,13 +146,13 @@ void cli_write_man_quantities(FILE *out)
 static ds_status parse_rext(const char *list, cli_options *o, diag *e)
 {
     char err[1024];
-    study_range_free(&o->rext);
+    study_range_free(o->rext);
     o->n_rext = 0;
-    if (study_range_parse(list, DIM_RESISTANCE, &o->rext, err, sizeof err) != 0)
+    if (study_range_parse(list, DIM_RESISTANCE, o->rext, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s", err);
-    if (study_range_check(&o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
+    if (study_range_check(o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s: %s", list, err);
-    o->n_rext = o->rext.n;
+    o->n_rext = o->rext->n;
     return DS_OK;
 }
 
@@ -273,9 +276,15 @@ static ds_status parse_count(const char *opt, const char *v, unsigned long long 
 
 void cli_free(cli_options *o)
 {
-    study_range_free(&o->rext);
-    for (size_t k = 0; k < CLI_MAX_SWEEPS; k++)
+    if (o->rext)
+        study_range_free(o->rext);
+    for (size_t k = 0; o->sweep && k < CLI_MAX_SWEEPS; k++)
         study_range_free(&o->sweep[k]);
+    free(o->rext);
+    free(o->sweep);
+    free(o->target);
+    o->rext = o->sweep = NULL;
+    o->target = NULL;
 }
 
 /* The options, for getopt_long.  Each takes its whole name (no
@@ -424,7 +433,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_SWEEP: s = parse_sweep(v, o, e); break;
     case OPT_SOLVE: {
         char err[512];
-        if (study_target_parse(v, &o->target, err, sizeof err) != 0)
+        if (study_target_parse(v, o->target, err, sizeof err) != 0)
             return diag_fail(e, DS_ERR_INPUT, "--solve %s", err);
         o->solve = 1;
         break;
@@ -511,10 +520,13 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         o->solver = v;
         break;
     }
-    case OPT_FORMAT:
-        if (report_format_parse(v, &o->format) != 0)
+    case OPT_FORMAT: {
+        report_format f;
+        if (report_format_parse(v, &f) != 0)
             return diag_fail(e, DS_ERR_INPUT, "--format: \"%s\": expected text, json or csv", v);
+        o->format = f;
         break;
+    }
     case OPT_TRAJECTORY_DT: {
         char err[256];
         if (units_parse(v, DIM_TIME, &o->trajectory_dt, err, sizeof err) != 0)
@@ -644,6 +656,11 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     unsigned char seen[OPT_END - OPT_BATCH] = { 0 };
     int first_batch_only = 0; /* the first option only batch mode takes */
     memset(o, 0, sizeof *o);
+    o->rext = calloc(1, sizeof *o->rext);
+    o->sweep = calloc(CLI_MAX_SWEEPS, sizeof *o->sweep);
+    o->target = calloc(1, sizeof *o->target);
+    if (!o->rext || !o->sweep || !o->target)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     o->trajectory_dt = 0.01;
     o->list_kind = -1;
     o->seed = 1;
@@ -797,7 +814,7 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
         return s;
     if (o->n_rext == 1) {
         char v[64];
-        snprintf(v, sizeof v, "%.17g", study_range_value(&o->rext, 0));
+        snprintf(v, sizeof v, "%.17g", study_range_value(o->rext, 0));
         if ((s = design_set_text(d, S_CIRCUIT_REXT, v, "--rext", e)) != DS_OK)
             return s;
     }

@@ -90,6 +90,12 @@ report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".joi
 FACES = ("batch", "batch_tol", "batch_calib", "batch_select")
 bad = ["%s includes %s.h" % (m, y) for m in FACES for y in FACES if y != m and y in deps.get(m, ())]
 report(not bad, "main_hands_the_options_to_each_batch_face", "\n".join(bad))
+# the parser's header includes only what its declarations need: the
+# option values of the study's types are declared there by name (issue 32,
+# item 3)
+text = open("include/cli.h", encoding="utf-8").read()
+bad = [h for h in ("model.h", "report.h", "study.h") if re.search(r'#\s*include\s+"%s"' % re.escape(h), text)]
+report(not bad, "the_parsers_header_includes_no_model_report_or_study", "cli.h includes " + " ".join(bad))
 src = {os.path.basename(f): open(f, encoding="utf-8", errors="replace").read() for f in glob.glob("src/*.c")}
 bad = [f for f, t in sorted(src.items()) if f != "model.c" and re.search(r"\bmodel_params_fall_back\s*\(", t)]
 report(not bad, "the_auto_fall_back_is_applied_only_inside_the_model", " ".join(bad))
