@@ -277,301 +277,398 @@ static ds_status all_failed(const design *d, const study_search *search, const c
                      st == DS_ERR_SOLVER ? "; the first: " : "", st == DS_ERR_SOLVER ? ce.msg : "");
 }
 
-int batch_main(const cli_options *o, FILE *out, FILE *err)
-{
+/* One batch command's state: the design, its outputs, the grid and the
+ * rows (batch_main's steps below share it). */
+typedef struct batch_job {
+    const cli_options *o;
+    FILE *out, *err;
     design d;
-    diag e = { "" };
-    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
-    outfile traj = { 0 }, exp = { 0 };
-    int have_traj = 0, have_exp = 0, status = 0;
-    size_t rows = 0;
-    ds_status s;
+    diag e;
+    diag_warnings dw, rw, notes;
+    outfile traj, exp;
+    int have_traj, have_exp;
+    size_t rows;
     study_axis axes[STUDY_MAX_AXES];
     settings_id swept[STUDY_MAX_AXES];
-    size_t naxes = 0, nswept = 0;
-    study_range answers = { 0 };
-    study_solution *sol = NULL;
-    study_window *win = NULL;
+    size_t naxes, nswept;
+    size_t case_last;           /* --cases: the last case's index, else 0  */
+    study_range answers;        /* --solve's roots, --design-window's value */
+    study_solution *sol;
+    study_window *win;
     study_search search;
+    search_progress sprog;
     row_ctx rc;
-    traj_ctx tc = { NULL, 0.0, &rows, 0, { 0 }, -1, 0 };
+    traj_ctx tc;
+} batch_job;
 
-    memset(&rc, 0, sizeof rc);
-    if ((s = cli_load_design(o, &d, &e)) != DS_OK)
-        goto fail;
-    /* --case NAME: the case is the design; --cases: each in turn below */
-    size_t case_last = o->cases ? d.ncases : 0;
+/* The design the options name; with --case NAME, the case is the design
+ * (--cases: each in turn, in run_rows). */
+static ds_status load_design(batch_job *j)
+{
+    const cli_options *o = j->o;
+    ds_status s;
+    if ((s = cli_load_design(o, &j->d, &j->e)) != DS_OK)
+        return s;
+    j->case_last = o->cases ? j->d.ncases : 0;
     if (o->case_name) {
-        const design_case *dc = design_find_case(&d, o->case_name);
-        if (!dc) {
-            s = diag_fail(&e, DS_ERR_INPUT, "--case %s: the design has no such case (%zu case%s%s)", o->case_name,
-                          d.ncases, d.ncases == 1 ? "" : "s", d.ncases ? ": see --cases" : "");
-            goto fail;
-        }
-        size_t ci = (size_t)(dc - d.cases) + 1;
-        design base = d;
-        if ((s = tol_case_design(&base, ci, &d, &e)) != DS_OK)
-            goto fail;
-        rc.case_name = o->case_name;
+        const design_case *dc = design_find_case(&j->d, o->case_name);
+        if (!dc)
+            return diag_fail(&j->e, DS_ERR_INPUT, "--case %s: the design has no such case (%zu case%s%s)",
+                             o->case_name, j->d.ncases, j->d.ncases == 1 ? "" : "s",
+                             j->d.ncases ? ": see --cases" : "");
+        size_t ci = (size_t)(dc - j->d.cases) + 1;
+        design base = j->d;
+        if ((s = tol_case_design(&base, ci, &j->d, &j->e)) != DS_OK)
+            return s;
+        j->rc.case_name = o->case_name;
     }
-    /* --plot's and --report's files are refused now, not after the runs */
-    if ((s = batch_files_check(o, &d, &e)) != DS_OK)
-        goto fail;
-    /* the grid: each --sweep in order, then --rext (the fastest) */
+    return DS_OK;
+}
+
+/* The grid: each --sweep in order, then --rext (the fastest). */
+static ds_status grid_axes(batch_job *j)
+{
+    const cli_options *o = j->o;
     for (size_t k = 0; k < o->n_sweeps; k++) {
-        axes[naxes++] = (study_axis){ o->sweep_key[k], &o->sweep[k] };
-        swept[nswept++] = o->sweep_key[k];
+        j->axes[j->naxes++] = (study_axis){ o->sweep_key[k], &o->sweep[k] };
+        j->swept[j->nswept++] = o->sweep_key[k];
     }
     if (o->n_rext > 1 || (o->n_rext == 1 && o->n_sweeps > 0)) {
-        axes[naxes++] = (study_axis){ S_CIRCUIT_REXT, o->rext };
+        j->axes[j->naxes++] = (study_axis){ S_CIRCUIT_REXT, o->rext };
         if (o->n_sweeps > 0)
-            swept[nswept++] = S_CIRCUIT_REXT;
+            j->swept[j->nswept++] = S_CIRCUIT_REXT;
     }
-    if ((s = study_sweep_check(&d, axes, naxes, &e)) != DS_OK)
-        goto fail;
+    return study_sweep_check(&j->d, j->axes, j->naxes, &j->e);
+}
+
+/* --trajectory and --export: every output is opened before anything is
+ * written. */
+static ds_status open_outputs(batch_job *j)
+{
+    const cli_options *o = j->o;
+    ds_status s;
     if (o->trajectory) {
-        /* every output is opened before anything is written */
-        if ((s = outfile_open(&traj, o->trajectory, o->force, &e)) != DS_OK)
-            goto fail;
-        have_traj = 1;
-        tc.fp = traj.fp;
+        if ((s = outfile_open(&j->traj, o->trajectory, o->force, &j->e)) != DS_OK)
+            return s;
+        j->have_traj = 1;
+        j->tc.fp = j->traj.fp;
         /* with --sweep, the swept keys' values (SI) tell the runs apart */
-        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a", traj.fp);
+        fputs("r_ext_ohm,t_s,theta_deg,omega_deg_s,current_a", j->traj.fp);
         for (size_t k = 0; k < o->n_sweeps; k++)
-            fprintf(traj.fp, ",%s.%s", settings_table[o->sweep_key[k]].group, settings_table[o->sweep_key[k]].name);
-        fputc('\n', traj.fp);
-        tc.nswept = o->n_sweeps;
+            fprintf(j->traj.fp, ",%s.%s", settings_table[o->sweep_key[k]].group,
+                    settings_table[o->sweep_key[k]].name);
+        fputc('\n', j->traj.fp);
+        j->tc.nswept = o->n_sweeps;
     }
     /* the export is written now and committed with the trajectory, after
      * the results: no file is committed beside results that could not be
      * written */
     if (o->export_path) {
-        if ((s = design_validate(&d, &e)) != DS_OK || (s = outfile_open(&exp, o->export_path, o->force, &e)) != DS_OK)
-            goto fail;
-        have_exp = 1;
+        if ((s = design_validate(&j->d, &j->e)) != DS_OK
+            || (s = outfile_open(&j->exp, o->export_path, o->force, &j->e)) != DS_OK)
+            return s;
+        j->have_exp = 1;
         /* (with --solve, the solved design is written below) */
-        if (!o->solve && (s = design_write(&d, exp.fp, &e)) != DS_OK)
-            goto fail;
+        if (!o->solve && (s = design_write(&j->d, j->exp.fp, &j->e)) != DS_OK)
+            return s;
     }
-    run_design_notes(&d, &dw, &notes);
+    return DS_OK;
+}
+
+/* A search that failed (S): stopped part way, it has no answer: a root or
+ * a window is only said once the whole range has been scanned. */
+static ds_status search_stopped(batch_job *j, ds_status s)
+{
+    if (s == DS_ERR_INTERRUPTED) {
+        char msg[sizeof j->e.msg];
+        snprintf(msg, sizeof msg, "%s", j->e.msg);
+        diag_fail(&j->e, s, "%s: %s %s; no answer (%s is only given from the whole scan)%s", progress_signal_word(),
+                  j->sprog.what, msg,
+                  j->o->solve ? "a root" : "a window", j->have_exp ? "; the export is not written" : "");
+    }
+    return s;
+}
+
+/* --solve: the roots are the rows (an axis along --for). */
+static ds_status solve_first(batch_job *j)
+{
+    const cli_options *o = j->o;
+    study_solution *sol;
+    char why[2048];
+    ds_status s;
+    if (!(sol = j->sol = malloc(sizeof *j->sol)))
+        return diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+    if ((s = study_solve(&j->d, o->target, &j->search, sol, &j->e)) != DS_OK)
+        return search_stopped(j, s);
+    if (sol->nroots == 0 && sol->n_defined == 0 && (size_t)sol->solver_failures >= sol->n_undefined)
+        return all_failed(&j->d, &j->search, "--solve", &j->e);
+    if (sol->nroots == 0) {
+        study_solution_explain(sol, o->target, &j->search, why, sizeof why);
+        return diag_fail(&j->e, DS_ERR_INPUT, "%s", why);
+    }
+    for (size_t k = 0; k < sol->nroots; k++)
+        j->answers.list[j->answers.n++] = sol->x[k];
+    if (o->export_path && (s = export_solved(&j->d, o, sol, j->exp.fp, &j->e)) != DS_OK)
+        return s;
+    j->axes[j->naxes++] = (study_axis){ o->for_key, &j->answers };
+    j->rc.target = o->target;
+    j->rc.solved_key = o->for_key;
+    j->rc.solved_res = sol->res;
+    j->rc.cols.solved = 1;
+    return DS_OK;
+}
+
+/* --design-window: the recommended value is the row (none without a
+ * window, said why). */
+static ds_status window_first(batch_job *j)
+{
+    study_window *win;
+    ds_status s;
+    if (!(win = j->win = malloc(sizeof *j->win)))
+        return diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+    if ((s = study_design_window(&j->d, &j->search, win, &j->e)) != DS_OK)
+        return search_stopped(j, s);
+    if (win->nwindows == 0 && win->solver_failures >= (j->search.scan < 2 ? 2 : j->search.scan))
+        return all_failed(&j->d, &j->search, "--design-window", &j->e);
+    if (win->nwindows == 0) {
+        char why[2048];
+        study_window_explain(win, &j->search, why, sizeof why);
+        fprintf(j->err, "deploysim: %s\n", why);
+    } else {
+        j->answers.list[j->answers.n++] = win->recommended;
+    }
+    j->axes[j->naxes++] = (study_axis){ j->o->for_key, &j->answers };
+    j->rc.window = win;
+    return DS_OK;
+}
+
+/* --solve and --design-window search first; their answers are the rows. */
+static ds_status search_first(batch_job *j)
+{
+    const cli_options *o = j->o;
+    j->sprog = (search_progress){ o->solve ? "--solve" : "--design-window", o->quiet ? NULL : j->err, 0 };
+    if (!o->solve && !o->design_window)
+        return DS_OK;
+    study_search_default(&j->d, o->for_key, &j->search);
+    j->search.progress = search_progress_fn;
+    j->search.progress_user = &j->sprog;
+    if (o->has_within) {
+        j->search.from = o->within_from;
+        j->search.to = o->within_to;
+    }
+    j->answers.kind = STUDY_RANGE_LIST;
+    j->answers.list = malloc(STUDY_MAX_ROOTS * sizeof *j->answers.list);
+    if (!j->answers.list)
+        return diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+    return o->solve ? solve_first(j) : window_first(j);
+}
+
+/* The rows' context (where they go, their columns, the texts of rows that
+ * run designs of their own) and the table's head. */
+static ds_status rows_begin(batch_job *j)
+{
+    const cli_options *o = j->o;
+    row_ctx *rc = &j->rc;
+    ds_status s;
+    rc->out = j->out;
+    rc->err = j->err;
+    rc->format = o->format;
+    rc->cases = o->cases;
+    rc->per_row = o->cases;
+    for (size_t k = 0; k < j->naxes; k++)
+        rc->per_row |= j->axes[k].key != S_CIRCUIT_REXT;
+    if (rc->per_row) {
+        rc->acc_dw = calloc(1, sizeof *rc->acc_dw);
+        rc->acc_notes = calloc(1, sizeof *rc->acc_notes);
+        if (!rc->acc_dw || !rc->acc_notes)
+            return diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+    }
+    rc->dw = &j->dw;
+    rc->notes = &j->notes;
+    rc->rw = &j->rw;
+    rc->tc = &j->tc;
+    int solved = rc->cols.solved, window = rc->window != NULL;
+    report_columns_for(&rc->cols, &j->d, j->swept, j->nswept);
+    if (o->cases && (s = report_columns_add_cases(&rc->cols, &j->d, 0, j->case_last, &j->e)) != DS_OK)
+        return s;
+    rc->cols.solved = solved;
+    rc->cols.window = window;
+    rc->cols.cased = o->cases || o->case_name;
+    if (j->win && o->format == REPORT_JSON)
+        report_window(j->out, o->format, j->win, &j->search, &j->d, o->case_name);
+    report_begin_cols(j->out, o->format, j->d.path, &rc->cols);
+    return DS_OK;
+}
+
+/* Ctrl-C during the rows: the runs done are printed; a partial trajectory
+ * is not kept.  Returns the exit status. */
+static int rows_stopped(batch_job *j)
+{
+    const cli_options *o = j->o;
+    rows_texts(&j->rc, &j->dw, &j->notes);
+    report_end(j->out, j->err, o->format, o->quiet, &j->dw, &j->rw, &j->notes);
+    fflush(j->out);
+    diag_fail(&j->e, DS_ERR_INPUT, "%s: %zu of %zu runs done%s", progress_signal_word(), j->rc.done, j->rc.runs,
+              j->have_traj ? "; the trajectory is not written" : j->have_exp ? "; the export is not written" : "");
+    if (j->have_traj) {
+        j->have_traj = 0;
+        outfile_abort(&j->traj);
+    }
+    if (j->have_exp) {
+        j->have_exp = 0;
+        outfile_abort(&j->exp);
+    }
+    fprintf(j->err, "deploysim: %s\n", j->e.msg);
+    return progress_exit_status();
+}
+
+/* The rows: the grid, with --cases the nominal design's, then each
+ * case's.  *STOPPED: a signal stopped them (said: rows_stopped). */
+static ds_status run_rows(batch_job *j, int *stopped)
+{
+    const cli_options *o = j->o;
+    row_ctx *rc = &j->rc;
+    ds_status s;
+    *stopped = 0;
+    if (j->win && j->win->nwindows == 0)
+        return DS_OK;
+    /* without a trajectory, a sample at each accepted step only for the
+     * progress line and Ctrl-C: a fine time grid cost 8x the solve per
+     * row (bench/bench_sweep) */
+    rc->max_time = design_get(&j->d, S_SIM_MAX_TIME);
+    rc->runs = 1;
+    for (size_t k = 0; k < j->naxes; k++)
+        rc->runs *= j->axes[k].range->n;
+    rc->runs *= o->cases ? j->case_last + 1 : 1;
+    double dt = j->have_traj ? o->trajectory_dt : 0.0;
+    study_sweep_opts so = { dt, write_sample, &j->tc, before_row, MODEL_AUTO };
+    progress_runs(rc->runs);
+    if (!o->cases) {
+        s = study_sweep(&j->d, j->axes, j->naxes, &so, emit_row, rc, &j->e);
+    } else {
+        /* --cases: the nominal design, then each case, each over the R_ext */
+        design *dc = malloc(sizeof *dc);
+        s = dc ? DS_OK : diag_fail(&j->e, DS_ERR_NOMEM, "out of memory");
+        for (size_t ci = 0; ci <= j->case_last && s == DS_OK && !progress_interrupted(); ci++) {
+            if ((s = tol_case_design(&j->d, ci, dc, &j->e)) != DS_OK)
+                break;
+            rc->case_name = tol_case_name(&j->d, ci);
+            s = study_sweep(dc, j->axes, j->naxes, &so, emit_row, rc, &j->e);
+        }
+        free(dc);
+    }
+    progress_run_end();
+    if (progress_interrupted()) {
+        *stopped = 1;
+        return DS_OK;
+    }
+    if (s != DS_OK) {
+        if (j->have_traj && j->rows > (size_t)TRAJECTORY_ROWS_MAX)
+            s = diag_fail(&j->e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "
+                          "(now %g s)", o->trajectory, TRAJECTORY_ROWS_MAX, o->trajectory_dt);
+        else if (j->have_traj && ferror(j->traj.fp))
+            s = diag_fail(&j->e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
+        else if (ferror(j->out))
+            s = diag_write_failed(&j->e, j->out, "the results");
+    }
+    return s;
+}
+
+/* --solve's text: each root and what it gives. */
+static void print_solved(FILE *out, const cli_options *o, const study_solution *sol)
+{
+    double kf, qf;
+    const char *ku = study_key_unit(o->for_key, &kf);
+    const char *qu = run_quantity_unit(o->target->q, &qf);
+    for (size_t k = 0; k < sol->nroots; k++)
+        fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g%s%s (residual %.3g%s%s)\n",
+                settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
+                ku[0] ? " " : "", ku, run_quantity_name(o->target->q), o->target->value / qf,
+                qu[0] ? " " : "", qu, sol->residual[k] / qf, qu[0] ? " " : "", qu);
+}
+
+/* After the rows: the window's and the solve's text, the closing notes
+ * and warnings; then the files (plot, report, export, trajectory), none
+ * committed beside results that could not be written. */
+static ds_status rows_end(batch_job *j)
+{
+    const cli_options *o = j->o;
+    FILE *out = j->out, *err = j->err;
+    ds_status s;
+    if (j->win && o->format == REPORT_TEXT)
+        report_window(out, o->format, j->win, &j->search, &j->d, o->case_name);
+    if (j->sol && o->format == REPORT_TEXT)
+        print_solved(out, o, j->sol);
+    rows_texts(&j->rc, &j->dw, &j->notes);
+    progress_run_end(); /* the diagnostics below go where the line was */
+    report_end(out, err, o->format, o->quiet, &j->dw, &j->rw, &j->notes);
+    if (j->rc.target && j->rc.worst_residual_rel > 1e-6)
+        fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
+                "tighten simulation.rtol (now %g)\n", j->rc.worst_residual_rel, design_get(&j->d, S_SIM_RTOL));
+    if (fflush(out) != 0 || ferror(out))
+        return diag_write_failed(&j->e, out, "the results");
+    if ((s = batch_files_write(o, &j->d, &j->e)) != DS_OK)
+        return s;
+    if (j->have_exp) {
+        j->have_exp = 0;
+        if ((s = outfile_commit(&j->exp, &j->e)) != DS_OK)
+            return s;
+    }
+    if (j->have_traj) {
+        j->have_traj = 0;
+        if ((s = outfile_commit(&j->traj, &j->e)) != DS_OK)
+            return s;
+    }
+    return DS_OK;
+}
+
+int batch_main(const cli_options *o, FILE *out, FILE *err)
+{
+    batch_job *j = calloc(1, sizeof *j);
+    int status = 0, stopped = 0;
+    ds_status s;
+    if (!j) {
+        fprintf(err, "deploysim: out of memory\n");
+        return diag_exit_code(DS_ERR_NOMEM);
+    }
+    j->o = o;
+    j->out = out;
+    j->err = err;
+    j->tc = (traj_ctx){ NULL, 0.0, &j->rows, 0, { 0 }, -1, 0 };
+    if ((s = load_design(j)) != DS_OK)
+        goto fail;
+    /* --plot's and --report's files are refused now, not after the runs */
+    if ((s = batch_files_check(o, &j->d, &j->e)) != DS_OK || (s = grid_axes(j)) != DS_OK
+        || (s = open_outputs(j)) != DS_OK)
+        goto fail;
+    run_design_notes(&j->d, &j->dw, &j->notes);
 
     /* the signals that stop work, and the progress line, from here on */
     progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
-    /* --solve and --design-window search first; their answers are the rows */
-    search_progress sprog = { o->solve ? "--solve" : "--design-window", o->quiet ? NULL : err, 0 };
-    if (o->solve || o->design_window) {
-        study_search_default(&d, o->for_key, &search);
-        search.progress = search_progress_fn;
-        search.progress_user = &sprog;
-        if (o->has_within) {
-            search.from = o->within_from;
-            search.to = o->within_to;
-        }
-        answers.kind = STUDY_RANGE_LIST;
-        answers.list = malloc(STUDY_MAX_ROOTS * sizeof *answers.list);
-        if (!answers.list) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-    }
-    if (o->solve) {
-        char why[2048];
-        if (!(sol = malloc(sizeof *sol))) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-        if ((s = study_solve(&d, o->target, &search, sol, &e)) != DS_OK)
-            goto search_failed;
-        if (sol->nroots == 0 && sol->n_defined == 0 && (size_t)sol->solver_failures >= sol->n_undefined) {
-            s = all_failed(&d, &search, "--solve", &e);
-            goto fail;
-        }
-        if (sol->nroots == 0) {
-            study_solution_explain(sol, o->target, &search, why, sizeof why);
-            s = diag_fail(&e, DS_ERR_INPUT, "%s", why);
-            goto fail;
-        }
-        for (size_t k = 0; k < sol->nroots; k++)
-            answers.list[answers.n++] = sol->x[k];
-        if (o->export_path && (s = export_solved(&d, o, sol, exp.fp, &e)) != DS_OK)
-            goto fail;
-        axes[naxes++] = (study_axis){ o->for_key, &answers };
-        rc.target = o->target;
-        rc.solved_key = o->for_key;
-        rc.solved_res = sol->res;
-        rc.cols.solved = 1;
-    } else if (o->design_window) {
-        if (!(win = malloc(sizeof *win))) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-        if ((s = study_design_window(&d, &search, win, &e)) != DS_OK)
-            goto search_failed;
-        if (win->nwindows == 0 && win->solver_failures >= (search.scan < 2 ? 2 : search.scan)) {
-            s = all_failed(&d, &search, "--design-window", &e);
-            goto fail;
-        }
-        if (win->nwindows == 0) {
-            char why[2048];
-            study_window_explain(win, &search, why, sizeof why);
-            fprintf(err, "deploysim: %s\n", why);
-        } else {
-            answers.list[answers.n++] = win->recommended;
-        }
-        axes[naxes++] = (study_axis){ o->for_key, &answers };
-        rc.window = win;
-    }
-
-    rc.out = out;
-    rc.err = err;
-    rc.format = o->format;
-    rc.cases = o->cases;
-    rc.per_row = o->cases;
-    for (size_t k = 0; k < naxes; k++)
-        rc.per_row |= axes[k].key != S_CIRCUIT_REXT;
-    if (rc.per_row) {
-        rc.acc_dw = calloc(1, sizeof *rc.acc_dw);
-        rc.acc_notes = calloc(1, sizeof *rc.acc_notes);
-        if (!rc.acc_dw || !rc.acc_notes) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-    }
-    rc.dw = &dw;
-    rc.notes = &notes;
-    rc.rw = &rw;
-    rc.tc = &tc;
-    {
-        int solved = rc.cols.solved, window = rc.window != NULL;
-        report_columns_for(&rc.cols, &d, swept, nswept);
-        if (o->cases && (s = report_columns_add_cases(&rc.cols, &d, 0, case_last, &e)) != DS_OK)
-            goto fail;
-        rc.cols.solved = solved;
-        rc.cols.window = window;
-        rc.cols.cased = o->cases || o->case_name;
-    }
-    if (win && o->format == REPORT_JSON)
-        report_window(out, o->format, win, &search, &d, o->case_name);
-    report_begin_cols(out, o->format, d.path, &rc.cols);
-    if (!win || win->nwindows > 0) {
-        /* without a trajectory, a sample at each accepted step only for the
-         * progress line and Ctrl-C: a fine time grid cost 8x the solve per
-         * row (bench/bench_sweep) */
-        rc.max_time = design_get(&d, S_SIM_MAX_TIME);
-        rc.runs = 1;
-        for (size_t k = 0; k < naxes; k++)
-            rc.runs *= axes[k].range->n;
-        rc.runs *= o->cases ? case_last + 1 : 1;
-        double dt = have_traj ? o->trajectory_dt : 0.0;
-        study_sweep_opts so = { dt, write_sample, &tc, before_row, MODEL_AUTO };
-        progress_runs(rc.runs);
-        if (!o->cases) {
-            s = study_sweep(&d, axes, naxes, &so, emit_row, &rc, &e);
-        } else {
-            /* --cases: the nominal design, then each case, each over the R_ext */
-            design *dc = malloc(sizeof *dc);
-            s = dc ? DS_OK : diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            for (size_t ci = 0; ci <= case_last && s == DS_OK && !progress_interrupted(); ci++) {
-                if ((s = tol_case_design(&d, ci, dc, &e)) != DS_OK)
-                    break;
-                rc.case_name = tol_case_name(&d, ci);
-                s = study_sweep(dc, axes, naxes, &so, emit_row, &rc, &e);
-            }
-            free(dc);
-        }
-        progress_run_end();
-        if (progress_interrupted()) {
-            /* Ctrl-C: the runs done are printed; a partial trajectory is not kept */
-            rows_texts(&rc, &dw, &notes);
-            report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
-            fflush(out);
-            s = diag_fail(&e, DS_ERR_INPUT, "%s: %zu of %zu runs done%s", progress_signal_word(), rc.done, rc.runs,
-                          have_traj ? "; the trajectory is not written" : have_exp ? "; the export is not written" : "");
-            if (have_traj) {
-                have_traj = 0;
-                outfile_abort(&traj);
-            }
-            if (have_exp) {
-                have_exp = 0;
-                outfile_abort(&exp);
-            }
-            fprintf(err, "deploysim: %s\n", e.msg);
-            status = progress_exit_status();
-            goto cleanup;
-        }
-        if (s != DS_OK) {
-            if (have_traj && rows > (size_t)TRAJECTORY_ROWS_MAX)
-                s = diag_fail(&e, DS_ERR_INPUT, "%s: more than %.0e rows; give a larger --trajectory-dt "
-                              "(now %g s)", o->trajectory, TRAJECTORY_ROWS_MAX, o->trajectory_dt);
-            else if (have_traj && ferror(traj.fp))
-                s = diag_fail(&e, DS_ERR_IO, "%s: %s", o->trajectory, strerror(errno ? errno : EIO));
-            else if (ferror(out))
-                s = diag_write_failed(&e, out, "the results");
-            goto fail;
-        }
-    }
-    if (win && o->format == REPORT_TEXT)
-        report_window(out, o->format, win, &search, &d, o->case_name);
-    if (sol && o->format == REPORT_TEXT) {
-        double kf, qf;
-        const char *ku = study_key_unit(o->for_key, &kf);
-        const char *qu = run_quantity_unit(o->target->q, &qf);
-        for (size_t k = 0; k < sol->nroots; k++)
-            fprintf(out, "solved: %s.%s = %.10g%s%s gives %s = %.10g%s%s (residual %.3g%s%s)\n",
-                    settings_table[o->for_key].group, settings_table[o->for_key].name, sol->x[k] / kf,
-                    ku[0] ? " " : "", ku, run_quantity_name(o->target->q), o->target->value / qf,
-                    qu[0] ? " " : "", qu, sol->residual[k] / qf, qu[0] ? " " : "", qu);
-    }
-    rows_texts(&rc, &dw, &notes);
-    progress_run_end(); /* the diagnostics below go where the line was */
-    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
-    if (rc.target && rc.worst_residual_rel > 1e-6)
-        fprintf(err, "deploysim: warning: the solved value misses the target by %.3g of it; "
-                "tighten simulation.rtol (now %g)\n", rc.worst_residual_rel, design_get(&d, S_SIM_RTOL));
-    /* the results first: no file (plot, report, export, trajectory) is
-     * committed beside results that could not be written */
-    if (fflush(out) != 0 || ferror(out)) {
-        s = diag_write_failed(&e, out, "the results");
+    if ((s = search_first(j)) != DS_OK || (s = rows_begin(j)) != DS_OK || (s = run_rows(j, &stopped)) != DS_OK)
         goto fail;
+    if (stopped) {
+        status = rows_stopped(j);
+        goto cleanup;
     }
-    if ((s = batch_files_write(o, &d, &e)) != DS_OK)
+    if ((s = rows_end(j)) != DS_OK)
         goto fail;
-    if (have_exp) {
-        have_exp = 0;
-        if ((s = outfile_commit(&exp, &e)) != DS_OK)
-            goto fail;
-    }
-    if (have_traj) {
-        have_traj = 0;
-        s = outfile_commit(&traj, &e);
-        if (s != DS_OK)
-            goto fail;
-    }
-    status = rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
+    status = j->rc.solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
     goto cleanup;
-search_failed:
-    if (s == DS_ERR_INTERRUPTED) {
-        /* a search stopped part way has no answer: a root or a window is
-           only said once the whole range has been scanned */
-        char msg[sizeof e.msg];
-        snprintf(msg, sizeof msg, "%s", e.msg);
-        diag_fail(&e, s, "%s: %s %s; no answer (%s is only given from the whole scan)%s", progress_signal_word(),
-                  sprog.what, msg,
-                  o->solve ? "a root" : "a window", have_exp ? "; the export is not written" : "");
-    }
 fail:
-    if (have_traj)
-        outfile_abort(&traj);
-    if (have_exp)
-        outfile_abort(&exp);
-    status = diag_report(err, s, &e);
+    if (j->have_traj)
+        outfile_abort(&j->traj);
+    if (j->have_exp)
+        outfile_abort(&j->exp);
+    status = diag_report(err, s, &j->e);
 cleanup:
     progress_end();
-    free(rc.acc_dw);
-    free(rc.acc_notes);
-    study_range_free(&answers);
-    free(sol);
-    free(win);
+    free(j->rc.acc_dw);
+    free(j->rc.acc_notes);
+    study_range_free(&j->answers);
+    free(j->sol);
+    free(j->win);
+    free(j);
     return status;
 }
 
