@@ -315,179 +315,228 @@ static int calib_progress(size_t runs, size_t iterations, void *user)
     return progress_interrupted();
 }
 
-int batch_calib_main(const cli_options *o, FILE *out, FILE *err)
+/* The measurements: --measured, then --measured-trajectory (PTS: owned by
+ * the caller, also on failure; at R_ext D's value where one gives none). */
+static ds_status read_measurements(const cli_options *o, const design *d, calib_point **pts, size_t *n, diag *e)
 {
-    design d, fitted, cased;    /* cased: the fitted design in --case's case */
-    diag e = { "" };
-    calib_problem pb;
-    calib_result res;
-    calib_point *pts = NULL;
-    size_t n = 0;
-    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 }, cw = { 0 }; /* cw: the fit's own */
-    int solver_failed = 0;
     ds_status s;
-
-    memset(&pb, 0, sizeof pb);
-    memset(&res, 0, sizeof res);
-    if ((s = cli_load_design(o, &d, &e)) != DS_OK)
-        goto fail;
-    /* every file refused now, not after the fit and its runs */
-    if ((s = parse_keys(o->calibrate, &pb, &e)) != DS_OK || (s = batch_files_check(o, &d, &e)) != DS_OK
-        || (o->export_path && (s = outfile_check(o->export_path, o->force, &e)) != DS_OK))
-        goto fail;
-    double r_default = design_get(&d, S_CIRCUIT_REXT);
-    if (o->n_measured && !(pts = calloc(2 * o->n_measured, sizeof *pts))) {
-        s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-        goto fail;
-    }
+    double r_default = design_get(d, S_CIRCUIT_REXT);
+    if (o->n_measured && !(*pts = calloc(2 * o->n_measured, sizeof **pts)))
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < o->n_measured; k++)
-        if ((s = batch_calib_parse_measured(o->measured[k], k, r_default, pts, &n, &e)) != DS_OK)
-            goto fail;
+        if ((s = batch_calib_parse_measured(o->measured[k], k, r_default, *pts, n, e)) != DS_OK)
+            return s;
     for (size_t k = 0; k < o->n_measured_traj; k++)
-        if ((s = calib_read_trajectory(o->measured_traj[k], r_default, &pts, &n, &e)) != DS_OK)
-            goto fail;
-    pb.pts = pts;
-    pb.n_pts = n;
-    /* a key that no measurement can depend on is said at once, as --solve
-       says it (study_quantity_independent), not after a fit's runs */
-    for (size_t k = 0; k < pb.n_keys; k++) {
+        if ((s = calib_read_trajectory(o->measured_traj[k], r_default, pts, n, e)) != DS_OK)
+            return s;
+    return DS_OK;
+}
+
+/* A key that no measurement can depend on is said at once, as --solve
+ * says it (study_quantity_independent), not after a fit's runs. */
+static ds_status check_dependence(const design *d, const calib_problem *pb, diag *e)
+{
+    const calib_point *pts = pb->pts;
+    size_t n = pb->n_pts;
+    for (size_t k = 0; k < pb->n_keys; k++) {
         const char *why = NULL;
         size_t j = 0;
         for (; j < n; j++) {
             if (pts[j].q == CALIB_ANGLE)
                 break;
-            why = study_quantity_independent(&d, pts[j].q == CALIB_DEPLOY_TIME ? RUN_Q_DEPLOY_TIME
-                                                                                : RUN_Q_LATCH_SPEED, pb.keys[k]);
+            why = study_quantity_independent(d, pts[j].q == CALIB_DEPLOY_TIME ? RUN_Q_DEPLOY_TIME
+                                                                               : RUN_Q_LATCH_SPEED, pb->keys[k]);
             if (!why)
                 break;
         }
-        if (n > 0 && j == n) {
-            s = diag_fail(&e, DS_ERR_INPUT, "--calibrate %s.%s: no measurement depends on it (%s): fit another key",
-                          settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, why);
-            goto fail;
-        }
+        if (n > 0 && j == n)
+            return diag_fail(e, DS_ERR_INPUT, "--calibrate %s.%s: no measurement depends on it (%s): fit another key",
+                             settings_table[pb->keys[k]].group, settings_table[pb->keys[k]].name, why);
     }
-    pb.progress = calib_progress;
+    return DS_OK;
+}
+
+/* The runs of the fitted design FITTED: at --rext when given, else at each
+ * measured R_ext once (REXTS: CLI_MAX_FAMILY_REXT). */
+static ds_status fitted_rexts(const cli_options *o, const design *fitted, const calib_problem *pb, double *rexts,
+                              size_t *nr, diag *e)
+{
+    *nr = 0;
+    if (o->n_rext > 0)
+        return batch_files_rexts(o, fitted, rexts, nr, e);
+    for (size_t i = 0; i < pb->n_pts && *nr < CLI_MAX_FAMILY_REXT; i++) {
+        size_t j = 0;
+        while (j < *nr && rexts[j] != pb->pts[i].r_ext)
+            j++;
+        if (j == *nr)
+            rexts[(*nr)++] = pb->pts[i].r_ext;
+    }
+    return DS_OK;
+}
+
+/* The fit's own warnings (CW). */
+static void fit_warnings(const calib_problem *pb, const calib_result *res, diag_warnings *cw)
+{
+    if (!res->converged)
+        diag_warn(cw, "calibration: the fit stopped after %zu iterations without converging: the keys "
+                  "may trade off along a valley (see identifiable)", res->iterations);
+    if (!res->identifiable)
+        diag_warn(cw, "calibration: the data do not identify the keys: %s", res->why);
+    if (res->sigma_why[0])
+        diag_warn(cw, "calibration: no uncertainty: %s", res->sigma_why);
+    for (size_t k = 0; k < pb->n_keys; k++)
+        if (res->at_bound[k])
+            diag_warn(cw, "calibration: %s.%s is held at a bound of its valid range (%.6g): the data would "
+                      "take it beyond; the fit there is within 3 sigma (5 %% without one) of every measurement",
+                      settings_table[pb->keys[k]].group, settings_table[pb->keys[k]].name, res->value[k]);
+}
+
+/* A calibration's results: the fit, its fitted design and warnings, the
+ * R_ext of its runs. */
+typedef struct calib_answer {
+    calib_problem pb;
+    calib_result res;
+    design fitted, cased;       /* cased: the fitted design in --case's case */
+    diag_warnings cw;           /* the fit's own warnings                   */
+    double rexts[CLI_MAX_FAMILY_REXT];
+    size_t nr;
+} calib_answer;
+
+/* The runs' rows as batch's: with the design's requirements judged; with
+ * --case, in that case (the test the data come from).  *SOLVER_FAILED:
+ * a run's solver failed (said on ERR). */
+static ds_status print_runs(const cli_options *o, FILE *out, FILE *err, calib_answer *a, int *solver_failed,
+                            diag *e)
+{
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
+    const calib_result *res = &a->res;
+    ds_status s;
+    run_design_notes(&a->fitted, &dw, &notes);
+    for (size_t k = 0; k < a->cw.n; k++)
+        diag_warn(&dw, "%s", a->cw.msg[k]);
+    print_calibration(out, o->format, &a->pb, res, &a->fitted);
+    const design *rd = &a->fitted;
+    if (o->case_name) {
+        a->cased = a->fitted;
+        if ((s = design_apply_case(&a->cased, design_find_case(&a->fitted, o->case_name), e)) != DS_OK)
+            return s;
+        rd = &a->cased;
+    }
+    report_columns cols;
+    report_columns_for(&cols, rd, NULL, 0);
+    if (o->format == REPORT_CSV) {
+        cols.ncal = a->pb.n_keys < REPORT_CAL_MAX ? a->pb.n_keys : REPORT_CAL_MAX;
+        memcpy(cols.cal_key, a->pb.keys, cols.ncal * sizeof *cols.cal_key);
+    }
+    report_begin_cols(out, o->format, a->fitted.path, &cols);
+    for (size_t k = 0; k < a->nr; k++) {
+        run_result rr;
+        s = run_design_at(rd, a->rexts[k], MODEL_AUTO, 0.0, NULL, NULL, &rr, e);
+        if (s == DS_ERR_SOLVER) {
+            fprintf(err, "deploysim: %s\n", e->msg);
+            *solver_failed = 1;
+            continue;
+        }
+        if (s != DS_OK)
+            return s;
+        report_extra x;
+        memset(&x, 0, sizeof x);
+        x.reqs = cols.nreq ? &rr.reqs : NULL;
+        for (size_t j = 0; j < cols.ncal; j++) {
+            x.cal_value[j] = res->value[j];
+            x.cal_sigma[j] = res->sigma[j];
+            x.cal_at_bound[j] = res->at_bound[j];
+        }
+        x.cal_identifiable = res->identifiable;
+        x.cal_rms = res->rms;
+        report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
+        run_warnings(&rr.model, &rw);
+    }
+    progress_run_end(); /* the diagnostics below go where the line was */
+    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
+    return DS_OK;
+}
+
+/* --plot and --report of the fitted design (the report carries the
+ * calibration's text summary), then --export. */
+static ds_status write_files(const cli_options *o, const calib_answer *a, diag *e)
+{
+    ds_status s;
+    if (o->report_path) {
+        char *text = NULL;
+        size_t tlen = 0;
+        FILE *mem = open_memstream(&text, &tlen);
+        if (!mem)
+            return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+        print_calibration(mem, REPORT_TEXT, &a->pb, &a->res, &a->fitted);
+        fclose(mem);
+        batch_files_extras x = { text, &a->cw, NULL };
+        s = batch_files_write_at(o, &a->fitted, a->rexts, a->nr, &x, e);
+        free(text);
+    } else {
+        s = batch_files_write_at(o, &a->fitted, a->rexts, a->nr, NULL, e);
+    }
+    if (s != DS_OK)
+        return s;
+    if (o->export_path && (s = design_export(&a->fitted, o->export_path, o->force, e)) != DS_OK)
+        return s;
+    return DS_OK;
+}
+
+int batch_calib_main(const cli_options *o, FILE *out, FILE *err)
+{
+    design d;
+    diag e = { "" };
+    calib_answer *a = calloc(1, sizeof *a);
+    calib_point *pts = NULL;
+    size_t n = 0;
+    int solver_failed = 0;
+    ds_status s;
+
+    if (!a) {
+        fprintf(err, "deploysim: out of memory\n");
+        return diag_exit_code(DS_ERR_NOMEM);
+    }
+    calib_problem *pb = &a->pb;
+    if ((s = cli_load_design(o, &d, &e)) != DS_OK)
+        goto cleanup;
+    /* every file refused now, not after the fit and its runs */
+    if ((s = parse_keys(o->calibrate, pb, &e)) != DS_OK || (s = batch_files_check(o, &d, &e)) != DS_OK
+        || (o->export_path && (s = outfile_check(o->export_path, o->force, &e)) != DS_OK))
+        goto cleanup;
+    s = read_measurements(o, &d, &pts, &n, &e);
+    pb->pts = pts;
+    pb->n_pts = n;
+    if (s != DS_OK || (s = check_dependence(&d, pb, &e)) != DS_OK)
+        goto cleanup;
+    pb->progress = calib_progress;
     /* the signals that stop the fit, and its progress line */
     progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
-    s = o->case_name ? calib_fit_case(&d, o->case_name, &pb, &res, &fitted, &e)
-                     : calib_fit(&d, &pb, &res, &fitted, &e);
+    s = o->case_name ? calib_fit_case(&d, o->case_name, pb, &a->res, &a->fitted, &e)
+                     : calib_fit(&d, pb, &a->res, &a->fitted, &e);
     if (s == DS_ERR_INTERRUPTED) {
         char msg[sizeof e.msg];
         snprintf(msg, sizeof msg, "%s", e.msg);
         diag_fail(&e, s, "%s: --calibrate: %s; no fit%s", progress_signal_word(), msg,
                   o->export_path ? ", nothing exported" : "");
     }
-    if (s != DS_OK)
-        goto fail;
-
-    /* the runs of the fitted design: at --rext when given, else at each
-     * measured R_ext once */
-    double rexts[CLI_MAX_FAMILY_REXT];
-    size_t nr = 0;
-    if (o->n_rext > 0) {
-        if ((s = batch_files_rexts(o, &fitted, rexts, &nr, &e)) != DS_OK)
-            goto fail;
-    } else {
-        for (size_t i = 0; i < n && nr < CLI_MAX_FAMILY_REXT; i++) {
-            size_t j = 0;
-            while (j < nr && rexts[j] != pts[i].r_ext)
-                j++;
-            if (j == nr)
-                rexts[nr++] = pts[i].r_ext;
-        }
-    }
-    if (!res.converged)
-        diag_warn(&cw, "calibration: the fit stopped after %zu iterations without converging: the keys "
-                  "may trade off along a valley (see identifiable)", res.iterations);
-    if (!res.identifiable)
-        diag_warn(&cw, "calibration: the data do not identify the keys: %s", res.why);
-    if (res.sigma_why[0])
-        diag_warn(&cw, "calibration: no uncertainty: %s", res.sigma_why);
-    for (size_t k = 0; k < pb.n_keys; k++)
-        if (res.at_bound[k])
-            diag_warn(&cw, "calibration: %s.%s is held at a bound of its valid range (%.6g): the data would "
-                      "take it beyond; the fit there is within 3 sigma (5 %% without one) of every measurement",
-                      settings_table[pb.keys[k]].group, settings_table[pb.keys[k]].name, res.value[k]);
-    run_design_notes(&fitted, &dw, &notes);
-    for (size_t k = 0; k < cw.n; k++)
-        diag_warn(&dw, "%s", cw.msg[k]);
-    print_calibration(out, o->format, &pb, &res, &fitted);
-    /* the runs' rows as batch's: with the design's requirements judged; with
-     * --case, in that case (the test the data come from) */
-    const design *rd = &fitted;
-    if (o->case_name) {
-        cased = fitted;
-        if ((s = design_apply_case(&cased, design_find_case(&fitted, o->case_name), &e)) != DS_OK)
-            goto fail;
-        rd = &cased;
-    }
-    report_columns cols;
-    report_columns_for(&cols, rd, NULL, 0);
-    if (o->format == REPORT_CSV) {
-        cols.ncal = pb.n_keys < REPORT_CAL_MAX ? pb.n_keys : REPORT_CAL_MAX;
-        memcpy(cols.cal_key, pb.keys, cols.ncal * sizeof *cols.cal_key);
-    }
-    report_begin_cols(out, o->format, fitted.path, &cols);
-    for (size_t k = 0; k < nr; k++) {
-        run_result rr;
-        s = run_design_at(rd, rexts[k], MODEL_AUTO, 0.0, NULL, NULL, &rr, &e);
-        if (s == DS_ERR_SOLVER) {
-            fprintf(err, "deploysim: %s\n", e.msg);
-            solver_failed = 1;
-            continue;
-        }
-        if (s != DS_OK)
-            goto fail;
-        report_extra x;
-        memset(&x, 0, sizeof x);
-        x.reqs = cols.nreq ? &rr.reqs : NULL;
-        for (size_t j = 0; j < cols.ncal; j++) {
-            x.cal_value[j] = res.value[j];
-            x.cal_sigma[j] = res.sigma[j];
-            x.cal_at_bound[j] = res.at_bound[j];
-        }
-        x.cal_identifiable = res.identifiable;
-        x.cal_rms = res.rms;
-        report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
-        run_warnings(&rr.model, &rw);
-    }
-    progress_run_end(); /* the diagnostics below go where the line was */
-    report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
+    if (s != DS_OK || (s = fitted_rexts(o, &a->fitted, pb, a->rexts, &a->nr, &e)) != DS_OK)
+        goto cleanup;
+    fit_warnings(pb, &a->res, &a->cw);
+    if ((s = print_runs(o, out, err, a, &solver_failed, &e)) != DS_OK)
+        goto cleanup;
     /* the results first: no file is committed beside results that could
      * not be written */
-    if (fflush(out) != 0 || ferror(out)) {
+    if (fflush(out) != 0 || ferror(out))
         s = diag_write_failed(&e, out, "the results");
-        goto fail;
-    }
-    if (o->report_path) {
-        /* the report carries the calibration's text summary */
-        char *text = NULL;
-        size_t tlen = 0;
-        FILE *mem = open_memstream(&text, &tlen);
-        if (!mem) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-        print_calibration(mem, REPORT_TEXT, &pb, &res, &fitted);
-        fclose(mem);
-        batch_files_extras x = { text, &cw, NULL };
-        s = batch_files_write_at(o, &fitted, rexts, nr, &x, &e);
-        free(text);
-    } else {
-        s = batch_files_write_at(o, &fitted, rexts, nr, NULL, &e);
-    }
+    else
+        s = write_files(o, a, &e);
+cleanup:
+    calib_result_free(&a->res);
+    free(pts);
+    free(a);
+    progress_end();
     if (s != DS_OK)
-        goto fail;
-    if (o->export_path && (s = design_export(&fitted, o->export_path, o->force, &e)) != DS_OK)
-        goto fail;
-    calib_result_free(&res);
-    free(pts);
-    progress_end();
+        return diag_report(err, s, &e);
     return solver_failed ? diag_exit_code(DS_ERR_SOLVER) : 0;
-fail:
-    calib_result_free(&res);
-    free(pts);
-    progress_end();
-    return diag_report(err, s, &e);
 }

@@ -157,7 +157,6 @@ ROOM_EXCEPT = {
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
-    "batch_calib.c:batch_calib_main",
     "batch_select.c:batch_select_main",
     "calibrate.c:calib_fit",
     "cli.c:one_option",
