@@ -403,6 +403,79 @@ static const char *batch_only(int id)
     }
 }
 
+/* --rank, --model, --solver, --format (option ID): one word of a list;
+ * the format is kept parsed, the others as the words (the faces and the
+ * design read them). */
+static ds_status parse_choice(int id, const char *v, cli_options *o, diag *e)
+{
+    sel_rank r;
+    model_kind k;
+    model_solver sv;
+    report_format f;
+    if (id == OPT_FORMAT) {
+        if (report_format_parse(v, &f) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--format: \"%s\": expected text, json or csv", v);
+        o->format = f;
+        return DS_OK;
+    }
+    int bad = id == OPT_RANK ? sel_rank_parse(v, &r) : id == OPT_MODEL ? model_kind_parse(v, &k)
+                                                                       : model_solver_parse(v, &sv);
+    if (bad != 0)
+        return diag_fail(e, DS_ERR_INPUT,
+                         id == OPT_RANK ? "--rank %s: expected window, margin, gear_torque or mass"
+                         : id == OPT_MODEL ? "--model: \"%s\": expected auto, full or reduced"
+                                           : "--solver: \"%s\": expected auto, exact, dp45 or rodas4", v);
+    *(id == OPT_RANK ? &o->rank : id == OPT_MODEL ? &o->model : &o->solver) = v;
+    return DS_OK;
+}
+
+/* --sample-range FROM:TO */
+static ds_status parse_sample_range(const char *v, cli_options *o, diag *e)
+{
+    char buf[64];
+    const char *colon = strchr(v, ':');
+    if (!colon || (size_t)(colon - v) >= sizeof buf)
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: expected FROM:TO, e.g. 0:1000", v);
+    snprintf(buf, sizeof buf, "%.*s", (int)(colon - v), v);
+    if (parse_count("--sample-range", buf, 0, 100000000ull, &o->range_from, e) != DS_OK ||
+        parse_count("--sample-range", colon + 1, 0, 100000000ull, &o->range_to, e) != DS_OK)
+        return DS_ERR_INPUT;
+    if (!(o->range_from < o->range_to))
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: FROM must be below TO", v);
+    o->has_range = 1;
+    return DS_OK;
+}
+
+/* --trajectory-dt SECONDS */
+static ds_status parse_trajectory_dt(const char *v, cli_options *o, diag *e)
+{
+    char err[256];
+    if (units_parse(v, DIM_TIME, &o->trajectory_dt, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: \"%s\": %s", v, err);
+    if (!(o->trajectory_dt >= 1e-6 && o->trajectory_dt <= 1e3))
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: %g s is out of range [1e-6, 1000]",
+                         o->trajectory_dt);
+    o->has_trajectory_dt = 1;
+    return DS_OK;
+}
+
+/* --sensitivity-all X%: "10%", "10 %", "2.5%": a percentage, the % sign
+ * required. */
+static ds_status parse_sensitivity_all(const char *v, cli_options *o, diag *e)
+{
+    char *end;
+    double pct = strtod(v, &end);
+    while (*end == ' ')
+        end++;
+    if (end == v || strcmp(end, "%") != 0 || !isfinite(pct))
+        return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: expected a percentage, e.g. 10%%", v);
+    if (!(pct > 0 && pct < 100))
+        return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: the move must be above 0 and below 100 %%", v);
+    o->sensitivity = o->sensitivity_all = 1;
+    o->sens_fraction = pct / 100.0;
+    return DS_OK;
+}
+
 /* One option ID with value V (NULL for a flag); ARGV and NEXT for the ones
  * that take the words after them (--list-presets KIND, --summarize). */
 static ds_status one_option(int id, const char *v, int argc, char **argv, int *next, cli_options *o,
@@ -442,13 +515,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_SELECT: o->select = 1; break;
     case OPT_MOTORS: o->motors = v; break;
     case OPT_GEARHEADS: o->gearheads = v; break;
-    case OPT_RANK: {
-        sel_rank r;
-        if (sel_rank_parse(v, &r) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", v);
-        o->rank = v;
-        break;
-    }
+    case OPT_RANK: s = parse_choice(id, v, o, e); break;
     case OPT_PICK:
         if (parse_count("--pick", v, 1, 1000000ull, &o->pick, e) != DS_OK)
             return DS_ERR_INPUT;
@@ -478,20 +545,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         break;
     }
     case OPT_SAMPLES_OUT: o->samples_out = v; break;
-    case OPT_SAMPLE_RANGE: {
-        char buf[64];
-        const char *colon = strchr(v, ':');
-        if (!colon || (size_t)(colon - v) >= sizeof buf)
-            return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: expected FROM:TO, e.g. 0:1000", v);
-        snprintf(buf, sizeof buf, "%.*s", (int)(colon - v), v);
-        if (parse_count("--sample-range", buf, 0, 100000000ull, &o->range_from, e) != DS_OK ||
-            parse_count("--sample-range", colon + 1, 0, 100000000ull, &o->range_to, e) != DS_OK)
-            return DS_ERR_INPUT;
-        if (!(o->range_from < o->range_to))
-            return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: FROM must be below TO", v);
-        o->has_range = 1;
-        break;
-    }
+    case OPT_SAMPLE_RANGE: s = parse_sample_range(v, o, e); break;
     case OPT_SUMMARIZE:
         while (*next < argc && argv[*next][0] != '-') {
             if (o->n_summarize >= CLI_MAX_SETS)
@@ -506,37 +560,8 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
             return diag_fail(e, DS_ERR_INPUT, "--set: at most %d", CLI_MAX_SETS);
         o->sets[o->n_sets++] = v;
         break;
-    case OPT_MODEL: {
-        model_kind k;
-        if (model_kind_parse(v, &k) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--model: \"%s\": expected auto, full or reduced", v);
-        o->model = v;
-        break;
-    }
-    case OPT_SOLVER: {
-        model_solver sv;
-        if (model_solver_parse(v, &sv) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, exact, dp45 or rodas4", v);
-        o->solver = v;
-        break;
-    }
-    case OPT_FORMAT: {
-        report_format f;
-        if (report_format_parse(v, &f) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--format: \"%s\": expected text, json or csv", v);
-        o->format = f;
-        break;
-    }
-    case OPT_TRAJECTORY_DT: {
-        char err[256];
-        if (units_parse(v, DIM_TIME, &o->trajectory_dt, err, sizeof err) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: \"%s\": %s", v, err);
-        if (!(o->trajectory_dt >= 1e-6 && o->trajectory_dt <= 1e3))
-            return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: %g s is out of range [1e-6, 1000]",
-                             o->trajectory_dt);
-        o->has_trajectory_dt = 1;
-        break;
-    }
+    case OPT_MODEL: case OPT_SOLVER: case OPT_FORMAT: s = parse_choice(id, v, o, e); break;
+    case OPT_TRAJECTORY_DT: s = parse_trajectory_dt(v, o, e); break;
     case OPT_TRAJECTORY: o->trajectory = v; break;
     case OPT_EXPORT: o->export_path = v; break;
     case OPT_CALIBRATE: o->calibrate = v; break;
@@ -553,20 +578,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_PLOT: o->plot_path = v; break;
     case OPT_REPORT: o->report_path = v; break;
     case OPT_SENSITIVITY: o->sensitivity = 1; break;
-    case OPT_SENSITIVITY_ALL: {
-        /* "10%", "10 %", "2.5%": a percentage, the % sign required */
-        char *end;
-        double pct = strtod(v, &end);
-        while (*end == ' ')
-            end++;
-        if (end == v || strcmp(end, "%") != 0 || !isfinite(pct))
-            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: expected a percentage, e.g. 10%%", v);
-        if (!(pct > 0 && pct < 100))
-            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: the move must be above 0 and below 100 %%", v);
-        o->sensitivity = o->sensitivity_all = 1;
-        o->sens_fraction = pct / 100.0;
-        break;
-    }
+    case OPT_SENSITIVITY_ALL: s = parse_sensitivity_all(v, o, e); break;
     default: break;
     }
     return s;

@@ -159,7 +159,6 @@ ROOM_EXCEPT = {
 FUNC_EXCEPT = {
     "batch_select.c:batch_select_main",
     "calibrate.c:calib_fit",
-    "cli.c:one_option",
     "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
     "model.c:run_once",
