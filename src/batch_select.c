@@ -67,6 +67,100 @@ static ds_status export_row(const design *d, const sel_row *row, const cli_optio
     return design_write(&w, exp->fp, e);
 }
 
+/* The user's own words (WORDS: 2 CLI_MAX_SETS + 8), for the rows'
+ * commands: the design file, --set, --model, --solver.  Returns their
+ * count. */
+static size_t user_words(const cli_options *o, const char **words)
+{
+    size_t nw = 0;
+    if (o->design_path)
+        words[nw++] = o->design_path;
+    for (size_t k = 0; k < o->n_sets; k++) {
+        words[nw++] = "--set";
+        words[nw++] = o->sets[k];
+    }
+    if (o->model) {
+        words[nw++] = "--model";
+        words[nw++] = o->model;
+    }
+    if (o->solver) {
+        words[nw++] = "--solver";
+        words[nw++] = o->solver;
+    }
+    return nw;
+}
+
+/* The trade's NOTES (and DW, or ERR outside the text format): what was not
+ * judged, what a rigid latch cannot say. */
+static void trade_notes(const cli_options *o, const sel_table *t, diag_warnings *notes, diag_warnings *dw,
+                        FILE *err)
+{
+    size_t np = 0, nf = 0, nu = 0;
+    for (size_t k = 0; k < t->n; k++) {
+        np += t->rows[k].verdict == SEL_PASSES;
+        nf += t->rows[k].verdict == SEL_FAILS;
+        nu += t->rows[k].verdict == SEL_UNREACHABLE;
+    }
+    diag_warn(notes, "--select: %zu combination%s: %zu pass%s, %zu fail, %zu unreachable at R_ext = 0 (%zu runs)",
+              t->n, t->n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t->runs);
+    if (isfinite(t->need_from))
+        diag_warn(notes, "--select: the requirements need a damping of %.4g .. %.4g N m s/rad at the gear output "
+                  "(the design window over gearbox.viscous_friction with the motor open-circuited): a combination "
+                  "whose c0 is well below %.4g cannot reach them", t->need_from, t->need_to, t->need_from);
+    else
+        diag_warn(notes, "--select: no damping at the gear output alone meets the requirements (%.300s)", t->need_why);
+    if (t->n > 0 && t->rows[0].rigid)
+        diag_warn(notes, "--select: the latch is rigid (latch.stiffness = 0): a rigid latch has no lock-up figure, "
+                  "so no row is judged against the gearhead's rated_torque or peak_torque");
+    /* a gearhead (member) without an efficiency is judged lossless */
+    {
+        char names[256] = "";
+        size_t nl = 0;
+        for (size_t k = 0; k < t->n; k++) {
+            const sel_row *r = &t->rows[k];
+            if (r->eta_given || strstr(names, r->gearhead))
+                continue;
+            size_t len = strlen(names);
+            snprintf(names + len, sizeof names - len, "%s%s", nl++ ? ", " : "", r->gearhead);
+        }
+        if (nl)
+            diag_warn(notes, "--select: %s give%s no efficiency for some or all of %s ratios: those rows "
+                      "are judged lossless (gearbox.efficiency 1), the most damping the gear could give",
+                      names, nl == 1 ? "s" : "", nl == 1 ? "its" : "their");
+    }
+    /* a preset left out is said in every format: JSON and CSV rows cannot carry it */
+    for (size_t k = 0; k < t->nskip; k++) {
+        if (o->format == REPORT_TEXT)
+            diag_warn(dw, "--select: preset %s is not judged: %s", t->skip[k].name, t->skip[k].why);
+        else
+            fprintf(err, "deploysim: warning: --select: preset %s is not judged: %s\n", t->skip[k].name,
+                    t->skip[k].why);
+    }
+}
+
+/* --report with --select: the report with the trade's section (Markdown,
+ * selreport_markdown) carrying the notes and the presets left out (ALL). */
+static ds_status write_report(const cli_options *o, const design *d, const sel_table *t, const sel_opts *so,
+                              const char **words, size_t nw, const diag_warnings *all, diag *e)
+{
+    const char *cases[DESIGN_CASES_MAX];
+    for (size_t k = 0; k < d->ncases; k++)
+        cases[k] = d->cases[k].name;
+    char *md = NULL;
+    size_t mdlen = 0;
+    FILE *mem = open_memstream(&md, &mdlen);
+    if (!mem)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    selreport_markdown(mem, t, so, words, nw, cases, d->ncases, all);
+    if (fclose(mem) != 0) {
+        free(md);
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    }
+    ds_status s = batch_files_write_trade(o, d, md, e);
+    free(md);
+    return s;
+}
+
 int batch_select_main(const cli_options *o, FILE *out, FILE *err)
 {
     static design d; /* large: off the stack */
@@ -112,20 +206,7 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         goto fail;
     }
     /* the user's own words, for the rows' commands */
-    if (o->design_path)
-        words[nw++] = o->design_path;
-    for (size_t k = 0; k < o->n_sets; k++) {
-        words[nw++] = "--set";
-        words[nw++] = o->sets[k];
-    }
-    if (o->model) {
-        words[nw++] = "--model";
-        words[nw++] = o->model;
-    }
-    if (o->solver) {
-        words[nw++] = "--solver";
-        words[nw++] = o->solver;
-    }
+    nw = user_words(o, words);
     const char *cases[DESIGN_CASES_MAX];
     for (size_t k = 0; k < d.ncases; k++)
         cases[k] = d.cases[k].name;
@@ -140,48 +221,7 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
                       o->report_path ? "; the report is not written" : "");
         goto fail;
     }
-    /* the notes: what was not judged, what a rigid latch cannot say */
-    size_t np = 0, nf = 0, nu = 0;
-    for (size_t k = 0; k < t.n; k++) {
-        np += t.rows[k].verdict == SEL_PASSES;
-        nf += t.rows[k].verdict == SEL_FAILS;
-        nu += t.rows[k].verdict == SEL_UNREACHABLE;
-    }
-    diag_warn(&notes, "--select: %zu combination%s: %zu pass%s, %zu fail, %zu unreachable at R_ext = 0 (%zu runs)",
-              t.n, t.n == 1 ? "" : "s", np, np == 1 ? "es" : "", nf, nu, t.runs);
-    if (isfinite(t.need_from))
-        diag_warn(&notes, "--select: the requirements need a damping of %.4g .. %.4g N m s/rad at the gear output "
-                  "(the design window over gearbox.viscous_friction with the motor open-circuited): a combination "
-                  "whose c0 is well below %.4g cannot reach them", t.need_from, t.need_to, t.need_from);
-    else
-        diag_warn(&notes, "--select: no damping at the gear output alone meets the requirements (%.300s)", t.need_why);
-    if (t.n > 0 && t.rows[0].rigid)
-        diag_warn(&notes, "--select: the latch is rigid (latch.stiffness = 0): a rigid latch has no lock-up figure, "
-                  "so no row is judged against the gearhead's rated_torque or peak_torque");
-    /* a gearhead (member) without an efficiency is judged lossless */
-    {
-        char names[256] = "";
-        size_t nl = 0;
-        for (size_t k = 0; k < t.n; k++) {
-            const sel_row *r = &t.rows[k];
-            if (r->eta_given || strstr(names, r->gearhead))
-                continue;
-            size_t len = strlen(names);
-            snprintf(names + len, sizeof names - len, "%s%s", nl++ ? ", " : "", r->gearhead);
-        }
-        if (nl)
-            diag_warn(&notes, "--select: %s give%s no efficiency for some or all of %s ratios: those rows "
-                      "are judged lossless (gearbox.efficiency 1), the most damping the gear could give",
-                      names, nl == 1 ? "s" : "", nl == 1 ? "its" : "their");
-    }
-    /* a preset left out is said in every format: JSON and CSV rows cannot carry it */
-    for (size_t k = 0; k < t.nskip; k++) {
-        if (o->format == REPORT_TEXT)
-            diag_warn(&dw, "--select: preset %s is not judged: %s", t.skip[k].name, t.skip[k].why);
-        else
-            fprintf(err, "deploysim: warning: --select: preset %s is not judged: %s\n", t.skip[k].name,
-                    t.skip[k].why);
-    }
+    trade_notes(o, &t, &notes, &dw, err);
     if (o->pick && (s = export_row(&d, &t.rows[o->pick - 1], o, &exp, &notes, &dw, &e)) != DS_OK)
         goto fail;
     /* the report's section carries the notes and the presets left out */
@@ -194,25 +234,8 @@ int batch_select_main(const cli_options *o, FILE *out, FILE *err)
         s = diag_write_failed(&e, out, "the results");
         goto fail;
     }
-    if (o->report_path) {
-        char *md = NULL;
-        size_t mdlen = 0;
-        FILE *mem = open_memstream(&md, &mdlen);
-        if (!mem) {
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-        selreport_markdown(mem, &t, &so, words, nw, cases, d.ncases, &all);
-        if (fclose(mem) != 0) {
-            free(md);
-            s = diag_fail(&e, DS_ERR_NOMEM, "out of memory");
-            goto fail;
-        }
-        s = batch_files_write_trade(o, &d, md, &e);
-        free(md);
-        if (s != DS_OK)
-            goto fail;
-    }
+    if (o->report_path && (s = write_report(o, &d, &t, &so, words, nw, &all, &e)) != DS_OK)
+        goto fail;
     if (have_exp) {
         have_exp = 0;
         if ((s = outfile_commit(&exp, &e)) != DS_OK)

@@ -157,7 +157,6 @@ ROOM_EXCEPT = {
     "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c", "ui_keys.c",
 }
 FUNC_EXCEPT = {
-    "batch_select.c:batch_select_main",
     "calibrate.c:calib_fit",
     "mc_file.c:mc_file_read_values",
     "model.c:exact_solve",
