@@ -192,13 +192,11 @@ typedef struct worker_ctx {
     model_stop hook;                /* the starting thread's stop hook       */
 } worker_ctx;
 
-static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc, study_window *win, tol_worst *tw,
-                       diag *e)
+/* Row ROW's design W (from D) and its figures: c0, the gear's torques,
+ * the mass, a rigid latch, a given efficiency. */
+static ds_status row_figures(const design *d, sel_row *row, design *w, diag *e)
 {
     ds_status s;
-    double wf[STUDY_MAX_WINDOWS], wt[STUDY_MAX_WINDOWS];
-    size_t nw = 0;
-    double rec = NAN;
     row->win_from = row->win_to = row->window_rel = row->r_ext = row->min_margin_rel = NAN;
     row->gear_torque = row->gear_torque_margin = row->mass = NAN;
     row->margin_ecss = row->margin_nasa = row->resolution_rel = NAN;
@@ -213,8 +211,14 @@ static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc,
     row->mass = isfinite(mm) && isfinite(gm) ? mm + gm : NAN;
     row->rigid = !(design_get(w, S_LATCH_K) > 0);
     row->eta_given = w->given[S_GEAR_ETA];
+    return DS_OK;
+}
 
-    /* unreachable: a requirement more damping cannot help fails at R_ext = 0 */
+/* Unreachable: a requirement more damping cannot help fails at R_ext = 0
+ * (in a case DC of W). */
+static ds_status judge_unreachable(const design *w, design *dc, sel_row *row, diag *e)
+{
+    ds_status s;
     for (size_t ci = 0; ci <= w->ncases; ci++) {
         run_result rr;
         if ((s = tol_case_design(w, ci, dc, e)) != DS_OK)
@@ -242,10 +246,17 @@ static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc,
             row->verdict = SEL_UNREACHABLE;
         }
     }
-    if (row->verdict == SEL_UNREACHABLE)
-        return DS_OK;
+    return DS_OK;
+}
 
-    /* the window in every case, intersected */
+/* The window in every case, intersected, and the R_ext recommended in it
+ * (row->r_ext); none: the row fails (row->nwindows 0). */
+static ds_status judge_window(const design *w, design *dc, study_window *win, sel_row *row, diag *e)
+{
+    ds_status s;
+    double wf[STUDY_MAX_WINDOWS], wt[STUDY_MAX_WINDOWS];
+    size_t nw = 0;
+    double rec = NAN;
     for (size_t ci = 0; ci <= w->ncases; ci++) {
         study_search srch;
         if ((s = tol_case_design(w, ci, dc, e)) != DS_OK)
@@ -296,9 +307,14 @@ static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc,
     row->r_ext = rec;
     row->window_rel = rec > 0 ? (wt[in] - wf[in]) / rec : INFINITY;
     row->nwindows = nw;
+    return DS_OK;
+}
 
-    /* at the recommended R_ext: the margins, the lock-up, every case */
-    design_assign_number(w, S_CIRCUIT_REXT, rec);
+/* At the recommended R_ext: the margins, the lock-up, every case. */
+static ds_status judge_at_recommended(design *w, design *dc, sel_row *row, diag *e)
+{
+    ds_status s;
+    design_assign_number(w, S_CIRCUIT_REXT, row->r_ext);
     double minm = INFINITY;
     for (size_t ci = 0; ci <= w->ncases; ci++) {
         run_result rr;
@@ -333,6 +349,24 @@ static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc,
                     row->fails[0] ? "; " : "", row->gear_torque, row->rated_torque);
         }
     }
+    return DS_OK;
+}
+
+/* Row ROW of the trade over D: its design W (and a case of it, DC), the
+ * figures, the verdict (unreachable, the window, the margins and the
+ * lock-up at the recommended R_ext, the worst case of W's tolerances). */
+static ds_status judge_row(const design *d, sel_row *row, design *w, design *dc, study_window *win, tol_worst *tw,
+                       diag *e)
+{
+    ds_status s;
+    if ((s = row_figures(d, row, w, e)) != DS_OK)
+        return s;
+    if ((s = judge_unreachable(w, dc, row, e)) != DS_OK || row->verdict == SEL_UNREACHABLE)
+        return s;
+    if ((s = judge_window(w, dc, win, row, e)) != DS_OK || row->nwindows == 0)
+        return s;
+    if ((s = judge_at_recommended(w, dc, row, e)) != DS_OK)
+        return s;
     if (w->ntol > 0) {
         int fails = 0, judged = 0;
         row->worst_judged = 1;

@@ -164,7 +164,6 @@ FUNC_EXCEPT = {
     "ode.c:ode_solve",
     "plot.c:plot_render",
     "report.c:report_run_ex",
-    "select.c:judge_row",
     "study.c:parse_range",
     "ui.c:ui_main",
     "ui_tornado.c:ui_tornado_render",
