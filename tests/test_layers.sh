@@ -166,7 +166,6 @@ FUNC_EXCEPT = {
     "report.c:report_run_ex",
     "study.c:parse_range",
     "ui.c:ui_main",
-    "ui_tornado.c:ui_tornado_render",
 }
 def code_lines(lines):
     n, table = 0, False
