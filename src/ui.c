@@ -1589,14 +1589,162 @@ int ui_need_terminal(void)
     return 0;
 }
 
+/* Every dropped session's recovery file of this design, until it is
+ * written back (o offers the newest; the log, L, has each). */
+static void say_recovery_files(ui_app *app)
+{
+    static ui_recovery_name found[UI_RECOVERY_LIST_MAX];
+    char recov[1024];
+    size_t nfound = ui_recovery_list(&app->recovery, found, UI_RECOVERY_LIST_MAX);
+    if (nfound == 0)
+        return;
+    size_t used = 0;
+    recov[0] = '\0';
+    for (size_t k = 0; k < nfound && used < sizeof recov; k++) {
+        ui_set_message(app, 0, "recovery file of this design: %s", found[k].path);
+        used += (size_t)snprintf(recov + used, sizeof recov - used, "%s%s", k ? ", " : "", found[k].path);
+    }
+    snprintf(app->recovery_file, sizeof app->recovery_file, "%s", found[0].path);
+    if (nfound == 1)
+        ui_set_message(app, 0, "a dropped session's unsaved changes to this design were saved to %s "
+                       "(o opens it)", recov);
+    else
+        ui_set_message(app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
+                       "(o opens the newest; L lists them)", nfound, recov);
+}
+
+/* The terminal in curses' hands (*SCR), its keys and colours, the signals
+ * caught: 0, or 2 with a message (no such terminal, or one that cannot
+ * position the cursor). */
+static int open_terminal(SCREEN **scr)
+{
+    *scr = newterm(NULL, stdout, stdin);
+    if (!*scr) {
+        fprintf(stderr, "deploysim: cannot open the terminal (TERM=%s); use --batch\n",
+                getenv("TERM") ? getenv("TERM") : "");
+        return 2;
+    }
+    if (!tigetstr("cup") || tigetstr("cup") == (char *)-1) {
+        endwin();
+        delscreen(*scr);
+        *scr = NULL;
+        fprintf(stderr, "deploysim: the terminal (TERM=%s) cannot position the cursor; use --batch\n",
+                getenv("TERM") ? getenv("TERM") : "");
+        return 2;
+    }
+    install_signals();
+    cbreak();
+    noecho();
+    nonl();
+    keypad(stdscr, TRUE);
+    /* Home/End/F1 as every terminal sends them, whatever TERM says: tmux
+     * and screen pass \e[1~ and \e[4~ under xterm-256color and vt100 */
+    static const struct { const char *seq; int key; } keys[] = {
+        { "\033[1~", KEY_HOME }, { "\033[4~", KEY_END }, { "\033[7~", KEY_HOME }, { "\033[8~", KEY_END },
+        { "\033[H", KEY_HOME }, { "\033[F", KEY_END }, { "\033OH", KEY_HOME }, { "\033OF", KEY_END },
+        { "\033[5~", KEY_PPAGE }, { "\033[6~", KEY_NPAGE }, { "\033OP", KEY_F(1) }, { "\033[11~", KEY_F(1) },
+    };
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        if (key_defined(keys[k].seq) <= 0)
+            define_key(keys[k].seq, keys[k].key);
+    set_escdelay(50); /* short, yet an arrow key split over SSH survives */
+    timeout(250); /* wake up to notice signals */
+    init_colors();
+    return 0;
+}
+
+/* What became of a session ended by a signal. */
+typedef struct ui_ending {
+    int caught;                 /* the signal, or 0                          */
+    int saved_recovery;         /* the unsaved changes went to the recovery file */
+    char recov_err[1100];       /* else why they could not                   */
+} ui_ending;
+
+/* The loop: keys, signals, the jobs' results, until q or a signal.
+ * Returns the exit status. */
+static int run_loop(ui_app *app, ui_ending *end)
+{
+    diag e = { "" };
+    unsigned flags = UI_RERUN;
+    int fast_errs = 0; /* getch's ERRs in a row at once (terminal_gone) */
+    for (;;) {
+        if ((flags & UI_RERUN) == UI_RERUN) {
+            /* the design's runs go to the worker: however long they take,
+               the loop goes on handling keys and signals */
+            flags |= ui_rerun_start(app);
+            ui_log_new_warnings(app);
+            ui_sweep_follow(app); /* the sweep's runs, when the view needs them */
+            ui_tornado_follow(app); /* the tornado's, the same */
+        }
+        if (flags & UI_REDRAW)
+            draw(app);
+        flags = UI_NONE;
+        timeout(ui_job_running(app) ? 20 : 250); /* wake up to notice signals, and jobs done */
+        double t_wait = mono_s();
+        int ch = getch();
+        if (ch == ERR && !g_signal && terminal_gone(mono_s() - t_wait, &fast_errs))
+            g_signal = SIGHUP;
+        else if (ch != ERR)
+            fast_errs = 0;
+        if (g_signal) {
+            /* Ctrl-C, SIGTERM, SIGHUP: leave at once, restoring the
+             * terminal; unsaved changes go to the recovery file first,
+             * then the background work is stopped */
+            end->caught = g_signal;
+            if (app->sh.modified) {
+                if (ui_recovery_write(&app->recovery, &app->sh.d, &e) == DS_OK)
+                    end->saved_recovery = 1;
+                else
+                    snprintf(end->recov_err, sizeof end->recov_err, "%s", e.msg);
+            }
+            return 128 + end->caught;
+        }
+        if (ui_job_running(app))
+            flags |= ui_job_poll(app);
+        if (ch == ERR)
+            continue;
+        flags |= handle_key(app, ch);
+        /* keys typed ahead (a held key, a paste) are taken together, so
+         * that they cost one rerun and one redraw, not one each */
+        timeout(0);
+        while (!(flags & UI_QUIT) && !g_signal && (ch = getch()) != ERR)
+            flags |= handle_key(app, ch);
+        if (flags & UI_QUIT)
+            return 0;
+    }
+}
+
+/* Never a silent exit: say what became of the changes, and the work that
+ * was under way (UNFINISHED, without the key hints: nothing is left to
+ * stop). */
+static void say_ending(const ui_app *app, const ui_ending *end, char *unfinished)
+{
+    if (end->caught && end->saved_recovery)
+        fprintf(stderr, "deploysim: %s: unsaved changes were written to %s\n", strsignal(end->caught),
+                app->recovery.path);
+    else if (end->caught && end->recov_err[0])
+        fprintf(stderr, "deploysim: %s: unsaved changes could NOT be saved: %s\n", strsignal(end->caught),
+                end->recov_err);
+    else if (end->caught)
+        fprintf(stderr, "deploysim: %s: no unsaved changes\n", strsignal(end->caught));
+    if (unfinished[0]) {
+        for (char *hint = strstr(unfinished, " ... (Esc"); hint; hint = strstr(hint + 4, " ... (Esc")) {
+            char *close = strchr(hint, ')');
+            const char *rest = close ? close + 1 : hint + strlen(hint);
+            memmove(hint + 4, rest, strlen(rest) + 1);
+        }
+        fprintf(stderr, "deploysim: stopped unfinished: %s\n", unfinished);
+    }
+}
+
 int ui_main(const design *d, const char *default_path, int ascii, const char *origin)
 {
     static ui_app app; /* large: keep it off the stack */
     diag e = { "" };
     ds_status s;
     SCREEN *scr = NULL;
-    int status = 0, caught = 0, saved_recovery = 0;
-    char recov[1024], recov_err[1100] = "";
+    ui_ending end = { 0, 0, "" };
+    int status;
 
     setlocale(LC_ALL, "");
     setlocale(LC_NUMERIC, "C"); /* files and numbers use "." whatever the locale */
@@ -1621,109 +1769,14 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     const char *term = getenv("TERM");
     app.braille = app.utf8 && !(term && strncmp(term, "linux", 5) == 0);
     app.sh.deg = G(&app)->deg; /* the outcome row says ° as the plots do */
-    /* every dropped session's recovery file of this design, until it is
-       written back (o offers the newest; the log, L, has each) */
-    static ui_recovery_name found[UI_RECOVERY_LIST_MAX];
-    size_t nfound = ui_recovery_list(&app.recovery, found, UI_RECOVERY_LIST_MAX);
-    if (nfound > 0) {
-        size_t used = 0;
-        recov[0] = '\0';
-        for (size_t k = 0; k < nfound && used < sizeof recov; k++) {
-            ui_set_message(&app, 0, "recovery file of this design: %s", found[k].path);
-            used += (size_t)snprintf(recov + used, sizeof recov - used, "%s%s", k ? ", " : "", found[k].path);
-        }
-        snprintf(app.recovery_file, sizeof app.recovery_file, "%s", found[0].path);
-        if (nfound == 1)
-            ui_set_message(&app, 0, "a dropped session's unsaved changes to this design were saved to %s "
-                           "(o opens it)", recov);
-        else
-            ui_set_message(&app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
-                           "(o opens the newest; L lists them)", nfound, recov);
-    }
+    say_recovery_files(&app);
 
-    scr = newterm(NULL, stdout, stdin);
-    if (!scr) {
-        fprintf(stderr, "deploysim: cannot open the terminal (TERM=%s); use --batch\n",
-                getenv("TERM") ? getenv("TERM") : "");
+    if ((status = open_terminal(&scr)) != 0) {
         sheet_free(&app.sh);
-        return 2;
+        return status;
     }
-    if (!tigetstr("cup") || tigetstr("cup") == (char *)-1) {
-        endwin();
-        delscreen(scr);
-        sheet_free(&app.sh);
-        fprintf(stderr, "deploysim: the terminal (TERM=%s) cannot position the cursor; use --batch\n",
-                getenv("TERM") ? getenv("TERM") : "");
-        return 2;
-    }
-    install_signals();
-    cbreak();
-    noecho();
-    nonl();
-    keypad(stdscr, TRUE);
-    /* Home/End/F1 as every terminal sends them, whatever TERM says: tmux
-     * and screen pass \e[1~ and \e[4~ under xterm-256color and vt100 */
-    static const struct { const char *seq; int key; } keys[] = {
-        { "\033[1~", KEY_HOME }, { "\033[4~", KEY_END }, { "\033[7~", KEY_HOME }, { "\033[8~", KEY_END },
-        { "\033[H", KEY_HOME }, { "\033[F", KEY_END }, { "\033OH", KEY_HOME }, { "\033OF", KEY_END },
-        { "\033[5~", KEY_PPAGE }, { "\033[6~", KEY_NPAGE }, { "\033OP", KEY_F(1) }, { "\033[11~", KEY_F(1) },
-    };
-    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
-        if (key_defined(keys[k].seq) <= 0)
-            define_key(keys[k].seq, keys[k].key);
-    set_escdelay(50); /* short, yet an arrow key split over SSH survives */
-    timeout(250); /* wake up to notice signals */
-    init_colors();
     app.color = g_color;
-
-    unsigned flags = UI_RERUN;
-    int fast_errs = 0; /* getch's ERRs in a row at once (terminal_gone) */
-    for (;;) {
-        if ((flags & UI_RERUN) == UI_RERUN) {
-            /* the design's runs go to the worker: however long they take,
-               the loop goes on handling keys and signals */
-            flags |= ui_rerun_start(&app);
-            ui_log_new_warnings(&app);
-            ui_sweep_follow(&app); /* the sweep's runs, when the view needs them */
-            ui_tornado_follow(&app); /* the tornado's, the same */
-        }
-        if (flags & UI_REDRAW)
-            draw(&app);
-        flags = UI_NONE;
-        timeout(ui_job_running(&app) ? 20 : 250); /* wake up to notice signals, and jobs done */
-        double t_wait = mono_s();
-        int ch = getch();
-        if (ch == ERR && !g_signal && terminal_gone(mono_s() - t_wait, &fast_errs))
-            g_signal = SIGHUP;
-        else if (ch != ERR)
-            fast_errs = 0;
-        if (g_signal) {
-            /* Ctrl-C, SIGTERM, SIGHUP: leave at once, restoring the
-             * terminal; unsaved changes go to the recovery file first,
-             * then the background work is stopped */
-            caught = g_signal;
-            if (app.sh.modified) {
-                if (ui_recovery_write(&app.recovery, &app.sh.d, &e) == DS_OK)
-                    saved_recovery = 1;
-                else
-                    snprintf(recov_err, sizeof recov_err, "%s", e.msg);
-            }
-            status = 128 + caught;
-            break;
-        }
-        if (ui_job_running(&app))
-            flags |= ui_job_poll(&app);
-        if (ch == ERR)
-            continue;
-        flags |= handle_key(&app, ch);
-        /* keys typed ahead (a held key, a paste) are taken together, so
-         * that they cost one rerun and one redraw, not one each */
-        timeout(0);
-        while (!(flags & UI_QUIT) && !g_signal && (ch = getch()) != ERR)
-            flags |= handle_key(&app, ch);
-        if (flags & UI_QUIT)
-            break;
-    }
+    status = run_loop(&app, &end);
     /* the terminal first, then the work: every run stops within a few
        steps (the jobs' stop hook), and one that does not is not waited
        for long (the process ends with it) */
@@ -1737,22 +1790,6 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
         ui_picker_close(&app);
     sheet_free(&app.sh);
     sheet_trade_free(&app.trade);
-    /* never a silent exit: say what became of the changes */
-    if (caught && saved_recovery)
-        fprintf(stderr, "deploysim: %s: unsaved changes were written to %s\n", strsignal(caught),
-                app.recovery.path);
-    else if (caught && recov_err[0])
-        fprintf(stderr, "deploysim: %s: unsaved changes could NOT be saved: %s\n", strsignal(caught), recov_err);
-    else if (caught)
-        fprintf(stderr, "deploysim: %s: no unsaved changes\n", strsignal(caught));
-    if (unfinished[0]) {
-        /* without the key hints: nothing is left to stop */
-        for (char *hint = strstr(unfinished, " ... (Esc"); hint; hint = strstr(hint + 4, " ... (Esc")) {
-            char *end = strchr(hint, ')');
-            const char *rest = end ? end + 1 : hint + strlen(hint);
-            memmove(hint + 4, rest, strlen(rest) + 1);
-        }
-        fprintf(stderr, "deploysim: stopped unfinished: %s\n", unfinished);
-    }
+    say_ending(&app, &end, unfinished);
     return status;
 }

@@ -165,7 +165,6 @@ FUNC_EXCEPT = {
     "plot.c:plot_render",
     "report.c:report_run_ex",
     "study.c:parse_range",
-    "ui.c:ui_main",
 }
 def code_lines(lines):
     n, table = 0, False
