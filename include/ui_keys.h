@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* ui_keys: the interactive screen's key table: one table drives dispatch,
  * the help screen and the man page's KEYS, and the keys of the other modes
- * (line editor, confirmation, picker, log).  Handlers change the app's state
+ * (line editor, confirmation, log; the picker's: ui_picker.h).  Handlers change the app's state
  * (include/ui_app.h) and say what the main loop (src/ui.c) must do; only the
  * loop draws. */
 #ifndef DEPLOYSIM_UI_KEYS_H
@@ -12,10 +12,6 @@
 #include "ui_app.h"
 #include "ui_cases.h"
 #include "design_read.h"
-
-/* Recompute pk->shown from pk->filter (case-insensitive substring of the
- * name or title). */
-void ui_picker_filter(ui_picker *pk);
 
 /* Key handlers: one table drives dispatch and the help screen. */
 typedef unsigned (*ui_key_fn)(ui_app *app, int key);
@@ -39,12 +35,10 @@ unsigned ui_dispatch(ui_app *app, int key);
 /* Keys in the other modes. */
 unsigned ui_line_key(ui_app *app, int key);
 unsigned ui_confirm_key(ui_app *app, int key);
-unsigned ui_picker_key(ui_app *app, int key);
 unsigned ui_log_key(ui_app *app, int key);
 unsigned ui_tornado_key(ui_app *app, int key);
 /* MODE_TRADE (H's table): move, Enter loads the row, Esc stops the trade. */
 unsigned ui_trade_key(ui_app *app, int key);
-void ui_picker_close(ui_app *app);
 
 
 

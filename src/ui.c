@@ -25,6 +25,7 @@
 #include "utf8.h"
 #include "ui_job.h"
 #include "ui_keys.h"
+#include "ui_picker.h"
 #include "ui_sweep.h"
 #include "ui_tornado.h"
 #include "units.h"
