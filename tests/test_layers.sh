@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study tolerance montecarlo mcrank sensitivity calibrate select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
-    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui cli batch_tol batch_select batch_calib batch_files batch main"),
+    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):
@@ -81,7 +81,7 @@ up = ["%s (%s) includes %s.h (%s)" % (m, LAYERS[rank[m]][0], y, LAYERS[rank[y]][
 report(not up, "no_room_includes_a_header_of_a_layer_above_its_own", "\n".join(up))
 
 # the rules the rooms keep (README "Layout")
-screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_picker", "ui_sweep"]
+screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_picker", "ui_paint", "ui_plots", "ui_overlay", "ui_sweep"]
 bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "batch_select", "batch_calib", "batch_files", "report")
        if y in deps.get(m, ())]
 report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".join(bad))
@@ -154,7 +154,7 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
     "calibrate.c", "design_edit.c", "design_read.c", "lti.c", "model.c",
-    "plot.c", "sheet.c", "study.c", "tolerance.c", "ui.c",
+    "plot.c", "sheet.c", "study.c", "tolerance.c",
 }
 FUNC_EXCEPT = {
     "calibrate.c:calib_fit",
