@@ -10,7 +10,10 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "model.h"
 #include "preset.h"
+#include "report.h"
+#include "study.h"
 #include "units.h"
 #include "design_read.h"
 #include "select.h"
@@ -143,13 +146,13 @@ void cli_write_man_quantities(FILE *out)
 static ds_status parse_rext(const char *list, cli_options *o, diag *e)
 {
     char err[1024];
-    study_range_free(&o->rext);
+    study_range_free(o->rext);
     o->n_rext = 0;
-    if (study_range_parse(list, DIM_RESISTANCE, &o->rext, err, sizeof err) != 0)
+    if (study_range_parse(list, DIM_RESISTANCE, o->rext, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s", err);
-    if (study_range_check(&o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
+    if (study_range_check(o->rext, S_CIRCUIT_REXT, err, sizeof err) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--rext %s: %s", list, err);
-    o->n_rext = o->rext.n;
+    o->n_rext = o->rext->n;
     return DS_OK;
 }
 
@@ -273,9 +276,15 @@ static ds_status parse_count(const char *opt, const char *v, unsigned long long 
 
 void cli_free(cli_options *o)
 {
-    study_range_free(&o->rext);
-    for (size_t k = 0; k < CLI_MAX_SWEEPS; k++)
+    if (o->rext)
+        study_range_free(o->rext);
+    for (size_t k = 0; o->sweep && k < CLI_MAX_SWEEPS; k++)
         study_range_free(&o->sweep[k]);
+    free(o->rext);
+    free(o->sweep);
+    free(o->target);
+    o->rext = o->sweep = NULL;
+    o->target = NULL;
 }
 
 /* The options, for getopt_long.  Each takes its whole name (no
@@ -394,6 +403,79 @@ static const char *batch_only(int id)
     }
 }
 
+/* --rank, --model, --solver, --format (option ID): one word of a list;
+ * the format is kept parsed, the others as the words (the faces and the
+ * design read them). */
+static ds_status parse_choice(int id, const char *v, cli_options *o, diag *e)
+{
+    sel_rank r;
+    model_kind k;
+    model_solver sv;
+    report_format f;
+    if (id == OPT_FORMAT) {
+        if (report_format_parse(v, &f) != 0)
+            return diag_fail(e, DS_ERR_INPUT, "--format: \"%s\": expected text, json or csv", v);
+        o->format = f;
+        return DS_OK;
+    }
+    int bad = id == OPT_RANK ? sel_rank_parse(v, &r) : id == OPT_MODEL ? model_kind_parse(v, &k)
+                                                                       : model_solver_parse(v, &sv);
+    if (bad != 0)
+        return diag_fail(e, DS_ERR_INPUT,
+                         id == OPT_RANK ? "--rank %s: expected window, margin, gear_torque or mass"
+                         : id == OPT_MODEL ? "--model: \"%s\": expected auto, full or reduced"
+                                           : "--solver: \"%s\": expected auto, exact, dp45 or rodas4", v);
+    *(id == OPT_RANK ? &o->rank : id == OPT_MODEL ? &o->model : &o->solver) = v;
+    return DS_OK;
+}
+
+/* --sample-range FROM:TO */
+static ds_status parse_sample_range(const char *v, cli_options *o, diag *e)
+{
+    char buf[64];
+    const char *colon = strchr(v, ':');
+    if (!colon || (size_t)(colon - v) >= sizeof buf)
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: expected FROM:TO, e.g. 0:1000", v);
+    snprintf(buf, sizeof buf, "%.*s", (int)(colon - v), v);
+    if (parse_count("--sample-range", buf, 0, 100000000ull, &o->range_from, e) != DS_OK ||
+        parse_count("--sample-range", colon + 1, 0, 100000000ull, &o->range_to, e) != DS_OK)
+        return DS_ERR_INPUT;
+    if (!(o->range_from < o->range_to))
+        return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: FROM must be below TO", v);
+    o->has_range = 1;
+    return DS_OK;
+}
+
+/* --trajectory-dt SECONDS */
+static ds_status parse_trajectory_dt(const char *v, cli_options *o, diag *e)
+{
+    char err[256];
+    if (units_parse(v, DIM_TIME, &o->trajectory_dt, err, sizeof err) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: \"%s\": %s", v, err);
+    if (!(o->trajectory_dt >= 1e-6 && o->trajectory_dt <= 1e3))
+        return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: %g s is out of range [1e-6, 1000]",
+                         o->trajectory_dt);
+    o->has_trajectory_dt = 1;
+    return DS_OK;
+}
+
+/* --sensitivity-all X%: "10%", "10 %", "2.5%": a percentage, the % sign
+ * required. */
+static ds_status parse_sensitivity_all(const char *v, cli_options *o, diag *e)
+{
+    char *end;
+    double pct = strtod(v, &end);
+    while (*end == ' ')
+        end++;
+    if (end == v || strcmp(end, "%") != 0 || !isfinite(pct))
+        return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: expected a percentage, e.g. 10%%", v);
+    if (!(pct > 0 && pct < 100))
+        return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: the move must be above 0 and below 100 %%", v);
+    o->sensitivity = o->sensitivity_all = 1;
+    o->sens_fraction = pct / 100.0;
+    return DS_OK;
+}
+
 /* One option ID with value V (NULL for a flag); ARGV and NEXT for the ones
  * that take the words after them (--list-presets KIND, --summarize). */
 static ds_status one_option(int id, const char *v, int argc, char **argv, int *next, cli_options *o,
@@ -424,7 +506,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_SWEEP: s = parse_sweep(v, o, e); break;
     case OPT_SOLVE: {
         char err[512];
-        if (study_target_parse(v, &o->target, err, sizeof err) != 0)
+        if (study_target_parse(v, o->target, err, sizeof err) != 0)
             return diag_fail(e, DS_ERR_INPUT, "--solve %s", err);
         o->solve = 1;
         break;
@@ -433,13 +515,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_SELECT: o->select = 1; break;
     case OPT_MOTORS: o->motors = v; break;
     case OPT_GEARHEADS: o->gearheads = v; break;
-    case OPT_RANK: {
-        sel_rank r;
-        if (sel_rank_parse(v, &r) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--rank %s: expected window, margin, gear_torque or mass", v);
-        o->rank = v;
-        break;
-    }
+    case OPT_RANK: s = parse_choice(id, v, o, e); break;
     case OPT_PICK:
         if (parse_count("--pick", v, 1, 1000000ull, &o->pick, e) != DS_OK)
             return DS_ERR_INPUT;
@@ -469,20 +545,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
         break;
     }
     case OPT_SAMPLES_OUT: o->samples_out = v; break;
-    case OPT_SAMPLE_RANGE: {
-        char buf[64];
-        const char *colon = strchr(v, ':');
-        if (!colon || (size_t)(colon - v) >= sizeof buf)
-            return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: expected FROM:TO, e.g. 0:1000", v);
-        snprintf(buf, sizeof buf, "%.*s", (int)(colon - v), v);
-        if (parse_count("--sample-range", buf, 0, 100000000ull, &o->range_from, e) != DS_OK ||
-            parse_count("--sample-range", colon + 1, 0, 100000000ull, &o->range_to, e) != DS_OK)
-            return DS_ERR_INPUT;
-        if (!(o->range_from < o->range_to))
-            return diag_fail(e, DS_ERR_INPUT, "--sample-range %s: FROM must be below TO", v);
-        o->has_range = 1;
-        break;
-    }
+    case OPT_SAMPLE_RANGE: s = parse_sample_range(v, o, e); break;
     case OPT_SUMMARIZE:
         while (*next < argc && argv[*next][0] != '-') {
             if (o->n_summarize >= CLI_MAX_SETS)
@@ -497,34 +560,8 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
             return diag_fail(e, DS_ERR_INPUT, "--set: at most %d", CLI_MAX_SETS);
         o->sets[o->n_sets++] = v;
         break;
-    case OPT_MODEL: {
-        model_kind k;
-        if (model_kind_parse(v, &k) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--model: \"%s\": expected auto, full or reduced", v);
-        o->model = v;
-        break;
-    }
-    case OPT_SOLVER: {
-        model_solver sv;
-        if (model_solver_parse(v, &sv) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--solver: \"%s\": expected auto, exact, dp45 or rodas4", v);
-        o->solver = v;
-        break;
-    }
-    case OPT_FORMAT:
-        if (report_format_parse(v, &o->format) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--format: \"%s\": expected text, json or csv", v);
-        break;
-    case OPT_TRAJECTORY_DT: {
-        char err[256];
-        if (units_parse(v, DIM_TIME, &o->trajectory_dt, err, sizeof err) != 0)
-            return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: \"%s\": %s", v, err);
-        if (!(o->trajectory_dt >= 1e-6 && o->trajectory_dt <= 1e3))
-            return diag_fail(e, DS_ERR_INPUT, "--trajectory-dt: %g s is out of range [1e-6, 1000]",
-                             o->trajectory_dt);
-        o->has_trajectory_dt = 1;
-        break;
-    }
+    case OPT_MODEL: case OPT_SOLVER: case OPT_FORMAT: s = parse_choice(id, v, o, e); break;
+    case OPT_TRAJECTORY_DT: s = parse_trajectory_dt(v, o, e); break;
     case OPT_TRAJECTORY: o->trajectory = v; break;
     case OPT_EXPORT: o->export_path = v; break;
     case OPT_CALIBRATE: o->calibrate = v; break;
@@ -541,20 +578,7 @@ static ds_status one_option(int id, const char *v, int argc, char **argv, int *n
     case OPT_PLOT: o->plot_path = v; break;
     case OPT_REPORT: o->report_path = v; break;
     case OPT_SENSITIVITY: o->sensitivity = 1; break;
-    case OPT_SENSITIVITY_ALL: {
-        /* "10%", "10 %", "2.5%": a percentage, the % sign required */
-        char *end;
-        double pct = strtod(v, &end);
-        while (*end == ' ')
-            end++;
-        if (end == v || strcmp(end, "%") != 0 || !isfinite(pct))
-            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: expected a percentage, e.g. 10%%", v);
-        if (!(pct > 0 && pct < 100))
-            return diag_fail(e, DS_ERR_INPUT, "--sensitivity-all %s: the move must be above 0 and below 100 %%", v);
-        o->sensitivity = o->sensitivity_all = 1;
-        o->sens_fraction = pct / 100.0;
-        break;
-    }
+    case OPT_SENSITIVITY_ALL: s = parse_sensitivity_all(v, o, e); break;
     default: break;
     }
     return s;
@@ -644,6 +668,11 @@ ds_status cli_parse(int argc, char **argv, cli_options *o, diag *e)
     unsigned char seen[OPT_END - OPT_BATCH] = { 0 };
     int first_batch_only = 0; /* the first option only batch mode takes */
     memset(o, 0, sizeof *o);
+    o->rext = calloc(1, sizeof *o->rext);
+    o->sweep = calloc(CLI_MAX_SWEEPS, sizeof *o->sweep);
+    o->target = calloc(1, sizeof *o->target);
+    if (!o->rext || !o->sweep || !o->target)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     o->trajectory_dt = 0.01;
     o->list_kind = -1;
     o->seed = 1;
@@ -797,7 +826,7 @@ ds_status cli_load_design(const cli_options *o, design *d, diag *e)
         return s;
     if (o->n_rext == 1) {
         char v[64];
-        snprintf(v, sizeof v, "%.17g", study_range_value(&o->rext, 0));
+        snprintf(v, sizeof v, "%.17g", study_range_value(o->rext, 0));
         if ((s = design_set_text(d, S_CIRCUIT_REXT, v, "--rext", e)) != DS_OK)
             return s;
     }

@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate calib_stats select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
-    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_keys ui cli batch_tol batch_select answers batch main"),
+    ("faces", "sheet_tol sheet_sens sheet_select sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):
@@ -81,10 +81,21 @@ up = ["%s (%s) includes %s.h (%s)" % (m, LAYERS[rank[m]][0], y, LAYERS[rank[y]][
 report(not up, "no_room_includes_a_header_of_a_layer_above_its_own", "\n".join(up))
 
 # the rules the rooms keep (README "Layout")
-screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_sweep"]
-bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "answers", "report")
+screen = ["sheet", "sheet_tol", "ui", "ui_app", "ui_cases", "ui_keys", "ui_picker", "ui_paint", "ui_plots", "ui_overlay", "ui_sweep"]
+bad = ["%s includes %s.h" % (m, y) for m in screen for y in ("cli", "batch", "batch_tol", "batch_select", "batch_calib", "batch_files", "report")
        if y in deps.get(m, ())]
 report(not bad, "the_screen_knows_no_command_line_and_no_batch_format", "\n".join(bad))
+# main hands the options to each face: no face dispatches to another
+# (issue 32, item 3)
+FACES = ("batch", "batch_tol", "batch_calib", "batch_select")
+bad = ["%s includes %s.h" % (m, y) for m in FACES for y in FACES if y != m and y in deps.get(m, ())]
+report(not bad, "main_hands_the_options_to_each_batch_face", "\n".join(bad))
+# the parser's header includes only what its declarations need: the
+# option values of the study's types are declared there by name (issue 32,
+# item 3)
+text = open("include/cli.h", encoding="utf-8").read()
+bad = [h for h in ("model.h", "report.h", "study.h") if re.search(r'#\s*include\s+"%s"' % re.escape(h), text)]
+report(not bad, "the_parsers_header_includes_no_model_report_or_study", "cli.h includes " + " ".join(bad))
 src = {os.path.basename(f): open(f, encoding="utf-8", errors="replace").read() for f in glob.glob("src/*.c")}
 # (model_params.c defines it, model.c's model_run calls it: no other room
 # names it)
@@ -151,17 +162,10 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "sheet.c", "ui.c", "ui_keys.c",
+    "sheet.c",
 }
 FUNC_EXCEPT = {
-    "answers.c:answers_calibrate_main",
-    "batch.c:batch_main",
-    "batch_select.c:batch_select_main",
-    "cli.c:one_option",
     "report.c:report_run_ex",
-    "select.c:judge_row",
-    "ui.c:ui_main",
-    "ui_tornado.c:ui_tornado_render",
 }
 def code_lines(lines):
     n, table = 0, False
