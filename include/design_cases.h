@@ -37,7 +37,7 @@ ds_status design_cases_assign(design *d, const char *key, const char *value, con
 /* Parse a tolerance as files and --set give it: "10 %", "+-10 %",
  * "0.05", "5 mNm", "10 % normal", "2 K uniform" for key ID.  Fills T
  * (not its origin).  0, or -1 with WHY. */
-int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len);
+int design_cases_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len);
 
 /* Whether G names one of the design's groups (settings_groups). */
 int design_cases_known_group(const char *g);

@@ -18,7 +18,7 @@
  * preset, and a block of comments naming the part before gets a line after
  * it, "# (deploysim: the motor is now preset NAME, ...)"; a later change
  * updates these marks.  A new file is written in the generated form
- * (design_export). */
+ * (design_write_export). */
 #ifndef DEPLOYSIM_DESIGN_EDIT_H
 #define DEPLOYSIM_DESIGN_EDIT_H
 

@@ -7,7 +7,7 @@
 #define DEPLOYSIM_DESIGN_READ_H
 
 #include "design.h"
-#include "design_cases.h"     /* design_tolerance_parse, for design_read.h's users */
+#include "design_cases.h"     /* design_cases_tolerance_parse, for design_read.h's users */
 #include "preset.h"
 #include "preset_family.h"    /* preset_family_read, for design_read.h's users */
 

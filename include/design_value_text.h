@@ -23,7 +23,7 @@ int design_value_text_number(settings_id id, double v, const char *old, size_t o
  * design_value_text_number). */
 int design_value_text_of(const design *d, settings_id id, const char *old, size_t oldn, char *buf, size_t len);
 
-/* Tolerance T as the text of a value (design_tolerance_parse reads it back
+/* Tolerance T as the text of a value (design_cases_tolerance_parse reads it back
  * to T), in the unit and with the distribution word of OLD (NULL: a new
  * line) where it had them.  0, or -1. */
 int design_value_text_tolerance(const design_tolerance *t, const char *old, size_t oldn, char *buf,

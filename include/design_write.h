@@ -13,6 +13,6 @@ ds_status design_write(const design *d, FILE *out, diag *e);
 /* Validate, then write to PATH atomically (temporary file in the same folder,
  * fsync, rename).  Refuses to overwrite an existing file unless FORCE.
  * Nothing is written for an invalid design. */
-ds_status design_export(const design *d, const char *path, int force, diag *e);
+ds_status design_write_export(const design *d, const char *path, int force, diag *e);
 
 #endif

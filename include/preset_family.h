@@ -21,19 +21,19 @@
  * member is the preset with "gearbox.ratio=R" and the group's sets applied
  * (design_set_assignment), which is what --select runs and prints. */
 #define PRESET_FAMILY_MAX 16     /* groups                                  */
-#define PRESET_RATIOS_MAX 32     /* ratios of one group                     */
-#define PRESET_MEMBER_SETS 10    /* keys a group sets                       */
+#define PRESET_FAMILY_RATIOS_MAX 32     /* ratios of one group                     */
+#define PRESET_FAMILY_MEMBER_SETS 10    /* keys a group sets                       */
 
-typedef struct preset_group {
+typedef struct preset_family_group {
     int stages;                          /* 0: the sheet does not say       */
     size_t nratios;
-    double ratio[PRESET_RATIOS_MAX];
+    double ratio[PRESET_FAMILY_RATIOS_MAX];
     size_t nsets;
-    char set[PRESET_MEMBER_SETS][96];    /* "gearbox.efficiency=60 %"       */
-} preset_group;
+    char set[PRESET_FAMILY_MEMBER_SETS][96];    /* "gearbox.efficiency=60 %"       */
+} preset_family_group;
 
 /* Read the family of the gearhead preset file PATH into OUT (at most MAX
  * groups): *N is 0 when it has none.  Errors name the file, line and key. */
-ds_status preset_family_read(const char *path, preset_group *out, size_t max, size_t *n, diag *e);
+ds_status preset_family_read(const char *path, preset_family_group *out, size_t max, size_t *n, diag *e);
 
 #endif

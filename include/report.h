@@ -55,7 +55,7 @@ typedef struct report_extra {
        "resolution": {"absolute", "relative"}} (what the search can miss) */
     settings_id solved_key;
     double solved_value, solved_target, solved_residual;
-    study_resolution solved_res;
+    study_search_res solved_res;
     /* window: the design window (CSV and text; JSON prints its own line) */
     const study_window *window;
     const char *case_name;               /* "nominal", "cold" (cased)      */

@@ -35,7 +35,7 @@ typedef enum sel_rank { SEL_RANK_WINDOW = 0, SEL_RANK_MARGIN, SEL_RANK_GEAR_TORQ
 int sel_rank_parse(const char *s, sel_rank *r);
 const char *sel_rank_name(sel_rank r);         /* the inverse: "window", ... */
 
-#define SEL_SETS_MAX (PRESET_MEMBER_SETS + 3)
+#define SEL_SETS_MAX (PRESET_FAMILY_MEMBER_SETS + 3)
 #define SEL_WARNINGS_MAX 4          /* a row's design warnings kept         */
 
 typedef struct sel_row {

@@ -93,7 +93,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
 /* "0.1 ohm near 0, 2.9 % of the value above it", and when there is a
  * latching stretch's grid "; within 0 .. 0.226 N m/rad, where it latches:
  * 2.3e-07 N m/rad near 0, 0.288 % of the value above it" */
-void study_resolution_describe(const study_resolution *r, settings_id key, char *buf, size_t len);
+void study_resolution_describe(const study_search_res *r, settings_id key, char *buf, size_t len);
 
 typedef struct study_target {
     run_quantity q;
@@ -119,7 +119,7 @@ typedef struct study_solution {
     size_t runs;                          /* model runs spent                  */
     int solver_failures;                  /* scan points where the solver failed */
     size_t nfound;                        /* roots found (> nroots: not kept)   */
-    study_resolution res;                 /* what the scan can miss (study_search.h)     */
+    study_search_res res;                 /* what the scan can miss (study_search.h)     */
 } study_solution;
 
 /* Find every value of S->key in [from, to] where T's quantity equals its
@@ -161,7 +161,7 @@ typedef struct study_window {
         double fail_from[STUDY_MAX_EXCL], fail_to[STUDY_MAX_EXCL];
     } excl[RUN_REQ_MAX];
     size_t runs;
-    study_resolution res;        /* what the scan can miss (study_search.h)          */
+    study_search_res res;        /* what the scan can miss (study_search.h)          */
     size_t solver_failures;      /* scan points where the solver failed     */
 } study_window;
 

@@ -25,16 +25,16 @@
 #include "settings.h"
 
 /* What a search has done, for a progress line after each run. */
-typedef struct study_progress_info {
+typedef struct study_search_progress_info {
     size_t runs;                /* runs so far, this one included            */
     size_t grid_done, grid;     /* the base grid's points run, of how many
                                    (equal once it is done: then refinement) */
     const run_result *last;     /* the run just done; NULL: the solver failed */
-} study_progress_info;
+} study_search_progress_info;
 
 /* Return 0 to go on, anything else to stop the search: it returns
  * DS_ERR_INTERRUPTED ("interrupted after N runs"). */
-typedef int (*study_progress_fn)(const study_progress_info *p, void *user);
+typedef int (*study_search_progress_fn)(const study_search_progress_info *p, void *user);
 
 typedef struct study_search {
     settings_id key;            /* circuit.external_resistance by default   */
@@ -42,7 +42,7 @@ typedef struct study_search {
     size_t scan;                /* points of the base grid (see below)       */
     double log_floor;           /* a log grid's first point after from:
                                    to x this (0: 1e-5)                       */
-    study_progress_fn progress; /* NULL, or called after every run           */
+    study_search_progress_fn progress; /* NULL, or called after every run           */
     void *progress_user;
 } study_search;
 
@@ -75,7 +75,7 @@ double study_search_point(const study_search *s, size_t k);
  * the tracked quantity is not monotone, and where the middle of three runs
  * departs from the line through its neighbours; that can find narrower
  * features, but does not promise to. */
-typedef struct study_resolution {
+typedef struct study_search_res {
     double absolute;            /* SI, the key's unit                        */
     double relative;            /* of |x|; 0 on a linear grid                */
     /* Where the panel latches on only a sliver of the range (fewer than a
@@ -85,10 +85,10 @@ typedef struct study_resolution {
      * that grid's (fine_from < fine_to; both NaN when there is none). */
     double fine_from, fine_to;  /* SI                                        */
     double fine_absolute, fine_relative;
-} study_resolution;
+} study_search_res;
 
 /* The resolution of search S's base grid. */
-study_resolution study_search_resolution(const study_search *s);
+study_search_res study_search_resolution(const study_search *s);
 
 /* ---- runs at values of one key ------------------------------------------ */
 
@@ -115,7 +115,7 @@ ds_status study_search_ctx_run(study_search_ctx *c, double x, run_result *r, dia
 /* ---- the refined scan ------------------------------------------------------ */
 
 /* The spacing the guarantee allows at X. */
-double study_search_res_at(const study_resolution *r, double x);
+double study_search_res_at(const study_search_res *r, double x);
 
 /* Brent's root finder (R. P. Brent, Algorithms for Minimization without
  * Derivatives, 1973, ch. 4, "zero"): inverse quadratic interpolation or the
@@ -148,7 +148,7 @@ typedef struct study_search_scan {
     size_t nreq;
     study_search_sample *v;
     size_t n, cap;
-    study_resolution res;
+    study_search_res res;
     size_t budget;               /* runs the refinement may still spend     */
     size_t grid_done;            /* base grid points run (progress)         */
     ds_status hard;              /* an error that is not a failed point     */

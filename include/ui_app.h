@@ -22,7 +22,7 @@ enum ui_flags {
     UI_QUIT = 1u << 2
 };
 
-typedef enum ui_mode {
+typedef enum ui_app_mode {
     MODE_NORMAL,
     MODE_EDIT,      /* editing the value under the cursor in place      */
     MODE_PROMPT,    /* a line of input on the status line               */
@@ -33,24 +33,26 @@ typedef enum ui_mode {
     MODE_TABLE,     /* the results of the whole family                  */
     MODE_TORNADO,   /* the sensitivities' tornado (T), kept current     */
     MODE_TRADE      /* the hardware trade's ranked table (H)            */
-} ui_mode;
+} ui_app_mode;
 
-#define UI_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
-#define UI_LOG_LEN 1100
+#define UI_APP_LOG_MAX 256       /* messages kept in the log (oldest dropped)  */
+#define UI_APP_LOG_LEN 1100
 
-typedef enum ui_prompt_kind { PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY, PROMPT_SOLVE, PROMPT_SEARCH } ui_prompt_kind;
+typedef enum ui_app_prompt_kind {
+    PROMPT_WRITE, PROMPT_OPEN, PROMPT_FAMILY, PROMPT_SOLVE, PROMPT_SEARCH
+} ui_app_prompt_kind;
 /* CONFIRM_CHANGED: the design's own file changed on disk since it was read
  * (another session wrote it): r reload, o overwrite, e write elsewhere. */
-typedef enum ui_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN, CONFIRM_CHANGED } ui_confirm_kind;
+typedef enum ui_app_confirm_kind { CONFIRM_OVERWRITE, CONFIRM_QUIT, CONFIRM_OPEN, CONFIRM_CHANGED } ui_app_confirm_kind;
 
 /* The line editor of MODE_EDIT and MODE_PROMPT. */
-typedef struct ui_line {
+typedef struct ui_app_line {
     char buf[1024];
     size_t len, pos;    /* bytes; the editor keeps to ASCII input         */
-} ui_line;
+} ui_app_line;
 
 /* The preset picker: the same list as --list-presets, filtered as typed. */
-typedef struct ui_picker {
+typedef struct ui_app_picker {
     preset_kind kind;
     preset_info *list;       /* from preset_list()                       */
     size_t n;
@@ -58,16 +60,16 @@ typedef struct ui_picker {
     size_t nshown;
     size_t sel;              /* index into shown                         */
     char filter[64];
-} ui_picker;
+} ui_app_picker;
 
 
 typedef struct ui_app {
     sheet sh;
-    ui_mode mode;
-    ui_line line;
+    ui_app_mode mode;
+    ui_app_line line;
     char edit_orig[1024];    /* the text MODE_EDIT started with         */
-    ui_prompt_kind prompt;
-    ui_confirm_kind confirm;
+    ui_app_prompt_kind prompt;
+    ui_app_confirm_kind confirm;
     char pending_path[1024]; /* the file a confirmation is about        */
     char message[1024];      /* the status line's last message          */
     int message_is_error;
@@ -81,8 +83,8 @@ typedef struct ui_app {
     char default_path[1024]; /* the shipped default design's path       */
     char origin[1200];       /* where a design without a path comes from
                                 ("case ground of FILE"), or ""          */
-    ui_picker picker;
-    char log[UI_LOG_MAX][UI_LOG_LEN]; /* every message of the session     */
+    ui_app_picker picker;
+    char log[UI_APP_LOG_MAX][UI_APP_LOG_LEN]; /* every message of the session     */
     size_t log_n;            /* entries in log (a ring once full)        */
     size_t log_total;        /* messages ever logged                     */
     size_t log_top;          /* MODE_LOG: first line shown               */
@@ -108,17 +110,17 @@ typedef struct ui_app {
     sheet_sens sens;         /* the tornado's data (sheet_sens.h)        */
     int sens_q;              /* the quantity it shows (a sens_qty)       */
     size_t sens_top;         /* its first key shown                      */
-    sheet_trade trade;       /* H: the hardware trade's table            */
+    sheet_select trade;       /* H: the hardware trade's table            */
 } ui_app;
 
 /* The I-th oldest message kept in the log. */
-const char *ui_log_entry(const ui_app *app, size_t i);
+const char *ui_app_log_entry(const ui_app *app, size_t i);
 
 /* Log the current warnings (the design's and its run's, then the family
  * runs') that were not in the previous batch. */
-void ui_log_new_warnings(ui_app *app);
+void ui_app_log_new_warnings(ui_app *app);
 
-void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
+void ui_app_set_message(ui_app *app, int is_error, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif

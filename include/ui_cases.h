@@ -9,7 +9,7 @@
 
 /* Keys C (overlay the named cases) and W (worst case and a quick Monte
  * Carlo into the results): src/ui_cases.c. */
-unsigned ui_key_cases_overlay(ui_app *app, int key);
-unsigned ui_key_tolerance(ui_app *app, int key);
+unsigned ui_cases_key_overlay(ui_app *app, int key);
+unsigned ui_cases_key_tolerance(ui_app *app, int key);
 
 #endif

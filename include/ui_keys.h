@@ -14,31 +14,31 @@
 #include "design_read.h"
 
 /* Key handlers: one table drives dispatch and the help screen. */
-typedef unsigned (*ui_key_fn)(ui_app *app, int key);
+typedef unsigned (*ui_keys_fn)(ui_app *app, int key);
 
-typedef struct ui_key {
+typedef struct ui_keys_entry {
     int key;              /* curses key code or character                 */
     const char *name;     /* as shown in help: "Up/k"                      */
     const char *help;     /* one line; NULL: an alias listed with the first */
-    ui_key_fn fn;
-} ui_key;
+    ui_keys_fn fn;
+} ui_keys_entry;
 
-extern const ui_key ui_keys[];
+extern const ui_keys_entry ui_keys[];
 extern const size_t ui_nkeys;
 
 /* Write the key table as the man page's KEYS section (roff). */
 void ui_keys_write_man(FILE *out);
 
 /* Dispatch KEY in MODE_NORMAL through the table. */
-unsigned ui_dispatch(ui_app *app, int key);
+unsigned ui_keys_dispatch(ui_app *app, int key);
 
 /* Keys in the other modes. */
-unsigned ui_line_key(ui_app *app, int key);
-unsigned ui_confirm_key(ui_app *app, int key);
-unsigned ui_log_key(ui_app *app, int key);
-unsigned ui_tornado_key(ui_app *app, int key);
+unsigned ui_keys_line(ui_app *app, int key);
+unsigned ui_keys_confirm(ui_app *app, int key);
+unsigned ui_keys_log(ui_app *app, int key);
+unsigned ui_keys_tornado(ui_app *app, int key);
 /* MODE_TRADE (H's table): move, Enter loads the row, Esc stops the trade. */
-unsigned ui_trade_key(ui_app *app, int key);
+unsigned ui_keys_trade(ui_app *app, int key);
 
 
 

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* ui_picker: the screen's preset picker (keys m, g, p; MODE_PICKER): the
+/* ui_app_picker: the screen's preset picker (keys m, g, p; MODE_PICKER): the
  * presets of one kind on the search path (preset_list), filtered by what
  * the user types (a case-insensitive substring of the name or title), the
  * one chosen with Enter loaded into the sheet.  Handlers change the app's
@@ -17,7 +17,7 @@ unsigned ui_picker_open(ui_app *app, preset_kind kind);
 
 /* Recompute pk->shown from pk->filter (case-insensitive substring of the
  * name or title). */
-void ui_picker_filter(ui_picker *pk);
+void ui_picker_filter(ui_app_picker *pk);
 
 /* A key in MODE_PICKER: move, type to filter, Enter loads, Esc cancels. */
 unsigned ui_picker_key(ui_app *app, int key);

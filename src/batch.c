@@ -81,7 +81,7 @@ typedef struct row_ctx {
     /* solve: the target the rows answer; window: the window they show */
     const study_target *target;
     settings_id solved_key;
-    study_resolution solved_res;
+    study_search_res solved_res;
     const study_window *window;
     double worst_residual_rel;
     size_t runs, done;          /* for the progress line and Ctrl-C */
@@ -108,7 +108,7 @@ typedef struct search_progress {
 
 #define SEARCH_NOTE_AFTER_S 60.0 /* a base grid longer than this is said     */
 
-static int search_progress_fn(const study_progress_info *p, void *user)
+static int search_progress_fn(const study_search_progress_info *p, void *user)
 {
     search_progress *sp = user;
     double t = progress_elapsed();

@@ -478,7 +478,7 @@ static ds_status write_files(const cli_options *o, const calib_answer *a, diag *
     }
     if (s != DS_OK)
         return s;
-    if (o->export_path && (s = design_export(&a->fitted, o->export_path, o->force, e)) != DS_OK)
+    if (o->export_path && (s = design_write_export(&a->fitted, o->export_path, o->force, e)) != DS_OK)
         return s;
     return DS_OK;
 }

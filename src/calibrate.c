@@ -541,7 +541,7 @@ typedef struct bracket_progress {
     const fit *f;
 } bracket_progress;
 
-static int bracket_progress_fn(const study_progress_info *p, void *user)
+static int bracket_progress_fn(const study_search_progress_info *p, void *user)
 {
     const bracket_progress *b = user;
     return b->f->pb->progress(b->f->runs + p->runs, 0, b->f->pb->progress_user);

@@ -151,7 +151,7 @@ static int tol_set(design *d, const design_tolerance *t, char *why, size_t len)
     return 0;
 }
 
-int design_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len)
+int design_cases_tolerance_parse(settings_id id, const char *text, design_tolerance *t, char *why, size_t len)
 {
     char buf[128], err[256];
     if ((int)id < 0 || id >= S_COUNT || info(id)->type != SET_REAL) {
@@ -310,13 +310,13 @@ ds_status design_cases_read_tolerances(design *d, const config_setting_t *g, con
             }
             int ct = config_setting_type(s);
             if (ct == CONFIG_TYPE_STRING) {
-                rc = design_tolerance_parse((settings_id)id, config_setting_get_string(s), &t, why, sizeof why);
+                rc = design_cases_tolerance_parse((settings_id)id, config_setting_get_string(s), &t, why, sizeof why);
             } else if (ct == CONFIG_TYPE_INT || ct == CONFIG_TYPE_INT64 || ct == CONFIG_TYPE_FLOAT) {
                 double v = ct == CONFIG_TYPE_FLOAT ? config_setting_get_float(s)
                          : (double)config_setting_get_int64(s);
                 char txt[64];
                 units_format_roundtrip(v, txt, sizeof txt);
-                rc = design_tolerance_parse((settings_id)id, txt, &t, why, sizeof why);
+                rc = design_cases_tolerance_parse((settings_id)id, txt, &t, why, sizeof why);
                 if (rc == 0 && info((settings_id)id)->dim == DIM_TEMPERATURE)
                     rc = -1, snprintf(why, sizeof why, "a temperature band needs a unit: K or C");
             } else {
@@ -382,7 +382,7 @@ ds_status design_cases_assign(design *d, const char *key, const char *value, con
         return DS_OK;
     }
     design_tolerance t;
-    if (design_tolerance_parse((settings_id)cid, value, &t, why, sizeof why) != 0)
+    if (design_cases_tolerance_parse((settings_id)cid, value, &t, why, sizeof why) != 0)
         return diag_fail(e, DS_ERR_INPUT, "--set %s: %s", assignment, why);
     snprintf(t.origin, sizeof t.origin, "--set");
     if (tol_set(d, &t, why, sizeof why) != 0)

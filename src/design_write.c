@@ -147,7 +147,7 @@ static void write_setting(const design *d, settings_id id, FILE *out)
     fprintf(out, "    %s = %s;  # %s%s\n", s->name, val, unit, s->help);
 }
 
-/* The text of tolerance T that design_tolerance_parse reads back to T. */
+/* The text of tolerance T that design_cases_tolerance_parse reads back to T. */
 static void tolerance_text(const design_tolerance *t, char *buf, size_t len)
 {
     char num[64];
@@ -234,7 +234,7 @@ ds_status design_write(const design *d, FILE *out, diag *e)
     return DS_OK;
 }
 
-ds_status design_export(const design *d, const char *path, int force, diag *e)
+ds_status design_write_export(const design *d, const char *path, int force, diag *e)
 {
     outfile o;
     ds_status st = design_validate(d, e);

@@ -11,7 +11,7 @@
 #include "settings.h"
 
 /* The family member M (a group of the list) of file PATH into G. */
-static ds_status family_group(const config_setting_t *m, const char *path, preset_group *g, diag *e)
+static ds_status family_group(const config_setting_t *m, const char *path, preset_family_group *g, diag *e)
 {
     unsigned line = config_setting_source_line(m);
     memset(g, 0, sizeof *g);
@@ -32,9 +32,9 @@ static ds_status family_group(const config_setting_t *m, const char *path, prese
         }
         if (strcmp(k, "ratios") == 0) {
             int n = config_setting_length(s);
-            if (!config_setting_is_array(s) || n < 1 || n > PRESET_RATIOS_MAX)
+            if (!config_setting_is_array(s) || n < 1 || n > PRESET_FAMILY_RATIOS_MAX)
                 return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.ratios: expected [r1, r2, ...], 1 .. %d "
-                                 "numbers", path, kl, PRESET_RATIOS_MAX);
+                                 "numbers", path, kl, PRESET_FAMILY_RATIOS_MAX);
             for (int i = 0; i < n; i++) {
                 const config_setting_t *r = config_setting_get_elem(s, (unsigned)i);
                 double v = config_setting_type(r) == CONFIG_TYPE_INT ? (double)config_setting_get_int(r)
@@ -50,9 +50,9 @@ static ds_status family_group(const config_setting_t *m, const char *path, prese
         if (id == SETTINGS_NONE || id == S_GEAR_N || id == S_GEAR_NAME || id == S_GEAR_SOURCE)
             return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family.%s: not a key a family member sets (stages, "
                              "ratios and the gearbox keys but name, source, ratio)", path, kl, k);
-        if (g->nsets >= PRESET_MEMBER_SETS)
+        if (g->nsets >= PRESET_FAMILY_MEMBER_SETS)
             return diag_fail(e, DS_ERR_INPUT, "%s:%u: gearbox.family: at most %d keys a member", path, kl,
-                             PRESET_MEMBER_SETS);
+                             PRESET_FAMILY_MEMBER_SETS);
         char *out = g->set[g->nsets++];
         size_t cap = sizeof g->set[0];
         int w;
@@ -72,7 +72,7 @@ static ds_status family_group(const config_setting_t *m, const char *path, prese
     return DS_OK;
 }
 
-ds_status preset_family_read(const char *path, preset_group *out, size_t max, size_t *n, diag *e)
+ds_status preset_family_read(const char *path, preset_family_group *out, size_t max, size_t *n, diag *e)
 {
     config_t cfg;
     ds_status st = DS_OK;

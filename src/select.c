@@ -80,7 +80,7 @@ static int add_set(char set[][100], size_t *n, const char *fmt, const char *a, d
 
 static ds_status members_of(const preset_info *g, member **out, size_t *n, size_t *cap, sel_table *t, diag *e)
 {
-    preset_group fam[PRESET_FAMILY_MAX];
+    preset_family_group fam[PRESET_FAMILY_MAX];
     size_t nf = 0;
     diag fe = { "" };
     if (preset_family_read(g->path, fam, PRESET_FAMILY_MAX, &nf, &fe) != DS_OK) {

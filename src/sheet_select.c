@@ -10,16 +10,16 @@
 #include "cpus.h"
 #include "selreport.h"
 
-void sheet_trade_free(sheet_trade *tr)
+void sheet_select_free(sheet_select *tr)
 {
     sel_free(&tr->t);
     memset(tr, 0, sizeof *tr);
 }
 
-ds_status sheet_trade_run(sheet_trade *tr, const design *d, sel_progress_fn progress, void *user, diag *e)
+ds_status sheet_select_run(sheet_select *tr, const design *d, sel_progress_fn progress, void *user, diag *e)
 {
-    sel_opts o = { NULL, NULL, SEL_RANK_WINDOW, cpus_threads(SHEET_TRADE_THREADS_MAX), progress, user };
-    sheet_trade_free(tr);
+    sel_opts o = { NULL, NULL, SEL_RANK_WINDOW, cpus_threads(SHEET_SELECT_THREADS_MAX), progress, user };
+    sheet_select_free(tr);
     ds_status st = sel_run(d, &o, &tr->t, e);
     if (st == DS_ERR_INTERRUPTED) {
         tr->stopped = 1;
@@ -31,7 +31,7 @@ ds_status sheet_trade_run(sheet_trade *tr, const design *d, sel_progress_fn prog
     return DS_OK;
 }
 
-ds_status sheet_trade_load(sheet *s, const sheet_trade *tr, size_t k, diag *e)
+ds_status sheet_select_load(sheet *s, const sheet_select *tr, size_t k, diag *e)
 {
     static design w; /* large: off the stack (the screen's main thread only) */
     if (!tr->valid || k >= tr->t.n)
@@ -46,7 +46,7 @@ ds_status sheet_trade_load(sheet *s, const sheet_trade *tr, size_t k, diag *e)
     return sheet_replace(s, &w, e);
 }
 
-void sheet_trade_row_info(const sheet_trade *tr, const design *d, size_t k, char *buf, size_t len)
+void sheet_select_row_info(const sheet_select *tr, const design *d, size_t k, char *buf, size_t len)
 {
     buf[0] = '\0';
     if (!tr->valid || k >= tr->t.n)

@@ -227,7 +227,7 @@ static void describe_spacing(double absolute, double relative, double f, const c
         snprintf(buf, len, "%.3g%s%s", absolute / f, u[0] ? " " : "", u);
 }
 
-void study_resolution_describe(const study_resolution *r, settings_id key, char *buf, size_t len)
+void study_resolution_describe(const study_search_res *r, settings_id key, char *buf, size_t len)
 {
     double f;
     const char *u = study_key_unit(key, &f);

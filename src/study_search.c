@@ -151,10 +151,10 @@ double study_search_point(const study_search *s, size_t k)
     return s->from + (s->to - s->from) * (double)k / (double)(n - 1);
 }
 
-study_resolution study_search_resolution(const study_search *s)
+study_search_res study_search_resolution(const study_search *s)
 {
     size_t n = s->scan < 3 ? 3 : s->scan;
-    study_resolution r = { 0.0, 0.0, NAN, NAN, NAN, NAN };
+    study_search_res r = { 0.0, 0.0, NAN, NAN, NAN, NAN };
     if (study_search_is_log(s)) {
         double lo = log_lo(s);
         size_t m = lo > s->from ? n - 1 : n;
@@ -167,7 +167,7 @@ study_resolution study_search_resolution(const study_search *s)
 }
 
 /* The spacing the guarantee allows at X. */
-double study_search_res_at(const study_resolution *r, double x)
+double study_search_res_at(const study_search_res *r, double x)
 {
     return fmax(r->absolute, r->relative * fabs(x));
 }
@@ -276,7 +276,7 @@ ds_status study_search_scan_eval(study_search_scan *sc, double x, study_search_s
         return diag_fail(sc->e, st, "%s", ce.msg);
     }
     if (sc->s.progress) {
-        study_progress_info pi = { sc->c.runs, sc->grid_done, sc->s.scan, st == DS_OK ? &rr : NULL };
+        study_search_progress_info pi = { sc->c.runs, sc->grid_done, sc->s.scan, st == DS_OK ? &rr : NULL };
         if (sc->s.progress(&pi, sc->s.progress_user)) {
             sc->hard = DS_ERR_INTERRUPTED;
             return diag_fail(sc->e, DS_ERR_INTERRUPTED, "stopped after %zu runs (the base grid: %zu of %zu)",
@@ -551,7 +551,7 @@ ds_status study_search_scan_latched(study_search_scan *sc)
     study_search fine = sc->s;
     fine.from = a;
     fine.to = b;
-    study_resolution r = study_search_resolution(&fine);
+    study_search_res r = study_search_resolution(&fine);
     sc->res.fine_from = a;
     sc->res.fine_to = b;
     sc->res.fine_absolute = r.absolute;

@@ -102,7 +102,7 @@ static int put_cut(int y, int x, int w, const char *s)
 
 /* Draw the line editor's text in W cells at (Y, X), scrolled so that the
  * cursor shows; returns the cursor's column. */
-static int put_line(const ui_line *l, int y, int x, int w)
+static int put_line(const ui_app_line *l, int y, int x, int w)
 {
     size_t start = 0;
     while (start < l->pos && ui_paint_cells(l->buf + start, l->pos - start) >= w) {
@@ -593,8 +593,8 @@ static void draw_tornado(ui_app *app, int h, int w)
 {
     char busy[96];
     plot_grid g = { 0, 0, NULL };
-    ui_tornado_progress(app, busy, sizeof busy);
-    ui_tornado_state st = { ui_tornado_current(app), busy, app->utf8, 0 };
+    ui_job_tornado_progress(app, busy, sizeof busy);
+    ui_tornado_state st = { ui_job_tornado_current(app), busy, app->utf8, 0 };
     attrset(ui_paint_attr(UI_PAINT_TITLE));
     mvhline(0, 0, ' ', w);
     ui_paint_clipped(0, 0, w, " deploysim  tornado  (Tab quantity, +/- R_ext, u undo, Up/Down scroll, Esc/q back)");
@@ -605,7 +605,7 @@ static void draw_tornado(ui_app *app, int h, int w)
             app->sens_top = n > rows ? n - rows : 0;
         st.top = app->sens_top;
         ui_tornado_render(&app->sens, sheet_sens_quantity(&app->sens.r, (sens_qty)app->sens_q), &st, &g);
-        ui_paint_grid(&g, 1, 0, !ui_tornado_current(app));
+        ui_paint_grid(&g, 1, 0, !ui_job_tornado_current(app));
     }
     plot_grid_free(&g);
     if (app->message[0] || ui_job_running(app)) {
@@ -704,19 +704,19 @@ static unsigned handle_key(ui_app *app, int ch)
         return UI_REDRAW;
     if (app->mode == MODE_NORMAL && ui_job_running(app) && ch == 27) {
         /* the loop takes what is done when it ends */
-        ui_set_message(app, 0, "stopping %s ...", ui_job_escape(app));
+        ui_app_set_message(app, 0, "stopping %s ...", ui_job_escape(app));
         return UI_REDRAW;
     }
     if (app->mode == MODE_NORMAL || app->mode == MODE_TORNADO)
         app->message[0] = '\0';
     switch (app->mode) {
-    case MODE_NORMAL: return ui_dispatch(app, ch);
+    case MODE_NORMAL: return ui_keys_dispatch(app, ch);
     case MODE_EDIT:
-    case MODE_PROMPT: return ui_line_key(app, ch);
-    case MODE_CONFIRM: return ui_confirm_key(app, ch);
+    case MODE_PROMPT: return ui_keys_line(app, ch);
+    case MODE_CONFIRM: return ui_keys_confirm(app, ch);
     case MODE_PICKER: return ui_picker_key(app, ch);
-    case MODE_LOG: return ui_log_key(app, ch);
-    case MODE_TORNADO: return ui_tornado_key(app, ch);
+    case MODE_LOG: return ui_keys_log(app, ch);
+    case MODE_TORNADO: return ui_keys_tornado(app, ch);
     case MODE_HELP:
         if (ch == KEY_DOWN || ch == 'j' || ch == KEY_NPAGE || ch == ' ') {
             app->help_top += ch == KEY_NPAGE || ch == ' ' ? 10 : 1;
@@ -729,7 +729,7 @@ static unsigned handle_key(ui_app *app, int ch)
         }
         break;
     case MODE_TABLE: break;
-    case MODE_TRADE: return ui_trade_key(app, ch);
+    case MODE_TRADE: return ui_keys_trade(app, ch);
     }
     app->mode = MODE_NORMAL;
     return UI_REDRAW;
@@ -762,15 +762,15 @@ static void say_recovery_files(ui_app *app)
     size_t used = 0;
     recov[0] = '\0';
     for (size_t k = 0; k < nfound && used < sizeof recov; k++) {
-        ui_set_message(app, 0, "recovery file of this design: %s", found[k].path);
+        ui_app_set_message(app, 0, "recovery file of this design: %s", found[k].path);
         used += (size_t)snprintf(recov + used, sizeof recov - used, "%s%s", k ? ", " : "", found[k].path);
     }
     snprintf(app->recovery_file, sizeof app->recovery_file, "%s", found[0].path);
     if (nfound == 1)
-        ui_set_message(app, 0, "a dropped session's unsaved changes to this design were saved to %s "
+        ui_app_set_message(app, 0, "a dropped session's unsaved changes to this design were saved to %s "
                        "(o opens it)", recov);
     else
-        ui_set_message(app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
+        ui_app_set_message(app, 0, "%zu dropped sessions' unsaved changes to this design were saved: %s "
                        "(o opens the newest; L lists them)", nfound, recov);
 }
 
@@ -832,10 +832,10 @@ static int run_loop(ui_app *app, ui_ending *end)
         if ((flags & UI_RERUN) == UI_RERUN) {
             /* the design's runs go to the worker: however long they take,
                the loop goes on handling keys and signals */
-            flags |= ui_rerun_start(app);
-            ui_log_new_warnings(app);
-            ui_sweep_follow(app); /* the sweep's runs, when the view needs them */
-            ui_tornado_follow(app); /* the tornado's, the same */
+            flags |= ui_job_rerun_start(app);
+            ui_app_log_new_warnings(app);
+            ui_job_sweep_follow(app); /* the sweep's runs, when the view needs them */
+            ui_job_tornado_follow(app); /* the tornado's, the same */
         }
         if (flags & UI_REDRAW)
             draw(app);
@@ -950,7 +950,7 @@ int ui_main(const design *d, const char *default_path, int ascii, const char *or
     if (app.mode == MODE_PICKER)
         ui_picker_close(&app);
     sheet_free(&app.sh);
-    sheet_trade_free(&app.trade);
+    sheet_select_free(&app.trade);
     say_ending(&app, &end, unfinished);
     return status;
 }

@@ -9,27 +9,27 @@
 
 static void log_add(ui_app *app, const char *text)
 {
-    size_t slot = app->log_total % UI_LOG_MAX;
+    size_t slot = app->log_total % UI_APP_LOG_MAX;
     snprintf(app->log[slot], sizeof app->log[slot], "%s", text);
     app->log_total++;
-    if (app->log_n < UI_LOG_MAX)
+    if (app->log_n < UI_APP_LOG_MAX)
         app->log_n++;
 }
 
-const char *ui_log_entry(const ui_app *app, size_t i)
+const char *ui_app_log_entry(const ui_app *app, size_t i)
 {
     size_t first = app->log_total - app->log_n;
-    return app->log[(first + i) % UI_LOG_MAX];
+    return app->log[(first + i) % UI_APP_LOG_MAX];
 }
 
-void ui_set_message(ui_app *app, int is_error, const char *fmt, ...)
+void ui_app_set_message(ui_app *app, int is_error, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(app->message, sizeof app->message, fmt, ap);
     va_end(ap);
     app->message_is_error = is_error;
-    char entry[UI_LOG_LEN];
+    char entry[UI_APP_LOG_LEN];
     snprintf(entry, sizeof entry, "%s%s", is_error ? "error: " : "", app->message);
     log_add(app, entry);
 }
@@ -41,14 +41,14 @@ static void log_new(ui_app *app, const diag_warnings *w, const diag_warnings *be
         for (size_t j = 0; j < before->n && !seen; j++)
             seen = strcmp(before->msg[j], w->msg[k]) == 0;
         if (!seen) {
-            char entry[UI_LOG_LEN];
+            char entry[UI_APP_LOG_LEN];
             snprintf(entry, sizeof entry, "%s: %s", what, w->msg[k]);
             log_add(app, entry);
         }
     }
 }
 
-void ui_log_new_warnings(ui_app *app)
+void ui_app_log_new_warnings(ui_app *app)
 {
     log_new(app, &app->sh.warnings, &app->logged, "warning");
     log_new(app, &app->sh.family_warnings, &app->logged_family, "warning (family)");

@@ -9,21 +9,21 @@
 
 #include "ui_job.h"
 
-unsigned ui_key_cases_overlay(ui_app *app, int key)
+unsigned ui_cases_key_overlay(ui_app *app, int key)
 {
     (void)key;
     if (!app->sh.family_cases && app->sh.d.ncases == 0) {
-        ui_set_message(app, 1, "the design has no named cases (cases = { cold = { ... }; }; in the file)");
+        ui_app_set_message(app, 1, "the design has no named cases (cases = { cold = { ... }; }; in the file)");
         return UI_REDRAW;
     }
     app->sh.family_cases = !app->sh.family_cases;
-    ui_set_message(app, 0, app->sh.family_cases ? "overlay: nominal and the named cases at the present R_ext"
+    ui_app_set_message(app, 0, app->sh.family_cases ? "overlay: nominal and the named cases at the present R_ext"
                                                  : "overlay: the R_ext family");
     return UI_RERUN;
 }
 
-unsigned ui_key_tolerance(ui_app *app, int key)
+unsigned ui_cases_key_tolerance(ui_app *app, int key)
 {
     (void)key;
-    return ui_tol_start(app); /* on the worker thread (ui_job.h) */
+    return ui_job_tol_start(app); /* on the worker thread (ui_job.h) */
 }

@@ -39,7 +39,7 @@ typedef struct ui_job {
     sheet_sweep sw;             /* JOB_SWEEP: the data (in: the old ones)     */
     design sw_d;                /* JOB_SWEEP: the design sw's data are of     */
     sheet_sens sens;            /* JOB_SENS: the tornado's data               */
-    sheet_trade trade;          /* JOB_TRADE: the table (moved to the app)    */
+    sheet_select trade;          /* JOB_TRADE: the table (moved to the app)    */
     atomic_size_t trade_runs;   /* JOB_TRADE: runs so far                     */
     ds_status st;
     diag e;
@@ -110,7 +110,7 @@ static void *job_main(void *arg)
     else if (j->kind == JOB_SWEEP)
         j->st = sheet_sweep_compute(&j->sw, &j->sw_d, &j->d, j->used, wc_progress, j, &j->e);
     else if (j->kind == JOB_TRADE)
-        j->st = sheet_trade_run(&j->trade, &j->d, trade_progress, j, &j->e);
+        j->st = sheet_select_run(&j->trade, &j->d, trade_progress, j, &j->e);
     else
         j->st = sheet_tol_run(&j->out, &j->d, wc_progress, mc_progress, j, &j->e);
     atomic_store(&j->finished, 1);
@@ -128,7 +128,7 @@ static double job_t(const ui_job *j)
     return (double)atomic_load(&j->t_us) / 1e6;
 }
 
-void ui_sweep_progress(const ui_app *app, char *buf, size_t len)
+void ui_job_sweep_progress(const ui_app *app, char *buf, size_t len)
 {
     const ui_job *j = app->sweep_job;
     buf[0] = '\0';
@@ -200,7 +200,7 @@ void ui_job_status(const ui_app *app, char *buf, size_t len)
     j = app->sens_job;
     if (j) {
         char what[64];
-        ui_tornado_progress(app, what, sizeof what);
+        ui_job_tornado_progress(app, what, sizeof what);
         add(buf, len, &n, "tornado: %s ...%s", what, atomic_load(&j->stop) == STOP_STALE ? ""
             : atomic_load(&j->stop) ? " stopping" : " (Esc stops, keeping what is done)");
     }
@@ -212,37 +212,37 @@ static unsigned solve_done(ui_app *app, ui_job *j, int stopped)
 {
     diag e = { "" };
     if (stopped) {
-        ui_set_message(app, 0, "stopped: the solve's answer was dropped (nothing changed)");
+        ui_app_set_message(app, 0, "stopped: the solve's answer was dropped (nothing changed)");
         return UI_REDRAW;
     }
     if (j->st != DS_OK) {
-        ui_set_message(app, 1, "%s", j->e.msg);
+        ui_app_set_message(app, 1, "%s", j->e.msg);
         return UI_REDRAW;
     }
     if (j->gen != app->sh.gen) {
-        ui_set_message(app, 0, "the design changed while it solved: nothing set (= solves again)");
+        ui_app_set_message(app, 0, "the design changed while it solved: nothing set (= solves again)");
         return UI_REDRAW;
     }
     if (sheet_set_value(&app->sh, S_CIRCUIT_REXT, j->x, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
-    ui_set_message(app, 0, "%s (u undoes)", j->msg);
+    ui_app_set_message(app, 0, "%s (u undoes)", j->msg);
     return UI_RERUN;
 }
 
 /* The trade's table goes to the app, stopped or whole; a failure says why. */
 static unsigned trade_done(ui_app *app, ui_job *j)
 {
-    sheet_trade *t = &j->trade;
+    sheet_select *t = &j->trade;
     if (j->st != DS_OK) {
-        sheet_trade_free(t);
+        sheet_select_free(t);
         if (app->mode == MODE_TRADE)
             app->mode = MODE_NORMAL;
-        ui_set_message(app, 1, "H: %s", j->e.msg);
+        ui_app_set_message(app, 1, "H: %s", j->e.msg);
         return UI_REDRAW;
     }
-    sheet_trade_free(&app->trade);
+    sheet_select_free(&app->trade);
     app->trade = *t;
     app->trade.gen = j->gen;
     memset(t, 0, sizeof *t); /* the rows are the app's now */
@@ -251,10 +251,10 @@ static unsigned trade_done(ui_app *app, ui_job *j)
         np += app->trade.t.rows[k].verdict == SEL_PASSES;
     const char *before = j->gen != app->sh.gen ? " (of the design before your last change: H runs it again)" : "";
     if (app->trade.stopped)
-        ui_set_message(app, 0, "stopped: the trade judged %zu of %zu combinations (%zu pass): they are in the "
+        ui_app_set_message(app, 0, "stopped: the trade judged %zu of %zu combinations (%zu pass): they are in the "
                        "table, ranked among themselves%s", app->trade.t.n, app->trade.t.total, np, before);
     else
-        ui_set_message(app, 0, "H: %zu combinations judged, %zu pass, %zu runs: Enter loads the chosen row%s",
+        ui_app_set_message(app, 0, "H: %zu combinations judged, %zu pass, %zu runs: Enter loads the chosen row%s",
                        app->trade.t.n, np, app->trade.t.runs, before);
     return UI_REDRAW;
 }
@@ -268,12 +268,12 @@ static unsigned tol_done(ui_app *app, ui_job *j, int stopped)
     const char *before = stale ? " (of the design before your last change: W runs it again)" : "";
     if (!t->valid) {
         if (stopped)
-            ui_set_message(app, 0, "stopped: the worst case was stopped before it finished (nothing kept)");
+            ui_app_set_message(app, 0, "stopped: the worst case was stopped before it finished (nothing kept)");
         else
-            ui_set_message(app, 1, "%s", j->e.msg);
+            ui_app_set_message(app, 1, "%s", j->e.msg);
     } else if (t->mc_done < t->mc_total) {
         /* the worst case is complete: it stays, with the samples done */
-        ui_set_message(app, 0, "%s: the worst case over %zu runs and the Monte Carlo's first %zu samples of %zu "
+        ui_app_set_message(app, 0, "%s: the worst case over %zu runs and the Monte Carlo's first %zu samples of %zu "
                        "are in the results%s%s%s", stopped ? "stopped" : "the Monte Carlo did not finish",
                        t->worst.runs, t->mc_done, t->mc_total, stopped ? "" : " (", stopped ? "" : j->e.msg,
                        stopped ? before : ")");
@@ -287,7 +287,7 @@ static unsigned tol_done(ui_app *app, ui_job *j, int stopped)
             snprintf(own, sizeof own, "; verdict: ");
             tol_worst_verdict(&j->d, w, &fails, &judged, own + strlen(own), sizeof own - strlen(own));
         }
-        ui_set_message(app, 0, "worst case: %zu runs (%s) and %zu Monte Carlo samples of the nominal case: see "
+        ui_app_set_message(app, 0, "worst case: %zu runs (%s) and %zu Monte Carlo samples of the nominal case: see "
                        "the results%s%s", w->runs, w->exhaustive ? "every corner" : "searched from the sensitivities",
                        t->mc_done, own, before);
     }
@@ -317,12 +317,12 @@ static unsigned sweep_done(ui_app *app, ui_job *j, int why)
         /* the points before the error stay; no new try until a change */
         sw->stopped = 1;
         *app->sh.sweep_d = j->d;
-        ui_set_message(app, 1, "sweep view: %s", j->e.msg);
+        ui_app_set_message(app, 1, "sweep view: %s", j->e.msg);
     } else if (sw->stopped && sw->n == 0) {
-        ui_set_message(app, 0, "stopped: the sweep view stopped before its first point, in the scan for the "
+        ui_app_set_message(app, 0, "stopped: the sweep view stopped before its first point, in the scan for the "
                        "feasible range (s twice runs it again)");
     } else if (sw->stopped) {
-        ui_set_message(app, 0, "stopped: the sweep view keeps its first %zu of %d points (s twice runs it again)",
+        ui_app_set_message(app, 0, "stopped: the sweep view keeps its first %zu of %d points (s twice runs it again)",
                        sw->n, SHEET_SWEEP_POINTS);
     }
     return UI_REDRAW;
@@ -336,7 +336,7 @@ static unsigned rerun_launch(ui_app *app)
     sheet_runs *runs = j->runs;
     diag e = { "" };
     if (!runs && !(runs = calloc(1, sizeof *runs))) {
-        ui_set_message(app, 1, "cannot run the design: out of memory");
+        ui_app_set_message(app, 1, "cannot run the design: out of memory");
         return UI_REDRAW;
     }
     memset(j, 0, sizeof *j);
@@ -346,12 +346,12 @@ static unsigned rerun_launch(ui_app *app)
     j->st = DS_OK;
     j->max_time = design_get(&app->sh.d, S_SIM_MAX_TIME);
     if (sheet_rerun_prepare(&app->sh, runs, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     if (pthread_create(&j->thread, NULL, job_main, j) != 0) {
         app->sh.runs_pending = 0;
-        ui_set_message(app, 1, "cannot run the design: no thread");
+        ui_app_set_message(app, 1, "cannot run the design: no thread");
         return UI_REDRAW;
     }
     app->rerun_job = j;
@@ -361,7 +361,7 @@ static unsigned rerun_launch(ui_app *app)
 static unsigned take(ui_app *app, ui_job **slot);
 static unsigned sens_done(ui_app *app, ui_job *j, int why);
 
-unsigned ui_rerun_start(ui_app *app)
+unsigned ui_job_rerun_start(ui_app *app)
 {
     diag e = { "" };
     if (!app->rerun_job) {
@@ -379,7 +379,7 @@ unsigned ui_rerun_start(ui_app *app)
     atomic_store(&app->rerun_job->stop, STOP_STALE);
     app->rerun_again = 1;
     if (sheet_rerun_prepare(&app->sh, &g_next, &e) != DS_OK) /* the derived rows now */
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
     return UI_REDRAW;
 }
 
@@ -391,25 +391,25 @@ static unsigned rerun_done(ui_app *app, ui_job *j, int why)
         return rerun_launch(app);
     }
     if (why == STOP_STALE) {
-        ui_set_message(app, 0, "stopped: the design's runs were stopped before their end (the plots and "
+        ui_app_set_message(app, 0, "stopped: the design's runs were stopped before their end (the plots and "
                        "results are of the design before; a change runs it again)");
         return UI_REDRAW;
     }
     if (j->st == DS_OK || j->st == DS_ERR_INTERRUPTED) {
         ds_status st = sheet_rerun_adopt(&app->sh, j->runs, &e);
         if (j->st == DS_ERR_INTERRUPTED)
-            ui_set_message(app, 0, "stopped: the design's run was stopped at t = %.4g s, before its end: no "
+            ui_app_set_message(app, 0, "stopped: the design's run was stopped at t = %.4g s, before its end: no "
                            "results (a change runs it again)", job_t(j));
         else if (st != DS_OK)
-            ui_set_message(app, 1, "%s", e.msg);
+            ui_app_set_message(app, 1, "%s", e.msg);
         else if (app->sh.ncases > 0 && app->sh.cases[0].status != DS_OK)
-            ui_set_message(app, 1, "%s", app->sh.cases[0].error);
+            ui_app_set_message(app, 1, "%s", app->sh.cases[0].error);
     } else {
         app->sh.runs_pending = 0;
-        ui_set_message(app, 1, "%s", j->e.msg);
+        ui_app_set_message(app, 1, "%s", j->e.msg);
     }
-    ui_log_new_warnings(app);
-    return UI_REDRAW | (g_quitting ? UI_NONE : ui_sweep_follow(app));
+    ui_app_log_new_warnings(app);
+    return UI_REDRAW | (g_quitting ? UI_NONE : ui_job_sweep_follow(app));
 }
 
 /* Take job J (in slot *SLOT) if it is done. */
@@ -450,7 +450,7 @@ static unsigned start(ui_app *app, int kind, const char *target)
     if (target)
         snprintf(j->target, sizeof j->target, "%s", target);
     if (pthread_create(&j->thread, NULL, job_main, j) != 0) {
-        ui_set_message(app, 1, "cannot start %s: no thread", kind == JOB_SOLVE ? "the solve"
+        ui_app_set_message(app, 1, "cannot start %s: no thread", kind == JOB_SOLVE ? "the solve"
                        : kind == JOB_SWEEP ? "the sweep view's runs" : kind == JOB_SENS ? "the tornado's runs"
                        : kind == JOB_TRADE ? "the trade" : "the worst case");
         return UI_REDRAW;
@@ -464,7 +464,7 @@ static unsigned start(ui_app *app, int kind, const char *target)
     return UI_REDRAW;
 }
 
-unsigned ui_sweep_follow(ui_app *app)
+unsigned ui_job_sweep_follow(ui_app *app)
 {
     sheet *s = &app->sh;
     ui_job *j = app->sweep_job;
@@ -490,16 +490,16 @@ static unsigned sens_done(ui_app *app, ui_job *j, int why)
     app->sens = j->sens;
     app->sens.gen = j->gen;
     if (j->sens.stopped && why == STOP_USER && j->sens.r.nkeys == 0)
-        ui_set_message(app, 0, "stopped: the tornado stopped before its first key was done (T runs it again)");
+        ui_app_set_message(app, 0, "stopped: the tornado stopped before its first key was done (T runs it again)");
     else if (j->sens.stopped && why == STOP_USER)
-        ui_set_message(app, 0, "stopped: the tornado keeps its first %zu of %zu keys (T runs it again)",
+        ui_app_set_message(app, 0, "stopped: the tornado keeps its first %zu of %zu keys (T runs it again)",
                        j->sens.r.nkeys, j->sens.total);
     else if (j->sens.failed)
-        ui_set_message(app, 1, "tornado: %s", j->sens.error);
+        ui_app_set_message(app, 1, "tornado: %s", j->sens.error);
     return UI_REDRAW;
 }
 
-void ui_tornado_progress(const ui_app *app, char *buf, size_t len)
+void ui_job_tornado_progress(const ui_app *app, char *buf, size_t len)
 {
     const ui_job *j = app->sens_job;
     buf[0] = '\0';
@@ -513,12 +513,12 @@ void ui_tornado_progress(const ui_app *app, char *buf, size_t len)
         snprintf(buf, len, "%zu of %zu keys", atomic_load(&j->done), atomic_load(&j->total));
 }
 
-int ui_tornado_current(const ui_app *app)
+int ui_job_tornado_current(const ui_app *app)
 {
     return app->sens.gen == app->sh.gen && (app->sens.valid || app->sens.failed || app->sens.stopped);
 }
 
-unsigned ui_tornado_follow(ui_app *app)
+unsigned ui_job_tornado_follow(ui_app *app)
 {
     ui_job *j = app->sens_job;
     int shown = app->mode == MODE_TORNADO;
@@ -527,12 +527,12 @@ unsigned ui_tornado_follow(ui_app *app)
             atomic_store(&j->stop, STOP_STALE); /* taken, and dropped, when it ends */
         return UI_REDRAW;
     }
-    if (j || !shown || g_quitting || ui_tornado_current(app))
+    if (j || !shown || g_quitting || ui_job_tornado_current(app))
         return UI_NONE; /* a stopped or failed study stays so until a change or T */
     return start(app, JOB_SENS, NULL);
 }
 
-int ui_tornado_escape(ui_app *app)
+int ui_job_tornado_escape(ui_app *app)
 {
     ui_job *j = app->sens_job;
     if (!j || atomic_load(&j->stop) != STOP_NO)
@@ -548,9 +548,9 @@ unsigned ui_job_poll(ui_app *app)
     unsigned sweep = take(app, &app->sweep_job);
     flags |= sweep;
     if (sweep != UI_NONE || !app->sweep_job)
-        flags |= ui_sweep_follow(app); /* a new design, or R_ext moved on meanwhile */
+        flags |= ui_job_sweep_follow(app); /* a new design, or R_ext moved on meanwhile */
     flags |= take(app, &app->sens_job);
-    flags |= ui_tornado_follow(app);
+    flags |= ui_job_tornado_follow(app);
     if (ui_job_running(app) && now_ms() - g_last_progress_draw >= 100.0)
         flags |= UI_REDRAW; /* the progress moved */
     if (flags & UI_REDRAW)
@@ -588,7 +588,7 @@ const char *ui_job_escape(ui_app *app)
 {
     ui_job *js[2] = { app->job, app->sweep_job };
     if (!js[0] && !js[1] && !app->rerun_job && app->sens_job) {
-        ui_tornado_escape(app);
+        ui_job_tornado_escape(app);
         return "the tornado";
     }
     if (!js[0] && !js[1]) {
@@ -610,49 +610,49 @@ static int refuse_busy(ui_app *app)
 {
     if (!app->job)
         return 0;
-    ui_set_message(app, 0, "%s is running (Esc stops it)", app->job->kind == JOB_SOLVE ? "a solve"
+    ui_app_set_message(app, 0, "%s is running (Esc stops it)", app->job->kind == JOB_SOLVE ? "a solve"
                    : app->job->kind == JOB_TRADE ? "the trade (H)" : "W");
     return 1;
 }
 
-unsigned ui_tol_start(ui_app *app)
+unsigned ui_job_tol_start(ui_app *app)
 {
     if (refuse_busy(app))
         return UI_REDRAW;
     if (app->sh.d.ntol == 0) {
-        ui_set_message(app, 1, "the design has no tolerances (tolerances = { spring = { stiffness = \"10 %%\"; "
+        ui_app_set_message(app, 1, "the design has no tolerances (tolerances = { spring = { stiffness = \"10 %%\"; "
                        "}; }; in the design file)");
         return UI_REDRAW;
     }
     return start(app, JOB_TOL, NULL);
 }
 
-unsigned ui_solve_start(ui_app *app, const char *target)
+unsigned ui_job_solve_start(ui_app *app, const char *target)
 {
     if (refuse_busy(app))
         return UI_REDRAW;
     return start(app, JOB_SOLVE, target);
 }
 
-int ui_trade_running(const ui_app *app)
+int ui_job_trade_running(const ui_app *app)
 {
     return app->job && app->job->kind == JOB_TRADE;
 }
 
-unsigned ui_trade_start(ui_app *app)
+unsigned ui_job_trade_start(ui_app *app)
 {
     if (refuse_busy(app))
         return UI_REDRAW;
     if (run_requirements_count(&app->sh.d) == 0) {
-        ui_set_message(app, 1, "H judges the hardware by the design's requirements, and it sets none "
+        ui_app_set_message(app, 1, "H judges the hardware by the design's requirements, and it sets none "
                        "(requirements.deploy_time_max, ...: set one first)");
         return UI_REDRAW;
     }
     return start(app, JOB_TRADE, NULL);
 }
 
-void ui_trade_stop(ui_app *app)
+void ui_job_trade_stop(ui_app *app)
 {
-    if (ui_trade_running(app) && atomic_load(&app->job->stop) == STOP_NO)
+    if (ui_job_trade_running(app) && atomic_load(&app->job->stop) == STOP_NO)
         atomic_store(&app->job->stop, STOP_USER);
 }

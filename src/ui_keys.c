@@ -23,7 +23,7 @@
 #define CTRL(c) ((c) & 0x1f)
 #define KEY_ESC 27
 
-unsigned ui_log_key(ui_app *app, int key)
+unsigned ui_keys_log(ui_app *app, int key)
 {
     switch (key) {
     case KEY_UP: case 'k': if (app->log_top > 0) app->log_top--; return UI_REDRAW;
@@ -50,14 +50,14 @@ static int continuation(char c)
     return ((unsigned char)c & 0xC0) == 0x80;
 }
 
-static size_t prev_char(const ui_line *l, size_t pos)
+static size_t prev_char(const ui_app_line *l, size_t pos)
 {
     while (pos > 0 && continuation(l->buf[--pos]))
         ;
     return pos;
 }
 
-static size_t next_char(const ui_line *l, size_t pos)
+static size_t next_char(const ui_app_line *l, size_t pos)
 {
     if (pos < l->len)
         pos++;
@@ -66,7 +66,7 @@ static size_t next_char(const ui_line *l, size_t pos)
     return pos;
 }
 
-static void erase_range(ui_line *l, size_t from, size_t to)
+static void erase_range(ui_app_line *l, size_t from, size_t to)
 {
     memmove(l->buf + from, l->buf + to, l->len - to + 1);
     l->len -= to - from;
@@ -103,7 +103,7 @@ static unsigned nudge(ui_app *app, settings_id id, int steps)
         /* at 0 with nothing to size a step on: ask for the value */
         int ask = strstr(e.msg, "nothing related") != NULL && id == sheet_current(&app->sh) &&
                   sheet_on_setting(&app->sh);
-        ui_set_message(app, ask ? 0 : 1, "%s", e.msg);
+        ui_app_set_message(app, ask ? 0 : 1, "%s", e.msg);
         if (ask)
             key_edit(app, 0);
         return UI_REDRAW;
@@ -115,7 +115,7 @@ static unsigned nudge(ui_app *app, settings_id id, int steps)
 /* The cursor is on a derived or result row: say so. */
 static unsigned read_only(ui_app *app)
 {
-    ui_set_message(app, 0, "a %s row: read-only (it follows from the values above)",
+    ui_app_set_message(app, 0, "a %s row: read-only (it follows from the values above)",
                    app->sh.rows[app->sh.cursor].kind == ROW_DERIVED ? "derived" : "result");
     return UI_REDRAW;
 }
@@ -201,11 +201,11 @@ static unsigned undo_redo(ui_app *app, int redo)
     before = app->sh.d;
     memcpy(fam, app->sh.family, sizeof fam);
     if (!(redo ? sheet_redo(&app->sh) : sheet_undo(&app->sh))) {
-        ui_set_message(app, 0, redo ? "nothing to redo" : "nothing to undo");
+        ui_app_set_message(app, 0, redo ? "nothing to redo" : "nothing to undo");
         return UI_REDRAW;
     }
     sheet_describe_change(&app->sh, &before, fam, nfam, what, sizeof what);
-    ui_set_message(app, 0, "%s: %s", redo ? "redone" : "undone", what);
+    ui_app_set_message(app, 0, "%s: %s", redo ? "redone" : "undone", what);
     return UI_RERUN;
 }
 
@@ -242,15 +242,15 @@ static unsigned search_next(ui_app *app, int dir)
 {
     size_t r;
     if (!app->search[0]) {
-        ui_set_message(app, 0, "no search yet: / searches the rows by key or label");
+        ui_app_set_message(app, 0, "no search yet: / searches the rows by key or label");
         return UI_REDRAW;
     }
     if (!sheet_find(&app->sh, app->search, dir, &r)) {
-        ui_set_message(app, 1, "no row matches \"%s\"", app->search);
+        ui_app_set_message(app, 1, "no row matches \"%s\"", app->search);
         return UI_REDRAW;
     }
     if (dir >= 0 ? r <= app->sh.cursor : r >= app->sh.cursor)
-        ui_set_message(app, 0, "search wrapped round: \"%s\"", app->search);
+        ui_app_set_message(app, 0, "search wrapped round: \"%s\"", app->search);
     app->sh.cursor = r;
     return UI_REDRAW;
 }
@@ -345,13 +345,13 @@ static unsigned key_tornado(ui_app *app, int key)
     if (app->sens.gen == app->sh.gen && (app->sens.stopped || app->sens.failed))
         app->sens.gen = (unsigned long)-1; /* not current: computed again */
     app->mode = MODE_TORNADO;
-    return UI_REDRAW | ui_tornado_follow(app);
+    return UI_REDRAW | ui_job_tornado_follow(app);
 }
 
 /* The keys inside the tornado view: the quantity, scrolling, R_ext and
  * undo (the view follows the change), Esc stops its runs or leaves, q
  * leaves. */
-unsigned ui_tornado_key(ui_app *app, int key)
+unsigned ui_keys_tornado(ui_app *app, int key)
 {
     const sens_result *r = &app->sens.r;
     sens_qty q = sheet_sens_quantity(r, (sens_qty)app->sens_q);
@@ -369,29 +369,29 @@ unsigned ui_tornado_key(ui_app *app, int key)
     case KEY_NPAGE: app->sens_top += 10; return UI_REDRAW;
     case KEY_PPAGE: app->sens_top = app->sens_top > 10 ? app->sens_top - 10 : 0; return UI_REDRAW;
     case '+': case '-': case '>': case '<': case 'u': case CTRL('r'): case 'T': case CTRL('l'):
-        return ui_dispatch(app, key);
+        return ui_keys_dispatch(app, key);
     case KEY_ESC:
-        if (ui_tornado_escape(app)) {
-            ui_set_message(app, 0, "stopping the tornado's runs ...");
+        if (ui_job_tornado_escape(app)) {
+            ui_app_set_message(app, 0, "stopping the tornado's runs ...");
             return UI_REDRAW;
         }
         break;
     case 'q':
         break;
     default:
-        ui_set_message(app, 0, "in the tornado: Tab / Shift-Tab the quantity, +/- R_ext, u undo, Up/Down scroll, "
+        ui_app_set_message(app, 0, "in the tornado: Tab / Shift-Tab the quantity, +/- R_ext, u undo, Up/Down scroll, "
                        "Esc or q back to the sheet");
         return UI_REDRAW;
     }
     app->mode = MODE_NORMAL;
-    return UI_REDRAW | ui_tornado_follow(app); /* its runs under way stop */
+    return UI_REDRAW | ui_job_tornado_follow(app); /* its runs under way stop */
 }
 
 static unsigned key_zoom(ui_app *app, int key)
 {
     (void)key;
     app->zoom = !app->zoom;
-    ui_set_message(app, 0, app->zoom ? "time axis: the current design (z: the whole family)"
+    ui_app_set_message(app, 0, app->zoom ? "time axis: the current design (z: the whole family)"
                                      : "time axis: the whole family");
     return UI_REDRAW;
 }
@@ -426,7 +426,7 @@ static unsigned key_sweep_view(ui_app *app, int key)
     app->sh.sweep.enabled = !app->sh.sweep.enabled;
     app->sh.sweep.stopped = 0; /* shown again: computed again if stopped */
     if (!app->sh.sweep.enabled)
-        ui_sweep_follow(app); /* hidden: its runs under way stop */
+        ui_job_sweep_follow(app); /* hidden: its runs under way stop */
     return app->sh.sweep.enabled ? UI_RERUN : UI_REDRAW;
 }
 
@@ -483,23 +483,23 @@ static unsigned key_pick_panel(ui_app *app, int key)
 static unsigned key_trade(ui_app *app, int key)
 {
     (void)key;
-    const sheet_trade *t = &app->trade;
-    if (ui_trade_running(app) || (t->valid && !t->stopped && t->gen == app->sh.gen)) {
+    const sheet_select *t = &app->trade;
+    if (ui_job_trade_running(app) || (t->valid && !t->stopped && t->gen == app->sh.gen)) {
         app->mode = MODE_TRADE;
         return UI_REDRAW;
     }
-    unsigned flags = ui_trade_start(app);
-    if (ui_trade_running(app)) {
+    unsigned flags = ui_job_trade_start(app);
+    if (ui_job_trade_running(app)) {
         app->mode = MODE_TRADE;
-        ui_set_message(app, 0, "H: the hardware trade runs in the background (Esc stops it, keeping what is "
+        ui_app_set_message(app, 0, "H: the hardware trade runs in the background (Esc stops it, keeping what is "
                        "done; q returns to the sheet while it runs)");
     }
     return flags;
 }
 
-unsigned ui_trade_key(ui_app *app, int key)
+unsigned ui_keys_trade(ui_app *app, int key)
 {
-    sheet_trade *t = &app->trade;
+    sheet_select *t = &app->trade;
     size_t n = t->valid ? t->t.n : 0;
     switch (key) {
     case KEY_UP: case 'k': if (t->sel > 0) t->sel--; return UI_REDRAW;
@@ -509,29 +509,29 @@ unsigned ui_trade_key(ui_app *app, int key)
     case KEY_HOME: t->sel = 0; return UI_REDRAW;
     case KEY_END: t->sel = n ? n - 1 : 0; return UI_REDRAW;
     case KEY_ESC:
-        if (ui_trade_running(app)) {
-            ui_trade_stop(app);
-            ui_set_message(app, 0, "stopping the trade ... (the rows judged stay)");
+        if (ui_job_trade_running(app)) {
+            ui_job_trade_stop(app);
+            ui_app_set_message(app, 0, "stopping the trade ... (the rows judged stay)");
             return UI_REDRAW;
         }
         break;
     case 'H':
-        if (!ui_trade_running(app) && (!t->valid || t->stopped || t->gen != app->sh.gen))
+        if (!ui_job_trade_running(app) && (!t->valid || t->stopped || t->gen != app->sh.gen))
             return key_trade(app, key); /* again, for the present design */
         break;
     case '\n': case '\r': case KEY_ENTER: {
         diag e = { "" };
-        if (ui_trade_running(app) || n == 0)
+        if (ui_job_trade_running(app) || n == 0)
             return UI_REDRAW;
         const sel_row *r = &t->t.rows[t->sel];
-        if (sheet_trade_load(&app->sh, t, t->sel, &e) != DS_OK) {
-            ui_set_message(app, 1, "%s", e.msg);
+        if (sheet_select_load(&app->sh, t, t->sel, &e) != DS_OK) {
+            ui_app_set_message(app, 1, "%s", e.msg);
             return UI_REDRAW;
         }
         /* the table is of the design before the load now; it stays to look at */
         t->gen = app->sh.gen;
         app->mode = MODE_NORMAL;
-        ui_set_message(app, 0, "row %zu loaded: motor %s, gearbox %s (%g:1), R_ext %.5g ohm (u undoes)", t->sel + 1,
+        ui_app_set_message(app, 0, "row %zu loaded: motor %s, gearbox %s (%g:1), R_ext %.5g ohm (u undoes)", t->sel + 1,
                        r->motor, r->gearhead, r->ratio, design_get(&app->sh.d, S_CIRCUIT_REXT));
         return UI_RERUN;
     }
@@ -550,7 +550,7 @@ static unsigned key_refresh(ui_app *app, int key)
     return UI_REDRAW;
 }
 
-const ui_key ui_keys[] = {
+const ui_keys_entry ui_keys[] = {
     { KEY_UP, "Up/k", "move to the previous value", key_up },
     { 'k', NULL, NULL, key_up },
     { KEY_DOWN, "Down/j", "move to the next value", key_down },
@@ -580,8 +580,8 @@ const ui_key ui_keys[] = {
     { 'c', "c", "show / hide the current i(t) plot", key_current_plot },
     { 's', "s", "sweep view: deployment time and latch speed against R_ext, limits, feasible band (in the background; Esc stops)", key_sweep_view },
     { '=', "=", "solve for R_ext: type a target (deploy_time=8s, latch_speed=5deg/s, ...)", key_solve },
-    { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_key_cases_overlay },
-    { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops, keeping what is done", ui_key_tolerance },
+    { 'C', "C", "overlay the named cases (nominal, cold, hot, ...) instead of the R_ext family, or back", ui_cases_key_overlay },
+    { 'W', "W", "worst case and a quick Monte Carlo (2000 samples) of the tolerances, in the results; Esc stops, keeping what is done", ui_cases_key_tolerance },
     { 'T', "T", "tornado: each toleranced key's swing of deploy time (Tab: latch speed, peak current, latch energy, margins, ...) with its end values, sorted; without tolerances every numeric key at +-10 %; kept current in the background as the design changes (+/- and u work in it; Esc stops, q back)", key_tornado },
     { 'H', "H", "hardware trade: every motor and gearhead preset (and ratio) judged by the requirements, ranked as --batch --select (in the background; Esc stops, keeping what is done); Enter loads the chosen row (u undoes)", key_trade },
     { 'M', "M", "show the motorisation margins over the travel instead of the plots", key_margin_plot },
@@ -619,13 +619,13 @@ void ui_keys_write_man(FILE *out)
     }
 }
 
-unsigned ui_dispatch(ui_app *app, int key)
+unsigned ui_keys_dispatch(ui_app *app, int key)
 {
     for (size_t k = 0; k < ui_nkeys; k++)
         if (ui_keys[k].key == key)
             return ui_keys[k].fn(app, key);
     if (key != ERR && key != KEY_ESC)
-        ui_set_message(app, 0, "key not bound; press ? for help");
+        ui_app_set_message(app, 0, "key not bound; press ? for help");
     return UI_REDRAW;
 }
 
@@ -667,20 +667,20 @@ static unsigned do_write(ui_app *app, const char *path)
     int nchanged = 0;
     if (file_exists(path)) {
         if (design_edit_write(&app->sh.d, path, &nchanged, &e) != DS_OK) {
-            ui_set_message(app, 1, "write failed, %s is unchanged: %s", path, e.msg);
+            ui_app_set_message(app, 1, "write failed, %s is unchanged: %s", path, e.msg);
             return UI_REDRAW;
         }
         sheet_mark_saved(&app->sh, path);
-        ui_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was%s", path, nchanged,
+        ui_app_set_message(app, 0, "wrote %s: %d value%s changed, the rest of the file as it was%s", path, nchanged,
                        nchanged == 1 ? "" : "s", written_back(app, path));
         return UI_REDRAW;
     }
-    if (design_export(&app->sh.d, path, 0, &e) != DS_OK) {
-        ui_set_message(app, 1, "write failed, nothing written: %s", e.msg);
+    if (design_write_export(&app->sh.d, path, 0, &e) != DS_OK) {
+        ui_app_set_message(app, 1, "write failed, nothing written: %s", e.msg);
         return UI_REDRAW;
     }
     sheet_mark_saved(&app->sh, path);
-    ui_set_message(app, 0, "wrote %s%s", path, written_back(app, path));
+    ui_app_set_message(app, 0, "wrote %s%s", path, written_back(app, path));
     return UI_REDRAW;
 }
 
@@ -698,17 +698,17 @@ static unsigned open_recovery(ui_app *app, const char *path, const design *recov
         char why[sizeof e.msg];
         snprintf(why, sizeof why, "%s", e.msg);
         if (sheet_open(&app->sh, recovered, "", &e) != DS_OK) {
-            ui_set_message(app, 1, "%s", e.msg);
+            ui_app_set_message(app, 1, "%s", e.msg);
             return UI_REDRAW;
         }
         app->sh.modified = 1;
-        ui_set_message(app, 1, "opened the recovery file %s, but its design %s cannot be read (%s): w writes "
+        ui_app_set_message(app, 1, "opened the recovery file %s, but its design %s cannot be read (%s): w writes "
                        "it to a file you name", path, of, why);
     } else if (sheet_open(&app->sh, &orig, of, &e) != DS_OK || sheet_replace(&app->sh, recovered, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_RERUN;
     } else {
-        ui_set_message(app, 0, "opened the recovery of %s (%s): its unsaved changes are on the sheet; w writes "
+        ui_app_set_message(app, 0, "opened the recovery of %s (%s): its unsaved changes are on the sheet; w writes "
                        "them into %s (u shows the file as it is)", of, path, of);
     }
     snprintf(app->recovered_from, sizeof app->recovered_from, "%s", path);
@@ -723,16 +723,16 @@ static unsigned do_open(ui_app *app, const char *path)
     char of[1024];
     design_init(&d);
     if (design_load(&d, path, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     if (ui_recovery_design_of(path, of, sizeof of))
         return open_recovery(app, path, &d, of);
     if (sheet_open(&app->sh, &d, path, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
-    ui_set_message(app, 0, "opened %s", path);
+    ui_app_set_message(app, 0, "opened %s", path);
     app->recovery_file[0] = '\0';
     app->recovered_from[0] = '\0';
     return UI_RERUN;
@@ -748,7 +748,7 @@ static unsigned finish_line(ui_app *app)
         if (strcmp(text, app->edit_orig) == 0)
             return UI_REDRAW;
         if (sheet_edit(&app->sh, sheet_current(&app->sh), text, &e) != DS_OK) {
-            ui_set_message(app, 1, "%s (kept the old value)", e.msg);
+            ui_app_set_message(app, 1, "%s (kept the old value)", e.msg);
             return UI_REDRAW;
         }
         app->message[0] = '\0';
@@ -758,12 +758,12 @@ static unsigned finish_line(ui_app *app)
     char path[1024];
     if (app->prompt == PROMPT_WRITE || app->prompt == PROMPT_OPEN) {
         if (!text[0]) {
-            ui_set_message(app, 1, "no file name given: %s", app->prompt == PROMPT_WRITE ? "nothing written"
+            ui_app_set_message(app, 1, "no file name given: %s", app->prompt == PROMPT_WRITE ? "nothing written"
                                                                                          : "nothing opened");
             return UI_REDRAW;
         }
         if (fileprompt_expand(text, path, sizeof path) != 0) {
-            ui_set_message(app, 1, "%s: cannot expand ~ (HOME is not set) or the name is too long", text);
+            ui_app_set_message(app, 1, "%s: cannot expand ~ (HOME is not set) or the name is too long", text);
             return UI_REDRAW;
         }
         text = path;
@@ -771,7 +771,7 @@ static unsigned finish_line(ui_app *app)
     switch (app->prompt) {
     case PROMPT_WRITE:
         if (is_directory(text)) {
-            ui_set_message(app, 1, "%s is a folder: nothing written (give a file name)", text);
+            ui_app_set_message(app, 1, "%s is a folder: nothing written (give a file name)", text);
             return UI_REDRAW;
         }
         if (file_exists(text)) {
@@ -794,7 +794,7 @@ static unsigned finish_line(ui_app *app)
         return do_open(app, text);
     case PROMPT_FAMILY:
         if (sheet_set_family(&app->sh, text, &e) != DS_OK) {
-            ui_set_message(app, 1, "%s", e.msg);
+            ui_app_set_message(app, 1, "%s", e.msg);
             return UI_REDRAW;
         }
         return UI_RERUN;
@@ -806,18 +806,18 @@ static unsigned finish_line(ui_app *app)
     case PROMPT_SOLVE:
         if (!text[0]) return UI_REDRAW;
         snprintf(app->last_target, sizeof app->last_target, "%.120s", text);
-        return ui_solve_start(app, text); /* on a thread: R_ext is set when done */
+        return ui_job_solve_start(app, text); /* on a thread: R_ext is set when done */
     }
     return UI_REDRAW;
 }
 
-unsigned ui_line_key(ui_app *app, int key)
+unsigned ui_keys_line(ui_app *app, int key)
 {
-    ui_line *l = &app->line;
+    ui_app_line *l = &app->line;
     switch (key) {
     case KEY_ESC:
         app->mode = MODE_NORMAL;
-        ui_set_message(app, 0, "cancelled");
+        ui_app_set_message(app, 0, "cancelled");
         return UI_REDRAW;
     case '\n':
     case '\r':
@@ -858,9 +858,9 @@ unsigned ui_line_key(ui_app *app, int key)
             int n = fileprompt_complete(l->buf, sizeof l->buf, matches, sizeof matches);
             l->len = l->pos = strlen(l->buf);
             if (n == 0)
-                ui_set_message(app, 0, "no file matches");
+                ui_app_set_message(app, 0, "no file matches");
             else if (n > 1)
-                ui_set_message(app, 0, "%d matches: %s", n, matches);
+                ui_app_set_message(app, 0, "%d matches: %s", n, matches);
         }
         return UI_REDRAW;
     default:
@@ -881,17 +881,17 @@ static unsigned do_reload(ui_app *app, const char *path)
     design *d = malloc(sizeof *d);
     diag e = { "" };
     if (!d) {
-        ui_set_message(app, 1, "out of memory: nothing reloaded");
+        ui_app_set_message(app, 1, "out of memory: nothing reloaded");
         return UI_REDRAW;
     }
     design_init(d);
     if (design_load(d, path, &e) != DS_OK || sheet_reload(&app->sh, d, &e) != DS_OK) {
         free(d);
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     free(d);
-    ui_set_message(app, 0, "reloaded %s as it is on disk now (u brings back this session's design)", path);
+    ui_app_set_message(app, 0, "reloaded %s as it is on disk now (u brings back this session's design)", path);
     return UI_RERUN;
 }
 
@@ -908,22 +908,22 @@ static unsigned confirm_changed(ui_app *app, int key)
         line_start(app, app->pending_path);
         app->prompt = PROMPT_WRITE;
         app->mode = MODE_PROMPT;
-        ui_set_message(app, 0, "write elsewhere: give another file name");
+        ui_app_set_message(app, 0, "write elsewhere: give another file name");
         return UI_REDRAW;
     default:
-        ui_set_message(app, 0, "cancelled: %s is as the other writer left it", app->pending_path);
+        ui_app_set_message(app, 0, "cancelled: %s is as the other writer left it", app->pending_path);
         return UI_REDRAW;
     }
 }
 
-unsigned ui_confirm_key(ui_app *app, int key)
+unsigned ui_keys_confirm(ui_app *app, int key)
 {
     if (app->confirm == CONFIRM_CHANGED)
         return confirm_changed(app, key);
     int yes = (key == 'y' || key == 'Y');
     app->mode = MODE_NORMAL;
     if (!yes) {
-        ui_set_message(app, 0, "cancelled");
+        ui_app_set_message(app, 0, "cancelled");
         return UI_REDRAW;
     }
     switch (app->confirm) {

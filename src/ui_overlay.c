@@ -78,13 +78,13 @@ void ui_overlay_log(ui_app *app, int h, int w)
     /* lines of all entries */
     int total = 0;
     for (size_t i = 0; i < app->log_n; i++)
-        total += ui_paint_wrapped_rows(w - 1, "- ", ui_log_entry(app, i));
+        total += ui_paint_wrapped_rows(w - 1, "- ", ui_app_log_entry(app, i));
     int rows = h - 1;
     if (app->log_top > (size_t)(total > rows ? total - rows : 0))
         app->log_top = (size_t)(total > rows ? total - rows : 0);
     int line = 0, y = 1;
     for (size_t i = 0; i < app->log_n && y < h; i++) {
-        const char *m = ui_log_entry(app, i);
+        const char *m = ui_app_log_entry(app, i);
         int need = ui_paint_wrapped_rows(w - 1, "- ", m);
         if (line + need <= (int)app->log_top) {
             line += need;
@@ -122,7 +122,7 @@ void ui_overlay_log(ui_app *app, int h, int w)
  * trade's progress while it runs. */
 void ui_overlay_trade(ui_app *app, int h, int w)
 {
-    sheet_trade *t = &app->trade;
+    sheet_select *t = &app->trade;
     char line[512], info[2048];
     erase();
     attrset(ui_paint_attr(UI_PAINT_TITLE));
@@ -130,7 +130,7 @@ void ui_overlay_trade(ui_app *app, int h, int w)
     ui_paint_clipped(0, 0, w, " hardware trade (H), ranked as --batch --select: Up/Down choose, Enter loads the row "
                 "(u undoes), Esc stops it / returns");
     attrset(A_NORMAL);
-    int running = ui_trade_running(app), rows = h - 6;
+    int running = ui_job_trade_running(app), rows = h - 6;
     if (running) {
         ui_job_status(app, info, sizeof info);
         attrset(ui_paint_attr(UI_PAINT_WARNING));
@@ -184,7 +184,7 @@ void ui_overlay_trade(ui_app *app, int h, int w)
     attrset(ui_paint_attr(UI_PAINT_SUMMARY));
     ui_paint_clipped(h - 3, 0, w, info);
     attrset(A_NORMAL);
-    sheet_trade_row_info(t, &app->sh.d, t->sel, info, sizeof info);
+    sheet_select_row_info(t, &app->sh.d, t->sel, info, sizeof info);
     ui_paint_clipped(h - 2, 0, w, info);
 }
 
@@ -346,7 +346,7 @@ static void put_figures(int y, int x, int w, const char *figs)
 
 void ui_overlay_picker(ui_app *app, int h, int w)
 {
-    const ui_picker *pk = &app->picker;
+    const ui_app_picker *pk = &app->picker;
     int bw = w < 140 ? w : 140;
     int bh = (int)(pk->nshown ? pk->nshown : 1) + 3 + 5;
     if (bh > h - 2) bh = h - 2;

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* ui_picker: the preset picker (keys m, g, p): the presets of a kind on
+/* ui_app_picker: the preset picker (keys m, g, p): the presets of a kind on
  * the search path, filtered as the user types, the one chosen loaded into
  * the sheet (see include/ui_picker.h).  It changes state; it never draws
  * (src/ui.c draws it). */
@@ -30,7 +30,7 @@ static int contains_ci(const char *hay, const char *needle)
     return 0;
 }
 
-void ui_picker_filter(ui_picker *pk)
+void ui_picker_filter(ui_app_picker *pk)
 {
     pk->nshown = 0;
     for (size_t k = 0; k < pk->n; k++) {
@@ -52,24 +52,24 @@ void ui_picker_close(ui_app *app)
 
 unsigned ui_picker_open(ui_app *app, preset_kind kind)
 {
-    ui_picker *pk = &app->picker;
+    ui_app_picker *pk = &app->picker;
     diag e = { "" };
     memset(pk, 0, sizeof *pk);
     pk->kind = kind;
     if (preset_list((int)kind, app->sh.path, &pk->list, &pk->n, &e) != DS_OK) {
-        ui_set_message(app, 1, "%s", e.msg);
+        ui_app_set_message(app, 1, "%s", e.msg);
         return UI_REDRAW;
     }
     pk->shown = calloc(pk->n ? pk->n : 1, sizeof *pk->shown);
     if (!pk->shown) {
         ui_picker_close(app);
-        ui_set_message(app, 1, "out of memory");
+        ui_app_set_message(app, 1, "out of memory");
         return UI_REDRAW;
     }
     ui_picker_filter(pk);
     if (pk->nshown == 0) {
         ui_picker_close(app);
-        ui_set_message(app, 1, "no %s presets on the search path (see deploysim --list-presets)",
+        ui_app_set_message(app, 1, "no %s presets on the search path (see deploysim --list-presets)",
                        preset_kind_name(kind));
         return UI_REDRAW;
     }
@@ -84,12 +84,12 @@ unsigned ui_picker_open(ui_app *app, preset_kind kind)
 
 unsigned ui_picker_key(ui_app *app, int key)
 {
-    ui_picker *pk = &app->picker;
+    ui_app_picker *pk = &app->picker;
     size_t len = strlen(pk->filter);
     switch (key) {
     case 27: /* Esc */
         ui_picker_close(app);
-        ui_set_message(app, 0, "cancelled");
+        ui_app_set_message(app, 0, "cancelled");
         return UI_REDRAW;
     case KEY_UP:
         if (pk->sel > 0) pk->sel--;
@@ -110,7 +110,7 @@ unsigned ui_picker_key(ui_app *app, int key)
     case '\r':
     case KEY_ENTER: {
         if (pk->nshown == 0) {
-            ui_set_message(app, 1, "no %s preset matches \"%s\": Backspace widens the filter, Esc cancels",
+            ui_app_set_message(app, 1, "no %s preset matches \"%s\": Backspace widens the filter, Esc cancels",
                            preset_kind_name(pk->kind), pk->filter);
             return UI_REDRAW;
         }
@@ -123,10 +123,10 @@ unsigned ui_picker_key(ui_app *app, int key)
         ds_status st = design_load_preset_file(&next, preset_kind_group(kind), p->path, p->name, "the picker", &e);
         ui_picker_close(app);
         if (st != DS_OK || sheet_replace(&app->sh, &next, &e) != DS_OK) {
-            ui_set_message(app, 1, "%s", e.msg);
+            ui_app_set_message(app, 1, "%s", e.msg);
             return UI_REDRAW;
         }
-        ui_set_message(app, 0, "%s: preset %s", preset_kind_group(kind), name);
+        ui_app_set_message(app, 0, "%s: preset %s", preset_kind_group(kind), name);
         return UI_RERUN;
     }
     default:

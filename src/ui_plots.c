@@ -67,7 +67,7 @@ void ui_plots_draw(ui_app *app, int y0, int x0, int h, int w)
     if (s->sweep.enabled) {
         plot_grid sg = { 0, 0, NULL };
         char busy[64];
-        ui_sweep_progress(app, busy, sizeof busy);
+        ui_job_sweep_progress(app, busy, sizeof busy);
         if (plot_grid_init(&sg, w, h) == PLOT_OK &&
             ui_sweep_render(&app->sh, app->utf8, app->braille, busy, &sg) == PLOT_OK)
             ui_paint_grid(&sg, y0, x0, 0);

@@ -1028,12 +1028,12 @@ static void design_export_refuses_to_overwrite_without_force(void **state)
     design_init(&d);
     load_ok(&d, put("full.cfg", full_cfg));
     const char *out = put("out.cfg", "precious\n");
-    assert_int_equal(design_export(&d, out, 0, &e), DS_ERR_IO);
+    assert_int_equal(design_write_export(&d, out, 0, &e), DS_ERR_IO);
     snprintf(want, sizeof want, "%s: exists; use --force to overwrite", out);
     assert_string_equal(e.msg, want);
     assert_string_equal(slurp(out), "precious\n");
 
-    assert_int_equal(design_export(&d, out, 1, &e), DS_OK);
+    assert_int_equal(design_write_export(&d, out, 1, &e), DS_OK);
     assert_true(strncmp(slurp(out), "# deploysim design", 18) == 0);
     assert_int_equal(count_entries("out.cfg."), 0);     /* no temporary file left */
     design back;
@@ -1051,7 +1051,7 @@ static void design_export_writes_a_new_file_atomically(void **state)
     load_ok(&d, put("full.cfg", full_cfg));
     const char *out = in_dir("fresh.cfg");
     unlink(out);
-    assert_int_equal(design_export(&d, out, 0, &e), DS_OK);
+    assert_int_equal(design_write_export(&d, out, 0, &e), DS_OK);
     assert_true(exists(out));
     assert_int_equal(count_entries("fresh.cfg."), 0);
     struct stat sb;
@@ -1069,7 +1069,7 @@ static void design_export_writes_nothing_for_an_invalid_design(void **state)
     design_init(&d);
     const char *out = in_dir("invalid.cfg");
     unlink(out);
-    assert_int_equal(design_export(&d, out, 1, &e), DS_ERR_INPUT);
+    assert_int_equal(design_write_export(&d, out, 1, &e), DS_ERR_INPUT);
     assert_non_null(strstr(e.msg, "required value missing"));
     assert_false(exists(out));
     assert_int_equal(count_entries("invalid.cfg"), 0);
@@ -1084,7 +1084,7 @@ static void design_export_reports_a_folder_it_cannot_write(void **state)
     design_init(&d);
     load_ok(&d, put("full.cfg", full_cfg));
     const char *out = in_dir("no-such-folder/out.cfg");
-    assert_int_equal(design_export(&d, out, 0, &e), DS_ERR_IO);
+    assert_int_equal(design_write_export(&d, out, 0, &e), DS_ERR_IO);
     snprintf(want, sizeof want, "%s: No such file or directory", out);
     assert_string_equal(e.msg, want);
 }
@@ -1100,7 +1100,7 @@ static void design_export_onto_a_folder_fails_and_leaves_no_temporary_file(void 
     const char *out = in_dir("folder.cfg");
     assert_int_equal(mkdir(out, 0777), 0);
     /* refused before anything is written: it is not a regular file */
-    assert_int_equal(design_export(&d, out, 1, &e), DS_ERR_IO);
+    assert_int_equal(design_write_export(&d, out, 1, &e), DS_ERR_IO);
     snprintf(want, sizeof want, "%s: not a regular file; not replaced", out);
     assert_string_equal(e.msg, want);
     assert_int_equal(count_entries("folder.cfg."), 0);

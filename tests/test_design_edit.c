@@ -476,7 +476,7 @@ static void edit_one_shipped_design(const char *name)
         int line = atoi(strrchr(t->origin, ':') + 1);
         design_tolerance nt_tol;
         assert_true(scaled_text(text, line, settings_table[t->key].name, nt, sizeof nt));
-        assert_int_equal(design_tolerance_parse(t->key, nt, &nt_tol, why, sizeof why), 0);
+        assert_int_equal(design_cases_tolerance_parse(t->key, nt, &nt_tol, why, sizeof why), 0);
         *d = *base;
         d->tol[base->ntol - 1] = nt_tol;
         edit_ok(d, text, name, &out);

@@ -215,4 +215,53 @@ for key in sorted(FUNC_EXCEPT):
 report(not big, "no_room_is_over_1000_lines_but_the_named_exceptions", "\n".join(big))
 report(not long_fn, "no_function_is_over_150_lines_but_the_named_exceptions", "\n".join(long_fn))
 report(not stale, "every_named_exception_is_still_one", "\n".join(stale))
+# every room's exported names carry its prefix (issue 32, item 3): the
+# functions a header declares, its typedefs and its macros start with the
+# room's name and "_" (or the room's prefix below, for a room whose name is
+# long); the names kept for their callers are named here, room by room,
+# and leave the list when renamed
+PREFIX = {
+    "calibrate": "calib_", "montecarlo": "mc_", "select": "sel_", "sensitivity": "sens_",
+    "tolerance": "tol_", "batch_tol": "batch_tolerance_",
+    # the model's types and its public names (model.h includes model_params.h)
+    "model_params": "model_",
+}
+PREFIX_EXCEPT = {
+    # the loader's entry points, kept for their callers
+    "design_read": "DESIGN_LOAD_BYTES_MAX DESIGN_LOAD_ENTRIES_MAX DESIGN_LOAD_FILES_MAX design_assignment_key "
+                   "design_load design_load_preset_file design_load_string design_set_assignment "
+                   "design_use_preset preset_figures_text preset_info preset_list",
+    # the program's status codes (ds_: deploysim)
+    "diag": "ds_status",
+    # the W table's row kinds, kept while sheet.c changes
+    "sheet_tol": "TOLROW_ALL TOLROW_GOAL",
+}
+def exported(text):
+    code = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    code = re.sub(r"^static inline\b.*?^\}", "", code, flags=re.S | re.M)
+    while True:                                     # struct and enum bodies
+        less = re.sub(r"\{[^{}]*\}", " ", code)
+        if less == code:
+            break
+        code = less
+    out = re.findall(r"^(?!typedef)[A-Za-z_][\w \t\*]*?\b([A-Za-z_]\w*)\s*\(", code, re.M)
+    out += re.findall(r"^typedef\s+(?:struct|enum|union)\s+(\w+)", code, re.M)
+    out += re.findall(r"^typedef[^;(]*?\b(\w+)\s*;", code, re.M)
+    out += re.findall(r"^typedef[^;]*?\(\s*\*\s*(\w+)\s*\)", code, re.M)
+    out += re.findall(r"^#define\s+(\w+)", code, re.M)
+    return sorted(set(out))
+bad, stale = [], []
+for h in sorted(glob.glob("include/*.h")):
+    m = os.path.splitext(os.path.basename(h))[0]
+    pre = PREFIX.get(m, m + "_")
+    allowed = set(PREFIX_EXCEPT.get(m, "").split())
+    for name in exported(open(h, encoding="utf-8", errors="replace").read()):
+        if name == m or name.lower().startswith(pre) or name == "DEPLOYSIM_%s_H" % m.upper():
+            if name in allowed:
+                stale.append("%s: %s carries the prefix now: take it off PREFIX_EXCEPT" % (m, name))
+            continue
+        if name not in allowed:
+            bad.append("%s.h: %s (the room's prefix: %s)" % (m, name, pre))
+report(not bad, "every_rooms_exported_names_carry_its_prefix", "\n".join(bad))
+report(not stale, "every_prefix_exception_is_still_one", "\n".join(stale))
 PY
