@@ -16,8 +16,12 @@ typedef enum ds_status {
     DS_ERR_NOMEM = 4,
     DS_ERR_PIPE = 5,   /* the reader of the results went away (EPIPE): a
                           filter stops quietly, as SIGPIPE would stop it     */
-    DS_ERR_INTERRUPTED = 6 /* the user asked the work to stop (Ctrl-C, SIGTERM,
+    DS_ERR_INTERRUPTED = 6, /* the user asked the work to stop (Ctrl-C, SIGTERM,
                           SIGHUP: progress.h); what was done is reported     */
+    DS_ERR_NEEDS_VALUE = 7 /* a value must be typed: nothing can propose one
+                          (a nudge of a 0 that nothing related sizes a step
+                          for); an input error (exit 2) that the screen
+                          answers by asking for the value                  */
 } ds_status;
 
 typedef struct diag {
@@ -49,18 +53,71 @@ ds_status diag_write_failed(diag *d, FILE *fp, const char *what);
 int diag_report(FILE *err, ds_status status, const diag *d);
 
 /* Warnings carried with a design or a result: physics checks that do not stop
- * a run but must stay visible in every summary. */
+ * a run but must stay visible in every summary.  Each carries, beside its
+ * text, what it is (its code) and the settings it concerns (settings_id
+ * values, settings.h), filled where the warning is made: the screen marks
+ * those rows from them and no code reads the text back. */
+typedef enum diag_warning_code {
+    DIAG_W_OTHER = 0,           /* a face's own (calibration, the trade, ...) */
+    DIAG_W_LIMITS_CONTRADICT,   /* a lower requirement above its upper one   */
+    DIAG_W_KE_KT,               /* k_e and k_t disagree in SI                */
+    DIAG_W_R_DATASHEET,         /* R against nominal_voltage / stall_current */
+    DIAG_W_TAU_M,               /* the mechanical time constant against
+                                   R J / (k_e k_t)                           */
+    DIAG_W_SPRING_FRICTION,     /* the spring at the latch below the friction */
+    DIAG_W_PRELOAD_LATCH,       /* the preload angle not beyond the latch    */
+    DIAG_W_MARGIN_ECSS,         /* the ECSS motorisation margin below its
+                                   requirement (0 without one)               */
+    DIAG_W_MARGIN_NASA,         /* the NASA torque margin below it           */
+    /* a run's own (run_warnings): DIAG_W_RUN_FIRST .. DIAG_W_RUN_LAST */
+    DIAG_W_RUN_FELL_BACK,       /* "auto" gave the reduced model's result    */
+    DIAG_W_RUN_ENERGY,          /* the energy balance does not close         */
+    DIAG_W_RUN_GEAR_PEAK,       /* the gearhead's torque above its peak rating */
+    DIAG_W_RUN_GEAR_RATED,      /* above its rated torque                    */
+    DIAG_W_RUN_NO_LATCH,        /* the panel does not latch                  */
+    DIAG_W_COUNT
+} diag_warning_code;
+#define DIAG_W_RUN_FIRST DIAG_W_RUN_FELL_BACK
+#define DIAG_W_RUN_LAST DIAG_W_RUN_NO_LATCH
+
 #define DIAG_MAX_WARNINGS 16
+#define DIAG_WARN_KEYS 4     /* settings one warning concerns, at most       */
 typedef struct diag_warnings {
     size_t n;
     size_t dropped;                  /* warnings beyond DIAG_MAX_WARNINGS */
     char msg[DIAG_MAX_WARNINGS][320];
+    diag_warning_code code[DIAG_MAX_WARNINGS]; /* each warning's code    */
+    size_t nkeys[DIAG_MAX_WARNINGS];           /* how many keys it has   */
+    int keys[DIAG_MAX_WARNINGS][DIAG_WARN_KEYS]; /* the settings_id values
+                                        it concerns, in the order named  */
 } diag_warnings;
 
+/* A warning of code DIAG_W_OTHER that concerns no setting. */
 void diag_warn(diag_warnings *w, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
+
+/* A warning of code CODE concerning the settings KEYS (settings_id values
+ * ended by -1: DIAG_KEYS(...) writes the list; NULL: none); the keys
+ * beyond DIAG_WARN_KEYS are left out. */
+void diag_warn_about(diag_warnings *w, diag_warning_code code, const int *keys, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+#define DIAG_KEYS(...) ((const int[]){ __VA_ARGS__, -1 })
+
+/* Warning K of SRC appended to W with its code and keys, its text after
+ * "CTX: " (CTX NULL or empty: as it is). */
+void diag_warn_copy(diag_warnings *w, const diag_warnings *src, size_t k, const char *ctx);
+
+/* Every warning of SRC appended to W as diag_warn_copy does (W's own
+ * dropped count grows by SRC's). */
+void diag_warn_append(diag_warnings *w, const diag_warnings *src, const char *ctx);
+
+/* Whether warning K of W concerns setting KEY. */
+int diag_warn_concerns(const diag_warnings *w, size_t k, int key);
 
 #endif

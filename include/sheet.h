@@ -212,8 +212,9 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
  * of the largest related value (the same dimension elsewhere in the design,
  * reflected through the gear ratio between motor and output side) and
  * 0.1 % of the valid range; nudging down below that step reaches 0.  A
- * value at a bound, or at 0 with nothing to size a step from, fails with a
- * message saying so. */
+ * value at a bound fails with a message saying so (DS_ERR_INPUT); at 0 with
+ * nothing to size a step from, with DS_ERR_NEEDS_VALUE (the screen asks for
+ * the value). */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
 /* The next row (DIR >= 0; else the previous one) after the cursor, wrapping

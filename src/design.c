@@ -548,9 +548,10 @@ static void contradictory_limits(const design *d, diag_warnings *w)
             continue;
         char a[96], b[96];
         double f = settings_display_factor(pairs[k][0]);
-        diag_warn(w, "%s = %.6g %s is above %s = %.6g %s: no design can meet both", design_key_name(pairs[k][0], a),
-                  lo / f, info(pairs[k][0])->display_unit, design_key_name(pairs[k][1], b), hi / f,
-                  info(pairs[k][1])->display_unit);
+        diag_warn_about(w, DIAG_W_LIMITS_CONTRADICT, DIAG_KEYS(pairs[k][0], pairs[k][1]),
+                        "%s = %.6g %s is above %s = %.6g %s: no design can meet both",
+                        design_key_name(pairs[k][0], a), lo / f, info(pairs[k][0])->display_unit,
+                        design_key_name(pairs[k][1], b), hi / f, info(pairs[k][1])->display_unit);
     }
 }
 
@@ -575,8 +576,9 @@ void design_physics_warnings(const design *d, diag_warnings *w)
         char num[32], rel[48];
         snprintf(num, sizeof num, f < 100.0 || f >= 1e9 ? "%.3g" : "%.0f", f);
         snprintf(rel, sizeof rel, r > 1.0 ? "%s x" : "1/%s of", num);
-        diag_warn(w, "motor.back_emf_constant (%.4g V s/rad) is %s motor.torque_constant (%.4g N m/A); "
-                  "in SI they are equal: %s", ke, rel, kt, hint);
+        diag_warn_about(w, DIAG_W_KE_KT, DIAG_KEYS(S_MOTOR_KE, S_MOTOR_KT),
+                        "motor.back_emf_constant (%.4g V s/rad) is %s motor.torque_constant (%.4g N m/A); "
+                        "in SI they are equal: %s", ke, rel, kt, hint);
     }
 
     /* the datasheet's own figures against each other */
@@ -584,14 +586,16 @@ void design_physics_warnings(const design *d, diag_warnings *w)
     if (has(d, S_MOTOR_R) && has(d, S_MOTOR_VN) && has(d, S_MOTOR_IS)) {
         double r2 = d->num[S_MOTOR_VN] / d->num[S_MOTOR_IS];
         if (!near(R / r2, 1.0))
-            diag_warn(w, "motor.terminal_resistance (%.4g ohm) differs from nominal_voltage / stall_current "
-                      "(%.4g ohm) by %.0f %%: check the datasheet", R, r2, 100.0 * fabs(R / r2 - 1.0));
+            diag_warn_about(w, DIAG_W_R_DATASHEET, DIAG_KEYS(S_MOTOR_R),
+                            "motor.terminal_resistance (%.4g ohm) differs from nominal_voltage / stall_current "
+                            "(%.4g ohm) by %.0f %%: check the datasheet", R, r2, 100.0 * fabs(R / r2 - 1.0));
     }
     if (has(d, S_MOTOR_TAU_M) && isfinite(R) && J > 0 && isfinite(ke) && isfinite(kt)) {
         double tau = R * J / (ke * kt), tm = d->num[S_MOTOR_TAU_M];
         if (fabs(tau / tm - 1.0) > 0.1)
-            diag_warn(w, "motor.mechanical_time_constant (%.4g ms) differs from R J / (k_e k_t) = %.4g ms "
-                      "by %.0f %%: check R, J, k_e and k_t", tm * 1e3, tau * 1e3, 100.0 * fabs(tau / tm - 1.0));
+            diag_warn_about(w, DIAG_W_TAU_M, DIAG_KEYS(S_MOTOR_TAU_M),
+                            "motor.mechanical_time_constant (%.4g ms) differs from R J / (k_e k_t) = %.4g ms "
+                            "by %.0f %%: check R, J, k_e and k_t", tm * 1e3, tau * 1e3, 100.0 * fabs(tau / tm - 1.0));
     }
 
     double ks = d->num[S_SPRING_K], pre = d->num[S_SPRING_PRE], latch = d->num[S_DEPLOY_LATCH];
@@ -600,11 +604,13 @@ void design_physics_warnings(const design *d, diag_warnings *w)
                       + n * design_get(d, S_MOTOR_TF) / eta_b;
     double spring = ks * (pre - latch);
     if (isfinite(spring) && isfinite(friction) && spring <= friction)
-        diag_warn(w, "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "
-                  "the panel may come to rest before latching", spring, friction);
+        diag_warn_about(w, DIAG_W_SPRING_FRICTION, DIAG_KEYS(S_SPRING_K),
+                        "the spring torque at the latch (%.4g N m) does not exceed the friction (%.4g N m): "
+                        "the panel may come to rest before latching", spring, friction);
     if (isfinite(pre) && isfinite(latch) && pre <= latch)
-        diag_warn(w, "spring.preload_angle (%.6g deg) is not beyond deployment.latch_angle (%.6g deg): "
-                  "the spring pushes back before the latch", pre / UNITS_DEG, latch / UNITS_DEG);
+        diag_warn_about(w, DIAG_W_PRELOAD_LATCH, DIAG_KEYS(S_SPRING_PRE, S_DEPLOY_LATCH),
+                        "spring.preload_angle (%.6g deg) is not beyond deployment.latch_angle (%.6g deg): "
+                        "the spring pushes back before the latch", pre / UNITS_DEG, latch / UNITS_DEG);
 }
 
 void design_format_value(const design *d, settings_id id, char *buf, size_t len)

@@ -63,17 +63,76 @@ int diag_report(FILE *err, ds_status status, const diag *d)
     return diag_exit_code(status);
 }
 
+/* The next free warning of W with CODE and KEYS, or NULL (dropped). */
+static char *warn_slot(diag_warnings *w, diag_warning_code code, const int *keys)
+{
+    if (!w)
+        return NULL;
+    if (w->n >= DIAG_MAX_WARNINGS) {
+        w->dropped++;
+        return NULL;
+    }
+    size_t k = w->n++;
+    w->code[k] = code;
+    w->nkeys[k] = 0;
+    for (size_t j = 0; keys && keys[j] >= 0 && w->nkeys[k] < DIAG_WARN_KEYS; j++)
+        w->keys[k][w->nkeys[k]++] = keys[j];
+    return w->msg[k];
+}
+
+static void vwarn(diag_warnings *w, diag_warning_code code, const int *keys, const char *fmt, va_list ap)
+{
+    char *m = warn_slot(w, code, keys);
+    if (m)
+        vsnprintf(m, sizeof w->msg[0], fmt, ap);
+}
+
 void diag_warn(diag_warnings *w, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vwarn(w, DIAG_W_OTHER, NULL, fmt, ap);
+    va_end(ap);
+}
+
+void diag_warn_about(diag_warnings *w, diag_warning_code code, const int *keys, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vwarn(w, code, keys, fmt, ap);
+    va_end(ap);
+}
+
+void diag_warn_copy(diag_warnings *w, const diag_warnings *src, size_t k, const char *ctx)
+{
+    int keys[DIAG_WARN_KEYS + 1];
+    size_t nk = src->nkeys[k] < DIAG_WARN_KEYS ? src->nkeys[k] : DIAG_WARN_KEYS;
+    memcpy(keys, src->keys[k], nk * sizeof keys[0]);
+    keys[nk] = -1;
+    char *m = warn_slot(w, src->code[k], keys);
+    if (!m)
+        return;
+    size_t len = sizeof w->msg[0], at = 0;
+    if (ctx && ctx[0]) {
+        int n = snprintf(m, len, "%s: ", ctx);
+        at = n < 0 ? 0 : (size_t)n < len ? (size_t)n : len - 1;
+    }
+    snprintf(m + at, len - at, "%s", src->msg[k]);
+}
+
+void diag_warn_append(diag_warnings *w, const diag_warnings *src, const char *ctx)
 {
     if (!w)
         return;
-    if (w->n >= DIAG_MAX_WARNINGS) {
-        w->dropped++;
-        return;
-    }
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(w->msg[w->n], sizeof w->msg[w->n], fmt, ap);
-    va_end(ap);
-    w->n++;
+    for (size_t k = 0; k < src->n; k++)
+        diag_warn_copy(w, src, k, ctx);
+    w->dropped += src->dropped;
+}
+
+int diag_warn_concerns(const diag_warnings *w, size_t k, int key)
+{
+    for (size_t j = 0; k < w->n && j < w->nkeys[k]; j++)
+        if (w->keys[k][j] == key)
+            return 1;
+    return 0;
 }

@@ -211,13 +211,13 @@ void margin_warnings(const margin_report *m, double required, diag_warnings *w)
     if (!m->valid)
         return;
     if (m->ecss.min < required)
-        diag_warn(w, "motorisation margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
-                  m->ecss.min, MARGIN_ECSS_CITE, margin_factors_name(m->factors),
-                  m->ecss.angle / UNITS_DEG, required);
+        diag_warn_about(w, DIAG_W_MARGIN_ECSS, NULL, "motorisation margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
+                        m->ecss.min, MARGIN_ECSS_CITE, margin_factors_name(m->factors),
+                        m->ecss.angle / UNITS_DEG, required);
     if (m->nasa.min < required)
-        diag_warn(w, "torque margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
-                  m->nasa.min, MARGIN_NASA_CITE, margin_factors_name(m->factors),
-                  m->nasa.angle / UNITS_DEG, required);
+        diag_warn_about(w, DIAG_W_MARGIN_NASA, NULL, "torque margin %.3g (%s, %s factors) at %.4g deg is below %.3g",
+                        m->nasa.min, MARGIN_NASA_CITE, margin_factors_name(m->factors),
+                        m->nasa.angle / UNITS_DEG, required);
 }
 
 void margin_notes(const margin_report *m, const margin_inputs *in, diag_warnings *n)

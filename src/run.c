@@ -203,24 +203,28 @@ ds_status run_design(const design *d, run_result *out, diag *e)
 void run_warnings(const model_result *r, diag_warnings *w)
 {
     if (r->fell_back)
-        diag_warn(w, "R_ext %g ohm: the solver could not finish the full model; this is the "
-                  "reduced model's result (simulation.model = auto)", r->r_ext);
+        diag_warn_about(w, DIAG_W_RUN_FELL_BACK, DIAG_KEYS(S_SIM_MODEL),
+                        "R_ext %g ohm: the solver could not finish the full model; this is the "
+                        "reduced model's result (simulation.model = auto)", r->r_ext);
     if (fabs(r->energy_imbalance) > 1e-2)
-        diag_warn(w, "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
-                  "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
+        diag_warn_about(w, DIAG_W_RUN_ENERGY, DIAG_KEYS(S_MOTOR_KE, S_MOTOR_KT),
+                        "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
+                        "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
     if (r->latch_compliant) {
         /* the gearhead's cited ratings (gearbox.rated_torque, peak_torque) */
         if (isfinite(r->gear_peak_T) && r->gear_peak_torque > r->gear_peak_T)
-            diag_warn(w, "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its peak "
-                      "rating gearbox.peak_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_peak_T);
+            diag_warn_about(w, DIAG_W_RUN_GEAR_PEAK, DIAG_KEYS(S_GEAR_PEAK_T),
+                            "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its peak "
+                            "rating gearbox.peak_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_peak_T);
         else if (isfinite(r->gear_rated_T) && r->gear_peak_torque > r->gear_rated_T)
-            diag_warn(w, "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its rated "
-                      "torque gearbox.rated_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_rated_T);
+            diag_warn_about(w, DIAG_W_RUN_GEAR_RATED, DIAG_KEYS(S_GEAR_RATED_T),
+                            "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its rated "
+                            "torque gearbox.rated_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_rated_T);
     }
     if (r->outcome != OUTCOME_LATCHED) {
         char what[200];
         model_outcome_describe(r, what, sizeof what);
-        diag_warn(w, "R_ext %g ohm: the panel does not latch: %s", r->r_ext, what);
+        diag_warn_about(w, DIAG_W_RUN_NO_LATCH, NULL, "R_ext %g ohm: the panel does not latch: %s", r->r_ext, what);
     }
 }
 

@@ -480,7 +480,7 @@ ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
         double step0 = step_from_zero(s, id);
         if (v == 0.0) {
             if (!(step0 > 0))
-                return diag_fail(e, DS_ERR_INPUT, "%s.%s is 0 and nothing related sizes a step: "
+                return diag_fail(e, DS_ERR_NEEDS_VALUE, "%s.%s is 0 and nothing related sizes a step: "
                                  "press Enter to type a value", in->group, in->name);
             nv = steps * step0;
         } else {
@@ -593,20 +593,6 @@ void sheet_format_family(const sheet *s, char *buf, size_t len)
 
 static ds_status sheet_after_rerun(sheet *s, diag *e);
 
-/* Whether warning M names KEY ("motor.torque_constant") as a whole word. */
-static int names_key(const char *m, const char *key)
-{
-    size_t n = strlen(key);
-    for (const char *p = strstr(m, key); p; p = strstr(p + 1, key)) {
-        char after = p[n];
-        char before = p > m ? p[-1] : ' ';
-        if (!(isalnum((unsigned char)after) || after == '_') &&
-            !(isalnum((unsigned char)before) || before == '_' || before == '.'))
-            return 1;
-    }
-    return 0;
-}
-
 static void mark_setting(sheet *s, settings_id id)
 {
     for (size_t r = 0; r < s->nrows; r++)
@@ -638,8 +624,10 @@ static ds_status rerun_finish(sheet *s, diag *e)
             diag_warnings rw = { 0 };
             if (s->cases[k].status == DS_OK)
                 run_warnings(&s->cases[k].result, &rw);
+            char ctx[sizeof s->case_label[k] + 8];
+            snprintf(ctx, sizeof ctx, "case %s", s->case_label[k]);
             for (size_t j = 0; j < rw.n; j++)
-                diag_warn(&s->family_warnings, "case %s: %s", s->case_label[k], rw.msg[j]);
+                diag_warn_copy(&s->family_warnings, &rw, j, ctx);
         }
     } else {
         for (size_t k = 1; k < s->ncases; k++)
@@ -654,25 +642,16 @@ static ds_status rerun_finish(sheet *s, diag *e)
     }
     memset(s->warned, 0, sizeof s->warned);
     for (size_t k = 0; k < s->warnings.n; k++) {
-        const char *m = s->warnings.msg[k];
-        char key[96];
-        for (int i = 0; i < S_COUNT; i++) {
-            snprintf(key, sizeof key, "%s.%s", settings_table[i].group, settings_table[i].name);
-            if (names_key(m, key))
-                mark_setting(s, (settings_id)i);
+        /* the settings each warning concerns; a run's: its result rows */
+        diag_warning_code code = s->warnings.code[k];
+        for (size_t j = 0; j < s->warnings.nkeys[k]; j++)
+            mark_setting(s, (settings_id)s->warnings.keys[k][j]);
+        if (code == DIAG_W_RUN_ENERGY) {
+            mark_result(s, ROW_RESULT, RES_EEXT);
+            mark_result(s, ROW_RESULT, RES_ESPRING);
+        } else if (code >= DIAG_W_RUN_FIRST && code <= DIAG_W_RUN_LAST) {
+            mark_result(s, ROW_RESULT, RES_OUTCOME);
         }
-        if (k >= s->n_design_warnings) {
-            if (strstr(m, "energy balance")) {
-                mark_setting(s, S_MOTOR_KE);
-                mark_setting(s, S_MOTOR_KT);
-                mark_result(s, ROW_RESULT, RES_EEXT);
-                mark_result(s, ROW_RESULT, RES_ESPRING);
-            } else {
-                mark_result(s, ROW_RESULT, RES_OUTCOME);
-            }
-        }
-        if (strstr(m, "spring torque at the latch"))
-            mark_setting(s, S_SPRING_K);
     }
     return DS_OK;
 }
@@ -742,13 +721,15 @@ static ds_status runs_of_cases(sheet_runs *r, diag *e)
         /* the case's own design warnings (a cold harness, a margin below 0
            in one case only), after its name, as --cases gives them */
         diag_warnings cw = { 0 };
+        char ctx[sizeof r->case_label[k] + 8];
+        snprintf(ctx, sizeof ctx, "case %s", r->case_label[k]);
         run_design_notes(dc, &cw, NULL);
         for (size_t j = 0; j < cw.n; j++) {
             int nominal = 0;
             for (size_t i = 0; i < r->notes.n && !nominal; i++)
                 nominal = strcmp(r->notes.msg[i], cw.msg[j]) == 0;
             if (!nominal)
-                diag_warn(&r->case_design_warnings, "case %s: %s", r->case_label[k], cw.msg[j]);
+                diag_warn_copy(&r->case_design_warnings, &cw, j, ctx);
         }
     }
     for (k++; st == DS_ERR_INTERRUPTED && k < r->ncases; k++) {

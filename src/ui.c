@@ -1285,7 +1285,7 @@ static void draw_table(ui_app *app, int h, int w)
         num(cellv[k][x++], 64, ok ? r->e_external : NAN);
         num(cellv[k][x++], 64, ok ? r->final_angle / UNITS_DEG : NAN);
         /* the run's own warnings, as batch mode prints them for it */
-        diag_warnings rw = { 0, 0, { "" } };
+        diag_warnings rw = { 0 };
         if (ok)
             run_warnings(r, &rw);
         snprintf(cellv[k][x++], 64, "%zu", rw.n);

@@ -98,9 +98,10 @@ static unsigned key_edit(ui_app *app, int key);
 static unsigned nudge(ui_app *app, settings_id id, int steps)
 {
     diag e = { "" };
-    if (sheet_nudge(&app->sh, id, steps, &e) != DS_OK) {
+    ds_status st = sheet_nudge(&app->sh, id, steps, &e);
+    if (st != DS_OK) {
         /* at 0 with nothing to size a step on: ask for the value */
-        int ask = strstr(e.msg, "nothing related") != NULL && id == sheet_current(&app->sh) &&
+        int ask = st == DS_ERR_NEEDS_VALUE && id == sheet_current(&app->sh) &&
                   sheet_on_setting(&app->sh);
         ui_set_message(app, ask ? 0 : 1, "%s", e.msg);
         if (ask)
