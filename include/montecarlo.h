@@ -45,6 +45,9 @@ typedef struct mc_record {
     unsigned fails;               /* bit r: requirement r fails             */
     double deploy_time_s, latch_speed_deg_s, latch_kinetic_energy_j, peak_current_a;
     double latch_peak_torque_nm, gear_peak_torque_nm; /* the lock-up (NaN: rigid latch) */
+    unsigned warned;              /* the run's warnings (run_warning_codes),
+                                     set by mc_run; a record read from a
+                                     samples file does not carry them        */
 } mc_record;
 
 typedef int (*mc_progress_fn)(size_t done, size_t total, void *user); /* != 0: stop */
@@ -98,6 +101,12 @@ typedef struct mc_summary {
     double fail_fraction[RUN_REQ_MAX];
     int most_failed;              /* index of the requirement failing most, -1 none */
 } mc_summary;
+
+/* The run warnings of the N records RECS that mc_run gave (the design's own
+ * are run_design_notes'): one warning a code that any sample has, appended
+ * to W: "monte carlo: 12 of 3000 samples (0.4 %): the panel does not latch
+ * (the first: sample 17)". */
+void mc_run_warnings(const mc_record *recs, size_t n, diag_warnings *w);
 
 /* The summary of N records (all samples, index order). */
 ds_status mc_summarize(const mc_record *recs, size_t n, uint64_t seed, const mc_reqs *reqs,

@@ -15,7 +15,8 @@
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
  *
- * Threads: run_design, run_warnings and run_design_notes are reentrant:
+ * Threads: run_design, run_warnings, run_warning_codes, run_warning_what
+ * and run_design_notes are reentrant:
  * the Monte Carlo's and the worst case's workers and the screen's jobs call
  * them at once, each on a design of its own.  run_family runs its cases on
  * threads of its own (up to 4, one of them the caller's, each with the
@@ -120,6 +121,8 @@ typedef struct run_result {
     model_result model;
     margin_report margins;
     run_reqs reqs;
+    unsigned warned;             /* its run warnings' codes, as
+                                    run_warning_codes gives them           */
 } run_result;
 
 /* Run design D at R_EXT with model KIND (MODEL_AUTO: simulation.model),
@@ -144,6 +147,16 @@ ds_status run_design(const design *d, run_result *out, diag *e);
  * model could not finish (the reduced model's result), an energy balance
  * that does not close, a run that did not deploy. */
 void run_warnings(const model_result *r, diag_warnings *w);
+
+/* The codes of the warnings run_warnings gives R, without their texts:
+ * bit (code - DIAG_W_RUN_FIRST) for each code of DIAG_W_RUN_FIRST ..
+ * DIAG_W_RUN_LAST (the Monte Carlo counts them per sample and writes no
+ * text a run will not print). */
+unsigned run_warning_codes(const model_result *r);
+
+/* What a run warning of CODE says of any run ("the panel does not latch"),
+ * for a count of runs that have it. */
+const char *run_warning_what(diag_warning_code code);
 
 /* The design's own warnings (the physics checks, then the motorisation
  * margins below their requirement) into WARNINGS and its notes (presets,
@@ -198,12 +211,19 @@ typedef struct run_case {
     ds_status status;             /* out: DS_OK or DS_ERR_SOLVER              */
     char error[256];              /* out: the solver's message when failed    */
     model_result result;          /* out                                      */
-    margin_report margins;        /* out: the design's motorisation margins   */
+    margin_report margins;        /* out: the design's motorisation margins
+                                     (computed once for the family)          */
+    run_reqs reqs;                /* out: the design's requirements judged on
+                                     the run (DS_OK only)                    */
+    diag_warnings warnings;       /* out: the run's warnings, run_warnings'
+                                     (DS_OK only)                            */
     run_trace trace;            /* out: samples every dt (reused buffers)   */
 } run_case;
 
 /* Run design D once per case (the interactive screen's rerun: the current
- * design and its family in one call), each with its motorisation margins.
+ * design and its family in one call), each judged as run_design judges a
+ * run: the design's motorisation margins (computed once), its requirements
+ * and the run's warnings, so that the screen judges nothing itself.
  * A solver failure is recorded in the case, not returned; the return is
  * DS_ERR_INPUT/NOMEM for a design that cannot run at all, and
  * DS_ERR_INTERRUPTED for a run the thread's stop hook stopped

@@ -227,12 +227,13 @@ static void warnings_to_stderr(const diag_warnings *w)
     }
 }
 
-/* The summary, then the design's warnings (D: NULL for
- * --summarize, which has no design), as every face gives them: on stderr,
+/* The summary, then the design's warnings and how many of the N samples
+ * RECS had each run warning (D: NULL for --summarize, which has no design
+ * and whose samples carry no warnings), as every face gives them: on stderr,
  * so that the summary stays byte for byte what --summarize gives of the
  * same samples (the scale-out's check) and a CSV stays one table. */
 static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs,
-                          const mcrank *rank, const design *d)
+                          const mcrank *rank, const design *d, const mc_record *recs, size_t n)
 {
     diag_warnings dw = { 0 }, notes = { 0 };
     /* with --sensitivity the ranking follows (CSV: it is the table) */
@@ -247,6 +248,7 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
     if (!d)
         return;
     run_design_notes(d, &dw, &notes);
+    mc_run_warnings(recs, n, &dw);
     warnings_to_stderr(&dw);
 }
 
@@ -338,7 +340,7 @@ static ds_status monte_carlo(const cli_options *o, const design *d, FILE *out, d
     }
     /* the summary first: the samples are not committed beside a summary
      * that could not be written */
-    print_summary(o, out, &sum, &reqs, rank, dc);
+    print_summary(o, out, &sum, &reqs, rank, dc, recs, n);
     if (fflush(out) != 0 || ferror(out)) {
         st = diag_write_failed(e, out, "the results");
         goto cleanup;
@@ -390,7 +392,7 @@ static ds_status summarize(const cli_options *o, FILE *out, diag *e)
             st = mcrank_compute(recs, values, (size_t)n, (const char (*)[80])keys, nkeys, &reqs, rank, e);
     }
     if (st == DS_OK && (st = mc_summarize(recs, (size_t)n, seed, &reqs, &sum, e)) == DS_OK)
-        print_summary(o, out, &sum, &reqs, rank, NULL);
+        print_summary(o, out, &sum, &reqs, rank, NULL, recs, (size_t)n);
     free(recs);
     free(values);
     free(rank);

@@ -402,9 +402,7 @@ static void section_requirements(FILE *out, const mdreport_input *in)
                 fputs(" solver failed |", out);
                 continue;
             }
-            run_reqs q;
-            run_requirements_eval(in->d, &c->result, &c->margins, &q);
-            const run_req *r = &q.r[j];
+            const run_req *r = &c->reqs.r[j]; /* as run_family judged it */
             if (isfinite(r->value))
                 fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
             else if (isinf(r->value))
@@ -874,7 +872,7 @@ static void section_warnings(FILE *out, const mdreport_input *in, const run_text
         if (in->cases[k].status != DS_OK)
             diag_warn(&rw, "R_ext %g ohm: %s", in->cases[k].r_ext, in->cases[k].error);
         else
-            run_warnings(&in->cases[k].result, &rw);
+            diag_warn_append(&rw, &in->cases[k].warnings, NULL);
     }
     fputs("## Warnings\n\n", out);
     list(out, "", &dw, &count);

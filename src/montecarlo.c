@@ -114,6 +114,7 @@ static void *worker(void *arg)
             rec->index = i;
             rec->deployed = r->deployed;
             rec->pass = q->all_pass;
+            rec->warned = rr.warned;
             rec->fails = 0;
             for (size_t k = 0; k < q->n; k++)
                 if (!q->r[k].pass)
@@ -143,6 +144,23 @@ out:
     }
     free(w);
     return NULL;
+}
+
+void mc_run_warnings(const mc_record *recs, size_t n, diag_warnings *w)
+{
+    for (int c = DIAG_W_RUN_FIRST; c <= DIAG_W_RUN_LAST; c++) {
+        unsigned bit = 1u << (c - DIAG_W_RUN_FIRST);
+        size_t count = 0, first = 0;
+        for (size_t i = n; i-- > 0;)
+            if (recs[i].warned & bit) {
+                count++;
+                first = i;
+            }
+        if (count)
+            diag_warn_about(w, (diag_warning_code)c, NULL, "monte carlo: %zu of %zu samples (%.3g %%): %s (the first: "
+                            "sample %llu)", count, n, 100.0 * (double)count / (double)n,
+                            run_warning_what((diag_warning_code)c), (unsigned long long)recs[first].index);
+    }
 }
 
 static void reqs_of(const design *d, mc_reqs *reqs)

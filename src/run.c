@@ -184,6 +184,7 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
     else
         margin_from_design(d, &out->margins);
     run_requirements_eval(d, &out->model, &out->margins, &out->reqs);
+    out->warned = run_warning_codes(&out->model);
     return DS_OK;
 }
 
@@ -200,28 +201,63 @@ ds_status run_design(const design *d, run_result *out, diag *e)
 
 /* ---- warnings and notes ------------------------------------------------------- */
 
+/* The bit of run warning CODE in run_warning_codes. */
+#define RUN_WBIT(code) (1u << ((code) - DIAG_W_RUN_FIRST))
+
+unsigned run_warning_codes(const model_result *r)
+{
+    unsigned bits = 0;
+    if (r->fell_back)
+        bits |= RUN_WBIT(DIAG_W_RUN_FELL_BACK);
+    if (fabs(r->energy_imbalance) > 1e-2)
+        bits |= RUN_WBIT(DIAG_W_RUN_ENERGY);
+    if (r->latch_compliant) {
+        if (isfinite(r->gear_peak_T) && r->gear_peak_torque > r->gear_peak_T)
+            bits |= RUN_WBIT(DIAG_W_RUN_GEAR_PEAK);
+        else if (isfinite(r->gear_rated_T) && r->gear_peak_torque > r->gear_rated_T)
+            bits |= RUN_WBIT(DIAG_W_RUN_GEAR_RATED);
+    }
+    if (r->outcome != OUTCOME_LATCHED)
+        bits |= RUN_WBIT(DIAG_W_RUN_NO_LATCH);
+    return bits;
+}
+
+const char *run_warning_what(diag_warning_code code)
+{
+    switch (code) {
+    case DIAG_W_RUN_FELL_BACK:
+        return "the solver could not finish the full model; the reduced model's result (simulation.model = auto)";
+    case DIAG_W_RUN_ENERGY: return "the energy balance is off by more than 1% of the spring energy (k_e and k_t "
+                                   "disagree in SI)";
+    case DIAG_W_RUN_GEAR_PEAK: return "the torque through the gearhead is above its peak rating gearbox.peak_torque";
+    case DIAG_W_RUN_GEAR_RATED: return "the torque through the gearhead is above its rated torque "
+                                       "gearbox.rated_torque";
+    case DIAG_W_RUN_NO_LATCH: return "the panel does not latch";
+    default: return "?";
+    }
+}
+
 void run_warnings(const model_result *r, diag_warnings *w)
 {
-    if (r->fell_back)
+    unsigned bits = run_warning_codes(r);
+    if (bits & RUN_WBIT(DIAG_W_RUN_FELL_BACK))
         diag_warn_about(w, DIAG_W_RUN_FELL_BACK, DIAG_KEYS(S_SIM_MODEL),
                         "R_ext %g ohm: the solver could not finish the full model; this is the "
                         "reduced model's result (simulation.model = auto)", r->r_ext);
-    if (fabs(r->energy_imbalance) > 1e-2)
+    if (bits & RUN_WBIT(DIAG_W_RUN_ENERGY))
         diag_warn_about(w, DIAG_W_RUN_ENERGY, DIAG_KEYS(S_MOTOR_KE, S_MOTOR_KT),
                         "R_ext %g ohm: the energy balance is off by %.3g%% of the spring energy "
                         "(k_e and k_t disagree in SI)", r->r_ext, 100.0 * r->energy_imbalance);
-    if (r->latch_compliant) {
-        /* the gearhead's cited ratings (gearbox.rated_torque, peak_torque) */
-        if (isfinite(r->gear_peak_T) && r->gear_peak_torque > r->gear_peak_T)
-            diag_warn_about(w, DIAG_W_RUN_GEAR_PEAK, DIAG_KEYS(S_GEAR_PEAK_T),
-                            "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its peak "
-                            "rating gearbox.peak_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_peak_T);
-        else if (isfinite(r->gear_rated_T) && r->gear_peak_torque > r->gear_rated_T)
-            diag_warn_about(w, DIAG_W_RUN_GEAR_RATED, DIAG_KEYS(S_GEAR_RATED_T),
-                            "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its rated "
-                            "torque gearbox.rated_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_rated_T);
-    }
-    if (r->outcome != OUTCOME_LATCHED) {
+    /* the gearhead's cited ratings (gearbox.rated_torque, peak_torque) */
+    if (bits & RUN_WBIT(DIAG_W_RUN_GEAR_PEAK))
+        diag_warn_about(w, DIAG_W_RUN_GEAR_PEAK, DIAG_KEYS(S_GEAR_PEAK_T),
+                        "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its peak "
+                        "rating gearbox.peak_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_peak_T);
+    if (bits & RUN_WBIT(DIAG_W_RUN_GEAR_RATED))
+        diag_warn_about(w, DIAG_W_RUN_GEAR_RATED, DIAG_KEYS(S_GEAR_RATED_T),
+                        "R_ext %g ohm: the torque through the gearhead reaches %.4g N m, above its rated "
+                        "torque gearbox.rated_torque = %.4g N m", r->r_ext, r->gear_peak_torque, r->gear_rated_T);
+    if (bits & RUN_WBIT(DIAG_W_RUN_NO_LATCH)) {
         char what[200];
         model_outcome_describe(r, what, sizeof what);
         diag_warn_about(w, DIAG_W_RUN_NO_LATCH, NULL, "R_ext %g ohm: the panel does not latch: %s", r->r_ext, what);
@@ -350,6 +386,7 @@ typedef struct family_job {
     diag *ce;                     /* each case's message                    */
     size_t n;
     double dt;
+    const margin_report *margins; /* the design's, computed once            */
     pthread_mutex_t lock;
     size_t next;                  /* the next case to take (lock)           */
     int stop;                     /* a run stopped or out of memory (lock)  */
@@ -370,8 +407,14 @@ static void *family_worker(void *arg)
         c->trace.n = 0;
         c->error[0] = '\0';
         f->ce[k].msg[0] = '\0';
+        c->warnings.n = c->warnings.dropped = 0;
+        c->reqs.n = 0;
         c->status = model_run(&f->p[k], &c->result, f->dt, trace_push, &c->trace, &f->ce[k]);
-        margin_from_design(f->d, &c->margins);
+        c->margins = *f->margins;
+        if (c->status == DS_OK) {
+            run_requirements_eval(f->d, &c->result, &c->margins, &c->reqs);
+            run_warnings(&c->result, &c->warnings);
+        }
         if (c->status == DS_ERR_NOMEM || c->status == DS_ERR_INTERRUPTED) {
             pthread_mutex_lock(&f->lock);
             f->stop = 1;
@@ -392,6 +435,7 @@ ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag
     ds_status st = DS_OK, pst = DS_OK;
     diag pe = { "" };
     family_job f;
+    margin_report margins;
     if (!p || !ce) {
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
@@ -402,8 +446,10 @@ ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag
             n = k;
             break;
         }
+    margin_from_design(d, &margins);
     memset(&f, 0, sizeof f);
     f.d = d;
+    f.margins = &margins;
     f.cases = cases;
     f.p = p;
     f.ce = ce;

@@ -613,31 +613,27 @@ static ds_status rerun_finish(sheet *s, diag *e)
 {
     (void)e;
     s->warnings.n = s->n_design_warnings;
-    if (s->ncases > 0 && s->cases[0].status == DS_OK) {
-        const model_result *r = &s->cases[0].result;
-        run_warnings(r, &s->warnings);
-    }
+    if (s->ncases > 0 && s->cases[0].status == DS_OK)
+        diag_warn_append(&s->warnings, &s->cases[0].warnings, NULL);
     s->family_warnings.n = s->family_warnings.dropped = 0;
     if (s->family_cases) {
         s->family_warnings = s->case_design_warnings;
         for (size_t k = 1; k < s->ncases; k++) {
-            diag_warnings rw = { 0 };
-            if (s->cases[k].status == DS_OK)
-                run_warnings(&s->cases[k].result, &rw);
             char ctx[sizeof s->case_label[k] + 8];
             snprintf(ctx, sizeof ctx, "case %s", s->case_label[k]);
-            for (size_t j = 0; j < rw.n; j++)
-                diag_warn_copy(&s->family_warnings, &rw, j, ctx);
+            if (s->cases[k].status == DS_OK)
+                for (size_t j = 0; j < s->cases[k].warnings.n; j++)
+                    diag_warn_copy(&s->family_warnings, &s->cases[k].warnings, j, ctx);
         }
     } else {
         for (size_t k = 1; k < s->ncases; k++)
             if (s->cases[k].status == DS_OK)
-                run_warnings(&s->cases[k].result, &s->family_warnings);
-        /* each R_ext's requirements, for the table (r) */
+                diag_warn_append(&s->family_warnings, &s->cases[k].warnings, NULL);
+        /* each R_ext's requirements, for the table (r), as run_family judged them */
         for (size_t k = 0; k < s->ncases; k++) {
             s->case_reqs[k].n = 0;
             if (s->cases[k].status == DS_OK)
-                run_requirements_eval(&s->d, &s->cases[k].result, &s->cases[k].margins, &s->case_reqs[k]);
+                s->case_reqs[k] = s->cases[k].reqs;
         }
     }
     memset(s->warned, 0, sizeof s->warned);
@@ -715,7 +711,7 @@ static ds_status runs_of_cases(sheet_runs *r, diag *e)
             break;
         r->case_reqs[k].n = 0;
         if (r->cases[k].status == DS_OK) /* judged by its own design's limits */
-            run_requirements_eval(dc, &r->cases[k].result, &r->cases[k].margins, &r->case_reqs[k]);
+            r->case_reqs[k] = r->cases[k].reqs;
         if (k == 0)
             continue;
         /* the case's own design warnings (a cold harness, a margin below 0
@@ -1339,7 +1335,7 @@ enum sheet_verdict sheet_verdict(const sheet *s)
 static ds_status sheet_after_rerun(sheet *s, diag *e)
 {
     if (s->ncases > 0 && s->cases[0].status == DS_OK)
-        run_requirements_eval(&s->d, &s->cases[0].result, &s->cases[0].margins, &s->reqs);
+        s->reqs = s->cases[0].reqs; /* as run_family judged it */
     else
         s->reqs.n = 0;
     /* the screen computes the sweep on its worker thread instead */

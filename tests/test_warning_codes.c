@@ -156,6 +156,15 @@ static void the_screen_marks_the_rows_a_warning_concerns(void **state)
     assert_true(ke && kt);
     assert_false(spring);
     assert_true(find(&s.warnings, DIAG_W_RUN_ENERGY) >= 0);
+    /* the same warnings, in the same words, as batch mode's run of it */
+    diag_warnings want = { 0 };
+    run_result r;
+    run_design_notes(&d, &want, NULL);
+    assert_int_equal(run_design(&d, &r, &e), DS_OK);
+    run_warnings(&r.model, &want);
+    assert_int_equal(s.warnings.n, want.n);
+    for (size_t k = 0; k < want.n; k++)
+        assert_string_equal(s.warnings.msg[k], want.msg[k]);
     sheet_free(&s);
 }
 
