@@ -178,6 +178,8 @@ typedef struct run_text {
     char msg[320];
     char ctx[160];      /* the first row's context                        */
     size_t rows;        /* how many rows have it                          */
+    diag_warning_code code;   /* the first row's warning's code          */
+    int keys[DIAG_WARN_KEYS + 1]; /* and its settings, ended by -1        */
 } run_text;
 
 typedef struct run_texts {

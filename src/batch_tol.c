@@ -151,8 +151,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
             report_run_ex(out, o->format, &one->result, &one->margins, &row_dw, &row_notes, &cols, &x);
             diag_warnings one_w = { 0 };
             run_warnings(&one->result, &one_w);
-            for (size_t k = 0; k < one_w.n; k++)
-                diag_warn(&rw, "%s: %s", ctx, one_w.msg[k]);
+            diag_warn_append(&rw, &one_w, ctx);
         }
         if (o->format == REPORT_TEXT) {
             for (size_t i = 0; i < tol_worst_rows(w); i++) {

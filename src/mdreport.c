@@ -649,10 +649,10 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         diag_warnings one_w = { 0 };
+        char ctx[160];
+        snprintf(ctx, sizeof ctx, "case %s, %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         run_warnings(&one->result, &one_w);
-        for (size_t k = 0; k < one_w.n; k++)
-            diag_warn(sw, "case %s, %s: %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g),
-                      one_w.msg[k]);
+        diag_warn_append(sw, &one_w, ctx);
         fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
         md_cell(out, tol_case_name(d, one->case_index));
         if (i >= TOL_GOALS)
@@ -864,7 +864,7 @@ static void section_warnings(FILE *out, const mdreport_input *in, const run_text
             while (j < dw.n && strcmp(dw.msg[j], more.msg[k]) != 0)
                 j++;
             if (j == dw.n)
-                diag_warn(&dw, "%s", more.msg[k]);
+                diag_warn_copy(&dw, &more, k, NULL);
         }
         dw.dropped += more.dropped;
     }

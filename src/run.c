@@ -297,6 +297,10 @@ void run_texts_add(run_texts *acc, const diag_warnings *w, const char *ctx)
         }
         run_text *t = &acc->t[acc->n++];
         snprintf(t->msg, sizeof t->msg, "%s", w->msg[k]);
+        t->code = w->code[k];
+        size_t nk = w->nkeys[k] < DIAG_WARN_KEYS ? w->nkeys[k] : DIAG_WARN_KEYS;
+        memcpy(t->keys, w->keys[k], nk * sizeof t->keys[0]);
+        t->keys[nk] = -1;
         snprintf(t->ctx, sizeof t->ctx, "%s", ctx ? ctx : "");
         t->rows = 1;
     }
@@ -307,11 +311,12 @@ void run_texts_list(const run_texts *acc, diag_warnings *out)
     for (size_t j = 0; j < acc->n; j++) {
         const run_text *t = &acc->t[j];
         if (t->rows == acc->rows || !t->ctx[0])
-            diag_warn(out, "%s", t->msg);
+            diag_warn_about(out, t->code, t->keys, "%s", t->msg);
         else if (t->rows == 1)
-            diag_warn(out, "%s: %s", t->ctx, t->msg);
+            diag_warn_about(out, t->code, t->keys, "%s: %s", t->ctx, t->msg);
         else
-            diag_warn(out, "%s (and %zu more row%s): %s", t->ctx, t->rows - 1, t->rows == 2 ? "" : "s", t->msg);
+            diag_warn_about(out, t->code, t->keys, "%s (and %zu more row%s): %s", t->ctx, t->rows - 1,
+                            t->rows == 2 ? "" : "s", t->msg);
     }
     out->dropped += acc->dropped;
 }

@@ -130,6 +130,27 @@ static void a_copy_keeps_the_code_and_the_settings(void **state)
     assert_int_equal(b.dropped, 4);
 }
 
+/* The texts of many rows, gathered once each, keep their code and keys. */
+static void the_rows_texts_keep_their_codes(void **state)
+{
+    (void)state;
+    static run_texts acc;
+    diag_warnings a = { 0 }, b = { 0 }, out = { 0 };
+    diag_warn_about(&a, DIAG_W_PRELOAD_LATCH, DIAG_KEYS(S_SPRING_PRE, S_DEPLOY_LATCH), "preload");
+    diag_warn_about(&a, DIAG_W_TAU_M, DIAG_KEYS(S_MOTOR_TAU_M), "tau");
+    diag_warn_about(&b, DIAG_W_PRELOAD_LATCH, DIAG_KEYS(S_SPRING_PRE, S_DEPLOY_LATCH), "preload");
+    run_texts_add(&acc, &a, "case cold");
+    run_texts_add(&acc, &b, "case hot");
+    run_texts_list(&acc, &out);
+    assert_int_equal(out.n, 2);
+    assert_string_equal(out.msg[0], "preload");
+    assert_two_keys(&out, 0, S_SPRING_PRE, S_DEPLOY_LATCH);
+    assert_int_equal(out.code[0], DIAG_W_PRELOAD_LATCH);
+    assert_string_equal(out.msg[1], "case cold: tau");
+    assert_int_equal(out.code[1], DIAG_W_TAU_M);
+    assert_true(diag_warn_concerns(&out, 1, S_MOTOR_TAU_M));
+}
+
 /* The screen marks the rows a warning concerns from its keys: k_e and k_t
  * for their warning, and for the run's energy balance its result rows. */
 static void the_screen_marks_the_rows_a_warning_concerns(void **state)
@@ -175,6 +196,7 @@ int main(void)
         cmocka_unit_test(contradictory_limits_name_both_requirements),
         cmocka_unit_test(a_margin_and_a_run_warning_have_their_codes),
         cmocka_unit_test(a_copy_keeps_the_code_and_the_settings),
+        cmocka_unit_test(the_rows_texts_keep_their_codes),
         cmocka_unit_test(the_screen_marks_the_rows_a_warning_concerns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
