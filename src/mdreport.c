@@ -701,7 +701,9 @@ static void stat_row(FILE *out, const char *name, const char *unit, const mc_sta
             s->median, s->mean, s->p99, s->max, s->n);
 }
 
-static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
+/* The Monte Carlo's table; how many samples had each run warning into SW
+ * (the Warnings section), as --monte-carlo gives them. */
+static ds_status mc_table(FILE *out, const mdreport_input *in, diag_warnings *sw, diag *e)
 {
     const design *d = in->d;
     phase_progress pp = { in, "the Monte Carlo" };
@@ -721,6 +723,8 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
     ds_status st = mc_run(d, &mo, &recs, &reqs, e);
     if (st == DS_OK)
         st = mc_summarize(recs, (size_t)mo.samples, mo.seed, &reqs, &s, e);
+    if (st == DS_OK)
+        mc_run_warnings(recs, (size_t)mo.samples, sw);
     free(recs);
     if (st != DS_OK)
         return st;
@@ -832,7 +836,7 @@ static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *a
         return DS_OK;
     }
     ds_status st = worst_table(out, in, acc, sw, e);
-    return st == DS_OK ? mc_table(out, in, e) : st;
+    return st == DS_OK ? mc_table(out, in, sw, e) : st;
 }
 
 static void list(FILE *out, const char *head, const diag_warnings *w, size_t *count)

@@ -6,7 +6,8 @@
 # (the energy balance).  The batch run, --cases, --worst-case, the Monte
 # Carlo and the report each give the design's warning once, in the same
 # words, and the run warning (the Monte Carlo as a count of its samples,
-# which it used to leave out); the screen's are test_warning_codes'.
+# which it used to leave out, and the report's Monte Carlo alike); the
+# screen's are test_warning_codes'.
 . tests/tap.sh
 P=./deploysim
 CFG=configs/cases-example.cfg
@@ -31,6 +32,12 @@ done
 if grep -qx 'monte carlo: 40 of 40 samples (100 %): the energy balance is off by more than 1% of the spring energy (k_e and k_t disagree in SI) (the first: sample 0)' "$T/mc"
 then ok "the_monte_carlo_counts_its_samples_with_each_run_warning"
 else no "the_monte_carlo_counts_its_samples_with_each_run_warning" "$(cat "$T/mc")"; fi
+# the report's Monte Carlo (2000 samples, seed 1) counts as --monte-carlo does
+face mc2000 --monte-carlo 2000 --seed 1
+if grep '^monte carlo: ' "$T/report" >"$T/report.mc" && [ -s "$T/report.mc" ] &&
+   grep '^monte carlo: ' "$T/mc2000" | cmp -s - "$T/report.mc"; then
+    ok "the_reports_monte_carlo_counts_its_run_warnings_as_the_batch_one"
+else no "the_reports_monte_carlo_counts_its_run_warnings_as_the_batch_one" "$(cat "$T/report.mc" "$T/mc2000")"; fi
 # the summary on stdout is what --summarize gives, warnings or not
 "$P" --batch --quiet "$CFG" --set "$SET" --monte-carlo 40 --seed 1 --samples-out "$T/s.csv" >"$T/mc.out" 2>/dev/null
 "$P" --batch --summarize "$T/s.csv" >"$T/sum.out" 2>"$T/sum.err"
