@@ -92,6 +92,10 @@ typedef struct diag_warnings {
                                         it concerns, in the order named  */
 } diag_warnings;
 
+/* Threads: diag_warn, diag_warn_about, diag_warn_copy, diag_warn_append and
+ * diag_warn_concerns are reentrant, each on a diag_warnings of its own (the
+ * Monte Carlo's, the worst case's and run_family's workers call them). */
+
 /* A warning of code DIAG_W_OTHER that concerns no setting. */
 void diag_warn(diag_warnings *w, const char *fmt, ...)
 #if defined(__GNUC__)
