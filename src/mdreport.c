@@ -402,9 +402,7 @@ static void section_requirements(FILE *out, const mdreport_input *in)
                 fputs(" solver failed |", out);
                 continue;
             }
-            run_reqs q;
-            run_requirements_eval(in->d, &c->result, &c->margins, &q);
-            const run_req *r = &q.r[j];
+            const run_req *r = &c->reqs.r[j]; /* as run_family judged it */
             if (isfinite(r->value))
                 fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
             else if (isinf(r->value))
@@ -651,10 +649,10 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         diag_warnings one_w = { 0 };
+        char ctx[160];
+        snprintf(ctx, sizeof ctx, "case %s, %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         run_warnings(&one->result, &one_w);
-        for (size_t k = 0; k < one_w.n; k++)
-            diag_warn(sw, "case %s, %s: %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g),
-                      one_w.msg[k]);
+        diag_warn_append(sw, &one_w, ctx);
         fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
         md_cell(out, tol_case_name(d, one->case_index));
         if (i >= TOL_GOALS)
@@ -703,7 +701,9 @@ static void stat_row(FILE *out, const char *name, const char *unit, const mc_sta
             s->median, s->mean, s->p99, s->max, s->n);
 }
 
-static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
+/* The Monte Carlo's table; how many samples had each run warning into SW
+ * (the Warnings section), as --monte-carlo gives them. */
+static ds_status mc_table(FILE *out, const mdreport_input *in, diag_warnings *sw, diag *e)
 {
     const design *d = in->d;
     phase_progress pp = { in, "the Monte Carlo" };
@@ -723,6 +723,8 @@ static ds_status mc_table(FILE *out, const mdreport_input *in, diag *e)
     ds_status st = mc_run(d, &mo, &recs, &reqs, e);
     if (st == DS_OK)
         st = mc_summarize(recs, (size_t)mo.samples, mo.seed, &reqs, &s, e);
+    if (st == DS_OK)
+        mc_run_warnings(recs, (size_t)mo.samples, sw);
     free(recs);
     if (st != DS_OK)
         return st;
@@ -834,7 +836,7 @@ static ds_status section_cases(FILE *out, const mdreport_input *in, run_texts *a
         return DS_OK;
     }
     ds_status st = worst_table(out, in, acc, sw, e);
-    return st == DS_OK ? mc_table(out, in, e) : st;
+    return st == DS_OK ? mc_table(out, in, sw, e) : st;
 }
 
 static void list(FILE *out, const char *head, const diag_warnings *w, size_t *count)
@@ -866,7 +868,7 @@ static void section_warnings(FILE *out, const mdreport_input *in, const run_text
             while (j < dw.n && strcmp(dw.msg[j], more.msg[k]) != 0)
                 j++;
             if (j == dw.n)
-                diag_warn(&dw, "%s", more.msg[k]);
+                diag_warn_copy(&dw, &more, k, NULL);
         }
         dw.dropped += more.dropped;
     }
@@ -874,7 +876,7 @@ static void section_warnings(FILE *out, const mdreport_input *in, const run_text
         if (in->cases[k].status != DS_OK)
             diag_warn(&rw, "R_ext %g ohm: %s", in->cases[k].r_ext, in->cases[k].error);
         else
-            run_warnings(&in->cases[k].result, &rw);
+            diag_warn_append(&rw, &in->cases[k].warnings, NULL);
     }
     fputs("## Warnings\n\n", out);
     list(out, "", &dw, &count);
