@@ -43,7 +43,7 @@ typedef struct sheet_row {
     const char *title;  /* group or section name for ROW_GROUP             */
 } sheet_row;
 
-#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + RUN_REQ_MAX + TOLROW_COUNT + TOL_GOALS + 32)
+#define SHEET_MAX_ROWS (S_COUNT + DER_COUNT + RES_COUNT + RUN_REQ_MAX + SHEET_TOL_ROW_COUNT + TOL_GOALS + 32)
 /* Significant digits of every number on the screen (sheet rows, summary,
  * results pane, family table): one precision, so that the same quantity
  * reads the same wherever it is shown. */

@@ -12,14 +12,17 @@
 #include "tolerance.h"
 
 enum sheet_tol_row {
-    TOLROW_LONGEST, TOLROW_SHORTEST, TOLROW_SPEED, TOLROW_ENERGY, TOLROW_CURRENT, /* tol_goal order */
-    TOLROW_MC_SAMPLES, TOLROW_MC_TIME, TOLROW_MC_P99, TOLROW_MC_DEPLOYED, TOLROW_MC_YIELD, TOLROW_COUNT
+    /* in tol_goal's order */
+    SHEET_TOL_ROW_LONGEST, SHEET_TOL_ROW_SHORTEST, SHEET_TOL_ROW_SPEED, SHEET_TOL_ROW_ENERGY,
+    SHEET_TOL_ROW_CURRENT,
+    SHEET_TOL_ROW_MC_SAMPLES, SHEET_TOL_ROW_MC_TIME, SHEET_TOL_ROW_MC_P99, SHEET_TOL_ROW_MC_DEPLOYED,
+    SHEET_TOL_ROW_MC_YIELD, SHEET_TOL_ROW_COUNT
 };
 /* The rows of the other goals (tol_goal G after TOL_MAX_PEAK_CURRENT: the
  * lock-up's and those a requirement asks for), shown between the goals'
  * rows and the Monte Carlo's; "-" where the worst case has none. */
-#define TOLROW_GOAL(g) (TOLROW_COUNT + (int)(g))
-#define TOLROW_ALL TOLROW_GOAL(TOL_GOALS)
+#define SHEET_TOL_ROW_GOAL(g) (SHEET_TOL_ROW_COUNT + (int)(g))
+#define SHEET_TOL_ROW_ALL SHEET_TOL_ROW_GOAL(TOL_GOALS)
 
 /* A row's verdict: no requirement judges it, it fails one, or it passes. */
 /* A row's verdict.  VERDICT_ELSEWHERE: a worst case whose run fails a

@@ -1309,11 +1309,11 @@ int sheet_verdict_study(const sheet *s, char *buf, size_t len)
         return 1;
     }
     /* the Monte Carlo's rows marked failing (its deployed or yield row) */
-    if (sheet_tol_row_verdict(t, TOLROW_MC_DEPLOYED) == VERDICT_FAIL ||
-        sheet_tol_row_verdict(t, TOLROW_MC_YIELD) == VERDICT_FAIL) {
+    if (sheet_tol_row_verdict(t, SHEET_TOL_ROW_MC_DEPLOYED) == VERDICT_FAIL ||
+        sheet_tol_row_verdict(t, SHEET_TOL_ROW_MC_YIELD) == VERDICT_FAIL) {
         if (buf)
             snprintf(buf, len, "Monte Carlo: %s below 100 %%",
-                     sheet_tol_row_verdict(t, TOLROW_MC_DEPLOYED) == VERDICT_FAIL ? "deployed" : "yield");
+                     sheet_tol_row_verdict(t, SHEET_TOL_ROW_MC_DEPLOYED) == VERDICT_FAIL ? "deployed" : "yield");
         return 1;
     }
     return 0;
@@ -1614,14 +1614,14 @@ ds_status sheet_sweep_update(sheet *s, diag *e)
 
 void sheet_tol_append_rows(sheet *s)
 {
-    if (s->nrows + 1 + TOLROW_COUNT + TOL_GOALS > SHEET_MAX_ROWS)
+    if (s->nrows + 1 + SHEET_TOL_ROW_COUNT + TOL_GOALS > SHEET_MAX_ROWS)
         return;
     sheet_tol_heading(sheet_tol_shown(s), s->tol_heading, sizeof s->tol_heading);
     s->rows[s->nrows++] = (sheet_row){ ROW_GROUP, 0, s->tol_heading };
-    for (int i = 0; i < TOLROW_COUNT; i++) {
+    for (int i = 0; i < SHEET_TOL_ROW_COUNT; i++) {
         s->rows[s->nrows++] = (sheet_row){ ROW_TOLERANCE, i, NULL };
-        for (int g = TOL_MAX_PEAK_CURRENT + 1; i == TOLROW_CURRENT && g < TOL_GOALS; g++)
-            s->rows[s->nrows++] = (sheet_row){ ROW_TOLERANCE, TOLROW_GOAL(g), NULL };
+        for (int g = TOL_MAX_PEAK_CURRENT + 1; i == SHEET_TOL_ROW_CURRENT && g < TOL_GOALS; g++)
+            s->rows[s->nrows++] = (sheet_row){ ROW_TOLERANCE, SHEET_TOL_ROW_GOAL(g), NULL };
     }
 }
 

@@ -195,19 +195,19 @@ static void put(char *buf, size_t len, const char *text)
         snprintf(buf, len, "%s", text);
 }
 
-static const char *const tol_labels[TOLROW_COUNT] = {
+static const char *const tol_labels[SHEET_TOL_ROW_COUNT] = {
     "longest deployment", "shortest deployment", "highest latch speed", "highest latch energy",
     "largest peak current", "MC samples", "MC deploy p01", "MC deploy p99", "MC deployed", "MC yield"
 };
-static const char *const tol_units[TOLROW_COUNT] = { "s", "s", "deg/s", "mJ", "A", "", "s", "s", "%", "%" };
+static const char *const tol_units[SHEET_TOL_ROW_COUNT] = { "s", "s", "deg/s", "mJ", "A", "", "s", "s", "%", "%" };
 
 /* The goal row ID shows, or -1 for a Monte Carlo row. */
 static int goal_of(int id)
 {
-    if (id >= 0 && id <= TOLROW_CURRENT)
+    if (id >= 0 && id <= SHEET_TOL_ROW_CURRENT)
         return id;
-    if (id > TOLROW_GOAL(TOL_MAX_PEAK_CURRENT) && id < TOLROW_ALL)
-        return id - TOLROW_COUNT;
+    if (id > SHEET_TOL_ROW_GOAL(TOL_MAX_PEAK_CURRENT) && id < SHEET_TOL_ROW_ALL)
+        return id - SHEET_TOL_ROW_COUNT;
     return -1;
 }
 
@@ -215,7 +215,7 @@ static int goal_of(int id)
 static const char *row_label(int id, char *buf, size_t len)
 {
     int g = goal_of(id);
-    if (id >= 0 && id < TOLROW_COUNT)
+    if (id >= 0 && id < SHEET_TOL_ROW_COUNT)
         return tol_labels[id];
     if (g < 0)
         return "";
@@ -229,7 +229,7 @@ static const char *row_label(int id, char *buf, size_t len)
 static const char *row_unit(int id)
 {
     int g = goal_of(id);
-    if (id >= 0 && id < TOLROW_COUNT)
+    if (id >= 0 && id < SHEET_TOL_ROW_COUNT)
         return tol_units[id];
     return g < 0 ? "" : run_quantity_unit(tol_goal_quantity((tol_goal)g), NULL);
 }
@@ -241,7 +241,7 @@ static int mc_ready(const sheet_tol *t)
 
 enum sheet_verdict sheet_tol_row_verdict(const sheet_tol *t, int id)
 {
-    if (!t->valid || (goal_of(id) < 0 && (id < 0 || id >= TOLROW_COUNT)))
+    if (!t->valid || (goal_of(id) < 0 && (id < 0 || id >= SHEET_TOL_ROW_COUNT)))
         return VERDICT_NONE;
     if (goal_of(id) >= 0) {
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
@@ -259,9 +259,9 @@ enum sheet_verdict sheet_tol_row_verdict(const sheet_tol *t, int id)
     }
     if (!mc_ready(t))
         return VERDICT_NONE;
-    if (id == TOLROW_MC_DEPLOYED)
+    if (id == SHEET_TOL_ROW_MC_DEPLOYED)
         return t->mc.deployed_fraction >= 1.0 ? VERDICT_PASS : VERDICT_FAIL;
-    if (id == TOLROW_MC_YIELD && t->mc.nreq > 0)
+    if (id == SHEET_TOL_ROW_MC_YIELD && t->mc.nreq > 0)
         return t->mc.yield >= 1.0 ? VERDICT_PASS : VERDICT_FAIL;
     return VERDICT_NONE;
 }
@@ -272,7 +272,7 @@ void sheet_tol_row_info(const sheet_tol *t, const design *d, int id, char *buf, 
     char lb[64];
     const char *label = row_label(id, lb, sizeof lb);
     buf[0] = '\0';
-    if (goal_of(id) < 0 && (id < 0 || id >= TOLROW_COUNT))
+    if (goal_of(id) < 0 && (id < 0 || id >= SHEET_TOL_ROW_COUNT))
         return;
     if (!t->valid) {
         snprintf(buf, len, "%s: press W to run the worst case and a Monte Carlo of this design", label);
@@ -317,7 +317,7 @@ void sheet_tol_row_info(const sheet_tol *t, const design *d, int id, char *buf, 
     else
         n = (size_t)snprintf(buf, len, "MC of the nominal case only, %llu samples, seed %llu",
                              (unsigned long long)t->mc.samples, (unsigned long long)t->mc.seed);
-    if (id == TOLROW_MC_YIELD || id == TOLROW_MC_DEPLOYED) {
+    if (id == SHEET_TOL_ROW_MC_YIELD || id == SHEET_TOL_ROW_MC_DEPLOYED) {
         for (size_t k = 0; k < t->mc.nreq && k < t->reqs.n && n < len; k++) {
             char f[32];
             num(100.0 * t->mc.fail_fraction[k], f, sizeof f);
@@ -333,7 +333,7 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
     snprintf(l, sizeof l, "%s", row_label(id, lb, sizeof lb));
     put(unit, ulen, row_unit(id));
     int current = t->valid;
-    if (current && goal_of(id) > TOLROW_CURRENT) {
+    if (current && goal_of(id) > SHEET_TOL_ROW_CURRENT) {
         /* the other goals: the value of the goal's quantity */
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
         run_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
@@ -346,21 +346,21 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
             else
                 num(x / f, v, sizeof v);
         }
-    } else if (current && id >= 0 && id <= TOLROW_CURRENT) {
+    } else if (current && id >= 0 && id <= SHEET_TOL_ROW_CURRENT) {
         /* the case in the label: the value column is narrow */
         const tol_worst_one *w = &t->worst.w[id];
         const model_result *r = &w->result;
-        double q = id == TOLROW_LONGEST || id == TOLROW_SHORTEST ? r->deploy_time
-                 : id == TOLROW_SPEED ? r->latch_speed / UNITS_DEG
-                 : id == TOLROW_ENERGY ? r->latch_ke * 1e3 : r->peak_current;
+        double q = id == SHEET_TOL_ROW_LONGEST || id == SHEET_TOL_ROW_SHORTEST ? r->deploy_time
+                 : id == SHEET_TOL_ROW_SPEED ? r->latch_speed / UNITS_DEG
+                 : id == SHEET_TOL_ROW_ENERGY ? r->latch_ke * 1e3 : r->peak_current;
         if (w->found) {
             snprintf(l, sizeof l, "%s (%s)", tol_labels[id], tol_case_name(d, w->case_index));
-            if (id == TOLROW_LONGEST && !r->deployed)
+            if (id == SHEET_TOL_ROW_LONGEST && !r->deployed)
                 snprintf(v, sizeof v, "no latch");
             else
                 num(q, v, sizeof v);
         }
-    } else if (current && id == TOLROW_MC_SAMPLES) {
+    } else if (current && id == SHEET_TOL_ROW_MC_SAMPLES) {
         /* how many samples the rows below are of */
         snprintf(v, sizeof v, "%zu", t->mc_done);
         if (t->mc_done < t->mc_total)
@@ -370,16 +370,16 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
     } else if (current) {
         const mc_summary *m = &t->mc;
         switch (id) {
-        case TOLROW_MC_TIME:
+        case SHEET_TOL_ROW_MC_TIME:
             num(m->deploy_time_s.p01, v, sizeof v);
             break;
-        case TOLROW_MC_P99:
+        case SHEET_TOL_ROW_MC_P99:
             num(m->deploy_time_s.p99, v, sizeof v);
             break;
-        case TOLROW_MC_DEPLOYED:
+        case SHEET_TOL_ROW_MC_DEPLOYED:
             num(100.0 * m->deployed_fraction, v, sizeof v);
             break;
-        case TOLROW_MC_YIELD:
+        case SHEET_TOL_ROW_MC_YIELD:
             if (m->nreq > 0)
                 num(100.0 * m->yield, v, sizeof v);
             if (m->nreq > 0 && m->most_failed >= 0)
@@ -393,7 +393,7 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
             break;
         }
     }
-    if (id == TOLROW_MC_YIELD && !current)
+    if (id == SHEET_TOL_ROW_MC_YIELD && !current)
         snprintf(l, sizeof l, "MC yield, nominal case");
     put(label, llen, l);
     put(value, vlen, v);

@@ -233,8 +233,6 @@ PREFIX_EXCEPT = {
                    "design_use_preset preset_figures_text preset_info preset_list",
     # the program's status codes (ds_: deploysim)
     "diag": "ds_status",
-    # the W table's row kinds, kept while sheet.c changes
-    "sheet_tol": "TOLROW_ALL TOLROW_GOAL",
 }
 def exported(text):
     code = re.sub(r"/\*.*?\*/", "", text, flags=re.S)

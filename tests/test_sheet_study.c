@@ -228,7 +228,7 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
     double tmax = design_get(&s.d, S_REQ_TIME_MAX), vmax = design_get(&s.d, S_REQ_LATCH_SPEED);
     assert_true(isfinite(tmax) && isfinite(vmax));
     int fails = 0;
-    for (int id = 0; id <= TOLROW_CURRENT; id++) {
+    for (int id = 0; id <= SHEET_TOL_ROW_CURRENT; id++) {
         const tol_worst_one *w = &s.tol.worst.w[id];
         assert_true(w->found);
         int breaks_t = !w->result.deployed || w->result.deploy_time > tmax;
@@ -248,7 +248,8 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
     }
     assert_true(fails > 0); /* hot at 50 ohm latches faster than 85 deg/s */
     char label[128], value[64];
-    sheet_tol_row_text(sheet_tol_shown(&s), &s.d, TOLROW_MC_YIELD, label, sizeof label, value, sizeof value, NULL, 0);
+    sheet_tol_row_text(sheet_tol_shown(&s), &s.d, SHEET_TOL_ROW_MC_YIELD, label, sizeof label, value, sizeof value,
+                       NULL, 0);
     assert_non_null(strstr(label, "nominal"));
     assert_non_null(strstr(s.tol_heading, "FAIL"));
     /* the views rerun without changing the design: the table stays */
@@ -261,7 +262,7 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
     assert_int_equal(sheet_nudge(&s, S_CIRCUIT_REXT, +1, &e), DS_OK);
     assert_int_equal(sheet_rerun(&s, &e), DS_OK);
     assert_false(sheet_tol_current(&s));
-    assert_int_equal(sheet_tol_row_verdict(sheet_tol_shown(&s), TOLROW_SPEED), VERDICT_NONE);
+    assert_int_equal(sheet_tol_row_verdict(sheet_tol_shown(&s), SHEET_TOL_ROW_SPEED), VERDICT_NONE);
     sheet_free(&s);
 }
 
@@ -473,24 +474,24 @@ static void a_stopped_monte_carlo_keeps_and_judges_the_samples_done(void **state
     assert_true(t.mc.yield == want.yield || (isnan(t.mc.yield) && isnan(want.yield)));
     sheet_tol_adopt(&s, &t, s.gen);
     const sheet_tol *sh = sheet_tol_shown(&s);
-    assert_int_equal(sheet_tol_row_verdict(sh, TOLROW_MC_DEPLOYED),
+    assert_int_equal(sheet_tol_row_verdict(sh, SHEET_TOL_ROW_MC_DEPLOYED),
                      want.deployed_fraction >= 1.0 ? VERDICT_PASS : VERDICT_FAIL);
     char label[128], value[64], info[1024], expect[64];
-    sheet_tol_row_text(sh, &s.d, TOLROW_MC_SAMPLES, label, sizeof label, value, sizeof value, NULL, 0);
+    sheet_tol_row_text(sh, &s.d, SHEET_TOL_ROW_MC_SAMPLES, label, sizeof label, value, sizeof value, NULL, 0);
     snprintf(expect, sizeof expect, "stopped at %zu of %d", k, SHEET_TOL_SAMPLES);
     assert_non_null(strstr(label, expect));
     assert_int_equal(strtoul(value, NULL, 10), k);
     snprintf(expect, sizeof expect, "%d samples", SHEET_TOL_SAMPLES);
-    for (int id = TOLROW_MC_SAMPLES; id < TOLROW_COUNT; id++) {
+    for (int id = SHEET_TOL_ROW_MC_SAMPLES; id < SHEET_TOL_ROW_COUNT; id++) {
         sheet_tol_row_text(sh, &s.d, id, label, sizeof label, value, sizeof value, NULL, 0);
         sheet_tol_row_info(sh, &s.d, id, info, sizeof info);
         assert_null(strstr(label, expect));
         assert_null(strstr(info, expect));
         assert_null(strstr(s.tol_heading, expect));
-        if (id != TOLROW_MC_SAMPLES)
+        if (id != SHEET_TOL_ROW_MC_SAMPLES)
             assert_string_not_equal(value, "stopped");
     }
-    sheet_tol_row_info(sh, &s.d, TOLROW_MC_YIELD, info, sizeof info);
+    sheet_tol_row_info(sh, &s.d, SHEET_TOL_ROW_MC_YIELD, info, sizeof info);
     snprintf(expect, sizeof expect, "first %zu samples of %d", k, SHEET_TOL_SAMPLES);
     assert_non_null(strstr(info, expect));
     /* run to the end in slices: the same as one Monte Carlo of 2000 */

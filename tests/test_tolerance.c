@@ -524,7 +524,7 @@ static void the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table(v
     assert_int_equal(design_set_assignment(&s.d, "tolerances.spring.stiffness=10 %", &e), DS_OK);
     assert_int_equal(sheet_tol_run(&s.tol, &s.d, NULL, NULL, NULL, &e), DS_OK);
     sheet_tol_adopt(&s, &s.tol, s.gen); /* the table of the present design */
-    r = (sheet_row){ ROW_TOLERANCE, TOLROW_LONGEST, NULL };
+    r = (sheet_row){ ROW_TOLERANCE, SHEET_TOL_ROW_LONGEST, NULL };
     sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
     assert_string_equal(label, "longest deployment (nominal)"); /* -40 C is the nominal here */
     assert_rel(strtod(value, NULL), s.tol.worst.w[TOL_LONGEST_TIME].result.deploy_time, 1e-4);

@@ -467,7 +467,7 @@ static void the_screen_shows_the_new_goals_rows_and_the_same_verdict(void **stat
     sheet_tol_adopt(s, &s->tol, s->gen);
     int shown = 0;
     for (size_t i = 0; i < s->nrows; i++)
-        if (s->rows[i].kind == ROW_TOLERANCE && s->rows[i].id == TOLROW_GOAL(TOL_MIN_MOTOR_MARGIN)) {
+        if (s->rows[i].kind == ROW_TOLERANCE && s->rows[i].id == SHEET_TOL_ROW_GOAL(TOL_MIN_MOTOR_MARGIN)) {
             char label[128], value[64], info[1024];
             sheet_tol_row_text(sheet_tol_shown(s), &s->d, s->rows[i].id, label, sizeof label, value, sizeof value,
                                NULL, 0);
