@@ -526,7 +526,7 @@ static ds_status read_rows(reader *rd, size_t f, const char *path, FILE *in, cha
     for (unsigned long ln = 4; fgets(line, (int)len, in); ln++) {
         uint64_t idx = 0, dep = 0, pass = 0, fails = 0;
         double kv[DESIGN_TOL_MAX] = { 0 };
-        mc_record r;
+        mc_record r = { 0 }; /* warned: not in the file (the summary reads none) */
         char why_nf[80];
         char *nl = strchr(line, '\n');
         if (!nl && !feof(in))
