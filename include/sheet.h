@@ -11,6 +11,7 @@
 #include "model.h"
 #include "run.h"
 #include "study.h"
+#include "sheet_sweep.h"
 #include "sheet_tol.h"
 
 typedef enum sheet_row_kind {
@@ -57,35 +58,6 @@ typedef struct sheet_state {
     double family[SHEET_MAX_FAMILY];
     size_t nfamily;
 } sheet_state;
-
-/* The sweep view's data: deployment time and latch speed of the design
- * against R_ext, recomputed with the design while the view is shown. */
-#define SHEET_SWEEP_POINTS 150
-typedef struct sheet_sweep {
-    int enabled;                          /* keep it current on rerun     */
-    size_t n;                             /* points computed              */
-    double from, to;                      /* R_ext range, ohm             */
-    double r_ext[SHEET_SWEEP_POINTS];
-    double deploy_time[SHEET_SWEEP_POINTS];   /* s, NaN: no latch         */
-    double latch_speed[SHEET_SWEEP_POINTS];   /* rad/s, NaN: no latch     */
-    unsigned char pass[SHEET_SWEEP_POINTS];   /* every requirement passes */
-    size_t nreq;                          /* requirements set            */
-    model_kind kind;                      /* the model the sweep ran      */
-    int failed;                           /* points the solver failed on  */
-    int cached;                           /* *sheet.sweep_d is the design
-                                             the data are of, R_ext aside */
-    double scan_hi;                       /* the coarse scan's range end
-                                             (NaN: no edge below 10 kohm) */
-    size_t scans, reuses;                 /* updates that ran / reused     */
-    int stopped;                          /* stopped before its end: the
-                                             first n points are kept      */
-    int by_caller;                        /* sheet_rerun leaves the data
-                                             alone: the screen computes
-                                             them on its worker thread    */
-} sheet_sweep;
-
-/* Progress of a long computation: DONE of TOTAL runs; != 0 stops it. */
-typedef int (*sheet_progress_fn)(size_t done, size_t total, void *user);
 
 typedef struct sheet {
     design d;                          /* the design as edited               */
@@ -276,19 +248,8 @@ const run_req *sheet_requirement(const sheet *s, const sheet_row *row);
  * points do not depend on the present R_ext, only on the rest of the design
  * and the range: a change of R_ext alone that leaves the range where it was
  * (the requirements' edge sets it) reuses them, and one that moves the
- * range reuses the coarse scan of the requirements' edge. */
+ * range reuses the coarse scan of the requirements' edge (sheet_sweep.h). */
 ds_status sheet_sweep_update(sheet *s, diag *e);
-/* The same on design D (its model in use USED) alone, touching no sheet (a
- * worker thread runs it on copies): SW holds the data of design *OF on
- * entry and of D on return (*OF then is D).  PROGRESS (NULL: none) may stop
- * it, and so may the thread's stop hook (model.h) mid-run: then DS_OK with
- * SW->stopped, the points done kept (SW->n of them, in order; none when it
- * stopped in the coarse scan). */
-ds_status sheet_sweep_compute(sheet_sweep *sw, design *of, const design *d, model_kind used,
-                              sheet_progress_fn progress, void *user, diag *e);
-/* Whether designs A and B run alike at every R_ext: every value but R_ext
- * is the same. */
-int sheet_same_but_rext(const design *a, const design *b);
 /* Whether the sweep data serve the present design as they are (only R_ext
  * moved, within their range): nothing to compute. */
 int sheet_sweep_fresh(const sheet *s);

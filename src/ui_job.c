@@ -300,7 +300,7 @@ static unsigned tol_done(ui_app *app, ui_job *j, int stopped)
  * with the view shown. */
 static int sweep_job_current(const ui_app *app, const ui_job *j)
 {
-    return app->sh.sweep.enabled && sheet_same_but_rext(&j->d, &app->sh.d);
+    return app->sh.sweep.enabled && sheet_sweep_same_but_rext(&j->d, &app->sh.d);
 }
 
 static unsigned sweep_done(ui_app *app, ui_job *j, int why)

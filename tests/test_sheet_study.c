@@ -389,7 +389,7 @@ static void a_stopped_sweep_keeps_its_first_points_and_stale_data_are_not_curren
     assert_true(sw.to == s->sweep.to);
     assert_memory_equal(sw.deploy_time, s->sweep.deploy_time, 25 * sizeof sw.deploy_time[0]);
     assert_memory_equal(sw.pass, s->sweep.pass, 25);
-    assert_true(sheet_same_but_rext(&of, &s->d));
+    assert_true(sheet_sweep_same_but_rext(&of, &s->d));
     /* not stopped: complete, and the same as the sheet's own */
     memset(&sw, 0, sizeof sw);
     assert_int_equal(sheet_sweep_compute(&sw, &of, &s->d, s->used, NULL, NULL, &e), DS_OK);
