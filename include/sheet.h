@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* sheet: the interactive screen's state, with no drawing: the design being
  * edited, its rows (settings, derived formulas, results), the cursor,
- * undo/redo, the R_ext family and the latest results of the rerun. */
+ * undo/redo, the R_ext family and the latest results of the rerun.  The
+ * rows' texts are sheet_row.h's, the sweep view's data sheet_sweep.h's. */
 #ifndef DEPLOYSIM_SHEET_H
 #define DEPLOYSIM_SHEET_H
 
@@ -189,12 +190,6 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
  * the value). */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
-/* The next row (DIR >= 0; else the previous one) after the cursor, wrapping
- * round, whose label or key ("motor.inductance") contains TEXT in any case,
- * or the first row under a section heading ("requirements check") that
- * does: 1 with its index in *FOUND, 0 when none does. */
-int sheet_find(const sheet *s, const char *text, int dir, size_t *found);
-
 int sheet_undo(sheet *s);   /* 1 if something was undone */
 /* What differs between BEFORE (and its family) and the present state, in
  * words: "circuit.external_resistance 51 -> 50 ohm and 2 more values". */
@@ -294,20 +289,8 @@ void sheet_value_number(const sheet *s, settings_id id, char *buf, size_t len);
  * NUM "" when the value is not given.  What the row's info line shows and
  * the editor starts with. */
 void sheet_value_text(const sheet *s, settings_id id, char *num, size_t nlen, char *unit, size_t ulen);
-
-/* Texts of a row: label, value and unit (any may be NULL). */
-void sheet_row_text(const sheet *s, const sheet_row *row, char *label, size_t llen,
-                    char *value, size_t vlen, char *unit, size_t ulen);
-
-/* The row's value in at most WIDTH terminal cells (utf8.h: a wide
- * character takes 2): a number loses digits (never its exponent) until it
- * fits; text is cut between characters, with a final '~'. */
-void sheet_row_value_fit(const sheet *s, const sheet_row *row, int width, char *value, size_t vlen);
-
-/* A line about the row under the cursor: its full value (shortest text that
- * reads back exactly, and SI) and where it comes from ("typed", "from
- * paper.cfg:12", "preset maxon-re25", "derived from ...", a formula). */
-void sheet_row_info(const sheet *s, const sheet_row *row, char *buf, size_t len);
+/* SI value X of setting ID in the unit the sheet shows it in (sheet_unit). */
+double sheet_display_value(const sheet *s, settings_id id, double x);
 
 /* V with SHEET_DIGITS significant digits, compactly ("1.5775", "8.6249e-5",
  * "0", "-"); with at most WIDTH cells (0: no limit), fewer digits as needed

@@ -21,6 +21,7 @@
 
 #include "margin.h"
 #include "plot.h"
+#include "sheet_row.h"
 #include "textwrap.h"
 #include "utf8.h"
 #include "ui_job.h"

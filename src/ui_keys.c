@@ -14,6 +14,7 @@
 
 #include "design_edit.h"
 #include "fileprompt.h"
+#include "sheet_row.h"
 #include "ui_picker.h"
 #include "ui_job.h"
 #include "units.h"
@@ -246,7 +247,7 @@ static unsigned search_next(ui_app *app, int dir)
         ui_app_set_message(app, 0, "no search yet: / searches the rows by key or label");
         return UI_REDRAW;
     }
-    if (!sheet_find(&app->sh, app->search, dir, &r)) {
+    if (!sheet_row_find(&app->sh, app->search, dir, &r)) {
         ui_app_set_message(app, 1, "no row matches \"%s\"", app->search);
         return UI_REDRAW;
     }

@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate calib_stats select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
-    ("faces", "sheet_tol sheet_sens sheet_select sheet_sweep sheet ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
+    ("faces", "sheet_tol sheet_sens sheet_select sheet_sweep sheet sheet_row ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "sheet.h"
+#include "sheet_row.h"
 #include "units.h"
 #include "utf8.h"
 #include "design_read.h"
@@ -180,25 +181,25 @@ static void search_finds_rows_by_key_or_label_and_wraps(void **state)
     (void)state;
     sheet *s = make();
     size_t r;
-    assert_int_equal(sheet_find(s, "INDUCT", 1, &r), 1);
+    assert_int_equal(sheet_row_find(s, "INDUCT", 1, &r), 1);
     assert_int_equal(s->rows[r].kind, ROW_SETTING);
     assert_int_equal(s->rows[r].id, S_MOTOR_L);
     /* by key: "gearbox.ratio" */
-    assert_int_equal(sheet_find(s, "gearbox.ratio", 1, &r), 1);
+    assert_int_equal(sheet_row_find(s, "gearbox.ratio", 1, &r), 1);
     assert_int_equal(s->rows[r].id, S_GEAR_N);
     /* by a result's label, and from the last row it wraps to the first match */
-    assert_int_equal(sheet_find(s, "latch speed", 1, &r), 1);
+    assert_int_equal(sheet_row_find(s, "latch speed", 1, &r), 1);
     assert_int_equal(s->rows[r].kind, ROW_RESULT);
     s->cursor = s->nrows - 1;
-    assert_int_equal(sheet_find(s, "terminal_res", 1, &r), 1);
+    assert_int_equal(sheet_row_find(s, "terminal_res", 1, &r), 1);
     assert_int_equal(s->rows[r].id, S_MOTOR_R);
     /* backwards from the first setting wraps to the last match */
     s->cursor = 1;
     size_t first;
-    assert_int_equal(sheet_find(s, "temperature", 1, &first), 1);
-    assert_int_equal(sheet_find(s, "temperature", -1, &r), 1);
+    assert_int_equal(sheet_row_find(s, "temperature", 1, &first), 1);
+    assert_int_equal(sheet_row_find(s, "temperature", -1, &r), 1);
     assert_true(r > first);
-    assert_int_equal(sheet_find(s, "no such row", 1, &r), 0);
+    assert_int_equal(sheet_row_find(s, "no such row", 1, &r), 0);
     sheet_free(s);
 }
 

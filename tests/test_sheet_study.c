@@ -11,6 +11,7 @@
 
 #include "plot.h"
 #include "sheet.h"
+#include "sheet_row.h"
 #include "ui_keys.h"
 #include "ui_sweep.h"
 #include "units.h"

@@ -11,6 +11,7 @@
 
 #include "montecarlo.h"
 #include "sheet.h"
+#include "sheet_row.h"
 #include "tolerance.h"
 #include "design_read.h"
 #include "design_write.h"
