@@ -2,7 +2,8 @@
 /* sheet: the interactive screen's state, with no drawing: the design being
  * edited, its rows (settings, derived formulas, results), the cursor,
  * undo/redo, the R_ext family and the latest results of the rerun.  The
- * rows' texts are sheet_row.h's, the sweep view's data sheet_sweep.h's. */
+ * rows' texts are sheet_row.h's, the nudges' steps sheet_nudge.h's, the
+ * sweep view's data sheet_sweep.h's. */
 #ifndef DEPLOYSIM_SHEET_H
 #define DEPLOYSIM_SHEET_H
 
@@ -178,16 +179,8 @@ void sheet_move(sheet *s, int delta);
  * "-". */
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 
-/* Nudge ID by STEPS (+-1 fine, +-10 coarse): R_ext by 1 ohm per step,
- * angles by 1 deg, temperatures by 1 K, other numbers by 1 %, a choice to the next/previous word;
- * clamped to the valid range.  From 0 a number steps by 0.01 of the row's
- * unit (0 -> 0.01 N m), or less where that would be a jump: by at most 1 %
- * of the largest related value (the same dimension elsewhere in the design,
- * reflected through the gear ratio between motor and output side) and
- * 0.1 % of the valid range; nudging down below that step reaches 0.  A
- * value at a bound fails with a message saying so (DS_ERR_INPUT); at 0 with
- * nothing to size a step from, with DS_ERR_NEEDS_VALUE (the screen asks for
- * the value). */
+/* Nudge ID by STEPS (+-1 fine, +-10 coarse) as one undo step: the step
+ * sheet_nudge.h's sheet_nudge_text says. */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
 int sheet_undo(sheet *s);   /* 1 if something was undone */

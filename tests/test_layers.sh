@@ -18,7 +18,7 @@ LAYERS = [
     ("run", "run"),
     ("study", "study_range study_search study tol_goal tol_memo tol_threads tolerance montecarlo mcrank sensitivity calibrate calib_stats select"),
     ("output", "report svg tornado sensreport mdreport selreport mc_print mc_file calib_read"),
-    ("faces", "sheet_tol sheet_sens sheet_select sheet_sweep sheet sheet_row ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
+    ("faces", "sheet_tol sheet_sens sheet_select sheet_sweep sheet_nudge sheet sheet_row ui_sweep ui_tornado ui_recovery ui_app ui_job ui_cases ui_picker ui_keys ui_paint ui_plots ui_overlay ui cli batch_tol batch_select batch_calib batch_files batch main"),
 ]
 rank = {}
 for r, (_, names) in enumerate(LAYERS):
@@ -162,7 +162,6 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
 ROOM_EXCEPT = {
-    "sheet.c",
 }
 FUNC_EXCEPT = {
     "report.c:report_run_ex",

@@ -18,7 +18,7 @@ stale=$(for f in $EXCEPT; do
     grep -qE '\bstr(str|ncmp|casestr)[[:space:]]*\([^;]*(\.|->)msg\b' "$f" || echo "$f"; done)
 if [ -z "$stale" ]; then ok "every_named_exception_is_still_one"
 else no "every_named_exception_is_still_one" "take off EXCEPT: $stale"; fi
-if grep -q 'DS_ERR_NEEDS_VALUE' src/ui_keys.c && grep -q 'DS_ERR_NEEDS_VALUE' src/sheet.c; then
+if grep -q 'DS_ERR_NEEDS_VALUE' src/ui_keys.c && grep -q 'DS_ERR_NEEDS_VALUE' src/sheet_nudge.c; then
     ok "a_nudge_with_nothing_to_size_a_step_says_so_by_its_status"
 else no "a_nudge_with_nothing_to_size_a_step_says_so_by_its_status"; fi
 if grep -q 'names_key\|strstr(m, ' src/sheet.c; then no "the_screen_marks_rows_from_the_warnings_keys"
