@@ -107,5 +107,6 @@ int units_clean_number(double si, units_dim dim, const char *display, int delta,
 #define UNITS_PI 3.14159265358979323846
 #define UNITS_DEG (UNITS_PI / 180.0)          /* rad per degree        */
 #define UNITS_RPM (2.0 * UNITS_PI / 60.0)     /* rad/s per rev/min     */
+#define UNITS_CELSIUS_ZERO 273.15             /* K at 0 C (the Celsius scale) */
 
 #endif

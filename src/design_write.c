@@ -71,7 +71,7 @@ static void exact_value(settings_id id, double v, char *buf, size_t len)
     if (s->dim == DIM_TEMPERATURE) {
         /* "-40 C" when it reads back exactly, else kelvin */
         char text[80];
-        units_format_c(v - 273.15, 15, num, sizeof num);
+        units_format_c(v - UNITS_CELSIUS_ZERO, 15, num, sizeof num);
         snprintf(text, sizeof text, "%s C", num);
         if (units_parse(text, DIM_TEMPERATURE, &back, err, sizeof err) == 0 && memcmp(&back, &v, sizeof v) == 0) {
             snprintf(buf, len, "\"%s\"", text);

@@ -19,8 +19,6 @@
 static void append_requirement_rows(sheet *s);
 static void value_number(const design *d, int celsius, settings_id id, char *buf, size_t len);
 
-#define CELSIUS_ZERO 273.15 /* K at 0 C: the Celsius scale's definition */
-
 /* Whether the design file at PATH writes a temperature in Celsius: a line
  * naming a *temperature key whose quoted value's unit reads "0 unit" as
  * 273.15 K.  The screen then shows and edits temperatures in C. */
@@ -700,7 +698,7 @@ void sheet_outcome_text(const model_result *r, const char *deg, char *buf, size_
 static double display_value(int celsius, settings_id id, double x)
 {
     if (settings_table[id].dim == DIM_TEMPERATURE && celsius)
-        return x - CELSIUS_ZERO;
+        return x - UNITS_CELSIUS_ZERO;
     return x / settings_display_factor(id);
 }
 

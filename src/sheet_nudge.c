@@ -11,7 +11,6 @@
 
 #include "units.h"
 
-#define CELSIUS_ZERO 273.15 /* K at 0 C: the Celsius scale's definition */
 
 /* Which side of the gearhead ID lives on: 1 motor side, 0 output side. */
 static int motor_side(settings_id id)
@@ -94,7 +93,7 @@ ds_status sheet_nudge_text(const design *d, int celsius, settings_id id, int ste
         return DS_OK;
     } else if (in->dim == DIM_TEMPERATURE) {
         /* by 1 K (= 1 C), rounded in the unit shown so that it cannot drift */
-        double shown = celsius ? v - CELSIUS_ZERO : v;
+        double shown = celsius ? v - UNITS_CELSIUS_ZERO : v;
         double next = round((shown + steps) * 1e9) / 1e9;
         snprintf(text, len, "%.12g %s", next, celsius ? "C" : "K");
         return DS_OK;

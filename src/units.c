@@ -764,7 +764,7 @@ static int parse_temperature(const char *text, int delta, double *si, char *err,
         snprintf(err, errlen, "\"%s\" is not a temperature (expected %s)", shown, dims[DIM_TEMPERATURE].expected);
         return -1;
     }
-    double x = (scale == 2 && !delta) ? v + 273.15 : v;
+    double x = (scale == 2 && !delta) ? v + UNITS_CELSIUS_ZERO : v;
     if (!delta && !(x >= 0.0)) {
         snprintf(err, errlen, "\"%s\" is below absolute zero", shown);
         return -1;
