@@ -180,7 +180,7 @@ void sheet_move(sheet *s, int delta);
 ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e);
 
 /* Nudge ID by STEPS (+-1 fine, +-10 coarse) as one undo step: the step
- * sheet_nudge.h's sheet_nudge_text says. */
+ * sheet_nudge.h's sheet_nudge_value says (a number is set as a number). */
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e);
 
 int sheet_undo(sheet *s);   /* 1 if something was undone */

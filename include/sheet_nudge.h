@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* sheet_nudge: the steps of the sheet's + and - keys, without the sheet:
- * from a design's value to the text of the nudged one (sheet.h's
+ * from a design's value to the nudged one (sheet.h's
  * sheet_nudge sets it as one undo step). */
 #ifndef DEPLOYSIM_SHEET_NUDGE_H
 #define DEPLOYSIM_SHEET_NUDGE_H
@@ -19,11 +19,11 @@
  * 0.1 % of the valid range; nudging down below that step reaches 0.  A
  * value at a bound fails with a message saying so (DS_ERR_INPUT); at 0 with
  * nothing to size a step from, with DS_ERR_NEEDS_VALUE (the screen asks for
- * the value).  CELSIUS: temperatures are shown in C (else K).  The text
- * goes into TEXT (LEN bytes; 96 hold any); *TYPED 1: it is as typed on the
- * sheet (a number with its unit, a choice's word: sheet_edit), 0: SI as
- * design_set_text takes it. */
-ds_status sheet_nudge_text(const design *d, int celsius, settings_id id, int steps, char *text, size_t len,
-                           int *typed, diag *e);
+ * the value).  CELSIUS: temperatures are shown in C (else K).  *TYPED 1:
+ * the new value is TEXT (LEN bytes; 96 hold any), as typed on the sheet (an
+ * angle or a temperature with its unit, a choice's word: sheet_edit); 0:
+ * it is the number *NUM, SI, set as a number (no text, no unit parser). */
+ds_status sheet_nudge_value(const design *d, int celsius, settings_id id, int steps, double *num, char *text,
+                            size_t len, int *typed, diag *e);
 
 #endif

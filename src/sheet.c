@@ -353,17 +353,20 @@ ds_status sheet_edit(sheet *s, settings_id id, const char *text, diag *e)
 
 ds_status sheet_nudge(sheet *s, settings_id id, int steps, diag *e)
 {
-    char text[96];
+    char text[96], why[256], key[96];
     int typed;
-    ds_status st = sheet_nudge_text(&s->d, s->temp_celsius, id, steps, text, sizeof text, &typed, e);
+    double num = 0.0, v;
+    ds_status st = sheet_nudge_value(&s->d, s->temp_celsius, id, steps, &num, text, sizeof text, &typed, e);
     if (st != DS_OK)
         return st;
     if (typed)
         return sheet_edit(s, id, text, e);
+    /* a number, set as one: checked against the key's range as a file's
+     * bare number is, no text formatted and parsed back */
+    if (design_value_from_number(id, num, &v, why, sizeof why) != 0)
+        return diag_fail(e, DS_ERR_INPUT, "the sheet: %s: %s", design_key_name(id, key), why);
     design next = s->d;
-    st = design_set_text(&next, id, text, "the sheet", e);
-    if (st != DS_OK)
-        return st;
+    design_assign(&next, id, v, "", "the sheet");
     return commit(s, &next, e);
 }
 

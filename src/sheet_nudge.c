@@ -61,8 +61,8 @@ static double step_from_zero(const design *d, settings_id id)
     return isfinite(step) ? step : 0.0;
 }
 
-ds_status sheet_nudge_text(const design *d, int celsius, settings_id id, int steps, char *text, size_t len,
-                           int *typed, diag *e)
+ds_status sheet_nudge_value(const design *d, int celsius, settings_id id, int steps, double *num, char *text,
+                            size_t len, int *typed, diag *e)
 {
     const settings_info *in = &settings_table[id];
     *typed = 1;
@@ -128,13 +128,13 @@ ds_status sheet_nudge_text(const design *d, int celsius, settings_id id, int ste
                          steps < 0 ? "lowest" : "highest", shown, in->display_unit[0] ? " " : "",
                          in->display_unit);
     }
-    /* SI with a unit-free marker: design_set_text, not the sheet's rule;
-     * 12 digits, so that a step lands on a value that reads as typed
-     * (0.707, not 0.7070000000000001), unless that leaves the range */
-    snprintf(text, len, "%.12g", nv);
-    double snapped = strtod(text, NULL);
-    if (snapped > in->max || snapped < in->min || snapped == v)
-        snprintf(text, len, "%.17g", nv);
+    /* the number itself, SI: rounded to 12 digits, so that a step lands on
+     * a value that reads as typed (0.707, not 0.7070000000000001), unless
+     * that leaves the range or undoes the step */
+    char twelve[32];
+    snprintf(twelve, sizeof twelve, "%.12g", nv);
+    double snapped = strtod(twelve, NULL);
+    *num = snapped > in->max || snapped < in->min || snapped == v ? nv : snapped;
     *typed = 0;
     return DS_OK;
 }

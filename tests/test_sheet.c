@@ -718,10 +718,53 @@ static void a_file_changed_on_disk_is_told_and_reloaded_as_one_undo_step(void **
     remove(path);
 }
 
+
+/* A nudge sets the number itself (issue 32, item 6): every numeric key of
+ * the design that steps by 1 % lands within rounding of v * 1.01^steps, on
+ * a value that reads as typed (12 digits give it back) or on the bound or
+ * the exact step where that could not be, given by "the sheet", and the
+ * rest of the design is untouched. */
+static void every_percent_nudge_sets_the_stepped_number_as_given(void **state)
+{
+    (void)state;
+    int tried = 0;
+    for (int id = 0; id < S_COUNT; id++) {
+        const settings_info *in = &settings_table[id];
+        if ((in->type != SET_REAL) || in->dim == DIM_ANGLE || in->dim == DIM_TEMPERATURE || id == S_CIRCUIT_REXT)
+            continue;
+        for (int steps = -1; steps <= 10; steps += 11) {
+            sheet *s = make();
+            design before = s->d;
+            double v = design_get(&s->d, (settings_id)id);
+            diag e = { "" };
+            if (!isfinite(v) || v == 0.0 || sheet_nudge(s, (settings_id)id, steps, &e) != DS_OK) {
+                sheet_free(s);
+                continue;
+            }
+            double w = design_get(&s->d, (settings_id)id), want = v * pow(1.01, steps);
+            char twelve[32];
+            snprintf(twelve, sizeof twelve, "%.12g", w);
+            int typed_back = strtod(twelve, NULL) == w;
+            int bound = w == in->max || w == in->min || w == want;
+            if (!(typed_back || bound) || !(w == in->max || w == in->min || fabs(w / want - 1.0) < 1e-11))
+                fail_msg("%s.%s: %.17g stepped %d to %.17g (want %.17g)", in->group, in->name, v, steps, w, want);
+            assert_true(s->d.given[id]);
+            assert_string_equal(s->d.origin[id], "the sheet");
+            for (int k = 0; k < S_COUNT; k++)
+                if (k != id && !(before.num[k] == s->d.num[k] || (isnan(before.num[k]) && isnan(s->d.num[k]))))
+                    fail_msg("nudging %s.%s changed key %d", in->group, in->name, k);
+            tried++;
+            sheet_free(s);
+        }
+    }
+    assert_true(tried >= 20);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(edit_with_a_unit_converts_to_si),
+        cmocka_unit_test(every_percent_nudge_sets_the_stepped_number_as_given),
         cmocka_unit_test(temperatures_follow_the_files_unit_and_nudges_read_as_typed),
         cmocka_unit_test(search_finds_rows_by_key_or_label_and_wraps),
         cmocka_unit_test(undo_says_what_it_changed),
