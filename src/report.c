@@ -649,6 +649,169 @@ static void text_extras(FILE *out, const report_columns *c, const report_extra *
         fprintf(out, "  %-26s", x->worst_case ? x->worst_case : ""); /* lowest_motorisation_margin */
 }
 
+/* One row as text: the fixed columns, then the extras. */
+static void row_text(FILE *out, const model_result *r, const margin_report *m, const report_columns *c,
+                     const report_extra *x)
+{
+    const double deg = 1.0 / UNITS_DEG;
+    char t[32] = "-", l[32] = "-";
+    if (r->deployed) {
+        snprintf(t, sizeof t, "%.6g", r->deploy_time);
+        snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
+    }
+    char me[32], mn[32];
+    text_margin(me, sizeof me, m, &m->ecss);
+    text_margin(mn, sizeof mn, m, &m->nasa);
+    char lt[32] = "-", gt[32] = "-";
+    if (run_latch_reached(r))
+        snprintf(lt, sizeof lt, "%.5g", r->latch_peak_torque);
+    if (r->latch_compliant)
+        snprintf(gt, sizeof gt, "%.5g", r->gear_peak_torque);
+    fprintf(out, "%8g  %-7s  %-6s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s  %9s  %9s",
+            r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
+            model_outcome_name(r->outcome), t, l,
+            r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
+            r->e_external, r->steps, me, mn, lt, gt);
+    text_extras(out, c, x);
+    fputc('\n', out);
+}
+
+/* One row as a JSON object; its warnings are the design's DESIGN_W, then the run's RW. */
+static void row_json(FILE *out, const model_result *r, const margin_report *m, const diag_warnings *design_w,
+                     const diag_warnings *rw, const diag_warnings *notes, const report_columns *c,
+                     const report_extra *x)
+{
+    const double deg = 1.0 / UNITS_DEG;
+    static _Thread_local rowbuf rb; /* 8 KiB: not on the stack of every row; per thread */
+    rb.out = out;
+    rb.n = 0;
+    rb_str(&rb, "{\"r_ext_ohm\":");
+    rb_num(&rb, r->r_ext);
+    rb_str(&rb, ",\"model\":\"");
+    rb_str(&rb, model_kind_name(r->used));
+    rb_str(&rb, "\",\"solver\":\"");
+    rb_str(&rb, model_solver_name(r->solver));
+    rb_str(&rb, "\",\"outcome\":\"");
+    rb_str(&rb, model_outcome_name(r->outcome));
+    rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
+    json_num(&rb, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
+    json_num(&rb, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
+    json_num(&rb, "peak_speed_deg_s", r->peak_speed * deg);
+    json_num(&rb, "peak_current_a", r->peak_current);
+    json_num(&rb, "final_angle_deg", r->final_angle * deg);
+    json_num(&rb, "final_time_s", r->final_time);
+    json_num(&rb, "max_angle_deg", r->max_angle * deg);
+    json_num(&rb, "rest_angle_deg", r->rest_angle * deg);
+    json_num(&rb, "rest_time_s", r->rest_time);
+    /* no latch, no latch energy: null (as the deployment time) */
+    json_num(&rb, "latch_kinetic_energy_j", r->deployed ? r->latch_ke : NAN);
+    json_num(&rb, "latch_kinetic_energy_panel_j", r->deployed ? r->latch_ke_panel : NAN);
+    json_num(&rb, "energy_spring_j", r->e_spring);
+    json_num(&rb, "energy_external_resistor_j", r->e_external);
+    json_num(&rb, "energy_winding_j", r->e_winding);
+    json_num(&rb, "energy_viscous_j", r->e_viscous);
+    json_num(&rb, "energy_coulomb_j", r->e_coulomb);
+    json_num(&rb, "energy_gear_j", r->e_gear);
+    json_num(&rb, "energy_air_drag_j", r->e_air);
+    json_num(&rb, "energy_gravity_j", r->e_gravity);
+    json_num(&rb, "energy_offload_rig_j", r->e_rig);
+    json_num(&rb, "energy_harness_j", r->e_harness);
+    json_num(&rb, "energy_magnetic_j", r->e_magnetic);
+    json_num(&rb, "energy_imbalance", r->energy_imbalance);
+    json_latch(&rb, r);
+    rb_str(&rb, ",\"steps\":");
+    rb_size(&rb, r->steps);
+    rb_str(&rb, ",\"rejected_steps\":");
+    rb_size(&rb, r->rejected);
+    rb_str(&rb, ",\"rhs_evals\":");
+    rb_size(&rb, r->rhs_evals);
+    rb_str(&rb, ",\"gear_mode_switches\":");
+    rb_size(&rb, r->mode_switches);
+    rb_str(&rb, ",\"reversals\":");
+    rb_size(&rb, r->reversals);
+    rb_str(&rb, ",\"sticks\":");
+    rb_size(&rb, r->sticks);
+    if (m->valid)
+        json_margins(&rb, m);
+    rb_str(&rb, ",\"warnings\":[");
+    for (size_t k = 0; k < design_w->n + rw->n; k++) {
+        if (k) rb_chr(&rb, ',');
+        rb_json_string(&rb, k < design_w->n ? design_w->msg[k] : rw->msg[k - design_w->n]);
+    }
+    rb_str(&rb, "],\"notes\":[");
+    rb_json_notes(&rb, notes);
+    rb_chr(&rb, ']');
+    json_extras(&rb, c, x);
+    rb_str(&rb, "}\n");
+    rb_flush(&rb);
+}
+
+/* One row as CSV; its warnings are the design's DESIGN_W, then the run's RW. */
+static void row_csv(FILE *out, const model_result *r, const margin_report *m, const diag_warnings *design_w,
+                    const diag_warnings *rw, const report_columns *c, const report_extra *x)
+{
+    const double deg = 1.0 / UNITS_DEG;
+    static _Thread_local rowbuf rb;
+    rb.out = out;
+    rb.n = 0;
+    rb_num(&rb, r->r_ext);
+    rb_chr(&rb, ',');
+    rb_str(&rb, model_kind_name(r->used));
+    rb_chr(&rb, ',');
+    rb_str(&rb, model_outcome_name(r->outcome));
+    rb_str(&rb, r->deployed ? ",true" : ",false");
+    csv_num(&rb, r->deployed ? r->deploy_time : NAN);
+    csv_num(&rb, r->deployed ? r->latch_speed * deg : NAN);
+    csv_num(&rb, r->peak_speed * deg);
+    csv_num(&rb, r->peak_current);
+    csv_num(&rb, r->final_angle * deg);
+    csv_num(&rb, r->final_time);
+    csv_num(&rb, r->deployed ? r->latch_ke : NAN);
+    csv_num(&rb, r->e_spring);
+    csv_num(&rb, r->e_external);
+    csv_num(&rb, r->e_winding);
+    csv_num(&rb, r->e_viscous);
+    csv_num(&rb, r->e_coulomb);
+    csv_num(&rb, r->e_gear);
+    csv_num(&rb, r->energy_imbalance);
+    rb_chr(&rb, ',');
+    rb_size(&rb, r->steps);
+    rb_chr(&rb, ',');
+    rb_size(&rb, r->rejected);
+    rb_chr(&rb, ',');
+    rb_size(&rb, r->rhs_evals);
+    csv_num(&rb, r->max_angle * deg);
+    csv_num(&rb, r->rest_angle * deg);
+    csv_num(&rb, r->rest_time);
+    csv_num(&rb, r->deployed ? r->latch_ke_panel : NAN);
+    rb_str(&rb, ",\"");
+    for (size_t k = 0; k < design_w->n + rw->n; k++) {
+        const char *t = k < design_w->n ? design_w->msg[k] : rw->msg[k - design_w->n];
+        char shown[UTF8_ESCAPED_MAX(sizeof design_w->msg[0])];
+        if (k) rb_str(&rb, "; ");
+        for (t = utf8_escape(t, shown, sizeof shown); *t; t++) {
+            if (*t == '"') rb_chr(&rb, '"');
+            rb_chr(&rb, *t);
+        }
+    }
+    /* the solver and the margins after the fixed columns, so that those keep
+     * their places */
+    rb_str(&rb, "\",");
+    rb_str(&rb, model_solver_name(r->solver));
+    if (m->valid)
+        csv_margins(&rb, m);
+    else
+        rb_str(&rb, ",,,,,");
+    csv_latch(&rb, r);
+    csv_num(&rb, r->e_air);
+    csv_num(&rb, r->e_gravity);
+    csv_num(&rb, r->e_rig);
+    csv_num(&rb, r->e_harness);
+    csv_extras(&rb, c, x);
+    rb_chr(&rb, '\n');
+    rb_flush(&rb);
+}
+
 void report_run_ex(FILE *out, report_format f, const model_result *r, const margin_report *m,
                    const diag_warnings *design_w, const diag_warnings *notes, const report_columns *c,
                    const report_extra *x)
@@ -659,162 +822,17 @@ void report_run_ex(FILE *out, report_format f, const model_result *r, const marg
     if (!c) c = &no_cols;
     if (!x) x = &no_extra;
     if (!m) m = &no_margins;
+    if (f == REPORT_TEXT) { /* its rows carry no warnings: none assembled */
+        row_text(out, r, m, c, x);
+        return;
+    }
     diag_warnings rw; /* 5 KiB: counts set, texts filled as needed */
     rw.n = rw.dropped = 0;
     run_warnings(r, &rw);
-    const double deg = 1.0 / UNITS_DEG;
-    switch (f) {
-    case REPORT_TEXT: {
-        char t[32] = "-", l[32] = "-";
-        if (r->deployed) {
-            snprintf(t, sizeof t, "%.6g", r->deploy_time);
-            snprintf(l, sizeof l, "%.6g", r->latch_speed * deg);
-        }
-        char me[32], mn[32];
-        text_margin(me, sizeof me, m, &m->ecss);
-        text_margin(mn, sizeof mn, m, &m->nasa);
-        char lt[32] = "-", gt[32] = "-";
-        if (run_latch_reached(r))
-            snprintf(lt, sizeof lt, "%.5g", r->latch_peak_torque);
-        if (r->latch_compliant)
-            snprintf(gt, sizeof gt, "%.5g", r->gear_peak_torque);
-        fprintf(out, "%8g  %-7s  %-6s  %-22s  %9s  %10s  %10.6g  %9.4g  %9.6g  %10.4g  %10.4g  %7zu  %8s  %8s  %9s  %9s",
-                r->r_ext, model_kind_name(r->used), model_solver_name(r->solver),
-                model_outcome_name(r->outcome), t, l,
-                r->peak_speed * deg, r->peak_current, r->final_angle * deg, r->latch_ke,
-                r->e_external, r->steps, me, mn, lt, gt);
-        text_extras(out, c, x);
-        fputc('\n', out);
-        break;
-    }
-    case REPORT_JSON: {
-        static _Thread_local rowbuf rb; /* 8 KiB: not on the stack of every row; per thread */
-        rb.out = out;
-        rb.n = 0;
-        rb_str(&rb, "{\"r_ext_ohm\":");
-        rb_num(&rb, r->r_ext);
-        rb_str(&rb, ",\"model\":\"");
-        rb_str(&rb, model_kind_name(r->used));
-        rb_str(&rb, "\",\"solver\":\"");
-        rb_str(&rb, model_solver_name(r->solver));
-        rb_str(&rb, "\",\"outcome\":\"");
-        rb_str(&rb, model_outcome_name(r->outcome));
-        rb_str(&rb, r->deployed ? "\",\"deployed\":true" : "\",\"deployed\":false");
-        json_num(&rb, "deploy_time_s", r->deployed ? r->deploy_time : NAN);
-        json_num(&rb, "latch_speed_deg_s", r->deployed ? r->latch_speed * deg : NAN);
-        json_num(&rb, "peak_speed_deg_s", r->peak_speed * deg);
-        json_num(&rb, "peak_current_a", r->peak_current);
-        json_num(&rb, "final_angle_deg", r->final_angle * deg);
-        json_num(&rb, "final_time_s", r->final_time);
-        json_num(&rb, "max_angle_deg", r->max_angle * deg);
-        json_num(&rb, "rest_angle_deg", r->rest_angle * deg);
-        json_num(&rb, "rest_time_s", r->rest_time);
-        /* no latch, no latch energy: null (as the deployment time) */
-        json_num(&rb, "latch_kinetic_energy_j", r->deployed ? r->latch_ke : NAN);
-        json_num(&rb, "latch_kinetic_energy_panel_j", r->deployed ? r->latch_ke_panel : NAN);
-        json_num(&rb, "energy_spring_j", r->e_spring);
-        json_num(&rb, "energy_external_resistor_j", r->e_external);
-        json_num(&rb, "energy_winding_j", r->e_winding);
-        json_num(&rb, "energy_viscous_j", r->e_viscous);
-        json_num(&rb, "energy_coulomb_j", r->e_coulomb);
-        json_num(&rb, "energy_gear_j", r->e_gear);
-        json_num(&rb, "energy_air_drag_j", r->e_air);
-        json_num(&rb, "energy_gravity_j", r->e_gravity);
-        json_num(&rb, "energy_offload_rig_j", r->e_rig);
-        json_num(&rb, "energy_harness_j", r->e_harness);
-        json_num(&rb, "energy_magnetic_j", r->e_magnetic);
-        json_num(&rb, "energy_imbalance", r->energy_imbalance);
-        json_latch(&rb, r);
-        rb_str(&rb, ",\"steps\":");
-        rb_size(&rb, r->steps);
-        rb_str(&rb, ",\"rejected_steps\":");
-        rb_size(&rb, r->rejected);
-        rb_str(&rb, ",\"rhs_evals\":");
-        rb_size(&rb, r->rhs_evals);
-        rb_str(&rb, ",\"gear_mode_switches\":");
-        rb_size(&rb, r->mode_switches);
-        rb_str(&rb, ",\"reversals\":");
-        rb_size(&rb, r->reversals);
-        rb_str(&rb, ",\"sticks\":");
-        rb_size(&rb, r->sticks);
-        if (m->valid)
-            json_margins(&rb, m);
-        rb_str(&rb, ",\"warnings\":[");
-        for (size_t k = 0; k < design_w->n + rw.n; k++) {
-            if (k) rb_chr(&rb, ',');
-            rb_json_string(&rb, k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n]);
-        }
-        rb_str(&rb, "],\"notes\":[");
-        rb_json_notes(&rb, notes);
-        rb_chr(&rb, ']');
-        json_extras(&rb, c, x);
-        rb_str(&rb, "}\n");
-        rb_flush(&rb);
-        break;
-    }
-    case REPORT_CSV: {
-        static _Thread_local rowbuf rb;
-        rb.out = out;
-        rb.n = 0;
-        rb_num(&rb, r->r_ext);
-        rb_chr(&rb, ',');
-        rb_str(&rb, model_kind_name(r->used));
-        rb_chr(&rb, ',');
-        rb_str(&rb, model_outcome_name(r->outcome));
-        rb_str(&rb, r->deployed ? ",true" : ",false");
-        csv_num(&rb, r->deployed ? r->deploy_time : NAN);
-        csv_num(&rb, r->deployed ? r->latch_speed * deg : NAN);
-        csv_num(&rb, r->peak_speed * deg);
-        csv_num(&rb, r->peak_current);
-        csv_num(&rb, r->final_angle * deg);
-        csv_num(&rb, r->final_time);
-        csv_num(&rb, r->deployed ? r->latch_ke : NAN);
-        csv_num(&rb, r->e_spring);
-        csv_num(&rb, r->e_external);
-        csv_num(&rb, r->e_winding);
-        csv_num(&rb, r->e_viscous);
-        csv_num(&rb, r->e_coulomb);
-        csv_num(&rb, r->e_gear);
-        csv_num(&rb, r->energy_imbalance);
-        rb_chr(&rb, ',');
-        rb_size(&rb, r->steps);
-        rb_chr(&rb, ',');
-        rb_size(&rb, r->rejected);
-        rb_chr(&rb, ',');
-        rb_size(&rb, r->rhs_evals);
-        csv_num(&rb, r->max_angle * deg);
-        csv_num(&rb, r->rest_angle * deg);
-        csv_num(&rb, r->rest_time);
-        csv_num(&rb, r->deployed ? r->latch_ke_panel : NAN);
-        rb_str(&rb, ",\"");
-        for (size_t k = 0; k < design_w->n + rw.n; k++) {
-            const char *t = k < design_w->n ? design_w->msg[k] : rw.msg[k - design_w->n];
-            char shown[UTF8_ESCAPED_MAX(sizeof design_w->msg[0])];
-            if (k) rb_str(&rb, "; ");
-            for (t = utf8_escape(t, shown, sizeof shown); *t; t++) {
-                if (*t == '"') rb_chr(&rb, '"');
-                rb_chr(&rb, *t);
-            }
-        }
-        /* the solver and the margins after the fixed columns, so that those keep
-         * their places */
-        rb_str(&rb, "\",");
-        rb_str(&rb, model_solver_name(r->solver));
-        if (m->valid)
-            csv_margins(&rb, m);
-        else
-            rb_str(&rb, ",,,,,");
-        csv_latch(&rb, r);
-        csv_num(&rb, r->e_air);
-        csv_num(&rb, r->e_gravity);
-        csv_num(&rb, r->e_rig);
-        csv_num(&rb, r->e_harness);
-        csv_extras(&rb, c, x);
-        rb_chr(&rb, '\n');
-        rb_flush(&rb);
-        break;
-    }
-    }
+    if (f == REPORT_JSON)
+        row_json(out, r, m, design_w, &rw, notes, c, x);
+    else
+        row_csv(out, r, m, design_w, &rw, c, x);
 }
 
 void report_end(FILE *out, FILE *err, report_format f, int quiet, const diag_warnings *design_w,

@@ -165,7 +165,6 @@ ROOM_EXCEPT = {
     "sheet.c",
 }
 FUNC_EXCEPT = {
-    "report.c:report_run_ex",
 }
 def code_lines(lines):
     n, table = 0, False
