@@ -9,14 +9,16 @@
  *   - run_design: the model's run ("auto" falls back inside model_run),
  *     the design's motorisation margins (margin.h) and its requirements;
  *   - the warnings of a run and the design's warnings and notes, assembled
- *     once (run_design_notes), so that every face shows the same ones;
+ *     once (run_design_notes; with the margins, once per design:
+ *     run_design_info) and listed for a judged run by one function
+ *     (run_result_texts), so that every face shows the same ones;
  *   - the family with traces for the screen (run_family).
  *
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
  *
- * Threads: run_design, run_warnings, run_warning_codes, run_warning_what
- * and run_design_notes are reentrant:
+ * Threads: run_design, run_warnings, run_warning_codes, run_warning_what,
+ * run_design_notes, run_design_info_make and run_result_texts are reentrant:
  * the Monte Carlo's and the worst case's workers and the screen's jobs call
  * them at once, each on a design of its own.  run_family runs its cases on
  * threads of its own (up to 4, one of them the caller's, each with the
@@ -163,6 +165,31 @@ const char *run_warning_what(diag_warning_code code);
  * derived values, then the margins) into NOTES, appended; either may be
  * NULL.  Every face takes a design's warnings and notes from here. */
 void run_design_notes(const design *d, diag_warnings *warnings, diag_warnings *notes);
+
+/* ---- what a design says of itself, once per design --------------------------- */
+
+/* The part of a judged run that is its design's, not its run's: the
+ * motorisation margins (they do not depend on R_ext) and the design's
+ * warnings and notes (run_design_notes').  Made once per design by
+ * run_design_info_make, never in a hot loop (it assembles text): a face
+ * that prints a design's runs makes it once and lists each run with
+ * run_result_texts.  About 11 KiB: not for a worker's stack in a loop. */
+typedef struct run_design_info {
+    margin_report margins;       /* margin_from_design                       */
+    diag_warnings warnings;      /* the design's warnings                    */
+    diag_warnings notes;         /* the design's notes                       */
+} run_design_info;
+
+/* INFO of design D (reentrant: a worker may make one for its own design). */
+void run_design_info_make(const design *d, run_design_info *info);
+
+/* The one list of a judged run's texts, appended: the design's warnings
+ * (INFO's) into DESIGN_W, the run's (run_warnings of RR's model, only
+ * those its warned codes name) into RUN_W, the design's notes into NOTES.
+ * INFO or RR NULL: their parts are left out; any list NULL: not filled.
+ * Every face lists a run's warnings and notes here. */
+void run_result_texts(const run_design_info *info, const run_result *rr, diag_warnings *design_w,
+                      diag_warnings *run_w, diag_warnings *notes);
 
 /* ---- the warnings and notes of many rows ------------------------------------- */
 

@@ -276,6 +276,27 @@ void run_design_notes(const design *d, diag_warnings *warnings, diag_warnings *n
     }
 }
 
+/* ---- what a design says of itself, once per design ---------------------- */
+
+void run_design_info_make(const design *d, run_design_info *info)
+{
+    margin_from_design(d, &info->margins);
+    info->warnings.n = info->warnings.dropped = 0;
+    info->notes.n = info->notes.dropped = 0;
+    run_design_notes(d, &info->warnings, &info->notes);
+}
+
+void run_result_texts(const run_design_info *info, const run_result *rr, diag_warnings *design_w,
+                      diag_warnings *run_w, diag_warnings *notes)
+{
+    if (info && design_w)
+        diag_warn_append(design_w, &info->warnings, NULL);
+    if (info && notes)
+        diag_warn_append(notes, &info->notes, NULL);
+    if (rr && run_w && rr->warned)
+        run_warnings(&rr->model, run_w);
+}
+
 /* ---- the warnings and notes of many rows ---------------------------------- */
 
 void run_texts_add(run_texts *acc, const diag_warnings *w, const char *ctx)

@@ -294,6 +294,48 @@ static void the_family_on_threads_gives_each_case_the_one_case_answer(void **sta
     }
 }
 
+/* One record's texts: the design's warnings and notes made once, the run's
+ * from its codes; the same lists, in the same order, as the design's
+ * run_design_notes and the run's run_warnings. */
+static void a_judged_runs_texts_are_its_designs_and_its_runs(void **state)
+{
+    (void)state;
+    static design d;
+    static run_design_info info;
+    static diag_warnings w, n, rw, iw, in, irw;
+    diag e = { "" };
+    load(&d);
+    run_design_info_make(&d, &info);
+    run_result r;
+    assert_int_equal(run_design(&d, &r, &e), DS_OK);
+    assert_int_equal(info.margins.valid, r.margins.valid);
+    assert_true(info.margins.ecss.min == r.margins.ecss.min && info.margins.nasa.min == r.margins.nasa.min);
+    run_design_notes(&d, &w, &n);
+    run_warnings(&r.model, &rw);
+    run_result_texts(&info, &r, &iw, &irw, &in);
+    assert_true(w.n > 0 && n.n > 0);
+    assert_int_equal(iw.n, w.n);
+    assert_int_equal(in.n, n.n);
+    assert_int_equal(irw.n, rw.n);
+    for (size_t k = 0; k < w.n; k++) {
+        assert_string_equal(iw.msg[k], w.msg[k]);
+        assert_int_equal(iw.code[k], w.code[k]);
+    }
+    for (size_t k = 0; k < n.n; k++)
+        assert_string_equal(in.msg[k], n.msg[k]);
+    for (size_t k = 0; k < rw.n; k++)
+        assert_string_equal(irw.msg[k], rw.msg[k]);
+    /* a run that does not latch: its warning from the record alone */
+    r.model.outcome = OUTCOME_RESTS;
+    r.warned = run_warning_codes(&r.model);
+    diag_warnings *only = calloc(1, sizeof *only);
+    assert_non_null(only);
+    run_result_texts(NULL, &r, NULL, only, NULL);
+    assert_true(only->n > 0);
+    assert_int_equal(only->code[only->n - 1], DIAG_W_RUN_NO_LATCH);
+    free(only);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -302,6 +344,7 @@ int main(void)
         cmocka_unit_test(every_batch_face_carries_the_same_design_warnings),
         cmocka_unit_test(the_cases_overlay_lists_each_cases_own_design_warnings),
         cmocka_unit_test(the_family_on_threads_gives_each_case_the_one_case_answer),
+        cmocka_unit_test(a_judged_runs_texts_are_its_designs_and_its_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
