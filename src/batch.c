@@ -92,7 +92,7 @@ typedef struct row_ctx {
      * other than R_ext): each row's own warnings and notes, gathered for
      * the text format's end */
     int per_row;
-    diag_warnings row_dw, row_notes;
+    run_design_info row_info;   /* the row's design's, made per row */
     run_texts *acc_dw, *acc_notes;
 } row_ctx;
 
@@ -180,7 +180,7 @@ static int emit_row(const study_point *pt, void *user)
     }
     report_extra x;
     memset(&x, 0, sizeof x);
-    x.reqs = c->cols.nreq ? pt->reqs : NULL;
+    x.reqs = c->cols.nreq ? &pt->run->reqs : NULL;
     for (size_t k = 0; k < c->cols.nsweep && k < pt->naxes; k++)
         x.sweep_value[k] = pt->values[k];
     if (c->target) {
@@ -188,7 +188,7 @@ static int emit_row(const study_point *pt, void *user)
         x.solved_value = pt->values[0];
         x.solved_target = c->target->value;
         x.solved_res = c->solved_res;
-        x.solved_residual = run_quantity_value(pt->result, pt->margins, c->target->q) - c->target->value;
+        x.solved_residual = run_quantity_value(&pt->run->model, &pt->run->margins, c->target->q) - c->target->value;
         double rel = fabs(x.solved_residual) / fmax(fabs(c->target->value), DBL_MIN);
         if (!(rel <= c->worst_residual_rel))
             c->worst_residual_rel = rel;
@@ -199,21 +199,20 @@ static int emit_row(const study_point *pt, void *user)
     if (c->per_row && pt->design) {
         char ctx[160];
         row_context(c, pt, ctx, sizeof ctx);
-        c->row_dw.n = c->row_dw.dropped = c->row_notes.n = c->row_notes.dropped = 0;
-        run_design_notes(pt->design, &c->row_dw, &c->row_notes);
-        dw = &c->row_dw;
-        notes = &c->row_notes;
+        run_design_info_make(pt->design, &c->row_info);
+        dw = &c->row_info.warnings;
+        notes = &c->row_info.notes;
         run_texts_add(c->acc_dw, dw, ctx);
         run_texts_add(c->acc_notes, notes, ctx);
     }
-    report_run_ex(c->out, c->format, pt->result, pt->margins, dw, notes, &c->cols, &x);
+    report_run_ex(c->out, c->format, &pt->run->model, &pt->run->margins, dw, notes, &c->cols, &x);
     if (c->cases) {
         diag_warnings one = { 0 };
-        run_warnings(pt->result, &one);
+        run_result_texts(NULL, pt->run, NULL, &one, NULL);
         for (size_t k = 0; k < one.n; k++)
             diag_warn(c->rw, "case %s: %s", c->case_name, one.msg[k]);
     } else {
-        run_warnings(pt->result, c->rw);
+        run_result_texts(NULL, pt->run, NULL, c->rw, NULL);
     }
     return ferror(c->out) ? 1 : 0;
 }

@@ -173,6 +173,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             goto done;
         pt.index = i;
         pt.r_ext = design_get(w, S_CIRCUIT_REXT);
+        pt.run = NULL;
         pt.result = NULL;
         pt.margins = margins;
         pt.reqs = NULL;
@@ -193,6 +194,7 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             diag_fail(e, st, "%s", ce.msg);
             goto done;
         } else {
+            pt.run = &rr;
             pt.reqs = &rr.reqs;
         }
         st = DS_OK;

@@ -478,6 +478,46 @@ static int count_grid(const study_point *pt, void *user)
     return 0;
 }
 
+/* A point carries its judged run as one record: none before the run, then
+ * the run whose parts the point's three pointers name. */
+static int no_run_before(const study_point *pt, void *user)
+{
+    (void)user;
+    assert_null(pt->run);
+    assert_null(pt->result);
+    assert_non_null(pt->margins);
+    return 0;
+}
+
+static int one_record_after(const study_point *pt, void *user)
+{
+    size_t *n = user;
+    assert_int_equal(pt->status, DS_OK);
+    assert_non_null(pt->run);
+    assert_ptr_equal(&pt->run->model, pt->result);
+    assert_ptr_equal(&pt->run->reqs, pt->reqs);
+    assert_true(pt->run->margins.ecss.min == pt->margins->ecss.min);
+    assert_true(pt->run->model.r_ext == pt->r_ext);
+    assert_int_equal(pt->run->warned, run_warning_codes(pt->result));
+    (*n)++;
+    return 0;
+}
+
+static void a_sweep_point_carries_its_judged_run_as_one_record(void **state)
+{
+    (void)state;
+    design d = load_linear(NULL);
+    study_range r = parse_ok("0:100:50", DIM_RESISTANCE);
+    study_axis ax = { S_CIRCUIT_REXT, &r };
+    study_sweep_opts o;
+    memset(&o, 0, sizeof o);
+    o.before = no_run_before;
+    size_t n = 0;
+    diag e = { "" };
+    assert_int_equal(study_sweep(&d, &ax, 1, &o, one_record_after, &n, &e), DS_OK);
+    assert_int_equal(n, 3);
+}
+
 static void two_axes_make_a_grid_with_the_last_fastest(void **state)
 {
     (void)state;
@@ -526,6 +566,7 @@ int main(void)
         cmocka_unit_test(an_empty_design_window_says_what_excludes_what),
         cmocka_unit_test(rext_sweep_is_monotone_without_coulomb_friction),
         cmocka_unit_test(two_axes_make_a_grid_with_the_last_fastest),
+        cmocka_unit_test(a_sweep_point_carries_its_judged_run_as_one_record),
         cmocka_unit_test(target_parsing_takes_units_and_names_the_quantities),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
