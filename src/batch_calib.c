@@ -411,7 +411,12 @@ static ds_status print_runs(const cli_options *o, FILE *out, FILE *err, calib_an
     diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     const calib_result *res = &a->res;
     ds_status s;
-    run_design_notes(&a->fitted, &dw, &notes);
+    run_design_info *info = malloc(sizeof *info); /* the fitted design's, once */
+    if (!info)
+        return diag_fail(e, DS_ERR_NOMEM, "out of memory");
+    run_design_info_make(&a->fitted, info);
+    run_result_texts(info, NULL, &dw, NULL, &notes);
+    free(info);
     for (size_t k = 0; k < a->cw.n; k++)
         diag_warn(&dw, "%s", a->cw.msg[k]);
     print_calibration(out, o->format, &a->pb, res, &a->fitted);
@@ -450,7 +455,7 @@ static ds_status print_runs(const cli_options *o, FILE *out, FILE *err, calib_an
         x.cal_identifiable = res->identifiable;
         x.cal_rms = res->rms;
         report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
-        run_warnings(&rr.model, &rw);
+        run_result_texts(NULL, &rr, NULL, &rw, NULL);
     }
     progress_run_end(); /* the diagnostics below go where the line was */
     report_end(out, err, o->format, o->quiet, &dw, &rw, &notes);
