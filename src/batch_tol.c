@@ -38,15 +38,14 @@ static ds_status case_range(const cli_options *o, const design *d, size_t *first
     return DS_OK;
 }
 
-/* The warnings and notes of worst case ONE of design AT, in W and NOTES;
- * ROW is scratch. */
-static ds_status worst_row_texts(const design *at, const tol_worst_one *one, design *row, diag_warnings *w,
-                                 diag_warnings *notes, diag *e)
+/* What the design of worst case ONE of design AT says of itself (its
+ * warnings and notes), in INFO; ROW is scratch. */
+static ds_status worst_row_info(const design *at, const tol_worst_one *one, design *row, run_design_info *info,
+                                diag *e)
 {
     ds_status st = tol_worst_design(at, one, row, e);
-    w->n = w->dropped = notes->n = notes->dropped = 0;
     if (st == DS_OK)
-        run_design_notes(row, w, notes);
+        run_design_info_make(row, info);
     return st;
 }
 
@@ -71,16 +70,17 @@ static int wc_progress(size_t done, size_t total, void *user)
 
 static ds_status worst_case(const cli_options *o, const design *d, FILE *out, diag *e)
 {
-    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 }, row_dw = { 0 }, row_notes = { 0 };
+    diag_warnings dw = { 0 }, rw = { 0 }, notes = { 0 };
     report_columns cols;
     size_t first, last;
     ds_status st = case_range(o, d, &first, &last, e);
     tol_worst *w = malloc(sizeof *w);
     design *at = malloc(sizeof *at), *row = malloc(sizeof *row);
+    run_design_info *info = malloc(sizeof *info); /* the design's, then each row's */
     tol_memo *memo = tol_memo_new(); /* NULL: none, every run again */
     tol_threads_set(o->threads); /* 0: every CPU */
     run_texts *acc_dw = calloc(1, sizeof *acc_dw), *acc_notes = calloc(1, sizeof *acc_notes);
-    if (!w || !at || !row || !acc_dw || !acc_notes) {
+    if (!w || !at || !row || !info || !acc_dw || !acc_notes) {
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
     }
@@ -91,7 +91,8 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                        "or --set tolerances.spring.stiffness=\"10 %%\")");
         goto cleanup;
     }
-    run_design_notes(d, &dw, &notes);
+    run_design_info_make(d, info);
+    run_result_texts(info, NULL, &dw, NULL, &notes);
     report_columns_for(&cols, d, NULL, 0);
     if ((st = report_columns_add_cases(&cols, d, first, last, e)) != DS_OK)
         goto cleanup;
@@ -144,11 +145,11 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
             /* the row's own design (its case, its corner): its warnings and notes */
             char ctx[160];
             snprintf(ctx, sizeof ctx, "case %s, %s", x.case_name, x.worst_case);
-            if ((st = worst_row_texts(at, one, row, &row_dw, &row_notes, e)) != DS_OK)
+            if ((st = worst_row_info(at, one, row, info, e)) != DS_OK)
                 goto cleanup;
-            run_texts_add(acc_dw, &row_dw, ctx);
-            run_texts_add(acc_notes, &row_notes, ctx);
-            report_run_ex(out, o->format, &one->result, &one->margins, &row_dw, &row_notes, &cols, &x);
+            run_texts_add(acc_dw, &info->warnings, ctx);
+            run_texts_add(acc_notes, &info->notes, ctx);
+            report_run_ex(out, o->format, &one->result, &one->margins, &info->warnings, &info->notes, &cols, &x);
             diag_warnings one_w = { 0 };
             run_warnings(&one->result, &one_w);
             diag_warn_append(&rw, &one_w, ctx);
@@ -211,6 +212,7 @@ cleanup:
     free(w);
     free(at);
     free(row);
+    free(info);
     free(acc_dw);
     free(acc_notes);
     return st;
@@ -234,7 +236,7 @@ static void warnings_to_stderr(const diag_warnings *w)
 static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, const mc_reqs *reqs,
                           const mcrank *rank, const design *d, const mc_record *recs, size_t n)
 {
-    diag_warnings dw = { 0 }, notes = { 0 };
+    diag_warnings dw = { 0 };
     /* with --sensitivity the ranking follows (CSV: it is the table) */
     if (o->format == REPORT_JSON)
         mc_print_json(out, s, reqs);
@@ -246,7 +248,7 @@ static void print_summary(const cli_options *o, FILE *out, const mc_summary *s, 
         sensreport_rank_print(out, o->format, rank);
     if (!d)
         return;
-    run_design_notes(d, &dw, &notes);
+    run_design_notes(d, &dw, NULL); /* its notes are not printed: none assembled */
     mc_run_warnings(recs, n, &dw);
     warnings_to_stderr(&dw);
 }
