@@ -283,6 +283,9 @@ typedef struct batch_job {
     FILE *out, *err;
     design d;
     diag e;
+    run_design_info info;       /* what the design says of itself, once     */
+    /* the texts printed: the design's (rows of designs of their own: the
+     * rows'), the runs', the notes */
     diag_warnings dw, rw, notes;
     outfile traj, exp;
     int have_traj, have_exp;
@@ -640,7 +643,8 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if ((s = batch_files_check(o, &j->d, &j->e)) != DS_OK || (s = grid_axes(j)) != DS_OK
         || (s = open_outputs(j)) != DS_OK)
         goto fail;
-    run_design_notes(&j->d, &j->dw, &j->notes);
+    run_design_info_make(&j->d, &j->info);
+    run_result_texts(&j->info, NULL, &j->dw, NULL, &j->notes);
 
     /* the signals that stop work, and the progress line, from here on */
     progress_begin(!o->quiet && isatty(fileno(err)) ? err : NULL, 0);
