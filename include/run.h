@@ -17,7 +17,7 @@
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
  *
- * Threads: run_design, run_warnings, run_warning_codes, run_warning_what,
+ * Threads: run_design, run_judge, run_warnings, run_warning_codes, run_warning_what,
  * run_design_notes, run_design_info_make and run_result_texts are reentrant:
  * the Monte Carlo's and the worst case's workers and the screen's jobs call
  * them at once, each on a design of its own.  run_family runs its cases on
@@ -142,6 +142,12 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
 
 /* Run design D as it is: its own R_ext and model, no trajectory. */
 ds_status run_design(const design *d, run_result *out, diag *e);
+
+/* Judge OUT->model, a run of design D: its motorisation margins (MARGINS,
+ * D's margin_from_design, or NULL to compute them), its requirements and
+ * its warning codes.  The one place a run is judged: run_design's runs,
+ * run_family's and a run the worst case's memo gives back. */
+void run_judge(const design *d, const margin_report *margins, run_result *out);
 
 /* ---- warnings and notes ------------------------------------------------------- */
 

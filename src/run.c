@@ -179,13 +179,18 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
         return st;
     if ((st = model_run(&p, &out->model, dt, sample, user, e)) != DS_OK)
         return st;
+    run_judge(d, margins, out);
+    return DS_OK;
+}
+
+void run_judge(const design *d, const margin_report *margins, run_result *out)
+{
     if (margins)
         out->margins = *margins;
     else
         margin_from_design(d, &out->margins);
     run_requirements_eval(d, &out->model, &out->margins, &out->reqs);
     out->warned = run_warning_codes(&out->model);
-    return DS_OK;
 }
 
 ds_status run_design_at(const design *d, double r_ext, model_kind kind, double dt,

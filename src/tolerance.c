@@ -225,8 +225,7 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
     if (s->memo && tol_memo_get(s->memo, s->case_index, u, k, &r.model)) {
         /* run before on the same design but for its requirements: judged
          * again, with the margins, as run_design judges a run */
-        margin_from_design(s->w, &r.margins);
-        run_requirements_eval(s->w, &r.model, &r.margins, &r.reqs);
+        run_judge(s->w, NULL, &r);
     } else {
         st = run_design(s->w, &r, e);
         if (st == DS_OK && s->memo)
