@@ -41,6 +41,7 @@
 #include "design.h"
 #include "diag.h"
 #include "model.h"
+#include "run.h"
 #include "study.h"
 #include "tol_goal.h"
 #include "tol_memo.h"
@@ -91,9 +92,18 @@ typedef struct tol_worst_one {
     double u[DESIGN_TOL_MAX];       /* the corner: -1 or +1 per tolerance    */
     double values[DESIGN_TOL_MAX];  /* the toleranced keys' SI values there  */
     double objective;
-    model_result result;
-    margin_report margins;          /* that design's motorisation margins    */
-    run_reqs reqs;
+    /* the judged run (run.h's record: model result, that design's
+     * motorisation margins, its requirements, its warning codes); its
+     * first three parts also by their old names (result, margins, reqs),
+     * as the screen's W table (sheet_tol.c) reads them until it reads run */
+    union {
+        run_result run;
+        struct {
+            model_result result;
+            margin_report margins;
+            run_reqs reqs;
+        };
+    };
     const char *method;             /* "corners": the worst of every corner;
                                        "corners+interior": a point inside the
                                        box is worse than every corner;

@@ -137,7 +137,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
             if (!one->found)
                 continue;
             memset(&x, 0, sizeof x);
-            x.reqs = cols.nreq ? &one->reqs : NULL;
+            x.reqs = cols.nreq ? &one->run.reqs : NULL;
             x.case_name = tol_case_name(d, one->case_index);
             x.worst_case = tol_goal_name((tol_goal)g);
             x.worst_method = one->method;
@@ -149,9 +149,9 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 goto cleanup;
             run_texts_add(acc_dw, &info->warnings, ctx);
             run_texts_add(acc_notes, &info->notes, ctx);
-            report_run_ex(out, o->format, &one->result, &one->margins, &info->warnings, &info->notes, &cols, &x);
+            report_run_ex(out, o->format, &one->run.model, &one->run.margins, &info->warnings, &info->notes, &cols, &x);
             diag_warnings one_w = { 0 };
-            run_warnings(&one->result, &one_w);
+            run_result_texts(NULL, &one->run, NULL, &one_w, NULL);
             diag_warn_append(&rw, &one_w, ctx);
         }
         if (o->format == REPORT_TEXT) {

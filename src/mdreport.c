@@ -644,14 +644,14 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         double f;
         run_quantity q = tol_goal_quantity((tol_goal)g);
         const char *u = run_quantity_unit(q, &f);
-        double v = run_quantity_value(&one->result, &one->margins, q);
+        double v = run_quantity_value(&one->run.model, &one->run.margins, q);
         if ((st = tol_worst_design(d, one, row, e)) != DS_OK)
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         diag_warnings one_w = { 0 };
         char ctx[160];
         snprintf(ctx, sizeof ctx, "case %s, %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
-        run_warnings(&one->result, &one_w);
+        run_result_texts(NULL, &one->run, NULL, &one_w, NULL);
         diag_warn_append(sw, &one_w, ctx);
         fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
         md_cell(out, tol_case_name(d, one->case_index));
@@ -660,9 +660,9 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         if (isfinite(v))
             fprintf(out, " | %.5g %s |", v / f, u);
         else
-            fprintf(out, " | %s |", model_outcome_name(one->result.outcome));
+            fprintf(out, " | %s |", model_outcome_name(one->run.model.outcome));
         if (nreq)
-            fputs(one->reqs.n == 0 ? " - |" : one->reqs.all_pass ? " pass |" : " **FAIL** |", out);
+            fputs(one->run.reqs.n == 0 ? " - |" : one->run.reqs.all_pass ? " pass |" : " **FAIL** |", out);
         for (size_t k = 0; k < d->ntol; k++) {
             study_key_unit(d->tol[k].key, &f);
             fprintf(out, " %.6g |", one->values[k] / f);

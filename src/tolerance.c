@@ -142,6 +142,12 @@ size_t tol_worst_rows(const tol_worst *w)
     return TOL_GOALS + w->nown;
 }
 
+/* the old names of a row's run are its record's parts, in place */
+_Static_assert(offsetof(tol_worst_one, result) == offsetof(tol_worst_one, run.model)
+                   && offsetof(tol_worst_one, margins) == offsetof(tol_worst_one, run.margins)
+                   && offsetof(tol_worst_one, reqs) == offsetof(tol_worst_one, run.reqs),
+               "tol_worst_one: result, margins and reqs are run's model, margins and reqs");
+
 const tol_worst_one *tol_worst_row(const tol_worst *w, size_t i)
 {
     return i < TOL_GOALS ? &w->w[i] : &w->own[i - TOL_GOALS];
@@ -154,10 +160,10 @@ void tol_worst_verdict(const design *d, const tol_worst *w, int *fails, int *jud
     size_t rows = tol_worst_rows(w);
     for (size_t i = 0; i < rows; i++) {
         const tol_worst_one *o = tol_worst_row(w, i);
-        if (!o->found || o->reqs.n == 0)
+        if (!o->found || o->run.reqs.n == 0)
             continue;
         ++*judged;
-        *fails += !o->reqs.all_pass;
+        *fails += !o->run.reqs.all_pass;
     }
     *fails += (int)w->own_dropped;
     *judged += (int)w->own_dropped;
@@ -174,14 +180,14 @@ void tol_worst_verdict(const design *d, const tol_worst *w, int *fails, int *jud
     n = (size_t)snprintf(buf, len, "%d of %d worst cases FAIL:", *fails, *judged);
     for (size_t i = 0, first = 1; i < rows && n < len; i++) {
         const tol_worst_one *o = tol_worst_row(w, i);
-        if (!o->found || o->reqs.n == 0 || o->reqs.all_pass)
+        if (!o->found || o->run.reqs.n == 0 || o->run.reqs.all_pass)
             continue;
         n += (size_t)snprintf(buf + n, len - n, "%s %s (%s%s) fails", first ? "" : ";", tol_goal_name(o->goal),
                               tol_case_name(d, o->case_index), i >= TOL_GOALS ? ", its own requirements" : "");
         first = 0;
-        for (size_t k = 0, named = 0; k < o->reqs.n && n < len; k++)
-            if (!o->reqs.r[k].pass)
-                n += (size_t)snprintf(buf + n, len - n, "%s %s", named++ ? "," : "", o->reqs.r[k].name);
+        for (size_t k = 0, named = 0; k < o->run.reqs.n && n < len; k++)
+            if (!o->run.reqs.r[k].pass)
+                n += (size_t)snprintf(buf + n, len - n, "%s %s", named++ ? "," : "", o->run.reqs.r[k].name);
     }
     if (w->own_dropped && n < len)
         snprintf(buf + n, len - n, "; and %zu more of the cases' own worst cases (--worst-case --case NAME shows "
@@ -249,9 +255,7 @@ static ds_status run_point(search *s, const double *u, double obj[TOL_GOALS], di
         o->case_index = s->case_index;
         memcpy(o->u, u, s->base->ntol * sizeof *u);
         memcpy(o->values, values, s->base->ntol * sizeof *values);
-        o->result = r.model;
-        o->margins = r.margins;
-        o->reqs = r.reqs;
+        o->run = r;
     }
     return DS_OK;
 }
@@ -762,8 +766,8 @@ static int case_progress_fn(size_t done, size_t total, void *user)
  * there (NULL: none, or it passes). */
 static const run_req *goal_failure(const tol_worst_one *one)
 {
-    for (size_t k = 0; one->found && k < one->reqs.n; k++) {
-        const run_req *r = &one->reqs.r[k];
+    for (size_t k = 0; one->found && k < one->run.reqs.n; k++) {
+        const run_req *r = &one->run.reqs.r[k];
         if (tol_goal_for(r->q, r->is_min) == one->goal && !r->pass)
             return r;
     }
@@ -773,8 +777,8 @@ static const run_req *goal_failure(const tol_worst_one *one)
 /* Whether ONE's run fails requirement KEY. */
 static int fails_key(const tol_worst_one *one, settings_id key)
 {
-    for (size_t k = 0; one->found && k < one->reqs.n; k++)
-        if (one->reqs.r[k].key == key && !one->reqs.r[k].pass)
+    for (size_t k = 0; one->found && k < one->run.reqs.n; k++)
+        if (one->run.reqs.r[k].key == key && !one->run.reqs.r[k].pass)
             return 1;
     return 0;
 }
@@ -909,7 +913,7 @@ ds_status tol_margin_below_zero(const design *d, size_t first, size_t last, tol_
         st = tol_worst_case_memo(m, first, last, progress, user, memo, w, e);
     const tol_worst_one *one = &w->w[TOL_MIN_MOTOR_MARGIN];
     double v = st == DS_OK && one->found
-                   ? run_quantity_value(&one->result, &one->margins, RUN_Q_MOTOR_MARGIN) : NAN;
+                   ? run_quantity_value(&one->run.model, &one->run.margins, RUN_Q_MOTOR_MARGIN) : NAN;
     if (v < 0) {
         char at[640];
         size_t n = 0;
