@@ -96,14 +96,7 @@ typedef struct tol_worst_one {
      * motorisation margins, its requirements, its warning codes); its
      * first three parts also by their old names (result, margins, reqs),
      * as the screen's W table (sheet_tol.c) reads them until it reads run */
-    union {
-        run_result run;
-        struct {
-            model_result result;
-            margin_report margins;
-            run_reqs reqs;
-        };
-    };
+    RUN_RESULT_WITH_PARTS;
     const char *method;             /* "corners": the worst of every corner;
                                        "corners+interior": a point inside the
                                        box is worse than every corner;

@@ -327,7 +327,7 @@ static void section_results(FILE *out, const mdreport_input *in)
           "|---|---|---|---|---|---|---|---|---|\n", out);
     for (size_t k = 0; k < in->ncases; k++) {
         const run_case *c = &in->cases[k];
-        const model_result *r = &c->result;
+        const model_result *r = &c->run.model;
         if (c->status != DS_OK) {
             fprintf(out, "| %g | - | solver failed: ", c->r_ext);
             md_cell(out, c->error);
@@ -347,14 +347,14 @@ static void section_results(FILE *out, const mdreport_input *in)
     fputc('\n', out);    /* the lock-up, with a compliant latch (latch.stiffness > 0) */
     int lock = 0;
     for (size_t k = 0; k < in->ncases; k++)
-        lock |= in->cases[k].status == DS_OK && in->cases[k].result.latch_compliant;
+        lock |= in->cases[k].status == DS_OK && in->cases[k].run.model.latch_compliant;
     if (!lock)
         return;
     fputs("Lock-up (the latch's contact law: MSL ElastoBacklash; the impact is in the deployment figure):\n\n"
           "| R_ext [ohm] | peak latch torque [N m] | peak gear torque [N m] | rebound [deg] | impacts | "
           "settled at [s] | latch damping [J] |\n|---|---|---|---|---|---|---|\n", out);
     for (size_t k = 0; k < in->ncases; k++) {
-        const model_result *r = &in->cases[k].result;
+        const model_result *r = &in->cases[k].run.model;
         if (in->cases[k].status != DS_OK || !r->latch_compliant)
             continue;
         char a[32], b[32], c[32], t[32], e[32];
@@ -402,7 +402,7 @@ static void section_requirements(FILE *out, const mdreport_input *in)
                 fputs(" solver failed |", out);
                 continue;
             }
-            const run_req *r = &c->reqs.r[j]; /* as run_family judged it */
+            const run_req *r = &c->run.reqs.r[j]; /* as run_family judged it */
             if (isfinite(r->value))
                 fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
             else if (isinf(r->value))

@@ -347,6 +347,12 @@ void run_texts_list(const run_texts *acc, diag_warnings *out)
     out->dropped += acc->dropped;
 }
 
+/* the old names of a case's run are its record's parts, in place */
+_Static_assert(offsetof(run_case, result) == offsetof(run_case, run.model)
+                   && offsetof(run_case, margins) == offsetof(run_case, run.margins)
+                   && offsetof(run_case, reqs) == offsetof(run_case, run.reqs),
+               "run_case: result, margins and reqs are run's model, margins and reqs");
+
 /* ---- the family with traces (the screen's rerun) ------------------------- */
 
 void run_trace_free(run_trace *tr)
@@ -439,12 +445,13 @@ static void *family_worker(void *arg)
         c->error[0] = '\0';
         f->ce[k].msg[0] = '\0';
         c->warnings.n = c->warnings.dropped = 0;
-        c->reqs.n = 0;
-        c->status = model_run(&f->p[k], &c->result, f->dt, trace_push, &c->trace, &f->ce[k]);
-        c->margins = *f->margins;
+        c->run.reqs.n = 0;
+        c->run.warned = 0;
+        c->status = model_run(&f->p[k], &c->run.model, f->dt, trace_push, &c->trace, &f->ce[k]);
+        c->run.margins = *f->margins;
         if (c->status == DS_OK) {
-            run_requirements_eval(f->d, &c->result, &c->margins, &c->reqs);
-            run_warnings(&c->result, &c->warnings);
+            run_judge(f->d, f->margins, &c->run);
+            run_result_texts(NULL, &c->run, NULL, &c->warnings, NULL);
         }
         if (c->status == DS_ERR_NOMEM || c->status == DS_ERR_INTERRUPTED) {
             pthread_mutex_lock(&f->lock);
