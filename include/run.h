@@ -200,8 +200,10 @@ typedef struct run_design_info {
     diag_warnings notes;         /* the design's notes                       */
 } run_design_info;
 
-/* INFO of design D (reentrant: a worker may make one for its own design). */
-void run_design_info_make(const design *d, run_design_info *info);
+/* INFO of design D (reentrant: a worker may make one for its own design);
+ * MARGINS: D's margin_from_design when the caller has them (a run of D
+ * judged them), or NULL to compute them. */
+void run_design_info_make(const design *d, const margin_report *margins, run_design_info *info);
 
 /* The one list of a judged run's texts, appended: the design's warnings
  * (INFO's) into DESIGN_W, the run's (run_warnings of RR's model, only

@@ -199,7 +199,7 @@ static int emit_row(const study_point *pt, void *user)
     if (c->per_row && pt->design) {
         char ctx[160];
         row_context(c, pt, ctx, sizeof ctx);
-        run_design_info_make(pt->design, &c->row_info);
+        run_design_info_make(pt->design, &pt->run->margins, &c->row_info);
         dw = &c->row_info.warnings;
         notes = &c->row_info.notes;
         run_texts_add(c->acc_dw, dw, ctx);
@@ -643,7 +643,7 @@ int batch_main(const cli_options *o, FILE *out, FILE *err)
     if ((s = batch_files_check(o, &j->d, &j->e)) != DS_OK || (s = grid_axes(j)) != DS_OK
         || (s = open_outputs(j)) != DS_OK)
         goto fail;
-    run_design_info_make(&j->d, &j->info);
+    run_design_info_make(&j->d, NULL, &j->info);
     run_result_texts(&j->info, NULL, &j->dw, NULL, &j->notes);
 
     /* the signals that stop work, and the progress line, from here on */

@@ -414,7 +414,7 @@ static ds_status print_runs(const cli_options *o, FILE *out, FILE *err, calib_an
     run_design_info *info = malloc(sizeof *info); /* the fitted design's, once */
     if (!info)
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
-    run_design_info_make(&a->fitted, info);
+    run_design_info_make(&a->fitted, NULL, info);
     run_result_texts(info, NULL, &dw, NULL, &notes);
     free(info);
     for (size_t k = 0; k < a->cw.n; k++)

@@ -45,7 +45,7 @@ static ds_status worst_row_info(const design *at, const tol_worst_one *one, desi
 {
     ds_status st = tol_worst_design(at, one, row, e);
     if (st == DS_OK)
-        run_design_info_make(row, info);
+        run_design_info_make(row, &one->run.margins, info);
     return st;
 }
 
@@ -91,7 +91,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                        "or --set tolerances.spring.stiffness=\"10 %%\")");
         goto cleanup;
     }
-    run_design_info_make(d, info);
+    run_design_info_make(d, NULL, info);
     run_result_texts(info, NULL, &dw, NULL, &notes);
     report_columns_for(&cols, d, NULL, 0);
     if ((st = report_columns_add_cases(&cols, d, first, last, e)) != DS_OK)

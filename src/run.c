@@ -283,9 +283,12 @@ void run_design_notes(const design *d, diag_warnings *warnings, diag_warnings *n
 
 /* ---- what a design says of itself, once per design ---------------------- */
 
-void run_design_info_make(const design *d, run_design_info *info)
+void run_design_info_make(const design *d, const margin_report *margins, run_design_info *info)
 {
-    margin_from_design(d, &info->margins);
+    if (margins)
+        info->margins = *margins;
+    else
+        margin_from_design(d, &info->margins);
     info->warnings.n = info->warnings.dropped = 0;
     info->notes.n = info->notes.dropped = 0;
     run_design_notes(d, &info->warnings, &info->notes);

@@ -305,11 +305,17 @@ static void a_judged_runs_texts_are_its_designs_and_its_runs(void **state)
     static diag_warnings w, n, rw, iw, in, irw;
     diag e = { "" };
     load(&d);
-    run_design_info_make(&d, &info);
+    run_design_info_make(&d, NULL, &info);
     run_result r;
     assert_int_equal(run_design(&d, &r, &e), DS_OK);
     assert_int_equal(info.margins.valid, r.margins.valid);
     assert_true(info.margins.ecss.min == r.margins.ecss.min && info.margins.nasa.min == r.margins.nasa.min);
+    /* the margins a run of the design judged are the ones it would compute */
+    static run_design_info given;
+    run_design_info_make(&d, &r.margins, &given);
+    assert_true(given.margins.ecss.min == info.margins.ecss.min && given.margins.nasa.min == info.margins.nasa.min);
+    assert_int_equal(given.warnings.n, info.warnings.n);
+    assert_int_equal(given.notes.n, info.notes.n);
     run_design_notes(&d, &w, &n);
     run_warnings(&r.model, &rw);
     run_result_texts(&info, &r, &iw, &irw, &in);
