@@ -87,15 +87,16 @@ ds_status report_columns_add_cases(report_columns *c, const design *d, size_t fi
  * (C: the columns; NULL: a run's own). */
 void report_begin_cols(FILE *out, report_format f, const char *design_name, const report_columns *c);
 
-/* One run R of a design whose motorisation margins are M (margin.h; NULL
- * or not valid: empty margin cells).  DESIGN_W are the design's warnings
- * (run_design_notes), carried in every JSON/CSV row; NOTES say which
- * presets the parts came from and which values were derived (JSON rows
- * carry them; the text table prints both once in report_end).  C and X (may
- * be NULL): the table's columns and what this row carries besides the run. */
-void report_run_ex(FILE *out, report_format f, const model_result *r, const margin_report *m,
-                   const diag_warnings *design_w, const diag_warnings *notes, const report_columns *c,
-                   const report_extra *x);
+/* One judged run RR (run.h's record: the model's result, the design's
+ * motorisation margins, not valid: empty margin cells; its run warnings,
+ * listed by run_result_texts).  DESIGN_W are the design's warnings
+ * (run_design_info's), carried in every JSON/CSV row before the run's own;
+ * NOTES say which presets the parts came from and which values
+ * were derived (JSON rows carry them; the text table prints both once in
+ * report_end).  C and X (may be NULL): the table's columns and what this
+ * row carries besides the run. */
+void report_run_ex(FILE *out, report_format f, const run_result *rr, const diag_warnings *design_w,
+                   const diag_warnings *notes, const report_columns *c, const report_extra *x);
 
 /* The design window as one JSON object line, or a text line ("design
  * window: ..."); CSV carries it in the row (report_extra.window).  D is

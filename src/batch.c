@@ -205,7 +205,7 @@ static int emit_row(const study_point *pt, void *user)
         run_texts_add(c->acc_dw, dw, ctx);
         run_texts_add(c->acc_notes, notes, ctx);
     }
-    report_run_ex(c->out, c->format, &pt->run->model, &pt->run->margins, dw, notes, &c->cols, &x);
+    report_run_ex(c->out, c->format, pt->run, dw, notes, &c->cols, &x);
     if (c->cases) {
         diag_warnings one = { 0 };
         run_result_texts(NULL, pt->run, NULL, &one, NULL);

@@ -454,7 +454,7 @@ static ds_status print_runs(const cli_options *o, FILE *out, FILE *err, calib_an
         }
         x.cal_identifiable = res->identifiable;
         x.cal_rms = res->rms;
-        report_run_ex(out, o->format, &rr.model, &rr.margins, &dw, &notes, &cols, &x);
+        report_run_ex(out, o->format, &rr, &dw, &notes, &cols, &x);
         run_result_texts(NULL, &rr, NULL, &rw, NULL);
     }
     progress_run_end(); /* the diagnostics below go where the line was */

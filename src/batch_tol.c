@@ -149,7 +149,7 @@ static ds_status worst_case(const cli_options *o, const design *d, FILE *out, di
                 goto cleanup;
             run_texts_add(acc_dw, &info->warnings, ctx);
             run_texts_add(acc_notes, &info->notes, ctx);
-            report_run_ex(out, o->format, &one->run.model, &one->run.margins, &info->warnings, &info->notes, &cols, &x);
+            report_run_ex(out, o->format, &one->run, &info->warnings, &info->notes, &cols, &x);
             diag_warnings one_w = { 0 };
             run_result_texts(NULL, &one->run, NULL, &one_w, NULL);
             diag_warn_append(&rw, &one_w, ctx);

@@ -812,23 +812,22 @@ static void row_csv(FILE *out, const model_result *r, const margin_report *m, co
     rb_flush(&rb);
 }
 
-void report_run_ex(FILE *out, report_format f, const model_result *r, const margin_report *m,
-                   const diag_warnings *design_w, const diag_warnings *notes, const report_columns *c,
-                   const report_extra *x)
+void report_run_ex(FILE *out, report_format f, const run_result *rr, const diag_warnings *design_w,
+                   const diag_warnings *notes, const report_columns *c, const report_extra *x)
 {
     static const report_columns no_cols = { 0 };
     static const report_extra no_extra = { 0 };
-    static const margin_report no_margins = { 0 };
     if (!c) c = &no_cols;
     if (!x) x = &no_extra;
-    if (!m) m = &no_margins;
+    const model_result *r = &rr->model;
+    const margin_report *m = &rr->margins;
     if (f == REPORT_TEXT) { /* its rows carry no warnings: none assembled */
         row_text(out, r, m, c, x);
         return;
     }
     diag_warnings rw; /* 5 KiB: counts set, texts filled as needed */
     rw.n = rw.dropped = 0;
-    run_warnings(r, &rw);
+    run_result_texts(NULL, rr, NULL, &rw, NULL);
     if (f == REPORT_JSON)
         row_json(out, r, m, design_w, &rw, notes, c, x);
     else
