@@ -9,14 +9,16 @@
  *   - run_design: the model's run ("auto" falls back inside model_run),
  *     the design's motorisation margins (margin.h) and its requirements;
  *   - the warnings of a run and the design's warnings and notes, assembled
- *     once (run_design_notes), so that every face shows the same ones;
+ *     once (run_design_notes; with the margins, once per design:
+ *     run_design_info) and listed for a judged run by one function
+ *     (run_result_texts), so that every face shows the same ones;
  *   - the family with traces for the screen (run_family).
  *
  * Above the model and the design, below the study (sweeps, solve, window)
  * and the faces.  It knows nothing about output formats.
  *
- * Threads: run_design, run_warnings, run_warning_codes, run_warning_what
- * and run_design_notes are reentrant:
+ * Threads: run_design, run_judge, run_warnings, run_warning_codes, run_warning_what,
+ * run_design_notes, run_design_info_make and run_result_texts are reentrant:
  * the Monte Carlo's and the worst case's workers and the screen's jobs call
  * them at once, each on a design of its own.  run_family runs its cases on
  * threads of its own (up to 4, one of them the caller's, each with the
@@ -125,6 +127,20 @@ typedef struct run_result {
                                     run_warning_codes gives them           */
 } run_result;
 
+/* A member "run" (a run_result) whose first three parts a record also
+ * offers by the names it had before it held a run_result (result, margins,
+ * reqs), in place: for the records whose readers move to run one by one
+ * (run_case, tol_worst_one). */
+#define RUN_RESULT_WITH_PARTS                                                                                       \
+    union {                                                                                                         \
+        run_result run;                                                                                             \
+        struct {                                                                                                    \
+            model_result result;                                                                                    \
+            margin_report margins;                                                                                  \
+            run_reqs reqs;                                                                                          \
+        };                                                                                                          \
+    }
+
 /* Run design D at R_EXT with model KIND (MODEL_AUTO: simulation.model),
  * sampling every DT into SAMPLE (NULL: none; see model_run), and judge it.
  * DS_OK, DS_ERR_SOLVER with the solver's message, or the error of a design
@@ -140,6 +156,12 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
 
 /* Run design D as it is: its own R_ext and model, no trajectory. */
 ds_status run_design(const design *d, run_result *out, diag *e);
+
+/* Judge OUT->model, a run of design D: its motorisation margins (MARGINS,
+ * D's margin_from_design, or NULL to compute them), its requirements and
+ * its warning codes.  The one place a run is judged: run_design's runs,
+ * run_family's and a run the worst case's memo gives back. */
+void run_judge(const design *d, const margin_report *margins, run_result *out);
 
 /* ---- warnings and notes ------------------------------------------------------- */
 
@@ -163,6 +185,33 @@ const char *run_warning_what(diag_warning_code code);
  * derived values, then the margins) into NOTES, appended; either may be
  * NULL.  Every face takes a design's warnings and notes from here. */
 void run_design_notes(const design *d, diag_warnings *warnings, diag_warnings *notes);
+
+/* ---- what a design says of itself, once per design --------------------------- */
+
+/* The part of a judged run that is its design's, not its run's: the
+ * motorisation margins (they do not depend on R_ext) and the design's
+ * warnings and notes (run_design_notes').  Made once per design by
+ * run_design_info_make, never in a hot loop (it assembles text): a face
+ * that prints a design's runs makes it once and lists each run with
+ * run_result_texts.  About 11 KiB: not for a worker's stack in a loop. */
+typedef struct run_design_info {
+    margin_report margins;       /* margin_from_design                       */
+    diag_warnings warnings;      /* the design's warnings                    */
+    diag_warnings notes;         /* the design's notes                       */
+} run_design_info;
+
+/* INFO of design D (reentrant: a worker may make one for its own design);
+ * MARGINS: D's margin_from_design when the caller has them (a run of D
+ * judged them), or NULL to compute them. */
+void run_design_info_make(const design *d, const margin_report *margins, run_design_info *info);
+
+/* The one list of a judged run's texts, appended: the design's warnings
+ * (INFO's) into DESIGN_W, the run's (run_warnings of RR's model, only
+ * those its warned codes name) into RUN_W, the design's notes into NOTES.
+ * INFO or RR NULL: their parts are left out; any list NULL: not filled.
+ * Every face lists a run's warnings and notes here. */
+void run_result_texts(const run_design_info *info, const run_result *rr, diag_warnings *design_w,
+                      diag_warnings *run_w, diag_warnings *notes);
 
 /* ---- the warnings and notes of many rows ------------------------------------- */
 
@@ -212,11 +261,13 @@ typedef struct run_case {
     double r_ext;                 /* in: ohm                                  */
     ds_status status;             /* out: DS_OK or DS_ERR_SOLVER              */
     char error[256];              /* out: the solver's message when failed    */
-    model_result result;          /* out                                      */
-    margin_report margins;        /* out: the design's motorisation margins
-                                     (computed once for the family)          */
-    run_reqs reqs;                /* out: the design's requirements judged on
-                                     the run (DS_OK only)                    */
+    /* out: the judged run (DS_OK; on a failure its model is what the
+     * solver left, its margins the design's): the model's result, the
+     * design's motorisation margins (computed once for the family), its
+     * requirements and warning codes (run_judge's); its first three parts
+     * also by their old names (result, margins, reqs), as the screen
+     * (sheet.c) reads them until it reads run */
+    RUN_RESULT_WITH_PARTS;
     diag_warnings warnings;       /* out: the run's warnings, run_warnings'
                                      (DS_OK only)                            */
     run_trace trace;            /* out: samples every dt (reused buffers)   */

@@ -327,7 +327,7 @@ static void section_results(FILE *out, const mdreport_input *in)
           "|---|---|---|---|---|---|---|---|---|\n", out);
     for (size_t k = 0; k < in->ncases; k++) {
         const run_case *c = &in->cases[k];
-        const model_result *r = &c->result;
+        const model_result *r = &c->run.model;
         if (c->status != DS_OK) {
             fprintf(out, "| %g | - | solver failed: ", c->r_ext);
             md_cell(out, c->error);
@@ -347,14 +347,14 @@ static void section_results(FILE *out, const mdreport_input *in)
     fputc('\n', out);    /* the lock-up, with a compliant latch (latch.stiffness > 0) */
     int lock = 0;
     for (size_t k = 0; k < in->ncases; k++)
-        lock |= in->cases[k].status == DS_OK && in->cases[k].result.latch_compliant;
+        lock |= in->cases[k].status == DS_OK && in->cases[k].run.model.latch_compliant;
     if (!lock)
         return;
     fputs("Lock-up (the latch's contact law: MSL ElastoBacklash; the impact is in the deployment figure):\n\n"
           "| R_ext [ohm] | peak latch torque [N m] | peak gear torque [N m] | rebound [deg] | impacts | "
           "settled at [s] | latch damping [J] |\n|---|---|---|---|---|---|---|\n", out);
     for (size_t k = 0; k < in->ncases; k++) {
-        const model_result *r = &in->cases[k].result;
+        const model_result *r = &in->cases[k].run.model;
         if (in->cases[k].status != DS_OK || !r->latch_compliant)
             continue;
         char a[32], b[32], c[32], t[32], e[32];
@@ -402,7 +402,7 @@ static void section_requirements(FILE *out, const mdreport_input *in)
                 fputs(" solver failed |", out);
                 continue;
             }
-            const run_req *r = &c->reqs.r[j]; /* as run_family judged it */
+            const run_req *r = &c->run.reqs.r[j]; /* as run_family judged it */
             if (isfinite(r->value))
                 fprintf(out, " %.5g (margin %+.3g) %s |", r->value / f, r->margin / f, r->pass ? "pass" : "**FAIL**");
             else if (isinf(r->value))
@@ -644,14 +644,14 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         double f;
         run_quantity q = tol_goal_quantity((tol_goal)g);
         const char *u = run_quantity_unit(q, &f);
-        double v = run_quantity_value(&one->result, &one->margins, q);
+        double v = run_quantity_value(&one->run.model, &one->run.margins, q);
         if ((st = tol_worst_design(d, one, row, e)) != DS_OK)
             goto cleanup;
         row_texts(acc, row, tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
         diag_warnings one_w = { 0 };
         char ctx[160];
         snprintf(ctx, sizeof ctx, "case %s, %s", tol_case_name(d, one->case_index), tol_goal_name((tol_goal)g));
-        run_warnings(&one->result, &one_w);
+        run_result_texts(NULL, &one->run, NULL, &one_w, NULL);
         diag_warn_append(sw, &one_w, ctx);
         fprintf(out, "| %s | ", tol_goal_name((tol_goal)g));
         md_cell(out, tol_case_name(d, one->case_index));
@@ -660,9 +660,9 @@ static ds_status worst_table(FILE *out, const mdreport_input *in, run_texts *acc
         if (isfinite(v))
             fprintf(out, " | %.5g %s |", v / f, u);
         else
-            fprintf(out, " | %s |", model_outcome_name(one->result.outcome));
+            fprintf(out, " | %s |", model_outcome_name(one->run.model.outcome));
         if (nreq)
-            fputs(one->reqs.n == 0 ? " - |" : one->reqs.all_pass ? " pass |" : " **FAIL** |", out);
+            fputs(one->run.reqs.n == 0 ? " - |" : one->run.reqs.all_pass ? " pass |" : " **FAIL** |", out);
         for (size_t k = 0; k < d->ntol; k++) {
             study_key_unit(d->tol[k].key, &f);
             fprintf(out, " %.6g |", one->values[k] / f);

@@ -179,13 +179,18 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
         return st;
     if ((st = model_run(&p, &out->model, dt, sample, user, e)) != DS_OK)
         return st;
+    run_judge(d, margins, out);
+    return DS_OK;
+}
+
+void run_judge(const design *d, const margin_report *margins, run_result *out)
+{
     if (margins)
         out->margins = *margins;
     else
         margin_from_design(d, &out->margins);
     run_requirements_eval(d, &out->model, &out->margins, &out->reqs);
     out->warned = run_warning_codes(&out->model);
-    return DS_OK;
 }
 
 ds_status run_design_at(const design *d, double r_ext, model_kind kind, double dt,
@@ -276,6 +281,30 @@ void run_design_notes(const design *d, diag_warnings *warnings, diag_warnings *n
     }
 }
 
+/* ---- what a design says of itself, once per design ---------------------- */
+
+void run_design_info_make(const design *d, const margin_report *margins, run_design_info *info)
+{
+    if (margins)
+        info->margins = *margins;
+    else
+        margin_from_design(d, &info->margins);
+    info->warnings.n = info->warnings.dropped = 0;
+    info->notes.n = info->notes.dropped = 0;
+    run_design_notes(d, &info->warnings, &info->notes);
+}
+
+void run_result_texts(const run_design_info *info, const run_result *rr, diag_warnings *design_w,
+                      diag_warnings *run_w, diag_warnings *notes)
+{
+    if (info && design_w)
+        diag_warn_append(design_w, &info->warnings, NULL);
+    if (info && notes)
+        diag_warn_append(notes, &info->notes, NULL);
+    if (rr && run_w && rr->warned)
+        run_warnings(&rr->model, run_w);
+}
+
 /* ---- the warnings and notes of many rows ---------------------------------- */
 
 void run_texts_add(run_texts *acc, const diag_warnings *w, const char *ctx)
@@ -320,6 +349,12 @@ void run_texts_list(const run_texts *acc, diag_warnings *out)
     }
     out->dropped += acc->dropped;
 }
+
+/* the old names of a case's run are its record's parts, in place */
+_Static_assert(offsetof(run_case, result) == offsetof(run_case, run.model)
+                   && offsetof(run_case, margins) == offsetof(run_case, run.margins)
+                   && offsetof(run_case, reqs) == offsetof(run_case, run.reqs),
+               "run_case: result, margins and reqs are run's model, margins and reqs");
 
 /* ---- the family with traces (the screen's rerun) ------------------------- */
 
@@ -413,12 +448,13 @@ static void *family_worker(void *arg)
         c->error[0] = '\0';
         f->ce[k].msg[0] = '\0';
         c->warnings.n = c->warnings.dropped = 0;
-        c->reqs.n = 0;
-        c->status = model_run(&f->p[k], &c->result, f->dt, trace_push, &c->trace, &f->ce[k]);
-        c->margins = *f->margins;
+        c->run.reqs.n = 0;
+        c->run.warned = 0;
+        c->status = model_run(&f->p[k], &c->run.model, f->dt, trace_push, &c->trace, &f->ce[k]);
+        c->run.margins = *f->margins;
         if (c->status == DS_OK) {
-            run_requirements_eval(f->d, &c->result, &c->margins, &c->reqs);
-            run_warnings(&c->result, &c->warnings);
+            run_judge(f->d, f->margins, &c->run);
+            run_result_texts(NULL, &c->run, NULL, &c->warnings, NULL);
         }
         if (c->status == DS_ERR_NOMEM || c->status == DS_ERR_INTERRUPTED) {
             pthread_mutex_lock(&f->lock);

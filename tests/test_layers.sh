@@ -164,7 +164,6 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 ROOM_EXCEPT = {
 }
 FUNC_EXCEPT = {
-    "report.c:report_run_ex",
 }
 def code_lines(lines):
     n, table = 0, False
