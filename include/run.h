@@ -127,20 +127,6 @@ typedef struct run_result {
                                     run_warning_codes gives them           */
 } run_result;
 
-/* A member "run" (a run_result) whose first three parts a record also
- * offers by the names it had before it held a run_result (result, margins,
- * reqs), in place: for the records whose readers move to run one by one
- * (run_case, tol_worst_one). */
-#define RUN_RESULT_WITH_PARTS                                                                                       \
-    union {                                                                                                         \
-        run_result run;                                                                                             \
-        struct {                                                                                                    \
-            model_result result;                                                                                    \
-            margin_report margins;                                                                                  \
-            run_reqs reqs;                                                                                          \
-        };                                                                                                          \
-    }
-
 /* Run design D at R_EXT with model KIND (MODEL_AUTO: simulation.model),
  * sampling every DT into SAMPLE (NULL: none; see model_run), and judge it.
  * DS_OK, DS_ERR_SOLVER with the solver's message, or the error of a design
@@ -264,10 +250,8 @@ typedef struct run_case {
     /* out: the judged run (DS_OK; on a failure its model is what the
      * solver left, its margins the design's): the model's result, the
      * design's motorisation margins (computed once for the family), its
-     * requirements and warning codes (run_judge's); its first three parts
-     * also by their old names (result, margins, reqs), as the screen
-     * (sheet.c) reads them until it reads run */
-    RUN_RESULT_WITH_PARTS;
+     * requirements and warning codes (run_judge's) */
+    run_result run;
     diag_warnings warnings;       /* out: the run's warnings, run_warnings'
                                      (DS_OK only)                            */
     run_trace trace;            /* out: samples every dt (reused buffers)   */

@@ -56,14 +56,6 @@ typedef struct study_point {
                                         requirements, its warning codes):
                                         NULL before the run (see before) and
                                         when its solver failed               */
-    /* the same three parts apart, as the screen's sweep (sheet.c) reads
-     * them until it reads run: */
-    const model_result *result;      /* NULL before the run; on a solver
-                                        failure, what the solver left        */
-    const margin_report *margins;    /* the point's design's motorisation
-                                        margins (they do not depend on R_ext;
-                                        set before the run too)              */
-    const run_reqs *reqs;            /* NULL before the run and on a failure  */
     const design *design;            /* the design the point runs: the base
                                         with each axis' value set            */
 } study_point;

@@ -93,10 +93,8 @@ typedef struct tol_worst_one {
     double values[DESIGN_TOL_MAX];  /* the toleranced keys' SI values there  */
     double objective;
     /* the judged run (run.h's record: model result, that design's
-     * motorisation margins, its requirements, its warning codes); its
-     * first three parts also by their old names (result, margins, reqs),
-     * as the screen's W table (sheet_tol.c) reads them until it reads run */
-    RUN_RESULT_WITH_PARTS;
+     * motorisation margins, its requirements, its warning codes) */
+    run_result run;
     const char *method;             /* "corners": the worst of every corner;
                                        "corners+interior": a point inside the
                                        box is worse than every corner;

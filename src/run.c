@@ -350,12 +350,6 @@ void run_texts_list(const run_texts *acc, diag_warnings *out)
     out->dropped += acc->dropped;
 }
 
-/* the old names of a case's run are its record's parts, in place */
-_Static_assert(offsetof(run_case, result) == offsetof(run_case, run.model)
-                   && offsetof(run_case, margins) == offsetof(run_case, run.margins)
-                   && offsetof(run_case, reqs) == offsetof(run_case, run.reqs),
-               "run_case: result, margins and reqs are run's model, margins and reqs");
-
 /* ---- the family with traces (the screen's rerun) ------------------------- */
 
 void run_trace_free(run_trace *tr)

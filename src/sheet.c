@@ -485,7 +485,7 @@ static ds_status rerun_finish(sheet *s, diag *e)
         for (size_t k = 0; k < s->ncases; k++) {
             s->case_reqs[k].n = 0;
             if (s->cases[k].status == DS_OK)
-                s->case_reqs[k] = s->cases[k].reqs;
+                s->case_reqs[k] = s->cases[k].run.reqs;
         }
     }
     memset(s->warned, 0, sizeof s->warned);
@@ -563,7 +563,7 @@ static ds_status runs_of_cases(sheet_runs *r, diag *e)
             break;
         r->case_reqs[k].n = 0;
         if (r->cases[k].status == DS_OK) /* judged by its own design's limits */
-            r->case_reqs[k] = r->cases[k].reqs;
+            r->case_reqs[k] = r->cases[k].run.reqs;
         if (k == 0)
             continue;
         /* the case's own design warnings (a cold harness, a margin below 0
@@ -600,8 +600,8 @@ ds_status sheet_runs_compute(sheet_runs *r, diag *e)
      * 2000 samples over the longest run */
     double t_max = 0;
     for (size_t k = 0; k < r->ncases; k++)
-        if (r->cases[k].status == DS_OK && r->cases[k].result.final_time > t_max)
-            t_max = r->cases[k].result.final_time;
+        if (r->cases[k].status == DS_OK && r->cases[k].run.model.final_time > t_max)
+            t_max = r->cases[k].run.model.final_time;
     double want = t_max > 0 ? t_max / 2000.0 : 0.01;
     if (want < 1e-4) want = 1e-4;
     if (want < r->dt * 0.5 || want > r->dt * 2) {
@@ -772,10 +772,10 @@ double sheet_time_axis_end(const sheet *s, size_t ncases)
         const run_trace *tr = &c->trace;
         if (c->status != DS_OK || tr->n == 0)
             continue;
-        double t = c->result.final_time;
-        if (!c->result.deployed) {
+        double t = c->run.model.final_time;
+        if (!c->run.model.deployed) {
             /* at rest from the last sample that still moves */
-            double still = 1e-3 * fmax(c->result.peak_speed, 1e-12);
+            double still = 1e-3 * fmax(c->run.model.peak_speed, 1e-12);
             size_t i = tr->n - 1;
             while (i > 0 && fabs(tr->omega[i]) <= still)
                 i--;
@@ -838,7 +838,7 @@ enum sheet_verdict sheet_verdict(const sheet *s)
 {
     if (s->runs_pending || (s->ncases > 0 && s->cases[0].status == DS_ERR_INTERRUPTED))
         return VERDICT_NONE; /* the results shown are of the design before, or none (stopped) */
-    if (s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].result.deployed)
+    if (s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].run.model.deployed)
         return VERDICT_FAIL;
     if (sheet_verdict_study(s, NULL, 0))
         return VERDICT_FAIL; /* a shown study that fails: never a pass */
@@ -850,7 +850,7 @@ enum sheet_verdict sheet_verdict(const sheet *s)
 static ds_status sheet_after_rerun(sheet *s, diag *e)
 {
     if (s->ncases > 0 && s->cases[0].status == DS_OK)
-        s->reqs = s->cases[0].reqs; /* as run_family judged it */
+        s->reqs = s->cases[0].run.reqs; /* as run_family judged it */
     else
         s->reqs.n = 0;
     /* the screen computes the sweep on its worker thread instead */

@@ -46,7 +46,7 @@ static int row_number(const sheet *s, const sheet_row *row, double *v)
 {
     const model_derived *d = &s->derived;
     const run_case *c = &s->cases[0];
-    const model_result *r = &c->result;
+    const model_result *r = &c->run.model;
     int ok = s->ncases > 0 && c->status == DS_OK;
     double per = NAN, decay = NAN;
     int under = sheet_underdamped(s, &per, &decay);
@@ -159,7 +159,7 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
 {
     double v;
     const run_case *c = &s->cases[0];
-    const model_result *r = &c->result;
+    const model_result *r = &c->run.model;
     if (!value)
         return;
     value[0] = '\0';
@@ -187,8 +187,8 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
     if (row->kind == ROW_DERIVED) {
         if (row->id == DER_MODEL && s->ncases > 0)
             /* the run's own (auto may have fallen back), with its solver */
-            snprintf(value, vlen, "%s, %s", model_kind_name(s->cases[0].result.used),
-                     model_solver_name(s->cases[0].result.solver));
+            snprintf(value, vlen, "%s, %s", model_kind_name(s->cases[0].run.model.used),
+                     model_solver_name(s->cases[0].run.model.solver));
         else
             put(value, vlen, row->id == DER_MODEL ? model_kind_name(s->used) : "-");
         return;
@@ -217,9 +217,9 @@ static void row_value(const sheet *s, const sheet_row *row, int width, char *val
             sheet_outcome_text(r, s->deg, value, vlen);
         return;
     }
-    if (row->id == RES_MARGIN && ok && c->margins.valid) {
+    if (row->id == RES_MARGIN && ok && c->run.margins.valid) {
         /* the smallest over the travel of each standard (margin.h) */
-        snprintf(value, vlen, "%.3g / %.3g", c->margins.ecss.min, c->margins.nasa.min);
+        snprintf(value, vlen, "%.3g / %.3g", c->run.margins.ecss.min, c->run.margins.nasa.min);
         return;
     }
     put(value, vlen, "-");

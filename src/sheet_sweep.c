@@ -23,9 +23,9 @@ static int sweep_point(const study_point *pt, void *user)
         sw->pass[k] = 0;
         sw->failed++;
     } else {
-        sw->deploy_time[k] = run_quantity_value(pt->result, pt->margins, RUN_Q_DEPLOY_TIME);
-        sw->latch_speed[k] = run_quantity_value(pt->result, pt->margins, RUN_Q_LATCH_SPEED);
-        sw->pass[k] = (unsigned char)pt->reqs->all_pass;
+        sw->deploy_time[k] = run_quantity_value(&pt->run->model, &pt->run->margins, RUN_Q_DEPLOY_TIME);
+        sw->latch_speed[k] = run_quantity_value(&pt->run->model, &pt->run->margins, RUN_Q_LATCH_SPEED);
+        sw->pass[k] = (unsigned char)pt->run->reqs.all_pass;
     }
     sw->n = k + 1;
     return 0;
@@ -40,7 +40,7 @@ typedef struct window_end {
 static int last_feasible(const study_point *pt, void *user)
 {
     window_end *w = user;
-    if (pt->status == DS_OK && pt->reqs->all_pass)
+    if (pt->status == DS_OK && pt->run->reqs.all_pass)
         w->last = (long)pt->index;
     return 0;
 }

@@ -245,15 +245,15 @@ enum sheet_verdict sheet_tol_row_verdict(const sheet_tol *t, int id)
         return VERDICT_NONE;
     if (goal_of(id) >= 0) {
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
-        if (!w->found || w->reqs.n == 0)
+        if (!w->found || w->run.reqs.n == 0)
             return VERDICT_NONE;
-        if (w->reqs.all_pass)
+        if (w->run.reqs.all_pass)
             return VERDICT_PASS;
         /* a cross where the row's own quantity fails its limit; the run
            failing only others is said apart (its info line names them) */
         run_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
-        for (size_t k = 0; k < w->reqs.n; k++)
-            if (!w->reqs.r[k].pass && w->reqs.r[k].q == q)
+        for (size_t k = 0; k < w->run.reqs.n; k++)
+            if (!w->run.reqs.r[k].pass && w->run.reqs.r[k].q == q)
                 return VERDICT_FAIL;
         return VERDICT_ELSEWHERE;
     }
@@ -287,10 +287,10 @@ void sheet_tol_row_info(const sheet_tol *t, const design *d, int id, char *buf, 
         }
         n = (size_t)snprintf(buf, len, "worst %s: case %s, corner of %zu tolerances;", label,
                              tol_case_name(d, w->case_index), t->worst.ntol);
-        if (w->reqs.n == 0 && n < len)
+        if (w->run.reqs.n == 0 && n < len)
             snprintf(buf + n, len - n, " no requirements set");
-        for (size_t k = 0; k < w->reqs.n && n < len; k++) {
-            const run_req *q = &w->reqs.r[k];
+        for (size_t k = 0; k < w->run.reqs.n && n < len; k++) {
+            const run_req *q = &w->run.reqs.r[k];
             double f;
             const char *u = study_key_unit(q->key, &f);
             char m[48];
@@ -337,19 +337,19 @@ void sheet_tol_row_text(const sheet_tol *t, const design *d, int id, char *label
         /* the other goals: the value of the goal's quantity */
         const tol_worst_one *w = &t->worst.w[goal_of(id)];
         run_quantity q = tol_goal_quantity((tol_goal)goal_of(id));
-        double f, x = run_quantity_value(&w->result, &w->margins, q);
+        double f, x = run_quantity_value(&w->run.model, &w->run.margins, q);
         run_quantity_unit(q, &f);
         if (w->found) {
             snprintf(l, sizeof l, "%s (%s)", lb, tol_case_name(d, w->case_index));
             if (isnan(x))
-                snprintf(v, sizeof v, "%s", w->result.deployed ? "-" : "no latch");
+                snprintf(v, sizeof v, "%s", w->run.model.deployed ? "-" : "no latch");
             else
                 num(x / f, v, sizeof v);
         }
     } else if (current && id >= 0 && id <= SHEET_TOL_ROW_CURRENT) {
         /* the case in the label: the value column is narrow */
         const tol_worst_one *w = &t->worst.w[id];
-        const model_result *r = &w->result;
+        const model_result *r = &w->run.model;
         double q = id == SHEET_TOL_ROW_LONGEST || id == SHEET_TOL_ROW_SHORTEST ? r->deploy_time
                  : id == SHEET_TOL_ROW_SPEED ? r->latch_speed / UNITS_DEG
                  : id == SHEET_TOL_ROW_ENERGY ? r->latch_ke * 1e3 : r->peak_current;

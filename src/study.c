@@ -174,9 +174,6 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
         pt.index = i;
         pt.r_ext = design_get(w, S_CIRCUIT_REXT);
         pt.run = NULL;
-        pt.result = NULL;
-        pt.margins = margins;
-        pt.reqs = NULL;
         pt.status = DS_OK;
         pt.error = NULL;
         if (opts->before && opts->before(&pt, user) != 0) {
@@ -195,10 +192,8 @@ ds_status study_sweep(const design *d, const study_axis *axes, size_t naxes,
             goto done;
         } else {
             pt.run = &rr;
-            pt.reqs = &rr.reqs;
         }
         st = DS_OK;
-        pt.result = &rr.model;
         if (fn && fn(&pt, user) != 0) {
             st = diag_fail(e, DS_ERR_IO, "the sweep was stopped");
             goto done;

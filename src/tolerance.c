@@ -142,12 +142,6 @@ size_t tol_worst_rows(const tol_worst *w)
     return TOL_GOALS + w->nown;
 }
 
-/* the old names of a row's run are its record's parts, in place */
-_Static_assert(offsetof(tol_worst_one, result) == offsetof(tol_worst_one, run.model)
-                   && offsetof(tol_worst_one, margins) == offsetof(tol_worst_one, run.margins)
-                   && offsetof(tol_worst_one, reqs) == offsetof(tol_worst_one, run.reqs),
-               "tol_worst_one: result, margins and reqs are run's model, margins and reqs");
-
 const tol_worst_one *tol_worst_row(const tol_worst *w, size_t i)
 {
     return i < TOL_GOALS ? &w->w[i] : &w->own[i - TOL_GOALS];

@@ -325,7 +325,7 @@ static void draw_summary(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
     const run_case *c = &s->cases[0];
-    const model_result *r = &c->result;
+    const model_result *r = &c->run.model;
     const ui_paint_glyph_row *gl = ui_paint_glyphs(app);
     field f[10];
     size_t n = 0;
@@ -403,7 +403,7 @@ static void draw_results(ui_app *app, int y, int w)
 {
     const sheet *s = &app->sh;
     const run_case *c = &s->cases[0];
-    const model_result *r = &c->result;
+    const model_result *r = &c->run.model;
     const ui_paint_glyph_row *gl = ui_paint_glyphs(app);
     /* while the design runs again, its run's figures are not shown (as in
        the summary): ζ and the period follow the change at once */

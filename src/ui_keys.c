@@ -405,7 +405,7 @@ static unsigned key_cursor(ui_app *app, int key)
     double step = t_end / ((key == '{' || key == '}') ? 10.0 : 100.0);
     if (!app->cursor_on) {
         app->cursor_on = 1;
-        const model_result *r = &app->sh.cases[0].result;
+        const model_result *r = &app->sh.cases[0].run.model;
         app->cursor_t = app->sh.ncases && r->deployed ? r->deploy_time / 2 : t_end / 2;
     } else {
         app->cursor_t += (key == '[' || key == '{') ? -step : step;

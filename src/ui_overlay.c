@@ -259,7 +259,7 @@ void ui_overlay_table(ui_app *app, int h, int w)
     }
     for (size_t k = 0; k < n; k++) {
         const run_case *c = &s->cases[order[k]];
-        const model_result *r = &c->result;
+        const model_result *r = &c->run.model;
         int ok = c->status == DS_OK, x = 0;
         if (cased)
             snprintf(cellv[k][x++], 64, "%s", s->case_label[order[k]]);

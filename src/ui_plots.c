@@ -30,11 +30,11 @@ static int impact_window(const ui_app *app, double *t0, double *t1)
     const sheet *s = &app->sh;
     model_params p;
     diag e = { "" };
-    if (!app->zoom || s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].result.latch_compliant
-        || !s->cases[0].result.deployed
+    if (!app->zoom || s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].run.model.latch_compliant
+        || !s->cases[0].run.model.deployed
         || model_params_from_design(&s->d, s->cases[0].r_ext, MODEL_AUTO, &p, &e) != DS_OK)
         return 0;
-    const model_result *r = &s->cases[0].result;
+    const model_result *r = &s->cases[0].run.model;
     double T = model_latch_period(&p);
     *t0 = r->deploy_time - 0.25 * T;
     *t1 = fmin(r->final_time, r->deploy_time + 25 * T);
@@ -99,7 +99,7 @@ void ui_plots_draw(ui_app *app, int y0, int x0, int h, int w)
             snprintf(labels[k], sizeof labels[k], "%s %s", r, ui_paint_glyphs(app)->ohm);
         slots[k] = s->case_slot[k];
         const run_case *c = &s->cases[k];
-        marks[k] = c->status == DS_OK && c->result.deployed ? c->result.deploy_time : NAN;
+        marks[k] = c->status == DS_OK && c->run.model.deployed ? c->run.model.deploy_time : NAN;
     }
     for (int pk = 0; pk < nplots; pk++) {
         for (size_t k = 0; k < n; k++) {
@@ -123,7 +123,7 @@ void ui_plots_draw(ui_app *app, int y0, int x0, int h, int w)
             series[pk][k] = (plot_series){ m ? c->trace.t + first : NULL, ybuf[pk][k], m, labels[k], k == 0 };
         }
     }
-    const model_result *r0 = &s->cases[0].result;
+    const model_result *r0 = &s->cases[0].run.model;
     int latched = n > 0 && s->cases[0].status == DS_OK && r0->deployed;
     /* render twice: the second pass aligns the stacked plots' data areas */
     int label_w = 0;

@@ -259,8 +259,8 @@ static void the_family_on_threads_gives_each_case_the_one_case_answer(void **sta
         for (int k = 0; k < N; k++) {
             assert_int_equal(fam[k].status, DS_OK);
             assert_int_equal(one[k].status, DS_OK);
-            assert_memory_equal(&fam[k].result, &one[k].result, sizeof fam[k].result);
-            assert_memory_equal(&fam[k].margins, &one[k].margins, sizeof fam[k].margins);
+            assert_memory_equal(&fam[k].run.model, &one[k].run.model, sizeof fam[k].run.model);
+            assert_memory_equal(&fam[k].run.margins, &one[k].run.margins, sizeof fam[k].run.margins);
             assert_int_equal(fam[k].trace.n, one[k].trace.n);
             assert_true(fam[k].trace.n > 10);
             assert_memory_equal(fam[k].trace.t, one[k].trace.t, fam[k].trace.n * sizeof(double));
@@ -269,7 +269,7 @@ static void the_family_on_threads_gives_each_case_the_one_case_answer(void **sta
             assert_memory_equal(fam[k].trace.current, one[k].trace.current, fam[k].trace.n * sizeof(double));
         }
         if (latch)
-            assert_true(fam[0].result.latch_impacts > 10);
+            assert_true(fam[0].run.model.latch_impacts > 10);
         /* a stop hook that stops every run (it is asked every 16 pieces:
            the compliant latch's runs have hundreds): the first case is
            stopped, every case after it reads "not run", as one thread

@@ -124,7 +124,7 @@ static void nudging_steps_r_ext_by_an_ohm_and_values_by_a_percent(void **state)
     assert_int_equal(sheet_nudge(s, S_SIM_SOLVER, -1, &e), DS_OK);
     assert_string_equal(s->d.text[S_SIM_SOLVER], "rodas4");
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
-    assert_int_equal(s->cases[0].result.solver, SOLVER_RODAS4);
+    assert_int_equal(s->cases[0].run.model.solver, SOLVER_RODAS4);
     sheet_free(s);
 }
 
@@ -338,7 +338,7 @@ static void a_panel_that_stalls_shows_no_latch_energy_and_a_short_time_axis(void
     char label[64], value[64], unit[16];
     assert_int_equal(sheet_edit(s, S_PANEL_TF, "0.3 N m", &e), DS_OK);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
-    const model_result *r = &s->cases[0].result;
+    const model_result *r = &s->cases[0].run.model;
     assert_false(r->deployed);
     for (size_t k = 0; k < s->nrows; k++)
         if (s->rows[k].kind == ROW_RESULT && s->rows[k].id == RES_KE) {
@@ -351,8 +351,8 @@ static void a_panel_that_stalls_shows_no_latch_energy_and_a_short_time_axis(void
     double t_end = sheet_time_axis_end(s, s->ncases);
     double last = 0;
     for (size_t k = 0; k < s->ncases; k++)
-        if (s->cases[k].result.final_time > last)
-            last = s->cases[k].result.final_time;
+        if (s->cases[k].run.model.final_time > last)
+            last = s->cases[k].run.model.final_time;
     assert_true(t_end <= 1.06 * last);
     assert_true(t_end < design_get(&s->d, S_SIM_MAX_TIME) / 2);
     sheet_free(s);
@@ -553,14 +553,14 @@ static void rerun_runs_the_design_and_its_family_without_duplicates(void **state
     assert_abs(s->cases[0].r_ext, 50, 0);
     for (size_t k = 0; k < s->ncases; k++) {
         assert_int_equal(s->cases[k].status, DS_OK);
-        assert_true(s->cases[k].result.deployed);
+        assert_true(s->cases[k].run.model.deployed);
         assert_true(s->cases[k].trace.n > 10);
         /* the trace ends at the latch */
         assert_rel(s->cases[k].trace.theta[s->cases[k].trace.n - 1], UNITS_PI / 2, 1e-9);
     }
     /* lower resistance, slower deployment */
     for (size_t k = 2; k < s->ncases; k++)
-        assert_true(s->cases[k].result.deploy_time < s->cases[k - 1].result.deploy_time);
+        assert_true(s->cases[k].run.model.deploy_time < s->cases[k - 1].run.model.deploy_time);
     assert_int_equal(sheet_set_family(s, "0, 5 ohm,1e3", &e), DS_OK);
     assert_int_equal(s->nfamily, 3);
     assert_int_equal(sheet_set_family(s, "0,-4", &e), DS_ERR_INPUT);
@@ -636,7 +636,7 @@ static void traces_stay_bounded_for_long_runs(void **state)
         assert_true(tr->cap <= RUN_TRACE_MAX + 1);
         for (size_t j = 1; j < tr->n; j++)
             assert_true(tr->t[j] > tr->t[j - 1]);
-        assert_abs(tr->t[tr->n - 1], s->cases[k].result.final_time, 0);
+        assert_abs(tr->t[tr->n - 1], s->cases[k].run.model.final_time, 0);
     }
     sheet_free(s);
 }

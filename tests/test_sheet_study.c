@@ -57,7 +57,7 @@ static void requirement_rows_show_the_margin_of_the_current_run(void **state)
     const run_req *v = sheet_requirement(s, req_row(s, S_REQ_LATCH_SPEED));
     assert_non_null(t);
     assert_non_null(v);
-    const model_result *r = &s->cases[0].result;
+    const model_result *r = &s->cases[0].run.model;
     assert_rel(t->margin, 6.0 - r->deploy_time, 1e-15);
     assert_true(t->pass);
     assert_rel(v->margin, 15 * UNITS_DEG - r->latch_speed, 1e-12);
@@ -102,9 +102,9 @@ static void the_solve_key_sets_rext_as_one_undo_step(void **state)
     assert_true(x > 0 && x < 50);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
     /* auto runs the full model on rodas4, and the search used it too */
-    assert_int_equal(s->cases[0].result.used, MODEL_FULL);
+    assert_int_equal(s->cases[0].run.model.used, MODEL_FULL);
     assert_null(strstr(msg, "reduced"));
-    assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-6);
+    assert_rel(s->cases[0].run.model.deploy_time, 5.0, 1e-6);
     assert_true(sheet_undo(s));
     assert_true(design_get(&s->d, S_CIRCUIT_REXT) == 50.0);
     assert_false(sheet_undo(s));
@@ -127,7 +127,7 @@ static void a_full_model_design_on_dp45_is_solved_on_the_reduced_model(void **st
     assert_string_equal(s->d.text[S_SIM_MODEL], "full"); /* the design keeps its model */
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
     /* L/R_tot is microseconds against seconds: the models agree closely */
-    assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-3);
+    assert_rel(s->cases[0].run.model.deploy_time, 5.0, 1e-3);
     sheet_free(s);
 }
 
@@ -232,8 +232,8 @@ static void worst_case_rows_carry_a_verdict_per_requirement_and_survive_the_view
     for (int id = 0; id <= SHEET_TOL_ROW_CURRENT; id++) {
         const tol_worst_one *w = &s.tol.worst.w[id];
         assert_true(w->found);
-        int breaks_t = !w->result.deployed || w->result.deploy_time > tmax;
-        int breaks_v = !w->result.deployed || w->result.latch_speed > vmax;
+        int breaks_t = !w->run.model.deployed || w->run.model.deploy_time > tmax;
+        int breaks_v = !w->run.model.deployed || w->run.model.latch_speed > vmax;
         int breaks = breaks_t || breaks_v;
         /* a cross where the row's own quantity breaks its limit; the run
            breaking only the other one: VERDICT_ELSEWHERE (issue 27, item 9) */
@@ -276,9 +276,9 @@ static void the_summary_verdict_follows_outcome_and_requirements(void **state)
     assert_int_equal(sheet_edit(s, S_REQ_TIME_MAX, "", &e), DS_OK);
     assert_int_equal(sheet_edit(s, S_REQ_LATCH_SPEED, "", &e), DS_OK);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
-    assert_true(s->cases[0].result.deployed);
+    assert_true(s->cases[0].run.model.deployed);
     assert_int_equal(sheet_verdict(s), VERDICT_NONE);
-    double t = s->cases[0].result.deploy_time;
+    double t = s->cases[0].run.model.deploy_time;
     char lim[64];
     snprintf(lim, sizeof lim, "%.17g s", t * 0.9);
     assert_int_equal(sheet_edit(s, S_REQ_TIME_MAX, lim, &e), DS_OK);
@@ -292,7 +292,7 @@ static void the_summary_verdict_follows_outcome_and_requirements(void **state)
     assert_int_equal(sheet_edit(s, S_REQ_TIME_MAX, "", &e), DS_OK);
     assert_int_equal(sheet_edit(s, S_SPRING_PRE, "10 deg", &e), DS_OK);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
-    if (!s->cases[0].result.deployed)
+    if (!s->cases[0].run.model.deployed)
         assert_int_equal(sheet_verdict(s), VERDICT_FAIL);
     sheet_free(s);
 }
@@ -346,7 +346,7 @@ static void the_solve_search_on_a_copy_changes_nothing_and_finds_the_answer(void
     assert_int_equal(sheet_solve(s, "deploy_time=5s", msg, sizeof msg, &e), DS_OK);
     assert_true(design_get(&s->d, S_CIRCUIT_REXT) == x);
     assert_int_equal(sheet_rerun(s, &e), DS_OK);
-    assert_rel(s->cases[0].result.deploy_time, 5.0, 1e-3);
+    assert_rel(s->cases[0].run.model.deploy_time, 5.0, 1e-3);
     sheet_free(s);
 }
 

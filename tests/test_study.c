@@ -442,7 +442,7 @@ static int collect_point(const study_point *pt, void *user)
     collect *c = user;
     assert_int_equal(pt->status, DS_OK);
     assert_int_equal(pt->index, c->n);
-    double t = pt->result->deploy_time;
+    double t = pt->run->model.deploy_time;
     if (c->n > 0 && !(t < c->last_t && pt->values[0] > c->last_x))
         c->monotone = 0;
     double err = fabs(t / (double)closed_deploy_time(pt->r_ext) - 1.0);
@@ -479,13 +479,12 @@ static int count_grid(const study_point *pt, void *user)
 }
 
 /* A point carries its judged run as one record: none before the run, then
- * the run whose parts the point's three pointers name. */
+ * the run, judged: its margins the point's design's, its warning codes
+ * its model result's. */
 static int no_run_before(const study_point *pt, void *user)
 {
     (void)user;
     assert_null(pt->run);
-    assert_null(pt->result);
-    assert_non_null(pt->margins);
     return 0;
 }
 
@@ -494,11 +493,11 @@ static int one_record_after(const study_point *pt, void *user)
     size_t *n = user;
     assert_int_equal(pt->status, DS_OK);
     assert_non_null(pt->run);
-    assert_ptr_equal(&pt->run->model, pt->result);
-    assert_ptr_equal(&pt->run->reqs, pt->reqs);
-    assert_true(pt->run->margins.ecss.min == pt->margins->ecss.min);
+    margin_report m;
+    margin_from_design(pt->design, &m);
+    assert_true(pt->run->margins.ecss.min == m.ecss.min && pt->run->margins.nasa.min == m.nasa.min);
     assert_true(pt->run->model.r_ext == pt->r_ext);
-    assert_int_equal(pt->run->warned, run_warning_codes(pt->result));
+    assert_int_equal(pt->run->warned, run_warning_codes(&pt->run->model));
     (*n)++;
     return 0;
 }

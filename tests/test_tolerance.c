@@ -201,9 +201,9 @@ static void worst_case_corners_bound_every_monte_carlo_sample(void **state)
         if (w.w[g].found)
             assert_string_equal(w.w[g].method, "corners"); /* monotone here: a corner is worst */
     }
-    double tmax = w.w[TOL_LONGEST_TIME].result.deploy_time, tmin = w.w[TOL_SHORTEST_TIME].result.deploy_time;
-    double vmax = w.w[TOL_MAX_LATCH_SPEED].result.latch_speed / UNITS_DEG;
-    double emax = w.w[TOL_MAX_LATCH_ENERGY].result.latch_ke, imax = w.w[TOL_MAX_PEAK_CURRENT].result.peak_current;
+    double tmax = w.w[TOL_LONGEST_TIME].run.model.deploy_time, tmin = w.w[TOL_SHORTEST_TIME].run.model.deploy_time;
+    double vmax = w.w[TOL_MAX_LATCH_SPEED].run.model.latch_speed / UNITS_DEG;
+    double emax = w.w[TOL_MAX_LATCH_ENERGY].run.model.latch_ke, imax = w.w[TOL_MAX_PEAK_CURRENT].run.model.peak_current;
     /* the corners: a stiffer spring, a lighter panel deploy faster */
     assert_true(w.w[TOL_SHORTEST_TIME].u[3] == 1.0 && w.w[TOL_SHORTEST_TIME].u[2] == -1.0);
     assert_true(tmax > tmin);
@@ -284,10 +284,10 @@ static void assert_same_worst(const tol_worst *a, const tol_worst *b, size_t nto
         assert_int_equal(a->w[g].case_index, b->w[g].case_index);
         assert_memory_equal(a->w[g].u, b->w[g].u, ntol * sizeof(double));
         assert_memory_equal(&a->w[g].objective, &b->w[g].objective, sizeof(double));
-        assert_memory_equal(&a->w[g].result.deploy_time, &b->w[g].result.deploy_time, sizeof(double));
-        assert_int_equal(a->w[g].reqs.n, b->w[g].reqs.n);
-        for (size_t k = 0; k < a->w[g].reqs.n; k++)
-            assert_int_equal(a->w[g].reqs.r[k].pass, b->w[g].reqs.r[k].pass);
+        assert_memory_equal(&a->w[g].run.model.deploy_time, &b->w[g].run.model.deploy_time, sizeof(double));
+        assert_int_equal(a->w[g].run.reqs.n, b->w[g].run.reqs.n);
+        for (size_t k = 0; k < a->w[g].run.reqs.n; k++)
+            assert_int_equal(a->w[g].run.reqs.r[k].pass, b->w[g].run.reqs.r[k].pass);
     }
 }
 
@@ -519,7 +519,7 @@ static void the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table(v
     assert_int_equal(sheet_rerun(&s, &e), DS_OK);
     assert_int_equal(s.ncases, 2);
     assert_string_equal(s.case_label[1], "hot");
-    assert_true(s.cases[1].result.deploy_time < s.cases[0].result.deploy_time);
+    assert_true(s.cases[1].run.model.deploy_time < s.cases[0].run.model.deploy_time);
     /* W without tolerances says so; with them the table fills */
     assert_int_equal(sheet_tol_run(&s.tol, &s.d, NULL, NULL, NULL, &e), DS_ERR_INPUT);
     assert_int_equal(design_set_assignment(&s.d, "tolerances.spring.stiffness=10 %", &e), DS_OK);
@@ -528,7 +528,7 @@ static void the_sheet_shows_r_and_k_at_the_temperature_and_the_tolerance_table(v
     r = (sheet_row){ ROW_TOLERANCE, SHEET_TOL_ROW_LONGEST, NULL };
     sheet_row_text(&s, &r, label, sizeof label, value, sizeof value, unit, sizeof unit);
     assert_string_equal(label, "longest deployment (nominal)"); /* -40 C is the nominal here */
-    assert_rel(strtod(value, NULL), s.tol.worst.w[TOL_LONGEST_TIME].result.deploy_time, 1e-4);
+    assert_rel(strtod(value, NULL), s.tol.worst.w[TOL_LONGEST_TIME].run.model.deploy_time, 1e-4);
     sheet_free(&s);
 }
 

@@ -171,18 +171,18 @@ static void check_requirement(const design *d, const tol_worst *w, settings_id k
            no latch): some reported row fails it */
         int failed = 0;
         for (int h = 0; h < TOL_GOALS; h++)
-            failed |= w->w[h].found && margin_of(&w->w[h].reqs, key) < 0;
+            failed |= w->w[h].found && margin_of(&w->w[h].run.reqs, key) < 0;
         if (!failed)
             fail_msg("%s fails without a value in the brute force, and no worst case fails it", req->name);
         return;
     }
     assert_true(o->found);
-    double got = margin_of(&o->reqs, key), slack = 1e-7 * fmax(fabs(req->limit), fabs(brute));
+    double got = margin_of(&o->run.reqs, key), slack = 1e-7 * fmax(fabs(req->limit), fabs(brute));
     if (!(got <= brute + slack))
         fail_msg("%s: %s reports margin %.10g, the brute force finds %.10g", req->name, tol_goal_name(g), got,
                  brute);
     if (brute < 0)
-        assert_false(o->reqs.all_pass);
+        assert_false(o->run.reqs.all_pass);
 }
 
 static void every_requirement_of_the_settings_table_has_a_goal_of_its_failing_direction(void **state)
@@ -368,10 +368,10 @@ static void a_requirement_only_one_case_sets_is_judged_on_that_cases_own_worst(v
             assert_non_null(own);
             assert_int_equal(w->nown, 1); /* only the goal of the failing requirement */
             assert_string_equal(tol_case_name(d, own->case_index), "cold");
-            assert_true(margin_of(&own->reqs, S_REQ_TIME_MIN) <= brute + 1e-9);
+            assert_true(margin_of(&own->run.reqs, S_REQ_TIME_MIN) <= brute + 1e-9);
             /* the row over all the cases is another case's, and passes */
             assert_true(w->w[TOL_SHORTEST_TIME].case_index != own->case_index);
-            assert_true(w->w[TOL_SHORTEST_TIME].reqs.all_pass);
+            assert_true(w->w[TOL_SHORTEST_TIME].run.reqs.all_pass);
         } else {
             assert_true(brute > 0);
             assert_int_equal(fails, 0);
@@ -415,7 +415,7 @@ static void each_case_is_searched_inside_from_its_own_worst_corner(void **state)
     assert_int_equal(tol_worst_case(d, 0, d->ncases, w, &e), DS_OK);
     const tol_worst_one *o = &w->w[TOL_MAX_LATCH_SPEED];
     assert_string_equal(tol_case_name(d, o->case_index), "ind");
-    assert_true(margin_of(&o->reqs, S_REQ_LATCH_SPEED) <= brute + 1e-9);
+    assert_true(margin_of(&o->run.reqs, S_REQ_LATCH_SPEED) <= brute + 1e-9);
     int fails, judged;
     char buf[1024];
     tol_worst_verdict(d, w, &fails, &judged, buf, sizeof buf);
@@ -442,7 +442,7 @@ static void a_peak_just_inside_a_corner_is_found(void **state)
     diag e = { "" };
     assert_non_null(w);
     assert_int_equal(tol_worst_case(d, 0, 0, w, &e), DS_OK);
-    assert_true(margin_of(&w->w[TOL_MAX_LATCH_SPEED].reqs, S_REQ_LATCH_SPEED) <= inside + 1e-9);
+    assert_true(margin_of(&w->w[TOL_MAX_LATCH_SPEED].run.reqs, S_REQ_LATCH_SPEED) <= inside + 1e-9);
     int fails, judged;
     tol_worst_verdict(d, w, &fails, &judged, NULL, 0);
     assert_true(fails >= 1);
