@@ -291,11 +291,8 @@ void ui_overlay_table(ui_app *app, int h, int w)
         ui_paint_num(cellv[k][x++], 64, ok && r->deployed ? r->latch_ke : NAN);
         ui_paint_num(cellv[k][x++], 64, ok ? r->e_external : NAN);
         ui_paint_num(cellv[k][x++], 64, ok ? r->final_angle / UNITS_DEG : NAN);
-        /* the run's own warnings, as batch mode prints them for it */
-        diag_warnings rw = { 0 };
-        if (ok)
-            run_warnings(r, &rw);
-        snprintf(cellv[k][x++], 64, "%zu", rw.n);
+        /* the run's own warnings (run_family's, as batch mode prints them) */
+        snprintf(cellv[k][x++], 64, "%zu", ok ? c->warnings.n : (size_t)0);
         for (int col = 0; col < ncol; col++)
             if ((int)strlen(cellv[k][col]) > cw[col])
                 cw[col] = (int)strlen(cellv[k][col]);
