@@ -161,10 +161,8 @@ report(names and not bad, "the_run_rooms_names_carry_its_prefix", " ".join(bad))
 # a data table (a top-level initialiser "... = {" to "};") does not count
 # towards its room.  The rooms and functions not yet split are named here,
 # each on its own line, and leave the list when they are split.
-ROOM_EXCEPT = {
-}
-FUNC_EXCEPT = {
-}
+ROOM_EXCEPT = set()   # e.g. {"x.c"}
+FUNC_EXCEPT = set()   # e.g. {"x.c:some_function"}
 def code_lines(lines):
     n, table = 0, False
     for line in lines:
