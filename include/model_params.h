@@ -102,6 +102,7 @@ typedef struct model_params {
     double R, R_ext, R_tot, L;    /* ohm, ohm, ohm, H (R, R_ext at the
                                      environment's temperature)              */
     double R_ext_label;           /* R_ext as given, the run's r_ext (0: R_ext)*/
+    double R_ext_factor;          /* R_ext(T) / R_ext: 1 + tcr (T - T_ref,ext) */
     double k_e, k_t;              /* V s/rad, N m/A                           */
     double J_out, J_r;            /* J_panel + J_gear; rotor inertia         */
     double F_out, F_r;            /* F_hinge + F_gear; rotor viscous         */
@@ -166,6 +167,14 @@ typedef struct model_derived {
  * full model and DP45 for the reduced.  D must be valid. */
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e);
+
+/* P as model_params_from_design gives it at R_EXT, from BASE, which it gave
+ * for the same design, kind and temperature at another R_ext: only what
+ * R_ext changes is derived again (R_ext at the temperature, R_tot, the
+ * "auto" model, the solver), so that a family of runs at many R_ext reads
+ * the design once.  The same bits as model_params_from_design, and its
+ * messages for an R_ext it refuses. */
+ds_status model_params_at_rext(const model_params *base, double r_ext, model_params *p, diag *e);
 
 /* 1 when P's model is linear and time-invariant within each mode (no air
  * drag, no gravity on a tilted hinge): the exact solver takes it. */

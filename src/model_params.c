@@ -146,6 +146,31 @@ static void ground_params(const ground_terms *t, model_params *p)
     p->th_h = t->harness_th;
 }
 
+/* The model P runs: the requested one, or under "auto" the reduced one
+ * where it is as accurate as the solve.  The reduced model is the full
+ * one's outer (slow-manifold) solution: their difference is O(eps)
+ * relative, eps = (L/R_tot) / tau_mech_fast (Tikhonov).  It is provably as
+ * accurate as the solve only when eps is below rtol; then it is also the
+ * cheaper one. */
+static void pick_model(model_params *p)
+{
+    if (p->requested == MODEL_AUTO) {
+        model_derived dv;
+        model_params stiff = *p;
+        stiff.k_s += p->latch_k; /* in contact the stop's stiffness adds */
+        model_derive(&stiff, &dv);
+        p->used = (p->L > 0 && !(dv.tau_e < p->rtol * dv.tau_mech_fast)) ? MODEL_FULL : MODEL_REDUCED;
+    } else {
+        p->used = p->requested;
+    }
+}
+
+/* R_ext's checks, in model_params_from_design's words */
+static ds_status rext_refused(double r_ext, diag *e)
+{
+    return diag_fail(e, DS_ERR_INPUT, "R_ext %g ohm: must be a finite value >= 0", r_ext);
+}
+
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e)
 {
@@ -167,6 +192,7 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     p->R = design_get(d, S_MOTOR_R) * fr;
     p->R_ext = r_ext * fx;
     p->R_ext_label = r_ext;
+    p->R_ext_factor = fx;
     p->R_tot = p->R + p->R_ext;
     p->L = design_get(d, S_MOTOR_L);
     p->k_e = design_get(d, S_MOTOR_KE) * fk;
@@ -199,7 +225,7 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     if (kind != MODEL_AUTO)
         p->requested = kind;
     if (!(r_ext >= 0) || !isfinite(r_ext))
-        return diag_fail(e, DS_ERR_INPUT, "R_ext %g ohm: must be a finite value >= 0", r_ext);
+        return rext_refused(r_ext, e);
     if (!(fr > 0) || !(fk > 0) || !(fx > 0))
         return diag_fail(e, DS_ERR_INPUT, "at environment.temperature %.6g K the %s would not be "
                          "positive: check the temperature coefficients", T,
@@ -209,19 +235,7 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
     if (p->requested == MODEL_FULL && !(p->L > 0))
         return diag_fail(e, DS_ERR_INPUT,
                          "motor.inductance: the full model needs an inductance > 0");
-    if (p->requested == MODEL_AUTO) {
-        /* The reduced model is the full one's outer (slow-manifold)
-         * solution: their difference is O(eps) relative, eps = (L/R_tot) /
-         * tau_mech_fast (Tikhonov).  It is provably as accurate as the solve
-         * only when eps is below rtol; then it is also the cheaper one. */
-        model_derived dv;
-        model_params stiff = *p;
-        stiff.k_s += p->latch_k; /* in contact the stop's stiffness adds */
-        model_derive(&stiff, &dv);
-        p->used = (p->L > 0 && !(dv.tau_e < p->rtol * dv.tau_mech_fast)) ? MODEL_FULL : MODEL_REDUCED;
-    } else {
-        p->used = p->requested;
-    }
+    pick_model(p);
     p->solver_requested = (model_solver)design_choice(d, S_SIM_SOLVER);
     if (p->solver_requested == SOLVER_EXACT && !model_params_linear(p))
         return diag_fail(e, DS_ERR_INPUT,
@@ -230,6 +244,21 @@ ds_status model_params_from_design(const design *d, double r_ext, model_kind kin
                          p->k_air != 0.0 ? "environment.air_density > 0 adds air drag"
                                          : "environment.hinge_tilt > 0 with environment.gravity > 0 adds gravity",
                          p->k_air != 0.0 ? "a torque in w|w|" : "a torque in sin(theta)");
+    model_params_pick_solver(p);
+    return DS_OK;
+}
+
+ds_status model_params_at_rext(const model_params *base, double r_ext, model_params *p, diag *e)
+{
+    *p = *base;
+    p->R_ext = r_ext * base->R_ext_factor;
+    p->R_ext_label = r_ext;
+    p->R_tot = p->R + p->R_ext;
+    if (!(r_ext >= 0) || !isfinite(r_ext))
+        return rext_refused(r_ext, e);
+    if (!(p->R_tot > 0))
+        return diag_fail(e, DS_ERR_INPUT, "R + R_ext must be > 0");
+    pick_model(p);
     model_params_pick_solver(p);
     return DS_OK;
 }

@@ -1121,9 +1121,54 @@ static void rodas4_samples_follow_the_closed_form_between_steps(void **state)
         fail_msg("dense output off the closed form by %.3g (%zu steps)", c.worst, r.steps);
 }
 
+
+/* The parameters at another R_ext from those at one (model_params_at_rext)
+ * are the design's own there, byte for byte (model_params_from_design):
+ * on every shipped design, at R_ext from 0 to 1e9 ohm, where "auto"
+ * changes the model too (a larger R_tot shortens L / R_tot), and a low
+ * temperature that moves R_ext(T); an R_ext refused is refused in the
+ * same words. */
+static void params_at_an_r_ext_are_the_designs_own_there(void **state)
+{
+    (void)state;
+    const char *files[] = { "configs/default.cfg", "configs/paper-table1.cfg", "configs/cases-example.cfg",
+                            "configs/ground-vs-orbit.cfg" };
+    const double rs[] = { 0.0, 1e-3, 1.0, 10.0, 50.0, 333.3, 1e4, 1e6, 1e9 };
+    int models_seen[3] = { 0, 0, 0 };
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
+        for (int variant = 0; variant < 3; variant++) {
+            static design d;
+            diag e = { "" };
+            design_init(&d);
+            assert_int_equal(design_load(&d, files[f], &e), DS_OK);
+            if (variant == 1)
+                assert_int_equal(design_set_text(&d, S_ENV_T, "-40 C", "test", &e), DS_OK);
+            if (variant == 2)
+                assert_int_equal(design_set_text(&d, S_MOTOR_L, "20 mH", "test", &e), DS_OK);
+            model_params base, want, got;
+            assert_int_equal(model_params_from_design(&d, 50.0, MODEL_AUTO, &base, &e), DS_OK);
+            for (size_t k = 0; k < sizeof rs / sizeof rs[0]; k++) {
+                assert_int_equal(model_params_from_design(&d, rs[k], MODEL_AUTO, &want, &e), DS_OK);
+                memset(&got, 0, sizeof got);
+                assert_int_equal(model_params_at_rext(&base, rs[k], &got, &e), DS_OK);
+                if (memcmp(&want, &got, sizeof want) != 0)
+                    fail_msg("%s (variant %d) at %g ohm: the parameters differ", files[f], variant, rs[k]);
+                models_seen[want.used]++;
+            }
+            diag e1 = { "" }, e2 = { "" };
+            assert_int_equal(model_params_from_design(&d, -1.0, MODEL_AUTO, &want, &e1), DS_ERR_INPUT);
+            assert_int_equal(model_params_at_rext(&base, -1.0, &got, &e2), DS_ERR_INPUT);
+            assert_string_equal(e1.msg, e2.msg);
+            assert_int_equal(model_params_at_rext(&base, NAN, &got, &e2), DS_ERR_INPUT);
+        }
+    /* both models were picked somewhere: the "auto" rule was exercised */
+    assert_true(models_seen[MODEL_FULL] > 0 && models_seen[MODEL_REDUCED] > 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(params_at_an_r_ext_are_the_designs_own_there),
         cmocka_unit_test(reduced_model_matches_closed_form_at_50_ohm),
         cmocka_unit_test(reduced_model_matches_closed_form_with_r_ext_zero),
         cmocka_unit_test(lossy_backdrive_and_start_angle_match_closed_form),
