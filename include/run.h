@@ -265,7 +265,11 @@ typedef struct run_case {
  * DS_ERR_INPUT/NOMEM for a design that cannot run at all, and
  * DS_ERR_INTERRUPTED for a run the thread's stop hook stopped
  * (model_stop_set): the cases after it are not run.  The cases run on
- * threads (at most 4, the CPUs'), each case's result the same as on one. */
-ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e);
+ * threads (at most 4, the CPUs'), each case's result the same as on one.
+ * BASE: D's parameters (model_params_from_design at any R_ext, MODEL_AUTO),
+ * from which each case's are derived (model_params_at_rext), so that the
+ * design is read once for the family; NULL: read here, once. */
+ds_status run_family(const design *d, const model_params *base, run_case *cases, size_t n, double dt,
+                     diag *e);
 
 #endif

@@ -81,6 +81,8 @@ typedef struct sheet {
                                             [0]): its glyph and colour, kept
                                             when a member equals R_ext     */
     model_derived derived;
+    model_params params;               /* the current design's parameters at
+                                          its R_ext (sheet_rerun_prepare)    */
     model_kind used;                   /* model of the current design        */
     diag_warnings warnings;            /* the design's physics warnings and,
                                           after them, the current run's (as
@@ -131,6 +133,8 @@ typedef struct sheet_runs {
                                           one the traces have               */
     int family_cases;                  /* in: the named cases (C)            */
     diag_warnings notes;               /* in: the design's own warnings      */
+    model_params base;                 /* in: the design's parameters (at its
+                                          R_ext): its family derives no more */
     run_case cases[1 + SHEET_MAX_FAMILY]; /* r_ext in; results out        */
     size_t ncases;
     int case_slot[1 + SHEET_MAX_FAMILY];

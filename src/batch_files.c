@@ -163,7 +163,7 @@ ds_status batch_files_write_at(const cli_options *o, const design *d, const doub
         return diag_fail(e, DS_ERR_NOMEM, "out of memory");
     for (size_t k = 0; k < nr; k++)
         cases[k].r_ext = rexts[k];
-    if ((st = run_family(d, cases, nr, 0.005, e)) != DS_OK)
+    if ((st = run_family(d, NULL, cases, nr, 0.005, e)) != DS_OK)
         goto cleanup;
     size_t failed = 0;
     for (size_t k = 0; k < nr; k++)

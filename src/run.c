@@ -461,7 +461,7 @@ static void *family_worker(void *arg)
     return NULL;
 }
 
-ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag *e)
+ds_status run_family(const design *d, const model_params *base, run_case *cases, size_t n, double dt, diag *e)
 {
     model_params *p = malloc((n ? n : 1) * sizeof *p);
     diag *ce = calloc(n ? n : 1, sizeof *ce);
@@ -475,11 +475,13 @@ ds_status run_family(const design *d, run_case *cases, size_t n, double dt, diag
         st = diag_fail(e, DS_ERR_NOMEM, "out of memory");
         goto cleanup;
     }
-    /* the design is read once: the cases after the first only change R_ext
-     * (model_params_at_rext: the same bits as from the design) */
+    /* the design is read once (BASE, or for the first case): the cases
+     * only change R_ext (model_params_at_rext: the same bits as from the
+     * design) */
     for (size_t k = 0; k < n; k++)
-        if ((pst = k == 0 ? model_params_from_design(d, cases[k].r_ext, MODEL_AUTO, &p[k], &pe)
-                          : model_params_at_rext(&p[0], cases[k].r_ext, &p[k], &pe)) != DS_OK) {
+        if ((pst = base ? model_params_at_rext(base, cases[k].r_ext, &p[k], &pe)
+                   : k == 0 ? model_params_from_design(d, cases[k].r_ext, MODEL_AUTO, &p[k], &pe)
+                            : model_params_at_rext(&p[0], cases[k].r_ext, &p[k], &pe)) != DS_OK) {
             /* the cases before it run, as the one-thread loop ran them */
             n = k;
             break;

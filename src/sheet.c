@@ -514,12 +514,14 @@ ds_status sheet_rerun_prepare(sheet *s, sheet_runs *r, diag *e)
     if (st != DS_OK)
         return st;
     model_derive(&p, &s->derived);
+    s->params = p;
     s->used = p.used;
     s->warnings.n = 0;
     s->warnings.dropped = 0;
     run_design_notes(&s->d, &s->warnings, NULL);
     s->n_design_warnings = s->warnings.n;
     r->d = s->d;
+    r->base = p;
     r->dt = s->dt;
     r->family_cases = s->family_cases;
     r->notes = s->warnings;
@@ -559,7 +561,7 @@ static ds_status runs_of_cases(sheet_runs *r, diag *e)
     for (; k < r->ncases && st == DS_OK; k++) {
         if ((st = tol_case_design(&r->d, k, dc, e)) != DS_OK)
             break;
-        if ((st = run_family(dc, &r->cases[k], 1, r->dt, e)) != DS_OK)
+        if ((st = run_family(dc, NULL, &r->cases[k], 1, r->dt, e)) != DS_OK)
             break;
         r->case_reqs[k].n = 0;
         if (r->cases[k].status == DS_OK) /* judged by its own design's limits */
@@ -593,7 +595,7 @@ ds_status sheet_runs_compute(sheet_runs *r, diag *e)
 {
     if (r->family_cases)
         return runs_of_cases(r, e);
-    ds_status st = run_family(&r->d, r->cases, r->ncases, r->dt, e);
+    ds_status st = run_family(&r->d, &r->base, r->cases, r->ncases, r->dt, e);
     if (st != DS_OK)
         return st;
     /* sample finely enough for the plot's resolution next time: about
@@ -606,7 +608,7 @@ ds_status sheet_runs_compute(sheet_runs *r, diag *e)
     if (want < 1e-4) want = 1e-4;
     if (want < r->dt * 0.5 || want > r->dt * 2) {
         r->dt = want;
-        st = run_family(&r->d, r->cases, r->ncases, r->dt, e);
+        st = run_family(&r->d, &r->base, r->cases, r->ncases, r->dt, e);
     }
     return st;
 }

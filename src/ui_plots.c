@@ -28,14 +28,13 @@ static double plot_t_end(const ui_app *app)
 static int impact_window(const ui_app *app, double *t0, double *t1)
 {
     const sheet *s = &app->sh;
-    model_params p;
-    diag e = { "" };
     if (!app->zoom || s->ncases == 0 || s->cases[0].status != DS_OK || !s->cases[0].run.model.latch_compliant
-        || !s->cases[0].run.model.deployed
-        || model_params_from_design(&s->d, s->cases[0].r_ext, MODEL_AUTO, &p, &e) != DS_OK)
+        || !s->cases[0].run.model.deployed)
         return 0;
     const model_result *r = &s->cases[0].run.model;
-    double T = model_latch_period(&p);
+    /* the design's parameters as the rerun derived them (the contact's
+     * period does not depend on R_ext) */
+    double T = model_latch_period(&s->params);
     *t0 = r->deploy_time - 0.25 * T;
     *t1 = fmin(r->final_time, r->deploy_time + 25 * T);
     return *t1 > *t0;

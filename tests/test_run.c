@@ -253,9 +253,13 @@ static void the_family_on_threads_gives_each_case_the_one_case_answer(void **sta
             fam[k].r_ext = one[k].r_ext = r[k];
             fam[k].trace.n = one[k].trace.n = 0;
         }
-        assert_int_equal(run_family(&d, fam, N, 0.005, &e), DS_OK);
+        /* the family from the design's parameters at 50 ohm (the screen's),
+         * each case alone from the design itself */
+        model_params base;
+        assert_int_equal(model_params_from_design(&d, 50.0, MODEL_AUTO, &base, &e), DS_OK);
+        assert_int_equal(run_family(&d, &base, fam, N, 0.005, &e), DS_OK);
         for (int k = 0; k < N; k++)
-            assert_int_equal(run_family(&d, &one[k], 1, 0.005, &e), DS_OK);
+            assert_int_equal(run_family(&d, NULL, &one[k], 1, 0.005, &e), DS_OK);
         for (int k = 0; k < N; k++) {
             assert_int_equal(fam[k].status, DS_OK);
             assert_int_equal(one[k].status, DS_OK);
@@ -278,7 +282,7 @@ static void the_family_on_threads_gives_each_case_the_one_case_answer(void **sta
             model_stop keep = model_stop_get(), stop = { always_stop, NULL };
             model_stop_set(stop);
             e.msg[0] = '\0';
-            assert_int_equal(run_family(&d, fam, N, 0.005, &e), DS_ERR_INTERRUPTED);
+            assert_int_equal(run_family(&d, NULL, fam, N, 0.005, &e), DS_ERR_INTERRUPTED);
             model_stop_set(keep);
             assert_int_equal(fam[0].status, DS_ERR_INTERRUPTED);
             assert_null(strstr(fam[0].error, "not run"));
