@@ -43,6 +43,9 @@ typedef struct sheet_tol {
     tol_worst worst;
     mc_summary mc;
     mc_reqs reqs;
+    diag_warnings warnings;   /* the samples' run warnings, a line a kind
+                                 with its count (mc_run_warnings: the words
+                                 --monte-carlo says them in)                */
 } sheet_tol;
 
 /* The worst case over the cases and corners of D, then SHEET_TOL_SAMPLES

@@ -120,6 +120,9 @@ const char *ui_app_log_entry(const ui_app *app, size_t i);
  * runs') that were not in the previous batch. */
 void ui_app_log_new_warnings(ui_app *app);
 
+/* Add each of W's warnings to the log, after WHAT ("warning (W)"). */
+void ui_app_log_warnings(ui_app *app, const diag_warnings *w, const char *what);
+
 void ui_app_set_message(ui_app *app, int is_error, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))

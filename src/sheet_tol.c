@@ -123,6 +123,7 @@ ds_status sheet_tol_run(sheet_tol *t, const design *d, tol_progress_fn wc_progre
     /* the worst case is done: it stays, whatever the samples do */
     t->valid = 1;
     memset(&t->reqs, 0, sizeof t->reqs);
+    t->warnings.n = t->warnings.dropped = 0;
     static const mc_pool none;
     mc_pool p = none;
     p.d = d;
@@ -159,8 +160,10 @@ ds_status sheet_tol_run(sheet_tol *t, const design *d, tol_progress_fn wc_progre
         /* the summary of the first samples done (a failed sample's error stays) */
         diag se = { "" };
         ds_status sst = mc_summarize(p.recs, p.prefix, 1, &t->reqs, &t->mc, &se);
-        if (sst == DS_OK)
+        if (sst == DS_OK) {
             t->mc_done = p.prefix;
+            mc_run_warnings(p.recs, p.prefix, &t->warnings);
+        }
         else if (st == DS_OK) {
             st = sst;
             *e = se;

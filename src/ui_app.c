@@ -55,3 +55,9 @@ void ui_app_log_new_warnings(ui_app *app)
     app->logged = app->sh.warnings;
     app->logged_family = app->sh.family_warnings;
 }
+
+void ui_app_log_warnings(ui_app *app, const diag_warnings *w, const char *what)
+{
+    static const diag_warnings none;
+    log_new(app, w, &none, what);
+}

@@ -288,9 +288,12 @@ static unsigned tol_done(ui_app *app, ui_job *j, int stopped)
             tol_worst_verdict(&j->d, w, &fails, &judged, own + strlen(own), sizeof own - strlen(own));
         }
         ui_app_set_message(app, 0, "worst case: %zu runs (%s) and %zu Monte Carlo samples of the nominal case: see "
-                       "the results%s%s", w->runs, w->exhaustive ? "every corner" : "searched from the sensitivities",
-                       t->mc_done, own, before);
+                       "the results%s%s%s", w->runs, w->exhaustive ? "every corner" : "searched from the sensitivities",
+                       t->mc_done, own, t->warnings.n ? "; the samples' run warnings are in the log (l)" : "", before);
     }
+    /* the samples' run warnings, as --monte-carlo says them */
+    if (t->valid)
+        ui_app_log_warnings(app, &t->warnings, "warning (W)");
     if (t->valid && !stale)
         sheet_move(&app->sh, 100000); /* on the last value the table shows */
     return UI_REDRAW;
