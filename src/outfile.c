@@ -375,9 +375,9 @@ ds_status outfile_check_distinct(const outfile_name *names, size_t n, diag *e)
 ds_status outfile_failed(const outfile *o, ds_status st, diag *e)
 {
     char msg[sizeof e->msg];
-    size_t n = strlen(o->path);
-    if (st != DS_ERR_IO || (strncmp(e->msg, o->path, n) == 0 && e->msg[n] == ':'))
-        return st; /* not a write error, or named already */
+    /* a writer on O's stream knows no path: its message never names it */
+    if (st != DS_ERR_IO)
+        return st; /* not a write error */
     snprintf(msg, sizeof msg, "%s", e->msg[0] ? e->msg : "write error");
     diag_fail(e, st, "%s: %s", o->path, msg);
     return st;

@@ -5,11 +5,11 @@
 # code says what happened: no src/ file searches a diag's or a warning's
 # text (strstr, strncmp, strcasestr on a .msg or ->msg), the screen's
 # nudge asks for a value on DS_ERR_NEEDS_VALUE, and the screen's marks come
-# from the warnings' keys.  outfile.c's check that a write error's message
-# names its file already is the one exception left (named here; it leaves
-# the list when outfile_failed is told so by its callers).
+# from the warnings' keys.  Exceptions would be named in EXCEPT (none:
+# outfile_failed's check that a writer's message named its file, which a
+# writer on a stream never does, is gone).
 . tests/tap.sh
-EXCEPT='src/outfile.c'
+EXCEPT=''
 bad=$(grep -nE '\bstr(str|ncmp|casestr)[[:space:]]*\([^;]*(\.|->)msg\b' src/*.c | while IFS= read -r line; do
     case " $EXCEPT " in *" ${line%%:*} "*) ;; *) printf '%s\n' "$line" ;; esac; done)
 if [ -z "$bad" ]; then ok "no_code_searches_a_message_for_words"
