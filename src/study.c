@@ -293,6 +293,13 @@ ds_status study_solve(const design *d, const study_target *t, const study_search
                          t->q == RUN_Q_MOTOR_MARGIN ? "spring.stiffness" : "circuit.external_resistance");
     if (!isfinite(t->value))
         return diag_fail(e, DS_ERR_INPUT, "%s: the target must be a finite number", run_quantity_name(t->q));
+    /* the lock-up quantities are a compliant latch's: on a rigid one they
+     * have no value at any key, which is no "does not latch" */
+    if ((t->q == RUN_Q_LATCH_TORQUE || t->q == RUN_Q_GEAR_TORQUE || t->q == RUN_Q_LATCH_REBOUND)
+        && !(design_get(d, S_LATCH_K) > 0) && srch->key != S_LATCH_K)
+        return diag_fail(e, DS_ERR_INPUT, "%s is a compliant latch's and the design's latch is rigid "
+                         "(latch.stiffness = 0): set latch.stiffness (e.g. --set \"latch.stiffness=1e6 N m/rad\") "
+                         "to solve for it, or solve --for latch.stiffness", run_quantity_name(t->q));
     if ((st = study_search_scan_init(&sc, d, srch, 1, t->q, e)) != DS_OK)
         return st;
     if ((st = study_search_scan_grid(&sc)) != DS_OK || (st = study_search_scan_cliffs(&sc)) != DS_OK ||

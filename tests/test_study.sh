@@ -379,5 +379,13 @@ assert latches(w["recommended"])
      >/dev/null 2>"$T/cg.err"; rc=$?
 check "a_case_s_own_value_of_the_searched_key_sets_the_default_range" sh -c \
     "[ $rc -eq 2 ] && grep -q 'over environment.gravity 0.00981 m/s^2 .. 100 m/s^2' '$T/cg.err'"
+# a lock-up quantity on a rigid latch has no value at any R_ext: the solve
+# says why and what to set (it said "the panel does not latch anywhere")
+for q in "latch_torque=10 N m" "gear_torque=1 N m" "latch_rebound=1 deg"; do
+    "$D" --batch configs/default.cfg --solve "$q" >/dev/null 2>"$T/rigid.err"; rc=$?
+    check "solving_${q%%=*}_on_a_rigid_latch_says_the_latch_is_rigid" sh -c \
+        "[ $rc -eq 2 ] && grep -q 'latch is rigid (latch.stiffness = 0): set latch.stiffness' '$T/rigid.err' &&
+         ! grep -q 'does not latch' '$T/rigid.err'"
+done
 run_queue
 exit 0
