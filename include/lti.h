@@ -148,6 +148,11 @@ lti_fn lti_fn_affine(const lti_piece *p, const double *c, double d, double g0);
 void lti_fn_eq(const lti_mode *m, const double *c, double d, double *ka, double *na);
 lti_fn lti_fn_affine_eq(const lti_piece *p, const double *c, double ka, double na, double g0);
 lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f);
+/* F scaled by a power of 2 (exactly) so that its largest term is near 1,
+ * when it is far from it (beyond 2^+-64): a function only searched for
+ * its roots and signs, whose tiny terms would otherwise round in the
+ * subnormal range. */
+void lti_fn_normalize(lti_fn *f);
 /* lti_fn_eval: F's value from lti_phi's values (inline: the root search
  * calls it at every point it visits). */
 static inline double lti_fn_eval(const lti_fn *f, const double phi[LTI_NPHI])

@@ -526,6 +526,31 @@ lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f)
 }
 
 
+/* A root's place and a value's sign do not depend on the function's
+ * scale, and scaling by a power of 2 is exact; but a function whose terms
+ * are near the subnormal range (a current of 1e-300 A with a gear
+ * efficiency of 1e-300) has no relative precision left there: its value
+ * rounds to +-4.9e-324 or 0 at random and the search found a "root" every
+ * 2e-14 s for ever.  Scaled so that its largest term is near 1 it is
+ * evaluated in full precision.  Functions of ordinary size (terms within
+ * 2^-64 .. 2^64 of 1) are left as they are, so their bits do not change. */
+void lti_fn_normalize(lti_fn *f)
+{
+    double s = fmax(fmax(fmax(fabs(f->k0), f->n0), fmax(fabs(f->ka), f->na)),
+                    fmax(fabs(f->k[0]), fmax(fabs(f->k[1]), fabs(f->k[2]))));
+    if (!(s > 0.0) || !isfinite(s))
+        return;
+    int e = ilogb(s);
+    if (e >= -64 && e <= 64)
+        return;
+    f->k0 = ldexp(f->k0, -e);
+    f->n0 = ldexp(f->n0, -e);
+    f->ka = ldexp(f->ka, -e);
+    f->na = ldexp(f->na, -e);
+    for (int k = 0; k < 3; k++)
+        f->k[k] = ldexp(f->k[k], -e);
+}
+
 double lti_fn_bound(const lti_piece *p, const lti_fn *f)
 {
     const lti_mode *m = p->m;

@@ -469,6 +469,24 @@ static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sig
     return break_search(p, f, sign, n, t_lo, t_hi, t_abs, blo, which, t_out, out);
 }
 
+/* Whether F is 0 at every time from the one of PHI on: its constant term
+ * is 0 and each of its terms has decayed to 0 (the exponential underflowed,
+ * so it stays 0: E, a real root's e^{lam t}, or both of the pair's
+ * coordinates, which share e^{alpha t}).  A function decayed to its
+ * equilibrium 0 (a derivative long after the motion has settled, an
+ * efficiency of 1e-300 that leaves the panel creeping for minutes) was
+ * found at a root there again and again without end. */
+static int decayed_to_zero(const lti_mode *m, const lti_fn *f, const double phi[LTI_NPHI])
+{
+    if (f->ka != 0.0)
+        return 0;
+    if (f->k[0] != 0.0 && phi[3] != 0.0)
+        return 0;
+    if (m->eig)
+        return (f->k[1] == 0.0 || phi[4] == 0.0) && (f->k[2] == 0.0 || phi[5] == 0.0);
+    return (f->k[1] == 0.0 && f->k[2] == 0.0) || (phi[4] == 0.0 && phi[5] == 0.0);
+}
+
 /* The search proper (first_root) needs each function strictly on its side
  * at t_lo.  A function on the other side by rounding (its value within
  * the noise of the closed form's constant term) that moves to its side is
@@ -507,6 +525,10 @@ lti_status lti_root_first_phi(const lti_piece *p, const lti_fn *f, const int *si
         double D = sign[j] * (f[j].k[0] * dphi[0] + f[j].k[1] * dphi[1] + f[j].k[2] * dphi[2]);
         if (D > 0 && G == 0)
             continue; /* at zero, moving to its side: on it at once */
+        if (G == 0 && D == 0 && decayed_to_zero(p->m, &f[j], phi)) {
+            s[j] = 0; /* zero from here on: it crosses nothing */
+            continue;
+        }
         if (D > 0) {
             armed[j] = 0;
             s[j] = -sign[j];

@@ -335,11 +335,17 @@ static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lt
     lti_phi(e->pc.m, 0.0, phi, dphi);
     for (size_t k = 0; k < nw; k++)
         pk[k] = fabs(lti_fn_eval(&base[k], phi));
-    for (;;) {
+    for (size_t still = 0;;) {
         int w;
+        double t_was = t;
         lti_status s = lti_root_first_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
         if (s != LTI_OK || w < 0)
             return s;
+        /* roots at one instant: each function's, twice at most (see
+         * piece_first_event) */
+        still = t == t_was ? still + 1 : 0;
+        if (still > 2 * nw + 2)
+            return LTI_NO_PROGRESS;
         pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
         sd[w] = -sd[w];
     }
@@ -389,6 +395,7 @@ static void piece_events(model_sys_ctx *c, const exact_mode *M, const exact_piec
             continue; /* constant in this mode: cannot cross */
         double g0 = events[j].g(t, y, c);
         F->fn[j] = lti_fn_affine_eq(&e->pc, cv, M->ev_ka[j], M->ev_na[j], g0);
+        lti_fn_normalize(&F->fn[j]); /* searched only: its scale does not matter */
         double noise = 64.0 * DBL_EPSILON * (fabs(d) + fabs(cv[0] * y[0]) + fabs(cv[1] * y[1])
                                              + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
         if (same)
@@ -427,6 +434,7 @@ static void piece_peaks(model_sys_ctx *c, const exact_mode *M, const exact_piece
         if (bound + slack < *peak_of(e->r, k))
             continue;
         F->fn[nev + nw] = lti_fn_deriv(&e->pc, &F->base[nw]);
+        lti_fn_normalize(&F->fn[nev + nw]);
         F->sign[nev + nw] = lti_root_sign_after(&e->pc, &F->fn[nev + nw], 0.0, 0);
         F->wk[F->nw++] = k;
     }
@@ -445,7 +453,7 @@ static int piece_first_event(const exact_mode *M, const exact_piece *e, const od
     double tau = 0.0;
     *h = hmax;
     lti_phi(&M->m, tau, phi_h, dphi_h);
-    for (;;) {
+    for (size_t still = 0;;) {
         int w;
         double tr;
         if (lti_root_first_phi(&e->pc, F->fn, F->sign, nev + F->nw, tau, hmax, e->t0, phi_h, dphi_h, &w, &tr,
@@ -453,6 +461,15 @@ static int piece_first_event(const exact_mode *M, const exact_piece *e, const od
             return -1;
         if (w < 0)
             return 0;
+        /* Several functions may have a root at one instant (the speed's
+         * and the current's peaks), each flipped once, or twice for a
+         * function that touches 0 there; more roots than that at one
+         * instant is a search that goes nowhere (a function at 0 by
+         * rounding, crossing back and forth): the piece goes to Rodas4
+         * instead of hanging. */
+        still = tr == tau ? still + 1 : 0;
+        if (still > 2 * (nev + F->nw) + 2)
+            return -1;
         if ((size_t)w >= nev) {
             /* a peak of a watched function */
             size_t k = (size_t)w - nev;

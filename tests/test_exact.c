@@ -13,6 +13,7 @@
 #include <float.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "design.h"
 #include "design_read.h"
@@ -430,6 +431,40 @@ static void microsecond_contacts_end_where_the_matrix_exponential_says(void **st
     }
 }
 
+/* An efficiency of 1e-300 (J = J_out + n^2 J_r / eta_b of 1e300): the
+ * panel creeps by 1e-295 deg in the run's 600 s.  The current's terms were
+ * near the subnormal range, where its value rounds to 0 or 4.9e-324 at
+ * random, and the derivatives decay to exactly 0 by 55 s: the search found a
+ * root every 2e-14 s, or the same root for ever, and the run never ended
+ * (nor heeded SIGTERM).  The run must end, agree with Rodas4, and scale as
+ * the run at 1e-30 does (the motion is proportional to eta there). */
+static void a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run(void **state)
+{
+    (void)state;
+    alarm(120); /* a hang guard, not a bet on the machine's speed */
+    for (int k = 0; k < 2; k++) {
+        model_kind kind = k ? MODEL_FULL : MODEL_REDUCED;
+        model_params p = base(50, kind), q;
+        p.eta_b = p.eta_f = 1e-300;
+        p.max_time = 600;
+        q = p;
+        q.eta_b = q.eta_f = 1e-30;
+        model_result r = run_ok(&p, "eta 1e-300"), r30 = run_ok(&q, "eta 1e-30");
+        model_params pr = with(p, SOLVER_RODAS4, 1e-10);
+        model_result rr = run_ok(&pr, "eta 1e-300, rodas4");
+        const char *nm = k ? "full" : "reduced";
+        assert_int_equal(r.outcome, rr.outcome);
+        assert_false(r.deployed);
+        if (!(r.final_angle > 0))
+            fail_msg("%s: final angle %g", nm, r.final_angle);
+        near(nm, "final angle", r.final_angle, rr.final_angle, 1e-6, 0);
+        near(nm, "final angle / the run at 1e-30's, times 1e270", r.final_angle / r30.final_angle * 1e270, 1.0,
+             1e-6, 0);
+        near(nm, "peak speed", r.peak_speed, rr.peak_speed, 1e-6, 0);
+    }
+    alarm(0);
+}
+
 static void exact_refuses_nonlinear_designs_naming_the_key(void **state)
 {
     (void)state;
@@ -467,6 +502,7 @@ int main(void)
         cmocka_unit_test(a_grazing_latch_is_neither_missed_nor_invented),
         cmocka_unit_test(microsecond_contacts_end_where_the_matrix_exponential_says),
         cmocka_unit_test(exact_refuses_nonlinear_designs_naming_the_key),
+        cmocka_unit_test(a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
