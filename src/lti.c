@@ -536,13 +536,17 @@ lti_fn lti_fn_deriv(const lti_piece *p, const lti_fn *f)
  * 2^-64 .. 2^64 of 1) are left as they are, so their bits do not change. */
 void lti_fn_normalize(lti_fn *f)
 {
-    double s = fmax(fmax(fmax(fabs(f->k0), f->n0), fmax(fabs(f->ka), f->na)),
-                    fmax(fabs(f->k[0]), fmax(fabs(f->k[1]), fabs(f->k[2]))));
-    if (!(s > 0.0) || !isfinite(s))
+    /* the largest term, by comparisons (this runs for every function of
+     * every piece; n0 >= |k0| and na >= |ka| by their definitions) */
+    double s = f->n0 > f->na ? f->n0 : f->na;
+    for (int k = 0; k < 3; k++) {
+        double a = fabs(f->k[k]);
+        if (a > s)
+            s = a;
+    }
+    if ((s >= 0x1p-64 && s <= 0x1p64) || !(s > 0.0) || !isfinite(s))
         return;
     int e = ilogb(s);
-    if (e >= -64 && e <= 64)
-        return;
     f->k0 = ldexp(f->k0, -e);
     f->n0 = ldexp(f->n0, -e);
     f->ka = ldexp(f->ka, -e);
