@@ -13,11 +13,15 @@
 #include <float.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "design.h"
 #include "design_read.h"
 #include "model.h"
+#include "run.h"
+#include "settings.h"
 
 #define PI 3.14159265358979323846
 #define DEG (PI / 180.0)
@@ -465,6 +469,82 @@ static void a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run(void **s
     alarm(0);
 }
 
+/* Every real key of the default design (rigid and with a compliant
+ * latch, full and reduced) at its range's ends and near them (its least
+ * value, 1e-12 of the default where the range starts at 0, its largest,
+ * and the default times 1e6 and 1e-6, where in range): each run ends, in
+ * a child process with a 120 s hang guard, by an answer or an error, never
+ * a signal.  It found three runs that never ended (gearbox.efficiency,
+ * gearbox.backdrive_efficiency and spring.stiffness at 1e-300). */
+static void every_real_key_at_the_ends_of_its_range_ends_its_run(void **state)
+{
+    (void)state;
+    static const char *extra[][2] = { { NULL, NULL },
+                                      { "latch.stiffness=1e6 N m/rad", "latch.damping=1 N m s/rad" },
+                                      { "simulation.model=reduced", NULL } };
+    char bad[2048] = "";
+    int runs = 0;
+    for (size_t x = 0; x < sizeof extra / sizeof extra[0]; x++) {
+        static design d0;
+        diag e = { "" };
+        design_init(&d0);
+        assert_int_equal(design_load(&d0, "configs/default.cfg", &e), DS_OK);
+        for (int k = 0; k < 2; k++)
+            if (extra[x][k])
+                assert_int_equal(design_set_assignment(&d0, extra[x][k], &e), DS_OK);
+        for (int id = 0; id < S_COUNT; id++) {
+            const settings_info *s = &settings_table[id];
+            if (s->type != SET_REAL)
+                continue;
+            double lo = s->min, hi = s->max, def = design_get(&d0, (settings_id)id), v[5];
+            int nv = 0;
+            v[nv++] = (s->flags & SETF_MIN_OPEN) ? (lo == 0 ? 1e-300 : lo * (1 + 1e-12)) : lo;
+            if (lo == 0)
+                v[nv++] = 1e-12 * (isfinite(def) && def != 0 ? fabs(def) : 1);
+            v[nv++] = isfinite(hi) ? hi : 1e300;
+            if (isfinite(def) && def != 0) {
+                v[nv++] = def * 1e6;
+                v[nv++] = def * 1e-6;
+            }
+            for (int j = 0; j < nv; j++) {
+                double num;
+                char why[256];
+                if (!(v[j] >= lo && v[j] <= hi)
+                    || design_value_from_number((settings_id)id, v[j], &num, why, sizeof why) != 0)
+                    continue;
+                runs++;
+                fflush(NULL);
+                pid_t pid = fork();
+                assert_true(pid >= 0);
+                if (pid == 0) {
+                    alarm(120);
+                    static design d;
+                    d = d0;
+                    design_assign_number(&d, (settings_id)id, num);
+                    run_result r;
+                    diag e2 = { "" };
+                    (void)run_design(&d, &r, &e2);
+                    _exit(0);
+                }
+                int ws;
+                assert_int_equal(waitpid(pid, &ws, 0), pid);
+                if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
+                    size_t l = strlen(bad);
+                    snprintf(bad + l, sizeof bad - l, "\n  %s%s%s: %s.%s = %.6g: %s", extra[x][0] ? extra[x][0] : "",
+                             extra[x][1] ? ", " : "", extra[x][1] ? extra[x][1] : "", s->group, s->name, num,
+                             WIFSIGNALED(ws) && WTERMSIG(ws) == SIGALRM ? "did not end in 120 s"
+                             : WIFSIGNALED(ws)                         ? strsignal(WTERMSIG(ws))
+                                                                       : "exit status not 0");
+                }
+            }
+        }
+    }
+    if (bad[0])
+        fail_msg("runs that did not end with an answer or an error:%s", bad);
+    if (runs < 300)
+        fail_msg("only %d runs: the range's ends were not reached", runs);
+}
+
 static void exact_refuses_nonlinear_designs_naming_the_key(void **state)
 {
     (void)state;
@@ -503,6 +583,7 @@ int main(void)
         cmocka_unit_test(microsecond_contacts_end_where_the_matrix_exponential_says),
         cmocka_unit_test(exact_refuses_nonlinear_designs_naming_the_key),
         cmocka_unit_test(a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run),
+        cmocka_unit_test(every_real_key_at_the_ends_of_its_range_ends_its_run),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
