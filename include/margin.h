@@ -35,6 +35,7 @@
 #define DEPLOYSIM_MARGIN_H
 
 #include "design.h"
+#include "ground.h"
 
 typedef enum margin_factors { MARGIN_THEORETICAL = 0, MARGIN_MEASURED } margin_factors;
 
@@ -90,6 +91,10 @@ void margin_compute(const margin_inputs *in, margin_report *out);
 
 /* The two together from a design. */
 void margin_from_design(const design *d, margin_report *out);
+
+/* The same with D's ground terms G given (ground_terms_from_design, which
+ * succeeded; see model_params_from_design_ground). */
+void margin_from_design_ground(const design *d, const ground_terms *g, margin_report *out);
 
 /* A note naming the editions, clauses and factor set used and the
  * resistive torques that entered (every summary carries it). */

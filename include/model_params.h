@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include "design.h"
 #include "diag.h"
+#include "ground.h"
 
 typedef enum model_kind { MODEL_AUTO = 0, MODEL_FULL, MODEL_REDUCED } model_kind;
 
@@ -167,6 +168,13 @@ typedef struct model_derived {
  * full model and DP45 for the reduced.  D must be valid. */
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e);
+
+/* The same with D's ground terms G given (ground_terms_from_design, which
+ * succeeded): a caller that needs them for the margins too (a judged run
+ * of a design it has just changed, as a Monte Carlo sample) derives them
+ * once.  The same bits. */
+ds_status model_params_from_design_ground(const design *d, const ground_terms *g, double r_ext, model_kind kind,
+                                          model_params *p, diag *e);
 
 /* P as model_params_from_design gives it at R_EXT, from BASE, which it gave
  * for the same design, kind and temperature at another R_ext: only what

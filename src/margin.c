@@ -29,7 +29,8 @@ static const double ecss_ha[2] = { 3.0, 1.5 };
  * acceptance at extremes, acceptance at ambient) 2.50. */
 static const double nasa_fsv[2] = { 3.0, 2.5 };
 
-void margin_inputs_from_design(const design *d, margin_inputs *in)
+/* The inputs but the harness's (ground_terms) */
+static void inputs_but_harness(const design *d, margin_inputs *in)
 {
     memset(in, 0, sizeof *in);
     in->k_s = design_get(d, S_SPRING_K);
@@ -39,9 +40,23 @@ void margin_inputs_from_design(const design *d, margin_inputs *in)
     /* the motor's friction as the output sees it while it is back-driven */
     in->friction = design_get(d, S_PANEL_TF) + design_get(d, S_GEAR_TF)
                    + design_get(d, S_GEAR_N) * design_get(d, S_MOTOR_TF) / design_get(d, S_GEAR_ETA_B);
-    /* the harness at the design's temperature (its cold factor), with its
-       elastic part; a design ground.c refuses runs nowhere, so its factor
-       falls back to 1 here */
+    in->factors = (margin_factors)design_choice(d, S_MARGIN_FACTORS);
+}
+
+/* the harness at the design's temperature (its cold factor), with its
+   elastic part */
+static void harness_from(const ground_terms *g, margin_inputs *in)
+{
+    in->harness = g->harness;
+    in->harness_k = g->harness_k;
+    in->harness_th = g->harness_th;
+}
+
+void margin_inputs_from_design(const design *d, margin_inputs *in)
+{
+    inputs_but_harness(d, in);
+    /* a design ground.c refuses runs nowhere, so its factor falls back to
+       1 here */
     ground_terms g;
     diag e;
     if (ground_terms_from_design(d, &g, &e) != DS_OK) {
@@ -49,10 +64,7 @@ void margin_inputs_from_design(const design *d, margin_inputs *in)
         g.harness_k = design_get(d, S_PANEL_HARNESS_K);
         g.harness_th = design_get(d, S_PANEL_HARNESS_TH);
     }
-    in->harness = g.harness;
-    in->harness_k = g.harness_k;
-    in->harness_th = g.harness_th;
-    in->factors = (margin_factors)design_choice(d, S_MARGIN_FACTORS);
+    harness_from(&g, in);
 }
 
 /* The harness's resistive torque at TH: the constant part and the elastic
@@ -203,6 +215,14 @@ void margin_from_design(const design *d, margin_report *out)
 {
     margin_inputs in;
     margin_inputs_from_design(d, &in);
+    margin_compute(&in, out);
+}
+
+void margin_from_design_ground(const design *d, const ground_terms *g, margin_report *out)
+{
+    margin_inputs in;
+    inputs_but_harness(d, &in);
+    harness_from(g, &in);
     margin_compute(&in, out);
 }
 

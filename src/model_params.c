@@ -174,11 +174,20 @@ static ds_status rext_refused(double r_ext, diag *e)
 ds_status model_params_from_design(const design *d, double r_ext, model_kind kind,
                                    model_params *p, diag *e)
 {
-    memset(p, 0, sizeof *p);
     ground_terms gt;
     ds_status gs = ground_terms_from_design(d, &gt, e);
-    if (gs != DS_OK)
+    if (gs != DS_OK) {
+        memset(p, 0, sizeof *p);
         return gs;
+    }
+    return model_params_from_design_ground(d, &gt, r_ext, kind, p, e);
+}
+
+ds_status model_params_from_design_ground(const design *d, const ground_terms *g, double r_ext, model_kind kind,
+                                          model_params *p, diag *e)
+{
+    memset(p, 0, sizeof *p);
+    const ground_terms gt = *g;
     p->n = design_get(d, S_GEAR_N);
     p->eta_f = design_get(d, S_GEAR_ETA);
     p->eta_b = design_get(d, S_GEAR_ETA_B);

@@ -174,11 +174,21 @@ ds_status run_design_at_margins(const design *d, double r_ext, model_kind kind, 
                                 void *user, const margin_report *margins, run_result *out, diag *e)
 {
     model_params p;
-    ds_status st = model_params_from_design(d, r_ext, kind, &p, e);
+    ground_terms g;
+    margin_report own;
+    /* the design's ground terms once, for its parameters and (when the
+     * caller has no margins: a design it has just changed) its margins */
+    ds_status st = ground_terms_from_design(d, &g, e);
     if (st != DS_OK)
+        return st;
+    if ((st = model_params_from_design_ground(d, &g, r_ext, kind, &p, e)) != DS_OK)
         return st;
     if ((st = model_run(&p, &out->model, dt, sample, user, e)) != DS_OK)
         return st;
+    if (!margins) {
+        margin_from_design_ground(d, &g, &own);
+        margins = &own;
+    }
     run_judge(d, margins, out);
     return DS_OK;
 }
