@@ -341,10 +341,16 @@ void lti_piece_init(lti_piece *p, const lti_mode *m, const double *x0)
 }
 
 /* e^x and e^x - 1 without libm's slow path for an underflowing e^x (the
- * full model's fast pole long after its transient). */
+ * full model's fast pole long after its transient).  0 from where e^x
+ * would be subnormal (x < -708, e^x < 2.2e-308), not from where it
+ * underflows altogether (-745): a subnormal term has lost its relative
+ * precision, and a function whose terms were all subnormal rounded to
+ * either sign at random, so that the search near a fast pair's underflow
+ * found a root every few microseconds for ever (a viscous friction of 1 N m
+ * s/rad with no spring); next to a normal term one of 1e-308 adds nothing. */
 static double exp_u(double x)
 {
-    return x < -745.0 ? 0.0 : exp(x);
+    return x < -708.0 ? 0.0 : exp(x);
 }
 
 static double expm1_u(double x)

@@ -437,10 +437,10 @@ static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *s
 
 /* The search from t_lo (BLO: the basis there) to t_hi; *OUT: the basis at
  * *t_out.  While a watched function's E term (the mode's separate real
- * eigenvalue) is on, by steps (step_search); from where e^{mu t} has
- * underflowed to 0 (mu t < -745, exp_u; e^{mu t} - 1 is then -1 exactly),
- * or from t_lo when no function has one, by the pair's structure
- * (break_search). */
+ * eigenvalue) is on, by steps (step_search); from mu t = -746 on, where
+ * e^{mu t} is 0 (exp_u makes it 0 below -708, where it would be
+ * subnormal; e^{mu t} - 1 is then -1 exactly), or from t_lo when no
+ * function has one, by the pair's structure (break_search). */
 static lti_status first_root(const lti_piece *p, const lti_fn *f, const int *sign, size_t n,
                              double t_lo, double t_hi, double t_abs, const basis_at *blo, int *which,
                              double *t_out, basis_at *out)

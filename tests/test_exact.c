@@ -469,13 +469,36 @@ static void a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run(void **s
     alarm(0);
 }
 
+/* Run design D in a child process with a 120 s hang guard: NULL when the
+ * run ended (an answer or an error), else what happened. */
+static const char *run_in_child(const design *d)
+{
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        alarm(120);
+        run_result r;
+        diag e = { "" };
+        (void)run_design(d, &r, &e);
+        _exit(0);
+    }
+    int ws;
+    assert_int_equal(waitpid(pid, &ws, 0), pid);
+    if (WIFEXITED(ws) && WEXITSTATUS(ws) == 0)
+        return NULL;
+    return WIFSIGNALED(ws) && WTERMSIG(ws) == SIGALRM ? "did not end in 120 s"
+           : WIFSIGNALED(ws)                          ? strsignal(WTERMSIG(ws))
+                                                      : "exit status not 0";
+}
+
 /* Every real key of the default design (rigid and with a compliant
  * latch, full and reduced) at its range's ends and near them (its least
  * value, 1e-12 of the default where the range starts at 0, its largest,
- * and the default times 1e6 and 1e-6, where in range): each run ends, in
- * a child process with a 120 s hang guard, by an answer or an error, never
- * a signal.  It found three runs that never ended (gearbox.efficiency,
- * gearbox.backdrive_efficiency and spring.stiffness at 1e-300). */
+ * and the default times 1e6 and 1e-6, where in range): each run ends, by
+ * an answer or an error, never a signal.  It found three runs that never
+ * ended (gearbox.efficiency, gearbox.backdrive_efficiency and
+ * spring.stiffness at 1e-300). */
 static void every_real_key_at_the_ends_of_its_range_ends_its_run(void **state)
 {
     (void)state;
@@ -485,7 +508,7 @@ static void every_real_key_at_the_ends_of_its_range_ends_its_run(void **state)
     char bad[2048] = "";
     int runs = 0;
     for (size_t x = 0; x < sizeof extra / sizeof extra[0]; x++) {
-        static design d0;
+        static design d0, d;
         diag e = { "" };
         design_init(&d0);
         assert_int_equal(design_load(&d0, "configs/default.cfg", &e), DS_OK);
@@ -513,28 +536,13 @@ static void every_real_key_at_the_ends_of_its_range_ends_its_run(void **state)
                     || design_value_from_number((settings_id)id, v[j], &num, why, sizeof why) != 0)
                     continue;
                 runs++;
-                fflush(NULL);
-                pid_t pid = fork();
-                assert_true(pid >= 0);
-                if (pid == 0) {
-                    alarm(120);
-                    static design d;
-                    d = d0;
-                    design_assign_number(&d, (settings_id)id, num);
-                    run_result r;
-                    diag e2 = { "" };
-                    (void)run_design(&d, &r, &e2);
-                    _exit(0);
-                }
-                int ws;
-                assert_int_equal(waitpid(pid, &ws, 0), pid);
-                if (!WIFEXITED(ws) || WEXITSTATUS(ws) != 0) {
+                d = d0;
+                design_assign_number(&d, (settings_id)id, num);
+                const char *what = run_in_child(&d);
+                if (what) {
                     size_t l = strlen(bad);
                     snprintf(bad + l, sizeof bad - l, "\n  %s%s%s: %s.%s = %.6g: %s", extra[x][0] ? extra[x][0] : "",
-                             extra[x][1] ? ", " : "", extra[x][1] ? extra[x][1] : "", s->group, s->name, num,
-                             WIFSIGNALED(ws) && WTERMSIG(ws) == SIGALRM ? "did not end in 120 s"
-                             : WIFSIGNALED(ws)                         ? strsignal(WTERMSIG(ws))
-                                                                       : "exit status not 0");
+                             extra[x][1] ? ", " : "", extra[x][1] ? extra[x][1] : "", s->group, s->name, num, what);
                 }
             }
         }
@@ -543,6 +551,47 @@ static void every_real_key_at_the_ends_of_its_range_ends_its_run(void **state)
         fail_msg("runs that did not end with an answer or an error:%s", bad);
     if (runs < 300)
         fail_msg("only %d runs: the range's ends were not reached", runs);
+}
+
+/* Combinations that a sweep of random triples of keys at their ranges'
+ * ends found never ending: no spring (1e-300 N m/rad) against a viscous
+ * friction of 1 N m s/rad, whose fast pair's terms went subnormal near
+ * their underflow (the search then found a root every few microseconds);
+ * a back-drive efficiency of 1e-300.  Each must end and agree with
+ * Rodas4 on the outcome. */
+static void the_combinations_a_sweep_found_end_their_runs(void **state)
+{
+    (void)state;
+    static const char *sets[][4] = {
+        { "motor.viscous_friction=1 N m s/rad", "spring.stiffness=1e-300 N m/rad", NULL, NULL },
+        { "motor.viscous_friction=1 N m s/rad", "spring.stiffness=1e-300 N m/rad", "latch.stiffness=1e6 N m/rad",
+          "latch.damping=1 N m s/rad" },
+        { "spring.stiffness=1e-300 N m/rad", "panel.mass=10000 kg", "motor.viscous_friction=1 N m s/rad",
+          "latch.stiffness=1e6 N m/rad" },
+        { "gearbox.backdrive_efficiency=1e-300", "motor.viscous_friction=0.377 N m s/rad",
+          "latch.stiffness=1e6 N m/rad", "latch.damping=1 N m s/rad" },
+    };
+    for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++) {
+        static design d;
+        diag e = { "" };
+        design_init(&d);
+        assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
+        for (int j = 0; j < 4; j++)
+            if (sets[k][j] && design_set_assignment(&d, sets[k][j], &e) != DS_OK)
+                fail_msg("%s: %s", sets[k][j], e.msg);
+        const char *what = run_in_child(&d);
+        if (what)
+            fail_msg("%s, %s, ...: %s", sets[k][0], sets[k][1], what);
+        run_result a, b;
+        alarm(120);
+        assert_int_equal(run_design(&d, &a, &e), DS_OK);
+        assert_int_equal(design_set_text(&d, S_SIM_SOLVER, "rodas4", "test", &e), DS_OK);
+        assert_int_equal(run_design(&d, &b, &e), DS_OK);
+        alarm(0);
+        if (a.model.outcome != b.model.outcome)
+            fail_msg("%s, %s, ...: exact %s, rodas4 %s", sets[k][0], sets[k][1], model_outcome_name(a.model.outcome),
+                     model_outcome_name(b.model.outcome));
+    }
 }
 
 static void exact_refuses_nonlinear_designs_naming_the_key(void **state)
@@ -584,6 +633,7 @@ int main(void)
         cmocka_unit_test(exact_refuses_nonlinear_designs_naming_the_key),
         cmocka_unit_test(a_panel_that_creeps_at_an_efficiency_of_1e_300_ends_its_run),
         cmocka_unit_test(every_real_key_at_the_ends_of_its_range_ends_its_run),
+        cmocka_unit_test(the_combinations_a_sweep_found_end_their_runs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
