@@ -31,6 +31,19 @@ lti_status lti_root_first_phi(const lti_piece *p, const lti_fn *f, const int *si
                               double t_lo, double t_hi, double t_abs, const double *phi_lo,
                               const double *dphi_lo, int *which, double *t, double *phi_t, double *dphi_t);
 
+/* The zeros in (T_LO, T_HI] of g1 p1(t) + g2 p2(t), p1 and p2 the pair's
+ * entries of lti_phi's phi(t) (PHI[4], PHI[5]), in closed form: for real
+ * roots one at most (e^{(l1 - l2) t} = -g2 / g1, tanh(g t) = -g g1 / g2,
+ * or t = -g1 / g2), for a complex pair one every pi / beta, of which Z
+ * gets the first two.  Returns how many, in increasing order.  They are a
+ * function's stationary points where its E term is 0 (G: the pair part of
+ * its derivative).  For a complex pair its values there are
+ * f_k = c + (-1)^k C e^{alpha t_k}, c its constant: |f_k| is largest at the
+ * first two (the first with C's sign matching c's gives |c| + C e^{alpha
+ * t}, which no later one of either sign exceeds), so the function's
+ * largest |f| over the interval is at these or at its ends. */
+size_t lti_root_pair_zeros(const lti_mode *m, double g1, double g2, double t_lo, double t_hi, double z[2]);
+
 /* The sign of F just after t: its value's, else (or when AT_ZERO: F is
  * known to be 0 at t, its value only rounding) its first or second
  * derivative's; 0 when all vanish. */

@@ -316,13 +316,11 @@ typedef struct break_memo {
 
 static _Thread_local break_memo memo[64];
 
-static double break_raw(const lti_mode *m, double g1, double g2, size_t slot)
+/* break_raw's number for the mode's KIND (1 eigenvectors, 2 a complex
+ * pair, 3 close real roots, 4 a repeated root), without the memo. */
+static double zero_raw(const lti_mode *m, int kind, double g1, double g2)
 {
-    int kind = m->eig ? 1 : m->gam2 < 0 ? 2 : m->gam2 > 0 ? 3 : 4;
-    double r1 = m->eig ? m->lam1 : m->gam, r2 = m->eig ? m->lam2 : 0.0, v = -HUGE_VAL;
-    break_memo *c = &memo[slot];
-    if (c->kind == kind && c->g1 == g1 && c->g2 == g2 && c->r1 == r1 && c->r2 == r2)
-        return c->v;
+    double v = -HUGE_VAL;
     if (kind == 1) {
         double r = g1 != 0.0 ? -g2 / g1 : 0.0;
         if (r > 0)
@@ -336,6 +334,22 @@ static double break_raw(const lti_mode *m, double g1, double g2, size_t slot)
     } else if (g2 != 0.0) {
         v = -g1 / g2;
     }
+    return v;
+}
+
+static int pair_kind(const lti_mode *m)
+{
+    return m->eig ? 1 : m->gam2 < 0 ? 2 : m->gam2 > 0 ? 3 : 4;
+}
+
+static double break_raw(const lti_mode *m, double g1, double g2, size_t slot)
+{
+    int kind = pair_kind(m);
+    double r1 = m->eig ? m->lam1 : m->gam, r2 = m->eig ? m->lam2 : 0.0;
+    break_memo *c = &memo[slot];
+    if (c->kind == kind && c->g1 == g1 && c->g2 == g2 && c->r1 == r1 && c->r2 == r2)
+        return c->v;
+    double v = zero_raw(m, kind, g1, g2);
     c->kind = kind;
     c->g1 = g1;
     c->g2 = g2;
@@ -357,6 +371,37 @@ static double break_next(const lti_mode *m, double v, double t)
         return z;
     }
     return v > t ? v : HUGE_VAL;
+}
+
+size_t lti_root_pair_zeros(const lti_mode *m, double g1, double g2, double t_lo, double t_hi, double z[2])
+{
+    int kind = pair_kind(m);
+    double v = zero_raw(m, kind, g1, g2);
+    if (!(t_hi > t_lo))
+        return 0;
+    if (kind != 2) {
+        if (v > t_lo && v <= t_hi) {
+            z[0] = v;
+            return 1;
+        }
+        return 0;
+    }
+    if (isnan(v))
+        return 0;
+    /* the zeros (v + k pi) / beta: the first after t_lo, k1 (break_next's),
+     * and the next */
+    const double pi = 3.14159265358979323846;
+    double beta = m->gam, k1 = floor((beta * t_lo - v) / pi) + 1.0;
+    if (!((v + k1 * pi) / beta > t_lo))
+        k1 += 1.0;
+    size_t nz = 0;
+    for (double k = k1; k < k1 + 2.0; k += 1.0) {
+        double zk = (v + k * pi) / beta;
+        if (!(zk <= t_hi))
+            break;
+        z[nz++] = zk;
+    }
+    return nz;
 }
 
 /* The search by the functions' structure from t_lo (BLO: the basis there)

@@ -327,20 +327,35 @@ static void stuck_at(const void *src, double t, double *y)
 }
 
 /* The peaks over [0, H] of the watched functions BASE (derivatives D,
- * signs SD): the ends and the roots of the derivatives.  PK[k] >= |base|. */
+ * signs just after 0 SD, 0: not looked for): the ends and the roots of the
+ * derivatives, into PK (PK[k] >= |base|).  While a derivative's E term is
+ * on (up to mu t = -746, lti_root's hand-over), its roots by the root
+ * search; from there on each function's own stationary points in closed
+ * form (lti_root_pair_zeros: two at most to look at, whatever the number
+ * of its oscillations), with no search and no other function's points. */
 static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lti_fn *d, int *sd, size_t nw,
                               double h, double *pk)
 {
-    double phi[LTI_NPHI], dphi[3], t = 0.0;
-    lti_phi(e->pc.m, 0.0, phi, dphi);
-    for (size_t k = 0; k < nw; k++)
-        pk[k] = fabs(lti_fn_eval(&base[k], phi));
-    for (size_t still = 0;;) {
+    const lti_mode *m = e->pc.m;
+    double phi[LTI_NPHI], dphi[3], t = 0.0, t_u = 0.0;
+    lti_phi(m, 0.0, phi, dphi);
+    for (size_t k = 0; k < nw; k++) {
+        pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+        if (m->has_mu && sd[k] && d[k].k[0] != 0.0)
+            t_u = fmin(h, 746.0 / -m->mu);
+    }
+    for (size_t still = 0; t_u > 0.0;) {
         int w;
         double t_was = t;
-        lti_status s = lti_root_first_phi(&e->pc, d, sd, nw, t, h, e->t0, phi, dphi, &w, &t, phi, dphi);
-        if (s != LTI_OK || w < 0)
+        lti_status s = lti_root_first_phi(&e->pc, d, sd, nw, t, t_u, e->t0, phi, dphi, &w, &t, phi, dphi);
+        if (s != LTI_OK)
             return s;
+        if (w < 0) {
+            /* at t_u, where the closed form's part takes over */
+            for (size_t k = 0; k < nw; k++)
+                pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+            break;
+        }
         /* roots at one instant: each function's, twice at most (see
          * piece_first_event) */
         still = t == t_was ? still + 1 : 0;
@@ -349,6 +364,19 @@ static lti_status exact_peaks(const exact_piece *e, const lti_fn *base, const lt
         pk[w] = fmax(pk[w], fabs(lti_fn_eval(&base[w], phi)));
         sd[w] = -sd[w];
     }
+    if (!(t_u < h))
+        return LTI_OK;
+    for (size_t k = 0; k < nw; k++) {
+        double z[2];
+        if (!sd[k])
+            continue;
+        size_t nz = lti_root_pair_zeros(m, d[k].k[1], d[k].k[2], t_u, h, z);
+        for (size_t i = 0; i < nz; i++) {
+            lti_phi(m, z[i], phi, NULL);
+            pk[k] = fmax(pk[k], fabs(lti_fn_eval(&base[k], phi)));
+        }
+    }
+    return LTI_OK;
 }
 
 /* A piece's watched functions: the events' (fn[0..nev)) and the peaks'
@@ -445,8 +473,9 @@ static void piece_peaks(model_sys_ctx *c, const exact_mode *M, const exact_piece
 }
 
 /* The first event of piece E within HMAX (its index in *WHICH, -1 none;
- * its time in *H), the peaks passed on the way into F->pk, lti_phi's values
- * at *H in PHI_H, DPHI_H.  -1: the root search could not go on. */
+ * its time in *H), lti_phi's values at *H in PHI_H, DPHI_H.  The events'
+ * functions alone: the peaks are taken once the piece's end is known
+ * (exact_peaks).  -1: the root search could not go on. */
 static int piece_first_event(const exact_mode *M, const exact_piece *e, const ode_event *events, size_t nev,
                              double hmax, exact_fns *F, int *which, double *h, double *phi_h, double *dphi_h)
 {
@@ -456,28 +485,19 @@ static int piece_first_event(const exact_mode *M, const exact_piece *e, const od
     for (size_t still = 0;;) {
         int w;
         double tr;
-        if (lti_root_first_phi(&e->pc, F->fn, F->sign, nev + F->nw, tau, hmax, e->t0, phi_h, dphi_h, &w, &tr,
-                               phi_h, dphi_h) != LTI_OK)
+        if (lti_root_first_phi(&e->pc, F->fn, F->sign, nev, tau, hmax, e->t0, phi_h, dphi_h, &w, &tr, phi_h,
+                               dphi_h) != LTI_OK)
             return -1;
         if (w < 0)
             return 0;
-        /* Several functions may have a root at one instant (the speed's
-         * and the current's peaks), each flipped once, or twice for a
-         * function that touches 0 there; more roots than that at one
-         * instant is a search that goes nowhere (a function at 0 by
-         * rounding, crossing back and forth): the piece goes to Rodas4
-         * instead of hanging. */
+        /* Several functions may have a root at one instant, each flipped
+         * once, or twice for a function that touches 0 there; more roots
+         * than that at one instant is a search that goes nowhere (a
+         * function at 0 by rounding, crossing back and forth): the piece
+         * goes to Rodas4 instead of hanging. */
         still = tr == tau ? still + 1 : 0;
-        if (still > 2 * (nev + F->nw) + 2)
+        if (still > 2 * nev + 2)
             return -1;
-        if ((size_t)w >= nev) {
-            /* a peak of a watched function */
-            size_t k = (size_t)w - nev;
-            F->pk[k] = fmax(F->pk[k], fabs(lti_fn_eval(&F->base[k], phi_h)));
-            F->sign[w] = -F->sign[w];
-            tau = tr;
-            continue;
-        }
         int dir = events[w].direction;
         if (dir == 0 || (dir > 0) == (F->sign[w] < 0)) {
             *which = w;
@@ -491,10 +511,9 @@ static int piece_first_event(const exact_mode *M, const exact_piece *e, const od
 
 /* The rest energy V is non-increasing within the mode: below its band by
  * the piece's end H, it fell there once (bisection); the piece then ends
- * at the rest (*WHICH EV_REST, *H) and the peaks are taken again, up to it.
- * -1: the root search could not go on. */
-static int piece_rest(model_sys_ctx *c, const exact_mode *M, const exact_piece *e, exact_fns *F, size_t nev,
-                      int *which, double *h, double *phi_h, double *dphi_h)
+ * at the rest (*WHICH EV_REST, *H). */
+static int piece_rest(model_sys_ctx *c, const exact_mode *M, const exact_piece *e, int *which, double *h,
+                      double *phi_h, double *dphi_h)
 {
     double t = e->t0, a = 0.0, bb = *h, ye[ODE_MAX_DIM];
     /* at the piece's end: the end state, from phi_h */
@@ -516,9 +535,6 @@ static int piece_rest(model_sys_ctx *c, const exact_mode *M, const exact_piece *
         *which = EV_REST;
         *h = bb;
         lti_phi(&M->m, *h, phi_h, dphi_h);
-        /* the peaks again, up to the rest */
-        if (exact_peaks(e, F->base, F->fn + nev, F->swd, F->nw, *h, F->pk) != LTI_OK)
-            return -1;
     }
     return 0;
 }
@@ -570,7 +586,10 @@ static int moving_piece(model_event_run *rc, const exact_mode *M, const ode_even
     for (size_t j = 0; j < nev; j++)
         pv->sign[j] = (int)j == *which ? -F.sign[j] : F.sign[j];
     pv->have = 1;
-    if (c->eq_valid && piece_rest(c, M, &e, &F, nev, which, h, phi_h, dphi_h) != 0)
+    if (c->eq_valid && piece_rest(c, M, &e, which, h, phi_h, dphi_h) != 0)
+        return 1;
+    /* the peaks over the piece as it ends */
+    if (F.nw && exact_peaks(&e, F.base, F.fn + nev, F.swd, F.nw, *h, F.pk) != LTI_OK)
         return 1;
     for (size_t k = 0; k < F.nw; k++) {
         double v = fmax(F.pk[k], fabs(lti_fn_eval(&F.base[k], phi_h)));

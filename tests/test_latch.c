@@ -443,8 +443,12 @@ static void with_gravity_or_a_harness_a_latch_settles_when_the_reference_does(vo
  * lossy gear and the cam, no free play; dp45, rodas4 and exact, both
  * models) gives the same bits as the program before gravity and the
  * harness entered it (commit a1244c3, tests/data/latch_golden_gen.c; the
- * exact rows with today's src/lti.c, whose root search moves them by
- * rounding). */
+ * exact rows with the src/lti.c of c625064, whose root search moves them
+ * by rounding: those within 1e-12 and with the same counts). */
+/* latch_golden_values's places: the energy imbalance, and the counts
+ * from LG_NCOUNT0 on */
+enum { LG_IMBALANCE = 13, LG_NCOUNT0 = 14 };
+
 static const double latch_golden[LG_NCASES][LG_NV] = {
 #include "data/latch_golden.h"
 };
@@ -459,10 +463,23 @@ static void without_gravity_or_a_harness_the_settle_is_identical_bit_for_bit(voi
         assert_true(isfinite(r.latch_settle_time));
         double v[LG_NV];
         latch_golden_values(&r, v);
-        for (int k = 0; k < LG_NV; k++)
-            if (!(v[k] == latch_golden[i][k] || (isnan(v[k]) && isnan(latch_golden[i][k]))))
-                fail_msg("case %d (%s/%s): value %d is %a, before %a", i, model_kind_name(p.used),
-                         model_solver_name(p.solver), k, v[k], latch_golden[i][k]);
+        for (int k = 0; k < LG_NV; k++) {
+            double g = latch_golden[i][k];
+            if (v[k] == g || (isnan(v[k]) && isnan(g)))
+                continue;
+            /* the exact solver's rows: its root search moves its times by
+             * rounding (each root to 1e-14 relative, by Newton from the
+             * bracket's ends); so within 1e-12 of the value, the
+             * imbalance (a fraction of the spring's energy) within 1e-12,
+             * and every count (impacts, reversals, pieces) the same */
+            if (p.solver == SOLVER_EXACT && k < LG_NCOUNT0) {
+                double scale = k == LG_IMBALANCE ? 1.0 : fabs(g);
+                if (fabs(v[k] - g) <= 1e-12 * scale)
+                    continue;
+            }
+            fail_msg("case %d (%s/%s): value %d is %a, before %a", i, model_kind_name(p.used),
+                     model_solver_name(p.solver), k, v[k], g);
+        }
     }
 }
 

@@ -361,6 +361,83 @@ static void a_grazing_function_is_not_stepped_over(void **state)
     }
 }
 
+/* Where the fast pole's term is 0 (from mu t = -746 on, or everywhere
+ * without one) a function's largest |f| over an interval is at its ends or
+ * at the stationary points lti_root_pair_zeros gives in closed form, of
+ * which it returns the first two however many oscillations the interval
+ * holds: against a dense scan of the independent exponential, refined by
+ * golden section around its best point (a constant of either sign and up
+ * to 1.5 times the swing). */
+static void a_functions_extremes_are_its_closed_form_stationary_points(void **state)
+{
+    (void)state;
+    srand(41);
+    int looked = 0;
+    for (size_t c = 0; c < NCASES; c++) {
+        const lti_case *k = &cases[c];
+        lti_mode m;
+        lti_piece p;
+        start(k, &m, &p);
+        double t_lo = m.has_mu ? 746.0 / -m.mu : 0.0, t_hi = t_lo + 3.0 * k->T;
+        for (int trial = 0; trial < 12; trial++) {
+            double cv[3], x[3];
+            random_c(k, cv);
+            /* the constant: about the size of the motion's swing, of
+             * either sign */
+            truth_state(k->n, k->A, k->b, k->x0, t_lo, x);
+            double swing = 0.0, feq = 0.0;
+            for (int i = 0; i < k->n; i++) {
+                swing += fabs(cv[i] * (x[i] - m.x_eq[i]));
+                feq += cv[i] * m.x_eq[i];
+            }
+            double d = -feq + 3.0 * swing * ((double)rand() / RAND_MAX - 0.5);
+            lti_fn f = lti_fn_affine(&p, cv, d, truth_g(k, cv, d, 0.0));
+            lti_fn df = lti_fn_deriv(&p, &f);
+            double z[2], phi[LTI_NPHI];
+            size_t nz = lti_root_pair_zeros(&m, df.k[1], df.k[2], t_lo, t_hi, z);
+            double got = 0.0;
+            double ends[2] = { t_lo, t_hi };
+            for (int e = 0; e < 2; e++) {
+                lti_phi(&m, ends[e], phi, NULL);
+                got = fmax(got, fabs(lti_fn_eval(&f, phi)));
+            }
+            for (size_t i = 0; i < nz; i++) {
+                if (!(z[i] > t_lo && z[i] <= t_hi) || (i > 0 && !(z[i] > z[i - 1])))
+                    fail_msg("%s trial %d: zero %zu at %.17g out of (%g, %g] or order", k->name, trial, i, z[i],
+                             t_lo, t_hi);
+                lti_phi(&m, z[i], phi, NULL);
+                got = fmax(got, fabs(lti_fn_eval(&f, phi)));
+            }
+            /* the truth: the scan's largest |g|, then golden section on
+             * the two cells about it */
+            enum { N = 4000 };
+            double best = -1.0, tb = t_lo, scale = fabs(d) + fabs(feq) + swing;
+            for (int j = 0; j <= N; j++) {
+                double tj = t_lo + (t_hi - t_lo) * j / N, g = fabs(truth_g(k, cv, d, tj));
+                if (g > best) {
+                    best = g;
+                    tb = tj;
+                }
+            }
+            double a = fmax(t_lo, tb - (t_hi - t_lo) / N), bq = fmin(t_hi, tb + (t_hi - t_lo) / N);
+            const double gr = 0.6180339887498949;
+            for (int it = 0; it < 100; it++) {
+                double u = bq - gr * (bq - a), v = a + gr * (bq - a);
+                if (fabs(truth_g(k, cv, d, u)) > fabs(truth_g(k, cv, d, v)))
+                    bq = v;
+                else
+                    a = u;
+            }
+            best = fmax(best, fabs(truth_g(k, cv, d, 0.5 * (a + bq))));
+            if (fabs(got - best) > 1e-10 * scale)
+                fail_msg("%s trial %d: largest |f| %.17g from %zu stationary points, the scan's %.17g", k->name,
+                         trial, got, nz, best);
+            looked++;
+        }
+    }
+    assert_true(looked >= 100);
+}
+
 static void unstable_and_inseparable_modes_are_refused(void **state)
 {
     (void)state;
@@ -382,6 +459,7 @@ int main(void)
         cmocka_unit_test(first_root_is_never_stepped_over),
         cmocka_unit_test(a_grazing_function_is_not_stepped_over),
         cmocka_unit_test(a_functions_bound_holds_for_ever),
+        cmocka_unit_test(a_functions_extremes_are_its_closed_form_stationary_points),
         cmocka_unit_test(unstable_and_inseparable_modes_are_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
