@@ -182,6 +182,67 @@ static int crossed_at(const lti_piece *p, const lti_fn *f, const int *sign, size
     return best;
 }
 
+static double break_raw(const lti_mode *m, double g1, double g2, size_t slot);
+static double break_next(const lti_mode *m, double v, double t);
+
+/* The pair part of f' (lti_fn_deriv): *G1, *G2 its coefficients of phi's
+ * pair entries. */
+static void pair_deriv(const lti_mode *m, const lti_fn *f, double *g1, double *g2)
+{
+    const double *k = f->k;
+    if (m->eig) {
+        *g1 = m->lam1 * k[1];
+        *g2 = m->lam2 * k[2];
+    } else {
+        *g1 = m->alpha * k[1] + k[2];
+        *g2 = m->gam2 * k[1] + m->alpha * k[2];
+    }
+}
+
+/* f's part without the E term, ka + k1 p1 + k2 p2 (PHI: lti_phi's
+ * values), in S's sign, less 16 units of the rounding of the terms that
+ * made it (na: ka's own; lti_fn_eval's form carries no more). */
+static double pair_part(const lti_fn *f, int S, const double phi[LTI_NPHI])
+{
+    double t1 = f->k[1] * phi[4], t2 = f->k[2] * phi[5];
+    return S * (f->ka + t1 + t2) - 16.0 * DBL_EPSILON * (f->na + fabs(t1) + fabs(t2));
+}
+
+/* The interval test: from t (BT: the basis there) to T, the first break
+ * point of any watched function after t (or t_hi), where every function's
+ * part without the E term, P = ka + k1 p1 + k2 p2, is monotone (between
+ * the zeros of its derivative, break_raw's), and the E term is at most
+ * |k0| E(t) (E decays).  So S f >= min(S P(t), S P(T)) - |k0| E(t) on
+ * [t, T]: where that is positive at both ends for every function, none
+ * has a root there, and the search goes to T in one step, however fast
+ * the E term's pole (the step bound's steps grow from its time constant).
+ * Returns T with the basis there in *BN, or t when the test fails (then
+ * *BN may have been overwritten). */
+static double interval_step(const lti_mode *m, const lti_fn *f, const int *sign, size_t n, double t, double t_hi,
+                            const basis_at *bt, basis_at *bn)
+{
+    double T = t_hi;
+    for (size_t j = 0; j < n; j++) {
+        if (!sign[j])
+            continue;
+        const lti_fn *g = &f[j];
+        if (!(pair_part(g, sign[j], bt->phi) > fabs(g->k[0]) * bt->phi[3]))
+            return t;
+        double g1, g2;
+        pair_deriv(m, g, &g1, &g2);
+        double z = break_next(m, break_raw(m, g1, g2, j), t);
+        if (z < T)
+            T = z;
+    }
+    if (!(T > t))
+        return t;
+    lti_phi(m, T, bn->phi, bn->dphi);
+    for (size_t j = 0; j < n; j++)
+        if (sign[j] && !(pair_part(&f[j], sign[j], bn->phi) > fabs(f[j].k[0]) * bt->phi[3]))
+            return t;
+    return T;
+}
+
 /* The search by steps from t_lo (BLO: the basis there) to t_hi, each step
  * one over which no function can change sign by its second-derivative
  * bound (lti.h); *OUT: the basis at *t_out. */
@@ -203,6 +264,18 @@ static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *si
         return LTI_OK;
     }
     for (long it = 0; it < 1000000; it++) {
+        /* the whole way to the next break point at once where the
+         * interval test allows */
+        double tt = interval_step(m, f, sign, n, t, t_hi, &cur, &nxt);
+        if (tt > t) {
+            if (tt >= t_hi) {
+                *out = nxt;
+                return LTI_OK;
+            }
+            t = tt;
+            cur = nxt;
+            continue;
+        }
         double s_min = HUGE_VAL, sure = HUGE_VAL;
         int j_sure = -1;
         for (size_t j = 0; j < n; j++) {
@@ -428,15 +501,7 @@ static lti_status break_search(const lti_piece *p, const lti_fn *f, const int *s
         z[j] = HUGE_VAL;
         if (!sign[j])
             continue;
-        /* the pair part of f' (lti_fn_deriv) */
-        const double *k = f[j].k;
-        if (m->eig) {
-            g1[j] = m->lam1 * k[1];
-            g2[j] = m->lam2 * k[2];
-        } else {
-            g1[j] = m->alpha * k[1] + k[2];
-            g2[j] = m->gam2 * k[1] + m->alpha * k[2];
-        }
+        pair_deriv(m, &f[j], &g1[j], &g2[j]);
         raw[j] = break_raw(m, g1[j], g2[j], j);
         z[j] = break_next(m, raw[j], t);
     }

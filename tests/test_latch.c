@@ -444,10 +444,10 @@ static void with_gravity_or_a_harness_a_latch_settles_when_the_reference_does(vo
  * models) gives the same bits as the program before gravity and the
  * harness entered it (commit a1244c3, tests/data/latch_golden_gen.c; the
  * exact rows with the src/lti.c of c625064, whose root search moves them
- * by rounding: those within 1e-12 and with the same counts). */
-/* latch_golden_values's places: the energy imbalance, and the counts
- * from LG_NCOUNT0 on */
-enum { LG_IMBALANCE = 13, LG_NCOUNT0 = 14 };
+ * by rounding: those to rounding, below, and with the same counts). */
+/* latch_golden_values's places: the final speed and current, the stop's
+ * stored energy, the energy imbalance, and the counts from LG_NCOUNT0 on */
+enum { LG_FINAL_SPEED = 4, LG_FINAL_CURRENT = 5, LG_ELASTIC = 10, LG_IMBALANCE = 13, LG_NCOUNT0 = 14 };
 
 static const double latch_golden[LG_NCASES][LG_NV] = {
 #include "data/latch_golden.h"
@@ -469,12 +469,20 @@ static void without_gravity_or_a_harness_the_settle_is_identical_bit_for_bit(voi
                 continue;
             /* the exact solver's rows: its root search moves its times by
              * rounding (each root to 1e-14 relative, by Newton from the
-             * bracket's ends); so within 1e-12 of the value, the
-             * imbalance (a fraction of the spring's energy) within 1e-12,
-             * and every count (impacts, reversals, pieces) the same */
+             * bracket's ends; a settle found where the rest energy, nearly
+             * flat, crosses its band, to ~1e-12): so within 1e-11 of the
+             * value; the imbalance (a fraction of the spring's energy)
+             * within 1e-12; the state at the end (the final speed and
+             * current, the stop's stored energy: a tail still decaying or
+             * ringing, whose value moves with the end's rounding) within
+             * 1e-8 and 1e-15 rad/s or A; every count (impacts, reversals,
+             * pieces) the same */
             if (p.solver == SOLVER_EXACT && k < LG_NCOUNT0) {
+                int tail = k == LG_FINAL_SPEED || k == LG_FINAL_CURRENT || k == LG_ELASTIC;
                 double scale = k == LG_IMBALANCE ? 1.0 : fabs(g);
-                if (fabs(v[k] - g) <= 1e-12 * scale)
+                double tol = k == LG_IMBALANCE ? 1e-12 : tail ? 1e-8 : 1e-11;
+                double floor_abs = tail ? 1e-15 : 0.0;
+                if (fabs(v[k] - g) <= tol * scale + floor_abs)
                     continue;
             }
             fail_msg("case %d (%s/%s): value %d is %a, before %a", i, model_kind_name(p.used),
