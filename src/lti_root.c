@@ -216,25 +216,28 @@ static double pair_part(const lti_fn *f, int S, const double phi[LTI_NPHI])
  * [t, T]: where that is positive at both ends for every function, none
  * has a root there, and the search goes to T in one step, however fast
  * the E term's pole (the step bound's steps grow from its time constant).
- * Returns T with the basis there in *BN, or t when the test fails (then
- * *BN may have been overwritten). */
+ * Returns T with the basis there in *BN, or t when the test fails or T is
+ * not beyond T_STEP, the bound's own step (then *BN may have been
+ * overwritten). */
 static double interval_step(const lti_mode *m, const lti_fn *f, const int *sign, size_t n, double t, double t_hi,
-                            const basis_at *bt, basis_at *bn)
+                            double t_step, const basis_at *bt, basis_at *bn)
 {
     double T = t_hi;
+    /* at t first, for every function (no break point is worth its
+     * inverse tangent unless all pass) */
+    for (size_t j = 0; j < n; j++)
+        if (sign[j] && !(pair_part(&f[j], sign[j], bt->phi) > fabs(f[j].k[0]) * bt->phi[3]))
+            return t;
     for (size_t j = 0; j < n; j++) {
         if (!sign[j])
             continue;
-        const lti_fn *g = &f[j];
-        if (!(pair_part(g, sign[j], bt->phi) > fabs(g->k[0]) * bt->phi[3]))
-            return t;
         double g1, g2;
-        pair_deriv(m, g, &g1, &g2);
+        pair_deriv(m, &f[j], &g1, &g2);
         double z = break_next(m, break_raw(m, g1, g2, j), t);
         if (z < T)
             T = z;
     }
-    if (!(T > t))
+    if (!(T > t_step))
         return t;
     lti_phi(m, T, bn->phi, bn->dphi);
     for (size_t j = 0; j < n; j++)
@@ -264,18 +267,6 @@ static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *si
         return LTI_OK;
     }
     for (long it = 0; it < 1000000; it++) {
-        /* the whole way to the next break point at once where the
-         * interval test allows */
-        double tt = interval_step(m, f, sign, n, t, t_hi, &cur, &nxt);
-        if (tt > t) {
-            if (tt >= t_hi) {
-                *out = nxt;
-                return LTI_OK;
-            }
-            t = tt;
-            cur = nxt;
-            continue;
-        }
         double s_min = HUGE_VAL, sure = HUGE_VAL;
         int j_sure = -1;
         for (size_t j = 0; j < n; j++) {
@@ -304,6 +295,21 @@ static lti_status step_search(const lti_piece *p, const lti_fn *f, const int *si
         double floor_s = fmax(4.0 * DBL_EPSILON * fabs(t_abs + t), m->t_floor);
         if (s_min < floor_s)
             s_min = floor_s;
+        if (j_sure < 0 && t + s_min < t_hi) {
+            /* the whole way to the next break point at once, where the
+             * interval test allows and that is farther than the bound's
+             * step */
+            double tt = interval_step(m, f, sign, n, t, t_hi, t + s_min, &cur, &nxt);
+            if (tt > t) {
+                if (tt >= t_hi) {
+                    *out = nxt;
+                    return LTI_OK;
+                }
+                t = tt;
+                cur = nxt;
+                continue;
+            }
+        }
         if (j_sure >= 0) {
             /* A root of j_sure is certain by t + sure, and it is its only
              * one there: g' <= D + M s < 0 up to -D / M >= sure.  Bracket
