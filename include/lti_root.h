@@ -2,7 +2,9 @@
 /* lti_root: the first root of affine functions of a piece's state (lti.h),
  * never stepped over (the method is lti.h's "Roots"): while the fast real
  * eigenvalue's term is on, by steps over which a bound on |f''| forbids a
- * sign change; then by the pair's structure, the closed-form zeros of the
+ * sign change, or over a whole interval where each function's part
+ * without that term is monotone and clears the term's bound at both ends;
+ * then by the pair's structure, the closed-form zeros of the
  * functions' derivatives between which each is monotone; each root
  * bracketed and refined by safeguarded Newton to 1e-14 relative in time.
  * Reentrant (its memo is per thread): the model's runs call it on many
