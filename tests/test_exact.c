@@ -5,7 +5,8 @@
  * energy ledger to rounding, and a stress corpus of single-mode designs
  * (critical and near-critical damping, L -> 0, large L, grazing latches,
  * microsecond contacts) against the tests' own matrix exponential with a
- * dense scan and bisection. */
+ * dense scan and bisection (and their peaks by a dense scan and golden
+ * section). */
 #include "testutil.h"
 #include "paper.h"
 #include "expm.h"
@@ -260,6 +261,39 @@ static double truth_crossing(int n, const double *A, const double *b, const doub
     return -1;
 }
 
+/* The largest |x_I| over [0, T] (the full model's current: I = 2), by a
+ * dense scan of N points and golden section about the best, in binary128
+ * near it; with I = -1 the reduced model's current, -k_e n w / R_tot
+ * (COEF = -k_e n / R_tot times x_1). */
+static double truth_peak(int n, const double *A, const double *b, const double *x0, int idx, double coef,
+                         double T, int N)
+{
+    double x[3], best = -1, tb = 0;
+    for (int j = 0; j <= N; j++) {
+        double tj = T * j / N;
+        truth_state(n, A, b, x0, tj, x);
+        double v = fabs(idx < 0 ? coef * x[1] : x[idx]);
+        if (v > best) {
+            best = v;
+            tb = tj;
+        }
+    }
+    double a = fmax(0, tb - T / N), c = fmin(T, tb + T / N);
+    const double gr = 0.6180339887498949;
+    for (int it = 0; it < 120; it++) {
+        double u = c - gr * (c - a), w = a + gr * (c - a), xu[3], xw[3];
+        truth_state_q(n, A, b, x0, u, xu);
+        truth_state_q(n, A, b, x0, w, xw);
+        double vu = fabs(idx < 0 ? coef * xu[1] : xu[idx]), vw = fabs(idx < 0 ? coef * xw[1] : xw[idx]);
+        if (vu > vw)
+            c = w;
+        else
+            a = u;
+    }
+    truth_state_q(n, A, b, x0, 0.5 * (a + c), x);
+    return fmax(best, fabs(idx < 0 ? coef * x[1] : x[idx]));
+}
+
 /* R_ext for damping ratio ZETA of the reduced model. */
 static double r_ext_for_zeta(const model_params *p, double zeta)
 {
@@ -293,6 +327,14 @@ static void check_single_mode(model_params p, const char *what)
         if (!(fabs(r.deploy_time - t_latch) <= 1e-11 * t_latch) || !(fabs(r.latch_speed - x[1]) <= 1e-9 * fabs(x[1])))
             fail_msg("%s: latched at %.17g s at %.17g rad/s; the matrix exponential: %.17g s, %.17g rad/s", what,
                      r.deploy_time, r.latch_speed, t_latch, x[1]);
+        /* the peaks over the deployment: the speed's, and the current's
+         * (the full model's state, the reduced model's -k_e n w / R_tot) */
+        double pw = truth_peak(n, A, b, x0, 1, 0, t_latch, 4000);
+        double pi_ = n == 3 ? truth_peak(n, A, b, x0, 2, 0, t_latch, 4000)
+                            : truth_peak(n, A, b, x0, -1, -p.k_e * p.n / p.R_tot, t_latch, 4000);
+        if (!(fabs(r.peak_speed - pw) <= 1e-10 * pw) || !(fabs(r.peak_current - pi_) <= 1e-10 * pi_))
+            fail_msg("%s: peaks %.17g rad/s, %.17g A; the matrix exponential: %.17g rad/s, %.17g A", what,
+                     r.peak_speed, r.peak_current, pw, pi_);
     } else {
         if (r.outcome == OUTCOME_LATCHED)
             fail_msg("%s: latched at %.17g s; the matrix exponential stops at %.17g s without", what,
