@@ -340,20 +340,35 @@ int design_derivation(const design *d, settings_id id, char *how, size_t len)
     return valid_id(id) && derive(d, id, &v, how, len);
 }
 
-double design_get(const design *d, settings_id id)
+/* design_get's value of a key not given: its default's source key, or
+ * derived from others, or its default (kept out of design_get, whose
+ * common case then needs no stack frame). */
+static double get_not_given(const design *d, settings_id id, unsigned flags)
 {
     double v;
-    if (!valid_id(id))
-        return NAN;
-    if ((info(id)->flags & SETF_DEFAULT_FROM) && !d->given[id]) {
+    if (flags & SETF_DEFAULT_FROM) {
         settings_id from = settings_default_from(id);
         if (from != id)
             return design_get(d, from);
         return info(id)->def;
     }
-    if (!d->given[id] && derive(d, id, &v, NULL, 0))
+    if (derive(d, id, &v, NULL, 0))
         return v;
     return d->num[id];
+}
+
+double design_get(const design *d, settings_id id)
+{
+    if (!valid_id(id))
+        return NAN;
+    /* a value given (the file, a preset, --set) is the value: the common
+     * case, taken first (a Monte Carlo sample reads ~75 of them) */
+    if (d->given[id])
+        return d->num[id];
+    unsigned flags = info(id)->flags;
+    if (!(flags & (SETF_DEFAULT_FROM | SETF_DERIVABLE)))
+        return d->num[id];
+    return get_not_given(d, id, flags);
 }
 
 /* ---- --set and the sheet ------------------------------------------------- */
