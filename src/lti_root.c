@@ -474,9 +474,10 @@ size_t lti_root_pair_zeros(const lti_mode *m, double g1, double g2, double t_lo,
     if (!((v + k1 * pi) / beta > t_lo))
         k1 += 1.0;
     size_t nz = 0;
-    for (double k = k1; k < k1 + 2.0; k += 1.0) {
-        double zk = (v + k * pi) / beta;
-        if (!(zk <= t_hi))
+    for (int i = 0; i < 2; i++) {
+        /* (an integer count: past 2^53, k1 + 1 may round to k1) */
+        double zk = (v + (k1 + i) * pi) / beta;
+        if (!(zk <= t_hi) || (nz > 0 && !(zk > z[nz - 1])))
             break;
         z[nz++] = zk;
     }
