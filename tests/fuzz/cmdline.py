@@ -23,8 +23,9 @@ of CPU time (user + system, every thread; default 20 s, for the
 sanitizer build of make fuzz: the normal build takes under 1 s for every
 corpus line) and WALL seconds of wall time (default 3 LIMIT + 10: a hang
 guard for a machine shared by others).  RLIMIT_CPU stops a case at LIMIT
-(SIGKILL), `timeout` at WALL (SIGTERM, SIGKILL 5 s later); such a case is
-flagged.  So a run of N cases takes at most N WALL seconds, and no command
+(SIGXCPU, which deploysim does not catch; SIGKILL one second later should
+it survive that), `timeout` at WALL (SIGTERM, SIGKILL 5 s later); such a
+case is flagged.  So a run of N cases takes at most N WALL seconds, and no command
 line the corpus and mutations reach makes deploysim work (or hang) longer
 than LIMIT without being reported.
 
@@ -40,7 +41,7 @@ Flagged (a finding; exit status 1):
   - a temporary file left behind (NAME.XXXXXX, as src/outfile.c makes
     them beside an output NAME), or any file left by a command line
     refused with status 2 (not judged for a case the CPU limit stopped:
-    SIGKILL leaves no program a chance to clean up; the wall guard's
+    SIGXCPU and SIGKILL leave deploysim no chance to clean up; the wall guard's
     SIGTERM does, and deploysim must).
 Each finding is printed with the case and its command line, and with
 --keep DIR written there as case-SEED-K.json ({"argv", "why"}, {C} and {R}
@@ -323,7 +324,11 @@ def start(prog, case, base, limit, wall):
     cpu = max(1, int(limit + 0.999))
 
     def limits():
-        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu))
+        # (the soft limit's SIGXCPU names the cause whatever the rusage
+        # says; the hard limit's SIGKILL alone does not: the kernel counts
+        # the limit in clock ticks, and on a loaded machine a spinning
+        # case was killed there with 0.59 s of its 1 s in the rusage)
+        resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
         resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
     argv = [os.fsencode(t) for t in expand(case.argv, d)]
@@ -346,9 +351,10 @@ def judge(case, status, ru, d, limit):
     else:
         rc = os.WEXITSTATUS(status)
     case.status = rc
-    # (SIGKILL comes from RLIMIT_CPU, which counts in clock ticks, a little
-    # ahead of the rusage; or from the kernel short of memory)
-    if case.cpu >= limit or rc == -signal.SIGKILL and case.cpu >= 0.8 * limit:
+    # (SIGXCPU comes from RLIMIT_CPU's soft limit; SIGKILL from its hard
+    # limit, a second later, which counts in clock ticks, ahead of the
+    # rusage; or from the kernel short of memory)
+    if rc == -signal.SIGXCPU or case.cpu >= limit or rc == -signal.SIGKILL and case.cpu >= 0.8 * limit:
         case.why.append("over the CPU limit of %g s (stopped there; %.1f s counted)" % (limit, case.cpu))
     elif rc == -signal.SIGKILL:
         case.why.append("killed by SIGKILL after %.1f s CPU: out of memory?" % case.cpu)
@@ -364,8 +370,8 @@ def judge(case, status, ru, d, limit):
         case.why.append("status %d without a message" % rc)
     if SAN_RE.search(err) and not any(w.startswith("sanitizer") for w in case.why):
         case.why.append("sanitizer report (status %d)" % rc)
-    # (a case the CPU limit stopped had SIGKILL, which no program can clean
-    # up after: its files are not judged)
+    # (a case the CPU limit stopped had SIGXCPU or SIGKILL, which deploysim
+    # does not clean up after: its files are not judged)
     killed = any(w.startswith("over the CPU limit") for w in case.why)
     names = {os.path.basename(t) for t in expand(case.argv, d) if t}
     left = []
