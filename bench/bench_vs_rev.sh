@@ -5,6 +5,7 @@
 # was filed), both timed in one run, interleaved round by round.
 #
 #   bench/bench_vs_rev.sh [REV] [ROUNDS]      (from the top of the tree)
+#   STUDIES=1 bench/bench_vs_rev.sh ...         also the studies (below)
 #
 # Each binary runs one command line twice: with N values of R_ext and with
 # one (the first of them); the difference over N - 1 is a run's cost with
@@ -19,6 +20,12 @@
 # rigid design: a run of a few microseconds is below what the difference of
 # two processes' CPU times resolves, and a CSV row costs more than it;
 # bench_exact_quick times those in process against GSL.)
+#
+# With STUDIES=1, also the studies issue 25 timed with a compliant latch
+# (--solve, --design-window, --worst-case on configs/cases-example.cfg with
+# that latch), each once with the old program and three times with the new
+# (the median), wall and CPU time of the whole command.  Their answers are
+# not compared: the new searches' grids and refinements differ (NEWS).
 set -eu
 REV=${1:-ca3f1fc}
 ROUNDS=${2:-5}
@@ -34,6 +41,7 @@ git -C "$top" archive "$REV" | tar -x -C "$W/old"
 make -C "$W/old" -j2 deploysim >"$W/old.log" 2>&1 || { cat "$W/old.log" >&2; exit 1; }
 make -C "$top" -j2 deploysim >"$W/new.log" 2>&1 || { cat "$W/new.log" >&2; exit 1; }
 OLD=$W/old/deploysim NEW=$top/deploysim CFG=$top/configs/default.cfg REV=$REV ROUNDS=$ROUNDS \
+CASES=$top/configs/cases-example.cfg STUDIES=${STUDIES:-0} \
 exec python3 - <<'EOF'
 import os, resource, subprocess, sys
 
@@ -95,4 +103,28 @@ for name, _, _ in cases:
     ref = med["compliant latch, old rodas4"]
     print("| %s | %.1f | %.4f |" % (name, med[name] * 1e6, med[name] / ref))
 print("(rows min-max us: %s)" % "; ".join("%s %.1f-%.1f" % (k, min(v) * 1e6, max(v) * 1e6) for k, v in cost.items()))
+
+if os.environ["STUDIES"] == "1":
+    import time
+
+    def whole(prog, args):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        w0 = time.monotonic()
+        p = subprocess.run([prog, "--batch", os.environ["CASES"]] + latch + args,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        w1 = time.monotonic()
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if p.returncode not in (0, 1):
+            sys.exit("bench_vs_rev: %s %s: exit %d: %s" % (prog, " ".join(args), p.returncode, p.stderr))
+        return w1 - w0, (r1.ru_utime + r1.ru_stime) - (r0.ru_utime + r0.ru_stime)
+
+    print()
+    print("| study (configs/cases-example.cfg, compliant latch) | old wall s | old CPU s | new wall s | new CPU s |")
+    print("|---|---:|---:|---:|---:|")
+    for args in (["--solve", "deploy_time=3s"], ["--design-window"], ["--worst-case"]):
+        ow, oc = whole(old, args)
+        news = sorted(whole(new, args) for _ in range(3))
+        nw, nc = news[1]
+        print("| `%s` | %.1f | %.1f | %.2f | %.2f |" % (" ".join(args), ow, oc, nw, nc))
+        print("%s done" % " ".join(args), file=sys.stderr)
 EOF
