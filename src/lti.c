@@ -65,9 +65,45 @@ static double cubic(double c2, double c1, double c0, double s, double *dp)
     return ((s + c2) * s + c1) * s + c0;
 }
 
+/* A real root of the cubic inside the bracket [lo, hi], p(lo) < 0 < p(hi):
+ * Newton from the middle, a step that leaves the bracket or is not below
+ * half the step before (it does not converge) a bisection instead
+ * (Numerical Recipes' rtsafe), so that the bracket closes on a root
+ * whatever Newton does.  It ends where the Newton step is at the rounding
+ * of s, or the bracket at a few units of it (near a multiple root, where
+ * p's sign is rounding's). */
+static double cubic_bracketed(double c2, double c1, double c0, double lo, double hi)
+{
+    double dp, s = 0.5 * (lo + hi), step_old = hi - lo;
+    for (int it = 0; it < 2200; it++) {
+        double ps = cubic(c2, c1, c0, s, &dp);
+        if (ps == 0.0)
+            return s;
+        if (ps < 0)
+            lo = s;
+        else
+            hi = s;
+        if (!(hi - lo > 4.0 * DBL_EPSILON * fmax(fabs(lo), fabs(hi))))
+            return s;
+        double sn = dp != 0.0 ? s - ps / dp : NAN;
+        if (!(sn > lo && sn < hi) || !(fabs(sn - s) <= 0.5 * step_old))
+            sn = 0.5 * (lo + hi);
+        step_old = fabs(sn - s);
+        if (step_old <= 2.0 * DBL_EPSILON * fabs(sn))
+            return sn;
+        s = sn;
+    }
+    return s;
+}
+
 /* A real root of the cubic: Newton from -c2 (the sum of the roots, near the
  * largest one when one dominates), kept inside a bracket that Fujiwara's
- * bound gives (every root has |s| <= 2 max(|c2|, |c1|^1/2, |c0/2|^1/3)). */
+ * bound gives (every root has |s| <= 2 max(|c2|, |c1|^1/2, |c0/2|^1/3)).
+ * Where |p| stops falling for three steps, its least value is a root when
+ * it is at the rounding of p's terms (64 units of them); it is not where
+ * Newton wanders about a complex pair's minimum of |p| (from -c2 near the
+ * pair's real part: with L = 0.08 H and no resistor the full model's
+ * "root" had |p| = 1.4e3), and cubic_bracketed finishes on the bracket. */
 static double cubic_real_root(double c2, double c1, double c0)
 {
     double B = 2.0 * fmax(fabs(c2), fmax(sqrt(fabs(c1)), cbrt(fabs(c0) / 2.0))) + 1e-300;
@@ -75,7 +111,7 @@ static double cubic_real_root(double c2, double c1, double c0)
     if (!(s > lo && s < hi))
         s = 0.0;
     /* Newton inside the bracket; it stops where |p| no longer falls (the
-     * rounding floor of p near its root) */
+     * rounding floor of p near its root, or a wandering) */
     for (int it = 0, stalls = 0; it < 200 && stalls < 3; it++) {
         double ps = cubic(c2, c1, c0, s, &dp);
         if (ps == 0.0)
@@ -98,7 +134,10 @@ static double cubic_real_root(double c2, double c1, double c0)
             return sn;
         s = sn;
     }
-    return s_best;
+    double a = fabs(s_best);
+    if (best <= 64.0 * DBL_EPSILON * (((a + fabs(c2)) * a + fabs(c1)) * a + fabs(c0)))
+        return s_best;
+    return cubic_bracketed(c2, c1, c0, lo, hi);
 }
 
 /* The sup bounds of the pair's propagator over s >= 0 (lti.h). */

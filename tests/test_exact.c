@@ -85,6 +85,11 @@ static size_t corpus(test_design *c, size_t max)
         ADD("stalls", p);
         p = base(30, kind); p.L = 3.0; p.eta_b = p.eta_f = 0.8;
         ADD("slow inductance", p);
+        /* L = 0.09 H with no resistor: the current and the speed make a
+         * complex pair (about -22 +- 10i) beside a slow real root, where
+         * the characteristic cubic's Newton wandered (tests/test_lti.c) */
+        p = base(0, kind); p.L = 0.09; p.eta_b = p.eta_f = 0.6;
+        ADD("complex electrical pair", p);
         /* almost no braking, a latch beyond the preload: it swings back and forth */
         p = base(1e6, kind); p.th_latch = 200 * DEG; p.F_out = 1e-4; p.max_time = 100;
         ADD("reversals", p);

@@ -101,6 +101,16 @@ static const lti_case cases[] = {
     { "full model, large L", 3, { 0, 1, 0, -0.8333, -0.0056, 14.13, 0, -1.484, -2.5 }, { 0, 2.618, 0 },
       { 0.2, 0.1, -0.01 }, 20 },
     { "three real roots", 3, { -1, 0.2, 0, 0, -3, 0.1, 0.05, 0, -40 }, { 1, 2, 3 }, { 0, 1, 0 }, 5 },
+    /* the default design's full model with L = 0.08 and 0.095 H at R_ext = 0:
+     * one slow real root (-0.056) and a complex pair (about -25 +- 9i),
+     * where Newton on the characteristic cubic from -c2 wandered about the
+     * pair without |p| falling and the real root was taken where |p| was
+     * 1.4e3 (found by a random comparison with rodas4: the peak current
+     * was 43 % off) */
+    { "full model, Newton wanders (L 0.08 H)", 3, { 0, 1, 0, -0.765262, -0.0861425, 21.6314, 0, -31.8851, -50.7232 },
+      { 0, 2.40414, 0 }, { 0, 0, 0 }, 20 },
+    { "full model, Newton wanders (L 0.095 H)", 3, { 0, 1, 0, -0.765262, -0.0861425, 21.6314, 0, -26.8506, -42.7142 },
+      { 0, 2.40414, 0 }, { 0, 0, 0 }, 20 },
 };
 #define NCASES (sizeof cases / sizeof cases[0])
 
@@ -141,6 +151,44 @@ static void state_matches_the_matrix_exponential(void **state)
         if (worst > 1e-12)
             fail_msg("%s: worst relative error %.3g against the matrix exponential", k->name, worst);
     }
+}
+
+/* The default design's full model [[0, 1, 0], [-k/J, -c/J, n kt/(eta J)],
+ * [0, -ke n / L, -R / L]] over a grid of L (10 uH .. 10 H, 16 a decade)
+ * and R (0.5 .. 500 ohm, 8 a decade): the fast pole decoupled, three real
+ * roots, a complex electrical pair beside the slow root; the cubic's
+ * Newton wandered about that pair on a thin ridge L ~ R^2 (29 of these
+ * points); each mode's state against the matrix exponential. */
+static void full_model_modes_over_L_and_R_match_the_matrix_exponential(void **state)
+{
+    (void)state;
+    int tried = 0;
+    for (int i = 0; i <= 96; i++)
+        for (int j = 0; j <= 24; j++) {
+            double L = 1e-5 * pow(10.0, 6.0 * i / 96.0), R = 0.5 * pow(10.0, 3.0 * j / 24.0);
+            double A[9] = { 0, 1, 0, -0.765262, -0.0861425, 21.6314, 0, -0.016043 * 159 / L, -R / L };
+            double b[3] = { 0, 2.40414, 0 }, x0[3] = { 0, 0, 0 };
+            lti_mode m;
+            lti_status st = lti_mode_init(&m, 3, A, b);
+            if (st != LTI_OK)
+                fail_msg("L %g H, R %g ohm: %s", L, R, lti_status_text(st));
+            lti_piece p;
+            lti_piece_init(&p, &m, x0);
+            for (int k = 1; k <= 2; k++) {
+                double t = 0.37 * k * k, x[3], xt[3];
+                lti_state(&p, t, x, NULL);
+                truth_state(3, A, b, x0, t, xt);
+                double scale = 0;
+                for (int q = 0; q < 3; q++)
+                    scale = fmax(scale, fabs(xt[q]) + fabs(m.x_eq[q]));
+                for (int q = 0; q < 3; q++)
+                    if (fabs(x[q] - xt[q]) > 1e-11 * scale)
+                        fail_msg("L %g H, R %g ohm: x[%d] at t = %g: %.17g, the matrix exponential %.17g", L, R, q,
+                                 t, x[q], xt[q]);
+            }
+            tried++;
+        }
+    assert_int_equal(tried, 97 * 25);
 }
 
 static void integrals_match_van_loan(void **state)
@@ -455,6 +503,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(state_matches_the_matrix_exponential),
+        cmocka_unit_test(full_model_modes_over_L_and_R_match_the_matrix_exponential),
         cmocka_unit_test(integrals_match_van_loan),
         cmocka_unit_test(first_root_is_never_stepped_over),
         cmocka_unit_test(a_grazing_function_is_not_stepped_over),
