@@ -97,6 +97,17 @@ static int is_impact(const model_event_run *rc, double v)
     return v > 0 && v >= rc->sys.p->latch_impact_frac * rc->r->latch_speed;
 }
 
+/* Whether an event at T sees the face crossing located at T_PREV again:
+ * within 1e-12 of the time (at least 1e-12 s).  Two events may locate one
+ * crossing at times that differ by their rounding (exact, without free play:
+ * the stop's root at t and the pawl's, the same function, at t + 2e-14 s,
+ * and the contact was counted twice); a real contact lasts microseconds at
+ * least, so no second one begins that soon. */
+static int same_crossing(double t, double t_prev)
+{
+    return fabs(t - t_prev) <= 1e-12 * fmax(1.0, fabs(t));
+}
+
 /* The panel crosses the stop's face: the first contact latches it (the
  * deployment's time and speed), the pawl has dropped, the cam is done. */
 static int latch_stop_event(model_event_run *rc, double t, const double *y)
@@ -106,7 +117,7 @@ static int latch_stop_event(model_event_run *rc, double t, const double *y)
     model_result *r = rc->r;
     /* (the stop's face crossed once may be seen by two events: the stop's,
      * and the pawl's located just past it) */
-    if (y[1] > 0 && t != rc->t_stop_contact) {
+    if (y[1] > 0 && !same_crossing(t, rc->t_stop_contact)) {
         rc->t_stop_contact = t;
         if (!c->contacted || is_impact(rc, y[1]))
             r->latch_impacts++;
@@ -137,7 +148,7 @@ static int latch_event(model_event_run *rc, int index, double t, const double *y
         if (y[1] > 0 && !c->armed) {
             c->armed = 1; /* passed: it holds from now on */
             model_sys_set_mode(c, c->dir, c->backdrive);
-        } else if (y[1] < 0 && c->armed && t != rc->t_pawl_contact) {
+        } else if (y[1] < 0 && c->armed && !same_crossing(t, rc->t_pawl_contact)) {
             rc->t_pawl_contact = t;
             if (is_impact(rc, -y[1]))
                 rc->r->latch_impacts++;

@@ -671,6 +671,54 @@ static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_traj
         }
 }
 
+/* Without free play the stop's face is the pawl's: one crossing is two
+ * events' roots of the same function, which exact may locate 2e-14 s
+ * apart (their rounding); that was counted as two contacts, and the count
+ * came and went with a 1e-9 change of R_ext (found by a random comparison
+ * with rodas4: 32 impacts against rodas4's and dp45's 31 at every
+ * tolerance).  The design, and R_ext about it: exact's count is rodas4's
+ * and dp45's at rtol 1e-10, and the trajectory's sampled crossings. */
+static void a_face_crossed_once_is_one_contact_whatever_the_rounding_of_its_two_events(void **state)
+{
+    (void)state;
+    static const char *const sets[] = {
+        "deployment.start_angle=-12.7041 deg", "motor.friction_torque=0.496694 mNm",
+        "gearbox.backdrive_efficiency=0.587706", "motor.rotor_inertia=5.60454 gcm^2",
+        "motor.magnet_tempco=-0.000763937 1/K", "latch.stiffness=2248.72 N m/rad",
+    };
+    static const double r_ext[] = { 47.7309575, 47.73095751, 47.7309574 };
+    static design d;
+    diag e = { "" };
+    design_init(&d);
+    assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
+    for (size_t j = 0; j < sizeof sets / sizeof sets[0]; j++)
+        if (design_set_assignment(&d, sets[j], &e) != DS_OK)
+            fail_msg("%s: %s", sets[j], e.msg);
+    for (size_t k = 0; k < sizeof r_ext / sizeof r_ext[0]; k++) {
+        model_params p;
+        assert_int_equal(model_params_from_design(&d, r_ext[k], MODEL_REDUCED, &p, &e), DS_OK);
+        p.solver_requested = p.solver = SOLVER_EXACT;
+        assert_true(p.latch_free_play == 0.0);
+        crossing_count cc = { p.th_latch, p.th_latch, p.latch_impact_frac, 0, 0, 0, 0, 0, 0, 0 };
+        model_result r;
+        if (model_run(&p, &r, 1e-5, count_crossings, &cc, &e) != DS_OK)
+            fail_msg("model_run: %s", e.msg);
+        if (cc.n + 1 < r.latch_impacts || cc.n > r.latch_impacts + 1)
+            fail_msg("R_ext %.10g: %zu impacts, %zu crossings sampled", r_ext[k], r.latch_impacts, cc.n);
+        for (int s = 0; s < 2; s++) {
+            model_params q = p;
+            q.solver_requested = q.solver = s ? SOLVER_DP45 : SOLVER_RODAS4;
+            q.rtol = 1e-10;
+            q.atol = 1e-13;
+            q.max_steps = 50000000;
+            model_result rq = run_ok(&q);
+            if (rq.latch_impacts != r.latch_impacts)
+                fail_msg("R_ext %.10g: exact counts %zu impacts, %s %zu", r_ext[k], r.latch_impacts,
+                         s ? "dp45" : "rodas4", rq.latch_impacts);
+        }
+    }
+}
+
 /* The design's defaults: a rigid latch, the latch code off. */
 static void the_defaults_keep_the_latch_code_off(void **state)
 {
@@ -713,6 +761,7 @@ int main(void)
         cmocka_unit_test(a_cam_too_strong_stops_the_panel_short_where_its_work_equals_the_spring_energy),
         cmocka_unit_test(a_rigid_latch_leaves_every_result_identical),
         cmocka_unit_test(impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory),
+        cmocka_unit_test(a_face_crossed_once_is_one_contact_whatever_the_rounding_of_its_two_events),
         cmocka_unit_test(the_defaults_keep_the_latch_code_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
