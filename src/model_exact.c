@@ -402,6 +402,18 @@ typedef struct exact_prev {
 
 /* The events' functions of piece E of mode M at (T, Y) and their signs just
  * after T (FIRED: the event that ended the last piece, -1 none). */
+/* The side of a contact law's switch function in the law's piece (set a
+ * moment after the event that began it, model_sys_latch_pieces_after):
+ * S1 and P1 are tau_c - tau_d, below 0 in LR_2K; S2 and P2 tau_c + tau_d,
+ * below 0 when parted. */
+static int law_side(int j, const model_sys_ctx *c)
+{
+    int reg = j == EV_L_S1 || j == EV_L_S2 ? c->reg_stop : c->reg_pawl;
+    if (j == EV_L_S1 || j == EV_L_P1)
+        return reg == LR_2K ? -1 : 1;
+    return reg == LR_PARTED ? -1 : 1;
+}
+
 static void piece_events(model_sys_ctx *c, const exact_mode *M, const exact_piece *e, const ode_event *events,
                          size_t nev, double t, const double *y, int fired, exact_prev *pv, exact_fns *F)
 {
@@ -428,6 +440,16 @@ static void piece_events(model_sys_ctx *c, const exact_mode *M, const exact_piec
                                              + (n > 2 ? fabs(cv[2] * y[2]) : 0.0));
         if (same)
             F->sign[j] = pv->sign[j];
+        else if (((int)j == fired || fabs(g0) <= noise) && j >= EV_L_S1)
+            /* a switch at zero within the noise of its terms (a contact
+             * begun at the face, x = 0 exactly: P1 = -d xd is below the
+             * noise of k th_pawl) takes its side from the law's piece, not
+             * from its derivative: that put it on the other side, and the
+             * switch from 2 k x to k x + d xd 3e-10 s later was taken for
+             * its arrival there and missed for the whole contact (the
+             * damping's energy booked too high, found by a random
+             * comparison with rodas4) */
+            F->sign[j] = law_side((int)j, c);
         else if ((int)j == fired || fabs(g0) <= noise)
             F->sign[j] = lti_root_sign_after(&e->pc, &F->fn[j], 0.0, 1);
         else

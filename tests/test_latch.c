@@ -719,6 +719,49 @@ static void a_face_crossed_once_is_one_contact_whatever_the_rounding_of_its_two_
     }
 }
 
+/* A light damper (k 1e7 N m/rad, d 0.003 N m s/rad): at the end the panel
+ * chatters against the stop and the pawl at speeds of 1e-4 rad/s, and each
+ * contact begun at the face (x = 0) is 2 k x for d / k = 3e-10 s, then
+ * k x + d xd.  exact took that switch's side from its derivative (its value,
+ * -d xd, is below the noise of k th_latch), missed it, and ran whole
+ * contacts on 2 k x: 326 reversals against 334, the damping's energy 8e-5
+ * too high, a settle 3.4 ms early (found by a random comparison with
+ * rodas4).  Against rodas4 and dp45 at rtol 1e-10: the counts identical,
+ * the damping's energy to 1e-7, the settle time to 1e-6 (the default
+ * design, R_ext 50 ohm, the reduced model). */
+static void a_contact_begun_at_the_face_switches_to_k_x_plus_d_xd_when_the_damping_exceeds_the_spring(void **state)
+{
+    (void)state;
+    static design d;
+    diag e = { "" };
+    design_init(&d);
+    assert_int_equal(design_load(&d, "configs/default.cfg", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "latch.stiffness=1e7 N m/rad", &e), DS_OK);
+    assert_int_equal(design_set_assignment(&d, "latch.damping=0.003 N m s/rad", &e), DS_OK);
+    model_params p;
+    assert_int_equal(model_params_from_design(&d, 50, MODEL_REDUCED, &p, &e), DS_OK);
+    p.solver_requested = p.solver = SOLVER_EXACT;
+    model_result r = run_ok(&p);
+    assert_true(r.reversals > 100);
+    for (int s = 0; s < 2; s++) {
+        model_params q = p;
+        q.solver_requested = q.solver = s ? SOLVER_DP45 : SOLVER_RODAS4;
+        q.rtol = 1e-10;
+        q.atol = 1e-13;
+        q.max_steps = 50000000;
+        model_result rq = run_ok(&q);
+        const char *nm = s ? "dp45" : "rodas4";
+        if (rq.reversals != r.reversals || rq.latch_impacts != r.latch_impacts)
+            fail_msg("exact: %zu reversals, %zu impacts; %s %zu, %zu", r.reversals, r.latch_impacts, nm, rq.reversals,
+                     rq.latch_impacts);
+        if (!(fabs(r.e_latch_damping - rq.e_latch_damping) <= 1e-7 * rq.e_latch_damping))
+            fail_msg("the latch's damping: exact %.10g J, %s %.10g J", r.e_latch_damping, nm,
+                     rq.e_latch_damping);
+        if (!(fabs(r.latch_settle_time - rq.latch_settle_time) <= 1e-6 * rq.latch_settle_time))
+            fail_msg("settled: exact at %.10g s, %s at %.10g s", r.latch_settle_time, nm, rq.latch_settle_time);
+    }
+}
+
 /* The design's defaults: a rigid latch, the latch code off. */
 static void the_defaults_keep_the_latch_code_off(void **state)
 {
@@ -762,6 +805,7 @@ int main(void)
         cmocka_unit_test(a_rigid_latch_leaves_every_result_identical),
         cmocka_unit_test(impact_counts_agree_between_solvers_and_tolerances_and_with_the_trajectory),
         cmocka_unit_test(a_face_crossed_once_is_one_contact_whatever_the_rounding_of_its_two_events),
+        cmocka_unit_test(a_contact_begun_at_the_face_switches_to_k_x_plus_d_xd_when_the_damping_exceeds_the_spring),
         cmocka_unit_test(the_defaults_keep_the_latch_code_off),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
