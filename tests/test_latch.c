@@ -671,6 +671,16 @@ static void impact_counts_agree_between_solvers_and_tolerances_and_with_the_traj
         }
 }
 
+/* P's run on SOLVER at rtol 1e-10, atol 1e-13: the reference for exact. */
+static model_result tight_run(model_params p, model_solver solver)
+{
+    p.solver_requested = p.solver = solver;
+    p.rtol = 1e-10;
+    p.atol = 1e-13;
+    p.max_steps = 50000000;
+    return run_ok(&p);
+}
+
 /* Without free play the stop's face is the pawl's: one crossing is two
  * events' roots of the same function, which exact may locate 2e-14 s
  * apart (their rounding); that was counted as two contacts, and the count
@@ -706,12 +716,7 @@ static void a_face_crossed_once_is_one_contact_whatever_the_rounding_of_its_two_
         if (cc.n + 1 < r.latch_impacts || cc.n > r.latch_impacts + 1)
             fail_msg("R_ext %.10g: %zu impacts, %zu crossings sampled", r_ext[k], r.latch_impacts, cc.n);
         for (int s = 0; s < 2; s++) {
-            model_params q = p;
-            q.solver_requested = q.solver = s ? SOLVER_DP45 : SOLVER_RODAS4;
-            q.rtol = 1e-10;
-            q.atol = 1e-13;
-            q.max_steps = 50000000;
-            model_result rq = run_ok(&q);
+            model_result rq = tight_run(p, s ? SOLVER_DP45 : SOLVER_RODAS4);
             if (rq.latch_impacts != r.latch_impacts)
                 fail_msg("R_ext %.10g: exact counts %zu impacts, %s %zu", r_ext[k], r.latch_impacts,
                          s ? "dp45" : "rodas4", rq.latch_impacts);
@@ -744,12 +749,7 @@ static void a_contact_begun_at_the_face_switches_to_k_x_plus_d_xd_when_the_dampi
     model_result r = run_ok(&p);
     assert_true(r.reversals > 100);
     for (int s = 0; s < 2; s++) {
-        model_params q = p;
-        q.solver_requested = q.solver = s ? SOLVER_DP45 : SOLVER_RODAS4;
-        q.rtol = 1e-10;
-        q.atol = 1e-13;
-        q.max_steps = 50000000;
-        model_result rq = run_ok(&q);
+        model_result rq = tight_run(p, s ? SOLVER_DP45 : SOLVER_RODAS4);
         const char *nm = s ? "dp45" : "rodas4";
         if (rq.reversals != r.reversals || rq.latch_impacts != r.latch_impacts)
             fail_msg("exact: %zu reversals, %zu impacts; %s %zu, %zu", r.reversals, r.latch_impacts, nm, rq.reversals,
